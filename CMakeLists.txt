@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.22)
+project(ntoa VERSION 0.1.0 DESCRIPTION "Noise-tolerant obstacle avoidance firmware for redundant arms"
+        LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+option(NTOA_BUILD_TESTS "Build the CppUTest suites" ${PROJECT_IS_TOP_LEVEL})
+option(NTOA_BUILD_BENCH "Build the Google Benchmark suites" OFF)
+
+option(NTOA_WARNINGS_AS_ERRORS "Treat warnings in the project's own code as errors" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# Warnings for the project's own code. Eigen, KDL, CppUTest and benchmark come in as imported targets,
+# whose include directories CMake marks as system headers, so their warnings never fail our build.
+add_library(ntoa_warnings INTERFACE)
+target_compile_options(ntoa_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wold-style-cast -Wnon-virtual-dtor
+  -Wcast-align -Wnull-dereference -Wdouble-promotion -Wformat=2
+  $<$<BOOL:${NTOA_WARNINGS_AS_ERRORS}>:-Werror>)
+
+add_subdirectory(firmware)
+
+if(NTOA_BUILD_TESTS OR NTOA_BUILD_BENCH)
+  add_subdirectory(tests/support)
+endif()
+
+
+if(NTOA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(NTOA_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,24 @@
+# ntoa::firmware - header templates plus a translation unit that instantiates them for the shipped
+# robots and scalars, so the library itself is compiled with the firmware flags (-fno-exceptions -fno-rtti).
+add_library(ntoa_firmware STATIC src/instantiations.cpp)
+add_library(ntoa::firmware ALIAS ntoa_firmware)
+set_target_properties(ntoa_firmware PROPERTIES EXPORT_NAME firmware OUTPUT_NAME ntoa_firmware)
+target_include_directories(ntoa_firmware PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(ntoa_firmware PUBLIC cxx_std_17)
+target_link_libraries(ntoa_firmware PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:ntoa_warnings>)
+target_compile_options(ntoa_firmware PRIVATE -fno-exceptions -fno-rtti)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS ntoa_firmware EXPORT ntoaTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ntoa DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(NTOA_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/ntoa)
+install(EXPORT ntoaTargets NAMESPACE ntoa:: DESTINATION ${NTOA_CMAKE_DIR})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/ntoaConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/ntoaConfig.cmake INSTALL_DESTINATION ${NTOA_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ntoaConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ntoaConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/ntoaConfigVersion.cmake
+  DESTINATION ${NTOA_CMAKE_DIR})

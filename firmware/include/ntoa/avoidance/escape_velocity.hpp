@@ -1,0 +1,71 @@
+// ntoa/avoidance/escape_velocity.hpp - the escape velocity of Lee & Buss (2007) that replaces grad H in the
+// paper's eq. (6): qd_C = sum_i J_Ci^T(theta) v_Cij, with the speed |v_Cij| following the paper's cosine
+// profile between the inner threshold d2 and the outer threshold d1, capped at v0.
+//
+// Direction: v_Cij points from the obstacle to the critical point, i.e. AWAY from the obstacle. The paper's
+// sentence reads "unit vector from the critical point to the obstacle", which taken literally would pull
+// the link into the obstacle; the escape role of the term fixes the sign (docs/math.md).
+#pragma once
+
+#include "ntoa/avoidance/critical_points.hpp"
+
+namespace ntoa {
+
+template <typename Scalar>
+struct EscapeProfile {
+  Scalar outer_m;         // d1: no escape beyond it
+  Scalar inner_m;         // d2: full speed v0 at and inside it
+  Scalar max_speed_mps;   // v0
+
+  bool is_valid() const {
+    return math::is_finite(outer_m) && math::is_finite(inner_m) && math::is_finite(max_speed_mps) &&
+           inner_m >= Scalar(0) && outer_m > inner_m && max_speed_mps >= Scalar(0);
+  }
+};
+
+// |v_Cij| as a function of d_ij:
+//   0                                               for d1 < d
+//   v0 / 2 * (cos(pi * (d - d2) / (d1 - d2)) + 1)   for d2 < d <= d1
+//   v0                                              for d <= d2
+template <typename Scalar>
+Scalar escape_speed(const EscapeProfile<Scalar>& p, Scalar distance_m) {
+  if (distance_m > p.outer_m) return Scalar(0);
+  if (distance_m <= p.inner_m) return p.max_speed_mps;
+  const Scalar phase = math::pi<Scalar>() * (distance_m - p.inner_m) / (p.outer_m - p.inner_m);
+  return p.max_speed_mps * lit<Scalar>(0.5) * (math::cos(phase) + Scalar(1));
+}
+
+template <typename Scalar, int Joints>
+struct EscapeVelocity {
+  Vector<Scalar, Joints> qd_radps = Vector<Scalar, Joints>::Zero();  // qd_C
+  int active = 0;        // critical points inside d1 that contributed
+  bool contact = false;  // some d_ij is numerically zero: no direction exists, that pair contributes nothing
+};
+
+// Distances at or below this have no usable direction (double: ~1.5e-8 m).
+template <typename Scalar>
+Scalar contact_distance_m() {
+  return math::sqrt(math::epsilon<Scalar>());
+}
+
+template <typename Scalar, int Joints, int Links, int MaxObstacles>
+EscapeVelocity<Scalar, Joints> escape_velocity(const ChainPose<Scalar, Joints>& pose,
+                                               const CriticalPointSet<Scalar, Links, MaxObstacles>& critical,
+                                               const EscapeProfile<Scalar>& profile) {
+  EscapeVelocity<Scalar, Joints> out;
+  for (int k = 0; k < critical.count; ++k) {
+    const CriticalPoint<Scalar>& cp = critical.points[static_cast<std::size_t>(k)];
+    const Scalar speed = escape_speed(profile, cp.distance_m);
+    if (!(speed > Scalar(0))) continue;
+    if (cp.distance_m <= contact_distance_m<Scalar>()) {
+      out.contact = true;
+      continue;
+    }
+    const Vector3<Scalar> away = (cp.on_link_m - cp.on_obstacle_m) / cp.distance_m;  // u_ij, unit
+    out.qd_radps += point_jacobian_transpose_times(pose, cp.body, cp.on_link_m, Vector3<Scalar>(speed * away));
+    ++out.active;
+  }
+  return out;
+}
+
+}  // namespace ntoa

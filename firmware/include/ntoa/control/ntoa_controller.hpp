@@ -1,0 +1,186 @@
+// ntoa/control/ntoa_controller.hpp - one control step of the paper's scheme family, eq. (6)-(7):
+//   e      = f(theta) - r_d
+//   v_task = r_d_dot - kP e - kI s + delta            (delta: realisation error of eq. 7, zero on a real arm)
+//   qd     = J^+ v_task + kappa V_N V_N^T qd_C         (qd_C: escape velocity, escape_velocity.hpp)
+//   s     <- s + h e                                   (discrete-time integral of e, forward rectangle)
+// followed by uniform joint-velocity saturation. Fixed-size throughout; no heap, no exceptions, bounded.
+#pragma once
+
+#include "ntoa/control/saturation.hpp"
+#include "ntoa/control/scheme_params.hpp"
+#include "ntoa/linalg/pseudoinverse.hpp"
+
+namespace ntoa {
+
+enum class StepStatus : std::uint8_t {
+  ok,
+  rank_deficient,  // rank(J) < 3: the truncated J^+ leaves the missing task direction uncontrolled
+  svd_capped,      // the SVD hit its sweep cap; the command is computed from the unconverged factors
+  invalid_input,   // NaN/Inf input, bad step or unconfigured controller: the command is zero
+};
+
+constexpr const char* to_string(StepStatus s) {
+  switch (s) {
+    case StepStatus::ok: return "ok";
+    case StepStatus::rank_deficient: return "rank_deficient";
+    case StepStatus::svd_capped: return "svd_capped";
+    case StepStatus::invalid_input: return "invalid_input";
+  }
+  return "unknown";
+}
+
+enum class ConfigStatus : std::uint8_t { ok, invalid_model, invalid_params, invalid_obstacle };
+
+constexpr const char* to_string(ConfigStatus s) {
+  switch (s) {
+    case ConfigStatus::ok: return "ok";
+    case ConfigStatus::invalid_model: return "invalid_model";
+    case ConfigStatus::invalid_params: return "invalid_params";
+    case ConfigStatus::invalid_obstacle: return "invalid_obstacle";
+  }
+  return "unknown";
+}
+
+template <typename Scalar, int Joints>
+struct StepInput {
+  Vector<Scalar, Joints> theta_rad;
+  Vector3<Scalar> desired_position_m;    // r_d
+  Vector3<Scalar> desired_velocity_mps;  // r_d_dot
+  Vector3<Scalar> realisation_error_mps = Vector3<Scalar>::Zero();  // delta(t) of eq. (7)
+};
+
+template <typename Scalar, int Joints>
+struct StepResult {
+  StepStatus status = StepStatus::invalid_input;
+  Vector<Scalar, Joints> qd_radps = Vector<Scalar, Joints>::Zero();  // the command, after saturation
+  Vector3<Scalar> error_m = Vector3<Scalar>::Zero();                 // e = f(theta) - r_d
+  Scalar min_distance_m{};   // d_m: smallest link-obstacle distance (huge when there is no obstacle)
+  int nearest_link = -1;
+  int escape_active = 0;     // critical points inside d1
+  bool contact = false;      // a link touches an obstacle: no escape direction exists there
+  bool saturated = false;
+  Scalar saturation_factor = Scalar(1);
+  bool outside_joint_limits = false;
+  int rank = 0;
+  int svd_sweeps = 0;
+};
+
+template <typename Scalar, int Joints, int Links, int MaxObstacles>
+class NtoaController {
+ public:
+  static constexpr int kTaskDim = 3;
+  using Model = RobotModel<Scalar, Joints, Links>;
+  using Obstacles = ObstacleSet<Scalar, MaxObstacles>;
+  using Params = SchemeParams<Scalar>;
+  using Input = StepInput<Scalar, Joints>;
+  using Result = StepResult<Scalar, Joints>;
+  using Svd = JacobiSvd<Scalar, kTaskDim, Joints>;
+
+  // Validates and stores everything the step needs; the step itself never allocates or re-validates.
+  ConfigStatus configure(const Model& model, const Params& params, const Obstacles& obstacles) {
+    configured_ = false;
+    if (!model.is_valid()) return ConfigStatus::invalid_model;
+    if (!params.is_valid()) return ConfigStatus::invalid_params;
+    for (int o = 0; o < obstacles.size(); ++o) {
+      if (!obstacles[o].is_valid()) return ConfigStatus::invalid_obstacle;
+    }
+    model_ = model;
+    params_ = params;
+    obstacles_ = obstacles;
+    configured_ = true;
+    reset();
+    return ConfigStatus::ok;
+  }
+
+  void reset() { integral_m_s_.setZero(); }
+  bool configured() const { return configured_; }
+
+  // The command for the given integral state, without changing the controller (continuous-time
+  // simulation integrates the integral state itself and calls this).
+  Result evaluate(const Input& in, const Vector3<Scalar>& integral_m_s) const;
+
+  // One discrete-time control cycle of period dt_s: evaluate, then s <- s + dt e.
+  // An invalid input leaves the integral untouched.
+  Result step(const Input& in, Scalar dt_s) {
+    if (!math::is_finite(dt_s) || !(dt_s > Scalar(0))) return Result{};
+    Result r = evaluate(in, integral_m_s_);
+    if (r.status != StepStatus::invalid_input) integral_m_s_ += dt_s * r.error_m;
+    return r;
+  }
+
+  const Vector3<Scalar>& integral_m_s() const { return integral_m_s_; }
+  const Model& model() const { return model_; }
+  const Params& params() const { return params_; }
+  const Obstacles& obstacles() const { return obstacles_; }
+  // The SVD of the last evaluate() (for diagnostics and benchmarks).
+  const Svd& last_svd() const { return svd_; }
+
+ private:
+  Vector<Scalar, Joints> escape_term(const ChainPose<Scalar, Joints>& pose, Result& r) const;
+
+  Model model_{};
+  Params params_{};
+  Obstacles obstacles_{};
+  Vector3<Scalar> integral_m_s_ = Vector3<Scalar>::Zero();
+  bool configured_ = false;
+  mutable Svd svd_{};  // scratch space, kept as a member so the step's stack stays small
+};
+
+template <typename Scalar, int Joints, int Links, int MaxObstacles>
+auto NtoaController<Scalar, Joints, Links, MaxObstacles>::evaluate(const Input& in,
+                                                                  const Vector3<Scalar>& integral_m_s) const
+    -> Result {
+  Result r;
+  if (!configured_ || !all_finite(in.theta_rad) || !all_finite(in.desired_position_m) ||
+      !all_finite(in.desired_velocity_mps) || !all_finite(in.realisation_error_mps) || !all_finite(integral_m_s)) {
+    return r;  // invalid_input, zero command
+  }
+  r.outside_joint_limits = !model_.within_joint_limits(in.theta_rad);
+
+  ChainPose<Scalar, Joints> pose;
+  forward_kinematics(model_, in.theta_rad, pose);
+  r.error_m = pose.end_effector_m() - in.desired_position_m;
+
+  svd_.compute(end_effector_jacobian(pose));
+  r.rank = svd_.rank();
+  r.svd_sweeps = svd_.sweeps();
+
+  const Vector3<Scalar> v_task = in.desired_velocity_mps - params_.kp * r.error_m - params_.ki * integral_m_s +
+                                 in.realisation_error_mps;
+  Vector<Scalar, Joints> qd = apply_pseudoinverse(svd_, v_task, params_.damping);
+  qd += escape_term(pose, r);
+
+  r.saturation_factor = saturate_uniformly(qd, model_.joint_velocity_max_radps);
+  r.saturated = r.saturation_factor < Scalar(1);
+  if (!all_finite(qd)) return Result{};  // overflow inside the step: refuse rather than command NaN
+  r.qd_radps = qd;
+
+  if (svd_.status() == SvdStatus::invalid_input) {
+    r.status = StepStatus::invalid_input;
+    r.qd_radps.setZero();
+  } else if (svd_.status() == SvdStatus::sweep_cap_reached) {
+    r.status = StepStatus::svd_capped;
+  } else {
+    r.status = svd_.rank() < kTaskDim ? StepStatus::rank_deficient : StepStatus::ok;
+  }
+  return r;
+}
+
+// kappa * V_N V_N^T qd_C, filling the distance report of r. Distances are computed for every scheme
+// (the monitor needs d_m); the escape velocity only when kappa != 0.
+template <typename Scalar, int Joints, int Links, int MaxObstacles>
+Vector<Scalar, Joints> NtoaController<Scalar, Joints, Links, MaxObstacles>::escape_term(
+    const ChainPose<Scalar, Joints>& pose, Result& r) const {
+  CriticalPointSet<Scalar, Links, MaxObstacles> critical;
+  find_critical_points(model_, pose, obstacles_, critical);
+  r.min_distance_m = critical.min_distance_m();
+  r.nearest_link = critical.nearest < 0 ? -1 : critical.points[static_cast<std::size_t>(critical.nearest)].link;
+  r.contact = critical.nearest >= 0 && r.min_distance_m <= contact_distance_m<Scalar>();
+  if (!params_.uses_escape()) return Vector<Scalar, Joints>::Zero();
+
+  const EscapeVelocity<Scalar, Joints> escape = escape_velocity(pose, critical, params_.escape);
+  r.escape_active = escape.active;
+  return params_.kappa * project_onto_null_space(svd_, escape.qd_radps);
+}
+
+}  // namespace ntoa

@@ -1,0 +1,53 @@
+// ntoa/control/scheme_params.hpp - the parameters of the paper's scheme family, eq. (6)-(7):
+//   qd = J^+ (r_d_dot - kP e - kI int e) + kappa V_N V_N^T qd_C
+// MVN is kP = kI = kappa = 0; Lee & Buss (2007) is kP = kI = 0 with the escape term; NTOA uses all.
+#pragma once
+
+#include "ntoa/avoidance/escape_velocity.hpp"
+
+namespace ntoa {
+
+enum class SchemeKind : std::uint8_t { mvn, lee_buss, ntoa };
+
+constexpr const char* to_string(SchemeKind k) {
+  switch (k) {
+    case SchemeKind::mvn: return "mvn";
+    case SchemeKind::lee_buss: return "lee-buss";
+    case SchemeKind::ntoa: return "ntoa";
+  }
+  return "unknown";
+}
+
+template <typename Scalar>
+struct SchemeParams {
+  Scalar kp{};     // proportional gain on e, 1/s
+  Scalar ki{};     // integral gain on int e, 1/s^2
+  Scalar kappa{};  // weight of the escape term
+  EscapeProfile<Scalar> escape{lit<Scalar>(0.20), lit<Scalar>(0.05), lit<Scalar>(2.0)};
+  // 0: truncated pseudoinverse. > 0: damped least squares with this lambda (same unit as sigma, m/rad).
+  Scalar damping{};
+
+  static SchemeParams mvn() { return {}; }
+  static SchemeParams lee_buss(Scalar kappa, const EscapeProfile<Scalar>& escape) {
+    return {Scalar(0), Scalar(0), kappa, escape, Scalar(0)};
+  }
+  static SchemeParams ntoa(Scalar kp, Scalar ki, Scalar kappa, const EscapeProfile<Scalar>& escape) {
+    return {kp, ki, kappa, escape, Scalar(0)};
+  }
+
+  SchemeKind kind() const {
+    if (kp == Scalar(0) && ki == Scalar(0)) return kappa == Scalar(0) ? SchemeKind::mvn : SchemeKind::lee_buss;
+    return SchemeKind::ntoa;
+  }
+  bool uses_escape() const { return kappa != Scalar(0); }
+
+  // Gains finite and non-negative, escape profile ordered (d1 > d2 >= 0, v0 >= 0).
+  bool is_valid() const {
+    for (Scalar g : {kp, ki, kappa, damping}) {
+      if (!math::is_finite(g) || g < Scalar(0)) return false;
+    }
+    return escape.is_valid();
+  }
+};
+
+}  // namespace ntoa

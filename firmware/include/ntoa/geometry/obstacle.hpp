@@ -1,0 +1,82 @@
+// ntoa/geometry/obstacle.hpp - the obstacle shapes of the paper's section 4: a point (4.1), a segment,
+// and a window-shaped obstacle (4.2): a rectangular frame of four edges through which the arm reaches.
+// ObstacleSet holds a fixed number of them; its capacity is part of the type (no heap).
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "ntoa/geometry/closest_points.hpp"
+
+namespace ntoa {
+
+enum class ObstacleKind : std::uint8_t { point, segment, window };
+
+template <typename Scalar>
+struct Obstacle {
+  static constexpr int kMaxEdges = 4;
+
+  ObstacleKind kind = ObstacleKind::point;
+  std::array<Segment<Scalar>, kMaxEdges> edges{};  // a point is one zero-length edge
+  int edge_count = 0;
+
+  static Obstacle point(const Vector3<Scalar>& p_m) { return {ObstacleKind::point, {{{p_m, p_m}}}, 1}; }
+  static Obstacle segment(const Vector3<Scalar>& a_m, const Vector3<Scalar>& b_m) {
+    return {ObstacleKind::segment, {{{a_m, b_m}}}, 1};
+  }
+  // The frame through the corners c0 -> c1 -> c2 -> c3 -> c0.
+  static Obstacle window(const Vector3<Scalar>& c0, const Vector3<Scalar>& c1, const Vector3<Scalar>& c2,
+                         const Vector3<Scalar>& c3) {
+    return {ObstacleKind::window, {{{c0, c1}, {c1, c2}, {c2, c3}, {c3, c0}}}, 4};
+  }
+  // An axis-aligned window frame in the horizontal plane z = z_m.
+  static Obstacle window_in_plane_z(Scalar z_m, Scalar x_min_m, Scalar x_max_m, Scalar y_min_m, Scalar y_max_m) {
+    return window({x_min_m, y_min_m, z_m}, {x_max_m, y_min_m, z_m}, {x_max_m, y_max_m, z_m},
+                  {x_min_m, y_max_m, z_m});
+  }
+
+  bool is_valid() const {
+    if (edge_count < 1 || edge_count > kMaxEdges) return false;
+    for (int e = 0; e < edge_count; ++e) {
+      const auto& edge = edges[static_cast<std::size_t>(e)];
+      if (!all_finite(edge.a_m) || !all_finite(edge.b_m)) return false;
+    }
+    return true;
+  }
+};
+
+// Closest points between a link segment and an obstacle: the nearest of the obstacle's edges.
+template <typename Scalar>
+ClosestPoints<Scalar> closest_to_obstacle(const Segment<Scalar>& link, const Obstacle<Scalar>& obstacle) {
+  if (obstacle.kind == ObstacleKind::point) return closest_segment_point(link, obstacle.edges[0].a_m);
+  ClosestPoints<Scalar> best = closest_segment_segment(link, obstacle.edges[0]);
+  for (int e = 1; e < obstacle.edge_count; ++e) {
+    const ClosestPoints<Scalar> c = closest_segment_segment(link, obstacle.edges[static_cast<std::size_t>(e)]);
+    if (c.distance_m < best.distance_m) best = c;
+  }
+  return best;
+}
+
+template <typename Scalar, int Capacity>
+class ObstacleSet {
+  static_assert(Capacity >= 0, "capacity must not be negative");
+
+ public:
+  static constexpr int kCapacity = Capacity;
+
+  // False (and nothing stored) when the set is full or the obstacle is malformed.
+  bool add(const Obstacle<Scalar>& obstacle) {
+    if (count_ >= Capacity || !obstacle.is_valid()) return false;
+    items_[static_cast<std::size_t>(count_++)] = obstacle;
+    return true;
+  }
+  void clear() { count_ = 0; }
+  int size() const { return count_; }
+  const Obstacle<Scalar>& operator[](int i) const { return items_[static_cast<std::size_t>(i)]; }
+
+ private:
+  std::array<Obstacle<Scalar>, Capacity> items_{};
+  int count_ = 0;
+};
+
+}  // namespace ntoa

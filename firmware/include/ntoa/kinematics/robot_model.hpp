@@ -1,0 +1,108 @@
+// ntoa/kinematics/robot_model.hpp - a serial arm described by its standard Denavit-Hartenberg table
+// (T_i = Rot_z(theta_i + offset_i) Trans_z(d_i) Trans_x(a_i) Rot_x(alpha_i)), its joint limits and the
+// link segments used for obstacle distances (the f(theta) of eq. 3 and the links of the escape velocity).
+#pragma once
+
+#include <array>
+
+#include "ntoa/scalar/types.hpp"
+
+namespace ntoa {
+
+template <typename Scalar>
+struct DhJoint {
+  Scalar a_m;
+  Scalar alpha_rad;
+  Scalar d_m;
+  Scalar theta_offset_rad;
+  Scalar cos_alpha;  // cached: the twist is constant, so FK never evaluates its trigonometry
+  Scalar sin_alpha;
+};
+
+template <typename Scalar>
+DhJoint<Scalar> dh_joint(Scalar a_m, Scalar alpha_rad, Scalar d_m, Scalar theta_offset_rad = Scalar(0)) {
+  return {a_m, alpha_rad, d_m, theta_offset_rad, math::cos(alpha_rad), math::sin(alpha_rad)};
+}
+
+// A link modelled as a segment rigidly attached to body `body` (0 = base, k = after joint k), with its
+// two end points in that body's frame. A point on it is moved by joints 1..body only.
+template <typename Scalar>
+struct LinkSegment {
+  int body;
+  Vector3<Scalar> from_local_m;
+  Vector3<Scalar> to_local_m;
+};
+
+template <typename Scalar, int Joints, int Links>
+struct RobotModel {
+  static constexpr int kJoints = Joints;
+  static constexpr int kLinks = Links;
+
+  std::array<DhJoint<Scalar>, Joints> dh;
+  Vector<Scalar, Joints> joint_min_rad;
+  Vector<Scalar, Joints> joint_max_rad;
+  Vector<Scalar, Joints> joint_velocity_max_radps;  // symmetric limit |qd_i| <= max_i, applied after the scheme
+  std::array<LinkSegment<Scalar>, Links> links;
+
+  // A model is usable when its numbers are finite, limits are ordered and velocity limits positive,
+  // and every link refers to an existing body.
+  bool is_valid() const {
+    for (const auto& j : dh) {
+      if (!math::is_finite(j.a_m) || !math::is_finite(j.alpha_rad) || !math::is_finite(j.d_m) ||
+          !math::is_finite(j.theta_offset_rad)) {
+        return false;
+      }
+    }
+    if (!all_finite(joint_min_rad) || !all_finite(joint_max_rad) || !all_finite(joint_velocity_max_radps)) {
+      return false;
+    }
+    for (int i = 0; i < Joints; ++i) {
+      if (!(joint_min_rad(i) < joint_max_rad(i)) || !(joint_velocity_max_radps(i) > Scalar(0))) return false;
+    }
+    for (const auto& link : links) {
+      if (link.body < 0 || link.body > Joints) return false;
+      if (!all_finite(link.from_local_m) || !all_finite(link.to_local_m)) return false;
+    }
+    return true;
+  }
+
+  // True when every joint is inside [min, max].
+  bool within_joint_limits(const Vector<Scalar, Joints>& theta) const {
+    for (int i = 0; i < Joints; ++i) {
+      if (!(theta(i) >= joint_min_rad(i) && theta(i) <= joint_max_rad(i))) return false;
+    }
+    return true;
+  }
+
+  // Converts the whole model to another scalar type (e.g. a double description to float or fixed point).
+  template <typename Other>
+  RobotModel<Other, Joints, Links> cast() const {
+    RobotModel<Other, Joints, Links> out;
+    for (int i = 0; i < Joints; ++i) {
+      const auto& j = dh[static_cast<std::size_t>(i)];
+      out.dh[static_cast<std::size_t>(i)] = dh_joint(convert<Other>(j.a_m), convert<Other>(j.alpha_rad),
+                                                     convert<Other>(j.d_m), convert<Other>(j.theta_offset_rad));
+    }
+    out.joint_min_rad = cast_vector<Other>(joint_min_rad);
+    out.joint_max_rad = cast_vector<Other>(joint_max_rad);
+    out.joint_velocity_max_radps = cast_vector<Other>(joint_velocity_max_radps);
+    for (int l = 0; l < Links; ++l) {
+      const auto& link = links[static_cast<std::size_t>(l)];
+      out.links[static_cast<std::size_t>(l)] = {link.body, cast_vector<Other>(link.from_local_m),
+                                                cast_vector<Other>(link.to_local_m)};
+    }
+    return out;
+  }
+
+ private:
+  template <typename Other>
+  static Other convert(Scalar x) { return ScalarTraits<Other>::from_double(to_double(x)); }
+  template <typename Other, int R>
+  static Vector<Other, R> cast_vector(const Vector<Scalar, R>& v) {
+    Vector<Other, R> out;
+    for (int i = 0; i < R; ++i) out(i) = convert<Other>(v(i));
+    return out;
+  }
+};
+
+}  // namespace ntoa

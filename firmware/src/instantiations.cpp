@@ -1,0 +1,14 @@
+// Explicit instantiations of the firmware templates for the shipped robots and scalar types. Compiling
+// them here, with -fno-exceptions -fno-rtti and the project's warnings, proves the headers are firmware-clean.
+#include "ntoa/ntoa.hpp"
+
+namespace ntoa {
+
+template class JacobiSvd<double, 3, 7>;
+template class JacobiSvd<float, 3, 7>;
+template class JacobiSvd<double, 6, 7>;
+template class JacobiSvd<float, 6, 7>;
+template class NtoaController<double, kPa10Joints, kPa10Links, 4>;
+template class NtoaController<float, kPa10Joints, kPa10Links, 4>;
+
+}  // namespace ntoa

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs every Debian package ntoa uses. Idempotent, non-interactive, run as root.
+# Usage: scripts/setup.sh
+set -euo pipefail
+
+packages=(
+  cmake g++ make pkg-config
+  libeigen3-dev          # firmware: fixed-size matrices
+  libcpputest-dev        # tests
+  libbenchmark-dev       # bench
+  liborocos-kdl-dev      # tests and bench only: the KDL peer
+  python3                # tools that generate docs from the code
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ "${#missing[@]}" -eq 0 ]; then
+  echo "setup: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+if [ "$(id -u)" -ne 0 ]; then
+  echo "setup: missing packages: ${missing[*]}; run this script as root" >&2
+  exit 1
+fi
+
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -q
+apt-get install -y -q --no-install-recommends "${missing[@]}"

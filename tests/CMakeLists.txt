@@ -1,0 +1,14 @@
+# Debian's CppUTestConfig.cmake points at a non-existent include directory; its pkg-config file is right.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPPUTEST REQUIRED IMPORTED_TARGET cpputest)
+
+add_executable(ntoa-tests
+  main.cpp
+  firmware/svd_test.cpp)
+target_link_libraries(ntoa-tests PRIVATE ntoa::firmware ntoa_test_support PkgConfig::CPPUTEST ntoa_warnings)
+
+# One CTest entry per CppUTest group, so ctest shows which capability failed.
+set(NTOA_TEST_GROUPS JacobiSvd)
+foreach(group IN LISTS NTOA_TEST_GROUPS)
+  add_test(NAME unit.${group} COMMAND ntoa-tests -v -g ${group})
+endforeach()
