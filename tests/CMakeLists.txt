@@ -4,11 +4,15 @@ pkg_check_modules(CPPUTEST REQUIRED IMPORTED_TARGET cpputest)
 
 add_executable(ntoa-tests
   main.cpp
-  firmware/svd_test.cpp)
+  firmware/svd_test.cpp
+  firmware/kinematics_test.cpp
+  firmware/geometry_test.cpp
+  firmware/avoidance_test.cpp
+  firmware/control_test.cpp)
 target_link_libraries(ntoa-tests PRIVATE ntoa::firmware ntoa_test_support PkgConfig::CPPUTEST ntoa_warnings)
 
 # One CTest entry per CppUTest group, so ctest shows which capability failed.
-set(NTOA_TEST_GROUPS JacobiSvd)
+set(NTOA_TEST_GROUPS JacobiSvd Kinematics Geometry EscapeVelocity Scheme)
 foreach(group IN LISTS NTOA_TEST_GROUPS)
   add_test(NAME unit.${group} COMMAND ntoa-tests -v -g ${group})
 endforeach()

@@ -28,10 +28,11 @@ Scalar clamp_unit(Scalar x) {
   return x;
 }
 
-// Squared lengths at or below this are treated as a point (about 1e-8 m for double).
+// Squared lengths at or below this are treated as a point: lengths below eps times the problem's size,
+// where the projection onto the segment carries no information any more.
 template <typename Scalar>
 Scalar degenerate_length_sq(Scalar scale_sq) {
-  return math::epsilon<Scalar>() * scale_sq;
+  return math::epsilon<Scalar>() * math::epsilon<Scalar>() * scale_sq;
 }
 
 template <typename Scalar>

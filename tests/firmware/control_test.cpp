@@ -1,0 +1,219 @@
+// The scheme family of eq. (6)-(7): task tracking, the closed-form error dynamics of NTOA, the three
+// schemes' parameters, saturation, configuration errors and every kind of bad input.
+#include <cmath>
+#include <limits>
+
+#include "ntoa/ntoa.hpp"
+
+#include <CppUTest/TestHarness.h>
+
+namespace {
+
+using Controller = ntoa::NtoaController<double, 7, 4, 2>;
+using V3 = ntoa::Vector3<double>;
+using Q = ntoa::Vector<double, 7>;
+
+const ntoa::EscapeProfile<double> kEscape{0.20, 0.05, 2.0};
+
+Q initial_joints() { return Q(0, -M_PI / 4, 0, M_PI / 2, 0, -M_PI / 4, 0); }
+
+V3 end_effector(const Q& q) {
+  ntoa::ChainPose<double, 7> pose;
+  ntoa::forward_kinematics(ntoa::pa10_model<double>(), q, pose);
+  return pose.end_effector_m();
+}
+
+Controller configured(const ntoa::SchemeParams<double>& params, bool with_obstacle = true) {
+  Controller c;
+  ntoa::ObstacleSet<double, 2> obstacles;
+  if (with_obstacle) obstacles.add(ntoa::Obstacle<double>::point(V3(-0.26, -0.12, 0.72)));
+  CHECK_TRUE(c.configure(ntoa::pa10_model<double>(), params, obstacles) == ntoa::ConfigStatus::ok);
+  return c;
+}
+
+ntoa::StepInput<double, 7> hold_at(const Q& q, const V3& target) { return {q, target, V3::Zero(), V3::Zero()}; }
+
+}  // namespace
+
+TEST_GROUP(Scheme){};
+
+// J qd = r_d_dot - kP e - kI s: the null-space escape never disturbs the task (full-rank J).
+TEST(Scheme, TaskVelocityIsRealisedExactlyWithEscapeActive) {
+  Controller c = configured(ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape));
+  const Q q = initial_joints();
+  const V3 rd = end_effector(q) + V3(0.01, -0.02, 0.005);
+  const ntoa::StepInput<double, 7> in{q, rd, V3(0.1, 0.0, -0.05), V3::Zero()};
+  const V3 s(0.001, 0.002, -0.003);
+  const auto r = c.evaluate(in, s);
+  CHECK_TRUE(r.status == ntoa::StepStatus::ok);
+  ntoa::ChainPose<double, 7> pose;
+  ntoa::forward_kinematics(c.model(), q, pose);
+  const V3 expected = in.desired_velocity_mps - 10 * r.error_m - 10 * s;
+  CHECK((ntoa::end_effector_jacobian(pose) * r.qd_radps - expected).norm() < 1e-12);
+  CHECK(r.min_distance_m < 0.2);  // the point obstacle is near the initial pose
+  CHECK(r.escape_active > 0);
+}
+
+// Closed form: without obstacles and with J of full rank, e'' + kP e' + kI e = 0 with e(0) = e0,
+// e'(0) = -kP e0. Run the controller at 10 kHz on a joint integrator and compare with the solution.
+TEST(Scheme, NtoaErrorFollowsTheLinearOdeInClosedForm) {
+  const double kp = 10, ki = 16;  // kP^2 > 4 kI: real roots -2 and -8
+  Controller c = configured(ntoa::SchemeParams<double>::ntoa(kp, ki, 0, kEscape), false);
+  Q q = initial_joints();
+  const V3 e0(0.004, -0.003, 0.002);
+  const V3 target = end_effector(q) - e0;
+  const double h = 1e-4;
+  const double l1 = -2, l2 = -8;  // roots of l^2 + kP l + kI
+  double worst = 0;
+  for (int k = 0; k <= 20000; ++k) {
+    const double t = k * h;
+    // A + B = 1, l1 A + l2 B = -kP
+    const double b = (-kp - l1) / (l2 - l1), a = 1 - b;
+    const V3 analytic = e0 * (a * std::exp(l1 * t) + b * std::exp(l2 * t));
+    const auto r = c.step(hold_at(q, target), h);
+    CHECK_TRUE(r.status == ntoa::StepStatus::ok);
+    worst = std::max(worst, (r.error_m - analytic).norm());
+    q += h * r.qd_radps;
+  }
+  std::printf("\n  closed-form error dynamics: worst |e - e_analytic| = %.2e m (|e0| = %.2e m, h = %.0e s)",
+              worst, e0.norm(), h);
+  CHECK(worst < 2e-3 * e0.norm());
+}
+
+// MVN and Lee & Buss have no feedback: a constant error is never corrected; NTOA corrects it.
+TEST(Scheme, OnlyNtoaCorrectsAnOffset) {
+  const Q q0 = initial_joints();
+  const V3 target = end_effector(q0) + V3(0.002, 0, 0);
+  for (const auto& params : {ntoa::SchemeParams<double>::mvn(), ntoa::SchemeParams<double>::lee_buss(1, kEscape),
+                             ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape)}) {
+    Controller c = configured(params, false);
+    Q q = q0;
+    for (int k = 0; k < 2000; ++k) q += 1e-3 * c.step(hold_at(q, target), 1e-3).qd_radps;
+    const double final_error = (end_effector(q) - target).norm();
+    if (params.kind() == ntoa::SchemeKind::ntoa) CHECK(final_error < 1e-4);
+    else DOUBLES_EQUAL(0.002, final_error, 1e-12);
+  }
+  STRCMP_EQUAL("mvn", ntoa::to_string(ntoa::SchemeParams<double>::mvn().kind()));
+  STRCMP_EQUAL("lee-buss", ntoa::to_string(ntoa::SchemeParams<double>::lee_buss(1, kEscape).kind()));
+}
+
+TEST(Scheme, BadInputGivesStatusAndZeroCommand) {
+  Controller c = configured(ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape));
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const Q q = initial_joints();
+  const V3 rd = end_effector(q);
+  c.step(hold_at(q, rd + V3(0.01, 0, 0)), 1e-3);
+  const V3 integral_before = c.integral_m_s();
+  Q bad_q = q;
+  bad_q(3) = nan;
+  const ntoa::StepInput<double, 7> inputs[] = {
+      hold_at(bad_q, rd), hold_at(q, V3(inf, 0, 0)), {q, rd, V3(0, nan, 0), V3::Zero()}, {q, rd, V3::Zero(), V3(0, 0, inf)}};
+  for (const auto& in : inputs) {
+    const auto r = c.step(in, 1e-3);
+    CHECK_TRUE(r.status == ntoa::StepStatus::invalid_input);
+    CHECK_TRUE(r.qd_radps.isZero(0.0));
+  }
+  for (double dt : {0.0, -1e-3, nan, inf}) CHECK_TRUE(c.step(hold_at(q, rd), dt).status == ntoa::StepStatus::invalid_input);
+  CHECK_TRUE(c.integral_m_s() == integral_before);  // invalid steps leave the state alone
+  // A target a kilometre away saturates instead of overflowing.
+  const auto far = c.step(hold_at(q, V3(1e3, 0, 0)), 1e-3);
+  CHECK_TRUE(far.saturated);
+  CHECK_TRUE(ntoa::all_finite(far.qd_radps));
+  // Astronomically far: the task velocity overflows to Inf; the step refuses instead of commanding it.
+  Controller huge_gain = configured(ntoa::SchemeParams<double>::ntoa(1e300, 0, 0, kEscape), false);
+  const auto overflow = huge_gain.step(hold_at(q, V3(1e300, 0, 0)), 1e-3);
+  CHECK_TRUE(overflow.status == ntoa::StepStatus::invalid_input);
+  CHECK_TRUE(overflow.qd_radps.isZero(0.0));
+  // Unconfigured controller.
+  Controller none;
+  CHECK_TRUE(none.step(hold_at(q, rd), 1e-3).status == ntoa::StepStatus::invalid_input);
+}
+
+TEST(Scheme, StretchedArmIsRankDeficientAndFinite) {
+  Controller c = configured(ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape));
+  // Straight up: joints 1, 3, 5, 7 turn about the arm's own axis and joints 2, 4, 6 are parallel, so the
+  // tip can move in one horizontal direction only: rank 1.
+  const Q stretched = Q::Zero();
+  const auto r = c.step(hold_at(stretched, end_effector(stretched) + V3(0.01, 0.01, 0.01)), 1e-3);
+  CHECK_TRUE(r.status == ntoa::StepStatus::rank_deficient);
+  LONGS_EQUAL(1, r.rank);
+  CHECK_TRUE(ntoa::all_finite(r.qd_radps));
+  CHECK_TRUE(r.outside_joint_limits == false);
+}
+
+TEST(Scheme, ObstacleOnTheLinkIsFlaggedAndFinite) {
+  const auto model = ntoa::pa10_model<double>();
+  const Q q = initial_joints();
+  ntoa::ChainPose<double, 7> pose;
+  ntoa::forward_kinematics(model, q, pose);
+  const auto forearm = ntoa::link_segment_in_world(pose, model.links[2]);
+  ntoa::ObstacleSet<double, 2> obstacles;
+  obstacles.add(ntoa::Obstacle<double>::point(forearm.a_m + 0.5 * (forearm.b_m - forearm.a_m)));
+  Controller c;
+  CHECK_TRUE(c.configure(model, ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape), obstacles) == ntoa::ConfigStatus::ok);
+  const auto r = c.step(hold_at(q, end_effector(q)), 1e-3);
+  CHECK_TRUE(r.contact);
+  LONGS_EQUAL(2, r.nearest_link);
+  DOUBLES_EQUAL(0.0, r.min_distance_m, 1e-12);
+  CHECK_TRUE(ntoa::all_finite(r.qd_radps));
+}
+
+TEST(Scheme, ZeroLengthLinkIsHandled) {
+  auto model = ntoa::pa10_model<double>();
+  model.links[0].to_local_m = model.links[0].from_local_m;  // degenerate base segment
+  CHECK_TRUE(model.is_valid());
+  Controller c;
+  ntoa::ObstacleSet<double, 2> obstacles;
+  obstacles.add(ntoa::Obstacle<double>::point(V3(0.0, 0.0, 0.0)));  // exactly on the degenerate link
+  CHECK_TRUE(c.configure(model, ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape), obstacles) == ntoa::ConfigStatus::ok);
+  const auto r = c.step(hold_at(initial_joints(), end_effector(initial_joints())), 1e-3);
+  CHECK_TRUE(r.status == ntoa::StepStatus::ok);
+  CHECK_TRUE(r.contact);
+  CHECK_TRUE(ntoa::all_finite(r.qd_radps));
+}
+
+TEST(Scheme, SaturationKeepsDirectionAndLimits) {
+  Controller c = configured(ntoa::SchemeParams<double>::ntoa(1000, 0, 0, kEscape), false);
+  const Q q = initial_joints();
+  const auto r = c.step(hold_at(q, end_effector(q) + V3(0.1, 0.1, -0.1)), 1e-3);
+  CHECK_TRUE(r.saturated);
+  CHECK(r.saturation_factor < 1.0);
+  const Q limit = c.model().joint_velocity_max_radps;
+  CHECK(((r.qd_radps.cwiseAbs() - limit).array() <= 1e-12).all());
+  // Uniform scaling: exactly one joint sits at its limit, and the command is parallel to the unsaturated one.
+  CHECK(((r.qd_radps.cwiseAbs() - limit).array().abs() < 1e-12).count() >= 1);
+  const auto unsaturated = c.evaluate(hold_at(q, end_effector(q) + V3(1e-4, 1e-4, -1e-4)), V3::Zero());
+  CHECK_FALSE(unsaturated.saturated);
+  CHECK(std::abs(unsaturated.qd_radps.normalized().dot(r.qd_radps.normalized()) - 1.0) < 1e-12);
+}
+
+TEST(Scheme, ConfigurationIsValidated) {
+  Controller c;
+  ntoa::ObstacleSet<double, 2> none;
+  auto model = ntoa::pa10_model<double>();
+  CHECK_TRUE(c.configure(model, ntoa::SchemeParams<double>::ntoa(-1, 10, 1, kEscape), none) == ntoa::ConfigStatus::invalid_params);
+  CHECK_TRUE(c.configure(model, ntoa::SchemeParams<double>::ntoa(10, 10, 1, {0.05, 0.2, 2.0}), none) ==
+             ntoa::ConfigStatus::invalid_params);
+  model.joint_velocity_max_radps(2) = 0;
+  CHECK_TRUE(c.configure(model, ntoa::SchemeParams<double>::mvn(), none) == ntoa::ConfigStatus::invalid_model);
+  CHECK_FALSE(c.configured());
+  model = ntoa::pa10_model<double>();
+  model.dh[4].d_m = std::numeric_limits<double>::quiet_NaN();
+  CHECK_TRUE(c.configure(model, ntoa::SchemeParams<double>::mvn(), none) == ntoa::ConfigStatus::invalid_model);
+  STRCMP_EQUAL("invalid_model", ntoa::to_string(ntoa::ConfigStatus::invalid_model));
+}
+
+TEST(Scheme, FloatControllerTracksLikeDouble) {
+  ntoa::NtoaController<float, 7, 4, 2> cf;
+  ntoa::ObstacleSet<float, 2> obstacles;
+  obstacles.add(ntoa::Obstacle<float>::point({-0.26f, -0.12f, 0.72f}));
+  CHECK_TRUE(cf.configure(ntoa::pa10_model<float>(), ntoa::SchemeParams<float>::ntoa(10, 10, 1, {0.2f, 0.05f, 2.0f}),
+                          obstacles) == ntoa::ConfigStatus::ok);
+  Controller cd = configured(ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape));
+  const Q q = initial_joints();
+  const V3 rd = end_effector(q) + V3(0.01, 0, 0);
+  const auto rdbl = cd.evaluate(hold_at(q, rd), V3::Zero());
+  const auto rflt = cf.evaluate({q.cast<float>(), rd.cast<float>(), ntoa::Vector3<float>::Zero(), ntoa::Vector3<float>::Zero()},
+                                ntoa::Vector3<float>::Zero());
+  CHECK((rdbl.qd_radps - rflt.qd_radps.cast<double>()).norm() < 1e-4 * rdbl.qd_radps.norm() + 1e-5);
+}
