@@ -16,3 +16,8 @@ set(NTOA_TEST_GROUPS JacobiSvd Kinematics Geometry EscapeVelocity Scheme)
 foreach(group IN LISTS NTOA_TEST_GROUPS)
   add_test(NAME unit.${group} COMMAND ntoa-tests -v -g ${group})
 endforeach()
+
+# Allocation-free control step (its own program: it replaces the global allocation functions).
+add_executable(ntoa-no-alloc-test firmware/no_alloc_test.cpp)
+target_link_libraries(ntoa-no-alloc-test PRIVATE ntoa::firmware ntoa::sim ntoa_warnings)
+add_test(NAME unit.NoAllocation COMMAND ntoa-no-alloc-test)

@@ -69,6 +69,7 @@ template <typename Scalar, int Joints, int Links, int MaxObstacles>
 class NtoaController {
  public:
   static constexpr int kTaskDim = 3;
+  using scalar_type = Scalar;
   using Model = RobotModel<Scalar, Joints, Links>;
   using Obstacles = ObstacleSet<Scalar, MaxObstacles>;
   using Params = SchemeParams<Scalar>;

@@ -35,6 +35,12 @@ struct SchemeParams {
     return {kp, ki, kappa, escape, Scalar(0)};
   }
 
+  template <typename Other>
+  SchemeParams<Other> cast() const {
+    const auto c = [](Scalar x) { return ScalarTraits<Other>::from_double(to_double(x)); };
+    return {c(kp), c(ki), c(kappa), {c(escape.outer_m), c(escape.inner_m), c(escape.max_speed_mps)}, c(damping)};
+  }
+
   SchemeKind kind() const {
     if (kp == Scalar(0) && ki == Scalar(0)) return kappa == Scalar(0) ? SchemeKind::mvn : SchemeKind::lee_buss;
     return SchemeKind::ntoa;

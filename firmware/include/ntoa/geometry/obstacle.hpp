@@ -35,6 +35,15 @@ struct Obstacle {
                   {x_min_m, y_max_m, z_m});
   }
 
+  template <typename Other>
+  Obstacle<Other> cast() const {
+    Obstacle<Other> out;
+    out.kind = kind;
+    out.edge_count = edge_count;
+    for (std::size_t e = 0; e < edges.size(); ++e) out.edges[e] = {cast_point<Other>(edges[e].a_m), cast_point<Other>(edges[e].b_m)};
+    return out;
+  }
+
   bool is_valid() const {
     if (edge_count < 1 || edge_count > kMaxEdges) return false;
     for (int e = 0; e < edge_count; ++e) {
@@ -42,6 +51,13 @@ struct Obstacle {
       if (!all_finite(edge.a_m) || !all_finite(edge.b_m)) return false;
     }
     return true;
+  }
+
+ private:
+  template <typename Other>
+  static Vector3<Other> cast_point(const Vector3<Scalar>& p) {
+    return {ScalarTraits<Other>::from_double(to_double(p(0))), ScalarTraits<Other>::from_double(to_double(p(1))),
+            ScalarTraits<Other>::from_double(to_double(p(2)))};
   }
 };
 
