@@ -7,7 +7,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
 option(NTOA_BUILD_TESTS "Build the CppUTest suites" ${PROJECT_IS_TOP_LEVEL})
-option(NTOA_BUILD_BENCH "Build the Google Benchmark suites" OFF)
+option(NTOA_BUILD_BENCH "Build the Google Benchmark suites" ${PROJECT_IS_TOP_LEVEL})
 
 option(NTOA_WARNINGS_AS_ERRORS "Treat warnings in the project's own code as errors" ON)
 

@@ -21,3 +21,11 @@ endforeach()
 add_executable(ntoa-no-alloc-test firmware/no_alloc_test.cpp)
 target_link_libraries(ntoa-no-alloc-test PRIVATE ntoa::firmware ntoa::sim ntoa_warnings)
 add_test(NAME unit.NoAllocation COMMAND ntoa-no-alloc-test)
+
+# cmake --install, then find_package(ntoa) from a separate project.
+add_test(NAME install.Consumer COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+         -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
+
+# The demo fails when an avoidance scheme comes closer than the safety distance.
+add_test(NAME demo.PaperScenes COMMAND ntoa-demo)

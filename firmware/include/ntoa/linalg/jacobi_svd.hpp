@@ -44,10 +44,11 @@ class JacobiSvd {
   static constexpr int kMaxRank = M < N ? M : N;
   static constexpr int kSweepCap = MaxSweeps;
 
-  // Relative stopping tolerance on the cosine between two columns: sqrt(N) * eps, the rounding level of
-  // a length-N dot product (a tighter test can stall on rounding and would then burn sweeps to the cap).
-  static Scalar orthogonality_tolerance() {
-    return math::sqrt(lit<Scalar>(static_cast<double>(N))) * math::epsilon<Scalar>();
+  // Stopping test on the cosine between two columns: |cos| <= sqrt(N) * eps, the rounding level of a
+  // length-N dot product (a tighter test can stall on rounding and would then burn sweeps to the cap).
+  // Kept squared, N * eps^2, so the test needs no square root.
+  static Scalar orthogonality_tolerance_sq() {
+    return lit<Scalar>(static_cast<double>(N)) * math::epsilon<Scalar>() * math::epsilon<Scalar>();
   }
 
   SvdStatus compute(const Matrix<Scalar, M, N>& j);
@@ -66,10 +67,20 @@ class JacobiSvd {
 
  private:
   void clear();
-  bool orthogonalize_pair(int i, int k, Scalar negligible_sq);
+  template <typename Mat>
+  static void rotate_columns(Mat& m, int i, int k, Scalar c, Scalar s) {
+    const typename Mat::ColXpr::PlainObject column_i = m.col(i);
+    m.col(i) = c * column_i - s * m.col(k);
+    m.col(k) = s * column_i + c * m.col(k);
+  }
+  static bool finite_max_abs(const Matrix<Scalar, M, N>& j, Scalar& max_abs);
+  bool orthogonalize_pair(int i, int k, Scalar negligible_sq, Vector<Scalar, M>& norm_sq);
   void sort_and_normalize(Scalar scale);
 
-  Matrix<Scalar, N, M> b_;  // J^T / scale, rotated until its columns are orthogonal: V_r * S / scale
+  // Columns padded with zero rows to an even length so that dot products and rotations vectorise;
+  // the padding stays exactly zero under every rotation.
+  static constexpr int kPadded = (N % 2 == 0) ? N : N + 1;
+  Matrix<Scalar, kPadded, M> b_;  // J^T / scale, rotated until its columns are orthogonal: V_r * S / scale
   Matrix<Scalar, M, M> u_;
   Matrix<Scalar, N, M> v_;
   Vector<Scalar, M> sigma_;
@@ -81,7 +92,6 @@ class JacobiSvd {
 
 template <typename Scalar, int M, int N, int S>
 void JacobiSvd<Scalar, M, N, S>::clear() {
-  b_.setZero();
   u_.setIdentity();
   v_.setZero();
   sigma_.setZero();
@@ -93,22 +103,25 @@ void JacobiSvd<Scalar, M, N, S>::clear() {
 template <typename Scalar, int M, int N, int S>
 SvdStatus JacobiSvd<Scalar, M, N, S>::compute(const Matrix<Scalar, M, N>& j) {
   clear();
-  if (!all_finite(j)) return status_ = SvdStatus::invalid_input;
-
-  // Scale so the largest entry is 1: squared norms can then neither overflow nor underflow.
-  const Scalar scale = j.cwiseAbs().maxCoeff();
+  Scalar scale(0);
+  if (!finite_max_abs(j, scale)) return status_ = SvdStatus::invalid_input;
   if (!(scale > Scalar(0))) return status_ = SvdStatus::converged;  // J = 0: rank 0
-  b_ = j.transpose() / scale;
+  // Scale so the largest entry is 1: squared norms can then neither overflow nor underflow.
+  b_.template bottomRows<kPadded - N>().setZero();
+  b_.template topRows<N>() = j.transpose() * (Scalar(1) / scale);
 
   // A column whose squared norm is below eps^2 * ||B||_F^2 is numerically zero and is not rotated.
   const Scalar eps = math::epsilon<Scalar>();
   const Scalar negligible_sq = eps * eps * b_.squaredNorm();
 
   status_ = SvdStatus::sweep_cap_reached;
+  Vector<Scalar, M> norm_sq;
   for (int sweep = 0; sweep < S; ++sweep) {
+    // Squared column norms are recomputed once per sweep and updated exactly by each rotation within it.
+    for (int c = 0; c < M; ++c) norm_sq(c) = b_.col(c).squaredNorm();
     bool rotated = false;
     for (int i = 0; i < M - 1; ++i) {
-      for (int k = i + 1; k < M; ++k) rotated = orthogonalize_pair(i, k, negligible_sq) || rotated;
+      for (int k = i + 1; k < M; ++k) rotated = orthogonalize_pair(i, k, negligible_sq, norm_sq) || rotated;
     }
     sweeps_ = sweep + 1;
     if (!rotated) {
@@ -120,39 +133,51 @@ SvdStatus JacobiSvd<Scalar, M, N, S>::compute(const Matrix<Scalar, M, N>& j) {
   return status_;
 }
 
+// One pass over J: false at the first NaN or Inf; otherwise max_abs = max |J_ij|.
+template <typename Scalar, int M, int N, int S>
+bool JacobiSvd<Scalar, M, N, S>::finite_max_abs(const Matrix<Scalar, M, N>& j, Scalar& max_abs) {
+  max_abs = Scalar(0);
+  for (int c = 0; c < N; ++c) {
+    for (int r = 0; r < M; ++r) {
+      if (!math::is_finite(j(r, c))) return false;
+      const Scalar a = math::abs(j(r, c));
+      if (a > max_abs) max_abs = a;
+    }
+  }
+  return true;
+}
+
 // One Jacobi rotation making columns i and k of b_ orthogonal (Rutishauser's stable form).
 // Returns false when the pair is already orthogonal to tolerance or one column is negligible.
 template <typename Scalar, int M, int N, int S>
-bool JacobiSvd<Scalar, M, N, S>::orthogonalize_pair(int i, int k, Scalar negligible_sq) {
-  const Scalar alpha = b_.col(i).squaredNorm();
-  const Scalar beta = b_.col(k).squaredNorm();
+bool JacobiSvd<Scalar, M, N, S>::orthogonalize_pair(int i, int k, Scalar negligible_sq, Vector<Scalar, M>& norm_sq) {
+  const Scalar alpha = norm_sq(i);
+  const Scalar beta = norm_sq(k);
   if (alpha <= negligible_sq || beta <= negligible_sq) return false;
   const Scalar gamma = b_.col(i).dot(b_.col(k));
-  if (math::abs(gamma) <= orthogonality_tolerance() * math::sqrt(alpha) * math::sqrt(beta)) return false;
+  // gamma^2 <= tol^2 alpha beta (alpha, beta <= N after scaling: no overflow).
+  if (gamma * gamma <= orthogonality_tolerance_sq() * (alpha * beta)) return false;
 
-  const Scalar zeta = (beta - alpha) / (Scalar(2) * gamma);
-  const Scalar one(1);
-  // For |zeta| beyond 1/eps the exact root 1/(|zeta| + sqrt(1 + zeta^2)) equals 1/(2|zeta|) to rounding,
-  // and zeta^2 could overflow.
-  const Scalar abs_t = math::abs(zeta) > one / math::epsilon<Scalar>()
-                           ? one / (Scalar(2) * math::abs(zeta))
-                           : one / (math::abs(zeta) + math::sqrt(one + zeta * zeta));
-  const Scalar t = zeta < Scalar(0) ? -abs_t : abs_t;
-  const Scalar c = one / math::sqrt(one + t * t);
-  const Scalar s = c * t;
+  // tan of the rotation angle: the smaller root of t^2 + 2 zeta t - 1 = 0, zeta = (beta - alpha) / (2 gamma),
+  // written as t = 2 gamma / q with q = d + sign(d) sqrt(d^2 + 4 gamma^2), d = beta - alpha. Then
+  // c = 1 / sqrt(1 + t^2) = |q| / w and s = c t = 2 gamma sign(q) / w with w^2 = q^2 + 4 gamma^2 = 2 |q| root:
+  // two square roots and one division on the critical path, and zeta^2 (which could overflow) never formed.
+  const Scalar d = beta - alpha;
+  const Scalar two_gamma = gamma + gamma;
+  const Scalar root = math::sqrt(d * d + two_gamma * two_gamma);
+  const Scalar abs_q = math::abs(d) + root;
+  const Scalar inv_w = Scalar(1) / math::sqrt((root + root) * abs_q);
+  const Scalar c = abs_q * inv_w;
+  const Scalar s = (d < Scalar(0) ? -two_gamma : two_gamma) * inv_w;
+  const Scalar t_gamma = (two_gamma * gamma) / abs_q;
 
-  for (int r = 0; r < N; ++r) {
-    const Scalar bi = b_(r, i);
-    const Scalar bk = b_(r, k);
-    b_(r, i) = c * bi - s * bk;
-    b_(r, k) = s * bi + c * bk;
-  }
-  for (int r = 0; r < M; ++r) {
-    const Scalar ui = u_(r, i);
-    const Scalar uk = u_(r, k);
-    u_(r, i) = c * ui - s * uk;
-    u_(r, k) = s * ui + c * uk;
-  }
+  // The rotation zeroes the pair's inner product; it moves t * gamma of squared norm from column i to k.
+  // (t gamma = 2 gamma^2 / |q| when d >= 0, and -2 gamma^2 / |q| when d < 0.)
+  const Scalar moved = d < Scalar(0) ? -t_gamma : t_gamma;
+  norm_sq(i) = alpha - moved;
+  norm_sq(k) = beta + moved;
+  rotate_columns(b_, i, k, c, s);
+  rotate_columns(u_, i, k, c, s);
   return true;
 }
 
@@ -176,7 +201,7 @@ void JacobiSvd<Scalar, M, N, S>::sort_and_normalize(Scalar scale) {
   for (int c = 0; c < M; ++c) {
     // At most kMaxRank columns can be independent; the rest carry only rounding.
     if (c < kMaxRank && norm(c) > threshold) {
-      v_.col(c) = b_.col(c) / norm(c);
+      v_.col(c) = b_.col(c).template head<N>() * (Scalar(1) / norm(c));
       rank_ = c + 1;
       sigma_(c) = norm(c) * scale;
     } else if (c < kMaxRank) {

@@ -1,0 +1,198 @@
+// ntoa-bench: the firmware's SVD and full control step beside the peers in the same binary and run:
+// Eigen's JacobiSVD (full U and V) and Orocos KDL's FK + Jacobian + pseudoinverse velocity solver.
+// Inputs are PA10 Jacobians / joint states along the paper's circle, cycled so caches see real variety.
+// Ratios, not absolute times, are what docs/performance.md reports (bench/report.py).
+#include <benchmark/benchmark.h>
+
+#include <Eigen/SVD>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainiksolvervel_pinv.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
+#include <vector>
+
+#include "kdl_peer.hpp"
+#include "ntoa/ntoa.hpp"
+#include "ntoa/sim/joint_integrator.hpp"
+#include "ntoa/sim/paper_scenarios.hpp"
+
+namespace {
+
+constexpr std::size_t kStates = 1000;
+
+// Joint states of one NTOA run along the circle past the window (1 in every 10 of 10,000 steps).
+const std::vector<ntoa::Vector<double, 7>>& trajectory() {
+  static const std::vector<ntoa::Vector<double, 7>> states = [] {
+    ntoa::NtoaController<double, 7, 4, 1> c;
+    ntoa::ObstacleSet<double, 1> obstacles;
+    obstacles.add(ntoa::sim::paper_window_obstacle());
+    c.configure(ntoa::pa10_model<double>(),
+                ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::sim::kPaperKappa, ntoa::sim::paper_escape_profile()),
+                obstacles);
+    const ntoa::sim::CirclePath path = ntoa::sim::paper_circle();
+    std::vector<ntoa::Vector<double, 7>> out;
+    ntoa::Vector<double, 7> q = ntoa::sim::paper_initial_joints();
+    for (int k = 0; k < 10000; ++k) {
+      const double t = k * 1e-3;
+      if (k % 10 == 0) out.push_back(q);
+      q += 1e-3 * c.step({q, path.position_m(t), path.velocity_mps(t), ntoa::Vector3<double>::Zero()}, 1e-3).qd_radps;
+    }
+    return out;
+  }();
+  return states;
+}
+
+// Position (3 x 7) or full geometric (6 x 7: linear over angular) Jacobians along the trajectory.
+template <int M>
+std::vector<Eigen::Matrix<double, M, 7>> jacobians() {
+  const auto model = ntoa::pa10_model<double>();
+  std::vector<Eigen::Matrix<double, M, 7>> out;
+  for (const auto& q : trajectory()) {
+    ntoa::ChainPose<double, 7> pose;
+    ntoa::forward_kinematics(model, q, pose);
+    Eigen::Matrix<double, M, 7> j;
+    j.template topRows<3>() = ntoa::end_effector_jacobian(pose);
+    if constexpr (M == 6) {
+      for (int c = 0; c < 7; ++c) j.template block<3, 1>(3, c) = pose.joint_axis(c);
+    }
+    out.push_back(j);
+  }
+  return out;
+}
+
+template <typename Scalar, int M>
+void svd_ntoa(benchmark::State& state) {
+  std::vector<Eigen::Matrix<Scalar, M, 7>> inputs;
+  for (const auto& j : jacobians<M>()) inputs.push_back(j.template cast<Scalar>());
+  ntoa::JacobiSvd<Scalar, M, 7> svd;
+  std::size_t i = 0;
+  int worst_sweeps = 0;
+  for (auto _ : state) {
+    svd.compute(inputs[i]);
+    benchmark::DoNotOptimize(svd.singular_values().data());
+    worst_sweeps = std::max(worst_sweeps, svd.sweeps());
+    i = (i + 1) % inputs.size();
+  }
+  state.counters["worst_sweeps"] = worst_sweeps;
+}
+
+template <int M>
+void svd_eigen_jacobi(benchmark::State& state) {
+  const auto inputs = jacobians<M>();
+  Eigen::JacobiSVD<Eigen::Matrix<double, M, 7>> svd(M, 7, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    svd.compute(inputs[i], Eigen::ComputeFullU | Eigen::ComputeFullV);
+    benchmark::DoNotOptimize(svd.singularValues().data());
+    i = (i + 1) % inputs.size();
+  }
+}
+
+// The worst relative |J X J - J| over the inputs: the accuracy each side buys with its time.
+template <typename Pinv>
+double worst_penrose_residual(const std::vector<Eigen::Matrix<double, 3, 7>>& inputs, Pinv pinv) {
+  double worst = 0;
+  for (const auto& j : inputs) worst = std::max(worst, (j * pinv(j) * j - j).norm() / j.norm());
+  return worst;
+}
+
+void pinv_ntoa(benchmark::State& state) {
+  const auto inputs = jacobians<3>();
+  ntoa::JacobiSvd<double, 3, 7> svd;
+  const auto pinv = [&svd](const Eigen::Matrix<double, 3, 7>& j) {
+    svd.compute(j);
+    return ntoa::pseudoinverse(svd);
+  };
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(pinv(inputs[i]).data());
+    i = (i + 1) % inputs.size();
+  }
+  state.counters["penrose_jxj"] = worst_penrose_residual(inputs, pinv);
+}
+
+void pinv_eigen_jacobi(benchmark::State& state) {
+  const auto inputs = jacobians<3>();
+  Eigen::JacobiSVD<Eigen::Matrix<double, 3, 7>> svd(3, 7, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const auto pinv = [&svd](const Eigen::Matrix<double, 3, 7>& j) {
+    svd.compute(j, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    return Eigen::Matrix<double, 7, 3>(svd.solve(Eigen::Matrix3d::Identity()));
+  };
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(pinv(inputs[i]).data());
+    i = (i + 1) % inputs.size();
+  }
+  state.counters["penrose_jxj"] = worst_penrose_residual(inputs, pinv);
+}
+
+// One full control step (FK, Jacobian, SVD, critical points, escape, projection, saturation).
+template <typename Scalar>
+void step_ntoa(benchmark::State& state, const ntoa::Obstacle<double>& obstacle) {
+  ntoa::NtoaController<Scalar, 7, 4, 1> c;
+  ntoa::ObstacleSet<Scalar, 1> obstacles;
+  obstacles.add(obstacle.cast<Scalar>());
+  const auto params =
+      ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::sim::kPaperKappa, ntoa::sim::paper_escape_profile());
+  if (c.configure(ntoa::pa10_model<Scalar>(), params.cast<Scalar>(), obstacles) != ntoa::ConfigStatus::ok) {
+    state.SkipWithError("configure failed");
+    return;
+  }
+  const ntoa::sim::CirclePath path = ntoa::sim::paper_circle();
+  std::vector<ntoa::StepInput<Scalar, 7>> inputs;
+  for (std::size_t k = 0; k < trajectory().size(); ++k) {
+    const double t = static_cast<double>(k) * 1e-2;
+    inputs.push_back({trajectory()[k].cast<Scalar>(), path.position_m(t).cast<Scalar>(),
+                      path.velocity_mps(t).cast<Scalar>(), ntoa::Vector3<Scalar>::Zero()});
+  }
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto r = c.step(inputs[i], ntoa::lit<Scalar>(1e-3));
+    benchmark::DoNotOptimize(r.qd_radps.data());
+    i = (i + 1) % inputs.size();
+  }
+}
+
+template <typename Scalar>
+void step_point(benchmark::State& state) { step_ntoa<Scalar>(state, ntoa::sim::paper_point_obstacle()); }
+template <typename Scalar>
+void step_window(benchmark::State& state) { step_ntoa<Scalar>(state, ntoa::sim::paper_window_obstacle()); }
+
+// KDL: FK (ChainFkSolverPos_recursive) + Jacobian (ChainJntToJacSolver) + J^+ v (ChainIkSolverVel_pinv),
+// no obstacle handling at all, on the same chain and joint states.
+void peer_kdl(benchmark::State& state) {
+  const KDL::Chain chain = ntoa::test::kdl_chain(ntoa::pa10_model<double>());
+  KDL::ChainFkSolverPos_recursive fk(chain);
+  KDL::ChainJntToJacSolver jac(chain);
+  KDL::ChainIkSolverVel_pinv ik(chain);
+  std::vector<KDL::JntArray> states;
+  for (const auto& q : trajectory()) states.push_back(ntoa::test::to_kdl(q));
+  KDL::Frame frame;
+  KDL::Jacobian j(7);
+  KDL::JntArray qdot(7);
+  const KDL::Twist twist(KDL::Vector(0.05, -0.02, 0.03), KDL::Vector::Zero());
+  std::size_t i = 0;
+  for (auto _ : state) {
+    fk.JntToCart(states[i], frame);
+    jac.JntToJac(states[i], j);
+    ik.CartToJnt(states[i], twist, qdot);
+    benchmark::DoNotOptimize(qdot.data.data());
+    i = (i + 1) % states.size();
+  }
+}
+
+}  // namespace
+
+BENCHMARK(svd_ntoa<double, 3>)->Name("svd/ntoa/3x7/double");
+BENCHMARK(svd_ntoa<float, 3>)->Name("svd/ntoa/3x7/float");
+BENCHMARK(svd_ntoa<double, 6>)->Name("svd/ntoa/6x7/double");
+BENCHMARK(svd_eigen_jacobi<3>)->Name("svd/eigen_jacobi/3x7/double");
+BENCHMARK(svd_eigen_jacobi<6>)->Name("svd/eigen_jacobi/6x7/double");
+BENCHMARK(pinv_ntoa)->Name("pinv/ntoa/3x7/double");
+BENCHMARK(pinv_eigen_jacobi)->Name("pinv/eigen_jacobi/3x7/double");
+BENCHMARK(step_point<double>)->Name("step/ntoa/point/double");
+BENCHMARK(step_window<double>)->Name("step/ntoa/window/double");
+BENCHMARK(step_point<float>)->Name("step/ntoa/point/float");
+BENCHMARK(step_window<float>)->Name("step/ntoa/window/float");
+BENCHMARK(peer_kdl)->Name("peer/kdl_fk_jac_pinv");
+
+BENCHMARK_MAIN();
