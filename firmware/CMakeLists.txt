@@ -1,5 +1,7 @@
 # ntoa::firmware - header templates plus a translation unit that instantiates them for the shipped
 # robots and scalars, so the library itself is compiled with the firmware flags (-fno-exceptions -fno-rtti).
+include(GNUInstallDirs)  # before the first use of CMAKE_INSTALL_INCLUDEDIR
+
 add_library(ntoa_firmware STATIC src/instantiations.cpp)
 add_library(ntoa::firmware ALIAS ntoa_firmware)
 set_target_properties(ntoa_firmware PROPERTIES EXPORT_NAME firmware OUTPUT_NAME ntoa_firmware)
@@ -10,7 +12,6 @@ target_compile_features(ntoa_firmware PUBLIC cxx_std_17)
 target_link_libraries(ntoa_firmware PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:ntoa_warnings>)
 target_compile_options(ntoa_firmware PRIVATE -fno-exceptions -fno-rtti)
 
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS ntoa_firmware EXPORT ntoaTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ntoa DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
