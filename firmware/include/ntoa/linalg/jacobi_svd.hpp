@@ -115,10 +115,11 @@ SvdStatus JacobiSvd<Scalar, M, N, S>::compute(const Matrix<Scalar, M, N>& j) {
   const Scalar negligible_sq = eps * eps * b_.squaredNorm();
 
   status_ = SvdStatus::sweep_cap_reached;
+  // Squared column norms are computed once and then updated by each rotation; a norm that the update
+  // shrinks by more than half is recomputed from its column (the update would cancel, see below).
   Vector<Scalar, M> norm_sq;
+  for (int c = 0; c < M; ++c) norm_sq(c) = b_.col(c).squaredNorm();
   for (int sweep = 0; sweep < S; ++sweep) {
-    // Squared column norms are recomputed once per sweep and updated exactly by each rotation within it.
-    for (int c = 0; c < M; ++c) norm_sq(c) = b_.col(c).squaredNorm();
     bool rotated = false;
     for (int i = 0; i < M - 1; ++i) {
       for (int k = i + 1; k < M; ++k) rotated = orthogonalize_pair(i, k, negligible_sq, norm_sq) || rotated;
@@ -178,6 +179,10 @@ bool JacobiSvd<Scalar, M, N, S>::orthogonalize_pair(int i, int k, Scalar negligi
   norm_sq(k) = beta + moved;
   rotate_columns(b_, i, k, c, s);
   rotate_columns(u_, i, k, c, s);
+  // alpha - t gamma loses relative accuracy when it cancels; a column that lost most of its norm is
+  // exactly the small one whose direction matters, so its norm is taken from the column itself.
+  if (norm_sq(i) < lit<Scalar>(0.5) * alpha) norm_sq(i) = b_.col(i).squaredNorm();
+  if (norm_sq(k) < lit<Scalar>(0.5) * beta) norm_sq(k) = b_.col(k).squaredNorm();
   return true;
 }
 
