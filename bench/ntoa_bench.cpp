@@ -12,7 +12,6 @@
 
 #include "kdl_peer.hpp"
 #include "ntoa/ntoa.hpp"
-#include "ntoa/sim/joint_integrator.hpp"
 #include "ntoa/sim/paper_scenarios.hpp"
 
 namespace {

@@ -1,9 +1,13 @@
-# The host simulator: the world the firmware controls (paths, plant, runners).
-add_library(ntoa_sim INTERFACE)
-add_library(ntoa::sim ALIAS ntoa_sim)
-target_include_directories(ntoa_sim INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ntoa_sim INTERFACE ntoa::firmware)
+# The host simulator: the world the firmware controls (plant, paths, scenarios, noise, runners, reports).
+find_package(nlohmann_json 3 REQUIRED)
 
-# ntoa-demo: the controller on the PA10 with the paper's point obstacle, 1 kHz, the three schemes.
-add_executable(ntoa-demo src/demo_main.cpp)
-target_link_libraries(ntoa-demo PRIVATE ntoa::sim ntoa_warnings)
+add_library(ntoa_sim STATIC src/noise.cpp src/scenario.cpp src/simulator.cpp src/report.cpp src/reproduce.cpp)
+add_library(ntoa::sim ALIAS ntoa_sim)
+target_include_directories(ntoa_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(ntoa_sim PUBLIC ntoa::firmware nlohmann_json::nlohmann_json PRIVATE ntoa_warnings)
+
+add_executable(ntoa-sim src/sim_main.cpp)
+target_include_directories(ntoa-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(ntoa-sim PRIVATE ntoa::sim ntoa_warnings)
+# The plotting scripts travel beside the executable (it finds them through its own path).
+configure_file(plot/plot_run.py ${CMAKE_CURRENT_BINARY_DIR}/plot/plot_run.py COPYONLY)

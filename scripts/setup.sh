@@ -10,6 +10,8 @@ packages=(
   libbenchmark-dev       # bench
   liborocos-kdl-dev      # tests and bench only: the KDL peer
   python3                # tools that generate docs from the code
+  python3-matplotlib     # host_sim figures
+  nlohmann-json3-dev     # host_sim scenario files and JSON reports
 )
 
 missing=()

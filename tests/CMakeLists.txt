@@ -8,11 +8,12 @@ add_executable(ntoa-tests
   firmware/kinematics_test.cpp
   firmware/geometry_test.cpp
   firmware/avoidance_test.cpp
-  firmware/control_test.cpp)
-target_link_libraries(ntoa-tests PRIVATE ntoa::firmware ntoa_test_support PkgConfig::CPPUTEST ntoa_warnings)
+  firmware/control_test.cpp
+  host_sim/reproduction_test.cpp)
+target_link_libraries(ntoa-tests PRIVATE ntoa::firmware ntoa::sim ntoa_test_support PkgConfig::CPPUTEST ntoa_warnings)
 
 # One CTest entry per CppUTest group, so ctest shows which capability failed.
-set(NTOA_TEST_GROUPS JacobiSvd Kinematics Geometry EscapeVelocity Scheme)
+set(NTOA_TEST_GROUPS JacobiSvd Kinematics Geometry EscapeVelocity Scheme Reproduction)
 foreach(group IN LISTS NTOA_TEST_GROUPS)
   add_test(NAME unit.${group} COMMAND ntoa-tests -v -g ${group})
 endforeach()
@@ -27,5 +28,11 @@ add_test(NAME install.Consumer COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BI
          -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
 
-# The demo fails when an avoidance scheme comes closer than the safety distance.
-add_test(NAME demo.PaperScenes COMMAND ntoa-demo)
+
+
+
+# ntoa-sim on bad input and on a user scenario file.
+add_test(NAME sim.CommandLine COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/cli_test.sh $<TARGET_FILE:ntoa-sim>
+         ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/scenarios)
+# The whole reproduction end to end: every check against the paper, the JSON and the figures.
+add_test(NAME sim.Reproduce COMMAND ntoa-sim reproduce --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce)

@@ -26,7 +26,7 @@ V3 end_effector(const Q& q) {
 Controller configured(const ntoa::SchemeParams<double>& params, bool with_obstacle = true) {
   Controller c;
   ntoa::ObstacleSet<double, 2> obstacles;
-  if (with_obstacle) obstacles.add(ntoa::Obstacle<double>::point(V3(-0.26, -0.12, 0.72)));
+  if (with_obstacle) obstacles.add(ntoa::Obstacle<double>::point(V3(-0.29, -0.06, 0.72)));
   CHECK_TRUE(c.configure(ntoa::pa10_model<double>(), params, obstacles) == ntoa::ConfigStatus::ok);
   return c;
 }
@@ -206,7 +206,7 @@ TEST(Scheme, ConfigurationIsValidated) {
 TEST(Scheme, FloatControllerTracksLikeDouble) {
   ntoa::NtoaController<float, 7, 4, 2> cf;
   ntoa::ObstacleSet<float, 2> obstacles;
-  obstacles.add(ntoa::Obstacle<float>::point({-0.26f, -0.12f, 0.72f}));
+  obstacles.add(ntoa::Obstacle<float>::point({-0.29f, -0.06f, 0.72f}));
   CHECK_TRUE(cf.configure(ntoa::pa10_model<float>(), ntoa::SchemeParams<float>::ntoa(10, 10, 1, {0.2f, 0.05f, 2.0f}),
                           obstacles) == ntoa::ConfigStatus::ok);
   Controller cd = configured(ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape));

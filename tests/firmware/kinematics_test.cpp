@@ -90,23 +90,21 @@ double worst_finite_difference_error(const ntoa::RobotModel<double, 7, Links>& m
 
 TEST_GROUP(Kinematics){};
 
-TEST(Kinematics, Pa10MatchesKdlWithin1e12) {
-  const KdlComparison c = compare_with_kdl(ntoa::pa10_model<double>(), 21);
-  std::printf("\n  PA10 vs KDL over %d configurations: position %.2e m, rotation %.2e, Jacobian %.2e",
+namespace {
+template <int Links>
+void check_against_kdl(const char* name, const ntoa::RobotModel<double, 7, Links>& model, std::uint64_t seed) {
+  const KdlComparison c = compare_with_kdl(model, seed);
+  std::printf("\n  %s vs KDL over %d configurations: position %.2e m, rotation %.2e, Jacobian %.2e", name,
               kConfigurations, c.worst_position_m, c.worst_rotation, c.worst_jacobian);
   CHECK(c.worst_position_m <= 1e-12);
   CHECK(c.worst_rotation <= 1e-12);
   CHECK(c.worst_jacobian <= 1e-12);
 }
+}  // namespace
 
-TEST(Kinematics, Iiwa14MatchesKdlWithin1e12) {
-  const KdlComparison c = compare_with_kdl(ntoa::iiwa14_model<double>(), 22);
-  std::printf("\n  iiwa14 vs KDL over %d configurations: position %.2e m, rotation %.2e, Jacobian %.2e",
-              kConfigurations, c.worst_position_m, c.worst_rotation, c.worst_jacobian);
-  CHECK(c.worst_position_m <= 1e-12);
-  CHECK(c.worst_rotation <= 1e-12);
-  CHECK(c.worst_jacobian <= 1e-12);
-}
+TEST(Kinematics, Pa10MatchesKdlWithin1e12) { check_against_kdl("PA10", ntoa::pa10_model<double>(), 21); }
+
+TEST(Kinematics, Iiwa14MatchesKdlWithin1e12) { check_against_kdl("iiwa14", ntoa::iiwa14_model<double>(), 22); }
 
 TEST(Kinematics, PointJacobiansMatchCentralDifferences) {
   const double pa10 = worst_finite_difference_error(ntoa::pa10_model<double>(), 23);

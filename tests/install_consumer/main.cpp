@@ -6,7 +6,7 @@
 int main() {
   ntoa::NtoaController<double, 7, 4, 1> controller;
   ntoa::ObstacleSet<double, 1> obstacles;
-  obstacles.add(ntoa::Obstacle<double>::point({-0.26, -0.12, 0.72}));
+  obstacles.add(ntoa::Obstacle<double>::point({-0.29, -0.06, 0.72}));
   const auto params = ntoa::SchemeParams<double>::ntoa(10.0, 10.0, 1.0, {0.20, 0.05, 2.0});
   if (controller.configure(ntoa::pa10_model<double>(), params, obstacles) != ntoa::ConfigStatus::ok) return 1;
 

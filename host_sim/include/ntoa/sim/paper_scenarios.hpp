@@ -18,7 +18,7 @@ inline Vector<double, 7> paper_initial_joints() {
 }
 
 // Placed so that MVN passes closer than 0.05 m and the avoidance schemes stay clear (docs/reproduction.md).
-inline Obstacle<double> paper_point_obstacle() { return Obstacle<double>::point({-0.26, -0.12, 0.72}); }
+inline Obstacle<double> paper_point_obstacle() { return Obstacle<double>::point({-0.29, -0.06, 0.72}); }
 inline Obstacle<double> paper_window_obstacle() {
   return Obstacle<double>::window_in_plane_z(1.15, -0.45, 0.14, -0.25, 0.17);
 }

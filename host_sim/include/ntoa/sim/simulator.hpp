@@ -1,0 +1,65 @@
+// ntoa/sim/simulator.hpp - runs the firmware controller against a PA10 (or any 7-joint model) plant:
+//   continuous: the closed loop of eq. (7) as an ODE in (theta, int e), adaptive Dormand-Prince 5(4);
+//   discrete:   the firmware as deployed: a fixed-rate controller, zero-order hold, exact joint integration.
+// Reports the paper's figures of merit (MAV of e, d_m, collision intervals) and a sampled time series.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "ntoa/sim/dormand_prince.hpp"
+#include "ntoa/sim/scenario.hpp"
+
+namespace ntoa::sim {
+
+enum class Mode { continuous, discrete };
+const char* to_string(Mode m);
+
+struct RunOptions {
+  SchemeKind scheme = SchemeKind::ntoa;
+  NoiseKind noise = NoiseKind::zero;
+  Mode mode = Mode::continuous;
+  double rate_hz = 1000.0;
+  // Overrides of the scenario's values; negative means "use the scenario's".
+  double kp = -1, ki = -1, kappa = -1;
+  IntegratorOptions integrator{};
+  double record_interval_s = 1e-3;  // time-series sampling
+};
+
+struct Sample {
+  double t_s;
+  Vector3<double> error_m;
+  Vector3<double> position_m;  // f(theta)
+  Vector3<double> desired_m;   // r_d
+  double min_distance_m;
+  Vector<double, 7> theta_rad;
+  std::array<Vector3<double>, 8> link_ends_m;  // from, to of each of the 4 link segments
+};
+
+struct RunResult {
+  std::string scenario, scheme, noise, mode;
+  double kp = 0, ki = 0, kappa = 0;           // as given
+  double applied_kp = 0, applied_ki = 0;      // as used (discrete mode may pole-match them)
+  bool gains_mapped = false;
+  Vector3<double> mav_error_m = Vector3<double>::Zero();
+  double max_error_norm_m = 0;
+  double final_error_norm_m = 0;
+  double min_distance_m = 1e30;
+  std::vector<std::array<double, 2>> collision_intervals_s;
+  double final_time_s = 0;
+  bool failed = false;
+  std::string reason;
+  long steps = 0;
+  long evaluations = 0;
+  long saturated_steps = 0;
+  int worst_svd_sweeps = 0;
+  std::vector<Sample> samples;
+};
+
+RunResult run_simulation(const Scenario& scenario, const RunOptions& options);
+
+// Theorem 4: 2 sqrt(m / (kP^2 - 4 kI)) max |delta_i|, m = 3; negative when kP^2 <= 4 kI (no bound).
+double theorem4_bound(double kp, double ki, double max_abs_noise);
+
+}  // namespace ntoa::sim

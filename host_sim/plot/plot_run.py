@@ -1,0 +1,89 @@
+#!/usr/bin/env python3
+"""Draws one run in the spirit of the paper's figures: (a) the arm and the end-effector path against the
+desired circle with the obstacle, (b) d_m(t) against the safety distance, (c) e(t) per axis."""
+import argparse
+import csv
+import json
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--csv", required=True)
+    p.add_argument("--meta", required=True)
+    p.add_argument("--out", required=True)
+    a = p.parse_args()
+    with open(a.meta) as f:
+        meta = json.load(f)
+    with open(a.csv) as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        raise SystemExit(f"plot_run.py: {a.csv} has no samples")
+    col = lambda k: [float(r[k]) for r in rows]  # noqa: E731
+    t = col("t_s")
+
+    fig = plt.figure(figsize=(15, 4.8))
+    ax = fig.add_subplot(1, 3, 1, projection="3d")
+    ax.plot(col("xd_m"), col("yd_m"), col("zd_m"), "k--", lw=1, label="desired path")
+    ax.plot(col("x_m"), col("y_m"), col("z_m"), "r", lw=1.5, label="end effector")
+    step = max(1, len(rows) // 12)
+    for i in range(0, len(rows), step):
+        r = rows[i]
+        for l in range(1, 5):
+            xs = [float(r[f"link{l}{e}_x_m"]) for e in "ab"]
+            ys = [float(r[f"link{l}{e}_y_m"]) for e in "ab"]
+            zs = [float(r[f"link{l}{e}_z_m"]) for e in "ab"]
+            ax.plot(xs, ys, zs, color="tab:blue", lw=0.8, alpha=0.5)
+    for ob in meta.get("obstacles", []):
+        for a_pt, b_pt in ob["edges"]:
+            if ob["kind"] == "point":
+                ax.scatter([a_pt[0]], [a_pt[1]], [a_pt[2]], color="m", s=40, label="obstacle")
+            else:
+                ax.plot([a_pt[0], b_pt[0]], [a_pt[1], b_pt[1]], [a_pt[2], b_pt[2]], color="m", lw=2.5)
+    # Equal scale on the three axes, so the arm and the obstacle keep their shapes.
+    xs_all, ys_all, zs_all = col("x_m") + col("xd_m"), col("y_m") + col("yd_m"), col("z_m") + col("zd_m")
+    for l in range(1, 5):
+        for e in "ab":
+            xs_all += col(f"link{l}{e}_x_m")
+            ys_all += col(f"link{l}{e}_y_m")
+            zs_all += col(f"link{l}{e}_z_m")
+    ax.set_box_aspect((max(xs_all) - min(xs_all) + 1e-3, max(ys_all) - min(ys_all) + 1e-3, max(zs_all) - min(zs_all) + 1e-3))
+    ax.set_xlabel("X (m)")
+    ax.set_ylabel("Y (m)")
+    ax.set_zlabel("Z (m)")
+    ax.set_title("(a) motion (arm in blue, obstacle magenta)", fontsize=9)
+    ax.legend(fontsize=7, loc="upper left")
+
+    ax = fig.add_subplot(1, 3, 2)
+    ax.plot(t, col("d_m"), "b", label="$d_m$")
+    ax.axhline(meta.get("safety_distance_m", 0.05), color="r", ls="--", label="safety distance")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("minimum link-obstacle distance (m)")
+    ax.set_title(f"(b) $d_m$, min {meta['min_distance_m']:.4f} m", fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+
+    ax = fig.add_subplot(1, 3, 3)
+    for k, name in (("e_x_m", "$e_X$"), ("e_y_m", "$e_Y$"), ("e_z_m", "$e_Z$")):
+        ax.plot(t, col(k), label=name)
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("Cartesian error (m)")
+    ax.set_title("(c) e(t), MAV [" + ", ".join(f"{v:.2e}" for v in meta["mav_error_m"]) + "] m", fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    ax.ticklabel_format(axis="y", style="sci", scilimits=(-2, 2))
+
+    title = meta.get("title") or f"{meta['scenario']} {meta['scheme']} noise={meta['noise']} {meta['mode']}"
+    if meta.get("failed"):
+        title += f"  [failed: {meta.get('reason', '')}]"
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(a.out, dpi=110)
+
+
+if __name__ == "__main__":
+    main()

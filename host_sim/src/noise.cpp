@@ -1,0 +1,73 @@
+#include "ntoa/sim/noise.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ntoa::sim {
+
+const char* to_string(NoiseKind k) {
+  switch (k) {
+    case NoiseKind::zero: return "zero";
+    case NoiseKind::constant: return "constant";
+    case NoiseKind::time_varying: return "time-varying";
+    case NoiseKind::random: return "random";
+  }
+  return "?";
+}
+
+bool parse_noise_kind(const std::string& text, NoiseKind& out) {
+  for (NoiseKind k : {NoiseKind::zero, NoiseKind::constant, NoiseKind::time_varying, NoiseKind::random}) {
+    if (text == to_string(k)) {
+      out = k;
+      return true;
+    }
+  }
+  return false;
+}
+
+namespace {
+// splitmix64: a stateless hash from (seed, interval index, axis) to 64 random bits.
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+double uniform_pm1(std::uint64_t seed, std::int64_t index, int axis) {
+  const std::uint64_t bits = mix(seed ^ mix(static_cast<std::uint64_t>(index) * 3u + static_cast<std::uint64_t>(axis)));
+  return static_cast<double>(bits >> 11) * (2.0 / 9007199254740992.0) - 1.0;  // [-1, 1)
+}
+}  // namespace
+
+Vector3<double> NoiseSpec::at(double t_s) const {
+  switch (kind) {
+    case NoiseKind::zero: return Vector3<double>::Zero();
+    case NoiseKind::constant: return constant_mps;
+    case NoiseKind::time_varying: {
+      Vector3<double> d;
+      for (int i = 0; i < 3; ++i) {
+        const double phase = frequency_radps(i) * t_s;
+        d(i) = amplitude_mps(i) * (cosine ? std::cos(phase) : std::sin(phase));
+      }
+      return d;
+    }
+    case NoiseKind::random: {
+      const auto index = static_cast<std::int64_t>(std::floor(t_s / random_hold_s));
+      return random_bound_mps * Vector3<double>(uniform_pm1(seed, index, 0), uniform_pm1(seed, index, 1),
+                                                uniform_pm1(seed, index, 2));
+    }
+  }
+  return Vector3<double>::Zero();
+}
+
+double NoiseSpec::max_abs_component() const {
+  switch (kind) {
+    case NoiseKind::zero: return 0.0;
+    case NoiseKind::constant: return constant_mps.cwiseAbs().maxCoeff();
+    case NoiseKind::time_varying: return amplitude_mps.cwiseAbs().maxCoeff();
+    case NoiseKind::random: return random_bound_mps;
+  }
+  return 0.0;
+}
+
+}  // namespace ntoa::sim

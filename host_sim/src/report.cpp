@@ -1,0 +1,101 @@
+#include "ntoa/sim/report.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+
+namespace ntoa::sim {
+
+nlohmann::json to_json(const RunResult& r) {
+  nlohmann::json j;
+  j["scenario"] = r.scenario;
+  j["scheme"] = r.scheme;
+  j["noise"] = r.noise;
+  j["mode"] = r.mode;
+  j["kp"] = r.kp;
+  j["ki"] = r.ki;
+  j["kappa"] = r.kappa;
+  j["applied_kp"] = r.applied_kp;
+  j["applied_ki"] = r.applied_ki;
+  j["gains_mapped"] = r.gains_mapped;
+  j["mav_error_m"] = {r.mav_error_m(0), r.mav_error_m(1), r.mav_error_m(2)};
+  j["max_error_norm_m"] = r.max_error_norm_m;
+  j["final_error_norm_m"] = r.final_error_norm_m;
+  j["min_distance_m"] = r.min_distance_m;
+  j["collision_intervals_s"] = nlohmann::json::array();
+  for (const auto& iv : r.collision_intervals_s) j["collision_intervals_s"].push_back({iv[0], iv[1]});
+  j["final_time_s"] = r.final_time_s;
+  j["failed"] = r.failed;
+  if (r.failed) j["reason"] = r.reason;
+  j["steps"] = r.steps;
+  j["evaluations"] = r.evaluations;
+  j["saturated_steps"] = r.saturated_steps;
+  j["worst_svd_sweeps"] = r.worst_svd_sweeps;
+  return j;
+}
+
+nlohmann::json obstacles_json(const Scenario& s) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& o : s.obstacles) {
+    nlohmann::json edges = nlohmann::json::array();
+    for (int e = 0; e < o.edge_count; ++e) {
+      const auto& edge = o.edges[static_cast<std::size_t>(e)];
+      edges.push_back({{edge.a_m(0), edge.a_m(1), edge.a_m(2)}, {edge.b_m(0), edge.b_m(1), edge.b_m(2)}});
+    }
+    list.push_back({{"kind", o.kind == ObstacleKind::point ? "point" : (o.kind == ObstacleKind::window ? "window" : "segment")},
+                    {"edges", edges}});
+  }
+  return list;
+}
+
+bool write_csv(const RunResult& r, const std::string& path, std::string& error) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) {
+    error = "cannot write CSV file '" + path + "'";
+    return false;
+  }
+  std::fprintf(f, "t_s,e_x_m,e_y_m,e_z_m,x_m,y_m,z_m,xd_m,yd_m,zd_m,d_m");
+  for (int i = 1; i <= 7; ++i) std::fprintf(f, ",theta%d_rad", i);
+  for (int l = 1; l <= 4; ++l) {
+    for (const char* end : {"a", "b"}) std::fprintf(f, ",link%d%s_x_m,link%d%s_y_m,link%d%s_z_m", l, end, l, end, l, end);
+  }
+  std::fprintf(f, "\n");
+  for (const Sample& s : r.samples) {
+    std::fprintf(f, "%.6f,%.9e,%.9e,%.9e,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f", s.t_s, s.error_m(0), s.error_m(1),
+                 s.error_m(2), s.position_m(0), s.position_m(1), s.position_m(2), s.desired_m(0), s.desired_m(1),
+                 s.desired_m(2), s.min_distance_m);
+    for (int i = 0; i < 7; ++i) std::fprintf(f, ",%.9f", s.theta_rad(i));
+    for (const auto& p : s.link_ends_m) std::fprintf(f, ",%.6f,%.6f,%.6f", p(0), p(1), p(2));
+    std::fprintf(f, "\n");
+  }
+  const bool ok = std::fclose(f) == 0;
+  if (!ok) error = "error while writing CSV file '" + path + "'";
+  return ok;
+}
+
+namespace {
+std::string executable_dir() {
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  std::string p(buf, static_cast<std::size_t>(n));
+  return p.substr(0, p.find_last_of('/'));
+}
+}  // namespace
+
+bool run_plot_script(const std::string& script, const std::string& args, std::string& error) {
+  const std::string path = executable_dir() + "/plot/" + script;
+  // Debian's interpreter, where python3-matplotlib lives, even when another python3 comes first in PATH.
+  const std::string python = access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
+  const std::string cmd = python + " '" + path + "' " + args;
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    error = "plotting failed (" + cmd + "); is python3-matplotlib installed? (scripts/setup.sh)";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace ntoa::sim

@@ -1,0 +1,252 @@
+#include "reproduce.hpp"
+
+#include <chrono>
+#include <cstdarg>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "ntoa/sim/report.hpp"
+
+namespace ntoa::sim {
+namespace {
+
+struct Experiment {
+  std::string id;
+  std::string scene;
+  SchemeKind scheme;
+  NoiseKind noise;
+  Mode mode;
+  double gain;  // kP = kI = gain (NTOA only)
+  std::string figure;  // caption when a figure is drawn, empty otherwise
+};
+
+// The paper's Table 1 (zero noise) and Table 2 (constant noise), MAV of e_X, e_Y, e_Z in m.
+struct PaperRow {
+  double gain;
+  double mav[3];
+};
+const PaperRow kTable1[] = {{10, {4.874e-6, 3.449e-6, 2.741e-6}},
+                            {100, {4.138e-7, 1.052e-6, 9.202e-7}},
+                            {1000, {2.392e-7, 3.708e-7, 4.321e-7}}};
+const PaperRow kTable2[] = {{1e3, {9.457e-5, 1.419e-4, 1.893e-4}},
+                            {1e4, {9.466e-6, 1.421e-5, 1.893e-5}},
+                            {1e5, {9.441e-7, 1.425e-6, 1.907e-6}}};
+
+std::string gain_tag(double g) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%g", g);
+  return buf;
+}
+
+std::vector<Experiment> experiments() {
+  std::vector<Experiment> list;
+  const auto add = [&](const std::string& scene, SchemeKind s, NoiseKind n, Mode m, double gain, const std::string& fig = "") {
+    std::string id = scene + "_" + to_string(s) + "_" + to_string(n) + "_" + to_string(m);
+    if (s == SchemeKind::ntoa) id += "_k" + gain_tag(gain);
+    list.push_back({id, scene, s, n, m, gain, fig});
+  };
+  const Mode C = Mode::continuous, D = Mode::discrete;
+  add("point", SchemeKind::mvn, NoiseKind::zero, C, 0, "Fig. 1: MVN, point obstacle, zero noise");
+  add("point", SchemeKind::lee_buss, NoiseKind::zero, C, 0, "Fig. 2: Lee & Buss, point obstacle, zero noise");
+  add("point", SchemeKind::mvn, NoiseKind::zero, D, 0);
+  add("point", SchemeKind::lee_buss, NoiseKind::zero, D, 0, "Fig. 2 (1 kHz discrete): Lee & Buss drift");
+  for (const PaperRow& row : kTable1) {
+    add("point", SchemeKind::ntoa, NoiseKind::zero, C, row.gain, row.gain == 10 ? "Fig. 3: NTOA kP = kI = 10, point, zero noise" : "");
+    add("point", SchemeKind::ntoa, NoiseKind::zero, D, row.gain, row.gain == 10 ? "Fig. 3 (1 kHz discrete): NTOA kP = kI = 10" : "");
+  }
+  for (const PaperRow& row : kTable2) {
+    add("point", SchemeKind::ntoa, NoiseKind::constant, C, row.gain, row.gain == 1e3 ? "Fig. 4: NTOA kP = kI = 1e3, point, constant noise" : "");
+  }
+  add("point", SchemeKind::ntoa, NoiseKind::constant, D, 1e3);
+  add("point", SchemeKind::lee_buss, NoiseKind::constant, C, 0, "Lee & Buss under constant noise (the paper: the simulation failed)");
+  add("point", SchemeKind::ntoa, NoiseKind::time_varying, C, 1e3, "Fig. 5: NTOA kP = kI = 1e3, point, time-varying noise");
+  add("point", SchemeKind::ntoa, NoiseKind::random, C, 1e3);
+  add("window", SchemeKind::mvn, NoiseKind::zero, C, 0, "Fig. 6: MVN, window obstacle, zero noise");
+  add("window", SchemeKind::lee_buss, NoiseKind::zero, C, 0);
+  add("window", SchemeKind::ntoa, NoiseKind::zero, C, 10, "Fig. 7-8: NTOA kP = kI = 10, window, zero noise");
+  add("window", SchemeKind::ntoa, NoiseKind::constant, C, 1e3, "Fig. 7-8: NTOA kP = kI = 1e3, window, constant noise");
+  add("window", SchemeKind::ntoa, NoiseKind::time_varying, C, 1e3, "Fig. 7-8: NTOA kP = kI = 1e3, window, time-varying noise");
+  add("window", SchemeKind::ntoa, NoiseKind::random, C, 1e3);
+  return list;
+}
+
+struct Check {
+  std::string what;
+  bool passed;
+};
+
+const RunResult* find(const std::vector<RunResult>& runs, const std::vector<Experiment>& ex, const std::string& id) {
+  for (std::size_t i = 0; i < ex.size(); ++i) {
+    if (ex[i].id == id) return &runs[i];
+  }
+  return nullptr;
+}
+
+// printf-style formatting of one number into a string (format checked by the compiler at each call).
+__attribute__((format(printf, 1, 2))) std::string fmt(const char* f, ...) {
+  char buf[64];
+  va_list args;
+  va_start(args, f);
+  std::vsnprintf(buf, sizeof buf, f, args);
+  va_end(args);
+  return buf;
+}
+
+std::string mav_cells(const Vector3<double>& v) {
+  return fmt("%.3e", v(0)) + " | " + fmt("%.3e", v(1)) + " | " + fmt("%.3e", v(2));
+}
+
+}  // namespace
+
+int reproduce(const std::string& out_dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(fs::path(out_dir) / "runs", ec);
+  fs::create_directories(fs::path(out_dir) / "figures", ec);
+  if (ec) {
+    std::fprintf(stderr, "ntoa-sim: cannot create output folder '%s': %s\n", out_dir.c_str(), ec.message().c_str());
+    return 2;
+  }
+  const std::vector<Experiment> ex = experiments();
+  std::vector<RunResult> runs;
+  nlohmann::json json_runs = nlohmann::json::array();
+  const auto started = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < ex.size(); ++i) {
+    const Experiment& e = ex[i];
+    Scenario sc;
+    builtin_scenario(e.scene, sc);
+    RunOptions o;
+    o.scheme = e.scheme;
+    o.noise = e.noise;
+    o.mode = e.mode;
+    if (e.scheme == SchemeKind::ntoa) o.kp = o.ki = e.gain;
+    std::printf("[%2zu/%zu] %-48s ", i + 1, ex.size(), e.id.c_str());
+    std::fflush(stdout);
+    const auto t0 = std::chrono::steady_clock::now();
+    runs.push_back(run_simulation(sc, o));
+    const RunResult& r = runs.back();
+    std::printf("%6.1f s  MAV |e| %.2e m  d_m %.4f m%s\n",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), r.mav_error_m.maxCoeff(),
+                r.min_distance_m, r.failed ? ("  (failed: " + r.reason + ")").c_str() : "");
+    nlohmann::json j = to_json(r);
+    j["id"] = e.id;
+    json_runs.push_back(j);
+    if (!e.figure.empty()) {
+      std::string error;
+      const std::string base = (fs::path(out_dir) / "runs" / e.id).string();
+      nlohmann::json meta = j;
+      meta["obstacles"] = obstacles_json(sc);
+      meta["safety_distance_m"] = sc.safety_distance_m;
+      meta["title"] = e.figure;
+      std::ofstream(base + ".json") << meta.dump() << "\n";
+      if (!write_csv(r, base + ".csv", error) ||
+          !run_plot_script("plot_run.py", "--csv '" + base + ".csv' --meta '" + base + ".json' --out '" +
+                                              (fs::path(out_dir) / "figures" / (e.id + ".png")).string() + "'",
+                           error)) {
+        std::fprintf(stderr, "ntoa-sim: %s\n", error.c_str());
+        return 2;
+      }
+    }
+  }
+
+  // Tables and checks.
+  nlohmann::json table1 = nlohmann::json::array(), table2 = nlohmann::json::array();
+  std::ostringstream md;
+  md << "## Table 1: NTOA, point obstacle, zero noise\n\n"
+     << "| kP = kI | mode | MAV e_X | MAV e_Y | MAV e_Z | paper e_X | paper e_Y | paper e_Z |\n|---|---|---|---|---|---|---|---|\n";
+  for (const PaperRow& row : kTable1) {
+    for (const char* mode : {"continuous", "discrete"}) {
+      const RunResult* r = find(runs, ex, "point_ntoa_zero_" + std::string(mode) + "_k" + gain_tag(row.gain));
+      md << "| " << gain_tag(row.gain) << " | " << mode << " | " << mav_cells(r->mav_error_m) << " | "
+         << mav_cells(Vector3<double>(row.mav[0], row.mav[1], row.mav[2])) << " |\n";
+      table1.push_back({{"kp", row.gain}, {"ki", row.gain}, {"mode", mode},
+                        {"mav_error_m", {r->mav_error_m(0), r->mav_error_m(1), r->mav_error_m(2)}},
+                        {"paper_mav_error_m", {row.mav[0], row.mav[1], row.mav[2]}}});
+    }
+  }
+  std::vector<Check> checks;
+  md << "\n## Table 2: NTOA, point obstacle, constant noise [0.10, 0.15, 0.20] m/s (continuous)\n\n"
+     << "| kP = kI | MAV e_X | MAV e_Y | MAV e_Z | paper e_X | paper e_Y | paper e_Z | worst deviation |\n|---|---|---|---|---|---|---|---|\n";
+  for (const PaperRow& row : kTable2) {
+    const RunResult* r = find(runs, ex, "point_ntoa_constant_continuous_k" + gain_tag(row.gain));
+    double worst = 0;
+    for (int i = 0; i < 3; ++i) worst = std::max(worst, std::abs(r->mav_error_m(i) / row.mav[i] - 1.0));
+    md << "| " << gain_tag(row.gain) << " | " << mav_cells(r->mav_error_m) << " | "
+       << mav_cells(Vector3<double>(row.mav[0], row.mav[1], row.mav[2])) << " | " << fmt("%.1f %%", 100 * worst) << " |\n";
+    table2.push_back({{"kp", row.gain}, {"ki", row.gain}, {"mav_error_m", {r->mav_error_m(0), r->mav_error_m(1), r->mav_error_m(2)}},
+                      {"paper_mav_error_m", {row.mav[0], row.mav[1], row.mav[2]}}, {"worst_relative_deviation", worst}});
+    checks.push_back({"Table 2, kP = kI = " + gain_tag(row.gain) + ": every MAV within 10 % of the paper (" + fmt("%.1f %%", 100 * worst) + ")", worst <= 0.10});
+  }
+
+  Scenario point;
+  builtin_scenario("point", point);
+  const RunResult* tv = find(runs, ex, "point_ntoa_time-varying_continuous_k1000");
+  const double bound = theorem4_bound(1e3, 1e3, point.noise(NoiseKind::time_varying).max_abs_component());
+  // Steady state: the second half of the run, after the transient of the fast pole has long decayed.
+  double steady = 0;
+  for (const Sample& s : tv->samples) {
+    if (s.t_s >= 0.5 * point.path.duration_s) steady = std::max(steady, s.error_m.norm());
+  }
+  const nlohmann::json theorem4 = {{"kp", 1e3}, {"ki", 1e3}, {"bound_m", bound}, {"observed_max_error_m", steady},
+                                   {"observed_max_error_whole_run_m", tv->max_error_norm_m}};
+  md << "\n## Theorem 4: time-varying noise 0.2 [sin t, sin 2t, sin 3t] m/s, kP = kI = 1e3\n\n"
+     << "Bound 2 sqrt(m / (kP^2 - 4 kI)) max|delta_i| = " << fmt("%.3e", bound) << " m; observed steady-state max |e| "
+     << fmt("%.3e", steady) << " m (whole run " << fmt("%.3e", tv->max_error_norm_m) << " m).\n";
+  checks.push_back({"Theorem 4: steady-state |e| " + fmt("%.2e", steady) + " m under the bound " + fmt("%.2e", bound) + " m", steady < bound});
+
+  const auto clear = [&](const std::string& id) {
+    const RunResult* r = find(runs, ex, id);
+    return !r->failed && r->min_distance_m > point.safety_distance_m;
+  };
+  for (const char* scene : {"point", "window"}) {
+    const RunResult* mvn = find(runs, ex, std::string(scene) + "_mvn_zero_continuous");
+    checks.push_back({std::string("MVN violates 0.05 m in the ") + scene + " scene (min d_m " + fmt("%.4f", mvn->min_distance_m) + " m)",
+                      mvn->min_distance_m < point.safety_distance_m});
+    checks.push_back({std::string("Lee & Buss keeps d_m > 0.05 m, ") + scene + ", zero noise", clear(std::string(scene) + "_lee-buss_zero_continuous")});
+  }
+  for (const auto& e : ex) {
+    if (e.scheme == SchemeKind::ntoa) checks.push_back({"NTOA keeps d_m > 0.05 m: " + e.id, clear(e.id)});
+  }
+  const RunResult* lb_const = find(runs, ex, "point_lee-buss_constant_continuous");
+  const RunResult* ntoa_const = find(runs, ex, "point_ntoa_constant_continuous_k1000");
+  checks.push_back({"Lee & Buss under constant noise: final |e| " + fmt("%.2e", lb_const->final_error_norm_m) +
+                        " m >= 100x NTOA's " + fmt("%.2e", ntoa_const->final_error_norm_m) + " m",
+                    lb_const->final_error_norm_m >= 100 * ntoa_const->final_error_norm_m});
+
+  md << "\n## All runs\n\n| run | MAV e_X | MAV e_Y | MAV e_Z | final abs e | min d_m | below 0.05 m during (s) | note |\n|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < ex.size(); ++i) {
+    const RunResult& r = runs[i];
+    std::string intervals;
+    for (const auto& iv : r.collision_intervals_s) intervals += fmt("[%.2f, ", iv[0]) + fmt("%.2f] ", iv[1]);
+    md << "| " << ex[i].id << " | " << mav_cells(r.mav_error_m) << " | " << fmt("%.2e", r.final_error_norm_m) << " | "
+       << fmt("%.4f", r.min_distance_m) << " | " << intervals << " | "
+       << (r.failed ? "failed: " + r.reason : (r.gains_mapped ? "pole-matched gains" : "")) << " |\n";
+  }
+  md << "\n## Checks\n\n";
+  int failures = 0;
+  nlohmann::json json_checks = nlohmann::json::array();
+  for (const Check& c : checks) {
+    md << "- " << (c.passed ? "PASS" : "**FAIL**") << ": " << c.what << "\n";
+    json_checks.push_back({{"check", c.what}, {"passed", c.passed}});
+    failures += c.passed ? 0 : 1;
+  }
+  md << "\n## Figures\n\n";
+  for (const auto& e : ex) {
+    if (!e.figure.empty()) md << "### " << e.figure << "\n\n![" << e.figure << "](figures/" << e.id << ".png)\n\n";
+  }
+  const nlohmann::json all = {{"runs", json_runs}, {"table1", table1}, {"table2", table2}, {"theorem4", theorem4}, {"checks", json_checks}};
+  std::ofstream(fs::path(out_dir) / "reproduce.json") << all.dump(2) << "\n";
+  std::ofstream(fs::path(out_dir) / "tables.md") << md.str();
+  std::printf("%zu runs in %.1f s; %zu checks, %d failed; wrote %s/reproduce.json, tables.md, figures/\n", ex.size(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), checks.size(), failures,
+              out_dir.c_str());
+  for (const Check& c : checks) {
+    if (!c.passed) std::printf("FAIL: %s\n", c.what.c_str());
+  }
+  return failures == 0 ? 0 : 1;
+}
+
+}  // namespace ntoa::sim

@@ -1,0 +1,156 @@
+// ntoa-sim: the host simulator's command line.
+//   ntoa-sim run --scenario point|window|FILE --scheme mvn|lee-buss|ntoa --noise zero|constant|time-varying|random
+//                [--kp K --ki K --kappa K] [--mode continuous|discrete] [--rate HZ] [--rtol R --atol A]
+//                [--csv FILE] [--json FILE|-] [--plot FILE.png]
+//   ntoa-sim reproduce [--out DIR]
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "ntoa/sim/report.hpp"
+#include "reproduce.hpp"
+
+namespace {
+
+using ntoa::sim::Mode;
+using ntoa::sim::NoiseKind;
+
+int usage_error(const std::string& message) {
+  std::fprintf(stderr, "ntoa-sim: %s (try ntoa-sim --help)\n", message.c_str());
+  return 2;
+}
+
+void print_help() {
+  std::printf(
+      "usage:\n"
+      "  ntoa-sim run --scenario point|window|FILE [--scheme mvn|lee-buss|ntoa] [--noise zero|constant|time-varying|random]\n"
+      "               [--kp K] [--ki K] [--kappa K] [--mode continuous|discrete] [--rate HZ]\n"
+      "               [--rtol R] [--atol A] [--csv FILE] [--json FILE|-] [--plot FILE.png]\n"
+      "  ntoa-sim reproduce [--out DIR]     every experiment of the paper's section 4 (default out/reproduce)\n"
+      "defaults: --scheme ntoa --noise zero --mode continuous --rate 1000 --rtol 1e-10 --atol 1e-12;\n"
+      "gains default to the scenario's (kP = kI = 10, kappa = 1 for the built-in scenes).\n");
+}
+
+bool parse_double(const std::string& text, double& out) {
+  char* end = nullptr;
+  out = std::strtod(text.c_str(), &end);
+  return end != text.c_str() && *end == '\0' && std::isfinite(out);
+}
+
+// Parses "--key value" pairs; every option takes a value.
+bool parse_options(int argc, char** argv, int first, const std::vector<std::string>& allowed,
+                   std::map<std::string, std::string>& out, std::string& error) {
+  for (int i = first; i < argc; ++i) {
+    const std::string key = argv[i];
+    bool known = false;
+    for (const auto& a : allowed) known = known || key == a;
+    if (!known) {
+      error = "unknown option '" + key + "'";
+      return false;
+    }
+    if (i + 1 >= argc) {
+      error = "option " + key + " needs a value";
+      return false;
+    }
+    out[key] = argv[++i];
+  }
+  return true;
+}
+
+int run_command(int argc, char** argv) {
+  std::map<std::string, std::string> opt;
+  std::string error;
+  if (!parse_options(argc, argv, 2,
+                     {"--scenario", "--scheme", "--noise", "--kp", "--ki", "--kappa", "--mode", "--rate", "--rtol",
+                      "--atol", "--csv", "--json", "--plot"},
+                     opt, error)) {
+    return usage_error(error);
+  }
+  if (!opt.count("--scenario")) return usage_error("run needs --scenario point|window|FILE");
+  ntoa::sim::Scenario scenario;
+  if (!ntoa::sim::resolve_scenario(opt["--scenario"], scenario, error)) return usage_error(error);
+
+  ntoa::sim::RunOptions o;
+  const std::string scheme = opt.count("--scheme") ? opt["--scheme"] : "ntoa";
+  if (scheme == "mvn") o.scheme = ntoa::SchemeKind::mvn;
+  else if (scheme == "lee-buss") o.scheme = ntoa::SchemeKind::lee_buss;
+  else if (scheme == "ntoa") o.scheme = ntoa::SchemeKind::ntoa;
+  else return usage_error("unknown scheme '" + scheme + "' (mvn, lee-buss, ntoa)");
+  if (opt.count("--noise") && !ntoa::sim::parse_noise_kind(opt["--noise"], o.noise)) {
+    return usage_error("unknown noise '" + opt["--noise"] + "' (zero, constant, time-varying, random)");
+  }
+  if (opt.count("--mode")) {
+    if (opt["--mode"] == "continuous") o.mode = Mode::continuous;
+    else if (opt["--mode"] == "discrete") o.mode = Mode::discrete;
+    else return usage_error("unknown mode '" + opt["--mode"] + "' (continuous, discrete)");
+  }
+  const struct {
+    const char* key;
+    double* target;
+    bool positive;
+  } numbers[] = {{"--kp", &o.kp, false}, {"--ki", &o.ki, false}, {"--kappa", &o.kappa, false},
+                 {"--rate", &o.rate_hz, true}, {"--rtol", &o.integrator.rtol, true}, {"--atol", &o.integrator.atol, true}};
+  for (const auto& n : numbers) {
+    if (!opt.count(n.key)) continue;
+    double v = 0;
+    if (!parse_double(opt[n.key], v)) return usage_error(std::string(n.key) + " expects a number, got '" + opt[n.key] + "'");
+    if (n.positive ? !(v > 0) : v < 0) return usage_error(std::string(n.key) + (n.positive ? " must be > 0" : " must be >= 0"));
+    *n.target = v;
+  }
+  if (o.mode == Mode::continuous && opt.count("--rate")) return usage_error("--rate applies to --mode discrete only");
+
+  const ntoa::sim::RunResult r = ntoa::sim::run_simulation(scenario, o);
+  std::printf("%s %s noise=%s %s: MAV e = [%.3e %.3e %.3e] m, final |e| = %.3e m, min d_m = %.4f m, %zu interval(s) "
+              "below %.3f m%s%s\n",
+              r.scenario.c_str(), r.scheme.c_str(), r.noise.c_str(), r.mode.c_str(), r.mav_error_m(0), r.mav_error_m(1),
+              r.mav_error_m(2), r.final_error_norm_m, r.min_distance_m, r.collision_intervals_s.size(),
+              scenario.safety_distance_m, r.failed ? ", FAILED: " : "", r.reason.c_str());
+  if (r.gains_mapped) {
+    std::printf("  discrete gains pole-matched: kP %.4g -> %.4g, kI %.4g -> %.4g\n", r.kp, r.applied_kp, r.ki, r.applied_ki);
+  }
+  nlohmann::json j = ntoa::sim::to_json(r);
+  if (opt.count("--json")) {
+    if (opt["--json"] == "-") {
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::ofstream out(opt["--json"]);
+      if (!(out << j.dump(2) << "\n")) return usage_error("cannot write JSON file '" + opt["--json"] + "'");
+    }
+  }
+  std::string csv = opt.count("--csv") ? opt["--csv"] : "";
+  if (opt.count("--plot") && csv.empty()) csv = opt["--plot"] + ".csv";
+  if (!csv.empty() && !ntoa::sim::write_csv(r, csv, error)) return usage_error(error);
+  if (opt.count("--plot")) {
+    const std::string meta = opt["--plot"] + ".json";
+    j["obstacles"] = ntoa::sim::obstacles_json(scenario);
+    j["safety_distance_m"] = scenario.safety_distance_m;
+    std::ofstream(meta) << j.dump() << "\n";
+    if (!ntoa::sim::run_plot_script("plot_run.py", "--csv '" + csv + "' --meta '" + meta + "' --out '" + opt["--plot"] + "'", error)) {
+      return usage_error(error);
+    }
+  }
+  return r.failed ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) return usage_error("missing command: run or reproduce");
+  const std::string command = argv[1];
+  if (command == "--help" || command == "-h" || command == "help") {
+    print_help();
+    return 0;
+  }
+  if (command == "run") return run_command(argc, argv);
+  if (command == "reproduce") {
+    std::map<std::string, std::string> opt;
+    std::string error;
+    if (!parse_options(argc, argv, 2, {"--out"}, opt, error)) return usage_error(error);
+    return ntoa::sim::reproduce(opt.count("--out") ? opt["--out"] : "out/reproduce");
+  }
+  return usage_error("unknown command '" + command + "'");
+}
