@@ -8,6 +8,7 @@ import json
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.ticker  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 
 
@@ -51,7 +52,13 @@ def main():
             xs_all += col(f"link{l}{e}_x_m")
             ys_all += col(f"link{l}{e}_y_m")
             zs_all += col(f"link{l}{e}_z_m")
-    ax.set_box_aspect((max(xs_all) - min(xs_all) + 1e-3, max(ys_all) - min(ys_all) + 1e-3, max(zs_all) - min(zs_all) + 1e-3))
+    half = 0.5 * max(max(v) - min(v) for v in (xs_all, ys_all, zs_all)) + 0.02
+    for setter, v in ((ax.set_xlim, xs_all), (ax.set_ylim, ys_all), (ax.set_zlim, zs_all)):
+        mid = 0.5 * (max(v) + min(v))
+        setter(mid - half, mid + half)
+    ax.set_box_aspect((1, 1, 1))
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.set_major_locator(matplotlib.ticker.MaxNLocator(4))
     ax.set_xlabel("X (m)")
     ax.set_ylabel("Y (m)")
     ax.set_zlabel("Z (m)")

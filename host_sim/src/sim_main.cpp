@@ -1,6 +1,6 @@
 // ntoa-sim: the host simulator's command line.
 //   ntoa-sim run --scenario point|window|FILE --scheme mvn|lee-buss|ntoa --noise zero|constant|time-varying|random
-//                [--kp K --ki K --kappa K] [--mode continuous|discrete] [--rate HZ] [--rtol R --atol A]
+//                [--kp K --ki K --kappa K] [--mode continuous|discrete] [--rate HZ] [--rtol R --atol A] [--seed N]
 //                [--csv FILE] [--json FILE|-] [--plot FILE.png]
 //   ntoa-sim reproduce [--out DIR]
 #include <cstdio>
@@ -29,10 +29,11 @@ void print_help() {
       "usage:\n"
       "  ntoa-sim run --scenario point|window|FILE [--scheme mvn|lee-buss|ntoa] [--noise zero|constant|time-varying|random]\n"
       "               [--kp K] [--ki K] [--kappa K] [--mode continuous|discrete] [--rate HZ]\n"
-      "               [--rtol R] [--atol A] [--csv FILE] [--json FILE|-] [--plot FILE.png]\n"
+      "               [--rtol R] [--atol A] [--seed N] [--csv FILE] [--json FILE|-] [--plot FILE.png]\n"
       "  ntoa-sim reproduce [--out DIR]     every experiment of the paper's section 4 (default out/reproduce)\n"
       "defaults: --scheme ntoa --noise zero --mode continuous --rate 1000 --rtol 1e-10 --atol 1e-12;\n"
-      "gains default to the scenario's (kP = kI = 10, kappa = 1 for the built-in scenes).\n");
+      "gains default to the scenario's (kP = kI = 10, kappa = 1 for the built-in scenes); --seed sets the\n"
+      "random noise's seed. Exit status: 0 ok, 1 the run failed (reason in the summary and JSON), 2 bad input.\n");
 }
 
 bool parse_double(const std::string& text, double& out) {
@@ -66,7 +67,7 @@ int run_command(int argc, char** argv) {
   std::string error;
   if (!parse_options(argc, argv, 2,
                      {"--scenario", "--scheme", "--noise", "--kp", "--ki", "--kappa", "--mode", "--rate", "--rtol",
-                      "--atol", "--csv", "--json", "--plot"},
+                      "--atol", "--seed", "--csv", "--json", "--plot"},
                      opt, error)) {
     return usage_error(error);
   }
@@ -100,6 +101,14 @@ int run_command(int argc, char** argv) {
     if (!parse_double(opt[n.key], v)) return usage_error(std::string(n.key) + " expects a number, got '" + opt[n.key] + "'");
     if (n.positive ? !(v > 0) : v < 0) return usage_error(std::string(n.key) + (n.positive ? " must be > 0" : " must be >= 0"));
     *n.target = v;
+  }
+  if (opt.count("--seed")) {
+    char* end = nullptr;
+    const unsigned long long seed = std::strtoull(opt["--seed"].c_str(), &end, 10);
+    if (opt["--seed"].empty() || *end != '\0' || opt["--seed"][0] == '-') {
+      return usage_error("--seed expects a non-negative integer, got '" + opt["--seed"] + "'");
+    }
+    scenario.random_noise.seed = seed;
   }
   if (o.mode == Mode::continuous && opt.count("--rate")) return usage_error("--rate applies to --mode discrete only");
 
