@@ -5,3 +5,4 @@
 #include "ntoa/control/ntoa_controller.hpp"
 #include "ntoa/kinematics/iiwa14.hpp"
 #include "ntoa/kinematics/pa10.hpp"
+#include "ntoa/scalar/fixed_eigen.hpp"

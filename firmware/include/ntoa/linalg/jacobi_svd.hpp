@@ -50,6 +50,18 @@ class JacobiSvd {
   static Scalar orthogonality_tolerance_sq() {
     return lit<Scalar>(static_cast<double>(N)) * math::epsilon<Scalar>() * math::epsilon<Scalar>();
   }
+  // |gamma| <= sqrt(N) eps sqrt(alpha beta). With an exponent, squared: gamma^2 <= N eps^2 alpha beta
+  // (alpha, beta <= N after scaling: no overflow). In fixed point eps^2 and gamma^2 vanish below one
+  // ulp, so the test keeps its square roots there, and the rounding of a fixed-point dot product is
+  // absolute (up to N/2 ulp), so it also accepts |gamma| <= N eps (1 + sqrt(alpha beta)).
+  static bool is_orthogonal(Scalar alpha, Scalar beta, Scalar gamma) {
+    if constexpr (ScalarTraits<Scalar>::kHasExponent) {
+      return gamma * gamma <= orthogonality_tolerance_sq() * (alpha * beta);
+    } else {
+      const Scalar n_eps = lit<Scalar>(static_cast<double>(N)) * math::epsilon<Scalar>();
+      return math::abs(gamma) <= n_eps * (Scalar(1) + math::sqrt(alpha) * math::sqrt(beta));
+    }
+  }
 
   SvdStatus compute(const Matrix<Scalar, M, N>& j);
 
@@ -156,8 +168,7 @@ bool JacobiSvd<Scalar, M, N, S>::orthogonalize_pair(int i, int k, Scalar negligi
   const Scalar beta = norm_sq(k);
   if (alpha <= negligible_sq || beta <= negligible_sq) return false;
   const Scalar gamma = b_.col(i).dot(b_.col(k));
-  // gamma^2 <= tol^2 alpha beta (alpha, beta <= N after scaling: no overflow).
-  if (gamma * gamma <= orthogonality_tolerance_sq() * (alpha * beta)) return false;
+  if (is_orthogonal(alpha, beta, gamma)) return false;
 
   // tan of the rotation angle: the smaller root of t^2 + 2 zeta t - 1 = 0, zeta = (beta - alpha) / (2 gamma),
   // written as t = 2 gamma / q with q = d + sign(d) sqrt(d^2 + 4 gamma^2), d = beta - alpha. Then

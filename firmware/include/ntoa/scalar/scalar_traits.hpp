@@ -15,6 +15,8 @@ struct ScalarTraits;
 namespace detail {
 template <typename Float>
 struct FloatingScalarTraits {
+  // Floating types square small numbers without losing them; fixed-point types do not (see JacobiSvd).
+  static constexpr bool kHasExponent = true;
   static constexpr Float from_double(double value) { return static_cast<Float>(value); }
   static constexpr double to_double(Float value) { return static_cast<double>(value); }
   static Float sqrt(Float x) { return std::sqrt(x); }

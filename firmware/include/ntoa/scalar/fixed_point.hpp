@@ -1,0 +1,185 @@
+// ntoa/scalar/fixed_point.hpp - a Q-format fixed-point scalar for controllers without an FPU: 64-bit
+// two's-complement storage with FracBits fractional bits (default Q31.32: range +-2^31, resolution
+// 2^-32 = 2.3e-10), integer-only arithmetic, no undefined behaviour.
+//
+// Rules (docs/math.md, "Fixed point"):
+// - Rounding: every operation rounds to nearest, ties toward +infinity (add half an ulp, then floor).
+// - Overflow saturates to the largest or smallest value and sets a sticky flag (saturation_occurred()),
+//   which the controller reports; it is cleared only by clear_saturation().
+// - Division by zero saturates toward the sign of the dividend (0 / 0 gives 0) and sets the flag.
+// - Products and quotients use exact 128-bit intermediates built from 32-bit halves, so the type needs
+//   neither __int128 nor a hardware divider (Cortex-M0/M3 builds).
+#pragma once
+
+#include <cstdint>
+#include <limits>
+
+namespace ntoa {
+
+namespace fixed_detail {
+
+struct U128 {
+  std::uint64_t hi;
+  std::uint64_t lo;
+};
+
+constexpr U128 mul_u64(std::uint64_t a, std::uint64_t b) {
+  const std::uint64_t a_lo = a & 0xffffffffu, a_hi = a >> 32;
+  const std::uint64_t b_lo = b & 0xffffffffu, b_hi = b >> 32;
+  const std::uint64_t ll = a_lo * b_lo, lh = a_lo * b_hi, hl = a_hi * b_lo, hh = a_hi * b_hi;
+  const std::uint64_t mid = (ll >> 32) + (lh & 0xffffffffu) + (hl & 0xffffffffu);
+  return {hh + (lh >> 32) + (hl >> 32) + (mid >> 32), (mid << 32) | (ll & 0xffffffffu)};
+}
+
+constexpr U128 add(U128 x, std::uint64_t y) {
+  const std::uint64_t lo = x.lo + y;
+  return {x.hi + (lo < x.lo ? 1u : 0u), lo};
+}
+
+// x >> s for 0 < s < 64.
+constexpr U128 shift_right(U128 x, int s) { return {x.hi >> s, (x.lo >> s) | (x.hi << (64 - s))}; }
+// x << s for 0 < s < 64.
+constexpr U128 shift_left(U128 x, int s) { return {(x.hi << s) | (x.lo >> (64 - s)), x.lo << s}; }
+
+constexpr bool less(U128 a, U128 b) { return a.hi < b.hi || (a.hi == b.hi && a.lo < b.lo); }
+constexpr U128 sub(U128 a, U128 b) { return {a.hi - b.hi - (a.lo < b.lo ? 1u : 0u), a.lo - b.lo}; }
+
+// Quotient of a 128-bit dividend by a 64-bit divisor (divisor != 0), and whether it fits in 64 bits.
+// Restoring long division: 128 iterations, bounded.
+constexpr U128 div_u128(U128 n, std::uint64_t d, U128& remainder) {
+  U128 q{0, 0}, r{0, 0};
+  for (int bit = 127; bit >= 0; --bit) {
+    r = shift_left(r, 1);
+    const std::uint64_t incoming = bit >= 64 ? (n.hi >> (bit - 64)) & 1u : (n.lo >> bit) & 1u;
+    r.lo |= incoming;
+    if (!less(r, U128{0, d})) {
+      r = sub(r, U128{0, d});
+      if (bit >= 64) q.hi |= std::uint64_t{1} << (bit - 64);
+      else q.lo |= std::uint64_t{1} << bit;
+    }
+  }
+  remainder = r;
+  return q;
+}
+
+constexpr std::uint64_t magnitude(std::int64_t v) {
+  return v < 0 ? std::uint64_t{0} - static_cast<std::uint64_t>(v) : static_cast<std::uint64_t>(v);
+}
+
+}  // namespace fixed_detail
+
+template <int FracBits = 32>
+class Fixed {
+  static_assert(FracBits > 0 && FracBits < 62, "FracBits must leave room for sign and integer bits");
+
+ public:
+  static constexpr int kFracBits = FracBits;
+  static constexpr std::int64_t kOne = std::int64_t{1} << FracBits;
+  static constexpr std::int64_t kMaxRaw = std::numeric_limits<std::int64_t>::max();
+  static constexpr std::int64_t kMinRaw = -kMaxRaw;  // symmetric range: -min is always representable
+
+  constexpr Fixed() = default;
+  // From an integer (Eigen writes Scalar(0), Scalar(1), Scalar(2)).
+  constexpr Fixed(int v) : raw_(from_int(v)) {}  // NOLINT: implicit by design
+  static constexpr Fixed from_raw(std::int64_t raw) { return Fixed(raw, RawTag{}); }
+  // Rounded to nearest, saturated. constexpr: literals convert at compile time.
+  static constexpr Fixed from_double(double v) {
+    if (!(v == v)) return report_saturation(Fixed::from_raw(0));  // NaN has no fixed-point value
+    const long double scaled = static_cast<long double>(v) * static_cast<long double>(kOne);
+    return Fixed::from_raw(saturate_wide(scaled));
+  }
+  constexpr double to_double() const { return static_cast<double>(raw_) / static_cast<double>(kOne); }
+  constexpr std::int64_t raw() const { return raw_; }
+
+  static constexpr Fixed max() { return from_raw(kMaxRaw); }
+  static constexpr Fixed lowest() { return from_raw(kMinRaw); }
+  static constexpr Fixed epsilon() { return from_raw(1); }
+
+  // Sticky saturation flag, shared by all values of this format (one control core per image).
+  static bool saturation_occurred() { return flag(); }
+  static void clear_saturation() { flag() = false; }
+  // Returns v and raises the flag (outside constant evaluation): for results that had to be clamped.
+  static constexpr Fixed report_saturation(Fixed v) {
+    if (!__builtin_is_constant_evaluated()) flag() = true;
+    return v;
+  }
+
+  friend constexpr Fixed operator+(Fixed a, Fixed b) {
+    std::int64_t r = 0;
+    if (__builtin_add_overflow(a.raw_, b.raw_, &r) || r < kMinRaw) return report_saturation(a.raw_ > 0 ? max() : lowest());
+    return from_raw(r);
+  }
+  friend constexpr Fixed operator-(Fixed a, Fixed b) { return a + (-b); }
+  friend constexpr Fixed operator-(Fixed a) { return from_raw(-a.raw_); }  // symmetric range: no overflow
+  friend constexpr Fixed operator*(Fixed a, Fixed b) {
+    const bool negative = (a.raw_ < 0) != (b.raw_ < 0);
+    fixed_detail::U128 p = fixed_detail::mul_u64(fixed_detail::magnitude(a.raw_), fixed_detail::magnitude(b.raw_));
+    return from_scaled_magnitude(p, negative, FracBits);
+  }
+  friend constexpr Fixed operator/(Fixed a, Fixed b) {
+    if (b.raw_ == 0) return report_saturation(a.raw_ == 0 ? Fixed(0) : (a.raw_ > 0 ? max() : lowest()));
+    const bool negative = (a.raw_ < 0) != (b.raw_ < 0);
+    const std::uint64_t d = fixed_detail::magnitude(b.raw_);
+    const fixed_detail::U128 n = fixed_detail::shift_left(fixed_detail::U128{0, fixed_detail::magnitude(a.raw_)}, FracBits);
+    fixed_detail::U128 rem{0, 0};
+    fixed_detail::U128 q = fixed_detail::div_u128(n, d, rem);
+    // Nearest, ties toward +infinity: a positive quotient rounds its magnitude up from half (2 rem >= d),
+    // a negative one only above half (2 rem > d). rem < d < 2^63, so 2 rem cannot overflow.
+    const std::uint64_t twice_rem = rem.lo << 1;
+    if (negative ? twice_rem > d : twice_rem >= d) q = fixed_detail::add(q, 1);
+    if (q.hi != 0 || q.lo > static_cast<std::uint64_t>(kMaxRaw)) return report_saturation(negative ? lowest() : max());
+    const auto m = static_cast<std::int64_t>(q.lo);
+    return from_raw(negative ? -m : m);
+  }
+  Fixed& operator+=(Fixed b) { return *this = *this + b; }
+  Fixed& operator-=(Fixed b) { return *this = *this - b; }
+  Fixed& operator*=(Fixed b) { return *this = *this * b; }
+  Fixed& operator/=(Fixed b) { return *this = *this / b; }
+
+  friend constexpr bool operator==(Fixed a, Fixed b) { return a.raw_ == b.raw_; }
+  friend constexpr bool operator!=(Fixed a, Fixed b) { return a.raw_ != b.raw_; }
+  friend constexpr bool operator<(Fixed a, Fixed b) { return a.raw_ < b.raw_; }
+  friend constexpr bool operator>(Fixed a, Fixed b) { return a.raw_ > b.raw_; }
+  friend constexpr bool operator<=(Fixed a, Fixed b) { return a.raw_ <= b.raw_; }
+  friend constexpr bool operator>=(Fixed a, Fixed b) { return a.raw_ >= b.raw_; }
+
+ private:
+  struct RawTag {};
+  constexpr Fixed(std::int64_t raw, RawTag) : raw_(raw) {}
+
+  static bool& flag() {
+    static bool occurred = false;
+    return occurred;
+  }
+  static constexpr std::int64_t from_int(int v) {
+    constexpr std::int64_t limit = kMaxRaw >> FracBits;
+    if (v > limit) return report_saturation(max()).raw_;
+    if (v < -limit) return report_saturation(lowest()).raw_;
+    return static_cast<std::int64_t>(v) * kOne;
+  }
+
+  // Host/compile-time conversion only (literals): floating point never runs in a fixed-point step.
+  static constexpr std::int64_t saturate_wide(long double scaled) {
+    const long double rounded = scaled + 0.5L;
+    if (rounded >= static_cast<long double>(kMaxRaw)) return report_saturation(max()).raw_;
+    if (rounded <= static_cast<long double>(kMinRaw)) return report_saturation(lowest()).raw_;
+    // floor of rounded
+    const auto t = static_cast<std::int64_t>(rounded);
+    return (static_cast<long double>(t) > rounded) ? t - 1 : t;
+  }
+
+  // magnitude p / 2^shift, rounded to nearest (ties up in magnitude for positives, toward +inf overall),
+  // with sign, saturated.
+  static constexpr Fixed from_scaled_magnitude(fixed_detail::U128 p, bool negative, int shift) {
+    // Round half toward +infinity: for a negative result, ties go toward zero in magnitude.
+    const std::uint64_t half = (std::uint64_t{1} << (shift - 1)) - (negative ? 1u : 0u);
+    const fixed_detail::U128 q = fixed_detail::shift_right(fixed_detail::add(p, half), shift);
+    if (q.hi != 0 || q.lo > static_cast<std::uint64_t>(kMaxRaw)) return report_saturation(negative ? lowest() : max());
+    const auto m = static_cast<std::int64_t>(q.lo);
+    return from_raw(negative ? -m : m);
+  }
+
+  std::int64_t raw_ = 0;
+};
+
+}  // namespace ntoa

@@ -1,0 +1,191 @@
+// The Q31.32 scalar against exact 128-bit integer references (rounding, saturation and the sticky flag on
+// random operands and on the edges), its math functions against long double, and the SVD and
+// pseudoinverse in fixed point against double on PA10 Jacobians.
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "ntoa/linalg/pseudoinverse.hpp"
+#include "ntoa/kinematics/forward_kinematics.hpp"
+#include "ntoa/kinematics/pa10.hpp"
+#include "ntoa/scalar/fixed_eigen.hpp"
+#include "random_matrices.hpp"
+
+#include <CppUTest/TestHarness.h>
+
+namespace {
+
+using Q = ntoa::Q32;
+__extension__ typedef __int128 i128;  // host-only exact reference
+constexpr int F = Q::kFracBits;
+
+static_assert(Q::from_double(0.5).raw() == (std::int64_t{1} << 31), "literals convert at compile time");
+static_assert(Q::from_double(-1.0).raw() == -(std::int64_t{1} << 32), "negative literals");
+static_assert(Q(3).raw() == 3 * Q::kOne, "integers");
+
+std::int64_t saturate(i128 v) {
+  if (v > Q::kMaxRaw) return Q::kMaxRaw;
+  if (v < Q::kMinRaw) return Q::kMinRaw;
+  return static_cast<std::int64_t>(v);
+}
+
+i128 floor_div(i128 n, i128 d) {  // d > 0
+  i128 q = n / d;
+  if ((n % d != 0) && (n < 0)) --q;
+  return q;
+}
+
+// round(n / d) with ties toward +infinity, for d != 0.
+i128 round_div(i128 n, i128 d) {
+  if (d < 0) {
+    n = -n;
+    d = -d;
+  }
+  return floor_div(2 * n + d, 2 * d);
+}
+
+std::vector<std::int64_t> operands(std::size_t random_count) {
+  std::vector<std::int64_t> v = {0, 1, -1, 2, -2, Q::kOne, -Q::kOne, Q::kOne - 1, Q::kOne + 1, Q::kMaxRaw, Q::kMinRaw,
+                                 Q::kMaxRaw - 1, Q::kMinRaw + 1, Q::kOne / 2, -Q::kOne / 2, std::int64_t{1} << 62};
+  std::mt19937_64 rng(51);
+  for (std::size_t i = 0; i < random_count; ++i) {
+    const int bits = static_cast<int>(rng() % 63);  // magnitudes from 1 ulp to the whole range
+    const auto magnitude = static_cast<std::int64_t>(rng() >> (64 - bits - 1) >> 1);
+    v.push_back(rng() & 1 ? magnitude : -magnitude);
+  }
+  return v;
+}
+
+}  // namespace
+
+TEST_GROUP(FixedPoint) {
+  void setup() override { Q::clear_saturation(); }
+};
+
+TEST(FixedPoint, AdditionSaturatesExactly) {
+  const auto ops = operands(300);
+  for (std::int64_t a : ops) {
+    for (std::int64_t b : ops) {
+      Q::clear_saturation();
+      const i128 exact = static_cast<i128>(a) + b;
+      const Q r = Q::from_raw(a) + Q::from_raw(b);
+      LONGS_EQUAL(saturate(exact) == r.raw(), true);
+      CHECK_EQUAL(exact > Q::kMaxRaw || exact < Q::kMinRaw, Q::saturation_occurred());
+    }
+  }
+}
+
+TEST(FixedPoint, MultiplicationRoundsToNearestTiesUp) {
+  const auto ops = operands(300);
+  for (std::int64_t a : ops) {
+    for (std::int64_t b : ops) {
+      Q::clear_saturation();
+      const i128 exact = floor_div(static_cast<i128>(a) * b + (static_cast<i128>(1) << (F - 1)), static_cast<i128>(1) << F);
+      const Q r = Q::from_raw(a) * Q::from_raw(b);
+      if (saturate(exact) != r.raw()) {
+        std::printf("\n  mul %lld * %lld: got %lld want %lld", static_cast<long long>(a), static_cast<long long>(b),
+                    static_cast<long long>(r.raw()), static_cast<long long>(saturate(exact)));
+        FAIL("product differs from the exact rounded product");
+      }
+      CHECK_EQUAL(exact > Q::kMaxRaw || exact < Q::kMinRaw, Q::saturation_occurred());
+    }
+  }
+}
+
+TEST(FixedPoint, DivisionRoundsToNearestAndSaturates) {
+  const auto ops = operands(300);
+  for (std::int64_t a : ops) {
+    for (std::int64_t b : ops) {
+      Q::clear_saturation();
+      const Q r = Q::from_raw(a) / Q::from_raw(b);
+      if (b == 0) {
+        CHECK_EQUAL(a == 0 ? 0 : (a > 0 ? Q::kMaxRaw : Q::kMinRaw), r.raw());
+        CHECK_EQUAL(true, Q::saturation_occurred());
+        continue;
+      }
+      const i128 exact = round_div(static_cast<i128>(a) * (static_cast<i128>(1) << F), b);
+      if (saturate(exact) != r.raw()) {
+        std::printf("\n  div %lld / %lld: got %lld want %lld", static_cast<long long>(a), static_cast<long long>(b),
+                    static_cast<long long>(r.raw()), static_cast<long long>(saturate(exact)));
+        FAIL("quotient differs from the exact rounded quotient");
+      }
+      CHECK_EQUAL(exact > Q::kMaxRaw || exact < Q::kMinRaw, Q::saturation_occurred());
+    }
+  }
+}
+
+TEST(FixedPoint, SqrtIsTheRoundedExactRoot) {
+  auto ops = operands(20000);
+  for (std::int64_t a : ops) {
+    if (a < 0) continue;
+    const Q r = ntoa::sqrt(Q::from_raw(a));
+    // raw(r) must be the integer nearest to sqrt(a 2^F): (r - 1/2)^2 <= a 2^F < (r + 1/2)^2.
+    const i128 n4 = (static_cast<i128>(a) << F) * 4;
+    const i128 lo = r.raw() == 0 ? 0 : 2 * static_cast<i128>(r.raw()) - 1, hi = 2 * static_cast<i128>(r.raw()) + 1;
+    if (!(lo * lo <= n4 && n4 < hi * hi)) {
+      std::printf("\n  sqrt raw %lld -> %lld", static_cast<long long>(a), static_cast<long long>(r.raw()));
+      FAIL("sqrt is not the rounded root");
+    }
+  }
+  Q::clear_saturation();
+  CHECK_EQUAL(0, ntoa::sqrt(Q::from_double(-1.0)).raw());
+  CHECK_TRUE(Q::saturation_occurred());
+}
+
+TEST(FixedPoint, SinCosWithinTheirDocumentedError) {
+  // Joint angles over the full PA10 range (+-255 deg) and beyond: [-3 pi, 3 pi].
+  double worst = 0;
+  for (int i = -300000; i <= 300000; ++i) {
+    const long double x = 3.0L * 3.14159265358979323846L * i / 300000.0L;
+    const Q qx = Q::from_double(static_cast<double>(x));
+    const long double xq = static_cast<long double>(qx.raw()) / Q::kOne;  // the value actually represented
+    worst = std::max(worst, static_cast<double>(std::fabs(static_cast<long double>(ntoa::sin(qx).to_double()) - std::sin(xq))));
+    worst = std::max(worst, static_cast<double>(std::fabs(static_cast<long double>(ntoa::cos(qx).to_double()) - std::cos(xq))));
+  }
+  std::printf("\n  sin/cos on [-3 pi, 3 pi]: worst error %.2e (%.1f ulp)", worst, worst * Q::kOne);
+  CHECK(worst <= 4.0 / Q::kOne);  // 4 ulp = 9.3e-10
+  CHECK_FALSE(Q::saturation_occurred());
+}
+
+TEST(FixedPoint, MathThroughTheTraits) {
+  DOUBLES_EQUAL(1.41421356237, ntoa::math::sqrt(Q(2)).to_double(), 1e-9);
+  DOUBLES_EQUAL(0.5, ntoa::math::sin(ntoa::lit<Q>(0.52359877559829887)).to_double(), 1e-9);
+  DOUBLES_EQUAL(2.5, ntoa::math::abs(ntoa::lit<Q>(-2.5)).to_double(), 0.0);
+  CHECK_TRUE(ntoa::math::epsilon<Q>().raw() == 1);
+}
+
+// The same JacobiSvd template in Q31.32 on PA10 Jacobians along random configurations: sweeps within the
+// cap and J^+ close to the double result on well-conditioned matrices.
+TEST(FixedPoint, SvdAndPseudoinverseMatchDoubleOnPa10Jacobians) {
+  const auto model = ntoa::pa10_model<double>();
+  ntoa::test::Random rng(52);
+  ntoa::JacobiSvd<double, 3, 7> svd_d;
+  ntoa::JacobiSvd<Q, 3, 7> svd_q;
+  double worst_relative = 0;
+  int worst_sweeps = 0, tested = 0;
+  for (int n = 0; n < 2000; ++n) {
+    ntoa::ChainPose<double, 7> pose;
+    ntoa::forward_kinematics(model, rng.joints_within(model), pose);
+    const ntoa::Matrix<double, 3, 7> j = ntoa::end_effector_jacobian(pose);
+    svd_d.compute(j);
+    if (svd_d.singular_values()(2) < 0.05 * svd_d.singular_values()(0)) continue;  // well-conditioned only
+    ntoa::Matrix<Q, 3, 7> jq;
+    for (int c = 0; c < 7; ++c)
+      for (int r = 0; r < 3; ++r) jq(r, c) = Q::from_double(j(r, c));
+    CHECK_TRUE(svd_q.compute(jq) != ntoa::SvdStatus::invalid_input);
+    worst_sweeps = std::max(worst_sweeps, svd_q.sweeps());
+    CHECK_TRUE(svd_q.status() == ntoa::SvdStatus::converged);
+    const ntoa::Matrix<double, 7, 3> pd = ntoa::pseudoinverse(svd_d);
+    const ntoa::Matrix<Q, 7, 3> pq = ntoa::pseudoinverse(svd_q);
+    ntoa::Matrix<double, 7, 3> diff;
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 7; ++r) diff(r, c) = pq(r, c).to_double() - pd(r, c);
+    worst_relative = std::max(worst_relative, diff.norm() / pd.norm());
+    ++tested;
+  }
+  std::printf("\n  Q31.32 SVD on %d PA10 Jacobians (sigma_min / sigma_max >= 0.05): worst sweeps %d, worst |J+ - J+_double| / |J+| = %.2e",
+              tested, worst_sweeps, worst_relative);
+  CHECK(tested > 500);
+  CHECK(worst_relative < 1e-6);
+  CHECK_FALSE(Q::saturation_occurred());
+}
