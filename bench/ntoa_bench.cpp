@@ -16,7 +16,15 @@
 
 namespace {
 
-constexpr std::size_t kStates = 1000;
+// Element-wise conversion from double into any firmware scalar (Eigen's cast() needs a conversion
+// operator the Q-format type deliberately does not have).
+template <typename Scalar, int R, int C>
+Eigen::Matrix<Scalar, R, C> convert(const Eigen::Matrix<double, R, C>& m) {
+  Eigen::Matrix<Scalar, R, C> out;
+  for (int c = 0; c < C; ++c)
+    for (int r = 0; r < R; ++r) out(r, c) = ntoa::ScalarTraits<Scalar>::from_double(m(r, c));
+  return out;
+}
 
 // Joint states of one NTOA run along the circle past the window (1 in every 10 of 10,000 steps).
 const std::vector<ntoa::Vector<double, 7>>& trajectory() {
@@ -61,7 +69,7 @@ std::vector<Eigen::Matrix<double, M, 7>> jacobians() {
 template <typename Scalar, int M>
 void svd_ntoa(benchmark::State& state) {
   std::vector<Eigen::Matrix<Scalar, M, 7>> inputs;
-  for (const auto& j : jacobians<M>()) inputs.push_back(j.template cast<Scalar>());
+  for (const auto& j : jacobians<M>()) inputs.push_back(convert<Scalar>(j));
   ntoa::JacobiSvd<Scalar, M, 7> svd;
   std::size_t i = 0;
   int worst_sweeps = 0;
@@ -140,12 +148,13 @@ void step_ntoa(benchmark::State& state, const ntoa::Obstacle<double>& obstacle) 
   std::vector<ntoa::StepInput<Scalar, 7>> inputs;
   for (std::size_t k = 0; k < trajectory().size(); ++k) {
     const double t = static_cast<double>(k) * 1e-2;
-    inputs.push_back({trajectory()[k].cast<Scalar>(), path.position_m(t).cast<Scalar>(),
-                      path.velocity_mps(t).cast<Scalar>(), ntoa::Vector3<Scalar>::Zero()});
+    inputs.push_back({convert<Scalar>(trajectory()[k]), convert<Scalar>(ntoa::Vector3<double>(path.position_m(t))),
+                      convert<Scalar>(ntoa::Vector3<double>(path.velocity_mps(t))), ntoa::Vector3<Scalar>::Zero()});
   }
+  const Scalar h = ntoa::lit<Scalar>(1e-3);
   std::size_t i = 0;
   for (auto _ : state) {
-    const auto r = c.step(inputs[i], ntoa::lit<Scalar>(1e-3));
+    const auto r = c.step(inputs[i], h);
     benchmark::DoNotOptimize(r.qd_radps.data());
     i = (i + 1) % inputs.size();
   }
@@ -183,6 +192,7 @@ void peer_kdl(benchmark::State& state) {
 
 BENCHMARK(svd_ntoa<double, 3>)->Name("svd/ntoa/3x7/double");
 BENCHMARK(svd_ntoa<float, 3>)->Name("svd/ntoa/3x7/float");
+BENCHMARK(svd_ntoa<ntoa::Q32, 3>)->Name("svd/ntoa/3x7/fixed");
 BENCHMARK(svd_ntoa<double, 6>)->Name("svd/ntoa/6x7/double");
 BENCHMARK(svd_eigen_jacobi<3>)->Name("svd/eigen_jacobi/3x7/double");
 BENCHMARK(svd_eigen_jacobi<6>)->Name("svd/eigen_jacobi/6x7/double");
@@ -192,6 +202,7 @@ BENCHMARK(step_point<double>)->Name("step/ntoa/point/double");
 BENCHMARK(step_window<double>)->Name("step/ntoa/window/double");
 BENCHMARK(step_point<float>)->Name("step/ntoa/point/float");
 BENCHMARK(step_window<float>)->Name("step/ntoa/window/float");
+BENCHMARK(step_point<ntoa::Q32>)->Name("step/ntoa/point/fixed");
 BENCHMARK(peer_kdl)->Name("peer/kdl_fk_jac_pinv");
 
 BENCHMARK_MAIN();

@@ -14,6 +14,8 @@ nlohmann::json to_json(const RunResult& r) {
   j["scheme"] = r.scheme;
   j["noise"] = r.noise;
   j["mode"] = r.mode;
+  j["scalar"] = r.scalar;
+  j["arithmetic_saturated"] = r.arithmetic_saturated;
   j["kp"] = r.kp;
   j["ki"] = r.ki;
   j["kappa"] = r.kappa;

@@ -29,7 +29,8 @@ void print_help() {
       "usage:\n"
       "  ntoa-sim run --scenario point|window|FILE [--scheme mvn|lee-buss|ntoa] [--noise zero|constant|time-varying|random]\n"
       "               [--kp K] [--ki K] [--kappa K] [--mode continuous|discrete] [--rate HZ]\n"
-      "               [--rtol R] [--atol A] [--seed N] [--csv FILE] [--json FILE|-] [--plot FILE.png]\n"
+      "               [--scalar double|float|fixed] [--rtol R] [--atol A] [--seed N]\n"
+      "               [--csv FILE] [--json FILE|-] [--plot FILE.png]\n"
       "  ntoa-sim reproduce [--out DIR]     every experiment of the paper's section 4 (default out/reproduce)\n"
       "defaults: --scheme ntoa --noise zero --mode continuous --rate 1000 --rtol 1e-10 --atol 1e-12;\n"
       "gains default to the scenario's (kP = kI = 10, kappa = 1 for the built-in scenes); --seed sets the\n"
@@ -67,7 +68,7 @@ int run_command(int argc, char** argv) {
   std::string error;
   if (!parse_options(argc, argv, 2,
                      {"--scenario", "--scheme", "--noise", "--kp", "--ki", "--kappa", "--mode", "--rate", "--rtol",
-                      "--atol", "--seed", "--csv", "--json", "--plot"},
+                      "--atol", "--seed", "--scalar", "--csv", "--json", "--plot"},
                      opt, error)) {
     return usage_error(error);
   }
@@ -102,6 +103,14 @@ int run_command(int argc, char** argv) {
     if (n.positive ? !(v > 0) : v < 0) return usage_error(std::string(n.key) + (n.positive ? " must be > 0" : " must be >= 0"));
     *n.target = v;
   }
+  if (opt.count("--scalar")) {
+    if (!ntoa::sim::parse_scalar_kind(opt["--scalar"], o.scalar)) {
+      return usage_error("unknown scalar '" + opt["--scalar"] + "' (double, float, fixed)");
+    }
+    if (o.mode != Mode::discrete && o.scalar != ntoa::sim::ScalarKind::double_) {
+      return usage_error("--scalar float|fixed needs --mode discrete");
+    }
+  }
   if (opt.count("--seed")) {
     char* end = nullptr;
     const unsigned long long seed = std::strtoull(opt["--seed"].c_str(), &end, 10);
@@ -113,9 +122,9 @@ int run_command(int argc, char** argv) {
   if (o.mode == Mode::continuous && opt.count("--rate")) return usage_error("--rate applies to --mode discrete only");
 
   const ntoa::sim::RunResult r = ntoa::sim::run_simulation(scenario, o);
-  std::printf("%s %s noise=%s %s: MAV e = [%.3e %.3e %.3e] m, final |e| = %.3e m, min d_m = %.4f m, %zu interval(s) "
+  std::printf("%s %s noise=%s %s %s: MAV e = [%.3e %.3e %.3e] m, final |e| = %.3e m, min d_m = %.4f m, %zu interval(s) "
               "below %.3f m%s%s\n",
-              r.scenario.c_str(), r.scheme.c_str(), r.noise.c_str(), r.mode.c_str(), r.mav_error_m(0), r.mav_error_m(1),
+              r.scenario.c_str(), r.scheme.c_str(), r.noise.c_str(), r.mode.c_str(), r.scalar.c_str(), r.mav_error_m(0), r.mav_error_m(1),
               r.mav_error_m(2), r.final_error_norm_m, r.min_distance_m, r.collision_intervals_s.size(),
               scenario.safety_distance_m, r.failed ? ", FAILED: " : "", r.reason.c_str());
   if (r.gains_mapped) {

@@ -5,10 +5,30 @@
 
 #include "ntoa/control/discrete_gains.hpp"
 #include "ntoa/control/ntoa_controller.hpp"
+#include "ntoa/scalar/fixed_eigen.hpp"
 
 namespace ntoa::sim {
 
 const char* to_string(Mode m) { return m == Mode::continuous ? "continuous" : "discrete"; }
+
+const char* to_string(ScalarKind s) {
+  switch (s) {
+    case ScalarKind::double_: return "double";
+    case ScalarKind::float_: return "float";
+    case ScalarKind::fixed: return "fixed";
+  }
+  return "?";
+}
+
+bool parse_scalar_kind(const std::string& text, ScalarKind& out) {
+  for (ScalarKind k : {ScalarKind::double_, ScalarKind::float_, ScalarKind::fixed}) {
+    if (text == to_string(k)) {
+      out = k;
+      return true;
+    }
+  }
+  return false;
+}
 
 double theorem4_bound(double kp, double ki, double max_abs_noise) {
   const double disc = kp * kp - 4.0 * ki;
@@ -125,18 +145,53 @@ void run_continuous(const Scenario& sc, const RunOptions& o, const NoiseSpec& no
   r.evaluations = stats.evaluations + stats.accepted + 1;
 }
 
-void run_discrete(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, Controller& c, Monitor& m,
-                  RunResult& r) {
+template <typename Scalar>
+StepResult<double, 7> to_double_result(const StepResult<Scalar, 7>& s) {
+  StepResult<double, 7> d;
+  d.status = s.status;
+  for (int i = 0; i < 7; ++i) d.qd_radps(i) = to_double(s.qd_radps(i));
+  for (int i = 0; i < 3; ++i) d.error_m(i) = to_double(s.error_m(i));
+  d.min_distance_m = to_double(s.min_distance_m);
+  d.saturated = s.saturated;
+  d.svd_sweeps = s.svd_sweeps;
+  d.arithmetic_saturated = s.arithmetic_saturated;
+  return d;
+}
+
+template <typename Scalar, int N>
+Vector<Scalar, N> to_scalar(const Vector<double, N>& v) {
+  Vector<Scalar, N> out;
+  for (int i = 0; i < N; ++i) out(i) = ScalarTraits<Scalar>::from_double(v(i));
+  return out;
+}
+
+// The firmware loop as deployed, in the controller's own scalar type; the plant stays in double.
+template <typename Scalar>
+void run_discrete(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
+                  Monitor& m, RunResult& r) {
+  NtoaController<Scalar, 7, 4, kMaxObstacles> c;
+  ObstacleSet<Scalar, kMaxObstacles> obstacles;
+  for (const auto& ob : sc.obstacles) obstacles.add(ob.template cast<Scalar>());
+  const ConfigStatus cs = c.configure(sc.robot_model().template cast<Scalar>(), params.template cast<Scalar>(), obstacles);
+  if (cs != ConfigStatus::ok) {
+    m.fail(0.0, std::string("controller configuration rejected: ") + ntoa::to_string(cs));
+    return;
+  }
   const double h = 1.0 / o.rate_hz;
+  const Scalar h_scalar = ScalarTraits<Scalar>::from_double(h);
   const long steps = std::lround(sc.path.duration_s * o.rate_hz);
   Vector<double, 7> theta = sc.theta0_rad;
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * h;
-    const auto s = c.step(input_at(sc, noise, t, theta), h);
+    const StepInput<double, 7> in = input_at(sc, noise, t, theta);
+    const StepInput<Scalar, 7> in_s{to_scalar<Scalar, 7>(in.theta_rad), to_scalar<Scalar, 3>(in.desired_position_m),
+                                    to_scalar<Scalar, 3>(in.desired_velocity_mps), to_scalar<Scalar, 3>(in.realisation_error_mps)};
+    const StepResult<double, 7> s = to_double_result(c.step(in_s, h_scalar));
     if (s.status == StepStatus::invalid_input) {
       m.fail(t, "the controller refused its input");
       break;
     }
+    r.arithmetic_saturated = r.arithmetic_saturated || s.arithmetic_saturated;
     if (!m.observe(t, s, theta)) break;
     theta += h * s.qd_radps;  // zero-order hold on an integrator: exact
     r.steps = k + 1;
@@ -152,6 +207,12 @@ RunResult run_simulation(const Scenario& sc, const RunOptions& o) {
   r.scheme = ntoa::to_string(o.scheme);
   r.noise = to_string(o.noise);
   r.mode = to_string(o.mode);
+  r.scalar = to_string(o.scalar);
+  if (o.mode == Mode::continuous && o.scalar != ScalarKind::double_) {
+    r.failed = true;
+    r.reason = "the continuous mode runs in double only; use the discrete mode for float or fixed";
+    return r;
+  }
   SchemeParams<double> params = scheme_params(sc, o, r.kp, r.ki, r.kappa);
   r.applied_kp = r.kp;
   r.applied_ki = r.ki;
@@ -162,20 +223,27 @@ RunResult run_simulation(const Scenario& sc, const RunOptions& o) {
     params.ki = r.applied_ki = g.ki;
     r.gains_mapped = true;
   }
-  ObstacleSet<double, kMaxObstacles> obstacles;
-  for (const auto& ob : sc.obstacles) obstacles.add(ob);
   const RobotModel<double, 7, 4> model = sc.robot_model();
-  Controller c;
-  const ConfigStatus cs = c.configure(model, params, obstacles);
-  if (cs != ConfigStatus::ok) {
-    r.failed = true;
-    r.reason = std::string("controller configuration rejected: ") + ntoa::to_string(cs);
-    return r;
-  }
   Monitor m(r, sc, model, o.record_interval_s);
   const NoiseSpec noise = sc.noise(o.noise);
-  if (o.mode == Mode::continuous) run_continuous(sc, o, noise, c, m, r);
-  else run_discrete(sc, o, noise, c, m, r);
+  if (o.mode == Mode::discrete) {
+    switch (o.scalar) {
+      case ScalarKind::double_: run_discrete<double>(sc, o, noise, params, m, r); break;
+      case ScalarKind::float_: run_discrete<float>(sc, o, noise, params, m, r); break;
+      case ScalarKind::fixed: run_discrete<Q32>(sc, o, noise, params, m, r); break;
+    }
+  } else {
+    ObstacleSet<double, kMaxObstacles> obstacles;
+    for (const auto& ob : sc.obstacles) obstacles.add(ob);
+    Controller c;
+    const ConfigStatus cs = c.configure(model, params, obstacles);
+    if (cs != ConfigStatus::ok) {
+      r.failed = true;
+      r.reason = std::string("controller configuration rejected: ") + ntoa::to_string(cs);
+      return r;
+    }
+    run_continuous(sc, o, noise, c, m, r);
+  }
   m.finish(r.final_time_s);
   return r;
 }

@@ -90,14 +90,18 @@ long allocations_during_steps(const ntoa::SchemeParams<double>& params, const nt
     return -1;
   }
   const ntoa::sim::CirclePath path = ntoa::sim::paper_circle();
-  ntoa::Vector<Scalar, 7> theta = ntoa::sim::paper_initial_joints().cast<Scalar>();
+  ntoa::Vector<Scalar, 7> theta;
+  for (int i = 0; i < 7; ++i) theta(i) = ntoa::ScalarTraits<Scalar>::from_double(ntoa::sim::paper_initial_joints()(i));
+  const auto to_scalar = [](const ntoa::Vector3<double>& v) {
+    return ntoa::Vector3<Scalar>(ntoa::lit<Scalar>(v(0)), ntoa::lit<Scalar>(v(1)), ntoa::lit<Scalar>(v(2)));
+  };
   const Scalar h = ntoa::lit<Scalar>(1e-3);
   long seen = 0;
   {
     Arm arm;
     for (int k = 0; k < kSteps; ++k) {
       const double t = k * 1e-3;
-      const ntoa::StepInput<Scalar, 7> in{theta, path.position_m(t).cast<Scalar>(), path.velocity_mps(t).cast<Scalar>(),
+      const ntoa::StepInput<Scalar, 7> in{theta, to_scalar(path.position_m(t)), to_scalar(path.velocity_mps(t)),
                                           ntoa::Vector3<Scalar>::Zero()};
       const auto r = controller.step(in, h);
       theta += h * r.qd_radps;
@@ -139,8 +143,10 @@ int main() {
     for (const auto& s : schemes) {
       const long d = allocations_during_steps<double>(s.params, scene.obstacle);
       const long f = allocations_during_steps<float>(s.params, scene.obstacle);
-      std::printf("%-6s %-8s: %d steps, allocations double %ld, float %ld\n", scene.name, s.name, kSteps, d, f);
-      failures += (d != 0) + (f != 0);
+      const long q = allocations_during_steps<ntoa::Q32>(s.params, scene.obstacle);
+      std::printf("%-6s %-8s: %d steps, allocations double %ld, float %ld, Q31.32 %ld\n", scene.name, s.name, kSteps, d,
+                  f, q);
+      failures += (d != 0) + (f != 0) + (q != 0);
     }
   }
   std::printf("%s\n", failures == 0 ? "PASS: no allocation in any control step" : "FAIL: the control step allocated");

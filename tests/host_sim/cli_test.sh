@@ -28,6 +28,8 @@ expect_error "--kp expects a number" run --scenario point --kp ten
 expect_error "--rate must be > 0" run --scenario point --mode discrete --rate 0
 expect_error "--rate applies to --mode discrete only" run --scenario point --rate 500
 expect_error "--seed expects a non-negative integer" run --scenario point --noise random --seed -3
+expect_error "unknown scalar 'half'" run --scenario point --mode discrete --scalar half
+expect_error "--scalar float|fixed needs --mode discrete" run --scenario point --scalar fixed
 expect_error "option --json needs a value" run --scenario point --json
 expect_error "cannot open scenario file" run --scenario "$dir/does_not_exist.json"
 expect_error "is not valid JSON" run --scenario "$dir/malformed.json"

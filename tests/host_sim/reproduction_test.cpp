@@ -2,6 +2,7 @@
 // MVN collides, the avoidance schemes keep 0.05 m, Table 2 within 10 % of the paper, Theorem 4's bound,
 // Lee & Buss failing under constant noise, and the discrete mode's gain mapping.
 #include <cmath>
+#include <cstdio>
 
 #include "ntoa/control/discrete_gains.hpp"
 #include "ntoa/sim/simulator.hpp"
@@ -138,4 +139,34 @@ TEST(Reproduction, NoiseModelsMatchThePaper) {
     spread = std::max(spread, (d - rnd.at(0)).norm());
   }
   CHECK(spread > 0.1);
+}
+
+// Issue 4's acceptance: the Q31.32 controller on the built-in scenes, zero noise, kP = kI = 10, 1 kHz,
+// keeps d_m > 0.05 m with a MAV error at most 3x the double result plus 1e-6 m, without saturating.
+TEST(Reproduction, FixedPointNtoaTracksLikeDouble) {
+  for (const char* scene : {"point", "window"}) {
+    Scenario sc;
+    builtin_scenario(scene, sc);
+    RunOptions o;
+    o.mode = Mode::discrete;
+    o.kp = o.ki = 10;
+    const RunResult d = run_simulation(sc, o);
+    o.scalar = ScalarKind::fixed;
+    const RunResult q = run_simulation(sc, o);
+    CHECK_FALSE(q.failed);
+    CHECK_FALSE(q.arithmetic_saturated);
+    CHECK(q.min_distance_m > kSafety);
+    for (int i = 0; i < 3; ++i) CHECK(q.mav_error_m(i) <= 3 * d.mav_error_m(i) + 1e-6);
+    std::printf("\n  %s fixed vs double: MAV %.3e vs %.3e m, d_m %.4f vs %.4f m", scene, q.mav_error_m.maxCoeff(),
+                d.mav_error_m.maxCoeff(), q.min_distance_m, d.min_distance_m);
+  }
+}
+
+TEST(Reproduction, ContinuousModeRefusesOtherScalars) {
+  Scenario sc;
+  builtin_scenario("point", sc);
+  RunOptions o;
+  o.scalar = ScalarKind::fixed;
+  const RunResult r = run_simulation(sc, o);
+  CHECK_TRUE(r.failed);
 }

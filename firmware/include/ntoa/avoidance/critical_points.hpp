@@ -24,11 +24,12 @@ template <typename Scalar, int Links, int MaxObstacles>
 struct CriticalPointSet {
   std::array<CriticalPoint<Scalar>, static_cast<std::size_t>(Links * MaxObstacles)> points{};
   int count = 0;
-  // Smallest d_ij and its index; min_distance_m is +huge (1e30 as a literal) when there is no obstacle.
+  // Smallest d_ij and its index; min_distance_m is 1e9 m when there is no obstacle (representable in
+  // every scalar type, Q31.32 included).
   int nearest = -1;
 
   Scalar min_distance_m() const { return nearest < 0 ? no_obstacle_distance() : points[static_cast<std::size_t>(nearest)].distance_m; }
-  static Scalar no_obstacle_distance() { return lit<Scalar>(1.0e30); }
+  static constexpr Scalar no_obstacle_distance() { return lit<Scalar>(1.0e9); }
 };
 
 template <typename Scalar, int Joints>

@@ -61,6 +61,8 @@ struct StepResult {
   bool saturated = false;
   Scalar saturation_factor = Scalar(1);
   bool outside_joint_limits = false;
+  // The scalar type clamped a result since the last reset() (Q-format overflow; never for float/double).
+  bool arithmetic_saturated = false;
   int rank = 0;
   int svd_sweeps = 0;
 };
@@ -93,7 +95,10 @@ class NtoaController {
     return ConfigStatus::ok;
   }
 
-  void reset() { integral_m_s_.setZero(); }
+  void reset() {
+    integral_m_s_.setZero();
+    ScalarTraits<Scalar>::clear_saturation();
+  }
   bool configured() const { return configured_; }
 
   // The command for the given integral state, without changing the controller (continuous-time
@@ -155,6 +160,7 @@ auto NtoaController<Scalar, Joints, Links, MaxObstacles>::evaluate(const Input& 
   r.saturated = r.saturation_factor < Scalar(1);
   if (!all_finite(qd)) return Result{};  // overflow inside the step: refuse rather than command NaN
   r.qd_radps = qd;
+  r.arithmetic_saturated = ScalarTraits<Scalar>::saturation_occurred();
 
   if (svd_.status() == SvdStatus::invalid_input) {
     r.status = StepStatus::invalid_input;

@@ -138,6 +138,8 @@ struct ScalarTraits<Fixed<F>> {
   static constexpr bool is_finite(Q) { return true; }  // every bit pattern is a number
   static constexpr Q epsilon() { return Q::epsilon(); }
   static constexpr Q tiny() { return Q::epsilon(); }
+  static bool saturation_occurred() { return Q::saturation_occurred(); }
+  static void clear_saturation() { Q::clear_saturation(); }
 };
 
 using Q32 = Fixed<32>;

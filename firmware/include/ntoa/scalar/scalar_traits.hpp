@@ -17,6 +17,9 @@ template <typename Float>
 struct FloatingScalarTraits {
   // Floating types square small numbers without losing them; fixed-point types do not (see JacobiSvd).
   static constexpr bool kHasExponent = true;
+  // Floating types overflow to Inf (caught as non-finite), they never saturate.
+  static bool saturation_occurred() { return false; }
+  static void clear_saturation() {}
   static constexpr Float from_double(double value) { return static_cast<Float>(value); }
   static constexpr double to_double(Float value) { return static_cast<double>(value); }
   static Float sqrt(Float x) { return std::sqrt(x); }

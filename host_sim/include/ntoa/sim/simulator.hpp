@@ -16,10 +16,17 @@ namespace ntoa::sim {
 enum class Mode { continuous, discrete };
 const char* to_string(Mode m);
 
+// The controller's arithmetic: double, float, or the Q31.32 fixed-point type (discrete mode only; the
+// continuous mode integrates the loop as an ODE in double).
+enum class ScalarKind { double_, float_, fixed };
+const char* to_string(ScalarKind s);
+bool parse_scalar_kind(const std::string& text, ScalarKind& out);
+
 struct RunOptions {
   SchemeKind scheme = SchemeKind::ntoa;
   NoiseKind noise = NoiseKind::zero;
   Mode mode = Mode::continuous;
+  ScalarKind scalar = ScalarKind::double_;
   double rate_hz = 1000.0;
   // Overrides of the scenario's values; negative means "use the scenario's".
   double kp = -1, ki = -1, kappa = -1;
@@ -38,7 +45,8 @@ struct Sample {
 };
 
 struct RunResult {
-  std::string scenario, scheme, noise, mode;
+  std::string scenario, scheme, noise, mode, scalar;
+  bool arithmetic_saturated = false;  // the fixed-point controller clamped a result during the run
   double kp = 0, ki = 0, kappa = 0;           // as given
   double applied_kp = 0, applied_ki = 0;      // as used (discrete mode may pole-match them)
   bool gains_mapped = false;
