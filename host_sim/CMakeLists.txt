@@ -11,3 +11,4 @@ target_include_directories(ntoa-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ntoa-sim PRIVATE ntoa::sim ntoa_warnings)
 # The plotting scripts travel beside the executable (it finds them through its own path).
 configure_file(plot/plot_run.py ${CMAKE_CURRENT_BINARY_DIR}/plot/plot_run.py COPYONLY)
+configure_file(plot/plot_rounding.py ${CMAKE_CURRENT_BINARY_DIR}/plot/plot_rounding.py COPYONLY)

@@ -99,6 +99,67 @@ std::string mav_cells(const Vector3<double>& v) {
   return fmt("%.3e", v(0)) + " | " + fmt("%.3e", v(1)) + " | " + fmt("%.3e", v(2));
 }
 
+// Fixed-point rounding as the paper's "noise from truncation, rounding": ten circles in 100 s on the
+// point scene, each scheme run by the Q31.32 controller and by the double one; the deviation
+// |e_fixed(t) - e_double(t)| is what rounding alone did.
+struct RoundingRow {
+  std::string scheme;
+  double first_circle_m = 0, last_circle_m = 0, overall_m = 0, end_s = 0;
+  std::string note;
+};
+
+std::vector<RoundingRow> rounding_experiment(const std::string& csv_path) {
+  Scenario sc;
+  builtin_scenario("point", sc);
+  sc.path.duration_s = 100.0;
+  sc.path.turns = 10.0;
+  std::vector<RoundingRow> rows;
+  std::vector<std::vector<double>> deviation;
+  std::vector<double> times;
+  for (SchemeKind scheme : {SchemeKind::mvn, SchemeKind::lee_buss, SchemeKind::ntoa}) {
+    RunOptions o;
+    o.scheme = scheme;
+    o.mode = Mode::discrete;
+    o.record_interval_s = 0.01;
+    const RunResult d = run_simulation(sc, o);
+    o.scalar = ScalarKind::fixed;
+    const RunResult q = run_simulation(sc, o);
+    RoundingRow row;
+    row.scheme = ntoa::to_string(scheme);
+    const std::size_t n = std::min(d.samples.size(), q.samples.size());
+    std::vector<double> dev(n);
+    for (std::size_t i = 0; i < n; ++i) dev[i] = (d.samples[i].error_m - q.samples[i].error_m).norm();
+    row.end_s = n ? d.samples[n - 1].t_s : 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double t = d.samples[i].t_s;
+      if (t < 10.0) row.first_circle_m = std::max(row.first_circle_m, dev[i]);
+      if (t >= row.end_s - 10.0) row.last_circle_m = std::max(row.last_circle_m, dev[i]);
+      row.overall_m = std::max(row.overall_m, dev[i]);
+    }
+    if (d.failed) row.note = d.reason;
+    rows.push_back(row);
+    deviation.push_back(dev);
+    if (times.size() < n) {
+      times.clear();
+      for (std::size_t i = 0; i < n; ++i) times.push_back(d.samples[i].t_s);
+    }
+  }
+  std::FILE* f = std::fopen(csv_path.c_str(), "w");
+  if (f != nullptr) {
+    std::fprintf(f, "t_s,mvn_m,lee_buss_m,ntoa_m\n");
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      std::fprintf(f, "%.3f", times[i]);
+      for (const auto& dev : deviation) {
+        if (i < dev.size()) std::fprintf(f, ",%.6e", dev[i]);
+        else std::fprintf(f, ",");
+      }
+      std::fprintf(f, "\n");
+    }
+    std::fclose(f);
+  }
+  return rows;
+}
+
 }  // namespace
 
 int reproduce(const std::string& out_dir) {
@@ -225,6 +286,34 @@ int reproduce(const std::string& out_dir) {
        << fmt("%.4f", r.min_distance_m) << " | " << intervals << " | "
        << (r.failed ? "failed: " + r.reason : (r.gains_mapped ? "pole-matched gains" : "")) << " |\n";
   }
+  std::printf("[rounding] ten circles, MVN / Lee & Buss / NTOA in Q31.32 and in double ... ");
+  std::fflush(stdout);
+  const std::string rounding_csv = (fs::path(out_dir) / "runs" / "rounding.csv").string();
+  const std::vector<RoundingRow> rounding = rounding_experiment(rounding_csv);
+  std::printf("done\n");
+  std::string plot_error;
+  if (!run_plot_script("plot_rounding.py", "--csv '" + rounding_csv + "' --out '" +
+                                               (fs::path(out_dir) / "figures" / "rounding.png").string() + "'",
+                       plot_error)) {
+    std::fprintf(stderr, "ntoa-sim: %s\n", plot_error.c_str());
+    return 2;
+  }
+  md << "\n## Rounding noise: the Q31.32 controller against the double one, ten circles (100 s, 1 kHz)\n\n"
+     << "max |e_fixed(t) - e_double(t)|: what fixed-point rounding alone did to each scheme's error.\n\n"
+     << "| scheme | first circle | last circle | whole run | note |\n|---|---|---|---|---|\n";
+  nlohmann::json json_rounding = nlohmann::json::array();
+  for (const RoundingRow& row : rounding) {
+    md << "| " << row.scheme << " | " << fmt("%.2e", row.first_circle_m) << " | " << fmt("%.2e", row.last_circle_m) << " | "
+       << fmt("%.2e", row.overall_m) << " | " << row.note << " |\n";
+    json_rounding.push_back({{"scheme", row.scheme}, {"first_circle_m", row.first_circle_m}, {"last_circle_m", row.last_circle_m},
+                             {"overall_m", row.overall_m}, {"end_s", row.end_s}});
+    const bool feedback = row.scheme == "ntoa";
+    checks.push_back({"rounding, " + row.scheme + ": deviation " + (feedback ? "stays bounded" : "drifts") + " (first circle " +
+                          fmt("%.2e", row.first_circle_m) + " m, last " + fmt("%.2e", row.last_circle_m) + " m)",
+                      feedback ? row.last_circle_m <= 1.5 * row.first_circle_m && row.overall_m < 1e-8
+                               : row.last_circle_m >= 1.5 * row.first_circle_m});
+  }
+  md << "\n![rounding](figures/rounding.png)\n";
   md << "\n## Checks\n\n";
   int failures = 0;
   nlohmann::json json_checks = nlohmann::json::array();
@@ -237,7 +326,8 @@ int reproduce(const std::string& out_dir) {
   for (const auto& e : ex) {
     if (!e.figure.empty()) md << "### " << e.figure << "\n\n![" << e.figure << "](figures/" << e.id << ".png)\n\n";
   }
-  const nlohmann::json all = {{"runs", json_runs}, {"table1", table1}, {"table2", table2}, {"theorem4", theorem4}, {"checks", json_checks}};
+  const nlohmann::json all = {{"runs", json_runs}, {"table1", table1}, {"table2", table2}, {"theorem4", theorem4},
+                              {"rounding", json_rounding}, {"checks", json_checks}};
   std::ofstream(fs::path(out_dir) / "reproduce.json") << all.dump(2) << "\n";
   std::ofstream(fs::path(out_dir) / "tables.md") << md.str();
   std::printf("%zu runs in %.1f s; %zu checks, %d failed; wrote %s/reproduce.json, tables.md, figures/\n", ex.size(),

@@ -202,7 +202,8 @@ void read_scenario(const json& j, Scenario& s) {
   start_path_at_initial_tip(s);
   if (j.contains("path")) {
     const json& p = j["path"];
-    only_keys(p, "path", {"radius_m", "duration_s", "tilt_rad", "start_m"});
+    only_keys(p, "path", {"radius_m", "duration_s", "tilt_rad", "turns", "start_m"});
+    if (p.contains("turns")) s.path.turns = positive(p["turns"], "path.turns");
     if (p.contains("radius_m")) s.path.radius_m = positive(p["radius_m"], "path.radius_m");
     if (p.contains("duration_s")) s.path.duration_s = positive(p["duration_s"], "path.duration_s");
     if (p.contains("tilt_rad")) s.path.tilt_rad = number(p["tilt_rad"], "path.tilt_rad");

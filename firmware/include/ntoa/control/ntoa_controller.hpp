@@ -2,7 +2,8 @@
 //   e      = f(theta) - r_d
 //   v_task = r_d_dot - kP e - kI s + delta            (delta: realisation error of eq. 7, zero on a real arm)
 //   qd     = J^+ v_task + kappa V_N V_N^T qd_C         (qd_C: escape velocity, escape_velocity.hpp)
-//   s     <- s + h e                                   (discrete-time integral of e, forward rectangle)
+//   s     <- s + h e                                   (discrete-time integral of e, forward rectangle,
+//                                                        kept as h * sum(e): see step())
 // followed by uniform joint-velocity saturation. Fixed-size throughout; no heap, no exceptions, bounded.
 #pragma once
 
@@ -96,7 +97,8 @@ class NtoaController {
   }
 
   void reset() {
-    integral_m_s_.setZero();
+    error_sum_m_.setZero();
+    period_s_ = Scalar(0);
     ScalarTraits<Scalar>::clear_saturation();
   }
   bool configured() const { return configured_; }
@@ -107,14 +109,23 @@ class NtoaController {
 
   // One discrete-time control cycle of period dt_s: evaluate, then s <- s + dt e.
   // An invalid input leaves the integral untouched.
+  //
+  // The state is kept as the plain sum of the errors, s = dt * sum(e): the increments are then e itself
+  // (micrometres: thousands of ulp in Q31.32) rather than dt * e (a few ulp), so fixed-point rounding does
+  // not accumulate in the integral. A change of dt rescales the sum so that s is continuous.
   Result step(const Input& in, Scalar dt_s) {
     if (!math::is_finite(dt_s) || !(dt_s > Scalar(0))) return Result{};
-    Result r = evaluate(in, integral_m_s_);
-    if (r.status != StepStatus::invalid_input) integral_m_s_ += dt_s * r.error_m;
+    if (period_s_ != dt_s) {
+      if (period_s_ > Scalar(0)) error_sum_m_ *= period_s_ / dt_s;
+      period_s_ = dt_s;
+    }
+    Result r = evaluate(in, integral_m_s());
+    if (r.status != StepStatus::invalid_input) error_sum_m_ += r.error_m;
     return r;
   }
 
-  const Vector3<Scalar>& integral_m_s() const { return integral_m_s_; }
+  // s = dt * sum(e), in m s.
+  Vector3<Scalar> integral_m_s() const { return period_s_ * error_sum_m_; }
   const Model& model() const { return model_; }
   const Params& params() const { return params_; }
   const Obstacles& obstacles() const { return obstacles_; }
@@ -127,7 +138,8 @@ class NtoaController {
   Model model_{};
   Params params_{};
   Obstacles obstacles_{};
-  Vector3<Scalar> integral_m_s_ = Vector3<Scalar>::Zero();
+  Vector3<Scalar> error_sum_m_ = Vector3<Scalar>::Zero();  // sum of e over the steps taken
+  Scalar period_s_{};                                       // dt of those steps
   bool configured_ = false;
   mutable Svd svd_{};  // scratch space, kept as a member so the step's stack stays small
 };

@@ -1,6 +1,7 @@
 // ntoa/sim/circle_path.hpp - the desired end-effector path of the paper's section 4: a circle of radius
-// rho traversed once in T seconds, in a plane tilted by `tilt` about the x axis, starting at r0 with the
-// smooth phase phi(t) = 2 pi sin^2(pi t / (2 T)) (zero speed at both ends). Gives r_d and r_d_dot of eq. (6).
+// rho traversed `turns` times (once in the paper) in T seconds, in a plane tilted by `tilt` about the x axis,
+// starting at r0 with the smooth phase phi(t) = 2 pi turns sin^2(pi t / (2 T)) (zero speed at both ends).
+// Gives r_d and r_d_dot of eq. (6).
 #pragma once
 
 #include <cmath>
@@ -14,12 +15,13 @@ struct CirclePath {
   double radius_m = 0.2;
   double duration_s = 10.0;
   double tilt_rad = 3.14159265358979323846 / 6.0;
+  double turns = 1.0;
 
   double phase(double t_s) const {
     const double s = std::sin(kPi * t_s / (2.0 * duration_s));
-    return 2.0 * kPi * s * s;
+    return 2.0 * kPi * turns * s * s;
   }
-  double phase_rate(double t_s) const { return kPi * kPi / duration_s * std::sin(kPi * t_s / duration_s); }
+  double phase_rate(double t_s) const { return turns * kPi * kPi / duration_s * std::sin(kPi * t_s / duration_s); }
 
   Vector3<double> position_m(double t_s) const {
     const double phi = phase(t_s);
