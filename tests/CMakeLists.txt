@@ -37,3 +37,17 @@ add_test(NAME sim.CommandLine COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/cli_t
          ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/scenarios)
 # The whole reproduction end to end: every check against the paper, the JSON and the figures.
 add_test(NAME sim.Reproduce COMMAND ntoa-sim reproduce --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce)
+
+# The Q31.32 control step is integer-only: its object code holds no floating-point instruction.
+add_library(ntoa_fixed_integer_only OBJECT firmware/fixed_integer_only.cpp)
+target_link_libraries(ntoa_fixed_integer_only PRIVATE ntoa::firmware ntoa_warnings)
+target_compile_options(ntoa_fixed_integer_only PRIVATE -fno-exceptions -fno-rtti)
+add_test(NAME unit.FixedIntegerOnly COMMAND ${CMAKE_COMMAND} -DOBJECT=$<TARGET_OBJECTS:ntoa_fixed_integer_only>
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/check_no_float.cmake)
+
+# The fixed-point arithmetic under UndefinedBehaviorSanitizer (shifts, overflow, conversions).
+add_executable(ntoa-fixed-ubsan-tests main.cpp firmware/fixed_point_test.cpp)
+target_link_libraries(ntoa-fixed-ubsan-tests PRIVATE ntoa::firmware ntoa_test_support PkgConfig::CPPUTEST ntoa_warnings)
+target_compile_options(ntoa-fixed-ubsan-tests PRIVATE -fsanitize=undefined -fno-sanitize-recover=all)
+target_link_options(ntoa-fixed-ubsan-tests PRIVATE -fsanitize=undefined)
+add_test(NAME unit.FixedPointUbsan COMMAND ntoa-fixed-ubsan-tests -g FixedPoint)

@@ -1,0 +1,12 @@
+# Fails if the object file OBJECT contains x87 or SSE floating-point arithmetic or conversions.
+execute_process(COMMAND objdump -d --no-show-raw-insn ${OBJECT} OUTPUT_VARIABLE asm RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "objdump failed on ${OBJECT}")
+endif()
+string(REGEX MATCHALL "[ \t](fld|fild|fstp|fmul|fadd|fdiv|cvt[a-z0-9]+|mulsd|addsd|subsd|divsd|sqrtsd|ucomisd|comisd|mulss|addss|subss|divss|sqrtss)[ \t]" hits "${asm}")
+list(LENGTH hits count)
+if(count GREATER 0)
+  list(REMOVE_DUPLICATES hits)
+  message(FATAL_ERROR "floating-point instructions in the fixed-point step: ${hits}")
+endif()
+message(STATUS "fixed-point step: integer instructions only")
