@@ -75,42 +75,46 @@ TEST(FixedPoint, AdditionSaturatesExactly) {
   }
 }
 
-TEST(FixedPoint, MultiplicationRoundsToNearestTiesUp) {
+namespace {
+// Every pair of operands through `op`, against the exact rounded result from `exact` (a 128-bit value
+// before saturation); the flag must be raised exactly when the exact result is out of range.
+template <typename Op, typename Exact>
+void check_binary_against_exact(const char* name, Op op, Exact exact) {
   const auto ops = operands(300);
   for (std::int64_t a : ops) {
     for (std::int64_t b : ops) {
       Q::clear_saturation();
-      const i128 exact = floor_div(static_cast<i128>(a) * b + (static_cast<i128>(1) << (F - 1)), static_cast<i128>(1) << F);
-      const Q r = Q::from_raw(a) * Q::from_raw(b);
-      if (saturate(exact) != r.raw()) {
-        std::printf("\n  mul %lld * %lld: got %lld want %lld", static_cast<long long>(a), static_cast<long long>(b),
-                    static_cast<long long>(r.raw()), static_cast<long long>(saturate(exact)));
-        FAIL("product differs from the exact rounded product");
+      i128 want = 0;
+      if (!exact(a, b, want)) continue;  // case checked separately
+      const Q r = op(Q::from_raw(a), Q::from_raw(b));
+      if (saturate(want) != r.raw()) {
+        std::printf("\n  %s %lld, %lld: got %lld want %lld", name, static_cast<long long>(a), static_cast<long long>(b),
+                    static_cast<long long>(r.raw()), static_cast<long long>(saturate(want)));
+        FAIL("result differs from the exact rounded result");
       }
-      CHECK_EQUAL(exact > Q::kMaxRaw || exact < Q::kMinRaw, Q::saturation_occurred());
+      CHECK_EQUAL(want > Q::kMaxRaw || want < Q::kMinRaw, Q::saturation_occurred());
     }
   }
 }
+}  // namespace
+
+TEST(FixedPoint, MultiplicationRoundsToNearestTiesUp) {
+  check_binary_against_exact("mul", [](Q x, Q y) { return x * y; }, [](std::int64_t a, std::int64_t b, i128& want) {
+    want = floor_div(static_cast<i128>(a) * b + (static_cast<i128>(1) << (F - 1)), static_cast<i128>(1) << F);
+    return true;
+  });
+}
 
 TEST(FixedPoint, DivisionRoundsToNearestAndSaturates) {
-  const auto ops = operands(300);
-  for (std::int64_t a : ops) {
-    for (std::int64_t b : ops) {
-      Q::clear_saturation();
-      const Q r = Q::from_raw(a) / Q::from_raw(b);
-      if (b == 0) {
-        CHECK_EQUAL(a == 0 ? 0 : (a > 0 ? Q::kMaxRaw : Q::kMinRaw), r.raw());
-        CHECK_EQUAL(true, Q::saturation_occurred());
-        continue;
-      }
-      const i128 exact = round_div(static_cast<i128>(a) * (static_cast<i128>(1) << F), b);
-      if (saturate(exact) != r.raw()) {
-        std::printf("\n  div %lld / %lld: got %lld want %lld", static_cast<long long>(a), static_cast<long long>(b),
-                    static_cast<long long>(r.raw()), static_cast<long long>(saturate(exact)));
-        FAIL("quotient differs from the exact rounded quotient");
-      }
-      CHECK_EQUAL(exact > Q::kMaxRaw || exact < Q::kMinRaw, Q::saturation_occurred());
-    }
+  check_binary_against_exact("div", [](Q x, Q y) { return x / y; }, [](std::int64_t a, std::int64_t b, i128& want) {
+    if (b == 0) return false;
+    want = round_div(static_cast<i128>(a) * (static_cast<i128>(1) << F), b);
+    return true;
+  });
+  for (std::int64_t a : {std::int64_t{0}, Q::kOne, -Q::kOne}) {
+    Q::clear_saturation();
+    CHECK_EQUAL(a == 0 ? 0 : (a > 0 ? Q::kMaxRaw : Q::kMinRaw), (Q::from_raw(a) / Q(0)).raw());
+    CHECK_TRUE(Q::saturation_occurred());
   }
 }
 

@@ -137,7 +137,6 @@ struct ScalarTraits<Fixed<F>> {
   static Q abs(Q x) { return ntoa::abs(x); }
   static constexpr bool is_finite(Q) { return true; }  // every bit pattern is a number
   static constexpr Q epsilon() { return Q::epsilon(); }
-  static constexpr Q tiny() { return Q::epsilon(); }
   static bool saturation_occurred() { return Q::saturation_occurred(); }
   static void clear_saturation() { Q::clear_saturation(); }
 };

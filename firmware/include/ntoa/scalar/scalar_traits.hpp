@@ -29,8 +29,6 @@ struct FloatingScalarTraits {
   static bool is_finite(Float x) { return std::isfinite(x); }
   // Machine epsilon: spacing of the scalar at 1.0. Tolerances (SVD stopping, rank) are multiples of it.
   static constexpr Float epsilon() { return std::numeric_limits<Float>::epsilon(); }
-  // Smallest positive value whose square is still representable without underflow to zero.
-  static Float tiny() { return std::sqrt(std::numeric_limits<Float>::min()); }
 };
 }  // namespace detail
 
