@@ -1,0 +1,57 @@
+// ntoa/protocol/bus_load.hpp - worst-case frame durations (ISO 11898-1: classical CAN and CAN FD with bit
+// rate switching, 11-bit identifiers, worst-case bit stuffing, 3-bit interframe space) and the bus load of
+// the message table. docs/protocol.md quotes what this computes; a test keeps them in step.
+#pragma once
+
+#include "ntoa/protocol/messages.hpp"
+
+namespace ntoa::protocol {
+
+struct BusTiming {
+  double nominal_bps = 1e6;  // arbitration phase
+  double data_bps = 5e6;     // CAN FD data phase (bit rate switch)
+};
+
+// Data length codes of CAN FD: the frame carries the next size up from the payload.
+constexpr int fd_frame_bytes(int payload) {
+  if (payload <= 8) return payload;
+  const int sizes[] = {12, 16, 20, 24, 32, 48, 64};
+  for (int s : sizes) {
+    if (payload <= s) return s;
+  }
+  return -1;  // does not fit
+}
+
+// Classical base frame: 47 + 8 n bits without stuffing (incl. 3-bit IFS: 111 for n = 8), plus at most
+// floor((34 + 8 n - 1) / 4) stuff bits over SOF .. CRC (24 for n = 8): 135.
+constexpr int classical_frame_bits_worst(int payload) {
+  const int stuffed_region = 34 + 8 * payload;  // SOF, id, RTR, IDE, r0, DLC, data, CRC
+  return 47 + 8 * payload + (stuffed_region - 1) / 4;
+}
+
+// CAN FD base frame with BRS, worst case, in seconds. Nominal-rate part: SOF, 11-bit id, RRS, IDE, FDF,
+// res, BRS (17 bits, up to 4 stuff bits), CRC delimiter, ACK, ACK delimiter, EOF (7), IFS (3).
+// Data-rate part: ESI, DLC, data (dynamic stuffing, worst 1 per 4 bits), stuff count (4), CRC (17 bits up to
+// 16 bytes, 21 above) with its fixed stuff bits (one per 4 bits plus one).
+constexpr double fd_frame_seconds_worst(int payload, const BusTiming& t) {
+  const int bytes = fd_frame_bytes(payload);
+  const int nominal = 17 + 4 + 1 + 1 + 1 + 7 + 3;
+  const int dynamic = 1 + 4 + 8 * bytes;
+  const int crc = bytes <= 16 ? 17 : 21;
+  const int data = dynamic + dynamic / 4 + 4 + crc + (4 + crc) / 4 + 1;
+  return nominal / t.nominal_bps + data / t.data_bps;
+}
+
+constexpr double frame_seconds_worst(const MessageSpec& m, const BusTiming& t) {
+  return m.format == FrameFormat::classical ? classical_frame_bits_worst(m.payload_bytes) / t.nominal_bps
+                                            : fd_frame_seconds_worst(m.payload_bytes, t);
+}
+
+// Fraction of the bus time the whole table takes in its worst second.
+constexpr double worst_bus_load(const BusTiming& t) {
+  double busy = 0;
+  for (const MessageSpec& m : kMessageTable) busy += m.count * m.max_per_second * frame_seconds_worst(m, t);
+  return busy;
+}
+
+}  // namespace ntoa::protocol

@@ -1,0 +1,86 @@
+// ntoa/protocol/e2e.hpp - end-to-end protection in the style of AUTOSAR E2E Profile 1. Byte 0 of every
+// protected payload is a CRC-8 SAE J1850 over (data id low byte, data id high byte, payload bytes 1..n-1);
+// the low nibble of byte 1 is a 4-bit alive counter. The data id (here: the frame's CAN id) never travels
+// on the bus but is bound into the CRC, so a well-formed frame arriving under another id fails its check.
+#pragma once
+
+#include <cstdint>
+
+#include "ntoa/protocol/crc8.hpp"
+
+namespace ntoa::protocol {
+
+enum class E2eStatus : std::uint8_t {
+  ok,             // counter advanced by exactly 1
+  ok_some_lost,   // counter advanced by 2 .. max_delta: frames were lost but the data is fresh
+  wrong_crc,      // corrupted, or masquerade (valid layout from another data id)
+  repeated,       // same counter as the last accepted frame
+  wrong_sequence, // counter advanced by more than max_delta (or went backwards)
+  too_short,      // fewer than 2 bytes: no room for CRC and counter
+};
+
+constexpr const char* to_string(E2eStatus s) {
+  switch (s) {
+    case E2eStatus::ok: return "ok";
+    case E2eStatus::ok_some_lost: return "ok_some_lost";
+    case E2eStatus::wrong_crc: return "wrong_crc";
+    case E2eStatus::repeated: return "repeated";
+    case E2eStatus::wrong_sequence: return "wrong_sequence";
+    case E2eStatus::too_short: return "too_short";
+  }
+  return "unknown";
+}
+
+constexpr std::uint8_t e2e_crc(std::uint16_t data_id, const std::uint8_t* payload, std::size_t length) {
+  const std::uint8_t id[2] = {static_cast<std::uint8_t>(data_id & 0xFFu), static_cast<std::uint8_t>(data_id >> 8)};
+  std::uint8_t reg = crc8_update(kCrc8Init, id, 2);
+  reg = crc8_update(reg, payload + 1, length - 1);
+  return static_cast<std::uint8_t>(reg ^ kCrc8XorOut);
+}
+
+// Sender side: writes the counter (then advances it, mod 16) and the CRC into payload[0..1].
+class E2eProtector {
+ public:
+  explicit constexpr E2eProtector(std::uint16_t data_id) : data_id_(data_id) {}
+  void protect(std::uint8_t* payload, std::size_t length) {
+    payload[1] = static_cast<std::uint8_t>((payload[1] & 0xF0u) | counter_);
+    payload[0] = e2e_crc(data_id_, payload, length);
+    counter_ = static_cast<std::uint8_t>((counter_ + 1u) & 0x0Fu);
+  }
+
+ private:
+  std::uint16_t data_id_;
+  std::uint8_t counter_ = 0;
+};
+
+// Receiver side: checks CRC and counter. The first valid frame (or the first after resync()) is
+// accepted with any counter value.
+class E2eChecker {
+ public:
+  constexpr E2eChecker(std::uint16_t data_id, std::uint8_t max_delta) : data_id_(data_id), max_delta_(max_delta) {}
+
+  E2eStatus check(const std::uint8_t* payload, std::size_t length) {
+    if (length < 2) return E2eStatus::too_short;
+    if (payload[0] != e2e_crc(data_id_, payload, length)) return E2eStatus::wrong_crc;
+    const std::uint8_t counter = payload[1] & 0x0Fu;
+    if (!synchronised_) {
+      synchronised_ = true;
+      last_ = counter;
+      return E2eStatus::ok;
+    }
+    const std::uint8_t delta = static_cast<std::uint8_t>((counter - last_) & 0x0Fu);
+    if (delta == 0) return E2eStatus::repeated;
+    if (delta > max_delta_) return E2eStatus::wrong_sequence;
+    last_ = counter;
+    return delta == 1 ? E2eStatus::ok : E2eStatus::ok_some_lost;
+  }
+  void resync() { synchronised_ = false; }
+
+ private:
+  std::uint16_t data_id_;
+  std::uint8_t max_delta_;
+  std::uint8_t last_ = 0;
+  bool synchronised_ = false;
+};
+
+}  // namespace ntoa::protocol
