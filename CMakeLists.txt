@@ -22,6 +22,7 @@ target_compile_options(ntoa_warnings INTERFACE
   $<$<BOOL:${NTOA_WARNINGS_AS_ERRORS}>:-Werror>)
 
 add_subdirectory(firmware)
+add_subdirectory(hal)
 add_subdirectory(host_sim)
 
 if(NTOA_BUILD_TESTS OR NTOA_BUILD_BENCH)

@@ -1,0 +1,9 @@
+# The HAL: interfaces (include/) and the ports that implement them.
+add_library(ntoa_hal INTERFACE)
+add_library(ntoa::hal ALIAS ntoa_hal)
+target_include_directories(ntoa_hal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+add_library(ntoa_hal_loopback INTERFACE)
+add_library(ntoa::hal_loopback ALIAS ntoa_hal_loopback)
+target_include_directories(ntoa_hal_loopback INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/loopback/include)
+target_link_libraries(ntoa_hal_loopback INTERFACE ntoa::hal)

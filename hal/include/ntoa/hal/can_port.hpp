@@ -1,0 +1,43 @@
+// ntoa/hal/can_port.hpp - the CAN port the firmware application talks through: send and non-blocking
+// receive of classical and CAN FD frames, and the bus state. Ports: loopback (in-process, tests and
+// simulator), linux (SocketCAN, planned), cortex_m (planned).
+//
+// Dynamic polymorphism on purpose: the application is compiled once against this interface and the port
+// is chosen by whoever builds the image; one virtual call per frame costs nanoseconds against a control
+// step of microseconds, and no RTTI is needed (docs/design.md).
+#pragma once
+
+#include <cstdint>
+
+namespace ntoa::hal {
+
+struct CanFrame {
+  static constexpr int kMaxData = 64;
+  std::uint32_t id = 0;      // 11-bit base identifier
+  std::uint8_t length = 0;   // payload bytes: 0..8 classical, up to 64 FD
+  bool fd = false;
+  std::uint8_t data[kMaxData] = {};
+  std::uint64_t timestamp_us = 0;  // receive time where the port provides it
+
+  bool is_valid() const { return id <= 0x7FFu && length <= (fd ? kMaxData : 8); }
+};
+
+enum class CanStatus : std::uint8_t { ok, would_block, tx_full, bus_off, invalid_frame };
+enum class BusState : std::uint8_t { error_active, error_passive, bus_off };
+
+class CanPort {
+ public:
+  virtual ~CanPort() = default;
+  virtual CanStatus send(const CanFrame& frame) = 0;
+  // Non-blocking: would_block when nothing is waiting.
+  virtual CanStatus receive(CanFrame& frame) = 0;
+  virtual BusState bus_state() const = 0;
+};
+
+class Clock {
+ public:
+  virtual ~Clock() = default;
+  virtual std::uint64_t now_us() const = 0;  // monotonic
+};
+
+}  // namespace ntoa::hal

@@ -1,0 +1,134 @@
+// The loopback bus: delivery to every other node in order, never to the sender, bounded queues, and each
+// fault action of the hook.
+#include "ntoa/hal/loopback_bus.hpp"
+
+#include <CppUTest/TestHarness.h>
+
+namespace {
+
+using Bus = ntoa::hal::LoopbackBus<3, 4>;
+
+ntoa::hal::CanFrame frame(std::uint32_t id, std::uint8_t first) {
+  ntoa::hal::CanFrame f;
+  f.id = id;
+  f.length = 8;
+  f.data[0] = first;
+  return f;
+}
+
+// Applies one scripted action to the n-th sent frame, deliver otherwise.
+class Script : public ntoa::hal::FaultHook {
+ public:
+  Script(int nth, ntoa::hal::FaultAction action, int ticks = 0) : nth_(nth), action_(action), ticks_(ticks) {}
+  ntoa::hal::FaultAction on_send(int, const ntoa::hal::CanFrame&, int& delay_ticks) override {
+    delay_ticks = ticks_;
+    return count_++ == nth_ ? action_ : ntoa::hal::FaultAction::deliver;
+  }
+
+ private:
+  int nth_;
+  ntoa::hal::FaultAction action_;
+  int ticks_;
+  int count_ = 0;
+};
+
+std::uint8_t next_first_byte(ntoa::hal::CanPort& p) {
+  ntoa::hal::CanFrame f;
+  return p.receive(f) == ntoa::hal::CanStatus::ok ? f.data[0] : 0xEE;
+}
+
+}  // namespace
+
+TEST_GROUP(Loopback){};
+
+TEST(Loopback, DeliversToOthersInOrderNeverToTheSender) {
+  Bus bus;
+  auto& a = bus.port(0);
+  auto& b = bus.port(1);
+  auto& c = bus.port(2);
+  CHECK_TRUE(a.send(frame(0x181, 1)) == ntoa::hal::CanStatus::ok);
+  CHECK_TRUE(a.send(frame(0x182, 2)) == ntoa::hal::CanStatus::ok);
+  LONGS_EQUAL(1, next_first_byte(b));
+  LONGS_EQUAL(2, next_first_byte(b));
+  LONGS_EQUAL(1, next_first_byte(c));
+  ntoa::hal::CanFrame f;
+  CHECK_TRUE(a.receive(f) == ntoa::hal::CanStatus::would_block);  // not its own frames
+  CHECK_TRUE(b.receive(f) == ntoa::hal::CanStatus::would_block);
+}
+
+TEST(Loopback, FullQueuesCountOverflowsAndInvalidFramesAreRefused) {
+  Bus bus;
+  auto& a = bus.port(0);
+  bus.port(1);
+  for (int i = 0; i < 6; ++i) a.send(frame(0x100, static_cast<std::uint8_t>(i)));
+  LONGS_EQUAL(2, bus.overflows());
+  ntoa::hal::CanFrame bad = frame(0x800, 0);  // 12-bit id
+  CHECK_TRUE(a.send(bad) == ntoa::hal::CanStatus::invalid_frame);
+  bad = frame(0x100, 0);
+  bad.length = 12;  // too long for a classical frame
+  CHECK_TRUE(a.send(bad) == ntoa::hal::CanStatus::invalid_frame);
+  bus.set_bus_state(ntoa::hal::BusState::bus_off);
+  CHECK_TRUE(a.send(frame(0x100, 0)) == ntoa::hal::CanStatus::bus_off);
+  CHECK_TRUE(a.bus_state() == ntoa::hal::BusState::bus_off);
+}
+
+TEST(Loopback, FaultActions) {
+  using A = ntoa::hal::FaultAction;
+  {
+    Bus bus;
+    Script s(0, A::drop);
+    bus.set_fault_hook(&s);
+    auto& a = bus.port(0);
+    auto& b = bus.port(1);
+    a.send(frame(1, 10));
+    a.send(frame(1, 11));
+    LONGS_EQUAL(11, next_first_byte(b));
+    LONGS_EQUAL(0xEE, next_first_byte(b));
+  }
+  {
+    Bus bus;
+    Script s(0, A::corrupt);
+    bus.set_fault_hook(&s);
+    auto& a = bus.port(0);
+    auto& b = bus.port(1);
+    a.send(frame(1, 10));
+    ntoa::hal::CanFrame f;
+    CHECK_TRUE(b.receive(f) == ntoa::hal::CanStatus::ok);
+    LONGS_EQUAL(0x10, f.data[4]);  // one bit flipped in the middle of the payload
+  }
+  {
+    Bus bus;
+    Script s(0, A::duplicate);
+    bus.set_fault_hook(&s);
+    auto& a = bus.port(0);
+    auto& b = bus.port(1);
+    a.send(frame(1, 10));
+    LONGS_EQUAL(10, next_first_byte(b));
+    LONGS_EQUAL(10, next_first_byte(b));
+  }
+  {
+    Bus bus;
+    Script s(0, A::delay, 2);
+    bus.set_fault_hook(&s);
+    auto& a = bus.port(0);
+    auto& b = bus.port(1);
+    a.send(frame(1, 10));
+    a.send(frame(1, 11));
+    LONGS_EQUAL(11, next_first_byte(b));
+    bus.advance();
+    LONGS_EQUAL(0xEE, next_first_byte(b));
+    bus.advance();
+    LONGS_EQUAL(10, next_first_byte(b));  // two ticks late
+  }
+  {
+    Bus bus;
+    Script s(0, A::reorder);
+    bus.set_fault_hook(&s);
+    auto& a = bus.port(0);
+    auto& b = bus.port(1);
+    a.send(frame(1, 10));
+    a.send(frame(1, 11));
+    LONGS_EQUAL(11, next_first_byte(b));
+    LONGS_EQUAL(10, next_first_byte(b));
+  }
+}
