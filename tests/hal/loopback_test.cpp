@@ -72,63 +72,54 @@ TEST(Loopback, FullQueuesCountOverflowsAndInvalidFramesAreRefused) {
   CHECK_TRUE(a.bus_state() == ntoa::hal::BusState::bus_off);
 }
 
+// A two-node bus whose hook applies `action` to the first frame sent.
+struct ScriptedBus {
+  explicit ScriptedBus(ntoa::hal::FaultAction action, int ticks = 0) : script(0, action, ticks) {
+    bus.set_fault_hook(&script);
+  }
+  Bus bus;
+  Script script;
+  ntoa::hal::CanPort& a = bus.port(0);
+  ntoa::hal::CanPort& b = bus.port(1);
+};
+
 TEST(Loopback, FaultActions) {
   using A = ntoa::hal::FaultAction;
   {
-    Bus bus;
-    Script s(0, A::drop);
-    bus.set_fault_hook(&s);
-    auto& a = bus.port(0);
-    auto& b = bus.port(1);
-    a.send(frame(1, 10));
-    a.send(frame(1, 11));
-    LONGS_EQUAL(11, next_first_byte(b));
-    LONGS_EQUAL(0xEE, next_first_byte(b));
+    ScriptedBus t(A::drop);
+    t.a.send(frame(1, 10));
+    t.a.send(frame(1, 11));
+    LONGS_EQUAL(11, next_first_byte(t.b));
+    LONGS_EQUAL(0xEE, next_first_byte(t.b));
   }
   {
-    Bus bus;
-    Script s(0, A::corrupt);
-    bus.set_fault_hook(&s);
-    auto& a = bus.port(0);
-    auto& b = bus.port(1);
-    a.send(frame(1, 10));
+    ScriptedBus t(A::corrupt);
+    t.a.send(frame(1, 10));
     ntoa::hal::CanFrame f;
-    CHECK_TRUE(b.receive(f) == ntoa::hal::CanStatus::ok);
+    CHECK_TRUE(t.b.receive(f) == ntoa::hal::CanStatus::ok);
     LONGS_EQUAL(0x10, f.data[4]);  // one bit flipped in the middle of the payload
   }
   {
-    Bus bus;
-    Script s(0, A::duplicate);
-    bus.set_fault_hook(&s);
-    auto& a = bus.port(0);
-    auto& b = bus.port(1);
-    a.send(frame(1, 10));
-    LONGS_EQUAL(10, next_first_byte(b));
-    LONGS_EQUAL(10, next_first_byte(b));
+    ScriptedBus t(A::duplicate);
+    t.a.send(frame(1, 10));
+    LONGS_EQUAL(10, next_first_byte(t.b));
+    LONGS_EQUAL(10, next_first_byte(t.b));
   }
   {
-    Bus bus;
-    Script s(0, A::delay, 2);
-    bus.set_fault_hook(&s);
-    auto& a = bus.port(0);
-    auto& b = bus.port(1);
-    a.send(frame(1, 10));
-    a.send(frame(1, 11));
-    LONGS_EQUAL(11, next_first_byte(b));
-    bus.advance();
-    LONGS_EQUAL(0xEE, next_first_byte(b));
-    bus.advance();
-    LONGS_EQUAL(10, next_first_byte(b));  // two ticks late
+    ScriptedBus t(A::delay, 2);
+    t.a.send(frame(1, 10));
+    t.a.send(frame(1, 11));
+    LONGS_EQUAL(11, next_first_byte(t.b));
+    t.bus.advance();
+    LONGS_EQUAL(0xEE, next_first_byte(t.b));
+    t.bus.advance();
+    LONGS_EQUAL(10, next_first_byte(t.b));  // two ticks late
   }
   {
-    Bus bus;
-    Script s(0, A::reorder);
-    bus.set_fault_hook(&s);
-    auto& a = bus.port(0);
-    auto& b = bus.port(1);
-    a.send(frame(1, 10));
-    a.send(frame(1, 11));
-    LONGS_EQUAL(11, next_first_byte(b));
-    LONGS_EQUAL(10, next_first_byte(b));
+    ScriptedBus t(A::reorder);
+    t.a.send(frame(1, 10));
+    t.a.send(frame(1, 11));
+    LONGS_EQUAL(11, next_first_byte(t.b));
+    LONGS_EQUAL(10, next_first_byte(t.b));
   }
 }
