@@ -136,6 +136,8 @@ struct ScalarTraits<Fixed<F>> {
   static Q cos(Q x) { return ntoa::cos(x); }
   static Q abs(Q x) { return ntoa::abs(x); }
   static constexpr bool is_finite(Q) { return true; }  // every bit pattern is a number
+  // Nearest integer, ties toward +infinity (integer-only).
+  static constexpr std::int64_t round_to_int(Q x) { return (x.raw() >> F) + ((x.raw() >> (F - 1)) & 1); }
   static constexpr Q epsilon() { return Q::epsilon(); }
   static bool saturation_occurred() { return Q::saturation_occurred(); }
   static void clear_saturation() { Q::clear_saturation(); }

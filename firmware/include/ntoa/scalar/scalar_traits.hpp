@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace ntoa {
@@ -27,6 +28,8 @@ struct FloatingScalarTraits {
   static Float cos(Float x) { return std::cos(x); }
   static Float abs(Float x) { return std::fabs(x); }
   static bool is_finite(Float x) { return std::isfinite(x); }
+  // Nearest integer (the wire encoders); the caller keeps x within the int64 range.
+  static std::int64_t round_to_int(Float x) { return static_cast<std::int64_t>(std::llround(x)); }
   // Machine epsilon: spacing of the scalar at 1.0. Tolerances (SVD stopping, rank) are multiples of it.
   static constexpr Float epsilon() { return std::numeric_limits<Float>::epsilon(); }
 };

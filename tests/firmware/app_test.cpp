@@ -1,0 +1,145 @@
+// The control-loop application on the loopback bus: no command before every drive is fresh, OPERATIONAL
+// commands finite and within limits, a silenced joint trips SAFE_STOP after the tolerated misses with zero
+// commands from then on, corrupt frames are counted and never used, overruns trip SAFE_STOP, reset recovers.
+#include "ntoa/app/control_loop.hpp"
+#include "ntoa/hal/loopback_bus.hpp"
+#include "ntoa/kinematics/forward_kinematics.hpp"
+#include "ntoa/kinematics/pa10.hpp"
+
+#include <CppUTest/TestHarness.h>
+
+namespace {
+
+using Loop = ntoa::app::ControlLoop<double, 4, 1>;
+using ntoa::app::LoopState;
+namespace proto = ntoa::protocol;
+
+class FakeClock : public ntoa::hal::Clock {
+ public:
+  std::uint64_t now_us() const override { return t_ += step_; }
+  mutable std::uint64_t t_ = 0;
+  std::uint64_t step_ = 10;  // each reading advances: compute time = step per cycle
+};
+
+struct Rig {
+  ntoa::hal::LoopbackBus<2, 64> bus;
+  FakeClock clock;
+  ntoa::hal::CanPort& controller_port = bus.port(0);
+  ntoa::hal::CanPort& drives = bus.port(1);
+  Loop loop{controller_port, clock};
+  std::array<proto::E2eProtector, 7> protectors{{proto::E2eProtector(0x181), proto::E2eProtector(0x182), proto::E2eProtector(0x183),
+                                                 proto::E2eProtector(0x184), proto::E2eProtector(0x185), proto::E2eProtector(0x186),
+                                                 proto::E2eProtector(0x187)}};
+  ntoa::Vector<double, 7> theta;
+  ntoa::Vector3<double> target;
+
+  Rig() {
+    theta << 0, -0.785398, 0, 1.570796, 0, -0.785398, 0;
+    ntoa::ChainPose<double, 7> pose;
+    ntoa::forward_kinematics(ntoa::pa10_model<double>(), theta, pose);
+    target = pose.end_effector_m() + ntoa::Vector3<double>(0.001, 0, 0);
+    ntoa::ObstacleSet<double, 1> obstacles;
+    CHECK_TRUE(loop.configure(ntoa::pa10_model<double>(), ntoa::SchemeParams<double>::ntoa(10, 10, 1, {0.2, 0.05, 2.0}),
+                              obstacles, ntoa::app::LoopConfig{}) == ntoa::ConfigStatus::ok);
+  }
+
+  void send_state(int joint, bool corrupt = false) {
+    std::uint8_t p[proto::kJointStateBytes];
+    proto::encode_joint_state({static_cast<std::int32_t>(std::lround(theta(joint - 1) * 1e6)), 0, 5}, p);
+    protectors[static_cast<std::size_t>(joint - 1)].protect(p, sizeof p);
+    if (corrupt) p[3] ^= 0x04;
+    ntoa::hal::CanFrame f;
+    f.id = static_cast<std::uint32_t>(0x180 + joint);
+    f.fd = true;
+    f.length = sizeof p;
+    for (std::size_t i = 0; i < sizeof p; ++i) f.data[i] = p[i];
+    drives.send(f);
+  }
+
+  // One cycle: the drives answer (all but `silent`), the controller runs; returns the decoded command.
+  proto::JointCommandWire step(int silent = 0) {
+    for (int j = 1; j <= 7; ++j) {
+      if (j != silent) send_state(j);
+    }
+    loop.cycle(target, ntoa::Vector3<double>::Zero(), 1e-3);
+    proto::JointCommandWire cmd{};
+    ntoa::hal::CanFrame f;
+    while (drives.receive(f) == ntoa::hal::CanStatus::ok) {
+      if (f.id == proto::kJointCommandId) {
+        std::uint8_t p[proto::kJointCommandBytes];
+        for (std::size_t i = 0; i < sizeof p; ++i) p[i] = f.data[i];
+        cmd = proto::decode_joint_command(p);
+      }
+    }
+    return cmd;
+  }
+};
+
+bool all_zero(const proto::JointCommandWire& c) {
+  for (int j = 0; j < 7; ++j)
+    if (c.velocity_uradps[j] != 0) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_GROUP(ControlLoop){};
+
+TEST(ControlLoop, NoCommandBeforeEveryDriveIsFresh) {
+  Rig r;
+  CHECK_TRUE(r.loop.state() == LoopState::waiting_for_drives);
+  CHECK_TRUE(all_zero(r.step(4)));  // joint 4 missing
+  CHECK_TRUE(r.loop.state() == LoopState::waiting_for_drives);
+  const auto c = r.step();
+  CHECK_TRUE(r.loop.state() == LoopState::operational);
+  CHECK_FALSE(all_zero(c));
+  const auto limit = ntoa::pa10_model<double>().joint_velocity_max_radps;
+  for (int j = 0; j < 7; ++j) CHECK(std::abs(c.velocity_uradps[j] * 1e-6) <= limit(j) + 1e-6);
+}
+
+TEST(ControlLoop, SilencedJointTripsSafeStopAfterTheToleratedMiss) {
+  Rig r;
+  r.step();
+  CHECK_TRUE(r.loop.state() == LoopState::operational);
+  r.step(3);  // one miss is bridged
+  CHECK_TRUE(r.loop.state() == LoopState::operational);
+  CHECK_TRUE(all_zero(r.step(3)));  // the second in a row is not
+  CHECK_TRUE(r.loop.state() == LoopState::safe_stop);
+  CHECK_TRUE(r.loop.fault() == ntoa::app::FaultReason::joint_stale);
+  for (int k = 0; k < 5; ++k) CHECK_TRUE(all_zero(r.step()));  // latched: the drive's return changes nothing
+  CHECK_TRUE(r.loop.state() == LoopState::safe_stop);
+  r.loop.reset();
+  CHECK_TRUE(r.loop.state() == LoopState::waiting_for_drives);
+  r.step();
+  CHECK_TRUE(r.loop.state() == LoopState::operational);
+}
+
+TEST(ControlLoop, CorruptFramesAreCountedAndNeverUsed) {
+  Rig r;
+  r.step();
+  r.send_state(2, true);  // a corrupted extra frame
+  r.step();
+  LONGS_EQUAL(1, r.loop.rejected(ntoa::app::Reject::wrong_crc));
+  CHECK_TRUE(r.loop.state() == LoopState::operational);
+  // Only corrupted frames from joint 5 for two cycles: stale, SAFE_STOP.
+  for (int k = 0; k < 2; ++k) {
+    r.send_state(5, true);
+    r.step(5);
+  }
+  CHECK_TRUE(r.loop.state() == LoopState::safe_stop);
+  LONGS_EQUAL(3, r.loop.rejected(ntoa::app::Reject::wrong_crc));
+}
+
+TEST(ControlLoop, RepeatedOverrunsTripSafeStop) {
+  Rig r;
+  r.step();
+  r.clock.step_ = 1000;  // every cycle now takes 1 ms against a 0.5 ms budget
+  r.step();
+  r.step();
+  CHECK_TRUE(r.loop.state() == LoopState::operational);
+  r.step();  // the third overrun in a row: its command is already out, SAFE_STOP latches at the cycle's end
+  CHECK_TRUE(r.loop.state() == LoopState::safe_stop);
+  CHECK_TRUE(r.loop.fault() == ntoa::app::FaultReason::overrun);
+  LONGS_EQUAL(3, r.loop.overruns());
+  CHECK_TRUE(all_zero(r.step()));
+}
