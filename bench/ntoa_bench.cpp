@@ -16,15 +16,6 @@
 
 namespace {
 
-// Element-wise conversion from double into any firmware scalar (Eigen's cast() needs a conversion
-// operator the Q-format type deliberately does not have).
-template <typename Scalar, int R, int C>
-Eigen::Matrix<Scalar, R, C> convert(const Eigen::Matrix<double, R, C>& m) {
-  Eigen::Matrix<Scalar, R, C> out;
-  for (int c = 0; c < C; ++c)
-    for (int r = 0; r < R; ++r) out(r, c) = ntoa::ScalarTraits<Scalar>::from_double(m(r, c));
-  return out;
-}
 
 // Joint states of one NTOA run along the circle past the window (1 in every 10 of 10,000 steps).
 const std::vector<ntoa::Vector<double, 7>>& trajectory() {
@@ -69,7 +60,7 @@ std::vector<Eigen::Matrix<double, M, 7>> jacobians() {
 template <typename Scalar, int M>
 void svd_ntoa(benchmark::State& state) {
   std::vector<Eigen::Matrix<Scalar, M, 7>> inputs;
-  for (const auto& j : jacobians<M>()) inputs.push_back(convert<Scalar>(j));
+  for (const auto& j : jacobians<M>()) inputs.push_back(ntoa::scalar_cast<Scalar>(j));
   ntoa::JacobiSvd<Scalar, M, 7> svd;
   std::size_t i = 0;
   int worst_sweeps = 0;
@@ -148,8 +139,8 @@ void step_ntoa(benchmark::State& state, const ntoa::Obstacle<double>& obstacle) 
   std::vector<ntoa::StepInput<Scalar, 7>> inputs;
   for (std::size_t k = 0; k < trajectory().size(); ++k) {
     const double t = static_cast<double>(k) * 1e-2;
-    inputs.push_back({convert<Scalar>(trajectory()[k]), convert<Scalar>(ntoa::Vector3<double>(path.position_m(t))),
-                      convert<Scalar>(ntoa::Vector3<double>(path.velocity_mps(t))), ntoa::Vector3<Scalar>::Zero()});
+    inputs.push_back({ntoa::scalar_cast<Scalar>(trajectory()[k]), ntoa::scalar_cast<Scalar>(path.position_m(t)),
+                      ntoa::scalar_cast<Scalar>(path.velocity_mps(t)), ntoa::Vector3<Scalar>::Zero()});
   }
   const Scalar h = ntoa::lit<Scalar>(1e-3);
   std::size_t i = 0;

@@ -149,20 +149,13 @@ template <typename Scalar>
 StepResult<double, 7> to_double_result(const StepResult<Scalar, 7>& s) {
   StepResult<double, 7> d;
   d.status = s.status;
-  for (int i = 0; i < 7; ++i) d.qd_radps(i) = to_double(s.qd_radps(i));
-  for (int i = 0; i < 3; ++i) d.error_m(i) = to_double(s.error_m(i));
+  d.qd_radps = scalar_cast<double>(s.qd_radps);
+  d.error_m = scalar_cast<double>(s.error_m);
   d.min_distance_m = to_double(s.min_distance_m);
   d.saturated = s.saturated;
   d.svd_sweeps = s.svd_sweeps;
   d.arithmetic_saturated = s.arithmetic_saturated;
   return d;
-}
-
-template <typename Scalar, int N>
-Vector<Scalar, N> to_scalar(const Vector<double, N>& v) {
-  Vector<Scalar, N> out;
-  for (int i = 0; i < N; ++i) out(i) = ScalarTraits<Scalar>::from_double(v(i));
-  return out;
 }
 
 // The firmware loop as deployed, in the controller's own scalar type; the plant stays in double.
@@ -184,8 +177,8 @@ void run_discrete(const Scenario& sc, const RunOptions& o, const NoiseSpec& nois
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * h;
     const StepInput<double, 7> in = input_at(sc, noise, t, theta);
-    const StepInput<Scalar, 7> in_s{to_scalar<Scalar, 7>(in.theta_rad), to_scalar<Scalar, 3>(in.desired_position_m),
-                                    to_scalar<Scalar, 3>(in.desired_velocity_mps), to_scalar<Scalar, 3>(in.realisation_error_mps)};
+    const StepInput<Scalar, 7> in_s{scalar_cast<Scalar>(in.theta_rad), scalar_cast<Scalar>(in.desired_position_m),
+                                    scalar_cast<Scalar>(in.desired_velocity_mps), scalar_cast<Scalar>(in.realisation_error_mps)};
     const StepResult<double, 7> s = to_double_result(c.step(in_s, h_scalar));
     if (s.status == StepStatus::invalid_input) {
       m.fail(t, "the controller refused its input");

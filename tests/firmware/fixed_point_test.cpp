@@ -173,17 +173,13 @@ TEST(FixedPoint, SvdAndPseudoinverseMatchDoubleOnPa10Jacobians) {
     const ntoa::Matrix<double, 3, 7> j = ntoa::end_effector_jacobian(pose);
     svd_d.compute(j);
     if (svd_d.singular_values()(2) < 0.05 * svd_d.singular_values()(0)) continue;  // well-conditioned only
-    ntoa::Matrix<Q, 3, 7> jq;
-    for (int c = 0; c < 7; ++c)
-      for (int r = 0; r < 3; ++r) jq(r, c) = Q::from_double(j(r, c));
+    const ntoa::Matrix<Q, 3, 7> jq = ntoa::scalar_cast<Q>(j);
     CHECK_TRUE(svd_q.compute(jq) != ntoa::SvdStatus::invalid_input);
     worst_sweeps = std::max(worst_sweeps, svd_q.sweeps());
     CHECK_TRUE(svd_q.status() == ntoa::SvdStatus::converged);
     const ntoa::Matrix<double, 7, 3> pd = ntoa::pseudoinverse(svd_d);
     const ntoa::Matrix<Q, 7, 3> pq = ntoa::pseudoinverse(svd_q);
-    ntoa::Matrix<double, 7, 3> diff;
-    for (int c = 0; c < 3; ++c)
-      for (int r = 0; r < 7; ++r) diff(r, c) = pq(r, c).to_double() - pd(r, c);
+    const ntoa::Matrix<double, 7, 3> diff = ntoa::scalar_cast<double>(pq) - pd;
     worst_relative = std::max(worst_relative, diff.norm() / pd.norm());
     ++tested;
   }

@@ -90,18 +90,14 @@ long allocations_during_steps(const ntoa::SchemeParams<double>& params, const nt
     return -1;
   }
   const ntoa::sim::CirclePath path = ntoa::sim::paper_circle();
-  ntoa::Vector<Scalar, 7> theta;
-  for (int i = 0; i < 7; ++i) theta(i) = ntoa::ScalarTraits<Scalar>::from_double(ntoa::sim::paper_initial_joints()(i));
-  const auto to_scalar = [](const ntoa::Vector3<double>& v) {
-    return ntoa::Vector3<Scalar>(ntoa::lit<Scalar>(v(0)), ntoa::lit<Scalar>(v(1)), ntoa::lit<Scalar>(v(2)));
-  };
+  ntoa::Vector<Scalar, 7> theta = ntoa::scalar_cast<Scalar>(ntoa::sim::paper_initial_joints());
   const Scalar h = ntoa::lit<Scalar>(1e-3);
   long seen = 0;
   {
     Arm arm;
     for (int k = 0; k < kSteps; ++k) {
       const double t = k * 1e-3;
-      const ntoa::StepInput<Scalar, 7> in{theta, to_scalar(path.position_m(t)), to_scalar(path.velocity_mps(t)),
+      const ntoa::StepInput<Scalar, 7> in{theta, ntoa::scalar_cast<Scalar>(path.position_m(t)), ntoa::scalar_cast<Scalar>(path.velocity_mps(t)),
                                           ntoa::Vector3<Scalar>::Zero()};
       const auto r = controller.step(in, h);
       theta += h * r.qd_radps;

@@ -37,7 +37,7 @@ struct SchemeParams {
 
   template <typename Other>
   SchemeParams<Other> cast() const {
-    const auto c = [](Scalar x) { return ScalarTraits<Other>::from_double(to_double(x)); };
+    const auto c = [](Scalar x) { return scalar_cast<Other>(x); };
     return {c(kp), c(ki), c(kappa), {c(escape.outer_m), c(escape.inner_m), c(escape.max_speed_mps)}, c(damping)};
   }
 

@@ -40,7 +40,7 @@ struct Obstacle {
     Obstacle<Other> out;
     out.kind = kind;
     out.edge_count = edge_count;
-    for (std::size_t e = 0; e < edges.size(); ++e) out.edges[e] = {cast_point<Other>(edges[e].a_m), cast_point<Other>(edges[e].b_m)};
+    for (std::size_t e = 0; e < edges.size(); ++e) out.edges[e] = {scalar_cast<Other>(edges[e].a_m), scalar_cast<Other>(edges[e].b_m)};
     return out;
   }
 
@@ -51,13 +51,6 @@ struct Obstacle {
       if (!all_finite(edge.a_m) || !all_finite(edge.b_m)) return false;
     }
     return true;
-  }
-
- private:
-  template <typename Other>
-  static Vector3<Other> cast_point(const Vector3<Scalar>& p) {
-    return {ScalarTraits<Other>::from_double(to_double(p(0))), ScalarTraits<Other>::from_double(to_double(p(1))),
-            ScalarTraits<Other>::from_double(to_double(p(2)))};
   }
 };
 

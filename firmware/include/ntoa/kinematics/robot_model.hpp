@@ -80,27 +80,17 @@ struct RobotModel {
     RobotModel<Other, Joints, Links> out;
     for (int i = 0; i < Joints; ++i) {
       const auto& j = dh[static_cast<std::size_t>(i)];
-      out.dh[static_cast<std::size_t>(i)] = dh_joint(convert<Other>(j.a_m), convert<Other>(j.alpha_rad),
-                                                     convert<Other>(j.d_m), convert<Other>(j.theta_offset_rad));
+      out.dh[static_cast<std::size_t>(i)] = dh_joint(scalar_cast<Other>(j.a_m), scalar_cast<Other>(j.alpha_rad),
+                                                     scalar_cast<Other>(j.d_m), scalar_cast<Other>(j.theta_offset_rad));
     }
-    out.joint_min_rad = cast_vector<Other>(joint_min_rad);
-    out.joint_max_rad = cast_vector<Other>(joint_max_rad);
-    out.joint_velocity_max_radps = cast_vector<Other>(joint_velocity_max_radps);
+    out.joint_min_rad = scalar_cast<Other>(joint_min_rad);
+    out.joint_max_rad = scalar_cast<Other>(joint_max_rad);
+    out.joint_velocity_max_radps = scalar_cast<Other>(joint_velocity_max_radps);
     for (int l = 0; l < Links; ++l) {
       const auto& link = links[static_cast<std::size_t>(l)];
-      out.links[static_cast<std::size_t>(l)] = {link.body, cast_vector<Other>(link.from_local_m),
-                                                cast_vector<Other>(link.to_local_m)};
+      out.links[static_cast<std::size_t>(l)] = {link.body, scalar_cast<Other>(link.from_local_m),
+                                                scalar_cast<Other>(link.to_local_m)};
     }
-    return out;
-  }
-
- private:
-  template <typename Other>
-  static Other convert(Scalar x) { return ScalarTraits<Other>::from_double(to_double(x)); }
-  template <typename Other, int R>
-  static Vector<Other, R> cast_vector(const Vector<Scalar, R>& v) {
-    Vector<Other, R> out;
-    for (int i = 0; i < R; ++i) out(i) = convert<Other>(v(i));
     return out;
   }
 };

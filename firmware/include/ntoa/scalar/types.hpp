@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products
+#include <type_traits>
 
 #include "ntoa/scalar/scalar_traits.hpp"
 
@@ -28,6 +29,23 @@ bool all_finite(const Eigen::MatrixBase<Derived>& m) {
     }
   }
   return true;
+}
+
+// Element-wise conversion to another scalar type, through double. For configuration and the host side
+// only: for a Q-format type it runs floating-point code, so a control step never calls it.
+template <typename To, typename Derived>
+Eigen::Matrix<To, Derived::RowsAtCompileTime, Derived::ColsAtCompileTime> scalar_cast(const Eigen::MatrixBase<Derived>& m) {
+  Eigen::Matrix<To, Derived::RowsAtCompileTime, Derived::ColsAtCompileTime> out;
+  for (Eigen::Index c = 0; c < m.cols(); ++c) {
+    for (Eigen::Index r = 0; r < m.rows(); ++r) out(r, c) = ScalarTraits<To>::from_double(to_double(m(r, c)));
+  }
+  return out;
+}
+
+template <typename To, typename From,
+          typename = std::enable_if_t<!std::is_base_of_v<Eigen::EigenBase<From>, From>>>  // scalars only
+To scalar_cast(From x) {
+  return ScalarTraits<To>::from_double(to_double(x));
 }
 
 }  // namespace ntoa
