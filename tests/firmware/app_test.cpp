@@ -45,7 +45,7 @@ struct Rig {
 
   void send_state(int joint, bool corrupt = false) {
     std::uint8_t p[proto::kJointStateBytes];
-    proto::encode_joint_state({static_cast<std::int32_t>(std::lround(theta(joint - 1) * 1e6)), 0, 5}, p);
+    proto::encode_joint_state({std::llround(std::ldexp(theta(joint - 1), proto::kPositionFractionBits)), 0}, p);
     protectors[static_cast<std::size_t>(joint - 1)].protect(p, sizeof p);
     if (corrupt) p[3] ^= 0x04;
     ntoa::hal::CanFrame f;
@@ -58,10 +58,11 @@ struct Rig {
 
   // One cycle: the drives answer (all but `silent`), the controller runs; returns the decoded command.
   proto::JointCommandWire step(int silent = 0) {
+    loop.begin_cycle();
     for (int j = 1; j <= 7; ++j) {
       if (j != silent) send_state(j);
     }
-    loop.cycle(target, ntoa::Vector3<double>::Zero(), 1e-3);
+    loop.finish_cycle(target, ntoa::Vector3<double>::Zero(), 1e-3);
     proto::JointCommandWire cmd{};
     ntoa::hal::CanFrame f;
     while (drives.receive(f) == ntoa::hal::CanStatus::ok) {
@@ -77,7 +78,7 @@ struct Rig {
 
 bool all_zero(const proto::JointCommandWire& c) {
   for (int j = 0; j < 7; ++j)
-    if (c.velocity_uradps[j] != 0) return false;
+    if (c.velocity_q28[j] != 0) return false;
   return true;
 }
 
@@ -94,7 +95,7 @@ TEST(ControlLoop, NoCommandBeforeEveryDriveIsFresh) {
   CHECK_TRUE(r.loop.state() == LoopState::operational);
   CHECK_FALSE(all_zero(c));
   const auto limit = ntoa::pa10_model<double>().joint_velocity_max_radps;
-  for (int j = 0; j < 7; ++j) CHECK(std::abs(c.velocity_uradps[j] * 1e-6) <= limit(j) + 1e-6);
+  for (int j = 0; j < 7; ++j) CHECK(std::abs(std::ldexp(c.velocity_q28[j], -proto::kCommandFractionBits)) <= limit(j) + 1e-8);
 }
 
 TEST(ControlLoop, SilencedJointTripsSafeStopAfterTheToleratedMiss) {

@@ -69,28 +69,34 @@ TEST_GROUP(Dbc) {
   const std::map<int, DbcMessage>& dbc() const { return messages; }
 };
 
-TEST(Dbc, DescribesEveryCyclicMessage) {
-  CHECK(dbc().size() >= 9);
-  LONGS_EQUAL(static_cast<long>(kSyncBytes), dbc().at(kSyncId).length);
-  for (int j = 1; j <= kJoints; ++j) LONGS_EQUAL(static_cast<long>(kJointStateBytes), dbc().at(kJointStateBase + j).length);
-  LONGS_EQUAL(32, dbc().at(kJointCommandId).length);  // 30 bytes in a DLC-32 FD frame
+TEST(Dbc, DescribesEveryMessageOfTheTable) {
+  for (const MessageSpec& m : kMessageTable) {
+    for (int n = 0; n < m.count; ++n) {
+      // Per-node messages: drives 1..7 at can_id + n; the controller's own (node 10) is the last.
+      const bool controller_instance = m.count == kJoints + 1 && n == kJoints;
+      const int id = controller_instance ? m.can_id - 1 + kControllerNode : m.can_id + n;
+      if (!dbc().count(id)) FAIL(("docs/ntoa.dbc lacks the id of " + std::string(m.name)).c_str());
+      const long dlc = m.format == FrameFormat::fd && m.payload_bytes > 8 ? 32 : m.payload_bytes;
+      LONGS_EQUAL(dlc, dbc().at(id).length);
+    }
+  }
 }
 
 TEST(Dbc, DecodesWhatTheFirmwareEncodes) {
-  std::mt19937 rng(71);
+  std::mt19937_64 rng(71);
   for (int j = 1; j <= kJoints; ++j) {
     const DbcMessage& msg = dbc().at(kJointStateBase + j);
     const std::string p = "J" + std::to_string(j) + "_";
     E2eProtector tx(static_cast<std::uint16_t>(kJointStateBase + j));
     for (int n = 0; n < 2000; ++n) {
-      const JointStateWire s{static_cast<std::int32_t>(rng()), static_cast<std::int16_t>(rng()), static_cast<std::uint8_t>(rng() & 15)};
+      const auto raw = static_cast<std::int64_t>(rng() % (2 * static_cast<std::uint64_t>(kPositionRawMax) + 1)) - kPositionRawMax;
+      const JointStateWire s{raw, static_cast<std::int16_t>(rng())};
       std::uint8_t f[kJointStateBytes];
       encode_joint_state(s, f);
       tx.protect(f, sizeof f);
       const JointStateWire d = decode_joint_state(f);
-      DOUBLES_EQUAL(d.position_urad * kPositionResolution_rad, physical(msg.signals.at(p + "Position"), f), 1e-12);
+      DOUBLES_EQUAL(std::ldexp(static_cast<double>(d.position_q32), -kPositionFractionBits), physical(msg.signals.at(p + "Position"), f), 1e-15);
       DOUBLES_EQUAL(d.velocity_mradps * kStateVelocityResolution_radps, physical(msg.signals.at(p + "Velocity"), f), 1e-12);
-      DOUBLES_EQUAL(d.drive_status, physical(msg.signals.at(p + "DriveStatus"), f), 0.0);
       DOUBLES_EQUAL(n % 16, physical(msg.signals.at(p + "Counter"), f), 0.0);
       DOUBLES_EQUAL(f[0], physical(msg.signals.at(p + "Crc"), f), 0.0);
     }
@@ -98,17 +104,34 @@ TEST(Dbc, DecodesWhatTheFirmwareEncodes) {
   const DbcMessage& cmd = dbc().at(kJointCommandId);
   for (int n = 0; n < 2000; ++n) {
     JointCommandWire c{};
-    for (int j = 0; j < kJoints; ++j) c.velocity_uradps[j] = static_cast<std::int32_t>(rng());
+    for (int j = 0; j < kJoints; ++j) c.velocity_q28[j] = static_cast<std::int32_t>(rng());
     c.controller_state = static_cast<std::uint8_t>(rng() & 15);
     std::uint8_t f[kJointCommandBytes];
     encode_joint_command(c, f);
     const JointCommandWire d = decode_joint_command(f);
     for (int j = 0; j < kJoints; ++j) {
-      DOUBLES_EQUAL(d.velocity_uradps[j] * kCommandResolution_radps,
-                    physical(cmd.signals.at("CMD_Velocity" + std::to_string(j + 1)), f), 1e-12);
+      DOUBLES_EQUAL(std::ldexp(d.velocity_q28[j], -kCommandFractionBits), physical(cmd.signals.at("CMD_Velocity" + std::to_string(j + 1)), f), 1e-15);
     }
     DOUBLES_EQUAL(d.controller_state, physical(cmd.signals.at("CMD_ControllerState"), f), 0.0);
   }
+  const DbcMessage& cs = dbc().at(kControllerStateId);
+  for (int n = 0; n < 500; ++n) {
+    const ControllerStateWire w{static_cast<std::uint8_t>(rng() % 5), static_cast<std::uint8_t>(rng() % 5), static_cast<std::uint8_t>(rng()),
+                                static_cast<std::uint16_t>(rng()), static_cast<std::uint16_t>(rng())};
+    std::uint8_t f[kControllerStateBytes];
+    encode_controller_state(w, f);
+    const ControllerStateWire d = decode_controller_state(f);
+    DOUBLES_EQUAL(d.state, physical(cs.signals.at("CS_State"), f), 0.0);
+    DOUBLES_EQUAL(d.fault, physical(cs.signals.at("CS_Fault"), f), 0.0);
+    DOUBLES_EQUAL(d.step_status, physical(cs.signals.at("CS_StepStatus"), f), 0.0);
+    DOUBLES_EQUAL(d.rejected_frames, physical(cs.signals.at("CS_RejectedFrames"), f), 0.0);
+    DOUBLES_EQUAL(d.overruns, physical(cs.signals.at("CS_Overruns"), f), 0.0);
+  }
+  std::uint8_t e[kEmergencyBytes];
+  encode_emergency(kEmcyHeartbeat, 1, 3, e);
+  const DbcMessage& emcy = dbc().at(kEmergencyBase + kControllerNode);
+  DOUBLES_EQUAL(kEmcyHeartbeat, physical(emcy.signals.at("EMCYC_ErrorCode"), e), 0.0);
+  DOUBLES_EQUAL(3, physical(emcy.signals.at("EMCYC_Joint"), e), 0.0);
   std::uint8_t s[kSyncBytes];
   encode_sync(201, s);
   DOUBLES_EQUAL(201, physical(dbc().at(kSyncId).signals.at("SYNC_Cycle"), s), 0.0);

@@ -1,6 +1,8 @@
 // The wire protocol: CRC-8 SAE J1850 check values, every E2E fault class, codec round trips over the
 // whole value range, and the bus-load arithmetic (which docs/protocol.md must quote exactly).
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <random>
@@ -9,6 +11,8 @@
 
 #include "ntoa/protocol/bus_load.hpp"
 #include "ntoa/protocol/e2e.hpp"
+#include "ntoa/protocol/messages.hpp"
+#include "ntoa/scalar/fixed_math.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -33,7 +37,7 @@ TEST(Protocol, E2eDetectsEveryFaultClass) {
   E2eChecker rx(kJointStateBase + 3, 2);  // one lost frame may be bridged
   std::uint8_t f[kJointStateBytes];
   const auto next = [&] {
-    encode_joint_state({123456, -250, 5}, f);
+    encode_joint_state({123456, -250}, f);
     tx.protect(f, sizeof f);
   };
   next();
@@ -62,7 +66,7 @@ TEST(Protocol, E2eDetectsEveryFaultClass) {
   // Masquerade: a well-formed frame protected for joint 4 is rejected by joint 3's checker.
   E2eProtector other(kJointStateBase + 4);
   std::uint8_t m[kJointStateBytes];
-  encode_joint_state({1, 1, 5}, m);
+  encode_joint_state({1, 1}, m);
   other.protect(m, sizeof m);
   CHECK_TRUE(rx.check(m, sizeof m) == E2eStatus::wrong_crc);
   // Wrong sequence: an old frame replayed later.
@@ -75,26 +79,58 @@ TEST(Protocol, E2eDetectsEveryFaultClass) {
 }
 
 TEST(Protocol, CodecsRoundTripOverTheWholeRange) {
-  std::mt19937 rng(61);
+  std::mt19937_64 rng(61);
+  const std::int64_t edges36[] = {0, 1, -1, kPositionRawMax, -kPositionRawMax, 12345678901, -9876543210};
   const std::int32_t edges32[] = {0, 1, -1, INT32_MAX, INT32_MIN, 123456789, -987654321};
   const std::int16_t edges16[] = {0, 1, -1, INT16_MAX, INT16_MIN};
   for (int n = 0; n < 20000; ++n) {
-    const JointStateWire s{n < 7 ? edges32[n] : static_cast<std::int32_t>(rng()),
-                           n < 5 ? edges16[n] : static_cast<std::int16_t>(rng()), static_cast<std::uint8_t>(rng() & 0x0F)};
+    const auto random36 = static_cast<std::int64_t>(rng() % (2 * static_cast<std::uint64_t>(kPositionRawMax) + 1)) - kPositionRawMax;
+    const JointStateWire s{n < 7 ? edges36[n] : random36, n < 5 ? edges16[n] : static_cast<std::int16_t>(rng())};
     std::uint8_t f[kJointStateBytes];
     encode_joint_state(s, f);
     const JointStateWire d = decode_joint_state(f);
-    LONGS_EQUAL(s.position_urad, d.position_urad);
+    CHECK_EQUAL(s.position_q32, d.position_q32);
     LONGS_EQUAL(s.velocity_mradps, d.velocity_mradps);
-    LONGS_EQUAL(s.drive_status, d.drive_status);
+    LONGS_EQUAL(0, f[1] & 0x0F);  // the counter nibble stays free for E2E
+    // Beyond the int36 range the encoder clamps instead of wrapping to the other sign.
+    encode_joint_state({n % 2 ? (std::int64_t{1} << 40) : -(std::int64_t{1} << 40), 0}, f);
+    CHECK_EQUAL(n % 2 ? kPositionRawMax : -kPositionRawMax, decode_joint_state(f).position_q32);
     JointCommandWire c{};
-    for (int j = 0; j < kJoints; ++j) c.velocity_uradps[j] = n < 7 ? edges32[(n + j) % 7] : static_cast<std::int32_t>(rng());
+    for (int j = 0; j < kJoints; ++j) c.velocity_q28[j] = n < 7 ? edges32[(n + j) % 7] : static_cast<std::int32_t>(rng());
     c.controller_state = static_cast<std::uint8_t>(rng() & 0x0F);
     std::uint8_t g[kJointCommandBytes];
     encode_joint_command(c, g);
     const JointCommandWire e = decode_joint_command(g);
-    for (int j = 0; j < kJoints; ++j) LONGS_EQUAL(c.velocity_uradps[j], e.velocity_uradps[j]);
+    for (int j = 0; j < kJoints; ++j) LONGS_EQUAL(c.velocity_q28[j], e.velocity_q28[j]);
     LONGS_EQUAL(c.controller_state, e.controller_state);
+    const ControllerStateWire w{static_cast<std::uint8_t>(rng() & 0x0F), static_cast<std::uint8_t>(rng()), static_cast<std::uint8_t>(rng()),
+                                static_cast<std::uint16_t>(rng()), static_cast<std::uint16_t>(rng())};
+    std::uint8_t h[kControllerStateBytes];
+    encode_controller_state(w, h);
+    const ControllerStateWire x = decode_controller_state(h);
+    LONGS_EQUAL(w.state, x.state);
+    LONGS_EQUAL(w.fault, x.fault);
+    LONGS_EQUAL(w.step_status, x.step_status);
+    LONGS_EQUAL(w.rejected_frames, x.rejected_frames);
+    LONGS_EQUAL(w.overruns, x.overruns);
+  }
+}
+
+TEST(Protocol, PositionWireIsBitExactForTheFixedPointController) {
+  // A Q31.32 position crosses the bus unchanged; a double one within half a wire step (1.2e-10 rad).
+  std::mt19937_64 rng(62);
+  for (int n = 0; n < 10000; ++n) {
+    const double theta = std::uniform_real_distribution<double>(-4.5, 4.5)(rng);
+    const ntoa::Q32 q = ntoa::Q32::from_double(theta);
+    const auto raw = ntoa::ScalarTraits<ntoa::Q32>::to_binary_fraction(q, kPositionFractionBits);
+    CHECK_EQUAL(q.raw(), ntoa::ScalarTraits<ntoa::Q32>::from_binary_fraction(raw, kPositionFractionBits).raw());
+    const auto rd = ntoa::ScalarTraits<double>::to_binary_fraction(theta, kPositionFractionBits);
+    CHECK(std::abs(ntoa::ScalarTraits<double>::from_binary_fraction(rd, kPositionFractionBits) - theta) <= std::ldexp(1.0, -33));
+    // Commands: Q31.32 -> 2^-28 rounds like the floating path.
+    const double v = std::uniform_real_distribution<double>(-7.9, 7.9)(rng);
+    const auto qv = ntoa::ScalarTraits<ntoa::Q32>::to_binary_fraction(ntoa::Q32::from_double(v), kCommandFractionBits);
+    const auto dv = ntoa::ScalarTraits<double>::to_binary_fraction(v, kCommandFractionBits);
+    CHECK(std::llabs(qv - dv) <= 1);
   }
 }
 

@@ -1,14 +1,19 @@
-// ntoa/app/control_loop.hpp - the firmware's control-loop application: every cycle it reads and validates
-// the drives' state frames (E2E, length, range, freshness), runs the scheme of eq. (6) on validated joint
-// positions only, and sends the packed velocity command and a SYNC. State machine:
-//   INIT -> WAITING_FOR_DRIVES -> OPERATIONAL -> SAFE_STOP | FAULT, and back to WAITING only by reset().
-// Outside OPERATIONAL every command is exactly zero. Faults latch with a reason; rejected frames are
-// counted by reason; compute time is measured through the HAL clock against a budget.
+// ntoa/app/control_loop.hpp - the firmware's control-loop application. A cycle has two phases, as on a
+// CANopen SYNC-driven bus:
+//   begin_cycle():  sends SYNC (E2E, with the cycle counter); every drive samples and sends its state;
+//   finish_cycle(): reads and validates the state frames (known id, length, E2E, range, freshness), runs the
+//                   scheme of eq. (6) on validated joint positions only, saturates, sends the packed
+//                   velocity command, and publishes controller state, heartbeat, NMT and EMCY.
+// State machine: INIT -> WAITING_FOR_DRIVES -> OPERATIONAL -> SAFE_STOP | FAULT, and back to WAITING only
+// by reset(). Outside OPERATIONAL every command is exactly zero. Faults latch with a reason (sent once as
+// EMCY, then in every CONTROLLER_STATE); rejected frames are counted by reason; compute time and lateness
+// are measured through the HAL clock (cycle_timing.hpp).
 #pragma once
 
 #include <array>
 #include <cstdint>
 
+#include "ntoa/app/cycle_timing.hpp"
 #include "ntoa/control/ntoa_controller.hpp"
 #include "ntoa/hal/can_port.hpp"
 #include "ntoa/protocol/e2e.hpp"
@@ -21,11 +26,48 @@ enum class FaultReason : std::uint8_t { none, joint_stale, scheme_invalid, overr
 enum class Reject : std::uint8_t { wrong_crc, repeated, wrong_sequence, wrong_length, out_of_range, unknown_id, count };
 
 struct LoopConfig {
-  int max_missed_cycles = 1;       // a joint may miss this many cycles in a row (bridged with its last value)
-  std::uint32_t budget_us = 500;   // compute-time budget per cycle
-  int max_consecutive_overruns = 3;
-  double position_margin_rad = 0.1;  // accepted beyond the joint limits before a frame counts as out of range
+  int max_missed_cycles = 1;           // a joint may miss this many cycles in a row (bridged with its last value)
+  double position_margin_rad = 0.1;    // accepted beyond the joint limits before a frame counts as out of range
+  TimingConfig timing{};               // period, compute budget, overrun threshold
+  int controller_state_every = 10;     // cycles between CONTROLLER_STATE frames (also sent on each change)
+  int heartbeat_every = 100;           // cycles between heartbeats
+  int nmt_start_every = 100;           // while waiting for drives: cycles between NMT "start all nodes"
 };
+
+constexpr const char* to_string(LoopState s) {
+  switch (s) {
+    case LoopState::init: return "init";
+    case LoopState::waiting_for_drives: return "waiting_for_drives";
+    case LoopState::operational: return "operational";
+    case LoopState::safe_stop: return "safe_stop";
+    case LoopState::fault: return "fault";
+  }
+  return "unknown";
+}
+
+constexpr const char* to_string(FaultReason r) {
+  switch (r) {
+    case FaultReason::none: return "none";
+    case FaultReason::joint_stale: return "joint_stale";
+    case FaultReason::scheme_invalid: return "scheme_invalid";
+    case FaultReason::overrun: return "overrun";
+    case FaultReason::bus_off: return "bus_off";
+  }
+  return "unknown";
+}
+
+constexpr const char* to_string(Reject r) {
+  switch (r) {
+    case Reject::wrong_crc: return "wrong_crc";
+    case Reject::repeated: return "repeated";
+    case Reject::wrong_sequence: return "wrong_sequence";
+    case Reject::wrong_length: return "wrong_length";
+    case Reject::out_of_range: return "out_of_range";
+    case Reject::unknown_id: return "unknown_id";
+    case Reject::count: break;
+  }
+  return "unknown";
+}
 
 template <typename Scalar, int Links, int MaxObstacles>
 class ControlLoop {
@@ -41,6 +83,7 @@ class ControlLoop {
     const ConfigStatus s = controller_.configure(model, params, obstacles);
     if (s != ConfigStatus::ok) return s;
     config_ = config;
+    timing_.configure(config.timing);
     reset();
     return s;
   }
@@ -49,17 +92,29 @@ class ControlLoop {
   void reset() {
     state_ = controller_.configured() ? LoopState::waiting_for_drives : LoopState::init;
     fault_ = FaultReason::none;
-    consecutive_overruns_ = 0;
+    fault_joint_ = 0;
+    timing_.restart();
     for (int j = 0; j < J; ++j) {
-      checkers_[static_cast<std::size_t>(j)].resync();
-      missed_[static_cast<std::size_t>(j)] = config_.max_missed_cycles + 1;  // nothing fresh yet
+      checkers_[idx(j)].resync();
+      missed_[idx(j)] = config_.max_missed_cycles + 1;  // nothing fresh yet
     }
+    cycles_in_state_ = 0;
   }
 
-  // One control cycle with the desired end-effector position and velocity for this instant.
-  void cycle(const Vector3<Scalar>& desired_position_m, const Vector3<Scalar>& desired_velocity_mps, Scalar dt_s) {
+  // Phase 1, at the cycle's due time: SYNC.
+  void begin_cycle() {
+    timing_.cycle_started(clock_.now_us());
+    std::uint8_t payload[protocol::kSyncBytes];
+    protocol::encode_sync(static_cast<std::uint8_t>(cycles_ & 0xFFu), payload);
+    sync_protector_.protect(payload, sizeof payload);
+    send(protocol::kSyncId, payload, sizeof payload, true);
+  }
+
+  // Phase 2, once the drives have answered: validate, compute, command, publish.
+  void finish_cycle(const Vector3<Scalar>& desired_position_m, const Vector3<Scalar>& desired_velocity_mps, Scalar dt_s) {
     const std::uint64_t start = clock_.now_us();
-    receive_states();
+    const LoopState before = state_;
+    receive_frames();
     update_state_machine();
     Vector<Scalar, J> command = Vector<Scalar, J>::Zero();
     if (state_ == LoopState::operational) {
@@ -69,42 +124,72 @@ class ControlLoop {
     }
     if (state_ != LoopState::operational) command.setZero();
     send_command(command);
-    send_sync();
-    account_time(clock_.now_us() - start);
+    publish(before);
+    if (timing_.compute_finished(clock_.now_us() - start) && state_ == LoopState::operational) {
+      latch(LoopState::safe_stop, FaultReason::overrun);  // this cycle's command is out; the next is zero
+    }
     ++cycles_;
+    ++cycles_in_state_;
   }
 
   LoopState state() const { return state_; }
   FaultReason fault() const { return fault_; }
   std::uint32_t rejected(Reject r) const { return rejected_[static_cast<std::size_t>(r)]; }
-  std::uint32_t overruns() const { return overruns_; }
-  std::uint32_t worst_compute_us() const { return worst_compute_us_; }
+  std::uint32_t rejected_total() const {
+    std::uint32_t n = 0;
+    for (std::uint32_t r : rejected_) n += r;
+    return n;
+  }
+  std::uint32_t stale_joint_cycles() const { return stale_joint_cycles_; }  // joint-cycles bridged or stale
+  std::uint32_t send_failures() const { return send_failures_; }
+  std::uint32_t overruns() const { return timing_.overruns(); }
+  std::uint32_t worst_compute_us() const { return timing_.compute().worst_us(); }
+  const CycleTiming& timing() const { return timing_; }
   std::uint64_t cycles() const { return cycles_; }
   const StepResult<Scalar, J>& last_result() const { return last_result_; }
   const Vector<Scalar, J>& last_command() const { return last_command_; }
 
  private:
-  void latch(LoopState s, FaultReason reason) {
+  static constexpr std::size_t idx(int j) { return static_cast<std::size_t>(j); }
+
+  void latch(LoopState s, FaultReason reason, int joint = 0) {
     state_ = s;
-    if (fault_ == FaultReason::none) fault_ = reason;
+    if (fault_ != FaultReason::none) return;
+    fault_ = reason;
+    fault_joint_ = joint;
+    send_emergency();
   }
 
-  void receive_states() {
-    for (int j = 0; j < J; ++j) fresh_[static_cast<std::size_t>(j)] = false;
+  void receive_frames() {
+    for (int j = 0; j < J; ++j) fresh_[idx(j)] = false;
     hal::CanFrame f;
-    // Bounded: at most the receive queue's worth of frames per cycle.
+    // Bounded: at most this many frames per cycle; a babbling node cannot hold the loop.
     for (int n = 0; n < kMaxFramesPerCycle && port_.receive(f) == hal::CanStatus::ok; ++n) accept(f);
     for (int j = 0; j < J; ++j) {
-      auto& missed = missed_[static_cast<std::size_t>(j)];
-      missed = fresh_[static_cast<std::size_t>(j)] ? 0 : (missed < 1000 ? missed + 1 : missed);
+      int& missed = missed_[idx(j)];
+      if (fresh_[idx(j)]) {
+        missed = 0;
+        continue;
+      }
+      if (missed < kMissedCap) ++missed;
+      if (state_ == LoopState::operational && stale_joint_cycles_ < UINT32_MAX) ++stale_joint_cycles_;
     }
+  }
+
+  static bool is_other_known_id(std::uint32_t id) {
+    const bool heartbeat = id > protocol::kHeartbeatBase && id <= protocol::kHeartbeatBase + J;
+    const bool emergency = id > protocol::kEmergencyBase && id <= protocol::kEmergencyBase + J;
+    return heartbeat || emergency;
   }
 
   void accept(const hal::CanFrame& f) {
     const int j = static_cast<int>(f.id) - protocol::kJointStateBase - 1;
-    if (j < 0 || j >= J) return count(Reject::unknown_id);
+    if (j < 0 || j >= J) {
+      if (!is_other_known_id(f.id)) count(Reject::unknown_id);
+      return;
+    }
     if (f.length != protocol::kJointStateBytes) return count(Reject::wrong_length);
-    switch (checkers_[static_cast<std::size_t>(j)].check(f.data, f.length)) {
+    switch (checkers_[idx(j)].check(f.data, f.length)) {
       case protocol::E2eStatus::ok:
       case protocol::E2eStatus::ok_some_lost: break;
       case protocol::E2eStatus::wrong_crc: return count(Reject::wrong_crc);
@@ -112,110 +197,136 @@ class ControlLoop {
       case protocol::E2eStatus::wrong_sequence:
         // After a gap the counter has jumped: resynchronise so the drive can come back; freshness
         // counting, not the E2E counter, decides whether the gap was too long.
-        checkers_[static_cast<std::size_t>(j)].resync();
+        checkers_[idx(j)].resync();
         return count(Reject::wrong_sequence);
       case protocol::E2eStatus::too_short: return count(Reject::wrong_length);
     }
     std::uint8_t payload[protocol::kJointStateBytes];
     for (std::size_t i = 0; i < protocol::kJointStateBytes; ++i) payload[i] = f.data[i];
     const protocol::JointStateWire w = protocol::decode_joint_state(payload);
-    // Exact conversion: an integer divided by an integer (no rounded 1e-6 constant).
-    const Scalar position = Scalar(static_cast<int>(w.position_urad)) / Scalar(1000000);
+    const Scalar position = ScalarTraits<Scalar>::from_binary_fraction(w.position_q32, protocol::kPositionFractionBits);
     const auto& m = controller_.model();
     const Scalar margin = lit<Scalar>(config_.position_margin_rad);
     if (position < m.joint_min_rad(j) - margin || position > m.joint_max_rad(j) + margin) return count(Reject::out_of_range);
     theta_(j) = position;
-    fresh_[static_cast<std::size_t>(j)] = true;
+    fresh_[idx(j)] = true;
   }
 
-  void count(Reject r) { ++rejected_[static_cast<std::size_t>(r)]; }
+  void count(Reject r) {
+    auto& n = rejected_[static_cast<std::size_t>(r)];
+    if (n < UINT32_MAX) ++n;
+  }
 
   void update_state_machine() {
     if (port_.bus_state() == hal::BusState::bus_off && (state_ == LoopState::operational || state_ == LoopState::waiting_for_drives)) {
       return latch(LoopState::fault, FaultReason::bus_off);
     }
-    bool all_fresh = true, any_stale = false;
+    bool all_fresh = true;
+    int stale_joint = 0;
     for (int j = 0; j < J; ++j) {
-      all_fresh = all_fresh && missed_[static_cast<std::size_t>(j)] == 0;
-      any_stale = any_stale || missed_[static_cast<std::size_t>(j)] > config_.max_missed_cycles;
+      all_fresh = all_fresh && missed_[idx(j)] == 0;
+      if (stale_joint == 0 && missed_[idx(j)] > config_.max_missed_cycles) stale_joint = j + 1;
     }
     if (state_ == LoopState::waiting_for_drives && all_fresh) {
       controller_.reset();
       state_ = LoopState::operational;
-    } else if (state_ == LoopState::operational && any_stale) {
-      latch(LoopState::safe_stop, FaultReason::joint_stale);
+    } else if (state_ == LoopState::operational && stale_joint != 0) {
+      latch(LoopState::safe_stop, FaultReason::joint_stale, stale_joint);
     }
   }
 
   void send_command(const Vector<Scalar, J>& qd) {
     protocol::JointCommandWire w{};
     for (int j = 0; j < J; ++j) {
-      w.velocity_uradps[j] = static_cast<std::int32_t>(ScalarTraits<Scalar>::round_to_int(qd(j) * Scalar(1000000)));
+      w.velocity_q28[j] = static_cast<std::int32_t>(ScalarTraits<Scalar>::to_binary_fraction(qd(j), protocol::kCommandFractionBits));
     }
     w.controller_state = static_cast<std::uint8_t>(state_);
     std::uint8_t payload[protocol::kJointCommandBytes];
     protocol::encode_joint_command(w, payload);
     command_protector_.protect(payload, sizeof payload);
-    send(protocol::kJointCommandId, payload, sizeof payload);
+    send(protocol::kJointCommandId, payload, sizeof payload, true);
     last_command_ = qd;
   }
 
-  void send_sync() {
-    std::uint8_t payload[protocol::kSyncBytes];
-    protocol::encode_sync(static_cast<std::uint8_t>(cycles_ & 0xFFu), payload);
-    sync_protector_.protect(payload, sizeof payload);
-    send(protocol::kSyncId, payload, sizeof payload);
-  }
-
-  void send(std::uint16_t id, const std::uint8_t* payload, std::size_t length) {
-    hal::CanFrame f;
-    f.id = id;
-    f.fd = true;
-    f.length = static_cast<std::uint8_t>(length);
-    for (std::size_t i = 0; i < length; ++i) f.data[i] = payload[i];
-    if (port_.send(f) != hal::CanStatus::ok) ++send_failures_;
-  }
-
-  void account_time(std::uint64_t elapsed_us) {
-    const auto us = static_cast<std::uint32_t>(elapsed_us > 0xFFFFFFFFu ? 0xFFFFFFFFu : elapsed_us);
-    if (us > worst_compute_us_) worst_compute_us_ = us;
-    if (us > config_.budget_us) {
-      ++overruns_;
-      if (++consecutive_overruns_ >= config_.max_consecutive_overruns && state_ == LoopState::operational) {
-        latch(LoopState::safe_stop, FaultReason::overrun);
-      }
-    } else {
-      consecutive_overruns_ = 0;
+  // Controller state (periodic and on change), heartbeat, and NMT start while waiting for drives.
+  void publish(LoopState before) {
+    if (state_ != before) cycles_in_state_ = 0;
+    if (state_ != before || cycles_ % static_cast<std::uint64_t>(config_.controller_state_every) == 0) send_controller_state();
+    if (cycles_ % static_cast<std::uint64_t>(config_.heartbeat_every) == 0) {
+      const auto nmt = state_ == LoopState::init || state_ == LoopState::waiting_for_drives ? protocol::NmtState::pre_operational
+                                                                                             : protocol::NmtState::operational;
+      const std::uint8_t payload[protocol::kHeartbeatBytes] = {static_cast<std::uint8_t>(nmt)};
+      send(static_cast<std::uint16_t>(protocol::kHeartbeatBase + protocol::kControllerNode), payload, sizeof payload, false);
+    }
+    if (state_ == LoopState::waiting_for_drives && cycles_in_state_ % static_cast<std::uint64_t>(config_.nmt_start_every) == 0) {
+      const std::uint8_t payload[protocol::kNmtBytes] = {static_cast<std::uint8_t>(protocol::NmtCommand::start), 0};
+      send(protocol::kNmtId, payload, sizeof payload, false);
     }
   }
 
+  void send_controller_state() {
+    protocol::ControllerStateWire w{};
+    w.state = static_cast<std::uint8_t>(state_);
+    w.fault = static_cast<std::uint8_t>(fault_);
+    w.step_status = static_cast<std::uint8_t>(last_result_.status);
+    const std::uint32_t rejected = rejected_total();
+    w.rejected_frames = static_cast<std::uint16_t>(rejected > 0xFFFFu ? 0xFFFFu : rejected);
+    w.overruns = static_cast<std::uint16_t>(timing_.overruns() > 0xFFFFu ? 0xFFFFu : timing_.overruns());
+    std::uint8_t payload[protocol::kControllerStateBytes];
+    protocol::encode_controller_state(w, payload);
+    state_protector_.protect(payload, sizeof payload);
+    send(protocol::kControllerStateId, payload, sizeof payload, true);
+  }
+
+  void send_emergency() {
+    std::uint16_t code = protocol::kEmcySoftware;
+    if (fault_ == FaultReason::joint_stale) code = protocol::kEmcyHeartbeat;
+    if (fault_ == FaultReason::bus_off) code = protocol::kEmcyCommunication;
+    std::uint8_t payload[protocol::kEmergencyBytes];
+    protocol::encode_emergency(code, static_cast<std::uint8_t>(fault_), static_cast<std::uint8_t>(fault_joint_), payload);
+    send(static_cast<std::uint16_t>(protocol::kEmergencyBase + protocol::kControllerNode), payload, sizeof payload, true);
+  }
+
+  void send(std::uint16_t id, const std::uint8_t* payload, std::size_t length, bool fd) {
+    hal::CanFrame f;
+    f.id = id;
+    f.fd = fd;
+    f.length = static_cast<std::uint8_t>(length);
+    for (std::size_t i = 0; i < length; ++i) f.data[i] = payload[i];
+    if (port_.send(f) != hal::CanStatus::ok && send_failures_ < UINT32_MAX) ++send_failures_;
+  }
+
   static constexpr int kMaxFramesPerCycle = 64;
+  static constexpr int kMissedCap = 1000;
 
   hal::CanPort& port_;
   hal::Clock& clock_;
   Controller controller_{};
   LoopConfig config_{};
+  CycleTiming timing_{};
   LoopState state_ = LoopState::init;
   FaultReason fault_ = FaultReason::none;
+  int fault_joint_ = 0;
   std::array<protocol::E2eChecker, J> checkers_ = make_checkers();
   protocol::E2eProtector command_protector_{protocol::kJointCommandId};
   protocol::E2eProtector sync_protector_{protocol::kSyncId};
+  protocol::E2eProtector state_protector_{protocol::kControllerStateId};
   std::array<int, J> missed_{};
   std::array<bool, J> fresh_{};
   Vector<Scalar, J> theta_ = Vector<Scalar, J>::Zero();
   Vector<Scalar, J> last_command_ = Vector<Scalar, J>::Zero();
   StepResult<Scalar, J> last_result_{};
   std::array<std::uint32_t, static_cast<std::size_t>(Reject::count)> rejected_{};
-  std::uint32_t overruns_ = 0, worst_compute_us_ = 0, send_failures_ = 0;
-  int consecutive_overruns_ = 0;
-  std::uint64_t cycles_ = 0;
+  std::uint32_t send_failures_ = 0, stale_joint_cycles_ = 0;
+  std::uint64_t cycles_ = 0, cycles_in_state_ = 0;
 
   // One lost frame in a row is tolerated by E2E (max delta 2); the freshness count decides the rest.
   static std::array<protocol::E2eChecker, J> make_checkers() {
-    return {{protocol::E2eChecker(protocol::kJointStateBase + 1, 2), protocol::E2eChecker(protocol::kJointStateBase + 2, 2),
-             protocol::E2eChecker(protocol::kJointStateBase + 3, 2), protocol::E2eChecker(protocol::kJointStateBase + 4, 2),
-             protocol::E2eChecker(protocol::kJointStateBase + 5, 2), protocol::E2eChecker(protocol::kJointStateBase + 6, 2),
-             protocol::E2eChecker(protocol::kJointStateBase + 7, 2)}};
+    std::array<protocol::E2eChecker, J> c{{protocol::E2eChecker(0, 2), protocol::E2eChecker(0, 2), protocol::E2eChecker(0, 2),
+                                           protocol::E2eChecker(0, 2), protocol::E2eChecker(0, 2), protocol::E2eChecker(0, 2),
+                                           protocol::E2eChecker(0, 2)}};
+    for (int j = 0; j < J; ++j) c[idx(j)] = protocol::E2eChecker(static_cast<std::uint16_t>(protocol::kJointStateBase + 1 + j), 2);
+    return c;
   }
 };
 

@@ -50,16 +50,20 @@ constexpr MessageSpec kMessageTable[] = {
     {"NMT", kNmtId, 1, 2, FrameFormat::classical, false, 10},
 };
 
-// Resolutions of the wire integers.
-constexpr double kPositionResolution_rad = 1e-6;      // int32: +-2147 rad
+// Resolutions of the wire integers. Positions travel as binary fractions of a radian with 32 fraction bits,
+// the controller's Q31.32 format: a fixed-point controller receives them bit-exact, and the bus adds
+// 1.2e-10 rad of rounding at most (under 2e-10 m at the tool), so it is transparent to the closed loop.
+constexpr int kPositionFractionBits = 32;   // int36: +-8 rad, 2.3e-10 rad
+constexpr int kPositionBits = 36;
+constexpr int kCommandFractionBits = 28;    // int32: +-8 rad/s, 3.7e-9 rad/s
 constexpr double kStateVelocityResolution_radps = 1e-3;  // int16: +-32.767 rad/s
-constexpr double kCommandResolution_radps = 1e-6;     // int32: +-2147 rad/s
 
 namespace detail {
 inline void put_u16(std::uint8_t* p, std::uint16_t v) {
   p[0] = static_cast<std::uint8_t>(v & 0xFFu);
   p[1] = static_cast<std::uint8_t>(v >> 8);
 }
+inline std::uint16_t get_u16(const std::uint8_t* p) { return static_cast<std::uint16_t>(p[0] | (p[1] << 8)); }
 inline void put_i32(std::uint8_t* p, std::int32_t v) {
   const auto u = static_cast<std::uint32_t>(v);
   for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>((u >> (8 * i)) & 0xFFu);
@@ -69,48 +73,98 @@ inline std::int32_t get_i32(const std::uint8_t* p) {
   for (int i = 0; i < 4; ++i) u |= static_cast<std::uint32_t>(p[i]) << (8 * i);
   return static_cast<std::int32_t>(u);
 }
-inline std::int16_t get_i16(const std::uint8_t* p) {
-  return static_cast<std::int16_t>(static_cast<std::uint16_t>(p[0] | (p[1] << 8)));
-}
+inline std::int16_t get_i16(const std::uint8_t* p) { return static_cast<std::int16_t>(get_u16(p)); }
 }  // namespace detail
 
-// JOINT_STATE (0x181 .. 0x187), 8 bytes: [0] CRC, [1] counter | drive status << 4,
-// [2..5] position int32 (1 urad), [6..7] velocity int16 (1 mrad/s).
+// JOINT_STATE (0x181 .. 0x187), 8 bytes, little-endian bit numbering as in the DBC:
+// bits 0-7 CRC, 8-11 alive counter, 12-47 position int36 (2^-32 rad), 48-63 velocity int16 (1 mrad/s).
+// The drive's NMT state is in its heartbeat; a drive sends states only while operational.
 struct JointStateWire {
-  std::int32_t position_urad;
+  std::int64_t position_q32;  // within +-2^35
   std::int16_t velocity_mradps;
-  std::uint8_t drive_status;  // 4 bits: NMT-like state of the drive
 };
 
+constexpr std::int64_t kPositionRawMax = (std::int64_t{1} << (kPositionBits - 1)) - 1;
+
+// Positions beyond +-(2^35 - 1) are clamped, never wrapped to the other sign.
 inline void encode_joint_state(const JointStateWire& s, std::uint8_t (&out)[kJointStateBytes]) {
+  const std::int64_t clamped = s.position_q32 > kPositionRawMax ? kPositionRawMax : (s.position_q32 < -kPositionRawMax ? -kPositionRawMax : s.position_q32);
+  const std::uint64_t pos = static_cast<std::uint64_t>(clamped) & ((std::uint64_t{1} << kPositionBits) - 1);
   out[0] = 0;
-  out[1] = static_cast<std::uint8_t>((s.drive_status & 0x0Fu) << 4);
-  detail::put_i32(out + 2, s.position_urad);
+  out[1] = static_cast<std::uint8_t>((pos & 0x0Fu) << 4);
+  for (int i = 0; i < 4; ++i) out[2 + i] = static_cast<std::uint8_t>((pos >> (4 + 8 * i)) & 0xFFu);
   detail::put_u16(out + 6, static_cast<std::uint16_t>(s.velocity_mradps));
 }
 
 inline JointStateWire decode_joint_state(const std::uint8_t (&in)[kJointStateBytes]) {
-  return {detail::get_i32(in + 2), detail::get_i16(in + 6), static_cast<std::uint8_t>(in[1] >> 4)};
+  std::uint64_t pos = static_cast<std::uint64_t>(in[1] >> 4);
+  for (int i = 0; i < 4; ++i) pos |= static_cast<std::uint64_t>(in[2 + i]) << (4 + 8 * i);
+  const std::uint64_t sign = std::uint64_t{1} << (kPositionBits - 1);
+  const auto position = static_cast<std::int64_t>(pos ^ sign) - static_cast<std::int64_t>(sign);  // sign-extend
+  return {position, detail::get_i16(in + 6)};
 }
 
 // JOINT_COMMAND (0x20A), 30 bytes: [0] CRC, [1] counter | controller state << 4,
-// [2 + 4 j .. 5 + 4 j] velocity of joint j + 1, int32 (1 urad/s).
+// [2 + 4 j .. 5 + 4 j] velocity of joint j + 1, int32 (2^-28 rad/s).
 struct JointCommandWire {
-  std::int32_t velocity_uradps[kJoints];
+  std::int32_t velocity_q28[kJoints];
   std::uint8_t controller_state;
 };
 
 inline void encode_joint_command(const JointCommandWire& c, std::uint8_t (&out)[kJointCommandBytes]) {
   out[0] = 0;
   out[1] = static_cast<std::uint8_t>((c.controller_state & 0x0Fu) << 4);
-  for (int j = 0; j < kJoints; ++j) detail::put_i32(out + 2 + 4 * j, c.velocity_uradps[j]);
+  for (int j = 0; j < kJoints; ++j) detail::put_i32(out + 2 + 4 * j, c.velocity_q28[j]);
 }
 
 inline JointCommandWire decode_joint_command(const std::uint8_t (&in)[kJointCommandBytes]) {
   JointCommandWire c{};
-  for (int j = 0; j < kJoints; ++j) c.velocity_uradps[j] = detail::get_i32(in + 2 + 4 * j);
+  for (int j = 0; j < kJoints; ++j) c.velocity_q28[j] = detail::get_i32(in + 2 + 4 * j);
   c.controller_state = static_cast<std::uint8_t>(in[1] >> 4);
   return c;
+}
+
+// CONTROLLER_STATE (0x18A), 8 bytes, 100 Hz and on every state change: [0] CRC, [1] counter | state << 4,
+// [2] fault reason, [3] last step status, [4..5] rejected frames (u16, saturating), [6..7] overruns (u16).
+struct ControllerStateWire {
+  std::uint8_t state, fault, step_status;
+  std::uint16_t rejected_frames, overruns;
+};
+
+inline void encode_controller_state(const ControllerStateWire& c, std::uint8_t (&out)[kControllerStateBytes]) {
+  out[0] = 0;
+  out[1] = static_cast<std::uint8_t>((c.state & 0x0Fu) << 4);
+  out[2] = c.fault;
+  out[3] = c.step_status;
+  detail::put_u16(out + 4, c.rejected_frames);
+  detail::put_u16(out + 6, c.overruns);
+}
+
+inline ControllerStateWire decode_controller_state(const std::uint8_t (&in)[kControllerStateBytes]) {
+  return {static_cast<std::uint8_t>(in[1] >> 4), in[2], in[3], detail::get_u16(in + 4), detail::get_u16(in + 6)};
+}
+
+// NMT (0x000), 2 bytes: [0] command specifier, [1] node id (0 = all nodes). CANopen values.
+enum class NmtCommand : std::uint8_t { start = 0x01, stop = 0x02, enter_pre_operational = 0x80, reset_node = 0x81 };
+// HEARTBEAT (0x700 + node), 1 byte: the node's NMT state. CANopen values.
+enum class NmtState : std::uint8_t { boot_up = 0x00, stopped = 0x04, operational = 0x05, pre_operational = 0x7F };
+constexpr std::size_t kNmtBytes = 2;
+constexpr std::size_t kHeartbeatBytes = 1;
+
+// EMCY (0x080 + node), 8 bytes: [0..1] CANopen error code, [2] error register, [3] ntoa reason code,
+// [4] joint (1..7, 0 = none), [5..7] zero. Sent once when a fault latches.
+constexpr std::size_t kEmergencyBytes = 8;
+constexpr std::uint16_t kEmcyCommunication = 0x8100;  // generic communication error
+constexpr std::uint16_t kEmcyHeartbeat = 0x8130;      // life guard / heartbeat error (a silent drive)
+constexpr std::uint16_t kEmcyBusOffRecovered = 0x8140;
+constexpr std::uint16_t kEmcySoftware = 0x6100;       // internal software (scheme refused, overrun)
+
+inline void encode_emergency(std::uint16_t code, std::uint8_t reason, std::uint8_t joint, std::uint8_t (&out)[kEmergencyBytes]) {
+  detail::put_u16(out, code);
+  out[2] = static_cast<std::uint8_t>((code >> 12) == 0x8 ? 0x11 : 0x01);  // generic (+ communication) bit
+  out[3] = reason;
+  out[4] = joint;
+  out[5] = out[6] = out[7] = 0;
 }
 
 // SYNC (0x080), 3 bytes: [0] CRC, [1] counter, [2] cycle counter (wraps at 256).

@@ -138,6 +138,11 @@ struct ScalarTraits<Fixed<F>> {
   static constexpr bool is_finite(Q) { return true; }  // every bit pattern is a number
   // Nearest integer, ties toward +infinity (integer-only).
   static constexpr std::int64_t round_to_int(Q x) { return (x.raw() >> F) + ((x.raw() >> (F - 1)) & 1); }
+  // Binary fixed-point wire values (bits <= F): a shift of the raw value, rounded like round_to_int.
+  static constexpr Q from_binary_fraction(std::int64_t raw, int bits) { return Q::from_raw(raw * (std::int64_t{1} << (F - bits))); }
+  static constexpr std::int64_t to_binary_fraction(Q x, int bits) {
+    return bits == F ? x.raw() : (x.raw() >> (F - bits)) + ((x.raw() >> (F - bits - 1)) & 1);
+  }
   static constexpr Q epsilon() { return Q::epsilon(); }
   static bool saturation_occurred() { return Q::saturation_occurred(); }
   static void clear_saturation() { Q::clear_saturation(); }

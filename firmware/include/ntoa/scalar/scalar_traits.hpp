@@ -30,6 +30,9 @@ struct FloatingScalarTraits {
   static bool is_finite(Float x) { return std::isfinite(x); }
   // Nearest integer (the wire encoders); the caller keeps x within the int64 range.
   static std::int64_t round_to_int(Float x) { return static_cast<std::int64_t>(std::llround(x)); }
+  // Binary fixed-point wire values: raw * 2^-bits and back (nearest). Exact in double for |raw| < 2^53.
+  static Float from_binary_fraction(std::int64_t raw, int bits) { return std::ldexp(static_cast<Float>(raw), -bits); }
+  static std::int64_t to_binary_fraction(Float x, int bits) { return static_cast<std::int64_t>(std::llround(std::ldexp(x, bits))); }
   // Machine epsilon: spacing of the scalar at 1.0. Tolerances (SVD stopping, rank) are multiples of it.
   static constexpr Float epsilon() { return std::numeric_limits<Float>::epsilon(); }
 };
