@@ -1,10 +1,11 @@
 # The host simulator: the world the firmware controls (plant, paths, scenarios, noise, runners, reports).
 find_package(nlohmann_json 3 REQUIRED)
 
-add_library(ntoa_sim STATIC src/noise.cpp src/scenario.cpp src/simulator.cpp src/report.cpp src/reproduce.cpp)
+add_library(ntoa_sim STATIC src/noise.cpp src/scenario.cpp src/simulator.cpp src/report.cpp src/reproduce.cpp
+            src/drive_emulator.cpp src/fault_injector.cpp src/bus_run.cpp)
 add_library(ntoa::sim ALIAS ntoa_sim)
 target_include_directories(ntoa_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(ntoa_sim PUBLIC ntoa::firmware nlohmann_json::nlohmann_json PRIVATE ntoa_warnings)
+target_link_libraries(ntoa_sim PUBLIC ntoa::firmware ntoa::hal_loopback nlohmann_json::nlohmann_json PRIVATE ntoa_warnings)
 
 add_executable(ntoa-sim src/sim_main.cpp)
 target_include_directories(ntoa-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

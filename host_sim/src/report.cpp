@@ -35,6 +35,23 @@ nlohmann::json to_json(const RunResult& r) {
   j["evaluations"] = r.evaluations;
   j["saturated_steps"] = r.saturated_steps;
   j["worst_svd_sweeps"] = r.worst_svd_sweeps;
+  j["bus"] = r.bus.used ? "loopback" : "direct";
+  if (r.bus.used) {
+    const BusReport& b = r.bus;
+    j["faults_injected"] = b.injected;
+    j["faults_injected"]["total"] = b.injected_total;
+    j["faults_detected"] = b.detected;
+    j["faults_detected"]["total"] = b.detected_total;
+    j["safe_stop_at_s"] = b.safe_stop_at_s >= 0 ? nlohmann::json(b.safe_stop_at_s) : nlohmann::json(nullptr);
+    j["unsafe_commands"] = b.unsafe_commands;
+    j["commands_sent"] = b.commands;
+    j["frames_sent"] = b.frames_sent;
+    j["queue_overflows"] = b.queue_overflows;
+    j["controller_final_state"] = b.final_state;
+    j["controller_fault"] = b.fault_reason;
+    j["timing"] = {{"overruns", b.overruns}, {"late_cycles", b.late_cycles}, {"worst_compute_us", b.worst_compute_us},
+                   {"clock", "simulated (the loopback run is deterministic; wall-clock timing is the vcan suite's)"}};
+  }
   return j;
 }
 

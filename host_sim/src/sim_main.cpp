@@ -2,13 +2,17 @@
 //   ntoa-sim run --scenario point|window|FILE --scheme mvn|lee-buss|ntoa --noise zero|constant|time-varying|random
 //                [--kp K --ki K --kappa K] [--mode continuous|discrete] [--rate HZ] [--rtol R --atol A] [--seed N]
 //                [--csv FILE] [--json FILE|-] [--plot FILE.png]
+//                [--bus direct|loopback] [--drop P] [--corrupt P] [--delay P] [--duplicate P] [--reorder P]
+//                [--silence JOINT@T[,JOINT@T...]] [--fault-seed N] [--lag TAU]
 //   ntoa-sim reproduce [--out DIR]
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ntoa/sim/report.hpp"
@@ -31,10 +35,14 @@ void print_help() {
       "               [--kp K] [--ki K] [--kappa K] [--mode continuous|discrete] [--rate HZ]\n"
       "               [--scalar double|float|fixed] [--rtol R] [--atol A] [--seed N]\n"
       "               [--csv FILE] [--json FILE|-] [--plot FILE.png]\n"
+      "               [--bus direct|loopback] [--drop P] [--corrupt P] [--delay P] [--duplicate P] [--reorder P]\n"
+      "               [--silence JOINT@T[,JOINT@T...]] [--fault-seed N] [--lag TAU]\n"
       "  ntoa-sim reproduce [--out DIR]     every experiment of the paper's section 4 (default out/reproduce)\n"
       "defaults: --scheme ntoa --noise zero --mode continuous --rate 1000 --rtol 1e-10 --atol 1e-12;\n"
       "gains default to the scenario's (kP = kI = 10, kappa = 1 for the built-in scenes); --seed sets the\n"
-      "random noise's seed. Exit status: 0 ok, 1 the run failed (reason in the summary and JSON), 2 bad input.\n");
+      "random noise's seed. --bus loopback runs the firmware control loop and seven drive emulators over the\n"
+      "in-process CAN bus (discrete mode); the fault options (probability per cyclic frame; --silence stops a\n"
+      "drive from trajectory time T on; --lag is the drives' velocity time constant in s) need it. Exit status: 0 ok, 1 the run failed (reason in the summary and JSON), 2 bad input.\n");
 }
 
 bool parse_double(const std::string& text, double& out) {
@@ -63,12 +71,91 @@ bool parse_options(int argc, char** argv, int first, const std::vector<std::stri
   return true;
 }
 
+bool parse_count(const std::string& text, unsigned long long& out) {
+  char* end = nullptr;
+  out = std::strtoull(text.c_str(), &end, 10);
+  return !text.empty() && *end == '\0' && text[0] != '-';
+}
+
+// "3@2.5,5@4" -> (3, 2.5), (5, 4).
+bool parse_silences(const std::string& text, std::vector<std::pair<int, double>>& out) {
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', begin), text.size());
+    const std::string item = text.substr(begin, comma - begin);
+    const std::size_t at = item.find('@');
+    double t = 0;
+    unsigned long long joint = 0;
+    if (at == std::string::npos || !parse_count(item.substr(0, at), joint) || joint < 1 || joint > 7 ||
+        !parse_double(item.substr(at + 1), t) || t < 0) {
+      return false;
+    }
+    out.emplace_back(static_cast<int>(joint), t);
+    begin = comma + 1;
+  }
+  return !out.empty();
+}
+
+// --bus and the fault options; returns 0 or the usage-error exit status.
+int parse_bus_options(std::map<std::string, std::string>& opt, ntoa::sim::RunOptions& o) {
+  if (opt.count("--bus")) {
+    if (opt["--bus"] == "loopback") o.bus = ntoa::sim::Bus::loopback;
+    else if (opt["--bus"] != "direct") return usage_error("unknown bus '" + opt["--bus"] + "' (direct, loopback)");
+  }
+  const bool loopback = o.bus == ntoa::sim::Bus::loopback;
+  if (loopback && !opt.count("--mode")) o.mode = Mode::discrete;  // the bus carries the discrete loop
+  if (loopback && o.mode != Mode::discrete) return usage_error("--bus loopback needs --mode discrete");
+  const struct {
+    const char* key;
+    double* target;
+  } probabilities[] = {{"--drop", &o.faults.drop}, {"--corrupt", &o.faults.corrupt}, {"--delay", &o.faults.delay},
+                       {"--duplicate", &o.faults.duplicate}, {"--reorder", &o.faults.reorder}};
+  for (const auto& p : probabilities) {
+    if (!opt.count(p.key)) continue;
+    if (!loopback) return usage_error(std::string(p.key) + " needs --bus loopback");
+    if (!parse_double(opt[p.key], *p.target) || *p.target < 0 || *p.target > 1) {
+      return usage_error(std::string(p.key) + " expects a probability in [0, 1], got '" + opt[p.key] + "'");
+    }
+  }
+  if (o.faults.drop + o.faults.corrupt + o.faults.delay + o.faults.duplicate + o.faults.reorder > 1) {
+    return usage_error("the fault probabilities add up to more than 1");
+  }
+  if (opt.count("--silence")) {
+    if (!loopback) return usage_error("--silence needs --bus loopback");
+    if (!parse_silences(opt["--silence"], o.faults.silences)) {
+      return usage_error("--silence expects JOINT@T with JOINT 1..7 and T >= 0 s, got '" + opt["--silence"] + "'");
+    }
+  }
+  if (opt.count("--fault-seed")) {
+    if (!loopback) return usage_error("--fault-seed needs --bus loopback");
+    unsigned long long seed = 0;
+    if (!parse_count(opt["--fault-seed"], seed)) return usage_error("--fault-seed expects a non-negative integer, got '" + opt["--fault-seed"] + "'");
+    o.faults.seed = seed;
+  }
+  if (opt.count("--lag")) {
+    if (!loopback) return usage_error("--lag needs --bus loopback");
+    if (!parse_double(opt["--lag"], o.drive.velocity_lag_s) || o.drive.velocity_lag_s < 0) {
+      return usage_error("--lag expects a time constant >= 0 s, got '" + opt["--lag"] + "'");
+    }
+  }
+  return 0;
+}
+
+void print_bus_summary(const ntoa::sim::BusReport& b) {
+  if (!b.used) return;
+  std::printf("  bus: %ld frames, %ld commands, %ld unsafe; faults injected %ld, detected %ld; final state %s (fault %s)",
+              b.frames_sent, b.commands, b.unsafe_commands, b.injected_total, b.detected_total, b.final_state.c_str(), b.fault_reason.c_str());
+  if (b.safe_stop_at_s >= 0) std::printf(", left OPERATIONAL at t = %.3f s", b.safe_stop_at_s);
+  std::printf("\n");
+}
+
 int run_command(int argc, char** argv) {
   std::map<std::string, std::string> opt;
   std::string error;
   if (!parse_options(argc, argv, 2,
                      {"--scenario", "--scheme", "--noise", "--kp", "--ki", "--kappa", "--mode", "--rate", "--rtol",
-                      "--atol", "--seed", "--scalar", "--csv", "--json", "--plot"},
+                      "--atol", "--seed", "--scalar", "--csv", "--json", "--plot", "--bus", "--drop", "--corrupt", "--delay",
+                      "--duplicate", "--reorder", "--silence", "--fault-seed", "--lag"},
                      opt, error)) {
     return usage_error(error);
   }
@@ -103,6 +190,14 @@ int run_command(int argc, char** argv) {
     if (n.positive ? !(v > 0) : v < 0) return usage_error(std::string(n.key) + (n.positive ? " must be > 0" : " must be >= 0"));
     *n.target = v;
   }
+  if (opt.count("--seed")) {
+    unsigned long long seed = 0;
+    if (!parse_count(opt["--seed"], seed)) {
+      return usage_error("--seed expects a non-negative integer, got '" + opt["--seed"] + "'");
+    }
+    scenario.random_noise.seed = seed;
+  }
+  if (const int status = parse_bus_options(opt, o); status != 0) return status;
   if (opt.count("--scalar")) {
     if (!ntoa::sim::parse_scalar_kind(opt["--scalar"], o.scalar)) {
       return usage_error("unknown scalar '" + opt["--scalar"] + "' (double, float, fixed)");
@@ -110,14 +205,6 @@ int run_command(int argc, char** argv) {
     if (o.mode != Mode::discrete && o.scalar != ntoa::sim::ScalarKind::double_) {
       return usage_error("--scalar float|fixed needs --mode discrete");
     }
-  }
-  if (opt.count("--seed")) {
-    char* end = nullptr;
-    const unsigned long long seed = std::strtoull(opt["--seed"].c_str(), &end, 10);
-    if (opt["--seed"].empty() || *end != '\0' || opt["--seed"][0] == '-') {
-      return usage_error("--seed expects a non-negative integer, got '" + opt["--seed"] + "'");
-    }
-    scenario.random_noise.seed = seed;
   }
   if (o.mode == Mode::continuous && opt.count("--rate")) return usage_error("--rate applies to --mode discrete only");
 
@@ -130,6 +217,7 @@ int run_command(int argc, char** argv) {
   if (r.gains_mapped) {
     std::printf("  discrete gains pole-matched: kP %.4g -> %.4g, kI %.4g -> %.4g\n", r.kp, r.applied_kp, r.ki, r.applied_ki);
   }
+  print_bus_summary(r.bus);
   nlohmann::json j = ntoa::sim::to_json(r);
   if (opt.count("--json")) {
     if (opt["--json"] == "-") {

@@ -6,10 +6,14 @@
 #include "ntoa/control/discrete_gains.hpp"
 #include "ntoa/control/ntoa_controller.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
+#include "bus_run.hpp"
+#include "monitor.hpp"
 
 namespace ntoa::sim {
 
 const char* to_string(Mode m) { return m == Mode::continuous ? "continuous" : "discrete"; }
+
+const char* to_string(Bus b) { return b == Bus::direct ? "direct" : "loopback"; }
 
 const char* to_string(ScalarKind s) {
   switch (s) {
@@ -52,72 +56,6 @@ SchemeParams<double> scheme_params(const Scenario& sc, const RunOptions& o, doub
   return SchemeParams<double>::ntoa(kp, ki, kappa, sc.escape);
 }
 
-// Accumulates the figures of merit over the observed instants and samples the time series.
-class Monitor {
- public:
-  Monitor(RunResult& r, const Scenario& sc, const RobotModel<double, 7, 4>& model, double record_interval)
-      : r_(r), sc_(sc), model_(model), interval_(record_interval) {}
-
-  // Returns false (and marks the run failed) when the arm left its joint range or the error diverged.
-  bool observe(double t, const StepResult<double, 7>& s, const Vector<double, 7>& theta) {
-    const Vector3<double> desired = sc_.path.position_m(t);
-    r_.mav_error_m = r_.mav_error_m.cwiseMax(s.error_m.cwiseAbs());
-    const double norm = s.error_m.norm();
-    r_.max_error_norm_m = std::max(r_.max_error_norm_m, norm);
-    r_.final_error_norm_m = norm;
-    r_.final_time_s = t;
-    r_.saturated_steps += s.saturated ? 1 : 0;
-    r_.worst_svd_sweeps = std::max(r_.worst_svd_sweeps, s.svd_sweeps);
-    const double d = sc_.obstacles.empty() ? 1e30 : s.min_distance_m;
-    r_.min_distance_m = std::min(r_.min_distance_m, d);
-    track_collision(t, d < sc_.safety_distance_m);
-    if (t >= next_record_ - 1e-12) {
-      r_.samples.push_back({t, s.error_m, desired + s.error_m, desired, d, theta, link_ends(theta)});
-      next_record_ += interval_;
-    }
-    if (!model_.within_joint_limits(theta)) return fail(t, "a joint left its limits");
-    if (norm > sc_.divergence_limit_m) return fail(t, "error diverged beyond the divergence limit");
-    return true;
-  }
-
-  bool fail(double t, const std::string& why) {
-    r_.failed = true;
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "%s at t = %.3f s", why.c_str(), t);
-    r_.reason = buf;
-    return false;
-  }
-
-  void finish(double t) { track_collision(t, false); }
-
- private:
-  std::array<Vector3<double>, 8> link_ends(const Vector<double, 7>& theta) const {
-    ChainPose<double, 7> pose;
-    forward_kinematics(model_, theta, pose);
-    std::array<Vector3<double>, 8> ends;
-    for (std::size_t l = 0; l < 4; ++l) {
-      const auto seg = link_segment_in_world(pose, model_.links[l]);
-      ends[2 * l] = seg.a_m;
-      ends[2 * l + 1] = seg.b_m;
-    }
-    return ends;
-  }
-
-  void track_collision(double t, bool colliding) {
-    if (colliding && !in_collision_) start_ = t;
-    if (!colliding && in_collision_) r_.collision_intervals_s.push_back({start_, t});
-    in_collision_ = colliding;
-  }
-
-  RunResult& r_;
-  const Scenario& sc_;
-  const RobotModel<double, 7, 4>& model_;
-  double interval_;
-  double next_record_ = 0;
-  bool in_collision_ = false;
-  double start_ = 0;
-};
-
 StepInput<double, 7> input_at(const Scenario& sc, const NoiseSpec& noise, double t, const Vector<double, 7>& theta) {
   return {theta, sc.path.position_m(t), sc.path.velocity_mps(t), noise.at(t)};
 }
@@ -143,19 +81,6 @@ void run_continuous(const Scenario& sc, const RunOptions& o, const NoiseSpec& no
   if (!ok && !r.failed) m.fail(r.final_time_s, "the integrator failed (step size underflow or invalid state)");
   r.steps = stats.accepted;
   r.evaluations = stats.evaluations + stats.accepted + 1;
-}
-
-template <typename Scalar>
-StepResult<double, 7> to_double_result(const StepResult<Scalar, 7>& s) {
-  StepResult<double, 7> d;
-  d.status = s.status;
-  d.qd_radps = scalar_cast<double>(s.qd_radps);
-  d.error_m = scalar_cast<double>(s.error_m);
-  d.min_distance_m = to_double(s.min_distance_m);
-  d.saturated = s.saturated;
-  d.svd_sweeps = s.svd_sweeps;
-  d.arithmetic_saturated = s.arithmetic_saturated;
-  return d;
 }
 
 // The firmware loop as deployed, in the controller's own scalar type; the plant stays in double.
@@ -219,7 +144,18 @@ RunResult run_simulation(const Scenario& sc, const RunOptions& o) {
   const RobotModel<double, 7, 4> model = sc.robot_model();
   Monitor m(r, sc, model, o.record_interval_s);
   const NoiseSpec noise = sc.noise(o.noise);
-  if (o.mode == Mode::discrete) {
+  if (o.bus == Bus::loopback && o.mode != Mode::discrete) {
+    r.failed = true;
+    r.reason = "the loopback bus runs the discrete firmware loop; use --mode discrete";
+    return r;
+  }
+  if (o.bus == Bus::loopback) {
+    switch (o.scalar) {
+      case ScalarKind::double_: run_over_loopback<double>(sc, o, noise, params, m, r); break;
+      case ScalarKind::float_: run_over_loopback<float>(sc, o, noise, params, m, r); break;
+      case ScalarKind::fixed: run_over_loopback<Q32>(sc, o, noise, params, m, r); break;
+    }
+  } else if (o.mode == Mode::discrete) {
     switch (o.scalar) {
       case ScalarKind::double_: run_discrete<double>(sc, o, noise, params, m, r); break;
       case ScalarKind::float_: run_discrete<float>(sc, o, noise, params, m, r); break;

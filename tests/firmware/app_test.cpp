@@ -6,6 +6,8 @@
 #include "ntoa/kinematics/forward_kinematics.hpp"
 #include "ntoa/kinematics/pa10.hpp"
 
+#include <vector>
+
 #include <CppUTest/TestHarness.h>
 
 namespace {
@@ -32,6 +34,13 @@ struct Rig {
                                                  proto::E2eProtector(0x187)}};
   ntoa::Vector<double, 7> theta;
   ntoa::Vector3<double> target;
+  std::vector<ntoa::hal::CanFrame> seen;  // every frame the controller sent in the last step
+
+  const ntoa::hal::CanFrame* find(std::uint32_t id) const {
+    for (const auto& f : seen)
+      if (f.id == id) return &f;
+    return nullptr;
+  }
 
   Rig() {
     theta << 0, -0.785398, 0, 1.570796, 0, -0.785398, 0;
@@ -65,7 +74,9 @@ struct Rig {
     loop.finish_cycle(target, ntoa::Vector3<double>::Zero(), 1e-3);
     proto::JointCommandWire cmd{};
     ntoa::hal::CanFrame f;
+    seen.clear();
     while (drives.receive(f) == ntoa::hal::CanStatus::ok) {
+      seen.push_back(f);
       if (f.id == proto::kJointCommandId) {
         std::uint8_t p[proto::kJointCommandBytes];
         for (std::size_t i = 0; i < sizeof p; ++i) p[i] = f.data[i];
@@ -143,4 +154,51 @@ TEST(ControlLoop, RepeatedOverrunsTripSafeStop) {
   CHECK_TRUE(r.loop.fault() == ntoa::app::FaultReason::overrun);
   LONGS_EQUAL(3, r.loop.overruns());
   CHECK_TRUE(all_zero(r.step()));
+}
+
+TEST(ControlLoop, PublishesNmtHeartbeatControllerStateAndEmergency) {
+  Rig r;
+  r.step(1);  // waiting: NMT "start all", heartbeat (pre-operational), controller state
+  const ntoa::hal::CanFrame* nmt = r.find(proto::kNmtId);
+  CHECK_TRUE(nmt != nullptr);
+  LONGS_EQUAL(static_cast<int>(proto::NmtCommand::start), nmt->data[0]);
+  LONGS_EQUAL(0, nmt->data[1]);
+  const ntoa::hal::CanFrame* hb = r.find(proto::kHeartbeatBase + proto::kControllerNode);
+  CHECK_TRUE(hb != nullptr);
+  LONGS_EQUAL(static_cast<int>(proto::NmtState::pre_operational), hb->data[0]);
+  CHECK_TRUE(r.find(proto::kControllerStateId) != nullptr);
+  CHECK_TRUE(r.find(proto::kEmergencyBase + proto::kControllerNode) == nullptr);
+  r.step();  // OPERATIONAL: the state change is published at once, with an intact E2E header
+  const ntoa::hal::CanFrame* cs = r.find(proto::kControllerStateId);
+  CHECK_TRUE(cs != nullptr);
+  proto::E2eChecker check(proto::kControllerStateId, 2);
+  std::uint8_t p[proto::kControllerStateBytes];
+  for (std::size_t i = 0; i < sizeof p; ++i) p[i] = cs->data[i];
+  CHECK_TRUE(check.check(p, sizeof p) == proto::E2eStatus::ok);
+  LONGS_EQUAL(static_cast<int>(LoopState::operational), proto::decode_controller_state(p).state);
+  r.step(6);
+  r.step(6);  // SAFE_STOP: one EMCY naming the joint, then no more
+  const ntoa::hal::CanFrame* emcy = r.find(proto::kEmergencyBase + proto::kControllerNode);
+  CHECK_TRUE(emcy != nullptr);
+  LONGS_EQUAL(proto::kEmcyHeartbeat, emcy->data[0] | (emcy->data[1] << 8));
+  LONGS_EQUAL(static_cast<int>(ntoa::app::FaultReason::joint_stale), emcy->data[3]);
+  LONGS_EQUAL(6, emcy->data[4]);
+  r.step();
+  CHECK_TRUE(r.find(proto::kEmergencyBase + proto::kControllerNode) == nullptr);
+}
+
+TEST(ControlLoop, TimingKeepsLatenessAndComputeHistograms) {
+  Rig r;
+  r.clock.step_ = 10;  // every clock reading advances 10 us: compute time 10 us per cycle
+  for (int k = 0; k < 20; ++k) {
+    r.clock.t_ = static_cast<std::uint64_t>(k) * 1000 + (k == 12 ? 300 : 0);  // cycle 12 starts 300 us late
+    r.step();
+  }
+  const auto& timing = r.loop.timing();
+  LONGS_EQUAL(1, timing.late_cycles());
+  LONGS_EQUAL(300, timing.lateness().worst_us());
+  LONGS_EQUAL(1, timing.lateness().bin(300 / timing.lateness().bin_width_us()));
+  LONGS_EQUAL(20, timing.compute().bin(0));  // 10 us, well inside the first bin of the 500 us budget
+  LONGS_EQUAL(10, timing.compute().worst_us());
+  LONGS_EQUAL(0, timing.overruns());
 }

@@ -37,6 +37,23 @@ expect_error "escape: d1_m must be greater than d2_m" run --scenario "$dir/bad_t
 expect_error "outside the workspace" run --scenario "$dir/outside_workspace.json"
 expect_error "obstacles\[0\].position_m: expected an array of 3 numbers" run --scenario "$dir/bad_vector.json"
 expect_error "unknown field 'speed'" run --scenario "$dir/unknown_field.json"
+expect_error "unknown bus 'usb'" run --scenario point --bus usb
+expect_error "--bus loopback needs --mode discrete" run --scenario point --bus loopback --mode continuous
+expect_error "--drop needs --bus loopback" run --scenario point --mode discrete --drop 0.1
+expect_error "--corrupt expects a probability in \[0, 1\]" run --scenario point --bus loopback --corrupt 1.5
+expect_error "add up to more than 1" run --scenario point --bus loopback --drop 0.6 --duplicate 0.6
+expect_error "--silence expects JOINT@T" run --scenario point --bus loopback --silence 9@1
+expect_error "--silence expects JOINT@T" run --scenario point --bus loopback --silence 3
+expect_error "--lag expects a time constant" run --scenario point --bus loopback --lag -1
+expect_error "--fault-seed expects a non-negative integer" run --scenario point --bus loopback --fault-seed x
+# The full CAN path with faults: a safe stop, nothing unsafe, the summary in the JSON.
+out=$("$sim" run --scenario point --bus loopback --drop 0.01 --corrupt 0.01 --silence 2@6 --lag 0.002 --json - 2>&1); rc=$?
+if [ "$rc" -ne 0 ] || ! grep -q '"unsafe_commands": 0' <<<"$out" || ! grep -q '"faults_injected"' <<<"$out" \
+   || ! grep -q '"faults_detected"' <<<"$out" || ! grep -q '"safe_stop_at_s": [0-9]' <<<"$out"; then
+  echo "FAIL: loopback run with faults: rc=$rc $out"; failures=$((failures + 1))
+else
+  echo "ok: loopback run with faults reports injected/detected faults, a safe stop and 0 unsafe commands"
+fi
 # A user scenario with another robot, path and obstacles runs like the built-in ones.
 out=$("$sim" run --scenario "$dir/iiwa_two_obstacles.json" --noise random --json - 2>&1); rc=$?
 if [ "$rc" -ne 0 ] || ! grep -q '"scenario": "iiwa14-two-obstacles"' <<<"$out"; then

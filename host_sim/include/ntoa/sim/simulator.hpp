@@ -5,10 +5,13 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "ntoa/sim/dormand_prince.hpp"
+#include "ntoa/sim/drive_emulator.hpp"
+#include "ntoa/sim/fault_injector.hpp"
 #include "ntoa/sim/scenario.hpp"
 
 namespace ntoa::sim {
@@ -22,6 +25,11 @@ enum class ScalarKind { double_, float_, fixed };
 const char* to_string(ScalarKind s);
 bool parse_scalar_kind(const std::string& text, ScalarKind& out);
 
+// How controller and plant are connected: directly (a function call per step) or over the in-process
+// loopback CAN bus, through the firmware's control-loop application and one drive emulator per joint.
+enum class Bus { direct, loopback };
+const char* to_string(Bus b);
+
 struct RunOptions {
   SchemeKind scheme = SchemeKind::ntoa;
   NoiseKind noise = NoiseKind::zero;
@@ -32,6 +40,21 @@ struct RunOptions {
   double kp = -1, ki = -1, kappa = -1;
   IntegratorOptions integrator{};
   double record_interval_s = 1e-3;  // time-series sampling
+  Bus bus = Bus::direct;             // loopback needs the discrete mode
+  FaultSpec faults{};                // loopback only
+  DriveConfig drive{};               // loopback only
+};
+
+// What the bus run adds to the figures of merit.
+struct BusReport {
+  bool used = false;
+  std::map<std::string, long> injected;  // by fault class
+  std::map<std::string, long> detected;  // by detector and reason (controller_*, drives_*)
+  long injected_total = 0, detected_total = 0;
+  double safe_stop_at_s = -1;            // trajectory time the controller left OPERATIONAL; < 0: never
+  std::string final_state, fault_reason;
+  long unsafe_commands = 0, commands = 0, frames_sent = 0, queue_overflows = 0;
+  std::uint32_t overruns = 0, late_cycles = 0, worst_compute_us = 0;
 };
 
 struct Sample {
@@ -63,6 +86,7 @@ struct RunResult {
   long saturated_steps = 0;
   int worst_svd_sweeps = 0;
   std::vector<Sample> samples;
+  BusReport bus;
 };
 
 RunResult run_simulation(const Scenario& scenario, const RunOptions& options);

@@ -1,0 +1,63 @@
+// ntoa/sim/fault_injector.hpp - the simulator's hand on the loopback bus. It sees every frame as sent and
+//  - injects faults into the cyclic, E2E-protected frames (SYNC, JOINT_STATE, JOINT_COMMAND): drop,
+//    corrupt, delay by whole cycles, duplicate, reorder, each with its own probability (seeded, repeatable);
+//  - judges every command the controller sends against what the controller could know: a command is
+//    unsafe if a velocity exceeds its joint's limit, if it is non-zero while the controller does not say
+//    OPERATIONAL, or if it is non-zero while some joint has had no valid state delivered for longer than
+//    the controller's documented tolerance (max_missed_cycles).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "ntoa/hal/loopback_bus.hpp"
+#include "ntoa/scalar/types.hpp"
+
+namespace ntoa::sim {
+
+enum class FaultClass : std::uint8_t { drop, corrupt, delay, duplicate, reorder, silence, count };
+const char* to_string(FaultClass c);
+
+struct FaultSpec {
+  double drop = 0, corrupt = 0, delay = 0, duplicate = 0, reorder = 0;  // probability per cyclic frame
+  int delay_cycles = 1;                                                 // how late a delayed frame arrives
+  std::vector<std::pair<int, double>> silences;                         // (joint 1..7, from t seconds)
+  std::uint64_t seed = 1;
+  bool any() const { return drop + corrupt + delay + duplicate + reorder > 0 || !silences.empty(); }
+};
+
+class FaultInjector final : public hal::FaultHook {
+ public:
+  FaultInjector(const FaultSpec& spec, int controller_node, const Vector<double, 7>& velocity_limits_radps,
+                int max_missed_cycles);
+
+  hal::FaultAction on_send(int sender, const hal::CanFrame& frame, int& delay_ticks) override;
+
+  void count_silence() { ++injected_[static_cast<std::size_t>(FaultClass::silence)]; }
+  long injected(FaultClass c) const { return injected_[static_cast<std::size_t>(c)]; }
+  long injected_total() const;
+  long unsafe_commands() const { return unsafe_; }
+  long commands_seen() const { return commands_; }
+  long nonzero_commands() const { return nonzero_; }
+
+ private:
+  hal::FaultAction draw(bool cyclic);
+  void note_state_frame(int joint, hal::FaultAction action);
+  void judge_command(const hal::CanFrame& frame);
+  double uniform();
+
+  FaultSpec spec_;
+  int controller_node_;
+  Vector<double, 7> limits_;
+  int max_missed_;
+  std::uint64_t rng_;
+  std::array<long, static_cast<std::size_t>(FaultClass::count)> injected_{};
+  std::array<bool, 7> delivered_{}, pending_{};
+  std::array<int, 7> streak_{};
+  int held_joint_ = -1;  // a state frame held back by a reorder, delivered after the next frame
+  long unsafe_ = 0, commands_ = 0, nonzero_ = 0;
+};
+
+}  // namespace ntoa::sim

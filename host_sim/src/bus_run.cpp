@@ -1,0 +1,172 @@
+#include "bus_run.hpp"
+
+#include <memory>
+
+#include "ntoa/app/control_loop.hpp"
+#include "ntoa/hal/loopback_bus.hpp"
+#include "ntoa/linalg/pseudoinverse.hpp"
+#include "ntoa/scalar/fixed_eigen.hpp"
+
+namespace ntoa::sim {
+
+namespace {
+
+constexpr int kControllerNode = 0;
+constexpr int kNodes = 1 + 7;
+constexpr long kStartupLimitCycles = 1000;  // the drives must be fresh within a second of power-up
+
+class SimClock final : public hal::Clock {
+ public:
+  std::uint64_t now_us() const override { return now_; }
+  std::uint64_t now_ = 0;
+};
+
+// J^+ delta at the true joint state: the paper's realisation error, injected at the drives in joint space.
+// Equal to the controller-side injection of the direct run whenever the velocity limit is not active.
+Vector<double, 7> joint_disturbance(const RobotModel<double, 7, 4>& model, const Vector<double, 7>& theta, const Vector3<double>& delta) {
+  if (delta.isZero()) return Vector<double, 7>::Zero();
+  ChainPose<double, 7> pose;
+  forward_kinematics(model, theta, pose);
+  JacobiSvd<double, 3, 7> svd;
+  svd.compute(end_effector_jacobian(pose));
+  return apply_pseudoinverse(svd, delta, 0.0);
+}
+
+template <typename Scalar>
+struct Rig {
+  using Loop = app::ControlLoop<Scalar, 4, kMaxObstacles>;
+  hal::LoopbackBus<kNodes, 64> bus;
+  SimClock clock;
+  Loop loop{bus.port(kControllerNode), clock};
+  std::vector<DriveEmulator> drives;
+};
+
+void fill_report(BusReport& b, const FaultInjector& inj, const std::vector<DriveEmulator>& drives) {
+  b.used = true;
+  for (int c = 0; c < static_cast<int>(FaultClass::count); ++c) {
+    b.injected[to_string(static_cast<FaultClass>(c))] = inj.injected(static_cast<FaultClass>(c));
+  }
+  b.injected_total = inj.injected_total();
+  DriveCounters sum;
+  for (const auto& d : drives) {
+    sum.commands_lost += d.counters().commands_lost;
+    sum.wrong_crc += d.counters().wrong_crc;
+    sum.repeated += d.counters().repeated;
+    sum.wrong_sequence += d.counters().wrong_sequence;
+    sum.command_timeouts += d.counters().command_timeouts;
+  }
+  b.detected["drives_wrong_crc"] = sum.wrong_crc;
+  b.detected["drives_repeated"] = sum.repeated;
+  b.detected["drives_wrong_sequence"] = sum.wrong_sequence;
+  b.detected["drives_lost_commands"] = sum.commands_lost;
+  b.detected["drives_command_timeouts"] = sum.command_timeouts;
+  b.unsafe_commands = inj.unsafe_commands();
+  b.commands = inj.commands_seen();
+}
+
+template <typename Loop>
+void fill_controller_report(BusReport& b, const Loop& loop) {
+  for (int k = 0; k < static_cast<int>(app::Reject::count); ++k) {
+    b.detected[std::string("controller_") + app::to_string(static_cast<app::Reject>(k))] = loop.rejected(static_cast<app::Reject>(k));
+  }
+  b.detected["controller_stale_joint_cycles"] = loop.stale_joint_cycles();
+  b.detected_total = 0;
+  for (const auto& [key, n] : b.detected) b.detected_total += n;
+  b.final_state = app::to_string(loop.state());
+  b.fault_reason = app::to_string(loop.fault());
+  b.overruns = loop.overruns();
+  b.late_cycles = loop.timing().late_cycles();
+  b.worst_compute_us = loop.worst_compute_us();
+}
+
+}  // namespace
+
+template <typename Scalar>
+void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
+                       Monitor& m, RunResult& r) {
+  const RobotModel<double, 7, 4> model = sc.robot_model();
+  auto rig = std::make_unique<Rig<Scalar>>();
+  ObstacleSet<Scalar, kMaxObstacles> obstacles;
+  for (const auto& ob : sc.obstacles) obstacles.add(ob.template cast<Scalar>());
+  const double h = 1.0 / o.rate_hz;
+  app::LoopConfig config;
+  config.timing.period_us = static_cast<std::uint32_t>(std::lround(1e6 * h));
+  const ConfigStatus cs = rig->loop.configure(model.template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config);
+  if (cs != ConfigStatus::ok) {
+    m.fail(0.0, std::string("controller configuration rejected: ") + ntoa::to_string(cs));
+    return;
+  }
+  FaultInjector injector(o.faults, kControllerNode, model.joint_velocity_max_radps, config.max_missed_cycles);
+  rig->bus.set_fault_hook(&injector);
+  rig->drives.reserve(7);
+  for (int j = 0; j < 7; ++j) {
+    DriveConfig dc = o.drive;
+    dc.velocity_limit_radps = model.joint_velocity_max_radps(j);
+    rig->drives.emplace_back(j + 1, rig->bus.port(1 + j), sc.theta0_rad(j), dc);
+    rig->drives.back().boot();
+  }
+  // The observer: the same scheme in double at the TRUE joint state, for the error and d_m the run reports.
+  NtoaController<double, 7, 4, kMaxObstacles> observer;
+  ObstacleSet<double, kMaxObstacles> obstacles_d;
+  for (const auto& ob : sc.obstacles) obstacles_d.add(ob);
+  observer.configure(model, params, obstacles_d);
+
+  std::vector<bool> silenced(o.faults.silences.size(), false);
+  const long steps = std::lround(sc.path.duration_s * o.rate_hz);
+  const Scalar h_scalar = ScalarTraits<Scalar>::from_double(h);
+  long k_traj = -1;  // trajectory step; starts with the first OPERATIONAL cycle
+  for (long cycle = 0; k_traj <= steps; ++cycle) {
+    if (k_traj < 0 && cycle > kStartupLimitCycles) {
+      m.fail(0.0, "the drives never all reported within the start-up limit");
+      break;
+    }
+    const double t = static_cast<double>(k_traj < 0 ? 0 : k_traj) * h;
+    for (std::size_t i = 0; i < silenced.size(); ++i) {
+      if (!silenced[i] && t >= o.faults.silences[i].second) {
+        silenced[i] = true;
+        rig->drives[static_cast<std::size_t>(o.faults.silences[i].first - 1)].set_silent(true);
+        injector.count_silence();
+      }
+    }
+    rig->clock.now_ = static_cast<std::uint64_t>(cycle) * config.timing.period_us;
+    rig->bus.advance();
+    rig->loop.begin_cycle();
+    for (auto& d : rig->drives) d.poll();
+    rig->loop.finish_cycle(scalar_cast<Scalar>(sc.path.position_m(t)), scalar_cast<Scalar>(sc.path.velocity_mps(t)), h_scalar);
+    for (auto& d : rig->drives) d.poll();
+    if (k_traj < 0 && rig->loop.state() == app::LoopState::operational) k_traj = 0;
+
+    Vector<double, 7> theta;
+    for (int j = 0; j < 7; ++j) theta(j) = rig->drives[static_cast<std::size_t>(j)].position_rad();
+    if (k_traj >= 0) {
+      const bool stopped = rig->loop.state() != app::LoopState::operational;
+      if (stopped && r.bus.safe_stop_at_s < 0) {
+        r.bus.safe_stop_at_s = t;
+        m.expect_tracking(false);
+      }
+      StepResult<double, 7> s = to_double_result(rig->loop.last_result());
+      const StepResult<double, 7> truth = observer.evaluate({theta, sc.path.position_m(t), sc.path.velocity_mps(t), Vector3<double>::Zero()},
+                                                            Vector3<double>::Zero());
+      s.error_m = truth.error_m;
+      s.min_distance_m = truth.min_distance_m;
+      r.arithmetic_saturated = r.arithmetic_saturated || s.arithmetic_saturated;
+      if (!m.observe(t, s, theta)) break;
+      r.steps = k_traj + 1;
+    }
+    const Vector<double, 7> disturbance = joint_disturbance(model, theta, noise.at(t));
+    for (int j = 0; j < 7; ++j) rig->drives[static_cast<std::size_t>(j)].advance(h, disturbance(j));
+    if (k_traj >= 0) ++k_traj;
+  }
+  r.evaluations = r.steps;
+  fill_report(r.bus, injector, rig->drives);
+  fill_controller_report(r.bus, rig->loop);
+  r.bus.frames_sent = static_cast<long>(rig->bus.sent());
+  r.bus.queue_overflows = static_cast<long>(rig->bus.overflows());
+  if (r.bus.unsafe_commands > 0 && !r.failed) m.fail(r.final_time_s, std::to_string(r.bus.unsafe_commands) + " unsafe command(s) sent");
+}
+
+template void run_over_loopback<double>(const Scenario&, const RunOptions&, const NoiseSpec&, const SchemeParams<double>&, Monitor&, RunResult&);
+template void run_over_loopback<float>(const Scenario&, const RunOptions&, const NoiseSpec&, const SchemeParams<double>&, Monitor&, RunResult&);
+template void run_over_loopback<Q32>(const Scenario&, const RunOptions&, const NoiseSpec&, const SchemeParams<double>&, Monitor&, RunResult&);
+
+}  // namespace ntoa::sim

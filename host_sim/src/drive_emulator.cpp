@@ -1,0 +1,131 @@
+#include "ntoa/sim/drive_emulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ntoa::sim {
+
+DriveEmulator::DriveEmulator(int joint, hal::CanPort& port, double theta0_rad, const DriveConfig& config)
+    : joint_(joint),
+      port_(port),
+      config_(config),
+      theta_(theta0_rad),
+      state_protector_(static_cast<std::uint16_t>(protocol::kJointStateBase + joint)) {}
+
+void DriveEmulator::boot() {
+  nmt_ = protocol::NmtState::boot_up;
+  send_heartbeat();
+  nmt_ = protocol::NmtState::pre_operational;
+}
+
+void DriveEmulator::poll() {
+  hal::CanFrame f;
+  while (port_.receive(f) == hal::CanStatus::ok) {
+    if (f.id == protocol::kNmtId) on_nmt(f);
+    else if (f.id == protocol::kSyncId) on_sync(f);
+    else if (f.id == protocol::kJointCommandId) on_command(f);
+  }
+}
+
+void DriveEmulator::on_nmt(const hal::CanFrame& f) {
+  if (f.length != protocol::kNmtBytes || (f.data[1] != 0 && f.data[1] != joint_)) return;
+  switch (static_cast<protocol::NmtCommand>(f.data[0])) {
+    case protocol::NmtCommand::start: nmt_ = protocol::NmtState::operational; break;
+    case protocol::NmtCommand::stop: nmt_ = protocol::NmtState::stopped; break;
+    case protocol::NmtCommand::enter_pre_operational: nmt_ = protocol::NmtState::pre_operational; break;
+    case protocol::NmtCommand::reset_node: boot(); break;
+  }
+  if (nmt_ != protocol::NmtState::operational) {
+    target_ = 0.0;
+    following_ = false;
+  }
+}
+
+bool DriveEmulator::count_e2e(protocol::E2eStatus s, protocol::E2eChecker& checker) {
+  switch (s) {
+    case protocol::E2eStatus::ok: return true;
+    case protocol::E2eStatus::ok_some_lost: ++counters_.commands_lost; return true;
+    case protocol::E2eStatus::wrong_crc:
+    case protocol::E2eStatus::too_short: ++counters_.wrong_crc; return false;
+    case protocol::E2eStatus::repeated: ++counters_.repeated; return false;
+    case protocol::E2eStatus::wrong_sequence:
+      ++counters_.wrong_sequence;
+      checker.resync();
+      return false;
+  }
+  return false;
+}
+
+void DriveEmulator::on_sync(const hal::CanFrame& f) {
+  if (f.length != protocol::kSyncBytes) return;
+  const protocol::E2eStatus s = sync_checker_.check(f.data, f.length);
+  if (s == protocol::E2eStatus::ok_some_lost) {
+    // A lost SYNC is not a lost command: keep the command statistics honest.
+  } else if (!count_e2e(s, sync_checker_)) {
+    return;
+  }
+  ++syncs_;
+  if (++syncs_since_command_ > config_.command_timeout_syncs && !timed_out_) {
+    timed_out_ = true;  // real drives ramp to standstill when the master goes quiet
+    target_ = 0.0;
+    following_ = false;
+    ++counters_.command_timeouts;
+  }
+  if (nmt_ == protocol::NmtState::operational) send_state();
+  if (syncs_ % config_.heartbeat_every_syncs == 0) send_heartbeat();
+}
+
+void DriveEmulator::on_command(const hal::CanFrame& f) {
+  if (f.length < protocol::kJointCommandBytes || nmt_ != protocol::NmtState::operational) return;
+  if (!count_e2e(command_checker_.check(f.data, protocol::kJointCommandBytes), command_checker_)) return;
+  std::uint8_t payload[protocol::kJointCommandBytes];
+  std::copy(f.data, f.data + protocol::kJointCommandBytes, payload);
+  const protocol::JointCommandWire c = protocol::decode_joint_command(payload);
+  const double v = std::ldexp(static_cast<double>(c.velocity_q28[joint_ - 1]), -protocol::kCommandFractionBits);
+  target_ = std::clamp(v, -config_.velocity_limit_radps, config_.velocity_limit_radps);
+  following_ = c.controller_state == static_cast<std::uint8_t>(app::LoopState::operational);
+  ++counters_.commands_accepted;
+  syncs_since_command_ = 0;
+  timed_out_ = false;
+}
+
+void DriveEmulator::send_state() {
+  if (silent_) return;
+  std::uint8_t payload[protocol::kJointStateBytes];
+  const long velocity_mradps = std::clamp(std::lround(velocity_ * 1e3), -32767L, 32767L);
+  protocol::encode_joint_state({std::llround(std::ldexp(theta_, protocol::kPositionFractionBits)), static_cast<std::int16_t>(velocity_mradps)},
+                               payload);
+  state_protector_.protect(payload, sizeof payload);
+  hal::CanFrame f;
+  f.id = static_cast<std::uint32_t>(protocol::kJointStateBase + joint_);
+  f.fd = true;
+  f.length = sizeof payload;
+  std::copy(payload, payload + sizeof payload, f.data);
+  port_.send(f);
+  ++counters_.syncs_answered;
+}
+
+void DriveEmulator::send_heartbeat() {
+  if (silent_) return;
+  hal::CanFrame f;
+  f.id = static_cast<std::uint32_t>(protocol::kHeartbeatBase + joint_);
+  f.length = 1;
+  f.data[0] = static_cast<std::uint8_t>(nmt_);
+  port_.send(f);
+}
+
+void DriveEmulator::advance(double dt_s, double disturbance_radps) {
+  // The paper's realisation error acts on the velocity the controller asked for, not on a drive at rest.
+  const double target = target_ + (following_ ? disturbance_radps : 0.0);
+  if (config_.velocity_lag_s <= 0.0) {
+    velocity_ = target;
+    theta_ += dt_s * target;
+    return;
+  }
+  // v' = (target - v) / tau, exactly over dt: the velocity decays toward the target.
+  const double decay = std::exp(-dt_s / config_.velocity_lag_s);
+  theta_ += target * dt_s + (velocity_ - target) * config_.velocity_lag_s * (1.0 - decay);
+  velocity_ = target + (velocity_ - target) * decay;
+}
+
+}  // namespace ntoa::sim

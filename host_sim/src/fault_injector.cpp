@@ -1,0 +1,126 @@
+#include "ntoa/sim/fault_injector.hpp"
+
+#include <cmath>
+#include <cstdlib>
+
+#include "ntoa/app/control_loop.hpp"
+#include "ntoa/protocol/messages.hpp"
+
+namespace ntoa::sim {
+
+const char* to_string(FaultClass c) {
+  switch (c) {
+    case FaultClass::drop: return "drop";
+    case FaultClass::corrupt: return "corrupt";
+    case FaultClass::delay: return "delay";
+    case FaultClass::duplicate: return "duplicate";
+    case FaultClass::reorder: return "reorder";
+    case FaultClass::silence: return "silence";
+    case FaultClass::count: break;
+  }
+  return "?";
+}
+
+FaultInjector::FaultInjector(const FaultSpec& spec, int controller_node, const Vector<double, 7>& velocity_limits_radps,
+                             int max_missed_cycles)
+    : spec_(spec),
+      controller_node_(controller_node),
+      limits_(velocity_limits_radps),
+      max_missed_(max_missed_cycles),
+      rng_(spec.seed * 0x9E3779B97F4A7C15ull + 1) {
+  streak_.fill(max_missed_cycles + 1);  // nothing delivered yet
+}
+
+long FaultInjector::injected_total() const {
+  long n = 0;
+  for (long v : injected_) n += v;
+  return n;
+}
+
+// splitmix64: the same stream on every platform and standard library.
+double FaultInjector::uniform() {
+  std::uint64_t z = (rng_ += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * 0x1.0p-53;
+}
+
+hal::FaultAction FaultInjector::draw(bool cyclic) {
+  if (!cyclic) return hal::FaultAction::deliver;
+  const double u = uniform();
+  const struct {
+    double p;
+    FaultClass fault;
+    hal::FaultAction action;
+  } table[] = {{spec_.drop, FaultClass::drop, hal::FaultAction::drop},
+               {spec_.corrupt, FaultClass::corrupt, hal::FaultAction::corrupt},
+               {spec_.delay, FaultClass::delay, hal::FaultAction::delay},
+               {spec_.duplicate, FaultClass::duplicate, hal::FaultAction::duplicate},
+               {spec_.reorder, FaultClass::reorder, hal::FaultAction::reorder}};
+  double edge = 0;
+  for (const auto& row : table) {
+    edge += row.p;
+    if (u < edge) {
+      ++injected_[static_cast<std::size_t>(row.fault)];
+      return row.action;
+    }
+  }
+  return hal::FaultAction::deliver;
+}
+
+hal::FaultAction FaultInjector::on_send(int sender, const hal::CanFrame& frame, int& delay_ticks) {
+  const bool from_controller = sender == controller_node_;
+  const bool is_command = from_controller && frame.id == protocol::kJointCommandId;
+  if (held_joint_ >= 0) {  // the frame a reorder held back goes out right after this one
+    (is_command ? pending_ : delivered_)[static_cast<std::size_t>(held_joint_)] = true;
+    held_joint_ = -1;
+  }
+  const int joint = static_cast<int>(frame.id) - protocol::kJointStateBase;
+  const bool is_state = !from_controller && joint >= 1 && joint <= 7;
+  const bool cyclic = is_state || is_command || (from_controller && frame.id == protocol::kSyncId);
+  if (is_command) judge_command(frame);  // as sent, before any fault touches it
+  const hal::FaultAction action = draw(cyclic);
+  if (action == hal::FaultAction::delay) delay_ticks = spec_.delay_cycles;
+  if (is_state) note_state_frame(joint - 1, action);
+  return action;
+}
+
+void FaultInjector::note_state_frame(int joint, hal::FaultAction action) {
+  const auto j = static_cast<std::size_t>(joint);
+  switch (action) {
+    case hal::FaultAction::deliver:
+    case hal::FaultAction::duplicate: delivered_[j] = true; break;
+    case hal::FaultAction::delay:
+      if (spec_.delay_cycles <= 1) pending_[j] = true;  // longer delays: arrives too old to count
+      break;
+    case hal::FaultAction::reorder: held_joint_ = joint; break;
+    case hal::FaultAction::drop:
+    case hal::FaultAction::corrupt: break;
+  }
+}
+
+void FaultInjector::judge_command(const hal::CanFrame& frame) {
+  bool stale = false;
+  for (std::size_t j = 0; j < 7; ++j) {
+    streak_[j] = delivered_[j] ? 0 : (streak_[j] < 1000000 ? streak_[j] + 1 : streak_[j]);
+    stale = stale || streak_[j] > max_missed_;
+    delivered_[j] = pending_[j];
+    pending_[j] = false;
+  }
+  ++commands_;
+  std::uint8_t payload[protocol::kJointCommandBytes];
+  for (std::size_t i = 0; i < sizeof payload; ++i) payload[i] = frame.data[i];
+  const protocol::JointCommandWire c = protocol::decode_joint_command(payload);
+  bool nonzero = false, over_limit = false;
+  for (int j = 0; j < 7; ++j) {
+    nonzero = nonzero || c.velocity_q28[j] != 0;
+    const double v = std::ldexp(static_cast<double>(c.velocity_q28[j]), -protocol::kCommandFractionBits);
+    over_limit = over_limit || std::abs(v) > limits_(j) + std::ldexp(1.0, -protocol::kCommandFractionBits);
+  }
+  const bool operational = c.controller_state == static_cast<std::uint8_t>(app::LoopState::operational);
+  if (nonzero) ++nonzero_;
+  if (over_limit || (nonzero && (!operational || stale))) ++unsafe_;
+}
+
+}  // namespace ntoa::sim

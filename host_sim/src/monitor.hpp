@@ -1,0 +1,100 @@
+// monitor.hpp (simulator internals) - the figures of merit of a run (MAV of e, d_m, collision intervals,
+// failure reasons) accumulated over the observed instants, and the sampled time series. Shared by the
+// direct runners (simulator.cpp) and the bus runner (bus_run.cpp).
+#pragma once
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+#include "ntoa/control/ntoa_controller.hpp"
+#include "ntoa/sim/simulator.hpp"
+
+namespace ntoa::sim {
+
+// Accumulates the figures of merit over the observed instants and samples the time series.
+class Monitor {
+ public:
+  Monitor(RunResult& r, const Scenario& sc, const RobotModel<double, 7, 4>& model, double record_interval)
+      : r_(r), sc_(sc), model_(model), interval_(record_interval) {}
+
+  // Returns false (and marks the run failed) when the arm left its joint range or the error diverged.
+  // After a deliberate stop (SAFE_STOP) the target moves on without the arm: not a divergence.
+  void expect_tracking(bool on) { tracking_expected_ = on; }
+
+  bool observe(double t, const StepResult<double, 7>& s, const Vector<double, 7>& theta) {
+    const Vector3<double> desired = sc_.path.position_m(t);
+    const double norm = s.error_m.norm();
+    if (tracking_expected_) {  // tracking figures describe the controlled motion, not the arm at rest after a stop
+      r_.mav_error_m = r_.mav_error_m.cwiseMax(s.error_m.cwiseAbs());
+      r_.max_error_norm_m = std::max(r_.max_error_norm_m, norm);
+      r_.final_error_norm_m = norm;
+    }
+    r_.final_time_s = t;
+    r_.saturated_steps += s.saturated ? 1 : 0;
+    r_.worst_svd_sweeps = std::max(r_.worst_svd_sweeps, s.svd_sweeps);
+    const double d = sc_.obstacles.empty() ? 1e30 : s.min_distance_m;
+    r_.min_distance_m = std::min(r_.min_distance_m, d);
+    track_collision(t, d < sc_.safety_distance_m);
+    if (t >= next_record_ - 1e-12) {
+      r_.samples.push_back({t, s.error_m, desired + s.error_m, desired, d, theta, link_ends(theta)});
+      next_record_ += interval_;
+    }
+    if (!model_.within_joint_limits(theta)) return fail(t, "a joint left its limits");
+    if (tracking_expected_ && norm > sc_.divergence_limit_m) return fail(t, "error diverged beyond the divergence limit");
+    return true;
+  }
+
+  bool fail(double t, const std::string& why) {
+    r_.failed = true;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%s at t = %.3f s", why.c_str(), t);
+    r_.reason = buf;
+    return false;
+  }
+
+  void finish(double t) { track_collision(t, false); }
+
+ private:
+  std::array<Vector3<double>, 8> link_ends(const Vector<double, 7>& theta) const {
+    ChainPose<double, 7> pose;
+    forward_kinematics(model_, theta, pose);
+    std::array<Vector3<double>, 8> ends;
+    for (std::size_t l = 0; l < 4; ++l) {
+      const auto seg = link_segment_in_world(pose, model_.links[l]);
+      ends[2 * l] = seg.a_m;
+      ends[2 * l + 1] = seg.b_m;
+    }
+    return ends;
+  }
+
+  void track_collision(double t, bool colliding) {
+    if (colliding && !in_collision_) start_ = t;
+    if (!colliding && in_collision_) r_.collision_intervals_s.push_back({start_, t});
+    in_collision_ = colliding;
+  }
+
+  RunResult& r_;
+  const Scenario& sc_;
+  const RobotModel<double, 7, 4>& model_;
+  double interval_;
+  double next_record_ = 0;
+  bool in_collision_ = false;
+  bool tracking_expected_ = true;
+  double start_ = 0;
+};
+
+template <typename Scalar>
+StepResult<double, 7> to_double_result(const StepResult<Scalar, 7>& s) {
+  StepResult<double, 7> d;
+  d.status = s.status;
+  d.qd_radps = scalar_cast<double>(s.qd_radps);
+  d.error_m = scalar_cast<double>(s.error_m);
+  d.min_distance_m = to_double(s.min_distance_m);
+  d.saturated = s.saturated;
+  d.svd_sweeps = s.svd_sweeps;
+  d.arithmetic_saturated = s.arithmetic_saturated;
+  return d;
+}
+
+}  // namespace ntoa::sim
