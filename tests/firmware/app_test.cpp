@@ -6,6 +6,7 @@
 #include "ntoa/kinematics/forward_kinematics.hpp"
 #include "ntoa/kinematics/pa10.hpp"
 
+#include <string>
 #include <vector>
 
 #include <CppUTest/TestHarness.h>
@@ -201,4 +202,25 @@ TEST(ControlLoop, TimingKeepsLatenessAndComputeHistograms) {
   LONGS_EQUAL(20, timing.compute().bin(0));  // 10 us, well inside the first bin of the 500 us budget
   LONGS_EQUAL(10, timing.compute().worst_us());
   LONGS_EQUAL(0, timing.overruns());
+}
+
+TEST(ControlLoop, KicksTheWatchdogEveryCycleAndLogsTransitions) {
+  struct CountingWatchdog : ntoa::hal::Watchdog {
+    void kick() override { ++kicks; }
+    int kicks = 0;
+  } watchdog;
+  struct Lines : ntoa::hal::LogSink {
+    void write_line(const char* line) override { lines.emplace_back(line); }
+    std::vector<std::string> lines;
+  } log;
+  Rig r;
+  r.loop.attach(watchdog);
+  r.loop.attach(log);
+  r.step();
+  r.step(4);
+  r.step(4);
+  LONGS_EQUAL(3, watchdog.kicks);
+  LONGS_EQUAL(2, static_cast<long>(log.lines.size()));
+  STRCMP_EQUAL("ntoa: waiting_for_drives -> operational", log.lines[0].c_str());
+  STRCMP_EQUAL("ntoa: operational -> safe_stop (joint_stale, joint 4)", log.lines[1].c_str());
 }

@@ -16,6 +16,8 @@
 #include "ntoa/app/cycle_timing.hpp"
 #include "ntoa/control/ntoa_controller.hpp"
 #include "ntoa/hal/can_port.hpp"
+#include "ntoa/hal/log_sink.hpp"
+#include "ntoa/hal/watchdog.hpp"
 #include "ntoa/protocol/e2e.hpp"
 #include "ntoa/protocol/messages.hpp"
 
@@ -78,6 +80,10 @@ class ControlLoop {
 
   ControlLoop(hal::CanPort& port, hal::Clock& clock) : port_(port), clock_(clock) {}
 
+  // Optional: a watchdog kicked at the end of every finish_cycle(), a sink for state-transition lines.
+  void attach(hal::Watchdog& watchdog) { watchdog_ = &watchdog; }
+  void attach(hal::LogSink& log) { log_ = &log; }
+
   ConfigStatus configure(const typename Controller::Model& model, const SchemeParams<Scalar>& params,
                          const typename Controller::Obstacles& obstacles, const LoopConfig& config) {
     const ConfigStatus s = controller_.configure(model, params, obstacles);
@@ -128,8 +134,10 @@ class ControlLoop {
     if (timing_.compute_finished(clock_.now_us() - start) && state_ == LoopState::operational) {
       latch(LoopState::safe_stop, FaultReason::overrun);  // this cycle's command is out; the next is zero
     }
+    if (state_ != before) log_transition(before);
     ++cycles_;
     ++cycles_in_state_;
+    if (watchdog_ != nullptr) watchdog_->kick();
   }
 
   LoopState state() const { return state_; }
@@ -158,6 +166,31 @@ class ControlLoop {
     fault_ = reason;
     fault_joint_ = joint;
     send_emergency();
+  }
+
+  // "ntoa: operational -> safe_stop (joint_stale, joint 4)", built without printf (small on targets).
+  void log_transition(LoopState before) {
+    if (log_ == nullptr) return;
+    char line[96];
+    std::size_t n = 0;
+    const auto put = [&](const char* text) {
+      while (*text != '\0' && n + 1 < sizeof line) line[n++] = *text++;
+    };
+    put("ntoa: ");
+    put(to_string(before));
+    put(" -> ");
+    put(to_string(state_));
+    if (fault_ != FaultReason::none) {
+      put(" (");
+      put(to_string(fault_));
+      if (fault_joint_ > 0) {
+        const char joint[] = {',', ' ', 'j', 'o', 'i', 'n', 't', ' ', static_cast<char>('0' + fault_joint_), '\0'};
+        put(joint);
+      }
+      put(")");
+    }
+    line[n] = '\0';
+    log_->write_line(line);
   }
 
   void receive_frames() {
@@ -301,6 +334,8 @@ class ControlLoop {
 
   hal::CanPort& port_;
   hal::Clock& clock_;
+  hal::Watchdog* watchdog_ = nullptr;
+  hal::LogSink* log_ = nullptr;
   Controller controller_{};
   LoopConfig config_{};
   CycleTiming timing_{};
