@@ -7,3 +7,11 @@ add_library(ntoa_hal_loopback INTERFACE)
 add_library(ntoa::hal_loopback ALIAS ntoa_hal_loopback)
 target_include_directories(ntoa_hal_loopback INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/loopback/include)
 target_link_libraries(ntoa_hal_loopback INTERFACE ntoa::hal)
+
+# The Linux port: SocketCAN and the POSIX clock (host and aarch64 Linux controllers).
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  add_library(ntoa_hal_linux STATIC linux/src/socketcan_port.cpp linux/src/posix_clock.cpp)
+  add_library(ntoa::hal_linux ALIAS ntoa_hal_linux)
+  target_include_directories(ntoa_hal_linux PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/linux/include)
+  target_link_libraries(ntoa_hal_linux PUBLIC ntoa::hal PRIVATE ntoa_warnings)
+endif()

@@ -12,6 +12,12 @@ packages=(
   python3                # tools that generate docs from the code
   python3-matplotlib     # host_sim figures
   nlohmann-json3-dev     # host_sim scenario files and JSON reports
+  can-utils              # vcan suite: candump, cansend, canplayer
+  iproute2               # vcan suite: ip link (on a kernel with vcan)
+  qemu-system-x86        # vcan suite on a kernel without CAN: boot Debian's kernel ...
+  linux-image-amd64      # ... which ships can.ko, can-raw.ko, can-dev.ko, vcan.ko
+  busybox-static         # ... with a busybox initramfs
+  cpio                   # ... packed by cpio
 )
 
 missing=()

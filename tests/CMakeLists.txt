@@ -57,3 +57,9 @@ target_link_libraries(ntoa-fixed-ubsan-tests PRIVATE ntoa::firmware ntoa_test_su
 target_compile_options(ntoa-fixed-ubsan-tests PRIVATE -fsanitize=undefined -fno-sanitize-recover=all)
 target_link_options(ntoa-fixed-ubsan-tests PRIVATE -fsanitize=undefined)
 add_test(NAME unit.FixedPointUbsan COMMAND ntoa-fixed-ubsan-tests -g FixedPoint)
+
+# The vcan suite: ntoa-controller and the drives (ntoa-sim --bus socketcan) as separate processes on a
+# kernel vcan interface, can-utils interoperability, the port's error paths. Boots Debian's kernel under
+# QEMU where this kernel has no CAN (tests/vcan/run_vcan_suite.sh).
+add_test(NAME vcan.Suite COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan/run_vcan_suite.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vcan auto)
+set_tests_properties(vcan.Suite PROPERTIES LABELS vcan TIMEOUT 1800 RUN_SERIAL TRUE)

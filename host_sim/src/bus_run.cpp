@@ -21,17 +21,6 @@ class SimClock final : public hal::Clock {
   std::uint64_t now_ = 0;
 };
 
-// J^+ delta at the true joint state: the paper's realisation error, injected at the drives in joint space.
-// Equal to the controller-side injection of the direct run whenever the velocity limit is not active.
-Vector<double, 7> joint_disturbance(const RobotModel<double, 7, 4>& model, const Vector<double, 7>& theta, const Vector3<double>& delta) {
-  if (delta.isZero()) return Vector<double, 7>::Zero();
-  ChainPose<double, 7> pose;
-  forward_kinematics(model, theta, pose);
-  JacobiSvd<double, 3, 7> svd;
-  svd.compute(end_effector_jacobian(pose));
-  return apply_pseudoinverse(svd, delta, 0.0);
-}
-
 template <typename Scalar>
 struct Rig {
   using Loop = app::ControlLoop<Scalar, 4, kMaxObstacles>;
@@ -41,7 +30,24 @@ struct Rig {
   std::vector<DriveEmulator> drives;
 };
 
-void fill_report(BusReport& b, const FaultInjector& inj, const std::vector<DriveEmulator>& drives) {
+template <typename Loop>
+void fill_controller_report(BusReport& b, const Loop& loop) {
+  for (int k = 0; k < static_cast<int>(app::Reject::count); ++k) {
+    b.detected[std::string("controller_") + app::to_string(static_cast<app::Reject>(k))] = loop.rejected(static_cast<app::Reject>(k));
+  }
+  b.detected["controller_stale_joint_cycles"] = loop.stale_joint_cycles();
+  b.detected_total = 0;
+  for (const auto& [key, n] : b.detected) b.detected_total += n;
+  b.final_state = app::to_string(loop.state());
+  b.fault_reason = app::to_string(loop.fault());
+  b.overruns = loop.overruns();
+  b.late_cycles = loop.timing().late_cycles();
+  b.worst_compute_us = loop.worst_compute_us();
+}
+
+}  // namespace
+
+void fill_drive_report(BusReport& b, const FaultInjector& inj, const std::vector<DriveEmulator>& drives) {
   b.used = true;
   for (int c = 0; c < static_cast<int>(FaultClass::count); ++c) {
     b.injected[to_string(static_cast<FaultClass>(c))] = inj.injected(static_cast<FaultClass>(c));
@@ -64,22 +70,15 @@ void fill_report(BusReport& b, const FaultInjector& inj, const std::vector<Drive
   b.commands = inj.commands_seen();
 }
 
-template <typename Loop>
-void fill_controller_report(BusReport& b, const Loop& loop) {
-  for (int k = 0; k < static_cast<int>(app::Reject::count); ++k) {
-    b.detected[std::string("controller_") + app::to_string(static_cast<app::Reject>(k))] = loop.rejected(static_cast<app::Reject>(k));
-  }
-  b.detected["controller_stale_joint_cycles"] = loop.stale_joint_cycles();
-  b.detected_total = 0;
-  for (const auto& [key, n] : b.detected) b.detected_total += n;
-  b.final_state = app::to_string(loop.state());
-  b.fault_reason = app::to_string(loop.fault());
-  b.overruns = loop.overruns();
-  b.late_cycles = loop.timing().late_cycles();
-  b.worst_compute_us = loop.worst_compute_us();
+// Equal to the controller-side injection of the direct run whenever the velocity limit is not active.
+Vector<double, 7> joint_disturbance(const RobotModel<double, 7, 4>& model, const Vector<double, 7>& theta, const Vector3<double>& delta) {
+  if (delta.isZero()) return Vector<double, 7>::Zero();
+  ChainPose<double, 7> pose;
+  forward_kinematics(model, theta, pose);
+  JacobiSvd<double, 3, 7> svd;
+  svd.compute(end_effector_jacobian(pose));
+  return apply_pseudoinverse(svd, delta, 0.0);
 }
-
-}  // namespace
 
 template <typename Scalar>
 void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
@@ -158,7 +157,8 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
     if (k_traj >= 0) ++k_traj;
   }
   r.evaluations = r.steps;
-  fill_report(r.bus, injector, rig->drives);
+  fill_drive_report(r.bus, injector, rig->drives);
+  r.bus.kind = "loopback";
   fill_controller_report(r.bus, rig->loop);
   r.bus.frames_sent = static_cast<long>(rig->bus.sent());
   r.bus.queue_overflows = static_cast<long>(rig->bus.overflows());

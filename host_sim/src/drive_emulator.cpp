@@ -20,11 +20,13 @@ void DriveEmulator::boot() {
 
 void DriveEmulator::poll() {
   hal::CanFrame f;
-  while (port_.receive(f) == hal::CanStatus::ok) {
-    if (f.id == protocol::kNmtId) on_nmt(f);
-    else if (f.id == protocol::kSyncId) on_sync(f);
-    else if (f.id == protocol::kJointCommandId) on_command(f);
-  }
+  while (port_.receive(f) == hal::CanStatus::ok) handle(f);
+}
+
+void DriveEmulator::handle(const hal::CanFrame& f) {
+  if (f.id == protocol::kNmtId) on_nmt(f);
+  else if (f.id == protocol::kSyncId) on_sync(f);
+  else if (f.id == protocol::kJointCommandId) on_command(f);
 }
 
 void DriveEmulator::on_nmt(const hal::CanFrame& f) {

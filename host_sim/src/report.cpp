@@ -1,5 +1,8 @@
 #include "ntoa/sim/report.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include <unistd.h>
 
 #include <cstdio>
@@ -7,6 +10,25 @@
 #include <fstream>
 
 namespace ntoa::sim {
+
+std::array<double, 3> percentiles(std::vector<double> v) {
+  if (v.empty()) return {0, 0, 0};
+  std::sort(v.begin(), v.end());
+  const auto rank = [&](double q) {
+    const auto i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+    return v[std::min(v.size() - 1, i == 0 ? 0 : i - 1)];
+  };
+  return {rank(0.50), rank(0.99), v.back()};
+}
+
+namespace {
+nlohmann::json distribution_json(const std::vector<double>& v, double budget_us) {
+  const auto p = percentiles(v);
+  long misses = 0;
+  for (double x : v) misses += budget_us > 0 && x > budget_us ? 1 : 0;
+  return {{"samples", v.size()}, {"p50_us", p[0]}, {"p99_us", p[1]}, {"max_us", p[2]}, {"budget_us", budget_us}, {"over_budget", misses}};
+}
+}  // namespace
 
 nlohmann::json to_json(const RunResult& r) {
   nlohmann::json j;
@@ -35,7 +57,7 @@ nlohmann::json to_json(const RunResult& r) {
   j["evaluations"] = r.evaluations;
   j["saturated_steps"] = r.saturated_steps;
   j["worst_svd_sweeps"] = r.worst_svd_sweeps;
-  j["bus"] = r.bus.used ? "loopback" : "direct";
+  j["bus"] = r.bus.kind;
   if (r.bus.used) {
     const BusReport& b = r.bus;
     j["faults_injected"] = b.injected;
@@ -49,8 +71,21 @@ nlohmann::json to_json(const RunResult& r) {
     j["queue_overflows"] = b.queue_overflows;
     j["controller_final_state"] = b.final_state;
     j["controller_fault"] = b.fault_reason;
-    j["timing"] = {{"overruns", b.overruns}, {"late_cycles", b.late_cycles}, {"worst_compute_us", b.worst_compute_us},
-                   {"clock", "simulated (the loopback run is deterministic; wall-clock timing is the vcan suite's)"}};
+    if (b.kind == "loopback") {
+      j["timing"] = {{"overruns", b.overruns}, {"late_cycles", b.late_cycles}, {"worst_compute_us", b.worst_compute_us},
+                     {"clock", "simulated (the loopback run is deterministic; wall-clock timing is the vcan suite's)"}};
+    } else {
+      // Kernel receive timestamps: SYNC-to-SYNC jitter against the period, and the controller's response.
+      std::vector<double> jitter;
+      for (double p : b.sync_period_us) jitter.push_back(std::abs(p - b.period_us));
+      j["timing"] = {{"clock", "kernel receive timestamps (SO_TIMESTAMP)"},
+                     {"period_us", b.period_us},
+                     {"sync_period", distribution_json(b.sync_period_us, 0)},
+                     {"sync_jitter", distribution_json(jitter, 0.1 * b.period_us)},
+                     {"sync_to_command_latency", distribution_json(b.response_latency_us, b.latency_budget_us)},
+                     {"commands_missing_their_period", b.late_commands}};
+      if (!b.open_error.empty()) j["open_error"] = b.open_error;
+    }
   }
   return j;
 }

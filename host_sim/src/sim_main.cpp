@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "ntoa/hal/posix_clock.hpp"
 #include "ntoa/sim/report.hpp"
 #include "reproduce.hpp"
 
@@ -37,6 +38,7 @@ void print_help() {
       "               [--csv FILE] [--json FILE|-] [--plot FILE.png]\n"
       "               [--bus direct|loopback] [--drop P] [--corrupt P] [--delay P] [--duplicate P] [--reorder P]\n"
       "               [--silence JOINT@T[,JOINT@T...]] [--fault-seed N] [--lag TAU]\n"
+      "               [--bus socketcan --can IF [--realtime PRIO]]   drives and plant only, against an ntoa-controller on IF\n"
       "  ntoa-sim reproduce [--out DIR]     every experiment of the paper's section 4 (default out/reproduce)\n"
       "defaults: --scheme ntoa --noise zero --mode continuous --rate 1000 --rtol 1e-10 --atol 1e-12;\n"
       "gains default to the scenario's (kP = kI = 10, kappa = 1 for the built-in scenes); --seed sets the\n"
@@ -100,11 +102,23 @@ bool parse_silences(const std::string& text, std::vector<std::pair<int, double>>
 int parse_bus_options(std::map<std::string, std::string>& opt, ntoa::sim::RunOptions& o) {
   if (opt.count("--bus")) {
     if (opt["--bus"] == "loopback") o.bus = ntoa::sim::Bus::loopback;
-    else if (opt["--bus"] != "direct") return usage_error("unknown bus '" + opt["--bus"] + "' (direct, loopback)");
+    else if (opt["--bus"] == "socketcan") o.bus = ntoa::sim::Bus::socketcan;
+    else if (opt["--bus"] != "direct") return usage_error("unknown bus '" + opt["--bus"] + "' (direct, loopback, socketcan)");
   }
   const bool loopback = o.bus == ntoa::sim::Bus::loopback;
-  if (loopback && !opt.count("--mode")) o.mode = Mode::discrete;  // the bus carries the discrete loop
-  if (loopback && o.mode != Mode::discrete) return usage_error("--bus loopback needs --mode discrete");
+  const bool socketcan = o.bus == ntoa::sim::Bus::socketcan;
+  if ((loopback || socketcan) && !opt.count("--mode")) o.mode = Mode::discrete;  // a bus carries the discrete loop
+  if ((loopback || socketcan) && o.mode != Mode::discrete) return usage_error("--bus " + opt["--bus"] + " needs --mode discrete");
+  if (socketcan != (opt.count("--can") > 0)) return usage_error(socketcan ? "--bus socketcan needs --can IF (vcan0, can0)" : "--can needs --bus socketcan");
+  if (socketcan) o.can_interface = opt["--can"];
+  if (opt.count("--realtime")) {
+    unsigned long long prio = 0;
+    if (!socketcan) return usage_error("--realtime needs --bus socketcan");
+    if (!parse_count(opt["--realtime"], prio) || prio < 1 || prio > 99) return usage_error("--realtime expects a priority 1..99");
+    std::string note;
+    ntoa::hal::request_realtime(static_cast<int>(prio), note);
+    std::fprintf(stderr, "ntoa-sim: %s\n", note.c_str());
+  }
   const struct {
     const char* key;
     double* target;
@@ -121,7 +135,7 @@ int parse_bus_options(std::map<std::string, std::string>& opt, ntoa::sim::RunOpt
     return usage_error("the fault probabilities add up to more than 1");
   }
   if (opt.count("--silence")) {
-    if (!loopback) return usage_error("--silence needs --bus loopback");
+    if (!loopback && !socketcan) return usage_error("--silence needs --bus loopback or socketcan");
     if (!parse_silences(opt["--silence"], o.faults.silences)) {
       return usage_error("--silence expects JOINT@T with JOINT 1..7 and T >= 0 s, got '" + opt["--silence"] + "'");
     }
@@ -133,7 +147,7 @@ int parse_bus_options(std::map<std::string, std::string>& opt, ntoa::sim::RunOpt
     o.faults.seed = seed;
   }
   if (opt.count("--lag")) {
-    if (!loopback) return usage_error("--lag needs --bus loopback");
+    if (!loopback && !socketcan) return usage_error("--lag needs --bus loopback or socketcan");
     if (!parse_double(opt["--lag"], o.drive.velocity_lag_s) || o.drive.velocity_lag_s < 0) {
       return usage_error("--lag expects a time constant >= 0 s, got '" + opt["--lag"] + "'");
     }
@@ -147,6 +161,13 @@ void print_bus_summary(const ntoa::sim::BusReport& b) {
               b.frames_sent, b.commands, b.unsafe_commands, b.injected_total, b.detected_total, b.final_state.c_str(), b.fault_reason.c_str());
   if (b.safe_stop_at_s >= 0) std::printf(", left OPERATIONAL at t = %.3f s", b.safe_stop_at_s);
   std::printf("\n");
+  if (b.kind == "socketcan") {
+    const auto period = ntoa::sim::percentiles(b.sync_period_us);
+    const auto latency = ntoa::sim::percentiles(b.response_latency_us);
+    std::printf("  timing: SYNC period p50 %.0f / p99 %.0f / max %.0f us (nominal %.0f); SYNC->command p50 %.0f / p99 %.0f / max %.0f us; "
+                "%ld command(s) missed their period\n",
+                period[0], period[1], period[2], b.period_us, latency[0], latency[1], latency[2], b.late_commands);
+  }
 }
 
 int run_command(int argc, char** argv) {
@@ -155,7 +176,7 @@ int run_command(int argc, char** argv) {
   if (!parse_options(argc, argv, 2,
                      {"--scenario", "--scheme", "--noise", "--kp", "--ki", "--kappa", "--mode", "--rate", "--rtol",
                       "--atol", "--seed", "--scalar", "--csv", "--json", "--plot", "--bus", "--drop", "--corrupt", "--delay",
-                      "--duplicate", "--reorder", "--silence", "--fault-seed", "--lag"},
+                      "--duplicate", "--reorder", "--silence", "--fault-seed", "--lag", "--can", "--realtime"},
                      opt, error)) {
     return usage_error(error);
   }
@@ -209,6 +230,7 @@ int run_command(int argc, char** argv) {
   if (o.mode == Mode::continuous && opt.count("--rate")) return usage_error("--rate applies to --mode discrete only");
 
   const ntoa::sim::RunResult r = ntoa::sim::run_simulation(scenario, o);
+  if (!r.bus.open_error.empty()) return usage_error(r.bus.open_error);
   std::printf("%s %s noise=%s %s %s: MAV e = [%.3e %.3e %.3e] m, final |e| = %.3e m, min d_m = %.4f m, %zu interval(s) "
               "below %.3f m%s%s\n",
               r.scenario.c_str(), r.scheme.c_str(), r.noise.c_str(), r.mode.c_str(), r.scalar.c_str(), r.mav_error_m(0), r.mav_error_m(1),

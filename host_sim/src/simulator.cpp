@@ -13,7 +13,14 @@ namespace ntoa::sim {
 
 const char* to_string(Mode m) { return m == Mode::continuous ? "continuous" : "discrete"; }
 
-const char* to_string(Bus b) { return b == Bus::direct ? "direct" : "loopback"; }
+const char* to_string(Bus b) {
+  switch (b) {
+    case Bus::direct: return "direct";
+    case Bus::loopback: return "loopback";
+    case Bus::socketcan: return "socketcan";
+  }
+  return "?";
+}
 
 const char* to_string(ScalarKind s) {
   switch (s) {
@@ -34,6 +41,28 @@ bool parse_scalar_kind(const std::string& text, ScalarKind& out) {
   return false;
 }
 
+SchemeParams<double> resolve_params(const Scenario& sc, const RunOptions& o, RunResult& r) {
+  r.kp = o.kp >= 0 ? o.kp : sc.kp;
+  r.ki = o.ki >= 0 ? o.ki : sc.ki;
+  r.kappa = o.kappa >= 0 ? o.kappa : sc.kappa;
+  switch (o.scheme) {
+    case SchemeKind::mvn: r.kp = r.ki = r.kappa = 0; break;
+    case SchemeKind::lee_buss: r.kp = r.ki = 0; break;
+    case SchemeKind::ntoa: break;
+  }
+  SchemeParams<double> params = SchemeParams<double>::ntoa(r.kp, r.ki, r.kappa, sc.escape);
+  r.applied_kp = r.kp;
+  r.applied_ki = r.ki;
+  if (o.mode == Mode::discrete && r.kp * (1.0 / o.rate_hz) >= 1.0) {
+    // Beyond h kP = 1 forward Euler oscillates (and diverges past 2): use the pole-matched equivalent.
+    const PidGains g = pole_matched_discrete_gains(r.kp, r.ki, 1.0 / o.rate_hz);
+    params.kp = r.applied_kp = g.kp;
+    params.ki = r.applied_ki = g.ki;
+    r.gains_mapped = true;
+  }
+  return params;
+}
+
 double theorem4_bound(double kp, double ki, double max_abs_noise) {
   const double disc = kp * kp - 4.0 * ki;
   if (!(disc > 0.0)) return -1.0;
@@ -43,18 +72,6 @@ double theorem4_bound(double kp, double ki, double max_abs_noise) {
 namespace {
 
 using Controller = NtoaController<double, 7, 4, kMaxObstacles>;
-
-SchemeParams<double> scheme_params(const Scenario& sc, const RunOptions& o, double& kp, double& ki, double& kappa) {
-  kp = o.kp >= 0 ? o.kp : sc.kp;
-  ki = o.ki >= 0 ? o.ki : sc.ki;
-  kappa = o.kappa >= 0 ? o.kappa : sc.kappa;
-  switch (o.scheme) {
-    case SchemeKind::mvn: kp = ki = kappa = 0; break;
-    case SchemeKind::lee_buss: kp = ki = 0; break;
-    case SchemeKind::ntoa: break;
-  }
-  return SchemeParams<double>::ntoa(kp, ki, kappa, sc.escape);
-}
 
 StepInput<double, 7> input_at(const Scenario& sc, const NoiseSpec& noise, double t, const Vector<double, 7>& theta) {
   return {theta, sc.path.position_m(t), sc.path.velocity_mps(t), noise.at(t)};
@@ -131,25 +148,18 @@ RunResult run_simulation(const Scenario& sc, const RunOptions& o) {
     r.reason = "the continuous mode runs in double only; use the discrete mode for float or fixed";
     return r;
   }
-  SchemeParams<double> params = scheme_params(sc, o, r.kp, r.ki, r.kappa);
-  r.applied_kp = r.kp;
-  r.applied_ki = r.ki;
-  if (o.mode == Mode::discrete && r.kp * (1.0 / o.rate_hz) >= 1.0) {
-    // Beyond h kP = 1 forward Euler oscillates (and diverges past 2): use the pole-matched equivalent.
-    const PidGains g = pole_matched_discrete_gains(r.kp, r.ki, 1.0 / o.rate_hz);
-    params.kp = r.applied_kp = g.kp;
-    params.ki = r.applied_ki = g.ki;
-    r.gains_mapped = true;
-  }
+  const SchemeParams<double> params = resolve_params(sc, o, r);
   const RobotModel<double, 7, 4> model = sc.robot_model();
   Monitor m(r, sc, model, o.record_interval_s);
   const NoiseSpec noise = sc.noise(o.noise);
-  if (o.bus == Bus::loopback && o.mode != Mode::discrete) {
+  if (o.bus != Bus::direct && o.mode != Mode::discrete) {
     r.failed = true;
-    r.reason = "the loopback bus runs the discrete firmware loop; use --mode discrete";
+    r.reason = "a bus runs the discrete firmware loop; use --mode discrete";
     return r;
   }
-  if (o.bus == Bus::loopback) {
+  if (o.bus == Bus::socketcan) {
+    run_over_socketcan(sc, o, noise, params, m, r);
+  } else if (o.bus == Bus::loopback) {
     switch (o.scalar) {
       case ScalarKind::double_: run_over_loopback<double>(sc, o, noise, params, m, r); break;
       case ScalarKind::float_: run_over_loopback<float>(sc, o, noise, params, m, r); break;

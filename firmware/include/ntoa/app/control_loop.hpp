@@ -209,10 +209,13 @@ class ControlLoop {
     }
   }
 
+  // Ids of the message table other than joint states (drives' heartbeats and EMCYs; SYNC, commands or
+  // NMT from another master would be a wiring fault, but not an unknown frame). Not used, not counted.
   static bool is_other_known_id(std::uint32_t id) {
-    const bool heartbeat = id > protocol::kHeartbeatBase && id <= protocol::kHeartbeatBase + J;
-    const bool emergency = id > protocol::kEmergencyBase && id <= protocol::kEmergencyBase + J;
-    return heartbeat || emergency;
+    const bool heartbeat = id > protocol::kHeartbeatBase && id <= protocol::kHeartbeatBase + protocol::kControllerNode;
+    const bool emergency = id > protocol::kEmergencyBase && id <= protocol::kEmergencyBase + protocol::kControllerNode;
+    return heartbeat || emergency || id == protocol::kSyncId || id == protocol::kNmtId || id == protocol::kJointCommandId ||
+           id == protocol::kControllerStateId;
   }
 
   void accept(const hal::CanFrame& f) {

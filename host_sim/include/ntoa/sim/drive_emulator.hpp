@@ -37,7 +37,8 @@ class DriveEmulator {
   DriveEmulator(int joint, hal::CanPort& port, double theta0_rad, const DriveConfig& config);
 
   void boot();    // sends the boot-up heartbeat; the drive is then pre-operational
-  void poll();    // handles every received frame: NMT, SYNC (answered), JOINT_COMMAND
+  void poll();    // handles every frame waiting on its port: NMT, SYNC (answered), JOINT_COMMAND
+  void handle(const hal::CanFrame& f);  // one frame, for runners that share one port among the drives
   void advance(double dt_s, double disturbance_radps);  // the axis moves for dt_s
 
   void set_silent(bool silent) { silent_ = silent; }  // fault injection: the drive stops transmitting

@@ -2,14 +2,19 @@
 // drawn by the matplotlib scripts beside the executable.
 #pragma once
 
+#include <array>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "ntoa/sim/simulator.hpp"
 
 namespace ntoa::sim {
 
 nlohmann::json to_json(const RunResult& r);
+
+// p50, p99 and max of a sample (nearest rank); zeros for an empty one.
+std::array<double, 3> percentiles(std::vector<double> values);
 // The obstacles as lists of edges [[a], [b]] (for the figures).
 nlohmann::json obstacles_json(const Scenario& s);
 

@@ -27,7 +27,7 @@ bool parse_scalar_kind(const std::string& text, ScalarKind& out);
 
 // How controller and plant are connected: directly (a function call per step) or over the in-process
 // loopback CAN bus, through the firmware's control-loop application and one drive emulator per joint.
-enum class Bus { direct, loopback };
+enum class Bus { direct, loopback, socketcan };
 const char* to_string(Bus b);
 
 struct RunOptions {
@@ -40,7 +40,9 @@ struct RunOptions {
   double kp = -1, ki = -1, kappa = -1;
   IntegratorOptions integrator{};
   double record_interval_s = 1e-3;  // time-series sampling
-  Bus bus = Bus::direct;             // loopback needs the discrete mode
+  Bus bus = Bus::direct;             // loopback and socketcan need the discrete mode
+  std::string can_interface;         // socketcan: vcan0, can0
+  double idle_timeout_s = 3.0;       // socketcan: the run ends when the controller is quiet this long
   FaultSpec faults{};                // loopback only
   DriveConfig drive{};               // loopback only
 };
@@ -48,6 +50,7 @@ struct RunOptions {
 // What the bus run adds to the figures of merit.
 struct BusReport {
   bool used = false;
+  std::string kind = "direct";           // loopback | socketcan
   std::map<std::string, long> injected;  // by fault class
   std::map<std::string, long> detected;  // by detector and reason (controller_*, drives_*)
   long injected_total = 0, detected_total = 0;
@@ -55,6 +58,11 @@ struct BusReport {
   std::string final_state, fault_reason;
   long unsafe_commands = 0, commands = 0, frames_sent = 0, queue_overflows = 0;
   std::uint32_t overruns = 0, late_cycles = 0, worst_compute_us = 0;
+  // socketcan: wall-clock timing from kernel receive timestamps
+  std::vector<double> sync_period_us, response_latency_us;  // SYNC to SYNC; SYNC to the cycle's command
+  double period_us = 0, latency_budget_us = 0;
+  long late_commands = 0;                                    // arrived after the next SYNC: missed their period
+  std::string open_error;                                    // the port could not be opened (run failed)
 };
 
 struct Sample {
@@ -90,6 +98,10 @@ struct RunResult {
 };
 
 RunResult run_simulation(const Scenario& scenario, const RunOptions& options);
+
+// The scheme's parameters for a run: the scenario's gains unless overridden, zeroed per scheme (MVN, Lee &
+// Buss), pole-matched for the discrete mode beyond h kP = 1. Fills kp, ki, kappa, applied_* of r.
+SchemeParams<double> resolve_params(const Scenario& scenario, const RunOptions& options, RunResult& r);
 
 // Theorem 4: 2 sqrt(m / (kP^2 - 4 kI)) max |delta_i|, m = 3; negative when kP^2 <= 4 kI (no bound).
 double theorem4_bound(double kp, double ki, double max_abs_noise);

@@ -1,0 +1,223 @@
+// ntoa-controller: the firmware's control-loop application on the Linux HAL (SocketCAN + POSIX clock),
+// the way it runs on a Linux controller box. It plays the scenario's desired path, runs one cycle per
+// period (SYNC, wait for the drives' states up to a window, compute, command), and writes its counters and
+// timing report as JSON on exit, on SIGINT / SIGTERM, or when the path ends.
+// The state window (drives' answers) defaults to 60 % of the period, the compute budget to 30 %.
+//   ntoa-controller --can IF --scenario point|window|FILE [--scheme mvn|lee-buss|ntoa] [--scalar double|float|fixed]
+//                   [--rate HZ] [--window-us US] [--budget-us US] [--linger S] [--wait-drives S] [--realtime PRIO]
+//                   [--filter] [--report FILE.json]
+// Exit: 0 path completed in OPERATIONAL, 3 ended in SAFE_STOP or FAULT (reported), 1 the drives never
+// answered, 2 bad input or the CAN interface cannot be used (one line on stderr).
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "ntoa/app/control_loop.hpp"
+#include "ntoa/hal/posix_clock.hpp"
+#include "ntoa/hal/socketcan_port.hpp"
+#include "ntoa/scalar/fixed_eigen.hpp"
+#include "ntoa/sim/simulator.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop = true; }
+
+int usage_error(const std::string& message) {
+  std::fprintf(stderr, "ntoa-controller: %s\n", message.c_str());
+  return 2;
+}
+
+struct Options {
+  std::string can, scenario, report;
+  ntoa::sim::RunOptions run;
+  double window_us = -1, budget_us = -1, linger_s = 1.0, wait_drives_s = 10.0;  // window, budget: 60 %, 30 % of the period
+  int realtime = 0;
+  bool filter = false;
+};
+
+class StderrLog final : public ntoa::hal::LogSink {
+ public:
+  void write_line(const char* line) override { std::fprintf(stderr, "%s\n", line); }
+};
+
+nlohmann::json histogram_json(const ntoa::app::Histogram& h) {
+  nlohmann::json bins = nlohmann::json::array();
+  for (int i = 0; i < ntoa::app::Histogram::kBins; ++i) bins.push_back(h.bin(i));
+  return {{"bin_width_us", h.bin_width_us()}, {"bins", bins}, {"worst_us", h.worst_us()}};
+}
+
+template <typename Loop>
+nlohmann::json report_json(const Loop& loop, const ntoa::hal::SocketCanPort& port, const std::string& realtime_note, long commands) {
+  nlohmann::json rejected;
+  for (int k = 0; k < static_cast<int>(ntoa::app::Reject::count); ++k) {
+    rejected[ntoa::app::to_string(static_cast<ntoa::app::Reject>(k))] = loop.rejected(static_cast<ntoa::app::Reject>(k));
+  }
+  const auto& t = loop.timing();
+  return {{"state", ntoa::app::to_string(loop.state())},
+          {"fault", ntoa::app::to_string(loop.fault())},
+          {"cycles", loop.cycles()},
+          {"commands_sent", commands},
+          {"rejected", rejected},
+          {"rejected_total", loop.rejected_total()},
+          {"stale_joint_cycles", loop.stale_joint_cycles()},
+          {"send_failures", loop.send_failures()},
+          {"timing", {{"period_us", t.config().period_us}, {"budget_us", t.config().budget_us}, {"overruns", t.overruns()},
+                      {"late_cycles", t.late_cycles()}, {"compute", histogram_json(t.compute())}, {"lateness", histogram_json(t.lateness())}}},
+          {"socket", {{"received", port.counters().received}, {"sent", port.counters().sent}, {"error_frames", port.counters().error_frames},
+                      {"send_would_block", port.counters().send_would_block}, {"ring_overflows", port.counters().ring_overflows}}},
+          {"realtime", realtime_note}};
+}
+
+template <typename Scalar>
+int run(const Options& opt, const ntoa::sim::Scenario& sc) {
+  using namespace ntoa;
+  hal::SocketCanPort port;
+  std::string error;
+  const hal::CanFilterSpec filters[] = {{protocol::kJointStateBase, 0x7F0}, {protocol::kHeartbeatBase, 0x7F0}, {protocol::kEmergencyBase, 0x7F0}};
+  if (port.open(opt.can, filters, opt.filter ? 3 : 0, error) != hal::OpenStatus::ok) return usage_error(error);
+  std::string rt_note = "normal scheduling (no --realtime)";
+  if (opt.realtime > 0) hal::request_realtime(opt.realtime, rt_note);
+
+  sim::RunResult scratch;
+  const SchemeParams<double> params = sim::resolve_params(sc, opt.run, scratch);
+  ObstacleSet<Scalar, sim::kMaxObstacles> obstacles;
+  for (const auto& ob : sc.obstacles) obstacles.add(ob.template cast<Scalar>());
+  hal::PosixClock clock;
+  app::ControlLoop<Scalar, 4, sim::kMaxObstacles> loop(port, clock);
+  StderrLog log;
+  loop.attach(log);
+  const double h = 1.0 / opt.run.rate_hz;
+  app::LoopConfig config;
+  config.timing.period_us = static_cast<std::uint32_t>(std::lround(1e6 * h));
+  config.timing.budget_us = static_cast<std::uint32_t>(opt.budget_us);
+  config.timing.late_after_us = config.timing.period_us / 10;
+  if (loop.configure(sc.robot_model().template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config) != ConfigStatus::ok) {
+    return usage_error("the scenario's controller configuration was rejected");
+  }
+  std::fprintf(stderr, "ntoa-controller: %s on %s at %.0f Hz (%s); %s\n", sc.name.c_str(), opt.can.c_str(), opt.run.rate_hz,
+               sim::to_string(opt.run.scalar), rt_note.c_str());
+  const long steps = std::lround(sc.path.duration_s * opt.run.rate_hz);
+  const auto period = static_cast<std::uint64_t>(config.timing.period_us);
+  const std::uint64_t t0 = hal::monotonic_now_us() + period;
+  long k_traj = -1, commands = 0, linger_cycles = -1;
+  int exit_code = 0;
+  for (std::uint64_t k = 0; !g_stop; ++k) {
+    const std::uint64_t due = t0 + k * period;
+    hal::sleep_until_us(due);
+    loop.begin_cycle();
+    int answered = 0;
+    std::uint8_t seen = 0;
+    port.wait_until(due + static_cast<std::uint64_t>(opt.window_us), [&](const hal::CanFrame& f) {
+      const int j = static_cast<int>(f.id) - protocol::kJointStateBase;
+      if (j >= 1 && j <= 7 && (seen & (1u << j)) == 0) {
+        seen = static_cast<std::uint8_t>(seen | (1u << j));
+        ++answered;
+      }
+      return answered == 7;
+    });
+    const double t = static_cast<double>(k_traj < 0 ? 0 : k_traj) * h;
+    loop.finish_cycle(scalar_cast<Scalar>(sc.path.position_m(t)), scalar_cast<Scalar>(sc.path.velocity_mps(t)),
+                      ScalarTraits<Scalar>::from_double(h));
+    ++commands;
+    const bool operational = loop.state() == app::LoopState::operational;
+    if (k_traj < 0 && operational) k_traj = 0;
+    if (k_traj >= 0 && operational && ++k_traj > steps) break;
+    if (k_traj < 0 && static_cast<double>(k) * h > opt.wait_drives_s) {
+      std::fprintf(stderr, "ntoa-controller: the drives did not all answer within %.1f s\n", opt.wait_drives_s);
+      exit_code = 1;
+      break;
+    }
+    if (k_traj >= 0 && !operational) {
+      if (linger_cycles < 0) linger_cycles = std::lround(opt.linger_s * opt.run.rate_hz);  // keep commanding zero a while
+      if (linger_cycles-- == 0) break;
+    }
+  }
+  if (exit_code == 0 && loop.state() != app::LoopState::operational) exit_code = 3;
+  const nlohmann::json report = report_json(loop, port, rt_note, commands);
+  std::fprintf(stderr, "ntoa-controller: %s, fault %s, %llu cycles, %u frames rejected, %u overruns, %u late cycles\n",
+               ntoa::app::to_string(loop.state()), ntoa::app::to_string(loop.fault()), static_cast<unsigned long long>(loop.cycles()),
+               loop.rejected_total(), loop.overruns(), loop.timing().late_cycles());
+  if (!opt.report.empty()) {
+    std::ofstream out(opt.report);
+    if (!(out << report.dump(2) << "\n")) return usage_error("cannot write the report '" + opt.report + "'");
+  }
+  return exit_code;
+}
+
+bool number(const std::string& s, double& out) {
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  return end != s.c_str() && *end == '\0' && std::isfinite(out);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  opt.run.mode = ntoa::sim::Mode::discrete;
+  std::map<std::string, std::string> kv;
+  for (int i = 1; i < argc; ++i) {
+    const std::string key = argv[i];
+    if (key == "--help" || key == "-h") {
+      std::printf("usage: ntoa-controller --can IF --scenario point|window|FILE [--scheme mvn|lee-buss|ntoa]\n"
+                  "         [--scalar double|float|fixed] [--rate HZ] [--window-us US] [--budget-us US] [--linger S]\n"
+                  "         [--wait-drives S] [--realtime PRIO] [--filter] [--report FILE.json]\n");
+      return 0;
+    }
+    if (key == "--filter") {
+      opt.filter = true;
+      continue;
+    }
+    if (i + 1 >= argc) return usage_error("option " + key + " needs a value");
+    kv[key] = argv[++i];
+  }
+  for (const auto& [key, value] : kv) {
+    double v = 0;
+    if (key == "--can") opt.can = value;
+    else if (key == "--scenario") opt.scenario = value;
+    else if (key == "--report") opt.report = value;
+    else if (key == "--scheme") {
+      if (value == "mvn") opt.run.scheme = ntoa::SchemeKind::mvn;
+      else if (value == "lee-buss") opt.run.scheme = ntoa::SchemeKind::lee_buss;
+      else if (value == "ntoa") opt.run.scheme = ntoa::SchemeKind::ntoa;
+      else return usage_error("unknown scheme '" + value + "' (mvn, lee-buss, ntoa)");
+    } else if (key == "--scalar") {
+      if (!ntoa::sim::parse_scalar_kind(value, opt.run.scalar)) return usage_error("unknown scalar '" + value + "' (double, float, fixed)");
+    } else if (key == "--rate" || key == "--window-us" || key == "--budget-us" || key == "--linger" || key == "--wait-drives" ||
+               key == "--realtime") {
+      if (!number(value, v) || v < 0 || (key == "--rate" && v <= 0)) return usage_error(key + " expects a positive number, got '" + value + "'");
+      if (key == "--rate") opt.run.rate_hz = v;
+      if (key == "--window-us") opt.window_us = v;
+      if (key == "--budget-us") opt.budget_us = v;
+      if (key == "--linger") opt.linger_s = v;
+      if (key == "--wait-drives") opt.wait_drives_s = v;
+      if (key == "--realtime") opt.realtime = static_cast<int>(v);
+    } else {
+      return usage_error("unknown option '" + key + "' (try --help)");
+    }
+  }
+  if (opt.can.empty()) return usage_error("--can IF is required (vcan0, can0)");
+  if (opt.scenario.empty()) return usage_error("--scenario point|window|FILE is required");
+  const double period_us = 1e6 / opt.run.rate_hz;
+  if (opt.window_us < 0) opt.window_us = 0.6 * period_us;
+  if (opt.budget_us < 0) opt.budget_us = 0.3 * period_us;
+  if (opt.window_us >= period_us) return usage_error("--window-us must be shorter than the period");
+  ntoa::sim::Scenario sc;
+  std::string error;
+  if (!ntoa::sim::resolve_scenario(opt.scenario, sc, error)) return usage_error(error);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  switch (opt.run.scalar) {
+    case ntoa::sim::ScalarKind::double_: return run<double>(opt, sc);
+    case ntoa::sim::ScalarKind::float_: return run<float>(opt, sc);
+    case ntoa::sim::ScalarKind::fixed: return run<ntoa::Q32>(opt, sc);
+  }
+  return 2;
+}
