@@ -63,3 +63,8 @@ add_test(NAME unit.FixedPointUbsan COMMAND ntoa-fixed-ubsan-tests -g FixedPoint)
 # QEMU where this kernel has no CAN (tests/vcan/run_vcan_suite.sh).
 add_test(NAME vcan.Suite COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan/run_vcan_suite.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vcan auto)
 set_tests_properties(vcan.Suite PROPERTIES LABELS vcan TIMEOUT 1800 RUN_SERIAL TRUE)
+
+# The on-target self-test program, built for the host: the same pass criteria as on the Cortex-M images.
+add_executable(ntoa-selftest-host target/selftest.cpp)
+target_link_libraries(ntoa-selftest-host PRIVATE ntoa::sim ntoa_warnings)
+add_test(NAME target.SelfTestHost COMMAND ntoa-selftest-host)

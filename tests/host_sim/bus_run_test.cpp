@@ -132,3 +132,21 @@ TEST(BusRun, SilencedDriveStopsTheArmWithinTheTolerance) {
   const auto& before = r.samples[r.samples.size() - 2].theta_rad;
   DOUBLES_EQUAL(0.0, (last - before).norm(), 1e-15);
 }
+
+TEST(BusRun, BridgedJointsArePredictedFromTheLastCommand) {
+  // Dropped frames are bridged with theta + h qd_last: over 71 drops the run stays within 2.8e-7 m of the
+  // fault-free one; holding the stale value instead gives 3.8e-6 m (the one-period delay of each miss).
+  FaultSpec f;
+  f.drop = 0.001;
+  f.seed = 5;
+  const RunResult clean = simulate_point(Bus::loopback, ScalarKind::double_);
+  const RunResult dropped = simulate_point(Bus::loopback, ScalarKind::double_, f);
+  CHECK(dropped.bus.injected.at("drop") > 20);
+  double gap = 0;
+  for (std::size_t i = 0; i < dropped.samples.size(); ++i) {
+    if (dropped.bus.safe_stop_at_s >= 0 && dropped.samples[i].t_s >= dropped.bus.safe_stop_at_s) break;
+    gap = std::max(gap, (clean.samples[i].position_m - dropped.samples[i].position_m).norm());
+  }
+  std::printf("\n  %ld drops bridged: max gap to the fault-free run %.2e m", dropped.bus.injected.at("drop"), gap);
+  CHECK(gap <= 1e-6);
+}

@@ -122,6 +122,7 @@ class ControlLoop {
     const LoopState before = state_;
     receive_frames();
     update_state_machine();
+    if (state_ == LoopState::operational) bridge_missing_joints(dt_s);
     Vector<Scalar, J> command = Vector<Scalar, J>::Zero();
     if (state_ == LoopState::operational) {
       last_result_ = controller_.step({theta_, desired_position_m, desired_velocity_mps, Vector3<Scalar>::Zero()}, dt_s);
@@ -246,6 +247,15 @@ class ControlLoop {
     if (position < m.joint_min_rad(j) - margin || position > m.joint_max_rad(j) + margin) return count(Reject::out_of_range);
     theta_(j) = position;
     fresh_[idx(j)] = true;
+  }
+
+  // A joint within its miss tolerance is bridged with its prediction: last position plus one period of
+  // the velocity last commanded (what an ideal velocity-controlled drive did meanwhile), not the stale
+  // position, which would feed one period of delay into the loop.
+  void bridge_missing_joints(Scalar dt_s) {
+    for (int j = 0; j < J; ++j) {
+      if (!fresh_[idx(j)]) theta_(j) += dt_s * last_command_(j);
+    }
   }
 
   void count(Reject r) {

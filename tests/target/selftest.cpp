@@ -1,0 +1,145 @@
+// The on-target closed-loop self-test: the firmware's ControlLoop and seven drive models exchange CAN
+// frames in memory (loopback bus) for one full circle of the paper's point scene and of its window scene
+// at 1 kHz; prints d_m, MAV e, worst SVD sweeps and the SysTick ticks of every control step (compute phase:
+// validate, step, command), then PASS or FAIL, and exits with 0 / 1. The same source builds for the host
+// (a test of the program itself) and for each Cortex-M target (NTOA_SCALAR selects the arithmetic).
+#include <cstdint>
+#include <new>
+
+#include "ntoa/app/control_loop.hpp"
+#include "ntoa/hal/loopback_bus.hpp"
+#include "ntoa/scalar/fixed_eigen.hpp"
+#include "ntoa/sim/drive_emulator.hpp"
+#include "ntoa/sim/paper_scenarios.hpp"
+#include "selftest_thresholds.hpp"
+
+#if defined(__arm__)
+#include "ntoa/hal/semihosting.hpp"
+#include "ntoa/hal/systick_clock.hpp"
+namespace {
+void print(const char* s) { ntoa::hal::semihosting_write(s); }
+void print_int(long long v) { ntoa::hal::semihosting_write_int(v); }
+using Clock = ntoa::hal::SysTickClock;
+Clock make_clock() { return Clock(25000000u); }  // the MPS2 boards' 25 MHz system clock
+}  // namespace
+#else
+#include <cstdio>
+namespace {
+void print(const char* s) { std::fputs(s, stdout); }
+void print_int(long long v) { std::printf("%lld", v); }
+class Clock final : public ntoa::hal::Clock {  // host: no cycle counter worth reporting
+ public:
+  std::uint64_t now_us() const override { return 0; }
+  std::uint64_t ticks() const { return 0; }
+};
+Clock make_clock() { return Clock(); }
+}  // namespace
+#endif
+
+#ifndef NTOA_SCALAR
+#define NTOA_SCALAR double
+#endif
+
+namespace {
+
+using Scalar = NTOA_SCALAR;
+using Loop = ntoa::app::ControlLoop<Scalar, 4, 1>;
+using Bus = ntoa::hal::LoopbackBus<8, 16>;
+
+struct SceneResult {
+  double min_distance_m = 1e9, mav_m = 0;
+  int sweeps = 0;
+  bool invalid = false;
+  std::uint64_t ticks_max = 0, ticks_sum = 0, steps = 0;
+};
+
+// Static storage: nothing of the self-test lives on the heap, and the stack stays small.
+Bus g_bus;
+alignas(8) unsigned char g_drive_storage[7][sizeof(ntoa::sim::DriveEmulator)];
+
+SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Loop& loop) {
+  SceneResult r;
+  const auto path = ntoa::sim::paper_circle();
+  const auto theta0 = ntoa::sim::paper_initial_joints();
+  ntoa::ObstacleSet<Scalar, 1> obstacles;
+  obstacles.add(obstacle.template cast<Scalar>());
+  const auto params = ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::sim::kPaperKappa, ntoa::sim::paper_escape_profile());
+  if (loop.configure(ntoa::pa10_model<Scalar>(), params.template cast<Scalar>(), obstacles, ntoa::app::LoopConfig{}) != ntoa::ConfigStatus::ok) {
+    r.invalid = true;
+    return r;
+  }
+  const auto model = ntoa::pa10_model<double>();
+  ntoa::sim::DriveEmulator* drives[7];
+  for (int j = 0; j < 7; ++j) {
+    ntoa::sim::DriveConfig dc;
+    dc.velocity_limit_radps = model.joint_velocity_max_radps(j);
+    drives[j] = new (g_drive_storage[j]) ntoa::sim::DriveEmulator(j + 1, g_bus.port(1 + j), theta0(j), dc);
+    drives[j]->boot();
+  }
+  const double h = 1.0 / ntoa::selftest::kRateHz;
+  const long steps = static_cast<long>(path.duration_s * ntoa::selftest::kRateHz + 0.5);
+  long k = -1;
+  for (long cycle = 0; k <= steps && cycle < steps + 100; ++cycle) {
+    const double t = static_cast<double>(k < 0 ? 0 : k) * h;
+    g_bus.advance();
+    loop.begin_cycle();
+    for (auto* d : drives) d->poll();
+    const std::uint64_t t0 = clock.ticks();
+    loop.finish_cycle(ntoa::scalar_cast<Scalar>(path.position_m(t)), ntoa::scalar_cast<Scalar>(path.velocity_mps(t)),
+                      ntoa::ScalarTraits<Scalar>::from_double(h));
+    const std::uint64_t ticks = clock.ticks() - t0;
+    for (auto* d : drives) d->poll();
+    if (k < 0 && loop.state() == ntoa::app::LoopState::operational) k = 0;
+    if (k >= 0) {
+      if (loop.state() != ntoa::app::LoopState::operational) r.invalid = true;
+      const auto& s = loop.last_result();
+      for (int i = 0; i < 3; ++i) {
+        const double e = ntoa::to_double(ntoa::math::abs(s.error_m(i)));
+        r.mav_m = e > r.mav_m ? e : r.mav_m;
+      }
+      const double d = ntoa::to_double(s.min_distance_m);
+      r.min_distance_m = d < r.min_distance_m ? d : r.min_distance_m;
+      r.sweeps = s.svd_sweeps > r.sweeps ? s.svd_sweeps : r.sweeps;
+      r.invalid = r.invalid || s.status == ntoa::StepStatus::invalid_input;
+      r.ticks_max = ticks > r.ticks_max ? ticks : r.ticks_max;
+      r.ticks_sum += ticks;
+      ++r.steps;
+      ++k;
+    }
+    for (auto* d : drives) d->advance(h, 0.0);
+  }
+  for (auto* d : drives) d->~DriveEmulator();
+  if (k < 0) r.invalid = true;  // never became operational
+  return r;
+}
+
+bool report(const char* name, const SceneResult& r) {
+  const bool pass = !r.invalid && r.min_distance_m > ntoa::selftest::kMinDistance_m && r.mav_m < ntoa::selftest::kMaxMavError_m &&
+                    r.sweeps < ntoa::selftest::kMaxSweeps;
+  print(name);
+  print(": steps ");
+  print_int(static_cast<long long>(r.steps));
+  print(", min_distance_um ");
+  print_int(static_cast<long long>(r.min_distance_m * 1e6));
+  print(", mav_error_nm ");
+  print_int(static_cast<long long>(r.mav_m * 1e9));
+  print(", sweeps_max ");
+  print_int(r.sweeps);
+  print(", ticks_per_step_max ");
+  print_int(static_cast<long long>(r.ticks_max));
+  print(", ticks_per_step_mean ");
+  print_int(static_cast<long long>(r.steps > 0 ? r.ticks_sum / r.steps : 0));
+  print(pass ? ", PASS\n" : ", FAIL\n");
+  return pass;
+}
+
+}  // namespace
+
+int main() {
+  Clock clock = make_clock();
+  static Loop loop(g_bus.port(0), clock);
+  const bool point = report("point", run_scene(ntoa::sim::paper_point_obstacle(), clock, loop));
+  const bool window = report("window", run_scene(ntoa::sim::paper_window_obstacle(), clock, loop));
+  print(point && window ? "SELFTEST PASS\n" : "SELFTEST FAIL\n");
+  return point && window ? 0 : 1;
+}
