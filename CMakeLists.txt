@@ -23,6 +23,15 @@ target_compile_options(ntoa_warnings INTERFACE
 
 add_subdirectory(firmware)
 add_subdirectory(hal)
+
+# Bare-metal Cortex-M (toolchains/arm-none-eabi.cmake): the firmware, the Cortex-M HAL and the on-target
+# images with their QEMU tests; no simulator, host tests or benchmarks.
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  enable_testing()
+  add_subdirectory(tests/target)
+  return()
+endif()
+
 add_subdirectory(host_sim)
 
 if(NTOA_BUILD_TESTS OR NTOA_BUILD_BENCH)

@@ -15,3 +15,13 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   target_include_directories(ntoa_hal_linux PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/linux/include)
   target_link_libraries(ntoa_hal_linux PUBLIC ntoa::hal PRIVATE ntoa_warnings)
 endif()
+
+# The Cortex-M port: startup, linker script, semihosting, SysTick clock (bare-metal builds only).
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic" AND CMAKE_SYSTEM_PROCESSOR STREQUAL "arm")
+  add_library(ntoa_hal_cortex_m STATIC cortex_m/src/startup.cpp cortex_m/src/semihosting.cpp)
+  add_library(ntoa::hal_cortex_m ALIAS ntoa_hal_cortex_m)
+  target_include_directories(ntoa_hal_cortex_m PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cortex_m/include)
+  target_link_libraries(ntoa_hal_cortex_m PUBLIC ntoa::hal PRIVATE ntoa_warnings)
+  target_link_options(ntoa_hal_cortex_m INTERFACE -T${CMAKE_CURRENT_SOURCE_DIR}/cortex_m/mps2.ld)
+  set(NTOA_MPS2_LINKER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/cortex_m/mps2.ld PARENT_SCOPE)
+endif()

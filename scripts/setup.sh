@@ -18,6 +18,10 @@ packages=(
   linux-image-amd64      # ... which ships can.ko, can-raw.ko, can-dev.ko, vcan.ko
   busybox-static         # ... with a busybox initramfs
   cpio                   # ... packed by cpio
+  gcc-arm-none-eabi      # Cortex-M3/M4F/M7 images
+  libnewlib-arm-none-eabi
+  libstdc++-arm-none-eabi-newlib
+  qemu-system-arm        # ... run on QEMU's mps2 boards
 )
 
 missing=()

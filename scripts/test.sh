@@ -1,5 +1,8 @@
 #!/usr/bin/env bash
-# The whole test suite from a clean build: installs what is missing, configures, builds, runs CTest.
+# The whole test suite from a clean build: installs what is missing, configures, builds, runs CTest for
+# the host (unit, simulator, reproduction, vcan in a VM where needed) and for each Cortex-M target under
+# QEMU (self-test, controller image, no-heap check). The targets' budget measurement is
+# scripts/target_budget.sh (it reports the figures; docs/performance.md).
 # Usage: scripts/test.sh            (as root on a fresh Debian 12; idempotent)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -8,3 +11,9 @@ rm -rf build/host
 cmake --preset host
 cmake --build --preset host
 ctest --preset host
+for target in cortex-m3 cortex-m4f cortex-m7; do
+  rm -rf "build/$target"
+  cmake --preset "$target"
+  cmake --build --preset "$target"
+  ctest --preset "$target" -LE budget
+done

@@ -64,7 +64,11 @@ SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Loop
   ntoa::ObstacleSet<Scalar, 1> obstacles;
   obstacles.add(obstacle.template cast<Scalar>());
   const auto params = ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::sim::kPaperKappa, ntoa::sim::paper_escape_profile());
-  if (loop.configure(ntoa::pa10_model<Scalar>(), params.template cast<Scalar>(), obstacles, ntoa::app::LoopConfig{}) != ntoa::ConfigStatus::ok) {
+  // The self-test judges the closed loop's numbers; the compute time is measured and reported (target.Budget)
+  // rather than allowed to trip SAFE_STOP: under QEMU SysTick time is not the target's real clock.
+  ntoa::app::LoopConfig config;
+  config.timing.budget_us = 0xFFFFFFFFu;
+  if (loop.configure(ntoa::pa10_model<Scalar>(), params.template cast<Scalar>(), obstacles, config) != ntoa::ConfigStatus::ok) {
     r.invalid = true;
     return r;
   }
@@ -135,7 +139,7 @@ bool report(const char* name, const SceneResult& r) {
 
 }  // namespace
 
-int main() {
+extern "C" int ntoa_app_main() {
   Clock clock = make_clock();
   static Loop loop(g_bus.port(0), clock);
   const bool point = report("point", run_scene(ntoa::sim::paper_point_obstacle(), clock, loop));
@@ -143,3 +147,7 @@ int main() {
   print(point && window ? "SELFTEST PASS\n" : "SELFTEST FAIL\n");
   return point && window ? 0 : 1;
 }
+
+#if !defined(__arm__)
+int main() { return ntoa_app_main(); }
+#endif

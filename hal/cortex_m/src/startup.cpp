@@ -1,7 +1,7 @@
 // Startup for ARMv7-M (Cortex-M3/M4/M7), from the ARMv7-M Architecture Reference Manual: the vector table
 // holds the initial stack pointer and the reset handler; reset copies .data from flash, zeroes .bss,
 // enables the FPU where the build uses one (CPACR: full access to CP10/CP11), runs the static
-// constructors and calls main(); main's return value ends the program through semihosting.
+// constructors and calls ntoa_app_main(); its return value ends the program through semihosting.
 #include <cstdint>
 
 #include "ntoa/hal/semihosting.hpp"
@@ -10,7 +10,7 @@ extern "C" {
 extern std::uint32_t __data_load, __data_start, __data_end, __bss_start, __bss_end, __stack_top;
 extern void (*__init_array_start[])();
 extern void (*__init_array_end[])();
-int main();
+int ntoa_app_main();  // the image's entry point (C++ forbids calling main)
 void ntoa_reset_handler();
 void ntoa_fault_handler();
 }
@@ -30,7 +30,7 @@ void ntoa_reset_handler() {
   __asm volatile("dsb\n isb" ::: "memory");
 #endif
   for (auto* f = __init_array_start; f < __init_array_end; ++f) (*f)();
-  ntoa::hal::semihosting_exit(main());
+  ntoa::hal::semihosting_exit(ntoa_app_main());
 }
 
 // Initial SP, reset, NMI, HardFault, MemManage, BusFault, UsageFault; the rest unused by the self-test.

@@ -90,6 +90,12 @@ class ControlLoop {
     if (s != ConfigStatus::ok) return s;
     config_ = config;
     timing_.configure(config.timing);
+    // The accepted position range, once in the controller's scalar (no double arithmetic per frame).
+    const Scalar margin = lit<Scalar>(config.position_margin_rad);
+    for (int j = 0; j < J; ++j) {
+      accepted_min_rad_(j) = model.joint_min_rad(j) - margin;
+      accepted_max_rad_(j) = model.joint_max_rad(j) + margin;
+    }
     reset();
     return s;
   }
@@ -242,9 +248,7 @@ class ControlLoop {
     for (std::size_t i = 0; i < protocol::kJointStateBytes; ++i) payload[i] = f.data[i];
     const protocol::JointStateWire w = protocol::decode_joint_state(payload);
     const Scalar position = ScalarTraits<Scalar>::from_binary_fraction(w.position_q32, protocol::kPositionFractionBits);
-    const auto& m = controller_.model();
-    const Scalar margin = lit<Scalar>(config_.position_margin_rad);
-    if (position < m.joint_min_rad(j) - margin || position > m.joint_max_rad(j) + margin) return count(Reject::out_of_range);
+    if (position < accepted_min_rad_(j) || position > accepted_max_rad_(j)) return count(Reject::out_of_range);
     theta_(j) = position;
     fresh_[idx(j)] = true;
   }
@@ -362,6 +366,7 @@ class ControlLoop {
   std::array<int, J> missed_{};
   std::array<bool, J> fresh_{};
   Vector<Scalar, J> theta_ = Vector<Scalar, J>::Zero();
+  Vector<Scalar, J> accepted_min_rad_ = Vector<Scalar, J>::Zero(), accepted_max_rad_ = Vector<Scalar, J>::Zero();
   Vector<Scalar, J> last_command_ = Vector<Scalar, J>::Zero();
   StepResult<Scalar, J> last_result_{};
   std::array<std::uint32_t, static_cast<std::size_t>(Reject::count)> rejected_{};

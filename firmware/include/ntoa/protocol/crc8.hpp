@@ -11,13 +11,24 @@ constexpr std::uint8_t kCrc8Init = 0xFF;
 constexpr std::uint8_t kCrc8XorOut = 0xFF;
 
 // Continues a running CRC register (before the final XOR) over `data`.
-constexpr std::uint8_t crc8_update(std::uint8_t reg, const std::uint8_t* data, std::size_t length) {
-  for (std::size_t i = 0; i < length; ++i) {
-    reg = static_cast<std::uint8_t>(reg ^ data[i]);
-    for (int bit = 0; bit < 8; ++bit) {
-      reg = static_cast<std::uint8_t>((reg & 0x80u) != 0 ? (reg << 1) ^ 0x1Du : reg << 1);
-    }
+// Bit-serial update of one byte: the definition (the table below is built from it).
+constexpr std::uint8_t crc8_byte(std::uint8_t reg) {
+  for (int bit = 0; bit < 8; ++bit) reg = static_cast<std::uint8_t>((reg & 0x80u) != 0 ? (reg << 1) ^ 0x1Du : reg << 1);
+  return reg;
+}
+
+// 256-byte table computed at compile time: one lookup per byte instead of eight shift-xor steps
+// (about 6x fewer instructions on a Cortex-M for the eight frames of each cycle).
+struct Crc8Table {
+  std::uint8_t entry[256];
+  constexpr Crc8Table() : entry() {
+    for (int i = 0; i < 256; ++i) entry[i] = crc8_byte(static_cast<std::uint8_t>(i));
   }
+};
+inline constexpr Crc8Table kCrc8Table{};
+
+constexpr std::uint8_t crc8_update(std::uint8_t reg, const std::uint8_t* data, std::size_t length) {
+  for (std::size_t i = 0; i < length; ++i) reg = kCrc8Table.entry[static_cast<std::uint8_t>(reg ^ data[i])];
   return reg;
 }
 

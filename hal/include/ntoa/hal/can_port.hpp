@@ -27,17 +27,21 @@ enum class BusState : std::uint8_t { error_active, error_passive, bus_off };
 
 class CanPort {
  public:
-  virtual ~CanPort() = default;
   virtual CanStatus send(const CanFrame& frame) = 0;
   // Non-blocking: would_block when nothing is waiting.
   virtual CanStatus receive(CanFrame& frame) = 0;
   virtual BusState bus_state() const = 0;
+
+ protected:
+  ~CanPort() = default;  // not deleted through the interface: no deleting destructor, no operator delete
 };
 
 class Clock {
  public:
-  virtual ~Clock() = default;
   virtual std::uint64_t now_us() const = 0;  // monotonic
+
+ protected:
+  ~Clock() = default;  // not deleted through the interface: no deleting destructor, no operator delete
 };
 
 }  // namespace ntoa::hal

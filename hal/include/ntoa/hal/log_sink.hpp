@@ -7,8 +7,10 @@ namespace ntoa::hal {
 
 class LogSink {
  public:
-  virtual ~LogSink() = default;
   virtual void write_line(const char* line) = 0;
+
+ protected:
+  ~LogSink() = default;  // not deleted through the interface: no deleting destructor, no operator delete
 };
 
 }  // namespace ntoa::hal

@@ -7,8 +7,10 @@ namespace ntoa::hal {
 
 class Watchdog {
  public:
-  virtual ~Watchdog() = default;
   virtual void kick() = 0;
+
+ protected:
+  ~Watchdog() = default;  // not deleted through the interface: no deleting destructor, no operator delete
 };
 
 }  // namespace ntoa::hal

@@ -28,7 +28,7 @@ struct SocketCanCounters {
 class SocketCanPort final : public CanPort {
  public:
   SocketCanPort() = default;
-  ~SocketCanPort() override;
+  ~SocketCanPort();
   SocketCanPort(const SocketCanPort&) = delete;
   SocketCanPort& operator=(const SocketCanPort&) = delete;
 

@@ -15,9 +15,11 @@ enum class FaultAction : std::uint8_t { deliver, drop, corrupt, delay, duplicate
 
 class FaultHook {
  public:
-  virtual ~FaultHook() = default;
   // Called once per sent frame. For delay, *delay_ticks says how many advance() calls to hold it.
   virtual FaultAction on_send(int sender, const CanFrame& frame, int& delay_ticks) = 0;
+
+ protected:
+  ~FaultHook() = default;  // not deleted through the interface: no deleting destructor, no operator delete
 };
 
 template <int MaxNodes, int QueueDepth>

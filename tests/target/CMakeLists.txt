@@ -1,0 +1,41 @@
+# On-target images for one Cortex-M core (NTOA_CPU): the closed-loop self-test and the controller alone,
+# run under qemu-system-arm with semihosting; the heap check on the linked ELFs; the budget report.
+if(NTOA_CPU STREQUAL "cortex-m3")
+  set(NTOA_TARGET_SCALAR ntoa::Q32)
+  set(NTOA_QEMU_MACHINE mps2-an385)
+elseif(NTOA_CPU STREQUAL "cortex-m4f")
+  set(NTOA_TARGET_SCALAR float)
+  set(NTOA_QEMU_MACHINE mps2-an386)
+else()
+  set(NTOA_TARGET_SCALAR double)
+  set(NTOA_QEMU_MACHINE mps2-an500)
+endif()
+
+set(NTOA_TARGET_FLAGS -O2 -fstack-usage -fcallgraph-info=su)
+
+add_executable(ntoa-selftest.elf selftest.cpp ${PROJECT_SOURCE_DIR}/host_sim/src/drive_emulator.cpp)
+target_include_directories(ntoa-selftest.elf PRIVATE ${PROJECT_SOURCE_DIR}/host_sim/include ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(ntoa-selftest.elf PRIVATE NTOA_SCALAR=${NTOA_TARGET_SCALAR})
+target_compile_options(ntoa-selftest.elf PRIVATE ${NTOA_TARGET_FLAGS})
+target_link_libraries(ntoa-selftest.elf PRIVATE ntoa::firmware ntoa::hal_loopback ntoa::hal_cortex_m ntoa_warnings)
+target_link_options(ntoa-selftest.elf PRIVATE -Wl,-Map=ntoa-selftest.map)
+
+add_executable(ntoa-controller.elf controller_image.cpp)
+target_compile_definitions(ntoa-controller.elf PRIVATE NTOA_SCALAR=${NTOA_TARGET_SCALAR})
+target_compile_options(ntoa-controller.elf PRIVATE ${NTOA_TARGET_FLAGS})
+target_link_libraries(ntoa-controller.elf PRIVATE ntoa::firmware ntoa::hal_cortex_m ntoa_warnings)
+
+set(NTOA_QEMU qemu-system-arm -M ${NTOA_QEMU_MACHINE} -nographic -monitor none -serial none
+    -semihosting-config enable=on,target=native -icount shift=0)
+add_test(NAME target.SelfTest COMMAND ${NTOA_QEMU} -kernel $<TARGET_FILE:ntoa-selftest.elf>)
+set_tests_properties(target.SelfTest PROPERTIES PASS_REGULAR_EXPRESSION "SELFTEST PASS" TIMEOUT 900)
+add_test(NAME target.ControllerImage COMMAND ${NTOA_QEMU} -kernel $<TARGET_FILE:ntoa-controller.elf>)
+set_tests_properties(target.ControllerImage PROPERTIES PASS_REGULAR_EXPRESSION "controller image ran" TIMEOUT 120)
+add_test(NAME target.NoHeap COMMAND ${CMAKE_COMMAND} -DNM=arm-none-eabi-nm
+         -DIMAGES=$<TARGET_FILE:ntoa-selftest.elf>;$<TARGET_FILE:ntoa-controller.elf> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_heap.cmake)
+string(JOIN " " NTOA_QEMU_LINE ${NTOA_QEMU})
+# Flash, RAM, worst-case stack of the control step and instructions per step, as JSON for docs/performance.md.
+add_test(NAME target.Budget COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/budget.py --cpu ${NTOA_CPU} --build ${CMAKE_BINARY_DIR}
+         --selftest $<TARGET_FILE:ntoa-selftest.elf> --controller $<TARGET_FILE:ntoa-controller.elf>
+         --qemu "${NTOA_QEMU_LINE}" --out ${CMAKE_BINARY_DIR}/budget-${NTOA_CPU}.json)
+set_tests_properties(target.Budget PROPERTIES TIMEOUT 900 DEPENDS target.SelfTest LABELS budget)

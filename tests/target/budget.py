@@ -1,0 +1,145 @@
+#!/usr/bin/env python3
+"""Measures one Cortex-M target against the issue's budgets and writes them as JSON.
+
+flash = .text + .ARM.exidx + .data, static RAM = .data + .bss (the reserved stack excluded), both for the
+controller-alone image and the self-test image (arm-none-eabi-size -A); worst-case stack of one control
+step (ControlLoop::finish_cycle) from GCC's -fcallgraph-info=su call graph with -fstack-usage sizes;
+instructions per control step from the self-test under QEMU -icount shift=0, where SysTick (25 MHz)
+advances one tick per 40 instructions. Exit status 1 if a budget is missed, 2 if a measurement failed.
+"""
+import argparse
+import glob
+import json
+import re
+import shlex
+import subprocess
+import sys
+
+CLOCK_MHZ = {"cortex-m3": 72, "cortex-m4f": 168, "cortex-m7": 400}
+INSTRUCTIONS_PER_TICK = 40
+BUDGET = {"flash_bytes": 32 * 1024, "ram_bytes": 4 * 1024, "stack_bytes": 2 * 1024}
+WINDOW_INSTRUCTIONS = {"cortex-m3": 60000, "cortex-m4f": 20000}
+
+
+def sections(elf):
+    out = subprocess.run(["arm-none-eabi-size", "-A", elf], check=True, capture_output=True, text=True).stdout
+    sizes = {}
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) >= 2 and parts[0].startswith(".") and parts[1].isdigit():
+            sizes[parts[0]] = int(parts[1])
+    flash = sizes.get(".text", 0) + sizes.get(".ARM.exidx", 0) + sizes.get(".data", 0)
+    ram = sizes.get(".data", 0) + sizes.get(".bss", 0)
+    return {"flash_bytes": flash, "ram_bytes": ram, "stack_reserved_bytes": sizes.get(".stack", 0)}
+
+
+def call_graph(ci_files):
+    """Nodes: title -> (label, own stack bytes); edges: title -> [titles]."""
+    nodes, edges = {}, {}
+    node_re = re.compile(r'node:\s*\{\s*title:\s*"([^"]+)"\s*label:\s*"([^"]*)"')
+    edge_re = re.compile(r'edge:\s*\{\s*sourcename:\s*"([^"]+)"\s*targetname:\s*"([^"]+)"')
+    for path in ci_files:
+        text = open(path, errors="replace").read()
+        for title, label in node_re.findall(text):
+            m = re.search(r"(\d+) bytes \((static|dynamic|bounded)", label)
+            own = int(m.group(1)) if m else 0
+            if title not in nodes or own > nodes[title][1]:
+                nodes[title] = (label.split("\\n")[0], own, m.group(2) if m else "unknown")
+        for a, b in edge_re.findall(text):
+            edges.setdefault(a, set()).add(b)
+    return nodes, edges
+
+
+def worst_stack(nodes, edges, root):
+    memo, notes = {}, set()
+
+    def visit(n, depth):
+        if n in memo:
+            return memo[n]
+        if depth > 200:
+            notes.add("recursion or a very deep graph: cut at depth 200")
+            return 0
+        label, own, kind = nodes.get(n, (n, 0, "unknown"))
+        if kind == "dynamic":
+            notes.add(f"dynamic stack in {label}")
+        if "__indirect_call" in n:
+            notes.add("indirect calls (the HAL's virtual CanPort/Clock) counted with the largest port method")
+        best = max((visit(c, depth + 1) for c in edges.get(n, ())), default=0)
+        memo[n] = own + best
+        return memo[n]
+
+    return visit(root, 0), sorted(notes)
+
+
+def stack_of_step(build):
+    files = glob.glob(f"{build}/**/ntoa-controller.elf.dir/**/*.ci", recursive=True)
+    if not files:
+        raise RuntimeError("no .ci call-graph files (built with -fcallgraph-info=su?)")
+    nodes, edges = call_graph(files)
+    # Indirect calls go to the port's methods: give them the largest frame among send/receive/now_us.
+    port = max((own for t, (label, own, _) in nodes.items() if re.search(r"(send|receive|now_us|bus_state)", label) and "Port" in label or "Clock" in label), default=0)
+    for t in list(nodes):
+        if "__indirect_call" in t:
+            nodes[t] = ("indirect call", port, "static")
+    roots = [t for t, (label, _, _) in nodes.items() if "finish_cycle" in label]
+    if not roots:
+        raise RuntimeError("finish_cycle not found in the call graph")
+    results = [worst_stack(nodes, edges, r) for r in roots]
+    return max(r[0] for r in results), sorted({n for r in results for n in r[1]})
+
+
+def instructions(qemu, selftest):
+    cmd = shlex.split(qemu) + ["-kernel", selftest]
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+    out = done.stdout + done.stderr  # semihosting writes may land on either
+    scenes = {}
+    for line in out.splitlines():
+        m = re.match(r"(\w+): steps (\d+), min_distance_um (\d+), mav_error_nm (\d+), sweeps_max (\d+), "
+                     r"ticks_per_step_max (\d+), ticks_per_step_mean (\d+), (PASS|FAIL)", line)
+        if m:
+            scenes[m.group(1)] = {"steps": int(m.group(2)), "min_distance_m": int(m.group(3)) * 1e-6,
+                                  "mav_error_m": int(m.group(4)) * 1e-9, "sweeps_max": int(m.group(5)),
+                                  "instructions_per_step_max": int(m.group(6)) * INSTRUCTIONS_PER_TICK,
+                                  "instructions_per_step_mean": int(m.group(7)) * INSTRUCTIONS_PER_TICK,
+                                  "pass": m.group(8) == "PASS"}
+    if "point" not in scenes or "window" not in scenes:
+        raise RuntimeError("the self-test printed no scene results:\n" + out)
+    return scenes
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    for a in ("--cpu", "--build", "--selftest", "--controller", "--qemu", "--out"):
+        ap.add_argument(a, required=True)
+    args = ap.parse_args()
+    try:
+        stack, notes = stack_of_step(args.build)
+        report = {"cpu": args.cpu, "clock_mhz_assumed": CLOCK_MHZ[args.cpu],
+                  "controller": sections(args.controller), "selftest": sections(args.selftest),
+                  "step_stack_bytes": stack, "stack_notes": notes, "scenes": instructions(args.qemu, args.selftest)}
+    except (RuntimeError, subprocess.SubprocessError, OSError) as e:
+        print(f"budget: measurement failed: {e}")
+        return 2
+    for s in report["scenes"].values():
+        s["time_per_step_us_at_clock"] = s["instructions_per_step_mean"] / report["clock_mhz_assumed"]
+    checks = {
+        "controller flash <= 32 KiB": report["controller"]["flash_bytes"] <= BUDGET["flash_bytes"],
+        "controller static RAM <= 4 KiB": report["controller"]["ram_bytes"] <= BUDGET["ram_bytes"],
+        "step stack <= 2 KiB": stack <= BUDGET["stack_bytes"],
+    }
+    if args.cpu in WINDOW_INSTRUCTIONS:
+        limit = WINDOW_INSTRUCTIONS[args.cpu]
+        checks[f"window step <= {limit} instructions"] = report["scenes"]["window"]["instructions_per_step_max"] <= limit
+    report["checks"] = checks
+    with open(args.out, "w") as f:
+        json.dump(report, f, indent=2)
+    print(json.dumps(report, indent=2))
+    missed = [k for k, ok in checks.items() if not ok]
+    if missed:
+        print("budget missed: " + "; ".join(missed))
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
