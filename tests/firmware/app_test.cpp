@@ -17,7 +17,7 @@ using Loop = ntoa::app::ControlLoop<double, 4, 1>;
 using ntoa::app::LoopState;
 namespace proto = ntoa::protocol;
 
-class FakeClock : public ntoa::hal::Clock {
+class FakeClock final : public ntoa::hal::Clock {
  public:
   std::uint64_t now_us() const override { return t_ += step_; }
   mutable std::uint64_t t_ = 0;
@@ -205,11 +205,11 @@ TEST(ControlLoop, TimingKeepsLatenessAndComputeHistograms) {
 }
 
 TEST(ControlLoop, KicksTheWatchdogEveryCycleAndLogsTransitions) {
-  struct CountingWatchdog : ntoa::hal::Watchdog {
+  struct CountingWatchdog final : ntoa::hal::Watchdog {
     void kick() override { ++kicks; }
     int kicks = 0;
   } watchdog;
-  struct Lines : ntoa::hal::LogSink {
+  struct Lines final : ntoa::hal::LogSink {
     void write_line(const char* line) override { lines.emplace_back(line); }
     std::vector<std::string> lines;
   } log;

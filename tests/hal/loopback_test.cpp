@@ -17,7 +17,7 @@ ntoa::hal::CanFrame frame(std::uint32_t id, std::uint8_t first) {
 }
 
 // Applies one scripted action to the n-th sent frame, deliver otherwise.
-class Script : public ntoa::hal::FaultHook {
+class Script final : public ntoa::hal::FaultHook {
  public:
   Script(int nth, ntoa::hal::FaultAction action, int ticks = 0) : nth_(nth), action_(action), ticks_(ticks) {}
   ntoa::hal::FaultAction on_send(int, const ntoa::hal::CanFrame&, int& delay_ticks) override {

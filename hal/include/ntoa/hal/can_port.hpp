@@ -1,6 +1,6 @@
 // ntoa/hal/can_port.hpp - the CAN port the firmware application talks through: send and non-blocking
 // receive of classical and CAN FD frames, and the bus state. Ports: loopback (in-process, tests and
-// simulator), linux (SocketCAN, planned), cortex_m (planned).
+// simulator), linux (SocketCAN), cortex_m (QEMU mps2 boards: the self-test uses loopback).
 //
 // Dynamic polymorphism on purpose: the application is compiled once against this interface and the port
 // is chosen by whoever builds the image; one virtual call per frame costs nanoseconds against a control
