@@ -33,13 +33,13 @@ done
 
 root=$(mktemp -d)
 trap 'rm -rf "$root"' EXIT
-mkdir -p "$root"/{bin,proc,sys,dev,tmp,work/bin,lib/modules}
+mkdir -p "$root"/{bin,proc,sys,dev,tmp,ntoa/bin,lib/modules}
 cp "$(command -v busybox)" "$root/bin/busybox"
 for applet in $("$root/bin/busybox" --list); do [ -e "$root/bin/$applet" ] || ln -s busybox "$root/bin/$applet"; done
 cp "$mods/net/can/can.ko" "$mods/net/can/can-raw.ko" "$mods/drivers/net/can/dev/can-dev.ko" "$mods/drivers/net/can/vcan.ko" "$root/lib/modules/"
-cp $bins "$root/work/bin/"
+cp $bins "$root/ntoa/bin/"
 cp "$(command -v candump)" "$(command -v cansend)" "$(command -v canplayer)" "$root/bin/"
-cp "$here/vcan_suite.sh" "$root/work/"
+cp "$here/vcan_suite.sh" "$root/ntoa/"
 # Shared libraries of every dynamic binary, at their own paths.
 for b in $bins "$(command -v candump)" "$(command -v cansend)" "$(command -v canplayer)"; do
   for lib in $(ldd "$b" | grep -o '/[^ ]*'); do mkdir -p "$root$(dirname "$lib")"; cp -L "$lib" "$root$lib"; done
@@ -53,10 +53,10 @@ cat > "$root/init" <<INIT
 mount -t proc proc /proc; mount -t sysfs sys /sys; mount -t devtmpfs dev /dev
 echo "=== VCAN-BEGIN"
 # Before the modules are loaded this kernel has no CAN support: the port's third error path.
-msg=\$(/work/bin/ntoa-controller --can vcan0 --scenario point 2>&1); rc=\$?
+msg=\$(/ntoa/bin/ntoa-controller --can vcan0 --scenario point 2>&1); rc=\$?
 if [ "\$rc" -eq 2 ] && echo "\$msg" | grep -q "no CAN support"; then echo "ok: no kernel CAN support: \$msg"; nocan=0; else echo "FAIL: no kernel CAN support: rc=\$rc \$msg"; nocan=1; fi
 for m in can can-raw can-dev vcan; do insmod /lib/modules/\$m.ko || echo "FAIL: insmod \$m"; done
-sh /work/vcan_suite.sh /work/bin /tmp/out $rate; rc=\$?
+sh /ntoa/vcan_suite.sh /ntoa/bin /tmp/out $rate; rc=\$?
 [ "\$nocan" -eq 0 ] || rc=1
 for f in /tmp/out/*.json /tmp/out/*.txt; do echo "=== FILE \$(basename \$f)"; cat "\$f"; echo "=== END"; done
 echo "=== FILE candump_head.log"; head -n 300 /tmp/out/candump.log; echo "=== END"  # the whole log stays in the VM
