@@ -29,7 +29,7 @@ dump=$!
 "$bin/ntoa-sim" run --scenario point --rate "$rate" --bus socketcan --can vcan0 --realtime 70 --json "$out/vcan_sim.json" > "$out/vcan_sim.txt" 2>&1 &
 sim=$!
 sleep 0.5
-"$bin/ntoa-controller" --can vcan0 --scenario point --rate "$rate" --realtime 80 --report "$out/vcan_controller.json" 2> "$out/vcan_controller.txt"
+"$bin/ntoa-controller" --can vcan0 --scenario point --rate "$rate" --realtime 80 --window-us $((800000 / rate)) --report "$out/vcan_controller.json" 2> "$out/vcan_controller.txt"
 ctl=$?
 wait $sim; simrc=$?
 sleep 0.2; kill $dump 2>/dev/null; wait $dump 2>/dev/null
