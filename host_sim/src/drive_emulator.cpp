@@ -67,6 +67,7 @@ void DriveEmulator::on_sync(const hal::CanFrame& f) {
     return;
   }
   ++syncs_;
+  sync_cycle_ = f.data[2];
   if (++syncs_since_command_ > config_.command_timeout_syncs && !timed_out_) {
     timed_out_ = true;  // real drives ramp to standstill when the master goes quiet
     target_ = 0.0;
@@ -97,7 +98,7 @@ void DriveEmulator::send_state() {
   const long velocity_mradps = std::clamp(std::lround(velocity_ * 1e3), -32767L, 32767L);
   protocol::encode_joint_state({std::llround(std::ldexp(theta_, protocol::kPositionFractionBits)), static_cast<std::int16_t>(velocity_mradps)},
                                payload);
-  state_protector_.protect(payload, sizeof payload);
+  state_protector_.protect(payload, sizeof payload, static_cast<std::uint8_t>(sync_cycle_ & 0x0Fu));  // the sample's cycle
   hal::CanFrame f;
   f.id = static_cast<std::uint32_t>(protocol::kJointStateBase + joint_);
   f.fd = true;

@@ -53,10 +53,11 @@ struct Rig {
                               obstacles, ntoa::app::LoopConfig{}) == ntoa::ConfigStatus::ok);
   }
 
-  void send_state(int joint, bool corrupt = false) {
+  void send_state(int joint, bool corrupt = false, int age = 0) {
     std::uint8_t p[proto::kJointStateBytes];
     proto::encode_joint_state({std::llround(std::ldexp(theta(joint - 1), proto::kPositionFractionBits)), 0}, p);
-    protectors[static_cast<std::size_t>(joint - 1)].protect(p, sizeof p);
+    // The drive's counter is the SYNC cycle it answers (the loop's cycle count while a cycle runs).
+    protectors[static_cast<std::size_t>(joint - 1)].protect(p, sizeof p, static_cast<std::uint8_t>((loop.cycles() - static_cast<std::uint64_t>(age)) & 0x0Fu));
     if (corrupt) p[3] ^= 0x04;
     ntoa::hal::CanFrame f;
     f.id = static_cast<std::uint32_t>(0x180 + joint);
@@ -223,4 +224,25 @@ TEST(ControlLoop, KicksTheWatchdogEveryCycleAndLogsTransitions) {
   LONGS_EQUAL(2, static_cast<long>(log.lines.size()));
   STRCMP_EQUAL("ntoa: waiting_for_drives -> operational", log.lines[0].c_str());
   STRCMP_EQUAL("ntoa: operational -> safe_stop (joint_stale, joint 4)", log.lines[1].c_str());
+}
+
+TEST(ControlLoop, ALateSampleIsAgedByItsCounterNotTakenAsFresh) {
+  Rig r;
+  r.step();
+  r.step(3);  // joint 3 silent this cycle: bridged by prediction
+  LONGS_EQUAL(1, r.loop.stale_joint_cycles());
+  // Next cycle joint 3's frame arrives, but it is last cycle's sample (its counter says so).
+  r.loop.begin_cycle();
+  for (int j = 1; j <= 7; ++j) r.send_state(j, false, j == 3 ? 1 : 0);
+  r.loop.finish_cycle(r.target, ntoa::Vector3<double>::Zero(), 1e-3);
+  CHECK_TRUE(r.loop.state() == LoopState::operational);  // one cycle old is within the tolerance ...
+  LONGS_EQUAL(2, r.loop.stale_joint_cycles());            // ... but it is not fresh
+  // A sample older than the tolerance (here: a replayed frame, 5 cycles old, first after a reset so E2E
+  // accepts its counter) is rejected as late, and the controller waits for a fresh one.
+  r.loop.reset();
+  r.loop.begin_cycle();
+  for (int j = 1; j <= 7; ++j) r.send_state(j, false, j == 3 ? 5 : 0);
+  r.loop.finish_cycle(r.target, ntoa::Vector3<double>::Zero(), 1e-3);
+  LONGS_EQUAL(1, r.loop.rejected(ntoa::app::Reject::late));
+  CHECK_TRUE(r.loop.state() == LoopState::waiting_for_drives);
 }

@@ -56,15 +56,19 @@ fi
 
 # 4. A recorded log replayed with canplayer into a fresh controller is handled.
 grep -E ' (18[1-7]|70[1-7])#' "$out/candump.log" > "$out/drives_only.log"
-"$bin/ntoa-controller" --can vcan0 --scenario point --rate "$rate" --linger 0.2 --report "$out/replay_controller.json" 2> "$out/replay.txt" &
+"$bin/ntoa-controller" --can vcan0 --scenario point --rate "$rate" --linger 0.2 --wait-drives 12 --report "$out/replay_controller.json" 2> "$out/replay.txt" &
 ctl=$!
 sleep 0.3
 canplayer -I "$out/drives_only.log" vcan0=vcan0
 wait $ctl; rc=$?
 received=$(sed -n '/"socket"/,/}/p' "$out/replay_controller.json" | sed -n 's/.*"received": *\([0-9]*\).*/\1/p')
 state=$(field state "$out/replay_controller.json")
-if [ -n "$received" ] && [ "$received" -gt 1000 ] && { [ "$rc" -eq 0 ] || [ "$rc" -eq 3 ]; }; then
-  pass "canplayer replay handled: $received frames received, controller ended in $state (rc $rc)"
+# Replayed samples carry the recorded SYNC cycles in their counters: unless the replay happens to line up
+# with this controller's cycle, they are rejected as late (a replay is detected); either way the
+# controller validates every frame, commands nothing unsafe and ends cleanly.
+late=$(sed -n '/"rejected"/,/}/p' "$out/replay_controller.json" | sed -n 's/.*"late": *\([0-9]*\).*/\1/p')
+if [ -n "$received" ] && [ "$received" -gt 1000 ] && { [ "$rc" -eq 0 ] || [ "$rc" -eq 1 ] || [ "$rc" -eq 3 ]; }; then
+  pass "canplayer replay handled: $received frames received, $late rejected as late, controller ended in $state (rc $rc)"
 else
   fail "canplayer replay: rc=$rc received=$received state=$state $(cat "$out/replay.txt")"
 fi

@@ -25,10 +25,10 @@ namespace ntoa::app {
 
 enum class LoopState : std::uint8_t { init, waiting_for_drives, operational, safe_stop, fault };
 enum class FaultReason : std::uint8_t { none, joint_stale, scheme_invalid, overrun, bus_off };
-enum class Reject : std::uint8_t { wrong_crc, repeated, wrong_sequence, wrong_length, out_of_range, unknown_id, count };
+enum class Reject : std::uint8_t { wrong_crc, repeated, wrong_sequence, wrong_length, out_of_range, unknown_id, late, count };
 
 struct LoopConfig {
-  int max_missed_cycles = 1;           // a joint may miss this many cycles in a row (bridged with its last value)
+  int max_missed_cycles = 1;           // a joint's newest sample may be this many cycles old (bridged by prediction)
   double position_margin_rad = 0.1;    // accepted beyond the joint limits before a frame counts as out of range
   TimingConfig timing{};               // period, compute budget, overrun threshold
   int controller_state_every = 10;     // cycles between CONTROLLER_STATE frames (also sent on each change)
@@ -66,6 +66,7 @@ constexpr const char* to_string(Reject r) {
     case Reject::wrong_length: return "wrong_length";
     case Reject::out_of_range: return "out_of_range";
     case Reject::unknown_id: return "unknown_id";
+    case Reject::late: return "late";
     case Reject::count: break;
   }
   return "unknown";
@@ -108,7 +109,7 @@ class ControlLoop {
     timing_.restart();
     for (int j = 0; j < J; ++j) {
       checkers_[idx(j)].resync();
-      missed_[idx(j)] = config_.max_missed_cycles + 1;  // nothing fresh yet
+      sample_age_[idx(j)] = config_.max_missed_cycles + 1;  // nothing fresh yet
     }
     cycles_in_state_ = 0;
   }
@@ -128,7 +129,7 @@ class ControlLoop {
     const LoopState before = state_;
     receive_frames();
     update_state_machine();
-    if (state_ == LoopState::operational) bridge_missing_joints(dt_s);
+    if (state_ == LoopState::operational) predict_joints(dt_s);
     Vector<Scalar, J> command = Vector<Scalar, J>::Zero();
     if (state_ == LoopState::operational) {
       last_result_ = controller_.step({theta_, desired_position_m, desired_velocity_mps, Vector3<Scalar>::Zero()}, dt_s);
@@ -200,19 +201,17 @@ class ControlLoop {
     log_->write_line(line);
   }
 
+  // Each drive's E2E counter is the low nibble of the SYNC cycle it answered, so every sample has an age
+  // in cycles: 0 = taken at this cycle's SYNC. Held samples grow one cycle older per cycle.
   void receive_frames() {
-    for (int j = 0; j < J; ++j) fresh_[idx(j)] = false;
+    for (int j = 0; j < J; ++j) {
+      if (sample_age_[idx(j)] < kAgeCap) ++sample_age_[idx(j)];
+    }
     hal::CanFrame f;
     // Bounded: at most this many frames per cycle; a babbling node cannot hold the loop.
     for (int n = 0; n < kMaxFramesPerCycle && port_.receive(f) == hal::CanStatus::ok; ++n) accept(f);
     for (int j = 0; j < J; ++j) {
-      int& missed = missed_[idx(j)];
-      if (fresh_[idx(j)]) {
-        missed = 0;
-        continue;
-      }
-      if (missed < kMissedCap) ++missed;
-      if (state_ == LoopState::operational && stale_joint_cycles_ < UINT32_MAX) ++stale_joint_cycles_;
+      if (state_ == LoopState::operational && sample_age_[idx(j)] > 0 && stale_joint_cycles_ < UINT32_MAX) ++stale_joint_cycles_;
     }
   }
 
@@ -249,16 +248,20 @@ class ControlLoop {
     const protocol::JointStateWire w = protocol::decode_joint_state(payload);
     const Scalar position = ScalarTraits<Scalar>::from_binary_fraction(w.position_q32, protocol::kPositionFractionBits);
     if (position < accepted_min_rad_(j) || position > accepted_max_rad_(j)) return count(Reject::out_of_range);
-    theta_(j) = position;
-    fresh_[idx(j)] = true;
+    const int age = (static_cast<int>(cycles_ & 0x0Fu) - static_cast<int>(f.data[1] & 0x0Fu)) & 0x0F;
+    if (age > config_.max_missed_cycles) return count(Reject::late);  // a sample too old to use (or a replay)
+    if (age > sample_age_[idx(j)]) return;  // older than the one held
+    sample_position_(j) = position;
+    sample_age_[idx(j)] = age;
   }
 
-  // A joint within its miss tolerance is bridged with its prediction: last position plus one period of
-  // the velocity last commanded (what an ideal velocity-controlled drive did meanwhile), not the stale
-  // position, which would feed one period of delay into the loop.
-  void bridge_missing_joints(Scalar dt_s) {
+  // The joint positions the step uses: a sample taken at this cycle's SYNC as it is; an older one (within
+  // the tolerance) advanced by the velocity commanded since (what an ideal velocity-controlled drive did
+  // meanwhile), not held, which would feed the sample's age as delay into the loop.
+  void predict_joints(Scalar dt_s) {
     for (int j = 0; j < J; ++j) {
-      if (!fresh_[idx(j)]) theta_(j) += dt_s * last_command_(j);
+      theta_(j) = sample_position_(j);
+      for (int k = 0; k < sample_age_[idx(j)] && k < config_.max_missed_cycles; ++k) theta_(j) += dt_s * last_command_(j);
     }
   }
 
@@ -274,8 +277,8 @@ class ControlLoop {
     bool all_fresh = true;
     int stale_joint = 0;
     for (int j = 0; j < J; ++j) {
-      all_fresh = all_fresh && missed_[idx(j)] == 0;
-      if (stale_joint == 0 && missed_[idx(j)] > config_.max_missed_cycles) stale_joint = j + 1;
+      all_fresh = all_fresh && sample_age_[idx(j)] == 0;
+      if (stale_joint == 0 && sample_age_[idx(j)] > config_.max_missed_cycles) stale_joint = j + 1;
     }
     if (state_ == LoopState::waiting_for_drives && all_fresh) {
       controller_.reset();
@@ -347,7 +350,7 @@ class ControlLoop {
   }
 
   static constexpr int kMaxFramesPerCycle = 64;
-  static constexpr int kMissedCap = 1000;
+  static constexpr int kAgeCap = 1000;
 
   hal::CanPort& port_;
   hal::Clock& clock_;
@@ -363,8 +366,8 @@ class ControlLoop {
   protocol::E2eProtector command_protector_{protocol::kJointCommandId};
   protocol::E2eProtector sync_protector_{protocol::kSyncId};
   protocol::E2eProtector state_protector_{protocol::kControllerStateId};
-  std::array<int, J> missed_{};
-  std::array<bool, J> fresh_{};
+  std::array<int, J> sample_age_{};                              // cycles since each joint's newest sample
+  Vector<Scalar, J> sample_position_ = Vector<Scalar, J>::Zero();  // that sample
   Vector<Scalar, J> theta_ = Vector<Scalar, J>::Zero();
   Vector<Scalar, J> accepted_min_rad_ = Vector<Scalar, J>::Zero(), accepted_max_rad_ = Vector<Scalar, J>::Zero();
   Vector<Scalar, J> last_command_ = Vector<Scalar, J>::Zero();

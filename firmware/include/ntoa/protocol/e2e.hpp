@@ -43,9 +43,14 @@ class E2eProtector {
  public:
   explicit constexpr E2eProtector(std::uint16_t data_id) : data_id_(data_id) {}
   void protect(std::uint8_t* payload, std::size_t length) {
-    payload[1] = static_cast<std::uint8_t>((payload[1] & 0xF0u) | counter_);
-    payload[0] = e2e_crc(data_id_, payload, length);
+    protect(payload, length, counter_);
     counter_ = static_cast<std::uint8_t>((counter_ + 1u) & 0x0Fu);
+  }
+  // With a counter the sender derives itself: a drive uses the low nibble of the SYNC cycle it answers,
+  // so the receiver can tell how old a sample is (docs/protocol.md).
+  void protect(std::uint8_t* payload, std::size_t length, std::uint8_t counter) const {
+    payload[1] = static_cast<std::uint8_t>((payload[1] & 0xF0u) | (counter & 0x0Fu));
+    payload[0] = e2e_crc(data_id_, payload, length);
   }
 
  private:

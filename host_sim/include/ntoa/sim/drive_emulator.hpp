@@ -67,6 +67,7 @@ class DriveEmulator {
   protocol::E2eProtector state_protector_;
   int syncs_since_command_ = 0;
   long syncs_ = 0;
+  std::uint8_t sync_cycle_ = 0;  // of the SYNC being answered: its low nibble is the state's E2E counter
   bool timed_out_ = false;
   bool following_ = false;  // the last valid command came from an OPERATIONAL controller
   bool silent_ = false;
