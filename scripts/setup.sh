@@ -22,6 +22,10 @@ packages=(
   libnewlib-arm-none-eabi
   libstdc++-arm-none-eabi-newlib
   qemu-system-arm        # ... run on QEMU's mps2 boards
+  g++-aarch64-linux-gnu  # aarch64 Linux build ...
+  qemu-user              # ... whose test suite runs under qemu-aarch64
+  libcpputest-dev:arm64  # ... with the target's CppUTest and KDL (multiarch, added below)
+  liborocos-kdl-dev:arm64
 )
 
 missing=()
@@ -41,5 +45,6 @@ fi
 
 echo "setup: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
+dpkg --print-foreign-architectures | grep -qx arm64 || dpkg --add-architecture arm64
 apt-get update -q
 apt-get install -y -q --no-install-recommends "${missing[@]}"

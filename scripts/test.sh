@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite from a clean build: installs what is missing, configures, builds, runs CTest for
 # the host (unit, simulator, reproduction, vcan in a VM where needed) and for each Cortex-M target under
-# QEMU (self-test, controller image, no-heap check). The targets' budget measurement is
+# QEMU (self-test, controller image, no-heap check), and the aarch64 Linux build whose host suite runs
+# under qemu-aarch64 (vcan excluded: it needs the host's kernel or VM). The targets' budget measurement is
 # scripts/target_budget.sh (it reports the figures; docs/performance.md).
 # Usage: scripts/test.sh            (as root on a fresh Debian 12; idempotent)
 set -euo pipefail
@@ -11,6 +12,10 @@ rm -rf build/host
 cmake --preset host
 cmake --build --preset host
 ctest --preset host
+rm -rf build/aarch64-linux
+cmake --preset aarch64-linux
+cmake --build --preset aarch64-linux
+ctest --preset aarch64-linux
 for target in cortex-m3 cortex-m4f cortex-m7; do
   rm -rf "build/$target"
   cmake --preset "$target"

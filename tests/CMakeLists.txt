@@ -41,6 +41,10 @@ add_test(NAME install.Consumer COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BI
 # ntoa-sim on bad input and on a user scenario file.
 add_test(NAME sim.CommandLine COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/cli_test.sh $<TARGET_FILE:ntoa-sim>
          ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/scenarios)
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+  list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " NTOA_RUNNER)
+  set_tests_properties(sim.CommandLine PROPERTIES ENVIRONMENT "NTOA_RUNNER=${NTOA_RUNNER}")
+endif()
 # The whole reproduction end to end: every check against the paper, the JSON and the figures.
 add_test(NAME sim.Reproduce COMMAND ntoa-sim reproduce --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce)
 
@@ -48,7 +52,7 @@ add_test(NAME sim.Reproduce COMMAND ntoa-sim reproduce --out ${CMAKE_CURRENT_BIN
 add_library(ntoa_fixed_integer_only OBJECT firmware/fixed_integer_only.cpp)
 target_link_libraries(ntoa_fixed_integer_only PRIVATE ntoa::firmware ntoa_warnings)
 target_compile_options(ntoa_fixed_integer_only PRIVATE -fno-exceptions -fno-rtti)
-add_test(NAME unit.FixedIntegerOnly COMMAND ${CMAKE_COMMAND} -DOBJECT=$<TARGET_OBJECTS:ntoa_fixed_integer_only>
+add_test(NAME unit.FixedIntegerOnly COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${CMAKE_OBJDUMP} -DOBJECT=$<TARGET_OBJECTS:ntoa_fixed_integer_only>
          -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/check_no_float.cmake)
 
 # The fixed-point arithmetic under UndefinedBehaviorSanitizer (shifts, overflow, conversions).

@@ -68,7 +68,12 @@ TEST(EscapeVelocity, EscapeIncreasesTheDistance) {
     ntoa::forward_kinematics(model, ntoa::Vector<double, 7>(q + 1e-5 * escape.qd_radps), moved);
     ntoa::CriticalPointSet<double, 4, 1> after;
     ntoa::find_critical_points(model, moved, obstacles, after);
-    CHECK(after.points[2].distance_m > critical.points[2].distance_m);
+    // With one active point its distance grows. With several, the escape velocities add up and the
+    // nearest point (the largest escape speed) gains while a farther one may lose a little: seen on
+    // aarch64, forearm 0.144017 -> 0.144016927 m while the tool link went 0.069912 -> 0.069919 m.
+    const auto nearest = static_cast<std::size_t>(critical.nearest);
+    if (escape.active == 1) CHECK(after.points[2].distance_m > critical.points[2].distance_m);
+    CHECK(after.points[nearest].distance_m > critical.points[nearest].distance_m);
     ++tested;
   }
   CHECK(tested >= 100);

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # ntoa-sim's command line on bad input: each case must exit non-zero with a one-line error naming the problem.
-# Usage: cli_test.sh <ntoa-sim> <scenario folder>
+# Usage: cli_test.sh <ntoa-sim> <scenario folder>; NTOA_RUNNER (e.g. "qemu-aarch64 -L /usr/aarch64-linux-gnu")
+# runs a cross-built ntoa-sim.
 set -u
 sim=$1
 dir=$2
@@ -8,7 +9,8 @@ failures=0
 expect_error() {
   local pattern=$1; shift
   local out rc
-  out=$("$sim" "$@" 2>&1); rc=$?
+  # shellcheck disable=SC2086  # NTOA_RUNNER is a command line
+  out=$(${NTOA_RUNNER:-} "$sim" "$@" 2>&1); rc=$?
   if [ "$rc" -eq 0 ] || ! grep -q -- "$pattern" <<<"$out" || [ "$(wc -l <<<"$out")" -ne 1 ]; then
     echo "FAIL: ntoa-sim $* -> rc=$rc, output: $out (wanted one line matching '$pattern')"
     failures=$((failures + 1))
@@ -47,7 +49,7 @@ expect_error "--silence expects JOINT@T" run --scenario point --bus loopback --s
 expect_error "--lag expects a time constant" run --scenario point --bus loopback --lag -1
 expect_error "--fault-seed expects a non-negative integer" run --scenario point --bus loopback --fault-seed x
 # The full CAN path with faults: a safe stop, nothing unsafe, the summary in the JSON.
-out=$("$sim" run --scenario point --bus loopback --drop 0.01 --corrupt 0.01 --silence 2@6 --lag 0.002 --json - 2>&1); rc=$?
+out=$(${NTOA_RUNNER:-} "$sim" run --scenario point --bus loopback --drop 0.01 --corrupt 0.01 --silence 2@6 --lag 0.002 --json - 2>&1); rc=$?
 if [ "$rc" -ne 0 ] || ! grep -q '"unsafe_commands": 0' <<<"$out" || ! grep -q '"faults_injected"' <<<"$out" \
    || ! grep -q '"faults_detected"' <<<"$out" || ! grep -q '"safe_stop_at_s": [0-9]' <<<"$out"; then
   echo "FAIL: loopback run with faults: rc=$rc $out"; failures=$((failures + 1))
@@ -55,7 +57,7 @@ else
   echo "ok: loopback run with faults reports injected/detected faults, a safe stop and 0 unsafe commands"
 fi
 # A user scenario with another robot, path and obstacles runs like the built-in ones.
-out=$("$sim" run --scenario "$dir/iiwa_two_obstacles.json" --noise random --json - 2>&1); rc=$?
+out=$(${NTOA_RUNNER:-} "$sim" run --scenario "$dir/iiwa_two_obstacles.json" --noise random --json - 2>&1); rc=$?
 if [ "$rc" -ne 0 ] || ! grep -q '"scenario": "iiwa14-two-obstacles"' <<<"$out"; then
   echo "FAIL: user scenario run: rc=$rc $out"; failures=$((failures + 1))
 else
