@@ -2,7 +2,7 @@
 # The whole test suite from a clean build: installs what is missing, configures, builds, runs CTest for
 # the host (unit, simulator, reproduction, vcan in a VM where needed) and for each Cortex-M target under
 # QEMU (self-test, controller image, no-heap check), and the aarch64 Linux build whose host suite runs
-# under qemu-aarch64 (vcan excluded: it needs the host's kernel or VM). The targets' budget measurement is
+# under qemu-aarch64 (vcan excluded: it needs the host's kernel or VM), and the host suite under ASan + UBSan. The targets' budget measurement is
 # scripts/target_budget.sh (it reports the figures; docs/performance.md).
 # Usage: scripts/test.sh            (as root on a fresh Debian 12; idempotent)
 set -euo pipefail
@@ -12,6 +12,12 @@ rm -rf build/host
 cmake --preset host
 cmake --build --preset host
 ctest --preset host
+# The same suite under AddressSanitizer + UndefinedBehaviorSanitizer (no recovery). Not in it: the
+# allocation test (it replaces malloc, which ASan owns), the separate UBSan test, the install test and vcan.
+rm -rf build/host-sanitize
+cmake --preset host-sanitize
+cmake --build --preset host-sanitize
+ctest --preset host-sanitize
 rm -rf build/aarch64-linux
 cmake --preset aarch64-linux
 cmake --build --preset aarch64-linux
