@@ -104,11 +104,7 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
     rig->drives.emplace_back(j + 1, rig->bus.port(1 + j), sc.theta0_rad(j), dc);
     rig->drives.back().boot();
   }
-  // The observer: the same scheme in double at the TRUE joint state, for the error and d_m the run reports.
-  NtoaController<double, 7, 4, kMaxObstacles> observer;
-  ObstacleSet<double, kMaxObstacles> obstacles_d;
-  for (const auto& ob : sc.obstacles) obstacles_d.add(ob);
-  observer.configure(model, params, obstacles_d);
+  const TruthObserver observer(sc, params);
 
   std::vector<bool> silenced(o.faults.silences.size(), false);
   const long steps = std::lround(sc.path.duration_s * o.rate_hz);
@@ -135,8 +131,7 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
     for (auto& d : rig->drives) d.poll();
     if (k_traj < 0 && rig->loop.state() == app::LoopState::operational) k_traj = 0;
 
-    Vector<double, 7> theta;
-    for (int j = 0; j < 7; ++j) theta(j) = rig->drives[static_cast<std::size_t>(j)].position_rad();
+    const Vector<double, 7> theta = drive_positions(rig->drives);
     if (k_traj >= 0) {
       const bool stopped = rig->loop.state() != app::LoopState::operational;
       if (stopped && r.bus.safe_stop_at_s < 0) {
@@ -144,8 +139,7 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
         m.expect_tracking(false);
       }
       StepResult<double, 7> s = to_double_result(rig->loop.last_result());
-      const StepResult<double, 7> truth = observer.evaluate({theta, sc.path.position_m(t), sc.path.velocity_mps(t), Vector3<double>::Zero()},
-                                                            Vector3<double>::Zero());
+      const StepResult<double, 7> truth = observer.at(t, theta);
       s.error_m = truth.error_m;
       s.min_distance_m = truth.min_distance_m;
       r.arithmetic_saturated = r.arithmetic_saturated || s.arithmetic_saturated;

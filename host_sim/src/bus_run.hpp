@@ -16,6 +16,30 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
 void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
                         Monitor& m, RunResult& r);
 
+// The figures a bus run reports come from the TRUE joint state (the drives' axes), evaluated by the same
+// scheme in double: f(theta) - r_d(t) and d_m. Shared by the loopback and the SocketCAN runners.
+class TruthObserver {
+ public:
+  TruthObserver(const Scenario& sc, const SchemeParams<double>& params) : sc_(sc) {
+    ObstacleSet<double, kMaxObstacles> obstacles;
+    for (const auto& ob : sc.obstacles) obstacles.add(ob);
+    controller_.configure(sc.robot_model(), params, obstacles);
+  }
+  StepResult<double, 7> at(double t, const Vector<double, 7>& theta) const {
+    return controller_.evaluate({theta, sc_.path.position_m(t), sc_.path.velocity_mps(t), Vector3<double>::Zero()}, Vector3<double>::Zero());
+  }
+
+ private:
+  const Scenario& sc_;
+  NtoaController<double, 7, 4, kMaxObstacles> controller_;
+};
+
+inline Vector<double, 7> drive_positions(const std::vector<DriveEmulator>& drives) {
+  Vector<double, 7> theta;
+  for (int j = 0; j < 7; ++j) theta(j) = drives[static_cast<std::size_t>(j)].position_rad();
+  return theta;
+}
+
 // Injected faults (by class), the drives' detections and the unsafe-command count into the report.
 void fill_drive_report(BusReport& b, const FaultInjector& injector, const std::vector<DriveEmulator>& drives);
 

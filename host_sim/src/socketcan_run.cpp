@@ -61,10 +61,7 @@ void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec
     drives.emplace_back(j + 1, port, sc.theta0_rad(j), dc);
     drives.back().boot();
   }
-  NtoaController<double, 7, 4, kMaxObstacles> observer;
-  ObstacleSet<double, kMaxObstacles> obstacles;
-  for (const auto& ob : sc.obstacles) obstacles.add(ob);
-  observer.configure(model, params, obstacles);
+  const TruthObserver observer(sc, params);
 
   const double h = 1.0 / o.rate_hz;
   r.bus.period_us = 1e6 * h;
@@ -92,9 +89,7 @@ void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec
       const double t = static_cast<double>(k_traj) * h;
       if (f.id == protocol::kSyncId) {
         if (syncs > 0) {
-          Vector<double, 7> theta;
-          for (int j = 0; j < 7; ++j) theta(j) = drives[static_cast<std::size_t>(j)].position_rad();
-          const Vector<double, 7> d = joint_disturbance(model, theta, noise.at(t > h ? t - h : 0.0));
+          const Vector<double, 7> d = joint_disturbance(model, drive_positions(drives), noise.at(t > h ? t - h : 0.0));
           for (int j = 0; j < 7; ++j) drives[static_cast<std::size_t>(j)].advance(h, d(j));
           if (f.timestamp_us > last_sync_ts && last_sync_ts > 0) r.bus.sync_period_us.push_back(static_cast<double>(f.timestamp_us - last_sync_ts));
         }
@@ -124,10 +119,8 @@ void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec
           r.bus.final_state = state == static_cast<std::uint8_t>(app::LoopState::fault) ? "fault" : "safe_stop";
           m.expect_tracking(false);
         }
-        Vector<double, 7> theta;
-        for (int j = 0; j < 7; ++j) theta(j) = drives[static_cast<std::size_t>(j)].position_rad();
-        const StepResult<double, 7> truth =
-            observer.evaluate({theta, sc.path.position_m(t), sc.path.velocity_mps(t), Vector3<double>::Zero()}, Vector3<double>::Zero());
+        const Vector<double, 7> theta = drive_positions(drives);
+        const StepResult<double, 7> truth = observer.at(t, theta);
         if (!m.observe(t, truth, theta)) {
           k_traj = steps + 1;
           break;

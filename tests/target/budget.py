@@ -77,7 +77,7 @@ def stack_of_step(build):
         raise RuntimeError("no .ci call-graph files (built with -fcallgraph-info=su?)")
     nodes, edges = call_graph(files)
     # Indirect calls go to the port's methods: give them the largest frame among send/receive/now_us.
-    port = max((own for t, (label, own, _) in nodes.items() if re.search(r"(send|receive|now_us|bus_state)", label) and "Port" in label or "Clock" in label), default=0)
+    port = max((own for t, (label, own, _) in nodes.items() if re.search(r"(send|receive|now_us|bus_state)", label) and ("Port" in label or "Clock" in label)), default=0)
     for t in list(nodes):
         if "__indirect_call" in t:
             nodes[t] = ("indirect call", port, "static")
