@@ -12,20 +12,18 @@ namespace ntoa {
 
 namespace fixed_detail {
 
-// floor(sqrt(n)) of a 128-bit n, bit by bit (64 iterations, bounded).
-constexpr std::uint64_t isqrt_u128(U128 n, U128& remainder) {
-  U128 rem{0, 0};
-  std::uint64_t root = 0;
-  for (int pair = 63; pair >= 0; --pair) {
-    // Bring down the next two bits.
-    rem = shift_left(rem, 2);
+// floor(sqrt(n)) of a 128-bit n < 2^126, bit by bit from its highest nonzero bit pair (at most 63
+// iterations, bounded). The root stays below 2^63 and the remainder below 2 root + 1, so both fit in 64 bits.
+constexpr std::uint64_t isqrt_u128(U128 n, std::uint64_t& remainder) {
+  const int bits = n.hi != 0 ? 128 - leading_zeros(n.hi) : (n.lo != 0 ? 64 - leading_zeros(n.lo) : 0);
+  std::uint64_t rem = 0, root = 0;
+  for (int pair = (bits + 1) / 2 - 1; pair >= 0; --pair) {
     const std::uint64_t two = pair >= 32 ? (n.hi >> (2 * (pair - 32))) & 3u : (n.lo >> (2 * pair)) & 3u;
-    rem.lo |= two;
-    // trial = 4 root + 1 (as 128-bit, root < 2^64)
-    const U128 trial = add(shift_left(U128{0, root}, 2), 1);
+    rem = (rem << 2) | two;
+    const std::uint64_t trial = (root << 2) | 1u;
     root <<= 1;
-    if (!less(rem, trial)) {
-      rem = sub(rem, trial);
+    if (rem >= trial) {
+      rem -= trial;
       root |= 1u;
     }
   }
@@ -46,27 +44,29 @@ Fixed<F> sqrt(Fixed<F> x) {
   if (x.raw() < 0) return Fixed<F>::report_saturation(Fixed<F>(0));
   // raw(result) = sqrt(raw(x) * 2^F)
   const fixed_detail::U128 n = fixed_detail::shift_left(fixed_detail::U128{0, static_cast<std::uint64_t>(x.raw())}, F);
-  fixed_detail::U128 rem{0, 0};
+  std::uint64_t rem = 0;
   std::uint64_t root = fixed_detail::isqrt_u128(n, rem);
   // Round: n - root^2 = rem; round up when rem > root (i.e. n >= (root + 1/2)^2).
-  if (fixed_detail::less(fixed_detail::U128{0, root}, rem)) ++root;
+  if (rem > root) ++root;
   return Fixed<F>::from_raw(static_cast<std::int64_t>(root));
 }
 
 namespace fixed_detail {
 
-// pi/2 with 62 fractional bits.
+// pi/2 and 2/pi with 62 fractional bits.
 constexpr std::uint64_t kHalfPiQ62 = 0x6487ED5110B4611AULL;
+constexpr std::uint64_t kTwoOverPiQ62 = 0x28BE60DB9391054AULL;
 
 // x = k pi/2 + r with |r| <= pi/4 (plus an ulp); returns r and the quadrant k mod 4.
 template <int F>
 Fixed<F> reduce_half_pi(Fixed<F> x, int& quadrant) {
-  const Fixed<F> half_pi = Fixed<F>::from_raw(static_cast<std::int64_t>(kHalfPiQ62 >> (62 - F)));
-  // k = round(x / (pi/2)); the quotient's rounding only moves r by a fraction of an ulp past pi/4.
-  const std::int64_t k_raw = (x / half_pi).raw();
-  const std::int64_t k = (k_raw + (std::int64_t{1} << (F - 1))) >> F;
+  // |k| = round(|x| 2/pi), by a multiply with the 62-bit 2/pi (no division): its rounding only moves r
+  // a fraction of an ulp past pi/4. |x| 2/pi < 2^63 ulp, so the F-bit quotient fits in 64 bits.
+  const std::uint64_t turns = shift_right(mul_u64(magnitude(x.raw()), kTwoOverPiQ62), 62).lo;
+  const auto k_mag = static_cast<std::int64_t>((turns >> F) + ((turns >> (F - 1)) & 1u));
+  const std::int64_t k = x.raw() < 0 ? -k_mag : k_mag;
   // r = x - k * pi/2 with the 62-bit constant, so the product adds at most half an ulp.
-  const U128 prod = mul_u64(magnitude(k), kHalfPiQ62);
+  const U128 prod = mul_u64(static_cast<std::uint64_t>(k_mag), kHalfPiQ62);
   const U128 scaled = shift_right(add(prod, std::uint64_t{1} << (62 - F - 1)), 62 - F);
   const auto k_half_pi = static_cast<std::int64_t>(scaled.lo);
   quadrant = static_cast<int>(k & 3);

@@ -7,8 +7,8 @@
 // - Overflow saturates to the largest or smallest value and sets a sticky flag (saturation_occurred()),
 //   which the controller reports; it is cleared only by clear_saturation().
 // - Division by zero saturates toward the sign of the dividend (0 / 0 gives 0) and sets the flag.
-// - Products and quotients use exact 128-bit intermediates built from 32-bit halves, so the type needs
-//   neither __int128 nor a hardware divider (Cortex-M0/M3 builds).
+// - Products use exact 128-bit intermediates built from 32x32->64 multiplies, quotients 64-bit divisions
+//   (a few per quotient), so the type needs no __int128 (Cortex-M0/M3 builds).
 #pragma once
 
 #include <cstdint>
@@ -23,10 +23,13 @@ struct U128 {
   std::uint64_t lo;
 };
 
+// The four partial products are 32x32->64 (one UMULL each on ARMv7-M).
+constexpr std::uint64_t mul_u32(std::uint32_t a, std::uint32_t b) { return static_cast<std::uint64_t>(a) * b; }
+
 constexpr U128 mul_u64(std::uint64_t a, std::uint64_t b) {
-  const std::uint64_t a_lo = a & 0xffffffffu, a_hi = a >> 32;
-  const std::uint64_t b_lo = b & 0xffffffffu, b_hi = b >> 32;
-  const std::uint64_t ll = a_lo * b_lo, lh = a_lo * b_hi, hl = a_hi * b_lo, hh = a_hi * b_hi;
+  const auto a_lo = static_cast<std::uint32_t>(a), a_hi = static_cast<std::uint32_t>(a >> 32);
+  const auto b_lo = static_cast<std::uint32_t>(b), b_hi = static_cast<std::uint32_t>(b >> 32);
+  const std::uint64_t ll = mul_u32(a_lo, b_lo), lh = mul_u32(a_lo, b_hi), hl = mul_u32(a_hi, b_lo), hh = mul_u32(a_hi, b_hi);
   const std::uint64_t mid = (ll >> 32) + (lh & 0xffffffffu) + (hl & 0xffffffffu);
   return {hh + (lh >> 32) + (hl >> 32) + (mid >> 32), (mid << 32) | (ll & 0xffffffffu)};
 }
@@ -41,25 +44,28 @@ constexpr U128 shift_right(U128 x, int s) { return {x.hi >> s, (x.lo >> s) | (x.
 // x << s for 0 < s < 64.
 constexpr U128 shift_left(U128 x, int s) { return {(x.hi << s) | (x.lo >> (64 - s)), x.lo << s}; }
 
-constexpr bool less(U128 a, U128 b) { return a.hi < b.hi || (a.hi == b.hi && a.lo < b.lo); }
-constexpr U128 sub(U128 a, U128 b) { return {a.hi - b.hi - (a.lo < b.lo ? 1u : 0u), a.lo - b.lo}; }
 
-// Quotient of a 128-bit dividend by a 64-bit divisor (divisor != 0), and whether it fits in 64 bits.
-// Restoring long division: 128 iterations, bounded.
-constexpr U128 div_u128(U128 n, std::uint64_t d, U128& remainder) {
-  U128 q{0, 0}, r{0, 0};
-  for (int bit = 127; bit >= 0; --bit) {
-    r = shift_left(r, 1);
-    const std::uint64_t incoming = bit >= 64 ? (n.hi >> (bit - 64)) & 1u : (n.lo >> bit) & 1u;
-    r.lo |= incoming;
-    if (!less(r, U128{0, d})) {
-      r = sub(r, U128{0, d});
-      if (bit >= 64) q.hi |= std::uint64_t{1} << (bit - 64);
-      else q.lo |= std::uint64_t{1} << bit;
-    }
+// Number of leading zero bits of a nonzero 64-bit value.
+constexpr int leading_zeros(std::uint64_t v) { return __builtin_clzll(v); }
+
+// floor(a 2^frac_bits / d) for d != 0, computed with 64-bit divisions only: the integer part first, then
+// the fractional bits in chunks as wide as the divisor leaves room for (r < d, so r << clz(d) cannot
+// overflow). At most frac_bits chunks (clz(d) >= 1 for d < 2^63), typically one or two. Returns false
+// when the quotient needs more than 63 - frac_bits integer bits (the caller saturates).
+constexpr bool div_scaled(std::uint64_t a, std::uint64_t d, int frac_bits, std::uint64_t& quotient, std::uint64_t& remainder) {
+  std::uint64_t q = a / d, r = a % d;
+  if ((q >> (63 - frac_bits)) != 0) return false;
+  const int room = leading_zeros(d);
+  for (int remaining = frac_bits; remaining > 0;) {
+    const int s = remaining < room ? remaining : room;
+    r <<= s;
+    q = (q << s) | (r / d);
+    r %= d;
+    remaining -= s;
   }
+  quotient = q;
   remainder = r;
-  return q;
+  return true;
 }
 
 constexpr std::uint64_t magnitude(std::int64_t v) {
@@ -120,15 +126,14 @@ class Fixed {
     if (b.raw_ == 0) return report_saturation(a.raw_ == 0 ? Fixed(0) : (a.raw_ > 0 ? max() : lowest()));
     const bool negative = (a.raw_ < 0) != (b.raw_ < 0);
     const std::uint64_t d = fixed_detail::magnitude(b.raw_);
-    const fixed_detail::U128 n = fixed_detail::shift_left(fixed_detail::U128{0, fixed_detail::magnitude(a.raw_)}, FracBits);
-    fixed_detail::U128 rem{0, 0};
-    fixed_detail::U128 q = fixed_detail::div_u128(n, d, rem);
+    std::uint64_t q = 0, rem = 0;
+    if (!fixed_detail::div_scaled(fixed_detail::magnitude(a.raw_), d, FracBits, q, rem)) return report_saturation(negative ? lowest() : max());
     // Nearest, ties toward +infinity: a positive quotient rounds its magnitude up from half (2 rem >= d),
     // a negative one only above half (2 rem > d). rem < d < 2^63, so 2 rem cannot overflow.
-    const std::uint64_t twice_rem = rem.lo << 1;
-    if (negative ? twice_rem > d : twice_rem >= d) q = fixed_detail::add(q, 1);
-    if (q.hi != 0 || q.lo > static_cast<std::uint64_t>(kMaxRaw)) return report_saturation(negative ? lowest() : max());
-    const auto m = static_cast<std::int64_t>(q.lo);
+    const std::uint64_t twice_rem = rem << 1;
+    if (negative ? twice_rem > d : twice_rem >= d) ++q;
+    if (q > static_cast<std::uint64_t>(kMaxRaw)) return report_saturation(negative ? lowest() : max());
+    const auto m = static_cast<std::int64_t>(q);
     return from_raw(negative ? -m : m);
   }
   Fixed& operator+=(Fixed b) { return *this = *this + b; }
