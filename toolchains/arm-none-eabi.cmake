@@ -19,7 +19,9 @@ else()
   message(FATAL_ERROR "NTOA_CPU must be cortex-m3, cortex-m4f or cortex-m7, not '${NTOA_CPU}'")
 endif()
 set(CMAKE_C_FLAGS_INIT "${_cpu} -mthumb -ffunction-sections -fdata-sections")
-set(CMAKE_CXX_FLAGS_INIT "${_cpu} -mthumb -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit")
+# -fno-math-errno: the firmware never reads errno, and without it sqrt stays a call (to set EDOM) instead
+# of one VSQRT instruction on the FPU cores.
+set(CMAKE_CXX_FLAGS_INIT "${_cpu} -mthumb -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit -fno-math-errno")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "${_cpu} -mthumb -nostartfiles -Wl,--gc-sections --specs=nano.specs --specs=nosys.specs")
 
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)

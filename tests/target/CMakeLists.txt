@@ -39,3 +39,10 @@ add_test(NAME target.Budget COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/budget.p
          --selftest $<TARGET_FILE:ntoa-selftest.elf> --controller $<TARGET_FILE:ntoa-controller.elf>
          --qemu "${NTOA_QEMU_LINE}" --out ${CMAKE_BINARY_DIR}/budget-${NTOA_CPU}.json)
 set_tests_properties(target.Budget PROPERTIES TIMEOUT 900 DEPENDS target.SelfTest LABELS budget)
+
+# The instructions-per-tick factor target.Budget uses, checked on a loop of known length.
+add_executable(ntoa-icount-calibration.elf icount_calibration.cpp)
+target_compile_options(ntoa-icount-calibration.elf PRIVATE -O2)
+target_link_libraries(ntoa-icount-calibration.elf PRIVATE ntoa::hal_cortex_m ntoa_warnings)
+add_test(NAME target.IcountCalibration COMMAND ${NTOA_QEMU} -kernel $<TARGET_FILE:ntoa-icount-calibration.elf>)
+set_tests_properties(target.IcountCalibration PROPERTIES PASS_REGULAR_EXPRESSION "CALIBRATION PASS" TIMEOUT 60)

@@ -88,9 +88,13 @@ SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Loop
     g_bus.advance();
     loop.begin_cycle();
     for (auto* d : drives) d->poll();
+    // The desired path is the test's input, evaluated in double before the clock starts: only the
+    // controller's compute phase is measured, not the harness's (soft-float) trajectory generator.
+    const auto desired_position = ntoa::scalar_cast<Scalar>(path.position_m(t));
+    const auto desired_velocity = ntoa::scalar_cast<Scalar>(path.velocity_mps(t));
+    const Scalar step_s = ntoa::ScalarTraits<Scalar>::from_double(h);
     const std::uint64_t t0 = clock.ticks();
-    loop.finish_cycle(ntoa::scalar_cast<Scalar>(path.position_m(t)), ntoa::scalar_cast<Scalar>(path.velocity_mps(t)),
-                      ntoa::ScalarTraits<Scalar>::from_double(h));
+    loop.finish_cycle(desired_position, desired_velocity, step_s);
     const std::uint64_t ticks = clock.ticks() - t0;
     for (auto* d : drives) d->poll();
     if (k < 0 && loop.state() == ntoa::app::LoopState::operational) k = 0;

@@ -28,13 +28,25 @@ struct FloatingScalarTraits {
   static Float cos(Float x) { return std::cos(x); }
   static Float abs(Float x) { return std::fabs(x); }
   static bool is_finite(Float x) { return std::isfinite(x); }
-  // Nearest integer (the wire encoders); the caller keeps x within the int64 range.
-  static std::int64_t round_to_int(Float x) { return static_cast<std::int64_t>(std::llround(x)); }
-  // Binary fixed-point wire values: raw * 2^-bits and back (nearest). Exact in double for |raw| < 2^53.
-  static Float from_binary_fraction(std::int64_t raw, int bits) { return std::ldexp(static_cast<Float>(raw), -bits); }
-  static std::int64_t to_binary_fraction(Float x, int bits) { return static_cast<std::int64_t>(std::llround(std::ldexp(x, bits))); }
+  // Nearest integer, ties away from zero (the wire encoders); the caller keeps x within the int64 range.
+  // Values within +-2^31 take one 32-bit conversion (VCVT on an FPU); llround would go through a
+  // 64-bit conversion that libgcc builds from soft-float double arithmetic on a single-precision core.
+  static std::int64_t round_to_int(Float x) {
+    constexpr Float k2p31 = static_cast<Float>(2147483648.0);
+    if (!(x > -k2p31 && x < k2p31)) return static_cast<std::int64_t>(std::llround(x));
+    const auto whole = static_cast<std::int32_t>(x);       // toward zero
+    const Float fraction = x - static_cast<Float>(whole);  // exact in binary floating point
+    return std::int64_t{whole} + (fraction >= static_cast<Float>(0.5) ? 1 : 0) - (fraction <= static_cast<Float>(-0.5) ? 1 : 0);
+  }
+  // Binary fixed-point wire values: raw * 2^-bits and back (nearest), 0 <= bits < 63. Scaling by a power
+  // of two is exact; the int64 -> Float conversion rounds only where raw has more bits than the mantissa.
+  static Float from_binary_fraction(std::int64_t raw, int bits) { return static_cast<Float>(raw) * (static_cast<Float>(1) / power_of_two(bits)); }
+  static std::int64_t to_binary_fraction(Float x, int bits) { return round_to_int(x * power_of_two(bits)); }
   // Machine epsilon: spacing of the scalar at 1.0. Tolerances (SVD stopping, rank) are multiples of it.
   static constexpr Float epsilon() { return std::numeric_limits<Float>::epsilon(); }
+
+ private:
+  static constexpr Float power_of_two(int bits) { return static_cast<Float>(std::uint64_t{1} << bits); }
 };
 }  // namespace detail
 
