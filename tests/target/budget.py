@@ -64,11 +64,22 @@ def worst_stack(nodes, edges, root):
             notes.add(f"dynamic stack in {label}")
         if "__indirect_call" in n:
             notes.add("indirect calls (the HAL's virtual CanPort/Clock) counted with the largest port method")
-        best = max((visit(c, depth + 1) for c in edges.get(n, ())), default=0)
+        best, deepest[n] = 0, None
+        for c in edges.get(n, ()):
+            d = visit(c, depth + 1)
+            if d > best:
+                best, deepest[n] = d, c
         memo[n] = own + best
         return memo[n]
 
-    return visit(root, 0), sorted(notes)
+    deepest = {}
+    total = visit(root, 0)
+    path, n = [], root
+    while n is not None and len(path) < 200:
+        label, own, _ = nodes.get(n, (n, 0, "unknown"))
+        path.append(f"{own} {label.split('(')[0][-80:]}")
+        n = deepest.get(n)
+    return total, sorted(notes), path
 
 
 def stack_of_step(build):
@@ -85,7 +96,8 @@ def stack_of_step(build):
     if not roots:
         raise RuntimeError("finish_cycle not found in the call graph")
     results = [worst_stack(nodes, edges, r) for r in roots]
-    return max(r[0] for r in results), sorted({n for r in results for n in r[1]})
+    worst = max(results, key=lambda r: r[0])
+    return worst[0], sorted({n for r in results for n in r[1]}), worst[2]
 
 
 def instructions(qemu, selftest):
@@ -113,10 +125,10 @@ def main():
         ap.add_argument(a, required=True)
     args = ap.parse_args()
     try:
-        stack, notes = stack_of_step(args.build)
+        stack, notes, stack_path = stack_of_step(args.build)
         report = {"cpu": args.cpu, "clock_mhz_assumed": CLOCK_MHZ[args.cpu],
                   "controller": sections(args.controller), "selftest": sections(args.selftest),
-                  "step_stack_bytes": stack, "stack_notes": notes, "scenes": instructions(args.qemu, args.selftest)}
+                  "step_stack_bytes": stack, "stack_path": stack_path, "stack_notes": notes, "scenes": instructions(args.qemu, args.selftest)}
     except (RuntimeError, subprocess.SubprocessError, OSError) as e:
         print(f"budget: measurement failed: {e}")
         return 2

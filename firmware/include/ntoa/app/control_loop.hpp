@@ -13,6 +13,7 @@
 #include <array>
 #include <cstdint>
 
+#include "ntoa/compiler.hpp"
 #include "ntoa/app/cycle_timing.hpp"
 #include "ntoa/control/ntoa_controller.hpp"
 #include "ntoa/hal/can_port.hpp"
@@ -132,7 +133,9 @@ class ControlLoop {
     if (state_ == LoopState::operational) predict_joints(dt_s);
     Vector<Scalar, J> command = Vector<Scalar, J>::Zero();
     if (state_ == LoopState::operational) {
-      last_result_ = controller_.step({theta_, desired_position_m, desired_velocity_mps, Vector3<Scalar>::Zero()}, dt_s);
+      input_.desired_position_m = desired_position_m;
+      input_.desired_velocity_mps = desired_velocity_mps;
+      controller_.step(input_, dt_s, last_result_);
       if (last_result_.status == StepStatus::invalid_input) latch(LoopState::fault, FaultReason::scheme_invalid);
       else command = last_result_.qd_radps;
     }
@@ -177,7 +180,7 @@ class ControlLoop {
   }
 
   // "ntoa: operational -> safe_stop (joint_stale, joint 4)", built without printf (small on targets).
-  void log_transition(LoopState before) {
+  NTOA_NOINLINE void log_transition(LoopState before) {
     if (log_ == nullptr) return;
     char line[96];
     std::size_t n = 0;
@@ -203,7 +206,7 @@ class ControlLoop {
 
   // Each drive's E2E counter is the low nibble of the SYNC cycle it answered, so every sample has an age
   // in cycles: 0 = taken at this cycle's SYNC. Held samples grow one cycle older per cycle.
-  void receive_frames() {
+  NTOA_NOINLINE void receive_frames() {
     for (int j = 0; j < J; ++j) {
       if (sample_age_[idx(j)] < kAgeCap) ++sample_age_[idx(j)];
     }
@@ -260,8 +263,8 @@ class ControlLoop {
   // meanwhile), not held, which would feed the sample's age as delay into the loop.
   void predict_joints(Scalar dt_s) {
     for (int j = 0; j < J; ++j) {
-      theta_(j) = sample_position_(j);
-      for (int k = 0; k < sample_age_[idx(j)] && k < config_.max_missed_cycles; ++k) theta_(j) += dt_s * last_command_(j);
+      input_.theta_rad(j) = sample_position_(j);
+      for (int k = 0; k < sample_age_[idx(j)] && k < config_.max_missed_cycles; ++k) input_.theta_rad(j) += dt_s * last_command_(j);
     }
   }
 
@@ -288,7 +291,7 @@ class ControlLoop {
     }
   }
 
-  void send_command(const Vector<Scalar, J>& qd) {
+  NTOA_NOINLINE void send_command(const Vector<Scalar, J>& qd) {
     protocol::JointCommandWire w{};
     for (int j = 0; j < J; ++j) {
       w.velocity_q28[j] = static_cast<std::int32_t>(ScalarTraits<Scalar>::to_binary_fraction(qd(j), protocol::kCommandFractionBits));
@@ -302,7 +305,7 @@ class ControlLoop {
   }
 
   // Controller state (periodic and on change), heartbeat, and NMT start while waiting for drives.
-  void publish(LoopState before) {
+  NTOA_NOINLINE void publish(LoopState before) {
     if (state_ != before) cycles_in_state_ = 0;
     if (state_ != before || cycles_ % static_cast<std::uint64_t>(config_.controller_state_every) == 0) send_controller_state();
     if (cycles_ % static_cast<std::uint64_t>(config_.heartbeat_every) == 0) {
@@ -368,7 +371,9 @@ class ControlLoop {
   protocol::E2eProtector state_protector_{protocol::kControllerStateId};
   std::array<int, J> sample_age_{};                              // cycles since each joint's newest sample
   Vector<Scalar, J> sample_position_ = Vector<Scalar, J>::Zero();  // that sample
-  Vector<Scalar, J> theta_ = Vector<Scalar, J>::Zero();
+  // The step's input (joint positions from predict_joints), a member so that it is not a temporary on the
+  // stack underneath the step.
+  StepInput<Scalar, J> input_{Vector<Scalar, J>::Zero(), Vector3<Scalar>::Zero(), Vector3<Scalar>::Zero()};
   Vector<Scalar, J> accepted_min_rad_ = Vector<Scalar, J>::Zero(), accepted_max_rad_ = Vector<Scalar, J>::Zero();
   Vector<Scalar, J> last_command_ = Vector<Scalar, J>::Zero();
   StepResult<Scalar, J> last_result_{};

@@ -105,7 +105,13 @@ class NtoaController {
 
   // The command for the given integral state, without changing the controller (continuous-time
   // simulation integrates the integral state itself and calls this).
-  Result evaluate(const Input& in, const Vector3<Scalar>& integral_m_s) const;
+  Result evaluate(const Input& in, const Vector3<Scalar>& integral_m_s) const {
+    Result r;
+    evaluate(in, integral_m_s, r);
+    return r;
+  }
+  // The same, written into `r` (no Result temporary on the caller's stack).
+  void evaluate(const Input& in, const Vector3<Scalar>& integral_m_s, Result& r) const;
 
   // One discrete-time control cycle of period dt_s: evaluate, then s <- s + dt e.
   // An invalid input leaves the integral untouched.
@@ -114,14 +120,23 @@ class NtoaController {
   // (micrometres: thousands of ulp in Q31.32) rather than dt * e (a few ulp), so fixed-point rounding does
   // not accumulate in the integral. A change of dt rescales the sum so that s is continuous.
   Result step(const Input& in, Scalar dt_s) {
-    if (!math::is_finite(dt_s) || !(dt_s > Scalar(0))) return Result{};
+    Result r;
+    step(in, dt_s, r);
+    return r;
+  }
+  // The same, written into `r`: the control loop's form, which keeps Result temporaries off the stack
+  // underneath the step (docs/performance.md, step stack budget).
+  void step(const Input& in, Scalar dt_s, Result& r) {
+    if (!math::is_finite(dt_s) || !(dt_s > Scalar(0))) {
+      r = Result{};
+      return;
+    }
     if (period_s_ != dt_s) {
       if (period_s_ > Scalar(0)) error_sum_m_ *= period_s_ / dt_s;
       period_s_ = dt_s;
     }
-    Result r = evaluate(in, integral_m_s());
+    evaluate(in, integral_m_s(), r);
     if (r.status != StepStatus::invalid_input) error_sum_m_ += r.error_m;
-    return r;
   }
 
   // s = dt * sum(e), in m s.
@@ -141,25 +156,30 @@ class NtoaController {
   Vector3<Scalar> error_sum_m_ = Vector3<Scalar>::Zero();  // sum of e over the steps taken
   Scalar period_s_{};                                       // dt of those steps
   bool configured_ = false;
-  mutable Svd svd_{};  // scratch space, kept as a member so the step's stack stays small
+  // Scratch space of evaluate(), kept as members so the step's stack stays small (docs/performance.md):
+  // the controller is one per control core and not reentrant.
+  mutable Svd svd_{};
+  mutable ChainPose<Scalar, Joints> pose_{};
+  mutable Matrix<Scalar, 3, Joints> jacobian_ = Matrix<Scalar, 3, Joints>::Zero();
+  mutable CriticalPointSet<Scalar, Links, MaxObstacles> critical_{};
 };
 
 template <typename Scalar, int Joints, int Links, int MaxObstacles>
-auto NtoaController<Scalar, Joints, Links, MaxObstacles>::evaluate(const Input& in,
-                                                                  const Vector3<Scalar>& integral_m_s) const
-    -> Result {
-  Result r;
+void NtoaController<Scalar, Joints, Links, MaxObstacles>::evaluate(const Input& in, const Vector3<Scalar>& integral_m_s,
+                                                                  Result& r) const {
+  r = Result{};
   if (!configured_ || !all_finite(in.theta_rad) || !all_finite(in.desired_position_m) ||
       !all_finite(in.desired_velocity_mps) || !all_finite(in.realisation_error_mps) || !all_finite(integral_m_s)) {
-    return r;  // invalid_input, zero command
+    return;  // invalid_input, zero command
   }
   r.outside_joint_limits = !model_.within_joint_limits(in.theta_rad);
 
-  ChainPose<Scalar, Joints> pose;
+  ChainPose<Scalar, Joints>& pose = pose_;
   forward_kinematics(model_, in.theta_rad, pose);
   r.error_m = pose.end_effector_m() - in.desired_position_m;
 
-  svd_.compute(end_effector_jacobian(pose));
+  jacobian_ = end_effector_jacobian(pose);
+  svd_.compute(jacobian_);
   r.rank = svd_.rank();
   r.svd_sweeps = svd_.sweeps();
 
@@ -170,7 +190,10 @@ auto NtoaController<Scalar, Joints, Links, MaxObstacles>::evaluate(const Input& 
 
   r.saturation_factor = saturate_uniformly(qd, model_.joint_velocity_max_radps);
   r.saturated = r.saturation_factor < Scalar(1);
-  if (!all_finite(qd)) return Result{};  // overflow inside the step: refuse rather than command NaN
+  if (!all_finite(qd)) {  // overflow inside the step: refuse rather than command NaN
+    r = Result{};
+    return;
+  }
   r.qd_radps = qd;
   r.arithmetic_saturated = ScalarTraits<Scalar>::saturation_occurred();
 
@@ -182,7 +205,6 @@ auto NtoaController<Scalar, Joints, Links, MaxObstacles>::evaluate(const Input& 
   } else {
     r.status = svd_.rank() < kTaskDim ? StepStatus::rank_deficient : StepStatus::ok;
   }
-  return r;
 }
 
 // kappa * V_N V_N^T qd_C, filling the distance report of r. Distances are computed for every scheme
@@ -190,7 +212,7 @@ auto NtoaController<Scalar, Joints, Links, MaxObstacles>::evaluate(const Input& 
 template <typename Scalar, int Joints, int Links, int MaxObstacles>
 Vector<Scalar, Joints> NtoaController<Scalar, Joints, Links, MaxObstacles>::escape_term(
     const ChainPose<Scalar, Joints>& pose, Result& r) const {
-  CriticalPointSet<Scalar, Links, MaxObstacles> critical;
+  CriticalPointSet<Scalar, Links, MaxObstacles>& critical = critical_;
   find_critical_points(model_, pose, obstacles_, critical);
   r.min_distance_m = critical.min_distance_m();
   r.nearest_link = critical.nearest < 0 ? -1 : critical.points[static_cast<std::size_t>(critical.nearest)].link;
