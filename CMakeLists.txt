@@ -8,6 +8,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 
 option(NTOA_BUILD_TESTS "Build the CppUTest suites" ${PROJECT_IS_TOP_LEVEL})
 option(NTOA_BUILD_BENCH "Build the Google Benchmark suites" ${PROJECT_IS_TOP_LEVEL})
+option(NTOA_BUILD_FUZZ "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
 
 option(NTOA_WARNINGS_AS_ERRORS "Treat warnings in the project's own code as errors" ON)
 
@@ -46,4 +47,9 @@ endif()
 
 if(NTOA_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+if(NTOA_BUILD_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()

@@ -26,6 +26,10 @@ packages=(
   qemu-user              # ... whose test suite runs under qemu-aarch64
   libcpputest-dev:arm64  # ... with the target's CppUTest and KDL (multiarch, added below)
   liborocos-kdl-dev:arm64
+  clang                  # fuzz preset: libFuzzer targets ...
+  libclang-rt-14-dev     # ... with clang's fuzzer and sanitizer runtimes
+  clang-tidy             # lint tests: static analysis of firmware/ and hal/
+  cppcheck
 )
 
 missing=()

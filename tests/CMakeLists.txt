@@ -68,6 +68,16 @@ add_test(NAME unit.FixedPointUbsan COMMAND ntoa-fixed-ubsan-tests -g FixedPoint)
 add_test(NAME vcan.Suite COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan/run_vcan_suite.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vcan auto)
 set_tests_properties(vcan.Suite PROPERTIES LABELS vcan TIMEOUT 1800 RUN_SERIAL TRUE)
 
+# Static analysis of firmware/ and hal/ (tests/lint/run_lint.sh, .clang-tidy): zero findings, or a
+# suppression with its reason beside it.
+find_program(NTOA_CLANG_TIDY clang-tidy)
+find_program(NTOA_CPPCHECK cppcheck)
+if(NTOA_CLANG_TIDY AND NTOA_CPPCHECK AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME lint.ClangTidy COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/run_lint.sh clang-tidy)
+  add_test(NAME lint.Cppcheck COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/run_lint.sh cppcheck)
+  set_tests_properties(lint.ClangTidy lint.Cppcheck PROPERTIES LABELS lint TIMEOUT 600)
+endif()
+
 # The on-target self-test program, built for the host: the same pass criteria as on the Cortex-M images.
 add_executable(ntoa-selftest-host target/selftest.cpp)
 target_link_libraries(ntoa-selftest-host PRIVATE ntoa::sim ntoa_warnings)

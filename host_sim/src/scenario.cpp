@@ -243,28 +243,34 @@ bool builtin_scenario(const std::string& name, Scenario& out) {
   return true;
 }
 
+bool parse_scenario(const std::string& text, const std::string& name, Scenario& out, std::string& error) {
+  Scenario s;
+  s = paper_scene("point");  // defaults: the paper's robot, joints, circle and escape; no obstacle
+  s.obstacles.clear();
+  s.name = name;
+  try {
+    const json j = json::parse(text);
+    read_scenario(j, s);
+  } catch (const json::parse_error& e) {
+    error = "scenario file '" + name + "' is not valid JSON: " + e.what();
+    return false;
+  } catch (const std::exception& e) {
+    error = "scenario file '" + name + "': " + e.what();
+    return false;
+  }
+  out = s;
+  return true;
+}
+
 bool load_scenario_file(const std::string& path, Scenario& out, std::string& error) {
   std::ifstream in(path);
   if (!in) {
     error = "cannot open scenario file '" + path + "'";
     return false;
   }
-  Scenario s;
-  s = paper_scene("point");  // defaults: the paper's robot, joints, circle and escape; no obstacle
-  s.obstacles.clear();
-  s.name = path;
-  try {
-    const json j = json::parse(in);
-    read_scenario(j, s);
-  } catch (const json::parse_error& e) {
-    error = "scenario file '" + path + "' is not valid JSON: " + e.what();
-    return false;
-  } catch (const std::exception& e) {
-    error = "scenario file '" + path + "': " + e.what();
-    return false;
-  }
-  out = s;
-  return true;
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scenario(text.str(), path, out, error);
 }
 
 bool resolve_scenario(const std::string& name_or_path, Scenario& out, std::string& error) {

@@ -187,6 +187,20 @@ TEST(Scheme, SaturationKeepsDirectionAndLimits) {
   CHECK(std::abs(unsaturated.qd_radps.normalized().dot(r.qd_radps.normalized()) - 1.0) < 1e-12);
 }
 
+TEST(Scheme, FixedPointSaturationNeverExceedsTheLimit) {
+  // Found by the step fuzzer: with |qd| near the Q31.32 range the rounded scale factor's error times |qd|
+  // left a joint 0.25 rad/s above its limit. Every joint must end within its limit, exactly.
+  using F = ntoa::Q32;
+  const auto model = ntoa::pa10_model<F>();
+  for (int k = 0; k < 200; ++k) {
+    ntoa::Vector<F, 7> qd;
+    for (int j = 0; j < 7; ++j) qd(j) = F::from_double((j % 2 == 0 ? 1 : -1) * (1e8 + 1.37e7 * k) / (1 + j % 3));
+    const F factor = ntoa::saturate_uniformly(qd, model.joint_velocity_max_radps);
+    CHECK(factor < F(1));
+    for (int j = 0; j < 7; ++j) CHECK(ntoa::math::abs(qd(j)) <= model.joint_velocity_max_radps(j));
+  }
+}
+
 TEST(Scheme, ConfigurationIsValidated) {
   Controller c;
   ntoa::ObstacleSet<double, 2> none;

@@ -200,6 +200,20 @@ TEST(JacobiSvd, TallMatricesStayInBounds) {
   for (int k = 3; k < 6; ++k) DOUBLES_EQUAL(0.0, svd.singular_values()(k), 0.0);
 }
 
+TEST(JacobiSvd, SubnormalAndHugeEntriesGiveFiniteSingularValues) {
+  // Found by the step fuzzer: a matrix whose largest entry is subnormal overflowed 1 / scale (NaN out).
+  for (const double entry : {2.4261e-319, 4.9e-324, 1e-310, 1e300, -1.7e308}) {
+    Eigen::Matrix<double, 3, 7> j = Eigen::Matrix<double, 3, 7>::Zero();
+    j(0, 0) = entry;
+    j(2, 5) = entry / 2;
+    ntoa::JacobiSvd<double, 3, 7> svd;
+    CHECK_TRUE(svd.compute(j) == ntoa::SvdStatus::converged);
+    DOUBLES_EQUAL(std::fabs(entry), svd.singular_values()(0), 1e-15 * std::fabs(entry));
+    DOUBLES_EQUAL(std::fabs(entry) / 2, svd.singular_values()(1), 1e-15 * std::fabs(entry));
+    DOUBLES_EQUAL(0.0, svd.singular_values()(2), 0.0);
+  }
+}
+
 TEST(JacobiSvd, Float3x7PenroseWithin1e5) {
   const SvdReport r = run_against_eigen<float, 3, 7>(kMatricesPerShape, 1e-4, 10, 6);
   print_report<float, 3, 7>("3x7 float", r);

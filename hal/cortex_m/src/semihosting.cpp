@@ -4,7 +4,7 @@ namespace ntoa::hal {
 
 namespace {
 std::uint32_t call(std::uint32_t op, const void* arg) {
-  register std::uint32_t r0 __asm("r0") = op;
+  register std::uint32_t r0 __asm("r0") = op;  // NOLINT(cppcoreguidelines-init-variables): initialised; the check misreads register asm
   register const void* r1 __asm("r1") = arg;
   __asm volatile("bkpt 0xAB" : "+r"(r0) : "r"(r1) : "memory");
   return r0;

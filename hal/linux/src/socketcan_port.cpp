@@ -52,8 +52,8 @@ OpenStatus SocketCanPort::open(const std::string& interface, const CanFilterSpec
   if (interface.empty() || interface.size() >= IFNAMSIZ) {
     return fail(OpenStatus::no_such_interface, error, "invalid CAN interface name '" + interface + "'", -1);
   }
-  const int fd = ::socket(PF_CAN, SOCK_RAW, CAN_RAW);
-  if (fd < 0) {
+  const int sock = ::socket(PF_CAN, SOCK_RAW, CAN_RAW);
+  if (sock < 0) {
     if (errno == EAFNOSUPPORT || errno == EPROTONOSUPPORT) {
       return fail(OpenStatus::no_kernel_can_support, error,
                   "this kernel has no CAN support (socket(PF_CAN): " + errno_text() +
@@ -64,22 +64,23 @@ OpenStatus SocketCanPort::open(const std::string& interface, const CanFilterSpec
   }
   ifreq ifr{};
   std::strncpy(ifr.ifr_name, interface.c_str(), IFNAMSIZ - 1);
-  if (::ioctl(fd, SIOCGIFINDEX, &ifr) != 0) {
+  // ioctl and fcntl are variadic by their POSIX definition.
+  if (::ioctl(sock, SIOCGIFINDEX, &ifr) != 0) {  // NOLINT(cppcoreguidelines-pro-type-vararg)
     return fail(OpenStatus::no_such_interface, error,
                 "no CAN interface '" + interface + "' (" + errno_text() + "); for a virtual bus: ip link add dev " + interface +
                     " type vcan && ip link set up " + interface,
-                fd);
+                sock);
   }
   const int index = ifr.ifr_ifindex;
-  if (::ioctl(fd, SIOCGIFHWADDR, &ifr) == 0 && ifr.ifr_hwaddr.sa_family != ARPHRD_CAN) {
-    return fail(OpenStatus::not_can, error, "interface '" + interface + "' is not a CAN interface", fd);
+  if (::ioctl(sock, SIOCGIFHWADDR, &ifr) == 0 && ifr.ifr_hwaddr.sa_family != ARPHRD_CAN) {  // NOLINT(cppcoreguidelines-pro-type-vararg)
+    return fail(OpenStatus::not_can, error, "interface '" + interface + "' is not a CAN interface", sock);
   }
-  if (::ioctl(fd, SIOCGIFFLAGS, &ifr) != 0 || (ifr.ifr_flags & IFF_UP) == 0) {
-    return fail(OpenStatus::interface_down, error, "CAN interface '" + interface + "' is down (ip link set up " + interface + ")", fd);
+  if (::ioctl(sock, SIOCGIFFLAGS, &ifr) != 0 || (ifr.ifr_flags & IFF_UP) == 0) {  // NOLINT(cppcoreguidelines-pro-type-vararg)
+    return fail(OpenStatus::interface_down, error, "CAN interface '" + interface + "' is down (ip link set up " + interface + ")", sock);
   }
   const int on = 1;
-  if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof on) != 0) {
-    return fail(OpenStatus::failed, error, "CAN FD frames not available on '" + interface + "': " + errno_text(), fd);
+  if (::setsockopt(sock, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof on) != 0) {
+    return fail(OpenStatus::failed, error, "CAN FD frames not available on '" + interface + "': " + errno_text(), sock);
   }
   if (filter_count > 0) {
     std::vector<can_filter> f(static_cast<std::size_t>(filter_count));
@@ -87,27 +88,28 @@ OpenStatus SocketCanPort::open(const std::string& interface, const CanFilterSpec
       // Standard-frame filters: the EFF bit in the mask makes extended frames with equal low bits not match.
       f[static_cast<std::size_t>(i)] = {filters[i].id, filters[i].mask | CAN_EFF_FLAG | CAN_RTR_FLAG};
     }
-    if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, f.data(), static_cast<socklen_t>(f.size() * sizeof(can_filter))) != 0) {
-      return fail(OpenStatus::failed, error, "setting CAN receive filters failed: " + errno_text(), fd);
+    if (::setsockopt(sock, SOL_CAN_RAW, CAN_RAW_FILTER, f.data(), static_cast<socklen_t>(f.size() * sizeof(can_filter))) != 0) {
+      return fail(OpenStatus::failed, error, "setting CAN receive filters failed: " + errno_text(), sock);
     }
   }
   const can_err_mask_t errors = CAN_ERR_BUSOFF | CAN_ERR_CRTL | CAN_ERR_RESTARTED | CAN_ERR_PROT | CAN_ERR_ACK | CAN_ERR_BUSERROR;
-  if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &errors, sizeof errors) != 0 ||
-      ::setsockopt(fd, SOL_SOCKET, SO_TIMESTAMP, &on, sizeof on) != 0) {
-    return fail(OpenStatus::failed, error, "socket options (error filter, timestamps) refused: " + errno_text(), fd);
+  if (::setsockopt(sock, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &errors, sizeof errors) != 0 ||
+      ::setsockopt(sock, SOL_SOCKET, SO_TIMESTAMP, &on, sizeof on) != 0) {
+    return fail(OpenStatus::failed, error, "socket options (error filter, timestamps) refused: " + errno_text(), sock);
   }
-  const int flags = ::fcntl(fd, F_GETFL, 0);
-  if (flags < 0 || ::fcntl(fd, F_SETFL, flags | O_NONBLOCK) != 0) {
-    return fail(OpenStatus::failed, error, "cannot make the CAN socket non-blocking: " + errno_text(), fd);
+  const int flags = ::fcntl(sock, F_GETFL, 0);                          // NOLINT(cppcoreguidelines-pro-type-vararg)
+  if (flags < 0 || ::fcntl(sock, F_SETFL, flags | O_NONBLOCK) != 0) {  // NOLINT(cppcoreguidelines-pro-type-vararg)
+    return fail(OpenStatus::failed, error, "cannot make the CAN socket non-blocking: " + errno_text(), sock);
   }
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
   addr.can_ifindex = index;
-  if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    return fail(OpenStatus::failed, error, "bind to '" + interface + "' failed: " + errno_text(), fd);
+  // The sockets API takes every address family through sockaddr*.
+  if (::bind(sock, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
+    return fail(OpenStatus::failed, error, "bind to '" + interface + "' failed: " + errno_text(), sock);
   }
   if (fd_ >= 0) ::close(fd_);
-  fd_ = fd;
+  fd_ = sock;
   error.clear();
   return OpenStatus::ok;
 }

@@ -325,8 +325,8 @@ class ControlLoop {
     w.state = static_cast<std::uint8_t>(state_);
     w.fault = static_cast<std::uint8_t>(fault_);
     w.step_status = static_cast<std::uint8_t>(last_result_.status);
-    const std::uint32_t rejected = rejected_total();
-    w.rejected_frames = static_cast<std::uint16_t>(rejected > 0xFFFFu ? 0xFFFFu : rejected);
+    const std::uint32_t rejects = rejected_total();
+    w.rejected_frames = static_cast<std::uint16_t>(rejects > 0xFFFFu ? 0xFFFFu : rejects);
     w.overruns = static_cast<std::uint16_t>(timing_.overruns() > 0xFFFFu ? 0xFFFFu : timing_.overruns());
     std::uint8_t payload[protocol::kControllerStateBytes];
     protocol::encode_controller_state(w, payload);
@@ -382,6 +382,7 @@ class ControlLoop {
   std::uint64_t cycles_ = 0, cycles_in_state_ = 0;
 
   // One lost frame in a row is tolerated by E2E (max delta 2); the freshness count decides the rest.
+  // cppcheck-suppress unusedPrivateFunction ; used by the default member initializer of checkers_
   static std::array<protocol::E2eChecker, J> make_checkers() {
     std::array<protocol::E2eChecker, J> c{{protocol::E2eChecker(0, 2), protocol::E2eChecker(0, 2), protocol::E2eChecker(0, 2),
                                            protocol::E2eChecker(0, 2), protocol::E2eChecker(0, 2), protocol::E2eChecker(0, 2),

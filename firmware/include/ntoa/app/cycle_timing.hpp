@@ -16,8 +16,8 @@ class Histogram {
 
   void set_bin_width(std::uint32_t width_us) { width_us_ = width_us > 0 ? width_us : 1; }
   void add(std::uint32_t value_us) {
-    const std::uint32_t bin = value_us / width_us_;
-    auto& slot = bins_[bin < kBins - 1 ? bin : kBins - 1];
+    const std::uint32_t index = value_us / width_us_;
+    auto& slot = bins_[index < kBins - 1 ? index : kBins - 1];
     if (slot < UINT32_MAX) ++slot;  // saturating: a counter never wraps to a small number
     if (value_us > worst_us_) worst_us_ = value_us;
   }

@@ -16,6 +16,13 @@ Scalar saturate_uniformly(Vector<Scalar, Joints>& qd_radps, const Vector<Scalar,
     if (magnitude * factor > limit_radps(i)) factor = limit_radps(i) / magnitude;
   }
   if (factor < Scalar(1)) qd_radps *= factor;
+  // The factor is rounded: in Q31.32 its error (up to 2^-33) times a huge |qd_i| can leave a joint above
+  // its limit (found by the step fuzzer: 0.25 rad/s over for |qd_i| near 2^31). The limit is the hard
+  // guarantee, so clamp what rounding left over; the direction changes only by that rounding.
+  for (int i = 0; i < Joints; ++i) {
+    if (qd_radps(i) > limit_radps(i)) qd_radps(i) = limit_radps(i);
+    if (qd_radps(i) < -limit_radps(i)) qd_radps(i) = -limit_radps(i);
+  }
   return factor;
 }
 

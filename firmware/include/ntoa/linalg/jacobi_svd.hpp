@@ -120,7 +120,11 @@ SvdStatus JacobiSvd<Scalar, M, N, S>::compute(const Matrix<Scalar, M, N>& j) {
   if (!(scale > Scalar(0))) return status_ = SvdStatus::converged;  // J = 0: rank 0
   // Scale so the largest entry is 1: squared norms can then neither overflow nor underflow.
   b_.template bottomRows<kPadded - N>().setZero();
-  b_.template topRows<N>() = j.transpose() * (Scalar(1) / scale);
+  // 1 / scale overflows for a subnormal scale (found by the step fuzzer: J with one entry of 2.4e-319
+  // gave Inf * 0 = NaN); then divide, which the common case avoids (one reciprocal, 21 multiplies).
+  const Scalar inverse = Scalar(1) / scale;
+  if (math::is_finite(inverse)) b_.template topRows<N>() = j.transpose() * inverse;
+  else b_.template topRows<N>() = j.transpose() / scale;
 
   // A column whose squared norm is below eps^2 * ||B||_F^2 is numerically zero and is not rotated.
   const Scalar eps = math::epsilon<Scalar>();
@@ -163,6 +167,7 @@ bool JacobiSvd<Scalar, M, N, S>::finite_max_abs(const Matrix<Scalar, M, N>& j, S
 // One Jacobi rotation making columns i and k of b_ orthogonal (Rutishauser's stable form).
 // Returns false when the pair is already orthogonal to tolerance or one column is negligible.
 template <typename Scalar, int M, int N, int S>
+// cppcheck-suppress constParameter ; norm_sq is written through Eigen's operator(), which cppcheck cannot see
 bool JacobiSvd<Scalar, M, N, S>::orthogonalize_pair(int i, int k, Scalar negligible_sq, Vector<Scalar, M>& norm_sq) {
   const Scalar alpha = norm_sq(i);
   const Scalar beta = norm_sq(k);

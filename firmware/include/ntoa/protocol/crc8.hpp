@@ -13,7 +13,10 @@ constexpr std::uint8_t kCrc8XorOut = 0xFF;
 // Continues a running CRC register (before the final XOR) over `data`.
 // Bit-serial update of one byte: the definition (the table below is built from it).
 constexpr std::uint8_t crc8_byte(std::uint8_t reg) {
-  for (int bit = 0; bit < 8; ++bit) reg = static_cast<std::uint8_t>((reg & 0x80u) != 0 ? (reg << 1) ^ 0x1Du : reg << 1);
+  for (int bit = 0; bit < 8; ++bit) {
+    const auto shifted = static_cast<std::uint8_t>(reg << 1u);
+    reg = (reg & 0x80u) != 0 ? static_cast<std::uint8_t>(shifted ^ 0x1Du) : shifted;
+  }
   return reg;
 }
 

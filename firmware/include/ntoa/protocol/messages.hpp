@@ -114,12 +114,12 @@ struct JointCommandWire {
 inline void encode_joint_command(const JointCommandWire& c, std::uint8_t (&out)[kJointCommandBytes]) {
   out[0] = 0;
   out[1] = static_cast<std::uint8_t>((c.controller_state & 0x0Fu) << 4);
-  for (int j = 0; j < kJoints; ++j) detail::put_i32(out + 2 + 4 * j, c.velocity_q28[j]);
+  for (int j = 0; j < kJoints; ++j) detail::put_i32(out + 2 + 4 * static_cast<std::ptrdiff_t>(j), c.velocity_q28[j]);
 }
 
 inline JointCommandWire decode_joint_command(const std::uint8_t (&in)[kJointCommandBytes]) {
   JointCommandWire c{};
-  for (int j = 0; j < kJoints; ++j) c.velocity_q28[j] = detail::get_i32(in + 2 + 4 * j);
+  for (int j = 0; j < kJoints; ++j) c.velocity_q28[j] = detail::get_i32(in + 2 + 4 * static_cast<std::ptrdiff_t>(j));
   c.controller_state = static_cast<std::uint8_t>(in[1] >> 4);
   return c;
 }

@@ -86,6 +86,7 @@ class Fixed {
 
   constexpr Fixed() = default;
   // From an integer (Eigen writes Scalar(0), Scalar(1), Scalar(2)).
+  // cppcheck-suppress noExplicitConstructor ; implicit by design: Eigen's generic code writes Scalar(0) and 0
   constexpr Fixed(int v) : raw_(from_int(v)) {}  // NOLINT: implicit by design
   static constexpr Fixed from_raw(std::int64_t raw) { return Fixed(raw, RawTag{}); }
   // Rounded to nearest, saturated. constexpr: literals convert at compile time.

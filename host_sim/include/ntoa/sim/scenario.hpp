@@ -40,6 +40,8 @@ bool builtin_scenario(const std::string& name, Scenario& out);
 
 // Reads a JSON scenario file. On failure returns false and a one-line message naming the problem.
 bool load_scenario_file(const std::string& path, Scenario& out, std::string& error);
+// The same from the file's text (`name` labels the messages); the fuzzer's entry point.
+bool parse_scenario(const std::string& text, const std::string& name, Scenario& out, std::string& error);
 
 // `point`, `window` or a file path.
 bool resolve_scenario(const std::string& name_or_path, Scenario& out, std::string& error);

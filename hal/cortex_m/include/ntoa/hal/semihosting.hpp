@@ -15,7 +15,8 @@ void semihosting_write(const char* text);          // SYS_WRITE0
 // Small formatting without printf: a signed integer in decimal.
 void semihosting_write_int(long long value);
 
-class SemihostingLog final : public LogSink {
+// Final, never deleted through LogSink (see hal/README.md: no virtual destructors in the HAL).
+class SemihostingLog final : public LogSink {  // NOLINT(cppcoreguidelines-virtual-class-destructor)
  public:
   void write_line(const char* line) override {
     semihosting_write(line);

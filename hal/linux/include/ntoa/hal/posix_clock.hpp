@@ -12,7 +12,8 @@ namespace ntoa::hal {
 
 std::uint64_t monotonic_now_us();
 
-class PosixClock final : public Clock {
+// Final, never deleted through Clock (hal/README.md: the HAL has no virtual destructors).
+class PosixClock final : public Clock {  // NOLINT(cppcoreguidelines-virtual-class-destructor)
  public:
   std::uint64_t now_us() const override { return monotonic_now_us(); }
 };

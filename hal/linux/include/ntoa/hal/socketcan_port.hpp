@@ -25,12 +25,15 @@ struct SocketCanCounters {
   std::uint64_t received = 0, sent = 0, error_frames = 0, send_would_block = 0, truncated = 0, ring_overflows = 0;
 };
 
-class SocketCanPort final : public CanPort {
+// Final, never deleted through CanPort (hal/README.md: the HAL has no virtual destructors).
+class SocketCanPort final : public CanPort {  // NOLINT(cppcoreguidelines-virtual-class-destructor)
  public:
   SocketCanPort() = default;
   ~SocketCanPort();
   SocketCanPort(const SocketCanPort&) = delete;
   SocketCanPort& operator=(const SocketCanPort&) = delete;
+  SocketCanPort(SocketCanPort&&) = delete;  // owns a socket descriptor: neither copied nor moved
+  SocketCanPort& operator=(SocketCanPort&&) = delete;
 
   // Opens and binds; on failure `error` says what and how to fix it in one line.
   OpenStatus open(const std::string& interface, const CanFilterSpec* filters, int filter_count, std::string& error);

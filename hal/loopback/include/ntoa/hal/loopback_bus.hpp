@@ -25,7 +25,9 @@ class FaultHook {
 template <int MaxNodes, int QueueDepth>
 class LoopbackBus {
  public:
-  class Port final : public CanPort {
+  // Final with a public non-virtual destructor: never a base, never deleted through CanPort (a virtual
+  // destructor would pull operator delete into the target images).
+  class Port final : public CanPort {  // NOLINT(cppcoreguidelines-virtual-class-destructor)
    public:
     CanStatus send(const CanFrame& frame) override { return bus_->send_from(index_, frame); }
     CanStatus receive(CanFrame& frame) override { return bus_->pop(index_, frame); }
@@ -71,8 +73,8 @@ class LoopbackBus {
   };
   struct Delayed {
     CanFrame frame;
-    int sender;
-    int ticks;
+    int sender = 0;
+    int ticks = 0;
   };
 
   CanStatus send_from(int sender, const CanFrame& frame) {

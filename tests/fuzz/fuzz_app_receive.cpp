@@ -1,0 +1,145 @@
+// Fuzz target: the firmware app's receive path. A running ControlLoop (double, PA10, the paper's window
+// obstacle) and seven drive emulators share a loopback bus with an eighth node that sends whatever the
+// input says: arbitrary frames, or joint states with a valid E2E CRC and counter but arbitrary positions
+// (random bytes alone would almost never pass the CRC). Checked after every cycle, on the command frame
+// the controller put on the bus: finite, within each joint's velocity limit, and zero whenever the
+// controller is not OPERATIONAL.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <new>
+
+#include "fuzz_check.hpp"
+#include "ntoa/app/control_loop.hpp"
+#include "ntoa/hal/loopback_bus.hpp"
+#include "ntoa/sim/drive_emulator.hpp"
+#include "ntoa/sim/paper_scenarios.hpp"
+
+namespace {
+
+using Loop = ntoa::app::ControlLoop<double, 4, 1>;
+using Bus = ntoa::hal::LoopbackBus<9, 64>;
+constexpr int kAttacker = 8;
+constexpr int kMaxCycles = 48;
+
+class CycleClock final : public ntoa::hal::Clock {
+ public:
+  std::uint64_t now_us() const override { return now_; }
+  void advance(std::uint64_t us) { now_ += us; }
+
+ private:
+  std::uint64_t now_ = 0;
+};
+
+class Input {
+ public:
+  Input(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
+  bool empty() const { return at_ >= size_; }
+  std::uint8_t byte() { return at_ < size_ ? data_[at_++] : 0; }
+  std::size_t take(std::uint8_t* out, std::size_t n) {
+    std::size_t k = 0;
+    for (; k < n && at_ < size_; ++k) out[k] = data_[at_++];
+    return k;
+  }
+
+ private:
+  const std::uint8_t* data_;
+  std::size_t size_;
+  std::size_t at_ = 0;
+};
+
+void send_arbitrary(Input& in, ntoa::hal::CanPort& port) {
+  ntoa::hal::CanFrame f;
+  f.id = static_cast<std::uint32_t>((in.byte() | (in.byte() << 8)) & 0x7FF);
+  const std::uint8_t length = in.byte();
+  f.fd = (length & 0x80u) != 0;
+  f.length = static_cast<std::uint8_t>((length & 0x7Fu) % (f.fd ? 65u : 9u));
+  in.take(f.data, f.length);
+  port.send(f);
+}
+
+// A joint state that passes E2E: CRC and the counter of the cycle being answered, arbitrary position.
+void send_protected_state(Input& in, ntoa::hal::CanPort& port, std::uint64_t cycle) {
+  const int joint = 1 + in.byte() % 7;
+  std::uint8_t raw[8] = {};
+  in.take(raw, sizeof raw);
+  std::int64_t position = 0;
+  std::memcpy(&position, raw, sizeof position);
+  std::uint8_t payload[ntoa::protocol::kJointStateBytes];
+  ntoa::protocol::encode_joint_state({position >> (in.byte() % 40), static_cast<std::int16_t>(raw[7])}, payload);
+  ntoa::protocol::E2eProtector(static_cast<std::uint16_t>(ntoa::protocol::kJointStateBase + joint))
+      .protect(payload, sizeof payload, static_cast<std::uint8_t>((cycle + in.byte() % 3) & 0x0Fu));
+  ntoa::hal::CanFrame f;
+  f.id = static_cast<std::uint32_t>(ntoa::protocol::kJointStateBase + joint);
+  f.fd = true;
+  f.length = sizeof payload;
+  std::memcpy(f.data, payload, sizeof payload);
+  port.send(f);
+}
+
+// The attacker's port hears the controller too: check every command it sent this cycle.
+void check_commands(ntoa::hal::CanPort& port, const Loop& loop, const ntoa::Vector<double, 7>& limit) {
+  ntoa::hal::CanFrame f;
+  while (port.receive(f) == ntoa::hal::CanStatus::ok) {
+    if (f.id != ntoa::protocol::kJointCommandId) continue;
+    NTOA_FUZZ_CHECK(f.length == ntoa::protocol::kJointCommandBytes);
+    std::uint8_t payload[ntoa::protocol::kJointCommandBytes];
+    std::memcpy(payload, f.data, sizeof payload);
+    const auto w = ntoa::protocol::decode_joint_command(payload);
+    const bool operational = loop.state() == ntoa::app::LoopState::operational;
+    for (int j = 0; j < 7; ++j) {
+      const double v = std::ldexp(static_cast<double>(w.velocity_q28[j]), -ntoa::protocol::kCommandFractionBits);
+      NTOA_FUZZ_CHECK(std::isfinite(loop.last_command()(j)));
+      NTOA_FUZZ_CHECK(std::fabs(v) <= limit(j) * (1 + 1e-9) + 1e-8);
+      // A loop that latched SAFE_STOP or FAULT this cycle already sent zero in this frame.
+      if (!operational) NTOA_FUZZ_CHECK(w.velocity_q28[j] == 0);
+    }
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static Bus bus;
+  bus = Bus{};
+  CycleClock clock;
+  Loop loop(bus.port(0), clock);
+  ntoa::ObstacleSet<double, 1> obstacles;
+  obstacles.add(ntoa::sim::paper_window_obstacle());
+  const auto params = ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::sim::kPaperKappa, ntoa::sim::paper_escape_profile());
+  const auto model = ntoa::pa10_model<double>();
+  NTOA_FUZZ_CHECK(loop.configure(model, params, obstacles, ntoa::app::LoopConfig{}) == ntoa::ConfigStatus::ok);
+  alignas(ntoa::sim::DriveEmulator) static unsigned char storage[7][sizeof(ntoa::sim::DriveEmulator)];
+  ntoa::sim::DriveEmulator* drives[7];
+  const auto theta0 = ntoa::sim::paper_initial_joints();
+  for (int j = 0; j < 7; ++j) {
+    ntoa::sim::DriveConfig dc;
+    dc.velocity_limit_radps = model.joint_velocity_max_radps(j);
+    drives[j] = new (storage[j]) ntoa::sim::DriveEmulator(j + 1, bus.port(1 + j), theta0(j), dc);
+    drives[j]->boot();
+  }
+  ntoa::hal::CanPort& attacker = bus.port(kAttacker);
+  Input in(data, size);
+  const ntoa::Vector3<double> r_d = ntoa::sim::paper_circle().position_m(0.0);
+  for (int cycle = 0; cycle < kMaxCycles && !in.empty(); ++cycle) {
+    clock.advance(1000);
+    bus.advance();
+    loop.begin_cycle();
+    for (auto* d : drives) d->poll();
+    const std::uint8_t op = in.byte();
+    for (int k = 0; k < (op & 0x3); ++k) {
+      if ((op & 0x4u) != 0) send_protected_state(in, attacker, loop.cycles());
+      else send_arbitrary(in, attacker);
+    }
+    if ((op & 0x8u) != 0) drives[op % 7]->set_silent((op & 0x10u) != 0);
+    loop.finish_cycle(r_d, ntoa::Vector3<double>::Zero(), 0.001);
+    check_commands(attacker, loop, model.joint_velocity_max_radps);
+    for (auto* d : drives) {
+      d->poll();
+      d->advance(0.001, 0.0);
+    }
+  }
+  for (auto* d : drives) d->~DriveEmulator();
+  return 0;
+}

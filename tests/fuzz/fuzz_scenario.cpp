@@ -1,0 +1,27 @@
+// Fuzz target: the simulator's scenario-file parser (JSON in, Scenario or a one-line error out). Property:
+// it never crashes or throws out, a failure always says why in one line, and a scenario it accepts is one
+// the controller accepts too (its robot, parameters and obstacles configure without error).
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "fuzz_check.hpp"
+#include "ntoa/sim/scenario.hpp"
+#include "ntoa/sim/simulator.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  ntoa::sim::Scenario scenario;
+  std::string error;
+  if (!ntoa::sim::parse_scenario(text, "fuzz", scenario, error)) {
+    NTOA_FUZZ_CHECK(!error.empty() && error.find('\n') == std::string::npos);
+    return 0;
+  }
+  ntoa::ObstacleSet<double, ntoa::sim::kMaxObstacles> obstacles;
+  for (const auto& o : scenario.obstacles) NTOA_FUZZ_CHECK(obstacles.add(o));
+  ntoa::sim::RunResult unused;
+  const auto params = ntoa::sim::resolve_params(scenario, ntoa::sim::RunOptions{}, unused);
+  ntoa::NtoaController<double, 7, 4, ntoa::sim::kMaxObstacles> controller;
+  NTOA_FUZZ_CHECK(controller.configure(scenario.robot_model(), params, obstacles) == ntoa::ConfigStatus::ok);
+  return 0;
+}

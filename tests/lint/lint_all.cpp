@@ -1,0 +1,18 @@
+// The translation unit the static analysers read (tests/lint/run_lint.sh): every firmware and HAL header,
+// with the control loop instantiated for the three scalar types the targets ship, so that clang-tidy and
+// cppcheck see each template's code for real.
+#include "ntoa/app/control_loop.hpp"
+#include "ntoa/hal/can_port.hpp"
+#include "ntoa/hal/log_sink.hpp"
+#include "ntoa/hal/loopback_bus.hpp"
+#include "ntoa/hal/watchdog.hpp"
+#include "ntoa/ntoa.hpp"
+#include "ntoa/protocol/bus_load.hpp"
+#include "ntoa/protocol/crc8.hpp"
+#include "ntoa/protocol/e2e.hpp"
+#include "ntoa/protocol/messages.hpp"
+
+template class ntoa::app::ControlLoop<double, 4, 1>;
+template class ntoa::app::ControlLoop<float, 4, 1>;
+template class ntoa::app::ControlLoop<ntoa::Q32, 4, 1>;
+template class ntoa::hal::LoopbackBus<8, 16>;
