@@ -212,6 +212,13 @@ TEST(JacobiSvd, SubnormalAndHugeEntriesGiveFiniteSingularValues) {
     DOUBLES_EQUAL(std::fabs(entry) / 2, svd.singular_values()(1), 1e-15 * std::fabs(entry));
     DOUBLES_EQUAL(0.0, svd.singular_values()(2), 0.0);
   }
+  // Singular values beyond double's range (two entries of 1.47e308 in one column): invalid, never Inf.
+  Eigen::Matrix<double, 3, 7> j = Eigen::Matrix<double, 3, 7>::Zero();
+  j(0, 2) = -1.47e308;
+  j(1, 2) = 1.47e308;
+  ntoa::JacobiSvd<double, 3, 7> svd;
+  CHECK_TRUE(svd.compute(j) == ntoa::SvdStatus::invalid_input);
+  CHECK_TRUE(ntoa::all_finite(svd.singular_values()));
 }
 
 TEST(JacobiSvd, Float3x7PenroseWithin1e5) {

@@ -3,11 +3,13 @@
 // integral state for the step of each scalar type (double, float, Q31.32), and a 3x7 matrix for the SVD.
 // Properties: non-finite input gives status invalid_input and a zero command; otherwise the command is
 // finite and within every joint's velocity limit; the SVD of a finite matrix reports finite, non-negative,
-// sorted singular values within its sweep cap, and flags a non-finite matrix as invalid input.
+// sorted singular values within its sweep cap, and flags as invalid input a non-finite matrix and one whose
+// singular values exceed double's range.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 
 #include "fuzz_check.hpp"
 #include "ntoa/ntoa.hpp"
@@ -80,7 +82,10 @@ void check_svd(Numbers& n) {
     NTOA_FUZZ_CHECK(status == ntoa::SvdStatus::invalid_input);
     return;
   }
-  NTOA_FUZZ_CHECK(status != ntoa::SvdStatus::invalid_input);
+  if (status == ntoa::SvdStatus::invalid_input) {  // only when a singular value is beyond double's range
+    NTOA_FUZZ_CHECK(j.cwiseAbs().maxCoeff() > std::numeric_limits<double>::max() / std::sqrt(21.0));
+    return;
+  }
   NTOA_FUZZ_CHECK(svd.sweeps() <= 12);
   for (int i = 0; i < 3; ++i) {
     const double sigma = svd.singular_values()(i);

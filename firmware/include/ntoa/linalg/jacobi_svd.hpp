@@ -147,6 +147,12 @@ SvdStatus JacobiSvd<Scalar, M, N, S>::compute(const Matrix<Scalar, M, N>& j) {
     }
   }
   sort_and_normalize(scale);
+  // Entries near the scalar's largest value can have singular values beyond it (found by the step
+  // fuzzer: two entries of 1.47e308 give sigma = 2.08e308): reported as invalid input, not as Inf.
+  if (!all_finite(sigma_)) {
+    clear();
+    return status_ = SvdStatus::invalid_input;
+  }
   return status_;
 }
 
