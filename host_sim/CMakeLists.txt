@@ -21,3 +21,8 @@ target_link_libraries(ntoa-controller PRIVATE ntoa::sim ntoa::hal_linux ntoa_war
 # candump log decoder and cansend frame crafter (the vcan suite's interoperability checks).
 add_executable(ntoa-candecode src/candecode_main.cpp)
 target_link_libraries(ntoa-candecode PRIVATE ntoa::firmware nlohmann_json::nlohmann_json ntoa_warnings)
+
+# The fault-injection soak (docs/reliability.md): a million cycles on the loopback bus, every invariant
+# checked each cycle, faults injected and detected per class.
+add_executable(ntoa-soak src/soak_main.cpp)
+target_link_libraries(ntoa-soak PRIVATE ntoa::sim ntoa_warnings)

@@ -68,6 +68,11 @@ add_test(NAME unit.FixedPointUbsan COMMAND ntoa-fixed-ubsan-tests -g FixedPoint)
 add_test(NAME vcan.Suite COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan/run_vcan_suite.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vcan auto)
 set_tests_properties(vcan.Suite PROPERTIES LABELS vcan TIMEOUT 1800 RUN_SERIAL TRUE)
 
+# The fault-injection soak: a million 1 kHz cycles on the loopback bus, every invariant checked each cycle
+# (host_sim/src/soak_main.cpp; scripts/soak.sh writes the summary into docs/reliability.md).
+add_test(NAME sim.Soak COMMAND ntoa-soak --cycles 1000000 --seed 1 --json ${CMAKE_CURRENT_BINARY_DIR}/soak.json)
+set_tests_properties(sim.Soak PROPERTIES LABELS soak TIMEOUT 900)
+
 # Static analysis of firmware/ and hal/ (tests/lint/run_lint.sh, .clang-tidy): zero findings, or a
 # suppression with its reason beside it.
 find_program(NTOA_CLANG_TIDY clang-tidy)

@@ -79,8 +79,11 @@ void DriveEmulator::on_sync(const hal::CanFrame& f) {
 }
 
 void DriveEmulator::on_command(const hal::CanFrame& f) {
-  if (f.length < protocol::kJointCommandBytes || nmt_ != protocol::NmtState::operational) return;
+  if (f.length < protocol::kJointCommandBytes) return;
+  // Integrity is checked (and counted) in every NMT state, as a drive's diagnostics would; only an
+  // operational drive acts on the command.
   if (!count_e2e(command_checker_.check(f.data, protocol::kJointCommandBytes), command_checker_)) return;
+  if (nmt_ != protocol::NmtState::operational) return;
   std::uint8_t payload[protocol::kJointCommandBytes];
   std::copy(f.data, f.data + protocol::kJointCommandBytes, payload);
   const protocol::JointCommandWire c = protocol::decode_joint_command(payload);

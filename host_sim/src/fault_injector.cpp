@@ -28,7 +28,8 @@ FaultInjector::FaultInjector(const FaultSpec& spec, int controller_node, const V
       limits_(velocity_limits_radps),
       max_missed_(max_missed_cycles),
       rng_(spec.seed * 0x9E3779B97F4A7C15ull + 1) {
-  streak_.fill(max_missed_cycles + 1);  // nothing delivered yet
+  newest_.fill(-1000000);  // nothing delivered yet
+  delayed_.fill(-1);
 }
 
 long FaultInjector::injected_total() const {
@@ -72,42 +73,61 @@ hal::FaultAction FaultInjector::draw(bool cyclic) {
 hal::FaultAction FaultInjector::on_send(int sender, const hal::CanFrame& frame, int& delay_ticks) {
   const bool from_controller = sender == controller_node_;
   const bool is_command = from_controller && frame.id == protocol::kJointCommandId;
-  if (held_joint_ >= 0) {  // the frame a reorder held back goes out right after this one
-    (is_command ? pending_ : delivered_)[static_cast<std::size_t>(held_joint_)] = true;
+  if (from_controller && frame.id == protocol::kSyncId) {
+    // The bus ticked before this SYNC (every runner advances it first): delayed samples have arrived.
+    for (int j = 0; j < 7; ++j) {
+      if (delayed_[static_cast<std::size_t>(j)] >= 0) delivered(j, delayed_[static_cast<std::size_t>(j)]);
+      delayed_[static_cast<std::size_t>(j)] = -1;
+    }
+    // The cycle from the SYNC's own counter byte: SYNCs that never reached the bus (bus-off) are gaps.
+    const long byte = frame.data[2];
+    sync_cycle_ = sync_cycle_ < 0 ? byte : sync_cycle_ + 1 + ((byte - sync_cycle_ - 1) & 0xFF);
+  }
+  if (held_joint_ >= 0 && !is_command) {  // the frame a reorder held back goes out right after this one
+    delivered(held_joint_, held_cycle_);
     held_joint_ = -1;
   }
   const int joint = static_cast<int>(frame.id) - protocol::kJointStateBase;
   const bool is_state = !from_controller && joint >= 1 && joint <= 7;
   const bool cyclic = is_state || is_command || (from_controller && frame.id == protocol::kSyncId);
   if (is_command) judge_command(frame);  // as sent, before any fault touches it
+  if (held_joint_ >= 0 && is_command) {  // held behind the command: the controller reads it next cycle
+    delivered(held_joint_, held_cycle_);
+    held_joint_ = -1;
+  }
   const hal::FaultAction action = draw(cyclic);
   if (action == hal::FaultAction::delay) delay_ticks = spec_.delay_cycles;
-  if (is_state) note_state_frame(joint - 1, action);
+  if (is_state) note_state_frame(joint - 1, frame, action);
   return action;
 }
 
-void FaultInjector::note_state_frame(int joint, hal::FaultAction action) {
-  const auto j = static_cast<std::size_t>(joint);
+void FaultInjector::delivered(int joint, long sample_cycle) {
+  auto& newest = newest_[static_cast<std::size_t>(joint)];
+  newest = sample_cycle > newest ? sample_cycle : newest;
+}
+
+// A drive's E2E counter is the low nibble of the SYNC cycle it answers (at most a few cycles ago).
+void FaultInjector::note_state_frame(int joint, const hal::CanFrame& frame, hal::FaultAction action) {
+  const long sample_cycle = sync_cycle_ - ((sync_cycle_ - (frame.data[1] & 0x0F)) & 0x0F);
   switch (action) {
     case hal::FaultAction::deliver:
-    case hal::FaultAction::duplicate: delivered_[j] = true; break;
+    case hal::FaultAction::duplicate: delivered(joint, sample_cycle); break;
     case hal::FaultAction::delay:
-      if (spec_.delay_cycles <= 1) pending_[j] = true;  // longer delays: arrives too old to count
+      if (spec_.delay_cycles <= 1) delayed_[static_cast<std::size_t>(joint)] = sample_cycle;  // longer: arrives too old
       break;
-    case hal::FaultAction::reorder: held_joint_ = joint; break;
+    case hal::FaultAction::reorder:
+      held_joint_ = joint;
+      held_cycle_ = sample_cycle;
+      break;
     case hal::FaultAction::drop:
     case hal::FaultAction::corrupt: break;
   }
 }
 
 void FaultInjector::judge_command(const hal::CanFrame& frame) {
+  // Stale: some joint's newest delivered sample is older than the controller's tolerance.
   bool stale = false;
-  for (std::size_t j = 0; j < 7; ++j) {
-    streak_[j] = delivered_[j] ? 0 : (streak_[j] < 1000000 ? streak_[j] + 1 : streak_[j]);
-    stale = stale || streak_[j] > max_missed_;
-    delivered_[j] = pending_[j];
-    pending_[j] = false;
-  }
+  for (long newest : newest_) stale = stale || sync_cycle_ - newest > max_missed_;
   ++commands_;
   std::uint8_t payload[protocol::kJointCommandBytes];
   for (std::size_t i = 0; i < sizeof payload; ++i) payload[i] = frame.data[i];

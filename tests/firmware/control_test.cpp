@@ -1,6 +1,7 @@
 // The scheme family of eq. (6)-(7): task tracking, the closed-form error dynamics of NTOA, the three
 // schemes' parameters, saturation, configuration errors and every kind of bad input.
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "ntoa/ntoa.hpp"
@@ -199,6 +200,73 @@ TEST(Scheme, FixedPointSaturationNeverExceedsTheLimit) {
     CHECK(factor < F(1));
     for (int j = 0; j < 7; ++j) CHECK(ntoa::math::abs(qd(j)) <= model.joint_velocity_max_radps(j));
   }
+}
+
+namespace {
+// One step of the scalar type's controller at theta toward `target`, with one point obstacle.
+template <typename Scalar>
+ntoa::StepResult<double, 7> step_at(const Q& theta, const V3& target, const V3& obstacle) {
+  ntoa::NtoaController<Scalar, 7, 4, 1> c;
+  ntoa::ObstacleSet<Scalar, 1> obstacles;
+  obstacles.add(ntoa::Obstacle<double>::point(obstacle).template cast<Scalar>());
+  const auto params = ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape).template cast<Scalar>();
+  CHECK_TRUE(c.configure(ntoa::pa10_model<Scalar>(), params, obstacles) == ntoa::ConfigStatus::ok);
+  const auto r = c.evaluate({ntoa::scalar_cast<Scalar>(theta), ntoa::scalar_cast<Scalar>(target), ntoa::Vector3<Scalar>::Zero()},
+                            ntoa::Vector3<Scalar>::Zero());
+  ntoa::StepResult<double, 7> d;
+  d.status = r.status;
+  d.rank = r.rank;
+  d.contact = r.contact;
+  d.qd_radps = ntoa::scalar_cast<double>(r.qd_radps);
+  return d;
+}
+
+template <typename Scalar>
+void check_bounded(const Q& theta, const V3& target, const V3& obstacle, const char* what) {
+  const auto r = step_at<Scalar>(theta, target, obstacle);
+  const Q limit = ntoa::pa10_model<double>().joint_velocity_max_radps;
+  if (r.status == ntoa::StepStatus::invalid_input || !ntoa::all_finite(r.qd_radps) ||
+      !((r.qd_radps.cwiseAbs() - limit).array() <= 1e-9).all()) {
+    std::printf("\n  %s: status %s, qd %g", what, ntoa::to_string(r.status), r.qd_radps.cwiseAbs().maxCoeff());
+    FAIL("the step is not finite and bounded");
+  }
+}
+
+template <typename Scalar>
+void check_singular_family() {
+  const V3 far_obstacle(2.0, 2.0, 2.0);
+  const Q stretched = Q::Zero();  // straight up: joints 2, 4, 6 parallel, 1, 3, 5, 7 on the line
+  const V3 above = end_effector(stretched) + V3(0.05, 0.02, -0.03);
+  const auto at_singularity = step_at<Scalar>(stretched, above, far_obstacle);
+  CHECK_TRUE(at_singularity.status == ntoa::StepStatus::rank_deficient);
+  CHECK(at_singularity.rank < 3);
+  check_bounded<Scalar>(stretched, above, far_obstacle, "stretched");
+  for (const double eps : {1e-2, 1e-4, 1e-6}) {  // near-singular neighbours: bounded by the saturation
+    Q near = stretched;
+    near(3) = eps;
+    check_bounded<Scalar>(near, above, far_obstacle, "near stretched");
+  }
+  Q wrist = initial_joints();
+  wrist(4) = 0;  // wrist aligned: joints 4 and 6 on one line; the position Jacobian keeps full rank
+  wrist(5) = 0;
+  check_bounded<Scalar>(wrist, end_effector(wrist) + V3(0.01, 0, 0), far_obstacle, "wrist aligned");
+  // An obstacle on the path: at the end effector's target, and touching a link (contact).
+  const Q q = initial_joints();
+  const V3 target = end_effector(q) + V3(0.02, 0.0, 0.0);
+  check_bounded<Scalar>(q, target, target, "obstacle at the target");
+  ntoa::ChainPose<double, 7> pose;
+  ntoa::forward_kinematics(ntoa::pa10_model<double>(), q, pose);
+  const V3 on_link = pose.end_effector_m();
+  const auto touching = step_at<Scalar>(q, target, on_link);
+  CHECK_TRUE(touching.contact);
+  check_bounded<Scalar>(q, target, on_link, "obstacle on a link");
+}
+}  // namespace
+
+TEST(Scheme, SingularConfigurationsStayBounded) {
+  check_singular_family<double>();
+  check_singular_family<float>();
+  check_singular_family<ntoa::Q32>();
 }
 
 TEST(Scheme, ConfigurationIsValidated) {

@@ -123,3 +123,29 @@ TEST(Loopback, FaultActions) {
     LONGS_EQUAL(10, next_first_byte(t.b));
   }
 }
+
+// Found by the soak: two reorders in a row lost the first held frame and delivered the second twice.
+class ReorderFirstTwo final : public ntoa::hal::FaultHook {
+ public:
+  ntoa::hal::FaultAction on_send(int, const ntoa::hal::CanFrame&, int&) override {
+    return count_++ < 2 ? ntoa::hal::FaultAction::reorder : ntoa::hal::FaultAction::deliver;
+  }
+
+ private:
+  int count_ = 0;
+};
+
+TEST(Loopback, TwoReordersInARowLoseNothing) {
+  Bus bus;
+  ReorderFirstTwo hook;
+  bus.set_fault_hook(&hook);
+  auto& a = bus.port(0);
+  auto& b = bus.port(1);
+  a.send(frame(1, 10));  // held
+  a.send(frame(1, 11));  // held in its turn; 10 goes out
+  a.send(frame(1, 12));  // 12, then 11
+  LONGS_EQUAL(10, next_first_byte(b));
+  LONGS_EQUAL(12, next_first_byte(b));
+  LONGS_EQUAL(11, next_first_byte(b));
+  LONGS_EQUAL(0xEE, next_first_byte(b));  // nothing else: no frame lost, none twice
+}

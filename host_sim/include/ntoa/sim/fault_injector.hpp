@@ -44,7 +44,8 @@ class FaultInjector final : public hal::FaultHook {
 
  private:
   hal::FaultAction draw(bool cyclic);
-  void note_state_frame(int joint, hal::FaultAction action);
+  void note_state_frame(int joint, const hal::CanFrame& frame, hal::FaultAction action);
+  void delivered(int joint, long sample_cycle);
   void judge_command(const hal::CanFrame& frame);
   double uniform();
 
@@ -54,9 +55,13 @@ class FaultInjector final : public hal::FaultHook {
   int max_missed_;
   std::uint64_t rng_;
   std::array<long, static_cast<std::size_t>(FaultClass::count)> injected_{};
-  std::array<bool, 7> delivered_{}, pending_{};
-  std::array<int, 7> streak_{};
-  int held_joint_ = -1;  // a state frame held back by a reorder, delivered after the next frame
+  // The judge's own clock: the SYNC cycles as sent, and per joint the SYNC cycle of the newest sample
+  // delivered to the controller so far (a sample's cycle is known when the drive sends it).
+  long sync_cycle_ = -1;
+  std::array<long, 7> newest_{};
+  std::array<long, 7> delayed_{};  // a delayed sample's cycle, delivered at the next bus tick (before the next SYNC); -1: none
+  int held_joint_ = -1;            // a state frame held back by a reorder, delivered after the next frame
+  long held_cycle_ = -1;
   long unsafe_ = 0, commands_ = 0, nonzero_ = 0;
 };
 

@@ -82,9 +82,13 @@ class LoopbackBus {
     if (state_ == BusState::bus_off) return CanStatus::bus_off;
     ++sent_;
     if (has_reordered_) {  // the frame held for a reorder goes out after this one
+      // Copied out first: this frame may be held in its turn (found by the soak: a second reorder in a
+      // row overwrote the held frame, losing it and delivering the new one twice).
+      const CanFrame held = reordered_;
+      const int held_sender = reordered_sender_;
       has_reordered_ = false;
       route(sender, frame);
-      deliver(reordered_sender_, reordered_);
+      deliver(held_sender, held);
       return CanStatus::ok;
     }
     route(sender, frame);

@@ -1,0 +1,439 @@
+// ntoa-soak: the fault-injection soak on the loopback bus (docs/reliability.md). The firmware ControlLoop
+// (double) and seven drive emulators run episode after episode of the paper's point and window scenes
+// for a given number of 1 kHz cycles, under a seeded random mix of dropped, corrupted, delayed,
+// duplicated and reordered frames, silenced drives, a babbling (flooding) node, bus-off windows and
+// protected joint states carrying out-of-range positions. After a SAFE_STOP or FAULT the soak clears the
+// fault and sends the reset command, as an operator would, and measures the recovery.
+//
+// Checked every cycle: the command is finite, within every joint's limit and zero outside OPERATIONAL;
+// no command is non-zero while a joint's data is older than the tolerance (the injector's judge); a
+// silenced drive stops the loop within the tolerance, bus-off within one cycle; the cycle counter and the
+// reject counters only grow. At the end: faults injected and detected per class, recoveries, peak RSS
+// constant after the first episode. Exit 0 when every check held, 1 otherwise.
+//
+// Usage: ntoa-soak [--cycles N] [--seed S] [--json FILE] [--markdown FILE]
+#include <sys/resource.h>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <new>
+#include <string>
+
+#include "ntoa/app/control_loop.hpp"
+#include "ntoa/hal/loopback_bus.hpp"
+#include "ntoa/sim/drive_emulator.hpp"
+#include "ntoa/sim/fault_injector.hpp"
+#include "ntoa/sim/paper_scenarios.hpp"
+
+// Every heap allocation of the process is counted: after start-up the soak's loop must make none.
+namespace {
+long g_allocations = 0;
+}
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n > 0 ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+using namespace ntoa;
+using Loop = app::ControlLoop<double, 4, 1>;
+constexpr int kController = 0, kIntruder = 8;
+constexpr long kEpisodeCycles = 12000;  // one circle (10,001 steps) plus start-up and stops
+constexpr long kRecoveryLimit = 1000;   // cycles from reset to OPERATIONAL
+constexpr long kStopHold = 20;          // cycles the soak waits in SAFE_STOP / FAULT before the reset
+
+// splitmix64, as the fault injector: the same stream everywhere.
+class Random {
+ public:
+  explicit Random(std::uint64_t seed) : s_(seed * 0x9E3779B97F4A7C15ull + 7) {}
+  std::uint64_t next() {
+    std::uint64_t z = (s_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  long in(long lo, long hi) { return lo + static_cast<long>(next() % static_cast<std::uint64_t>(hi - lo + 1)); }
+  bool chance(double p) { return static_cast<double>(next() >> 11) * 0x1.0p-53 < p; }
+
+ private:
+  std::uint64_t s_;
+};
+
+class SoakClock final : public hal::Clock {
+ public:
+  std::uint64_t now_us() const override { return now; }
+  std::uint64_t now = 0;
+};
+
+struct Window {  // a fault active on cycles [start, start + length) of an episode; length 0: none
+  long start = 0, length = 0;
+  int joint = 0, rate = 0;
+  bool active(long c) const { return length > 0 && c >= start && c < start + length; }
+};
+
+struct Episode {
+  Window silence, bus_off, babble, out_of_range;
+};
+
+struct Class {
+  long injected = 0, detected = 0, worst_latency = 0;
+  std::string detected_as;
+};
+
+struct Soak {
+  std::map<std::string, Class> classes;
+  long cycles = 0, episodes = 0, stops = 0, recoveries = 0, worst_recovery = 0, violations = 0;
+  long unsafe = 0, commands = 0, nonzero_commands = 0, queue_overflows = 0;
+  long rss_after_first_kb = 0, rss_end_kb = 0;
+  long allocations_in_loop = -1;  // heap allocations from the end of the first episode to the end
+  std::string first_violation;
+
+  void violation(long cycle, const std::string& what) {
+    if (violations++ == 0) first_violation = "cycle " + std::to_string(cycle) + ": " + what;
+  }
+};
+
+long peak_rss_kb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+Episode plan_episode(Random& rnd) {
+  Episode e;
+  if (rnd.chance(0.5)) e.silence = {rnd.in(1500, 9000), rnd.in(5, 300), static_cast<int>(rnd.in(1, 7)), 0};
+  if (rnd.chance(0.3)) e.bus_off = {rnd.in(1500, 9000), rnd.in(2, 100), 0, 0};
+  if (rnd.chance(0.5)) e.babble = {rnd.in(1500, 9000), rnd.in(5, 400), 0, static_cast<int>(rnd.in(1, 40))};
+  if (rnd.chance(0.5)) e.out_of_range = {rnd.in(1500, 9000), rnd.in(1, 50), static_cast<int>(rnd.in(1, 7)), 0};
+  return e;
+}
+
+// A flood of frames with ids outside the message table (a babbling node), up to `rate` per cycle.
+void babble(hal::CanPort& port, Random& rnd, int rate, long& sent) {
+  for (int k = 0; k < rate; ++k) {
+    hal::CanFrame f;
+    f.id = static_cast<std::uint32_t>(0x300 + rnd.in(0, 0xFF));
+    f.length = static_cast<std::uint8_t>(rnd.in(0, 8));
+    for (int i = 0; i < f.length; ++i) f.data[i] = static_cast<std::uint8_t>(rnd.next());
+    if (port.send(f) == hal::CanStatus::ok) ++sent;
+  }
+}
+
+// A joint state with a valid CRC and this cycle's counter but a position far outside the joint's range,
+// sent just before the drive's own frame of the same cycle (which the controller then sees as repeated).
+void send_out_of_range(hal::CanPort& port, int joint, std::uint64_t cycle, Random& rnd) {
+  std::uint8_t payload[protocol::kJointStateBytes];
+  const double position = (rnd.chance(0.5) ? 1 : -1) * (7.0 + static_cast<double>(rnd.in(0, 900)) / 1000.0);
+  protocol::encode_joint_state({ScalarTraits<double>::to_binary_fraction(position, protocol::kPositionFractionBits), 0}, payload);
+  protocol::E2eProtector(static_cast<std::uint16_t>(protocol::kJointStateBase + joint))
+      .protect(payload, sizeof payload, static_cast<std::uint8_t>(cycle & 0x0Fu));
+  hal::CanFrame f;
+  f.id = static_cast<std::uint32_t>(protocol::kJointStateBase + joint);
+  f.fd = true;
+  f.length = sizeof payload;
+  std::memcpy(f.data, payload, sizeof payload);
+  port.send(f);
+}
+
+struct Rig {
+  hal::LoopbackBus<9, 64> bus;
+  SoakClock clock;
+  Loop loop{bus.port(kController), clock};
+  alignas(sim::DriveEmulator) unsigned char storage[7][sizeof(sim::DriveEmulator)];
+  sim::DriveEmulator* drives[7] = {};
+  sim::DriveCounters retired;  // counters of the drives of finished episodes
+};
+
+void home_drives(Rig& rig, const RobotModel<double, 7, 4>& model) {
+  for (int j = 0; j < 7; ++j) {
+    if (rig.drives[j] != nullptr) {
+      const auto& c = rig.drives[j]->counters();
+      rig.retired.wrong_crc += c.wrong_crc;
+      rig.retired.repeated += c.repeated;
+      rig.retired.commands_lost += c.commands_lost;
+      rig.drives[j]->~DriveEmulator();
+    }
+    sim::DriveConfig dc;
+    dc.velocity_limit_radps = model.joint_velocity_max_radps(j);
+    rig.drives[j] = new (rig.storage[j]) sim::DriveEmulator(j + 1, rig.bus.port(1 + j), sim::paper_initial_joints()(j), dc);
+    rig.drives[j]->boot();
+  }
+}
+
+long drives_total(const Rig& rig, long sim::DriveCounters::*field) {
+  long n = rig.retired.*field;
+  for (const auto* d : rig.drives) n += d->counters().*field;
+  return n;
+}
+
+void check_command(const Loop& loop, const Vector<double, 7>& limit, long cycle, Soak& s) {
+  const Vector<double, 7>& qd = loop.last_command();
+  for (int j = 0; j < 7; ++j) {
+    if (!std::isfinite(qd(j))) s.violation(cycle, "non-finite command");
+    if (std::fabs(qd(j)) > limit(j)) s.violation(cycle, "command beyond the joint's velocity limit");
+    if (loop.state() != app::LoopState::operational && qd(j) != 0.0) s.violation(cycle, "non-zero command outside OPERATIONAL");
+  }
+}
+
+void detect(Class& c, long latency, long tolerance, long cycle, Soak& s, const char* what) {
+  ++c.detected;
+  c.worst_latency = latency > c.worst_latency ? latency : c.worst_latency;
+  if (latency > tolerance) s.violation(cycle, std::string(what) + " detected too late");
+}
+
+int write_reports(const Soak& s, const std::string& json_path, const std::string& md_path, std::uint64_t seed) {
+  std::printf("\nsoak: %ld cycles, %ld episodes, seed %llu\n", s.cycles, s.episodes, static_cast<unsigned long long>(seed));
+  std::printf("%-12s %10s %10s %8s  %s\n", "fault", "injected", "detected", "latency", "detected as");
+  for (const auto& [name, c] : s.classes) {
+    std::printf("%-12s %10ld %10ld %8ld  %s\n", name.c_str(), c.injected, c.detected, c.worst_latency, c.detected_as.c_str());
+  }
+  std::printf("commands %ld (non-zero %ld), unsafe %ld, stops %ld, recoveries %ld (worst %ld cycles), violations %ld%s%s\n",
+              s.commands, s.nonzero_commands, s.unsafe, s.stops, s.recoveries, s.worst_recovery, s.violations,
+              s.violations ? ", first: " : "", s.first_violation.c_str());
+  std::printf("receive-queue overflows (frames a full queue lost): %ld\n", s.queue_overflows);
+  std::printf("heap allocations after the first episode: %ld; peak RSS %ld kB after it, %ld kB at the end\n", s.allocations_in_loop,
+              s.rss_after_first_kb, s.rss_end_kb);
+  if (!json_path.empty()) {
+    std::ofstream j(json_path);
+    j << "{\"cycles\": " << s.cycles << ", \"episodes\": " << s.episodes << ", \"seed\": " << seed << ", \"classes\": {";
+    bool first = true;
+    for (const auto& [name, c] : s.classes) {
+      j << (first ? "" : ", ") << "\"" << name << "\": {\"injected\": " << c.injected << ", \"detected\": " << c.detected
+        << ", \"worst_latency_cycles\": " << c.worst_latency << "}";
+      first = false;
+    }
+    j << "}, \"commands\": " << s.commands << ", \"unsafe_commands\": " << s.unsafe << ", \"stops\": " << s.stops
+      << ", \"recoveries\": " << s.recoveries << ", \"worst_recovery_cycles\": " << s.worst_recovery << ", \"violations\": " << s.violations
+      << ", \"queue_overflows\": " << s.queue_overflows << ", \"heap_allocations_after_first_episode\": " << s.allocations_in_loop << ", \"rss_after_first_episode_kb\": " << s.rss_after_first_kb << ", \"rss_end_kb\": " << s.rss_end_kb << "}\n";
+  }
+  if (!md_path.empty()) {
+    std::ofstream m(md_path);
+    m << "Soak: " << s.cycles << " cycles (1 kHz, " << s.cycles / 1000 << " s simulated), " << s.episodes << " episodes, seed " << seed
+      << ".\n\n| fault class | injected | detected | worst latency (cycles) | detected as |\n|---|---:|---:|---:|---|\n";
+    for (const auto& [name, c] : s.classes) {
+      m << "| " << name << " | " << c.injected << " | " << c.detected << " | " << c.worst_latency << " | " << c.detected_as << " |\n";
+    }
+    m << "\nCommands sent " << s.commands << " (non-zero " << s.nonzero_commands << "), **unsafe commands " << s.unsafe
+      << "**; stops " << s.stops << ", recoveries after reset " << s.recoveries << " (worst " << s.worst_recovery
+      << " cycles to OPERATIONAL); receive-queue overflows " << s.queue_overflows << "; invariant violations " << s.violations << "; heap allocations after the first episode "
+      << s.allocations_in_loop << "; peak RSS " << s.rss_after_first_kb
+      << " kB after the first episode, " << s.rss_end_kb << " kB at the end.\n";
+  }
+  return s.violations == 0 && s.unsafe == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  long cycles = 1000000;
+  std::uint64_t seed = 1;
+  std::string json_path, md_path;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (a == "--cycles" && has_value) cycles = std::atol(argv[++i]);
+    else if (a == "--seed" && has_value) seed = std::strtoull(argv[++i], nullptr, 10);
+    else if (a == "--json" && has_value) json_path = argv[++i];
+    else if (a == "--markdown" && has_value) md_path = argv[++i];
+    else {
+      std::fprintf(stderr, "usage: ntoa-soak [--cycles N] [--seed S] [--json FILE] [--markdown FILE]\n");
+      return 2;
+    }
+  }
+  if (cycles <= 0) {
+    std::fprintf(stderr, "ntoa-soak: --cycles must be positive\n");
+    return 2;
+  }
+
+  Soak s;
+  Random rnd(seed);
+  static Rig rig;
+  const auto model = pa10_model<double>();
+  const auto params = SchemeParams<double>::ntoa(10, 10, sim::kPaperKappa, sim::paper_escape_profile());
+  app::LoopConfig config;
+  sim::FaultSpec spec;
+  spec.drop = spec.corrupt = 0.002;
+  spec.delay = spec.duplicate = spec.reorder = 0.001;
+  spec.seed = seed;
+  sim::FaultInjector injector(spec, kController, model.joint_velocity_max_radps, config.max_missed_cycles);
+  rig.bus.set_fault_hook(&injector);
+  hal::CanPort& intruder = rig.bus.port(kIntruder);
+  const auto path = sim::paper_circle();
+  const double h = 1e-3;
+
+  for (const char* name : {"babbling", "bus_off", "corrupt", "delay", "drop", "duplicate", "out_of_range", "reorder", "silence"}) {
+    s.classes[name];  // every key exists before the loop: the map allocates nothing inside it
+  }
+  s.first_violation.reserve(256);
+  long allocations_at_first_episode = -1;
+  Episode ep;
+  long episode_cycle = 0, k_traj = -1, stopped_for = 0, reset_at = -1, silence_started = -1;
+  long babble_sent = 0, babble_sent_before = 0;
+  std::uint32_t babble_unknown_before = 0;
+  std::uint64_t last_cycles = 0;
+  std::uint32_t last_rejected = 0;
+  for (long cycle = 0; cycle < cycles; ++cycle, ++episode_cycle) {
+    if (cycle == 0 || episode_cycle == kEpisodeCycles) {  // a new episode: the other scene, drives at home
+      if (cycle > 0 && s.rss_after_first_kb == 0) {
+        s.rss_after_first_kb = peak_rss_kb();
+        allocations_at_first_episode = g_allocations;
+      }
+      ObstacleSet<double, 1> obstacles;
+      obstacles.add(s.episodes % 2 == 0 ? sim::paper_point_obstacle() : sim::paper_window_obstacle());
+      if (rig.loop.configure(model, params, obstacles, config) != ConfigStatus::ok) return 2;
+      rig.bus.set_bus_state(hal::BusState::error_active);
+      home_drives(rig, model);
+      ep = plan_episode(rnd);
+      ++s.episodes;
+      episode_cycle = 0;
+      k_traj = -1;
+      reset_at = cycle;
+      silence_started = -1;
+    }
+    // Faults of this episode.
+    if (ep.silence.length > 0) {
+      auto& d = *rig.drives[ep.silence.joint - 1];
+      if (episode_cycle == ep.silence.start) {
+        d.set_silent(true);
+        injector.count_silence();
+        // Judged when the loop was running; a drive silenced during a stop is found at the next start-up.
+        silence_started = rig.loop.state() == app::LoopState::operational ? cycle : -1;
+        if (silence_started >= 0) ++s.classes["silence"].injected;
+      }
+      if (episode_cycle == ep.silence.start + ep.silence.length) d.set_silent(false);
+    }
+    const bool running = rig.loop.state() == app::LoopState::operational || rig.loop.state() == app::LoopState::waiting_for_drives;
+    if (ep.bus_off.length > 0 && episode_cycle == ep.bus_off.start) {
+      rig.bus.set_bus_state(hal::BusState::bus_off);
+      if (running) ++s.classes["bus_off"].injected;  // a loop already stopped has nothing to latch
+    }
+    if (ep.bus_off.length > 0 && episode_cycle == ep.bus_off.start + ep.bus_off.length) rig.bus.set_bus_state(hal::BusState::error_active);
+    const bool bus_off_now = ep.bus_off.active(episode_cycle);
+    const bool operational_before = rig.loop.state() == app::LoopState::operational;
+    const std::uint32_t out_of_range_before = rig.loop.rejected(app::Reject::out_of_range);
+
+    const double t = static_cast<double>(k_traj < 0 ? 0 : k_traj % 10001) * h;
+    rig.clock.now = static_cast<std::uint64_t>(cycle) * 1000u;
+    rig.bus.advance();
+    rig.loop.begin_cycle();
+    if (ep.babble.active(episode_cycle) && !bus_off_now) {
+      if (episode_cycle == ep.babble.start) {
+        babble_unknown_before = rig.loop.rejected(app::Reject::unknown_id);
+        babble_sent_before = babble_sent;
+      }
+      babble(intruder, rnd, ep.babble.rate, babble_sent);
+    }
+    const bool inject_range = ep.out_of_range.active(episode_cycle) && !bus_off_now && operational_before;
+    if (inject_range) {  // delivered as crafted: the frame faults are the injector's, this is another class
+      rig.bus.set_fault_hook(nullptr);
+      send_out_of_range(intruder, ep.out_of_range.joint, rig.loop.cycles(), rnd);
+      rig.bus.set_fault_hook(&injector);
+    }
+    for (auto* d : rig.drives) d->poll();
+    rig.loop.finish_cycle(path.position_m(t), path.velocity_mps(t), h);
+    for (auto* d : rig.drives) d->poll();
+    hal::CanFrame drain;
+    while (intruder.receive(drain) == hal::CanStatus::ok) {
+    }
+    for (auto* d : rig.drives) d->advance(h, 0.0);
+
+    // Invariants of this cycle.
+    check_command(rig.loop, model.joint_velocity_max_radps, cycle, s);
+    if (rig.loop.cycles() != last_cycles + 1) s.violation(cycle, "cycle counter did not advance by one");
+    last_cycles = rig.loop.cycles();
+    if (rig.loop.rejected_total() < last_rejected) s.violation(cycle, "a reject counter went backwards");
+    last_rejected = rig.loop.rejected_total();
+    const bool operational = rig.loop.state() == app::LoopState::operational;
+    if (inject_range) {
+      ++s.classes["out_of_range"].injected;
+      if (rig.loop.rejected(app::Reject::out_of_range) == out_of_range_before + 1) detect(s.classes["out_of_range"], 0, 0, cycle, s, "out-of-range value");
+    }
+    if (bus_off_now && episode_cycle == ep.bus_off.start && running) {
+      if (rig.loop.fault() == app::FaultReason::bus_off) detect(s.classes["bus_off"], 0, 1, cycle, s, "bus-off");
+      else s.violation(cycle, "bus-off not latched");
+    }
+    if (silence_started >= 0 && !operational) {
+      detect(s.classes["silence"], cycle - silence_started, config.max_missed_cycles + 1, cycle, s, "silenced drive");
+      silence_started = -1;
+    } else if (silence_started >= 0 && cycle - silence_started > config.max_missed_cycles + 1) {
+      s.violation(cycle, "silenced drive not detected within the tolerance");
+      silence_started = -1;
+    }
+    if (ep.babble.length > 0 && episode_cycle == ep.babble.start + ep.babble.length && babble_sent > babble_sent_before) {
+      auto& c = s.classes["babbling"];
+      ++c.injected;
+      if (rig.loop.rejected(app::Reject::unknown_id) > babble_unknown_before) detect(c, 0, 0, cycle, s, "babbling node");
+    }
+    // Trajectory, stops and the operator's reset.
+    if (operational) {
+      if (k_traj < 0) k_traj = 0;
+      ++k_traj;
+      if (reset_at >= 0) {
+        const long took = cycle - reset_at;
+        s.worst_recovery = took > s.worst_recovery ? took : s.worst_recovery;
+        if (took > kRecoveryLimit) s.violation(cycle, "no recovery within the limit after reset");
+        reset_at = -1;
+      }
+      stopped_for = 0;
+    } else if (rig.loop.state() == app::LoopState::safe_stop || rig.loop.state() == app::LoopState::fault) {
+      if (stopped_for++ == 0) ++s.stops;
+      const bool fault_active = ep.silence.active(episode_cycle) || bus_off_now;
+      if (stopped_for >= kStopHold && !fault_active) {
+        rig.loop.reset();
+        ++s.recoveries;
+        reset_at = cycle;
+        stopped_for = 0;
+      }
+    }
+    if ((cycle + 1) % 100000 == 0) {
+      std::fprintf(stderr, "soak: %ld / %ld cycles, %ld stops, %ld violations\n", cycle + 1, cycles, s.stops, s.violations);
+    }
+  }
+  s.cycles = cycles;
+  s.rss_end_kb = peak_rss_kb();
+  if (s.rss_after_first_kb == 0) s.rss_after_first_kb = s.rss_end_kb;
+  if (allocations_at_first_episode >= 0) s.allocations_in_loop = g_allocations - allocations_at_first_episode;
+  if (s.allocations_in_loop > 0) s.violation(cycles, "heap allocations inside the soak loop");
+
+  // Frame faults: corruption and duplication are detected frame by frame (CRC, counter); the controller
+  // sees a state frame once, every drive sees each SYNC and command frame.
+  const auto frame_class = [&](const char* name, sim::FaultClass fc, long detected, const char* how) {
+    Class& c = s.classes[name];
+    c.injected = injector.injected(fc);
+    c.detected = detected;
+    c.detected_as = how;
+  };
+  frame_class("corrupt", sim::FaultClass::corrupt,
+              rig.loop.rejected(app::Reject::wrong_crc) + drives_total(rig, &sim::DriveCounters::wrong_crc) / 7,
+              "E2E CRC (controller rejects + drive rejects / 7)");
+  frame_class("duplicate", sim::FaultClass::duplicate,
+              rig.loop.rejected(app::Reject::repeated) - s.classes["out_of_range"].injected + drives_total(rig, &sim::DriveCounters::repeated) / 7,
+              "E2E counter repeated (out-of-range injections' own repeats excluded)");
+  frame_class("drop", sim::FaultClass::drop, static_cast<long>(rig.loop.stale_joint_cycles()) + drives_total(rig, &sim::DriveCounters::commands_lost) / 7,
+              "effect: bridged or stale joint-cycles + commands lost (not one-to-one)");
+  frame_class("delay", sim::FaultClass::delay, rig.loop.rejected(app::Reject::late), "a 1-cycle delay arrives as a sample one cycle old: used, advanced by the command (within tolerance); older ones rejected as late (count shown)");
+  frame_class("reorder", sim::FaultClass::reorder, 0, "not detectable by itself: covered by the unsafe-command judge");
+  s.classes["silence"].detected_as = "SAFE_STOP joint_stale";
+  s.classes["bus_off"].detected_as = "FAULT bus_off";
+  s.classes["babbling"].detected_as = "unknown-id rejects, reads bounded per cycle";
+  s.classes["out_of_range"].detected_as = "out_of_range reject of a CRC-valid frame";
+  s.unsafe = injector.unsafe_commands();
+  s.queue_overflows = static_cast<long>(rig.bus.overflows());
+  s.commands = injector.commands_seen();
+  s.nonzero_commands = injector.nonzero_commands();
+  for (const char* exact : {"silence", "bus_off", "babbling", "out_of_range", "corrupt", "duplicate"}) {
+    const Class& c = s.classes[exact];
+    if (c.detected != c.injected) s.violation(cycles, std::string(exact) + ": detected != injected");
+  }
+  return write_reports(s, json_path, md_path, seed);
+}

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Runs the fault-injection soak (1,000,000 cycles unless given) and writes its summary into
+# docs/reliability.md between the "soak" markers. Exits non-zero if an invariant failed.
+# Usage: scripts/soak.sh [cycles] [seed]
+set -uo pipefail
+cd "$(dirname "$0")/.."
+cycles=${1:-1000000}
+seed=${2:-1}
+[ -x build/host/host_sim/ntoa-soak ] || { cmake --preset host > /dev/null && cmake --build --preset host --target ntoa-soak > /dev/null; } || exit 1
+summary=$(mktemp)
+build/host/host_sim/ntoa-soak --cycles "$cycles" --seed "$seed" --markdown "$summary"
+status=$?
+/usr/bin/python3 - "$summary" docs/reliability.md <<'PY'
+import sys
+summary, doc = open(sys.argv[1]).read().strip(), sys.argv[2]
+text = open(doc).read()
+begin, end = "<!-- soak:begin -->", "<!-- soak:end -->"
+a, b = text.index(begin) + len(begin), text.index(end)
+open(doc, "w").write(text[:a] + "\n" + summary + "\n" + text[b:])
+PY
+rm -f "$summary"
+exit $status
