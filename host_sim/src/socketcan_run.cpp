@@ -103,6 +103,8 @@ void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec
             injector.count_silence();
           }
         }
+        int ticks = 0;
+        injector.on_send(kControllerNode, f, ticks);  // the judge counts SYNC cycles (sample ages)
         for (auto& d : drives) d.handle(f);
         command_pending = true;
       } else if (f.id == protocol::kJointCommandId) {

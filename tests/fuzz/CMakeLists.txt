@@ -22,6 +22,6 @@ foreach(target frames app_receive step scenario)
   string(REPLACE "app_receive" "app" _seed_dir ${target})
   add_test(NAME fuzz.${target}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh $<TARGET_FILE:ntoa-fuzz-${target}> ${_runs_${target}}
-                   ${CMAKE_CURRENT_BINARY_DIR}/work/${target} $<TARGET_FILE:ntoa-fuzz-seeds> ${_seed_dir} ${_scenarios})
+                   ${CMAKE_CURRENT_BINARY_DIR}/runs/${target} $<TARGET_FILE:ntoa-fuzz-seeds> ${_seed_dir} ${_scenarios})
   set_tests_properties(fuzz.${target} PROPERTIES LABELS fuzz TIMEOUT 1200)
 endforeach()

@@ -3,8 +3,9 @@
 //    corrupt, delay by whole cycles, duplicate, reorder, each with its own probability (seeded, repeatable);
 //  - judges every command the controller sends against what the controller could know: a command is
 //    unsafe if a velocity exceeds its joint's limit, if it is non-zero while the controller does not say
-//    OPERATIONAL, or if it is non-zero while some joint has had no valid state delivered for longer than
-//    the controller's documented tolerance (max_missed_cycles).
+//    OPERATIONAL, or if it is non-zero while some joint's newest delivered sample is older than the
+//    controller's documented tolerance (max_missed_cycles). Ages are in SYNC cycles, so a runner must show
+//    the injector every SYNC, state and command frame (on_send), in bus order.
 #pragma once
 
 #include <array>
