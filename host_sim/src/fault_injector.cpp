@@ -27,7 +27,7 @@ FaultInjector::FaultInjector(const FaultSpec& spec, int controller_node, const V
       controller_node_(controller_node),
       limits_(velocity_limits_radps),
       max_missed_(max_missed_cycles),
-      rng_(spec.seed * 0x9E3779B97F4A7C15ull + 1) {
+      rng_(spec.seed, 1) {
   newest_.fill(-1000000);  // nothing delivered yet
   delayed_.fill(-1);
 }
@@ -38,18 +38,9 @@ long FaultInjector::injected_total() const {
   return n;
 }
 
-// splitmix64: the same stream on every platform and standard library.
-double FaultInjector::uniform() {
-  std::uint64_t z = (rng_ += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  z ^= z >> 31;
-  return static_cast<double>(z >> 11) * 0x1.0p-53;
-}
-
 hal::FaultAction FaultInjector::draw(bool cyclic) {
   if (!cyclic) return hal::FaultAction::deliver;
-  const double u = uniform();
+  const double u = rng_.uniform();
   const struct {
     double p;
     FaultClass fault;

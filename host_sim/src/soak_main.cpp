@@ -30,6 +30,7 @@
 #include "ntoa/sim/drive_emulator.hpp"
 #include "ntoa/sim/fault_injector.hpp"
 #include "ntoa/sim/paper_scenarios.hpp"
+#include "ntoa/sim/splitmix64.hpp"
 
 // Every heap allocation of the process is counted: after start-up the soak's loop must make none.
 namespace {
@@ -52,21 +53,16 @@ constexpr long kEpisodeCycles = 12000;  // one circle (10,001 steps) plus start-
 constexpr long kRecoveryLimit = 1000;   // cycles from reset to OPERATIONAL
 constexpr long kStopHold = 20;          // cycles the soak waits in SAFE_STOP / FAULT before the reset
 
-// splitmix64, as the fault injector: the same stream everywhere.
+// The soak's own schedule (silences, bus-off, babble): its own stream of the seed.
 class Random {
  public:
-  explicit Random(std::uint64_t seed) : s_(seed * 0x9E3779B97F4A7C15ull + 7) {}
-  std::uint64_t next() {
-    std::uint64_t z = (s_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
+  explicit Random(std::uint64_t seed) : rng_(seed, 7) {}
+  std::uint64_t next() { return rng_.next(); }
   long in(long lo, long hi) { return lo + static_cast<long>(next() % static_cast<std::uint64_t>(hi - lo + 1)); }
-  bool chance(double p) { return static_cast<double>(next() >> 11) * 0x1.0p-53 < p; }
+  bool chance(double p) { return rng_.uniform() < p; }
 
  private:
-  std::uint64_t s_;
+  sim::SplitMix64 rng_;
 };
 
 class SoakClock final : public hal::Clock {

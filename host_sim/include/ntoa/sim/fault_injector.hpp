@@ -15,6 +15,7 @@
 
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/scalar/types.hpp"
+#include "ntoa/sim/splitmix64.hpp"
 
 namespace ntoa::sim {
 
@@ -48,13 +49,12 @@ class FaultInjector final : public hal::FaultHook {
   void note_state_frame(int joint, const hal::CanFrame& frame, hal::FaultAction action);
   void delivered(int joint, long sample_cycle);
   void judge_command(const hal::CanFrame& frame);
-  double uniform();
 
   FaultSpec spec_;
   int controller_node_;
   Vector<double, 7> limits_;
   int max_missed_;
-  std::uint64_t rng_;
+  SplitMix64 rng_;
   std::array<long, static_cast<std::size_t>(FaultClass::count)> injected_{};
   // The judge's own clock: the SYNC cycles as sent, and per joint the SYNC cycle of the newest sample
   // delivered to the controller so far (a sample's cycle is known when the drive sends it).
