@@ -118,8 +118,33 @@ TEST(FixedPoint, DivisionRoundsToNearestAndSaturates) {
   }
 }
 
+TEST(FixedPoint, SqrtSeedIsWithinOneOverItsWholeRange) {
+  for (std::uint64_t t = std::uint64_t{1} << 30; t < (std::uint64_t{1} << 32); t += 977) {
+    const auto y = static_cast<std::int64_t>(ntoa::fixed_detail::isqrt_u32_approx(static_cast<std::uint32_t>(t)));
+    const auto exact = static_cast<std::int64_t>(std::sqrt(static_cast<long double>(t)));
+    if (y - exact > 1 || exact - y > 1) {
+      std::printf("\n  seed of %llu: %lld, exact %lld", static_cast<unsigned long long>(t), static_cast<long long>(y),
+                  static_cast<long long>(exact));
+      FAIL("the 32-bit root estimate is off by more than one");
+    }
+  }
+}
+
 TEST(FixedPoint, SqrtIsTheRoundedExactRoot) {
   auto ops = operands(20000);
+  // Where rounding and the final correction decide: raw values whose scaled value n = raw 2^32 sits at,
+  // just below and just above a perfect square or a square of a half-integer root.
+  std::mt19937_64 rng(7);
+  for (int i = 0; i < 4000; ++i) {
+    const int bits = 16 + static_cast<int>(rng() % 32);
+    const i128 root = static_cast<i128>(rng() >> (64 - bits));
+    for (const i128 n : {root * root, root * root + root, root * root + root + 1}) {
+      const i128 raw = n >> F;
+      for (const i128 r : {raw - 1, raw, raw + 1}) {
+        if (r >= 0 && r <= Q::kMaxRaw) ops.push_back(static_cast<std::int64_t>(r));
+      }
+    }
+  }
   for (std::int64_t a : ops) {
     if (a < 0) continue;
     const Q r = ntoa::sqrt(Q::from_raw(a));

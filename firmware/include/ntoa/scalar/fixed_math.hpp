@@ -1,5 +1,5 @@
 // ntoa/scalar/fixed_math.hpp - the math the algorithms need, for the Q-format scalar, integer-only:
-// sqrt (exact integer square root, rounded), sin and cos (Cody-Waite reduction by pi/2 with a 62-bit
+// sqrt (exact integer square root, rounded; Newton steps from a 32-bit estimate), sin and cos (Cody-Waite reduction by pi/2 with a 62-bit
 // constant, then Taylor polynomials on [-pi/4, pi/4]), abs; and the ScalarTraits specialisation that
 // routes every algorithm's math here. Maximum errors are measured by tests/firmware/fixed_point_test.cpp
 // and listed in docs/math.md.
@@ -12,23 +12,56 @@ namespace ntoa {
 
 namespace fixed_detail {
 
-// floor(sqrt(n)) of a 128-bit n < 2^126, bit by bit from its highest nonzero bit pair (at most 63
-// iterations, bounded). The root stays below 2^63 and the remainder below 2 root + 1, so both fit in 64 bits.
-constexpr std::uint64_t isqrt_u128(U128 n, std::uint64_t& remainder) {
-  const int bits = n.hi != 0 ? 128 - leading_zeros(n.hi) : (n.lo != 0 ? 64 - leading_zeros(n.lo) : 0);
-  std::uint64_t rem = 0, root = 0;
-  for (int pair = (bits + 1) / 2 - 1; pair >= 0; --pair) {
-    const std::uint64_t two = pair >= 32 ? (n.hi >> (2 * (pair - 32))) & 3u : (n.lo >> (2 * pair)) & 3u;
-    rem = (rem << 2) | two;
-    const std::uint64_t trial = (root << 2) | 1u;
-    root <<= 1;
-    if (rem >= trial) {
-      rem -= trial;
-      root |= 1u;
-    }
+// floor(sqrt(t)) to within one, for 2^30 <= t < 2^32: Newton's iteration with 32-bit divisions (one
+// UDIV each on ARMv7-M) from a linear seed within 8 % of the root; two steps already land within one
+// (checked over the whole range in tests/firmware/fixed_point_test.cpp), the third is margin. The result
+// lies in [2^15, 2^16).
+constexpr std::uint32_t isqrt_u32_approx(std::uint32_t t) {
+  std::uint32_t y = (t >> 17) + (t >> 19) + 0x5C00u;
+  for (int i = 0; i < 3; ++i) y = (y + t / y) >> 1;
+  return y > 0xFFFFu ? 0xFFFFu : y;
+}
+
+// floor(sqrt(n)) for n = x 2^32, 0 < x < 2^63 (so the root is below 2^48), and n - root^2 in remainder.
+// The top 64 bits of n, normalised by an even shift 2k, give the top 32 bits of the root: 16 from
+// isqrt_u32_approx, 32 after one Newton step whose division by a 16-bit divisor is two 32-bit divisions.
+// One full-width Newton step (x 2^32 / y by div_scaled) then leaves the root at most one above the
+// truncated one (Newton from any start lands at or above it), and a bounded correction makes it exact.
+constexpr std::uint64_t isqrt_scaled_q32(std::uint64_t x, std::uint64_t& remainder) {
+  const U128 n{x >> 32, x << 32};
+  const int zeros = n.hi != 0 ? leading_zeros(n.hi) : 64 + leading_zeros(n.lo);
+  const int k = zeros / 2;  // n << 2k has its top bit at position 127 or 126
+  const U128 normalised = 2 * k >= 64 ? U128{n.lo << (2 * k - 64), 0} : (k == 0 ? n : shift_left(n, 2 * k));
+  const std::uint64_t m = normalised.hi;  // in [2^62, 2^64)
+  const auto t = static_cast<std::uint32_t>(m >> 32);
+  const std::uint32_t y16 = isqrt_u32_approx(t);
+  // floor(m / (y16 2^16)) as a 48-bit by 16-bit long division in two 32-bit steps.
+  const std::uint32_t q1 = t / y16, r1 = t % y16;
+  const std::uint32_t q0 = ((r1 << 16) | static_cast<std::uint32_t>((m >> 16) & 0xFFFFu)) / y16;
+  const std::uint64_t y32 = ((static_cast<std::uint64_t>(y16) << 16) + (static_cast<std::uint64_t>(q1) << 16) + q0) >> 1;
+  // sqrt(n) = sqrt(n << 2k) / 2^k, and sqrt(n << 2k) is about y32 2^32.
+  std::uint64_t y = k <= 32 ? y32 << (32 - k) : y32 >> (k - 32);
+  std::uint64_t quotient = 0, unused = 0;
+  div_scaled(x, y, 32, quotient, unused);  // cannot fail: x / y < 2^31 for y near sqrt(x 2^32)
+  y = (y + quotient) >> 1;
+  U128 square = mul_u64(y, y);
+  for (int i = 0; i < 4 && (square.hi > n.hi || (square.hi == n.hi && square.lo > n.lo)); ++i) {
+    const std::uint64_t step = 2 * y - 1;  // y^2 - (y - 1)^2
+    square = {square.hi - (square.lo < step ? 1u : 0u), square.lo - step};
+    --y;
   }
-  remainder = rem;
-  return root;
+  remainder = n.lo - square.lo;  // n - y^2 <= 2 y < 2^49: the low words alone give it
+  return y;
+}
+
+// raw(sqrt(x)) = round(sqrt(raw(x) 2^32)), out of line (operand and result in registers).
+NTOA_NOINLINE inline std::int64_t sqrt_raw_q32(std::int64_t raw) {
+  if (raw < 0) return Fixed<32>::report_saturation(Fixed<32>(0)).raw();
+  if (raw == 0) return 0;
+  std::uint64_t rem = 0;
+  std::uint64_t root = isqrt_scaled_q32(static_cast<std::uint64_t>(raw), rem);
+  if (rem > root) ++root;  // n >= (root + 1/2)^2 exactly when n - root^2 > root
+  return static_cast<std::int64_t>(root);
 }
 
 }  // namespace fixed_detail
@@ -41,14 +74,8 @@ constexpr Fixed<F> abs(Fixed<F> x) {
 // sqrt(x) rounded to nearest; sqrt of a negative value returns 0 and sets the saturation flag.
 template <int F>
 Fixed<F> sqrt(Fixed<F> x) {
-  if (x.raw() < 0) return Fixed<F>::report_saturation(Fixed<F>(0));
-  // raw(result) = sqrt(raw(x) * 2^F)
-  const fixed_detail::U128 n = fixed_detail::shift_left(fixed_detail::U128{0, static_cast<std::uint64_t>(x.raw())}, F);
-  std::uint64_t rem = 0;
-  std::uint64_t root = fixed_detail::isqrt_u128(n, rem);
-  // Round: n - root^2 = rem; round up when rem > root (i.e. n >= (root + 1/2)^2).
-  if (rem > root) ++root;
-  return Fixed<F>::from_raw(static_cast<std::int64_t>(root));
+  static_assert(F == 32, "the square root is written for Q31.32");
+  return Fixed<F>::from_raw(fixed_detail::sqrt_raw_q32(x.raw()));
 }
 
 namespace fixed_detail {

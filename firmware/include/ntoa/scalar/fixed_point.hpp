@@ -14,6 +14,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "ntoa/compiler.hpp"
+
 namespace ntoa {
 
 namespace fixed_detail {
@@ -32,6 +34,20 @@ constexpr U128 mul_u64(std::uint64_t a, std::uint64_t b) {
   const std::uint64_t ll = mul_u32(a_lo, b_lo), lh = mul_u32(a_lo, b_hi), hl = mul_u32(a_hi, b_lo), hh = mul_u32(a_hi, b_hi);
   const std::uint64_t mid = (ll >> 32) + (lh & 0xffffffffu) + (hl & 0xffffffffu);
   return {hh + (lh >> 32) + (hl >> 32) + (mid >> 32), (mid << 32) | (ll & 0xffffffffu)};
+}
+
+// round(ma mb / 2^32) for magnitudes ma, mb <= 2^63, ties toward +infinity of the signed result (a
+// negative result's magnitude rounds down on a tie), from the four 32x32->64 partial products without
+// a 128-bit intermediate (on ARMv7-M: UMULL and three UMLAL). With both high words <= 2^31 none of
+// the sums below can leave 64 bits. A result of 2^64 or more is returned as 2^64 - 1 (to saturate).
+constexpr std::uint64_t mul_q32_magnitudes(std::uint64_t ma, std::uint64_t mb, bool negative) {
+  const auto al = static_cast<std::uint32_t>(ma), ah = static_cast<std::uint32_t>(ma >> 32);
+  const auto bl = static_cast<std::uint32_t>(mb), bh = static_cast<std::uint32_t>(mb >> 32);
+  const std::uint64_t half = (std::uint64_t{1} << 31) - (negative ? 1u : 0u);
+  const std::uint64_t low = mul_u32(al, bl) + half;
+  const std::uint64_t mid = (low >> 32) + mul_u32(al, bh) + mul_u32(ah, bl);
+  const std::uint64_t top = (mid >> 32) + mul_u32(ah, bh);
+  return (top >> 32) != 0 ? ~std::uint64_t{0} : (top << 32) | (mid & 0xffffffffu);
 }
 
 constexpr U128 add(U128 x, std::uint64_t y) {
@@ -118,25 +134,10 @@ class Fixed {
   }
   friend constexpr Fixed operator-(Fixed a, Fixed b) { return a + (-b); }
   friend constexpr Fixed operator-(Fixed a) { return from_raw(-a.raw_); }  // symmetric range: no overflow
-  friend constexpr Fixed operator*(Fixed a, Fixed b) {
-    const bool negative = (a.raw_ < 0) != (b.raw_ < 0);
-    fixed_detail::U128 p = fixed_detail::mul_u64(fixed_detail::magnitude(a.raw_), fixed_detail::magnitude(b.raw_));
-    return from_scaled_magnitude(p, negative, FracBits);
-  }
-  friend constexpr Fixed operator/(Fixed a, Fixed b) {
-    if (b.raw_ == 0) return report_saturation(a.raw_ == 0 ? Fixed(0) : (a.raw_ > 0 ? max() : lowest()));
-    const bool negative = (a.raw_ < 0) != (b.raw_ < 0);
-    const std::uint64_t d = fixed_detail::magnitude(b.raw_);
-    std::uint64_t q = 0, rem = 0;
-    if (!fixed_detail::div_scaled(fixed_detail::magnitude(a.raw_), d, FracBits, q, rem)) return report_saturation(negative ? lowest() : max());
-    // Nearest, ties toward +infinity: a positive quotient rounds its magnitude up from half (2 rem >= d),
-    // a negative one only above half (2 rem > d). rem < d < 2^63, so 2 rem cannot overflow.
-    const std::uint64_t twice_rem = rem << 1;
-    if (negative ? twice_rem > d : twice_rem >= d) ++q;
-    if (q > static_cast<std::uint64_t>(kMaxRaw)) return report_saturation(negative ? lowest() : max());
-    const auto m = static_cast<std::int64_t>(q);
-    return from_raw(negative ? -m : m);
-  }
+  // Products and quotients go through out-of-line functions on the raw values: the 64-bit operands and
+  // the result then travel in registers (AAPCS returns a Fixed through memory), and the code exists once.
+  friend constexpr Fixed operator*(Fixed a, Fixed b) { return from_raw(mul_raw(a.raw_, b.raw_)); }
+  friend constexpr Fixed operator/(Fixed a, Fixed b) { return from_raw(div_raw(a.raw_, b.raw_)); }
   Fixed& operator+=(Fixed b) { return *this = *this + b; }
   Fixed& operator-=(Fixed b) { return *this = *this - b; }
   Fixed& operator*=(Fixed b) { return *this = *this * b; }
@@ -164,6 +165,39 @@ class Fixed {
     return static_cast<std::int64_t>(v) * kOne;
   }
 
+  // round(a b / 2^FracBits), saturated.
+  NTOA_NOINLINE static constexpr std::int64_t mul_raw(std::int64_t a, std::int64_t b) {
+    const bool negative = (a < 0) != (b < 0);
+    const std::uint64_t ma = fixed_detail::magnitude(a), mb = fixed_detail::magnitude(b);
+    if constexpr (FracBits == 32) {
+      return with_sign(fixed_detail::mul_q32_magnitudes(ma, mb, negative), negative);
+    } else {
+      return from_scaled_magnitude(fixed_detail::mul_u64(ma, mb), negative, FracBits);
+    }
+  }
+
+  // round(a 2^FracBits / b), saturated; b = 0 saturates toward the sign of a (0 / 0 = 0).
+  NTOA_NOINLINE static constexpr std::int64_t div_raw(std::int64_t a, std::int64_t b) {
+    if (b == 0) return report_saturation(a == 0 ? Fixed(0) : (a > 0 ? max() : lowest())).raw_;
+    const bool negative = (a < 0) != (b < 0);
+    const std::uint64_t d = fixed_detail::magnitude(b);
+    std::uint64_t q = 0, rem = 0;
+    if (!fixed_detail::div_scaled(fixed_detail::magnitude(a), d, FracBits, q, rem)) return saturated(negative);
+    // Nearest, ties toward +infinity: a positive quotient rounds its magnitude up from half (2 rem >= d),
+    // a negative one only above half (2 rem > d). rem < d < 2^63, so 2 rem cannot overflow.
+    const std::uint64_t twice_rem = rem << 1;
+    if (negative ? twice_rem > d : twice_rem >= d) ++q;
+    return with_sign(q, negative);
+  }
+
+  static constexpr std::int64_t saturated(bool negative) { return report_saturation(negative ? lowest() : max()).raw_; }
+  // A magnitude with its sign, saturated.
+  static constexpr std::int64_t with_sign(std::uint64_t magnitude, bool negative) {
+    if (magnitude > static_cast<std::uint64_t>(kMaxRaw)) return saturated(negative);
+    const auto m = static_cast<std::int64_t>(magnitude);
+    return negative ? -m : m;
+  }
+
   // Host/compile-time conversion only (literals): floating point never runs in a fixed-point step.
   static constexpr std::int64_t saturate_wide(long double scaled) {
     const long double rounded = scaled + 0.5L;
@@ -176,13 +210,11 @@ class Fixed {
 
   // magnitude p / 2^shift, rounded to nearest (ties up in magnitude for positives, toward +inf overall),
   // with sign, saturated.
-  static constexpr Fixed from_scaled_magnitude(fixed_detail::U128 p, bool negative, int shift) {
+  static constexpr std::int64_t from_scaled_magnitude(fixed_detail::U128 p, bool negative, int shift) {
     // Round half toward +infinity: for a negative result, ties go toward zero in magnitude.
     const std::uint64_t half = (std::uint64_t{1} << (shift - 1)) - (negative ? 1u : 0u);
     const fixed_detail::U128 q = fixed_detail::shift_right(fixed_detail::add(p, half), shift);
-    if (q.hi != 0 || q.lo > static_cast<std::uint64_t>(kMaxRaw)) return report_saturation(negative ? lowest() : max());
-    const auto m = static_cast<std::int64_t>(q.lo);
-    return from_raw(negative ? -m : m);
+    return q.hi != 0 ? saturated(negative) : with_sign(q.lo, negative);
   }
 
   std::int64_t raw_ = 0;
