@@ -118,6 +118,34 @@ TEST(FixedPoint, DivisionRoundsToNearestAndSaturates) {
   }
 }
 
+TEST(FixedPoint, FromDoubleIsTheRoundedScaledValue) {
+  // Reference in long double (64-bit mantissa on the host: v 2^F + 1/2 is exact in this range).
+  std::mt19937_64 rng(3);
+  std::vector<double> values = {0.0, -0.0, 0.5, -0.5, 1e-300, -1e-300, 2.3283064365386963e-10, -2.3283064365386963e-10,
+                                1.1641532182693481e-10, -1.1641532182693481e-10, 2147483647.9999999, -2147483648.0, 2147483648.0, 1e300};
+  for (int i = 0; i < 200000; ++i) {
+    const double mantissa = static_cast<double>(rng() >> 11) / 9007199254740992.0;  // [0, 1), 53 bits
+    values.push_back(std::ldexp(rng() & 1 ? mantissa : -mantissa, static_cast<int>(rng() % 100) - 66));
+  }
+  for (double v : values) {
+    Q::clear_saturation();
+    const long double rounded = std::floor(static_cast<long double>(v) * 4294967296.0L + 0.5L);
+    const bool out_of_range = rounded > static_cast<long double>(Q::kMaxRaw) || rounded < static_cast<long double>(Q::kMinRaw);
+    const std::int64_t want = out_of_range ? (v > 0 ? Q::kMaxRaw : Q::kMinRaw) : static_cast<std::int64_t>(rounded);
+    const Q got = Q::from_double(v);
+    if (got.raw() != want) {
+      std::printf("\n  from_double(%.17g) = %lld, want %lld", v, static_cast<long long>(got.raw()), static_cast<long long>(want));
+      FAIL("from_double is not the rounded scaled value");
+    }
+    CHECK_EQUAL(out_of_range, Q::saturation_occurred());
+  }
+  Q::clear_saturation();
+  CHECK_EQUAL(0, Q::from_double(std::nan("")).raw());
+  CHECK_TRUE(Q::saturation_occurred());
+  CHECK_EQUAL(Q::kMinRaw, Q::from_double(-HUGE_VAL).raw());
+  CHECK_EQUAL(Q::kMaxRaw, Q::from_double(HUGE_VAL).raw());
+}
+
 TEST(FixedPoint, SqrtSeedIsWithinOneOverItsWholeRange) {
   for (std::uint64_t t = std::uint64_t{1} << 30; t < (std::uint64_t{1} << 32); t += 977) {
     const auto y = static_cast<std::int64_t>(ntoa::fixed_detail::isqrt_u32_approx(static_cast<std::uint32_t>(t)));

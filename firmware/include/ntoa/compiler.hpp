@@ -5,8 +5,13 @@
 // underneath the NTOA step, the deepest call path (docs/performance.md, step stack budget).
 #pragma once
 
+//
+// NTOA_ALWAYS_INLINE makes the compiler fold a constexpr body at calls with constant arguments (the
+// fixed-point conversion of literals, which GCC would otherwise leave as a call in the step).
 #if defined(__GNUC__) || defined(__clang__)
 #define NTOA_NOINLINE __attribute__((noinline))
+#define NTOA_ALWAYS_INLINE __attribute__((always_inline)) inline
 #else
 #define NTOA_NOINLINE
+#define NTOA_ALWAYS_INLINE inline
 #endif

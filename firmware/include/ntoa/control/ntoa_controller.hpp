@@ -7,6 +7,7 @@
 // followed by uniform joint-velocity saturation. Fixed-size throughout; no heap, no exceptions, bounded.
 #pragma once
 
+#include "ntoa/compiler.hpp"
 #include "ntoa/control/saturation.hpp"
 #include "ntoa/control/scheme_params.hpp"
 #include "ntoa/linalg/pseudoinverse.hpp"
@@ -148,7 +149,8 @@ class NtoaController {
   const Svd& last_svd() const { return svd_; }
 
  private:
-  Vector<Scalar, Joints> escape_term(const ChainPose<Scalar, Joints>& pose, Result& r) const;
+  NTOA_NOINLINE void track_task(const Input& in, const Vector3<Scalar>& integral_m_s, Result& r) const;
+  NTOA_NOINLINE void add_escape_term(const ChainPose<Scalar, Joints>& pose, Result& r) const;
 
   Model model_{};
   Params params_{};
@@ -174,27 +176,17 @@ void NtoaController<Scalar, Joints, Links, MaxObstacles>::evaluate(const Input& 
   }
   r.outside_joint_limits = !model_.within_joint_limits(in.theta_rad);
 
-  ChainPose<Scalar, Joints>& pose = pose_;
-  forward_kinematics(model_, in.theta_rad, pose);
-  r.error_m = pose.end_effector_m() - in.desired_position_m;
-
-  jacobian_ = end_effector_jacobian(pose);
-  svd_.compute(jacobian_);
-  r.rank = svd_.rank();
-  r.svd_sweeps = svd_.sweeps();
-
-  const Vector3<Scalar> v_task = in.desired_velocity_mps - params_.kp * r.error_m - params_.ki * integral_m_s +
-                                 in.realisation_error_mps;
-  Vector<Scalar, Joints> qd = apply_pseudoinverse(svd_, v_task, params_.damping);
-  qd += escape_term(pose, r);
-
+  // Phases in separate frames: each returns before the next starts, so the step's stack is the deepest
+  // phase (the distance search under add_escape_term), not their sum (docs/performance.md).
+  track_task(in, integral_m_s, r);
+  add_escape_term(pose_, r);
+  Vector<Scalar, Joints>& qd = r.qd_radps;
   r.saturation_factor = saturate_uniformly(qd, model_.joint_velocity_max_radps);
   r.saturated = r.saturation_factor < Scalar(1);
   if (!all_finite(qd)) {  // overflow inside the step: refuse rather than command NaN
     r = Result{};
     return;
   }
-  r.qd_radps = qd;
   r.arithmetic_saturated = ScalarTraits<Scalar>::saturation_occurred();
 
   if (svd_.status() == SvdStatus::invalid_input) {
@@ -207,21 +199,38 @@ void NtoaController<Scalar, Joints, Links, MaxObstacles>::evaluate(const Input& 
   }
 }
 
-// kappa * V_N V_N^T qd_C, filling the distance report of r. Distances are computed for every scheme
-// (the monitor needs d_m); the escape velocity only when kappa != 0.
+// Forward kinematics, e = f(theta) - r_d, the SVD of J and the tracking command J^+ v_task into r.qd_radps.
 template <typename Scalar, int Joints, int Links, int MaxObstacles>
-Vector<Scalar, Joints> NtoaController<Scalar, Joints, Links, MaxObstacles>::escape_term(
-    const ChainPose<Scalar, Joints>& pose, Result& r) const {
+void NtoaController<Scalar, Joints, Links, MaxObstacles>::track_task(const Input& in, const Vector3<Scalar>& integral_m_s,
+                                                                    Result& r) const {
+  forward_kinematics(model_, in.theta_rad, pose_);
+  r.error_m = pose_.end_effector_m() - in.desired_position_m;
+
+  end_effector_jacobian(pose_, jacobian_);
+  svd_.compute(jacobian_);
+  r.rank = svd_.rank();
+  r.svd_sweeps = svd_.sweeps();
+
+  const Vector3<Scalar> v_task = in.desired_velocity_mps - params_.kp * r.error_m - params_.ki * integral_m_s +
+                                 in.realisation_error_mps;
+  r.qd_radps = apply_pseudoinverse(svd_, v_task, params_.damping);
+}
+
+// r.qd_radps += kappa * V_N V_N^T qd_C, filling the distance report of r. Distances are computed for every
+// scheme (the monitor needs d_m); the escape velocity only when kappa != 0.
+template <typename Scalar, int Joints, int Links, int MaxObstacles>
+void NtoaController<Scalar, Joints, Links, MaxObstacles>::add_escape_term(const ChainPose<Scalar, Joints>& pose,
+                                                                         Result& r) const {
   CriticalPointSet<Scalar, Links, MaxObstacles>& critical = critical_;
   find_critical_points(model_, pose, obstacles_, critical);
   r.min_distance_m = critical.min_distance_m();
   r.nearest_link = critical.nearest < 0 ? -1 : critical.points[static_cast<std::size_t>(critical.nearest)].link;
   r.contact = critical.nearest >= 0 && r.min_distance_m <= contact_distance_m<Scalar>();
-  if (!params_.uses_escape()) return Vector<Scalar, Joints>::Zero();
+  if (!params_.uses_escape()) return;
 
   const EscapeVelocity<Scalar, Joints> escape = escape_velocity(pose, critical, params_.escape);
   r.escape_active = escape.active;
-  return params_.kappa * project_onto_null_space(svd_, escape.qd_radps);
+  r.qd_radps += params_.kappa * project_onto_null_space(svd_, escape.qd_radps);
 }
 
 }  // namespace ntoa

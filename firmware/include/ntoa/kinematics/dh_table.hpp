@@ -27,8 +27,9 @@ RobotModel<Scalar, Joints, Links> model_from_dh_table(const DhTable<Joints>& t, 
   RobotModel<Scalar, Joints, Links> m;
   for (int i = 0; i < Joints; ++i) {
     m.dh[static_cast<std::size_t>(i)] = dh_joint(lit<Scalar>(t.a_m[i]), lit<Scalar>(t.alpha_rad[i]), lit<Scalar>(t.d_m[i]));
-    m.joint_min_rad(i) = lit<Scalar>(-t.limit_deg[i] * deg);
-    m.joint_max_rad(i) = lit<Scalar>(t.limit_deg[i] * deg);
+    // Converted first, multiplied in Scalar: no double arithmetic runs in a fixed-point image.
+    m.joint_max_rad(i) = lit<Scalar>(t.limit_deg[i]) * lit<Scalar>(deg);
+    m.joint_min_rad(i) = -m.joint_max_rad(i);
     m.joint_velocity_max_radps(i) = lit<Scalar>(t.speed_radps[i]);
   }
   for (int l = 0; l < Links; ++l) {

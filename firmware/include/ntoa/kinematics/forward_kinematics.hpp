@@ -48,13 +48,20 @@ void forward_kinematics(const RobotModel<Scalar, Joints, Links>& model, const Ve
 }
 
 // Column i of the position Jacobian of a world point p rigidly attached to `body`:
-// z_{i-1} x (p - o_{i-1}) for joints 1..body, zero beyond.
+// z_{i-1} x (p - o_{i-1}) for joints 1..body, zero beyond. Written into `jac` (the step's form: no
+// 3 x Joints temporary on its stack).
 template <typename Scalar, int Joints>
-Matrix<Scalar, 3, Joints> point_jacobian(const ChainPose<Scalar, Joints>& pose, int body, const Vector3<Scalar>& p_m) {
-  Matrix<Scalar, 3, Joints> jac = Matrix<Scalar, 3, Joints>::Zero();
+void point_jacobian(const ChainPose<Scalar, Joints>& pose, int body, const Vector3<Scalar>& p_m, Matrix<Scalar, 3, Joints>& jac) {
+  jac.setZero();
   for (int i = 0; i < body && i < Joints; ++i) {
     jac.col(i) = pose.joint_axis(i).cross(p_m - pose.origin_m[static_cast<std::size_t>(i)]);
   }
+}
+
+template <typename Scalar, int Joints>
+Matrix<Scalar, 3, Joints> point_jacobian(const ChainPose<Scalar, Joints>& pose, int body, const Vector3<Scalar>& p_m) {
+  Matrix<Scalar, 3, Joints> jac;
+  point_jacobian(pose, body, p_m, jac);
   return jac;
 }
 
@@ -70,6 +77,11 @@ Vector<Scalar, Joints> point_jacobian_transpose_times(const ChainPose<Scalar, Jo
 }
 
 // The end-effector position Jacobian J(theta) of eq. (4): the point Jacobian of the last frame's origin.
+template <typename Scalar, int Joints>
+void end_effector_jacobian(const ChainPose<Scalar, Joints>& pose, Matrix<Scalar, 3, Joints>& jac) {
+  point_jacobian(pose, Joints, pose.end_effector_m(), jac);
+}
+
 template <typename Scalar, int Joints>
 Matrix<Scalar, 3, Joints> end_effector_jacobian(const ChainPose<Scalar, Joints>& pose) {
   return point_jacobian(pose, Joints, pose.end_effector_m());

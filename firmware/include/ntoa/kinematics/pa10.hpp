@@ -19,16 +19,22 @@ template <typename Scalar>
 Pa10Model<Scalar> pa10_model(double tool_length_m = kPa10DefaultToolLength_m) {
   constexpr double h = 1.5707963267948966;  // pi / 2
   constexpr double two_pi = 6.283185307179586;
-  const double tool_d_m = 0.07 + tool_length_m;
+  constexpr double flange_d_m = 0.07;
   // Nominal PA10-7C joint speeds: shoulder 57 deg/s, upper arm and elbow 114 deg/s, wrist 360 deg/s.
   const DhTable<kPa10Joints> table{{0, 0, 0, 0, 0, 0, 0},
                                    {-h, h, -h, h, -h, h, 0},
-                                   {0.317, 0, 0.45, 0, 0.48, 0, tool_d_m},
+                                   {0.317, 0, 0.45, 0, 0.48, 0, flange_d_m},
                                    {177, 94, 174, 137, 255, 165, 255},
                                    {1.0, 1.0, 2.0, 2.0, two_pi, two_pi, two_pi}};
   // Frame 2 sits at the shoulder, frame 4 at the elbow, frame 6 at the wrist.
-  const ZLink links[kPa10Links] = {{0, 0.317}, {2, 0.45}, {4, 0.48}, {6, tool_d_m}};
-  return model_from_dh_table<Scalar>(table, links);
+  const ZLink links[kPa10Links] = {{0, 0.317}, {2, 0.45}, {4, 0.48}, {6, flange_d_m}};
+  Pa10Model<Scalar> model = model_from_dh_table<Scalar>(table, links);
+  // The tool lengthens the last DH offset and the last link; added in Scalar (no double arithmetic at
+  // run time in a fixed-point image).
+  const Scalar tool_m = lit<Scalar>(tool_length_m);
+  model.dh[kPa10Joints - 1].d_m += tool_m;
+  model.links[kPa10Links - 1].to_local_m.z() += tool_m;
+  return model;
 }
 
 }  // namespace ntoa

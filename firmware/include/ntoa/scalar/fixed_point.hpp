@@ -105,11 +105,13 @@ class Fixed {
   // cppcheck-suppress noExplicitConstructor ; implicit by design: Eigen's generic code writes Scalar(0) and 0
   constexpr Fixed(int v) : raw_(from_int(v)) {}  // NOLINT: implicit by design
   static constexpr Fixed from_raw(std::int64_t raw) { return Fixed(raw, RawTag{}); }
-  // Rounded to nearest, saturated. constexpr: literals convert at compile time.
-  static constexpr Fixed from_double(double v) {
-    if (!(v == v)) return report_saturation(Fixed::from_raw(0));  // NaN has no fixed-point value
-    const long double scaled = static_cast<long double>(v) * static_cast<long double>(kOne);
-    return Fixed::from_raw(saturate_wide(scaled));
+  // Rounded to nearest (ties toward +infinity), saturated; NaN gives 0 and raises the flag. constexpr:
+  // literals convert at compile time. Integer-only (the IEEE-754 fields, shifted), so a fixed-point image
+  // links no soft-float arithmetic for the conversions its configuration does at run time; those (values
+  // not known to the compiler) share one out-of-line copy.
+  NTOA_ALWAYS_INLINE static constexpr Fixed from_double(double v) {
+    if (__builtin_is_constant_evaluated() || __builtin_constant_p(v)) return from_raw(raw_from_double(v));
+    return from_raw(raw_from_double_at_run_time(v));
   }
   constexpr double to_double() const { return static_cast<double>(raw_) / static_cast<double>(kOne); }
   constexpr std::int64_t raw() const { return raw_; }
@@ -165,6 +167,25 @@ class Fixed {
     return static_cast<std::int64_t>(v) * kOne;
   }
 
+  NTOA_ALWAYS_INLINE static constexpr std::int64_t raw_from_double(double v) {
+    const auto bits = __builtin_bit_cast(std::uint64_t, v);
+    const bool negative = (bits >> 63) != 0;
+    const int exponent = static_cast<int>((bits >> 52) & 0x7FFu);
+    const std::uint64_t fraction = bits & ((std::uint64_t{1} << 52) - 1);
+    if (exponent == 0x7FF && fraction != 0) return report_saturation(Fixed::from_raw(0)).raw_;  // NaN has no fixed-point value
+    if (exponent == 0x7FF) return saturated(negative);  // +-Inf
+    // |v| = mantissa 2^(exponent - 1075), so |raw| = mantissa 2^shift before rounding.
+    const std::uint64_t mantissa = exponent == 0 ? fraction : fraction | (std::uint64_t{1} << 52);
+    const int shift = (exponent == 0 ? 1 : exponent) - 1075 + FracBits;
+    if (shift >= 0) return shift > 10 ? saturated(negative) : with_sign(mantissa << shift, negative);  // 2^63 and up saturate
+    if (shift < -54) return 0;  // below a quarter ulp
+    const int drop = -shift;
+    const std::uint64_t kept = mantissa >> drop;
+    const std::uint64_t rest = mantissa & ((std::uint64_t{1} << drop) - 1), half = std::uint64_t{1} << (drop - 1);
+    return with_sign(kept + ((negative ? rest > half : rest >= half) ? 1u : 0u), negative);
+  }
+  NTOA_NOINLINE static std::int64_t raw_from_double_at_run_time(double v) { return raw_from_double(v); }
+
   // round(a b / 2^FracBits), saturated.
   NTOA_NOINLINE static constexpr std::int64_t mul_raw(std::int64_t a, std::int64_t b) {
     const bool negative = (a < 0) != (b < 0);
@@ -196,16 +217,6 @@ class Fixed {
     if (magnitude > static_cast<std::uint64_t>(kMaxRaw)) return saturated(negative);
     const auto m = static_cast<std::int64_t>(magnitude);
     return negative ? -m : m;
-  }
-
-  // Host/compile-time conversion only (literals): floating point never runs in a fixed-point step.
-  static constexpr std::int64_t saturate_wide(long double scaled) {
-    const long double rounded = scaled + 0.5L;
-    if (rounded >= static_cast<long double>(kMaxRaw)) return report_saturation(max()).raw_;
-    if (rounded <= static_cast<long double>(kMinRaw)) return report_saturation(lowest()).raw_;
-    // floor of rounded
-    const auto t = static_cast<std::int64_t>(rounded);
-    return (static_cast<long double>(t) > rounded) ? t - 1 : t;
   }
 
   // magnitude p / 2^shift, rounded to nearest (ties up in magnitude for positives, toward +inf overall),
