@@ -15,7 +15,8 @@ add_executable(ntoa-tests
   hal/loopback_test.cpp
   firmware/app_test.cpp
   host_sim/reproduction_test.cpp
-  host_sim/bus_run_test.cpp)
+  host_sim/bus_run_test.cpp
+  host_sim/drive_emulator_test.cpp)
 target_link_libraries(ntoa-tests PRIVATE ntoa::firmware ntoa::hal_loopback ntoa::sim ntoa_test_support PkgConfig::CPPUTEST ntoa_warnings)
 target_compile_definitions(ntoa-tests PRIVATE NTOA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -69,9 +70,18 @@ add_test(NAME vcan.Suite COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan/run_vcan_suite
 set_tests_properties(vcan.Suite PROPERTIES LABELS vcan TIMEOUT 1800 RUN_SERIAL TRUE)
 
 # The fault-injection soak: a million 1 kHz cycles on the loopback bus, every invariant checked each cycle
-# (host_sim/src/soak_main.cpp; scripts/soak.sh writes the summary into docs/reliability.md).
-add_test(NAME sim.Soak COMMAND ntoa-soak --cycles 1000000 --seed 1 --json ${CMAKE_CURRENT_BINARY_DIR}/soak.json)
-set_tests_properties(sim.Soak PROPERTIES LABELS soak TIMEOUT 900)
+# and every frame fault judged one by one, for the controller in each scalar type (host_sim/src/soak_main.cpp;
+# scripts/soak.sh writes the summaries into docs/reliability.md).
+foreach(scalar double float q32)
+  set(name sim.Soak)
+  if(NOT scalar STREQUAL "double")
+    string(REPLACE "q32" "Q32" suffix ${scalar})
+    string(REPLACE "float" "Float" suffix ${suffix})
+    set(name sim.Soak${suffix})
+  endif()
+  add_test(NAME ${name} COMMAND ntoa-soak --cycles 1000000 --seed 1 --scalar ${scalar} --json ${CMAKE_CURRENT_BINARY_DIR}/soak-${scalar}.json)
+  set_tests_properties(${name} PROPERTIES LABELS soak TIMEOUT 1200)
+endforeach()
 
 # Static analysis of firmware/ and hal/ (tests/lint/run_lint.sh, .clang-tidy): zero findings, or a
 # suppression with its reason beside it.

@@ -68,6 +68,7 @@ void DriveEmulator::on_sync(const hal::CanFrame& f) {
   }
   ++syncs_;
   sync_cycle_ = f.data[2];
+  command_this_period_ = false;  // this period's command comes after its SYNC (a late one does not count)
   if (++syncs_since_command_ > config_.command_timeout_syncs && !timed_out_) {
     timed_out_ = true;  // real drives ramp to standstill when the master goes quiet
     target_ = 0.0;
@@ -91,6 +92,8 @@ void DriveEmulator::on_command(const hal::CanFrame& f) {
   target_ = std::clamp(v, -config_.velocity_limit_radps, config_.velocity_limit_radps);
   following_ = c.controller_state == static_cast<std::uint8_t>(app::LoopState::operational);
   ++counters_.commands_accepted;
+  // The command of this period carries the counter of the SYNC that opened it; a late one still acts.
+  command_this_period_ = command_this_period_ || (f.data[1] & 0x0Fu) == (sync_cycle_ & 0x0Fu);
   syncs_since_command_ = 0;
   timed_out_ = false;
 }
@@ -121,6 +124,9 @@ void DriveEmulator::send_heartbeat() {
 }
 
 void DriveEmulator::advance(double dt_s, double disturbance_radps) {
+  // The drive's deadline check: a period that ends without a valid command ran on the previous one.
+  if (nmt_ == protocol::NmtState::operational && !command_this_period_) ++counters_.commands_missed;
+  command_this_period_ = false;
   // The paper's realisation error acts on the velocity the controller asked for, not on a drive at rest.
   const double target = target_ + (following_ ? disturbance_radps : 0.0);
   if (config_.velocity_lag_s <= 0.0) {

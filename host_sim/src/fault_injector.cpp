@@ -80,7 +80,9 @@ hal::FaultAction FaultInjector::on_send(int sender, const hal::CanFrame& frame, 
   }
   const int joint = static_cast<int>(frame.id) - protocol::kJointStateBase;
   const bool is_state = !from_controller && joint >= 1 && joint <= 7;
-  const bool cyclic = is_state || is_command || (from_controller && frame.id == protocol::kSyncId);
+  const bool is_sync = from_controller && frame.id == protocol::kSyncId;
+  const bool cyclic = is_state || is_command || is_sync;
+  if (held_target_ != Target::none) release_reordered(held_target_ == Target::command ? is_sync : from_controller);
   if (is_command) judge_command(frame);  // as sent, before any fault touches it
   if (held_joint_ >= 0 && is_command) {  // held behind the command: the controller reads it next cycle
     delivered(held_joint_, held_cycle_);
@@ -89,7 +91,56 @@ hal::FaultAction FaultInjector::on_send(int sender, const hal::CanFrame& frame, 
   const hal::FaultAction action = draw(cyclic);
   if (action == hal::FaultAction::delay) delay_ticks = spec_.delay_cycles;
   if (is_state) note_state_frame(joint - 1, frame, action);
+  const bool current_sample = !is_state || sample_cycle_of(frame) == sync_cycle_;
+  if (action != hal::FaultAction::deliver) {
+    record(is_sync ? Target::sync : (is_command ? Target::command : Target::state), joint - 1, action, current_sample);
+  }
   return action;
+}
+
+void FaultInjector::record(Target target, int joint, hal::FaultAction action, bool current_sample) {
+  FaultClass fault = FrameFaults::kNone;
+  switch (action) {
+    case hal::FaultAction::drop: fault = FaultClass::drop; break;
+    case hal::FaultAction::corrupt: fault = FaultClass::corrupt; break;
+    case hal::FaultAction::delay: fault = FaultClass::delay; break;
+    case hal::FaultAction::duplicate: fault = FaultClass::duplicate; break;
+    case hal::FaultAction::reorder: fault = FaultClass::reorder; break;
+    case hal::FaultAction::deliver: return;
+  }
+  FrameFaults& f = frame_faults_;
+  if (!current_sample) {
+    ++f.on_stale_answers[static_cast<std::size_t>(fault)];
+    if (action == hal::FaultAction::reorder) {
+      held_target_ = Target::none;  // nothing to update at its release
+    }
+    return;
+  }
+  const bool held = action == hal::FaultAction::reorder;  // late until it goes out in time
+  if (target == Target::sync) {
+    f.sync = fault;
+    f.sync_late = held;
+  } else if (target == Target::command) {
+    f.command = fault;
+    f.command_late = held;
+  } else {
+    f.state[static_cast<std::size_t>(joint)] = fault;
+    f.state_late[static_cast<std::size_t>(joint)] = held;
+  }
+  if (held) {
+    held_target_ = target;
+    held_target_joint_ = joint;
+  }
+}
+
+// A late release changes nothing (the frame was recorded late when held; it may be released in a later
+// cycle's record, which must not be touched). An in-time release happens within the cycle it was held in.
+void FaultInjector::release_reordered(bool late) {
+  FrameFaults& f = frame_faults_;
+  if (!late && held_target_ == Target::sync) f.sync_late = false;
+  if (!late && held_target_ == Target::command) f.command_late = false;
+  if (!late && held_target_ == Target::state) f.state_late[static_cast<std::size_t>(held_target_joint_)] = false;
+  held_target_ = Target::none;
 }
 
 void FaultInjector::delivered(int joint, long sample_cycle) {
@@ -98,8 +149,12 @@ void FaultInjector::delivered(int joint, long sample_cycle) {
 }
 
 // A drive's E2E counter is the low nibble of the SYNC cycle it answers (at most a few cycles ago).
+long FaultInjector::sample_cycle_of(const hal::CanFrame& frame) const {
+  return sync_cycle_ - ((sync_cycle_ - (frame.data[1] & 0x0F)) & 0x0F);
+}
+
 void FaultInjector::note_state_frame(int joint, const hal::CanFrame& frame, hal::FaultAction action) {
-  const long sample_cycle = sync_cycle_ - ((sync_cycle_ - (frame.data[1] & 0x0F)) & 0x0F);
+  const long sample_cycle = sample_cycle_of(frame);
   switch (action) {
     case hal::FaultAction::deliver:
     case hal::FaultAction::duplicate: delivered(joint, sample_cycle); break;

@@ -1,5 +1,5 @@
 // ntoa-soak: the fault-injection soak on the loopback bus (docs/reliability.md). The firmware ControlLoop
-// (double) and seven drive emulators run episode after episode of the paper's point and window scenes
+// (in double, float or Q31.32: --scalar) and seven drive emulators run episode after episode of the paper's point and window scenes
 // for a given number of 1 kHz cycles, under a seeded random mix of dropped, corrupted, delayed,
 // duplicated and reordered frames, silenced drives, a babbling (flooding) node, bus-off windows and
 // protected joint states carrying out-of-range positions. After a SAFE_STOP or FAULT the soak clears the
@@ -8,10 +8,11 @@
 // Checked every cycle: the command is finite, within every joint's limit and zero outside OPERATIONAL;
 // no command is non-zero while a joint's data is older than the tolerance (the injector's judge); a
 // silenced drive stops the loop within the tolerance, bus-off within one cycle; the cycle counter and the
-// reject counters only grow. At the end: faults injected and detected per class, recoveries, peak RSS
-// constant after the first episode. Exit 0 when every check held, 1 otherwise.
+// reject counters only grow; each dropped, delayed or reordered frame is judged against what its receivers
+// saw that cycle (judge_frame_faults). At the end: faults injected and detected per class, recoveries, peak
+// RSS constant after the first episode. Exit 0 when every check held, 1 otherwise.
 //
-// Usage: ntoa-soak [--cycles N] [--seed S] [--json FILE] [--markdown FILE]
+// Usage: ntoa-soak [--cycles N] [--seed S] [--scalar double|float|q32] [--json FILE] [--markdown FILE]
 #include <sys/resource.h>
 
 #include <array>
@@ -27,6 +28,7 @@
 
 #include "ntoa/app/control_loop.hpp"
 #include "ntoa/hal/loopback_bus.hpp"
+#include "ntoa/scalar/fixed_eigen.hpp"
 #include "ntoa/sim/drive_emulator.hpp"
 #include "ntoa/sim/fault_injector.hpp"
 #include "ntoa/sim/paper_scenarios.hpp"
@@ -47,7 +49,6 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 namespace {
 
 using namespace ntoa;
-using Loop = app::ControlLoop<double, 4, 1>;
 constexpr int kController = 0, kIntruder = 8;
 constexpr long kEpisodeCycles = 12000;  // one circle (10,001 steps) plus start-up and stops
 constexpr long kRecoveryLimit = 1000;   // cycles from reset to OPERATIONAL
@@ -83,6 +84,8 @@ struct Episode {
 
 struct Class {
   long injected = 0, detected = 0, worst_latency = 0;
+  long harmless = 0;  // reorders within their cycle: verified to have changed nothing
+  long masked = 0;    // a frame fault another fault of the same cycle already hid (counted, not judged)
   std::string detected_as;
 };
 
@@ -95,6 +98,7 @@ struct Soak {
   std::string first_violation;
 
   void violation(long cycle, const std::string& what) {
+    if (violations < 20) std::fprintf(stderr, "soak: violation at cycle %ld: %s\n", cycle, what.c_str());
     if (violations++ == 0) first_violation = "cycle " + std::to_string(cycle) + ": " + what;
   }
 };
@@ -141,16 +145,18 @@ void send_out_of_range(hal::CanPort& port, int joint, std::uint64_t cycle, Rando
   port.send(f);
 }
 
+template <typename Scalar>
 struct Rig {
   hal::LoopbackBus<9, 64> bus;
   SoakClock clock;
-  Loop loop{bus.port(kController), clock};
+  app::ControlLoop<Scalar, 4, 1> loop{bus.port(kController), clock};
   alignas(sim::DriveEmulator) unsigned char storage[7][sizeof(sim::DriveEmulator)];
   sim::DriveEmulator* drives[7] = {};
   sim::DriveCounters retired;  // counters of the drives of finished episodes
 };
 
-void home_drives(Rig& rig, const RobotModel<double, 7, 4>& model) {
+template <typename Scalar>
+void home_drives(Rig<Scalar>& rig, const RobotModel<double, 7, 4>& model) {
   for (int j = 0; j < 7; ++j) {
     if (rig.drives[j] != nullptr) {
       const auto& c = rig.drives[j]->counters();
@@ -166,14 +172,16 @@ void home_drives(Rig& rig, const RobotModel<double, 7, 4>& model) {
   }
 }
 
-long drives_total(const Rig& rig, long sim::DriveCounters::*field) {
+template <typename Scalar>
+long drives_total(const Rig<Scalar>& rig, long sim::DriveCounters::*field) {
   long n = rig.retired.*field;
   for (const auto* d : rig.drives) n += d->counters().*field;
   return n;
 }
 
-void check_command(const Loop& loop, const Vector<double, 7>& limit, long cycle, Soak& s) {
-  const Vector<double, 7>& qd = loop.last_command();
+template <typename Scalar>
+void check_command(const app::ControlLoop<Scalar, 4, 1>& loop, const Vector<double, 7>& limit, long cycle, Soak& s) {
+  const Vector<double, 7> qd = scalar_cast<double>(loop.last_command());
   for (int j = 0; j < 7; ++j) {
     if (!std::isfinite(qd(j))) s.violation(cycle, "non-finite command");
     if (std::fabs(qd(j)) > limit(j)) s.violation(cycle, "command beyond the joint's velocity limit");
@@ -187,11 +195,103 @@ void detect(Class& c, long latency, long tolerance, long cycle, Soak& s, const c
   if (latency > tolerance) s.violation(cycle, std::string(what) + " detected too late");
 }
 
-int write_reports(const Soak& s, const std::string& json_path, const std::string& md_path, std::uint64_t seed) {
-  std::printf("\nsoak: %ld cycles, %ld episodes, seed %llu\n", s.cycles, s.episodes, static_cast<unsigned long long>(seed));
-  std::printf("%-12s %10s %10s %8s  %s\n", "fault", "injected", "detected", "latency", "detected as");
+struct Options {
+  long cycles = 1000000;
+  std::uint64_t seed = 1;
+  std::string scalar = "double", json_path, md_path;
+};
+
+sim::FaultClass lost_or_late(sim::FaultClass f, bool late) {
+  if (f == sim::FaultClass::drop || f == sim::FaultClass::corrupt || f == sim::FaultClass::delay) return f;
+  return f == sim::FaultClass::reorder && late ? f : sim::FrameFaults::kNone;
+}
+
+// What the receivers saw of this cycle, for judging its frame faults one by one.
+struct CycleView {
+  std::array<int, 7> sample_age{};    // the controller's, after finish_cycle
+  std::array<long, 7> missed_delta{};  // each drive's commands_missed over the cycle
+  std::array<bool, 7> drive_operational{};
+  int out_of_range_joint = -1;         // 0-based joint of a crafted out-of-range state this cycle
+  bool sync_fault_near = false;        // a SYNC fault this cycle or the last: drives may answer twice
+};
+
+// One-to-one detection of the cyclic frames' faults of one cycle (corruption and duplication are also
+// counted by their E2E rejects): a joint state lost (dropped, corrupted, delayed) or reordered past the
+// controller's read is a missing sample of that joint in this cycle; a SYNC lost or reordered past the
+// drives' read leaves every joint without one; a command lost or reordered past the drives' read is a
+// missed command at every operational drive. A reorder within its cycle must change nothing.
+void judge_frame_faults(const sim::FrameFaults& f, const CycleView& v, long cycle, Soak& s) {
+  const auto name = [](sim::FaultClass c) { return sim::to_string(c); };
+  // Corruption is counted by its CRC rejects (one to one); here it is only checked, into a scratch tally.
+  Class corrupt_checked;
+  const auto tally = [&](sim::FaultClass c) -> Class& { return c == sim::FaultClass::corrupt ? corrupt_checked : s.classes[name(c)]; };
+  for (sim::FaultClass fc : {sim::FaultClass::drop, sim::FaultClass::delay, sim::FaultClass::reorder}) {
+    s.classes[name(fc)].masked += f.on_stale_answers[static_cast<std::size_t>(fc)];
+  }
+  for (int j = 0; j < 7; ++j) {
+    const sim::FaultClass fault = f.state[static_cast<std::size_t>(j)];
+    if (fault == sim::FrameFaults::kNone || fault == sim::FaultClass::duplicate) continue;
+    Class& c = tally(fault);
+    const bool missing = v.sample_age[static_cast<std::size_t>(j)] > 0;
+    if (lost_or_late(fault, f.state_late[static_cast<std::size_t>(j)]) != sim::FrameFaults::kNone) {
+      if (missing) detect(c, 0, 0, cycle, s, name(fault));
+      if (!missing) s.violation(cycle, std::string("joint state ") + name(fault) + " not seen as a missing sample");
+    } else if (!missing) {
+      ++c.harmless;
+    } else if (v.out_of_range_joint == j || v.sync_fault_near) {
+      ++c.masked;
+    } else {
+      s.violation(cycle, "a joint state reordered within its cycle went missing");
+    }
+  }
+  if (f.sync != sim::FrameFaults::kNone && f.sync != sim::FaultClass::duplicate) {
+    Class& c = tally(f.sync);
+    bool all_missing = true, drives_answered = true;
+    for (int j = 0; j < 7; ++j) all_missing = all_missing && v.sample_age[static_cast<std::size_t>(j)] > 0;
+    for (int j = 0; j < 7; ++j) drives_answered = drives_answered && (!v.drive_operational[static_cast<std::size_t>(j)] || v.sample_age[static_cast<std::size_t>(j)] == 0 || f.state[static_cast<std::size_t>(j)] != sim::FrameFaults::kNone || v.out_of_range_joint == j);
+    if (lost_or_late(f.sync, f.sync_late) != sim::FrameFaults::kNone) {
+      if (all_missing) detect(c, 0, 0, cycle, s, name(f.sync));
+      if (!all_missing) s.violation(cycle, std::string("SYNC ") + name(f.sync) + " but some joint has a sample of this cycle");
+    } else if (drives_answered) {
+      ++c.harmless;
+    } else {
+      ++c.masked;  // a silenced or restarting drive: its silence is judged as its own class
+    }
+  }
+  if (f.command != sim::FrameFaults::kNone && f.command != sim::FaultClass::duplicate) {
+    Class& c = tally(f.command);
+    bool all_missed = true, none_missed = true, any_operational = false;
+    for (int j = 0; j < 7; ++j) {
+      if (!v.drive_operational[static_cast<std::size_t>(j)]) continue;
+      any_operational = true;
+      all_missed = all_missed && v.missed_delta[static_cast<std::size_t>(j)] > 0;
+      none_missed = none_missed && v.missed_delta[static_cast<std::size_t>(j)] == 0;
+    }
+    if (!any_operational) {
+      ++c.masked;  // no drive follows commands yet (start-up)
+    } else if (lost_or_late(f.command, f.command_late) != sim::FrameFaults::kNone) {
+      if (all_missed) detect(c, 0, 0, cycle, s, name(f.command));
+      if (!all_missed) s.violation(cycle, std::string("command ") + name(f.command) + " not counted as missed by every drive");
+    } else if (none_missed) {
+      ++c.harmless;
+    } else if (f.sync != sim::FrameFaults::kNone) {
+      ++c.masked;  // drives without this cycle's SYNC cannot match the command to their period
+    } else {
+      s.violation(cycle, "a command reordered within its cycle was missed");
+    }
+  }
+}
+
+int write_reports(const Soak& s, const Options& o) {
+  const std::string& json_path = o.json_path;
+  const std::string& md_path = o.md_path;
+  const std::uint64_t seed = o.seed;
+  std::printf("\nsoak: %ld cycles, %ld episodes, seed %llu, controller in %s\n", s.cycles, s.episodes,
+              static_cast<unsigned long long>(seed), o.scalar.c_str());
+  std::printf("%-12s %10s %10s %10s %8s %8s  %s\n", "fault", "injected", "detected", "harmless", "hidden", "latency", "detected as");
   for (const auto& [name, c] : s.classes) {
-    std::printf("%-12s %10ld %10ld %8ld  %s\n", name.c_str(), c.injected, c.detected, c.worst_latency, c.detected_as.c_str());
+    std::printf("%-12s %10ld %10ld %10ld %8ld %8ld  %s\n", name.c_str(), c.injected, c.detected, c.harmless, c.masked, c.worst_latency,
+                c.detected_as.c_str());
   }
   std::printf("commands %ld (non-zero %ld), unsafe %ld, stops %ld, recoveries %ld (worst %ld cycles), violations %ld%s%s\n",
               s.commands, s.nonzero_commands, s.unsafe, s.stops, s.recoveries, s.worst_recovery, s.violations,
@@ -201,11 +301,11 @@ int write_reports(const Soak& s, const std::string& json_path, const std::string
               s.rss_after_first_kb, s.rss_end_kb);
   if (!json_path.empty()) {
     std::ofstream j(json_path);
-    j << "{\"cycles\": " << s.cycles << ", \"episodes\": " << s.episodes << ", \"seed\": " << seed << ", \"classes\": {";
+    j << "{\"scalar\": \"" << o.scalar << "\", \"cycles\": " << s.cycles << ", \"episodes\": " << s.episodes << ", \"seed\": " << seed << ", \"classes\": {";
     bool first = true;
     for (const auto& [name, c] : s.classes) {
       j << (first ? "" : ", ") << "\"" << name << "\": {\"injected\": " << c.injected << ", \"detected\": " << c.detected
-        << ", \"worst_latency_cycles\": " << c.worst_latency << "}";
+        << ", \"harmless\": " << c.harmless << ", \"hidden\": " << c.masked << ", \"worst_latency_cycles\": " << c.worst_latency << "}";
       first = false;
     }
     j << "}, \"commands\": " << s.commands << ", \"unsafe_commands\": " << s.unsafe << ", \"stops\": " << s.stops
@@ -214,10 +314,11 @@ int write_reports(const Soak& s, const std::string& json_path, const std::string
   }
   if (!md_path.empty()) {
     std::ofstream m(md_path);
-    m << "Soak: " << s.cycles << " cycles (1 kHz, " << s.cycles / 1000 << " s simulated), " << s.episodes << " episodes, seed " << seed
-      << ".\n\n| fault class | injected | detected | worst latency (cycles) | detected as |\n|---|---:|---:|---:|---|\n";
+    m << "Soak of the " << o.scalar << " controller: " << s.cycles << " cycles (1 kHz, " << s.cycles / 1000 << " s simulated), " << s.episodes << " episodes, seed " << seed
+      << ".\n\n| fault class | injected | detected | reordered within the cycle: verified harmless | hidden by another fault of the cycle | worst latency (cycles) | detected as |\n|---|---:|---:|---:|---:|---:|---|\n";
     for (const auto& [name, c] : s.classes) {
-      m << "| " << name << " | " << c.injected << " | " << c.detected << " | " << c.worst_latency << " | " << c.detected_as << " |\n";
+      m << "| " << name << " | " << c.injected << " | " << c.detected << " | " << c.harmless << " | " << c.masked << " | " << c.worst_latency
+        << " | " << c.detected_as << " |\n";
     }
     m << "\nCommands sent " << s.commands << " (non-zero " << s.nonzero_commands << "), **unsafe commands " << s.unsafe
       << "**; stops " << s.stops << ", recoveries after reset " << s.recoveries << " (worst " << s.worst_recovery
@@ -228,32 +329,13 @@ int write_reports(const Soak& s, const std::string& json_path, const std::string
   return s.violations == 0 && s.unsafe == 0 ? 0 : 1;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  long cycles = 1000000;
-  std::uint64_t seed = 1;
-  std::string json_path, md_path;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has_value = i + 1 < argc;
-    if (a == "--cycles" && has_value) cycles = std::atol(argv[++i]);
-    else if (a == "--seed" && has_value) seed = std::strtoull(argv[++i], nullptr, 10);
-    else if (a == "--json" && has_value) json_path = argv[++i];
-    else if (a == "--markdown" && has_value) md_path = argv[++i];
-    else {
-      std::fprintf(stderr, "usage: ntoa-soak [--cycles N] [--seed S] [--json FILE] [--markdown FILE]\n");
-      return 2;
-    }
-  }
-  if (cycles <= 0) {
-    std::fprintf(stderr, "ntoa-soak: --cycles must be positive\n");
-    return 2;
-  }
-
+template <typename Scalar>
+int run_soak(const Options& o) {
+  const long cycles = o.cycles;
+  const std::uint64_t seed = o.seed;
   Soak s;
   Random rnd(seed);
-  static Rig rig;
+  static Rig<Scalar> rig;
   const auto model = pa10_model<double>();
   const auto params = SchemeParams<double>::ntoa(10, 10, sim::kPaperKappa, sim::paper_escape_profile());
   app::LoopConfig config;
@@ -266,6 +348,7 @@ int main(int argc, char** argv) {
   hal::CanPort& intruder = rig.bus.port(kIntruder);
   const auto path = sim::paper_circle();
   const double h = 1e-3;
+  const Scalar step_s = ScalarTraits<Scalar>::from_double(h);
 
   for (const char* name : {"babbling", "bus_off", "corrupt", "delay", "drop", "duplicate", "out_of_range", "reorder", "silence"}) {
     s.classes[name];  // every key exists before the loop: the map allocates nothing inside it
@@ -275,6 +358,7 @@ int main(int argc, char** argv) {
   Episode ep;
   long episode_cycle = 0, k_traj = -1, stopped_for = 0, reset_at = -1, silence_started = -1;
   long babble_sent = 0, babble_sent_before = 0;
+  bool sync_fault_before = false;
   std::uint32_t babble_unknown_before = 0;
   std::uint64_t last_cycles = 0;
   std::uint32_t last_rejected = 0;
@@ -286,7 +370,9 @@ int main(int argc, char** argv) {
       }
       ObstacleSet<double, 1> obstacles;
       obstacles.add(s.episodes % 2 == 0 ? sim::paper_point_obstacle() : sim::paper_window_obstacle());
-      if (rig.loop.configure(model, params, obstacles, config) != ConfigStatus::ok) return 2;
+      ObstacleSet<Scalar, 1> scalar_obstacles;
+      scalar_obstacles.add(obstacles[0].template cast<Scalar>());
+      if (rig.loop.configure(pa10_model<Scalar>(), params.template cast<Scalar>(), scalar_obstacles, config) != ConfigStatus::ok) return 2;
       rig.bus.set_bus_state(hal::BusState::error_active);
       home_drives(rig, model);
       ep = plan_episode(rnd);
@@ -295,6 +381,14 @@ int main(int argc, char** argv) {
       k_traj = -1;
       reset_at = cycle;
       silence_started = -1;
+    }
+    // What this cycle's frame faults will be judged against (judge_frame_faults).
+    injector.clear_frame_faults();
+    std::array<long, 7> missed_before{};
+    std::array<bool, 7> operational_at_start{};
+    for (int j = 0; j < 7; ++j) {
+      missed_before[static_cast<std::size_t>(j)] = rig.drives[j]->counters().commands_missed;
+      operational_at_start[static_cast<std::size_t>(j)] = rig.drives[j]->nmt_state() == protocol::NmtState::operational;
     }
     // Faults of this episode.
     if (ep.silence.length > 0) {
@@ -336,7 +430,7 @@ int main(int argc, char** argv) {
       rig.bus.set_fault_hook(&injector);
     }
     for (auto* d : rig.drives) d->poll();
-    rig.loop.finish_cycle(path.position_m(t), path.velocity_mps(t), h);
+    rig.loop.finish_cycle(scalar_cast<Scalar>(path.position_m(t)), scalar_cast<Scalar>(path.velocity_mps(t)), step_s);
     for (auto* d : rig.drives) d->poll();
     hal::CanFrame drain;
     while (intruder.receive(drain) == hal::CanStatus::ok) {
@@ -344,6 +438,18 @@ int main(int argc, char** argv) {
     for (auto* d : rig.drives) d->advance(h, 0.0);
 
     // Invariants of this cycle.
+    CycleView view;
+    for (int j = 0; j < 7; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      view.sample_age[jj] = rig.loop.sample_age(j);
+      view.missed_delta[jj] = rig.drives[j]->counters().commands_missed - missed_before[jj];
+      view.drive_operational[jj] = operational_at_start[jj] && rig.drives[j]->nmt_state() == protocol::NmtState::operational;
+    }
+    view.out_of_range_joint = inject_range ? ep.out_of_range.joint - 1 : -1;
+    const bool sync_fault_now = injector.frame_faults().sync != sim::FrameFaults::kNone;
+    view.sync_fault_near = sync_fault_now || sync_fault_before;
+    sync_fault_before = sync_fault_now;
+    judge_frame_faults(injector.frame_faults(), view, cycle, s);
     check_command(rig.loop, model.joint_velocity_max_radps, cycle, s);
     if (rig.loop.cycles() != last_cycles + 1) s.violation(cycle, "cycle counter did not advance by one");
     last_cycles = rig.loop.cycles();
@@ -415,10 +521,16 @@ int main(int argc, char** argv) {
   frame_class("duplicate", sim::FaultClass::duplicate,
               rig.loop.rejected(app::Reject::repeated) - s.classes["out_of_range"].injected + drives_total(rig, &sim::DriveCounters::repeated) / 7,
               "E2E counter repeated (out-of-range injections' own repeats excluded)");
-  frame_class("drop", sim::FaultClass::drop, static_cast<long>(rig.loop.stale_joint_cycles()) + drives_total(rig, &sim::DriveCounters::commands_lost) / 7,
-              "effect: bridged or stale joint-cycles + commands lost (not one-to-one)");
-  frame_class("delay", sim::FaultClass::delay, rig.loop.rejected(app::Reject::late), "a 1-cycle delay arrives as a sample one cycle old: used, advanced by the command (within tolerance); older ones rejected as late (count shown)");
-  frame_class("reorder", sim::FaultClass::reorder, 0, "not detectable by itself: covered by the unsafe-command judge");
+  // Drops, delays and reorders: injected from the injector, detected frame by frame (judge_frame_faults).
+  const auto judged_class = [&](const char* name, sim::FaultClass fc, const char* how) {
+    Class& c = s.classes[name];
+    c.injected = injector.injected(fc);
+    c.detected_as = how;
+    if (c.detected + c.harmless + c.masked != c.injected) s.violation(cycles, std::string(name) + ": not every injected fault was judged");
+  };
+  judged_class("drop", sim::FaultClass::drop, "state: that joint's sample missing this cycle; SYNC: every joint's; command: missed at every drive");
+  judged_class("delay", sim::FaultClass::delay, "as a drop in its own cycle (the frame arrives a cycle late)");
+  judged_class("reorder", sim::FaultClass::reorder, "held past the receiver's read: as a drop; within the cycle: no missing sample, no missed command");
   s.classes["silence"].detected_as = "SAFE_STOP joint_stale";
   s.classes["bus_off"].detected_as = "FAULT bus_off";
   s.classes["babbling"].detected_as = "unknown-id rejects, reads bounded per cycle";
@@ -431,5 +543,33 @@ int main(int argc, char** argv) {
     const Class& c = s.classes[exact];
     if (c.detected != c.injected) s.violation(cycles, std::string(exact) + ": detected != injected");
   }
-  return write_reports(s, json_path, md_path, seed);
+  return write_reports(s, o);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (a == "--cycles" && has_value) o.cycles = std::atol(argv[++i]);
+    else if (a == "--seed" && has_value) o.seed = std::strtoull(argv[++i], nullptr, 10);
+    else if (a == "--scalar" && has_value) o.scalar = argv[++i];
+    else if (a == "--json" && has_value) o.json_path = argv[++i];
+    else if (a == "--markdown" && has_value) o.md_path = argv[++i];
+    else {
+      std::fprintf(stderr, "usage: ntoa-soak [--cycles N] [--seed S] [--scalar double|float|q32] [--json FILE] [--markdown FILE]\n");
+      return 2;
+    }
+  }
+  if (o.cycles <= 0) {
+    std::fprintf(stderr, "ntoa-soak: --cycles must be positive\n");
+    return 2;
+  }
+  if (o.scalar == "double") return run_soak<double>(o);
+  if (o.scalar == "float") return run_soak<float>(o);
+  if (o.scalar == "q32") return run_soak<Q32>(o);
+  std::fprintf(stderr, "ntoa-soak: --scalar must be double, float or q32, not '%s'\n", o.scalar.c_str());
+  return 2;
 }

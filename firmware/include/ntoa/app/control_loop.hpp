@@ -160,6 +160,8 @@ class ControlLoop {
     return n;
   }
   std::uint32_t stale_joint_cycles() const { return stale_joint_cycles_; }  // joint-cycles bridged or stale
+  // Cycles since joint j's (0-based) newest accepted sample was taken: 0 = a sample of this cycle's SYNC.
+  int sample_age(int joint) const { return sample_age_[idx(joint)]; }
   std::uint32_t send_failures() const { return send_failures_; }
   std::uint32_t overruns() const { return timing_.overruns(); }
   std::uint32_t worst_compute_us() const { return timing_.compute().worst_us(); }
@@ -299,7 +301,9 @@ class ControlLoop {
     w.controller_state = static_cast<std::uint8_t>(state_);
     std::uint8_t payload[protocol::kJointCommandBytes];
     protocol::encode_joint_command(w, payload);
-    command_protector_.protect(payload, sizeof payload);
+    // The alive counter is the low nibble of this cycle's SYNC (one command per cycle, so it still advances
+    // by one): a drive can tell a command that answers its latest SYNC from a late one (docs/protocol.md).
+    command_protector_.protect(payload, sizeof payload, static_cast<std::uint8_t>(cycles_ & 0x0Fu));
     send(protocol::kJointCommandId, payload, sizeof payload, true);
     last_command_ = qd;
   }

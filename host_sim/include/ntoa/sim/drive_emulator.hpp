@@ -29,6 +29,7 @@ struct DriveCounters {
   long repeated = 0;
   long wrong_sequence = 0;
   long command_timeouts = 0;       // episodes of stopping because commands stopped
+  long commands_missed = 0;        // periods (advance() while operational) that ended without this period's command
   long syncs_answered = 0;
 };
 
@@ -71,6 +72,7 @@ class DriveEmulator {
   bool timed_out_ = false;
   bool following_ = false;  // the last valid command came from an OPERATIONAL controller
   bool silent_ = false;
+  bool command_this_period_ = false;  // a valid command answering the latest SYNC arrived since it
   DriveCounters counters_{};
 };
 

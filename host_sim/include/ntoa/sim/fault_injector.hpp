@@ -22,6 +22,21 @@ namespace ntoa::sim {
 enum class FaultClass : std::uint8_t { drop, corrupt, delay, duplicate, reorder, silence, count };
 const char* to_string(FaultClass c);
 
+// The faults applied to the cyclic frames sent since FaultInjector::clear_frame_faults(), by the frame they
+// hit, for runners that check detection frame by frame (the soak). A reordered frame is `late` when it went
+// out after its receiver read the bus - behind a controller frame for the SYNC and the joint states, behind
+// the next SYNC for the command - or has not gone out yet; otherwise it arrived within its cycle.
+struct FrameFaults {
+  static constexpr FaultClass kNone = FaultClass::count;
+  FaultClass sync = kNone, command = kNone;
+  std::array<FaultClass, 7> state{kNone, kNone, kNone, kNone, kNone, kNone, kNone};
+  bool sync_late = false, command_late = false;
+  std::array<bool, 7> state_late{};
+  // Faults on joint states that answered an older SYNC (one that arrived late): their sample was stale
+  // before the fault; not judged, counted by class.
+  std::array<long, static_cast<std::size_t>(FaultClass::count)> on_stale_answers{};
+};
+
 struct FaultSpec {
   double drop = 0, corrupt = 0, delay = 0, duplicate = 0, reorder = 0;  // probability per cyclic frame
   int delay_cycles = 1;                                                 // how late a delayed frame arrives
@@ -43,12 +58,18 @@ class FaultInjector final : public hal::FaultHook {
   long unsafe_commands() const { return unsafe_; }
   long commands_seen() const { return commands_; }
   long nonzero_commands() const { return nonzero_; }
+  const FrameFaults& frame_faults() const { return frame_faults_; }
+  void clear_frame_faults() { frame_faults_ = FrameFaults{}; }
 
  private:
   hal::FaultAction draw(bool cyclic);
+  long sample_cycle_of(const hal::CanFrame& state_frame) const;
   void note_state_frame(int joint, const hal::CanFrame& frame, hal::FaultAction action);
   void delivered(int joint, long sample_cycle);
   void judge_command(const hal::CanFrame& frame);
+  enum class Target : std::uint8_t { none, sync, state, command };
+  void record(Target target, int joint, hal::FaultAction action, bool current_sample);
+  void release_reordered(bool late);
 
   FaultSpec spec_;
   int controller_node_;
@@ -64,6 +85,9 @@ class FaultInjector final : public hal::FaultHook {
   int held_joint_ = -1;            // a state frame held back by a reorder, delivered after the next frame
   long held_cycle_ = -1;
   long unsafe_ = 0, commands_ = 0, nonzero_ = 0;
+  FrameFaults frame_faults_{};
+  Target held_target_ = Target::none;  // the frame a reorder holds, for frame_faults_
+  int held_target_joint_ = -1;
 };
 
 }  // namespace ntoa::sim

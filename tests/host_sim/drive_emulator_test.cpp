@@ -1,0 +1,100 @@
+// The drive emulator's command deadline: a period (SYNC to advance) counts as missed unless a valid command
+// carrying that SYNC's counter arrived in it; a late command still acts but does not count for the period.
+#include <cstring>
+
+#include "ntoa/hal/loopback_bus.hpp"
+#include "ntoa/protocol/e2e.hpp"
+#include "ntoa/protocol/messages.hpp"
+#include "ntoa/sim/drive_emulator.hpp"
+
+#include <CppUTest/TestHarness.h>
+
+namespace {
+
+using namespace ntoa;
+
+class Master {
+ public:
+  explicit Master(hal::CanPort& port) : port_(port) {}
+  void nmt_start() {
+    hal::CanFrame f;
+    f.id = protocol::kNmtId;
+    f.length = protocol::kNmtBytes;
+    f.data[0] = static_cast<std::uint8_t>(protocol::NmtCommand::start);
+    f.data[1] = 0;
+    port_.send(f);
+  }
+  void sync(std::uint8_t cycle) {
+    std::uint8_t payload[protocol::kSyncBytes];
+    protocol::encode_sync(cycle, payload);
+    sync_protector_.protect(payload, sizeof payload);
+    send(protocol::kSyncId, payload, sizeof payload);
+  }
+  void command(std::uint8_t cycle, double velocity_radps) {
+    protocol::JointCommandWire w{};
+    w.velocity_q28[0] = static_cast<std::int32_t>(velocity_radps * (1 << protocol::kCommandFractionBits));
+    w.controller_state = 2;  // OPERATIONAL
+    std::uint8_t payload[protocol::kJointCommandBytes];
+    protocol::encode_joint_command(w, payload);
+    protocol::E2eProtector(protocol::kJointCommandId).protect(payload, sizeof payload, static_cast<std::uint8_t>(cycle & 0x0Fu));
+    send(protocol::kJointCommandId, payload, sizeof payload);
+  }
+
+ private:
+  void send(std::uint32_t id, const std::uint8_t* payload, std::size_t n) {
+    hal::CanFrame f;
+    f.id = id;
+    f.fd = true;
+    f.length = static_cast<std::uint8_t>(n);
+    std::memcpy(f.data, payload, n);
+    port_.send(f);
+  }
+  hal::CanPort& port_;
+  protocol::E2eProtector sync_protector_{protocol::kSyncId};
+};
+
+}  // namespace
+
+TEST_GROUP(DriveEmulator){};
+
+TEST(DriveEmulator, CountsAPeriodWithoutItsCommandAsMissedAndStillActsOnALateOne) {
+  hal::LoopbackBus<2, 16> bus;
+  Master master(bus.port(0));
+  sim::DriveEmulator drive(1, bus.port(1), 0.0, sim::DriveConfig{});
+  drive.boot();
+  master.nmt_start();
+  drive.poll();
+  CHECK(drive.nmt_state() == protocol::NmtState::operational);
+
+  // Period 0: SYNC and its command in time.
+  master.sync(0);
+  drive.poll();
+  master.command(0, 0.5);
+  drive.poll();
+  drive.advance(1e-3, 0.0);
+  LONGS_EQUAL(0, drive.counters().commands_missed);
+  DOUBLES_EQUAL(0.5, drive.velocity_rad_s(), 1e-6);
+
+  // Period 1: no command at all.
+  master.sync(1);
+  drive.poll();
+  drive.advance(1e-3, 0.0);
+  LONGS_EQUAL(1, drive.counters().commands_missed);
+
+  // Period 2: the command of period 1 arrives after SYNC 2 (late), then period 2's own never comes.
+  master.sync(2);
+  drive.poll();
+  master.command(1, -0.25);
+  drive.poll();
+  drive.advance(1e-3, 0.0);
+  LONGS_EQUAL(2, drive.counters().commands_missed);
+  DOUBLES_EQUAL(-0.25, drive.velocity_rad_s(), 1e-6);  // a late command still acts
+
+  // Period 3: in time again.
+  master.sync(3);
+  drive.poll();
+  master.command(3, 0.125);
+  drive.poll();
+  drive.advance(1e-3, 0.0);
+  LONGS_EQUAL(2, drive.counters().commands_missed);
+}
