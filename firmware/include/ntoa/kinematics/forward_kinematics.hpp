@@ -24,6 +24,18 @@ struct ChainPose {
   }
 };
 
+namespace detail {
+// a u + b v: one function for the four column mixes (one copy in flash, not one per expression).
+template <typename Scalar>
+Vector3<Scalar> combine(Scalar a, const Vector3<Scalar>& u, Scalar b, const Vector3<Scalar>& v) {
+  return Vector3<Scalar>(a * u.x() + b * v.x(), a * u.y() + b * v.y(), a * u.z() + b * v.z());
+}
+}  // namespace detail
+
+// Frame k+1 = frame k * Rz(q) * Tz(d) * Tx(a) * Rx(alpha), applied column by column: R Rz(q) mixes the
+// first two columns (12 products), Rx(alpha) the last two (12 more), and the origin moves by d along the
+// old z axis and a along the new x axis (3 + 3; the a term is skipped when a = 0, as on the PA10). This is
+// 27 products per joint where the 3x3 and 3x1 matrix products of the full DH matrix take 42.
 template <typename Scalar, int Joints, int Links>
 void forward_kinematics(const RobotModel<Scalar, Joints, Links>& model, const Vector<Scalar, Joints>& theta_rad,
                         ChainPose<Scalar, Joints>& pose) {
@@ -34,16 +46,16 @@ void forward_kinematics(const RobotModel<Scalar, Joints, Links>& model, const Ve
     const Scalar q = theta_rad(i) + dh.theta_offset_rad;
     const Scalar cq = math::cos(q);
     const Scalar sq = math::sin(q);
-    const Scalar ca = dh.cos_alpha;
-    const Scalar sa = dh.sin_alpha;
-    Matrix3<Scalar> local;
-    local << cq, -sq * ca, sq * sa,  //
-        sq, cq * ca, -cq * sa,       //
-        Scalar(0), sa, ca;
-    const Vector3<Scalar> offset(dh.a_m * cq, dh.a_m * sq, dh.d_m);
     const auto prev = static_cast<std::size_t>(i);
-    pose.origin_m[prev + 1] = pose.origin_m[prev] + pose.rotation[prev] * offset;
-    pose.rotation[prev + 1] = pose.rotation[prev] * local;
+    const Matrix3<Scalar>& r = pose.rotation[prev];
+    Matrix3<Scalar>& next = pose.rotation[prev + 1];
+    const Vector3<Scalar> x = r.col(0), y_old = r.col(1), z = r.col(2);
+    const Vector3<Scalar> y = detail::combine(cq, y_old, -sq, x);
+    next.col(0) = detail::combine(cq, x, sq, y_old);
+    next.col(1) = detail::combine(dh.cos_alpha, y, dh.sin_alpha, z);
+    next.col(2) = detail::combine(dh.cos_alpha, z, -dh.sin_alpha, y);
+    pose.origin_m[prev + 1] = pose.origin_m[prev] + dh.d_m * r.col(2);
+    if (dh.a_m != Scalar(0)) pose.origin_m[prev + 1] += dh.a_m * next.col(0);
   }
 }
 
