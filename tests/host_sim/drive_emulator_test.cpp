@@ -66,35 +66,22 @@ TEST(DriveEmulator, CountsAPeriodWithoutItsCommandAsMissedAndStillActsOnALateOne
   drive.poll();
   CHECK(drive.nmt_state() == protocol::NmtState::operational);
 
-  // Period 0: SYNC and its command in time.
-  master.sync(0);
-  drive.poll();
-  master.command(0, 0.5);
-  drive.poll();
-  drive.advance(1e-3, 0.0);
+  // One period: SYNC `cycle`, then (if command_cycle >= 0) the command carrying command_cycle, then the axis moves.
+  const auto period = [&](std::uint8_t cycle, int command_cycle, double velocity_radps) {
+    master.sync(cycle);
+    drive.poll();
+    if (command_cycle >= 0) master.command(static_cast<std::uint8_t>(command_cycle), velocity_radps);
+    drive.poll();
+    drive.advance(1e-3, 0.0);
+  };
+  period(0, 0, 0.5);  // in time
   LONGS_EQUAL(0, drive.counters().commands_missed);
   DOUBLES_EQUAL(0.5, drive.velocity_rad_s(), 1e-6);
-
-  // Period 1: no command at all.
-  master.sync(1);
-  drive.poll();
-  drive.advance(1e-3, 0.0);
+  period(1, -1, 0.0);  // no command at all
   LONGS_EQUAL(1, drive.counters().commands_missed);
-
-  // Period 2: the command of period 1 arrives after SYNC 2 (late), then period 2's own never comes.
-  master.sync(2);
-  drive.poll();
-  master.command(1, -0.25);
-  drive.poll();
-  drive.advance(1e-3, 0.0);
+  period(2, 1, -0.25);  // period 1's command arrives after SYNC 2 (late); period 2's own never comes
   LONGS_EQUAL(2, drive.counters().commands_missed);
   DOUBLES_EQUAL(-0.25, drive.velocity_rad_s(), 1e-6);  // a late command still acts
-
-  // Period 3: in time again.
-  master.sync(3);
-  drive.poll();
-  master.command(3, 0.125);
-  drive.poll();
-  drive.advance(1e-3, 0.0);
+  period(3, 3, 0.125);  // in time again
   LONGS_EQUAL(2, drive.counters().commands_missed);
 }
