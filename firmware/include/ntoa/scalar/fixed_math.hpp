@@ -1,8 +1,8 @@
 // ntoa/scalar/fixed_math.hpp - the math the algorithms need, for the Q-format scalar, integer-only:
-// sqrt (exact integer square root, rounded; Newton steps from a 32-bit estimate), sin and cos (Cody-Waite reduction by pi/2 with a 62-bit
-// constant, then Taylor polynomials on [-pi/4, pi/4]), abs; and the ScalarTraits specialisation that
-// routes every algorithm's math here. Maximum errors are measured by tests/firmware/fixed_point_test.cpp
-// and listed in docs/math.md.
+// sqrt (exact integer square root, rounded; Newton steps from a 32-bit estimate), sin and cos
+// (Cody-Waite reduction by pi/2 with a 62-bit constant, then Taylor polynomials on [-pi/4, pi/4]), abs;
+// and the ScalarTraits specialisation that routes every algorithm's math here. Maximum errors are measured
+// by tests/firmware/fixed_point_test.cpp and listed in docs/math.md.
 #pragma once
 
 #include "ntoa/scalar/fixed_point.hpp"

@@ -38,7 +38,7 @@ constexpr U128 mul_u64(std::uint64_t a, std::uint64_t b) {
 
 // round(ma mb / 2^32) for magnitudes ma, mb <= 2^63, ties toward +infinity of the signed result (a
 // negative result's magnitude rounds down on a tie), from the four 32x32->64 partial products without
-// a 128-bit intermediate (on ARMv7-M: UMULL and three UMLAL). With both high words <= 2^31 none of
+// a 128-bit intermediate (UMULLs and adds on ARMv7-M). With both high words <= 2^31 none of
 // the sums below can leave 64 bits. A result of 2^64 or more is returned as 2^64 - 1 (to saturate).
 constexpr std::uint64_t mul_q32_magnitudes(std::uint64_t ma, std::uint64_t mb, bool negative) {
   const auto al = static_cast<std::uint32_t>(ma), ah = static_cast<std::uint32_t>(ma >> 32);
