@@ -1,6 +1,6 @@
 // ntoa-soak: the fault-injection soak on the loopback bus (docs/reliability.md). The firmware ControlLoop
-// (in double, float or Q31.32: --scalar) and seven drive emulators run episode after episode of the paper's point and window scenes
-// for a given number of 1 kHz cycles, under a seeded random mix of dropped, corrupted, delayed,
+// (in double, float or Q31.32: --scalar) and seven drive emulators run episode after episode of the
+// paper's point and window scenes for a given number of 1 kHz cycles, under a seeded random mix of dropped, corrupted, delayed,
 // duplicated and reordered frames, silenced drives, a babbling (flooding) node, bus-off windows and
 // protected joint states carrying out-of-range positions. After a SAFE_STOP or FAULT the soak clears the
 // fault and sends the reset command, as an operator would, and measures the recovery.
