@@ -1,6 +1,7 @@
 // Closest points point-segment, segment-segment and link-window against brute-force sampling, plus the
 // parallel, collinear and zero-length cases that break naive formulas.
 #include "ntoa/geometry/obstacle.hpp"
+#include "ntoa/scalar/fixed_math.hpp"
 #include "random_matrices.hpp"
 
 #include <CppUTest/TestHarness.h>
@@ -100,6 +101,45 @@ TEST(Geometry, WindowIsTheNearestOfItsFourEdges) {
   // A vertical link through the middle of the opening: the nearest edge is the closer long side.
   const Seg through{V3(-0.15, -0.04, 1.0), V3(-0.15, -0.04, 1.3)};
   DOUBLES_EQUAL(0.21, ntoa::closest_to_obstacle(through, window).distance_m, 1e-12);
+}
+
+TEST(Geometry, BoxGapIsALowerBoundOfTheSquaredDistance) {
+  ntoa::test::Random rng(35);
+  int tight = 0;
+  for (int n = 0; n < 2000; ++n) {
+    const Seg s1{random_point(rng), random_point(rng)};
+    const Seg s2{random_point(rng) + V3(rng.uniform(-2, 2), 0, 0), random_point(rng)};
+    const double d = ntoa::closest_segment_segment(s1, s2).distance_m;
+    const double gap_sq = ntoa::box_gap_sq(s1, s2);
+    CHECK(gap_sq <= d * d + 1e-15);
+    if (gap_sq > 0.5 * d * d) ++tight;
+  }
+  CHECK(tight > 0);  // the bound is not trivially zero
+  // Boxes apart along one axis only: the gap is that axis' distance.
+  DOUBLES_EQUAL(0.09, ntoa::box_gap_sq(Seg{V3(0, 0, 0), V3(1, 0, 0)}, Seg{V3(0.5, 0.3, -1), V3(0.5, 0.3, 1)}), 1e-15);
+}
+
+// Skipping edges by their box gap gives the same nearest edge and distance as trying all four.
+template <typename Scalar>
+void check_pruned_window_search(int seed, double tolerance) {
+  const auto window = ntoa::Obstacle<double>::window_in_plane_z(1.15, -0.45, 0.14, -0.25, 0.17).cast<Scalar>();
+  ntoa::test::Random rng(seed);
+  for (int n = 0; n < 2000; ++n) {
+    const ntoa::Segment<Scalar> link{ntoa::scalar_cast<Scalar>(V3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(0, 2))),
+                                     ntoa::scalar_cast<Scalar>(V3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(0, 2)))};
+    double exhaustive = 1e300;
+    for (int e = 0; e < 4; ++e) {
+      exhaustive = std::min(exhaustive, ntoa::to_double(ntoa::closest_segment_segment(link, window.edges[static_cast<std::size_t>(e)]).distance_m));
+    }
+    const ntoa::ClosestPoints<Scalar> c = ntoa::closest_to_obstacle(link, window);
+    DOUBLES_EQUAL(exhaustive, ntoa::to_double(c.distance_m), tolerance);
+    DOUBLES_EQUAL(ntoa::to_double(c.distance_m), ntoa::to_double((c.on_first_m - c.on_second_m).norm()), tolerance);
+  }
+}
+
+TEST(Geometry, PrunedWindowSearchFindsTheNearestEdge) {
+  check_pruned_window_search<double>(36, 1e-15);
+  check_pruned_window_search<ntoa::Q32>(37, 1e-9);
 }
 
 TEST(Geometry, ObstacleSetRejectsOverflowAndMalformedObstacles) {

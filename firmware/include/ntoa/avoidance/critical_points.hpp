@@ -47,7 +47,7 @@ void find_critical_points(const RobotModel<Scalar, Joints, Links>& model, const 
     const LinkSegment<Scalar>& link = model.links[static_cast<std::size_t>(l)];
     const Segment<Scalar> segment = link_segment_in_world(pose, link);
     for (int o = 0; o < obstacles.size(); ++o) {
-      const ClosestPoints<Scalar> c = closest_to_obstacle(segment, obstacles[o]);
+      const ClosestPoints<Scalar> c = closest_to_obstacle(segment, obstacles[o], obstacles.rays(o));
       CriticalPoint<Scalar>& cp = out.points[static_cast<std::size_t>(out.count)];
       cp.link = l;
       cp.obstacle = o;

@@ -1,6 +1,10 @@
 // ntoa/geometry/closest_points.hpp - closest points between a point and a segment and between two
 // segments, robust for parallel and zero-length segments. They give the critical point C_i and the
 // minimum distance d_ij of the escape velocity (Lee & Buss 2007, used in the paper's eq. 6).
+//
+// The work is done on squared distances (one square root per reported distance, not per candidate) and
+// on segments in ray form (start, direction, squared length and its reciprocal), which a caller testing
+// one link against several edges prepares once per segment instead of once per pair.
 #pragma once
 
 #include "ntoa/scalar/types.hpp"
@@ -20,6 +24,31 @@ struct ClosestPoints {
   Scalar distance_m;
 };
 
+// A segment as the closest-point formulas use it: points a + u d for u in [0, 1].
+template <typename Scalar>
+struct SegmentRay {
+  Vector3<Scalar> a_m;
+  Vector3<Scalar> d_m;       // b - a
+  Scalar length_sq{};        // |d|^2
+  Scalar inverse_length_sq{};  // 1 / |d|^2, zero for a zero-length segment
+};
+
+template <typename Scalar>
+SegmentRay<Scalar> ray_of(const Segment<Scalar>& s) {
+  SegmentRay<Scalar> ray{s.a_m, s.b_m - s.a_m};
+  ray.length_sq = ray.d_m.squaredNorm();
+  ray.inverse_length_sq = ray.length_sq > Scalar(0) ? Scalar(1) / ray.length_sq : Scalar(0);
+  return ray;
+}
+
+// Closest points with the squared distance between them (the form candidates are compared in).
+template <typename Scalar>
+struct NearestPair {
+  Vector3<Scalar> on_first_m;
+  Vector3<Scalar> on_second_m;
+  Scalar distance_sq{};
+};
+
 namespace detail {
 template <typename Scalar>
 Scalar clamp_unit(Scalar x) {
@@ -28,67 +57,109 @@ Scalar clamp_unit(Scalar x) {
   return x;
 }
 
-// Squared lengths at or below this are treated as a point: lengths below eps times the problem's size,
-// where the projection onto the segment carries no information any more.
-template <typename Scalar>
-Scalar degenerate_length_sq(Scalar scale_sq) {
-  return math::epsilon<Scalar>() * math::epsilon<Scalar>() * scale_sq;
+// Squared lengths at or below this are treated as a point: lengths below eps times the problem's size
+// (scale_sq() its square), where the projection onto the segment carries no information any more. In
+// fixed point eps^2 times any representable size is below one ulp, so the threshold is exactly zero there
+// and the size is not computed.
+template <typename Scalar, typename SizeSq>
+Scalar degenerate_length_sq(SizeSq scale_sq) {
+  if constexpr (ScalarTraits<Scalar>::kHasExponent) {
+    return math::epsilon<Scalar>() * math::epsilon<Scalar>() * scale_sq();
+  } else {
+    return Scalar(0);
+  }
 }
 
 template <typename Scalar>
-ClosestPoints<Scalar> make_closest(const Vector3<Scalar>& on_first, const Vector3<Scalar>& on_second) {
-  return {on_first, on_second, (on_first - on_second).norm()};
+NearestPair<Scalar> make_pair(const Vector3<Scalar>& on_first, const Vector3<Scalar>& on_second) {
+  return {on_first, on_second, (on_first - on_second).squaredNorm()};
+}
+
+// u in [0, 1] of the point of `ray` nearest to p, given (p - a) . d.
+template <typename Scalar>
+Scalar parameter_of(const SegmentRay<Scalar>& ray, Scalar projection) {
+  return clamp_unit(projection * ray.inverse_length_sq);
 }
 }  // namespace detail
 
-// Closest point of segment s to point p. A zero-length segment behaves as its point a.
 template <typename Scalar>
-ClosestPoints<Scalar> closest_segment_point(const Segment<Scalar>& s, const Vector3<Scalar>& p_m) {
-  const Vector3<Scalar> dir = s.b_m - s.a_m;
-  const Scalar len_sq = dir.squaredNorm();
-  Scalar t(0);
-  if (len_sq > detail::degenerate_length_sq(len_sq + (p_m - s.a_m).squaredNorm())) {
-    t = detail::clamp_unit((p_m - s.a_m).dot(dir) / len_sq);
-  }
-  return detail::make_closest<Scalar>(s.a_m + t * dir, p_m);
+ClosestPoints<Scalar> with_distance(const NearestPair<Scalar>& pair) {
+  return {pair.on_first_m, pair.on_second_m, math::sqrt(pair.distance_sq)};
 }
 
-// Closest points of segments s1 (parameter u in [0, 1]) and s2 (parameter w in [0, 1]).
+// Nearest point of the segment to p (first) and p (second). A zero-length segment behaves as its point a.
+template <typename Scalar>
+NearestPair<Scalar> nearest_to_point(const SegmentRay<Scalar>& s, const Vector3<Scalar>& p_m) {
+  const Vector3<Scalar> from_a = p_m - s.a_m;
+  Scalar u(0);
+  if (s.length_sq > detail::degenerate_length_sq<Scalar>([&] { return s.length_sq + from_a.squaredNorm(); })) {
+    u = detail::parameter_of(s, from_a.dot(s.d_m));
+  }
+  return detail::make_pair<Scalar>(s.a_m + u * s.d_m, p_m);
+}
+
+// Nearest points of segments s1 (parameter u in [0, 1]) and s2 (parameter w in [0, 1]).
 // Parallel segments: u is first fixed at 0, w is clamped, then u is re-projected; this still yields a
 // closest pair (the distance of parallel segments is attained at an end point of one of them).
 template <typename Scalar>
-ClosestPoints<Scalar> closest_segment_segment(const Segment<Scalar>& s1, const Segment<Scalar>& s2) {
-  const Vector3<Scalar> d1 = s1.b_m - s1.a_m;
-  const Vector3<Scalar> d2 = s2.b_m - s2.a_m;
+NearestPair<Scalar> nearest_between(const SegmentRay<Scalar>& s1, const SegmentRay<Scalar>& s2) {
   const Vector3<Scalar> r = s1.a_m - s2.a_m;
-  const Scalar len1_sq = d1.squaredNorm();
-  const Scalar len2_sq = d2.squaredNorm();
-  const Scalar f = d2.dot(r);
-  const Scalar tiny = detail::degenerate_length_sq(len1_sq + len2_sq + r.squaredNorm());
-  const bool first_is_point = len1_sq <= tiny;
-  const bool second_is_point = len2_sq <= tiny;
+  const Scalar tiny =
+      detail::degenerate_length_sq<Scalar>([&] { return s1.length_sq + s2.length_sq + r.squaredNorm(); });
+  const bool first_is_point = s1.length_sq <= tiny;
+  const bool second_is_point = s2.length_sq <= tiny;
 
-  if (first_is_point && second_is_point) return detail::make_closest<Scalar>(s1.a_m, s2.a_m);
+  if (first_is_point && second_is_point) return detail::make_pair<Scalar>(s1.a_m, s2.a_m);
   if (first_is_point) {
-    const ClosestPoints<Scalar> c = closest_segment_point(s2, s1.a_m);
-    return {c.on_second_m, c.on_first_m, c.distance_m};
+    const NearestPair<Scalar> c = nearest_to_point(s2, s1.a_m);
+    return {c.on_second_m, c.on_first_m, c.distance_sq};
   }
-  const Scalar c = d1.dot(r);
-  if (second_is_point) return closest_segment_point(s1, s2.a_m);
+  if (second_is_point) return nearest_to_point(s1, s2.a_m);
 
-  const Scalar b = d1.dot(d2);
-  const Scalar denom = len1_sq * len2_sq - b * b;  // >= 0, zero when parallel
+  const Scalar f = s2.d_m.dot(r);
+  const Scalar c = s1.d_m.dot(r);
+  const Scalar b = s1.d_m.dot(s2.d_m);
+  const Scalar lengths = s1.length_sq * s2.length_sq;
+  const Scalar denom = lengths - b * b;  // >= 0, zero when parallel
   Scalar u(0);
-  if (denom > math::epsilon<Scalar>() * len1_sq * len2_sq) u = detail::clamp_unit((b * f - c * len2_sq) / denom);
-  Scalar w = (b * u + f) / len2_sq;
+  if (denom > math::epsilon<Scalar>() * lengths) u = detail::clamp_unit((b * f - c * s2.length_sq) / denom);
+  Scalar w = (b * u + f) * s2.inverse_length_sq;
   if (w < Scalar(0)) {
     w = Scalar(0);
-    u = detail::clamp_unit(-c / len1_sq);
+    u = detail::parameter_of(s1, -c);
   } else if (w > Scalar(1)) {
     w = Scalar(1);
-    u = detail::clamp_unit((b - c) / len1_sq);
+    u = detail::parameter_of(s1, b - c);
   }
-  return detail::make_closest<Scalar>(s1.a_m + u * d1, s2.a_m + w * d2);
+  return detail::make_pair<Scalar>(s1.a_m + u * s1.d_m, s2.a_m + w * s2.d_m);
+}
+
+// Squared gap between the axis-aligned boxes of two segments: a lower bound of their squared distance
+// that costs at most three multiplies, used to skip candidates that cannot be the nearest.
+template <typename Scalar>
+Scalar box_gap_sq(const Segment<Scalar>& s1, const Segment<Scalar>& s2) {
+  Scalar gap_sq(0);
+  for (int k = 0; k < 3; ++k) {
+    const Scalar lo1 = s1.a_m(k) < s1.b_m(k) ? s1.a_m(k) : s1.b_m(k);
+    const Scalar hi1 = s1.a_m(k) < s1.b_m(k) ? s1.b_m(k) : s1.a_m(k);
+    const Scalar lo2 = s2.a_m(k) < s2.b_m(k) ? s2.a_m(k) : s2.b_m(k);
+    const Scalar hi2 = s2.a_m(k) < s2.b_m(k) ? s2.b_m(k) : s2.a_m(k);
+    Scalar gap(0);
+    if (lo2 > hi1) gap = lo2 - hi1;
+    else if (lo1 > hi2) gap = lo1 - hi2;
+    if (gap > Scalar(0)) gap_sq += gap * gap;
+  }
+  return gap_sq;
+}
+
+template <typename Scalar>
+ClosestPoints<Scalar> closest_segment_point(const Segment<Scalar>& s, const Vector3<Scalar>& p_m) {
+  return with_distance(nearest_to_point(ray_of(s), p_m));
+}
+
+template <typename Scalar>
+ClosestPoints<Scalar> closest_segment_segment(const Segment<Scalar>& s1, const Segment<Scalar>& s2) {
+  return with_distance(nearest_between(ray_of(s1), ray_of(s2)));
 }
 
 }  // namespace ntoa

@@ -54,16 +54,42 @@ struct Obstacle {
   }
 };
 
-// Closest points between a link segment and an obstacle: the nearest of the obstacle's edges.
+template <typename Scalar>
+using EdgeRays = std::array<SegmentRay<Scalar>, Obstacle<Scalar>::kMaxEdges>;
+
+template <typename Scalar>
+EdgeRays<Scalar> edge_rays(const Obstacle<Scalar>& obstacle) {
+  EdgeRays<Scalar> rays{};
+  for (int e = 0; e < obstacle.edge_count; ++e) rays[static_cast<std::size_t>(e)] = ray_of(obstacle.edges[static_cast<std::size_t>(e)]);
+  return rays;
+}
+
+// Closest points between a link segment and an obstacle: the nearest of the obstacle's edges, given the
+// edges in ray form. Edges are tried nearest box first; an edge whose box gap is not below the best squared
+// distance so far cannot be nearer and is skipped (on a window most of the four are).
+template <typename Scalar>
+ClosestPoints<Scalar> closest_to_obstacle(const Segment<Scalar>& link, const Obstacle<Scalar>& obstacle,
+                                          const EdgeRays<Scalar>& rays) {
+  const SegmentRay<Scalar> link_ray = ray_of(link);
+  if (obstacle.kind == ObstacleKind::point) return with_distance(nearest_to_point(link_ray, obstacle.edges[0].a_m));
+  std::array<Scalar, Obstacle<Scalar>::kMaxEdges> gap_sq{};
+  std::size_t first = 0;
+  for (std::size_t e = 0; e < static_cast<std::size_t>(obstacle.edge_count); ++e) {
+    gap_sq[e] = box_gap_sq(link, obstacle.edges[e]);
+    if (gap_sq[e] < gap_sq[first]) first = e;
+  }
+  NearestPair<Scalar> best = nearest_between(link_ray, rays[first]);
+  for (std::size_t e = 0; e < static_cast<std::size_t>(obstacle.edge_count); ++e) {
+    if (e == first || !(gap_sq[e] < best.distance_sq)) continue;
+    const NearestPair<Scalar> c = nearest_between(link_ray, rays[e]);
+    if (c.distance_sq < best.distance_sq) best = c;
+  }
+  return with_distance(best);
+}
+
 template <typename Scalar>
 ClosestPoints<Scalar> closest_to_obstacle(const Segment<Scalar>& link, const Obstacle<Scalar>& obstacle) {
-  if (obstacle.kind == ObstacleKind::point) return closest_segment_point(link, obstacle.edges[0].a_m);
-  ClosestPoints<Scalar> best = closest_segment_segment(link, obstacle.edges[0]);
-  for (int e = 1; e < obstacle.edge_count; ++e) {
-    const ClosestPoints<Scalar> c = closest_segment_segment(link, obstacle.edges[static_cast<std::size_t>(e)]);
-    if (c.distance_m < best.distance_m) best = c;
-  }
-  return best;
+  return closest_to_obstacle(link, obstacle, edge_rays(obstacle));
 }
 
 template <typename Scalar, int Capacity>
@@ -76,15 +102,19 @@ class ObstacleSet {
   // False (and nothing stored) when the set is full or the obstacle is malformed.
   bool add(const Obstacle<Scalar>& obstacle) {
     if (count_ >= Capacity || !obstacle.is_valid()) return false;
+    rays_[static_cast<std::size_t>(count_)] = edge_rays(obstacle);
     items_[static_cast<std::size_t>(count_++)] = obstacle;
     return true;
   }
   void clear() { count_ = 0; }
   int size() const { return count_; }
   const Obstacle<Scalar>& operator[](int i) const { return items_[static_cast<std::size_t>(i)]; }
+  // The edges of obstacle i in ray form, derived once when it was added.
+  const EdgeRays<Scalar>& rays(int i) const { return rays_[static_cast<std::size_t>(i)]; }
 
  private:
   std::array<Obstacle<Scalar>, Capacity> items_{};
+  std::array<EdgeRays<Scalar>, Capacity> rays_{};
   int count_ = 0;
 };
 
