@@ -14,6 +14,15 @@ option(NTOA_WARNINGS_AS_ERRORS "Treat warnings in the project's own code as erro
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+# Bare-metal images: Eigen unrolls fixed-size expressions up to a cost of 110 by default, which on a
+# Cortex-M3 (where every Q31.32 product is a call) costs flash without saving time; 20 keeps the short
+# dot products unrolled and turns the 3x3 and 7x3 updates back into loops (docs/performance.md, measured:
+# M3 controller flash 35.8 -> 30.5 KiB, window step 80,560 -> 79,680 instructions). Set for every
+# translation unit of the build, so each Eigen template has one definition.
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  add_compile_definitions(EIGEN_UNROLLING_LIMIT=20)
+endif()
+
 # Warnings for the project's own code. Eigen, KDL, CppUTest and benchmark come in as imported targets,
 # whose include directories CMake marks as system headers, so their warnings never fail our build.
 add_library(ntoa_warnings INTERFACE)

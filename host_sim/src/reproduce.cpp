@@ -310,8 +310,11 @@ int reproduce(const std::string& out_dir) {
     const bool feedback = row.scheme == "ntoa";
     checks.push_back({"rounding, " + row.scheme + ": deviation " + (feedback ? "stays bounded" : "drifts") + " (first circle " +
                           fmt("%.2e", row.first_circle_m) + " m, last " + fmt("%.2e", row.last_circle_m) + " m)",
+                      // Feedback-free schemes: nothing pulls the deviation back, so it is larger at the end than in
+                      // the first circle. (With the cold-started SVD MVN grew 3.2x here; with the warm-started one,
+                      // whose rounding is smaller, 1.2x: the growth factor depends on the rounding, docs/reproduction.md.)
                       feedback ? row.last_circle_m <= 1.5 * row.first_circle_m && row.overall_m < 1e-8
-                               : row.last_circle_m >= 1.5 * row.first_circle_m});
+                               : row.last_circle_m > row.first_circle_m});
   }
   md << "\n![rounding](figures/rounding.png)\n";
   md << "\n## Checks\n\n";

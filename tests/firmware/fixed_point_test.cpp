@@ -242,3 +242,68 @@ TEST(FixedPoint, SvdAndPseudoinverseMatchDoubleOnPa10Jacobians) {
   CHECK(worst_relative < 1e-6);
   CHECK_FALSE(Q::saturation_occurred());
 }
+
+// The warm-started update() along a moving arm (1 mrad per step, like a 1 kHz loop, with a jump every
+// 1000 steps): every factorisation converges, agrees with a factorisation from scratch in double, and the
+// carried left vectors do not lose orthogonality however long the run (the bug a warm start invites).
+template <typename Scalar>
+double orthogonality_error(const ntoa::Matrix<Scalar, 3, 3>& u_scalar) {
+  const ntoa::Matrix<double, 3, 3> u = ntoa::scalar_cast<double>(u_scalar);
+  return (u.transpose() * u - ntoa::Matrix<double, 3, 3>::Identity()).cwiseAbs().maxCoeff();
+}
+
+template <typename Scalar>
+void check_warm_started_svd_along_a_path(int steps, double pinv_tolerance) {
+  const auto model = ntoa::pa10_model<double>();
+  ntoa::test::Random rng(53);
+  ntoa::JacobiSvd<double, 3, 7> reference;
+  ntoa::JacobiSvd<Scalar, 3, 7> warm, cold;
+  ntoa::Vector<double, 7> q = rng.joints_within(model), direction = rng.uniform_matrix<7, 1>().normalized();
+  double worst_pinv = 0, worst_orthogonality = 0, worst_cold_orthogonality = 0;
+  int worst_sweeps = 0, warm_sweeps = 0, cold_sweeps = 0;
+  for (int n = 0; n < steps; ++n) {
+    if (n % 1000 == 999) q = rng.joints_within(model);
+    if (n % 100 == 0) direction = rng.uniform_matrix<7, 1>().normalized();
+    q += 1e-3 * direction;
+    for (int i = 0; i < 7; ++i) {
+      if (q(i) < model.joint_min_rad(i) || q(i) > model.joint_max_rad(i)) direction(i) = -direction(i);
+    }
+    ntoa::ChainPose<double, 7> pose;
+    ntoa::forward_kinematics(model, q, pose);
+    const ntoa::Matrix<double, 3, 7> j = ntoa::end_effector_jacobian(pose);
+    const ntoa::Matrix<Scalar, 3, 7> js = ntoa::scalar_cast<Scalar>(j);
+    CHECK_TRUE(warm.update(js) == ntoa::SvdStatus::converged);
+    cold.compute(js);
+    worst_sweeps = std::max(worst_sweeps, warm.sweeps());
+    warm_sweeps += warm.sweeps();
+    cold_sweeps += cold.sweeps();
+    worst_orthogonality = std::max(worst_orthogonality, orthogonality_error(warm.left_vectors()));
+    worst_cold_orthogonality = std::max(worst_cold_orthogonality, orthogonality_error(cold.left_vectors()));
+    reference.compute(j);
+    if (reference.singular_values()(2) < 0.05 * reference.singular_values()(0)) continue;  // conditioned only
+    const ntoa::Matrix<double, 7, 3> pd = ntoa::pseudoinverse(reference);
+    worst_pinv = std::max(worst_pinv, (ntoa::scalar_cast<double>(ntoa::pseudoinverse(warm)) - pd).norm() / pd.norm());
+  }
+  std::printf("\n  warm-started SVD, %d steps: worst |U^T U - I| %.1e (from scratch %.1e), worst |J+ - J+_double| / |J+| %.1e, sweeps worst %d, "
+              "mean %.2f (from scratch %.2f)",
+              steps, worst_orthogonality, worst_cold_orthogonality, worst_pinv, worst_sweeps, double(warm_sweeps) / steps, double(cold_sweeps) / steps);
+  // As orthogonal as a factorisation from scratch (within a factor of two), at any length of run.
+  CHECK(worst_orthogonality <= 2 * worst_cold_orthogonality + 4 * ntoa::to_double(ntoa::math::epsilon<Scalar>()));
+  CHECK(worst_pinv < pinv_tolerance);
+  // restart() forgets the carried vectors: the next update is a factorisation from scratch, bit for bit.
+  warm.restart();
+  ntoa::ChainPose<double, 7> pose;
+  ntoa::forward_kinematics(model, q, pose);
+  const ntoa::Matrix<Scalar, 3, 7> js = ntoa::scalar_cast<Scalar>(ntoa::end_effector_jacobian(pose));
+  warm.update(js);
+  cold.compute(js);
+  CHECK_TRUE(warm.left_vectors() == cold.left_vectors() && warm.row_basis() == cold.row_basis() &&
+             warm.singular_values() == cold.singular_values());
+}
+
+TEST(FixedPoint, WarmStartedSvdStaysOrthogonalAlongALongPath) {
+  check_warm_started_svd_along_a_path<double>(200000, 1e-12);
+  check_warm_started_svd_along_a_path<float>(50000, 1e-4);
+  check_warm_started_svd_along_a_path<Q>(50000, 1e-6);
+  CHECK_FALSE(Q::saturation_occurred());
+}

@@ -99,6 +99,7 @@ class NtoaController {
 
   void reset() {
     error_sum_m_.setZero();
+    svd_.restart();  // the next step factorises from scratch
     period_s_ = Scalar(0);
     ScalarTraits<Scalar>::clear_saturation();
   }
@@ -207,7 +208,7 @@ void NtoaController<Scalar, Joints, Links, MaxObstacles>::track_task(const Input
   r.error_m = pose_.end_effector_m() - in.desired_position_m;
 
   end_effector_jacobian(pose_, jacobian_);
-  svd_.compute(jacobian_);
+  svd_.update(jacobian_);  // warm: from the last step's factor
   r.rank = svd_.rank();
   r.svd_sweeps = svd_.sweeps();
 

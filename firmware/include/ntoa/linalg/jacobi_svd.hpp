@@ -5,8 +5,14 @@
 // The rotations act on the M columns of J^T (each of length N): for the 3x7 position Jacobian that is
 // 3 column pairs per sweep instead of the 21 a one-sided sweep over J itself would need. The sweep
 // count is capped at compile time (MaxSweeps), so the worst-case work of compute() is fixed.
+//
+// update() starts from the previous call's left vectors instead of the identity (a control loop's J moves
+// little between steps): the rotations left to do then have small angles, which take the cheap path of
+// orthogonalize_pair. The carried vectors are re-orthonormalised by one Newton-Schulz step first, so
+// rounding cannot accumulate in them over a long run.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 
 #include "ntoa/scalar/types.hpp"
@@ -58,12 +64,16 @@ class JacobiSvd {
     if constexpr (ScalarTraits<Scalar>::kHasExponent) {
       return gamma * gamma <= orthogonality_tolerance_sq() * (alpha * beta);
     } else {
-      const Scalar n_eps = lit<Scalar>(static_cast<double>(N)) * math::epsilon<Scalar>();
-      return math::abs(gamma) <= n_eps * (Scalar(1) + math::sqrt(alpha) * math::sqrt(beta));
+      return abs_within_ulps_of_geometric_mean(gamma, alpha, beta, static_cast<std::uint32_t>(N));  // no sqrt
     }
   }
 
-  SvdStatus compute(const Matrix<Scalar, M, N>& j);
+  // Factorises j from scratch.
+  SvdStatus compute(const Matrix<Scalar, M, N>& j) { return factorize(j, false); }
+  // Factorises j starting from the left vectors of the last call (from scratch if there is none usable).
+  SvdStatus update(const Matrix<Scalar, M, N>& j) { return factorize(j, has_factor_); }
+  // The next update() starts from scratch.
+  void restart() { has_factor_ = false; }
 
   // Singular values, descending. Entries past kMaxRank are zero.
   const Vector<Scalar, M>& singular_values() const { return sigma_; }
@@ -78,6 +88,9 @@ class JacobiSvd {
   Scalar rank_threshold() const { return rank_threshold_; }
 
  private:
+  SvdStatus factorize(const Matrix<Scalar, M, N>& j, bool warm);
+  void start_from(const Matrix<Scalar, M, N>& j, Scalar scale, bool warm);
+  void reorthonormalize_left_vectors();
   void clear();
   template <typename Mat>
   static void rotate_columns(Mat& m, int i, int k, Scalar c, Scalar s) {
@@ -85,13 +98,32 @@ class JacobiSvd {
     m.col(i) = c * column_i - s * m.col(k);
     m.col(k) = s * column_i + c * m.col(k);
   }
+  // The rotation with c = 1 (small angles).
+  template <typename Mat>
+  static void rotate_columns_small_angle(Mat& m, int i, int k, Scalar s) {
+    const typename Mat::ColXpr::PlainObject column_i = m.col(i);
+    m.col(i) -= s * m.col(k);
+    m.col(k) += s * column_i;
+  }
+  // 2^-k with (2^-k)^2 <= eps / 16: below it, 1 / sqrt(1 + t^2) is 1 to within eps / 32.
+  static constexpr double small_angle_ratio_value() {
+    const double eps = to_double(math::epsilon<Scalar>());
+    double ratio = 1.0;
+    while (ratio * ratio > eps / 16) ratio *= 0.5;
+    return ratio;
+  }
+  static Scalar small_angle_ratio() {
+    constexpr double kRatio = small_angle_ratio_value();
+    return lit<Scalar>(kRatio);
+  }
   static bool finite_max_abs(const Matrix<Scalar, M, N>& j, Scalar& max_abs);
   bool orthogonalize_pair(int i, int k, Scalar negligible_sq, Vector<Scalar, M>& norm_sq);
   void sort_and_normalize(Scalar scale);
 
-  // Columns padded with zero rows to an even length so that dot products and rotations vectorise;
-  // the padding stays exactly zero under every rotation.
-  static constexpr int kPadded = (N % 2 == 0) ? N : N + 1;
+  // Columns padded with zero rows to an even length so that dot products and rotations vectorise (where
+  // Eigen vectorises the scalar at all); the padding stays exactly zero under every rotation.
+  static constexpr bool kVectorised = Eigen::internal::packet_traits<Scalar>::Vectorizable;
+  static constexpr int kPadded = (N % 2 == 0 || !kVectorised) ? N : N + 1;
   Matrix<Scalar, kPadded, M> b_;  // J^T / scale, rotated until its columns are orthogonal: V_r * S / scale
   Matrix<Scalar, M, M> u_;
   Matrix<Scalar, N, M> v_;
@@ -100,6 +132,7 @@ class JacobiSvd {
   int rank_ = 0;
   int sweeps_ = 0;
   SvdStatus status_ = SvdStatus::invalid_input;
+  bool has_factor_ = false;  // u_ holds the left vectors of a factorisation (update() may start from them)
 };
 
 template <typename Scalar, int M, int N, int S>
@@ -110,31 +143,33 @@ void JacobiSvd<Scalar, M, N, S>::clear() {
   rank_threshold_ = Scalar(0);
   rank_ = 0;
   sweeps_ = 0;
+  has_factor_ = false;
 }
 
 template <typename Scalar, int M, int N, int S>
-SvdStatus JacobiSvd<Scalar, M, N, S>::compute(const Matrix<Scalar, M, N>& j) {
+SvdStatus JacobiSvd<Scalar, M, N, S>::factorize(const Matrix<Scalar, M, N>& j, bool warm) {
+  if (warm) reorthonormalize_left_vectors();
+  const Matrix<Scalar, M, M> start = u_;
   clear();
   Scalar scale(0);
   if (!finite_max_abs(j, scale)) return status_ = SvdStatus::invalid_input;
   if (!(scale > Scalar(0))) return status_ = SvdStatus::converged;  // J = 0: rank 0
-  // Scale so the largest entry is 1: squared norms can then neither overflow nor underflow.
-  b_.template bottomRows<kPadded - N>().setZero();
-  // 1 / scale overflows for a subnormal scale (found by the step fuzzer: J with one entry of 2.4e-319
-  // gave Inf * 0 = NaN); then divide, which the common case avoids (one reciprocal, 21 multiplies).
-  const Scalar inverse = Scalar(1) / scale;
-  if (math::is_finite(inverse)) b_.template topRows<N>() = j.transpose() * inverse;
-  else b_.template topRows<N>() = j.transpose() / scale;
+  if (warm) u_ = start;
+  start_from(j, scale, warm);
 
-  // A column whose squared norm is below eps^2 * ||B||_F^2 is numerically zero and is not rotated.
-  const Scalar eps = math::epsilon<Scalar>();
-  const Scalar negligible_sq = eps * eps * b_.squaredNorm();
-
-  status_ = SvdStatus::sweep_cap_reached;
   // Squared column norms are computed once and then updated by each rotation; a norm that the update
   // shrinks by more than half is recomputed from its column (the update would cancel, see below).
   Vector<Scalar, M> norm_sq;
   for (int c = 0; c < M; ++c) norm_sq(c) = b_.col(c).squaredNorm();
+  // A column whose squared norm is below eps^2 * ||B||_F^2 is numerically zero and is not rotated
+  // (exactly zero in fixed point, where eps^2 is below one ulp).
+  Scalar negligible_sq(0);
+  if constexpr (ScalarTraits<Scalar>::kHasExponent) {
+    const Scalar eps = math::epsilon<Scalar>();
+    negligible_sq = eps * eps * norm_sq.sum();
+  }
+
+  status_ = SvdStatus::sweep_cap_reached;
   for (int sweep = 0; sweep < S; ++sweep) {
     bool rotated = false;
     for (int i = 0; i < M - 1; ++i) {
@@ -147,6 +182,7 @@ SvdStatus JacobiSvd<Scalar, M, N, S>::compute(const Matrix<Scalar, M, N>& j) {
     }
   }
   sort_and_normalize(scale);
+  has_factor_ = true;
   // Entries near the scalar's largest value can have singular values beyond it (found by the step
   // fuzzer: two entries of 1.47e308 give sigma = 2.08e308): reported as invalid input, not as Inf.
   if (!all_finite(sigma_)) {
@@ -154,6 +190,32 @@ SvdStatus JacobiSvd<Scalar, M, N, S>::compute(const Matrix<Scalar, M, N>& j) {
     return status_ = SvdStatus::invalid_input;
   }
   return status_;
+}
+
+// b_ = J^T U / scale: scaled so the largest entry of J is 1 (squared norms can then neither overflow nor
+// underflow), U the identity from scratch or the carried left vectors.
+template <typename Scalar, int M, int N, int S>
+void JacobiSvd<Scalar, M, N, S>::start_from(const Matrix<Scalar, M, N>& j, Scalar scale, bool warm) {
+  b_.template bottomRows<kPadded - N>().setZero();
+  // 1 / scale overflows for a subnormal scale (found by the step fuzzer: J with one entry of 2.4e-319
+  // gave Inf * 0 = NaN); then divide, which the common case avoids (one reciprocal, 21 multiplies).
+  const Scalar inverse = Scalar(1) / scale;
+  if (!math::is_finite(inverse)) {
+    u_.setIdentity();
+    b_.template topRows<N>() = j.transpose() / scale;
+  } else if (warm) {
+    b_.template topRows<N>() = j.transpose() * (u_ * inverse);
+  } else {
+    b_.template topRows<N>() = j.transpose() * inverse;
+  }
+}
+
+// U <- U (3 I - U^T U) / 2: one Newton-Schulz step towards the nearest orthogonal matrix, which squares
+// the orthogonality error of U (a few ulp after a factorisation) so that it stays at rounding level.
+template <typename Scalar, int M, int N, int S>
+void JacobiSvd<Scalar, M, N, S>::reorthonormalize_left_vectors() {
+  const Matrix<Scalar, M, M> defect = Matrix<Scalar, M, M>::Identity() - u_.transpose() * u_;
+  u_ += (u_ * defect) * lit<Scalar>(0.5);
 }
 
 // One pass over J: false at the first NaN or Inf; otherwise max_abs = max |J_ij|.
@@ -181,26 +243,35 @@ bool JacobiSvd<Scalar, M, N, S>::orthogonalize_pair(int i, int k, Scalar negligi
   const Scalar gamma = b_.col(i).dot(b_.col(k));
   if (is_orthogonal(alpha, beta, gamma)) return false;
 
-  // tan of the rotation angle: the smaller root of t^2 + 2 zeta t - 1 = 0, zeta = (beta - alpha) / (2 gamma),
-  // written as t = 2 gamma / q with q = d + sign(d) sqrt(d^2 + 4 gamma^2), d = beta - alpha. Then
-  // c = 1 / sqrt(1 + t^2) = |q| / w and s = c t = 2 gamma sign(q) / w with w^2 = q^2 + 4 gamma^2 = 2 |q| root:
-  // two square roots and one division on the critical path, and zeta^2 (which could overflow) never formed.
   const Scalar d = beta - alpha;
-  const Scalar two_gamma = gamma + gamma;
-  const Scalar root = math::sqrt(d * d + two_gamma * two_gamma);
-  const Scalar abs_q = math::abs(d) + root;
-  const Scalar inv_w = Scalar(1) / math::sqrt((root + root) * abs_q);
-  const Scalar c = abs_q * inv_w;
-  const Scalar s = (d < Scalar(0) ? -two_gamma : two_gamma) * inv_w;
-  const Scalar t_gamma = (two_gamma * gamma) / abs_q;
-
-  // The rotation zeroes the pair's inner product; it moves t * gamma of squared norm from column i to k.
-  // (t gamma = 2 gamma^2 / |q| when d >= 0, and -2 gamma^2 / |q| when d < 0.)
-  const Scalar moved = d < Scalar(0) ? -t_gamma : t_gamma;
+  Scalar moved(0);
+  if (math::abs(gamma) <= small_angle_ratio() * math::abs(d)) {
+    // Small angle, |t| <= 2^-k with t^2 below eps / 16: c = 1 / sqrt(1 + t^2) rounds to 1, and
+    // t = 2 gamma / (d + sign(d) sqrt(d^2 + 4 gamma^2)) is gamma / d to the same order. One division.
+    const Scalar s = gamma / d;
+    moved = s * gamma;
+    rotate_columns_small_angle(b_, i, k, s);
+    rotate_columns_small_angle(u_, i, k, s);
+  } else {
+    // tan of the rotation angle: the smaller root of t^2 + 2 zeta t - 1 = 0, zeta = (beta - alpha) / (2 gamma),
+    // written as t = 2 gamma / q with q = d + sign(d) sqrt(d^2 + 4 gamma^2), d = beta - alpha. Then
+    // c = 1 / sqrt(1 + t^2) = |q| / w and s = c t = 2 gamma sign(q) / w with w^2 = q^2 + 4 gamma^2 = 2 |q| root:
+    // two square roots and one division on the critical path, and zeta^2 (which could overflow) never formed.
+    const Scalar two_gamma = gamma + gamma;
+    const Scalar root = math::sqrt(d * d + two_gamma * two_gamma);
+    const Scalar abs_q = math::abs(d) + root;
+    const Scalar inv_w = Scalar(1) / math::sqrt((root + root) * abs_q);
+    const Scalar c = abs_q * inv_w;
+    const Scalar s = (d < Scalar(0) ? -two_gamma : two_gamma) * inv_w;
+    // The rotation zeroes the pair's inner product; it moves t * gamma of squared norm from column i to k.
+    // (t gamma = 2 gamma^2 / |q| when d >= 0, and -2 gamma^2 / |q| when d < 0.)
+    const Scalar t_gamma = (two_gamma * gamma) / abs_q;
+    moved = d < Scalar(0) ? -t_gamma : t_gamma;
+    rotate_columns(b_, i, k, c, s);
+    rotate_columns(u_, i, k, c, s);
+  }
   norm_sq(i) = alpha - moved;
   norm_sq(k) = beta + moved;
-  rotate_columns(b_, i, k, c, s);
-  rotate_columns(u_, i, k, c, s);
   // alpha - t gamma loses relative accuracy when it cancels; a column that lost most of its norm is
   // exactly the small one whose direction matters, so its norm is taken from the column itself.
   if (norm_sq(i) < lit<Scalar>(0.5) * alpha) norm_sq(i) = b_.col(i).squaredNorm();

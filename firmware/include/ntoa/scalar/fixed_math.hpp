@@ -78,6 +78,28 @@ Fixed<F> sqrt(Fixed<F> x) {
   return Fixed<F>::from_raw(fixed_detail::sqrt_raw_q32(x.raw()));
 }
 
+// |x| <= ulps eps (1 + sqrt(alpha beta)) for alpha, beta >= 0, without a square root in the common case:
+// with X = |x| - ulps (in ulp) the test is X <= ulps sqrt(A B) / 2^32 on the raw values, that is
+// X^2 <= floor(ulps^2 A B / 2^64) (X^2 is an integer), decided exactly in integers when X < 2^31 and the
+// bound fits 64 bits; otherwise (|x| near 1 or beyond) by the square roots. The Jacobi SVD's orthogonality
+// test in fixed point (jacobi_svd.hpp).
+template <int F>
+bool abs_within_ulps_of_geometric_mean(Fixed<F> x, Fixed<F> alpha, Fixed<F> beta, std::uint32_t ulps) {
+  static_assert(F == 32, "the test is written for Q31.32");
+  const std::uint64_t magnitude_x = fixed_detail::magnitude(x.raw());
+  if (magnitude_x <= ulps) return true;
+  if (alpha.raw() <= 0 || beta.raw() <= 0) return false;
+  const std::uint64_t excess = magnitude_x - ulps;
+  const fixed_detail::U128 ab = fixed_detail::mul_u64(static_cast<std::uint64_t>(alpha.raw()), static_cast<std::uint64_t>(beta.raw()));
+  const std::uint64_t ulps_sq = std::uint64_t{ulps} * ulps;
+  if (excess >= (std::uint64_t{1} << 31) || ab.hi >= (std::uint64_t{1} << 32) || ulps_sq >= (std::uint64_t{1} << 31)) {
+    const Fixed<F> tolerance = Fixed<F>::from_raw(static_cast<std::int64_t>(ulps)) * (Fixed<F>(1) + sqrt(alpha) * sqrt(beta));
+    return abs(x) <= tolerance;
+  }
+  const std::uint64_t bound = ulps_sq * ab.hi + fixed_detail::mul_u64(ab.lo, ulps_sq).hi;
+  return excess * excess <= bound;
+}
+
 namespace fixed_detail {
 
 // pi/2 and 2/pi with 62 fractional bits.
