@@ -9,6 +9,24 @@
 
 namespace ntoa {
 
+namespace detail {
+// a u + b v: one function for the four column mixes (one copy in flash, not one per expression).
+template <typename Scalar>
+Vector3<Scalar> combine(Scalar a, const Vector3<Scalar>& u, Scalar b, const Vector3<Scalar>& v) {
+  return Vector3<Scalar>(a * u.x() + b * v.x(), a * u.y() + b * v.y(), a * u.z() + b * v.z());
+}
+
+// s v, with the exact coefficients 0 and +-1 taken without products: the twists 0 and +-pi/2 of common DH
+// tables (whose cosines and sines are exact in fixed point), zero offsets, link points on a frame's axis.
+template <typename Scalar>
+Vector3<Scalar> scaled(Scalar s, const Vector3<Scalar>& v) {
+  if (s == Scalar(0)) return Vector3<Scalar>::Zero();
+  if (s == Scalar(1)) return v;
+  if (s == Scalar(-1)) return -v;
+  return s * v;
+}
+}  // namespace detail
+
 // Pose of all frames: frame 0 is the base, frame k follows joint k. Axis z_k = rotation[k].col(2)
 // is the axis of joint k+1.
 template <typename Scalar, int Joints>
@@ -20,22 +38,18 @@ struct ChainPose {
   Vector3<Scalar> joint_axis(int joint) const { return rotation[static_cast<std::size_t>(joint)].col(2); }
   Vector3<Scalar> to_world(int body, const Vector3<Scalar>& local_m) const {
     const auto b = static_cast<std::size_t>(body);
-    return origin_m[b] + rotation[b] * local_m;
+    const Matrix3<Scalar>& r = rotation[b];
+    return origin_m[b] + detail::scaled(local_m.x(), Vector3<Scalar>(r.col(0))) +
+           detail::scaled(local_m.y(), Vector3<Scalar>(r.col(1))) + detail::scaled(local_m.z(), Vector3<Scalar>(r.col(2)));
   }
 };
 
-namespace detail {
-// a u + b v: one function for the four column mixes (one copy in flash, not one per expression).
-template <typename Scalar>
-Vector3<Scalar> combine(Scalar a, const Vector3<Scalar>& u, Scalar b, const Vector3<Scalar>& v) {
-  return Vector3<Scalar>(a * u.x() + b * v.x(), a * u.y() + b * v.y(), a * u.z() + b * v.z());
-}
-}  // namespace detail
 
 // Frame k+1 = frame k * Rz(q) * Tz(d) * Tx(a) * Rx(alpha), applied column by column: R Rz(q) mixes the
-// first two columns (12 products), Rx(alpha) the last two (12 more), and the origin moves by d along the
-// old z axis and a along the new x axis (3 + 3; the a term is skipped when a = 0, as on the PA10). This is
-// 27 products per joint where the 3x3 and 3x1 matrix products of the full DH matrix take 42.
+// first two columns (12 products), Rx(alpha) the last two (12 more; none for alpha = 0 or +-pi/2 in fixed
+// point, whose cosine and sine are exactly 0 and +-1 there), and the origin moves by d along the old z axis
+// and a along the new x axis (3 + 3, none when zero: a = 0 on the PA10). At most 30 products per joint where
+// the 3x3 and 3x1 matrix products of the full DH matrix take 42; 12 to 15 on the PA10 in fixed point.
 template <typename Scalar, int Joints, int Links>
 void forward_kinematics(const RobotModel<Scalar, Joints, Links>& model, const Vector<Scalar, Joints>& theta_rad,
                         ChainPose<Scalar, Joints>& pose) {
@@ -52,10 +66,9 @@ void forward_kinematics(const RobotModel<Scalar, Joints, Links>& model, const Ve
     const Vector3<Scalar> x = r.col(0), y_old = r.col(1), z = r.col(2);
     const Vector3<Scalar> y = detail::combine(cq, y_old, -sq, x);
     next.col(0) = detail::combine(cq, x, sq, y_old);
-    next.col(1) = detail::combine(dh.cos_alpha, y, dh.sin_alpha, z);
-    next.col(2) = detail::combine(dh.cos_alpha, z, -dh.sin_alpha, y);
-    pose.origin_m[prev + 1] = pose.origin_m[prev] + dh.d_m * r.col(2);
-    if (dh.a_m != Scalar(0)) pose.origin_m[prev + 1] += dh.a_m * next.col(0);
+    next.col(1) = detail::scaled(dh.cos_alpha, y) + detail::scaled(dh.sin_alpha, z);
+    next.col(2) = detail::scaled(dh.cos_alpha, z) - detail::scaled(dh.sin_alpha, y);
+    pose.origin_m[prev + 1] = pose.origin_m[prev] + detail::scaled(dh.d_m, z) + detail::scaled(dh.a_m, Vector3<Scalar>(next.col(0)));
   }
 }
 
