@@ -105,15 +105,24 @@ class JacobiSvd {
     m.col(i) -= s * m.col(k);
     m.col(k) += s * column_i;
   }
-  // 2^-k with (2^-k)^2 <= eps / 16: below it, 1 / sqrt(1 + t^2) is 1 to within eps / 32.
-  static constexpr double small_angle_ratio_value() {
-    const double eps = to_double(math::epsilon<Scalar>());
-    double ratio = 1.0;
-    while (ratio * ratio > eps / 16) ratio *= 0.5;
-    return ratio;
+  struct Rotation {
+    Scalar c, s;
+    Scalar moved;      // t gamma: the squared norm the rotation moves from column i to column k
+    bool unit_cosine;  // c == 1: the cheaper rotation
+  };
+  static Rotation rotation_for(Scalar gamma, Scalar d);
+  enum AngleRegime { kSmallAngle, kModerateAngle };
+  // The largest power of two p with p^2 <= eps / 16 (small) or 5 p^7 <= eps / 16 (moderate): below it the
+  // regime's truncation is below eps / 16 (rotation_for).
+  static constexpr double angle_ratio_value(AngleRegime regime) {
+    const double bound = to_double(math::epsilon<Scalar>()) / 16;
+    double p = 1.0;
+    while ((regime == kSmallAngle ? p * p : 5 * p * p * p * p * p * p * p) > bound) p *= 0.5;
+    return p;
   }
-  static Scalar small_angle_ratio() {
-    constexpr double kRatio = small_angle_ratio_value();
+  template <AngleRegime regime>
+  static Scalar angle_ratio() {
+    constexpr double kRatio = angle_ratio_value(regime);
     return lit<Scalar>(kRatio);
   }
   static bool finite_max_abs(const Matrix<Scalar, M, N>& j, Scalar& max_abs);
@@ -243,40 +252,56 @@ bool JacobiSvd<Scalar, M, N, S>::orthogonalize_pair(int i, int k, Scalar negligi
   const Scalar gamma = b_.col(i).dot(b_.col(k));
   if (is_orthogonal(alpha, beta, gamma)) return false;
 
-  const Scalar d = beta - alpha;
-  Scalar moved(0);
-  if (math::abs(gamma) <= small_angle_ratio() * math::abs(d)) {
-    // Small angle, |t| <= 2^-k with t^2 below eps / 16: c = 1 / sqrt(1 + t^2) rounds to 1, and
-    // t = 2 gamma / (d + sign(d) sqrt(d^2 + 4 gamma^2)) is gamma / d to the same order. One division.
-    const Scalar s = gamma / d;
-    moved = s * gamma;
-    rotate_columns_small_angle(b_, i, k, s);
-    rotate_columns_small_angle(u_, i, k, s);
+  const Rotation r = rotation_for(gamma, beta - alpha);
+  if (r.unit_cosine) {
+    rotate_columns_small_angle(b_, i, k, r.s);
+    rotate_columns_small_angle(u_, i, k, r.s);
   } else {
-    // tan of the rotation angle: the smaller root of t^2 + 2 zeta t - 1 = 0, zeta = (beta - alpha) / (2 gamma),
-    // written as t = 2 gamma / q with q = d + sign(d) sqrt(d^2 + 4 gamma^2), d = beta - alpha. Then
-    // c = 1 / sqrt(1 + t^2) = |q| / w and s = c t = 2 gamma sign(q) / w with w^2 = q^2 + 4 gamma^2 = 2 |q| root:
-    // two square roots and one division on the critical path, and zeta^2 (which could overflow) never formed.
-    const Scalar two_gamma = gamma + gamma;
-    const Scalar root = math::sqrt(d * d + two_gamma * two_gamma);
-    const Scalar abs_q = math::abs(d) + root;
-    const Scalar inv_w = Scalar(1) / math::sqrt((root + root) * abs_q);
-    const Scalar c = abs_q * inv_w;
-    const Scalar s = (d < Scalar(0) ? -two_gamma : two_gamma) * inv_w;
-    // The rotation zeroes the pair's inner product; it moves t * gamma of squared norm from column i to k.
-    // (t gamma = 2 gamma^2 / |q| when d >= 0, and -2 gamma^2 / |q| when d < 0.)
-    const Scalar t_gamma = (two_gamma * gamma) / abs_q;
-    moved = d < Scalar(0) ? -t_gamma : t_gamma;
-    rotate_columns(b_, i, k, c, s);
-    rotate_columns(u_, i, k, c, s);
+    rotate_columns(b_, i, k, r.c, r.s);
+    rotate_columns(u_, i, k, r.c, r.s);
   }
-  norm_sq(i) = alpha - moved;
-  norm_sq(k) = beta + moved;
+  // The rotation zeroes the pair's inner product; it moves t * gamma of squared norm from column i to k.
+  norm_sq(i) = alpha - r.moved;
+  norm_sq(k) = beta + r.moved;
   // alpha - t gamma loses relative accuracy when it cancels; a column that lost most of its norm is
   // exactly the small one whose direction matters, so its norm is taken from the column itself.
   if (norm_sq(i) < lit<Scalar>(0.5) * alpha) norm_sq(i) = b_.col(i).squaredNorm();
   if (norm_sq(k) < lit<Scalar>(0.5) * beta) norm_sq(k) = b_.col(k).squaredNorm();
   return true;
+}
+
+// The rotation (c, s = c t) that makes a pair with inner product gamma and d = beta - alpha orthogonal:
+// t = tan(theta) with tan(2 theta) = 2 gamma / d, the smaller root, t = 2 x / (1 + sqrt(1 + 4 x^2)) for
+// x = gamma / d. Three regimes, each exact to rounding:
+// - small, |x| <= 2^-k with 2^-2k <= eps / 16: t = x and c = 1 (one division);
+// - moderate, |x| <= 2^-m with 5 2^-7m <= eps / 16: the series t = x - x^3 + 2 x^5 (next term -5 x^7) and
+//   c = 1 / sqrt(1 + t^2) = 1 - t^2 / 2 + 3 t^4 / 8 (next term -5 t^6 / 16): one division, no root;
+// - otherwise t = 2 gamma / q with q = d + sign(d) sqrt(d^2 + 4 gamma^2). Then c = |q| / w and
+//   s = 2 gamma sign(q) / w with w^2 = q^2 + 4 gamma^2 = 2 |q| root: two square roots and two divisions,
+//   and zeta^2 = (d / 2 gamma)^2 (which could overflow) never formed.
+// A warm-started factorisation (update()) rotates almost only in the first two regimes.
+template <typename Scalar, int M, int N, int S>
+typename JacobiSvd<Scalar, M, N, S>::Rotation JacobiSvd<Scalar, M, N, S>::rotation_for(Scalar gamma, Scalar d) {
+  const Scalar abs_gamma = math::abs(gamma), abs_d = math::abs(d);
+  if (abs_gamma <= angle_ratio<kSmallAngle>() * abs_d) {
+    const Scalar t = gamma / d;
+    return {Scalar(1), t, t * gamma, true};
+  }
+  if (abs_gamma <= angle_ratio<kModerateAngle>() * abs_d) {
+    const Scalar x = gamma / d;
+    const Scalar x2 = x * x;
+    const Scalar t = x * (Scalar(1) - x2 + lit<Scalar>(2.0) * (x2 * x2));
+    const Scalar t2 = t * t;
+    const Scalar c = Scalar(1) - lit<Scalar>(0.5) * t2 + lit<Scalar>(0.375) * (t2 * t2);
+    return {c, c * t, t * gamma, false};
+  }
+  const Scalar two_gamma = gamma + gamma;
+  const Scalar root = math::sqrt(d * d + two_gamma * two_gamma);
+  const Scalar abs_q = abs_d + root;
+  const Scalar inv_w = Scalar(1) / math::sqrt((root + root) * abs_q);
+  // t gamma = 2 gamma^2 / |q| when d >= 0, and -2 gamma^2 / |q| when d < 0.
+  const Scalar t_gamma = (two_gamma * gamma) / abs_q;
+  return {abs_q * inv_w, (d < Scalar(0) ? -two_gamma : two_gamma) * inv_w, d < Scalar(0) ? -t_gamma : t_gamma, false};
 }
 
 template <typename Scalar, int M, int N, int S>
