@@ -1,7 +1,11 @@
 // The escape profile of the paper at and around d1 and d2, the escape direction (away from the obstacle),
 // and the critical points of the PA10 links.
+#include <cmath>
+#include <limits>
+
 #include "ntoa/avoidance/escape_velocity.hpp"
 #include "ntoa/kinematics/pa10.hpp"
+#include "ntoa/scalar/fixed_math.hpp"
 #include "random_matrices.hpp"
 
 #include <CppUTest/TestHarness.h>
@@ -77,6 +81,15 @@ TEST(EscapeVelocity, EscapeIncreasesTheDistance) {
     ++tested;
   }
   CHECK(tested >= 100);
+}
+
+// The contact threshold is the constant sqrt(eps) of each scalar type, folded at compile time.
+TEST(EscapeVelocity, ContactDistanceIsTheSquareRootOfEpsilon) {
+  const double d = ntoa::contact_distance_m<double>();
+  DOUBLES_EQUAL(std::sqrt(std::numeric_limits<double>::epsilon()), d, 2 * std::numeric_limits<double>::epsilon() * d);
+  const float f = ntoa::contact_distance_m<float>();
+  DOUBLES_EQUAL(std::sqrt(std::numeric_limits<float>::epsilon()), f, 2 * std::numeric_limits<float>::epsilon() * f);
+  CHECK_TRUE(ntoa::contact_distance_m<ntoa::Q32>().raw() == (std::int64_t{1} << 16));  // 2^-16 m
 }
 
 TEST(EscapeVelocity, ContactIsFlaggedAndFinite) {

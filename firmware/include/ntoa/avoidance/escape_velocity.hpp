@@ -42,10 +42,25 @@ struct EscapeVelocity {
   bool contact = false;  // some d_ij is numerically zero: no direction exists, that pair contributes nothing
 };
 
-// Distances at or below this have no usable direction (double: ~1.5e-8 m).
+namespace detail {
+// sqrt(x) for x > 0 at compile time (Newton from above; within an ulp of the rounded root).
+constexpr double constant_sqrt(double x) {
+  double y = x < 1.0 ? 1.0 : x;
+  for (int i = 0; i < 200; ++i) {
+    const double next = 0.5 * (y + x / y);
+    if (!(next < y)) break;
+    y = next;
+  }
+  return y;
+}
+}  // namespace detail
+
+// Distances at or below this have no usable direction: sqrt(eps) (double ~1.5e-8 m, Q31.32 2^-16 m), a
+// constant of the scalar type (no square root at run time).
 template <typename Scalar>
 Scalar contact_distance_m() {
-  return math::sqrt(math::epsilon<Scalar>());
+  constexpr double kDistance = detail::constant_sqrt(to_double(math::epsilon<Scalar>()));
+  return lit<Scalar>(kDistance);
 }
 
 template <typename Scalar, int Joints, int Links, int MaxObstacles>
@@ -61,8 +76,9 @@ EscapeVelocity<Scalar, Joints> escape_velocity(const ChainPose<Scalar, Joints>& 
       out.contact = true;
       continue;
     }
-    const Vector3<Scalar> away = (cp.on_link_m - cp.on_obstacle_m) / cp.distance_m;  // u_ij, unit
-    out.qd_radps += point_jacobian_transpose_times(pose, cp.body, cp.on_link_m, Vector3<Scalar>(speed * away));
+    // v_Cij = speed u_ij with u_ij = (C_i - obstacle point) / d_ij, the unit vector away from the obstacle.
+    const Vector3<Scalar> v = (speed / cp.distance_m) * (cp.on_link_m - cp.on_obstacle_m);
+    out.qd_radps += point_jacobian_transpose_times(pose, cp.body, cp.on_link_m, v);
     ++out.active;
   }
   return out;

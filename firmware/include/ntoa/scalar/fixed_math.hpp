@@ -122,12 +122,12 @@ Fixed<F> reduce_half_pi(Fixed<F> x, int& quadrant) {
   return Fixed<F>::from_raw(x.raw() - (k < 0 ? -k_half_pi : k_half_pi));
 }
 
-// sin(r), cos(r) for |r| <= pi/4 + ulp: Taylor to r^13 and r^14 (truncation below 1e-14).
+// sin(r), cos(r) for |r| <= pi/4 + ulp: Taylor to r^11 and r^12 (truncation below 7e-12 = 0.03 ulp:
+// (pi/4)^13 / 13! and (pi/4)^14 / 14!).
 template <int F>
 Fixed<F> sin_reduced(Fixed<F> r) {
   const Fixed<F> r2 = r * r;
-  Fixed<F> p = Fixed<F>::from_double(-1.0 / 6227020800.0);  // -1/13!
-  p = Fixed<F>::from_double(1.0 / 39916800.0) + r2 * p;
+  Fixed<F> p = Fixed<F>::from_double(1.0 / 39916800.0);  // 1/11!
   p = Fixed<F>::from_double(-1.0 / 362880.0) + r2 * p;
   p = Fixed<F>::from_double(1.0 / 5040.0) + r2 * p;
   p = Fixed<F>::from_double(-1.0 / 120.0) + r2 * p;
@@ -138,8 +138,7 @@ Fixed<F> sin_reduced(Fixed<F> r) {
 template <int F>
 Fixed<F> cos_reduced(Fixed<F> r) {
   const Fixed<F> r2 = r * r;
-  Fixed<F> p = Fixed<F>::from_double(1.0 / 87178291200.0);  // 1/14!
-  p = Fixed<F>::from_double(-1.0 / 479001600.0) + r2 * p;
+  Fixed<F> p = Fixed<F>::from_double(-1.0 / 479001600.0);  // -1/12!
   p = Fixed<F>::from_double(1.0 / 3628800.0) + r2 * p;
   p = Fixed<F>::from_double(-1.0 / 40320.0) + r2 * p;
   p = Fixed<F>::from_double(1.0 / 720.0) + r2 * p;
