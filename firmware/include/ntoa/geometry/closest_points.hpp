@@ -24,20 +24,29 @@ struct ClosestPoints {
   Scalar distance_m;
 };
 
-// A segment as the closest-point formulas use it: points a + u d for u in [0, 1].
+// A segment as the closest-point formulas use it: points a + u d for u in [0, 1], with its axis-aligned box.
 template <typename Scalar>
 struct SegmentRay {
   Vector3<Scalar> a_m;
-  Vector3<Scalar> d_m;       // b - a
-  Scalar length_sq{};        // |d|^2
+  Vector3<Scalar> d_m;         // b - a
+  Scalar length_sq{};          // |d|^2
   Scalar inverse_length_sq{};  // 1 / |d|^2, zero for a zero-length segment
+  Vector3<Scalar> box_min_m;   // componentwise min(a, b)
+  Vector3<Scalar> box_max_m;   // componentwise max(a, b)
 };
 
 template <typename Scalar>
 SegmentRay<Scalar> ray_of(const Segment<Scalar>& s) {
-  SegmentRay<Scalar> ray{s.a_m, s.b_m - s.a_m};
+  SegmentRay<Scalar> ray;
+  ray.a_m = s.a_m;
+  ray.d_m = s.b_m - s.a_m;
   ray.length_sq = ray.d_m.squaredNorm();
   ray.inverse_length_sq = ray.length_sq > Scalar(0) ? Scalar(1) / ray.length_sq : Scalar(0);
+  for (int k = 0; k < 3; ++k) {
+    const bool a_lower = s.a_m(k) < s.b_m(k);
+    ray.box_min_m(k) = a_lower ? s.a_m(k) : s.b_m(k);
+    ray.box_max_m(k) = a_lower ? s.b_m(k) : s.a_m(k);
+  }
   return ray;
 }
 
@@ -137,19 +146,20 @@ NearestPair<Scalar> nearest_between(const SegmentRay<Scalar>& s1, const SegmentR
 // Squared gap between the axis-aligned boxes of two segments: a lower bound of their squared distance
 // that costs at most three multiplies, used to skip candidates that cannot be the nearest.
 template <typename Scalar>
-Scalar box_gap_sq(const Segment<Scalar>& s1, const Segment<Scalar>& s2) {
+Scalar box_gap_sq(const SegmentRay<Scalar>& s1, const SegmentRay<Scalar>& s2) {
   Scalar gap_sq(0);
   for (int k = 0; k < 3; ++k) {
-    const Scalar lo1 = s1.a_m(k) < s1.b_m(k) ? s1.a_m(k) : s1.b_m(k);
-    const Scalar hi1 = s1.a_m(k) < s1.b_m(k) ? s1.b_m(k) : s1.a_m(k);
-    const Scalar lo2 = s2.a_m(k) < s2.b_m(k) ? s2.a_m(k) : s2.b_m(k);
-    const Scalar hi2 = s2.a_m(k) < s2.b_m(k) ? s2.b_m(k) : s2.a_m(k);
     Scalar gap(0);
-    if (lo2 > hi1) gap = lo2 - hi1;
-    else if (lo1 > hi2) gap = lo1 - hi2;
+    if (s2.box_min_m(k) > s1.box_max_m(k)) gap = s2.box_min_m(k) - s1.box_max_m(k);
+    else if (s1.box_min_m(k) > s2.box_max_m(k)) gap = s1.box_min_m(k) - s2.box_max_m(k);
     if (gap > Scalar(0)) gap_sq += gap * gap;
   }
   return gap_sq;
+}
+
+template <typename Scalar>
+Scalar box_gap_sq(const Segment<Scalar>& s1, const Segment<Scalar>& s2) {
+  return box_gap_sq(ray_of(s1), ray_of(s2));
 }
 
 template <typename Scalar>

@@ -75,7 +75,7 @@ ClosestPoints<Scalar> closest_to_obstacle(const Segment<Scalar>& link, const Obs
   std::array<Scalar, Obstacle<Scalar>::kMaxEdges> gap_sq{};
   std::size_t first = 0;
   for (std::size_t e = 0; e < static_cast<std::size_t>(obstacle.edge_count); ++e) {
-    gap_sq[e] = box_gap_sq(link, obstacle.edges[e]);
+    gap_sq[e] = box_gap_sq(link_ray, rays[e]);
     if (gap_sq[e] < gap_sq[first]) first = e;
   }
   NearestPair<Scalar> best = nearest_between(link_ray, rays[first]);

@@ -38,9 +38,12 @@ struct ChainPose {
   Vector3<Scalar> joint_axis(int joint) const { return rotation[static_cast<std::size_t>(joint)].col(2); }
   Vector3<Scalar> to_world(int body, const Vector3<Scalar>& local_m) const {
     const auto b = static_cast<std::size_t>(body);
-    const Matrix3<Scalar>& r = rotation[b];
-    return origin_m[b] + detail::scaled(local_m.x(), Vector3<Scalar>(r.col(0))) +
-           detail::scaled(local_m.y(), Vector3<Scalar>(r.col(1))) + detail::scaled(local_m.z(), Vector3<Scalar>(r.col(2)));
+    // Link points usually lie on a frame axis: terms with a zero coordinate are not formed.
+    Vector3<Scalar> p = origin_m[b];
+    for (int axis = 0; axis < 3; ++axis) {
+      if (local_m(axis) != Scalar(0)) p += detail::scaled(local_m(axis), Vector3<Scalar>(rotation[b].col(axis)));
+    }
+    return p;
   }
 };
 
