@@ -198,6 +198,9 @@ TEST(FixedPoint, SinCosWithinTheirDocumentedError) {
     const long double xq = static_cast<long double>(qx.raw()) / Q::kOne;  // the value actually represented
     worst = std::max(worst, static_cast<double>(std::fabs(static_cast<long double>(ntoa::sin(qx).to_double()) - std::sin(xq))));
     worst = std::max(worst, static_cast<double>(std::fabs(static_cast<long double>(ntoa::cos(qx).to_double()) - std::cos(xq))));
+    Q s(0), c(0);
+    ntoa::sin_cos(qx, s, c);  // one reduction for both: the same values, bit for bit
+    CHECK_TRUE(s == ntoa::sin(qx) && c == ntoa::cos(qx));
   }
   std::printf("\n  sin/cos on [-3 pi, 3 pi]: worst error %.2e (%.1f ulp)", worst, worst * Q::kOne);
   CHECK(worst <= 4.0 / Q::kOne);  // 4 ulp = 9.3e-10

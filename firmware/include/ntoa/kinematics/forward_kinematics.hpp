@@ -61,8 +61,8 @@ void forward_kinematics(const RobotModel<Scalar, Joints, Links>& model, const Ve
   for (int i = 0; i < Joints; ++i) {
     const auto& dh = model.dh[static_cast<std::size_t>(i)];
     const Scalar q = theta_rad(i) + dh.theta_offset_rad;
-    const Scalar cq = math::cos(q);
-    const Scalar sq = math::sin(q);
+    Scalar sq(0), cq(0);
+    math::sin_cos(q, sq, cq);
     const auto prev = static_cast<std::size_t>(i);
     const Matrix3<Scalar>& r = pose.rotation[prev];
     Matrix3<Scalar>& next = pose.rotation[prev + 1];

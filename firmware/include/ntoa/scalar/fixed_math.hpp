@@ -125,8 +125,7 @@ Fixed<F> reduce_half_pi(Fixed<F> x, int& quadrant) {
 // sin(r), cos(r) for |r| <= pi/4 + ulp: Taylor to r^11 and r^12 (truncation below 7e-12 = 0.03 ulp:
 // (pi/4)^13 / 13! and (pi/4)^14 / 14!).
 template <int F>
-Fixed<F> sin_reduced(Fixed<F> r) {
-  const Fixed<F> r2 = r * r;
+Fixed<F> sin_reduced(Fixed<F> r, Fixed<F> r2) {
   Fixed<F> p = Fixed<F>::from_double(1.0 / 39916800.0);  // 1/11!
   p = Fixed<F>::from_double(-1.0 / 362880.0) + r2 * p;
   p = Fixed<F>::from_double(1.0 / 5040.0) + r2 * p;
@@ -136,8 +135,7 @@ Fixed<F> sin_reduced(Fixed<F> r) {
 }
 
 template <int F>
-Fixed<F> cos_reduced(Fixed<F> r) {
-  const Fixed<F> r2 = r * r;
+Fixed<F> cos_reduced(Fixed<F> r2) {
   Fixed<F> p = Fixed<F>::from_double(-1.0 / 479001600.0);  // -1/12!
   p = Fixed<F>::from_double(1.0 / 3628800.0) + r2 * p;
   p = Fixed<F>::from_double(-1.0 / 40320.0) + r2 * p;
@@ -149,11 +147,12 @@ Fixed<F> cos_reduced(Fixed<F> r) {
 
 template <int F>
 Fixed<F> sin_of_quadrant(Fixed<F> r, int quadrant) {
+  const Fixed<F> r2 = r * r;
   switch (quadrant) {
-    case 0: return sin_reduced(r);
-    case 1: return cos_reduced(r);
-    case 2: return -sin_reduced(r);
-    default: return -cos_reduced(r);
+    case 0: return sin_reduced(r, r2);
+    case 1: return cos_reduced(r2);
+    case 2: return -sin_reduced(r, r2);
+    default: return -cos_reduced(r2);
   }
 }
 
@@ -173,6 +172,21 @@ Fixed<F> cos(Fixed<F> x) {
   return fixed_detail::sin_of_quadrant(r, (q + 1) & 3);
 }
 
+// sin(x) and cos(x) from one reduction and one r^2, each the same value sin() and cos() return.
+template <int F>
+void sin_cos(Fixed<F> x, Fixed<F>& sine, Fixed<F>& cosine) {
+  int q = 0;
+  const Fixed<F> r = fixed_detail::reduce_half_pi(x, q);
+  const Fixed<F> r2 = r * r;
+  const Fixed<F> s = fixed_detail::sin_reduced(r, r2), c = fixed_detail::cos_reduced(r2);
+  switch (q) {
+    case 0: sine = s; cosine = c; break;
+    case 1: sine = c; cosine = -s; break;
+    case 2: sine = -s; cosine = -c; break;
+    default: sine = -c; cosine = s; break;
+  }
+}
+
 template <int F>
 struct ScalarTraits<Fixed<F>> {
   using Q = Fixed<F>;
@@ -182,6 +196,7 @@ struct ScalarTraits<Fixed<F>> {
   static Q sqrt(Q x) { return ntoa::sqrt(x); }
   static Q sin(Q x) { return ntoa::sin(x); }
   static Q cos(Q x) { return ntoa::cos(x); }
+  static void sin_cos(Q x, Q& s, Q& c) { ntoa::sin_cos(x, s, c); }
   static Q abs(Q x) { return ntoa::abs(x); }
   static constexpr bool is_finite(Q) { return true; }  // every bit pattern is a number
   // Nearest integer, ties toward +infinity (integer-only).

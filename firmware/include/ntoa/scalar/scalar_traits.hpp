@@ -26,6 +26,10 @@ struct FloatingScalarTraits {
   static Float sqrt(Float x) { return std::sqrt(x); }
   static Float sin(Float x) { return std::sin(x); }
   static Float cos(Float x) { return std::cos(x); }
+  static void sin_cos(Float x, Float& s, Float& c) {
+    s = std::sin(x);
+    c = std::cos(x);
+  }
   static Float abs(Float x) { return std::fabs(x); }
   static bool is_finite(Float x) { return std::isfinite(x); }
   // Nearest integer, ties away from zero (the wire encoders); the caller keeps x within the int64 range.
@@ -63,6 +67,8 @@ template <typename Scalar>
 Scalar sin(Scalar x) { return ScalarTraits<Scalar>::sin(x); }
 template <typename Scalar>
 Scalar cos(Scalar x) { return ScalarTraits<Scalar>::cos(x); }
+template <typename Scalar>
+void sin_cos(Scalar x, Scalar& s, Scalar& c) { ScalarTraits<Scalar>::sin_cos(x, s, c); }
 template <typename Scalar>
 Scalar abs(Scalar x) { return ScalarTraits<Scalar>::abs(x); }
 template <typename Scalar>
