@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <type_traits>
 
 #include "ntoa/scalar/types.hpp"
 
@@ -78,7 +79,13 @@ class JacobiSvd {
   // Singular values, descending. Entries past kMaxRank are zero.
   const Vector<Scalar, M>& singular_values() const { return sigma_; }
   // Column k is the unit right singular vector v_k for k < rank(), zero otherwise (N x M).
-  const Matrix<Scalar, N, M>& row_basis() const { return v_; }
+  const Matrix<Scalar, N, M>& row_basis() const {
+    if constexpr (kBasisInPlace) {
+      return b_;
+    } else {
+      return v_;
+    }
+  }
   // Left singular vectors U (M x M, orthogonal), columns in the order of singular_values().
   const Matrix<Scalar, M, M>& left_vectors() const { return u_; }
   int rank() const { return rank_; }
@@ -135,7 +142,18 @@ class JacobiSvd {
   static constexpr int kPadded = (N % 2 == 0 || !kVectorised) ? N : N + 1;
   Matrix<Scalar, kPadded, M> b_;  // J^T / scale, rotated until its columns are orthogonal: V_r * S / scale
   Matrix<Scalar, M, M> u_;
-  Matrix<Scalar, N, M> v_;
+  // Unpadded columns are normalised in place, so b_ itself ends as V_r (no copy: 168 bytes of static RAM
+  // less on a Cortex-M, where the controller's RAM budget is 4 KiB); padded ones are copied into v_.
+  static constexpr bool kBasisInPlace = kPadded == N;
+  struct NoSeparateBasis {};
+  std::conditional_t<kBasisInPlace, NoSeparateBasis, Matrix<Scalar, N, M>> v_{};
+  Matrix<Scalar, N, M>& basis() {
+    if constexpr (kBasisInPlace) {
+      return b_;
+    } else {
+      return v_;
+    }
+  }
   Vector<Scalar, M> sigma_;
   Scalar rank_threshold_{};
   int rank_ = 0;
@@ -147,7 +165,7 @@ class JacobiSvd {
 template <typename Scalar, int M, int N, int S>
 void JacobiSvd<Scalar, M, N, S>::clear() {
   u_.setIdentity();
-  v_.setZero();
+  basis().setZero();
   sigma_.setZero();
   rank_threshold_ = Scalar(0);
   rank_ = 0;
@@ -324,12 +342,12 @@ void JacobiSvd<Scalar, M, N, S>::sort_and_normalize(Scalar scale) {
   for (int c = 0; c < M; ++c) {
     // At most kMaxRank columns can be independent; the rest carry only rounding.
     if (c < kMaxRank && norm(c) > threshold) {
-      v_.col(c) = b_.col(c).template head<N>() * (Scalar(1) / norm(c));
+      basis().col(c) = b_.col(c).template head<N>() * (Scalar(1) / norm(c));
       rank_ = c + 1;
-      sigma_(c) = norm(c) * scale;
-    } else if (c < kMaxRank) {
-      sigma_(c) = norm(c) * scale;
+    } else {
+      basis().col(c).setZero();
     }
+    if (c < kMaxRank) sigma_(c) = norm(c) * scale;
   }
   rank_threshold_ = threshold * scale;
 }
