@@ -142,6 +142,20 @@ TEST(Geometry, PrunedWindowSearchFindsTheNearestEdge) {
   check_pruned_window_search<ntoa::Q32>(37, 1e-9);
 }
 
+// Segments too short for a representable reciprocal length are points: no saturation in Q31.32 (a
+// 20 um segment would need 1 / |d|^2 = 2.5e9 > 2^31), no Inf or NaN for a subnormal length in double.
+TEST(Geometry, VeryShortSegmentsAreTreatedAsPoints) {
+  ntoa::Q32::clear_saturation();
+  const ntoa::Segment<ntoa::Q32> link{ntoa::scalar_cast<ntoa::Q32>(V3(0, 0, 0)), ntoa::scalar_cast<ntoa::Q32>(V3(0, 0, 1))};
+  const ntoa::Segment<ntoa::Q32> tiny{ntoa::scalar_cast<ntoa::Q32>(V3(0.3, 0, 0.5)), ntoa::scalar_cast<ntoa::Q32>(V3(0.3, 2e-5, 0.5))};
+  const ntoa::ClosestPoints<ntoa::Q32> c = ntoa::closest_segment_segment(link, tiny);
+  DOUBLES_EQUAL(0.3, ntoa::to_double(c.distance_m), 1e-5);
+  CHECK_FALSE(ntoa::Q32::saturation_occurred());
+  const double sub = 1e-310;
+  const ntoa::ClosestPoints<double> d = ntoa::closest_segment_segment(Seg{V3(0, 0, 0), V3(sub, 0, 0)}, Seg{V3(0, sub, 0), V3(0, 2 * sub, 0)});
+  CHECK(std::isfinite(d.distance_m) && ntoa::all_finite(d.on_first_m) && ntoa::all_finite(d.on_second_m));
+}
+
 TEST(Geometry, ObstacleSetRejectsOverflowAndMalformedObstacles) {
   ntoa::ObstacleSet<double, 2> set;
   CHECK_TRUE(set.add(ntoa::Obstacle<double>::point(V3(1, 2, 3))));

@@ -30,7 +30,7 @@ struct SegmentRay {
   Vector3<Scalar> a_m;
   Vector3<Scalar> d_m;         // b - a
   Scalar length_sq{};          // |d|^2
-  Scalar inverse_length_sq{};  // 1 / |d|^2, zero for a zero-length segment
+  Scalar inverse_length_sq{};  // 1 / |d|^2; zero where it is not representable: the segment is then a point
   Vector3<Scalar> box_min_m;   // componentwise min(a, b)
   Vector3<Scalar> box_max_m;   // componentwise max(a, b)
 };
@@ -41,7 +41,13 @@ SegmentRay<Scalar> ray_of(const Segment<Scalar>& s) {
   ray.a_m = s.a_m;
   ray.d_m = s.b_m - s.a_m;
   ray.length_sq = ray.d_m.squaredNorm();
-  ray.inverse_length_sq = ray.length_sq > Scalar(0) ? Scalar(1) / ray.length_sq : Scalar(0);
+  // Floating point: any length whose reciprocal is finite. Fixed point: 1 / |d|^2 must stay below the
+  // range (2^31 in Q31.32), so segments shorter than 2^-15 m (31 um) count as points instead of saturating.
+  constexpr double kShortestReciprocal = ScalarTraits<Scalar>::kHasExponent ? 0.0 : 1.0 / 1073741824.0;  // 2^-30
+  if (ray.length_sq > lit<Scalar>(kShortestReciprocal)) {
+    const Scalar inverse = Scalar(1) / ray.length_sq;
+    if (math::is_finite(inverse)) ray.inverse_length_sq = inverse;
+  }
   for (int k = 0; k < 3; ++k) {
     const bool a_lower = s.a_m(k) < s.b_m(k);
     ray.box_min_m(k) = a_lower ? s.a_m(k) : s.b_m(k);
@@ -84,6 +90,12 @@ NearestPair<Scalar> make_pair(const Vector3<Scalar>& on_first, const Vector3<Sca
   return {on_first, on_second, (on_first - on_second).squaredNorm()};
 }
 
+// A segment too short for its direction to carry information (or for its reciprocal length to exist).
+template <typename Scalar>
+bool is_point(const SegmentRay<Scalar>& ray, Scalar tiny_sq) {
+  return ray.length_sq <= tiny_sq || ray.inverse_length_sq == Scalar(0);
+}
+
 // u in [0, 1] of the point of `ray` nearest to p, given (p - a) . d.
 template <typename Scalar>
 Scalar parameter_of(const SegmentRay<Scalar>& ray, Scalar projection) {
@@ -101,7 +113,7 @@ template <typename Scalar>
 NearestPair<Scalar> nearest_to_point(const SegmentRay<Scalar>& s, const Vector3<Scalar>& p_m) {
   const Vector3<Scalar> from_a = p_m - s.a_m;
   Scalar u(0);
-  if (s.length_sq > detail::degenerate_length_sq<Scalar>([&] { return s.length_sq + from_a.squaredNorm(); })) {
+  if (!detail::is_point(s, detail::degenerate_length_sq<Scalar>([&] { return s.length_sq + from_a.squaredNorm(); }))) {
     u = detail::parameter_of(s, from_a.dot(s.d_m));
   }
   return detail::make_pair<Scalar>(s.a_m + u * s.d_m, p_m);
@@ -115,8 +127,8 @@ NearestPair<Scalar> nearest_between(const SegmentRay<Scalar>& s1, const SegmentR
   const Vector3<Scalar> r = s1.a_m - s2.a_m;
   const Scalar tiny =
       detail::degenerate_length_sq<Scalar>([&] { return s1.length_sq + s2.length_sq + r.squaredNorm(); });
-  const bool first_is_point = s1.length_sq <= tiny;
-  const bool second_is_point = s2.length_sq <= tiny;
+  const bool first_is_point = detail::is_point(s1, tiny);
+  const bool second_is_point = detail::is_point(s2, tiny);
 
   if (first_is_point && second_is_point) return detail::make_pair<Scalar>(s1.a_m, s2.a_m);
   if (first_is_point) {
