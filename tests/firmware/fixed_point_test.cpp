@@ -46,7 +46,10 @@ i128 round_div(i128 n, i128 d) {
 
 std::vector<std::int64_t> operands(std::size_t random_count) {
   std::vector<std::int64_t> v = {0, 1, -1, 2, -2, Q::kOne, -Q::kOne, Q::kOne - 1, Q::kOne + 1, Q::kMaxRaw, Q::kMinRaw,
-                                 Q::kMaxRaw - 1, Q::kMinRaw + 1, Q::kOne / 2, -Q::kOne / 2, std::int64_t{1} << 62};
+                                 Q::kMaxRaw - 1, Q::kMinRaw + 1, Q::kOne / 2, -Q::kOne / 2, std::int64_t{1} << 62,
+                                 // the edges of the product's short paths: [-1, 1), and high words of -2^31
+                                 -Q::kOne - 1, -Q::kOne + 1, Q::kOne / 2 + 1, -Q::kOne / 2 - 1, 3 * Q::kOne - 1,
+                                 Q::kMinRaw + Q::kOne - 1, Q::kMinRaw + Q::kOne, Q::kMaxRaw - Q::kOne + 1};
   std::mt19937_64 rng(51);
   for (std::size_t i = 0; i < random_count; ++i) {
     const int bits = static_cast<int>(rng() % 63);  // magnitudes from 1 ulp to the whole range

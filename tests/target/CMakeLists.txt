@@ -25,10 +25,17 @@ target_compile_definitions(ntoa-controller.elf PRIVATE NTOA_SCALAR=${NTOA_TARGET
 target_compile_options(ntoa-controller.elf PRIVATE ${NTOA_TARGET_FLAGS})
 target_link_libraries(ntoa-controller.elf PRIVATE ntoa::firmware ntoa::hal_cortex_m ntoa_warnings)
 
+# The Thumb-2 fixed-point kernels against their portable definitions, on every core (all are Thumb-2).
+add_executable(ntoa-fixed-kernels.elf fixed_kernels.cpp)
+target_compile_options(ntoa-fixed-kernels.elf PRIVATE ${NTOA_TARGET_FLAGS})
+target_link_libraries(ntoa-fixed-kernels.elf PRIVATE ntoa::firmware ntoa::hal_cortex_m ntoa_warnings)
+
 set(NTOA_QEMU qemu-system-arm -M ${NTOA_QEMU_MACHINE} -nographic -monitor none -serial none
     -semihosting-config enable=on,target=native -icount shift=0)
 add_test(NAME target.SelfTest COMMAND ${NTOA_QEMU} -kernel $<TARGET_FILE:ntoa-selftest.elf>)
 set_tests_properties(target.SelfTest PROPERTIES PASS_REGULAR_EXPRESSION "SELFTEST PASS" TIMEOUT 900)
+add_test(NAME target.FixedKernels COMMAND ${NTOA_QEMU} -kernel $<TARGET_FILE:ntoa-fixed-kernels.elf>)
+set_tests_properties(target.FixedKernels PROPERTIES PASS_REGULAR_EXPRESSION "FIXED KERNELS PASS" TIMEOUT 300)
 add_test(NAME target.ControllerImage COMMAND ${NTOA_QEMU} -kernel $<TARGET_FILE:ntoa-controller.elf>)
 set_tests_properties(target.ControllerImage PROPERTIES PASS_REGULAR_EXPRESSION "controller image ran" TIMEOUT 120)
 add_test(NAME target.NoHeap COMMAND ${CMAKE_COMMAND} -DNM=arm-none-eabi-nm

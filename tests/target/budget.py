@@ -19,6 +19,9 @@ CLOCK_MHZ = {"cortex-m3": 72, "cortex-m4f": 168, "cortex-m7": 400}
 INSTRUCTIONS_PER_TICK = 40
 BUDGET = {"flash_bytes": 32 * 1024, "ram_bytes": 4 * 1024, "stack_bytes": 2 * 1024}
 WINDOW_INSTRUCTIONS = {"cortex-m3": 60000, "cortex-m4f": 20000}
+# Branches written in assembly, which GCC's call graph cannot see (caller symbol -> callee symbol, in the
+# same translation unit): the Thumb-2 Q31.32 product's tail call to its general case (fixed_point.hpp).
+ASSEMBLY_TAIL_CALLS = {"_ZN4ntoa12fixed_detail6thumb27mul_q32Exx": "ntoa_q32_mul_general"}
 
 
 def sections(elf):
@@ -47,6 +50,13 @@ def call_graph(ci_files):
                 nodes[title] = (label.split("\\n")[0], own, m.group(2) if m else "unknown")
         for a, b in edge_re.findall(text):
             edges.setdefault(a, set()).add(b)
+    for title in list(nodes):
+        unit, _, symbol = title.rpartition(":")
+        if symbol in ASSEMBLY_TAIL_CALLS:
+            callee = f"{unit}:{ASSEMBLY_TAIL_CALLS[symbol]}"
+            if callee not in nodes:
+                raise RuntimeError(f"{callee}, the assembly tail call of {symbol}, is not in the call graph")
+            edges.setdefault(title, set()).add(callee)
     return nodes, edges
 
 

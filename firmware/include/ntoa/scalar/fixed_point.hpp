@@ -9,6 +9,10 @@
 // - Division by zero saturates toward the sign of the dividend (0 / 0 gives 0) and sets the flag.
 // - Products use exact 128-bit intermediates built from 32x32->64 multiplies, quotients 64-bit divisions
 //   (a few per quotient), so the type needs no __int128 (Cortex-M0/M3 builds).
+// - On Thumb-2 M-profile cores (Cortex-M3/M4/M7) sums, differences and Q31.32 products of values in
+//   [-1, 1) run as a few lines of assembly (fixed_detail::thumb2); every other build, and constant
+//   evaluation, uses the portable definitions (add_raw_portable, mul_raw_portable), which are also the
+//   reference the on-target kernel check compares the assembly against.
 #pragma once
 
 #include <cstdint>
@@ -54,6 +58,43 @@ constexpr std::uint64_t mul_q32_magnitudes(std::uint64_t ma, std::uint64_t mb, b
   return (top >> 32) != 0 ? ~std::uint64_t{0} : (top << 32) | (mid & 0xffffffffu);
 }
 
+// True for raw values in [-2^32, 2^32) (Q31.32 values in [-1, 1)): the high word is 0 or all ones, a sign
+// extension of nothing. Sines, cosines, unit vectors and the scaled SVD columns mostly are.
+constexpr bool within_unit_q32(std::int64_t v) {
+  const auto high = static_cast<std::int32_t>(v >> 32);
+  // An arithmetic shift (GCC and Clang define it so; C++20 requires it). GCC compiles this form to one
+  // compare (cmp r1, r1, asr #31), the unsigned range test to three.
+  // cppcheck-suppress shiftTooManyBitsSigned
+  return high == (high >> 31);
+}
+
+// round(a b / 2^32), ties toward +infinity, for a and b within_unit_q32: with a = al - 2^32 [a < 0] (al the
+// low word, unsigned) and b likewise, a b = al bl - 2^32 ([a < 0] bl + [b < 0] al) + 2^64 [a < 0][b < 0],
+// so floor((a b + 2^31) / 2^32) = floor((al bl + 2^31) / 2^32) - [a < 0] bl - [b < 0] al + 2^32 [both].
+// One 32x32->64 multiply, no magnitudes, no saturation (|result| <= 2^32).
+constexpr std::int64_t mul_q32_within_unit(std::int64_t a, std::int64_t b) {
+  const auto al = static_cast<std::uint32_t>(a), bl = static_cast<std::uint32_t>(b);
+  const auto a_negative = static_cast<std::uint32_t>(a >> 32), b_negative = static_cast<std::uint32_t>(b >> 32);  // masks
+  const auto rounded = static_cast<std::int64_t>((mul_u32(al, bl) + (std::uint64_t{1} << 31)) >> 32);
+  const std::int64_t both_negative = static_cast<std::int64_t>(a_negative & b_negative & 1u) << 32;
+  return rounded - static_cast<std::int64_t>(a_negative & bl) - static_cast<std::int64_t>(b_negative & al) + both_negative;
+}
+
+// round(a b / 2^32) for a within_unit_q32 and b with a high word other than -2^31 (b >= -2^63 + 2^32): with
+// b = bl + 2^32 bh (bh signed), the terms above gain al bh - 2^32 [a < 0] bh, all exact modulo 2^64; the
+// result, |a b| / 2^32 <= |b|, is then exact in int64 and never saturates.
+constexpr std::int64_t mul_q32_unit_by_any(std::int64_t a, std::int64_t b) {
+  const auto al = static_cast<std::uint32_t>(a), bl = static_cast<std::uint32_t>(b);
+  const auto a_negative = static_cast<std::uint32_t>(a >> 32);  // mask
+  const auto bh = static_cast<std::int32_t>(b >> 32);
+  const std::uint64_t rounded = (mul_u32(al, bl) + (std::uint64_t{1} << 31)) >> 32;
+  const auto cross = static_cast<std::uint64_t>(static_cast<std::int64_t>(al) * bh);  // |al bh| < 2^63
+  const std::uint64_t high_term = static_cast<std::uint64_t>(a_negative & static_cast<std::uint32_t>(bh)) << 32;
+  return static_cast<std::int64_t>(rounded + cross - (a_negative & bl) - high_term);
+}
+
+constexpr bool high_word_is_min(std::int64_t v) { return static_cast<std::uint32_t>(static_cast<std::uint64_t>(v) >> 32) == 0x80000000u; }
+
 constexpr U128 add(U128 x, std::uint64_t y) {
   const std::uint64_t lo = x.lo + y;
   return {x.hi + (lo < x.lo ? 1u : 0u), lo};
@@ -93,6 +134,54 @@ constexpr std::uint64_t magnitude(std::int64_t v) {
 }
 
 }  // namespace fixed_detail
+
+#if defined(__thumb2__) && defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M'
+#define NTOA_FIXED_THUMB2 1
+namespace fixed_detail::thumb2 {
+// GCC materialises __builtin_add_overflow's flag in a register on Thumb-2 (11 instructions per sum); these
+// branch on the V flag of the adds itself (5 in the common case). Results as the portable definitions: a
+// wrapped sum saturates toward the sign of a, and -2^63 (outside the symmetric range) to lowest().
+// Returns false on saturation; r is the raw result otherwise.
+NTOA_ALWAYS_INLINE bool add(std::int64_t a, std::int64_t b, std::int64_t& r) {
+  asm goto("adds %Q0, %Q1, %Q2\n\tadcs %R0, %R1, %R2\n\tbvs %l[saturate]" : "=&r"(r) : "r"(a), "r"(b) : "cc" : saturate);
+  if (static_cast<std::uint32_t>(static_cast<std::uint64_t>(r) >> 32) == 0x80000000u && static_cast<std::uint32_t>(r) == 0) return false;
+  return true;
+saturate:
+  return false;
+}
+NTOA_ALWAYS_INLINE bool subtract(std::int64_t a, std::int64_t b, std::int64_t& r) {
+  asm goto("subs %Q0, %Q1, %Q2\n\tsbcs %R0, %R1, %R2\n\tbvs %l[saturate]" : "=&r"(r) : "r"(a), "r"(b) : "cc" : saturate);
+  if (static_cast<std::uint32_t>(static_cast<std::uint64_t>(r) >> 32) == 0x80000000u && static_cast<std::uint32_t>(r) == 0) return false;
+  return true;
+saturate:
+  return false;
+}
+// The Q31.32 product: operands within [-1, 1) as mul_q32_within_unit in 11 instructions on the registers
+// of the call (a in r0:r1, b in r2:r3, the result in r0:r1, no stack frame); any other operands go on,
+// registers untouched, to ntoa_q32_mul_general (the portable product; a tail call, so the stack of a
+// product is that function's frame: tests/target/budget.py adds this edge, which GCC's call graph cannot
+// see). Written whole in assembly because GCC's register allocation of the C++ version moves all four
+// argument words through callee-saved registers and so needs a frame (8 more instructions per product).
+[[gnu::naked, gnu::noinline]] inline std::int64_t mul_q32(std::int64_t, std::int64_t) {
+  asm("cmp   r1, r1, asr #31\n\t"   // a within [-1, 1): its high word is 0 or all ones
+      "it    eq\n\t"
+      "cmpeq r3, r3, asr #31\n\t"
+      "bne   ntoa_q32_mul_general\n\t"
+      "and   ip, r1, r3\n\t"        // all ones when both are negative
+      "and   r1, r1, r2\n\t"        // [a < 0] bl
+      "and   r3, r3, r0\n\t"        // [b < 0] al
+      "umull r0, r2, r0, r2\n\t"    // al bl
+      "adds  r0, r0, #0x80000000\n\t"
+      "adc   r0, r2, #0\n\t"        // floor((al bl + 2^31) / 2^32)
+      "rsb   r2, ip, #0\n\t"        // + 2^32 when both are negative
+      "subs  r0, r0, r1\n\t"
+      "sbc   r2, r2, #0\n\t"
+      "subs  r0, r0, r3\n\t"
+      "sbc   r1, r2, #0\n\t"
+      "bx    lr");
+}
+}  // namespace fixed_detail::thumb2
+#endif
 
 template <int FracBits = 32>
 class Fixed {
@@ -134,11 +223,19 @@ class Fixed {
   }
 
   friend constexpr Fixed operator+(Fixed a, Fixed b) {
+#if NTOA_FIXED_THUMB2
     std::int64_t r = 0;
-    if (__builtin_add_overflow(a.raw_, b.raw_, &r) || r < kMinRaw) return report_saturation(a.raw_ > 0 ? max() : lowest());
-    return from_raw(r);
+    if (!__builtin_is_constant_evaluated()) return fixed_detail::thumb2::add(a.raw_, b.raw_, r) ? from_raw(r) : saturated_toward(a);
+#endif
+    return from_raw(add_raw_portable(a.raw_, b.raw_));
   }
-  friend constexpr Fixed operator-(Fixed a, Fixed b) { return a + (-b); }
+  friend constexpr Fixed operator-(Fixed a, Fixed b) {
+#if NTOA_FIXED_THUMB2
+    std::int64_t r = 0;
+    if (!__builtin_is_constant_evaluated()) return fixed_detail::thumb2::subtract(a.raw_, b.raw_, r) ? from_raw(r) : saturated_toward(a);
+#endif
+    return from_raw(add_raw_portable(a.raw_, -b.raw_));
+  }
   friend constexpr Fixed operator-(Fixed a) { return from_raw(-a.raw_); }  // symmetric range: no overflow
   // Products and quotients go through out-of-line functions on the raw values: the 64-bit operands and
   // the result then travel in registers (AAPCS returns a Fixed through memory), and the code exists once.
@@ -190,8 +287,44 @@ class Fixed {
   }
   NTOA_NOINLINE static std::int64_t raw_from_double_at_run_time(double v) { return raw_from_double(v); }
 
+ public:
+  // The portable definitions (see the file comment).
+  // a + b, saturated: a wrapped sum toward the sign of a, -2^63 (outside the symmetric range) to lowest().
+  static constexpr std::int64_t add_raw_portable(std::int64_t a, std::int64_t b) {
+    std::int64_t r = 0;
+    if (__builtin_add_overflow(a, b, &r) || r < kMinRaw) return saturated_toward(from_raw(a)).raw_;
+    return r;
+  }
   // round(a b / 2^FracBits), saturated.
-  NTOA_NOINLINE static constexpr std::int64_t mul_raw(std::int64_t a, std::int64_t b) {
+  static constexpr std::int64_t mul_raw_portable(std::int64_t a, std::int64_t b) {
+    if constexpr (FracBits == 32) {
+      if (fixed_detail::within_unit_q32(a) && fixed_detail::within_unit_q32(b)) return fixed_detail::mul_q32_within_unit(a, b);
+      return mul_q32_general(a, b);
+    }
+    return mul_raw_any(a, b);
+  }
+  // The Q31.32 product of operands not both within [-1, 1): one of them within takes one more multiply.
+  static constexpr std::int64_t mul_q32_general(std::int64_t a, std::int64_t b) {
+    if (fixed_detail::within_unit_q32(a) && !fixed_detail::high_word_is_min(b)) return fixed_detail::mul_q32_unit_by_any(a, b);
+    if (fixed_detail::within_unit_q32(b) && !fixed_detail::high_word_is_min(a)) return fixed_detail::mul_q32_unit_by_any(b, a);
+    return mul_raw_any(a, b);
+  }
+
+ private:
+  static constexpr Fixed saturated_toward(Fixed a) { return report_saturation(a.raw_ > 0 ? max() : lowest()); }
+
+  // Q31.32 operands in [-1, 1) take the short path (most products of the controller: one multiply
+  // instruction and no sign handling).
+  static constexpr std::int64_t mul_raw(std::int64_t a, std::int64_t b) {
+#if NTOA_FIXED_THUMB2
+    if constexpr (FracBits == 32) {
+      if (!__builtin_is_constant_evaluated()) return fixed_detail::thumb2::mul_q32(a, b);
+    }
+#endif
+    return mul_raw_out_of_line(a, b);
+  }
+  NTOA_NOINLINE static constexpr std::int64_t mul_raw_out_of_line(std::int64_t a, std::int64_t b) { return mul_raw_portable(a, b); }
+  static constexpr std::int64_t mul_raw_any(std::int64_t a, std::int64_t b) {
     const bool negative = (a < 0) != (b < 0);
     const std::uint64_t ma = fixed_detail::magnitude(a), mb = fixed_detail::magnitude(b);
     if constexpr (FracBits == 32) {
@@ -234,5 +367,13 @@ class Fixed {
 
   std::int64_t raw_ = 0;
 };
+
+#if NTOA_FIXED_THUMB2
+// The general Q31.32 product, the target of fixed_detail::thumb2::mul_q32's branch (a C name for the
+// assembly; `used`: emitted wherever this header is, although no C++ code calls it).
+extern "C" [[gnu::used]] inline std::int64_t ntoa_q32_mul_general(std::int64_t a, std::int64_t b) {
+  return Fixed<32>::mul_q32_general(a, b);
+}
+#endif
 
 }  // namespace ntoa
