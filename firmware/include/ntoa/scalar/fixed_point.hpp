@@ -166,7 +166,7 @@ saturate:
   asm("cmp   r1, r1, asr #31\n\t"   // a within [-1, 1): its high word is 0 or all ones
       "it    eq\n\t"
       "cmpeq r3, r3, asr #31\n\t"
-      "bne   ntoa_q32_mul_general\n\t"
+      "bne   1f\n\t"
       "and   ip, r1, r3\n\t"        // all ones when both are negative
       "and   r1, r1, r2\n\t"        // [a < 0] bl
       "and   r3, r3, r0\n\t"        // [b < 0] al
@@ -178,7 +178,9 @@ saturate:
       "sbc   r2, r2, #0\n\t"
       "subs  r0, r0, r3\n\t"
       "sbc   r1, r2, #0\n\t"
-      "bx    lr");
+      "bx    lr\n"
+      "1:\n\t"
+      "b.w   ntoa_q32_mul_general");  // +-16 MiB (a conditional branch would reach only +-1 MiB)
 }
 }  // namespace fixed_detail::thumb2
 #endif
