@@ -138,21 +138,22 @@ constexpr std::uint64_t magnitude(std::int64_t v) {
 #if defined(__thumb2__) && defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M'
 #define NTOA_FIXED_THUMB2 1
 namespace fixed_detail::thumb2 {
+// r == -2^63, the high word tested first: one compare and branch in the common case (GCC's r == INT64_MIN
+// compares both words).
+NTOA_ALWAYS_INLINE bool is_int64_min(std::int64_t r) { return high_word_is_min(r) && static_cast<std::uint32_t>(r) == 0; }
 // GCC materialises __builtin_add_overflow's flag in a register on Thumb-2 (11 instructions per sum); these
 // branch on the V flag of the adds itself (5 in the common case). Results as the portable definitions: a
 // wrapped sum saturates toward the sign of a, and -2^63 (outside the symmetric range) to lowest().
-// Returns false on saturation; r is the raw result otherwise.
+// Return false on saturation; r is the raw result otherwise.
 NTOA_ALWAYS_INLINE bool add(std::int64_t a, std::int64_t b, std::int64_t& r) {
   asm goto("adds %Q0, %Q1, %Q2\n\tadcs %R0, %R1, %R2\n\tbvs %l[saturate]" : "=&r"(r) : "r"(a), "r"(b) : "cc" : saturate);
-  if (static_cast<std::uint32_t>(static_cast<std::uint64_t>(r) >> 32) == 0x80000000u && static_cast<std::uint32_t>(r) == 0) return false;
-  return true;
+  return !is_int64_min(r);
 saturate:
   return false;
 }
 NTOA_ALWAYS_INLINE bool subtract(std::int64_t a, std::int64_t b, std::int64_t& r) {
   asm goto("subs %Q0, %Q1, %Q2\n\tsbcs %R0, %R1, %R2\n\tbvs %l[saturate]" : "=&r"(r) : "r"(a), "r"(b) : "cc" : saturate);
-  if (static_cast<std::uint32_t>(static_cast<std::uint64_t>(r) >> 32) == 0x80000000u && static_cast<std::uint32_t>(r) == 0) return false;
-  return true;
+  return !is_int64_min(r);
 saturate:
   return false;
 }
