@@ -145,15 +145,24 @@ Fixed<F> cos_reduced(Fixed<F> r2) {
   return Fixed<F>(1) - r2 * p;
 }
 
+// sin(k pi/2 + r) in terms of r: sin r, cos r, -sin r, -cos r for k = 0, 1, 2, 3 (mod 4); cos(k pi/2 + r)
+// is sin((k + 1) pi/2 + r).
+struct QuadrantSine {
+  bool from_cosine;
+  bool negated;
+};
+constexpr QuadrantSine sine_of_quadrant(int quadrant) { return {(quadrant & 1) != 0, (quadrant & 2) != 0}; }
+
+template <int F>
+Fixed<F> signed_as(QuadrantSine m, Fixed<F> v) {
+  return m.negated ? -v : v;
+}
+
 template <int F>
 Fixed<F> sin_of_quadrant(Fixed<F> r, int quadrant) {
   const Fixed<F> r2 = r * r;
-  switch (quadrant) {
-    case 0: return sin_reduced(r, r2);
-    case 1: return cos_reduced(r2);
-    case 2: return -sin_reduced(r, r2);
-    default: return -cos_reduced(r2);
-  }
+  const QuadrantSine m = sine_of_quadrant(quadrant);
+  return signed_as(m, m.from_cosine ? cos_reduced(r2) : sin_reduced(r, r2));
 }
 
 }  // namespace fixed_detail
@@ -169,7 +178,7 @@ template <int F>
 Fixed<F> cos(Fixed<F> x) {
   int q = 0;
   const Fixed<F> r = fixed_detail::reduce_half_pi(x, q);
-  return fixed_detail::sin_of_quadrant(r, (q + 1) & 3);
+  return fixed_detail::sin_of_quadrant(r, q + 1);
 }
 
 // sin(x) and cos(x) from one reduction and one r^2, each the same value sin() and cos() return.
@@ -179,12 +188,9 @@ void sin_cos(Fixed<F> x, Fixed<F>& sine, Fixed<F>& cosine) {
   const Fixed<F> r = fixed_detail::reduce_half_pi(x, q);
   const Fixed<F> r2 = r * r;
   const Fixed<F> s = fixed_detail::sin_reduced(r, r2), c = fixed_detail::cos_reduced(r2);
-  switch (q) {
-    case 0: sine = s; cosine = c; break;
-    case 1: sine = c; cosine = -s; break;
-    case 2: sine = -s; cosine = -c; break;
-    default: sine = -c; cosine = s; break;
-  }
+  const fixed_detail::QuadrantSine for_sine = fixed_detail::sine_of_quadrant(q), for_cosine = fixed_detail::sine_of_quadrant(q + 1);
+  sine = fixed_detail::signed_as(for_sine, for_sine.from_cosine ? c : s);
+  cosine = fixed_detail::signed_as(for_cosine, for_cosine.from_cosine ? c : s);
 }
 
 template <int F>
