@@ -68,6 +68,10 @@ constexpr bool within_unit_q32(std::int64_t v) {
   return high == (high >> 31);
 }
 
+// floor((al bl + 2^31) / 2^32) for the unsigned low words: the rounded low partial product of both short
+// forms below (< 2^32).
+constexpr std::uint64_t rounded_low_product(std::uint32_t al, std::uint32_t bl) { return (mul_u32(al, bl) + (std::uint64_t{1} << 31)) >> 32; }
+
 // round(a b / 2^32), ties toward +infinity, for a and b within_unit_q32: with a = al - 2^32 [a < 0] (al the
 // low word, unsigned) and b likewise, a b = al bl - 2^32 ([a < 0] bl + [b < 0] al) + 2^64 [a < 0][b < 0],
 // so floor((a b + 2^31) / 2^32) = floor((al bl + 2^31) / 2^32) - [a < 0] bl - [b < 0] al + 2^32 [both].
@@ -75,7 +79,7 @@ constexpr bool within_unit_q32(std::int64_t v) {
 constexpr std::int64_t mul_q32_within_unit(std::int64_t a, std::int64_t b) {
   const auto al = static_cast<std::uint32_t>(a), bl = static_cast<std::uint32_t>(b);
   const auto a_negative = static_cast<std::uint32_t>(a >> 32), b_negative = static_cast<std::uint32_t>(b >> 32);  // masks
-  const auto rounded = static_cast<std::int64_t>((mul_u32(al, bl) + (std::uint64_t{1} << 31)) >> 32);
+  const auto rounded = static_cast<std::int64_t>(rounded_low_product(al, bl));
   const std::int64_t both_negative = static_cast<std::int64_t>(a_negative & b_negative & 1u) << 32;
   return rounded - static_cast<std::int64_t>(a_negative & bl) - static_cast<std::int64_t>(b_negative & al) + both_negative;
 }
@@ -87,7 +91,7 @@ constexpr std::int64_t mul_q32_unit_by_any(std::int64_t a, std::int64_t b) {
   const auto al = static_cast<std::uint32_t>(a), bl = static_cast<std::uint32_t>(b);
   const auto a_negative = static_cast<std::uint32_t>(a >> 32);  // mask
   const auto bh = static_cast<std::int32_t>(b >> 32);
-  const std::uint64_t rounded = (mul_u32(al, bl) + (std::uint64_t{1} << 31)) >> 32;
+  const std::uint64_t rounded = rounded_low_product(al, bl);
   const auto cross = static_cast<std::uint64_t>(static_cast<std::int64_t>(al) * bh);  // |al bh| < 2^63
   const std::uint64_t high_term = static_cast<std::uint64_t>(a_negative & static_cast<std::uint32_t>(bh)) << 32;
   return static_cast<std::int64_t>(rounded + cross - (a_negative & bl) - high_term);
