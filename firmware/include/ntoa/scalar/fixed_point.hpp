@@ -49,10 +49,7 @@ constexpr std::uint64_t mul_q32_magnitudes(std::uint64_t ma, std::uint64_t mb, b
   const auto bl = static_cast<std::uint32_t>(mb), bh = static_cast<std::uint32_t>(mb >> 32);
   const std::uint64_t half = (std::uint64_t{1} << 31) - (negative ? 1u : 0u);
   const std::uint64_t low = mul_u32(al, bl) + half;
-  // Shortcuts for operands below 1.0 in magnitude (sines, rotations, most lengths): their high word is 0.
-  if ((ah | bh) == 0) return low >> 32;
-  if (ah == 0) return (low >> 32) + mul_u32(al, bh);
-  if (bh == 0) return (low >> 32) + mul_u32(ah, bl);
+  // No shortcuts for small operands here: operands in [-1, 1) take the short forms below (mul_raw_portable).
   const std::uint64_t mid = (low >> 32) + mul_u32(al, bh) + mul_u32(ah, bl);
   const std::uint64_t top = (mid >> 32) + mul_u32(ah, bh);
   return (top >> 32) != 0 ? ~std::uint64_t{0} : (top << 32) | (mid & 0xffffffffu);
