@@ -12,6 +12,8 @@ packages=(
   python3                # tools that generate docs from the code
   python3-matplotlib     # host_sim figures
   nlohmann-json3-dev     # host_sim scenario files and JSON reports
+  libcli11-dev           # the host programs' command lines
+  python3-canmatrix      # tests: a standard DBC decoder reads the candump logs
   can-utils              # vcan suite: candump, cansend, canplayer
   iproute2               # vcan suite: ip link (on a kernel with vcan)
   qemu-system-x86        # vcan suite on a kernel without CAN: boot Debian's kernel ...
