@@ -80,7 +80,7 @@ void DriveEmulator::on_sync(const hal::CanFrame& f) {
 }
 
 void DriveEmulator::on_command(const hal::CanFrame& f) {
-  if (f.length < protocol::kJointCommandBytes) return;
+  if (f.length != protocol::kJointCommandFrameBytes) return;
   // Integrity is checked (and counted) in every NMT state, as a drive's diagnostics would; only an
   // operational drive acts on the command.
   if (!count_e2e(command_checker_.check(f.data, protocol::kJointCommandBytes), command_checker_)) return;
@@ -105,22 +105,14 @@ void DriveEmulator::send_state() {
   protocol::encode_joint_state({std::llround(std::ldexp(theta_, protocol::kPositionFractionBits)), static_cast<std::int16_t>(velocity_mradps)},
                                payload);
   state_protector_.protect(payload, sizeof payload, static_cast<std::uint8_t>(sync_cycle_ & 0x0Fu));  // the sample's cycle
-  hal::CanFrame f;
-  f.id = static_cast<std::uint32_t>(protocol::kJointStateBase + joint_);
-  f.fd = true;
-  f.length = sizeof payload;
-  std::copy(payload, payload + sizeof payload, f.data);
-  port_.send(f);
+  port_.send(hal::make_frame(static_cast<std::uint32_t>(protocol::kJointStateBase + joint_), payload, sizeof payload, true));
   ++counters_.syncs_answered;
 }
 
 void DriveEmulator::send_heartbeat() {
   if (silent_) return;
-  hal::CanFrame f;
-  f.id = static_cast<std::uint32_t>(protocol::kHeartbeatBase + joint_);
-  f.length = 1;
-  f.data[0] = static_cast<std::uint8_t>(nmt_);
-  port_.send(f);
+  const std::uint8_t payload[protocol::kHeartbeatBytes] = {static_cast<std::uint8_t>(nmt_)};
+  port_.send(hal::make_frame(static_cast<std::uint32_t>(protocol::kHeartbeatBase + joint_), payload, sizeof payload, false));
 }
 
 void DriveEmulator::advance(double dt_s, double disturbance_radps) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ntoa/sim/splitmix64.hpp"
+
 namespace ntoa::sim {
 
 const char* to_string(NoiseKind k) {
@@ -26,15 +28,8 @@ bool parse_noise_kind(const std::string& text, NoiseKind& out) {
 }
 
 namespace {
-// splitmix64: a stateless hash from (seed, interval index, axis) to 64 random bits.
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 double uniform_pm1(std::uint64_t seed, std::int64_t index, int axis) {
-  const std::uint64_t bits = mix(seed ^ mix(static_cast<std::uint64_t>(index) * 3u + static_cast<std::uint64_t>(axis)));
+  const std::uint64_t bits = keyed_random_bits(seed, static_cast<std::uint64_t>(index) * 3u + static_cast<std::uint64_t>(axis));
   return static_cast<double>(bits >> 11) * (2.0 / 9007199254740992.0) - 1.0;  // [-1, 1)
 }
 }  // namespace

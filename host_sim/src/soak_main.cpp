@@ -137,12 +137,7 @@ void send_out_of_range(hal::CanPort& port, int joint, std::uint64_t cycle, Rando
   protocol::encode_joint_state({ScalarTraits<double>::to_binary_fraction(position, protocol::kPositionFractionBits), 0}, payload);
   protocol::E2eProtector(static_cast<std::uint16_t>(protocol::kJointStateBase + joint))
       .protect(payload, sizeof payload, static_cast<std::uint8_t>(cycle & 0x0Fu));
-  hal::CanFrame f;
-  f.id = static_cast<std::uint32_t>(protocol::kJointStateBase + joint);
-  f.fd = true;
-  f.length = sizeof payload;
-  std::memcpy(f.data, payload, sizeof payload);
-  port.send(f);
+  port.send(hal::make_frame(static_cast<std::uint32_t>(protocol::kJointStateBase + joint), payload, sizeof payload, true));
 }
 
 template <typename Scalar>

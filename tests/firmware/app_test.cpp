@@ -1,6 +1,7 @@
 // The control-loop application on the loopback bus: no command before every drive is fresh, OPERATIONAL
 // commands finite and within limits, a silenced joint trips SAFE_STOP after the tolerated misses with zero
 // commands from then on, corrupt frames are counted and never used, overruns trip SAFE_STOP, reset recovers.
+#include "dbc_file.hpp"
 #include "ntoa/app/control_loop.hpp"
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/kinematics/forward_kinematics.hpp"
@@ -59,12 +60,7 @@ struct Rig {
     // The drive's counter is the SYNC cycle it answers (the loop's cycle count while a cycle runs).
     protectors[static_cast<std::size_t>(joint - 1)].protect(p, sizeof p, static_cast<std::uint8_t>((loop.cycles() - static_cast<std::uint64_t>(age)) & 0x0Fu));
     if (corrupt) p[3] ^= 0x04;
-    ntoa::hal::CanFrame f;
-    f.id = static_cast<std::uint32_t>(0x180 + joint);
-    f.fd = true;
-    f.length = sizeof p;
-    for (std::size_t i = 0; i < sizeof p; ++i) f.data[i] = p[i];
-    drives.send(f);
+    drives.send(ntoa::hal::make_frame(static_cast<std::uint32_t>(0x180 + joint), p, sizeof p, true));
   }
 
   // One cycle: the drives answer (all but `silent`), the controller runs; returns the decoded command.
@@ -109,6 +105,27 @@ TEST(ControlLoop, NoCommandBeforeEveryDriveIsFresh) {
   CHECK_FALSE(all_zero(c));
   const auto limit = ntoa::pa10_model<double>().joint_velocity_max_radps;
   for (int j = 0; j < 7; ++j) CHECK(std::abs(std::ldexp(c.velocity_q28[j], -proto::kCommandFractionBits)) <= limit(j) + 1e-8);
+}
+
+// Every frame the controller sends (SYNC, command, controller state, heartbeat, EMCY on a safe stop) has a
+// legal CAN length and the length docs/ntoa.dbc gives its id.
+TEST(ControlLoop, EveryFrameItSendsHasTheDbcLength) {
+  const auto dbc = ntoa::test::project_dbc();
+  Rig r;
+  long frames = 0;
+  bool emergency = false;
+  for (int k = 0; k < 40; ++k) {
+    r.step(k >= 30 ? 3 : 0);  // joint 3 silent from cycle 30: SAFE_STOP and its EMCY
+    for (const auto& f : r.seen) {
+      const std::string problem = ntoa::test::frame_length_problem(dbc, f);
+      if (!problem.empty()) FAIL(problem.c_str());
+      emergency = emergency || f.id == proto::kEmergencyBase + proto::kControllerNode;
+      ++frames;
+    }
+  }
+  CHECK_TRUE(r.loop.state() == LoopState::safe_stop);
+  CHECK_TRUE(emergency);
+  CHECK(frames > 80);
 }
 
 TEST(ControlLoop, SilencedJointTripsSafeStopAfterTheToleratedMiss) {

@@ -9,44 +9,19 @@
 #include <sstream>
 #include <string>
 
+#include "dbc_file.hpp"
+#include "ntoa/protocol/bus_load.hpp"
 #include "ntoa/protocol/e2e.hpp"
 #include "ntoa/protocol/messages.hpp"
 
 #include <CppUTest/TestHarness.h>
 
 using namespace ntoa::protocol;
+using ntoa::test::DbcMessage;
+using ntoa::test::DbcSignal;
+using ntoa::test::read_dbc;
 
 namespace {
-
-struct DbcSignal {
-  int start, length;
-  bool is_signed;
-  double factor, offset;
-};
-struct DbcMessage {
-  std::string name;
-  int length;
-  std::map<std::string, DbcSignal> signals;
-};
-
-std::map<int, DbcMessage> read_dbc(const std::string& path) {
-  std::ifstream in(path);
-  std::map<int, DbcMessage> out;
-  const std::regex bo(R"(^BO_ (\d+) (\w+): (\d+) \w+)");
-  const std::regex sg(R"(^ SG_ (\w+) : (\d+)\|(\d+)@1([+-]) \(([^,]+),([^)]+)\))");
-  std::string line;
-  int current = -1;
-  std::smatch m;
-  while (std::getline(in, line)) {
-    if (std::regex_search(line, m, bo)) {
-      current = std::stoi(m[1]);
-      out[current] = {m[2], std::stoi(m[3]), {}};
-    } else if (current >= 0 && std::regex_search(line, m, sg)) {
-      out[current].signals[m[1]] = {std::stoi(m[2]), std::stoi(m[3]), m[4] == "-", std::stod(m[5]), std::stod(m[6])};
-    }
-  }
-  return out;
-}
 
 // Little-endian (Intel, @1) extraction as a DBC tool does it.
 double physical(const DbcSignal& s, const std::uint8_t* frame) {
@@ -76,8 +51,10 @@ TEST(Dbc, DescribesEveryMessageOfTheTable) {
       const bool controller_instance = m.count == kJoints + 1 && n == kJoints;
       const int id = controller_instance ? m.can_id - 1 + kControllerNode : m.can_id + n;
       if (!dbc().count(id)) FAIL(("docs/ntoa.dbc lacks the id of " + std::string(m.name)).c_str());
-      const long dlc = m.format == FrameFormat::fd && m.payload_bytes > 8 ? 32 : m.payload_bytes;
-      LONGS_EQUAL(dlc, dbc().at(id).length);
+      // What leaves a port: the payload, padded to the next legal CAN FD length.
+      const int frame = m.format == FrameFormat::fd ? fd_frame_bytes(m.payload_bytes) : m.payload_bytes;
+      CHECK_TRUE(ntoa::hal::is_legal_frame_length(frame, m.format == FrameFormat::fd));
+      LONGS_EQUAL(frame, dbc().at(id).length);
     }
   }
 }

@@ -2,6 +2,7 @@
 // carrying that SYNC's counter arrived in it; a late command still acts but does not count for the period.
 #include <cstring>
 
+#include "dbc_file.hpp"
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/protocol/e2e.hpp"
 #include "ntoa/protocol/messages.hpp"
@@ -42,12 +43,7 @@ class Master {
 
  private:
   void send(std::uint32_t id, const std::uint8_t* payload, std::size_t n) {
-    hal::CanFrame f;
-    f.id = id;
-    f.fd = true;
-    f.length = static_cast<std::uint8_t>(n);
-    std::memcpy(f.data, payload, n);
-    port_.send(f);
+    port_.send(hal::make_frame(id, payload, n, true));
   }
   hal::CanPort& port_;
   protocol::E2eProtector sync_protector_{protocol::kSyncId};
@@ -84,4 +80,34 @@ TEST(DriveEmulator, CountsAPeriodWithoutItsCommandAsMissedAndStillActsOnALateOne
   DOUBLES_EQUAL(-0.25, drive.velocity_rad_s(), 1e-6);  // a late command still acts
   period(3, 3, 0.125);  // in time again
   LONGS_EQUAL(2, drive.counters().commands_missed);
+}
+
+// Every frame a drive sends (boot-up heartbeat, states, heartbeats) has a legal CAN length and the length
+// docs/ntoa.dbc gives its id.
+TEST(DriveEmulator, EveryFrameItSendsHasTheDbcLength) {
+  const auto dbc = test::project_dbc();
+  hal::LoopbackBus<2, 64> bus;
+  Master master(bus.port(0));
+  sim::DriveEmulator drive(3, bus.port(1), 0.25, sim::DriveConfig{});
+  drive.boot();
+  master.nmt_start();
+  drive.poll();
+  long states = 0, heartbeats = 0;
+  hal::CanFrame f;
+  for (int k = 0; k < 300; ++k) {
+    master.sync(static_cast<std::uint8_t>(k));
+    drive.poll();
+    master.command(static_cast<std::uint8_t>(k), 0.1);
+    drive.poll();
+    drive.advance(1e-3, 0.0);
+    while (bus.port(0).receive(f) == hal::CanStatus::ok) {
+      const std::string problem = test::frame_length_problem(dbc, f);
+      if (!problem.empty()) FAIL(problem.c_str());
+      states += f.id == protocol::kJointStateBase + 3;
+      heartbeats += f.id == protocol::kHeartbeatBase + 3;
+    }
+  }
+  CHECK(states >= 299);
+  CHECK(heartbeats >= 1);
+  CHECK(drive.counters().commands_accepted >= 299);  // the 32-byte commands were accepted
 }

@@ -348,12 +348,7 @@ class ControlLoop {
   }
 
   void send(std::uint16_t id, const std::uint8_t* payload, std::size_t length, bool fd) {
-    hal::CanFrame f;
-    f.id = id;
-    f.fd = fd;
-    f.length = static_cast<std::uint8_t>(length);
-    for (std::size_t i = 0; i < length; ++i) f.data[i] = payload[i];
-    if (port_.send(f) != hal::CanStatus::ok && send_failures_ < UINT32_MAX) ++send_failures_;
+    if (port_.send(hal::make_frame(id, payload, length, fd)) != hal::CanStatus::ok && send_failures_ < UINT32_MAX) ++send_failures_;
   }
 
   static constexpr int kMaxFramesPerCycle = 64;

@@ -3,6 +3,7 @@
 // the message table. docs/protocol.md quotes what this computes; a test keeps them in step.
 #pragma once
 
+#include "ntoa/hal/can_port.hpp"
 #include "ntoa/protocol/messages.hpp"
 
 namespace ntoa::protocol {
@@ -12,15 +13,9 @@ struct BusTiming {
   double data_bps = 5e6;     // CAN FD data phase (bit rate switch)
 };
 
-// Data length codes of CAN FD: the frame carries the next size up from the payload.
-constexpr int fd_frame_bytes(int payload) {
-  if (payload <= 8) return payload;
-  const int sizes[] = {12, 16, 20, 24, 32, 48, 64};
-  for (int s : sizes) {
-    if (payload <= s) return s;
-  }
-  return -1;  // does not fit
-}
+using hal::fd_frame_bytes;  // the frame carries the next legal size up from the payload
+static_assert(fd_frame_bytes(static_cast<int>(kJointCommandBytes)) == static_cast<int>(kJointCommandFrameBytes),
+              "JOINT_COMMAND's frame length is the next legal CAN FD length of its payload");
 
 // Classical base frame: 47 + 8 n bits without stuffing (incl. 3-bit IFS: 111 for n = 8), plus at most
 // floor((34 + 8 n - 1) / 4) stuff bits over SOF .. CRC (24 for n = 8): 135.

@@ -37,7 +37,8 @@ constexpr std::uint16_t kNmtId = 0x000;
 
 constexpr std::size_t kSyncBytes = 3;
 constexpr std::size_t kJointStateBytes = 8;
-constexpr std::size_t kJointCommandBytes = 2 + 4 * kJoints;  // 30, sent in a 32-byte CAN FD frame
+constexpr std::size_t kJointCommandBytes = 2 + 4 * kJoints;  // 30 bytes of payload ...
+constexpr std::size_t kJointCommandFrameBytes = 32;           // ... in a 32-byte CAN FD frame (zero padding)
 constexpr std::size_t kControllerStateBytes = 8;
 
 constexpr MessageSpec kMessageTable[] = {

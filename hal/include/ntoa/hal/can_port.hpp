@@ -7,20 +7,48 @@
 // step of microseconds, and no RTTI is needed (docs/design.md).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 namespace ntoa::hal {
 
+// Data length codes of CAN FD (ISO 11898-1): a frame carries 0..8, 12, 16, 20, 24, 32, 48 or 64 bytes.
+// The smallest such length that holds `payload` bytes, or -1 above 64.
+constexpr int fd_frame_bytes(int payload) {
+  if (payload <= 8) return payload;
+  const int sizes[] = {12, 16, 20, 24, 32, 48, 64};
+  for (int s : sizes) {
+    if (payload <= s) return s;
+  }
+  return -1;  // does not fit
+}
+
+constexpr bool is_legal_frame_length(int length, bool fd) {
+  return length >= 0 && (fd ? fd_frame_bytes(length) == length : length <= 8);
+}
+
 struct CanFrame {
   static constexpr int kMaxData = 64;
   std::uint32_t id = 0;      // 11-bit base identifier
-  std::uint8_t length = 0;   // payload bytes: 0..8 classical, up to 64 FD
+  std::uint8_t length = 0;   // bytes on the wire: 0..8 classical; FD: a legal FD length (fd_frame_bytes)
   bool fd = false;
   std::uint8_t data[kMaxData] = {};
   std::uint64_t timestamp_us = 0;  // receive time where the port provides it
 
-  bool is_valid() const { return id <= 0x7FFu && length <= (fd ? kMaxData : 8); }
+  bool is_valid() const { return id <= 0x7FFu && is_legal_frame_length(length, fd); }
 };
+
+// The frame that carries `payload`: an FD payload between two legal lengths is padded with zero bytes up
+// to the next one (a 30-byte payload leaves as a 32-byte frame), as the DBC describes it.
+inline CanFrame make_frame(std::uint32_t id, const std::uint8_t* payload, std::size_t bytes, bool fd) {
+  CanFrame f;
+  f.id = id;
+  f.fd = fd;
+  const int length = fd ? fd_frame_bytes(static_cast<int>(bytes)) : static_cast<int>(bytes);
+  f.length = static_cast<std::uint8_t>(length < 0 ? 0 : length);
+  for (std::size_t i = 0; i < bytes && i < static_cast<std::size_t>(f.length); ++i) f.data[i] = payload[i];
+  return f;
+}
 
 enum class CanStatus : std::uint8_t { ok, would_block, tx_full, bus_off, invalid_frame };
 enum class BusState : std::uint8_t { error_active, error_passive, bus_off };
