@@ -1,5 +1,6 @@
 # The host simulator: the world the firmware controls (plant, paths, scenarios, noise, runners, reports).
 find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
 
 add_library(ntoa_sim STATIC src/noise.cpp src/scenario.cpp src/simulator.cpp src/report.cpp src/reproduce.cpp
             src/drive_emulator.cpp src/fault_injector.cpp src/bus_run.cpp src/socketcan_run.cpp)
@@ -7,9 +8,14 @@ add_library(ntoa::sim ALIAS ntoa_sim)
 target_include_directories(ntoa_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ntoa_sim PUBLIC ntoa::firmware ntoa::hal_loopback ntoa::hal_linux nlohmann_json::nlohmann_json PRIVATE ntoa_warnings)
 
-add_executable(ntoa-sim src/sim_main.cpp)
+# The program mains (apps/) share their command-line conventions (apps/cli_support.hpp, CLI11).
+add_library(ntoa_cli INTERFACE)
+target_include_directories(ntoa_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/apps)
+target_link_libraries(ntoa_cli INTERFACE CLI11::CLI11)
+
+add_executable(ntoa-sim apps/sim_main.cpp)
 target_include_directories(ntoa-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(ntoa-sim PRIVATE ntoa::sim ntoa_warnings)
+target_link_libraries(ntoa-sim PRIVATE ntoa::sim ntoa_cli ntoa_warnings)
 # The plotting scripts travel beside the executable (it finds them through its own path).
 configure_file(plot/plot_run.py ${CMAKE_CURRENT_BINARY_DIR}/plot/plot_run.py COPYONLY)
 configure_file(plot/plot_rounding.py ${CMAKE_CURRENT_BINARY_DIR}/plot/plot_rounding.py COPYONLY)

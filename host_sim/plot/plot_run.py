@@ -85,8 +85,8 @@ def main():
     ax.ticklabel_format(axis="y", style="sci", scilimits=(-2, 2))
 
     title = meta.get("title") or f"{meta['scenario']} {meta['scheme']} noise={meta['noise']} {meta['mode']}"
-    if meta.get("failed"):
-        title += f"  [failed: {meta.get('reason', '')}]"
+    if meta.get("outcome", "ok") != "ok":
+        title += f"  [{meta['outcome']}: {meta.get('reason', '')}]"
     fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(a.out, dpi=110)

@@ -156,7 +156,7 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
   fill_controller_report(r.bus, rig->loop);
   r.bus.frames_sent = static_cast<long>(rig->bus.sent());
   r.bus.queue_overflows = static_cast<long>(rig->bus.overflows());
-  if (r.bus.unsafe_commands > 0 && !r.failed) m.fail(r.final_time_s, std::to_string(r.bus.unsafe_commands) + " unsafe command(s) sent");
+  if (r.bus.unsafe_commands > 0 && !r.failed) m.fail(r.final_time_s, std::to_string(r.bus.unsafe_commands) + " unsafe command(s) sent", Outcome::safety_violation);
 }
 
 template void run_over_loopback<double>(const Scenario&, const RunOptions&, const NoiseSpec&, const SchemeParams<double>&, Monitor&, RunResult&);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include "ntoa/control/ntoa_controller.hpp"
@@ -29,24 +30,30 @@ class Monitor {
       r_.mav_error_m = r_.mav_error_m.cwiseMax(s.error_m.cwiseAbs());
       r_.max_error_norm_m = std::max(r_.max_error_norm_m, norm);
       r_.final_error_norm_m = norm;
+      r_.tracking_until_s = t;
     }
+    report_progress(t);
     r_.final_time_s = t;
     r_.saturated_steps += s.saturated ? 1 : 0;
     r_.worst_svd_sweeps = std::max(r_.worst_svd_sweeps, s.svd_sweeps);
-    const double d = sc_.obstacles.empty() ? 1e30 : s.min_distance_m;
+    const double d = sc_.obstacles.empty() ? std::numeric_limits<double>::infinity() : s.min_distance_m;
     r_.min_distance_m = std::min(r_.min_distance_m, d);
     track_collision(t, d < sc_.safety_distance_m);
     if (t >= next_record_ - 1e-12) {
       r_.samples.push_back({t, s.error_m, desired + s.error_m, desired, d, theta, link_ends(theta)});
       next_record_ += interval_;
     }
-    if (!model_.within_joint_limits(theta)) return fail(t, "a joint left its limits");
+    if (!model_.within_joint_limits(theta)) return fail(t, "a joint left its limits", Outcome::joint_limits);
     if (tracking_expected_ && norm > sc_.divergence_limit_m) return fail(t, "error diverged beyond the divergence limit");
     return true;
   }
 
-  bool fail(double t, const std::string& why) {
-    r_.failed = true;
+  void show_progress(bool on) { progress_ = on; }
+
+  // Ends the run early with `outcome` (unsafe commands: safety_violation, though the run went on).
+  bool fail(double t, const std::string& why, Outcome outcome = Outcome::diverged) {
+    r_.failed = outcome != Outcome::safety_violation;
+    r_.outcome = outcome;
     char buf[160];
     std::snprintf(buf, sizeof buf, "%s at t = %.3f s", why.c_str(), t);
     r_.reason = buf;
@@ -56,6 +63,12 @@ class Monitor {
   void finish(double t) { track_collision(t, false); }
 
  private:
+  void report_progress(double t) {
+    if (!progress_ || t < next_progress_s_) return;
+    std::fprintf(stderr, "ntoa-sim: t = %.1f of %.1f s\n", t, sc_.path.duration_s);
+    next_progress_s_ += sc_.path.duration_s / 10;
+  }
+
   std::array<Vector3<double>, 8> link_ends(const Vector<double, 7>& theta) const {
     ChainPose<double, 7> pose;
     forward_kinematics(model_, theta, pose);
@@ -81,6 +94,8 @@ class Monitor {
   double next_record_ = 0;
   bool in_collision_ = false;
   bool tracking_expected_ = true;
+  bool progress_ = false;
+  double next_progress_s_ = 0;
   double start_ = 0;
 };
 

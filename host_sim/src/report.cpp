@@ -47,12 +47,14 @@ nlohmann::json to_json(const RunResult& r) {
   j["mav_error_m"] = {r.mav_error_m(0), r.mav_error_m(1), r.mav_error_m(2)};
   j["max_error_norm_m"] = r.max_error_norm_m;
   j["final_error_norm_m"] = r.final_error_norm_m;
-  j["min_distance_m"] = r.min_distance_m;
+  j["min_distance_m"] = std::isfinite(r.min_distance_m) ? nlohmann::json(r.min_distance_m) : nlohmann::json(nullptr);  // null: no obstacle
   j["collision_intervals_s"] = nlohmann::json::array();
   for (const auto& iv : r.collision_intervals_s) j["collision_intervals_s"].push_back({iv[0], iv[1]});
   j["final_time_s"] = r.final_time_s;
-  j["failed"] = r.failed;
-  if (r.failed) j["reason"] = r.reason;
+  j["tracking_statistics_span_s"] = {0.0, r.tracking_until_s};  // what mav_error_m, max and final |e| cover
+  j["outcome"] = to_string(r.outcome);
+  j["aborted"] = r.failed;
+  if (r.outcome != Outcome::ok) j["reason"] = r.reason;
   j["steps"] = r.steps;
   j["evaluations"] = r.evaluations;
   j["saturated_steps"] = r.saturated_steps;

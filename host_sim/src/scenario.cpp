@@ -26,6 +26,11 @@ NoiseSpec Scenario::noise(NoiseKind kind) const {
   return NoiseSpec{};
 }
 
+Vector<double, 7> default_initial_joints(const std::string& robot) {
+  if (robot == "iiwa14") return (Vector<double, 7>() << 0.0, 0.7, 0.0, -1.0, 0.0, 1.4, 0.0).finished();
+  return paper_initial_joints();
+}
+
 namespace {
 
 void start_path_at_initial_tip(Scenario& s) {
@@ -132,8 +137,26 @@ Obstacle<double> obstacle(const json& j, const std::string& where) {
   throw FieldError(where + ".type: unknown obstacle type '" + type + "' (point, segment, window, window_z)");
 }
 
+// The noise block describes the noises; the one a run gets by default is its "kind", or the only noise
+// it describes. --noise overrides.
+void read_noise_kind(const json& j, Scenario& s) {
+  if (j.contains("kind")) {
+    if (!j["kind"].is_string() || !parse_noise_kind(j["kind"].get<std::string>(), s.default_noise)) {
+      throw FieldError("noise.kind: expected \"zero\", \"constant\", \"time-varying\" or \"random\"");
+    }
+    return;
+  }
+  const int described = static_cast<int>(j.contains("constant_mps")) + static_cast<int>(j.contains("time_varying")) +
+                        static_cast<int>(j.contains("random"));
+  if (described > 1) throw FieldError("noise: describes several noises; say which applies with \"kind\"");
+  if (j.contains("constant_mps")) s.default_noise = NoiseKind::constant;
+  if (j.contains("time_varying")) s.default_noise = NoiseKind::time_varying;
+  if (j.contains("random")) s.default_noise = NoiseKind::random;
+}
+
 void read_noise(const json& j, Scenario& s) {
-  only_keys(j, "noise", {"constant_mps", "time_varying", "random"});
+  only_keys(j, "noise", {"kind", "constant_mps", "time_varying", "random"});
+  read_noise_kind(j, s);
   if (j.contains("constant_mps")) s.constant_noise.constant_mps = vec<3>(j["constant_mps"], "noise.constant_mps");
   if (j.contains("time_varying")) {
     const json& t = j["time_varying"];
@@ -194,9 +217,13 @@ void read_scenario(const json& j, Scenario& s) {
     if (!j["robot"].is_string() || (j["robot"] != "pa10" && j["robot"] != "iiwa14")) {
       throw FieldError("robot: expected \"pa10\" or \"iiwa14\"");
     }
+    if (s.robot != j["robot"]) s.theta0_rad = default_initial_joints(j["robot"]);  // defaults follow the robot
     s.robot = j["robot"];
   }
-  if (j.contains("tool_length_m")) s.tool_length_m = non_negative(j["tool_length_m"], "tool_length_m");
+  if (j.contains("tool_length_m")) {
+    if (s.robot != "pa10") throw FieldError("tool_length_m: applies to the pa10 only (the " + s.robot + " model ends at its flange)");
+    s.tool_length_m = non_negative(j["tool_length_m"], "tool_length_m");
+  }
   if (j.contains("theta0_rad")) s.theta0_rad = vec<7>(j["theta0_rad"], "theta0_rad");
   if (!s.robot_model().within_joint_limits(s.theta0_rad)) throw FieldError("theta0_rad: outside the robot's joint limits");
   start_path_at_initial_tip(s);
@@ -206,6 +233,9 @@ void read_scenario(const json& j, Scenario& s) {
     if (p.contains("turns")) s.path.turns = positive(p["turns"], "path.turns");
     if (p.contains("radius_m")) s.path.radius_m = positive(p["radius_m"], "path.radius_m");
     if (p.contains("duration_s")) s.path.duration_s = positive(p["duration_s"], "path.duration_s");
+    if (s.path.duration_s > kMaxDurationS) {
+      throw FieldError("path.duration_s: must be at most " + std::to_string(static_cast<int>(kMaxDurationS)) + " s");
+    }
     if (p.contains("tilt_rad")) s.path.tilt_rad = number(p["tilt_rad"], "path.tilt_rad");
     if (p.contains("start_m")) s.path.start_m = vec<3>(p["start_m"], "path.start_m");
   }

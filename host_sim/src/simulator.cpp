@@ -31,6 +31,44 @@ const char* to_string(ScalarKind s) {
   return "?";
 }
 
+const char* to_string(Outcome o) {
+  switch (o) {
+    case Outcome::ok: return "ok";
+    case Outcome::safety_violation: return "safety_violation";
+    case Outcome::contact: return "contact";
+    case Outcome::safe_stop: return "safe_stop";
+    case Outcome::diverged: return "diverged";
+    case Outcome::joint_limits: return "joint_limits";
+  }
+  return "?";
+}
+
+std::string check_run_limits(const Scenario& sc, const RunOptions& o) {
+  char buf[200];
+  const double duration = sc.path.duration_s;
+  if (duration > kMaxDurationS) {
+    std::snprintf(buf, sizeof buf, "path.duration_s: %g s exceeds the limit of %g s", duration, kMaxDurationS);
+    return buf;
+  }
+  if (o.mode == Mode::discrete) {
+    if (o.rate_hz < 1.0 || o.rate_hz > kMaxRateHz) {
+      std::snprintf(buf, sizeof buf, "--rate: %g Hz is outside [1, %g] Hz", o.rate_hz, kMaxRateHz);
+      return buf;
+    }
+    if (duration * o.rate_hz > kMaxSteps) {
+      std::snprintf(buf, sizeof buf, "--rate: %g s at %g Hz is %.3g steps, over the limit of %.3g", duration, o.rate_hz,
+                    duration * o.rate_hz, kMaxSteps);
+      return buf;
+    }
+  }
+  if (duration / o.record_interval_s > kMaxSamples) {
+    std::snprintf(buf, sizeof buf, "the run would record %.3g samples, over the limit of %.3g", duration / o.record_interval_s,
+                  kMaxSamples);
+    return buf;
+  }
+  return "";
+}
+
 bool parse_scalar_kind(const std::string& text, ScalarKind& out) {
   for (ScalarKind k : {ScalarKind::double_, ScalarKind::float_, ScalarKind::fixed}) {
     if (text == to_string(k)) {
@@ -134,26 +172,51 @@ void run_discrete(const Scenario& sc, const RunOptions& o, const NoiseSpec& nois
   r.evaluations = r.steps;
 }
 
+// The outcome of a run that was not cut short: contact, then the safety distance, then a safe stop.
+void classify_outcome(const Scenario& sc, RunResult& r) {
+  if (r.outcome != Outcome::ok) return;
+  char buf[200];
+  if (r.min_distance_m <= contact_distance_m<double>()) {
+    r.outcome = Outcome::contact;
+    std::snprintf(buf, sizeof buf, "a link touched an obstacle (min d_m = %.4f m)", r.min_distance_m);
+    r.reason = buf;
+  } else if (!r.collision_intervals_s.empty()) {
+    r.outcome = Outcome::safety_violation;
+    std::snprintf(buf, sizeof buf, "closer than the safety distance %.3f m (min d_m = %.4f m) first during [%.3f, %.3f] s",
+                  sc.safety_distance_m, r.min_distance_m, r.collision_intervals_s[0][0], r.collision_intervals_s[0][1]);
+    r.reason = buf;
+  } else if (r.bus.safe_stop_at_s >= 0) {
+    r.outcome = Outcome::safe_stop;
+    std::snprintf(buf, sizeof buf, "the controller left OPERATIONAL (%s, fault %s) at t = %.3f s", r.bus.final_state.c_str(),
+                  r.bus.fault_reason.c_str(), r.bus.safe_stop_at_s);
+    r.reason = buf;
+  }
+}
+
 }  // namespace
 
 RunResult run_simulation(const Scenario& sc, const RunOptions& o) {
   RunResult r;
   r.scenario = sc.name;
   r.scheme = ntoa::to_string(o.scheme);
-  r.noise = to_string(o.noise);
+  const NoiseKind noise_kind = o.noise.value_or(sc.default_noise);
+  r.noise = to_string(noise_kind);
   r.mode = to_string(o.mode);
   r.scalar = to_string(o.scalar);
   if (o.mode == Mode::continuous && o.scalar != ScalarKind::double_) {
     r.failed = true;
+    r.outcome = Outcome::diverged;
     r.reason = "the continuous mode runs in double only; use the discrete mode for float or fixed";
     return r;
   }
   const SchemeParams<double> params = resolve_params(sc, o, r);
   const RobotModel<double, 7, 4> model = sc.robot_model();
   Monitor m(r, sc, model, o.record_interval_s);
-  const NoiseSpec noise = sc.noise(o.noise);
+  m.show_progress(o.progress);
+  const NoiseSpec noise = sc.noise(noise_kind);
   if (o.bus != Bus::direct && o.mode != Mode::discrete) {
     r.failed = true;
+    r.outcome = Outcome::diverged;
     r.reason = "a bus runs the discrete firmware loop; use --mode discrete";
     return r;
   }
@@ -178,12 +241,14 @@ RunResult run_simulation(const Scenario& sc, const RunOptions& o) {
     const ConfigStatus cs = c.configure(model, params, obstacles);
     if (cs != ConfigStatus::ok) {
       r.failed = true;
+      r.outcome = Outcome::diverged;
       r.reason = std::string("controller configuration rejected: ") + ntoa::to_string(cs);
       return r;
     }
     run_continuous(sc, o, noise, c, m, r);
   }
   m.finish(r.final_time_s);
+  classify_outcome(sc, r);
   return r;
 }
 

@@ -45,6 +45,7 @@ void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec
   if (socket.open(o.can_interface, filters, 4, error) != hal::OpenStatus::ok) {
     r.bus.open_error = error;
     r.failed = true;
+    r.outcome = Outcome::diverged;
     r.reason = error;
     return;
   }
@@ -142,7 +143,7 @@ void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec
   fill_drive_report(r.bus, injector, drives);
   if (r.bus.final_state.empty()) r.bus.final_state = "operational";
   r.bus.frames_sent = static_cast<long>(socket.counters().sent);
-  if (r.bus.unsafe_commands > 0 && !r.failed) m.fail(r.final_time_s, std::to_string(r.bus.unsafe_commands) + " unsafe command(s) sent");
+  if (r.bus.unsafe_commands > 0 && !r.failed) m.fail(r.final_time_s, std::to_string(r.bus.unsafe_commands) + " unsafe command(s) sent", Outcome::safety_violation);
 }
 
 }  // namespace ntoa::sim

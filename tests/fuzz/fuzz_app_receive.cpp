@@ -70,12 +70,7 @@ void send_protected_state(Input& in, ntoa::hal::CanPort& port, std::uint64_t cyc
   ntoa::protocol::encode_joint_state({position >> (in.byte() % 40), static_cast<std::int16_t>(raw[7])}, payload);
   ntoa::protocol::E2eProtector(static_cast<std::uint16_t>(ntoa::protocol::kJointStateBase + joint))
       .protect(payload, sizeof payload, static_cast<std::uint8_t>((cycle + in.byte() % 3) & 0x0Fu));
-  ntoa::hal::CanFrame f;
-  f.id = static_cast<std::uint32_t>(ntoa::protocol::kJointStateBase + joint);
-  f.fd = true;
-  f.length = sizeof payload;
-  std::memcpy(f.data, payload, sizeof payload);
-  port.send(f);
+  port.send(ntoa::hal::make_frame(static_cast<std::uint32_t>(ntoa::protocol::kJointStateBase + joint), payload, sizeof payload, true));
 }
 
 // The attacker's port hears the controller too: check every command it sent this cycle.
@@ -83,7 +78,7 @@ void check_commands(ntoa::hal::CanPort& port, const Loop& loop, const ntoa::Vect
   ntoa::hal::CanFrame f;
   while (port.receive(f) == ntoa::hal::CanStatus::ok) {
     if (f.id != ntoa::protocol::kJointCommandId) continue;
-    NTOA_FUZZ_CHECK(f.length == ntoa::protocol::kJointCommandBytes);
+    NTOA_FUZZ_CHECK(f.length == ntoa::protocol::kJointCommandFrameBytes);
     std::uint8_t payload[ntoa::protocol::kJointCommandBytes];
     std::memcpy(payload, f.data, sizeof payload);
     const auto w = ntoa::protocol::decode_joint_command(payload);

@@ -13,11 +13,12 @@
 namespace ntoa::sim {
 
 constexpr int kMaxObstacles = 8;
+constexpr double kMaxDurationS = 600.0;  // the longest path a run may follow (memory: simulator.hpp)
 
 struct Scenario {
   std::string name;
   std::string robot = "pa10";  // pa10 | iiwa14
-  double tool_length_m = 0.20;  // pa10 only
+  double tool_length_m = 0.20;  // pa10 only (the iiwa14 model ends at its flange)
   Vector<double, 7> theta0_rad = Vector<double, 7>::Zero();
   CirclePath path;               // start_m = f(theta0) unless the file gives "start_m"
   std::vector<Obstacle<double>> obstacles;
@@ -27,6 +28,7 @@ struct Scenario {
   double ki = 10.0;
   double safety_distance_m = 0.05;
   double divergence_limit_m = 0.1;  // |e| beyond this ends a run as failed ("error diverged")
+  NoiseKind default_noise = NoiseKind::zero;  // the noise a run gets without --noise (the file's noise block)
   NoiseSpec constant_noise;         // presets the --noise option selects
   NoiseSpec time_varying_noise;
   NoiseSpec random_noise;
@@ -34,6 +36,10 @@ struct Scenario {
   RobotModel<double, 7, 4> robot_model() const;
   NoiseSpec noise(NoiseKind kind) const;
 };
+
+// The initial joints a scenario of `robot` starts from unless it gives theta0_rad: the paper's for the PA10,
+// an elbow-up configuration inside every joint range for the iiwa 14.
+Vector<double, 7> default_initial_joints(const std::string& robot);
 
 // Built-in scenes; false for an unknown name.
 bool builtin_scenario(const std::string& name, Scenario& out);

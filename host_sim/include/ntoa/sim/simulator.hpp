@@ -5,6 +5,8 @@
 #pragma once
 
 #include <array>
+#include <limits>
+#include <optional>
 #include <map>
 #include <string>
 #include <vector>
@@ -30,9 +32,24 @@ bool parse_scalar_kind(const std::string& text, ScalarKind& out);
 enum class Bus { direct, loopback, socketcan };
 const char* to_string(Bus b);
 
+// How a run ended. Anything but `ok` makes ntoa-sim exit 1 with the reason in the summary.
+//   safety_violation  the arm came closer than the safety distance, or a bus run sent an unsafe command
+//   contact           a link touched an obstacle (d_m at or below the controller's contact distance)
+//   safe_stop         the control loop left OPERATIONAL (a bus run) before the path ended
+//   diverged          the tracking error passed the divergence limit, or the run could not go on
+//   joint_limits      a joint left its position range
+enum class Outcome { ok, safety_violation, contact, safe_stop, diverged, joint_limits };
+const char* to_string(Outcome o);
+
+// Limits of one run, enforced before it starts (docs/scenarios.md): a run records a sample per
+// record_interval_s, about 340 bytes each, so kMaxDurationS (scenario.hpp) at 1 ms is about 200 MB.
+constexpr double kMaxRateHz = 100000.0;
+constexpr double kMaxSteps = 1e7;
+constexpr double kMaxSamples = 600001.0;
+
 struct RunOptions {
   SchemeKind scheme = SchemeKind::ntoa;
-  NoiseKind noise = NoiseKind::zero;
+  std::optional<NoiseKind> noise;  // unset: the scenario's own (its noise block), else zero
   Mode mode = Mode::continuous;
   ScalarKind scalar = ScalarKind::double_;
   double rate_hz = 1000.0;
@@ -45,7 +62,11 @@ struct RunOptions {
   double idle_timeout_s = 3.0;       // socketcan: the run ends when the controller is quiet this long
   FaultSpec faults{};                // loopback only
   DriveConfig drive{};               // loopback only
+  bool progress = false;             // a progress line on stderr every tenth of the path
 };
+
+// An empty string when the run fits the limits above; otherwise a one-line reason naming the figure.
+std::string check_run_limits(const Scenario& scenario, const RunOptions& options);
 
 // What the bus run adds to the figures of merit.
 struct BusReport {
@@ -84,11 +105,13 @@ struct RunResult {
   Vector3<double> mav_error_m = Vector3<double>::Zero();
   double max_error_norm_m = 0;
   double final_error_norm_m = 0;
-  double min_distance_m = 1e30;
+  double min_distance_m = std::numeric_limits<double>::infinity();  // infinite: no obstacle
   std::vector<std::array<double, 2>> collision_intervals_s;
   double final_time_s = 0;
-  bool failed = false;
-  std::string reason;
+  double tracking_until_s = 0;  // the tracking statistics (MAV, final |e|) cover [0, tracking_until_s]
+  bool failed = false;          // the run was cut short (outcome diverged or joint_limits, or no controller)
+  Outcome outcome = Outcome::ok;
+  std::string reason;           // why the outcome is not ok
   long steps = 0;
   long evaluations = 0;
   long saturated_steps = 0;

@@ -1,0 +1,236 @@
+// ntoa-sim: the host simulator's command line (`ntoa-sim run --help`, `ntoa-sim reproduce --help`).
+// Exit status: 0 the run's outcome is ok, 1 it is not (the reason in the summary and the JSON), 2 bad input.
+// The summary goes to stdout, or to stderr when the JSON does (--json -), so stdout is pure JSON then.
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <sys/stat.h>
+
+#include "cli_support.hpp"
+#include "ntoa/hal/posix_clock.hpp"
+#include "ntoa/sim/report.hpp"
+#include "reproduce.hpp"
+
+namespace {
+
+using namespace ntoa;
+using sim::Mode;
+
+struct RunCli {
+  std::string scenario, csv, json, plot, silence, can;
+  sim::RunOptions o;
+  sim::Bus bus = sim::Bus::direct;
+  std::uint64_t seed = 1, fault_seed = 1;
+  double lag_s = 0;
+  int realtime = 0;
+  sim::NoiseKind noise = sim::NoiseKind::zero;
+  CLI::App* app = nullptr;
+  bool given(const char* option) const { return app->count(option) > 0; }
+};
+
+void add_controller_options(CLI::App& run, RunCli& c) {
+  run.add_option("--scenario", c.scenario, "point, window or a scenario file (docs/scenarios.md)")->required();
+  cli::add_scheme_option(run, c.o.scheme);
+  cli::add_choice(run, "--noise", c.noise,
+                  {{"zero", sim::NoiseKind::zero}, {"constant", sim::NoiseKind::constant},
+                   {"time-varying", sim::NoiseKind::time_varying}, {"random", sim::NoiseKind::random}},
+                  "the realisation noise of eq. (7) (default: the scenario's noise block, else zero)");
+  run.add_option("--kp", c.o.kp, "feedback gain kP (default: the scenario's)")->check(cli::number_in(0));
+  run.add_option("--ki", c.o.ki, "integral gain kI (default: the scenario's)")->check(cli::number_in(0));
+  run.add_option("--kappa", c.o.kappa, "escape gain kappa (default: the scenario's)")->check(cli::number_in(0));
+  cli::add_choice(run, "--mode", c.o.mode, {{"continuous", Mode::continuous}, {"discrete", Mode::discrete}},
+                  "continuous (the loop as an ODE; default) or discrete (the firmware loop; default on a bus)");
+  run.add_option("--rate", c.o.rate_hz, "discrete mode: control rate in Hz (default 1000)")
+      ->check(cli::number_in(1.0, sim::kMaxRateHz));
+  cli::add_scalar_option(run, c.o.scalar);
+  run.add_option("--rtol", c.o.integrator.rtol, "continuous mode: relative tolerance (default 1e-10)")->check(cli::number_in(1e-14, 1e-2));
+  run.add_option("--atol", c.o.integrator.atol, "continuous mode: absolute tolerance (default 1e-12)")->check(cli::number_in(1e-16, 1e-2));
+  run.add_option("--seed", c.seed, "random noise: the seed (default: the scenario's)")->check(cli::count());
+}
+
+void add_bus_options(CLI::App& run, RunCli& c) {
+  cli::add_choice(run, "--bus", c.bus, {{"direct", sim::Bus::direct}, {"loopback", sim::Bus::loopback}, {"socketcan", sim::Bus::socketcan}},
+                  "direct (default), loopback (the firmware loop and 7 drives in-process) or socketcan");
+  const CLI::Validator probability = cli::number_in(0.0, 1.0);
+  run.add_option("--drop", c.o.faults.drop, "loopback: drop probability per cyclic frame")->check(probability);
+  run.add_option("--corrupt", c.o.faults.corrupt, "loopback: corruption probability per cyclic frame")->check(probability);
+  run.add_option("--delay", c.o.faults.delay, "loopback: one-cycle delay probability per cyclic frame")->check(probability);
+  run.add_option("--duplicate", c.o.faults.duplicate, "loopback: duplication probability per cyclic frame")->check(probability);
+  run.add_option("--reorder", c.o.faults.reorder, "loopback: reorder probability per cyclic frame")->check(probability);
+  run.add_option("--silence", c.silence, "loopback, socketcan: JOINT@T[,JOINT@T...] stops drive JOINT from trajectory time T s");
+  run.add_option("--fault-seed", c.fault_seed, "loopback: the fault schedule's seed (default 1)")->check(cli::count());
+  run.add_option("--lag", c.lag_s, "loopback, socketcan: the drives' velocity time constant in s")->check(cli::number_in(0));
+  run.add_option("--can", c.can, "socketcan: the interface (vcan0, can0)");
+  run.add_option("--realtime", c.realtime, "socketcan: SCHED_FIFO priority 1..99")->check(CLI::Range(1, 99));
+}
+
+void add_output_options(CLI::App& run, RunCli& c) {
+  run.add_option("--csv", c.csv, "the time series as CSV (columns: docs/scenarios.md)")->check(cli::writable_file());
+  run.add_option("--json", c.json, "the summary as JSON; - writes it to stdout (the summary line goes to stderr)")
+      ->check(cli::writable_file());
+  run.add_option("--plot", c.plot, "a figure of the run (PNG; needs python3-matplotlib)")
+      ->check(cli::writable_file())
+      ->check(CLI::Validator([](std::string& p) -> std::string {
+        const bool png = p.size() > 4 && p.compare(p.size() - 4, 4, ".png") == 0;
+        return png ? "" : "'" + p + "' does not end in .png (the figure is a PNG)";
+      }, "FILE.png"));
+}
+
+// "3@2.5,5@4" -> (3, 2.5), (5, 4).
+bool parse_silences(const std::string& text, std::vector<std::pair<int, double>>& out) {
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', begin), text.size());
+    const std::string item = text.substr(begin, comma - begin);
+    const std::size_t at = item.find('@');
+    int joint = 0;
+    double t = 0;
+    if (at == std::string::npos || !CLI::detail::lexical_cast(item.substr(0, at), joint) || joint < 1 || joint > 7 ||
+        !CLI::detail::lexical_cast(item.substr(at + 1), t) || !std::isfinite(t) || t < 0) {
+      return false;
+    }
+    out.emplace_back(joint, t);
+    begin = comma + 1;
+  }
+  return !out.empty();
+}
+
+// The combinations the options alone cannot check; an empty string when the run may start.
+std::string check_combinations(RunCli& c) {
+  const bool loopback = c.bus == sim::Bus::loopback, socketcan = c.bus == sim::Bus::socketcan;
+  if ((loopback || socketcan) && !c.given("--mode")) c.o.mode = Mode::discrete;  // a bus carries the discrete loop
+  if ((loopback || socketcan) && c.o.mode != Mode::discrete) return "--bus " + std::string(sim::to_string(c.bus)) + " needs --mode discrete";
+  if (socketcan != c.given("--can")) return socketcan ? "--bus socketcan needs --can IF (vcan0, can0)" : "--can needs --bus socketcan";
+  if (c.given("--realtime") && !socketcan) return "--realtime needs --bus socketcan";
+  for (const char* option : {"--drop", "--corrupt", "--delay", "--duplicate", "--reorder", "--fault-seed"}) {
+    if (c.given(option) && !loopback) return std::string(option) + " needs --bus loopback";
+  }
+  const auto& f = c.o.faults;
+  if (f.drop + f.corrupt + f.delay + f.duplicate + f.reorder > 1) return "the fault probabilities add up to more than 1";
+  for (const char* option : {"--silence", "--lag"}) {
+    if (c.given(option) && !loopback && !socketcan) return std::string(option) + " needs --bus loopback or socketcan";
+  }
+  if (c.given("--silence") && !parse_silences(c.silence, c.o.faults.silences)) {
+    return "--silence: expects JOINT@T with JOINT 1..7 and T >= 0 s, got '" + c.silence + "'";
+  }
+  if (c.o.mode != Mode::discrete && c.o.scalar != sim::ScalarKind::double_) return "--scalar float|fixed needs --mode discrete";
+  if (c.o.mode == Mode::continuous && c.given("--rate")) return "--rate applies to --mode discrete only";
+  if (c.given("--seed") && c.noise != sim::NoiseKind::random && c.given("--noise")) return "--seed applies to --noise random only";
+  return "";
+}
+
+void apply_options(RunCli& c, sim::Scenario& scenario) {
+  c.o.bus = c.bus;
+  c.o.can_interface = c.can;
+  if (c.given("--noise")) c.o.noise = c.noise;
+  if (c.given("--seed")) scenario.random_noise.seed = c.seed;
+  if (c.given("--fault-seed")) c.o.faults.seed = c.fault_seed;
+  if (c.given("--lag")) c.o.drive.velocity_lag_s = c.lag_s;
+  const double steps = scenario.path.duration_s * (c.o.mode == Mode::discrete ? c.o.rate_hz : 1000.0);
+  c.o.progress = scenario.path.duration_s >= 60.0 || steps >= 1e6;
+  if (c.realtime > 0) {
+    std::string note;
+    hal::request_realtime(c.realtime, note);
+    std::fprintf(stderr, "ntoa-sim: %s\n", note.c_str());
+  }
+}
+
+void print_bus_summary(std::FILE* out, const sim::BusReport& b) {
+  if (!b.used) return;
+  std::fprintf(out, "  bus: %ld frames, %ld commands, %ld unsafe; faults injected %ld, detected %ld; final state %s (fault %s)",
+               b.frames_sent, b.commands, b.unsafe_commands, b.injected_total, b.detected_total, b.final_state.c_str(), b.fault_reason.c_str());
+  if (b.safe_stop_at_s >= 0) std::fprintf(out, ", left OPERATIONAL at t = %.3f s", b.safe_stop_at_s);
+  std::fprintf(out, "\n");
+  if (b.kind == "socketcan") {
+    const auto period = sim::percentiles(b.sync_period_us);
+    const auto latency = sim::percentiles(b.response_latency_us);
+    std::fprintf(out, "  timing: SYNC period p50 %.0f / p99 %.0f / max %.0f us (nominal %.0f); SYNC->command p50 %.0f / p99 %.0f / max %.0f us; "
+                 "%ld command(s) missed their period\n",
+                 period[0], period[1], period[2], b.period_us, latency[0], latency[1], latency[2], b.late_commands);
+  }
+}
+
+void print_summary(std::FILE* out, const sim::RunResult& r, const sim::Scenario& scenario) {
+  char distance[48] = "none (no obstacle)";
+  if (std::isfinite(r.min_distance_m)) std::snprintf(distance, sizeof distance, "%.4f m", r.min_distance_m);
+  std::fprintf(out, "%s %s noise=%s %s %s: MAV e = [%.3e %.3e %.3e] m over [0, %.3f] s, final |e| = %.3e m, min d_m = %s, "
+               "%zu interval(s) below %.3f m; outcome %s%s%s\n",
+               r.scenario.c_str(), r.scheme.c_str(), r.noise.c_str(), r.mode.c_str(), r.scalar.c_str(), r.mav_error_m(0),
+               r.mav_error_m(1), r.mav_error_m(2), r.tracking_until_s, r.final_error_norm_m, distance, r.collision_intervals_s.size(),
+               scenario.safety_distance_m, sim::to_string(r.outcome), r.outcome == sim::Outcome::ok ? "" : ": ", r.reason.c_str());
+  if (r.gains_mapped) {
+    std::fprintf(out, "  discrete gains pole-matched: kP %.4g -> %.4g, kI %.4g -> %.4g\n", r.kp, r.applied_kp, r.ki, r.applied_ki);
+  }
+  print_bus_summary(out, r.bus);
+}
+
+// The figure only: its CSV and metadata go to a temporary folder that is removed afterwards.
+bool write_plot(const sim::RunResult& r, const sim::Scenario& scenario, nlohmann::json meta, const std::string& png, std::string& error) {
+  char folder[] = "/tmp/ntoa-plot-XXXXXX";
+  if (mkdtemp(folder) == nullptr) {
+    error = "cannot make a temporary folder for the plot's data";
+    return false;
+  }
+  const std::string csv = std::string(folder) + "/run.csv", meta_path = std::string(folder) + "/meta.json";
+  meta["obstacles"] = sim::obstacles_json(scenario);
+  meta["safety_distance_m"] = scenario.safety_distance_m;
+  bool ok = sim::write_csv(r, csv, error) && static_cast<bool>(std::ofstream(meta_path) << meta.dump() << "\n");
+  ok = ok && sim::run_plot_script("plot_run.py", "--csv '" + csv + "' --meta '" + meta_path + "' --out '" + png + "'", error);
+  std::remove(csv.c_str());
+  std::remove(meta_path.c_str());
+  rmdir(folder);
+  return ok;
+}
+
+int write_outputs(const RunCli& c, const sim::RunResult& r, const sim::Scenario& scenario) {
+  std::string error;
+  const nlohmann::json j = sim::to_json(r);
+  if (c.json == "-") {
+    std::cout << j.dump(2) << "\n";
+  } else if (!c.json.empty() && !(std::ofstream(c.json) << j.dump(2) << "\n")) {
+    return cli::usage_error("ntoa-sim", "--json: cannot write '" + c.json + "'");
+  }
+  if (!c.csv.empty() && !sim::write_csv(r, c.csv, error)) return cli::usage_error("ntoa-sim", "--csv: " + error);
+  if (!c.plot.empty() && !write_plot(r, scenario, j, c.plot, error)) return cli::usage_error("ntoa-sim", "--plot: " + error);
+  return cli::kExitOk;
+}
+
+int run_command(RunCli& c) {
+  sim::Scenario scenario;
+  std::string error;
+  if (!sim::resolve_scenario(c.scenario, scenario, error)) return cli::usage_error("ntoa-sim", error);
+  if (const std::string problem = check_combinations(c); !problem.empty()) return cli::usage_error("ntoa-sim", problem);
+  if (const std::string limit = sim::check_run_limits(scenario, c.o); !limit.empty()) return cli::usage_error("ntoa-sim", limit);
+  apply_options(c, scenario);
+  const sim::RunResult r = sim::run_simulation(scenario, c.o);
+  if (!r.bus.open_error.empty()) return cli::usage_error("ntoa-sim", r.bus.open_error);
+  print_summary(c.json == "-" ? stderr : stdout, r, scenario);
+  if (const int status = write_outputs(c, r, scenario); status != cli::kExitOk) return status;
+  return r.outcome == sim::Outcome::ok ? cli::kExitOk : cli::kExitOutcome;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("ntoa-sim: the NTOA controller against a simulated arm (docs/scenarios.md, docs/reproduction.md)", "ntoa-sim");
+  cli::strict_options(app);
+  app.require_subcommand(1, 1);
+  app.footer("Exit status: 0 ok, 1 the run's outcome is not ok (safety_violation, contact, safe_stop, diverged, joint_limits), 2 bad input.");
+  RunCli run_cli;
+  CLI::App* run = app.add_subcommand("run", "one run: a scene, a scheme, a noise, directly or over a CAN bus");
+  run_cli.app = run;
+  add_controller_options(*run, run_cli);
+  add_bus_options(*run, run_cli);
+  add_output_options(*run, run_cli);
+  std::string out_dir = "out/reproduce";
+  CLI::App* reproduce = app.add_subcommand("reproduce", "every experiment of the paper's section 4, its checks, tables and figures");
+  reproduce->add_option("--out", out_dir, "the output folder (default out/reproduce)");
+  if (const int status = cli::parse(app, argc, argv); status >= 0) return status;
+  if (*run) return run_command(run_cli);
+  return ntoa::sim::reproduce(out_dir);
+}
