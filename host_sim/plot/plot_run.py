@@ -70,7 +70,8 @@ def main():
     ax.axhline(meta.get("safety_distance_m", 0.05), color="r", ls="--", label="safety distance")
     ax.set_xlabel("t (s)")
     ax.set_ylabel("minimum link-obstacle distance (m)")
-    ax.set_title(f"(b) $d_m$, min {meta['min_distance_m']:.4f} m", fontsize=9)
+    d_min = meta["min_distance_m"]
+    ax.set_title("(b) $d_m$, " + ("no obstacle" if d_min is None else f"min {d_min:.4f} m"), fontsize=9)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
 

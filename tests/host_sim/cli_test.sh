@@ -1,67 +1,145 @@
 #!/usr/bin/env bash
-# ntoa-sim's command line on bad input: each case must exit non-zero with a one-line error naming the problem.
+# ntoa-sim's command line as a user meets it: bad input exits 2 with one line naming the problem (before
+# any run), --help works on every subcommand, --json - is pure JSON, runs that end badly exit 1 with their
+# outcome, limits are enforced, fault seeds change the faults, scenario-file rules hold.
 # Usage: cli_test.sh <ntoa-sim> <scenario folder>; NTOA_RUNNER (e.g. "qemu-aarch64 -L /usr/aarch64-linux-gnu")
 # runs a cross-built ntoa-sim.
 set -u
 sim=$1
 dir=$2
 failures=0
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass() { echo "ok: $*"; }
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+# shellcheck disable=SC2086  # NTOA_RUNNER is a command line
+run_sim() { ${NTOA_RUNNER:-} "$sim" "$@"; }
+
 expect_error() {
   local pattern=$1; shift
   local out rc
-  # shellcheck disable=SC2086  # NTOA_RUNNER is a command line
-  out=$(${NTOA_RUNNER:-} "$sim" "$@" 2>&1); rc=$?
-  if [ "$rc" -eq 0 ] || ! grep -q -- "$pattern" <<<"$out" || [ "$(wc -l <<<"$out")" -ne 1 ]; then
-    echo "FAIL: ntoa-sim $* -> rc=$rc, output: $out (wanted one line matching '$pattern')"
-    failures=$((failures + 1))
+  out=$(run_sim "$@" 2>&1); rc=$?
+  if [ "$rc" -ne 2 ] || ! grep -q -- "$pattern" <<<"$out" || [ "$(wc -l <<<"$out")" -ne 1 ]; then
+    fail "ntoa-sim $* -> rc=$rc, output: $out (wanted exit 2 and one line matching '$pattern')"
   else
-    echo "ok: $pattern"
+    pass "$pattern"
   fi
 }
-expect_error "missing command" 
-expect_error "unknown command 'fly'" fly
-expect_error "unknown option '--speed'" run --scenario point --speed 3
-expect_error "run needs --scenario" run
-expect_error "unknown scheme 'pid'" run --scenario point --scheme pid
-expect_error "unknown noise 'pink'" run --scenario point --noise pink
-expect_error "unknown mode 'hybrid'" run --scenario point --mode hybrid
-expect_error "--kp must be >= 0" run --scenario point --kp -5
-expect_error "--kp expects a number" run --scenario point --kp ten
-expect_error "--rate must be > 0" run --scenario point --mode discrete --rate 0
+expect_error "A subcommand is required"
+expect_error "unknown command 'fly' (run, reproduce)" fly
+expect_error "not expected: 3 --speed" run --scenario point --speed 3
+expect_error "--scenario is required" run
+expect_error "--scheme: 'pid' is not one of mvn|lee-buss|ntoa" run --scenario point --scheme pid
+expect_error "--noise: 'pink' is not one of" run --scenario point --noise pink
+expect_error "--mode: 'hybrid' is not one of continuous|discrete" run --scenario point --mode hybrid
+expect_error "--kp: -5 is not >= 0" run --scenario point --kp -5
+expect_error "--kp: 'ten' is not a finite number" run --scenario point --kp ten
+expect_error "--kp: 'nan' is not a finite number" run --scenario point --kp nan
+expect_error "--kp: needs a value, got the option '--ki'" run --scenario point --kp --ki 5
+expect_error "--kp: At Most 1 required but received 2" run --scenario point --kp 1 --kp 2
+expect_error "--rate: 0 is not in \[1, 100000\]" run --scenario point --mode discrete --rate 0
+expect_error "--rate: 1e9 is not in \[1, 100000\]" run --scenario point --mode discrete --rate 1e9
 expect_error "--rate applies to --mode discrete only" run --scenario point --rate 500
-expect_error "--seed expects a non-negative integer" run --scenario point --noise random --seed -3
-expect_error "unknown scalar 'half'" run --scenario point --mode discrete --scalar half
+expect_error "--seed: '-3' is not a non-negative integer" run --scenario point --noise random --seed -3
+expect_error "--scalar: 'half' is not one of double|float|fixed" run --scenario point --mode discrete --scalar half
 expect_error "--scalar float|fixed needs --mode discrete" run --scenario point --scalar fixed
-expect_error "option --json needs a value" run --scenario point --json
+expect_error "--json: 1 required" run --scenario point --json
+expect_error "--json: cannot write into '/nonexistent'" run --scenario point --json /nonexistent/run.json
+expect_error "out.txt' does not end in .png" run --scenario point --plot "$tmp/out.txt"
 expect_error "cannot open scenario file" run --scenario "$dir/does_not_exist.json"
 expect_error "is not valid JSON" run --scenario "$dir/malformed.json"
 expect_error "escape: d1_m must be greater than d2_m" run --scenario "$dir/bad_thresholds.json"
 expect_error "outside the workspace" run --scenario "$dir/outside_workspace.json"
 expect_error "obstacles\[0\].position_m: expected an array of 3 numbers" run --scenario "$dir/bad_vector.json"
 expect_error "unknown field 'speed'" run --scenario "$dir/unknown_field.json"
-expect_error "unknown bus 'usb'" run --scenario point --bus usb
+expect_error "path.duration_s: must be at most 600 s" run --scenario "$dir/too_long.json"
+expect_error "tool_length_m: applies to the pa10 only" run --scenario "$dir/iiwa_with_tool.json"
+expect_error "noise: describes several noises" run --scenario "$dir/two_noises.json"
+expect_error "--bus: 'usb' is not one of direct|loopback|socketcan" run --scenario point --bus usb
 expect_error "--bus loopback needs --mode discrete" run --scenario point --bus loopback --mode continuous
 expect_error "--drop needs --bus loopback" run --scenario point --mode discrete --drop 0.1
-expect_error "--corrupt expects a probability in \[0, 1\]" run --scenario point --bus loopback --corrupt 1.5
+expect_error "--corrupt: 1.5 is not in \[0, 1\]" run --scenario point --bus loopback --corrupt 1.5
 expect_error "add up to more than 1" run --scenario point --bus loopback --drop 0.6 --duplicate 0.6
-expect_error "--silence expects JOINT@T" run --scenario point --bus loopback --silence 9@1
-expect_error "--silence expects JOINT@T" run --scenario point --bus loopback --silence 3
-expect_error "--lag expects a time constant" run --scenario point --bus loopback --lag -1
-expect_error "--fault-seed expects a non-negative integer" run --scenario point --bus loopback --fault-seed x
-# The full CAN path with faults: a safe stop, nothing unsafe, the summary in the JSON.
-out=$(${NTOA_RUNNER:-} "$sim" run --scenario point --bus loopback --drop 0.01 --corrupt 0.01 --silence 2@6 --lag 0.002 --json - 2>&1); rc=$?
-if [ "$rc" -ne 0 ] || ! grep -q '"unsafe_commands": 0' <<<"$out" || ! grep -q '"faults_injected"' <<<"$out" \
-   || ! grep -q '"faults_detected"' <<<"$out" || ! grep -q '"safe_stop_at_s": [0-9]' <<<"$out"; then
-  echo "FAIL: loopback run with faults: rc=$rc $out"; failures=$((failures + 1))
+expect_error "--silence: expects JOINT@T" run --scenario point --bus loopback --silence 9@1
+expect_error "--silence: expects JOINT@T" run --scenario point --bus loopback --silence 3
+expect_error "--lag: -1 is not >= 0" run --scenario point --bus loopback --lag -1
+expect_error "--fault-seed: 'x' is not a non-negative integer" run --scenario point --bus loopback --fault-seed x
+[ ! -e "$tmp/out.txt" ] && [ ! -e "$tmp/run.json" ] && pass "nothing written on bad input" || fail "a file was written on bad input"
+
+# --help on the program and on each subcommand.
+for cmd in "" run reproduce; do
+  # shellcheck disable=SC2086
+  out=$(run_sim $cmd --help 2>&1); rc=$?
+  if [ "$rc" -eq 0 ] && grep -q "Usage: ntoa-sim" <<<"$out"; then pass "ntoa-sim $cmd --help"; else fail "ntoa-sim $cmd --help: rc=$rc $out"; fi
+done
+
+# --json - is JSON and nothing else; the summary goes to stderr.
+run_sim run --scenario point --json - > "$tmp/stdout.json" 2> "$tmp/stderr.txt"; rc=$?
+if [ "$rc" -eq 0 ] && python3 -c 'import json,sys; d = json.load(open(sys.argv[1])); assert d["outcome"] == "ok"' "$tmp/stdout.json" \
+   && grep -q "outcome ok" "$tmp/stderr.txt"; then
+  pass "--json - writes only JSON to stdout, the summary to stderr"
 else
-  echo "ok: loopback run with faults reports injected/detected faults, a safe stop and 0 unsafe commands"
+  fail "--json -: rc=$rc stdout: $(head -c 300 "$tmp/stdout.json") stderr: $(cat "$tmp/stderr.txt")"
 fi
-# A user scenario with another robot, path and obstacles runs like the built-in ones.
-out=$(${NTOA_RUNNER:-} "$sim" run --scenario "$dir/iiwa_two_obstacles.json" --noise random --json - 2>&1); rc=$?
-if [ "$rc" -ne 0 ] || ! grep -q '"scenario": "iiwa14-two-obstacles"' <<<"$out"; then
-  echo "FAIL: user scenario run: rc=$rc $out"; failures=$((failures + 1))
+
+# Runs that end badly exit 1 and say how; an obstacle-free run reports no distance.
+expect_outcome() {
+  local want_rc=$1 outcome=$2 extra=$3; shift 3
+  local out rc
+  out=$(run_sim "$@" --json "$tmp/outcome.json" 2>&1); rc=$?
+  if [ "$rc" -eq "$want_rc" ] && grep -q "outcome $outcome" <<<"$out" && grep -q "\"outcome\": \"$outcome\"" "$tmp/outcome.json" \
+     && grep -q -- "$extra" <<<"$out"; then
+    pass "outcome $outcome, exit $rc: ntoa-sim $*"
+  else
+    fail "ntoa-sim $*: rc=$rc (wanted $want_rc, outcome $outcome, '$extra'): $out"
+  fi
+}
+expect_outcome 1 contact "min d_m = 0.0000 m" run --scenario "$dir/obstacle_on_path.json"
+expect_outcome 1 safety_violation "first during \[4.7" run --scenario point --scheme mvn
+expect_outcome 1 safe_stop "over \[0, 0.01" run --scenario point --bus loopback --silence 3@0.011
+expect_outcome 0 ok "min d_m = none" run --scenario "$dir/no_obstacle.json"
+if grep -q '"min_distance_m": null' "$tmp/outcome.json"; then pass "no obstacle: min_distance_m is null"; else fail "no obstacle: $(grep min_distance "$tmp/outcome.json")"; fi
+expect_outcome 1 diverged "error diverged" run --scenario point --scheme lee-buss --noise constant
+expect_outcome 1 joint_limits "a joint left its limits" run --scenario "$dir/iiwa_to_its_limits.json"
+
+# Scenario rules: the noise block applies without --noise (and --noise overrides); defaults follow the robot.
+out=$(run_sim run --scenario "$dir/constant_noise.json" 2>&1)
+grep -q "noise=constant" <<<"$out" && pass "the scenario's noise block applies" || fail "noise block: $out"
+out=$(run_sim run --scenario "$dir/constant_noise.json" --noise zero 2>&1)
+grep -q "noise=zero" <<<"$out" && pass "--noise overrides the noise block" || fail "--noise override: $out"
+out=$(run_sim run --scenario "$dir/iiwa_alone.json" 2>&1); rc=$?
+[ "$rc" -eq 0 ] && pass "{\"robot\": \"iiwa14\"} alone runs from the iiwa's own initial joints" || fail "iiwa alone: rc=$rc $out"
+
+# Fault seeds: different seeds, different schedules.
+counts=""
+for seed in 1 2 3; do
+  n=$(run_sim run --scenario "$dir/short_point.json" --bus loopback --drop 0.001 --fault-seed "$seed" --json - 2>/dev/null |
+      python3 -c 'import json,sys; print(json.load(sys.stdin)["faults_injected"]["drop"])')
+  counts="$counts $n"
+done
+if [ "$(tr ' ' '\n' <<<"$counts" | sed '/^$/d' | sort -u | wc -l)" -ge 2 ]; then pass "--fault-seed 1, 2, 3 inject$counts drops"; else fail "--fault-seed: drops$counts"; fi
+
+# The full CAN path with faults: nothing unsafe, the faults in the JSON.
+out=$(run_sim run --scenario point --bus loopback --drop 0.01 --corrupt 0.01 --silence 2@6 --lag 0.002 --json - 2>/dev/null); rc=$?
+if [ "$rc" -eq 1 ] && grep -q '"unsafe_commands": 0' <<<"$out" && grep -q '"faults_injected"' <<<"$out" \
+   && grep -q '"outcome": "safe_stop"' <<<"$out" && grep -q '"safe_stop_at_s": [0-9]' <<<"$out"; then
+  pass "loopback run with faults: injected/detected faults, a safe stop (exit 1), 0 unsafe commands"
 else
-  echo "ok: user scenario (iiwa14, two obstacles, random noise) runs"
+  fail "loopback run with faults: rc=$rc $out"
+fi
+
+# --plot writes the PNG and nothing beside it (where matplotlib is installed).
+if /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
+  run_sim run --scenario "$dir/short_point.json" --plot "$tmp/fig.png" > /dev/null 2>&1; rc=$?
+  if [ "$rc" -eq 0 ] && [ -s "$tmp/fig.png" ] && [ "$(ls "$tmp" | grep -c '^fig')" -eq 1 ]; then pass "--plot writes only the PNG"; else fail "--plot: rc=$rc $(ls "$tmp")"; fi
+fi
+
+# A user scenario with another robot, path and obstacles runs like the built-in ones.
+out=$(run_sim run --scenario "$dir/iiwa_two_obstacles.json" --noise random --json - 2>/dev/null); rc=$?
+if [ "$rc" -ne 0 ] || ! grep -q '"scenario": "iiwa14-two-obstacles"' <<<"$out"; then
+  fail "user scenario run: rc=$rc $out"
+else
+  pass "user scenario (iiwa14, two obstacles, random noise) runs"
 fi
 [ "$failures" -eq 0 ] && echo "PASS" || echo "$failures failure(s)"
 exit "$failures"
