@@ -25,8 +25,8 @@ add_executable(ntoa-controller src/controller_main.cpp)
 target_link_libraries(ntoa-controller PRIVATE ntoa::sim ntoa::hal_linux ntoa_warnings)
 
 # candump log decoder and cansend frame crafter (the vcan suite's interoperability checks).
-add_executable(ntoa-candecode src/candecode_main.cpp)
-target_link_libraries(ntoa-candecode PRIVATE ntoa::firmware nlohmann_json::nlohmann_json ntoa_warnings)
+add_executable(ntoa-candecode apps/candecode_main.cpp)
+target_link_libraries(ntoa-candecode PRIVATE ntoa::sim ntoa_cli ntoa_warnings)
 
 # The fault-injection soak (docs/reliability.md): a million cycles on the loopback bus, every invariant
 # checked each cycle, faults injected and detected per class.

@@ -47,6 +47,11 @@ if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
   list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " NTOA_RUNNER)
   set_tests_properties(sim.CommandLine PROPERTIES ENVIRONMENT "NTOA_RUNNER=${NTOA_RUNNER}")
 endif()
+# ntoa-candecode: crafted frames, wrong lengths, files that are not logs, bad arguments.
+add_test(NAME sim.CanDecode COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/candecode_test.sh $<TARGET_FILE:ntoa-candecode>)
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+  set_tests_properties(sim.CanDecode PROPERTIES ENVIRONMENT "NTOA_RUNNER=${NTOA_RUNNER}")
+endif()
 # The whole reproduction end to end: every check against the paper, the JSON and the figures.
 add_test(NAME sim.Reproduce COMMAND ntoa-sim reproduce --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce)
 

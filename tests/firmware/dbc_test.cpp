@@ -47,9 +47,8 @@ TEST_GROUP(Dbc) {
 TEST(Dbc, DescribesEveryMessageOfTheTable) {
   for (const MessageSpec& m : kMessageTable) {
     for (int n = 0; n < m.count; ++n) {
-      // Per-node messages: drives 1..7 at can_id + n; the controller's own (node 10) is the last.
-      const bool controller_instance = m.count == kJoints + 1 && n == kJoints;
-      const int id = controller_instance ? m.can_id - 1 + kControllerNode : m.can_id + n;
+      const int id = instance_id(m, n);
+      CHECK_TRUE(message_of(static_cast<std::uint32_t>(id)) == &m);
       if (!dbc().count(id)) FAIL(("docs/ntoa.dbc lacks the id of " + std::string(m.name)).c_str());
       // What leaves a port: the payload, padded to the next legal CAN FD length.
       const int frame = m.format == FrameFormat::fd ? fd_frame_bytes(m.payload_bytes) : m.payload_bytes;

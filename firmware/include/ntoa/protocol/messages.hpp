@@ -51,6 +51,23 @@ constexpr MessageSpec kMessageTable[] = {
     {"NMT", kNmtId, 1, 2, FrameFormat::classical, false, 10},
 };
 
+// The id of the n-th frame of a message (n < count): drives 1..7 at can_id + n; for per-node messages
+// that the controller (node 10) sends too, its own is the last.
+constexpr std::uint16_t instance_id(const MessageSpec& m, int n) {
+  const bool controller_instance = m.count == kJoints + 1 && n == kJoints;
+  return static_cast<std::uint16_t>(controller_instance ? m.can_id - 1 + kControllerNode : m.can_id + n);
+}
+
+// The message a frame id belongs to, or nullptr.
+constexpr const MessageSpec* message_of(std::uint32_t id) {
+  for (const MessageSpec& m : kMessageTable) {
+    for (int n = 0; n < m.count; ++n) {
+      if (instance_id(m, n) == id) return &m;
+    }
+  }
+  return nullptr;
+}
+
 // Resolutions of the wire integers. Positions travel as binary fractions of a radian with 32 fraction bits,
 // the controller's Q31.32 format: a fixed-point controller receives them bit-exact, and the bus adds
 // 1.2e-10 rad of rounding at most (under 2e-10 m at the tool), so it is transparent to the closed loop.
