@@ -30,5 +30,5 @@ target_link_libraries(ntoa-candecode PRIVATE ntoa::sim ntoa_cli ntoa_warnings)
 
 # The fault-injection soak (docs/reliability.md): a million cycles on the loopback bus, every invariant
 # checked each cycle, faults injected and detected per class.
-add_executable(ntoa-soak src/soak_main.cpp)
-target_link_libraries(ntoa-soak PRIVATE ntoa::sim ntoa_warnings)
+add_executable(ntoa-soak src/soak_main.cpp src/allocation_counter.cpp)
+target_link_libraries(ntoa-soak PRIVATE ntoa::sim ntoa_cli ntoa_warnings)

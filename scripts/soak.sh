@@ -11,7 +11,7 @@ seed=${2:-1}
 summary=$(mktemp)
 part=$(mktemp)
 status=0
-for scalar in double float q32; do
+for scalar in double float fixed; do
   build/host/host_sim/ntoa-soak --cycles "$cycles" --seed "$seed" --scalar "$scalar" --markdown "$part" || status=1
   { cat "$part"; echo; } >> "$summary"
 done

@@ -78,10 +78,10 @@ set_tests_properties(vcan.Suite PROPERTIES LABELS vcan TIMEOUT 1800 RUN_SERIAL T
 # The fault-injection soak: a million 1 kHz cycles on the loopback bus, every invariant checked each cycle
 # and every frame fault judged one by one, for the controller in each scalar type (host_sim/src/soak_main.cpp;
 # scripts/soak.sh writes the summaries into docs/reliability.md).
-foreach(scalar double float q32)
+foreach(scalar double float fixed)
   set(name sim.Soak)
   if(NOT scalar STREQUAL "double")
-    string(REPLACE "q32" "Q32" suffix ${scalar})
+    string(REPLACE "fixed" "Q32" suffix ${scalar})
     string(REPLACE "float" "Float" suffix ${suffix})
     set(name sim.Soak${suffix})
   endif()

@@ -12,7 +12,8 @@
 // saw that cycle (judge_frame_faults). At the end: faults injected and detected per class, recoveries, peak
 // RSS constant after the first episode. Exit 0 when every check held, 1 otherwise.
 //
-// Usage: ntoa-soak [--cycles N] [--seed S] [--scalar double|float|q32] [--json FILE] [--markdown FILE]
+// Usage: ntoa-soak [--cycles N] [--seed S] [--scalar double|float|fixed] [--json FILE] [--markdown FILE]
+#include "cli_support.hpp"
 #include <sys/resource.h>
 
 #include <array>
@@ -34,17 +35,7 @@
 #include "ntoa/sim/paper_scenarios.hpp"
 #include "ntoa/sim/splitmix64.hpp"
 
-// Every heap allocation of the process is counted: after start-up the soak's loop must make none.
-namespace {
-long g_allocations = 0;
-}
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n > 0 ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "allocation_counter.hpp"
 
 namespace {
 
@@ -361,7 +352,7 @@ int run_soak(const Options& o) {
     if (cycle == 0 || episode_cycle == kEpisodeCycles) {  // a new episode: the other scene, drives at home
       if (cycle > 0 && s.rss_after_first_kb == 0) {
         s.rss_after_first_kb = peak_rss_kb();
-        allocations_at_first_episode = g_allocations;
+        allocations_at_first_episode = allocations_so_far();
       }
       ObstacleSet<double, 1> obstacles;
       obstacles.add(s.episodes % 2 == 0 ? sim::paper_point_obstacle() : sim::paper_window_obstacle());
@@ -499,7 +490,7 @@ int run_soak(const Options& o) {
   s.cycles = cycles;
   s.rss_end_kb = peak_rss_kb();
   if (s.rss_after_first_kb == 0) s.rss_after_first_kb = s.rss_end_kb;
-  if (allocations_at_first_episode >= 0) s.allocations_in_loop = g_allocations - allocations_at_first_episode;
+  if (allocations_at_first_episode >= 0) s.allocations_in_loop = allocations_so_far() - allocations_at_first_episode;
   if (s.allocations_in_loop > 0) s.violation(cycles, "heap allocations inside the soak loop");
 
   // Frame faults: corruption and duplication are detected frame by frame (CRC, counter); the controller
@@ -545,26 +536,21 @@ int run_soak(const Options& o) {
 
 int main(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has_value = i + 1 < argc;
-    if (a == "--cycles" && has_value) o.cycles = std::atol(argv[++i]);
-    else if (a == "--seed" && has_value) o.seed = std::strtoull(argv[++i], nullptr, 10);
-    else if (a == "--scalar" && has_value) o.scalar = argv[++i];
-    else if (a == "--json" && has_value) o.json_path = argv[++i];
-    else if (a == "--markdown" && has_value) o.md_path = argv[++i];
-    else {
-      std::fprintf(stderr, "usage: ntoa-soak [--cycles N] [--seed S] [--scalar double|float|q32] [--json FILE] [--markdown FILE]\n");
-      return 2;
-    }
+  CLI::App app("ntoa-soak: the fault-injection soak of the control loop on the loopback bus (docs/reliability.md)", "ntoa-soak");
+  cli::strict_options(app);
+  app.footer("Exit status: 0 every invariant held, 1 one was violated, 2 bad input.");
+  app.add_option("--cycles", o.cycles, "1 kHz cycles to run (default 1,000,000)")->check(CLI::Range(1L, 100000000L));
+  app.add_option("--seed", o.seed, "the seed of the fault schedule and the soak's own schedule (default 1)")->check(cli::count());
+  sim::ScalarKind scalar = sim::ScalarKind::double_;
+  cli::add_scalar_option(app, scalar);
+  app.add_option("--json", o.json_path, "the summary as JSON")->check(cli::writable_file());
+  app.add_option("--markdown", o.md_path, "the summary as a Markdown section (docs/reliability.md)")->check(cli::writable_file());
+  if (const int status = cli::parse(app, argc, argv); status >= 0) return status;
+  o.scalar = sim::to_string(scalar);
+  switch (scalar) {
+    case sim::ScalarKind::double_: return run_soak<double>(o);
+    case sim::ScalarKind::float_: return run_soak<float>(o);
+    case sim::ScalarKind::fixed: return run_soak<Q32>(o);
   }
-  if (o.cycles <= 0) {
-    std::fprintf(stderr, "ntoa-soak: --cycles must be positive\n");
-    return 2;
-  }
-  if (o.scalar == "double") return run_soak<double>(o);
-  if (o.scalar == "float") return run_soak<float>(o);
-  if (o.scalar == "q32") return run_soak<Q32>(o);
-  std::fprintf(stderr, "ntoa-soak: --scalar must be double, float or q32, not '%s'\n", o.scalar.c_str());
-  return 2;
+  return cli::kExitUsage;
 }
