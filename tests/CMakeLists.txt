@@ -54,6 +54,12 @@ if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
 endif()
 # The whole reproduction end to end: every check against the paper, the JSON and the figures.
 add_test(NAME sim.Reproduce COMMAND ntoa-sim reproduce --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce)
+set_tests_properties(sim.Reproduce PROPERTIES FIXTURES_SETUP reproduce_out)
+# The generated documents match that run: docs/reproduction.md's tables and the README's summary table.
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME docs.ReproductionCurrent COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/reproduction_docs.py --check ${CMAKE_CURRENT_BINARY_DIR}/reproduce)
+  set_tests_properties(docs.ReproductionCurrent PROPERTIES FIXTURES_REQUIRED reproduce_out)
+endif()
 
 # The Q31.32 control step is integer-only: its object code holds no floating-point instruction.
 add_library(ntoa_fixed_integer_only OBJECT firmware/fixed_integer_only.cpp)
