@@ -76,10 +76,16 @@ target_link_options(ntoa-fixed-ubsan-tests PRIVATE -fsanitize=undefined)
 add_test(NAME unit.FixedPointUbsan COMMAND ntoa-fixed-ubsan-tests -g FixedPoint)
 
 # The vcan suite: ntoa-controller and the drives (ntoa-sim --bus socketcan) as separate processes on a
-# kernel vcan interface, can-utils interoperability, the port's error paths. Boots Debian's kernel under
-# QEMU where this kernel has no CAN (tests/vcan/run_vcan_suite.sh).
+# kernel vcan interface, can-utils interoperability, the port's error paths, every frame's length against
+# docs/ntoa.dbc. Boots Debian's kernel under QEMU where this kernel has no CAN (tests/vcan/run_vcan_suite.sh).
+# Its checks run in lock-step (ntoa-controller --lockstep), so no verdict depends on the machine's load;
+# the wall-clock timing (SYNC period, latency, overruns) is reported in vcan/vcan_timing.json, not judged.
+# vcan.SuiteUnderLoad runs the same checks beside twice as many CPU-bound processes as the machine has
+# cores, which the script starts and always stops. About 40 s and 2 min on 2 cores (docs/vcan.md).
 add_test(NAME vcan.Suite COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan/run_vcan_suite.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vcan auto)
-set_tests_properties(vcan.Suite PROPERTIES LABELS vcan TIMEOUT 1800 RUN_SERIAL TRUE)
+add_test(NAME vcan.SuiteUnderLoad COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan/run_vcan_suite.sh --load ${PROJECT_BINARY_DIR}
+         ${CMAKE_CURRENT_BINARY_DIR}/vcan-load auto)
+set_tests_properties(vcan.Suite vcan.SuiteUnderLoad PROPERTIES LABELS vcan TIMEOUT 900 RUN_SERIAL TRUE)
 
 # The fault-injection soak: a million 1 kHz cycles on the loopback bus, every invariant checked each cycle
 # and every frame fault judged one by one, for the controller in each scalar type (host_sim/src/soak_main.cpp;

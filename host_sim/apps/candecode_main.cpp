@@ -4,6 +4,7 @@
 //   ntoa-candecode state JOINT POSITION_RAD COUNTER [--bad-crc]   prints a JOINT_STATE frame in cansend syntax
 // Exit: 0 ok, 1 the log has wrong lengths, E2E errors, a broken SYNC sequence or commands outside OPERATIONAL,
 // 2 bad input (a line that is not a candump -L frame is bad input: a binary file is not a log).
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -28,11 +29,6 @@ int usage_error(const std::string& m) { return ntoa::cli::usage_error("ntoa-cand
 std::string message_name(std::uint32_t id) {
   const MessageSpec* m = message_of(id);
   return m == nullptr ? "UNKNOWN" : m->name;
-}
-
-bool is_protected(std::uint32_t id) {
-  const MessageSpec* m = message_of(id);
-  return m != nullptr && m->e2e;
 }
 
 // The frame length the message table gives `id` (its payload in the next legal length), or -1.
@@ -83,9 +79,11 @@ int decode_log(const std::string& path, const std::string& json_out) {
     ++counts[name];
     const int length = static_cast<int>(d.size());
     if (!ntoa::hal::is_legal_frame_length(length, fd) || (expected_length(id) >= 0 && length != expected_length(id))) ++wrong_length[name];
-    if (is_protected(id)) {
+    if (const MessageSpec* spec = message_of(id); spec != nullptr && spec->e2e) {
       auto it = checkers.try_emplace(id, static_cast<std::uint16_t>(id), 2).first;
-      ++e2e[to_string(it->second.check(d.data(), d.size()))];
+      // E2E protects the payload, not the zero padding up to a legal CAN FD length (30 of JOINT_COMMAND's 32).
+      const std::size_t payload = std::min<std::size_t>(d.size(), spec->payload_bytes);
+      ++e2e[to_string(it->second.check(d.data(), payload))];
     }
     if (name == "SYNC" && d.size() == kSyncBytes) {
       if (last_cycle >= 0 && d[2] != ((last_cycle + 1) & 0xFF)) ++sync_gaps;

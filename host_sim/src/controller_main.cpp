@@ -3,9 +3,15 @@
 // period (SYNC, wait for the drives' states up to a window, compute, command), and writes its counters and
 // timing report as JSON on exit, on SIGINT / SIGTERM, or when the path ends.
 // The state window (drives' answers) defaults to 60 % of the period, the compute budget to 30 %.
+// --lockstep: each cycle starts when the previous one has ended, waits until all seven drives have answered
+// its SYNC (or --lockstep-timeout, 0.5 s of wall clock, has passed: a silent drive still goes stale), and the
+// loop's clock advances exactly one period per cycle; what the loop does then depends on the frames alone,
+// not on how fast or how busy the machine is (the vcan suite's checks run so).
+// On SIGINT / SIGTERM the loop stops at a cycle boundary once every frame received before the signal has
+// been validated and counted, then writes its report.
 //   ntoa-controller --can IF --scenario point|window|FILE [--scheme mvn|lee-buss|ntoa] [--scalar double|float|fixed]
 //                   [--rate HZ] [--window-us US] [--budget-us US] [--linger S] [--wait-drives S] [--realtime PRIO]
-//                   [--filter] [--report FILE.json]
+//                   [--lockstep [--lockstep-timeout S]] [--filter] [--report FILE.json]
 // Exit: 0 path completed in OPERATIONAL, 3 ended in SAFE_STOP or FAULT (reported), 1 the drives never
 // answered, 2 bad input or the CAN interface cannot be used (one line on stderr).
 #include <atomic>
@@ -38,8 +44,61 @@ struct Options {
   std::string can, scenario, report;
   ntoa::sim::RunOptions run;
   double window_us = -1, budget_us = -1, linger_s = 1.0, wait_drives_s = 10.0;  // window, budget: 60 %, 30 % of the period
+  double lockstep_timeout_s = 0.5;
   int realtime = 0;
-  bool filter = false;
+  bool filter = false, lockstep = false;
+};
+
+// The loop's clock in lock-step: exactly one period per cycle and nothing in between, so the loop sees no
+// lateness and no compute time, and neither can trip an overrun however busy the machine is.
+// Final, never deleted through Clock (hal/README.md: the HAL has no virtual destructors).
+class LockstepClock final : public ntoa::hal::Clock {  // NOLINT(cppcoreguidelines-virtual-class-destructor)
+ public:
+  std::uint64_t now_us() const override { return now_us_; }
+  void set_us(std::uint64_t t_us) { now_us_ = t_us; }
+
+ private:
+  std::uint64_t now_us_ = 0;
+};
+
+// When cycle k starts, which clock the loop reads, and until when (wall clock) a cycle waits for the
+// drives' states: on the wall clock, cycle k is due at t0 + k periods and waits up to the window; in
+// lock-step it starts at once, its loop time is t0 + k periods, and it waits up to the lock-step timeout.
+class CycleSchedule {
+ public:
+  CycleSchedule(const Options& opt, std::uint64_t period_us)
+      : lockstep_(opt.lockstep),
+        period_us_(period_us),
+        window_us_(static_cast<std::uint64_t>(opt.window_us)),
+        lockstep_timeout_us_(static_cast<std::uint64_t>(std::lround(1e6 * opt.lockstep_timeout_s))) {}
+
+  ntoa::hal::Clock& clock() { return lockstep_ ? static_cast<ntoa::hal::Clock&>(lockstep_clock_) : wall_clock_; }
+  const char* name() const { return lockstep_ ? "lockstep" : "wall_clock"; }
+
+  // Starts cycle k; returns the wall-clock deadline for the drives' states.
+  std::uint64_t start(std::uint64_t k) {
+    if (k == 0) {
+      started_us_ = ntoa::hal::monotonic_now_us();
+      t0_us_ = started_us_ + period_us_;
+    }
+    const std::uint64_t due = t0_us_ + k * period_us_;
+    if (lockstep_) {
+      lockstep_clock_.set_us(due);
+      return ntoa::hal::monotonic_now_us() + lockstep_timeout_us_;
+    }
+    ntoa::hal::sleep_until_us(due);
+    return due + window_us_;
+  }
+
+  // Wall-clock time since the first cycle started (what --wait-drives bounds, in either schedule).
+  double elapsed_s() const { return static_cast<double>(ntoa::hal::monotonic_now_us() - started_us_) * 1e-6; }
+
+ private:
+  bool lockstep_;
+  std::uint64_t period_us_, window_us_, lockstep_timeout_us_;
+  std::uint64_t started_us_ = 0, t0_us_ = 0;
+  ntoa::hal::PosixClock wall_clock_;
+  LockstepClock lockstep_clock_;
 };
 
 class StderrLog final : public ntoa::hal::LogSink {
@@ -54,7 +113,8 @@ nlohmann::json histogram_json(const ntoa::app::Histogram& h) {
 }
 
 template <typename Loop>
-nlohmann::json report_json(const Loop& loop, const ntoa::hal::SocketCanPort& port, const std::string& realtime_note, long commands) {
+nlohmann::json report_json(const Loop& loop, const ntoa::hal::SocketCanPort& port, const CycleSchedule& schedule,
+                           const std::string& realtime_note, long commands) {
   nlohmann::json rejected;
   for (int k = 0; k < static_cast<int>(ntoa::app::Reject::count); ++k) {
     rejected[ntoa::app::to_string(static_cast<ntoa::app::Reject>(k))] = loop.rejected(static_cast<ntoa::app::Reject>(k));
@@ -62,6 +122,7 @@ nlohmann::json report_json(const Loop& loop, const ntoa::hal::SocketCanPort& por
   const auto& t = loop.timing();
   return {{"state", ntoa::app::to_string(loop.state())},
           {"fault", ntoa::app::to_string(loop.fault())},
+          {"schedule", schedule.name()},
           {"cycles", loop.cycles()},
           {"commands_sent", commands},
           {"rejected", rejected},
@@ -73,6 +134,56 @@ nlohmann::json report_json(const Loop& loop, const ntoa::hal::SocketCanPort& por
           {"socket", {{"received", port.counters().received}, {"sent", port.counters().sent}, {"error_frames", port.counters().error_frames},
                       {"send_would_block", port.counters().send_would_block}, {"ring_overflows", port.counters().ring_overflows}}},
           {"realtime", realtime_note}};
+}
+
+// Reads frames until each of the seven drives has answered this cycle's SYNC or the deadline passes.
+bool wait_for_states(ntoa::hal::SocketCanPort& port, std::uint64_t deadline_us) {
+  int answered = 0;
+  std::uint8_t seen = 0;
+  return port.wait_until(deadline_us, [&](const ntoa::hal::CanFrame& f) {
+    const int j = static_cast<int>(f.id) - ntoa::protocol::kJointStateBase;
+    if (j >= 1 && j <= 7 && (seen & (1u << j)) == 0) {
+      seen = static_cast<std::uint8_t>(seen | (1u << j));
+      ++answered;
+    }
+    return answered == 7;
+  });
+}
+
+// A bound on the cycles a stop request may add while frames keep arriving (a babbling bus).
+constexpr int kMaxCyclesAfterStop = 100;
+
+// The cycles, until the path is done, the drives never answered (1), a stop request, or the linger after
+// leaving OPERATIONAL has passed. Returns the exit status so far.
+template <typename Scalar, typename Loop>
+int run_cycles(Loop& loop, ntoa::hal::SocketCanPort& port, CycleSchedule& schedule, const Options& opt, const ntoa::sim::Scenario& sc,
+               long& commands) {
+  const double h = 1.0 / opt.run.rate_hz;
+  const long steps = std::lround(sc.path.duration_s * opt.run.rate_hz);
+  long k_traj = -1, linger_cycles = -1;
+  int cycles_after_stop = 0;
+  for (std::uint64_t k = 0;; ++k) {
+    // A frame received before the stop request may still wait in the port: one more cycle validates it.
+    if (g_stop && (!port.frames_waiting() || ++cycles_after_stop > kMaxCyclesAfterStop)) return 0;
+    const std::uint64_t deadline = schedule.start(k);
+    loop.begin_cycle();
+    wait_for_states(port, deadline);
+    const double t = static_cast<double>(k_traj < 0 ? 0 : k_traj) * h;
+    loop.finish_cycle(ntoa::scalar_cast<Scalar>(sc.path.position_m(t)), ntoa::scalar_cast<Scalar>(sc.path.velocity_mps(t)),
+                      ntoa::ScalarTraits<Scalar>::from_double(h));
+    ++commands;
+    const bool operational = loop.state() == ntoa::app::LoopState::operational;
+    if (k_traj < 0 && operational) k_traj = 0;
+    if (k_traj >= 0 && operational && ++k_traj > steps) return 0;
+    if (k_traj < 0 && schedule.elapsed_s() > opt.wait_drives_s) {
+      std::fprintf(stderr, "ntoa-controller: the drives did not all answer within %.1f s\n", opt.wait_drives_s);
+      return 1;
+    }
+    if (k_traj >= 0 && !operational) {
+      if (linger_cycles < 0) linger_cycles = std::lround(opt.linger_s * opt.run.rate_hz);  // keep commanding zero a while
+      if (linger_cycles-- == 0) return 0;
+    }
+  }
 }
 
 template <typename Scalar>
@@ -89,58 +200,24 @@ int run(const Options& opt, const ntoa::sim::Scenario& sc) {
   const SchemeParams<double> params = sim::resolve_params(sc, opt.run, scratch);
   ObstacleSet<Scalar, sim::kMaxObstacles> obstacles;
   for (const auto& ob : sc.obstacles) obstacles.add(ob.template cast<Scalar>());
-  hal::PosixClock clock;
-  app::ControlLoop<Scalar, 4, sim::kMaxObstacles> loop(port, clock);
-  StderrLog log;
-  loop.attach(log);
-  const double h = 1.0 / opt.run.rate_hz;
   app::LoopConfig config;
-  config.timing.period_us = static_cast<std::uint32_t>(std::lround(1e6 * h));
+  config.timing.period_us = static_cast<std::uint32_t>(std::lround(1e6 / opt.run.rate_hz));
   config.timing.budget_us = static_cast<std::uint32_t>(opt.budget_us);
   config.timing.late_after_us = config.timing.period_us / 10;
+  CycleSchedule schedule(opt, config.timing.period_us);
+  app::ControlLoop<Scalar, 4, sim::kMaxObstacles> loop(port, schedule.clock());
+  StderrLog log;
+  loop.attach(log);
   if (loop.configure(sc.robot_model().template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config) != ConfigStatus::ok) {
     return usage_error("the scenario's controller configuration was rejected");
   }
-  std::fprintf(stderr, "ntoa-controller: %s on %s at %.0f Hz (%s); %s\n", sc.name.c_str(), opt.can.c_str(), opt.run.rate_hz,
-               sim::to_string(opt.run.scalar), rt_note.c_str());
-  const long steps = std::lround(sc.path.duration_s * opt.run.rate_hz);
-  const auto period = static_cast<std::uint64_t>(config.timing.period_us);
-  const std::uint64_t t0 = hal::monotonic_now_us() + period;
-  long k_traj = -1, commands = 0, linger_cycles = -1;
-  int exit_code = 0;
-  for (std::uint64_t k = 0; !g_stop; ++k) {
-    const std::uint64_t due = t0 + k * period;
-    hal::sleep_until_us(due);
-    loop.begin_cycle();
-    int answered = 0;
-    std::uint8_t seen = 0;
-    port.wait_until(due + static_cast<std::uint64_t>(opt.window_us), [&](const hal::CanFrame& f) {
-      const int j = static_cast<int>(f.id) - protocol::kJointStateBase;
-      if (j >= 1 && j <= 7 && (seen & (1u << j)) == 0) {
-        seen = static_cast<std::uint8_t>(seen | (1u << j));
-        ++answered;
-      }
-      return answered == 7;
-    });
-    const double t = static_cast<double>(k_traj < 0 ? 0 : k_traj) * h;
-    loop.finish_cycle(scalar_cast<Scalar>(sc.path.position_m(t)), scalar_cast<Scalar>(sc.path.velocity_mps(t)),
-                      ScalarTraits<Scalar>::from_double(h));
-    ++commands;
-    const bool operational = loop.state() == app::LoopState::operational;
-    if (k_traj < 0 && operational) k_traj = 0;
-    if (k_traj >= 0 && operational && ++k_traj > steps) break;
-    if (k_traj < 0 && static_cast<double>(k) * h > opt.wait_drives_s) {
-      std::fprintf(stderr, "ntoa-controller: the drives did not all answer within %.1f s\n", opt.wait_drives_s);
-      exit_code = 1;
-      break;
-    }
-    if (k_traj >= 0 && !operational) {
-      if (linger_cycles < 0) linger_cycles = std::lround(opt.linger_s * opt.run.rate_hz);  // keep commanding zero a while
-      if (linger_cycles-- == 0) break;
-    }
-  }
+  // The vcan suite waits for this line: the socket is open from here on.
+  std::fprintf(stderr, "ntoa-controller: %s on %s at %.0f Hz (%s, %s); %s\n", sc.name.c_str(), opt.can.c_str(), opt.run.rate_hz,
+               sim::to_string(opt.run.scalar), opt.lockstep ? "lock-step" : "wall clock", rt_note.c_str());
+  long commands = 0;
+  int exit_code = run_cycles<Scalar>(loop, port, schedule, opt, sc, commands);
   if (exit_code == 0 && loop.state() != app::LoopState::operational) exit_code = 3;
-  const nlohmann::json report = report_json(loop, port, rt_note, commands);
+  const nlohmann::json report = report_json(loop, port, schedule, rt_note, commands);
   std::fprintf(stderr, "ntoa-controller: %s, fault %s, %llu cycles, %u frames rejected, %u overruns, %u late cycles\n",
                ntoa::app::to_string(loop.state()), ntoa::app::to_string(loop.fault()), static_cast<unsigned long long>(loop.cycles()),
                loop.rejected_total(), loop.overruns(), loop.timing().late_cycles());
@@ -157,58 +234,85 @@ bool number(const std::string& s, double& out) {
   return end != s.c_str() && *end == '\0' && std::isfinite(out);
 }
 
-}  // namespace
+void print_usage() {
+  std::printf("usage: ntoa-controller --can IF --scenario point|window|FILE [--scheme mvn|lee-buss|ntoa]\n"
+              "         [--scalar double|float|fixed] [--rate HZ] [--window-us US] [--budget-us US] [--linger S]\n"
+              "         [--wait-drives S] [--realtime PRIO] [--lockstep [--lockstep-timeout S]] [--filter] [--report FILE.json]\n");
+}
 
-int main(int argc, char** argv) {
-  Options opt;
-  opt.run.mode = ntoa::sim::Mode::discrete;
+// One "--key value" option into `opt`; returns an empty string or what is wrong with it.
+std::string apply_option(const std::string& key, const std::string& value, Options& opt) {
+  double v = 0;
+  if (key == "--can") opt.can = value;
+  else if (key == "--scenario") opt.scenario = value;
+  else if (key == "--report") opt.report = value;
+  else if (key == "--scheme") {
+    if (value == "mvn") opt.run.scheme = ntoa::SchemeKind::mvn;
+    else if (value == "lee-buss") opt.run.scheme = ntoa::SchemeKind::lee_buss;
+    else if (value == "ntoa") opt.run.scheme = ntoa::SchemeKind::ntoa;
+    else return "unknown scheme '" + value + "' (mvn, lee-buss, ntoa)";
+  } else if (key == "--scalar") {
+    if (!ntoa::sim::parse_scalar_kind(value, opt.run.scalar)) return "unknown scalar '" + value + "' (double, float, fixed)";
+  } else if (key == "--rate" || key == "--window-us" || key == "--budget-us" || key == "--linger" || key == "--wait-drives" ||
+             key == "--realtime" || key == "--lockstep-timeout") {
+    const bool must_be_positive = key == "--rate" || key == "--lockstep-timeout";
+    if (!number(value, v) || v < 0 || (must_be_positive && v <= 0)) return key + " expects a positive number, got '" + value + "'";
+    if (key == "--rate") opt.run.rate_hz = v;
+    if (key == "--window-us") opt.window_us = v;
+    if (key == "--budget-us") opt.budget_us = v;
+    if (key == "--linger") opt.linger_s = v;
+    if (key == "--wait-drives") opt.wait_drives_s = v;
+    if (key == "--realtime") opt.realtime = static_cast<int>(v);
+    if (key == "--lockstep-timeout") opt.lockstep_timeout_s = v;
+  } else {
+    return "unknown option '" + key + "' (try --help)";
+  }
+  return "";
+}
+
+constexpr int kRunProgram = -1;  // parse_arguments: the options are complete, run
+
+// Fills `opt` from the command line; returns kRunProgram or the exit status (help, bad input).
+int parse_arguments(int argc, char** argv, Options& opt) {
   std::map<std::string, std::string> kv;
   for (int i = 1; i < argc; ++i) {
     const std::string key = argv[i];
     if (key == "--help" || key == "-h") {
-      std::printf("usage: ntoa-controller --can IF --scenario point|window|FILE [--scheme mvn|lee-buss|ntoa]\n"
-                  "         [--scalar double|float|fixed] [--rate HZ] [--window-us US] [--budget-us US] [--linger S]\n"
-                  "         [--wait-drives S] [--realtime PRIO] [--filter] [--report FILE.json]\n");
+      print_usage();
       return 0;
     }
     if (key == "--filter") {
       opt.filter = true;
       continue;
     }
+    if (key == "--lockstep") {
+      opt.lockstep = true;
+      continue;
+    }
     if (i + 1 >= argc) return usage_error("option " + key + " needs a value");
     kv[key] = argv[++i];
   }
   for (const auto& [key, value] : kv) {
-    double v = 0;
-    if (key == "--can") opt.can = value;
-    else if (key == "--scenario") opt.scenario = value;
-    else if (key == "--report") opt.report = value;
-    else if (key == "--scheme") {
-      if (value == "mvn") opt.run.scheme = ntoa::SchemeKind::mvn;
-      else if (value == "lee-buss") opt.run.scheme = ntoa::SchemeKind::lee_buss;
-      else if (value == "ntoa") opt.run.scheme = ntoa::SchemeKind::ntoa;
-      else return usage_error("unknown scheme '" + value + "' (mvn, lee-buss, ntoa)");
-    } else if (key == "--scalar") {
-      if (!ntoa::sim::parse_scalar_kind(value, opt.run.scalar)) return usage_error("unknown scalar '" + value + "' (double, float, fixed)");
-    } else if (key == "--rate" || key == "--window-us" || key == "--budget-us" || key == "--linger" || key == "--wait-drives" ||
-               key == "--realtime") {
-      if (!number(value, v) || v < 0 || (key == "--rate" && v <= 0)) return usage_error(key + " expects a positive number, got '" + value + "'");
-      if (key == "--rate") opt.run.rate_hz = v;
-      if (key == "--window-us") opt.window_us = v;
-      if (key == "--budget-us") opt.budget_us = v;
-      if (key == "--linger") opt.linger_s = v;
-      if (key == "--wait-drives") opt.wait_drives_s = v;
-      if (key == "--realtime") opt.realtime = static_cast<int>(v);
-    } else {
-      return usage_error("unknown option '" + key + "' (try --help)");
-    }
+    const std::string problem = apply_option(key, value, opt);
+    if (!problem.empty()) return usage_error(problem);
   }
+  if (kv.count("--lockstep-timeout") && !opt.lockstep) return usage_error("--lockstep-timeout needs --lockstep");
   if (opt.can.empty()) return usage_error("--can IF is required (vcan0, can0)");
   if (opt.scenario.empty()) return usage_error("--scenario point|window|FILE is required");
   const double period_us = 1e6 / opt.run.rate_hz;
   if (opt.window_us < 0) opt.window_us = 0.6 * period_us;
   if (opt.budget_us < 0) opt.budget_us = 0.3 * period_us;
   if (opt.window_us >= period_us) return usage_error("--window-us must be shorter than the period");
+  return kRunProgram;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  opt.run.mode = ntoa::sim::Mode::discrete;
+  const int parsed = parse_arguments(argc, argv, opt);
+  if (parsed != kRunProgram) return parsed;
   ntoa::sim::Scenario sc;
   std::string error;
   if (!ntoa::sim::resolve_scenario(opt.scenario, sc, error)) return usage_error(error);

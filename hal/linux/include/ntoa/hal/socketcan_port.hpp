@@ -58,6 +58,11 @@ class SocketCanPort final : public CanPort {  // NOLINT(cppcoreguidelines-virtua
     }
   }
 
+  // True when a frame waits to be received, in the ring or on the socket (read into the ring, not lost).
+  bool frames_waiting() {
+    return count_ > 0 || wait_until(0, [](const CanFrame&) { return true; });
+  }
+
   const SocketCanCounters& counters() const { return counters_; }
 
  private:
