@@ -88,7 +88,7 @@ add_test(NAME vcan.SuiteUnderLoad COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan/run_v
 set_tests_properties(vcan.Suite vcan.SuiteUnderLoad PROPERTIES LABELS vcan TIMEOUT 900 RUN_SERIAL TRUE)
 
 # The fault-injection soak: a million 1 kHz cycles on the loopback bus, every invariant checked each cycle
-# and every frame fault judged one by one, for the controller in each scalar type (host_sim/src/soak_main.cpp;
+# and every frame fault judged one by one, for the controller in each scalar type (host_sim/soak/soak_main.cpp;
 # scripts/soak.sh writes the summaries into docs/reliability.md).
 foreach(scalar double float fixed)
   set(name sim.Soak)
@@ -109,6 +109,13 @@ if(NTOA_CLANG_TIDY AND NTOA_CPPCHECK AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME lint.ClangTidy COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/run_lint.sh clang-tidy)
   add_test(NAME lint.Cppcheck COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/run_lint.sh cppcheck)
   set_tests_properties(lint.ClangTidy lint.Cppcheck PROPERTIES LABELS lint TIMEOUT 600)
+endif()
+
+# No function longer than 80 lines in host_sim, hal and firmware (tests/lint/function_length.py).
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME lint.FunctionLength COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/lint/function_length.py
+           ${PROJECT_SOURCE_DIR}/host_sim ${PROJECT_SOURCE_DIR}/hal ${PROJECT_SOURCE_DIR}/firmware)
+  set_tests_properties(lint.FunctionLength PROPERTIES LABELS lint)
 endif()
 
 # The on-target self-test program, built for the host: the same pass criteria as on the Cortex-M images.

@@ -14,7 +14,7 @@
 #include "cli_support.hpp"
 #include "ntoa/hal/posix_clock.hpp"
 #include "ntoa/sim/report.hpp"
-#include "reproduce.hpp"
+#include "experiments/reproduce.hpp"
 
 namespace {
 

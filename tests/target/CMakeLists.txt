@@ -13,7 +13,7 @@ endif()
 
 set(NTOA_TARGET_FLAGS -O2 -fstack-usage -fcallgraph-info=su)
 
-add_executable(ntoa-selftest.elf selftest.cpp ${PROJECT_SOURCE_DIR}/host_sim/src/drive_emulator.cpp)
+add_executable(ntoa-selftest.elf selftest.cpp ${PROJECT_SOURCE_DIR}/host_sim/bus/drive_emulator.cpp)
 target_include_directories(ntoa-selftest.elf PRIVATE ${PROJECT_SOURCE_DIR}/host_sim/include ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(ntoa-selftest.elf PRIVATE NTOA_SCALAR=${NTOA_TARGET_SCALAR})
 target_compile_options(ntoa-selftest.elf PRIVATE ${NTOA_TARGET_FLAGS})

@@ -3,7 +3,7 @@
 // loopback bus with the fault injector as its hook. Deterministic: the HAL clock is the simulated time.
 #pragma once
 
-#include "monitor.hpp"
+#include "world/monitor.hpp"
 
 namespace ntoa::sim {
 

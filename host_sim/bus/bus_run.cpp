@@ -1,4 +1,4 @@
-#include "bus_run.hpp"
+#include "bus/bus_run.hpp"
 
 #include <memory>
 

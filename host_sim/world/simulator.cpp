@@ -6,8 +6,8 @@
 #include "ntoa/control/discrete_gains.hpp"
 #include "ntoa/control/ntoa_controller.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
-#include "bus_run.hpp"
-#include "monitor.hpp"
+#include "bus/bus_run.hpp"
+#include "world/monitor.hpp"
 
 namespace ntoa::sim {
 

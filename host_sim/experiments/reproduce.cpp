@@ -1,0 +1,392 @@
+#include "experiments/reproduce.hpp"
+
+#include <chrono>
+#include <cstdarg>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "ntoa/sim/report.hpp"
+
+namespace ntoa::sim {
+namespace {
+
+struct Experiment {
+  std::string id;
+  std::string scene;
+  SchemeKind scheme;
+  NoiseKind noise;
+  Mode mode;
+  double gain;  // kP = kI = gain (NTOA only)
+  std::string figure;  // caption when a figure is drawn, empty otherwise
+};
+
+// The paper's Table 1 (zero noise) and Table 2 (constant noise), MAV of e_X, e_Y, e_Z in m.
+struct PaperRow {
+  double gain;
+  double mav[3];
+};
+const PaperRow kTable1[] = {{10, {4.874e-6, 3.449e-6, 2.741e-6}},
+                            {100, {4.138e-7, 1.052e-6, 9.202e-7}},
+                            {1000, {2.392e-7, 3.708e-7, 4.321e-7}}};
+const PaperRow kTable2[] = {{1e3, {9.457e-5, 1.419e-4, 1.893e-4}},
+                            {1e4, {9.466e-6, 1.421e-5, 1.893e-5}},
+                            {1e5, {9.441e-7, 1.425e-6, 1.907e-6}}};
+
+std::string gain_tag(double g) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%g", g);
+  return buf;
+}
+
+std::vector<Experiment> experiments() {
+  std::vector<Experiment> list;
+  const auto add = [&](const std::string& scene, SchemeKind s, NoiseKind n, Mode m, double gain, const std::string& fig = "") {
+    std::string id = scene + "_" + to_string(s) + "_" + to_string(n) + "_" + to_string(m);
+    if (s == SchemeKind::ntoa) id += "_k" + gain_tag(gain);
+    list.push_back({id, scene, s, n, m, gain, fig});
+  };
+  const Mode C = Mode::continuous, D = Mode::discrete;
+  add("point", SchemeKind::mvn, NoiseKind::zero, C, 0, "Fig. 1: MVN, point obstacle, zero noise");
+  add("point", SchemeKind::lee_buss, NoiseKind::zero, C, 0, "Fig. 2: Lee & Buss, point obstacle, zero noise");
+  add("point", SchemeKind::mvn, NoiseKind::zero, D, 0);
+  add("point", SchemeKind::lee_buss, NoiseKind::zero, D, 0, "Fig. 2 (1 kHz discrete): Lee & Buss drift");
+  for (const PaperRow& row : kTable1) {
+    add("point", SchemeKind::ntoa, NoiseKind::zero, C, row.gain, row.gain == 10 ? "Fig. 3: NTOA kP = kI = 10, point, zero noise" : "");
+    add("point", SchemeKind::ntoa, NoiseKind::zero, D, row.gain, row.gain == 10 ? "Fig. 3 (1 kHz discrete): NTOA kP = kI = 10" : "");
+  }
+  for (const PaperRow& row : kTable2) {
+    add("point", SchemeKind::ntoa, NoiseKind::constant, C, row.gain, row.gain == 1e3 ? "Fig. 4: NTOA kP = kI = 1e3, point, constant noise" : "");
+  }
+  add("point", SchemeKind::ntoa, NoiseKind::constant, D, 1e3);
+  add("point", SchemeKind::lee_buss, NoiseKind::constant, C, 0, "Lee & Buss under constant noise (the paper: the simulation failed)");
+  add("point", SchemeKind::ntoa, NoiseKind::time_varying, C, 1e3, "Fig. 5: NTOA kP = kI = 1e3, point, time-varying noise");
+  add("point", SchemeKind::ntoa, NoiseKind::random, C, 1e3);
+  add("window", SchemeKind::mvn, NoiseKind::zero, C, 0, "Fig. 6: MVN, window obstacle, zero noise");
+  add("window", SchemeKind::lee_buss, NoiseKind::zero, C, 0);
+  add("window", SchemeKind::ntoa, NoiseKind::zero, C, 10, "Fig. 7-8: NTOA kP = kI = 10, window, zero noise");
+  add("window", SchemeKind::ntoa, NoiseKind::constant, C, 1e3, "Fig. 7-8: NTOA kP = kI = 1e3, window, constant noise");
+  add("window", SchemeKind::ntoa, NoiseKind::time_varying, C, 1e3, "Fig. 7-8: NTOA kP = kI = 1e3, window, time-varying noise");
+  add("window", SchemeKind::ntoa, NoiseKind::random, C, 1e3);
+  return list;
+}
+
+struct Check {
+  std::string what;
+  bool passed;
+};
+
+const RunResult* find(const std::vector<RunResult>& runs, const std::vector<Experiment>& ex, const std::string& id) {
+  for (std::size_t i = 0; i < ex.size(); ++i) {
+    if (ex[i].id == id) return &runs[i];
+  }
+  return nullptr;
+}
+
+// printf-style formatting of one number into a string (format checked by the compiler at each call).
+__attribute__((format(printf, 1, 2))) std::string fmt(const char* f, ...) {
+  char buf[64];
+  va_list args;
+  va_start(args, f);
+  std::vsnprintf(buf, sizeof buf, f, args);
+  va_end(args);
+  return buf;
+}
+
+std::string mav_cells(const Vector3<double>& v) {
+  return fmt("%.3e", v(0)) + " | " + fmt("%.3e", v(1)) + " | " + fmt("%.3e", v(2));
+}
+
+// Fixed-point rounding as the paper's "noise from truncation, rounding": ten circles in 100 s on the
+// point scene, each scheme run by the Q31.32 controller and by the double one; the deviation
+// |e_fixed(t) - e_double(t)| is what rounding alone did.
+struct RoundingRow {
+  std::string scheme;
+  double first_circle_m = 0, last_circle_m = 0, overall_m = 0, end_s = 0;
+  std::string note;
+};
+
+std::vector<RoundingRow> rounding_experiment(const std::string& csv_path) {
+  Scenario sc;
+  builtin_scenario("point", sc);
+  sc.path.duration_s = 100.0;
+  sc.path.turns = 10.0;
+  std::vector<RoundingRow> rows;
+  std::vector<std::vector<double>> deviation;
+  std::vector<double> times;
+  for (SchemeKind scheme : {SchemeKind::mvn, SchemeKind::lee_buss, SchemeKind::ntoa}) {
+    RunOptions o;
+    o.scheme = scheme;
+    o.mode = Mode::discrete;
+    o.record_interval_s = 0.01;
+    const RunResult d = run_simulation(sc, o);
+    o.scalar = ScalarKind::fixed;
+    const RunResult q = run_simulation(sc, o);
+    RoundingRow row;
+    row.scheme = ntoa::to_string(scheme);
+    const std::size_t n = std::min(d.samples.size(), q.samples.size());
+    std::vector<double> dev(n);
+    for (std::size_t i = 0; i < n; ++i) dev[i] = (d.samples[i].error_m - q.samples[i].error_m).norm();
+    row.end_s = n ? d.samples[n - 1].t_s : 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double t = d.samples[i].t_s;
+      if (t < 10.0) row.first_circle_m = std::max(row.first_circle_m, dev[i]);
+      if (t >= row.end_s - 10.0) row.last_circle_m = std::max(row.last_circle_m, dev[i]);
+      row.overall_m = std::max(row.overall_m, dev[i]);
+    }
+    if (d.failed) row.note = d.reason;
+    rows.push_back(row);
+    deviation.push_back(dev);
+    if (times.size() < n) {
+      times.clear();
+      for (std::size_t i = 0; i < n; ++i) times.push_back(d.samples[i].t_s);
+    }
+  }
+  std::FILE* f = std::fopen(csv_path.c_str(), "w");
+  if (f != nullptr) {
+    std::fprintf(f, "t_s,mvn_m,lee_buss_m,ntoa_m\n");
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      std::fprintf(f, "%.3f", times[i]);
+      for (const auto& dev : deviation) {
+        if (i < dev.size()) std::fprintf(f, ",%.6e", dev[i]);
+        else std::fprintf(f, ",");
+      }
+      std::fprintf(f, "\n");
+    }
+    std::fclose(f);
+  }
+  return rows;
+}
+
+
+namespace fs = std::filesystem;
+
+// Everything a reproduction accumulates: the runs, their JSON, the Markdown tables and the checks.
+struct Reproduction {
+  std::vector<Experiment> ex = experiments();
+  std::vector<RunResult> runs;
+  nlohmann::json json = {{"runs", nlohmann::json::array()}};
+  std::ostringstream md;
+  std::vector<Check> checks;
+  const RunResult* run(const std::string& id) const { return find(runs, ex, id); }
+};
+
+bool plot_run_figure(const std::string& out_dir, const Experiment& e, const Scenario& sc, const RunResult& r, nlohmann::json meta) {
+  std::string error;
+  const std::string base = (fs::path(out_dir) / "runs" / e.id).string();
+  meta["obstacles"] = obstacles_json(sc);
+  meta["safety_distance_m"] = sc.safety_distance_m;
+  meta["title"] = e.figure;
+  std::ofstream(base + ".json") << meta.dump() << "\n";
+  if (!write_csv(r, base + ".csv", error) ||
+      !run_plot_script("plot_run.py", "--csv '" + base + ".csv' --meta '" + base + ".json' --out '" +
+                                          (fs::path(out_dir) / "figures" / (e.id + ".png")).string() + "'",
+                       error)) {
+    std::fprintf(stderr, "ntoa-sim: %s\n", error.c_str());
+    return false;
+  }
+  return true;
+}
+
+bool run_experiments(const std::string& out_dir, Reproduction& rep) {
+  for (std::size_t i = 0; i < rep.ex.size(); ++i) {
+    const Experiment& e = rep.ex[i];
+    Scenario sc;
+    builtin_scenario(e.scene, sc);
+    RunOptions o;
+    o.scheme = e.scheme;
+    o.noise = e.noise;
+    o.mode = e.mode;
+    if (e.scheme == SchemeKind::ntoa) o.kp = o.ki = e.gain;
+    std::printf("[%2zu/%zu] %-48s ", i + 1, rep.ex.size(), e.id.c_str());
+    std::fflush(stdout);
+    const auto t0 = std::chrono::steady_clock::now();
+    rep.runs.push_back(run_simulation(sc, o));
+    const RunResult& r = rep.runs.back();
+    std::printf("%6.1f s  MAV |e| %.2e m  d_m %.4f m  %s%s%s\n",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), r.mav_error_m.maxCoeff(),
+                r.min_distance_m, to_string(r.outcome), r.outcome == Outcome::ok ? "" : ": ", r.reason.c_str());
+    nlohmann::json j = to_json(r);
+    j["id"] = e.id;
+    rep.json["runs"].push_back(j);
+    if (!e.figure.empty() && !plot_run_figure(out_dir, e, sc, r, j)) return false;
+  }
+  return true;
+}
+
+void table1(Reproduction& rep) {
+  nlohmann::json table = nlohmann::json::array();
+  rep.md << "## Table 1: NTOA, point obstacle, zero noise\n\n"
+         << "| kP = kI | mode | MAV e_X | MAV e_Y | MAV e_Z | paper e_X | paper e_Y | paper e_Z |\n|---|---|---|---|---|---|---|---|\n";
+  for (const PaperRow& row : kTable1) {
+    for (const char* mode : {"continuous", "discrete"}) {
+      const RunResult* r = rep.run("point_ntoa_zero_" + std::string(mode) + "_k" + gain_tag(row.gain));
+      rep.md << "| " << gain_tag(row.gain) << " | " << mode << " | " << mav_cells(r->mav_error_m) << " | "
+             << mav_cells(Vector3<double>(row.mav[0], row.mav[1], row.mav[2])) << " |\n";
+      table.push_back({{"kp", row.gain}, {"ki", row.gain}, {"mode", mode},
+                       {"mav_error_m", {r->mav_error_m(0), r->mav_error_m(1), r->mav_error_m(2)}},
+                       {"paper_mav_error_m", {row.mav[0], row.mav[1], row.mav[2]}}});
+    }
+  }
+  rep.json["table1"] = table;
+}
+
+void table2(Reproduction& rep) {
+  nlohmann::json table = nlohmann::json::array();
+  rep.md << "\n## Table 2: NTOA, point obstacle, constant noise [0.10, 0.15, 0.20] m/s (continuous)\n\n"
+         << "| kP = kI | MAV e_X | MAV e_Y | MAV e_Z | paper e_X | paper e_Y | paper e_Z | worst deviation |\n|---|---|---|---|---|---|---|---|\n";
+  for (const PaperRow& row : kTable2) {
+    const RunResult* r = rep.run("point_ntoa_constant_continuous_k" + gain_tag(row.gain));
+    double worst = 0;
+    for (int i = 0; i < 3; ++i) worst = std::max(worst, std::abs(r->mav_error_m(i) / row.mav[i] - 1.0));
+    rep.md << "| " << gain_tag(row.gain) << " | " << mav_cells(r->mav_error_m) << " | "
+           << mav_cells(Vector3<double>(row.mav[0], row.mav[1], row.mav[2])) << " | " << fmt("%.1f %%", 100 * worst) << " |\n";
+    table.push_back({{"kp", row.gain}, {"ki", row.gain}, {"mav_error_m", {r->mav_error_m(0), r->mav_error_m(1), r->mav_error_m(2)}},
+                     {"paper_mav_error_m", {row.mav[0], row.mav[1], row.mav[2]}}, {"worst_relative_deviation", worst}});
+    rep.checks.push_back({"Table 2, kP = kI = " + gain_tag(row.gain) + ": every MAV within 10 % of the paper (" + fmt("%.1f %%", 100 * worst) + ")",
+                          worst <= 0.10});
+  }
+  rep.json["table2"] = table;
+}
+
+void theorem4(Reproduction& rep) {
+  Scenario point;
+  builtin_scenario("point", point);
+  const RunResult* tv = rep.run("point_ntoa_time-varying_continuous_k1000");
+  const double bound = theorem4_bound(1e3, 1e3, point.noise(NoiseKind::time_varying).max_abs_component());
+  // Steady state: the second half of the run, after the transient of the fast pole has long decayed.
+  double steady = 0;
+  for (const Sample& s : tv->samples) {
+    if (s.t_s >= 0.5 * point.path.duration_s) steady = std::max(steady, s.error_m.norm());
+  }
+  rep.json["theorem4"] = {{"kp", 1e3}, {"ki", 1e3}, {"bound_m", bound}, {"observed_max_error_m", steady},
+                          {"observed_max_error_whole_run_m", tv->max_error_norm_m}};
+  rep.md << "\n## Theorem 4: time-varying noise 0.2 [sin t, sin 2t, sin 3t] m/s, kP = kI = 1e3\n\n"
+         << "Bound 2 sqrt(m / (kP^2 - 4 kI)) max|delta_i| = " << fmt("%.3e", bound) << " m; observed steady-state max |e| "
+         << fmt("%.3e", steady) << " m (whole run " << fmt("%.3e", tv->max_error_norm_m) << " m).\n";
+  rep.checks.push_back({"Theorem 4: steady-state |e| " + fmt("%.2e", steady) + " m under the bound " + fmt("%.2e", bound) + " m", steady < bound});
+}
+
+// MVN's violation is an expected outcome (safety_violation), not a failure of the reproduction.
+void distance_checks(Reproduction& rep) {
+  Scenario point;
+  builtin_scenario("point", point);
+  const auto clear = [&](const std::string& id) {
+    const RunResult* r = rep.run(id);
+    return r->outcome == Outcome::ok && r->min_distance_m > point.safety_distance_m;
+  };
+  for (const char* scene : {"point", "window"}) {
+    const RunResult* mvn = rep.run(std::string(scene) + "_mvn_zero_continuous");
+    rep.checks.push_back({std::string("MVN violates 0.05 m in the ") + scene + " scene (outcome " + to_string(mvn->outcome) + ", min d_m " +
+                              fmt("%.4f", mvn->min_distance_m) + " m)",
+                          mvn->outcome == Outcome::safety_violation && mvn->min_distance_m < point.safety_distance_m});
+    rep.checks.push_back({std::string("Lee & Buss keeps d_m > 0.05 m, ") + scene + ", zero noise", clear(std::string(scene) + "_lee-buss_zero_continuous")});
+  }
+  for (const auto& e : rep.ex) {
+    if (e.scheme == SchemeKind::ntoa) rep.checks.push_back({"NTOA keeps d_m > 0.05 m: " + e.id, clear(e.id)});
+  }
+  const RunResult* lb_const = rep.run("point_lee-buss_constant_continuous");
+  const RunResult* ntoa_const = rep.run("point_ntoa_constant_continuous_k1000");
+  rep.checks.push_back({"Lee & Buss under constant noise: outcome " + std::string(to_string(lb_const->outcome)) + ", final |e| " +
+                            fmt("%.2e", lb_const->final_error_norm_m) + " m >= 100x NTOA's " + fmt("%.2e", ntoa_const->final_error_norm_m) + " m",
+                        lb_const->outcome == Outcome::diverged && lb_const->final_error_norm_m >= 100 * ntoa_const->final_error_norm_m});
+}
+
+void all_runs_table(Reproduction& rep) {
+  rep.md << "\n## All runs\n\n| run | MAV e_X | MAV e_Y | MAV e_Z | final abs e | min d_m | below 0.05 m during (s) | note |\n|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < rep.ex.size(); ++i) {
+    const RunResult& r = rep.runs[i];
+    std::string intervals;
+    for (const auto& iv : r.collision_intervals_s) intervals += fmt("[%.2f, ", iv[0]) + fmt("%.2f] ", iv[1]);
+    rep.md << "| " << rep.ex[i].id << " | " << mav_cells(r.mav_error_m) << " | " << fmt("%.2e", r.final_error_norm_m) << " | "
+           << fmt("%.4f", r.min_distance_m) << " | " << intervals << " | "
+           << (r.failed ? "failed: " + r.reason : (r.gains_mapped ? "pole-matched gains" : "")) << " |\n";
+  }
+}
+
+bool rounding_section(const std::string& out_dir, Reproduction& rep) {
+  std::printf("[rounding] ten circles, MVN / Lee & Buss / NTOA in Q31.32 and in double ... ");
+  std::fflush(stdout);
+  const std::string rounding_csv = (fs::path(out_dir) / "runs" / "rounding.csv").string();
+  const std::vector<RoundingRow> rounding = rounding_experiment(rounding_csv);
+  std::printf("done\n");
+  std::string plot_error;
+  if (!run_plot_script("plot_rounding.py", "--csv '" + rounding_csv + "' --out '" + (fs::path(out_dir) / "figures" / "rounding.png").string() + "'",
+                       plot_error)) {
+    std::fprintf(stderr, "ntoa-sim: %s\n", plot_error.c_str());
+    return false;
+  }
+  rep.md << "\n## Rounding noise: the Q31.32 controller against the double one, ten circles (100 s, 1 kHz)\n\n"
+         << "max |e_fixed(t) - e_double(t)|: what fixed-point rounding alone did to each scheme's error.\n\n"
+         << "| scheme | first circle | last circle | whole run | note |\n|---|---|---|---|---|\n";
+  rep.json["rounding"] = nlohmann::json::array();
+  for (const RoundingRow& row : rounding) {
+    rep.md << "| " << row.scheme << " | " << fmt("%.2e", row.first_circle_m) << " | " << fmt("%.2e", row.last_circle_m) << " | "
+           << fmt("%.2e", row.overall_m) << " | " << row.note << " |\n";
+    rep.json["rounding"].push_back({{"scheme", row.scheme}, {"first_circle_m", row.first_circle_m}, {"last_circle_m", row.last_circle_m},
+                                    {"overall_m", row.overall_m}, {"end_s", row.end_s}});
+    const bool feedback = row.scheme == "ntoa";
+    rep.checks.push_back({"rounding, " + row.scheme + ": deviation " + (feedback ? "stays bounded" : "drifts") + " (first circle " +
+                              fmt("%.2e", row.first_circle_m) + " m, last " + fmt("%.2e", row.last_circle_m) + " m)",
+                          // Feedback-free schemes: nothing pulls the deviation back, so it is larger at the end than in
+                          // the first circle. (With the cold-started SVD MVN grew 3.2x here; with the warm-started one,
+                          // whose rounding is smaller, 1.2x: the growth factor depends on the rounding, docs/reproduction.md.)
+                          feedback ? row.last_circle_m <= 1.5 * row.first_circle_m && row.overall_m < 1e-8
+                                   : row.last_circle_m > row.first_circle_m});
+  }
+  rep.md << "\n![rounding](figures/rounding.png)\n";
+  return true;
+}
+
+// The checks and figures sections, reproduce.json and tables.md; returns the number of failed checks.
+int write_results(const std::string& out_dir, Reproduction& rep) {
+  rep.md << "\n## Checks\n\n";
+  int failures = 0;
+  nlohmann::json json_checks = nlohmann::json::array();
+  for (const Check& c : rep.checks) {
+    rep.md << "- " << (c.passed ? "PASS" : "**FAIL**") << ": " << c.what << "\n";
+    json_checks.push_back({{"check", c.what}, {"passed", c.passed}});
+    failures += c.passed ? 0 : 1;
+  }
+  rep.md << "\n## Figures\n\n";
+  for (const auto& e : rep.ex) {
+    if (!e.figure.empty()) rep.md << "### " << e.figure << "\n\n![" << e.figure << "](figures/" << e.id << ".png)\n\n";
+  }
+  rep.json["checks"] = json_checks;
+  std::ofstream(fs::path(out_dir) / "reproduce.json") << rep.json.dump(2) << "\n";
+  std::ofstream(fs::path(out_dir) / "tables.md") << rep.md.str();
+  return failures;
+}
+
+}  // namespace
+
+int reproduce(const std::string& out_dir) {
+  std::error_code ec;
+  fs::create_directories(fs::path(out_dir) / "runs", ec);
+  fs::create_directories(fs::path(out_dir) / "figures", ec);
+  if (ec) {
+    std::fprintf(stderr, "ntoa-sim: cannot create output folder '%s': %s\n", out_dir.c_str(), ec.message().c_str());
+    return 2;
+  }
+  Reproduction rep;
+  const auto started = std::chrono::steady_clock::now();
+  if (!run_experiments(out_dir, rep)) return 2;
+  table1(rep);
+  table2(rep);
+  theorem4(rep);
+  distance_checks(rep);
+  all_runs_table(rep);
+  if (!rounding_section(out_dir, rep)) return 2;
+  const int failures = write_results(out_dir, rep);
+  std::printf("%zu runs in %.1f s; %zu checks, %d failed; wrote %s/reproduce.json, tables.md, figures/\n", rep.ex.size(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), rep.checks.size(), failures,
+              out_dir.c_str());
+  for (const Check& c : rep.checks) {
+    if (!c.passed) std::printf("FAIL: %s\n", c.what.c_str());
+  }
+  return failures == 0 ? 0 : 1;
+}
+
+}  // namespace ntoa::sim
