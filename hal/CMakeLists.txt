@@ -13,7 +13,7 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   add_library(ntoa_hal_linux STATIC linux/src/socketcan_port.cpp linux/src/posix_clock.cpp)
   add_library(ntoa::hal_linux ALIAS ntoa_hal_linux)
   target_include_directories(ntoa_hal_linux PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/linux/include)
-  target_link_libraries(ntoa_hal_linux PUBLIC ntoa::hal PRIVATE ntoa_warnings)
+  target_link_libraries(ntoa_hal_linux PUBLIC ntoa::hal PRIVATE ntoa::firmware ntoa_warnings)  # enum_names.hpp
 endif()
 
 # The Cortex-M port: startup, linker script, semihosting, SysTick clock (bare-metal builds only).

@@ -3,23 +3,14 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "ntoa/enum_names.hpp"
 #include "ntoa/app/control_loop.hpp"
 #include "ntoa/protocol/messages.hpp"
 
 namespace ntoa::sim {
 
-const char* to_string(FaultClass c) {
-  switch (c) {
-    case FaultClass::drop: return "drop";
-    case FaultClass::corrupt: return "corrupt";
-    case FaultClass::delay: return "delay";
-    case FaultClass::duplicate: return "duplicate";
-    case FaultClass::reorder: return "reorder";
-    case FaultClass::silence: return "silence";
-    case FaultClass::count: break;
-  }
-  return "?";
-}
+constexpr std::array<const char*, 6> kFaultClassNames{{"drop", "corrupt", "delay", "duplicate", "reorder", "silence"}};
+const char* to_string(FaultClass c) { return enum_name(c, kFaultClassNames); }
 
 FaultInjector::FaultInjector(const FaultSpec& spec, int controller_node, const Vector<double, 7>& velocity_limits_radps,
                              int max_missed_cycles)

@@ -3,29 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ntoa/enum_names.hpp"
 #include "ntoa/sim/splitmix64.hpp"
 
 namespace ntoa::sim {
 
-const char* to_string(NoiseKind k) {
-  switch (k) {
-    case NoiseKind::zero: return "zero";
-    case NoiseKind::constant: return "constant";
-    case NoiseKind::time_varying: return "time-varying";
-    case NoiseKind::random: return "random";
-  }
-  return "?";
-}
+constexpr std::array<const char*, 4> kNoiseKindNames{{"zero", "constant", "time-varying", "random"}};
+const char* to_string(NoiseKind k) { return enum_name(k, kNoiseKindNames); }
 
-bool parse_noise_kind(const std::string& text, NoiseKind& out) {
-  for (NoiseKind k : {NoiseKind::zero, NoiseKind::constant, NoiseKind::time_varying, NoiseKind::random}) {
-    if (text == to_string(k)) {
-      out = k;
-      return true;
-    }
-  }
-  return false;
-}
+bool parse_noise_kind(const std::string& text, NoiseKind& out) { return enum_from_name(text.c_str(), kNoiseKindNames, out); }
 
 namespace {
 double uniform_pm1(std::uint64_t seed, std::int64_t index, int axis) {

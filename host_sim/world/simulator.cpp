@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "ntoa/enum_names.hpp"
 #include "ntoa/control/discrete_gains.hpp"
 #include "ntoa/control/ntoa_controller.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
@@ -11,37 +12,17 @@
 
 namespace ntoa::sim {
 
-const char* to_string(Mode m) { return m == Mode::continuous ? "continuous" : "discrete"; }
+constexpr std::array<const char*, 2> kModeNames{{"continuous", "discrete"}};
+const char* to_string(Mode m) { return enum_name(m, kModeNames); }
 
-const char* to_string(Bus b) {
-  switch (b) {
-    case Bus::direct: return "direct";
-    case Bus::loopback: return "loopback";
-    case Bus::socketcan: return "socketcan";
-  }
-  return "?";
-}
+constexpr std::array<const char*, 3> kBusNames{{"direct", "loopback", "socketcan"}};
+const char* to_string(Bus b) { return enum_name(b, kBusNames); }
 
-const char* to_string(ScalarKind s) {
-  switch (s) {
-    case ScalarKind::double_: return "double";
-    case ScalarKind::float_: return "float";
-    case ScalarKind::fixed: return "fixed";
-  }
-  return "?";
-}
+constexpr std::array<const char*, 3> kScalarKindNames{{"double", "float", "fixed"}};
+const char* to_string(ScalarKind s) { return enum_name(s, kScalarKindNames); }
 
-const char* to_string(Outcome o) {
-  switch (o) {
-    case Outcome::ok: return "ok";
-    case Outcome::safety_violation: return "safety_violation";
-    case Outcome::contact: return "contact";
-    case Outcome::safe_stop: return "safe_stop";
-    case Outcome::diverged: return "diverged";
-    case Outcome::joint_limits: return "joint_limits";
-  }
-  return "?";
-}
+constexpr std::array<const char*, 6> kOutcomeNames{{"ok", "safety_violation", "contact", "safe_stop", "diverged", "joint_limits"}};
+const char* to_string(Outcome o) { return enum_name(o, kOutcomeNames); }
 
 std::string check_run_limits(const Scenario& sc, const RunOptions& o) {
   char buf[200];
@@ -69,15 +50,7 @@ std::string check_run_limits(const Scenario& sc, const RunOptions& o) {
   return "";
 }
 
-bool parse_scalar_kind(const std::string& text, ScalarKind& out) {
-  for (ScalarKind k : {ScalarKind::double_, ScalarKind::float_, ScalarKind::fixed}) {
-    if (text == to_string(k)) {
-      out = k;
-      return true;
-    }
-  }
-  return false;
-}
+bool parse_scalar_kind(const std::string& text, ScalarKind& out) { return enum_from_name(text.c_str(), kScalarKindNames, out); }
 
 SchemeParams<double> resolve_params(const Scenario& sc, const RunOptions& o, RunResult& r) {
   r.kp = o.kp >= 0 ? o.kp : sc.kp;

@@ -16,21 +16,13 @@
 #include <cstring>
 #include <vector>
 
+#include "ntoa/enum_names.hpp"
 #include "ntoa/hal/posix_clock.hpp"
 
 namespace ntoa::hal {
 
-const char* to_string(OpenStatus s) {
-  switch (s) {
-    case OpenStatus::ok: return "ok";
-    case OpenStatus::no_kernel_can_support: return "no_kernel_can_support";
-    case OpenStatus::no_such_interface: return "no_such_interface";
-    case OpenStatus::interface_down: return "interface_down";
-    case OpenStatus::not_can: return "not_can";
-    case OpenStatus::failed: return "failed";
-  }
-  return "unknown";
-}
+constexpr std::array<const char*, 6> kOpenStatusNames{{"ok", "no_kernel_can_support", "no_such_interface", "interface_down", "not_can", "failed"}};
+const char* to_string(OpenStatus s) { return enum_name(s, kOpenStatusNames); }
 
 SocketCanPort::~SocketCanPort() {
   if (fd_ >= 0) ::close(fd_);

@@ -13,6 +13,7 @@
 #include <array>
 #include <cstdint>
 
+#include "ntoa/enum_names.hpp"
 #include "ntoa/compiler.hpp"
 #include "ntoa/app/cycle_timing.hpp"
 #include "ntoa/control/ntoa_controller.hpp"
@@ -37,41 +38,14 @@ struct LoopConfig {
   int nmt_start_every = 100;           // while waiting for drives: cycles between NMT "start all nodes"
 };
 
-constexpr const char* to_string(LoopState s) {
-  switch (s) {
-    case LoopState::init: return "init";
-    case LoopState::waiting_for_drives: return "waiting_for_drives";
-    case LoopState::operational: return "operational";
-    case LoopState::safe_stop: return "safe_stop";
-    case LoopState::fault: return "fault";
-  }
-  return "unknown";
-}
+inline constexpr std::array<const char*, 5> kLoopStateNames{{"init", "waiting_for_drives", "operational", "safe_stop", "fault"}};
+constexpr const char* to_string(LoopState s) { return enum_name(s, kLoopStateNames); }
 
-constexpr const char* to_string(FaultReason r) {
-  switch (r) {
-    case FaultReason::none: return "none";
-    case FaultReason::joint_stale: return "joint_stale";
-    case FaultReason::scheme_invalid: return "scheme_invalid";
-    case FaultReason::overrun: return "overrun";
-    case FaultReason::bus_off: return "bus_off";
-  }
-  return "unknown";
-}
+inline constexpr std::array<const char*, 5> kFaultReasonNames{{"none", "joint_stale", "scheme_invalid", "overrun", "bus_off"}};
+constexpr const char* to_string(FaultReason r) { return enum_name(r, kFaultReasonNames); }
 
-constexpr const char* to_string(Reject r) {
-  switch (r) {
-    case Reject::wrong_crc: return "wrong_crc";
-    case Reject::repeated: return "repeated";
-    case Reject::wrong_sequence: return "wrong_sequence";
-    case Reject::wrong_length: return "wrong_length";
-    case Reject::out_of_range: return "out_of_range";
-    case Reject::unknown_id: return "unknown_id";
-    case Reject::late: return "late";
-    case Reject::count: break;
-  }
-  return "unknown";
-}
+inline constexpr std::array<const char*, 7> kRejectNames{{"wrong_crc", "repeated", "wrong_sequence", "wrong_length", "out_of_range", "unknown_id", "late"}};
+constexpr const char* to_string(Reject r) { return enum_name(r, kRejectNames); }
 
 template <typename Scalar, int Links, int MaxObstacles>
 class ControlLoop {

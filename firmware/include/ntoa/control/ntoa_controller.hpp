@@ -7,6 +7,7 @@
 // followed by uniform joint-velocity saturation. Fixed-size throughout; no heap, no exceptions, bounded.
 #pragma once
 
+#include "ntoa/enum_names.hpp"
 #include "ntoa/compiler.hpp"
 #include "ntoa/control/saturation.hpp"
 #include "ntoa/control/scheme_params.hpp"
@@ -21,27 +22,13 @@ enum class StepStatus : std::uint8_t {
   invalid_input,   // NaN/Inf input, bad step or unconfigured controller: the command is zero
 };
 
-constexpr const char* to_string(StepStatus s) {
-  switch (s) {
-    case StepStatus::ok: return "ok";
-    case StepStatus::rank_deficient: return "rank_deficient";
-    case StepStatus::svd_capped: return "svd_capped";
-    case StepStatus::invalid_input: return "invalid_input";
-  }
-  return "unknown";
-}
+inline constexpr std::array<const char*, 4> kStepStatusNames{{"ok", "rank_deficient", "svd_capped", "invalid_input"}};
+constexpr const char* to_string(StepStatus s) { return enum_name(s, kStepStatusNames); }
 
 enum class ConfigStatus : std::uint8_t { ok, invalid_model, invalid_params, invalid_obstacle };
 
-constexpr const char* to_string(ConfigStatus s) {
-  switch (s) {
-    case ConfigStatus::ok: return "ok";
-    case ConfigStatus::invalid_model: return "invalid_model";
-    case ConfigStatus::invalid_params: return "invalid_params";
-    case ConfigStatus::invalid_obstacle: return "invalid_obstacle";
-  }
-  return "unknown";
-}
+inline constexpr std::array<const char*, 4> kConfigStatusNames{{"ok", "invalid_model", "invalid_params", "invalid_obstacle"}};
+constexpr const char* to_string(ConfigStatus s) { return enum_name(s, kConfigStatusNames); }
 
 template <typename Scalar, int Joints>
 struct StepInput {

@@ -3,20 +3,15 @@
 // MVN is kP = kI = kappa = 0; Lee & Buss (2007) is kP = kI = 0 with the escape term; NTOA uses all.
 #pragma once
 
+#include "ntoa/enum_names.hpp"
 #include "ntoa/avoidance/escape_velocity.hpp"
 
 namespace ntoa {
 
 enum class SchemeKind : std::uint8_t { mvn, lee_buss, ntoa };
 
-constexpr const char* to_string(SchemeKind k) {
-  switch (k) {
-    case SchemeKind::mvn: return "mvn";
-    case SchemeKind::lee_buss: return "lee-buss";
-    case SchemeKind::ntoa: return "ntoa";
-  }
-  return "unknown";
-}
+inline constexpr std::array<const char*, 3> kSchemeKindNames{{"mvn", "lee-buss", "ntoa"}};
+constexpr const char* to_string(SchemeKind k) { return enum_name(k, kSchemeKindNames); }
 
 template <typename Scalar>
 struct SchemeParams {

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "ntoa/enum_names.hpp"
 #include "ntoa/scalar/types.hpp"
 
 namespace ntoa {
@@ -26,14 +27,8 @@ enum class SvdStatus : std::uint8_t {
   invalid_input,      // NaN or Inf in J: nothing computed, rank 0, all outputs zero
 };
 
-constexpr const char* to_string(SvdStatus s) {
-  switch (s) {
-    case SvdStatus::converged: return "converged";
-    case SvdStatus::sweep_cap_reached: return "sweep_cap_reached";
-    case SvdStatus::invalid_input: return "invalid_input";
-  }
-  return "unknown";
-}
+inline constexpr std::array<const char*, 3> kSvdStatusNames{{"converged", "sweep_cap_reached", "invalid_input"}};
+constexpr const char* to_string(SvdStatus s) { return enum_name(s, kSvdStatusNames); }
 
 // Default cap: one-sided Jacobi converges quadratically; on >= 10,000 random, near-singular and
 // rank-deficient 3x7 and 6x7 matrices the tests never needed more than the figure documented in

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 
+#include "ntoa/enum_names.hpp"
 #include "ntoa/protocol/crc8.hpp"
 
 namespace ntoa::protocol {
@@ -19,17 +20,8 @@ enum class E2eStatus : std::uint8_t {
   too_short,      // fewer than 2 bytes: no room for CRC and counter
 };
 
-constexpr const char* to_string(E2eStatus s) {
-  switch (s) {
-    case E2eStatus::ok: return "ok";
-    case E2eStatus::ok_some_lost: return "ok_some_lost";
-    case E2eStatus::wrong_crc: return "wrong_crc";
-    case E2eStatus::repeated: return "repeated";
-    case E2eStatus::wrong_sequence: return "wrong_sequence";
-    case E2eStatus::too_short: return "too_short";
-  }
-  return "unknown";
-}
+inline constexpr std::array<const char*, 6> kE2eStatusNames{{"ok", "ok_some_lost", "wrong_crc", "repeated", "wrong_sequence", "too_short"}};
+constexpr const char* to_string(E2eStatus s) { return enum_name(s, kE2eStatusNames); }
 
 constexpr std::uint8_t e2e_crc(std::uint16_t data_id, const std::uint8_t* payload, std::size_t length) {
   const std::uint8_t id[2] = {static_cast<std::uint8_t>(data_id & 0xFFu), static_cast<std::uint8_t>(data_id >> 8)};
