@@ -12,7 +12,7 @@ find_package(CLI11 REQUIRED)
 
 add_library(ntoa_sim STATIC world/noise.cpp world/scenario.cpp world/simulator.cpp world/report.cpp
             bus/drive_emulator.cpp bus/fault_injector.cpp bus/bus_run.cpp socketcan/socketcan_run.cpp
-            experiments/reproduce.cpp)
+            experiments/reproduce.cpp soak/receive_tap.cpp soak/soak_judge.cpp)
 add_library(ntoa::sim ALIAS ntoa_sim)
 target_include_directories(ntoa_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ntoa_sim PUBLIC ntoa::firmware ntoa::hal_loopback ntoa::hal_linux nlohmann_json::nlohmann_json PRIVATE ntoa_warnings)

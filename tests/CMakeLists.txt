@@ -18,12 +18,13 @@ add_executable(ntoa-tests
   host_sim/bus_run_test.cpp
   host_sim/drive_emulator_test.cpp
   host_sim/random_streams_test.cpp
+  host_sim/soak_judge_test.cpp
   firmware/enum_names_test.cpp)
 target_link_libraries(ntoa-tests PRIVATE ntoa::firmware ntoa::hal_loopback ntoa::sim ntoa_test_support PkgConfig::CPPUTEST ntoa_warnings)
 target_compile_definitions(ntoa-tests PRIVATE NTOA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # One CTest entry per CppUTest group, so ctest shows which capability failed.
-set(NTOA_TEST_GROUPS JacobiSvd Kinematics Geometry EscapeVelocity Scheme FixedPoint Protocol Dbc Loopback ControlLoop Reproduction BusRun RandomStreams DriveEmulator EnumNames)
+set(NTOA_TEST_GROUPS JacobiSvd Kinematics Geometry EscapeVelocity Scheme FixedPoint Protocol Dbc Loopback ControlLoop Reproduction BusRun RandomStreams DriveEmulator EnumNames SoakJudge)
 foreach(group IN LISTS NTOA_TEST_GROUPS)
   add_test(NAME unit.${group} COMMAND ntoa-tests -v -g ${group})
 endforeach()

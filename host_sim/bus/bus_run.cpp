@@ -4,6 +4,7 @@
 
 #include "ntoa/app/control_loop.hpp"
 #include "ntoa/hal/loopback_bus.hpp"
+#include "ntoa/sim/cycle_rig.hpp"
 #include "ntoa/linalg/pseudoinverse.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
 
@@ -13,22 +14,21 @@ namespace {
 
 constexpr int kControllerNode = 0;
 constexpr int kNodes = 1 + 7;
+static_assert(kControllerNode == CycleRig<double, kMaxObstacles, kNodes>::kControllerNode, "the controller's node");
 constexpr long kStartupLimitCycles = 1000;  // the drives must be fresh within a second of power-up
-
-class SimClock final : public hal::Clock {
- public:
-  std::uint64_t now_us() const override { return now_; }
-  std::uint64_t now_ = 0;
-};
 
 template <typename Scalar>
 struct Rig {
-  using Loop = app::ControlLoop<Scalar, 4, kMaxObstacles>;
-  hal::LoopbackBus<kNodes, 64> bus;
-  SimClock clock;
-  Loop loop{bus.port(kControllerNode), clock};
-  std::vector<DriveEmulator> drives;
+  SettableClock clock;
+  CycleRig<Scalar, kMaxObstacles, kNodes> cycle{clock};
 };
+
+template <typename Scalar>
+DriveCounters drives_total(const CycleRig<Scalar, kMaxObstacles, kNodes>& rig) {
+  DriveCounters sum;
+  for (int j = 0; j < 7; ++j) sum += rig.drive(j).counters();
+  return sum;
+}
 
 template <typename Loop>
 void fill_controller_report(BusReport& b, const Loop& loop) {
@@ -47,20 +47,12 @@ void fill_controller_report(BusReport& b, const Loop& loop) {
 
 }  // namespace
 
-void fill_drive_report(BusReport& b, const FaultInjector& inj, const std::vector<DriveEmulator>& drives) {
+void fill_drive_report(BusReport& b, const FaultInjector& inj, const DriveCounters& sum) {
   b.used = true;
   for (int c = 0; c < static_cast<int>(FaultClass::count); ++c) {
     b.injected[to_string(static_cast<FaultClass>(c))] = inj.injected(static_cast<FaultClass>(c));
   }
   b.injected_total = inj.injected_total();
-  DriveCounters sum;
-  for (const auto& d : drives) {
-    sum.commands_lost += d.counters().commands_lost;
-    sum.wrong_crc += d.counters().wrong_crc;
-    sum.repeated += d.counters().repeated;
-    sum.wrong_sequence += d.counters().wrong_sequence;
-    sum.command_timeouts += d.counters().command_timeouts;
-  }
   b.detected["drives_wrong_crc"] = sum.wrong_crc;
   b.detected["drives_repeated"] = sum.repeated;
   b.detected["drives_wrong_sequence"] = sum.wrong_sequence;
@@ -84,26 +76,21 @@ template <typename Scalar>
 void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
                        Monitor& m, RunResult& r) {
   const RobotModel<double, 7, 4> model = sc.robot_model();
-  auto rig = std::make_unique<Rig<Scalar>>();
+  auto holder = std::make_unique<Rig<Scalar>>();
+  auto& rig = holder->cycle;
   ObstacleSet<Scalar, kMaxObstacles> obstacles;
   for (const auto& ob : sc.obstacles) obstacles.add(ob.template cast<Scalar>());
   const double h = 1.0 / o.rate_hz;
   app::LoopConfig config;
   config.timing.period_us = static_cast<std::uint32_t>(std::lround(1e6 * h));
-  const ConfigStatus cs = rig->loop.configure(model.template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config);
+  const ConfigStatus cs = rig.loop().configure(model.template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config);
   if (cs != ConfigStatus::ok) {
     m.fail(0.0, std::string("controller configuration rejected: ") + ntoa::to_string(cs));
     return;
   }
   FaultInjector injector(o.faults, kControllerNode, model.joint_velocity_max_radps, config.max_missed_cycles);
-  rig->bus.set_fault_hook(&injector);
-  rig->drives.reserve(7);
-  for (int j = 0; j < 7; ++j) {
-    DriveConfig dc = o.drive;
-    dc.velocity_limit_radps = model.joint_velocity_max_radps(j);
-    rig->drives.emplace_back(j + 1, rig->bus.port(1 + j), sc.theta0_rad(j), dc);
-    rig->drives.back().boot();
-  }
+  rig.bus().set_fault_hook(&injector);
+  rig.boot_drives(sc.theta0_rad, model.joint_velocity_max_radps, o.drive);
   const TruthObserver observer(sc, params);
 
   std::vector<bool> silenced(o.faults.silences.size(), false);
@@ -119,26 +106,22 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
     for (std::size_t i = 0; i < silenced.size(); ++i) {
       if (!silenced[i] && t >= o.faults.silences[i].second) {
         silenced[i] = true;
-        rig->drives[static_cast<std::size_t>(o.faults.silences[i].first - 1)].set_silent(true);
+        rig.drive(o.faults.silences[i].first - 1).set_silent(true);
         injector.count_silence();
       }
     }
-    rig->clock.now_ = static_cast<std::uint64_t>(cycle) * config.timing.period_us;
-    rig->bus.advance();
-    rig->loop.begin_cycle();
-    for (auto& d : rig->drives) d.poll();
-    rig->loop.finish_cycle(scalar_cast<Scalar>(sc.path.position_m(t)), scalar_cast<Scalar>(sc.path.velocity_mps(t)), h_scalar);
-    for (auto& d : rig->drives) d.poll();
-    if (k_traj < 0 && rig->loop.state() == app::LoopState::operational) k_traj = 0;
+    holder->clock.set_us(static_cast<std::uint64_t>(cycle) * config.timing.period_us);
+    rig.cycle(scalar_cast<Scalar>(sc.path.position_m(t)), scalar_cast<Scalar>(sc.path.velocity_mps(t)), h_scalar);
+    if (k_traj < 0 && rig.loop().state() == app::LoopState::operational) k_traj = 0;
 
-    const Vector<double, 7> theta = drive_positions(rig->drives);
+    const Vector<double, 7> theta = rig.positions_rad();
     if (k_traj >= 0) {
-      const bool stopped = rig->loop.state() != app::LoopState::operational;
+      const bool stopped = rig.loop().state() != app::LoopState::operational;
       if (stopped && r.bus.safe_stop_at_s < 0) {
         r.bus.safe_stop_at_s = t;
         m.expect_tracking(false);
       }
-      StepResult<double, 7> s = to_double_result(rig->loop.last_result());
+      StepResult<double, 7> s = to_double_result(rig.loop().last_result());
       const StepResult<double, 7> truth = observer.at(t, theta);
       s.error_m = truth.error_m;
       s.min_distance_m = truth.min_distance_m;
@@ -147,15 +130,15 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
       r.steps = k_traj + 1;
     }
     const Vector<double, 7> disturbance = joint_disturbance(model, theta, noise.at(t));
-    for (int j = 0; j < 7; ++j) rig->drives[static_cast<std::size_t>(j)].advance(h, disturbance(j));
+    rig.advance(h, disturbance);
     if (k_traj >= 0) ++k_traj;
   }
   r.evaluations = r.steps;
-  fill_drive_report(r.bus, injector, rig->drives);
+  fill_drive_report(r.bus, injector, drives_total(rig));
   r.bus.kind = "loopback";
-  fill_controller_report(r.bus, rig->loop);
-  r.bus.frames_sent = static_cast<long>(rig->bus.sent());
-  r.bus.queue_overflows = static_cast<long>(rig->bus.overflows());
+  fill_controller_report(r.bus, rig.loop());
+  r.bus.frames_sent = static_cast<long>(rig.bus().sent());
+  r.bus.queue_overflows = static_cast<long>(rig.bus().overflows());
   if (r.bus.unsafe_commands > 0 && !r.failed) m.fail(r.final_time_s, std::to_string(r.bus.unsafe_commands) + " unsafe command(s) sent", Outcome::safety_violation);
 }
 

@@ -40,8 +40,8 @@ inline Vector<double, 7> drive_positions(const std::vector<DriveEmulator>& drive
   return theta;
 }
 
-// Injected faults (by class), the drives' detections and the unsafe-command count into the report.
-void fill_drive_report(BusReport& b, const FaultInjector& injector, const std::vector<DriveEmulator>& drives);
+// Injected faults (by class), the drives' detections (their counters summed) and the unsafe-command count.
+void fill_drive_report(BusReport& b, const FaultInjector& injector, const DriveCounters& drives_total);
 
 // J^+ delta at the true joint state: the paper's realisation error, injected at the drives in joint space.
 Vector<double, 7> joint_disturbance(const RobotModel<double, 7, 4>& model, const Vector<double, 7>& theta, const Vector3<double>& delta);

@@ -9,8 +9,9 @@
 // no command is non-zero while a joint's data is older than the tolerance (the injector's judge); a
 // silenced drive stops the loop within the tolerance, bus-off within one cycle; the cycle counter and the
 // reject counters only grow; each dropped, delayed or reordered frame is judged against what its receivers
-// saw that cycle (judge_frame_faults). At the end: faults injected and detected per class, recoveries, peak
-// RSS constant after the first episode. Exit 0 when every check held, 1 otherwise.
+// saw that cycle (judge_frame_faults). At the end: faults injected and detected per class (duplicates one
+// by one from the receivers' E2E verdicts: account_duplicates), recoveries, peak RSS constant after the
+// first episode. Exit 0 when every check held, 1 otherwise.
 //
 // Usage: ntoa-soak [--cycles N] [--seed S] [--scalar double|float|fixed] [--json FILE] [--markdown FILE]
 #include "cli_support.hpp"
@@ -33,6 +34,8 @@
 #include "ntoa/sim/drive_emulator.hpp"
 #include "ntoa/sim/fault_injector.hpp"
 #include "ntoa/sim/paper_scenarios.hpp"
+#include "ntoa/sim/receive_tap.hpp"
+#include "ntoa/sim/soak_judge.hpp"
 #include "ntoa/sim/splitmix64.hpp"
 
 #include "allocation_counter.hpp"
@@ -73,26 +76,9 @@ struct Episode {
   Window silence, bus_off, babble, out_of_range;
 };
 
-struct Class {
-  long injected = 0, detected = 0, worst_latency = 0;
-  long harmless = 0;  // reorders within their cycle: verified to have changed nothing
-  long masked = 0;    // a frame fault another fault of the same cycle already hid (counted, not judged)
-  std::string detected_as;
-};
-
-struct Soak {
-  std::map<std::string, Class> classes;
-  long cycles = 0, episodes = 0, stops = 0, recoveries = 0, worst_recovery = 0, violations = 0;
-  long unsafe = 0, commands = 0, nonzero_commands = 0, queue_overflows = 0;
-  long rss_after_first_kb = 0, rss_end_kb = 0;
-  long allocations_in_loop = -1;  // heap allocations from the end of the first episode to the end
-  std::string first_violation;
-
-  void violation(long cycle, const std::string& what) {
-    if (violations < 20) std::fprintf(stderr, "soak: violation at cycle %ld: %s\n", cycle, what.c_str());
-    if (violations++ == 0) first_violation = "cycle " + std::to_string(cycle) + ": " + what;
-  }
-};
+using sim::CycleView;
+using sim::FaultTally;
+using sim::Soak;
 
 long peak_rss_kb() {
   rusage u{};
@@ -131,11 +117,52 @@ void send_out_of_range(hal::CanPort& port, int joint, std::uint64_t cycle, Rando
   port.send(hal::make_frame(static_cast<std::uint32_t>(protocol::kJointStateBase + joint), payload, sizeof payload, true));
 }
 
+// The receivers' reject counters, for the taps between them and the bus (sim::ReceiveTap).
+template <typename Scalar>
+struct LoopCounts final : sim::E2eCountSource {
+  const app::ControlLoop<Scalar, 4, 1>* loop = nullptr;
+  sim::E2eCounts e2e_counts() const override {
+    return {loop->rejected(app::Reject::repeated), loop->rejected(app::Reject::wrong_sequence), loop->rejected(app::Reject::wrong_crc),
+            loop->rejected(app::Reject::out_of_range)};
+  }
+};
+
+struct DriveCounts final : sim::E2eCountSource {
+  sim::DriveEmulator* const* drive = nullptr;  // the slot: drives are replaced every episode
+  sim::E2eCounts e2e_counts() const override {
+    const sim::DriveCounters& c = (*drive)->counters();
+    return {c.repeated, c.wrong_sequence, c.wrong_crc, 0};
+  }
+};
+
+constexpr std::uint32_t kStateIds[7] = {protocol::kJointStateBase + 1, protocol::kJointStateBase + 2, protocol::kJointStateBase + 3,
+                                        protocol::kJointStateBase + 4, protocol::kJointStateBase + 5, protocol::kJointStateBase + 6,
+                                        protocol::kJointStateBase + 7};
+constexpr std::uint32_t kDriveStreamIds[2] = {protocol::kSyncId, protocol::kJointCommandId};
+
+sim::ReceiveTap& attached(sim::ReceiveTap& tap, hal::CanPort& port, const std::uint32_t* ids, int streams) {
+  tap.attach(port, ids, streams);
+  return tap;
+}
+
+// The controller and every drive read the bus through a tap.
 template <typename Scalar>
 struct Rig {
+  Rig() {
+    loop_counts.loop = &loop;
+    controller_tap.set_source(loop_counts);
+    for (int j = 0; j < 7; ++j) {
+      drive_taps[static_cast<std::size_t>(j)].attach(bus.port(1 + j), kDriveStreamIds, 2);
+      drive_counts[static_cast<std::size_t>(j)].drive = &drives[j];
+    }
+  }
   hal::LoopbackBus<9, 64> bus;
   SoakClock clock;
-  app::ControlLoop<Scalar, 4, 1> loop{bus.port(kController), clock};
+  sim::ReceiveTap controller_tap;
+  app::ControlLoop<Scalar, 4, 1> loop{attached(controller_tap, bus.port(kController), kStateIds, 7), clock};
+  LoopCounts<Scalar> loop_counts;
+  std::array<sim::ReceiveTap, 7> drive_taps;
+  std::array<DriveCounts, 7> drive_counts;
   alignas(sim::DriveEmulator) unsigned char storage[7][sizeof(sim::DriveEmulator)];
   sim::DriveEmulator* drives[7] = {};
   sim::DriveCounters retired;  // counters of the drives of finished episodes
@@ -153,7 +180,9 @@ void home_drives(Rig<Scalar>& rig, const RobotModel<double, 7, 4>& model) {
     }
     sim::DriveConfig dc;
     dc.velocity_limit_radps = model.joint_velocity_max_radps(j);
-    rig.drives[j] = new (rig.storage[j]) sim::DriveEmulator(j + 1, rig.bus.port(1 + j), sim::paper_initial_joints()(j), dc);
+    auto& tap = rig.drive_taps[static_cast<std::size_t>(j)];
+    rig.drives[j] = new (rig.storage[j]) sim::DriveEmulator(j + 1, tap, sim::paper_initial_joints()(j), dc);
+    tap.set_source(rig.drive_counts[static_cast<std::size_t>(j)]);
     rig.drives[j]->boot();
   }
 }
@@ -175,10 +204,31 @@ void check_command(const app::ControlLoop<Scalar, 4, 1>& loop, const Vector<doub
   }
 }
 
-void detect(Class& c, long latency, long tolerance, long cycle, Soak& s, const char* what) {
-  ++c.detected;
-  c.worst_latency = latency > c.worst_latency ? latency : c.worst_latency;
-  if (latency > tolerance) s.violation(cycle, std::string(what) + " detected too late");
+// Duplicates one by one: each second copy the controller or the drives read was refused as repeated
+// (detected) or taken because its first copy was the first after a gap (hidden). Every other E2E repeat
+// must have a cause that is no duplicate (a crafted state with the counter, a wrapped counter), and the
+// taps must have seen every repeat the receivers counted; the drives all see the same SYNC and command
+// frames, so each drive's tally must be the first drive's.
+template <typename Scalar>
+void account_duplicates(const Rig<Scalar>& rig, const sim::FaultInjector& injector, long cycles, Soak& s) {
+  const sim::RepeatTally& at_controller = rig.controller_tap.tally();
+  const sim::RepeatTally& at_drives = rig.drive_taps[0].tally();
+  for (const auto& tap : rig.drive_taps) {
+    if (tap.tally() != at_drives) s.violation(cycles, "the drives differ in the SYNC and command frames they refused as repeated");
+  }
+  if (at_controller.repeats != rig.loop.rejected(app::Reject::repeated) || 7 * at_drives.repeats != drives_total(rig, &sim::DriveCounters::repeated)) {
+    s.violation(cycles, "a repeated frame the receivers counted was not seen through their taps");
+  }
+  const long unexplained = at_controller.unexplained + at_drives.unexplained;
+  if (unexplained > 0) s.violation(cycles, "%ld E2E repeats that no duplicate, crafted state or counter wrap explains", unexplained);
+  FaultTally& c = s.classes["duplicate"];
+  c.injected = injector.injected(sim::FaultClass::duplicate);
+  c.detected = at_controller.copies_rejected + at_drives.copies_rejected;
+  c.masked = at_controller.copies_after_resync + at_drives.copies_after_resync;
+  c.detected_as = "E2E counter repeated: the second copy refused (controller, every drive)";
+  if (c.detected + c.masked != c.injected) s.violation(cycles, "duplicate: not every injected fault was judged");
+  s.repeats_after_crafted = at_controller.after_crafted + at_drives.after_crafted;
+  s.repeats_wrapped = at_controller.wrapped + at_drives.wrapped;
 }
 
 struct Options {
@@ -186,87 +236,6 @@ struct Options {
   std::uint64_t seed = 1;
   std::string scalar = "double", json_path, md_path;
 };
-
-sim::FaultClass lost_or_late(sim::FaultClass f, bool late) {
-  if (f == sim::FaultClass::drop || f == sim::FaultClass::corrupt || f == sim::FaultClass::delay) return f;
-  return f == sim::FaultClass::reorder && late ? f : sim::FrameFaults::kNone;
-}
-
-// What the receivers saw of this cycle, for judging its frame faults one by one.
-struct CycleView {
-  std::array<int, 7> sample_age{};    // the controller's, after finish_cycle
-  std::array<long, 7> missed_delta{};  // each drive's commands_missed over the cycle
-  std::array<bool, 7> drive_operational{};
-  int out_of_range_joint = -1;         // 0-based joint of a crafted out-of-range state this cycle
-  bool sync_fault_near = false;        // a SYNC fault this cycle or the last: drives may answer twice
-};
-
-// One-to-one detection of the cyclic frames' faults of one cycle (corruption and duplication are also
-// counted by their E2E rejects): a joint state lost (dropped, corrupted, delayed) or reordered past the
-// controller's read is a missing sample of that joint in this cycle; a SYNC lost or reordered past the
-// drives' read leaves every joint without one; a command lost or reordered past the drives' read is a
-// missed command at every operational drive. A reorder within its cycle must change nothing.
-void judge_frame_faults(const sim::FrameFaults& f, const CycleView& v, long cycle, Soak& s) {
-  const auto name = [](sim::FaultClass c) { return sim::to_string(c); };
-  // Corruption is counted by its CRC rejects (one to one); here it is only checked, into a scratch tally.
-  Class corrupt_checked;
-  const auto tally = [&](sim::FaultClass c) -> Class& { return c == sim::FaultClass::corrupt ? corrupt_checked : s.classes[name(c)]; };
-  for (sim::FaultClass fc : {sim::FaultClass::drop, sim::FaultClass::delay, sim::FaultClass::reorder}) {
-    s.classes[name(fc)].masked += f.on_stale_answers[static_cast<std::size_t>(fc)];
-  }
-  for (int j = 0; j < 7; ++j) {
-    const sim::FaultClass fault = f.state[static_cast<std::size_t>(j)];
-    if (fault == sim::FrameFaults::kNone || fault == sim::FaultClass::duplicate) continue;
-    Class& c = tally(fault);
-    const bool missing = v.sample_age[static_cast<std::size_t>(j)] > 0;
-    if (lost_or_late(fault, f.state_late[static_cast<std::size_t>(j)]) != sim::FrameFaults::kNone) {
-      if (missing) detect(c, 0, 0, cycle, s, name(fault));
-      if (!missing) s.violation(cycle, std::string("joint state ") + name(fault) + " not seen as a missing sample");
-    } else if (!missing) {
-      ++c.harmless;
-    } else if (v.out_of_range_joint == j || v.sync_fault_near) {
-      ++c.masked;
-    } else {
-      s.violation(cycle, "a joint state reordered within its cycle went missing");
-    }
-  }
-  if (f.sync != sim::FrameFaults::kNone && f.sync != sim::FaultClass::duplicate) {
-    Class& c = tally(f.sync);
-    bool all_missing = true, drives_answered = true;
-    for (int j = 0; j < 7; ++j) all_missing = all_missing && v.sample_age[static_cast<std::size_t>(j)] > 0;
-    for (int j = 0; j < 7; ++j) drives_answered = drives_answered && (!v.drive_operational[static_cast<std::size_t>(j)] || v.sample_age[static_cast<std::size_t>(j)] == 0 || f.state[static_cast<std::size_t>(j)] != sim::FrameFaults::kNone || v.out_of_range_joint == j);
-    if (lost_or_late(f.sync, f.sync_late) != sim::FrameFaults::kNone) {
-      if (all_missing) detect(c, 0, 0, cycle, s, name(f.sync));
-      if (!all_missing) s.violation(cycle, std::string("SYNC ") + name(f.sync) + " but some joint has a sample of this cycle");
-    } else if (drives_answered) {
-      ++c.harmless;
-    } else {
-      ++c.masked;  // a silenced or restarting drive: its silence is judged as its own class
-    }
-  }
-  if (f.command != sim::FrameFaults::kNone && f.command != sim::FaultClass::duplicate) {
-    Class& c = tally(f.command);
-    bool all_missed = true, none_missed = true, any_operational = false;
-    for (int j = 0; j < 7; ++j) {
-      if (!v.drive_operational[static_cast<std::size_t>(j)]) continue;
-      any_operational = true;
-      all_missed = all_missed && v.missed_delta[static_cast<std::size_t>(j)] > 0;
-      none_missed = none_missed && v.missed_delta[static_cast<std::size_t>(j)] == 0;
-    }
-    if (!any_operational) {
-      ++c.masked;  // no drive follows commands yet (start-up)
-    } else if (lost_or_late(f.command, f.command_late) != sim::FrameFaults::kNone) {
-      if (all_missed) detect(c, 0, 0, cycle, s, name(f.command));
-      if (!all_missed) s.violation(cycle, std::string("command ") + name(f.command) + " not counted as missed by every drive");
-    } else if (none_missed) {
-      ++c.harmless;
-    } else if (f.sync != sim::FrameFaults::kNone) {
-      ++c.masked;  // drives without this cycle's SYNC cannot match the command to their period
-    } else {
-      s.violation(cycle, "a command reordered within its cycle was missed");
-    }
-  }
-}
 
 int write_reports(const Soak& s, const Options& o) {
   const std::string& json_path = o.json_path;
@@ -281,8 +250,10 @@ int write_reports(const Soak& s, const Options& o) {
   }
   std::printf("commands %ld (non-zero %ld), unsafe %ld, stops %ld, recoveries %ld (worst %ld cycles), violations %ld%s%s\n",
               s.commands, s.nonzero_commands, s.unsafe, s.stops, s.recoveries, s.worst_recovery, s.violations,
-              s.violations ? ", first: " : "", s.first_violation.c_str());
+              s.violations ? ", first: " : "", s.first_violation.data());
   std::printf("receive-queue overflows (frames a full queue lost): %ld\n", s.queue_overflows);
+  std::printf("E2E repeats that were no duplicate: %ld after a crafted out-of-range state, %ld alive-counter wraps over a gap of 16+ cycles\n",
+              s.repeats_after_crafted, s.repeats_wrapped);
   std::printf("heap allocations after the first episode: %ld; peak RSS %ld kB after it, %ld kB at the end\n", s.allocations_in_loop,
               s.rss_after_first_kb, s.rss_end_kb);
   if (!json_path.empty()) {
@@ -296,19 +267,21 @@ int write_reports(const Soak& s, const Options& o) {
     }
     j << "}, \"commands\": " << s.commands << ", \"unsafe_commands\": " << s.unsafe << ", \"stops\": " << s.stops
       << ", \"recoveries\": " << s.recoveries << ", \"worst_recovery_cycles\": " << s.worst_recovery << ", \"violations\": " << s.violations
-      << ", \"queue_overflows\": " << s.queue_overflows << ", \"heap_allocations_after_first_episode\": " << s.allocations_in_loop << ", \"rss_after_first_episode_kb\": " << s.rss_after_first_kb << ", \"rss_end_kb\": " << s.rss_end_kb << "}\n";
+      << ", \"queue_overflows\": " << s.queue_overflows << ", \"repeats_after_crafted\": " << s.repeats_after_crafted
+      << ", \"repeats_counter_wrapped\": " << s.repeats_wrapped << ", \"heap_allocations_after_first_episode\": " << s.allocations_in_loop << ", \"rss_after_first_episode_kb\": " << s.rss_after_first_kb << ", \"rss_end_kb\": " << s.rss_end_kb << "}\n";
   }
   if (!md_path.empty()) {
     std::ofstream m(md_path);
     m << "Soak of the " << o.scalar << " controller: " << s.cycles << " cycles (1 kHz, " << s.cycles / 1000 << " s simulated), " << s.episodes << " episodes, seed " << seed
-      << ".\n\n| fault class | injected | detected | reordered within the cycle: verified harmless | hidden by another fault of the cycle | worst latency (cycles) | detected as |\n|---|---:|---:|---:|---:|---:|---|\n";
+      << ".\n\n| fault class | injected | detected | reordered within the cycle: verified harmless | hidden by another fault or a resynchronisation | worst latency (cycles) | detected as |\n|---|---:|---:|---:|---:|---:|---|\n";
     for (const auto& [name, c] : s.classes) {
       m << "| " << name << " | " << c.injected << " | " << c.detected << " | " << c.harmless << " | " << c.masked << " | " << c.worst_latency
         << " | " << c.detected_as << " |\n";
     }
     m << "\nCommands sent " << s.commands << " (non-zero " << s.nonzero_commands << "), **unsafe commands " << s.unsafe
       << "**; stops " << s.stops << ", recoveries after reset " << s.recoveries << " (worst " << s.worst_recovery
-      << " cycles to OPERATIONAL); receive-queue overflows " << s.queue_overflows << "; invariant violations " << s.violations << "; heap allocations after the first episode "
+      << " cycles to OPERATIONAL); receive-queue overflows " << s.queue_overflows << "; E2E repeats that were no duplicate: "
+      << s.repeats_after_crafted << " after a crafted out-of-range state, " << s.repeats_wrapped << " alive-counter wraps over a gap of 16+ cycles; invariant violations " << s.violations << "; heap allocations after the first episode "
       << s.allocations_in_loop << "; peak RSS " << s.rss_after_first_kb
       << " kB after the first episode, " << s.rss_end_kb << " kB at the end.\n";
   }
@@ -339,7 +312,6 @@ int run_soak(const Options& o) {
   for (const char* name : {"babbling", "bus_off", "corrupt", "delay", "drop", "duplicate", "out_of_range", "reorder", "silence"}) {
     s.classes[name];  // every key exists before the loop: the map allocates nothing inside it
   }
-  s.first_violation.reserve(256);
   long allocations_at_first_episode = -1;
   Episode ep;
   long episode_cycle = 0, k_traj = -1, stopped_for = 0, reset_at = -1, silence_started = -1;
@@ -370,6 +342,8 @@ int run_soak(const Options& o) {
     }
     // What this cycle's frame faults will be judged against (judge_frame_faults).
     injector.clear_frame_faults();
+    rig.controller_tap.begin_cycle(cycle);
+    for (auto& tap : rig.drive_taps) tap.begin_cycle(cycle);
     std::array<long, 7> missed_before{};
     std::array<bool, 7> operational_at_start{};
     for (int j = 0; j < 7; ++j) {
@@ -417,6 +391,7 @@ int run_soak(const Options& o) {
     }
     for (auto* d : rig.drives) d->poll();
     rig.loop.finish_cycle(scalar_cast<Scalar>(path.position_m(t)), scalar_cast<Scalar>(path.velocity_mps(t)), step_s);
+    rig.controller_tap.settle();  // its read is bounded: the last frame read may be followed by no request
     for (auto* d : rig.drives) d->poll();
     hal::CanFrame drain;
     while (intruder.receive(drain) == hal::CanStatus::ok) {
@@ -430,12 +405,13 @@ int run_soak(const Options& o) {
       view.sample_age[jj] = rig.loop.sample_age(j);
       view.missed_delta[jj] = rig.drives[j]->counters().commands_missed - missed_before[jj];
       view.drive_operational[jj] = operational_at_start[jj] && rig.drives[j]->nmt_state() == protocol::NmtState::operational;
+      view.state_verdict[jj] = rig.controller_tap.verdict(j);
     }
     view.out_of_range_joint = inject_range ? ep.out_of_range.joint - 1 : -1;
     const bool sync_fault_now = injector.frame_faults().sync != sim::FrameFaults::kNone;
     view.sync_fault_near = sync_fault_now || sync_fault_before;
     sync_fault_before = sync_fault_now;
-    judge_frame_faults(injector.frame_faults(), view, cycle, s);
+    sim::judge_frame_faults(injector.frame_faults(), view, cycle, s);
     check_command(rig.loop, model.joint_velocity_max_radps, cycle, s);
     if (rig.loop.cycles() != last_cycles + 1) s.violation(cycle, "cycle counter did not advance by one");
     last_cycles = rig.loop.cycles();
@@ -444,14 +420,14 @@ int run_soak(const Options& o) {
     const bool operational = rig.loop.state() == app::LoopState::operational;
     if (inject_range) {
       ++s.classes["out_of_range"].injected;
-      if (rig.loop.rejected(app::Reject::out_of_range) == out_of_range_before + 1) detect(s.classes["out_of_range"], 0, 0, cycle, s, "out-of-range value");
+      if (rig.loop.rejected(app::Reject::out_of_range) == out_of_range_before + 1) sim::detect(s.classes["out_of_range"], 0, 0, cycle, s, "out-of-range value");
     }
     if (bus_off_now && episode_cycle == ep.bus_off.start && running) {
-      if (rig.loop.fault() == app::FaultReason::bus_off) detect(s.classes["bus_off"], 0, 1, cycle, s, "bus-off");
+      if (rig.loop.fault() == app::FaultReason::bus_off) sim::detect(s.classes["bus_off"], 0, 1, cycle, s, "bus-off");
       else s.violation(cycle, "bus-off not latched");
     }
     if (silence_started >= 0 && !operational) {
-      detect(s.classes["silence"], cycle - silence_started, config.max_missed_cycles + 1, cycle, s, "silenced drive");
+      sim::detect(s.classes["silence"], cycle - silence_started, config.max_missed_cycles + 1, cycle, s, "silenced drive");
       silence_started = -1;
     } else if (silence_started >= 0 && cycle - silence_started > config.max_missed_cycles + 1) {
       s.violation(cycle, "silenced drive not detected within the tolerance");
@@ -496,7 +472,7 @@ int run_soak(const Options& o) {
   // Frame faults: corruption and duplication are detected frame by frame (CRC, counter); the controller
   // sees a state frame once, every drive sees each SYNC and command frame.
   const auto frame_class = [&](const char* name, sim::FaultClass fc, long detected, const char* how) {
-    Class& c = s.classes[name];
+    FaultTally& c = s.classes[name];
     c.injected = injector.injected(fc);
     c.detected = detected;
     c.detected_as = how;
@@ -504,15 +480,13 @@ int run_soak(const Options& o) {
   frame_class("corrupt", sim::FaultClass::corrupt,
               rig.loop.rejected(app::Reject::wrong_crc) + drives_total(rig, &sim::DriveCounters::wrong_crc) / 7,
               "E2E CRC (controller rejects + drive rejects / 7)");
-  frame_class("duplicate", sim::FaultClass::duplicate,
-              rig.loop.rejected(app::Reject::repeated) - s.classes["out_of_range"].injected + drives_total(rig, &sim::DriveCounters::repeated) / 7,
-              "E2E counter repeated (out-of-range injections' own repeats excluded)");
+  account_duplicates(rig, injector, cycles, s);
   // Drops, delays and reorders: injected from the injector, detected frame by frame (judge_frame_faults).
   const auto judged_class = [&](const char* name, sim::FaultClass fc, const char* how) {
-    Class& c = s.classes[name];
+    FaultTally& c = s.classes[name];
     c.injected = injector.injected(fc);
     c.detected_as = how;
-    if (c.detected + c.harmless + c.masked != c.injected) s.violation(cycles, std::string(name) + ": not every injected fault was judged");
+    if (c.detected + c.harmless + c.masked != c.injected) s.violation(cycles, "%s: not every injected fault was judged", name);
   };
   judged_class("drop", sim::FaultClass::drop, "state: that joint's sample missing this cycle; SYNC: every joint's; command: missed at every drive");
   judged_class("delay", sim::FaultClass::delay, "as a drop in its own cycle (the frame arrives a cycle late)");
@@ -525,9 +499,9 @@ int run_soak(const Options& o) {
   s.queue_overflows = static_cast<long>(rig.bus.overflows());
   s.commands = injector.commands_seen();
   s.nonzero_commands = injector.nonzero_commands();
-  for (const char* exact : {"silence", "bus_off", "babbling", "out_of_range", "corrupt", "duplicate"}) {
-    const Class& c = s.classes[exact];
-    if (c.detected != c.injected) s.violation(cycles, std::string(exact) + ": detected != injected");
+  for (const char* exact : {"silence", "bus_off", "babbling", "out_of_range", "corrupt"}) {
+    const FaultTally& c = s.classes[exact];
+    if (c.detected != c.injected) s.violation(cycles, "%s: detected != injected", exact);
   }
   return write_reports(s, o);
 }

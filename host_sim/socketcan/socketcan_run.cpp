@@ -176,7 +176,9 @@ void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec
     if (!run.drain(socket, last_frame)) break;
   }
   r.evaluations = r.steps;
-  fill_drive_report(r.bus, run.injector, run.drives);
+  DriveCounters drives_total;
+  for (const auto& d : run.drives) drives_total += d.counters();
+  fill_drive_report(r.bus, run.injector, drives_total);
   if (r.bus.final_state.empty()) r.bus.final_state = "operational";
   r.bus.frames_sent = static_cast<long>(socket.counters().sent);
   if (r.bus.unsafe_commands > 0 && !r.failed) {

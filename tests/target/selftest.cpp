@@ -4,12 +4,9 @@
 // validate, step, command), then PASS or FAIL, and exits with 0 / 1. The same source builds for the host
 // (a test of the program itself) and for each Cortex-M target (NTOA_SCALAR selects the arithmetic).
 #include <cstdint>
-#include <new>
 
-#include "ntoa/app/control_loop.hpp"
-#include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
-#include "ntoa/sim/drive_emulator.hpp"
+#include "ntoa/sim/cycle_rig.hpp"
 #include "ntoa/sim/paper_scenarios.hpp"
 #include "selftest_thresholds.hpp"
 
@@ -43,8 +40,7 @@ Clock make_clock() { return Clock(); }
 namespace {
 
 using Scalar = NTOA_SCALAR;
-using Loop = ntoa::app::ControlLoop<Scalar, 4, 1>;
-using Bus = ntoa::hal::LoopbackBus<8, 16>;
+using Rig = ntoa::sim::CycleRig<Scalar, 1, 8, 16>;  // no spare node, short queues: the target's RAM
 
 struct SceneResult {
   double min_distance_m = 1e9, mav_m = 0;
@@ -53,11 +49,8 @@ struct SceneResult {
   std::uint64_t ticks_max = 0, ticks_sum = 0, steps = 0;
 };
 
-// Static storage: nothing of the self-test lives on the heap, and the stack stays small.
-Bus g_bus;
-alignas(8) unsigned char g_drive_storage[7][sizeof(ntoa::sim::DriveEmulator)];
-
-SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Loop& loop) {
+SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Rig& rig) {
+  auto& loop = rig.loop();
   SceneResult r;
   const auto path = ntoa::sim::paper_circle();
   const auto theta0 = ntoa::sim::paper_initial_joints();
@@ -72,31 +65,23 @@ SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Loop
     r.invalid = true;
     return r;
   }
-  const auto model = ntoa::pa10_model<double>();
-  ntoa::sim::DriveEmulator* drives[7];
-  for (int j = 0; j < 7; ++j) {
-    ntoa::sim::DriveConfig dc;
-    dc.velocity_limit_radps = model.joint_velocity_max_radps(j);
-    drives[j] = new (g_drive_storage[j]) ntoa::sim::DriveEmulator(j + 1, g_bus.port(1 + j), theta0(j), dc);
-    drives[j]->boot();
-  }
+  rig.boot_drives(theta0, ntoa::pa10_model<double>().joint_velocity_max_radps, ntoa::sim::DriveConfig{});
   const double h = 1.0 / ntoa::selftest::kRateHz;
   const long steps = static_cast<long>(path.duration_s * ntoa::selftest::kRateHz + 0.5);
   long k = -1;
   for (long cycle = 0; k <= steps && cycle < steps + 100; ++cycle) {
     const double t = static_cast<double>(k < 0 ? 0 : k) * h;
-    g_bus.advance();
-    loop.begin_cycle();
-    for (auto* d : drives) d->poll();
+    rig.start_cycle();
+    rig.drives_answer();
     // The desired path is the test's input, evaluated in double before the clock starts: only the
     // controller's compute phase is measured, not the harness's (soft-float) trajectory generator.
     const auto desired_position = ntoa::scalar_cast<Scalar>(path.position_m(t));
     const auto desired_velocity = ntoa::scalar_cast<Scalar>(path.velocity_mps(t));
     const Scalar step_s = ntoa::ScalarTraits<Scalar>::from_double(h);
     const std::uint64_t t0 = clock.ticks();
-    loop.finish_cycle(desired_position, desired_velocity, step_s);
+    rig.compute(desired_position, desired_velocity, step_s);
     const std::uint64_t ticks = clock.ticks() - t0;
-    for (auto* d : drives) d->poll();
+    rig.drives_read();
     if (k < 0 && loop.state() == ntoa::app::LoopState::operational) k = 0;
     if (k >= 0) {
       if (loop.state() != ntoa::app::LoopState::operational) r.invalid = true;
@@ -114,9 +99,8 @@ SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Loop
       ++r.steps;
       ++k;
     }
-    for (auto* d : drives) d->advance(h, 0.0);
+    rig.advance(h, ntoa::Vector<double, 7>::Zero());
   }
-  for (auto* d : drives) d->~DriveEmulator();
   if (k < 0) r.invalid = true;  // never became operational
   return r;
 }
@@ -145,9 +129,9 @@ bool report(const char* name, const SceneResult& r) {
 
 extern "C" int ntoa_app_main() {
   Clock clock = make_clock();
-  static Loop loop(g_bus.port(0), clock);
-  const bool point = report("point", run_scene(ntoa::sim::paper_point_obstacle(), clock, loop));
-  const bool window = report("window", run_scene(ntoa::sim::paper_window_obstacle(), clock, loop));
+  static Rig rig(clock);  // static storage: nothing of the self-test lives on the heap, and the stack stays small
+  const bool point = report("point", run_scene(ntoa::sim::paper_point_obstacle(), clock, rig));
+  const bool window = report("window", run_scene(ntoa::sim::paper_window_obstacle(), clock, rig));
   print(point && window ? "SELFTEST PASS\n" : "SELFTEST FAIL\n");
   return point && window ? 0 : 1;
 }

@@ -31,6 +31,18 @@ struct DriveCounters {
   long command_timeouts = 0;       // episodes of stopping because commands stopped
   long commands_missed = 0;        // periods (advance() while operational) that ended without this period's command
   long syncs_answered = 0;
+
+  DriveCounters& operator+=(const DriveCounters& o) {
+    commands_accepted += o.commands_accepted;
+    commands_lost += o.commands_lost;
+    wrong_crc += o.wrong_crc;
+    repeated += o.repeated;
+    wrong_sequence += o.wrong_sequence;
+    command_timeouts += o.command_timeouts;
+    commands_missed += o.commands_missed;
+    syncs_answered += o.syncs_answered;
+    return *this;
+  }
 };
 
 class DriveEmulator {

@@ -1,0 +1,109 @@
+// ntoa/sim/cycle_rig.hpp - the one bus + drives + control-loop rig that every in-process run uses (the
+// loopback bus run, the soak, the on-target self-test): the firmware's ControlLoop on node 0 of a loopback
+// bus, seven drive emulators on nodes 1..7, and spare nodes for intruders. Allocation-free (the drives live
+// in the rig's own storage), so it runs on the Cortex-M targets too.
+//
+// One control period, in bus order:
+//   start_cycle   the clock reads the cycle's time, the bus ticks (delayed frames arrive), SYNC goes out
+//   drives_answer every drive reads the SYNC and answers with its state
+//   compute       the loop reads, validates, computes and sends the command (ControlLoop::finish_cycle)
+//   drives_read   every drive reads the command
+//   advance       the axes move over the period with the commands in force (plus a joint disturbance)
+// Runners may act between the phases (an intruder's frames after start_cycle, a timer around compute).
+#pragma once
+
+#include <cstdint>
+#include <new>
+
+#include "ntoa/app/control_loop.hpp"
+#include "ntoa/hal/loopback_bus.hpp"
+#include "ntoa/sim/drive_emulator.hpp"
+
+namespace ntoa::sim {
+
+// A clock the runner sets: simulated time, so an in-process run is deterministic.
+class SettableClock final : public hal::Clock {
+ public:
+  std::uint64_t now_us() const override { return now_us_; }
+  void set_us(std::uint64_t t) { now_us_ = t; }
+
+ private:
+  std::uint64_t now_us_ = 0;
+};
+
+template <typename Scalar, int MaxObstacles, int Nodes = 9, int QueueDepth = 64>
+class CycleRig {
+ public:
+  static_assert(Nodes >= 8, "the controller and seven drives");
+  static constexpr int kControllerNode = 0;
+  static constexpr int kDrives = 7;
+  using Loop = app::ControlLoop<Scalar, 4, MaxObstacles>;
+  using Bus = hal::LoopbackBus<Nodes, QueueDepth>;
+
+  explicit CycleRig(hal::Clock& clock) : loop_(bus_.port(kControllerNode), clock) {}
+  CycleRig(const CycleRig&) = delete;
+  CycleRig& operator=(const CycleRig&) = delete;
+  ~CycleRig() { retire_drives(); }
+
+  Bus& bus() { return bus_; }
+  Loop& loop() { return loop_; }
+  const Loop& loop() const { return loop_; }
+  // Node 1 + kDrives and up: for frames from outside the arm (a babbling node, a forged state).
+  hal::CanPort& spare_port(int k) { return bus_.port(1 + kDrives + k); }
+
+  // (Re)creates the seven drives at theta0 with the given velocity limits, and boots them.
+  void boot_drives(const Vector<double, 7>& theta0_rad, const Vector<double, 7>& velocity_limits_radps, DriveConfig config) {
+    retire_drives();
+    for (int j = 0; j < kDrives; ++j) {
+      config.velocity_limit_radps = velocity_limits_radps(j);
+      drives_[j] = new (storage_[j]) DriveEmulator(j + 1, bus_.port(1 + j), theta0_rad(j), config);
+      drives_[j]->boot();
+    }
+  }
+
+  DriveEmulator& drive(int j) { return *drives_[j]; }
+  const DriveEmulator& drive(int j) const { return *drives_[j]; }
+
+  void start_cycle() {
+    bus_.advance();
+    loop_.begin_cycle();
+  }
+  void drives_answer() { poll_drives(); }
+  void compute(const Vector3<Scalar>& r_d, const Vector3<Scalar>& r_d_dot, Scalar h) { loop_.finish_cycle(r_d, r_d_dot, h); }
+  void drives_read() { poll_drives(); }
+  void advance(double h_s, const Vector<double, 7>& disturbance_radps) {
+    for (int j = 0; j < kDrives; ++j) drives_[j]->advance(h_s, disturbance_radps(j));
+  }
+
+  // One whole period without anything between the phases.
+  void cycle(const Vector3<Scalar>& r_d, const Vector3<Scalar>& r_d_dot, Scalar h) {
+    start_cycle();
+    drives_answer();
+    compute(r_d, r_d_dot, h);
+    drives_read();
+  }
+
+  Vector<double, 7> positions_rad() const {
+    Vector<double, 7> theta;
+    for (int j = 0; j < kDrives; ++j) theta(j) = drives_[j]->position_rad();
+    return theta;
+  }
+
+ private:
+  void poll_drives() {
+    for (DriveEmulator* d : drives_) d->poll();
+  }
+  void retire_drives() {
+    for (DriveEmulator*& d : drives_) {
+      if (d != nullptr) d->~DriveEmulator();
+      d = nullptr;
+    }
+  }
+
+  Bus bus_;
+  Loop loop_;
+  alignas(DriveEmulator) unsigned char storage_[kDrives][sizeof(DriveEmulator)];
+  DriveEmulator* drives_[kDrives] = {};
+};
+
+}  // namespace ntoa::sim
