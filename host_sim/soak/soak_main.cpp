@@ -31,6 +31,7 @@
 #include "ntoa/app/control_loop.hpp"
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
+#include "ntoa/sim/cycle_rig.hpp"
 #include "ntoa/sim/drive_emulator.hpp"
 #include "ntoa/sim/fault_injector.hpp"
 #include "ntoa/sim/paper_scenarios.hpp"
@@ -43,7 +44,7 @@
 namespace {
 
 using namespace ntoa;
-constexpr int kController = 0, kIntruder = 8;
+constexpr int kController = 0;
 constexpr long kEpisodeCycles = 12000;  // one circle (10,001 steps) plus start-up and stops
 constexpr long kRecoveryLimit = 1000;   // cycles from reset to OPERATIONAL
 constexpr long kStopHold = 20;          // cycles the soak waits in SAFE_STOP / FAULT before the reset
@@ -58,12 +59,6 @@ class Random {
 
  private:
   sim::SplitMix64 rng_;
-};
-
-class SoakClock final : public hal::Clock {
- public:
-  std::uint64_t now_us() const override { return now; }
-  std::uint64_t now = 0;
 };
 
 struct Window {  // a fault active on cycles [start, start + length) of an episode; length 0: none
@@ -140,57 +135,51 @@ constexpr std::uint32_t kStateIds[7] = {protocol::kJointStateBase + 1, protocol:
                                         protocol::kJointStateBase + 7};
 constexpr std::uint32_t kDriveStreamIds[2] = {protocol::kSyncId, protocol::kJointCommandId};
 
-sim::ReceiveTap& attached(sim::ReceiveTap& tap, hal::CanPort& port, const std::uint32_t* ids, int streams) {
-  tap.attach(port, ids, streams);
-  return tap;
-}
-
 // The controller and every drive read the bus through a tap.
 template <typename Scalar>
 struct Rig {
   Rig() {
-    loop_counts.loop = &loop;
+    controller_tap.attach(cycle.bus().port(kController), kStateIds, 7);
+    loop_counts.loop = &cycle.loop();
     controller_tap.set_source(loop_counts);
     for (int j = 0; j < 7; ++j) {
-      drive_taps[static_cast<std::size_t>(j)].attach(bus.port(1 + j), kDriveStreamIds, 2);
-      drive_counts[static_cast<std::size_t>(j)].drive = &drives[j];
+      const auto jj = static_cast<std::size_t>(j);
+      drive_taps[jj].attach(cycle.bus().port(1 + j), kDriveStreamIds, 2);
+      drive_counts[jj].drive = cycle.drive_slot(j);
+      drive_ports[jj] = &drive_taps[jj];
     }
   }
-  hal::LoopbackBus<9, 64> bus;
-  SoakClock clock;
+  app::ControlLoop<Scalar, 4, 1>& loop() { return cycle.loop(); }
+  const app::ControlLoop<Scalar, 4, 1>& loop() const { return cycle.loop(); }
+
+  sim::SettableClock clock;
   sim::ReceiveTap controller_tap;
-  app::ControlLoop<Scalar, 4, 1> loop{attached(controller_tap, bus.port(kController), kStateIds, 7), clock};
+  sim::CycleRig<Scalar, 1> cycle{clock, controller_tap};
   LoopCounts<Scalar> loop_counts;
   std::array<sim::ReceiveTap, 7> drive_taps;
   std::array<DriveCounts, 7> drive_counts;
-  alignas(sim::DriveEmulator) unsigned char storage[7][sizeof(sim::DriveEmulator)];
-  sim::DriveEmulator* drives[7] = {};
+  std::array<hal::CanPort*, 7> drive_ports{};
   sim::DriveCounters retired;  // counters of the drives of finished episodes
 };
 
 template <typename Scalar>
 void home_drives(Rig<Scalar>& rig, const RobotModel<double, 7, 4>& model) {
-  for (int j = 0; j < 7; ++j) {
-    if (rig.drives[j] != nullptr) {
-      const auto& c = rig.drives[j]->counters();
+  if (rig.cycle.has_drives()) {
+    for (int j = 0; j < 7; ++j) {
+      const auto& c = rig.cycle.drive(j).counters();
       rig.retired.wrong_crc += c.wrong_crc;
       rig.retired.repeated += c.repeated;
       rig.retired.commands_lost += c.commands_lost;
-      rig.drives[j]->~DriveEmulator();
     }
-    sim::DriveConfig dc;
-    dc.velocity_limit_radps = model.joint_velocity_max_radps(j);
-    auto& tap = rig.drive_taps[static_cast<std::size_t>(j)];
-    rig.drives[j] = new (rig.storage[j]) sim::DriveEmulator(j + 1, tap, sim::paper_initial_joints()(j), dc);
-    tap.set_source(rig.drive_counts[static_cast<std::size_t>(j)]);
-    rig.drives[j]->boot();
   }
+  rig.cycle.boot_drives(sim::paper_initial_joints(), model.joint_velocity_max_radps, sim::DriveConfig{}, rig.drive_ports.data());
+  for (std::size_t j = 0; j < 7; ++j) rig.drive_taps[j].set_source(rig.drive_counts[j]);
 }
 
 template <typename Scalar>
 long drives_total(const Rig<Scalar>& rig, long sim::DriveCounters::*field) {
   long n = rig.retired.*field;
-  for (const auto* d : rig.drives) n += d->counters().*field;
+  for (int j = 0; j < 7; ++j) n += rig.cycle.drive(j).counters().*field;
   return n;
 }
 
@@ -216,7 +205,7 @@ void account_duplicates(const Rig<Scalar>& rig, const sim::FaultInjector& inject
   for (const auto& tap : rig.drive_taps) {
     if (tap.tally() != at_drives) s.violation(cycles, "the drives differ in the SYNC and command frames they refused as repeated");
   }
-  if (at_controller.repeats != rig.loop.rejected(app::Reject::repeated) || 7 * at_drives.repeats != drives_total(rig, &sim::DriveCounters::repeated)) {
+  if (at_controller.repeats != rig.loop().rejected(app::Reject::repeated) || 7 * at_drives.repeats != drives_total(rig, &sim::DriveCounters::repeated)) {
     s.violation(cycles, "a repeated frame the receivers counted was not seen through their taps");
   }
   const long unexplained = at_controller.unexplained + at_drives.unexplained;
@@ -288,222 +277,296 @@ int write_reports(const Soak& s, const Options& o) {
   return s.violations == 0 && s.unsafe == 0 ? 0 : 1;
 }
 
-template <typename Scalar>
-int run_soak(const Options& o) {
-  const long cycles = o.cycles;
-  const std::uint64_t seed = o.seed;
-  Soak s;
-  Random rnd(seed);
-  static Rig<Scalar> rig;
-  const auto model = pa10_model<double>();
-  const auto params = SchemeParams<double>::ntoa(10, 10, sim::kPaperKappa, sim::paper_escape_profile());
-  app::LoopConfig config;
-  sim::FaultSpec spec;
-  spec.drop = spec.corrupt = 0.002;
-  spec.delay = spec.duplicate = spec.reorder = 0.001;
-  spec.seed = seed;
-  sim::FaultInjector injector(spec, kController, model.joint_velocity_max_radps, config.max_missed_cycles);
-  rig.bus.set_fault_hook(&injector);
-  hal::CanPort& intruder = rig.bus.port(kIntruder);
-  const auto path = sim::paper_circle();
-  const double h = 1e-3;
-  const Scalar step_s = ScalarTraits<Scalar>::from_double(h);
+// What one cycle's episode faults were, for judging the cycle.
+struct CycleFaults {
+  bool running = false, bus_off_now = false, operational_before = false, inject_range = false;
+  std::uint32_t out_of_range_before = 0;
+  std::array<long, 7> missed_before{};
+  std::array<bool, 7> operational_at_start{};
+};
 
-  for (const char* name : {"babbling", "bus_off", "corrupt", "delay", "drop", "duplicate", "out_of_range", "reorder", "silence"}) {
-    s.classes[name];  // every key exists before the loop: the map allocates nothing inside it
-  }
-  long allocations_at_first_episode = -1;
-  Episode ep;
-  long episode_cycle = 0, k_traj = -1, stopped_for = 0, reset_at = -1, silence_started = -1;
-  long babble_sent = 0, babble_sent_before = 0;
-  bool sync_fault_before = false;
-  std::uint32_t babble_unknown_before = 0;
-  std::uint64_t last_cycles = 0;
-  std::uint32_t last_rejected = 0;
-  for (long cycle = 0; cycle < cycles; ++cycle, ++episode_cycle) {
-    if (cycle == 0 || episode_cycle == kEpisodeCycles) {  // a new episode: the other scene, drives at home
-      if (cycle > 0 && s.rss_after_first_kb == 0) {
-        s.rss_after_first_kb = peak_rss_kb();
-        allocations_at_first_episode = allocations_so_far();
-      }
-      ObstacleSet<double, 1> obstacles;
-      obstacles.add(s.episodes % 2 == 0 ? sim::paper_point_obstacle() : sim::paper_window_obstacle());
-      ObstacleSet<Scalar, 1> scalar_obstacles;
-      scalar_obstacles.add(obstacles[0].template cast<Scalar>());
-      if (rig.loop.configure(pa10_model<Scalar>(), params.template cast<Scalar>(), scalar_obstacles, config) != ConfigStatus::ok) return 2;
-      rig.bus.set_bus_state(hal::BusState::error_active);
-      home_drives(rig, model);
-      ep = plan_episode(rnd);
-      ++s.episodes;
-      episode_cycle = 0;
-      k_traj = -1;
-      reset_at = cycle;
-      silence_started = -1;
+template <typename Scalar>
+class SoakRun {
+ public:
+  SoakRun(const Options& o, Rig<Scalar>& rig)
+      : o_(o), rig_(rig), rnd_(o.seed), model_(pa10_model<double>()),
+        params_(SchemeParams<double>::ntoa(10, 10, sim::kPaperKappa, sim::paper_escape_profile())), spec_(fault_spec(o.seed)),
+        injector_(spec_, kController, model_.joint_velocity_max_radps, config_.max_missed_cycles), intruder_(rig.cycle.spare_port(0)),
+        path_(sim::paper_circle()), step_s_(ScalarTraits<Scalar>::from_double(kH)) {
+    rig_.cycle.bus().set_fault_hook(&injector_);
+    for (const char* name : {"babbling", "bus_off", "corrupt", "delay", "drop", "duplicate", "out_of_range", "reorder", "silence"}) {
+      s_.classes[name];  // every key exists before the loop: the map allocates nothing inside it
     }
+  }
+
+  int run() {
+    for (long cycle = 0; cycle < o_.cycles; ++cycle, ++episode_cycle_) {
+      if ((cycle == 0 || episode_cycle_ == kEpisodeCycles) && !start_episode(cycle)) return 2;
+      const CycleFaults f = apply_episode_faults(cycle);
+      run_phases(cycle, f);
+      judge_cycle(cycle, f);
+      follow_and_reset(cycle);
+      if ((cycle + 1) % 100000 == 0) {
+        std::fprintf(stderr, "soak: %ld / %ld cycles, %ld stops, %ld violations\n", cycle + 1, o_.cycles, s_.stops, s_.violations);
+      }
+    }
+    finish();
+    return write_reports(s_, o_);
+  }
+
+ private:
+  static constexpr double kH = 1e-3;
+
+  static sim::FaultSpec fault_spec(std::uint64_t seed) {
+    sim::FaultSpec spec;
+    spec.drop = spec.corrupt = 0.002;
+    spec.delay = spec.duplicate = spec.reorder = 0.001;
+    spec.seed = seed;
+    return spec;
+  }
+
+  // A new episode: the other scene, drives at home, a new fault plan.
+  bool start_episode(long cycle) {
+    auto& s = s_;
+    auto& rig = rig_;
+    if (cycle > 0 && s.rss_after_first_kb == 0) {
+      s.rss_after_first_kb = peak_rss_kb();
+      allocations_at_first_episode_ = allocations_so_far();
+    }
+    ObstacleSet<double, 1> obstacles;
+    obstacles.add(s.episodes % 2 == 0 ? sim::paper_point_obstacle() : sim::paper_window_obstacle());
+    ObstacleSet<Scalar, 1> scalar_obstacles;
+    scalar_obstacles.add(obstacles[0].template cast<Scalar>());
+    if (rig.loop().configure(pa10_model<Scalar>(), params_.template cast<Scalar>(), scalar_obstacles, config_) != ConfigStatus::ok) return false;
+    rig.cycle.bus().set_bus_state(hal::BusState::error_active);
+    home_drives(rig, model_);
+    ep_ = plan_episode(rnd_);
+    ++s.episodes;
+    episode_cycle_ = 0;
+    k_traj_ = -1;
+    reset_at_ = cycle;
+    silence_started_ = -1;
+    return true;
+  }
+
+  CycleFaults apply_episode_faults(long cycle) {
+    auto& s = s_;
+    auto& rig = rig_;
+    auto& ep = ep_;
+    const long episode_cycle = episode_cycle_;
+    CycleFaults f;
     // What this cycle's frame faults will be judged against (judge_frame_faults).
-    injector.clear_frame_faults();
+    injector_.clear_frame_faults();
     rig.controller_tap.begin_cycle(cycle);
     for (auto& tap : rig.drive_taps) tap.begin_cycle(cycle);
-    std::array<long, 7> missed_before{};
-    std::array<bool, 7> operational_at_start{};
     for (int j = 0; j < 7; ++j) {
-      missed_before[static_cast<std::size_t>(j)] = rig.drives[j]->counters().commands_missed;
-      operational_at_start[static_cast<std::size_t>(j)] = rig.drives[j]->nmt_state() == protocol::NmtState::operational;
+      f.missed_before[static_cast<std::size_t>(j)] = rig.cycle.drive(j).counters().commands_missed;
+      f.operational_at_start[static_cast<std::size_t>(j)] = rig.cycle.drive(j).nmt_state() == protocol::NmtState::operational;
     }
-    // Faults of this episode.
     if (ep.silence.length > 0) {
-      auto& d = *rig.drives[ep.silence.joint - 1];
+      auto& d = rig.cycle.drive(ep.silence.joint - 1);
       if (episode_cycle == ep.silence.start) {
         d.set_silent(true);
-        injector.count_silence();
+        injector_.count_silence();
         // Judged when the loop was running; a drive silenced during a stop is found at the next start-up.
-        silence_started = rig.loop.state() == app::LoopState::operational ? cycle : -1;
-        if (silence_started >= 0) ++s.classes["silence"].injected;
+        silence_started_ = rig.loop().state() == app::LoopState::operational ? cycle : -1;
+        if (silence_started_ >= 0) ++s.classes["silence"].injected;
       }
       if (episode_cycle == ep.silence.start + ep.silence.length) d.set_silent(false);
     }
-    const bool running = rig.loop.state() == app::LoopState::operational || rig.loop.state() == app::LoopState::waiting_for_drives;
+    f.running = rig.loop().state() == app::LoopState::operational || rig.loop().state() == app::LoopState::waiting_for_drives;
     if (ep.bus_off.length > 0 && episode_cycle == ep.bus_off.start) {
-      rig.bus.set_bus_state(hal::BusState::bus_off);
-      if (running) ++s.classes["bus_off"].injected;  // a loop already stopped has nothing to latch
+      rig.cycle.bus().set_bus_state(hal::BusState::bus_off);
+      if (f.running) ++s.classes["bus_off"].injected;  // a loop already stopped has nothing to latch
     }
-    if (ep.bus_off.length > 0 && episode_cycle == ep.bus_off.start + ep.bus_off.length) rig.bus.set_bus_state(hal::BusState::error_active);
-    const bool bus_off_now = ep.bus_off.active(episode_cycle);
-    const bool operational_before = rig.loop.state() == app::LoopState::operational;
-    const std::uint32_t out_of_range_before = rig.loop.rejected(app::Reject::out_of_range);
+    if (ep.bus_off.length > 0 && episode_cycle == ep.bus_off.start + ep.bus_off.length) rig.cycle.bus().set_bus_state(hal::BusState::error_active);
+    f.bus_off_now = ep.bus_off.active(episode_cycle);
+    f.operational_before = rig.loop().state() == app::LoopState::operational;
+    f.out_of_range_before = rig.loop().rejected(app::Reject::out_of_range);
+    f.inject_range = ep.out_of_range.active(episode_cycle) && !f.bus_off_now && f.operational_before;
+    return f;
+  }
 
-    const double t = static_cast<double>(k_traj < 0 ? 0 : k_traj % 10001) * h;
-    rig.clock.now = static_cast<std::uint64_t>(cycle) * 1000u;
-    rig.bus.advance();
-    rig.loop.begin_cycle();
-    if (ep.babble.active(episode_cycle) && !bus_off_now) {
+  // One period on the bus, with the episode's intruder frames between SYNC and the drives' answers.
+  void run_phases(long cycle, const CycleFaults& f) {
+    auto& rig = rig_;
+    auto& ep = ep_;
+    const long episode_cycle = episode_cycle_;
+    const double t = static_cast<double>(k_traj_ < 0 ? 0 : k_traj_ % 10001) * kH;
+    rig.clock.set_us(static_cast<std::uint64_t>(cycle) * 1000u);
+    rig.cycle.start_cycle();
+    if (ep.babble.active(episode_cycle) && !f.bus_off_now) {
       if (episode_cycle == ep.babble.start) {
-        babble_unknown_before = rig.loop.rejected(app::Reject::unknown_id);
-        babble_sent_before = babble_sent;
+        babble_unknown_before_ = rig.loop().rejected(app::Reject::unknown_id);
+        babble_sent_before_ = babble_sent_;
       }
-      babble(intruder, rnd, ep.babble.rate, babble_sent);
+      babble(intruder_, rnd_, ep.babble.rate, babble_sent_);
     }
-    const bool inject_range = ep.out_of_range.active(episode_cycle) && !bus_off_now && operational_before;
-    if (inject_range) {  // delivered as crafted: the frame faults are the injector's, this is another class
-      rig.bus.set_fault_hook(nullptr);
-      send_out_of_range(intruder, ep.out_of_range.joint, rig.loop.cycles(), rnd);
-      rig.bus.set_fault_hook(&injector);
+    if (f.inject_range) {  // delivered as crafted: the frame faults are the injector's, this is another class
+      rig.cycle.bus().set_fault_hook(nullptr);
+      send_out_of_range(intruder_, ep.out_of_range.joint, rig.loop().cycles(), rnd_);
+      rig.cycle.bus().set_fault_hook(&injector_);
     }
-    for (auto* d : rig.drives) d->poll();
-    rig.loop.finish_cycle(scalar_cast<Scalar>(path.position_m(t)), scalar_cast<Scalar>(path.velocity_mps(t)), step_s);
+    rig.cycle.drives_answer();
+    rig.cycle.compute(scalar_cast<Scalar>(path_.position_m(t)), scalar_cast<Scalar>(path_.velocity_mps(t)), step_s_);
     rig.controller_tap.settle();  // its read is bounded: the last frame read may be followed by no request
-    for (auto* d : rig.drives) d->poll();
+    rig.cycle.drives_read();
     hal::CanFrame drain;
-    while (intruder.receive(drain) == hal::CanStatus::ok) {
+    while (intruder_.receive(drain) == hal::CanStatus::ok) {
     }
-    for (auto* d : rig.drives) d->advance(h, 0.0);
+    rig.cycle.advance(kH, Vector<double, 7>::Zero());
+  }
 
-    // Invariants of this cycle.
+  void judge_cycle(long cycle, const CycleFaults& f) {
+    auto& s = s_;
+    auto& rig = rig_;
     CycleView view;
     for (int j = 0; j < 7; ++j) {
       const auto jj = static_cast<std::size_t>(j);
-      view.sample_age[jj] = rig.loop.sample_age(j);
-      view.missed_delta[jj] = rig.drives[j]->counters().commands_missed - missed_before[jj];
-      view.drive_operational[jj] = operational_at_start[jj] && rig.drives[j]->nmt_state() == protocol::NmtState::operational;
+      view.sample_age[jj] = rig.loop().sample_age(j);
+      view.missed_delta[jj] = rig.cycle.drive(j).counters().commands_missed - f.missed_before[jj];
+      view.drive_operational[jj] = f.operational_at_start[jj] && rig.cycle.drive(j).nmt_state() == protocol::NmtState::operational;
       view.state_verdict[jj] = rig.controller_tap.verdict(j);
     }
-    view.out_of_range_joint = inject_range ? ep.out_of_range.joint - 1 : -1;
-    const bool sync_fault_now = injector.frame_faults().sync != sim::FrameFaults::kNone;
-    view.sync_fault_near = sync_fault_now || sync_fault_before;
-    sync_fault_before = sync_fault_now;
-    sim::judge_frame_faults(injector.frame_faults(), view, cycle, s);
-    check_command(rig.loop, model.joint_velocity_max_radps, cycle, s);
-    if (rig.loop.cycles() != last_cycles + 1) s.violation(cycle, "cycle counter did not advance by one");
-    last_cycles = rig.loop.cycles();
-    if (rig.loop.rejected_total() < last_rejected) s.violation(cycle, "a reject counter went backwards");
-    last_rejected = rig.loop.rejected_total();
-    const bool operational = rig.loop.state() == app::LoopState::operational;
-    if (inject_range) {
+    view.out_of_range_joint = f.inject_range ? ep_.out_of_range.joint - 1 : -1;
+    const bool sync_fault_now = injector_.frame_faults().sync != sim::FrameFaults::kNone;
+    view.sync_fault_near = sync_fault_now || sync_fault_before_;
+    sync_fault_before_ = sync_fault_now;
+    sim::judge_frame_faults(injector_.frame_faults(), view, cycle, s);
+    check_command(rig.loop(), model_.joint_velocity_max_radps, cycle, s);
+    if (rig.loop().cycles() != last_cycles_ + 1) s.violation(cycle, "cycle counter did not advance by one");
+    last_cycles_ = rig.loop().cycles();
+    if (rig.loop().rejected_total() < last_rejected_) s.violation(cycle, "a reject counter went backwards");
+    last_rejected_ = rig.loop().rejected_total();
+    judge_episode_faults(cycle, f);
+  }
+
+  void judge_episode_faults(long cycle, const CycleFaults& f) {
+    auto& s = s_;
+    auto& rig = rig_;
+    auto& ep = ep_;
+    const bool operational = rig.loop().state() == app::LoopState::operational;
+    if (f.inject_range) {
       ++s.classes["out_of_range"].injected;
-      if (rig.loop.rejected(app::Reject::out_of_range) == out_of_range_before + 1) sim::detect(s.classes["out_of_range"], 0, 0, cycle, s, "out-of-range value");
+      if (rig.loop().rejected(app::Reject::out_of_range) == f.out_of_range_before + 1) sim::detect(s.classes["out_of_range"], 0, 0, cycle, s, "out-of-range value");
     }
-    if (bus_off_now && episode_cycle == ep.bus_off.start && running) {
-      if (rig.loop.fault() == app::FaultReason::bus_off) sim::detect(s.classes["bus_off"], 0, 1, cycle, s, "bus-off");
+    if (f.bus_off_now && episode_cycle_ == ep.bus_off.start && f.running) {
+      if (rig.loop().fault() == app::FaultReason::bus_off) sim::detect(s.classes["bus_off"], 0, 1, cycle, s, "bus-off");
       else s.violation(cycle, "bus-off not latched");
     }
-    if (silence_started >= 0 && !operational) {
-      sim::detect(s.classes["silence"], cycle - silence_started, config.max_missed_cycles + 1, cycle, s, "silenced drive");
-      silence_started = -1;
-    } else if (silence_started >= 0 && cycle - silence_started > config.max_missed_cycles + 1) {
+    if (silence_started_ >= 0 && !operational) {
+      sim::detect(s.classes["silence"], cycle - silence_started_, config_.max_missed_cycles + 1, cycle, s, "silenced drive");
+      silence_started_ = -1;
+    } else if (silence_started_ >= 0 && cycle - silence_started_ > config_.max_missed_cycles + 1) {
       s.violation(cycle, "silenced drive not detected within the tolerance");
-      silence_started = -1;
+      silence_started_ = -1;
     }
-    if (ep.babble.length > 0 && episode_cycle == ep.babble.start + ep.babble.length && babble_sent > babble_sent_before) {
+    if (ep.babble.length > 0 && episode_cycle_ == ep.babble.start + ep.babble.length && babble_sent_ > babble_sent_before_) {
       auto& c = s.classes["babbling"];
       ++c.injected;
-      if (rig.loop.rejected(app::Reject::unknown_id) > babble_unknown_before) detect(c, 0, 0, cycle, s, "babbling node");
+      if (rig.loop().rejected(app::Reject::unknown_id) > babble_unknown_before_) detect(c, 0, 0, cycle, s, "babbling node");
     }
-    // Trajectory, stops and the operator's reset.
-    if (operational) {
-      if (k_traj < 0) k_traj = 0;
-      ++k_traj;
-      if (reset_at >= 0) {
-        const long took = cycle - reset_at;
+  }
+
+  // Trajectory, stops and the operator's reset.
+  void follow_and_reset(long cycle) {
+    auto& s = s_;
+    auto& rig = rig_;
+    if (rig.loop().state() == app::LoopState::operational) {
+      if (k_traj_ < 0) k_traj_ = 0;
+      ++k_traj_;
+      if (reset_at_ >= 0) {
+        const long took = cycle - reset_at_;
         s.worst_recovery = took > s.worst_recovery ? took : s.worst_recovery;
         if (took > kRecoveryLimit) s.violation(cycle, "no recovery within the limit after reset");
-        reset_at = -1;
+        reset_at_ = -1;
       }
-      stopped_for = 0;
-    } else if (rig.loop.state() == app::LoopState::safe_stop || rig.loop.state() == app::LoopState::fault) {
-      if (stopped_for++ == 0) ++s.stops;
-      const bool fault_active = ep.silence.active(episode_cycle) || bus_off_now;
-      if (stopped_for >= kStopHold && !fault_active) {
-        rig.loop.reset();
+      stopped_for_ = 0;
+    } else if (rig.loop().state() == app::LoopState::safe_stop || rig.loop().state() == app::LoopState::fault) {
+      if (stopped_for_++ == 0) ++s.stops;
+      const bool fault_active = ep_.silence.active(episode_cycle_) || ep_.bus_off.active(episode_cycle_);
+      if (stopped_for_ >= kStopHold && !fault_active) {
+        rig.loop().reset();
         ++s.recoveries;
-        reset_at = cycle;
-        stopped_for = 0;
+        reset_at_ = cycle;
+        stopped_for_ = 0;
       }
     }
-    if ((cycle + 1) % 100000 == 0) {
-      std::fprintf(stderr, "soak: %ld / %ld cycles, %ld stops, %ld violations\n", cycle + 1, cycles, s.stops, s.violations);
+  }
+
+  // The run's totals: every injected fault accounted for, exactly where the receivers count it.
+  void finish() {
+    auto& s = s_;
+    auto& rig = rig_;
+    const long cycles = o_.cycles;
+    s.cycles = cycles;
+    s.rss_end_kb = peak_rss_kb();
+    if (s.rss_after_first_kb == 0) s.rss_after_first_kb = s.rss_end_kb;
+    if (allocations_at_first_episode_ >= 0) s.allocations_in_loop = allocations_so_far() - allocations_at_first_episode_;
+    if (s.allocations_in_loop > 0) s.violation(cycles, "heap allocations inside the soak loop");
+
+    // Frame faults: corruption and duplication are detected frame by frame (CRC, counter); the controller
+    // sees a state frame once, every drive sees each SYNC and command frame.
+    const auto frame_class = [&](const char* name, sim::FaultClass fc, long detected, const char* how) {
+      FaultTally& c = s.classes[name];
+      c.injected = injector_.injected(fc);
+      c.detected = detected;
+      c.detected_as = how;
+    };
+    frame_class("corrupt", sim::FaultClass::corrupt,
+                rig.loop().rejected(app::Reject::wrong_crc) + drives_total(rig, &sim::DriveCounters::wrong_crc) / 7,
+                "E2E CRC (controller rejects + drive rejects / 7)");
+    account_duplicates(rig, injector_, cycles, s);
+    // Drops, delays and reorders: injected from the injector_, detected frame by frame (judge_frame_faults).
+    const auto judged_class = [&](const char* name, sim::FaultClass fc, const char* how) {
+      FaultTally& c = s.classes[name];
+      c.injected = injector_.injected(fc);
+      c.detected_as = how;
+      if (c.detected + c.harmless + c.masked != c.injected) s.violation(cycles, "%s: not every injected fault was judged", name);
+    };
+    judged_class("drop", sim::FaultClass::drop, "state: that joint's sample missing this cycle; SYNC: every joint's; command: missed at every drive");
+    judged_class("delay", sim::FaultClass::delay, "as a drop in its own cycle (the frame arrives a cycle late)");
+    judged_class("reorder", sim::FaultClass::reorder, "held past the receiver's read: as a drop; within the cycle: no missing sample, no missed command");
+    s.classes["silence"].detected_as = "SAFE_STOP joint_stale";
+    s.classes["bus_off"].detected_as = "FAULT bus_off";
+    s.classes["babbling"].detected_as = "unknown-id rejects, reads bounded per cycle";
+    s.classes["out_of_range"].detected_as = "out_of_range reject of a CRC-valid frame";
+    s.unsafe = injector_.unsafe_commands();
+    s.queue_overflows = static_cast<long>(rig.cycle.bus().overflows());
+    s.commands = injector_.commands_seen();
+    s.nonzero_commands = injector_.nonzero_commands();
+    for (const char* exact : {"silence", "bus_off", "babbling", "out_of_range", "corrupt"}) {
+      const FaultTally& c = s.classes[exact];
+      if (c.detected != c.injected) s.violation(cycles, "%s: detected != injected", exact);
     }
   }
-  s.cycles = cycles;
-  s.rss_end_kb = peak_rss_kb();
-  if (s.rss_after_first_kb == 0) s.rss_after_first_kb = s.rss_end_kb;
-  if (allocations_at_first_episode >= 0) s.allocations_in_loop = allocations_so_far() - allocations_at_first_episode;
-  if (s.allocations_in_loop > 0) s.violation(cycles, "heap allocations inside the soak loop");
 
-  // Frame faults: corruption and duplication are detected frame by frame (CRC, counter); the controller
-  // sees a state frame once, every drive sees each SYNC and command frame.
-  const auto frame_class = [&](const char* name, sim::FaultClass fc, long detected, const char* how) {
-    FaultTally& c = s.classes[name];
-    c.injected = injector.injected(fc);
-    c.detected = detected;
-    c.detected_as = how;
-  };
-  frame_class("corrupt", sim::FaultClass::corrupt,
-              rig.loop.rejected(app::Reject::wrong_crc) + drives_total(rig, &sim::DriveCounters::wrong_crc) / 7,
-              "E2E CRC (controller rejects + drive rejects / 7)");
-  account_duplicates(rig, injector, cycles, s);
-  // Drops, delays and reorders: injected from the injector, detected frame by frame (judge_frame_faults).
-  const auto judged_class = [&](const char* name, sim::FaultClass fc, const char* how) {
-    FaultTally& c = s.classes[name];
-    c.injected = injector.injected(fc);
-    c.detected_as = how;
-    if (c.detected + c.harmless + c.masked != c.injected) s.violation(cycles, "%s: not every injected fault was judged", name);
-  };
-  judged_class("drop", sim::FaultClass::drop, "state: that joint's sample missing this cycle; SYNC: every joint's; command: missed at every drive");
-  judged_class("delay", sim::FaultClass::delay, "as a drop in its own cycle (the frame arrives a cycle late)");
-  judged_class("reorder", sim::FaultClass::reorder, "held past the receiver's read: as a drop; within the cycle: no missing sample, no missed command");
-  s.classes["silence"].detected_as = "SAFE_STOP joint_stale";
-  s.classes["bus_off"].detected_as = "FAULT bus_off";
-  s.classes["babbling"].detected_as = "unknown-id rejects, reads bounded per cycle";
-  s.classes["out_of_range"].detected_as = "out_of_range reject of a CRC-valid frame";
-  s.unsafe = injector.unsafe_commands();
-  s.queue_overflows = static_cast<long>(rig.bus.overflows());
-  s.commands = injector.commands_seen();
-  s.nonzero_commands = injector.nonzero_commands();
-  for (const char* exact : {"silence", "bus_off", "babbling", "out_of_range", "corrupt"}) {
-    const FaultTally& c = s.classes[exact];
-    if (c.detected != c.injected) s.violation(cycles, "%s: detected != injected", exact);
-  }
-  return write_reports(s, o);
+  const Options& o_;
+  Rig<Scalar>& rig_;
+  Soak s_;
+  Random rnd_;
+  const RobotModel<double, 7, 4> model_;
+  const SchemeParams<double> params_;
+  app::LoopConfig config_;
+  sim::FaultSpec spec_;
+  sim::FaultInjector injector_;
+  hal::CanPort& intruder_;
+  const sim::CirclePath path_;
+  const Scalar step_s_;
+  long allocations_at_first_episode_ = -1;
+  Episode ep_;
+  long episode_cycle_ = 0, k_traj_ = -1, stopped_for_ = 0, reset_at_ = -1, silence_started_ = -1;
+  long babble_sent_ = 0, babble_sent_before_ = 0;
+  bool sync_fault_before_ = false;
+  std::uint32_t babble_unknown_before_ = 0;
+  std::uint64_t last_cycles_ = 0;
+  std::uint32_t last_rejected_ = 0;
+};
+
+template <typename Scalar>
+int run_soak(const Options& o) {
+  static Rig<Scalar> rig;
+  return SoakRun<Scalar>(o, rig).run();
 }
 
 }  // namespace

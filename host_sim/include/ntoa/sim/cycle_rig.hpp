@@ -41,6 +41,8 @@ class CycleRig {
   using Bus = hal::LoopbackBus<Nodes, QueueDepth>;
 
   explicit CycleRig(hal::Clock& clock) : loop_(bus_.port(kControllerNode), clock) {}
+  // The loop reads and writes through `controller_port` instead (a tap that wraps bus().port(0), say).
+  CycleRig(hal::Clock& clock, hal::CanPort& controller_port) : loop_(controller_port, clock) {}
   CycleRig(const CycleRig&) = delete;
   CycleRig& operator=(const CycleRig&) = delete;
   ~CycleRig() { retire_drives(); }
@@ -51,18 +53,24 @@ class CycleRig {
   // Node 1 + kDrives and up: for frames from outside the arm (a babbling node, a forged state).
   hal::CanPort& spare_port(int k) { return bus_.port(1 + kDrives + k); }
 
-  // (Re)creates the seven drives at theta0 with the given velocity limits, and boots them.
-  void boot_drives(const Vector<double, 7>& theta0_rad, const Vector<double, 7>& velocity_limits_radps, DriveConfig config) {
+  // (Re)creates the seven drives at theta0 with the given velocity limits, and boots them. Drive j talks
+  // through ports[j] when given (a tap that wraps bus().port(1 + j)), else through its bus port.
+  void boot_drives(const Vector<double, 7>& theta0_rad, const Vector<double, 7>& velocity_limits_radps, DriveConfig config,
+                   hal::CanPort* const* ports = nullptr) {
     retire_drives();
     for (int j = 0; j < kDrives; ++j) {
       config.velocity_limit_radps = velocity_limits_radps(j);
-      drives_[j] = new (storage_[j]) DriveEmulator(j + 1, bus_.port(1 + j), theta0_rad(j), config);
+      hal::CanPort& port = ports != nullptr ? *ports[j] : bus_.port(1 + j);
+      drives_[j] = new (storage_[j]) DriveEmulator(j + 1, port, theta0_rad(j), config);
       drives_[j]->boot();
     }
   }
 
+  bool has_drives() const { return drives_[0] != nullptr; }
   DriveEmulator& drive(int j) { return *drives_[j]; }
   const DriveEmulator& drive(int j) const { return *drives_[j]; }
+  // Where drive j lives: the same slot across boot_drives, for observers that outlive one set of drives.
+  DriveEmulator* const* drive_slot(int j) const { return &drives_[j]; }
 
   void start_cycle() {
     bus_.advance();
