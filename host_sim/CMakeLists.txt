@@ -31,7 +31,7 @@ configure_file(plot/plot_rounding.py ${CMAKE_CURRENT_BINARY_DIR}/plot/plot_round
 # The firmware application on the Linux HAL (SocketCAN), for vcan tests and Linux controller boxes. It
 # still reads its scene (robot, obstacles, gains, desired path) through the simulator's scenario files.
 add_executable(ntoa-controller apps/controller_main.cpp)
-target_link_libraries(ntoa-controller PRIVATE ntoa::sim ntoa::hal_linux ntoa_warnings)
+target_link_libraries(ntoa-controller PRIVATE ntoa::sim ntoa::hal_linux ntoa_cli ntoa_warnings)
 
 # candump log decoder and cansend frame crafter (the vcan suite's interoperability checks).
 add_executable(ntoa-candecode apps/candecode_main.cpp)

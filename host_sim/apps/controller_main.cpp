@@ -24,6 +24,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_support.hpp"
 #include "ntoa/app/control_loop.hpp"
 #include "ntoa/hal/posix_clock.hpp"
 #include "ntoa/hal/socketcan_port.hpp"
@@ -228,77 +229,36 @@ int run(const Options& opt, const ntoa::sim::Scenario& sc) {
   return exit_code;
 }
 
-bool number(const std::string& s, double& out) {
-  char* end = nullptr;
-  out = std::strtod(s.c_str(), &end);
-  return end != s.c_str() && *end == '\0' && std::isfinite(out);
-}
-
-void print_usage() {
-  std::printf("usage: ntoa-controller --can IF --scenario point|window|FILE [--scheme mvn|lee-buss|ntoa]\n"
-              "         [--scalar double|float|fixed] [--rate HZ] [--window-us US] [--budget-us US] [--linger S]\n"
-              "         [--wait-drives S] [--realtime PRIO] [--lockstep [--lockstep-timeout S]] [--filter] [--report FILE.json]\n");
-}
-
-// One "--key value" option into `opt`; returns an empty string or what is wrong with it.
-std::string apply_option(const std::string& key, const std::string& value, Options& opt) {
-  double v = 0;
-  if (key == "--can") opt.can = value;
-  else if (key == "--scenario") opt.scenario = value;
-  else if (key == "--report") opt.report = value;
-  else if (key == "--scheme") {
-    if (value == "mvn") opt.run.scheme = ntoa::SchemeKind::mvn;
-    else if (value == "lee-buss") opt.run.scheme = ntoa::SchemeKind::lee_buss;
-    else if (value == "ntoa") opt.run.scheme = ntoa::SchemeKind::ntoa;
-    else return "unknown scheme '" + value + "' (mvn, lee-buss, ntoa)";
-  } else if (key == "--scalar") {
-    if (!ntoa::sim::parse_scalar_kind(value, opt.run.scalar)) return "unknown scalar '" + value + "' (double, float, fixed)";
-  } else if (key == "--rate" || key == "--window-us" || key == "--budget-us" || key == "--linger" || key == "--wait-drives" ||
-             key == "--realtime" || key == "--lockstep-timeout") {
-    const bool must_be_positive = key == "--rate" || key == "--lockstep-timeout";
-    if (!number(value, v) || v < 0 || (must_be_positive && v <= 0)) return key + " expects a positive number, got '" + value + "'";
-    if (key == "--rate") opt.run.rate_hz = v;
-    if (key == "--window-us") opt.window_us = v;
-    if (key == "--budget-us") opt.budget_us = v;
-    if (key == "--linger") opt.linger_s = v;
-    if (key == "--wait-drives") opt.wait_drives_s = v;
-    if (key == "--realtime") opt.realtime = static_cast<int>(v);
-    if (key == "--lockstep-timeout") opt.lockstep_timeout_s = v;
-  } else {
-    return "unknown option '" + key + "' (try --help)";
-  }
-  return "";
-}
-
 constexpr int kRunProgram = -1;  // parse_arguments: the options are complete, run
+
+void add_options(CLI::App& app, Options& opt) {
+  app.add_option("--can", opt.can, "the CAN interface (vcan0, can0)")->required();
+  app.add_option("--scenario", opt.scenario, "point, window or a scenario file: the robot, obstacles, gains and desired path")->required();
+  ntoa::cli::add_scheme_option(app, opt.run.scheme);
+  ntoa::cli::add_scalar_option(app, opt.run.scalar);
+  app.add_option("--rate", opt.run.rate_hz, "control rate in Hz (default 1000)")->check(ntoa::cli::number_in(1.0, ntoa::sim::kMaxRateHz));
+  app.add_option("--window-us", opt.window_us, "wall clock: how long to wait for the drives' states (default 60 % of the period)")
+      ->check(ntoa::cli::number_in(0));
+  app.add_option("--budget-us", opt.budget_us, "the compute budget (default 30 % of the period)")->check(ntoa::cli::number_in(0));
+  app.add_option("--linger", opt.linger_s, "seconds to keep commanding zero after leaving OPERATIONAL (default 1)")->check(ntoa::cli::number_in(0));
+  app.add_option("--wait-drives", opt.wait_drives_s, "seconds to wait for every drive at start-up (default 10)")->check(ntoa::cli::number_in(0));
+  app.add_option("--realtime", opt.realtime, "SCHED_FIFO priority 1..99")->check(CLI::Range(1, 99));
+  app.add_flag("--lockstep", opt.lockstep, "each cycle waits for all seven states; the loop's clock advances one period per cycle");
+  app.add_option("--lockstep-timeout", opt.lockstep_timeout_s, "lock-step: the longest wait for the states in s (default 0.5)")
+      ->check(ntoa::cli::number_in(1e-3, 60.0));
+  app.add_flag("--filter", opt.filter, "kernel CAN filters: receive only the drives' frames");
+  app.add_option("--report", opt.report, "the counters and timing report as JSON")->check(ntoa::cli::writable_file());
+}
 
 // Fills `opt` from the command line; returns kRunProgram or the exit status (help, bad input).
 int parse_arguments(int argc, char** argv, Options& opt) {
-  std::map<std::string, std::string> kv;
-  for (int i = 1; i < argc; ++i) {
-    const std::string key = argv[i];
-    if (key == "--help" || key == "-h") {
-      print_usage();
-      return 0;
-    }
-    if (key == "--filter") {
-      opt.filter = true;
-      continue;
-    }
-    if (key == "--lockstep") {
-      opt.lockstep = true;
-      continue;
-    }
-    if (i + 1 >= argc) return usage_error("option " + key + " needs a value");
-    kv[key] = argv[++i];
-  }
-  for (const auto& [key, value] : kv) {
-    const std::string problem = apply_option(key, value, opt);
-    if (!problem.empty()) return usage_error(problem);
-  }
-  if (kv.count("--lockstep-timeout") && !opt.lockstep) return usage_error("--lockstep-timeout needs --lockstep");
-  if (opt.can.empty()) return usage_error("--can IF is required (vcan0, can0)");
-  if (opt.scenario.empty()) return usage_error("--scenario point|window|FILE is required");
+  CLI::App app("ntoa-controller: the firmware's control loop on a SocketCAN interface (docs/vcan.md)", "ntoa-controller");
+  ntoa::cli::strict_options(app);
+  app.footer("Exit status: 0 path completed in OPERATIONAL, 3 ended in SAFE_STOP or FAULT, 1 the drives never answered, 2 bad input "
+             "or the CAN interface cannot be used.");
+  add_options(app, opt);
+  if (const int status = ntoa::cli::parse(app, argc, argv); status >= 0) return status;
+  if (app.count("--lockstep-timeout") > 0 && !opt.lockstep) return usage_error("--lockstep-timeout needs --lockstep");
   const double period_us = 1e6 / opt.run.rate_hz;
   if (opt.window_us < 0) opt.window_us = 0.6 * period_us;
   if (opt.budget_us < 0) opt.budget_us = 0.3 * period_us;
