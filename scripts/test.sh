@@ -44,7 +44,9 @@ chosen=("${all_suites[@]}")
 while [ $# -gt 0 ]; do
   case "$1" in
     --only)
-      [ $# -ge 2 ] || { echo "test.sh: --only needs a comma-separated list of suites" >&2; exit 2; }
+      [ $# -ge 2 ] && [ -n "$2" ] || { echo "test.sh: --only needs a comma-separated list of suites" >&2; exit 2; }
+      [ -z "${only_given:-}" ] || { echo "test.sh: --only given twice" >&2; exit 2; }
+      only_given=1
       IFS=, read -r -a chosen <<< "$2"
       for s in "${chosen[@]}"; do
         [ -n "$(preset_of "$s")" ] || { echo "test.sh: unknown suite '$s' (${all_suites[*]})" >&2; exit 2; }

@@ -54,6 +54,12 @@ add_test(NAME sim.CanDecode COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/candeco
 if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
   set_tests_properties(sim.CanDecode PROPERTIES ENVIRONMENT "NTOA_RUNNER=${NTOA_RUNNER}")
 endif()
+# ntoa-soak's and ntoa-controller's command lines.
+add_test(NAME sim.ToolCommandLines COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/tools_cli_test.sh $<TARGET_FILE:ntoa-soak>
+         $<TARGET_FILE:ntoa-controller>)
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+  set_tests_properties(sim.ToolCommandLines PROPERTIES ENVIRONMENT "NTOA_RUNNER=${NTOA_RUNNER}")
+endif()
 # The whole reproduction end to end: every check against the paper, the JSON and the figures.
 add_test(NAME sim.Reproduce COMMAND ntoa-sim reproduce --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce)
 set_tests_properties(sim.Reproduce PROPERTIES FIXTURES_SETUP reproduce_out)
@@ -95,7 +101,7 @@ set_tests_properties(vcan.Suite vcan.SuiteUnderLoad PROPERTIES LABELS vcan TIMEO
 foreach(scalar double float fixed)
   set(name sim.Soak)
   if(NOT scalar STREQUAL "double")
-    string(REPLACE "fixed" "Q32" suffix ${scalar})
+    string(REPLACE "fixed" "Fixed" suffix ${scalar})
     string(REPLACE "float" "Float" suffix ${suffix})
     set(name sim.Soak${suffix})
   endif()

@@ -1,6 +1,7 @@
 // cli_support.hpp - what every host program's command line shares (CLI11): one-line errors naming the
 // option, repeated options refused, output paths checked before a run, the scalar vocabulary
-// double|float|fixed, and the exit codes 0 ok, 1 the outcome was not ok, 2 bad input.
+// double|float|fixed, and the exit codes 0 ok, 1 the outcome was not ok, 2 bad input (ntoa-controller adds
+// 3, ended in SAFE_STOP or FAULT: a controller's own state, not a run's outcome).
 #pragma once
 
 #include <cmath>
@@ -69,6 +70,9 @@ inline int parse(CLI::App& app, int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const CLI::App* failed = &app;
     for (const CLI::App* sub : app.get_subcommands()) failed = sub;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+      if (failed == &app && argc > 1 && sub->get_name() == argv[1]) failed = sub;  // refused before CLI11 parsed it
+    }
     std::string what = e.what();
     for (auto& c : what) c = c == '\n' ? ' ' : c;
     std::fprintf(stderr, "%s: %s (try %s --help)\n", app.get_name().c_str(), what.c_str(),
@@ -84,19 +88,19 @@ inline int usage_error(const std::string& program, const std::string& message) {
 }
 
 // A file the program will write: its folder exists and is writable, and it is not a folder itself.
-inline const CLI::Validator& writable_file() {
-  static const CLI::Validator v(
-      [](std::string& path) -> std::string {
+// `stdout_dash`: "-" means stdout (only where the program honours it).
+inline CLI::Validator writable_file(bool stdout_dash = false) {
+  return CLI::Validator(
+      [stdout_dash](std::string& path) -> std::string {
         if (path.empty()) return "an empty path";
-        if (path == "-") return "";
+        if (path == "-") return stdout_dash ? "" : "'-' (stdout) is not offered here; give a file";
         if (CLI::ExistingDirectory(path).empty()) return "'" + path + "' is a folder";
         const auto slash = path.find_last_of('/');
         const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
         if (access(dir.c_str(), W_OK) != 0) return "cannot write into '" + dir + "' (missing or not writable)";
         return "";
       },
-      "FILE");
-  return v;
+      stdout_dash ? "FILE|-" : "FILE");
 }
 
 inline std::string range_text(double lo, double hi) {

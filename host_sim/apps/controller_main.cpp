@@ -238,10 +238,12 @@ void add_options(CLI::App& app, Options& opt) {
   ntoa::cli::add_scalar_option(app, opt.run.scalar);
   app.add_option("--rate", opt.run.rate_hz, "control rate in Hz (default 1000)")->check(ntoa::cli::number_in(1.0, ntoa::sim::kMaxRateHz));
   app.add_option("--window-us", opt.window_us, "wall clock: how long to wait for the drives' states (default 60 % of the period)")
-      ->check(ntoa::cli::number_in(0));
-  app.add_option("--budget-us", opt.budget_us, "the compute budget (default 30 % of the period)")->check(ntoa::cli::number_in(0));
-  app.add_option("--linger", opt.linger_s, "seconds to keep commanding zero after leaving OPERATIONAL (default 1)")->check(ntoa::cli::number_in(0));
-  app.add_option("--wait-drives", opt.wait_drives_s, "seconds to wait for every drive at start-up (default 10)")->check(ntoa::cli::number_in(0));
+      ->check(ntoa::cli::number_in(0, 1e6));
+  app.add_option("--budget-us", opt.budget_us, "the compute budget (default 30 % of the period)")->check(ntoa::cli::number_in(0, 1e6));
+  app.add_option("--linger", opt.linger_s, "seconds to keep commanding zero after leaving OPERATIONAL (default 1)")
+      ->check(ntoa::cli::number_in(0, 60));
+  app.add_option("--wait-drives", opt.wait_drives_s, "seconds to wait for every drive at start-up (default 10)")
+      ->check(ntoa::cli::number_in(0, 600));
   app.add_option("--realtime", opt.realtime, "SCHED_FIFO priority 1..99")->check(CLI::Range(1, 99));
   app.add_flag("--lockstep", opt.lockstep, "each cycle waits for all seven states; the loop's clock advances one period per cycle");
   app.add_option("--lockstep-timeout", opt.lockstep_timeout_s, "lock-step: the longest wait for the states in s (default 0.5)")

@@ -72,7 +72,7 @@ void add_bus_options(CLI::App& run, RunCli& c) {
 void add_output_options(CLI::App& run, RunCli& c) {
   run.add_option("--csv", c.csv, "the time series as CSV (columns: docs/scenarios.md)")->check(cli::writable_file());
   run.add_option("--json", c.json, "the summary as JSON; - writes it to stdout (the summary line goes to stderr)")
-      ->check(cli::writable_file());
+      ->check(cli::writable_file(true));
   run.add_option("--plot", c.plot, "a figure of the run (PNG; needs python3-matplotlib)")
       ->check(cli::writable_file())
       ->check(CLI::Validator([](std::string& p) -> std::string {
@@ -120,7 +120,6 @@ std::string check_combinations(RunCli& c) {
   }
   if (c.o.mode != Mode::discrete && c.o.scalar != sim::ScalarKind::double_) return "--scalar float|fixed needs --mode discrete";
   if (c.o.mode == Mode::continuous && c.given("--rate")) return "--rate applies to --mode discrete only";
-  if (c.given("--seed") && c.noise != sim::NoiseKind::random && c.given("--noise")) return "--seed applies to --noise random only";
   return "";
 }
 
@@ -206,9 +205,14 @@ int run_command(RunCli& c) {
   if (!sim::resolve_scenario(c.scenario, scenario, error)) return cli::usage_error("ntoa-sim", error);
   if (const std::string problem = check_combinations(c); !problem.empty()) return cli::usage_error("ntoa-sim", problem);
   if (const std::string limit = sim::check_run_limits(scenario, c.o); !limit.empty()) return cli::usage_error("ntoa-sim", limit);
+  const sim::NoiseKind noise = c.given("--noise") ? c.noise : scenario.default_noise;
+  if (c.given("--seed") && noise != sim::NoiseKind::random) {
+    return cli::usage_error("ntoa-sim", "--seed applies to the random noise only (--noise random, or a scenario whose noise is random)");
+  }
   apply_options(c, scenario);
   const sim::RunResult r = sim::run_simulation(scenario, c.o);
   if (!r.bus.open_error.empty()) return cli::usage_error("ntoa-sim", r.bus.open_error);
+  if (r.input_rejected) return cli::usage_error("ntoa-sim", r.reason);
   print_summary(c.json == "-" ? stderr : stdout, r, scenario);
   if (const int status = write_outputs(c, r, scenario); status != cli::kExitOk) return status;
   return r.outcome == sim::Outcome::ok ? cli::kExitOk : cli::kExitOutcome;

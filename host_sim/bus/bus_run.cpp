@@ -86,6 +86,7 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
   const ConfigStatus cs = rig.loop().configure(model.template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config);
   if (cs != ConfigStatus::ok) {
     m.fail(0.0, std::string("controller configuration rejected: ") + ntoa::to_string(cs));
+    r.input_rejected = true;
     return;
   }
   FaultInjector injector(o.faults, kControllerNode, model.joint_velocity_max_radps, config.max_missed_cycles);

@@ -106,7 +106,7 @@ void run_continuous(const Scenario& sc, const RunOptions& o, const NoiseSpec& no
   observe(0.0, x);
   IntegratorStats stats;
   const bool ok = integrate_dopri5<10>(rhs, observe, 0.0, sc.path.duration_s, x, o.integrator, stats);
-  if (!ok && !r.failed) m.fail(r.final_time_s, "the integrator failed (step size underflow or invalid state)");
+  if (!ok && !r.failed) m.fail(r.final_time_s, "the integrator failed (step size underflow, more than 1e7 steps, or invalid state)");
   r.steps = stats.accepted;
   r.evaluations = stats.evaluations + stats.accepted + 1;
 }
@@ -121,6 +121,7 @@ void run_discrete(const Scenario& sc, const RunOptions& o, const NoiseSpec& nois
   const ConfigStatus cs = c.configure(sc.robot_model().template cast<Scalar>(), params.template cast<Scalar>(), obstacles);
   if (cs != ConfigStatus::ok) {
     m.fail(0.0, std::string("controller configuration rejected: ") + ntoa::to_string(cs));
+    r.input_rejected = true;
     return;
   }
   const double h = 1.0 / o.rate_hz;
@@ -179,6 +180,7 @@ RunResult run_simulation(const Scenario& sc, const RunOptions& o) {
   if (o.mode == Mode::continuous && o.scalar != ScalarKind::double_) {
     r.failed = true;
     r.outcome = Outcome::diverged;
+    r.input_rejected = true;
     r.reason = "the continuous mode runs in double only; use the discrete mode for float or fixed";
     return r;
   }
@@ -190,6 +192,7 @@ RunResult run_simulation(const Scenario& sc, const RunOptions& o) {
   if (o.bus != Bus::direct && o.mode != Mode::discrete) {
     r.failed = true;
     r.outcome = Outcome::diverged;
+    r.input_rejected = true;
     r.reason = "a bus runs the discrete firmware loop; use --mode discrete";
     return r;
   }
@@ -215,6 +218,7 @@ RunResult run_simulation(const Scenario& sc, const RunOptions& o) {
     if (cs != ConfigStatus::ok) {
       r.failed = true;
       r.outcome = Outcome::diverged;
+      r.input_rejected = true;
       r.reason = std::string("controller configuration rejected: ") + ntoa::to_string(cs);
       return r;
     }

@@ -2,6 +2,7 @@
 // commands finite and within limits, a silenced joint trips SAFE_STOP after the tolerated misses with zero
 // commands from then on, corrupt frames are counted and never used, overruns trip SAFE_STOP, reset recovers.
 #include "dbc_file.hpp"
+#include "recording_port.hpp"
 #include "ntoa/app/control_loop.hpp"
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/kinematics/forward_kinematics.hpp"
@@ -28,7 +29,7 @@ class FakeClock final : public ntoa::hal::Clock {
 struct Rig {
   ntoa::hal::LoopbackBus<2, 64> bus;
   FakeClock clock;
-  ntoa::hal::CanPort& controller_port = bus.port(0);
+  ntoa::test::RecordingPort controller_port{bus.port(0)};  // what the loop tries to send, before the bus judges it
   ntoa::hal::CanPort& drives = bus.port(1);
   Loop loop{controller_port, clock};
   std::array<proto::E2eProtector, 7> protectors{{proto::E2eProtector(0x181), proto::E2eProtector(0x182), proto::E2eProtector(0x183),
@@ -112,20 +113,18 @@ TEST(ControlLoop, NoCommandBeforeEveryDriveIsFresh) {
 TEST(ControlLoop, EveryFrameItSendsHasTheDbcLength) {
   const auto dbc = ntoa::test::project_dbc();
   Rig r;
-  long frames = 0;
+  for (int k = 0; k < 40; ++k) r.step(k >= 30 ? 3 : 0);  // joint 3 silent from cycle 30: SAFE_STOP and its EMCY
+  long commands = 0;
   bool emergency = false;
-  for (int k = 0; k < 40; ++k) {
-    r.step(k >= 30 ? 3 : 0);  // joint 3 silent from cycle 30: SAFE_STOP and its EMCY
-    for (const auto& f : r.seen) {
-      const std::string problem = ntoa::test::frame_length_problem(dbc, f);
-      if (!problem.empty()) FAIL(problem.c_str());
-      emergency = emergency || f.id == proto::kEmergencyBase + proto::kControllerNode;
-      ++frames;
-    }
+  for (const auto& f : r.controller_port.sent) {
+    const std::string problem = ntoa::test::frame_length_problem(dbc, f);
+    if (!problem.empty()) FAIL(problem.c_str());
+    emergency = emergency || f.id == proto::kEmergencyBase + proto::kControllerNode;
+    commands += f.id == proto::kJointCommandId ? 1 : 0;
   }
   CHECK_TRUE(r.loop.state() == LoopState::safe_stop);
   CHECK_TRUE(emergency);
-  CHECK(frames > 80);
+  LONGS_EQUAL(40, commands);  // one command per cycle, each of the DBC's 32 bytes
 }
 
 TEST(ControlLoop, SilencedJointTripsSafeStopAfterTheToleratedMiss) {

@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "dbc_file.hpp"
+#include "recording_port.hpp"
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/protocol/e2e.hpp"
 #include "ntoa/protocol/messages.hpp"
@@ -87,8 +88,10 @@ TEST(DriveEmulator, CountsAPeriodWithoutItsCommandAsMissedAndStillActsOnALateOne
 TEST(DriveEmulator, EveryFrameItSendsHasTheDbcLength) {
   const auto dbc = test::project_dbc();
   hal::LoopbackBus<2, 64> bus;
-  Master master(bus.port(0));
-  sim::DriveEmulator drive(3, bus.port(1), 0.25, sim::DriveConfig{});
+  test::RecordingPort master_port(bus.port(0));  // what the master and the drive try to send, before the bus judges it
+  test::RecordingPort drive_port(bus.port(1));
+  Master master(master_port);
+  sim::DriveEmulator drive(3, drive_port, 0.25, sim::DriveConfig{});
   drive.boot();
   master.nmt_start();
   drive.poll();
@@ -101,10 +104,14 @@ TEST(DriveEmulator, EveryFrameItSendsHasTheDbcLength) {
     drive.poll();
     drive.advance(1e-3, 0.0);
     while (bus.port(0).receive(f) == hal::CanStatus::ok) {
-      const std::string problem = test::frame_length_problem(dbc, f);
+    }
+  }
+  for (const auto* sent : {&drive_port.sent, &master_port.sent}) {
+    for (const auto& frame : *sent) {
+      const std::string problem = test::frame_length_problem(dbc, frame);
       if (!problem.empty()) FAIL(problem.c_str());
-      states += f.id == protocol::kJointStateBase + 3;
-      heartbeats += f.id == protocol::kHeartbeatBase + 3;
+      states += frame.id == protocol::kJointStateBase + 3;
+      heartbeats += frame.id == protocol::kHeartbeatBase + 3;
     }
   }
   CHECK(states >= 299);

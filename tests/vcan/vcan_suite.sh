@@ -111,7 +111,7 @@ check_point_run() {
   "$bin/ntoa-sim" run --scenario point --mode discrete --rate "$rate" --bus loopback --json "$out/loopback.json" > "$out/loopback.txt" 2>&1
   start_candump "$out/candump_probed.log" || fail "candump did not start recording"
   start_drives vcan_sim
-  "$bin/ntoa-controller" --can vcan0 --scenario point --rate "$rate" --lockstep --report "$out/vcan_controller.json" 2> "$out/vcan_controller.txt"
+  "$bin/ntoa-controller" --can vcan0 --scenario point --rate "$rate" --lockstep --lockstep-timeout 2 --report "$out/vcan_controller.json" 2> "$out/vcan_controller.txt"
   ctl=$?
   wait "$sim"; simrc=$?
   stop_candump "$out/candump_probed.log" "$out/candump.log"
@@ -213,7 +213,7 @@ check_malformed_frames() {
 check_silenced_drive() {
   "$bin/ntoa-sim" run --scenario point --mode discrete --rate "$rate" --bus loopback --silence 4@2 --json "$out/loopback_silence.json" > "$out/loopback_silence.txt" 2>&1
   start_drives silence_sim --silence 4@2
-  "$bin/ntoa-controller" --can vcan0 --scenario point --rate "$rate" --lockstep --linger 0.1 --report "$out/silence_controller.json" 2> "$out/silence_controller.txt"
+  "$bin/ntoa-controller" --can vcan0 --scenario point --rate "$rate" --lockstep --lockstep-timeout 2 --linger 0.1 --report "$out/silence_controller.json" 2> "$out/silence_controller.txt"
   ctl=$?
   wait "$sim"
   state=$(field state "$out/silence_controller.json"); fault=$(field fault "$out/silence_controller.json")

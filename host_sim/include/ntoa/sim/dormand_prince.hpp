@@ -16,6 +16,7 @@ struct IntegratorOptions {
   double initial_step_s = 1e-6;
   double max_step_s = 1e-3;
   double min_step_s = 1e-12;
+  long max_steps = 10000000;  // accepted + rejected steps; beyond it the run fails (a bounded run)
 };
 
 struct IntegratorStats {
@@ -26,7 +27,7 @@ struct IntegratorStats {
 
 // Integrates x' = f(t, x) from t0 to t1. `f(t, x, dx)` returns false to abort (the run failed);
 // `on_step(t, x)` is called after every accepted step and returns false to stop early.
-// Returns false when f aborted or the step size fell below min_step_s.
+// Returns false when f aborted, the step size fell below min_step_s or max_steps were taken.
 template <int D, typename Rhs, typename OnStep>
 bool integrate_dopri5(Rhs&& f, OnStep&& on_step, double t0, double t1, Vector<double, D>& x,
                       const IntegratorOptions& opt, IntegratorStats& stats) {
@@ -77,7 +78,7 @@ bool integrate_dopri5(Rhs&& f, OnStep&& on_step, double t0, double t1, Vector<do
     }
     const double factor = norm > 0.0 ? 0.9 * std::pow(norm, -0.2) : 5.0;
     h = std::min(opt.max_step_s, h * std::clamp(factor, 0.2, 5.0));
-    if (h < opt.min_step_s) return false;
+    if (h < opt.min_step_s || stats.accepted + stats.rejected >= opt.max_steps) return false;
   }
   return true;
 }

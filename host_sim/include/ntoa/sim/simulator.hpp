@@ -59,7 +59,8 @@ struct RunOptions {
   double record_interval_s = 1e-3;  // time-series sampling
   Bus bus = Bus::direct;             // loopback and socketcan need the discrete mode
   std::string can_interface;         // socketcan: vcan0, can0
-  double idle_timeout_s = 3.0;       // socketcan: the run ends when the controller is quiet this long
+  double idle_timeout_s = 6.0;       // socketcan: the run ends when the controller is quiet this long (3 x the
+                                     // vcan suite's lock-step timeout: a slow cycle is not a quiet controller)
   FaultSpec faults{};                // loopback only
   DriveConfig drive{};               // loopback only
   bool progress = false;             // a progress line on stderr every tenth of the path
@@ -111,6 +112,7 @@ struct RunResult {
   double tracking_until_s = 0;  // the tracking statistics (MAV, final |e|) cover [0, tracking_until_s]
   bool failed = false;          // the run was cut short (outcome diverged or joint_limits, or no controller)
   Outcome outcome = Outcome::ok;
+  bool input_rejected = false;  // the controller refused its configuration: bad input, not an outcome of a run
   std::string reason;           // why the outcome is not ok
   long steps = 0;
   long evaluations = 0;

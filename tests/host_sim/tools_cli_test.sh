@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# ntoa-soak's and ntoa-controller's command lines: --help works, bad input exits 2 with one line naming the
+# option (before anything runs), the scalar vocabulary is double|float|fixed, limits are enforced.
+# Usage: tools_cli_test.sh <ntoa-soak> <ntoa-controller>; NTOA_RUNNER runs cross-built binaries.
+set -u
+soak=$1
+controller=$2
+failures=0
+pass() { echo "ok: $*"; }
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+expect_error() {
+  local pattern=$1; shift
+  local out rc
+  # shellcheck disable=SC2086
+  out=$(${NTOA_RUNNER:-} "$@" 2>&1); rc=$?
+  if [ "$rc" -eq 2 ] && grep -q -- "$pattern" <<<"$out" && [ "$(wc -l <<<"$out")" -eq 1 ]; then pass "$pattern"; else fail "$* -> rc=$rc: $out"; fi
+}
+for program in "$soak" "$controller"; do
+  # shellcheck disable=SC2086
+  out=$(${NTOA_RUNNER:-} "$program" --help 2>&1); rc=$?
+  if [ "$rc" -eq 0 ] && grep -q "Usage:" <<<"$out" && grep -q -- "--scalar" <<<"$out"; then pass "$(basename "$program") --help"; else fail "$program --help: rc=$rc"; fi
+done
+expect_error "--scalar: 'q32' is not one of double|float|fixed" "$soak" --scalar q32
+expect_error "--cycles: Value 0 not in range" "$soak" --cycles 0
+expect_error "--seed: '-1' is not a non-negative integer" "$soak" --seed -1
+expect_error "--cycles: At Most 1 required but received 2" "$soak" --cycles 5 --cycles 6
+expect_error "--json: cannot write into '/nonexistent'" "$soak" --cycles 10 --json /nonexistent/soak.json
+expect_error "--scenario is required" "$controller" --can vcan0
+expect_error "--can is required" "$controller" --scenario point
+expect_error "--linger: 1e300 is not in \[0, 60\]" "$controller" --can vcan0 --scenario point --linger 1e300
+expect_error "--rate: 0 is not in \[1, 100000\]" "$controller" --can vcan0 --scenario point --rate 0
+expect_error "--scheme: 'pid' is not one of" "$controller" --can vcan0 --scenario point --scheme pid
+expect_error "--lockstep-timeout needs --lockstep" "$controller" --can vcan0 --scenario point --lockstep-timeout 1
+expect_error "--window-us must be shorter than the period" "$controller" --can vcan0 --scenario point --window-us 5000
+[ "$failures" -eq 0 ] && echo "PASS" || echo "$failures failure(s)"
+exit "$failures"
