@@ -241,7 +241,7 @@ void add_options(CLI::App& app, Options& opt) {
       ->check(ntoa::cli::number_in(0, 1e6));
   app.add_option("--budget-us", opt.budget_us, "the compute budget (default 30 % of the period)")->check(ntoa::cli::number_in(0, 1e6));
   app.add_option("--linger", opt.linger_s, "seconds to keep commanding zero after leaving OPERATIONAL (default 1)")
-      ->check(ntoa::cli::number_in(0, 60));
+      ->check(ntoa::cli::number_in(0, 3600));
   app.add_option("--wait-drives", opt.wait_drives_s, "seconds to wait for every drive at start-up (default 10)")
       ->check(ntoa::cli::number_in(0, 600));
   app.add_option("--realtime", opt.realtime, "SCHED_FIFO priority 1..99")->check(CLI::Range(1, 99));

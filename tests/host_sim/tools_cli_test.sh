@@ -27,7 +27,7 @@ expect_error "--cycles: At Most 1 required but received 2" "$soak" --cycles 5 --
 expect_error "--json: cannot write into '/nonexistent'" "$soak" --cycles 10 --json /nonexistent/soak.json
 expect_error "--scenario is required" "$controller" --can vcan0
 expect_error "--can is required" "$controller" --scenario point
-expect_error "--linger: 1e300 is not in \[0, 60\]" "$controller" --can vcan0 --scenario point --linger 1e300
+expect_error "--linger: 1e300 is not in \[0, 3600\]" "$controller" --can vcan0 --scenario point --linger 1e300
 expect_error "--rate: 0 is not in \[1, 100000\]" "$controller" --can vcan0 --scenario point --rate 0
 expect_error "--scheme: 'pid' is not one of" "$controller" --can vcan0 --scenario point --scheme pid
 expect_error "--lockstep-timeout needs --lockstep" "$controller" --can vcan0 --scenario point --lockstep-timeout 1
