@@ -5,20 +5,13 @@
 # Usage: candecode_test.sh <ntoa-candecode>; NTOA_RUNNER runs a cross-built binary.
 set -u
 dec=$1
-failures=0
+# shellcheck source=check_lib.sh
+. "$(dirname "$0")/check_lib.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-pass() { echo "ok: $*"; }
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 # shellcheck disable=SC2086
 run_dec() { ${NTOA_RUNNER:-} "$dec" "$@"; }
-
-expect_error() {
-  local pattern=$1; shift
-  local out rc
-  out=$(run_dec "$@" 2>&1); rc=$?
-  if [ "$rc" -eq 2 ] && grep -q -- "$pattern" <<<"$out" && [ "$(wc -l <<<"$out")" -eq 1 ]; then pass "$pattern"; else fail "ntoa-candecode $*: rc=$rc $out"; fi
-}
+expect_error() { local pattern=$1; shift; expect_usage_error "$pattern" "$dec" "$@"; }
 expect_error "POSITION_RAD: 'abc' is not a finite number" state 3 abc 7
 expect_error "JOINT: Value 9 not in range" state 9 0.1 7
 expect_error "COUNTER: Value 16 not in range" state 3 0.1 16
@@ -40,5 +33,4 @@ fi
 printf '(1700000000.000200) vcan0 20A##1%060d\n' 0 >> "$tmp/bad.log"
 out=$(run_dec log "$tmp/bad.log"); rc=$?
 if [ "$rc" -eq 1 ] && grep -q '"wrong_length":{"JOINT_COMMAND":1}' <<<"$out"; then pass "a 30-byte JOINT_COMMAND is a wrong length (exit 1)"; else fail "30-byte command: rc=$rc $out"; fi
-[ "$failures" -eq 0 ] && echo "PASS" || echo "$failures failure(s)"
-exit "$failures"
+finish

@@ -7,24 +7,13 @@
 set -u
 sim=$1
 dir=$2
-failures=0
+# shellcheck source=check_lib.sh
+. "$(dirname "$0")/check_lib.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-pass() { echo "ok: $*"; }
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 # shellcheck disable=SC2086  # NTOA_RUNNER is a command line
 run_sim() { ${NTOA_RUNNER:-} "$sim" "$@"; }
-
-expect_error() {
-  local pattern=$1; shift
-  local out rc
-  out=$(run_sim "$@" 2>&1); rc=$?
-  if [ "$rc" -ne 2 ] || ! grep -q -- "$pattern" <<<"$out" || [ "$(wc -l <<<"$out")" -ne 1 ]; then
-    fail "ntoa-sim $* -> rc=$rc, output: $out (wanted exit 2 and one line matching '$pattern')"
-  else
-    pass "$pattern"
-  fi
-}
+expect_error() { local pattern=$1; shift; expect_usage_error "$pattern" "$sim" "$@"; }
 expect_error "A subcommand is required"
 expect_error "unknown command 'fly' (run, reproduce)" fly
 expect_error "not expected: 3 --speed" run --scenario point --speed 3
@@ -141,5 +130,4 @@ if [ "$rc" -ne 0 ] || ! grep -q '"scenario": "iiwa14-two-obstacles"' <<<"$out"; 
 else
   pass "user scenario (iiwa14, two obstacles, random noise) runs"
 fi
-[ "$failures" -eq 0 ] && echo "PASS" || echo "$failures failure(s)"
-exit "$failures"
+finish

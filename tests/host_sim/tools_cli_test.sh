@@ -5,16 +5,9 @@
 set -u
 soak=$1
 controller=$2
-failures=0
-pass() { echo "ok: $*"; }
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-expect_error() {
-  local pattern=$1; shift
-  local out rc
-  # shellcheck disable=SC2086
-  out=$(${NTOA_RUNNER:-} "$@" 2>&1); rc=$?
-  if [ "$rc" -eq 2 ] && grep -q -- "$pattern" <<<"$out" && [ "$(wc -l <<<"$out")" -eq 1 ]; then pass "$pattern"; else fail "$* -> rc=$rc: $out"; fi
-}
+# shellcheck source=check_lib.sh
+. "$(dirname "$0")/check_lib.sh"
+expect_error() { expect_usage_error "$@"; }
 for program in "$soak" "$controller"; do
   # shellcheck disable=SC2086
   out=$(${NTOA_RUNNER:-} "$program" --help 2>&1); rc=$?
@@ -32,5 +25,4 @@ expect_error "--rate: 0 is not in \[1, 100000\]" "$controller" --can vcan0 --sce
 expect_error "--scheme: 'pid' is not one of" "$controller" --can vcan0 --scenario point --scheme pid
 expect_error "--lockstep-timeout needs --lockstep" "$controller" --can vcan0 --scenario point --lockstep-timeout 1
 expect_error "--window-us must be shorter than the period" "$controller" --can vcan0 --scenario point --window-us 5000
-[ "$failures" -eq 0 ] && echo "PASS" || echo "$failures failure(s)"
-exit "$failures"
+finish
