@@ -14,6 +14,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "ntoa/enum_names.hpp"
 #include "ntoa/sim/simulator.hpp"
 
 namespace ntoa::cli {
@@ -132,38 +133,28 @@ inline CLI::Validator count() {
       "INTEGER >= 0");
 }
 
-// An option whose value is one of `names`, stored as the matching enumerator.
-template <typename Enum>
-CLI::Option* add_choice(CLI::App& app, const std::string& name, Enum& out, std::vector<std::pair<std::string, Enum>> names,
+// An option whose value is one of an enum's names (its enum_names table), stored as that enumerator.
+template <typename Enum, std::size_t N>
+CLI::Option* add_choice(CLI::App& app, const std::string& name, Enum& out, const std::array<const char*, N>& names,
                         const std::string& help) {
   std::string list;
-  for (const auto& n : names) list += (list.empty() ? "" : "|") + n.first;
+  for (const char* n : names) list += (list.empty() ? "" : "|") + std::string(n);
   const CLI::Validator member(
-      [names, list](std::string& text) -> std::string {
-        for (const auto& n : names) {
-          if (n.first == text) return "";
-        }
-        return "'" + text + "' is not one of " + list;
+      [&names, list](std::string& text) -> std::string {
+        Enum ignored{};
+        return enum_from_name(text.c_str(), names, ignored) ? "" : "'" + text + "' is not one of " + list;
       },
       list);
-  return app
-      .add_option_function<std::string>(name, [&out, names](const std::string& text) {
-        for (const auto& n : names) {
-          if (n.first == text) out = n.second;
-        }
-      }, help)
+  return app.add_option_function<std::string>(name, [&out, &names](const std::string& text) { enum_from_name(text.c_str(), names, out); }, help)
       ->check(member);
 }
 
 inline CLI::Option* add_scalar_option(CLI::App& app, sim::ScalarKind& out) {
-  return add_choice(app, "--scalar", out,
-                    {{"double", sim::ScalarKind::double_}, {"float", sim::ScalarKind::float_}, {"fixed", sim::ScalarKind::fixed}},
-                    "the controller's arithmetic: double, float or fixed (Q31.32; default double)");
+  return add_choice(app, "--scalar", out, sim::kScalarKindNames, "the controller's arithmetic: double, float or fixed (Q31.32; default double)");
 }
 
 inline CLI::Option* add_scheme_option(CLI::App& app, SchemeKind& out) {
-  return add_choice(app, "--scheme", out, {{"mvn", SchemeKind::mvn}, {"lee-buss", SchemeKind::lee_buss}, {"ntoa", SchemeKind::ntoa}},
-                    "the scheme (default ntoa)");
+  return add_choice(app, "--scheme", out, kSchemeKindNames, "the scheme (default ntoa)");
 }
 
 }  // namespace ntoa::cli

@@ -36,14 +36,12 @@ struct RunCli {
 void add_controller_options(CLI::App& run, RunCli& c) {
   run.add_option("--scenario", c.scenario, "point, window or a scenario file (docs/scenarios.md)")->required();
   cli::add_scheme_option(run, c.o.scheme);
-  cli::add_choice(run, "--noise", c.noise,
-                  {{"zero", sim::NoiseKind::zero}, {"constant", sim::NoiseKind::constant},
-                   {"time-varying", sim::NoiseKind::time_varying}, {"random", sim::NoiseKind::random}},
+  cli::add_choice(run, "--noise", c.noise, sim::kNoiseKindNames,
                   "the realisation noise of eq. (7) (default: the scenario's noise block, else zero)");
   run.add_option("--kp", c.o.kp, "feedback gain kP (default: the scenario's)")->check(cli::number_in(0));
   run.add_option("--ki", c.o.ki, "integral gain kI (default: the scenario's)")->check(cli::number_in(0));
   run.add_option("--kappa", c.o.kappa, "escape gain kappa (default: the scenario's)")->check(cli::number_in(0));
-  cli::add_choice(run, "--mode", c.o.mode, {{"continuous", Mode::continuous}, {"discrete", Mode::discrete}},
+  cli::add_choice(run, "--mode", c.o.mode, sim::kModeNames,
                   "continuous (the loop as an ODE; default) or discrete (the firmware loop; default on a bus)");
   run.add_option("--rate", c.o.rate_hz, "discrete mode: control rate in Hz (default 1000)")
       ->check(cli::number_in(1.0, sim::kMaxRateHz));
@@ -54,7 +52,7 @@ void add_controller_options(CLI::App& run, RunCli& c) {
 }
 
 void add_bus_options(CLI::App& run, RunCli& c) {
-  cli::add_choice(run, "--bus", c.bus, {{"direct", sim::Bus::direct}, {"loopback", sim::Bus::loopback}, {"socketcan", sim::Bus::socketcan}},
+  cli::add_choice(run, "--bus", c.bus, sim::kBusNames,
                   "direct (default), loopback (the firmware loop and 7 drives in-process) or socketcan");
   const CLI::Validator probability = cli::number_in(0.0, 1.0);
   run.add_option("--drop", c.o.faults.drop, "loopback: drop probability per cyclic frame")->check(probability);

@@ -8,7 +8,6 @@
 
 namespace ntoa::sim {
 
-constexpr std::array<const char*, 4> kNoiseKindNames{{"zero", "constant", "time-varying", "random"}};
 const char* to_string(NoiseKind k) { return enum_name(k, kNoiseKindNames); }
 
 bool parse_noise_kind(const std::string& text, NoiseKind& out) { return enum_from_name(text.c_str(), kNoiseKindNames, out); }

@@ -12,13 +12,10 @@
 
 namespace ntoa::sim {
 
-constexpr std::array<const char*, 2> kModeNames{{"continuous", "discrete"}};
 const char* to_string(Mode m) { return enum_name(m, kModeNames); }
 
-constexpr std::array<const char*, 3> kBusNames{{"direct", "loopback", "socketcan"}};
 const char* to_string(Bus b) { return enum_name(b, kBusNames); }
 
-constexpr std::array<const char*, 3> kScalarKindNames{{"double", "float", "fixed"}};
 const char* to_string(ScalarKind s) { return enum_name(s, kScalarKindNames); }
 
 constexpr std::array<const char*, 6> kOutcomeNames{{"ok", "safety_violation", "contact", "safe_stop", "diverged", "joint_limits"}};

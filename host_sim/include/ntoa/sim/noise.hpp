@@ -4,6 +4,8 @@
 // integrator may evaluate it at any time, in any order).
 #pragma once
 
+#include <array>
+
 #include <cstdint>
 #include <string>
 
@@ -12,6 +14,7 @@
 namespace ntoa::sim {
 
 enum class NoiseKind { zero, constant, time_varying, random };
+inline constexpr std::array<const char*, 4> kNoiseKindNames{{"zero", "constant", "time-varying", "random"}};
 
 const char* to_string(NoiseKind k);
 bool parse_noise_kind(const std::string& text, NoiseKind& out);

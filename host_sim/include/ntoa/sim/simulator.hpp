@@ -19,17 +19,20 @@
 namespace ntoa::sim {
 
 enum class Mode { continuous, discrete };
+inline constexpr std::array<const char*, 2> kModeNames{{"continuous", "discrete"}};
 const char* to_string(Mode m);
 
 // The controller's arithmetic: double, float, or the Q31.32 fixed-point type (discrete mode only; the
 // continuous mode integrates the loop as an ODE in double).
 enum class ScalarKind { double_, float_, fixed };
+inline constexpr std::array<const char*, 3> kScalarKindNames{{"double", "float", "fixed"}};
 const char* to_string(ScalarKind s);
 bool parse_scalar_kind(const std::string& text, ScalarKind& out);
 
 // How controller and plant are connected: directly (a function call per step) or over the in-process
 // loopback CAN bus, through the firmware's control-loop application and one drive emulator per joint.
 enum class Bus { direct, loopback, socketcan };
+inline constexpr std::array<const char*, 3> kBusNames{{"direct", "loopback", "socketcan"}};
 const char* to_string(Bus b);
 
 // How a run ended. Anything but `ok` makes ntoa-sim exit 1 with the reason in the summary.
