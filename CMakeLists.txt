@@ -42,6 +42,7 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
   return()
 endif()
 
+add_subdirectory(apps)
 add_subdirectory(host_sim)
 
 if(NTOA_BUILD_TESTS OR NTOA_BUILD_BENCH)

@@ -12,7 +12,7 @@
 
 #include "kdl_peer.hpp"
 #include "ntoa/ntoa.hpp"
-#include "ntoa/sim/paper_scenarios.hpp"
+#include "ntoa/task/paper_scenes.hpp"
 
 namespace {
 
@@ -22,13 +22,13 @@ const std::vector<ntoa::Vector<double, 7>>& trajectory() {
   static const std::vector<ntoa::Vector<double, 7>> states = [] {
     ntoa::NtoaController<double, 7, 4, 1> c;
     ntoa::ObstacleSet<double, 1> obstacles;
-    obstacles.add(ntoa::sim::paper_window_obstacle());
+    obstacles.add(ntoa::paper_window_obstacle());
     c.configure(ntoa::pa10_model<double>(),
-                ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::sim::kPaperKappa, ntoa::sim::paper_escape_profile()),
+                ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::kPaperKappa, ntoa::paper_escape_profile()),
                 obstacles);
-    const ntoa::sim::CirclePath path = ntoa::sim::paper_circle();
+    const ntoa::CirclePath path = ntoa::paper_circle();
     std::vector<ntoa::Vector<double, 7>> out;
-    ntoa::Vector<double, 7> q = ntoa::sim::paper_initial_joints();
+    ntoa::Vector<double, 7> q = ntoa::paper_initial_joints();
     for (int k = 0; k < 10000; ++k) {
       const double t = k * 1e-3;
       if (k % 10 == 0) out.push_back(q);
@@ -130,12 +130,12 @@ void step_ntoa(benchmark::State& state, const ntoa::Obstacle<double>& obstacle) 
   ntoa::ObstacleSet<Scalar, 1> obstacles;
   obstacles.add(obstacle.cast<Scalar>());
   const auto params =
-      ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::sim::kPaperKappa, ntoa::sim::paper_escape_profile());
+      ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::kPaperKappa, ntoa::paper_escape_profile());
   if (c.configure(ntoa::pa10_model<Scalar>(), params.cast<Scalar>(), obstacles) != ntoa::ConfigStatus::ok) {
     state.SkipWithError("configure failed");
     return;
   }
-  const ntoa::sim::CirclePath path = ntoa::sim::paper_circle();
+  const ntoa::CirclePath path = ntoa::paper_circle();
   std::vector<ntoa::StepInput<Scalar, 7>> inputs;
   for (std::size_t k = 0; k < trajectory().size(); ++k) {
     const double t = static_cast<double>(k) * 1e-2;
@@ -152,9 +152,9 @@ void step_ntoa(benchmark::State& state, const ntoa::Obstacle<double>& obstacle) 
 }
 
 template <typename Scalar>
-void step_point(benchmark::State& state) { step_ntoa<Scalar>(state, ntoa::sim::paper_point_obstacle()); }
+void step_point(benchmark::State& state) { step_ntoa<Scalar>(state, ntoa::paper_point_obstacle()); }
 template <typename Scalar>
-void step_window(benchmark::State& state) { step_ntoa<Scalar>(state, ntoa::sim::paper_window_obstacle()); }
+void step_window(benchmark::State& state) { step_ntoa<Scalar>(state, ntoa::paper_window_obstacle()); }
 
 // KDL: FK (ChainFkSolverPos_recursive) + Jacobian (ChainJntToJacSolver) + J^+ v (ChainIkSolverVel_pinv),
 // no obstacle handling at all, on the same chain and joint states.

@@ -2,6 +2,7 @@
 add_library(ntoa_hal INTERFACE)
 add_library(ntoa::hal ALIAS ntoa_hal)
 target_include_directories(ntoa_hal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ntoa_hal INTERFACE ntoa::firmware)  # frame lengths (ntoa/protocol/frame_length.hpp)
 
 add_library(ntoa_hal_loopback INTERFACE)
 add_library(ntoa::hal_loopback ALIAS ntoa_hal_loopback)

@@ -4,40 +4,30 @@
 #   socketcan/    the drives and the plant as a separate process on a SocketCAN interface
 #   experiments/  the paper's reproduction (runs, checks, tables, figures)
 #   soak/         the fault-injection soak and its judge
-#   apps/         the program mains on CLI11 and the conventions they share (cli_support.hpp)
+#   apps/         the simulator's program mains (on the command-line conventions of apps/cli)
 # Public headers (the simulator's API) are in include/ntoa/sim/; room-internal ones beside their sources,
 # included by room ("world/monitor.hpp").
 find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 REQUIRED)
 
 add_library(ntoa_sim STATIC world/noise.cpp world/scenario.cpp world/simulator.cpp world/report.cpp
             bus/drive_emulator.cpp bus/fault_injector.cpp bus/bus_run.cpp socketcan/socketcan_run.cpp
             experiments/reproduce.cpp soak/receive_tap.cpp soak/soak_judge.cpp)
 add_library(ntoa::sim ALIAS ntoa_sim)
 target_include_directories(ntoa_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ntoa_sim PUBLIC ntoa::firmware ntoa::hal_loopback ntoa::hal_linux nlohmann_json::nlohmann_json PRIVATE ntoa_warnings)
-
-# The program mains share their command-line conventions (apps/cli_support.hpp, CLI11).
-add_library(ntoa_cli INTERFACE)
-target_include_directories(ntoa_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/apps ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ntoa_cli INTERFACE CLI11::CLI11)
+target_link_libraries(ntoa_sim PUBLIC ntoa::firmware ntoa::cell ntoa::hal_loopback ntoa::hal_linux nlohmann_json::nlohmann_json PRIVATE ntoa_warnings)
 
 add_executable(ntoa-sim apps/sim_main.cpp)
-target_link_libraries(ntoa-sim PRIVATE ntoa::sim ntoa_cli ntoa_warnings)
+target_link_libraries(ntoa-sim PRIVATE ntoa::sim ntoa::cli ntoa_warnings)
+target_include_directories(ntoa-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # experiments/reproduce.hpp
 # The plotting scripts travel beside the executable (it finds them through its own path).
 configure_file(plot/plot_run.py ${CMAKE_CURRENT_BINARY_DIR}/plot/plot_run.py COPYONLY)
 configure_file(plot/plot_rounding.py ${CMAKE_CURRENT_BINARY_DIR}/plot/plot_rounding.py COPYONLY)
 
-# The firmware application on the Linux HAL (SocketCAN), for vcan tests and Linux controller boxes. It
-# still reads its scene (robot, obstacles, gains, desired path) through the simulator's scenario files.
-add_executable(ntoa-controller apps/controller_main.cpp)
-target_link_libraries(ntoa-controller PRIVATE ntoa::sim ntoa::hal_linux ntoa_cli ntoa_warnings)
-
 # candump log decoder and cansend frame crafter (the vcan suite's interoperability checks).
 add_executable(ntoa-candecode apps/candecode_main.cpp)
-target_link_libraries(ntoa-candecode PRIVATE ntoa::sim ntoa_cli ntoa_warnings)
+target_link_libraries(ntoa-candecode PRIVATE ntoa::sim ntoa::cli ntoa_warnings)
 
 # The fault-injection soak (docs/reliability.md): a million cycles on the loopback bus, every invariant
 # checked each cycle, faults injected and detected per class.
 add_executable(ntoa-soak soak/soak_main.cpp soak/allocation_counter.cpp)
-target_link_libraries(ntoa-soak PRIVATE ntoa::sim ntoa_cli ntoa_warnings)
+target_link_libraries(ntoa-soak PRIVATE ntoa::sim ntoa::cli ntoa_warnings)

@@ -119,11 +119,13 @@ if(NTOA_CLANG_TIDY AND NTOA_CPPCHECK AND NOT CMAKE_CROSSCOMPILING)
   set_tests_properties(lint.ClangTidy lint.Cppcheck PROPERTIES LABELS lint TIMEOUT 600)
 endif()
 
-# No function longer than 80 lines in host_sim, hal and firmware (tests/lint/function_length.py).
+# No function longer than 80 lines in host_sim, apps, hal and firmware (tests/lint/function_length.py);
+# every include of those layers points down (tests/lint/include_direction.py, docs/design.md).
 if(NOT CMAKE_CROSSCOMPILING)
   add_test(NAME lint.FunctionLength COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/lint/function_length.py
-           ${PROJECT_SOURCE_DIR}/host_sim ${PROJECT_SOURCE_DIR}/hal ${PROJECT_SOURCE_DIR}/firmware)
-  set_tests_properties(lint.FunctionLength PROPERTIES LABELS lint)
+           ${PROJECT_SOURCE_DIR}/host_sim ${PROJECT_SOURCE_DIR}/apps ${PROJECT_SOURCE_DIR}/hal ${PROJECT_SOURCE_DIR}/firmware)
+  add_test(NAME lint.IncludeDirection COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/lint/include_direction.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(lint.FunctionLength lint.IncludeDirection PROPERTIES LABELS lint)
 endif()
 
 # The on-target self-test program, built for the host: the same pass criteria as on the Cortex-M images.

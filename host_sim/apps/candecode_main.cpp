@@ -15,7 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli_support.hpp"
+#include "ntoa/cli/cli_support.hpp"
 #include "ntoa/hal/can_port.hpp"
 #include "ntoa/protocol/e2e.hpp"
 #include "ntoa/protocol/messages.hpp"

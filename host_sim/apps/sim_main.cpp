@@ -11,7 +11,7 @@
 
 #include <sys/stat.h>
 
-#include "cli_support.hpp"
+#include "ntoa/cli/cli_support.hpp"
 #include "ntoa/hal/posix_clock.hpp"
 #include "ntoa/sim/report.hpp"
 #include "experiments/reproduce.hpp"
@@ -116,7 +116,7 @@ std::string check_combinations(RunCli& c) {
   if (c.given("--silence") && !parse_silences(c.silence, c.o.faults.silences)) {
     return "--silence: expects JOINT@T with JOINT 1..7 and T >= 0 s, got '" + c.silence + "'";
   }
-  if (c.o.mode != Mode::discrete && c.o.scalar != sim::ScalarKind::double_) return "--scalar float|fixed needs --mode discrete";
+  if (c.o.mode != Mode::discrete && c.o.scalar != ScalarKind::double_) return "--scalar float|fixed needs --mode discrete";
   if (c.o.mode == Mode::continuous && c.given("--rate")) return "--rate applies to --mode discrete only";
   return "";
 }

@@ -14,7 +14,7 @@
 // first episode. Exit 0 when every check held, 1 otherwise.
 //
 // Usage: ntoa-soak [--cycles N] [--seed S] [--scalar double|float|fixed] [--json FILE] [--markdown FILE]
-#include "cli_support.hpp"
+#include "ntoa/cli/cli_support.hpp"
 #include <sys/resource.h>
 
 #include <array>
@@ -34,7 +34,7 @@
 #include "ntoa/sim/cycle_rig.hpp"
 #include "ntoa/sim/drive_emulator.hpp"
 #include "ntoa/sim/fault_injector.hpp"
-#include "ntoa/sim/paper_scenarios.hpp"
+#include "ntoa/task/paper_scenes.hpp"
 #include "ntoa/sim/receive_tap.hpp"
 #include "ntoa/sim/soak_judge.hpp"
 #include "ntoa/sim/splitmix64.hpp"
@@ -172,7 +172,7 @@ void home_drives(Rig<Scalar>& rig, const RobotModel<double, 7, 4>& model) {
       rig.retired.commands_lost += c.commands_lost;
     }
   }
-  rig.cycle.boot_drives(sim::paper_initial_joints(), model.joint_velocity_max_radps, sim::DriveConfig{}, rig.drive_ports.data());
+  rig.cycle.boot_drives(paper_initial_joints(), model.joint_velocity_max_radps, sim::DriveConfig{}, rig.drive_ports.data());
   for (std::size_t j = 0; j < 7; ++j) rig.drive_taps[j].set_source(rig.drive_counts[j]);
 }
 
@@ -290,9 +290,9 @@ class SoakRun {
  public:
   SoakRun(const Options& o, Rig<Scalar>& rig)
       : o_(o), rig_(rig), rnd_(o.seed), model_(pa10_model<double>()),
-        params_(SchemeParams<double>::ntoa(10, 10, sim::kPaperKappa, sim::paper_escape_profile())), spec_(fault_spec(o.seed)),
+        params_(SchemeParams<double>::ntoa(10, 10, kPaperKappa, paper_escape_profile())), spec_(fault_spec(o.seed)),
         injector_(spec_, kController, model_.joint_velocity_max_radps, config_.max_missed_cycles), intruder_(rig.cycle.spare_port(0)),
-        path_(sim::paper_circle()), step_s_(ScalarTraits<Scalar>::from_double(kH)) {
+        path_(paper_circle()), step_s_(ScalarTraits<Scalar>::from_double(kH)) {
     rig_.cycle.bus().set_fault_hook(&injector_);
     for (const char* name : {"babbling", "bus_off", "corrupt", "delay", "drop", "duplicate", "out_of_range", "reorder", "silence"}) {
       s_.classes[name];  // every key exists before the loop: the map allocates nothing inside it
@@ -334,7 +334,7 @@ class SoakRun {
       allocations_at_first_episode_ = allocations_so_far();
     }
     ObstacleSet<double, 1> obstacles;
-    obstacles.add(s.episodes % 2 == 0 ? sim::paper_point_obstacle() : sim::paper_window_obstacle());
+    obstacles.add(s.episodes % 2 == 0 ? paper_point_obstacle() : paper_window_obstacle());
     ObstacleSet<Scalar, 1> scalar_obstacles;
     scalar_obstacles.add(obstacles[0].template cast<Scalar>());
     if (rig.loop().configure(pa10_model<Scalar>(), params_.template cast<Scalar>(), scalar_obstacles, config_) != ConfigStatus::ok) return false;
@@ -551,7 +551,7 @@ class SoakRun {
   sim::FaultSpec spec_;
   sim::FaultInjector injector_;
   hal::CanPort& intruder_;
-  const sim::CirclePath path_;
+  const CirclePath path_;
   const Scalar step_s_;
   long allocations_at_first_episode_ = -1;
   Episode ep_;
@@ -578,16 +578,16 @@ int main(int argc, char** argv) {
   app.footer("Exit status: 0 every invariant held, 1 one was violated, 2 bad input.");
   app.add_option("--cycles", o.cycles, "1 kHz cycles to run (default 1,000,000)")->check(CLI::Range(1L, 100000000L));
   app.add_option("--seed", o.seed, "the seed of the fault schedule and the soak's own schedule (default 1)")->check(cli::count());
-  sim::ScalarKind scalar = sim::ScalarKind::double_;
+  ScalarKind scalar = ScalarKind::double_;
   cli::add_scalar_option(app, scalar);
   app.add_option("--json", o.json_path, "the summary as JSON")->check(cli::writable_file());
   app.add_option("--markdown", o.md_path, "the summary as a Markdown section (docs/reliability.md)")->check(cli::writable_file());
   if (const int status = cli::parse(app, argc, argv); status >= 0) return status;
-  o.scalar = sim::to_string(scalar);
+  o.scalar = to_string(scalar);
   switch (scalar) {
-    case sim::ScalarKind::double_: return run_soak<double>(o);
-    case sim::ScalarKind::float_: return run_soak<float>(o);
-    case sim::ScalarKind::fixed: return run_soak<Q32>(o);
+    case ScalarKind::double_: return run_soak<double>(o);
+    case ScalarKind::float_: return run_soak<float>(o);
+    case ScalarKind::fixed: return run_soak<Q32>(o);
   }
   return cli::kExitUsage;
 }

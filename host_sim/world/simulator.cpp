@@ -16,7 +16,6 @@ const char* to_string(Mode m) { return enum_name(m, kModeNames); }
 
 const char* to_string(Bus b) { return enum_name(b, kBusNames); }
 
-const char* to_string(ScalarKind s) { return enum_name(s, kScalarKindNames); }
 
 constexpr std::array<const char*, 6> kOutcomeNames{{"ok", "safety_violation", "contact", "safe_stop", "diverged", "joint_limits"}};
 const char* to_string(Outcome o) { return enum_name(o, kOutcomeNames); }
@@ -47,27 +46,15 @@ std::string check_run_limits(const Scenario& sc, const RunOptions& o) {
   return "";
 }
 
-bool parse_scalar_kind(const std::string& text, ScalarKind& out) { return enum_from_name(text.c_str(), kScalarKindNames, out); }
-
 SchemeParams<double> resolve_params(const Scenario& sc, const RunOptions& o, RunResult& r) {
-  r.kp = o.kp >= 0 ? o.kp : sc.kp;
-  r.ki = o.ki >= 0 ? o.ki : sc.ki;
-  r.kappa = o.kappa >= 0 ? o.kappa : sc.kappa;
-  switch (o.scheme) {
-    case SchemeKind::mvn: r.kp = r.ki = r.kappa = 0; break;
-    case SchemeKind::lee_buss: r.kp = r.ki = 0; break;
-    case SchemeKind::ntoa: break;
-  }
-  SchemeParams<double> params = SchemeParams<double>::ntoa(r.kp, r.ki, r.kappa, sc.escape);
-  r.applied_kp = r.kp;
-  r.applied_ki = r.ki;
-  if (o.mode == Mode::discrete && r.kp * (1.0 / o.rate_hz) >= 1.0) {
-    // Beyond h kP = 1 forward Euler oscillates (and diverges past 2): use the pole-matched equivalent.
-    const PidGains g = pole_matched_discrete_gains(r.kp, r.ki, 1.0 / o.rate_hz);
-    params.kp = r.applied_kp = g.kp;
-    params.ki = r.applied_ki = g.ki;
-    r.gains_mapped = true;
-  }
+  SchemeParams<double> params = SchemeParams<double>::of_kind(o.scheme, o.kp >= 0 ? o.kp : sc.kp, o.ki >= 0 ? o.ki : sc.ki,
+                                                              o.kappa >= 0 ? o.kappa : sc.kappa, sc.escape);
+  r.kp = params.kp;
+  r.ki = params.ki;
+  r.kappa = params.kappa;
+  if (o.mode == Mode::discrete) r.gains_mapped = map_gains_to_sampled_loop(params.kp, params.ki, 1.0 / o.rate_hz);
+  r.applied_kp = params.kp;
+  r.applied_ki = params.ki;
   return params;
 }
 

@@ -9,7 +9,7 @@
 #include <new>
 
 #include "ntoa/ntoa.hpp"
-#include "ntoa/sim/paper_scenarios.hpp"
+#include "ntoa/task/paper_scenes.hpp"
 
 extern "C" {
 void* __libc_malloc(std::size_t);
@@ -89,8 +89,8 @@ long allocations_during_steps(const ntoa::SchemeParams<double>& params, const nt
   if (controller.configure(ntoa::pa10_model<Scalar>(), params.cast<Scalar>(), obstacles) != ntoa::ConfigStatus::ok) {
     return -1;
   }
-  const ntoa::sim::CirclePath path = ntoa::sim::paper_circle();
-  ntoa::Vector<Scalar, 7> theta = ntoa::scalar_cast<Scalar>(ntoa::sim::paper_initial_joints());
+  const ntoa::CirclePath path = ntoa::paper_circle();
+  ntoa::Vector<Scalar, 7> theta = ntoa::scalar_cast<Scalar>(ntoa::paper_initial_joints());
   const Scalar h = ntoa::lit<Scalar>(1e-3);
   long seen = 0;
   {
@@ -123,7 +123,7 @@ int main() {
       return 1;
     }
   }
-  const ntoa::EscapeProfile<double> escape = ntoa::sim::paper_escape_profile();
+  const ntoa::EscapeProfile<double> escape = ntoa::paper_escape_profile();
   const struct {
     const char* name;
     ntoa::SchemeParams<double> params;
@@ -133,7 +133,7 @@ int main() {
   const struct {
     const char* name;
     ntoa::Obstacle<double> obstacle;
-  } scenes[] = {{"point", ntoa::sim::paper_point_obstacle()}, {"window", ntoa::sim::paper_window_obstacle()}};
+  } scenes[] = {{"point", ntoa::paper_point_obstacle()}, {"window", ntoa::paper_window_obstacle()}};
   int failures = 0;
   for (const auto& scene : scenes) {
     for (const auto& s : schemes) {

@@ -14,7 +14,7 @@
 #include "ntoa/app/control_loop.hpp"
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/sim/drive_emulator.hpp"
-#include "ntoa/sim/paper_scenarios.hpp"
+#include "ntoa/task/paper_scenes.hpp"
 
 namespace {
 
@@ -101,13 +101,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   CycleClock clock;
   Loop loop(bus.port(0), clock);
   ntoa::ObstacleSet<double, 1> obstacles;
-  obstacles.add(ntoa::sim::paper_window_obstacle());
-  const auto params = ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::sim::kPaperKappa, ntoa::sim::paper_escape_profile());
+  obstacles.add(ntoa::paper_window_obstacle());
+  const auto params = ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::kPaperKappa, ntoa::paper_escape_profile());
   const auto model = ntoa::pa10_model<double>();
   NTOA_FUZZ_CHECK(loop.configure(model, params, obstacles, ntoa::app::LoopConfig{}) == ntoa::ConfigStatus::ok);
   alignas(ntoa::sim::DriveEmulator) static unsigned char storage[7][sizeof(ntoa::sim::DriveEmulator)];
   ntoa::sim::DriveEmulator* drives[7];
-  const auto theta0 = ntoa::sim::paper_initial_joints();
+  const auto theta0 = ntoa::paper_initial_joints();
   for (int j = 0; j < 7; ++j) {
     ntoa::sim::DriveConfig dc;
     dc.velocity_limit_radps = model.joint_velocity_max_radps(j);
@@ -116,7 +116,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   ntoa::hal::CanPort& attacker = bus.port(kAttacker);
   Input in(data, size);
-  const ntoa::Vector3<double> r_d = ntoa::sim::paper_circle().position_m(0.0);
+  const ntoa::Vector3<double> r_d = ntoa::paper_circle().position_m(0.0);
   for (int cycle = 0; cycle < kMaxCycles && !in.empty(); ++cycle) {
     clock.advance(1000);
     bus.advance();

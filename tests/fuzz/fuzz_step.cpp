@@ -13,7 +13,7 @@
 
 #include "fuzz_check.hpp"
 #include "ntoa/ntoa.hpp"
-#include "ntoa/sim/paper_scenarios.hpp"
+#include "ntoa/task/paper_scenes.hpp"
 
 namespace {
 
@@ -44,8 +44,8 @@ void check_step(const ntoa::Vector<double, 7>& theta, const ntoa::Vector3<double
   static bool configured = false;
   if (!configured) {
     ntoa::ObstacleSet<Scalar, 1> obstacles;
-    obstacles.add(ntoa::sim::paper_window_obstacle().template cast<Scalar>());
-    const auto params = ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::sim::kPaperKappa, ntoa::sim::paper_escape_profile());
+    obstacles.add(ntoa::paper_window_obstacle().template cast<Scalar>());
+    const auto params = ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::kPaperKappa, ntoa::paper_escape_profile());
     NTOA_FUZZ_CHECK(controller.configure(ntoa::pa10_model<Scalar>(), params.template cast<Scalar>(), obstacles) ==
                     ntoa::ConfigStatus::ok);
     configured = true;

@@ -16,7 +16,7 @@
 #include "ntoa/app/control_loop.hpp"
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/sim/drive_emulator.hpp"
-#include "ntoa/sim/paper_scenarios.hpp"
+#include "ntoa/task/paper_scenes.hpp"
 
 namespace {
 
@@ -48,20 +48,20 @@ Bytes recorded_bus_stream(int cycles) {
   } clock;
   ntoa::app::ControlLoop<double, 4, 1> loop(bus.port(0), clock);
   ntoa::ObstacleSet<double, 1> obstacles;
-  obstacles.add(ntoa::sim::paper_window_obstacle());
+  obstacles.add(ntoa::paper_window_obstacle());
   const auto model = ntoa::pa10_model<double>();
-  loop.configure(model, ntoa::SchemeParams<double>::ntoa(10, 10, 1.0, ntoa::sim::paper_escape_profile()), obstacles, {});
+  loop.configure(model, ntoa::SchemeParams<double>::ntoa(10, 10, 1.0, ntoa::paper_escape_profile()), obstacles, {});
   std::vector<ntoa::sim::DriveEmulator> drives;
   drives.reserve(7);
   for (int j = 0; j < 7; ++j) {
     ntoa::sim::DriveConfig dc;
     dc.velocity_limit_radps = model.joint_velocity_max_radps(j);
-    drives.emplace_back(j + 1, bus.port(1 + j), ntoa::sim::paper_initial_joints()(j), dc);
+    drives.emplace_back(j + 1, bus.port(1 + j), ntoa::paper_initial_joints()(j), dc);
     drives.back().boot();
   }
   auto& listener = bus.port(8);
   Bytes out;
-  const auto r_d = ntoa::sim::paper_circle().position_m(0.0);
+  const auto r_d = ntoa::paper_circle().position_m(0.0);
   for (int c = 0; c < cycles; ++c) {
     loop.begin_cycle();
     for (auto& d : drives) d.poll();
@@ -114,8 +114,8 @@ void app_seeds(const std::string& dir) {
 }
 
 void step_seeds(const std::string& dir) {
-  const auto theta0 = ntoa::sim::paper_initial_joints();
-  const auto path = ntoa::sim::paper_circle();
+  const auto theta0 = ntoa::paper_initial_joints();
+  const auto path = ntoa::paper_circle();
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   const auto seed = [&](const std::string& name, const ntoa::Vector<double, 7>& theta, const ntoa::Vector3<double>& r_d, double extra) {
     Bytes b;

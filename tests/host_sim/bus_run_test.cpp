@@ -13,6 +13,7 @@
 namespace {
 
 using namespace ntoa::sim;
+using ntoa::ScalarKind;
 
 RunResult simulate_point(Bus bus, ScalarKind scalar, const FaultSpec& faults = {}, NoiseKind noise = NoiseKind::zero,
                          const std::string& scene = "point") {

@@ -12,6 +12,7 @@
 namespace {
 
 using namespace ntoa::sim;
+using ntoa::ScalarKind;
 
 RunResult simulate(const std::string& scene, ntoa::SchemeKind scheme, NoiseKind noise, double gain = -1,
               Mode mode = Mode::continuous) {

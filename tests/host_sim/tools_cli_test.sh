@@ -21,8 +21,19 @@ expect_error "--json: cannot write into '/nonexistent'" "$soak" --cycles 10 --js
 expect_error "--scenario is required" "$controller" --can vcan0
 expect_error "--can is required" "$controller" --scenario point
 expect_error "--linger: 1e300 is not in \[0, 3600\]" "$controller" --can vcan0 --scenario point --linger 1e300
-expect_error "--rate: 0 is not in \[1, 100000\]" "$controller" --can vcan0 --scenario point --rate 0
+expect_error "--rate: 0 is not in \[1, 10000\]" "$controller" --can vcan0 --scenario point --rate 0
 expect_error "--scheme: 'pid' is not one of" "$controller" --can vcan0 --scenario point --scheme pid
 expect_error "--lockstep-timeout needs --lockstep" "$controller" --can vcan0 --scenario point --lockstep-timeout 1
 expect_error "--window-us must be shorter than the period" "$controller" --can vcan0 --scenario point --window-us 5000
+# The controller reads a scenario file's cell fields (apps/cell) and refuses a bad one by name; the
+# simulation's fields (noise, limits) are accepted and unused, so such a file gets as far as the CAN port.
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+echo '{"extends": "point", "kp": -1}' > "$scratch/bad_gain.json"
+echo '{"extends": "window", "obstacles": [{"type": "sphere"}]}' > "$scratch/bad_obstacle.json"
+echo '{"extends": "point", "noise": {"kind": "constant"}, "divergence_limit_m": 0.2, "safety_distance_m": 0.04}' > "$scratch/with_world.json"
+expect_error "bad_gain.json': kp: must be >= 0" "$controller" --can vcan0 --scenario "$scratch/bad_gain.json"
+expect_error "obstacles\[0\].type: unknown obstacle type 'sphere'" "$controller" --can vcan0 --scenario "$scratch/bad_obstacle.json"
+expect_error "cannot open scenario file '$scratch/none.json'" "$controller" --can vcan0 --scenario "$scratch/none.json"
+expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario "$scratch/with_world.json"
 finish

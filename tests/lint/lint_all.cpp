@@ -10,7 +10,11 @@
 #include "ntoa/protocol/bus_load.hpp"
 #include "ntoa/protocol/crc8.hpp"
 #include "ntoa/protocol/e2e.hpp"
+#include "ntoa/protocol/frame_length.hpp"
 #include "ntoa/protocol/messages.hpp"
+#include "ntoa/scalar/scalar_kind.hpp"
+#include "ntoa/task/circle_path.hpp"
+#include "ntoa/task/paper_scenes.hpp"
 
 template class ntoa::app::ControlLoop<double, 4, 1>;
 template class ntoa::app::ControlLoop<float, 4, 1>;

@@ -7,7 +7,7 @@
 
 #include "ntoa/scalar/fixed_eigen.hpp"
 #include "ntoa/sim/cycle_rig.hpp"
-#include "ntoa/sim/paper_scenarios.hpp"
+#include "ntoa/task/paper_scenes.hpp"
 #include "selftest_thresholds.hpp"
 
 #if defined(__arm__)
@@ -52,11 +52,11 @@ struct SceneResult {
 SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Rig& rig) {
   auto& loop = rig.loop();
   SceneResult r;
-  const auto path = ntoa::sim::paper_circle();
-  const auto theta0 = ntoa::sim::paper_initial_joints();
+  const auto path = ntoa::paper_circle();
+  const auto theta0 = ntoa::paper_initial_joints();
   ntoa::ObstacleSet<Scalar, 1> obstacles;
   obstacles.add(obstacle.template cast<Scalar>());
-  const auto params = ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::sim::kPaperKappa, ntoa::sim::paper_escape_profile());
+  const auto params = ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::kPaperKappa, ntoa::paper_escape_profile());
   // The self-test judges the closed loop's numbers; the compute time is measured and reported (target.Budget)
   // rather than allowed to trip SAFE_STOP: under QEMU SysTick time is not the target's real clock.
   ntoa::app::LoopConfig config;
@@ -130,8 +130,8 @@ bool report(const char* name, const SceneResult& r) {
 extern "C" int ntoa_app_main() {
   Clock clock = make_clock();
   static Rig rig(clock);  // static storage: nothing of the self-test lives on the heap, and the stack stays small
-  const bool point = report("point", run_scene(ntoa::sim::paper_point_obstacle(), clock, rig));
-  const bool window = report("window", run_scene(ntoa::sim::paper_window_obstacle(), clock, rig));
+  const bool point = report("point", run_scene(ntoa::paper_point_obstacle(), clock, rig));
+  const bool window = report("window", run_scene(ntoa::paper_window_obstacle(), clock, rig));
   print(point && window ? "SELFTEST PASS\n" : "SELFTEST FAIL\n");
   return point && window ? 0 : 1;
 }

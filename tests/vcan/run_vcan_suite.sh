@@ -19,7 +19,7 @@ build=$(cd "$1" && pwd)
 out=$(mkdir -p "$2" && cd "$2" && pwd)
 rate=${3:-auto}
 here=$(cd "$(dirname "$0")" && pwd)
-bins="$build/host_sim/ntoa-controller $build/host_sim/ntoa-sim $build/host_sim/ntoa-candecode"
+bins="$build/apps/ntoa-controller $build/host_sim/ntoa-sim $build/host_sim/ntoa-candecode"
 root=""
 load_pids=()
 cleanup() {

@@ -38,6 +38,16 @@ inline PidGains pole_matched_discrete_gains(double kp, double ki, double period_
   return {(2.0 - sum) / period_s, (1.0 - sum + product) / (period_s * period_s)};
 }
 
+// The gains a loop sampled at period h runs: kP and kI as given while h kP < 1; beyond, where forward Euler
+// oscillates (and diverges past 2), their pole-matched equivalent. Returns whether they were replaced.
+inline bool map_gains_to_sampled_loop(double& kp, double& ki, double period_s) {
+  if (kp * period_s < 1.0) return false;
+  const PidGains g = pole_matched_discrete_gains(kp, ki, period_s);
+  kp = g.kp;
+  ki = g.ki;
+  return true;
+}
+
 // Forward-Euler stability of the sampled error loop (both roots inside the unit circle).
 inline bool discrete_loop_is_stable(double kp, double ki, double period_s) {
   const double a1 = -(2.0 - period_s * kp);

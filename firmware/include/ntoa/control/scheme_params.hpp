@@ -30,6 +30,16 @@ struct SchemeParams {
     return {kp, ki, kappa, escape, Scalar(0)};
   }
 
+  // The parameters of `scheme` from the gains a user gives: MVN drops all three, Lee & Buss the error feedback.
+  static SchemeParams of_kind(SchemeKind scheme, Scalar kp, Scalar ki, Scalar kappa, const EscapeProfile<Scalar>& escape) {
+    switch (scheme) {
+      case SchemeKind::mvn: return {Scalar(0), Scalar(0), Scalar(0), escape, Scalar(0)};
+      case SchemeKind::lee_buss: return lee_buss(kappa, escape);
+      case SchemeKind::ntoa: break;
+    }
+    return ntoa(kp, ki, kappa, escape);
+  }
+
   template <typename Other>
   SchemeParams<Other> cast() const {
     const auto c = [](Scalar x) { return scalar_cast<Other>(x); };

@@ -28,7 +28,7 @@ DhJoint<Scalar> dh_joint(Scalar a_m, Scalar alpha_rad, Scalar d_m, Scalar theta_
 // two end points in that body's frame. A point on it is moved by joints 1..body only.
 template <typename Scalar>
 struct LinkSegment {
-  int body;
+  int body = 0;
   Vector3<Scalar> from_local_m;
   Vector3<Scalar> to_local_m;
 };
@@ -38,11 +38,11 @@ struct RobotModel {
   static constexpr int kJoints = Joints;
   static constexpr int kLinks = Links;
 
-  std::array<DhJoint<Scalar>, Joints> dh;
+  std::array<DhJoint<Scalar>, Joints> dh{};
   Vector<Scalar, Joints> joint_min_rad;
   Vector<Scalar, Joints> joint_max_rad;
   Vector<Scalar, Joints> joint_velocity_max_radps;  // symmetric limit |qd_i| <= max_i, applied after the scheme
-  std::array<LinkSegment<Scalar>, Links> links;
+  std::array<LinkSegment<Scalar>, Links> links{};
 
   // A model is usable when its numbers are finite, limits are ordered and velocity limits positive,
   // and every link refers to an existing body.

@@ -3,7 +3,7 @@
 // the message table. docs/protocol.md quotes what this computes; a test keeps them in step.
 #pragma once
 
-#include "ntoa/hal/can_port.hpp"
+#include "ntoa/protocol/frame_length.hpp"
 #include "ntoa/protocol/messages.hpp"
 
 namespace ntoa::protocol {
@@ -13,7 +13,7 @@ struct BusTiming {
   double data_bps = 5e6;     // CAN FD data phase (bit rate switch)
 };
 
-using hal::fd_frame_bytes;  // the frame carries the next legal size up from the payload
+// The frame carries the next legal size up from the payload.
 static_assert(fd_frame_bytes(static_cast<int>(kJointCommandBytes)) == static_cast<int>(kJointCommandFrameBytes),
               "JOINT_COMMAND's frame length is the next legal CAN FD length of its payload");
 

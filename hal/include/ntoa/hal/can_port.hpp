@@ -10,22 +10,12 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "ntoa/protocol/frame_length.hpp"
+
 namespace ntoa::hal {
 
-// Data length codes of CAN FD (ISO 11898-1): a frame carries 0..8, 12, 16, 20, 24, 32, 48 or 64 bytes.
-// The smallest such length that holds `payload` bytes, or -1 above 64.
-constexpr int fd_frame_bytes(int payload) {
-  if (payload <= 8) return payload;
-  const int sizes[] = {12, 16, 20, 24, 32, 48, 64};
-  for (int s : sizes) {
-    if (payload <= s) return s;
-  }
-  return -1;  // does not fit
-}
-
-constexpr bool is_legal_frame_length(int length, bool fd) {
-  return length >= 0 && (fd ? fd_frame_bytes(length) == length : length <= 8);
-}
+using protocol::fd_frame_bytes;         // frame lengths: ntoa/protocol/frame_length.hpp
+using protocol::is_legal_frame_length;
 
 struct CanFrame {
   static constexpr int kMaxData = 64;

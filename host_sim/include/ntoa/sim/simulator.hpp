@@ -14,6 +14,7 @@
 #include "ntoa/sim/dormand_prince.hpp"
 #include "ntoa/sim/drive_emulator.hpp"
 #include "ntoa/sim/fault_injector.hpp"
+#include "ntoa/scalar/scalar_kind.hpp"
 #include "ntoa/sim/scenario.hpp"
 
 namespace ntoa::sim {
@@ -21,13 +22,6 @@ namespace ntoa::sim {
 enum class Mode { continuous, discrete };
 inline constexpr std::array<const char*, 2> kModeNames{{"continuous", "discrete"}};
 const char* to_string(Mode m);
-
-// The controller's arithmetic: double, float, or the Q31.32 fixed-point type (discrete mode only; the
-// continuous mode integrates the loop as an ODE in double).
-enum class ScalarKind { double_, float_, fixed };
-inline constexpr std::array<const char*, 3> kScalarKindNames{{"double", "float", "fixed"}};
-const char* to_string(ScalarKind s);
-bool parse_scalar_kind(const std::string& text, ScalarKind& out);
 
 // How controller and plant are connected: directly (a function call per step) or over the in-process
 // loopback CAN bus, through the firmware's control-loop application and one drive emulator per joint.
@@ -54,7 +48,7 @@ struct RunOptions {
   SchemeKind scheme = SchemeKind::ntoa;
   std::optional<NoiseKind> noise;  // unset: the scenario's own (its noise block), else zero
   Mode mode = Mode::continuous;
-  ScalarKind scalar = ScalarKind::double_;
+  ScalarKind scalar = ScalarKind::double_;  // float and fixed: discrete mode only (continuous is an ODE in double)
   double rate_hz = 1000.0;
   // Overrides of the scenario's values; negative means "use the scenario's".
   double kp = -1, ki = -1, kappa = -1;

@@ -1,4 +1,4 @@
-// cli_support.hpp - what every host program's command line shares (CLI11): one-line errors naming the
+// ntoa/cli/cli_support.hpp - what every program's command line shares (CLI11): one-line errors naming the
 // option, repeated options refused, output paths checked before a run, the scalar vocabulary
 // double|float|fixed, and the exit codes 0 ok, 1 the outcome was not ok, 2 bad input (ntoa-controller adds
 // 3, ended in SAFE_STOP or FAULT: a controller's own state, not a run's outcome).
@@ -15,7 +15,8 @@
 #include <CLI/CLI.hpp>
 
 #include "ntoa/enum_names.hpp"
-#include "ntoa/sim/simulator.hpp"
+#include "ntoa/control/scheme_params.hpp"
+#include "ntoa/scalar/scalar_kind.hpp"
 
 namespace ntoa::cli {
 
@@ -149,8 +150,8 @@ CLI::Option* add_choice(CLI::App& app, const std::string& name, Enum& out, const
       ->check(member);
 }
 
-inline CLI::Option* add_scalar_option(CLI::App& app, sim::ScalarKind& out) {
-  return add_choice(app, "--scalar", out, sim::kScalarKindNames, "the controller's arithmetic: double, float or fixed (Q31.32; default double)");
+inline CLI::Option* add_scalar_option(CLI::App& app, ScalarKind& out) {
+  return add_choice(app, "--scalar", out, kScalarKindNames, "the controller's arithmetic: double, float or fixed (Q31.32; default double)");
 }
 
 inline CLI::Option* add_scheme_option(CLI::App& app, SchemeKind& out) {

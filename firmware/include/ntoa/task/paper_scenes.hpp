@@ -1,4 +1,4 @@
-// ntoa/sim/paper_scenarios.hpp - the built-in scenes of the paper's section 4 on the PA10: the initial
+// ntoa/task/paper_scenes.hpp - the built-in scenes of the paper's section 4 on the PA10: the initial
 // joints theta(0) = [0, -pi/4, 0, pi/2, 0, -pi/4, 0], the circle through the initial tool tip, the
 // point obstacle (4.1) and the window-shaped obstacle (4.2), and the escape parameters.
 #pragma once
@@ -6,9 +6,9 @@
 #include "ntoa/control/scheme_params.hpp"
 #include "ntoa/kinematics/forward_kinematics.hpp"
 #include "ntoa/kinematics/pa10.hpp"
-#include "ntoa/sim/circle_path.hpp"
+#include "ntoa/task/circle_path.hpp"
 
-namespace ntoa::sim {
+namespace ntoa {
 
 inline Vector<double, 7> paper_initial_joints() {
   constexpr double pi = 3.14159265358979323846;
@@ -36,4 +36,4 @@ inline CirclePath paper_circle(const Vector<double, 7>& theta0 = paper_initial_j
   return path;
 }
 
-}  // namespace ntoa::sim
+}  // namespace ntoa

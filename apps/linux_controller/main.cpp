@@ -1,5 +1,7 @@
 // ntoa-controller: the firmware's control-loop application on the Linux HAL (SocketCAN + POSIX clock),
-// the way it runs on a Linux controller box. It plays the scenario's desired path, runs one cycle per
+// the way it runs on a Linux controller box; it depends on firmware/ and hal/ only. It reads its cell (robot,
+// start, desired circle, obstacles, gains: apps/cell) from `point`, `window` or a scenario file, whose
+// simulation-only fields it ignores. It plays the desired path, runs one cycle per
 // period (SYNC, wait for the drives' states up to a window, compute, command), and writes its counters and
 // timing report as JSON on exit, on SIGINT / SIGTERM, or when the path ends.
 // The state window (drives' answers) defaults to 60 % of the period, the compute budget to 30 %.
@@ -24,12 +26,15 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli_support.hpp"
+#include "ntoa/cli/cli_support.hpp"
+
 #include "ntoa/app/control_loop.hpp"
 #include "ntoa/hal/posix_clock.hpp"
 #include "ntoa/hal/socketcan_port.hpp"
+#include "ntoa/cell/cell_config.hpp"
+#include "ntoa/control/discrete_gains.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
-#include "ntoa/sim/simulator.hpp"
+#include "ntoa/scalar/scalar_kind.hpp"
 
 namespace {
 
@@ -41,9 +46,14 @@ int usage_error(const std::string& message) {
   return 2;
 }
 
+// The fastest loop this program runs: a 100 us period (the timing report counts whole microseconds).
+constexpr double kMaxRateHz = 10000.0;
+
 struct Options {
   std::string can, scenario, report;
-  ntoa::sim::RunOptions run;
+  ntoa::SchemeKind scheme = ntoa::SchemeKind::ntoa;
+  ntoa::ScalarKind scalar = ntoa::ScalarKind::double_;
+  double rate_hz = 1000.0;
   double window_us = -1, budget_us = -1, linger_s = 1.0, wait_drives_s = 10.0;  // window, budget: 60 %, 30 % of the period
   double lockstep_timeout_s = 0.5;
   int realtime = 0;
@@ -157,10 +167,10 @@ constexpr int kMaxCyclesAfterStop = 100;
 // The cycles, until the path is done, the drives never answered (1), a stop request, or the linger after
 // leaving OPERATIONAL has passed. Returns the exit status so far.
 template <typename Scalar, typename Loop>
-int run_cycles(Loop& loop, ntoa::hal::SocketCanPort& port, CycleSchedule& schedule, const Options& opt, const ntoa::sim::Scenario& sc,
+int run_cycles(Loop& loop, ntoa::hal::SocketCanPort& port, CycleSchedule& schedule, const Options& opt, const ntoa::cell::CellConfig& sc,
                long& commands) {
-  const double h = 1.0 / opt.run.rate_hz;
-  const long steps = std::lround(sc.path.duration_s * opt.run.rate_hz);
+  const double h = 1.0 / opt.rate_hz;
+  const long steps = std::lround(sc.path.duration_s * opt.rate_hz);
   long k_traj = -1, linger_cycles = -1;
   int cycles_after_stop = 0;
   for (std::uint64_t k = 0;; ++k) {
@@ -181,14 +191,14 @@ int run_cycles(Loop& loop, ntoa::hal::SocketCanPort& port, CycleSchedule& schedu
       return 1;
     }
     if (k_traj >= 0 && !operational) {
-      if (linger_cycles < 0) linger_cycles = std::lround(opt.linger_s * opt.run.rate_hz);  // keep commanding zero a while
+      if (linger_cycles < 0) linger_cycles = std::lround(opt.linger_s * opt.rate_hz);  // keep commanding zero a while
       if (linger_cycles-- == 0) return 0;
     }
   }
 }
 
 template <typename Scalar>
-int run(const Options& opt, const ntoa::sim::Scenario& sc) {
+int run(const Options& opt, const ntoa::cell::CellConfig& sc) {
   using namespace ntoa;
   hal::SocketCanPort port;
   std::string error;
@@ -197,24 +207,24 @@ int run(const Options& opt, const ntoa::sim::Scenario& sc) {
   std::string rt_note = "normal scheduling (no --realtime)";
   if (opt.realtime > 0) hal::request_realtime(opt.realtime, rt_note);
 
-  sim::RunResult scratch;
-  const SchemeParams<double> params = sim::resolve_params(sc, opt.run, scratch);
-  ObstacleSet<Scalar, sim::kMaxObstacles> obstacles;
+  SchemeParams<double> params = SchemeParams<double>::of_kind(opt.scheme, sc.kp, sc.ki, sc.kappa, sc.escape);
+  map_gains_to_sampled_loop(params.kp, params.ki, 1.0 / opt.rate_hz);
+  ObstacleSet<Scalar, cell::kMaxObstacles> obstacles;
   for (const auto& ob : sc.obstacles) obstacles.add(ob.template cast<Scalar>());
   app::LoopConfig config;
-  config.timing.period_us = static_cast<std::uint32_t>(std::lround(1e6 / opt.run.rate_hz));
+  config.timing.period_us = static_cast<std::uint32_t>(std::lround(1e6 / opt.rate_hz));
   config.timing.budget_us = static_cast<std::uint32_t>(opt.budget_us);
   config.timing.late_after_us = config.timing.period_us / 10;
   CycleSchedule schedule(opt, config.timing.period_us);
-  app::ControlLoop<Scalar, 4, sim::kMaxObstacles> loop(port, schedule.clock());
+  app::ControlLoop<Scalar, 4, cell::kMaxObstacles> loop(port, schedule.clock());
   StderrLog log;
   loop.attach(log);
   if (loop.configure(sc.robot_model().template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config) != ConfigStatus::ok) {
     return usage_error("the scenario's controller configuration was rejected");
   }
   // The vcan suite waits for this line: the socket is open from here on.
-  std::fprintf(stderr, "ntoa-controller: %s on %s at %.0f Hz (%s, %s); %s\n", sc.name.c_str(), opt.can.c_str(), opt.run.rate_hz,
-               sim::to_string(opt.run.scalar), opt.lockstep ? "lock-step" : "wall clock", rt_note.c_str());
+  std::fprintf(stderr, "ntoa-controller: %s on %s at %.0f Hz (%s, %s); %s\n", sc.name.c_str(), opt.can.c_str(), opt.rate_hz,
+               to_string(opt.scalar), opt.lockstep ? "lock-step" : "wall clock", rt_note.c_str());
   long commands = 0;
   int exit_code = run_cycles<Scalar>(loop, port, schedule, opt, sc, commands);
   if (exit_code == 0 && loop.state() != app::LoopState::operational) exit_code = 3;
@@ -234,9 +244,9 @@ constexpr int kRunProgram = -1;  // parse_arguments: the options are complete, r
 void add_options(CLI::App& app, Options& opt) {
   app.add_option("--can", opt.can, "the CAN interface (vcan0, can0)")->required();
   app.add_option("--scenario", opt.scenario, "point, window or a scenario file: the robot, obstacles, gains and desired path")->required();
-  ntoa::cli::add_scheme_option(app, opt.run.scheme);
-  ntoa::cli::add_scalar_option(app, opt.run.scalar);
-  app.add_option("--rate", opt.run.rate_hz, "control rate in Hz (default 1000)")->check(ntoa::cli::number_in(1.0, ntoa::sim::kMaxRateHz));
+  ntoa::cli::add_scheme_option(app, opt.scheme);
+  ntoa::cli::add_scalar_option(app, opt.scalar);
+  app.add_option("--rate", opt.rate_hz, "control rate in Hz (default 1000)")->check(ntoa::cli::number_in(1.0, kMaxRateHz));
   app.add_option("--window-us", opt.window_us, "wall clock: how long to wait for the drives' states (default 60 % of the period)")
       ->check(ntoa::cli::number_in(0, 1e6));
   app.add_option("--budget-us", opt.budget_us, "the compute budget (default 30 % of the period)")->check(ntoa::cli::number_in(0, 1e6));
@@ -261,7 +271,7 @@ int parse_arguments(int argc, char** argv, Options& opt) {
   add_options(app, opt);
   if (const int status = ntoa::cli::parse(app, argc, argv); status >= 0) return status;
   if (app.count("--lockstep-timeout") > 0 && !opt.lockstep) return usage_error("--lockstep-timeout needs --lockstep");
-  const double period_us = 1e6 / opt.run.rate_hz;
+  const double period_us = 1e6 / opt.rate_hz;
   if (opt.window_us < 0) opt.window_us = 0.6 * period_us;
   if (opt.budget_us < 0) opt.budget_us = 0.3 * period_us;
   if (opt.window_us >= period_us) return usage_error("--window-us must be shorter than the period");
@@ -272,18 +282,17 @@ int parse_arguments(int argc, char** argv, Options& opt) {
 
 int main(int argc, char** argv) {
   Options opt;
-  opt.run.mode = ntoa::sim::Mode::discrete;
   const int parsed = parse_arguments(argc, argv, opt);
   if (parsed != kRunProgram) return parsed;
-  ntoa::sim::Scenario sc;
+  ntoa::cell::CellConfig sc;
   std::string error;
-  if (!ntoa::sim::resolve_scenario(opt.scenario, sc, error)) return usage_error(error);
+  if (!ntoa::cell::resolve_cell(opt.scenario, sc, error)) return usage_error(error);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  switch (opt.run.scalar) {
-    case ntoa::sim::ScalarKind::double_: return run<double>(opt, sc);
-    case ntoa::sim::ScalarKind::float_: return run<float>(opt, sc);
-    case ntoa::sim::ScalarKind::fixed: return run<ntoa::Q32>(opt, sc);
+  switch (opt.scalar) {
+    case ntoa::ScalarKind::double_: return run<double>(opt, sc);
+    case ntoa::ScalarKind::float_: return run<float>(opt, sc);
+    case ntoa::ScalarKind::fixed: return run<ntoa::Q32>(opt, sc);
   }
   return 2;
 }

@@ -1,14 +1,15 @@
-// ntoa/sim/circle_path.hpp - the desired end-effector path of the paper's section 4: a circle of radius
+// ntoa/task/circle_path.hpp - the desired end-effector path of the paper's section 4: a circle of radius
 // rho traversed `turns` times (once in the paper) in T seconds, in a plane tilted by `tilt` about the x axis,
 // starting at r0 with the smooth phase phi(t) = 2 pi turns sin^2(pi t / (2 T)) (zero speed at both ends).
-// Gives r_d and r_d_dot of eq. (6).
+// Gives r_d and r_d_dot of eq. (6): the task a controller follows when no planner sends setpoints
+// (the reproduction, the vcan suite). Evaluated in double (std::sin, std::cos), like discrete_gains.hpp.
 #pragma once
 
 #include <cmath>
 
 #include "ntoa/scalar/types.hpp"
 
-namespace ntoa::sim {
+namespace ntoa {
 
 struct CirclePath {
   Vector3<double> start_m;
@@ -38,4 +39,4 @@ struct CirclePath {
   static constexpr double kPi = 3.14159265358979323846;
 };
 
-}  // namespace ntoa::sim
+}  // namespace ntoa

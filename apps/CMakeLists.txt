@@ -1,0 +1,21 @@
+# The programs a Linux controller box runs, and what they share with the host tools:
+#   cli/              the command-line conventions of every program (CLI11): ntoa::cli
+#   cell/             the cell's configuration (robot, start, desired circle, obstacles, gains) read from a
+#                     scenario file's cell fields: ntoa::cell
+#   linux_controller/ ntoa-controller: the firmware's control loop on the Linux HAL (SocketCAN + POSIX clock)
+# Everything here depends on firmware/ and hal/ only; host_sim/ builds on cli and cell, never the reverse.
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_library(ntoa_cli INTERFACE)
+add_library(ntoa::cli ALIAS ntoa_cli)
+target_include_directories(ntoa_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/cli/include)
+target_link_libraries(ntoa_cli INTERFACE CLI11::CLI11 ntoa::firmware)
+
+add_library(ntoa_cell STATIC cell/cell_config.cpp)
+add_library(ntoa::cell ALIAS ntoa_cell)
+target_include_directories(ntoa_cell PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cell/include)
+target_link_libraries(ntoa_cell PUBLIC ntoa::firmware nlohmann_json::nlohmann_json PRIVATE ntoa_warnings)
+
+add_executable(ntoa-controller linux_controller/main.cpp)
+target_link_libraries(ntoa-controller PRIVATE ntoa::cell ntoa::cli ntoa::hal_linux ntoa::firmware ntoa_warnings)

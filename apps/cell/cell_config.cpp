@@ -1,0 +1,187 @@
+#include "ntoa/cell/cell_config.hpp"
+
+#include <sstream>
+
+#include "ntoa/cell/json_fields.hpp"
+#include "ntoa/kinematics/forward_kinematics.hpp"
+#include "ntoa/kinematics/iiwa14.hpp"
+#include "ntoa/kinematics/pa10.hpp"
+#include "ntoa/task/paper_scenes.hpp"
+
+namespace ntoa::cell {
+
+RobotModel<double, 7, 4> CellConfig::robot_model() const {
+  return robot == "iiwa14" ? iiwa14_model<double>() : pa10_model<double>(tool_length_m);
+}
+
+Vector<double, 7> default_initial_joints(const std::string& robot) {
+  if (robot == "iiwa14") return (Vector<double, 7>() << 0.0, 0.7, 0.0, -1.0, 0.0, 1.4, 0.0).finished();
+  return paper_initial_joints();
+}
+
+namespace {
+
+void start_path_at_initial_tip(CellConfig& c) {
+  ChainPose<double, 7> pose;
+  forward_kinematics(c.robot_model(), c.theta0_rad, pose);
+  c.path.start_m = pose.end_effector_m();
+}
+
+Obstacle<double> obstacle(const json& j, const std::string& where) {
+  if (!j.is_object() || !j.contains("type") || !j["type"].is_string()) {
+    throw FieldError(where + ": expected an object with a \"type\"");
+  }
+  const std::string type = j["type"];
+  if (type == "point") {
+    only_keys(j, where, {"type", "position_m"});
+    return Obstacle<double>::point(vec<3>(j.at("position_m"), where + ".position_m"));
+  }
+  if (type == "segment") {
+    only_keys(j, where, {"type", "a_m", "b_m"});
+    return Obstacle<double>::segment(vec<3>(j.at("a_m"), where + ".a_m"), vec<3>(j.at("b_m"), where + ".b_m"));
+  }
+  if (type == "window") {
+    only_keys(j, where, {"type", "corners_m"});
+    const json& c = j.at("corners_m");
+    if (!c.is_array() || c.size() != 4) throw FieldError(where + ".corners_m: expected 4 corners");
+    return Obstacle<double>::window(vec<3>(c[0], where + ".corners_m[0]"), vec<3>(c[1], where + ".corners_m[1]"),
+                                    vec<3>(c[2], where + ".corners_m[2]"), vec<3>(c[3], where + ".corners_m[3]"));
+  }
+  if (type == "window_z") {
+    only_keys(j, where, {"type", "z_m", "x_m", "y_m"});
+    const auto x = vec<2>(j.at("x_m"), where + ".x_m");
+    const auto y = vec<2>(j.at("y_m"), where + ".y_m");
+    if (!(x(0) < x(1)) || !(y(0) < y(1))) throw FieldError(where + ": x_m and y_m must be [min, max] with min < max");
+    return Obstacle<double>::window_in_plane_z(number(j.at("z_m"), where + ".z_m"), x(0), x(1), y(0), y(1));
+  }
+  throw FieldError(where + ".type: unknown obstacle type '" + type + "' (point, segment, window, window_z)");
+}
+
+// The circle must stay inside the arm's reach sphere around the shoulder (frame 1).
+void check_workspace(const CellConfig& c) {
+  const auto model = c.robot_model();
+  ChainPose<double, 7> pose;
+  forward_kinematics(model, c.theta0_rad, pose);
+  double reach = 0;
+  for (int i = 1; i < 7; ++i) {
+    const auto& dh = model.dh[static_cast<std::size_t>(i)];
+    reach += std::hypot(dh.a_m, dh.d_m);
+  }
+  for (int k = 0; k <= 200; ++k) {
+    const Vector3<double> p = c.path.position_m(c.path.duration_s * k / 200.0);
+    if ((p - pose.origin_m[1]).norm() > reach) {
+      std::ostringstream msg;
+      msg << "path: point (" << p.transpose() << ") m is outside the workspace (reach " << reach << " m from the shoulder)";
+      throw FieldError(msg.str());
+    }
+  }
+}
+
+void read_robot(const json& j, CellConfig& c) {
+  if (j.contains("robot")) {
+    if (!j["robot"].is_string() || (j["robot"] != "pa10" && j["robot"] != "iiwa14")) {
+      throw FieldError("robot: expected \"pa10\" or \"iiwa14\"");
+    }
+    if (c.robot != j["robot"]) c.theta0_rad = default_initial_joints(j["robot"]);  // defaults follow the robot
+    c.robot = j["robot"];
+  }
+  if (j.contains("tool_length_m")) {
+    if (c.robot != "pa10") throw FieldError("tool_length_m: applies to the pa10 only (the " + c.robot + " model ends at its flange)");
+    c.tool_length_m = non_negative(j["tool_length_m"], "tool_length_m");
+  }
+  if (j.contains("theta0_rad")) c.theta0_rad = vec<7>(j["theta0_rad"], "theta0_rad");
+  if (!c.robot_model().within_joint_limits(c.theta0_rad)) throw FieldError("theta0_rad: outside the robot's joint limits");
+  start_path_at_initial_tip(c);
+}
+
+void read_path(const json& p, CirclePath& path) {
+  only_keys(p, "path", {"radius_m", "duration_s", "tilt_rad", "turns", "start_m"});
+  if (p.contains("turns")) path.turns = positive(p["turns"], "path.turns");
+  if (p.contains("radius_m")) path.radius_m = positive(p["radius_m"], "path.radius_m");
+  if (p.contains("duration_s")) path.duration_s = positive(p["duration_s"], "path.duration_s");
+  if (path.duration_s > kMaxDurationS) {
+    throw FieldError("path.duration_s: must be at most " + std::to_string(static_cast<int>(kMaxDurationS)) + " s");
+  }
+  if (p.contains("tilt_rad")) path.tilt_rad = number(p["tilt_rad"], "path.tilt_rad");
+  if (p.contains("start_m")) path.start_m = vec<3>(p["start_m"], "path.start_m");
+}
+
+void read_obstacles(const json& list, std::vector<Obstacle<double>>& out) {
+  if (!list.is_array()) throw FieldError("obstacles: expected an array");
+  if (list.size() > static_cast<std::size_t>(kMaxObstacles)) {
+    throw FieldError("obstacles: at most " + std::to_string(kMaxObstacles) + " obstacles");
+  }
+  out.clear();
+  for (std::size_t i = 0; i < list.size(); ++i) out.push_back(obstacle(list[i], "obstacles[" + std::to_string(i) + "]"));
+}
+
+void read_escape(const json& e, EscapeProfile<double>& escape) {
+  only_keys(e, "escape", {"d1_m", "d2_m", "v0_mps"});
+  if (e.contains("d1_m")) escape.outer_m = positive(e["d1_m"], "escape.d1_m");
+  if (e.contains("d2_m")) escape.inner_m = non_negative(e["d2_m"], "escape.d2_m");
+  if (e.contains("v0_mps")) escape.max_speed_mps = non_negative(e["v0_mps"], "escape.v0_mps");
+  if (!escape.is_valid()) throw FieldError("escape: d1_m must be greater than d2_m");
+}
+
+}  // namespace
+
+std::vector<std::string> scenario_fields() {
+  std::vector<std::string> all = kCellFields;
+  all.insert(all.end(), kSimulationFields.begin(), kSimulationFields.end());
+  return all;
+}
+
+bool paper_cell(const std::string& name, CellConfig& out) {
+  if (name != "point" && name != "window") return false;
+  CellConfig c;
+  c.name = name;
+  c.theta0_rad = paper_initial_joints();
+  c.escape = paper_escape_profile();
+  c.kappa = kPaperKappa;
+  c.obstacles.push_back(name == "point" ? paper_point_obstacle() : paper_window_obstacle());
+  start_path_at_initial_tip(c);
+  out = c;
+  return true;
+}
+
+CellConfig default_cell(const std::string& name) {
+  CellConfig c;
+  paper_cell("point", c);
+  c.obstacles.clear();
+  c.name = name;
+  return c;
+}
+
+void read_cell_fields(const json& j, CellConfig& c) {
+  if (j.contains("name")) {
+    if (!j["name"].is_string()) throw FieldError("name: expected a string");
+    c.name = j["name"];
+  }
+  read_robot(j, c);
+  if (j.contains("path")) read_path(j["path"], c.path);
+  if (j.contains("obstacles")) read_obstacles(j["obstacles"], c.obstacles);
+  if (j.contains("escape")) read_escape(j["escape"], c.escape);
+  if (j.contains("kappa")) c.kappa = non_negative(j["kappa"], "kappa");
+  if (j.contains("kp")) c.kp = non_negative(j["kp"], "kp");
+  if (j.contains("ki")) c.ki = non_negative(j["ki"], "ki");
+  check_workspace(c);
+}
+
+bool resolve_cell(const std::string& name_or_path, CellConfig& out, std::string& error) {
+  if (paper_cell(name_or_path, out)) return true;
+  std::string text;
+  if (!read_text_file(name_or_path, text, error)) return false;
+  CellConfig c = default_cell(name_or_path);
+  const auto read = [&c](const json& j) {
+    only_keys(j, "scenario", scenario_fields());
+    if (j.contains("extends") && (!j["extends"].is_string() || !paper_cell(j["extends"].get<std::string>(), c))) {
+      throw FieldError("extends: expected \"point\" or \"window\"");
+    }
+    read_cell_fields(j, c);
+  };
+  if (!parse_json_text(text, name_or_path, read, error)) return false;
+  out = c;
+  return true;
+}
+
+}  // namespace ntoa::cell

@@ -1,0 +1,63 @@
+// ntoa/cell/cell_config.hpp - what a controller in a robot cell is configured with: the robot (and its
+// tool), the configuration it starts from, the desired circle of eq. (6), the obstacles and the scheme's
+// gains and escape profile (eq. (7), Lee & Buss). Read from the cell fields of a scenario file (schema in
+// docs/scenarios.md), or the paper's built-in `point` and `window`. The simulator's Scenario adds the world's
+// fields (noise, safety and divergence limits); a controller reads the same file and ignores those.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "ntoa/control/scheme_params.hpp"
+#include "ntoa/geometry/obstacle.hpp"
+#include "ntoa/kinematics/robot_model.hpp"
+#include "ntoa/task/circle_path.hpp"
+
+namespace ntoa::cell {
+
+constexpr int kMaxObstacles = 8;
+constexpr double kMaxDurationS = 600.0;  // the longest path a file may ask for
+
+struct CellConfig {
+  std::string name;
+  std::string robot = "pa10";   // pa10 | iiwa14
+  double tool_length_m = 0.20;  // pa10 only (the iiwa14 model ends at its flange)
+  Vector<double, 7> theta0_rad = Vector<double, 7>::Zero();
+  CirclePath path;              // start_m = f(theta0) unless the file gives "start_m"
+  std::vector<Obstacle<double>> obstacles;
+  EscapeProfile<double> escape{0.20, 0.05, 2.0};
+  double kappa = 1.0;
+  double kp = 10.0;
+  double ki = 10.0;
+
+  RobotModel<double, 7, 4> robot_model() const;
+};
+
+// The fields of a scenario file: the cell's, read here, and the simulation's, which the simulator reads
+// and a controller ignores.
+inline const std::vector<std::string> kCellFields{"name", "extends", "robot", "tool_length_m", "theta0_rad", "path",
+                                                  "obstacles", "escape", "kappa", "kp", "ki"};
+inline const std::vector<std::string> kSimulationFields{"safety_distance_m", "divergence_limit_m", "noise"};
+std::vector<std::string> scenario_fields();  // both
+
+// The initial joints a cell of `robot` starts from unless it gives theta0_rad: the paper's for the PA10, an
+// elbow-up configuration inside every joint range for the iiwa 14.
+Vector<double, 7> default_initial_joints(const std::string& robot);
+
+// The paper's scenes of section 4 (`point`, `window`); false for another name.
+bool paper_cell(const std::string& name, CellConfig& out);
+
+// The defaults of a scenario file without "extends": the paper's robot, joints, circle and escape, no obstacle.
+CellConfig default_cell(const std::string& name);
+
+// Reads the cell fields of a scenario object over `c` ("extends" is the caller's: it picks the base), then
+// checks the circle against the arm's reach. Throws FieldError (json_fields.hpp) naming the field.
+void read_cell_fields(const nlohmann::json& j, CellConfig& c);
+
+// `point`, `window` or a scenario file, for a controller: the simulation's fields are accepted and unused.
+bool resolve_cell(const std::string& name_or_path, CellConfig& out, std::string& error);
+
+}  // namespace ntoa::cell

@@ -1,0 +1,91 @@
+// ntoa/cell/json_fields.hpp - reading a JSON configuration field by field: each reader checks one value and
+// throws a FieldError whose text names the field ("path.radius_m: must be > 0"); parse_json_text turns the
+// first one into the one-line error a program prints. Exceptions stay on the Linux side, never in firmware/.
+#pragma once
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ntoa/scalar/types.hpp"
+
+namespace ntoa::cell {
+
+using nlohmann::json;
+
+struct FieldError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+inline void only_keys(const json& j, const std::string& where, const std::vector<std::string>& allowed) {
+  if (!j.is_object()) throw FieldError(where + ": expected an object");
+  const std::set<std::string> keys(allowed.begin(), allowed.end());
+  for (const auto& item : j.items()) {
+    if (!keys.count(item.key())) throw FieldError(where + ": unknown field '" + item.key() + "'");
+  }
+}
+
+inline double number(const json& j, const std::string& where) {
+  if (!j.is_number()) throw FieldError(where + ": expected a number");
+  const double v = j.get<double>();
+  if (!std::isfinite(v)) throw FieldError(where + ": must be finite");
+  return v;
+}
+
+inline double positive(const json& j, const std::string& where) {
+  const double v = number(j, where);
+  if (!(v > 0)) throw FieldError(where + ": must be > 0");
+  return v;
+}
+
+inline double non_negative(const json& j, const std::string& where) {
+  const double v = number(j, where);
+  if (v < 0) throw FieldError(where + ": must be >= 0");
+  return v;
+}
+
+template <int N>
+Vector<double, N> vec(const json& j, const std::string& where) {
+  if (!j.is_array() || j.size() != static_cast<std::size_t>(N)) {
+    throw FieldError(where + ": expected an array of " + std::to_string(N) + " numbers");
+  }
+  Vector<double, N> v;
+  for (int i = 0; i < N; ++i) v(i) = number(j[static_cast<std::size_t>(i)], where + "[" + std::to_string(i) + "]");
+  return v;
+}
+
+// Parses `text` (a file named `name` in the messages) and hands the document to `read`, which throws on a bad
+// field. False with the one-line error on invalid JSON or a refused field.
+template <typename Reader>
+bool parse_json_text(const std::string& text, const std::string& name, Reader&& read, std::string& error) {
+  try {
+    read(json::parse(text));
+  } catch (const json::parse_error& e) {
+    error = "scenario file '" + name + "' is not valid JSON: " + e.what();
+    return false;
+  } catch (const std::exception& e) {
+    error = "scenario file '" + name + "': " + e.what();
+    return false;
+  }
+  return true;
+}
+
+inline bool read_text_file(const std::string& path, std::string& text, std::string& error) {
+  std::ifstream in(path);
+  if (!in) {
+    error = "cannot open scenario file '" + path + "'";
+    return false;
+  }
+  std::ostringstream all;
+  all << in.rdbuf();
+  text = all.str();
+  return true;
+}
+
+}  // namespace ntoa::cell

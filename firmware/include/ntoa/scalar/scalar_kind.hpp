@@ -1,0 +1,15 @@
+// ntoa/scalar/scalar_kind.hpp - the three arithmetics the firmware is built in, as a value a program picks
+// at run time (a command line's --scalar): double, float, or the Q31.32 fixed-point type (fixed_point.hpp).
+#pragma once
+
+#include <array>
+
+#include "ntoa/enum_names.hpp"
+
+namespace ntoa {
+
+enum class ScalarKind { double_, float_, fixed };
+inline constexpr std::array<const char*, 3> kScalarKindNames{{"double", "float", "fixed"}};
+constexpr const char* to_string(ScalarKind s) { return enum_name(s, kScalarKindNames); }
+
+}  // namespace ntoa
