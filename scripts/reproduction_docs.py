@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
 """The generated parts of docs/reproduction.md (the tables of `ntoa-sim reproduce`) and of README.md (the
-summary table of the main job), written from a reproduce output folder, or checked against it.
+summary table of the main job), written from a reproduce output folder, or checked against it; and the
+figures the prose of docs/reproduction.md quotes, checked against the same run (prose is edited by hand).
 
 Usage: reproduction_docs.py --write OUT_DIR     rewrite both generated blocks
        reproduction_docs.py --check OUT_DIR     exit 1, naming the first difference, if either is stale
 """
 import argparse
 import json
+import math
 import os
 import sys
 
@@ -59,6 +61,42 @@ def summary_table(d):
     return "\n".join(lines) + "\n"
 
 
+def short_e(x):
+    """1 significant figure and a bare exponent, as the prose writes it: 7.4e-6."""
+    mantissa, exponent = f"{x:.1e}".split("e")
+    return f"{mantissa}e{int(exponent)}"
+
+
+def quoted_figures(d):
+    """The phrases the prose of docs/reproduction.md quotes from a run, each formatted from reproduce.json."""
+    window_mvn, point_mvn = run(d, "window_mvn_zero_continuous"), run(d, "point_mvn_zero_continuous")
+    keep = [r for r in d["runs"] if r["scenario"] == "point" and r["scheme"] in ("ntoa", "lee-buss")]
+    t1 = {row["mode"]: row for row in d["table1"] if row["kp"] == 10.0}
+    continuous = [e for row in d["table1"] if row["mode"] == "continuous" for e in row["mav_error_m"]]
+    rounding = {row["scheme"]: row for row in d["rounding"]}
+    drift = {s: rounding[s]["last_circle_m"] / rounding[s]["first_circle_m"] for s in ("mvn", "lee-buss")}
+    w0, w1 = window_mvn["collision_intervals_s"][0]
+    p0, p1 = point_mvn["collision_intervals_s"][0]
+    return [
+        f"MVN passes within {window_mvn['min_distance_m']:.3f} m during [{w0:.2f}, {w1:.2f}] s",
+        f"MVN violates during [{p0:.2f}, {p1:.2f}] s (minimum {point_mvn['min_distance_m']:.3f} m)",
+        f"Lee & Buss and NTOA keep {min(r['min_distance_m'] for r in keep):.3f} m under every noise",
+        f"about 1e{math.floor(math.log10(min(continuous)))} to 1e{math.ceil(math.log10(max(continuous)))} m",
+        f"({short_e(max(t1['discrete']['mav_error_m']))} m for kP = kI = 10 against the paper's "
+        f"{short_e(max(t1['discrete']['paper_mav_error_m']))} m)",
+        f"within {100 * max(row['worst_relative_deviation'] for row in d['table2']):.0f} % of the paper's for all three gains",
+        f"Lee & Buss grows {drift['lee-buss']:.1f}x from the first circle to the last, MVN {drift['mvn']:.1f}x over the "
+        f"{rounding['mvn']['end_s']:.0f} s it runs",
+        f"leaves a joint range after {rounding['mvn']['end_s']:.0f} s",
+    ]
+
+
+def missing_quotes(text, d):
+    """The quoted phrases the prose (outside the generated block) does not contain, line breaks aside."""
+    prose = " ".join(text.split(DOC_MARKERS[0])[0].split())
+    return [q for q in quoted_figures(d) if q not in prose]
+
+
 def replace_block(text, markers, body, where):
     begin, end = markers
     if begin not in text or end not in text:
@@ -101,7 +139,13 @@ def main():
             stale += 1
         else:
             print(f"reproduction_docs: {rel} matches the run")
-    return 1 if stale else 0
+    with open(os.path.join(ROOT, "docs/reproduction.md")) as f:
+        missing = missing_quotes(f.read(), results)
+    for q in missing:
+        print(f"reproduction_docs: docs/reproduction.md's prose does not say '{q}', which the run gives; edit the prose")
+    if not missing:
+        print("reproduction_docs: every figure the prose of docs/reproduction.md quotes matches the run")
+    return 1 if stale or missing else 0
 
 
 if __name__ == "__main__":

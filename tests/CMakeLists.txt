@@ -5,6 +5,8 @@ pkg_check_modules(CPPUTEST REQUIRED IMPORTED_TARGET cpputest)
 add_executable(ntoa-tests
   main.cpp
   firmware/svd_test.cpp
+  firmware/svd_shapes_test.cpp
+  firmware/svd_float_test.cpp
   firmware/kinematics_test.cpp
   firmware/geometry_test.cpp
   firmware/avoidance_test.cpp
@@ -23,10 +25,16 @@ add_executable(ntoa-tests
 target_link_libraries(ntoa-tests PRIVATE ntoa::firmware ntoa::hal_loopback ntoa::sim ntoa_test_support PkgConfig::CPPUTEST ntoa_warnings)
 target_compile_definitions(ntoa-tests PRIVATE NTOA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# One CTest entry per CppUTest group, so ctest shows which capability failed.
-set(NTOA_TEST_GROUPS JacobiSvd Kinematics Geometry EscapeVelocity Scheme FixedPoint Protocol Dbc Loopback ControlLoop Reproduction BusRun RandomStreams DriveEmulator EnumNames SoakJudge)
-foreach(group IN LISTS NTOA_TEST_GROUPS)
-  add_test(NAME unit.${group} COMMAND ntoa-tests -v -g ${group})
+# One CTest entry per CppUTest group, so ctest shows which capability failed. The groups are read from the
+# sources (every TEST_GROUP(Name) of ntoa-tests), so a new group cannot be left out of CTest.
+get_target_property(NTOA_TEST_SOURCES ntoa-tests SOURCES)
+foreach(source IN LISTS NTOA_TEST_SOURCES)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${source})
+  file(STRINGS ${source} declarations REGEX "^TEST_GROUP\\([A-Za-z0-9_]+\\)")
+  foreach(declaration IN LISTS declarations)
+    string(REGEX REPLACE "^TEST_GROUP\\(([A-Za-z0-9_]+)\\).*" "\\1" group "${declaration}")
+    add_test(NAME unit.${group} COMMAND ntoa-tests -v -sg ${group})
+  endforeach()
 endforeach()
 
 # Allocation-free control step (its own program: it replaces the global allocation functions).

@@ -67,6 +67,12 @@ void add_bus_options(CLI::App& run, RunCli& c) {
   run.add_option("--realtime", c.realtime, "socketcan: SCHED_FIFO priority 1..99")->check(CLI::Range(1, 99));
 }
 
+// Where --plot keeps the figure's data while the script draws it: $TMPDIR, else /tmp.
+std::string plot_scratch_parent() {
+  const char* tmp = std::getenv("TMPDIR");
+  return tmp != nullptr && *tmp != '\0' ? tmp : "/tmp";
+}
+
 void add_output_options(CLI::App& run, RunCli& c) {
   run.add_option("--csv", c.csv, "the time series as CSV (columns: docs/scenarios.md)")->check(cli::writable_file());
   run.add_option("--json", c.json, "the summary as JSON; - writes it to stdout (the summary line goes to stderr)")
@@ -75,7 +81,9 @@ void add_output_options(CLI::App& run, RunCli& c) {
       ->check(cli::writable_file())
       ->check(CLI::Validator([](std::string& p) -> std::string {
         const bool png = p.size() > 4 && p.compare(p.size() - 4, 4, ".png") == 0;
-        return png ? "" : "'" + p + "' does not end in .png (the figure is a PNG)";
+        if (!png) return "'" + p + "' does not end in .png (the figure is a PNG)";
+        const std::string scratch = plot_scratch_parent();
+        return access(scratch.c_str(), W_OK) == 0 ? "" : "cannot write the plot's data into '" + scratch + "' (TMPDIR)";
       }, "FILE.png"));
 }
 
@@ -168,16 +176,18 @@ void print_summary(std::FILE* out, const sim::RunResult& r, const sim::Scenario&
 
 // The figure only: its CSV and metadata go to a temporary folder that is removed afterwards.
 bool write_plot(const sim::RunResult& r, const sim::Scenario& scenario, nlohmann::json meta, const std::string& png, std::string& error) {
-  char folder[] = "/tmp/ntoa-plot-XXXXXX";
-  if (mkdtemp(folder) == nullptr) {
-    error = "cannot make a temporary folder for the plot's data";
+  const std::string parent = plot_scratch_parent();
+  std::string pattern = parent + "/ntoa-plot-XXXXXX";
+  char* folder = mkdtemp(pattern.data());
+  if (folder == nullptr) {
+    error = "cannot make a temporary folder in '" + parent + "' for the plot's data (TMPDIR)";
     return false;
   }
   const std::string csv = std::string(folder) + "/run.csv", meta_path = std::string(folder) + "/meta.json";
   meta["obstacles"] = sim::obstacles_json(scenario);
   meta["safety_distance_m"] = scenario.safety_distance_m;
   bool ok = sim::write_csv(r, csv, error) && static_cast<bool>(std::ofstream(meta_path) << meta.dump() << "\n");
-  ok = ok && sim::run_plot_script("plot_run.py", "--csv '" + csv + "' --meta '" + meta_path + "' --out '" + png + "'", error);
+  ok = ok && sim::run_plot_script("plot_run.py", {"--csv", csv, "--meta", meta_path, "--out", png}, error);
   std::remove(csv.c_str());
   std::remove(meta_path.c_str());
   rmdir(folder);

@@ -181,8 +181,8 @@ bool plot_run_figure(const std::string& out_dir, const Experiment& e, const Scen
   meta["title"] = e.figure;
   std::ofstream(base + ".json") << meta.dump() << "\n";
   if (!write_csv(r, base + ".csv", error) ||
-      !run_plot_script("plot_run.py", "--csv '" + base + ".csv' --meta '" + base + ".json' --out '" +
-                                          (fs::path(out_dir) / "figures" / (e.id + ".png")).string() + "'",
+      !run_plot_script("plot_run.py",
+                       {"--csv", base + ".csv", "--meta", base + ".json", "--out", (fs::path(out_dir) / "figures" / (e.id + ".png")).string()},
                        error)) {
     std::fprintf(stderr, "ntoa-sim: %s\n", error.c_str());
     return false;
@@ -313,7 +313,7 @@ bool rounding_section(const std::string& out_dir, Reproduction& rep) {
   const std::vector<RoundingRow> rounding = rounding_experiment(rounding_csv);
   std::printf("done\n");
   std::string plot_error;
-  if (!run_plot_script("plot_rounding.py", "--csv '" + rounding_csv + "' --out '" + (fs::path(out_dir) / "figures" / "rounding.png").string() + "'",
+  if (!run_plot_script("plot_rounding.py", {"--csv", rounding_csv, "--out", (fs::path(out_dir) / "figures" / "rounding.png").string()},
                        plot_error)) {
     std::fprintf(stderr, "ntoa-sim: %s\n", plot_error.c_str());
     return false;

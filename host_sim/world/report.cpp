@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -141,14 +143,22 @@ std::string executable_dir() {
 }
 }  // namespace
 
-bool run_plot_script(const std::string& script, const std::string& args, std::string& error) {
+bool run_plot_script(const std::string& script, const std::vector<std::string>& args, std::string& error) {
   const std::string path = executable_dir() + "/plot/" + script;
   // Debian's interpreter, where python3-matplotlib lives, even when another python3 comes first in PATH.
   const std::string python = access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
-  const std::string cmd = python + " '" + path + "' " + args;
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) {
-    error = "plotting failed (" + cmd + "); is python3-matplotlib installed? (scripts/setup.sh)";
+  // No shell between us and the script: paths go through as they are, whatever characters they hold.
+  std::vector<std::string> words{python, path};
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  int status = 0;
+  const bool ran = posix_spawnp(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ) == 0 &&
+                   waitpid(pid, &status, 0) == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  if (!ran) {
+    error = "plotting failed (" + script + "); is python3-matplotlib installed? (scripts/setup.sh)";
     return false;
   }
   return true;

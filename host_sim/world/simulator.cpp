@@ -17,7 +17,6 @@ const char* to_string(Mode m) { return enum_name(m, kModeNames); }
 const char* to_string(Bus b) { return enum_name(b, kBusNames); }
 
 
-constexpr std::array<const char*, 6> kOutcomeNames{{"ok", "safety_violation", "contact", "safe_stop", "diverged", "joint_limits"}};
 const char* to_string(Outcome o) { return enum_name(o, kOutcomeNames); }
 
 std::string check_run_limits(const Scenario& sc, const RunOptions& o) {

@@ -1,11 +1,14 @@
-// The names of enumerators (enum_names.hpp): every enumerator of every named enum has its own name, a name
-// parses back to its enumerator, and a value outside the table reads "unknown".
+// The names of enumerators (enum_names.hpp): every enumerator of every named enum, in firmware and in the
+// simulator, has its own name, a name parses back to its enumerator, and a value outside the table reads
+// "unknown". The enumerator counts are typed here a second time: a table that loses or gains a name fails.
 #include <set>
 #include <string>
 
 #include "ntoa/app/control_loop.hpp"
 #include "ntoa/control/ntoa_controller.hpp"
 #include "ntoa/protocol/e2e.hpp"
+#include "ntoa/scalar/scalar_kind.hpp"
+#include "ntoa/sim/simulator.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -43,6 +46,13 @@ TEST(EnumNames, EveryEnumeratorHasItsOwnNameThatParsesBack) {
   check_names<SchemeKind>(kSchemeKindNames, 3);
   check_names<StepStatus>(kStepStatusNames, 4);
   check_names<ConfigStatus>(kConfigStatusNames, 4);
+  check_names<ScalarKind>(kScalarKindNames, 3);
+  check_names<sim::Mode>(sim::kModeNames, 2);
+  check_names<sim::Bus>(sim::kBusNames, 3);
+  check_names<sim::NoiseKind>(sim::kNoiseKindNames, 4);
+  check_names<sim::Outcome>(sim::kOutcomeNames, 6);
   STRCMP_EQUAL("lee-buss", to_string(SchemeKind::lee_buss));
+  STRCMP_EQUAL("time-varying", to_string(sim::NoiseKind::time_varying));
+  STRCMP_EQUAL("safety_violation", to_string(sim::Outcome::safety_violation));
   STRCMP_EQUAL("safe_stop", to_string(app::LoopState::safe_stop));
 }

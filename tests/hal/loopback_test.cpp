@@ -149,3 +149,22 @@ TEST(Loopback, TwoReordersInARowLoseNothing) {
   LONGS_EQUAL(11, next_first_byte(b));
   LONGS_EQUAL(0xEE, next_first_byte(b));  // nothing else: no frame lost, none twice
 }
+
+// A payload no frame can carry gives a frame every port refuses, never a shorter frame that would go out.
+TEST(Loopback, PayloadsNoFrameCanCarryAreRefused) {
+  std::uint8_t payload[300] = {};
+  for (std::uint8_t& b : payload) b = 0xA5;
+  struct Case {
+    std::size_t bytes;
+    bool fd;
+    bool legal;
+  } cases[] = {{8, false, true}, {9, false, false}, {264, false, false}, {30, true, true}, {64, true, true}, {65, true, false},
+               {256 + 8, true, false}};
+  for (const Case& c : cases) {
+    Bus bus;
+    bus.port(1);
+    const ntoa::hal::CanFrame f = ntoa::hal::make_frame(0x123, payload, c.bytes, c.fd);
+    CHECK_EQUAL(c.legal, f.is_valid());
+    CHECK_EQUAL(c.legal, bus.port(0).send(f) == ntoa::hal::CanStatus::ok);
+  }
+}

@@ -121,6 +121,15 @@ fi
 if /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
   run_sim run --scenario "$dir/short_point.json" --plot "$tmp/fig.png" > /dev/null 2>&1; rc=$?
   if [ "$rc" -eq 0 ] && [ -s "$tmp/fig.png" ] && [ "$(ls "$tmp" | grep -c '^fig')" -eq 1 ]; then pass "--plot writes only the PNG"; else fail "--plot: rc=$rc $(ls "$tmp")"; fi
+  # Paths reach the plotting script as they are (no shell between), and its scratch data goes to $TMPDIR.
+  mkdir -p "$tmp/scratch"
+  TMPDIR="$tmp/scratch" run_sim run --scenario "$dir/short_point.json" --plot "$tmp/it's \$(here).png" > /dev/null 2>&1; rc=$?
+  if [ "$rc" -eq 0 ] && [ -s "$tmp/it's \$(here).png" ] && [ -z "$(ls "$tmp/scratch")" ]; then
+    pass "--plot to a path with a quote and a dollar sign, scratch in TMPDIR and removed"
+  else
+    fail "--plot to \"it's \$(here).png\": rc=$rc $(ls "$tmp")"
+  fi
+  TMPDIR=/nonexistent expect_error "cannot write the plot's data into '/nonexistent' (TMPDIR)" run --scenario "$dir/short_point.json" --plot "$tmp/fig2.png"
 fi
 
 # A user scenario with another robot, path and obstacles runs like the built-in ones.

@@ -29,14 +29,21 @@ struct CanFrame {
 };
 
 // The frame that carries `payload`: an FD payload between two legal lengths is padded with zero bytes up
-// to the next one (a 30-byte payload leaves as a 32-byte frame), as the DBC describes it.
+// to the next one (a 30-byte payload leaves as a 32-byte frame), as the DBC describes it. A payload no
+// frame can carry (over 8 bytes classical, over 64 FD) gives a frame with no legal length, which every
+// port's send() refuses (invalid_frame) rather than send part of it.
 inline CanFrame make_frame(std::uint32_t id, const std::uint8_t* payload, std::size_t bytes, bool fd) {
+  constexpr std::uint8_t kNoLegalLength = 0xFF;
   CanFrame f;
   f.id = id;
   f.fd = fd;
-  const int length = fd ? fd_frame_bytes(static_cast<int>(bytes)) : static_cast<int>(bytes);
-  f.length = static_cast<std::uint8_t>(length < 0 ? 0 : length);
-  for (std::size_t i = 0; i < bytes && i < static_cast<std::size_t>(f.length); ++i) f.data[i] = payload[i];
+  const std::size_t limit = fd ? CanFrame::kMaxData : 8;
+  if (bytes > limit) {
+    f.length = kNoLegalLength;
+    return f;
+  }
+  f.length = static_cast<std::uint8_t>(fd ? fd_frame_bytes(static_cast<int>(bytes)) : static_cast<int>(bytes));
+  for (std::size_t i = 0; i < bytes; ++i) f.data[i] = payload[i];
   return f;
 }
 

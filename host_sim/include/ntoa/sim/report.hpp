@@ -23,6 +23,6 @@ nlohmann::json obstacles_json(const Scenario& s);
 bool write_csv(const RunResult& r, const std::string& path, std::string& error);
 
 // Runs `python3 <script> args...` where the script sits in the plot/ folder beside this executable.
-bool run_plot_script(const std::string& script, const std::string& args, std::string& error);
+bool run_plot_script(const std::string& script, const std::vector<std::string>& args, std::string& error);
 
 }  // namespace ntoa::sim

@@ -36,6 +36,7 @@ const char* to_string(Bus b);
 //   diverged          the tracking error passed the divergence limit, or the run could not go on
 //   joint_limits      a joint left its position range
 enum class Outcome { ok, safety_violation, contact, safe_stop, diverged, joint_limits };
+inline constexpr std::array<const char*, 6> kOutcomeNames{{"ok", "safety_violation", "contact", "safe_stop", "diverged", "joint_limits"}};
 const char* to_string(Outcome o);
 
 // Limits of one run, enforced before it starts (docs/scenarios.md): a run records a sample per
