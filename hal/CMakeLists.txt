@@ -1,8 +1,15 @@
 # The HAL: interfaces (include/) and the ports that implement them.
+include(GNUInstallDirs)
+# The interfaces are installed with the firmware (ntoa::hal in the ntoa package): a user's firmware implements
+# them for its own board and runs the control-loop application on them.
 add_library(ntoa_hal INTERFACE)
 add_library(ntoa::hal ALIAS ntoa_hal)
-target_include_directories(ntoa_hal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ntoa_hal INTERFACE ntoa::firmware)  # frame lengths (ntoa/protocol/frame_length.hpp)
+set_target_properties(ntoa_hal PROPERTIES EXPORT_NAME hal)
+target_include_directories(ntoa_hal INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(ntoa_hal INTERFACE ntoa_firmware)  # frame lengths (ntoa/protocol/frame_length.hpp)
+install(TARGETS ntoa_hal EXPORT ntoaTargets)
+install(DIRECTORY include/ntoa DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 add_library(ntoa_hal_loopback INTERFACE)
 add_library(ntoa::hal_loopback ALIAS ntoa_hal_loopback)

@@ -15,6 +15,7 @@ add_executable(ntoa-tests
   firmware/protocol_test.cpp
   firmware/dbc_test.cpp
   hal/loopback_test.cpp
+  hal/systick_clock_test.cpp
   firmware/app_test.cpp
   host_sim/reproduction_test.cpp
   host_sim/bus_run_test.cpp
@@ -24,6 +25,7 @@ add_executable(ntoa-tests
   firmware/enum_names_test.cpp)
 target_link_libraries(ntoa-tests PRIVATE ntoa::firmware ntoa::hal_loopback ntoa::sim ntoa_test_support PkgConfig::CPPUTEST ntoa_warnings)
 target_compile_definitions(ntoa-tests PRIVATE NTOA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(ntoa-tests PRIVATE ${PROJECT_SOURCE_DIR}/hal/cortex_m/include)  # systick_clock.hpp: its arithmetic
 
 # One CTest entry per CppUTest group, so ctest shows which capability failed. The groups are read from the
 # sources (every TEST_GROUP(Name) of ntoa-tests), so a new group cannot be left out of CTest.

@@ -1,7 +1,7 @@
 // ntoa-controller: the firmware's control-loop application on the Linux HAL (SocketCAN + POSIX clock),
-// the way it runs on a Linux controller box; it depends on firmware/ and hal/ only. It reads its cell (robot,
-// start, desired circle, obstacles, gains: apps/cell) from `point`, `window` or a scenario file, whose
-// simulation-only fields it ignores. It plays the desired path, runs one cycle per
+// the way it runs on a Linux controller box; built on firmware/, hal/ and apps/ only (no simulator code). It
+// reads its cell (robot, start, desired circle, obstacles, gains: apps/cell) from `point`, `window` or a
+// scenario file, whose simulation-only fields it ignores. It plays the desired path, runs one cycle per
 // period (SYNC, wait for the drives' states up to a window, compute, command), and writes its counters and
 // timing report as JSON on exit, on SIGINT / SIGTERM, or when the path ends.
 // The state window (drives' answers) defaults to 60 % of the period, the compute budget to 30 %.
@@ -26,13 +26,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ntoa/cli/cli_support.hpp"
-
 #include "ntoa/app/control_loop.hpp"
+#include "ntoa/cell/cell_config.hpp"
+#include "ntoa/cli/cli_support.hpp"
+#include "ntoa/control/discrete_gains.hpp"
 #include "ntoa/hal/posix_clock.hpp"
 #include "ntoa/hal/socketcan_port.hpp"
-#include "ntoa/cell/cell_config.hpp"
-#include "ntoa/control/discrete_gains.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
 #include "ntoa/scalar/scalar_kind.hpp"
 
@@ -219,9 +218,11 @@ int run(const Options& opt, const ntoa::cell::CellConfig& sc) {
   app::ControlLoop<Scalar, 4, cell::kMaxObstacles> loop(port, schedule.clock());
   StderrLog log;
   loop.attach(log);
-  if (loop.configure(sc.robot_model().template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config) != ConfigStatus::ok) {
-    return usage_error("the scenario's controller configuration was rejected");
+  const ConfigStatus status = loop.configure(sc.robot_model().template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config);
+  if (status == ConfigStatus::invalid_loop_config) {
+    return usage_error(std::string("the loop's configuration was refused: ") + app::to_string(loop.refused_field()));
   }
+  if (status != ConfigStatus::ok) return usage_error(std::string("the scenario's controller configuration was refused: ") + to_string(status));
   // The vcan suite waits for this line: the socket is open from here on.
   std::fprintf(stderr, "ntoa-controller: %s on %s at %.0f Hz (%s, %s); %s\n", sc.name.c_str(), opt.can.c_str(), opt.rate_hz,
                to_string(opt.scalar), opt.lockstep ? "lock-step" : "wall clock", rt_note.c_str());
@@ -249,7 +250,7 @@ void add_options(CLI::App& app, Options& opt) {
   app.add_option("--rate", opt.rate_hz, "control rate in Hz (default 1000)")->check(ntoa::cli::number_in(1.0, kMaxRateHz));
   app.add_option("--window-us", opt.window_us, "wall clock: how long to wait for the drives' states (default 60 % of the period)")
       ->check(ntoa::cli::number_in(0, 1e6));
-  app.add_option("--budget-us", opt.budget_us, "the compute budget (default 30 % of the period)")->check(ntoa::cli::number_in(0, 1e6));
+  app.add_option("--budget-us", opt.budget_us, "the compute budget (default 30 % of the period)")->check(ntoa::cli::number_in(1, 1e6));
   app.add_option("--linger", opt.linger_s, "seconds to keep commanding zero after leaving OPERATIONAL (default 1)")
       ->check(ntoa::cli::number_in(0, 3600));
   app.add_option("--wait-drives", opt.wait_drives_s, "seconds to wait for every drive at start-up (default 10)")

@@ -85,7 +85,8 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
   config.timing.period_us = static_cast<std::uint32_t>(std::lround(1e6 * h));
   const ConfigStatus cs = rig.loop().configure(model.template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config);
   if (cs != ConfigStatus::ok) {
-    m.fail(0.0, std::string("controller configuration rejected: ") + ntoa::to_string(cs));
+    m.fail(0.0, std::string("controller configuration rejected: ") + ntoa::to_string(cs) +
+                    (cs == ConfigStatus::invalid_loop_config ? std::string(" (") + app::to_string(rig.loop().refused_field()) + ")" : ""));
     r.input_rejected = true;
     return;
   }

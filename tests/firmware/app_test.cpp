@@ -8,6 +8,7 @@
 #include "ntoa/kinematics/forward_kinematics.hpp"
 #include "ntoa/kinematics/pa10.hpp"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -45,14 +46,14 @@ struct Rig {
     return nullptr;
   }
 
-  Rig() {
+  explicit Rig(const ntoa::app::LoopConfig& config = {}) {
     theta << 0, -0.785398, 0, 1.570796, 0, -0.785398, 0;
     ntoa::ChainPose<double, 7> pose;
     ntoa::forward_kinematics(ntoa::pa10_model<double>(), theta, pose);
     target = pose.end_effector_m() + ntoa::Vector3<double>(0.001, 0, 0);
     ntoa::ObstacleSet<double, 1> obstacles;
     CHECK_TRUE(loop.configure(ntoa::pa10_model<double>(), ntoa::SchemeParams<double>::ntoa(10, 10, 1, {0.2, 0.05, 2.0}),
-                              obstacles, ntoa::app::LoopConfig{}) == ntoa::ConfigStatus::ok);
+                              obstacles, config) == ntoa::ConfigStatus::ok);
   }
 
   void send_state(int joint, bool corrupt = false, int age = 0) {
@@ -261,4 +262,62 @@ TEST(ControlLoop, ALateSampleIsAgedByItsCounterNotTakenAsFresh) {
   r.loop.finish_cycle(r.target, ntoa::Vector3<double>::Zero(), 1e-3);
   LONGS_EQUAL(1, r.loop.rejected(ntoa::app::Reject::late));
   CHECK_TRUE(r.loop.state() == LoopState::waiting_for_drives);
+}
+
+// configure() checks every LoopConfig field before it changes anything: a refusal names the field, and the
+// loop goes on as it was (here OPERATIONAL, commanding).
+TEST(ControlLoop, ConfigurationIsCheckedFieldByFieldAndARefusalChangesNothing) {
+  using ntoa::app::LoopConfig;
+  using ntoa::app::LoopConfigField;
+  struct Case {
+    void (*spoil)(LoopConfig&);
+    LoopConfigField field;
+  } cases[] = {
+      {[](LoopConfig& c) { c.timing.period_us = 0; }, LoopConfigField::period_us},
+      {[](LoopConfig& c) { c.timing.budget_us = 0; }, LoopConfigField::budget_us},
+      {[](LoopConfig& c) { c.timing.max_consecutive_overruns = 0; }, LoopConfigField::max_consecutive_overruns},
+      {[](LoopConfig& c) { c.max_missed_cycles = -1; }, LoopConfigField::max_missed_cycles},
+      {[](LoopConfig& c) { c.max_missed_cycles = ntoa::app::kMaxMissedCyclesLimit + 1; }, LoopConfigField::max_missed_cycles},
+      {[](LoopConfig& c) { c.max_missed_cycles = 16; }, LoopConfigField::max_missed_cycles},
+      {[](LoopConfig& c) { c.position_margin_rad = -0.1; }, LoopConfigField::position_margin_rad},
+      {[](LoopConfig& c) { c.position_margin_rad = std::nan(""); }, LoopConfigField::position_margin_rad},
+      {[](LoopConfig& c) { c.controller_state_every = 0; }, LoopConfigField::controller_state_every},
+      {[](LoopConfig& c) { c.heartbeat_every = 0; }, LoopConfigField::heartbeat_every},
+      {[](LoopConfig& c) { c.nmt_start_every = -5; }, LoopConfigField::nmt_start_every},
+  };
+  Rig r;
+  r.step();
+  CHECK_TRUE(r.loop.state() == LoopState::operational);
+  ntoa::ObstacleSet<double, 1> obstacles;
+  const auto params = ntoa::SchemeParams<double>::ntoa(10, 10, 1, {0.2, 0.05, 2.0});
+  for (const Case& c : cases) {
+    LoopConfig bad;
+    c.spoil(bad);
+    CHECK_TRUE(r.loop.configure(ntoa::pa10_model<double>(), params, obstacles, bad) == ntoa::ConfigStatus::invalid_loop_config);
+    STRCMP_EQUAL(to_string(c.field), to_string(r.loop.refused_field()));
+    CHECK_TRUE(r.loop.state() == LoopState::operational);
+    CHECK_FALSE(all_zero(r.step()));
+  }
+  LoopConfig widest;
+  widest.max_missed_cycles = ntoa::app::kMaxMissedCyclesLimit;
+  widest.timing.budget_us = 0xFFFFFFFFu;  // beyond the period: measures, never trips
+  CHECK_TRUE(r.loop.configure(ntoa::pa10_model<double>(), params, obstacles, widest) == ntoa::ConfigStatus::ok);
+  CHECK_TRUE(r.loop.refused_field() == LoopConfigField::none);
+}
+
+// One setting for both: with max_missed_cycles = 3 a drive may miss three cycles, and its next frame (alive
+// counter advanced by 4) is accepted by E2E rather than refused as out of sequence.
+TEST(ControlLoop, TheE2eWindowFollowsTheToleratedSampleAge) {
+  ntoa::app::LoopConfig config;
+  config.max_missed_cycles = 3;
+  Rig r(config);
+  r.step();
+  for (int k = 0; k < 3; ++k) r.step(2);  // joint 2 silent three cycles: bridged
+  CHECK_TRUE(r.loop.state() == LoopState::operational);
+  CHECK_FALSE(all_zero(r.step()));  // it answers again, four counts on
+  LONGS_EQUAL(0, r.loop.rejected(ntoa::app::Reject::wrong_sequence));
+  LONGS_EQUAL(0, r.loop.rejected_total());
+  CHECK_TRUE(r.loop.state() == LoopState::operational);
+  for (int k = 0; k < 4; ++k) r.step(2);  // four misses are one too many
+  CHECK_TRUE(r.loop.state() == LoopState::safe_stop);
 }

@@ -45,7 +45,8 @@ TEST(EnumNames, EveryEnumeratorHasItsOwnNameThatParsesBack) {
   check_names<SvdStatus>(kSvdStatusNames, 3);
   check_names<SchemeKind>(kSchemeKindNames, 3);
   check_names<StepStatus>(kStepStatusNames, 4);
-  check_names<ConfigStatus>(kConfigStatusNames, 4);
+  check_names<ConfigStatus>(kConfigStatusNames, 5);
+  check_names<app::LoopConfigField>(app::kLoopConfigFieldNames, 9);
   check_names<ScalarKind>(kScalarKindNames, 3);
   check_names<sim::Mode>(sim::kModeNames, 2);
   check_names<sim::Bus>(sim::kBusNames, 3);

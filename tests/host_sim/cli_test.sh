@@ -41,6 +41,9 @@ expect_error "escape: d1_m must be greater than d2_m" run --scenario "$dir/bad_t
 expect_error "outside the workspace" run --scenario "$dir/outside_workspace.json"
 expect_error "obstacles\[0\].position_m: expected an array of 3 numbers" run --scenario "$dir/bad_vector.json"
 expect_error "unknown field 'speed'" run --scenario "$dir/unknown_field.json"
+# A key with a newline in it (found by fuzz.scenario) is quoted escaped, so the error stays one line.
+printf '{"ext\\nds": "point"}' > "$tmp/newline_key.json"
+expect_error "unknown field 'ext.x0ads'" run --scenario "$tmp/newline_key.json"
 expect_error "path.duration_s: must be at most 600 s" run --scenario "$dir/too_long.json"
 expect_error "tool_length_m: applies to the pa10 only" run --scenario "$dir/iiwa_with_tool.json"
 expect_error "noise: describes several noises" run --scenario "$dir/two_noises.json"

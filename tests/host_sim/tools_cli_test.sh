@@ -25,6 +25,7 @@ expect_error "--rate: 0 is not in \[1, 10000\]" "$controller" --can vcan0 --scen
 expect_error "--scheme: 'pid' is not one of" "$controller" --can vcan0 --scenario point --scheme pid
 expect_error "--lockstep-timeout needs --lockstep" "$controller" --can vcan0 --scenario point --lockstep-timeout 1
 expect_error "--window-us must be shorter than the period" "$controller" --can vcan0 --scenario point --window-us 5000
+expect_error "--budget-us: 0 is not in \[1, 1e+06\]" "$controller" --can vcan0 --scenario point --budget-us 0
 # The controller reads a scenario file's cell fields (apps/cell) and refuses a bad one by name; the
 # simulation's fields (noise, limits) are accepted and unused, so such a file gets as far as the CAN port.
 scratch=$(mktemp -d)

@@ -29,13 +29,45 @@ enum class LoopState : std::uint8_t { init, waiting_for_drives, operational, saf
 enum class FaultReason : std::uint8_t { none, joint_stale, scheme_invalid, overrun, bus_off };
 enum class Reject : std::uint8_t { wrong_crc, repeated, wrong_sequence, wrong_length, out_of_range, unknown_id, late, count };
 
+// The most cycles a joint sample may wait. A sample's age is read from the 4-bit alive counter, and the E2E
+// window (max_missed_cycles + 1 counter steps) must stay below half the counter's range, so that a frame
+// that is late is never taken for one that is early.
+constexpr int kMaxMissedCyclesLimit = 6;
+
+// The LoopConfig field configure() refused (ConfigStatus::invalid_loop_config), or none.
+enum class LoopConfigField : std::uint8_t {
+  none, period_us, budget_us, max_consecutive_overruns, max_missed_cycles, position_margin_rad, controller_state_every,
+  heartbeat_every, nmt_start_every
+};
+inline constexpr std::array<const char*, 9> kLoopConfigFieldNames{
+    {"none", "timing.period_us", "timing.budget_us", "timing.max_consecutive_overruns", "max_missed_cycles",
+     "position_margin_rad", "controller_state_every", "heartbeat_every", "nmt_start_every"}};
+constexpr const char* to_string(LoopConfigField f) { return enum_name(f, kLoopConfigFieldNames); }
+
 struct LoopConfig {
-  int max_missed_cycles = 1;           // a joint's newest sample may be this many cycles old (bridged by prediction)
+  int max_missed_cycles = 1;           // a joint's newest sample may be this many cycles old (bridged by prediction);
+                                       // 0 .. kMaxMissedCyclesLimit, and the E2E checkers accept max_missed_cycles
+                                       // lost frames in a row: one setting for both
   double position_margin_rad = 0.1;    // accepted beyond the joint limits before a frame counts as out of range
   TimingConfig timing{};               // period, compute budget, overrun threshold
   int controller_state_every = 10;     // cycles between CONTROLLER_STATE frames (also sent on each change)
   int heartbeat_every = 100;           // cycles between heartbeats
   int nmt_start_every = 100;           // while waiting for drives: cycles between NMT "start all nodes"
+
+  // The first field out of its range, or none: a period and a budget > 0 (a budget beyond the period never
+  // trips: a configuration that measures), at least one overrun before a trip, the sample age within its
+  // limit, a margin in [0, pi] rad, and publishing periods of at least one cycle.
+  constexpr LoopConfigField first_invalid_field() const {
+    if (timing.period_us == 0) return LoopConfigField::period_us;
+    if (timing.budget_us == 0) return LoopConfigField::budget_us;
+    if (timing.max_consecutive_overruns < 1) return LoopConfigField::max_consecutive_overruns;
+    if (max_missed_cycles < 0 || max_missed_cycles > kMaxMissedCyclesLimit) return LoopConfigField::max_missed_cycles;
+    if (!(position_margin_rad >= 0.0 && position_margin_rad <= 3.14159265358979323846)) return LoopConfigField::position_margin_rad;
+    if (controller_state_every < 1) return LoopConfigField::controller_state_every;
+    if (heartbeat_every < 1) return LoopConfigField::heartbeat_every;
+    if (nmt_start_every < 1) return LoopConfigField::nmt_start_every;
+    return LoopConfigField::none;
+  }
 };
 
 inline constexpr std::array<const char*, 5> kLoopStateNames{{"init", "waiting_for_drives", "operational", "safe_stop", "fault"}};
@@ -60,12 +92,17 @@ class ControlLoop {
   void attach(hal::Watchdog& watchdog) { watchdog_ = &watchdog; }
   void attach(hal::LogSink& log) { log_ = &log; }
 
+  // Validates everything before it changes anything: a refused configuration leaves the loop as it was.
+  // invalid_loop_config names its field in refused_field().
   ConfigStatus configure(const typename Controller::Model& model, const SchemeParams<Scalar>& params,
                          const typename Controller::Obstacles& obstacles, const LoopConfig& config) {
+    refused_field_ = config.first_invalid_field();
+    if (refused_field_ != LoopConfigField::none) return ConfigStatus::invalid_loop_config;
     const ConfigStatus s = controller_.configure(model, params, obstacles);
     if (s != ConfigStatus::ok) return s;
     config_ = config;
     timing_.configure(config.timing);
+    checkers_ = make_checkers(config.max_missed_cycles);
     // The accepted position range, once in the controller's scalar (no double arithmetic per frame).
     const Scalar margin = lit<Scalar>(config.position_margin_rad);
     for (int j = 0; j < J; ++j) {
@@ -127,6 +164,7 @@ class ControlLoop {
 
   LoopState state() const { return state_; }
   FaultReason fault() const { return fault_; }
+  LoopConfigField refused_field() const { return refused_field_; }  // after configure() returned invalid_loop_config
   std::uint32_t rejected(Reject r) const { return rejected_[static_cast<std::size_t>(r)]; }
   std::uint32_t rejected_total() const {
     std::uint32_t n = 0;
@@ -338,7 +376,8 @@ class ControlLoop {
   LoopState state_ = LoopState::init;
   FaultReason fault_ = FaultReason::none;
   int fault_joint_ = 0;
-  std::array<protocol::E2eChecker, J> checkers_ = make_checkers();
+  LoopConfigField refused_field_ = LoopConfigField::none;
+  std::array<protocol::E2eChecker, J> checkers_ = make_checkers(LoopConfig{}.max_missed_cycles);
   protocol::E2eProtector command_protector_{protocol::kJointCommandId};
   protocol::E2eProtector sync_protector_{protocol::kSyncId};
   protocol::E2eProtector state_protector_{protocol::kControllerStateId};
@@ -354,13 +393,15 @@ class ControlLoop {
   std::uint32_t send_failures_ = 0, stale_joint_cycles_ = 0;
   std::uint64_t cycles_ = 0, cycles_in_state_ = 0;
 
-  // One lost frame in a row is tolerated by E2E (max delta 2); the freshness count decides the rest.
-  // cppcheck-suppress unusedPrivateFunction ; used by the default member initializer of checkers_
-  static std::array<protocol::E2eChecker, J> make_checkers() {
-    std::array<protocol::E2eChecker, J> c{{protocol::E2eChecker(0, 2), protocol::E2eChecker(0, 2), protocol::E2eChecker(0, 2),
-                                           protocol::E2eChecker(0, 2), protocol::E2eChecker(0, 2), protocol::E2eChecker(0, 2),
-                                           protocol::E2eChecker(0, 2)}};
-    for (int j = 0; j < J; ++j) c[idx(j)] = protocol::E2eChecker(static_cast<std::uint16_t>(protocol::kJointStateBase + 1 + j), 2);
+  // E2E tolerates as many lost frames in a row as a sample may be old (counter delta max_missed + 1); the
+  // freshness count decides the rest.
+  static std::array<protocol::E2eChecker, J> make_checkers(int max_missed_cycles) {
+    const auto max_delta = static_cast<std::uint8_t>(max_missed_cycles + 1);
+    std::array<protocol::E2eChecker, J> c{{protocol::E2eChecker(0, max_delta), protocol::E2eChecker(0, max_delta),
+                                           protocol::E2eChecker(0, max_delta), protocol::E2eChecker(0, max_delta),
+                                           protocol::E2eChecker(0, max_delta), protocol::E2eChecker(0, max_delta),
+                                           protocol::E2eChecker(0, max_delta)}};
+    for (int j = 0; j < J; ++j) c[idx(j)] = protocol::E2eChecker(static_cast<std::uint16_t>(protocol::kJointStateBase + 1 + j), max_delta);
     return c;
   }
 };

@@ -25,9 +25,11 @@ enum class StepStatus : std::uint8_t {
 inline constexpr std::array<const char*, 4> kStepStatusNames{{"ok", "rank_deficient", "svd_capped", "invalid_input"}};
 constexpr const char* to_string(StepStatus s) { return enum_name(s, kStepStatusNames); }
 
-enum class ConfigStatus : std::uint8_t { ok, invalid_model, invalid_params, invalid_obstacle };
+// invalid_loop_config: ControlLoop::configure refused its LoopConfig (refused_field() names the field).
+enum class ConfigStatus : std::uint8_t { ok, invalid_model, invalid_params, invalid_obstacle, invalid_loop_config };
 
-inline constexpr std::array<const char*, 4> kConfigStatusNames{{"ok", "invalid_model", "invalid_params", "invalid_obstacle"}};
+inline constexpr std::array<const char*, 5> kConfigStatusNames{
+    {"ok", "invalid_model", "invalid_params", "invalid_obstacle", "invalid_loop_config"}};
 constexpr const char* to_string(ConfigStatus s) { return enum_name(s, kConfigStatusNames); }
 
 template <typename Scalar, int Joints>

@@ -1,6 +1,6 @@
 // ntoa/cell/json_fields.hpp - reading a JSON configuration field by field: each reader checks one value and
 // throws a FieldError whose text names the field ("path.radius_m: must be > 0"); parse_json_text turns the
-// first one into the one-line error a program prints. Exceptions stay on the Linux side, never in firmware/.
+// first one into the one-line error a program prints (control characters escaped: one_line). Exceptions stay on the Linux side, never in firmware/.
 #pragma once
 
 #include <cmath>
@@ -60,6 +60,24 @@ Vector<double, N> vec(const json& j, const std::string& where) {
   return v;
 }
 
+// A message fit for one line: the file's own text it quotes (a key, a type name) may hold control
+// characters; each is written as \xNN.
+inline std::string one_line(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u != 0x7F) {
+      out += c;
+      continue;
+    }
+    const char* digits = "0123456789abcdef";
+    out += "\\x";
+    out += digits[u >> 4];
+    out += digits[u & 0x0F];
+  }
+  return out;
+}
+
 // Parses `text` (a file named `name` in the messages) and hands the document to `read`, which throws on a bad
 // field. False with the one-line error on invalid JSON or a refused field.
 template <typename Reader>
@@ -67,10 +85,10 @@ bool parse_json_text(const std::string& text, const std::string& name, Reader&& 
   try {
     read(json::parse(text));
   } catch (const json::parse_error& e) {
-    error = "scenario file '" + name + "' is not valid JSON: " + e.what();
+    error = one_line("scenario file '" + name + "' is not valid JSON: " + e.what());
     return false;
   } catch (const std::exception& e) {
-    error = "scenario file '" + name + "': " + e.what();
+    error = one_line("scenario file '" + name + "': " + e.what());
     return false;
   }
   return true;

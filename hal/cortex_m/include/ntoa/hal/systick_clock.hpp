@@ -1,7 +1,9 @@
 // ntoa/hal/systick_clock.hpp - the HAL clock on a Cortex-M from the SysTick timer (ARMv7-M ARM, B3.3):
 // a 24-bit down-counter on the processor clock, free-running with the largest reload. now_us() extends
-// it to 64 bits by counting wraps between reads (read at least once per wrap: 0.67 s at 25 MHz), and
-// ticks() gives the raw count difference the self-test turns into instructions (QEMU -icount).
+// it to 64 bits by counting wraps between reads (read at least once per wrap: 0.67 s at 25 MHz, 35 ms at
+// 480 MHz; a control loop reads it every cycle), and ticks() gives the raw count difference the self-test
+// turns into instructions (QEMU -icount). Microseconds are exact and do not wrap for 584,000 years at any
+// core clock from 1 MHz to 4.29 GHz (ticks_to_us).
 #pragma once
 
 #include <cstdint>
@@ -9,6 +11,12 @@
 #include "ntoa/hal/can_port.hpp"
 
 namespace ntoa::hal {
+
+// floor(ticks * 1e6 / core_hz) without the product: whole seconds and the remainder are scaled apart, so
+// the result is exact for every 64-bit tick count (ticks * 1e6 itself would wrap after 8.5 days at 25 MHz).
+constexpr std::uint64_t ticks_to_us(std::uint64_t ticks, std::uint32_t core_hz) {
+  return ticks / core_hz * 1000000u + ticks % core_hz * 1000000u / core_hz;
+}
 
 class SysTickClock final : public Clock {
  public:
@@ -25,7 +33,7 @@ class SysTickClock final : public Clock {
     last_ = now;
     return elapsed_;
   }
-  std::uint64_t now_us() const override { return ticks() * 1000000u / core_hz_; }
+  std::uint64_t now_us() const override { return ticks_to_us(ticks(), core_hz_); }
 
  private:
   static constexpr std::uint32_t kControl = 0xE000E010u, kLoad = 0xE000E014u, kValue = 0xE000E018u;
