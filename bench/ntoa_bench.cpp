@@ -20,7 +20,7 @@ namespace {
 // Joint states of one NTOA run along the circle past the window (1 in every 10 of 10,000 steps).
 const std::vector<ntoa::Vector<double, 7>>& trajectory() {
   static const std::vector<ntoa::Vector<double, 7>> states = [] {
-    ntoa::NtoaController<double, 7, 4, 1> c;
+    ntoa::NtoaController<ntoa::Pa10Model<double>, 1> c;
     ntoa::ObstacleSet<double, 1> obstacles;
     obstacles.add(ntoa::paper_window_obstacle());
     c.configure(ntoa::pa10_model<double>(),
@@ -126,7 +126,7 @@ void pinv_eigen_jacobi(benchmark::State& state) {
 // One full control step (FK, Jacobian, SVD, critical points, escape, projection, saturation).
 template <typename Scalar>
 void step_ntoa(benchmark::State& state, const ntoa::Obstacle<double>& obstacle) {
-  ntoa::NtoaController<Scalar, 7, 4, 1> c;
+  ntoa::NtoaController<ntoa::Pa10Model<Scalar>, 1> c;
   ntoa::ObstacleSet<Scalar, 1> obstacles;
   obstacles.add(obstacle.cast<Scalar>());
   const auto params =

@@ -11,6 +11,7 @@ add_executable(ntoa-tests
   firmware/geometry_test.cpp
   firmware/avoidance_test.cpp
   firmware/control_test.cpp
+  firmware/controller_api_test.cpp
   firmware/fixed_point_test.cpp
   firmware/protocol_test.cpp
   firmware/dbc_test.cpp
@@ -48,6 +49,11 @@ add_test(NAME unit.NoAllocation COMMAND ntoa-no-alloc-test)
 add_test(NAME install.Consumer COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
          -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
+
+# Q32 x = 0.5 and Q32(3) * 0.5 must not compile (the control case must).
+add_test(NAME compile.FixedMisuse COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER}
+         -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/firmware/include -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/fixed_misuse.cpp
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/run.cmake)
 
 
 

@@ -215,7 +215,7 @@ int run(const Options& opt, const ntoa::cell::CellConfig& sc) {
   config.timing.budget_us = static_cast<std::uint32_t>(opt.budget_us);
   config.timing.late_after_us = config.timing.period_us / 10;
   CycleSchedule schedule(opt, config.timing.period_us);
-  app::ControlLoop<Scalar, 4, cell::kMaxObstacles> loop(port, schedule.clock());
+  app::ControlLoop<ntoa::RobotModel<Scalar, 7, 4>, cell::kMaxObstacles> loop(port, schedule.clock());
   StderrLog log;
   loop.attach(log);
   const ConfigStatus status = loop.configure(sc.robot_model().template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config);

@@ -8,9 +8,9 @@ template class JacobiSvd<double, 3, 7>;
 template class JacobiSvd<float, 3, 7>;
 template class JacobiSvd<double, 6, 7>;
 template class JacobiSvd<float, 6, 7>;
-template class NtoaController<double, kPa10Joints, kPa10Links, 4>;
-template class NtoaController<float, kPa10Joints, kPa10Links, 4>;
+template class NtoaController<Pa10Model<double>, 4>;
+template class NtoaController<Pa10Model<float>, 4>;
 template class JacobiSvd<Q32, 3, 7>;
-template class NtoaController<Q32, kPa10Joints, kPa10Links, 4>;
+template class NtoaController<Pa10Model<Q32>, 4>;
 
 }  // namespace ntoa

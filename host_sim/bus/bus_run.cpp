@@ -127,7 +127,7 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
       const StepResult<double, 7> truth = observer.at(t, theta);
       s.error_m = truth.error_m;
       s.min_distance_m = truth.min_distance_m;
-      r.arithmetic_saturated = r.arithmetic_saturated || s.arithmetic_saturated;
+      r.arithmetic_saturated = r.arithmetic_saturated || s.has(StepCondition::arithmetic_saturated);
       if (!m.observe(t, s, theta)) break;
       r.steps = k_traj + 1;
     }

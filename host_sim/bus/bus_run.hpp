@@ -31,7 +31,7 @@ class TruthObserver {
 
  private:
   const Scenario& sc_;
-  NtoaController<double, 7, 4, kMaxObstacles> controller_;
+  NtoaController<RobotModel<double, 7, 4>, kMaxObstacles> controller_;
 };
 
 inline Vector<double, 7> drive_positions(const std::vector<DriveEmulator>& drives) {

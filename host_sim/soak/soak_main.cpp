@@ -115,7 +115,7 @@ void send_out_of_range(hal::CanPort& port, int joint, std::uint64_t cycle, Rando
 // The receivers' reject counters, for the taps between them and the bus (sim::ReceiveTap).
 template <typename Scalar>
 struct LoopCounts final : sim::E2eCountSource {
-  const app::ControlLoop<Scalar, 4, 1>* loop = nullptr;
+  const app::ControlLoop<ntoa::RobotModel<Scalar, 7, 4>, 1>* loop = nullptr;
   sim::E2eCounts e2e_counts() const override {
     return {loop->rejected(app::Reject::repeated), loop->rejected(app::Reject::wrong_sequence), loop->rejected(app::Reject::wrong_crc),
             loop->rejected(app::Reject::out_of_range)};
@@ -149,8 +149,8 @@ struct Rig {
       drive_ports[jj] = &drive_taps[jj];
     }
   }
-  app::ControlLoop<Scalar, 4, 1>& loop() { return cycle.loop(); }
-  const app::ControlLoop<Scalar, 4, 1>& loop() const { return cycle.loop(); }
+  app::ControlLoop<ntoa::RobotModel<Scalar, 7, 4>, 1>& loop() { return cycle.loop(); }
+  const app::ControlLoop<ntoa::RobotModel<Scalar, 7, 4>, 1>& loop() const { return cycle.loop(); }
 
   sim::SettableClock clock;
   sim::ReceiveTap controller_tap;
@@ -184,7 +184,7 @@ long drives_total(const Rig<Scalar>& rig, long sim::DriveCounters::*field) {
 }
 
 template <typename Scalar>
-void check_command(const app::ControlLoop<Scalar, 4, 1>& loop, const Vector<double, 7>& limit, long cycle, Soak& s) {
+void check_command(const app::ControlLoop<ntoa::RobotModel<Scalar, 7, 4>, 1>& loop, const Vector<double, 7>& limit, long cycle, Soak& s) {
   const Vector<double, 7> qd = scalar_cast<double>(loop.last_command());
   for (int j = 0; j < 7; ++j) {
     if (!std::isfinite(qd(j))) s.violation(cycle, "non-finite command");

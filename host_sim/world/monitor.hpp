@@ -34,7 +34,7 @@ class Monitor {
     }
     report_progress(t);
     r_.final_time_s = t;
-    r_.saturated_steps += s.saturated ? 1 : 0;
+    r_.saturated_steps += s.has(StepCondition::velocity_saturated) ? 1 : 0;
     r_.worst_svd_sweeps = std::max(r_.worst_svd_sweeps, s.svd_sweeps);
     const double d = sc_.obstacles.empty() ? std::numeric_limits<double>::infinity() : s.min_distance_m;
     r_.min_distance_m = std::min(r_.min_distance_m, d);
@@ -106,9 +106,8 @@ StepResult<double, 7> to_double_result(const StepResult<Scalar, 7>& s) {
   d.qd_radps = scalar_cast<double>(s.qd_radps);
   d.error_m = scalar_cast<double>(s.error_m);
   d.min_distance_m = to_double(s.min_distance_m);
-  d.saturated = s.saturated;
+  d.conditions = s.conditions;
   d.svd_sweeps = s.svd_sweeps;
-  d.arithmetic_saturated = s.arithmetic_saturated;
   return d;
 }
 

@@ -102,7 +102,7 @@ nlohmann::json obstacles_json(const Scenario& s) {
       const auto& edge = o.edges[static_cast<std::size_t>(e)];
       edges.push_back({{edge.a_m(0), edge.a_m(1), edge.a_m(2)}, {edge.b_m(0), edge.b_m(1), edge.b_m(2)}});
     }
-    list.push_back({{"kind", o.kind == ObstacleKind::point ? "point" : (o.kind == ObstacleKind::window ? "window" : "segment")},
+    list.push_back({{"kind", to_string(o.kind)},
                     {"edges", edges}});
   }
   return list;

@@ -65,7 +65,7 @@ double theorem4_bound(double kp, double ki, double max_abs_noise) {
 
 namespace {
 
-using Controller = NtoaController<double, 7, 4, kMaxObstacles>;
+using Controller = NtoaController<RobotModel<double, 7, 4>, kMaxObstacles>;
 
 StepInput<double, 7> input_at(const Scenario& sc, const NoiseSpec& noise, double t, const Vector<double, 7>& theta) {
   return {theta, sc.path.position_m(t), sc.path.velocity_mps(t), noise.at(t)};
@@ -77,14 +77,14 @@ void run_continuous(const Scenario& sc, const RunOptions& o, const NoiseSpec& no
   State x = State::Zero();
   x.head<7>() = sc.theta0_rad;
   const auto rhs = [&](double t, const State& xs, State& dx) {
-    const auto s = c.evaluate(input_at(sc, noise, t, xs.head<7>()), xs.tail<3>());
+    const auto s = c.evaluate_warm(input_at(sc, noise, t, xs.head<7>()), xs.tail<3>());
     if (s.status == StepStatus::invalid_input) return false;
     dx.head<7>() = s.qd_radps;
     dx.tail<3>() = s.error_m;
     return true;
   };
   const auto observe = [&](double t, const State& xs) {
-    return m.observe(t, c.evaluate(input_at(sc, noise, t, xs.head<7>()), xs.tail<3>()), xs.head<7>());
+    return m.observe(t, c.evaluate_warm(input_at(sc, noise, t, xs.head<7>()), xs.tail<3>()), xs.head<7>());
   };
   observe(0.0, x);
   IntegratorStats stats;
@@ -98,7 +98,7 @@ void run_continuous(const Scenario& sc, const RunOptions& o, const NoiseSpec& no
 template <typename Scalar>
 void run_discrete(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
                   Monitor& m, RunResult& r) {
-  NtoaController<Scalar, 7, 4, kMaxObstacles> c;
+  NtoaController<RobotModel<Scalar, 7, 4>, kMaxObstacles> c;
   ObstacleSet<Scalar, kMaxObstacles> obstacles;
   for (const auto& ob : sc.obstacles) obstacles.add(ob.template cast<Scalar>());
   const ConfigStatus cs = c.configure(sc.robot_model().template cast<Scalar>(), params.template cast<Scalar>(), obstacles);
@@ -121,7 +121,7 @@ void run_discrete(const Scenario& sc, const RunOptions& o, const NoiseSpec& nois
       m.fail(t, "the controller refused its input");
       break;
     }
-    r.arithmetic_saturated = r.arithmetic_saturated || s.arithmetic_saturated;
+    r.arithmetic_saturated = r.arithmetic_saturated || s.has(StepCondition::arithmetic_saturated);
     if (!m.observe(t, s, theta)) break;
     theta += h * s.qd_radps;  // zero-order hold on an integrator: exact
     r.steps = k + 1;

@@ -16,7 +16,7 @@
 
 namespace {
 
-using Loop = ntoa::app::ControlLoop<double, 4, 1>;
+using Loop = ntoa::app::ControlLoop<ntoa::Pa10Model<double>, 1>;
 using ntoa::app::LoopState;
 namespace proto = ntoa::protocol;
 
@@ -320,4 +320,39 @@ TEST(ControlLoop, TheE2eWindowFollowsTheToleratedSampleAge) {
   CHECK_TRUE(r.loop.state() == LoopState::operational);
   for (int k = 0; k < 4; ++k) r.step(2);  // four misses are one too many
   CHECK_TRUE(r.loop.state() == LoopState::safe_stop);
+}
+
+// Obstacles change between cycles without a reconfiguration; one that lands on a link makes the step unsafe
+// (contact): the loop goes to SAFE_STOP with step_unsafe, says so once by EMCY and commands zero from then on.
+TEST(ControlLoop, AnObstacleUpdatedOntoALinkStopsTheArm) {
+  Rig r;
+  r.step();
+  CHECK_TRUE(r.loop.state() == LoopState::operational);
+  ntoa::ObstacleSet<double, 1> far;
+  far.add(ntoa::Obstacle<double>::sphere({1.5, 1.5, 1.5}, 0.1));
+  CHECK_TRUE(r.loop.set_obstacles(far) == ntoa::ConfigStatus::ok);
+  CHECK_FALSE(all_zero(r.step()));
+  CHECK_TRUE(r.loop.state() == LoopState::operational);
+  const ntoa::Vector3<double> integral = r.loop.controller().integral_m_s();
+  CHECK(integral.norm() > 0);
+  ntoa::ObstacleSet<double, 1> bad;
+  auto broken = ntoa::Obstacle<double>::sphere({0, 0, 1}, 0.1);
+  broken.radius_m = -1;
+  bad.add(ntoa::Obstacle<double>::point({0, 0, 1}));
+  CHECK_TRUE(bad.replace(0, ntoa::Obstacle<double>::point({0, 0, 2})));
+  CHECK_FALSE(bad.replace(0, broken));
+  ntoa::ChainPose<double, 7> pose;
+  ntoa::forward_kinematics(ntoa::pa10_model<double>(), r.theta, pose);
+  const auto forearm = ntoa::link_segment_in_world(pose, ntoa::pa10_model<double>().links[2]);
+  ntoa::ObstacleSet<double, 1> on_link;
+  on_link.add(ntoa::Obstacle<double>::sphere(0.5 * (forearm.a_m + forearm.b_m), 0.05));
+  CHECK_TRUE(r.loop.set_obstacles(on_link) == ntoa::ConfigStatus::ok);
+  CHECK_TRUE(all_zero(r.step()));
+  CHECK_TRUE(r.loop.state() == LoopState::safe_stop);
+  CHECK_TRUE(r.loop.fault() == ntoa::app::FaultReason::step_unsafe);
+  CHECK_TRUE(r.loop.last_result().has(ntoa::StepCondition::contact));
+  const auto* emcy = r.find(proto::kEmergencyBase + proto::kControllerNode);
+  CHECK_TRUE(emcy != nullptr);
+  LONGS_EQUAL(static_cast<int>(ntoa::app::FaultReason::step_unsafe), emcy->data[3]);
+  CHECK_TRUE(all_zero(r.step()));
 }

@@ -10,7 +10,7 @@
 
 namespace {
 
-using Controller = ntoa::NtoaController<double, 7, 4, 2>;
+using Controller = ntoa::NtoaController<ntoa::Pa10Model<double>, 2>;
 using V3 = ntoa::Vector3<double>;
 using Q = ntoa::Vector<double, 7>;
 
@@ -52,7 +52,8 @@ TEST(Scheme, TaskVelocityIsRealisedExactlyWithEscapeActive) {
   const V3 expected = in.desired_velocity_mps - 10 * r.error_m - 10 * s;
   CHECK((ntoa::end_effector_jacobian(pose) * r.qd_radps - expected).norm() < 1e-12);
   CHECK(r.min_distance_m < 0.2);  // the point obstacle is near the initial pose
-  CHECK(r.escape_active > 0);
+  CHECK(r.escape_points > 0);
+  CHECK_TRUE(r.has(ntoa::StepCondition::escape_active));
 }
 
 // Closed form: without obstacles and with J of full rank, e'' + kP e' + kI e = 0 with e(0) = e0,
@@ -118,7 +119,7 @@ TEST(Scheme, BadInputGivesStatusAndZeroCommand) {
   CHECK_TRUE(c.integral_m_s() == integral_before);  // invalid steps leave the state alone
   // A target a kilometre away saturates instead of overflowing.
   const auto far = c.step(hold_at(q, V3(1e3, 0, 0)), 1e-3);
-  CHECK_TRUE(far.saturated);
+  CHECK_TRUE(far.has(ntoa::StepCondition::velocity_saturated));
   CHECK_TRUE(ntoa::all_finite(far.qd_radps));
   // Astronomically far: the task velocity overflows to Inf; the step refuses instead of commanding it.
   Controller huge_gain = configured(ntoa::SchemeParams<double>::ntoa(1e300, 0, 0, kEscape), false);
@@ -136,10 +137,11 @@ TEST(Scheme, StretchedArmIsRankDeficientAndFinite) {
   // tip can move in one horizontal direction only: rank 1.
   const Q stretched = Q::Zero();
   const auto r = c.step(hold_at(stretched, end_effector(stretched) + V3(0.01, 0.01, 0.01)), 1e-3);
-  CHECK_TRUE(r.status == ntoa::StepStatus::rank_deficient);
+  CHECK_TRUE(r.status == ntoa::StepStatus::limited);
+  CHECK_TRUE(r.has(ntoa::StepCondition::rank_deficient));
   LONGS_EQUAL(1, r.rank);
   CHECK_TRUE(ntoa::all_finite(r.qd_radps));
-  CHECK_TRUE(r.outside_joint_limits == false);
+  CHECK_FALSE(r.has(ntoa::StepCondition::outside_joint_limits));
 }
 
 TEST(Scheme, ObstacleOnTheLinkIsFlaggedAndFinite) {
@@ -153,7 +155,8 @@ TEST(Scheme, ObstacleOnTheLinkIsFlaggedAndFinite) {
   Controller c;
   CHECK_TRUE(c.configure(model, ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape), obstacles) == ntoa::ConfigStatus::ok);
   const auto r = c.step(hold_at(q, end_effector(q)), 1e-3);
-  CHECK_TRUE(r.contact);
+  CHECK_TRUE(r.has(ntoa::StepCondition::contact));
+  CHECK_TRUE(r.status == ntoa::StepStatus::unsafe);
   LONGS_EQUAL(2, r.nearest_link);
   DOUBLES_EQUAL(0.0, r.min_distance_m, 1e-12);
   CHECK_TRUE(ntoa::all_finite(r.qd_radps));
@@ -168,8 +171,8 @@ TEST(Scheme, ZeroLengthLinkIsHandled) {
   obstacles.add(ntoa::Obstacle<double>::point(V3(0.0, 0.0, 0.0)));  // exactly on the degenerate link
   CHECK_TRUE(c.configure(model, ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape), obstacles) == ntoa::ConfigStatus::ok);
   const auto r = c.step(hold_at(initial_joints(), end_effector(initial_joints())), 1e-3);
-  CHECK_TRUE(r.status == ntoa::StepStatus::ok);
-  CHECK_TRUE(r.contact);
+  CHECK_TRUE(r.status == ntoa::StepStatus::unsafe);
+  CHECK_TRUE(r.has(ntoa::StepCondition::contact));
   CHECK_TRUE(ntoa::all_finite(r.qd_radps));
 }
 
@@ -177,14 +180,14 @@ TEST(Scheme, SaturationKeepsDirectionAndLimits) {
   Controller c = configured(ntoa::SchemeParams<double>::ntoa(1000, 0, 0, kEscape), false);
   const Q q = initial_joints();
   const auto r = c.step(hold_at(q, end_effector(q) + V3(0.1, 0.1, -0.1)), 1e-3);
-  CHECK_TRUE(r.saturated);
+  CHECK_TRUE(r.has(ntoa::StepCondition::velocity_saturated));
   CHECK(r.saturation_factor < 1.0);
   const Q limit = c.model().joint_velocity_max_radps;
   CHECK(((r.qd_radps.cwiseAbs() - limit).array() <= 1e-12).all());
   // Uniform scaling: exactly one joint sits at its limit, and the command is parallel to the unsaturated one.
   CHECK(((r.qd_radps.cwiseAbs() - limit).array().abs() < 1e-12).count() >= 1);
   const auto unsaturated = c.evaluate(hold_at(q, end_effector(q) + V3(1e-4, 1e-4, -1e-4)), V3::Zero());
-  CHECK_FALSE(unsaturated.saturated);
+  CHECK_FALSE(unsaturated.has(ntoa::StepCondition::velocity_saturated));
   CHECK(std::abs(unsaturated.qd_radps.normalized().dot(r.qd_radps.normalized()) - 1.0) < 1e-12);
 }
 
@@ -206,7 +209,7 @@ namespace {
 // One step of the scalar type's controller at theta toward `target`, with one point obstacle.
 template <typename Scalar>
 ntoa::StepResult<double, 7> step_at(const Q& theta, const V3& target, const V3& obstacle) {
-  ntoa::NtoaController<Scalar, 7, 4, 1> c;
+  ntoa::NtoaController<ntoa::Pa10Model<Scalar>, 1> c;
   ntoa::ObstacleSet<Scalar, 1> obstacles;
   obstacles.add(ntoa::Obstacle<double>::point(obstacle).template cast<Scalar>());
   const auto params = ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape).template cast<Scalar>();
@@ -216,7 +219,7 @@ ntoa::StepResult<double, 7> step_at(const Q& theta, const V3& target, const V3& 
   ntoa::StepResult<double, 7> d;
   d.status = r.status;
   d.rank = r.rank;
-  d.contact = r.contact;
+  d.conditions = r.conditions;
   d.qd_radps = ntoa::scalar_cast<double>(r.qd_radps);
   return d;
 }
@@ -238,7 +241,8 @@ void check_singular_family() {
   const Q stretched = Q::Zero();  // straight up: joints 2, 4, 6 parallel, 1, 3, 5, 7 on the line
   const V3 above = end_effector(stretched) + V3(0.05, 0.02, -0.03);
   const auto at_singularity = step_at<Scalar>(stretched, above, far_obstacle);
-  CHECK_TRUE(at_singularity.status == ntoa::StepStatus::rank_deficient);
+  CHECK_TRUE(at_singularity.status == ntoa::StepStatus::limited);
+  CHECK_TRUE(at_singularity.has(ntoa::StepCondition::rank_deficient));
   CHECK(at_singularity.rank < 3);
   check_bounded<Scalar>(stretched, above, far_obstacle, "stretched");
   for (const double eps : {1e-2, 1e-4, 1e-6}) {  // near-singular neighbours: bounded by the saturation
@@ -258,7 +262,7 @@ void check_singular_family() {
   ntoa::forward_kinematics(ntoa::pa10_model<double>(), q, pose);
   const V3 on_link = pose.end_effector_m();
   const auto touching = step_at<Scalar>(q, target, on_link);
-  CHECK_TRUE(touching.contact);
+  CHECK_TRUE(touching.has(ntoa::StepCondition::contact));
   check_bounded<Scalar>(q, target, on_link, "obstacle on a link");
 }
 }  // namespace
@@ -286,7 +290,7 @@ TEST(Scheme, ConfigurationIsValidated) {
 }
 
 TEST(Scheme, FloatControllerTracksLikeDouble) {
-  ntoa::NtoaController<float, 7, 4, 2> cf;
+  ntoa::NtoaController<ntoa::Pa10Model<float>, 2> cf;
   ntoa::ObstacleSet<float, 2> obstacles;
   obstacles.add(ntoa::Obstacle<float>::point({-0.29f, -0.06f, 0.72f}));
   CHECK_TRUE(cf.configure(ntoa::pa10_model<float>(), ntoa::SchemeParams<float>::ntoa(10, 10, 1, {0.2f, 0.05f, 2.0f}),

@@ -39,13 +39,15 @@ TEST_GROUP(EnumNames){};
 TEST(EnumNames, EveryEnumeratorHasItsOwnNameThatParsesBack) {
   using namespace ntoa;
   check_names<app::LoopState>(app::kLoopStateNames, 5);
-  check_names<app::FaultReason>(app::kFaultReasonNames, 5);
+  check_names<app::FaultReason>(app::kFaultReasonNames, 6);
   check_names<app::Reject>(app::kRejectNames, static_cast<int>(app::Reject::count));
   check_names<protocol::E2eStatus>(protocol::kE2eStatusNames, 6);
   check_names<SvdStatus>(kSvdStatusNames, 3);
   check_names<SchemeKind>(kSchemeKindNames, 3);
   check_names<StepStatus>(kStepStatusNames, 4);
-  check_names<ConfigStatus>(kConfigStatusNames, 5);
+  check_names<ConfigStatus>(kConfigStatusNames, 6);
+  check_names<StepCondition>(kStepConditionNames, 7);
+  check_names<ObstacleKind>(kObstacleKindNames, 5);
   check_names<app::LoopConfigField>(app::kLoopConfigFieldNames, 9);
   check_names<ScalarKind>(kScalarKindNames, 3);
   check_names<sim::Mode>(sim::kModeNames, 2);

@@ -3,6 +3,8 @@
 // pseudoinverse in fixed point against double on PA10 Jacobians.
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <vector>
 #include <random>
 
 #include "ntoa/linalg/pseudoinverse.hpp"
@@ -312,4 +314,63 @@ TEST(FixedPoint, WarmStartedSvdStaysOrthogonalAlongALongPath) {
   check_warm_started_svd_along_a_path<float>(50000, 1e-4);
   check_warm_started_svd_along_a_path<Q>(50000, 1e-6);
   CHECK_FALSE(Q::saturation_occurred());
+}
+
+namespace {
+// Every operation on every pair of edge values (INT64_MIN included) terminates with a value in the
+// symmetric range: under UBSan (the sanitize suite) any undefined step fails the run.
+void check_in_range(Q v) {
+  CHECK(v.raw() >= Q::kMinRaw);
+  CHECK(v.raw() <= Q::kMaxRaw);
+}
+}  // namespace
+
+TEST(FixedPoint, TheMostNegativeRawValueIsClampedAndEveryOperationOnItIsDefined) {
+  const std::int64_t int64_min = std::numeric_limits<std::int64_t>::min();
+  Q::clear_saturation();
+  const Q clamped = Q::from_raw(int64_min);
+  CHECK_EQUAL(Q::kMinRaw, clamped.raw());
+  CHECK_TRUE(Q::saturation_occurred());
+  std::vector<std::int64_t> edges = operands(0);
+  edges.push_back(int64_min);
+  edges.push_back(int64_min + 2);
+  for (std::int64_t a : edges) {
+    const Q x = Q::from_raw(a);
+    check_in_range(-x);
+    CHECK_EQUAL(x.raw(), (-(-x)).raw());
+    check_in_range(ntoa::abs(x));
+    for (std::int64_t b : edges) {
+      const Q y = Q::from_raw(b);
+      check_in_range(x + y);
+      check_in_range(x - y);
+      check_in_range(x * y);
+      check_in_range(x / y);  // INT64_MIN as divisor once hung: the shift room of the divisor was 0
+    }
+  }
+  CHECK_EQUAL(-2, (Q(1) / clamped).raw());  // round(2^64 / -(2^63 - 1)): the divisor 2^63 no longer occurs
+}
+
+// Wire fractions: from_binary_fraction and to_binary_fraction saturate instead of overflowing, round like
+// round_to_int for every bit count, and refuse bit counts the wire cannot have.
+TEST(FixedPoint, BinaryFractionsSaturateAndRoundForEveryBitCount) {
+  using Traits = ntoa::ScalarTraits<Q>;
+  for (int bits = 0; bits <= 62; ++bits) {
+    for (std::int64_t raw : operands(50)) {
+      Q::clear_saturation();
+      const i128 exact = round_div(static_cast<i128>(raw) * (static_cast<i128>(1) << F), static_cast<i128>(1) << bits);
+      const Q got = Traits::from_binary_fraction(raw, bits);
+      CHECK_EQUAL(saturate(exact), got.raw());
+      CHECK_EQUAL(exact > Q::kMaxRaw || exact < Q::kMinRaw, Q::saturation_occurred());
+      Q::clear_saturation();
+      const i128 back = round_div(static_cast<i128>(raw) * (static_cast<i128>(1) << bits), static_cast<i128>(1) << F);
+      CHECK_EQUAL(saturate(back), Traits::to_binary_fraction(Q::from_raw(raw), bits));
+      CHECK_EQUAL(back > Q::kMaxRaw || back < Q::kMinRaw, Q::saturation_occurred());
+    }
+  }
+  Q::clear_saturation();
+  CHECK_EQUAL(0, Traits::from_binary_fraction(1, 63).raw());
+  CHECK_TRUE(Q::saturation_occurred());
+  Q::clear_saturation();
+  CHECK_EQUAL(0, Traits::to_binary_fraction(Q(1), -1));
+  CHECK_TRUE(Q::saturation_occurred());
 }

@@ -83,7 +83,7 @@ struct Arm {
 // Steps the controller along the paper's circle on a joint integrator; returns allocations seen.
 template <typename Scalar>
 long allocations_during_steps(const ntoa::SchemeParams<double>& params, const ntoa::Obstacle<double>& obstacle) {
-  ntoa::NtoaController<Scalar, 7, 4, 2> controller;
+  ntoa::NtoaController<ntoa::Pa10Model<Scalar>, 2> controller;
   ntoa::ObstacleSet<Scalar, 2> obstacles;
   obstacles.add(obstacle.cast<Scalar>());
   if (controller.configure(ntoa::pa10_model<Scalar>(), params.cast<Scalar>(), obstacles) != ntoa::ConfigStatus::ok) {

@@ -18,7 +18,7 @@
 
 namespace {
 
-using Loop = ntoa::app::ControlLoop<double, 4, 1>;
+using Loop = ntoa::app::ControlLoop<ntoa::Pa10Model<double>, 1>;
 using Bus = ntoa::hal::LoopbackBus<9, 64>;
 constexpr int kAttacker = 8;
 constexpr int kMaxCycles = 48;

@@ -21,7 +21,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (const auto& o : scenario.obstacles) NTOA_FUZZ_CHECK(obstacles.add(o));
   ntoa::sim::RunResult unused;
   const auto params = ntoa::sim::resolve_params(scenario, ntoa::sim::RunOptions{}, unused);
-  ntoa::NtoaController<double, 7, 4, ntoa::sim::kMaxObstacles> controller;
+  ntoa::NtoaController<ntoa::RobotModel<double, 7, 4>, ntoa::sim::kMaxObstacles> controller;
   NTOA_FUZZ_CHECK(controller.configure(scenario.robot_model(), params, obstacles) == ntoa::ConfigStatus::ok);
   return 0;
 }

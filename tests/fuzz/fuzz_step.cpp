@@ -39,7 +39,7 @@ bool finite(double v) { return std::isfinite(v); }
 template <typename Scalar>
 void check_step(const ntoa::Vector<double, 7>& theta, const ntoa::Vector3<double>& r_d, const ntoa::Vector3<double>& v_d,
                 const ntoa::Vector3<double>& integral) {
-  using Controller = ntoa::NtoaController<Scalar, ntoa::kPa10Joints, ntoa::kPa10Links, 1>;
+  using Controller = ntoa::NtoaController<ntoa::Pa10Model<Scalar>, 1>;
   static Controller controller;
   static bool configured = false;
   if (!configured) {

@@ -46,7 +46,7 @@ Bytes recorded_bus_stream(int cycles) {
   struct NullClock final : ntoa::hal::Clock {
     std::uint64_t now_us() const override { return 0; }
   } clock;
-  ntoa::app::ControlLoop<double, 4, 1> loop(bus.port(0), clock);
+  ntoa::app::ControlLoop<ntoa::Pa10Model<double>, 1> loop(bus.port(0), clock);
   ntoa::ObstacleSet<double, 1> obstacles;
   obstacles.add(ntoa::paper_window_obstacle());
   const auto model = ntoa::pa10_model<double>();

@@ -16,7 +16,7 @@
 namespace {
 
 using namespace ntoa;
-using Loop = app::ControlLoop<double, 4, 1>;
+using Loop = app::ControlLoop<ntoa::Pa10Model<double>, 1>;
 
 class StepClock final : public hal::Clock {
  public:

@@ -81,7 +81,7 @@ class Drives {
 };
 
 int one_step() {
-  ntoa::NtoaController<double, 7, 4, 1> controller;
+  ntoa::NtoaController<ntoa::Pa10Model<double>, 1> controller;
   ntoa::ObstacleSet<double, 1> obstacles;
   obstacles.add(ntoa::Obstacle<double>::point({-0.29, -0.06, 0.72}));
   const auto params = ntoa::SchemeParams<double>::ntoa(10.0, 10.0, 1.0, {0.20, 0.05, 2.0});
@@ -91,9 +91,11 @@ int one_step() {
   in.desired_position_m << -0.3, -0.05, 1.0;
   in.desired_velocity_mps.setZero();
   const auto result = controller.step(in, 1e-3);
-  std::printf("status %s, |qd| = %.4f rad/s, d_m = %.3f m\n", ntoa::to_string(result.status), result.qd_radps.norm(),
-              result.min_distance_m);
-  return result.status == ntoa::StepStatus::ok && ntoa::all_finite(result.qd_radps) ? 0 : 1;
+  const bool saturated = result.has(ntoa::StepCondition::velocity_saturated);
+  std::printf("status %s%s, |qd| = %.4f rad/s, d_m = %.3f m\n", ntoa::to_string(result.status),
+              saturated ? " (velocity_saturated)" : "", result.qd_radps.norm(), result.min_distance_m);
+  // A target 0.3 m away at kP = 10 asks for more than the joints allow: a saturated command to send.
+  return result.status == ntoa::StepStatus::limited && saturated && ntoa::all_finite(result.qd_radps) ? 0 : 1;
 }
 
 ntoa::Vector3<double> tool_tip(const ntoa::Vector<double, 7>& theta) {
@@ -110,7 +112,7 @@ int thousand_cycles() {
   ntoa::Vector<double, 7> theta0;
   theta0 << 0, -0.785398, 0, 1.570796, 0, -0.785398, 0;
   Drives drives(drive_end, theta0);
-  ntoa::app::ControlLoop<double, 4, 1> loop(controller_end, clock);
+  ntoa::app::ControlLoop<ntoa::Pa10Model<double>, 1> loop(controller_end, clock);
   const ntoa::ObstacleSet<double, 1> no_obstacle;
   const auto params = ntoa::SchemeParams<double>::ntoa(10.0, 10.0, 1.0, {0.20, 0.05, 2.0});
   if (loop.configure(ntoa::pa10_model<double>(), params, no_obstacle, ntoa::app::LoopConfig{}) != ntoa::ConfigStatus::ok) return 1;

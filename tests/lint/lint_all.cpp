@@ -16,7 +16,7 @@
 #include "ntoa/task/circle_path.hpp"
 #include "ntoa/task/paper_scenes.hpp"
 
-template class ntoa::app::ControlLoop<double, 4, 1>;
-template class ntoa::app::ControlLoop<float, 4, 1>;
-template class ntoa::app::ControlLoop<ntoa::Q32, 4, 1>;
+template class ntoa::app::ControlLoop<ntoa::Pa10Model<double>, 1>;
+template class ntoa::app::ControlLoop<ntoa::Pa10Model<float>, 1>;
+template class ntoa::app::ControlLoop<ntoa::Pa10Model<ntoa::Q32>, 1>;
 template class ntoa::hal::LoopbackBus<8, 16>;

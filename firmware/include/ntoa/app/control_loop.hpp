@@ -26,7 +26,8 @@
 namespace ntoa::app {
 
 enum class LoopState : std::uint8_t { init, waiting_for_drives, operational, safe_stop, fault };
-enum class FaultReason : std::uint8_t { none, joint_stale, scheme_invalid, overrun, bus_off };
+// step_unsafe: the controller's verdict was StepStatus::unsafe (contact, or a fixed-point value clamped).
+enum class FaultReason : std::uint8_t { none, joint_stale, scheme_invalid, overrun, bus_off, step_unsafe };
 enum class Reject : std::uint8_t { wrong_crc, repeated, wrong_sequence, wrong_length, out_of_range, unknown_id, late, count };
 
 // The most cycles a joint sample may wait. A sample's age is read from the 4-bit alive counter, and the E2E
@@ -73,18 +74,22 @@ struct LoopConfig {
 inline constexpr std::array<const char*, 5> kLoopStateNames{{"init", "waiting_for_drives", "operational", "safe_stop", "fault"}};
 constexpr const char* to_string(LoopState s) { return enum_name(s, kLoopStateNames); }
 
-inline constexpr std::array<const char*, 5> kFaultReasonNames{{"none", "joint_stale", "scheme_invalid", "overrun", "bus_off"}};
+inline constexpr std::array<const char*, 6> kFaultReasonNames{
+    {"none", "joint_stale", "scheme_invalid", "overrun", "bus_off", "step_unsafe"}};
 constexpr const char* to_string(FaultReason r) { return enum_name(r, kFaultReasonNames); }
 
 inline constexpr std::array<const char*, 7> kRejectNames{{"wrong_crc", "repeated", "wrong_sequence", "wrong_length", "out_of_range", "unknown_id", "late"}};
 constexpr const char* to_string(Reject r) { return enum_name(r, kRejectNames); }
 
-template <typename Scalar, int Links, int MaxObstacles>
+// For a robot model type with the protocol's joint count (Model fixes the scalar and the links).
+template <typename Model, int MaxObstacles>
 class ControlLoop {
   static constexpr int J = protocol::kJoints;
+  static_assert(Model::kJoints == J, "the bus protocol carries protocol::kJoints joints");
 
  public:
-  using Controller = NtoaController<Scalar, J, Links, MaxObstacles>;
+  using Scalar = typename Model::scalar_type;
+  using Controller = NtoaController<Model, MaxObstacles>;
 
   ControlLoop(hal::CanPort& port, hal::Clock& clock) : port_(port), clock_(clock) {}
 
@@ -148,6 +153,7 @@ class ControlLoop {
       input_.desired_velocity_mps = desired_velocity_mps;
       controller_.step(input_, dt_s, last_result_);
       if (last_result_.status == StepStatus::invalid_input) latch(LoopState::fault, FaultReason::scheme_invalid);
+      else if (last_result_.status == StepStatus::unsafe) latch(LoopState::safe_stop, FaultReason::step_unsafe);
       else command = last_result_.qd_radps;
     }
     if (state_ != LoopState::operational) command.setZero();
@@ -161,6 +167,11 @@ class ControlLoop {
     ++cycles_in_state_;
     if (watchdog_ != nullptr) watchdog_->kick();
   }
+
+  // Replaces the obstacles between cycles (the controller's set_obstacles: the scheme's state is kept, an
+  // invalid set is refused and the previous one stays).
+  ConfigStatus set_obstacles(const typename Controller::Obstacles& obstacles) { return controller_.set_obstacles(obstacles); }
+  const Controller& controller() const { return controller_; }
 
   LoopState state() const { return state_; }
   FaultReason fault() const { return fault_; }

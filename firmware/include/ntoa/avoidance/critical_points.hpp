@@ -1,6 +1,7 @@
 // ntoa/avoidance/critical_points.hpp - the critical points C_i of Lee & Buss (2007) as used in the
 // paper's eq. (6): for each link and each obstacle, the point of the link closest to the obstacle and the
-// distance d_ij between them.
+// distance d_ij between them. Links and obstacles may have radii (capsules, spheres): d_ij is then the
+// distance between the surfaces, the centre-line distance minus both radii (negative when they overlap).
 #pragma once
 
 #include <array>
@@ -17,7 +18,8 @@ struct CriticalPoint {
   int body = 0;                   // the body the link belongs to: joints 1..body move C_i
   Vector3<Scalar> on_link_m;      // C_i
   Vector3<Scalar> on_obstacle_m;  // nearest point of obstacle j
-  Scalar distance_m{};            // d_ij
+  Scalar distance_m{};            // d_ij, surface to surface
+  Scalar axis_distance_m{};       // |C_i - nearest point|: centre line to centre line (the escape's direction)
 };
 
 template <typename Scalar, int Links, int MaxObstacles>
@@ -54,8 +56,9 @@ void find_critical_points(const RobotModel<Scalar, Joints, Links>& model, const 
       cp.body = link.body;
       cp.on_link_m = c.on_first_m;
       cp.on_obstacle_m = c.on_second_m;
-      cp.distance_m = c.distance_m;
-      if (out.nearest < 0 || c.distance_m < out.points[static_cast<std::size_t>(out.nearest)].distance_m) {
+      cp.axis_distance_m = c.distance_m;
+      cp.distance_m = c.distance_m - (link.radius_m + obstacles[o].radius_m);
+      if (out.nearest < 0 || cp.distance_m < out.points[static_cast<std::size_t>(out.nearest)].distance_m) {
         out.nearest = out.count;
       }
       ++out.count;

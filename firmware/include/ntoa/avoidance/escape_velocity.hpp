@@ -39,7 +39,7 @@ template <typename Scalar, int Joints>
 struct EscapeVelocity {
   Vector<Scalar, Joints> qd_radps = Vector<Scalar, Joints>::Zero();  // qd_C
   int active = 0;        // critical points inside d1 that contributed
-  bool contact = false;  // some d_ij is numerically zero: no direction exists, that pair contributes nothing
+  bool contact = false;  // some centre-line distance is numerically zero: no direction exists, that pair contributes nothing
 };
 
 namespace detail {
@@ -72,12 +72,13 @@ EscapeVelocity<Scalar, Joints> escape_velocity(const ChainPose<Scalar, Joints>& 
     const CriticalPoint<Scalar>& cp = critical.points[static_cast<std::size_t>(k)];
     const Scalar speed = escape_speed(profile, cp.distance_m);
     if (!(speed > Scalar(0))) continue;
-    if (cp.distance_m <= contact_distance_m<Scalar>()) {
+    if (cp.axis_distance_m <= contact_distance_m<Scalar>()) {
       out.contact = true;
       continue;
     }
-    // v_Cij = speed u_ij with u_ij = (C_i - obstacle point) / d_ij, the unit vector away from the obstacle.
-    const Vector3<Scalar> v = (speed / cp.distance_m) * (cp.on_link_m - cp.on_obstacle_m);
+    // v_Cij = speed u_ij with u_ij = (C_i - obstacle point) / |C_i - obstacle point|, the unit vector away
+    // from the obstacle (the speed follows the surface distance d_ij, the direction the centre lines).
+    const Vector3<Scalar> v = (speed / cp.axis_distance_m) * (cp.on_link_m - cp.on_obstacle_m);
     out.qd_radps += point_jacobian_transpose_times(pose, cp.body, cp.on_link_m, v);
     ++out.active;
   }

@@ -11,73 +11,60 @@
 #include "ntoa/compiler.hpp"
 #include "ntoa/control/saturation.hpp"
 #include "ntoa/control/scheme_params.hpp"
+#include "ntoa/control/step_result.hpp"
 #include "ntoa/linalg/pseudoinverse.hpp"
 
 namespace ntoa {
 
-enum class StepStatus : std::uint8_t {
-  ok,
-  rank_deficient,  // rank(J) < 3: the truncated J^+ leaves the missing task direction uncontrolled
-  svd_capped,      // the SVD hit its sweep cap; the command is computed from the unconverged factors
-  invalid_input,   // NaN/Inf input, bad step or unconfigured controller: the command is zero
-};
-
-inline constexpr std::array<const char*, 4> kStepStatusNames{{"ok", "rank_deficient", "svd_capped", "invalid_input"}};
-constexpr const char* to_string(StepStatus s) { return enum_name(s, kStepStatusNames); }
-
 // invalid_loop_config: ControlLoop::configure refused its LoopConfig (refused_field() names the field).
-enum class ConfigStatus : std::uint8_t { ok, invalid_model, invalid_params, invalid_obstacle, invalid_loop_config };
+// not_configured: a runtime update (set_obstacles) before configure().
+enum class ConfigStatus : std::uint8_t { ok, invalid_model, invalid_params, invalid_obstacle, invalid_loop_config, not_configured };
 
-inline constexpr std::array<const char*, 5> kConfigStatusNames{
-    {"ok", "invalid_model", "invalid_params", "invalid_obstacle", "invalid_loop_config"}};
+inline constexpr std::array<const char*, 6> kConfigStatusNames{
+    {"ok", "invalid_model", "invalid_params", "invalid_obstacle", "invalid_loop_config", "not_configured"}};
 constexpr const char* to_string(ConfigStatus s) { return enum_name(s, kConfigStatusNames); }
 
-template <typename Scalar, int Joints>
-struct StepInput {
-  Vector<Scalar, Joints> theta_rad;
-  Vector3<Scalar> desired_position_m;    // r_d
-  Vector3<Scalar> desired_velocity_mps;  // r_d_dot
-  Vector3<Scalar> realisation_error_mps = Vector3<Scalar>::Zero();  // delta(t) of eq. (7)
+// The scratch space of one evaluation. Its SVD is also the warm start of the next: Jacobi sweeps begin
+// from the factor it holds (jacobi_svd.hpp).
+template <typename Model, int MaxObstacles>
+struct ControllerWorkspace {
+  using Scalar = typename Model::scalar_type;
+  JacobiSvd<Scalar, 3, Model::kJoints> svd{};
+  ChainPose<Scalar, Model::kJoints> pose{};
+  Matrix<Scalar, 3, Model::kJoints> jacobian = Matrix<Scalar, 3, Model::kJoints>::Zero();
+  CriticalPointSet<Scalar, Model::kLinks, MaxObstacles> critical{};
 };
 
-template <typename Scalar, int Joints>
-struct StepResult {
-  StepStatus status = StepStatus::invalid_input;
-  Vector<Scalar, Joints> qd_radps = Vector<Scalar, Joints>::Zero();  // the command, after saturation
-  Vector3<Scalar> error_m = Vector3<Scalar>::Zero();                 // e = f(theta) - r_d
-  Scalar min_distance_m{};   // d_m: smallest link-obstacle distance (huge when there is no obstacle)
-  int nearest_link = -1;
-  int escape_active = 0;     // critical points inside d1
-  bool contact = false;      // a link touches an obstacle: no escape direction exists there
-  bool saturated = false;
-  Scalar saturation_factor = Scalar(1);
-  bool outside_joint_limits = false;
-  // The scalar type clamped a result since the last reset() (Q-format overflow; never for float/double).
-  bool arithmetic_saturated = false;
-  int rank = 0;
-  int svd_sweeps = 0;
-};
-
-template <typename Scalar, int Joints, int Links, int MaxObstacles>
+// The controller for a robot model type (which fixes the scalar, the joints and the links) and an obstacle
+// capacity. Lifecycle: configure() validates and stores the model, the gains and the obstacles and resets
+// the state; step() runs one cycle. The state is the integral of e (kept as a sum) and the SVD factor the
+// next step warm-starts from; only step(), evaluate_warm(), reset() and configure() change it.
+// set_obstacles()/set_obstacle() replace obstacles between steps and keep the state.
+//
+// Not reentrant: step() uses the controller's own workspace (one controller per control task). evaluate()
+// is const and pure (bit-identical on repeat); its workspace is the caller's.
+template <typename ModelType, int MaxObstacles>
 class NtoaController {
  public:
+  using Model = ModelType;
+  using Scalar = typename Model::scalar_type;
+  static constexpr int kJoints = Model::kJoints;
+  static constexpr int kLinks = Model::kLinks;
   static constexpr int kTaskDim = 3;
   using scalar_type = Scalar;
-  using Model = RobotModel<Scalar, Joints, Links>;
   using Obstacles = ObstacleSet<Scalar, MaxObstacles>;
   using Params = SchemeParams<Scalar>;
-  using Input = StepInput<Scalar, Joints>;
-  using Result = StepResult<Scalar, Joints>;
-  using Svd = JacobiSvd<Scalar, kTaskDim, Joints>;
+  using Input = StepInput<Scalar, kJoints>;
+  using Result = StepResult<Scalar, kJoints>;
+  using Workspace = ControllerWorkspace<Model, MaxObstacles>;
+  using Svd = JacobiSvd<Scalar, kTaskDim, kJoints>;
 
   // Validates and stores everything the step needs; the step itself never allocates or re-validates.
   ConfigStatus configure(const Model& model, const Params& params, const Obstacles& obstacles) {
     configured_ = false;
     if (!model.is_valid()) return ConfigStatus::invalid_model;
     if (!params.is_valid()) return ConfigStatus::invalid_params;
-    for (int o = 0; o < obstacles.size(); ++o) {
-      if (!obstacles[o].is_valid()) return ConfigStatus::invalid_obstacle;
-    }
+    if (!obstacles_valid(obstacles)) return ConfigStatus::invalid_obstacle;
     model_ = model;
     params_ = params;
     obstacles_ = obstacles;
@@ -86,23 +73,53 @@ class NtoaController {
     return ConfigStatus::ok;
   }
 
+  // Replaces the obstacle set between steps; the integral and the warm SVD are kept. A set with an invalid
+  // obstacle is refused (invalid_obstacle) and the previous set stays.
+  ConfigStatus set_obstacles(const Obstacles& obstacles) {
+    if (!configured_) return ConfigStatus::not_configured;
+    if (!obstacles_valid(obstacles)) return ConfigStatus::invalid_obstacle;
+    obstacles_ = obstacles;
+    return ConfigStatus::ok;
+  }
+  // Replaces obstacle `index` (0 <= index < obstacles().size()); refused like set_obstacles().
+  ConfigStatus set_obstacle(int index, const Obstacle<Scalar>& obstacle) {
+    if (!configured_) return ConfigStatus::not_configured;
+    return obstacles_.replace(index, obstacle) ? ConfigStatus::ok : ConfigStatus::invalid_obstacle;
+  }
+
   void reset() {
     error_sum_m_.setZero();
-    svd_.restart();  // the next step factorises from scratch
+    workspace_.svd.restart();  // the next step factorises from scratch
     period_s_ = Scalar(0);
-    ScalarTraits<Scalar>::clear_saturation();
+    saturated_steps_ = 0;
   }
   bool configured() const { return configured_; }
 
-  // The command for the given integral state, without changing the controller (continuous-time
-  // simulation integrates the integral state itself and calls this).
+  // The command for the given integral state, without changing the controller: the SVD starts from the
+  // factor the next step() would start from, in the caller's workspace. Pure: the same input gives the
+  // same result, bit for bit, however often it is called.
+  void evaluate(const Input& in, const Vector3<Scalar>& integral_m_s, Workspace& ws, Result& r) const {
+    ws.svd = workspace_.svd;
+    compute(in, integral_m_s, ws, r);
+  }
+  // The same with a workspace on the stack (about 1-3 KiB with the PA10: for hosts and tests, not for a
+  // control task's stack budget).
   Result evaluate(const Input& in, const Vector3<Scalar>& integral_m_s) const {
+    Workspace ws;
     Result r;
-    evaluate(in, integral_m_s, r);
+    evaluate(in, integral_m_s, ws, r);
     return r;
   }
-  // The same, written into `r` (no Result temporary on the caller's stack).
-  void evaluate(const Input& in, const Vector3<Scalar>& integral_m_s, Result& r) const;
+  // The warm-start path of a continuous-time simulation, which integrates the integral state itself:
+  // evaluate() whose SVD factor becomes the warm start of the next call (so it changes the controller).
+  void evaluate_warm(const Input& in, const Vector3<Scalar>& integral_m_s, Result& r) {
+    compute(in, integral_m_s, workspace_, r);
+  }
+  Result evaluate_warm(const Input& in, const Vector3<Scalar>& integral_m_s) {
+    Result r;
+    evaluate_warm(in, integral_m_s, r);
+    return r;
+  }
 
   // One discrete-time control cycle of period dt_s: evaluate, then s <- s + dt e.
   // An invalid input leaves the integral untouched.
@@ -126,101 +143,134 @@ class NtoaController {
       if (period_s_ > Scalar(0)) error_sum_m_ *= period_s_ / dt_s;
       period_s_ = dt_s;
     }
-    evaluate(in, integral_m_s(), r);
+    compute(in, integral_m_s(), workspace_, r);
     if (r.status != StepStatus::invalid_input) error_sum_m_ += r.error_m;
+    if (r.has(StepCondition::arithmetic_saturated)) ++saturated_steps_;
   }
 
   // s = dt * sum(e), in m s.
   Vector3<Scalar> integral_m_s() const { return period_s_ * error_sum_m_; }
+  // Steps since reset() in which the scalar type clamped a result (always 0 in float and double).
+  std::uint32_t arithmetic_saturated_steps() const { return saturated_steps_; }
   const Model& model() const { return model_; }
   const Params& params() const { return params_; }
   const Obstacles& obstacles() const { return obstacles_; }
-  // The SVD of the last evaluate() (for diagnostics and benchmarks).
-  const Svd& last_svd() const { return svd_; }
+  // The SVD of the last step() or evaluate_warm(): the next one's warm start (diagnostics, benchmarks).
+  const Svd& last_svd() const { return workspace_.svd; }
 
  private:
-  NTOA_NOINLINE void track_task(const Input& in, const Vector3<Scalar>& integral_m_s, Result& r) const;
-  NTOA_NOINLINE void add_escape_term(const ChainPose<Scalar, Joints>& pose, Result& r) const;
+  static bool obstacles_valid(const Obstacles& obstacles) {
+    for (int o = 0; o < obstacles.size(); ++o) {
+      if (!obstacles[o].is_valid()) return false;
+    }
+    return true;
+  }
+  void compute(const Input& in, const Vector3<Scalar>& integral_m_s, Workspace& ws, Result& r) const;
+  NTOA_NOINLINE void track_task(const Input& in, const Vector3<Scalar>& integral_m_s, Workspace& ws, Result& r) const;
+  NTOA_NOINLINE void add_escape_term(Workspace& ws, Result& r) const;
+  void judge(const Svd& svd, Result& r) const;
 
   Model model_{};
   Params params_{};
   Obstacles obstacles_{};
   Vector3<Scalar> error_sum_m_ = Vector3<Scalar>::Zero();  // sum of e over the steps taken
   Scalar period_s_{};                                       // dt of those steps
+  std::uint32_t saturated_steps_ = 0;
   bool configured_ = false;
-  // Scratch space of evaluate(), kept as members so the step's stack stays small (docs/performance.md):
-  // the controller is one per control core and not reentrant.
-  mutable Svd svd_{};
-  mutable ChainPose<Scalar, Joints> pose_{};
-  mutable Matrix<Scalar, 3, Joints> jacobian_ = Matrix<Scalar, 3, Joints>::Zero();
-  mutable CriticalPointSet<Scalar, Links, MaxObstacles> critical_{};
+  // step()'s scratch space, a member so the step's stack stays small (docs/performance.md).
+  Workspace workspace_{};
 };
 
-template <typename Scalar, int Joints, int Links, int MaxObstacles>
-void NtoaController<Scalar, Joints, Links, MaxObstacles>::evaluate(const Input& in, const Vector3<Scalar>& integral_m_s,
-                                                                  Result& r) const {
+// The scalar type's saturation flag is one per type (a sticky flag, like a DSP's); each evaluation reads
+// only its own part of it: cleared on entry, read on exit, what was raised before restored.
+template <typename Scalar>
+class SaturationWindow {
+ public:
+  SaturationWindow() : raised_before_(ScalarTraits<Scalar>::saturation_occurred()) { ScalarTraits<Scalar>::clear_saturation(); }
+  ~SaturationWindow() {
+    if (raised_before_) ScalarTraits<Scalar>::raise_saturation();
+  }
+  SaturationWindow(const SaturationWindow&) = delete;
+  SaturationWindow& operator=(const SaturationWindow&) = delete;
+  SaturationWindow(SaturationWindow&&) = delete;
+  SaturationWindow& operator=(SaturationWindow&&) = delete;
+  bool occurred() const { return ScalarTraits<Scalar>::saturation_occurred(); }
+
+ private:
+  bool raised_before_;
+};
+
+template <typename ModelType, int MaxObstacles>
+void NtoaController<ModelType, MaxObstacles>::compute(const Input& in, const Vector3<Scalar>& integral_m_s,
+                                                      Workspace& ws, Result& r) const {
   r = Result{};
   if (!configured_ || !all_finite(in.theta_rad) || !all_finite(in.desired_position_m) ||
       !all_finite(in.desired_velocity_mps) || !all_finite(in.realisation_error_mps) || !all_finite(integral_m_s)) {
     return;  // invalid_input, zero command
   }
-  r.outside_joint_limits = !model_.within_joint_limits(in.theta_rad);
+  const SaturationWindow<Scalar> saturation;
+  if (!model_.within_joint_limits(in.theta_rad)) r.conditions.set(StepCondition::outside_joint_limits);
 
   // Phases in separate frames: each returns before the next starts, so the step's stack is the deepest
   // phase (the distance search under add_escape_term), not their sum (docs/performance.md).
-  track_task(in, integral_m_s, r);
-  add_escape_term(pose_, r);
-  Vector<Scalar, Joints>& qd = r.qd_radps;
+  track_task(in, integral_m_s, ws, r);
+  add_escape_term(ws, r);
+  Vector<Scalar, kJoints>& qd = r.qd_radps;
   r.saturation_factor = saturate_uniformly(qd, model_.joint_velocity_max_radps);
-  r.saturated = r.saturation_factor < Scalar(1);
+  if (r.saturation_factor < Scalar(1)) r.conditions.set(StepCondition::velocity_saturated);
   if (!all_finite(qd)) {  // overflow inside the step: refuse rather than command NaN
     r = Result{};
     return;
   }
-  r.arithmetic_saturated = ScalarTraits<Scalar>::saturation_occurred();
+  if (saturation.occurred()) r.conditions.set(StepCondition::arithmetic_saturated);
+  judge(ws.svd, r);
+}
 
-  if (svd_.status() == SvdStatus::invalid_input) {
+// The verdict: the SVD's outcome joins the conditions, then status_of() decides.
+template <typename ModelType, int MaxObstacles>
+void NtoaController<ModelType, MaxObstacles>::judge(const Svd& svd, Result& r) const {
+  if (svd.status() == SvdStatus::invalid_input) {
     r.status = StepStatus::invalid_input;
     r.qd_radps.setZero();
-  } else if (svd_.status() == SvdStatus::sweep_cap_reached) {
-    r.status = StepStatus::svd_capped;
-  } else {
-    r.status = svd_.rank() < kTaskDim ? StepStatus::rank_deficient : StepStatus::ok;
+    return;
   }
+  if (svd.status() == SvdStatus::sweep_cap_reached) r.conditions.set(StepCondition::svd_capped);
+  if (svd.rank() < kTaskDim) r.conditions.set(StepCondition::rank_deficient);
+  r.status = status_of(r.conditions);
 }
 
 // Forward kinematics, e = f(theta) - r_d, the SVD of J and the tracking command J^+ v_task into r.qd_radps.
-template <typename Scalar, int Joints, int Links, int MaxObstacles>
-void NtoaController<Scalar, Joints, Links, MaxObstacles>::track_task(const Input& in, const Vector3<Scalar>& integral_m_s,
-                                                                    Result& r) const {
-  forward_kinematics(model_, in.theta_rad, pose_);
-  r.error_m = pose_.end_effector_m() - in.desired_position_m;
+template <typename ModelType, int MaxObstacles>
+void NtoaController<ModelType, MaxObstacles>::track_task(const Input& in, const Vector3<Scalar>& integral_m_s,
+                                                         Workspace& ws, Result& r) const {
+  forward_kinematics(model_, in.theta_rad, ws.pose);
+  r.error_m = ws.pose.end_effector_m() - in.desired_position_m;
 
-  end_effector_jacobian(pose_, jacobian_);
-  svd_.update(jacobian_);  // warm: from the last step's factor
-  r.rank = svd_.rank();
-  r.svd_sweeps = svd_.sweeps();
+  end_effector_jacobian(ws.pose, ws.jacobian);
+  ws.svd.update(ws.jacobian);  // warm: from the factor the workspace holds
+  r.rank = ws.svd.rank();
+  r.svd_sweeps = ws.svd.sweeps();
 
   const Vector3<Scalar> v_task = in.desired_velocity_mps - params_.kp * r.error_m - params_.ki * integral_m_s +
                                  in.realisation_error_mps;
-  r.qd_radps = apply_pseudoinverse(svd_, v_task, params_.damping);
+  r.qd_radps = apply_pseudoinverse(ws.svd, v_task, params_.damping);
 }
 
 // r.qd_radps += kappa * V_N V_N^T qd_C, filling the distance report of r. Distances are computed for every
 // scheme (the monitor needs d_m); the escape velocity only when kappa != 0.
-template <typename Scalar, int Joints, int Links, int MaxObstacles>
-void NtoaController<Scalar, Joints, Links, MaxObstacles>::add_escape_term(const ChainPose<Scalar, Joints>& pose,
-                                                                         Result& r) const {
-  CriticalPointSet<Scalar, Links, MaxObstacles>& critical = critical_;
-  find_critical_points(model_, pose, obstacles_, critical);
+template <typename ModelType, int MaxObstacles>
+void NtoaController<ModelType, MaxObstacles>::add_escape_term(Workspace& ws, Result& r) const {
+  CriticalPointSet<Scalar, kLinks, MaxObstacles>& critical = ws.critical;
+  find_critical_points(model_, ws.pose, obstacles_, critical);
   r.min_distance_m = critical.min_distance_m();
   r.nearest_link = critical.nearest < 0 ? -1 : critical.points[static_cast<std::size_t>(critical.nearest)].link;
-  r.contact = critical.nearest >= 0 && r.min_distance_m <= contact_distance_m<Scalar>();
+  if (critical.nearest >= 0 && r.min_distance_m <= contact_distance_m<Scalar>()) r.conditions.set(StepCondition::contact);
   if (!params_.uses_escape()) return;
 
-  const EscapeVelocity<Scalar, Joints> escape = escape_velocity(pose, critical, params_.escape);
-  r.escape_active = escape.active;
-  r.qd_radps += params_.kappa * project_onto_null_space(svd_, escape.qd_radps);
+  const EscapeVelocity<Scalar, kJoints> escape = escape_velocity(ws.pose, critical, params_.escape);
+  r.escape_points = escape.active;
+  if (escape.active > 0) r.conditions.set(StepCondition::escape_active);
+  r.qd_radps += params_.kappa * project_onto_null_space(ws.svd, escape.qd_radps);
 }
 
 }  // namespace ntoa

@@ -1,16 +1,25 @@
 // ntoa/geometry/obstacle.hpp - the obstacle shapes of the paper's section 4: a point (4.1), a segment,
-// and a window-shaped obstacle (4.2): a rectangular frame of four edges through which the arm reaches.
-// ObstacleSet holds a fixed number of them; its capacity is part of the type (no heap).
+// and a window-shaped obstacle (4.2): a rectangular frame of four edges through which the arm reaches;
+// and their swept-sphere forms: a sphere (a point with a radius) and a capsule (a segment with a radius).
+// Any shape may have a radius: its distances are to the surface, the centre-line distance minus the
+// radius. ObstacleSet holds a fixed number of them; its capacity is part of the type (no heap).
 #pragma once
 
 #include <array>
 #include <cstdint>
 
+#include "ntoa/enum_names.hpp"
 #include "ntoa/geometry/closest_points.hpp"
 
 namespace ntoa {
 
-enum class ObstacleKind : std::uint8_t { point, segment, window };
+enum class ObstacleKind : std::uint8_t { point, segment, window, sphere, capsule };
+
+inline constexpr std::array<const char*, 5> kObstacleKindNames{{"point", "segment", "window", "sphere", "capsule"}};
+constexpr const char* to_string(ObstacleKind k) { return enum_name(k, kObstacleKindNames); }
+
+// The number of edges a shape has (a point or a sphere: one edge of zero length).
+constexpr int edge_count_of(ObstacleKind k) { return k == ObstacleKind::window ? 4 : 1; }
 
 template <typename Scalar>
 struct Obstacle {
@@ -19,15 +28,23 @@ struct Obstacle {
   ObstacleKind kind = ObstacleKind::point;
   std::array<Segment<Scalar>, kMaxEdges> edges{};  // a point is one zero-length edge
   int edge_count = 0;
+  Scalar radius_m{};  // 0 for the paper's shapes
 
-  static Obstacle point(const Vector3<Scalar>& p_m) { return {ObstacleKind::point, {{{p_m, p_m}}}, 1}; }
+  static Obstacle point(const Vector3<Scalar>& p_m) { return {ObstacleKind::point, {{{p_m, p_m}}}, 1, Scalar(0)}; }
   static Obstacle segment(const Vector3<Scalar>& a_m, const Vector3<Scalar>& b_m) {
-    return {ObstacleKind::segment, {{{a_m, b_m}}}, 1};
+    return {ObstacleKind::segment, {{{a_m, b_m}}}, 1, Scalar(0)};
   }
+  static Obstacle sphere(const Vector3<Scalar>& centre_m, Scalar radius_m) {
+    return {ObstacleKind::sphere, {{{centre_m, centre_m}}}, 1, radius_m};
+  }
+  static Obstacle capsule(const Vector3<Scalar>& a_m, const Vector3<Scalar>& b_m, Scalar radius_m) {
+    return {ObstacleKind::capsule, {{{a_m, b_m}}}, 1, radius_m};
+  }
+  bool is_point_like() const { return kind == ObstacleKind::point || kind == ObstacleKind::sphere; }
   // The frame through the corners c0 -> c1 -> c2 -> c3 -> c0.
   static Obstacle window(const Vector3<Scalar>& c0, const Vector3<Scalar>& c1, const Vector3<Scalar>& c2,
                          const Vector3<Scalar>& c3) {
-    return {ObstacleKind::window, {{{c0, c1}, {c1, c2}, {c2, c3}, {c3, c0}}}, 4};
+    return {ObstacleKind::window, {{{c0, c1}, {c1, c2}, {c2, c3}, {c3, c0}}}, 4, Scalar(0)};
   }
   // An axis-aligned window frame in the horizontal plane z = z_m.
   static Obstacle window_in_plane_z(Scalar z_m, Scalar x_min_m, Scalar x_max_m, Scalar y_min_m, Scalar y_max_m) {
@@ -40,17 +57,21 @@ struct Obstacle {
     Obstacle<Other> out;
     out.kind = kind;
     out.edge_count = edge_count;
+    out.radius_m = scalar_cast<Other>(radius_m);
     for (std::size_t e = 0; e < edges.size(); ++e) out.edges[e] = {scalar_cast<Other>(edges[e].a_m), scalar_cast<Other>(edges[e].b_m)};
     return out;
   }
 
+  // A known kind with its number of edges, finite coordinates, a point-like shape's edge of zero length,
+  // and a finite radius >= 0.
   bool is_valid() const {
-    if (edge_count < 1 || edge_count > kMaxEdges) return false;
+    if (static_cast<std::size_t>(kind) >= kObstacleKindNames.size() || edge_count != edge_count_of(kind)) return false;
+    if (!math::is_finite(radius_m) || !(radius_m >= Scalar(0))) return false;
     for (int e = 0; e < edge_count; ++e) {
       const auto& edge = edges[static_cast<std::size_t>(e)];
       if (!all_finite(edge.a_m) || !all_finite(edge.b_m)) return false;
     }
-    return true;
+    return !is_point_like() || edges[0].a_m == edges[0].b_m;
   }
 };
 
@@ -71,7 +92,7 @@ template <typename Scalar>
 ClosestPoints<Scalar> closest_to_obstacle(const Segment<Scalar>& link, const Obstacle<Scalar>& obstacle,
                                           const EdgeRays<Scalar>& rays) {
   const SegmentRay<Scalar> link_ray = ray_of(link);
-  if (obstacle.kind == ObstacleKind::point) return with_distance(nearest_to_point(link_ray, obstacle.edges[0].a_m));
+  if (obstacle.is_point_like()) return with_distance(nearest_to_point(link_ray, obstacle.edges[0].a_m));
   std::array<Scalar, Obstacle<Scalar>::kMaxEdges> gap_sq{};
   std::size_t first = 0;
   for (std::size_t e = 0; e < static_cast<std::size_t>(obstacle.edge_count); ++e) {
@@ -104,6 +125,13 @@ class ObstacleSet {
     if (count_ >= Capacity || !obstacle.is_valid()) return false;
     rays_[static_cast<std::size_t>(count_)] = edge_rays(obstacle);
     items_[static_cast<std::size_t>(count_++)] = obstacle;
+    return true;
+  }
+  // False (and nothing changed) when i is not an obstacle of the set or the obstacle is malformed.
+  bool replace(int i, const Obstacle<Scalar>& obstacle) {
+    if (i < 0 || i >= count_ || !obstacle.is_valid()) return false;
+    rays_[static_cast<std::size_t>(i)] = edge_rays(obstacle);
+    items_[static_cast<std::size_t>(i)] = obstacle;
     return true;
   }
   void clear() { count_ = 0; }

@@ -1,6 +1,6 @@
 // ntoa/kinematics/robot_model.hpp - a serial arm described by its standard Denavit-Hartenberg table
 // (T_i = Rot_z(theta_i + offset_i) Trans_z(d_i) Trans_x(a_i) Rot_x(alpha_i)), its joint limits and the
-// link segments used for obstacle distances (the f(theta) of eq. 3 and the links of the escape velocity).
+// link segments (capsules) used for obstacle distances (the f(theta) of eq. 3 and the links of the escape velocity).
 #pragma once
 
 #include <array>
@@ -25,16 +25,19 @@ DhJoint<Scalar> dh_joint(Scalar a_m, Scalar alpha_rad, Scalar d_m, Scalar theta_
 }
 
 // A link modelled as a segment rigidly attached to body `body` (0 = base, k = after joint k), with its
-// two end points in that body's frame. A point on it is moved by joints 1..body only.
+// two end points in that body's frame, and a radius (a capsule; 0: the paper's segments). A point on it is
+// moved by joints 1..body only.
 template <typename Scalar>
 struct LinkSegment {
   int body = 0;
   Vector3<Scalar> from_local_m;
   Vector3<Scalar> to_local_m;
+  Scalar radius_m{};
 };
 
 template <typename Scalar, int Joints, int Links>
 struct RobotModel {
+  using scalar_type = Scalar;
   static constexpr int kJoints = Joints;
   static constexpr int kLinks = Links;
 
@@ -62,6 +65,7 @@ struct RobotModel {
     for (const auto& link : links) {
       if (link.body < 0 || link.body > Joints) return false;
       if (!all_finite(link.from_local_m) || !all_finite(link.to_local_m)) return false;
+      if (!math::is_finite(link.radius_m) || !(link.radius_m >= Scalar(0))) return false;
     }
     return true;
   }
@@ -89,7 +93,7 @@ struct RobotModel {
     for (int l = 0; l < Links; ++l) {
       const auto& link = links[static_cast<std::size_t>(l)];
       out.links[static_cast<std::size_t>(l)] = {link.body, scalar_cast<Other>(link.from_local_m),
-                                                scalar_cast<Other>(link.to_local_m)};
+                                                scalar_cast<Other>(link.to_local_m), scalar_cast<Other>(link.radius_m)};
     }
     return out;
   }

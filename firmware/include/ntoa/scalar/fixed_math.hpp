@@ -207,14 +207,37 @@ struct ScalarTraits<Fixed<F>> {
   static constexpr bool is_finite(Q) { return true; }  // every bit pattern is a number
   // Nearest integer, ties toward +infinity (integer-only).
   static constexpr std::int64_t round_to_int(Q x) { return (x.raw() >> F) + ((x.raw() >> (F - 1)) & 1); }
-  // Binary fixed-point wire values (bits <= F): a shift of the raw value, rounded like round_to_int.
-  static constexpr Q from_binary_fraction(std::int64_t raw, int bits) { return Q::from_raw(raw * (std::int64_t{1} << (F - bits))); }
+  // Binary fixed-point wire values raw * 2^-bits, 0 <= bits < 63: a shift of the raw value, rounded like
+  // round_to_int, saturated where the value does not fit (Q or int64); other bit counts give 0 and raise
+  // the flag.
+  static constexpr Q from_binary_fraction(std::int64_t raw, int bits) {
+    if (bits < 0 || bits > 62) return Q::report_saturation(Q(0));
+    if (bits > F) return Q::from_raw(shift_right_rounded(raw, bits - F));
+    std::int64_t scaled = 0;
+    if (__builtin_mul_overflow(raw, std::int64_t{1} << (F - bits), &scaled)) return Q::report_saturation(raw > 0 ? Q::max() : Q::lowest());
+    return Q::from_raw(scaled);
+  }
   static constexpr std::int64_t to_binary_fraction(Q x, int bits) {
-    return bits == F ? x.raw() : (x.raw() >> (F - bits)) + ((x.raw() >> (F - bits - 1)) & 1);
+    if (bits < 0 || bits > 62) return Q::report_saturation(Q(0)).raw();
+    if (bits <= F) return shift_right_rounded(x.raw(), F - bits);
+    std::int64_t scaled = 0;
+    if (__builtin_mul_overflow(x.raw(), std::int64_t{1} << (bits - F), &scaled)) {
+      return Q::report_saturation(x).raw() > 0 ? Q::kMaxRaw : Q::kMinRaw;
+    }
+    return scaled;
   }
   static constexpr Q epsilon() { return Q::epsilon(); }
   static bool saturation_occurred() { return Q::saturation_occurred(); }
   static void clear_saturation() { Q::clear_saturation(); }
+  static void raise_saturation() { Q::raise_saturation(); }
+
+ private:
+  // v / 2^s rounded to nearest, ties toward +infinity, for 0 <= s < 63 (|v >> s| < 2^62 for s > 0: the
+  // rounding bit cannot overflow).
+  static constexpr std::int64_t shift_right_rounded(std::int64_t v, int s) {
+    if (s == 0) return v;
+    return (v >> s) + ((v >> (s - 1)) & 1);
+  }
 };
 
 using Q32 = Fixed<32>;

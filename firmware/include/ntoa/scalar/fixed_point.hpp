@@ -2,6 +2,11 @@
 // two's-complement storage with FracBits fractional bits (default Q31.32: range +-2^31, resolution
 // 2^-32 = 2.3e-10), integer-only arithmetic, no undefined behaviour.
 //
+// Safe by construction: integers convert implicitly and exactly (saturating beyond +-2^31), floating-point
+// values only through from_double() or lit<Q32>() (Q32 x = 0.5 and Q32(3) * 0.5 do not compile:
+// tests/compile_fail), and every value is in the symmetric range [-(2^63 - 1), 2^63 - 1]: from_raw()
+// clamps -2^63 (raising the flag), so negation, magnitudes and division are defined for every value.
+//
 // Rules (docs/math.md, "Fixed point"):
 // - Rounding: every operation rounds to nearest, ties toward +infinity (add half an ulp, then floor).
 // - Overflow saturates to the largest or smallest value and sets a sticky flag (saturation_occurred()),
@@ -17,6 +22,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include "ntoa/compiler.hpp"
 
@@ -198,28 +204,36 @@ class Fixed {
   static constexpr std::int64_t kMinRaw = -kMaxRaw;  // symmetric range: -min is always representable
 
   constexpr Fixed() = default;
-  // From an integer (Eigen writes Scalar(0), Scalar(1), Scalar(2)).
+  // From any integer, exactly (Eigen writes Scalar(0), Scalar(1), Scalar(2)); beyond +-2^31 it saturates.
+  template <typename Integer, std::enable_if_t<std::is_integral_v<Integer>, int> = 0>
   // cppcheck-suppress noExplicitConstructor ; implicit by design: Eigen's generic code writes Scalar(0) and 0
-  constexpr Fixed(int v) : raw_(from_int(v)) {}  // NOLINT: implicit by design
-  static constexpr Fixed from_raw(std::int64_t raw) { return Fixed(raw, RawTag{}); }
+  constexpr Fixed(Integer v) : raw_(from_integer(v)) {}  // NOLINT: implicit by design
+  // Not from floating point: a conversion has to be asked for by name (from_double, lit<Q32>).
+  template <typename Floating, std::enable_if_t<std::is_floating_point_v<Floating>, int> = 0>
+  Fixed(Floating) = delete;
+  // The value raw * 2^-FracBits; -2^63, outside the symmetric range, becomes lowest() and raises the flag.
+  static constexpr Fixed from_raw(std::int64_t raw) {
+    return raw == std::numeric_limits<std::int64_t>::min() ? report_saturation(lowest()) : of_raw(raw);
+  }
   // Rounded to nearest (ties toward +infinity), saturated; NaN gives 0 and raises the flag. constexpr:
   // literals convert at compile time. Integer-only (the IEEE-754 fields, shifted), so a fixed-point image
   // links no soft-float arithmetic for the conversions its configuration does at run time; those (values
   // not known to the compiler) share one out-of-line copy.
   NTOA_ALWAYS_INLINE static constexpr Fixed from_double(double v) {
-    if (__builtin_is_constant_evaluated() || __builtin_constant_p(v)) return from_raw(raw_from_double(v));
-    return from_raw(raw_from_double_at_run_time(v));
+    if (__builtin_is_constant_evaluated() || __builtin_constant_p(v)) return of_raw(raw_from_double(v));
+    return of_raw(raw_from_double_at_run_time(v));
   }
   constexpr double to_double() const { return static_cast<double>(raw_) / static_cast<double>(kOne); }
   constexpr std::int64_t raw() const { return raw_; }
 
-  static constexpr Fixed max() { return from_raw(kMaxRaw); }
-  static constexpr Fixed lowest() { return from_raw(kMinRaw); }
-  static constexpr Fixed epsilon() { return from_raw(1); }
+  static constexpr Fixed max() { return of_raw(kMaxRaw); }
+  static constexpr Fixed lowest() { return of_raw(kMinRaw); }
+  static constexpr Fixed epsilon() { return of_raw(1); }
 
   // Sticky saturation flag, shared by all values of this format (one control core per image).
   static bool saturation_occurred() { return flag(); }
   static void clear_saturation() { flag() = false; }
+  static void raise_saturation() { flag() = true; }
   // Returns v and raises the flag (outside constant evaluation): for results that had to be clamped.
   static constexpr Fixed report_saturation(Fixed v) {
     if (!__builtin_is_constant_evaluated()) flag() = true;
@@ -229,22 +243,22 @@ class Fixed {
   friend constexpr Fixed operator+(Fixed a, Fixed b) {
 #if NTOA_FIXED_THUMB2
     std::int64_t r = 0;
-    if (!__builtin_is_constant_evaluated()) return fixed_detail::thumb2::add(a.raw_, b.raw_, r) ? from_raw(r) : saturated_toward(a);
+    if (!__builtin_is_constant_evaluated()) return fixed_detail::thumb2::add(a.raw_, b.raw_, r) ? of_raw(r) : saturated_toward(a);
 #endif
-    return from_raw(add_raw_portable(a.raw_, b.raw_));
+    return of_raw(add_raw_portable(a.raw_, b.raw_));
   }
   friend constexpr Fixed operator-(Fixed a, Fixed b) {
 #if NTOA_FIXED_THUMB2
     std::int64_t r = 0;
-    if (!__builtin_is_constant_evaluated()) return fixed_detail::thumb2::subtract(a.raw_, b.raw_, r) ? from_raw(r) : saturated_toward(a);
+    if (!__builtin_is_constant_evaluated()) return fixed_detail::thumb2::subtract(a.raw_, b.raw_, r) ? of_raw(r) : saturated_toward(a);
 #endif
-    return from_raw(add_raw_portable(a.raw_, -b.raw_));
+    return of_raw(add_raw_portable(a.raw_, -b.raw_));
   }
-  friend constexpr Fixed operator-(Fixed a) { return from_raw(-a.raw_); }  // symmetric range: no overflow
+  friend constexpr Fixed operator-(Fixed a) { return of_raw(-a.raw_); }  // symmetric range: no overflow
   // Products and quotients go through out-of-line functions on the raw values: the 64-bit operands and
   // the result then travel in registers (AAPCS returns a Fixed through memory), and the code exists once.
-  friend constexpr Fixed operator*(Fixed a, Fixed b) { return from_raw(mul_raw(a.raw_, b.raw_)); }
-  friend constexpr Fixed operator/(Fixed a, Fixed b) { return from_raw(div_raw(a.raw_, b.raw_)); }
+  friend constexpr Fixed operator*(Fixed a, Fixed b) { return of_raw(mul_raw(a.raw_, b.raw_)); }
+  friend constexpr Fixed operator/(Fixed a, Fixed b) { return of_raw(div_raw(a.raw_, b.raw_)); }
   Fixed& operator+=(Fixed b) { return *this = *this + b; }
   Fixed& operator-=(Fixed b) { return *this = *this - b; }
   Fixed& operator*=(Fixed b) { return *this = *this * b; }
@@ -260,15 +274,22 @@ class Fixed {
  private:
   struct RawTag {};
   constexpr Fixed(std::int64_t raw, RawTag) : raw_(raw) {}
+  // For results the operations have already brought into the symmetric range.
+  static constexpr Fixed of_raw(std::int64_t raw) { return Fixed(raw, RawTag{}); }
 
   static bool& flag() {
     static bool occurred = false;
     return occurred;
   }
-  static constexpr std::int64_t from_int(int v) {
+  template <typename Integer>
+  static constexpr std::int64_t from_integer(Integer v) {
     constexpr std::int64_t limit = kMaxRaw >> FracBits;
-    if (v > limit) return report_saturation(max()).raw_;
-    if (v < -limit) return report_saturation(lowest()).raw_;
+    if constexpr (std::is_signed_v<Integer>) {
+      if (static_cast<std::int64_t>(v) < -limit) return report_saturation(lowest()).raw_;
+      if (static_cast<std::int64_t>(v) > limit) return report_saturation(max()).raw_;
+    } else {
+      if (static_cast<std::uint64_t>(v) > static_cast<std::uint64_t>(limit)) return report_saturation(max()).raw_;
+    }
     return static_cast<std::int64_t>(v) * kOne;
   }
 
@@ -277,7 +298,7 @@ class Fixed {
     const bool negative = (bits >> 63) != 0;
     const int exponent = static_cast<int>((bits >> 52) & 0x7FFu);
     const std::uint64_t fraction = bits & ((std::uint64_t{1} << 52) - 1);
-    if (exponent == 0x7FF && fraction != 0) return report_saturation(Fixed::from_raw(0)).raw_;  // NaN has no fixed-point value
+    if (exponent == 0x7FF && fraction != 0) return report_saturation(of_raw(0)).raw_;  // NaN has no fixed-point value
     if (exponent == 0x7FF) return saturated(negative);  // +-Inf
     // |v| = mantissa 2^(exponent - 1075), so |raw| = mantissa 2^shift before rounding.
     const std::uint64_t mantissa = exponent == 0 ? fraction : fraction | (std::uint64_t{1} << 52);
@@ -296,7 +317,7 @@ class Fixed {
   // a + b, saturated: a wrapped sum toward the sign of a, -2^63 (outside the symmetric range) to lowest().
   static constexpr std::int64_t add_raw_portable(std::int64_t a, std::int64_t b) {
     std::int64_t r = 0;
-    if (__builtin_add_overflow(a, b, &r) || r < kMinRaw) return saturated_toward(from_raw(a)).raw_;
+    if (__builtin_add_overflow(a, b, &r) || r < kMinRaw) return saturated_toward(of_raw(a)).raw_;
     return r;
   }
   // round(a b / 2^FracBits), saturated.

@@ -21,6 +21,7 @@ struct FloatingScalarTraits {
   // Floating types overflow to Inf (caught as non-finite), they never saturate.
   static bool saturation_occurred() { return false; }
   static void clear_saturation() {}
+  static void raise_saturation() {}
   static constexpr Float from_double(double value) { return static_cast<Float>(value); }
   static constexpr double to_double(Float value) { return static_cast<double>(value); }
   static Float sqrt(Float x) { return std::sqrt(x); }

@@ -37,7 +37,7 @@ class CycleRig {
   static_assert(Nodes >= 8, "the controller and seven drives");
   static constexpr int kControllerNode = 0;
   static constexpr int kDrives = 7;
-  using Loop = app::ControlLoop<Scalar, 4, MaxObstacles>;
+  using Loop = app::ControlLoop<ntoa::RobotModel<Scalar, 7, 4>, MaxObstacles>;
   using Bus = hal::LoopbackBus<Nodes, QueueDepth>;
 
   explicit CycleRig(hal::Clock& clock) : loop_(bus_.port(kControllerNode), clock) {}

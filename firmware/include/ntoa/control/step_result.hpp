@@ -1,0 +1,90 @@
+// ntoa/control/step_result.hpp - what one control step of eq. (6)-(7) takes and gives: the input (theta,
+// r_d, r_d_dot, the realisation error delta of eq. 7) and one verdict on the command, a StepStatus the
+// caller acts on plus the set of conditions that led to it (docs/design.md, "Integrating ntoa").
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "ntoa/enum_names.hpp"
+#include "ntoa/scalar/types.hpp"
+
+namespace ntoa {
+
+// The verdict, in rising severity; what a caller does with each:
+//   ok             send the command.
+//   limited        send it: a usable command that does not realise all of the scheme (the conditions say
+//                  which: velocity_saturated, rank_deficient, svd_capped, outside_joint_limits).
+//   unsafe         do not rely on it: a premise of the scheme failed (contact: a link touches an obstacle
+//                  and no escape direction exists; arithmetic_saturated: the fixed-point type clamped a
+//                  value). ControlLoop goes to SAFE_STOP.
+//   invalid_input  the command is zero (non-finite input, bad period, unconfigured controller, overflow).
+enum class StepStatus : std::uint8_t { ok, limited, unsafe, invalid_input };
+
+inline constexpr std::array<const char*, 4> kStepStatusNames{{"ok", "limited", "unsafe", "invalid_input"}};
+constexpr const char* to_string(StepStatus s) { return enum_name(s, kStepStatusNames); }
+
+enum class StepCondition : std::uint8_t {
+  rank_deficient,        // rank(J) < m: the truncated J^+ leaves the missing task direction uncontrolled
+  svd_capped,            // the SVD hit its sweep cap; the command is computed from the unconverged factors
+  velocity_saturated,    // the command was scaled down to the joint velocity limits (saturation_factor < 1)
+  outside_joint_limits,  // theta is outside the model's position limits
+  escape_active,         // the escape velocity acts (escape_points > 0)
+  contact,               // a link touches or penetrates an obstacle (d_m at or below the contact distance)
+  arithmetic_saturated,  // the scalar type clamped a result in this step (Q-format overflow; never in float)
+};
+
+inline constexpr std::array<const char*, 7> kStepConditionNames{{"rank_deficient", "svd_capped", "velocity_saturated",
+                                                                 "outside_joint_limits", "escape_active", "contact",
+                                                                 "arithmetic_saturated"}};
+constexpr const char* to_string(StepCondition c) { return enum_name(c, kStepConditionNames); }
+
+// A set of StepConditions in one byte (bit i = condition i).
+class StepConditions {
+ public:
+  constexpr void set(StepCondition c) { bits_ = static_cast<std::uint8_t>(bits_ | bit(c)); }
+  constexpr bool has(StepCondition c) const { return (bits_ & bit(c)) != 0; }
+  constexpr bool none() const { return bits_ == 0; }
+  constexpr std::uint8_t bits() const { return bits_; }
+
+ private:
+  static constexpr std::uint8_t bit(StepCondition c) { return static_cast<std::uint8_t>(1u << static_cast<unsigned>(c)); }
+  std::uint8_t bits_ = 0;
+};
+
+// The status the conditions call for (the table above).
+constexpr StepStatus status_of(StepConditions c) {
+  if (c.has(StepCondition::contact) || c.has(StepCondition::arithmetic_saturated)) return StepStatus::unsafe;
+  if (c.has(StepCondition::rank_deficient) || c.has(StepCondition::svd_capped) ||
+      c.has(StepCondition::velocity_saturated) || c.has(StepCondition::outside_joint_limits)) {
+    return StepStatus::limited;
+  }
+  return StepStatus::ok;
+}
+
+template <typename Scalar, int Joints>
+struct StepInput {
+  Vector<Scalar, Joints> theta_rad;
+  Vector3<Scalar> desired_position_m;    // r_d
+  Vector3<Scalar> desired_velocity_mps;  // r_d_dot
+  Vector3<Scalar> realisation_error_mps = Vector3<Scalar>::Zero();  // delta(t) of eq. (7)
+};
+
+template <typename Scalar, int Joints>
+struct StepResult {
+  StepStatus status = StepStatus::invalid_input;
+  StepConditions conditions{};
+  Vector<Scalar, Joints> qd_radps = Vector<Scalar, Joints>::Zero();  // the command, after saturation
+  Vector3<Scalar> error_m = Vector3<Scalar>::Zero();                 // e = f(theta) - r_d
+  // d_m: smallest link-obstacle surface distance (negative inside an obstacle; 1e9 m without obstacles).
+  Scalar min_distance_m{};
+  int nearest_link = -1;
+  int escape_points = 0;                 // critical points inside d1 that contribute to the escape velocity
+  Scalar saturation_factor = Scalar(1);  // the uniform scale of the velocity limits (1: none)
+  int rank = 0;                          // rank of J found by the SVD
+  int svd_sweeps = 0;
+
+  bool has(StepCondition c) const { return conditions.has(c); }
+};
+
+}  // namespace ntoa
