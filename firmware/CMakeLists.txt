@@ -11,6 +11,12 @@ target_include_directories(ntoa_firmware PUBLIC
 target_compile_features(ntoa_firmware PUBLIC cxx_std_17)
 target_link_libraries(ntoa_firmware PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:ntoa_warnings>)
 target_compile_options(ntoa_firmware PRIVATE -fno-exceptions -fno-rtti)
+# The Q31.32 arithmetic without its Thumb-2 assembly kernels (fixed_point.hpp): for a compiler or core the
+# kernels do not support, or to compare. The Cortex-M suites also build a portable self-test per core.
+option(NTOA_PORTABLE_FIXED "Build the fixed-point arithmetic from its portable C++ definitions only" OFF)
+if(NTOA_PORTABLE_FIXED)
+  target_compile_definitions(ntoa_firmware PUBLIC NTOA_PORTABLE_FIXED)
+endif()
 
 include(CMakePackageConfigHelpers)
 install(TARGETS ntoa_firmware EXPORT ntoaTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

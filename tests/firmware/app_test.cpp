@@ -266,6 +266,13 @@ TEST(ControlLoop, ALateSampleIsAgedByItsCounterNotTakenAsFresh) {
 
 // configure() checks every LoopConfig field before it changes anything: a refusal names the field, and the
 // loop goes on as it was (here OPERATIONAL, commanding).
+TEST(ControlLoop, ThePositionMarginIsCheckedOnItsBits) {
+  for (double ok : {0.0, -0.0, 1e-300, 0.1, M_PI}) CHECK_TRUE(ntoa::app::within_zero_to_pi(ok));
+  for (double bad : {-1e-300, -0.1, std::nextafter(M_PI, 4.0), HUGE_VAL, -HUGE_VAL, std::nan("")}) {
+    CHECK_FALSE(ntoa::app::within_zero_to_pi(bad));
+  }
+}
+
 TEST(ControlLoop, ConfigurationIsCheckedFieldByFieldAndARefusalChangesNothing) {
   using ntoa::app::LoopConfig;
   using ntoa::app::LoopConfigField;
@@ -281,6 +288,8 @@ TEST(ControlLoop, ConfigurationIsCheckedFieldByFieldAndARefusalChangesNothing) {
       {[](LoopConfig& c) { c.max_missed_cycles = 16; }, LoopConfigField::max_missed_cycles},
       {[](LoopConfig& c) { c.position_margin_rad = -0.1; }, LoopConfigField::position_margin_rad},
       {[](LoopConfig& c) { c.position_margin_rad = std::nan(""); }, LoopConfigField::position_margin_rad},
+      {[](LoopConfig& c) { c.position_margin_rad = HUGE_VAL; }, LoopConfigField::position_margin_rad},
+      {[](LoopConfig& c) { c.position_margin_rad = std::nextafter(M_PI, 4.0); }, LoopConfigField::position_margin_rad},
       {[](LoopConfig& c) { c.controller_state_every = 0; }, LoopConfigField::controller_state_every},
       {[](LoopConfig& c) { c.heartbeat_every = 0; }, LoopConfigField::heartbeat_every},
       {[](LoopConfig& c) { c.nmt_start_every = -5; }, LoopConfigField::nmt_start_every},

@@ -20,6 +20,14 @@ target_compile_options(ntoa-selftest.elf PRIVATE ${NTOA_TARGET_FLAGS})
 target_link_libraries(ntoa-selftest.elf PRIVATE ntoa::firmware ntoa::hal_loopback ntoa::hal_cortex_m ntoa_warnings)
 target_link_options(ntoa-selftest.elf PRIVATE -Wl,-Map=ntoa-selftest.map)
 
+# The same self-test in Q31.32 with the portable arithmetic only (NTOA_PORTABLE_FIXED): on the M3 the twin
+# of the image above, on the M4F and M7 the fixed-point build of a core that could take either.
+add_executable(ntoa-selftest-portable.elf selftest.cpp ${PROJECT_SOURCE_DIR}/host_sim/bus/drive_emulator.cpp)
+target_include_directories(ntoa-selftest-portable.elf PRIVATE ${PROJECT_SOURCE_DIR}/host_sim/include ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(ntoa-selftest-portable.elf PRIVATE NTOA_SCALAR=ntoa::Q32 NTOA_PORTABLE_FIXED)
+target_compile_options(ntoa-selftest-portable.elf PRIVATE ${NTOA_TARGET_FLAGS})
+target_link_libraries(ntoa-selftest-portable.elf PRIVATE ntoa::firmware ntoa::hal_loopback ntoa::hal_cortex_m ntoa_warnings)
+
 add_executable(ntoa-controller.elf controller_image.cpp)
 target_compile_definitions(ntoa-controller.elf PRIVATE NTOA_SCALAR=${NTOA_TARGET_SCALAR})
 target_compile_options(ntoa-controller.elf PRIVATE ${NTOA_TARGET_FLAGS})
@@ -34,6 +42,12 @@ set(NTOA_QEMU qemu-system-arm -M ${NTOA_QEMU_MACHINE} -nographic -monitor none -
     -semihosting-config enable=on,target=native -icount shift=0)
 add_test(NAME target.SelfTest COMMAND ${NTOA_QEMU} -kernel $<TARGET_FILE:ntoa-selftest.elf>)
 set_tests_properties(target.SelfTest PROPERTIES PASS_REGULAR_EXPRESSION "SELFTEST PASS" TIMEOUT 900)
+add_test(NAME target.SelfTestPortable COMMAND ${NTOA_QEMU} -kernel $<TARGET_FILE:ntoa-selftest-portable.elf>)
+set_tests_properties(target.SelfTestPortable PROPERTIES PASS_REGULAR_EXPRESSION "kernels: portable(.|\n)*SELFTEST PASS" TIMEOUT 900)
+string(REGEX REPLACE "f$" "" NTOA_CPU_FLAG ${NTOA_CPU})  # cortex-m4f -> -mcpu=cortex-m4
+add_test(NAME target.KernelGuard COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DCPU=${NTOA_CPU_FLAG}
+         -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/firmware/include -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/kernel_guard.cpp
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/kernel_guard.cmake)
 add_test(NAME target.FixedKernels COMMAND ${NTOA_QEMU} -kernel $<TARGET_FILE:ntoa-fixed-kernels.elf>)
 set_tests_properties(target.FixedKernels PROPERTIES PASS_REGULAR_EXPRESSION "FIXED KERNELS PASS" TIMEOUT 300)
 add_test(NAME target.ControllerImage COMMAND ${NTOA_QEMU} -kernel $<TARGET_FILE:ntoa-controller.elf>)

@@ -9,7 +9,7 @@
 #include "ntoa/scalar/fixed_point.hpp"
 
 #if !NTOA_FIXED_THUMB2
-#error "every Cortex-M target of this project is Thumb-2 M-profile: the kernels must be in this build"
+#error "every Cortex-M target of this project is Thumb-2 M-profile, little-endian, built by GCC >= 11: the kernels must be in this build"
 #endif
 
 namespace {

@@ -129,6 +129,9 @@ bool report(const char* name, const SceneResult& r) {
 
 extern "C" int ntoa_app_main() {
   Clock clock = make_clock();
+  print("fixed-point kernels: ");
+  print(ntoa::kFixedKernels);
+  print("\n");
   static Rig rig(clock);  // static storage: nothing of the self-test lives on the heap, and the stack stays small
   const bool point = report("point", run_scene(ntoa::paper_point_obstacle(), clock, rig));
   const bool window = report("window", run_scene(ntoa::paper_window_obstacle(), clock, rig));

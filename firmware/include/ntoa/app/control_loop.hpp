@@ -45,6 +45,15 @@ inline constexpr std::array<const char*, 9> kLoopConfigFieldNames{
      "position_margin_rad", "controller_state_every", "heartbeat_every", "nmt_start_every"}};
 constexpr const char* to_string(LoopConfigField f) { return enum_name(f, kLoopConfigFieldNames); }
 
+// 0 <= v <= pi (NaN refused), by integer compares of the IEEE-754 bits: a non-negative double orders like
+// its bit pattern, and a core with a single-precision FPU would otherwise link libgcc's soft-float double
+// comparisons (1 KiB of flash) for this one check.
+constexpr bool within_zero_to_pi(double v) {
+  const auto bits = __builtin_bit_cast(std::uint64_t, v);
+  constexpr std::uint64_t kNegativeZero = std::uint64_t{1} << 63;
+  return bits == kNegativeZero || bits <= __builtin_bit_cast(std::uint64_t, 3.14159265358979323846);
+}
+
 struct LoopConfig {
   int max_missed_cycles = 1;           // a joint's newest sample may be this many cycles old (bridged by prediction);
                                        // 0 .. kMaxMissedCyclesLimit, and the E2E checkers accept max_missed_cycles
@@ -63,7 +72,7 @@ struct LoopConfig {
     if (timing.budget_us == 0) return LoopConfigField::budget_us;
     if (timing.max_consecutive_overruns < 1) return LoopConfigField::max_consecutive_overruns;
     if (max_missed_cycles < 0 || max_missed_cycles > kMaxMissedCyclesLimit) return LoopConfigField::max_missed_cycles;
-    if (!(position_margin_rad >= 0.0 && position_margin_rad <= 3.14159265358979323846)) return LoopConfigField::position_margin_rad;
+    if (!within_zero_to_pi(position_margin_rad)) return LoopConfigField::position_margin_rad;
     if (controller_state_every < 1) return LoopConfigField::controller_state_every;
     if (heartbeat_every < 1) return LoopConfigField::heartbeat_every;
     if (nmt_start_every < 1) return LoopConfigField::nmt_start_every;
@@ -196,7 +205,7 @@ class ControlLoop {
  private:
   static constexpr std::size_t idx(int j) { return static_cast<std::size_t>(j); }
 
-  void latch(LoopState s, FaultReason reason, int joint = 0) {
+  NTOA_NOINLINE void latch(LoopState s, FaultReason reason, int joint = 0) {
     state_ = s;
     if (fault_ != FaultReason::none) return;
     fault_ = reason;

@@ -142,8 +142,19 @@ constexpr std::uint64_t magnitude(std::int64_t v) {
 
 }  // namespace fixed_detail
 
-#if defined(__thumb2__) && defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M'
+// The Thumb-2 kernels need `asm goto` with outputs (GCC 11, Clang 11) and a little-endian core (a 64-bit
+// value in r0:r1 low word first, which mul_q32 assumes); elsewhere, and with NTOA_PORTABLE_FIXED defined
+// (CMake: -DNTOA_PORTABLE_FIXED=ON, or per target), the portable definitions are the whole implementation.
+#if defined(__thumb2__) && defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M' && !defined(NTOA_PORTABLE_FIXED)
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__ && (defined(__clang__) ? __clang_major__ >= 11 : __GNUC__ >= 11)
 #define NTOA_FIXED_THUMB2 1
+#endif
+#endif
+#ifndef NTOA_FIXED_THUMB2
+#define NTOA_FIXED_THUMB2 0  // NOLINT(cppcoreguidelines-macro-usage): tested by #if, so a macro
+#endif
+
+#if NTOA_FIXED_THUMB2
 namespace fixed_detail::thumb2 {
 // r == -2^63, the high word tested first: one compare and branch in the common case (GCC's r == INT64_MIN
 // compares both words).
@@ -192,6 +203,9 @@ saturate:
 }
 }  // namespace fixed_detail::thumb2
 #endif
+
+// Which implementation this build's Q31.32 arithmetic uses (the self-tests print it).
+inline constexpr const char* kFixedKernels = NTOA_FIXED_THUMB2 ? "thumb2" : "portable";
 
 template <int FracBits = 32>
 class Fixed {
