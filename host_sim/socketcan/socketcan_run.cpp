@@ -103,7 +103,7 @@ struct SocketRun {
     std::uint8_t p[protocol::kControllerStateBytes];
     for (std::size_t i = 0; i < sizeof p; ++i) p[i] = f.data[i];
     const protocol::ControllerStateWire w = protocol::decode_controller_state(p);
-    if (w.fault <= static_cast<std::uint8_t>(app::FaultReason::step_unsafe)) r.bus.fault_reason = app::to_string(static_cast<app::FaultReason>(w.fault));
+    if (w.fault < app::kFaultReasonNames.size()) r.bus.fault_reason = app::to_string(static_cast<app::FaultReason>(w.fault));
   }
 
   // Every frame waiting on the socket, in bus order; false when the run is over.

@@ -20,5 +20,7 @@ ntoa::Q32 use() {
   ntoa::Q32 x(1);
   x += 0.25;  // would add 0
   return x;
+#elif CASE == 5
+  return ntoa::Q32(true);  // a flag is not a number
 #endif
 }

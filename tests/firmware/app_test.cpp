@@ -344,12 +344,17 @@ TEST(ControlLoop, AnObstacleUpdatedOntoALinkStopsTheArm) {
   CHECK_TRUE(r.loop.state() == LoopState::operational);
   const ntoa::Vector3<double> integral = r.loop.controller().integral_m_s();
   CHECK(integral.norm() > 0);
-  ntoa::ObstacleSet<double, 1> bad;
+  // Refusals change nothing: an obstacle with a negative radius, a model with a NaN, while OPERATIONAL.
   auto broken = ntoa::Obstacle<double>::sphere({0, 0, 1}, 0.1);
   broken.radius_m = -1;
-  bad.add(ntoa::Obstacle<double>::point({0, 0, 1}));
-  CHECK_TRUE(bad.replace(0, ntoa::Obstacle<double>::point({0, 0, 2})));
-  CHECK_FALSE(bad.replace(0, broken));
+  CHECK_TRUE(r.loop.set_obstacle(0, broken) == ntoa::ConfigStatus::invalid_obstacle);
+  auto bad_model = ntoa::pa10_model<double>();
+  bad_model.dh[2].a_m = std::nan("");
+  CHECK_TRUE(r.loop.configure(bad_model, ntoa::SchemeParams<double>::ntoa(10, 10, 1, {0.2, 0.05, 2.0}), far, {}) ==
+             ntoa::ConfigStatus::invalid_model);
+  CHECK_TRUE(r.loop.controller().integral_m_s() == integral);
+  CHECK_FALSE(all_zero(r.step()));
+  CHECK_TRUE(r.loop.state() == LoopState::operational);
   ntoa::ChainPose<double, 7> pose;
   ntoa::forward_kinematics(ntoa::pa10_model<double>(), r.theta, pose);
   const auto forearm = ntoa::link_segment_in_world(pose, ntoa::pa10_model<double>().links[2]);

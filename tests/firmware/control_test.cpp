@@ -5,6 +5,8 @@
 #include <limits>
 
 #include "ntoa/ntoa.hpp"
+#include "ntoa/task/paper_scenes.hpp"
+#include "pa10_tool_tip.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -16,13 +18,8 @@ using Q = ntoa::Vector<double, 7>;
 
 const ntoa::EscapeProfile<double> kEscape{0.20, 0.05, 2.0};
 
-Q initial_joints() { return Q(0, -M_PI / 4, 0, M_PI / 2, 0, -M_PI / 4, 0); }
-
-V3 end_effector(const Q& q) {
-  ntoa::ChainPose<double, 7> pose;
-  ntoa::forward_kinematics(ntoa::pa10_model<double>(), q, pose);
-  return pose.end_effector_m();
-}
+Q initial_joints() { return ntoa::paper_initial_joints(); }
+V3 end_effector(const Q& q) { return ntoa::test::pa10_tool_tip(q); }
 
 Controller configured(const ntoa::SchemeParams<double>& params, bool with_obstacle = true) {
   Controller c;

@@ -5,6 +5,8 @@
 #include <cstring>
 
 #include "ntoa/ntoa.hpp"
+#include "ntoa/task/paper_scenes.hpp"
+#include "pa10_tool_tip.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -14,13 +16,8 @@ using V3d = ntoa::Vector3<double>;
 using Qd = ntoa::Vector<double, 7>;
 const ntoa::EscapeProfile<double> kEscape{0.20, 0.05, 2.0};
 
-Qd initial_joints() { return Qd(0, -M_PI / 4, 0, M_PI / 2, 0, -M_PI / 4, 0); }
-
-V3d tool_tip(const Qd& q) {
-  ntoa::ChainPose<double, 7> pose;
-  ntoa::forward_kinematics(ntoa::pa10_model<double>(), q, pose);
-  return pose.end_effector_m();
-}
+Qd initial_joints() { return ntoa::paper_initial_joints(); }
+V3d tool_tip(const Qd& q) { return ntoa::test::pa10_tool_tip(q); }
 
 template <typename Scalar>
 bool bit_identical(const ntoa::Vector<Scalar, 7>& a, const ntoa::Vector<Scalar, 7>& b) {
@@ -118,11 +115,27 @@ TEST(ControllerApi, AnInvalidObstacleUpdateIsRefusedAndThePreviousSetStays) {
   const auto before = c.step({initial_joints(), tool_tip(initial_joints()) + V3d(0.01, 0, 0), V3d::Zero()}, 1e-3);
   const V3d integral = c.integral_m_s();
   CHECK(integral.norm() > 0);
+  const auto unchanged = [&] {  // after a refusal: the same obstacle, the same state
+    CHECK_TRUE(c.obstacles()[0].kind == ntoa::ObstacleKind::point);
+    CHECK_TRUE(c.obstacles()[0].edges[0].a_m == V3d(-0.29, -0.06, 0.72));
+    CHECK_TRUE(c.integral_m_s() == integral);
+  };
   auto bad = ntoa::Obstacle<double>::sphere(V3d(0, 0, 1), -0.1);  // negative radius
   CHECK_TRUE(c.set_obstacle(0, bad) == ntoa::ConfigStatus::invalid_obstacle);
+  unchanged();
   CHECK_TRUE(c.set_obstacle(1, ntoa::Obstacle<double>::point(V3d(0, 0, 1))) == ntoa::ConfigStatus::invalid_obstacle);
+  unchanged();
   bad = ntoa::Obstacle<double>::point(V3d(0, std::nan(""), 1));
   CHECK_TRUE(c.set_obstacle(0, bad) == ntoa::ConfigStatus::invalid_obstacle);
+  unchanged();
+  bad = ntoa::Obstacle<double>::point(V3d(0, 0, 1));
+  bad.edges[0].b_m = V3d(0, 0, 2);  // a point whose edge has length
+  CHECK_TRUE(c.set_obstacle(0, bad) == ntoa::ConfigStatus::invalid_obstacle);
+  unchanged();
+  CHECK_TRUE(c.configure(ntoa::pa10_model<double>(), ntoa::SchemeParams<double>::ntoa(-1, 10, 1, kEscape), set) ==
+             ntoa::ConfigStatus::invalid_params);  // a refused reconfiguration changes nothing either
+  CHECK_TRUE(c.configured());
+  unchanged();
   ntoa::ObstacleSet<double, 2> replacement;
   replacement.add(ntoa::Obstacle<double>::capsule(V3d(0, 0, 1), V3d(0.1, 0, 1), 0.05));
   ntoa::Obstacle<double> broken_window = ntoa::Obstacle<double>::window_in_plane_z(1.1, -0.4, 0.1, -0.2, 0.2);
@@ -198,4 +211,20 @@ TEST(ControllerApi, ArithmeticSaturationBelongsToTheStepAndTheController) {
   LONGS_EQUAL(1, wild.arithmetic_saturated_steps());
   wild.reset();
   LONGS_EQUAL(0, wild.arithmetic_saturated_steps());
+}
+
+// A clamp in the integral's update (here the only place the error overflows: kP = kI = 0) is the step's.
+TEST(ControllerApi, AClampInTheIntegralUpdateIsReportedByItsStep) {
+  using Q = ntoa::Q32;
+  Controller<Q> c;
+  ntoa::ObstacleSet<Q, 1> none;
+  CHECK_TRUE(c.configure(ntoa::pa10_model<Q>(), ntoa::SchemeParams<double>::ntoa(0, 0, 0, kEscape).cast<Q>(), none) ==
+             ntoa::ConfigStatus::ok);
+  const auto far = input<Q>(initial_joints(), V3d(9e8, 0, 0));  // e = -9e8 m: the sum passes -2^31 on the third step
+  for (int k = 1; k <= 3; ++k) {
+    const auto r = c.step(far, ntoa::lit<Q>(1e-3));
+    CHECK_EQUAL(k == 3, r.has(ntoa::StepCondition::arithmetic_saturated));
+    CHECK_EQUAL(k == 3, r.status == ntoa::StepStatus::unsafe);
+  }
+  LONGS_EQUAL(1, c.arithmetic_saturated_steps());
 }

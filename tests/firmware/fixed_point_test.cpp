@@ -317,8 +317,8 @@ TEST(FixedPoint, WarmStartedSvdStaysOrthogonalAlongALongPath) {
 }
 
 namespace {
-// Every operation on every pair of edge values (INT64_MIN included) terminates with a value in the
-// symmetric range: under UBSan (the sanitize suite) any undefined step fails the run.
+// Every operation and math function on every (pair of) edge value(s) (INT64_MIN included) terminates
+// with a value in the symmetric range: under UBSan (the sanitize suite) any undefined step fails the run.
 void check_in_range(Q v) {
   CHECK(v.raw() >= Q::kMinRaw);
   CHECK(v.raw() <= Q::kMaxRaw);
@@ -339,6 +339,16 @@ TEST(FixedPoint, TheMostNegativeRawValueIsClampedAndEveryOperationOnItIsDefined)
     check_in_range(-x);
     CHECK_EQUAL(x.raw(), (-(-x)).raw());
     check_in_range(ntoa::abs(x));
+    check_in_range(ntoa::sqrt(ntoa::abs(x)));
+    check_in_range(ntoa::sqrt(x));  // negative: 0 and the flag
+    check_in_range(ntoa::sin(x));
+    check_in_range(ntoa::cos(x));
+    Q s, c;
+    ntoa::sin_cos(x, s, c);
+    check_in_range(s);
+    check_in_range(c);
+    const std::int64_t whole = ntoa::ScalarTraits<Q>::round_to_int(x);
+    CHECK(whole >= -(std::int64_t{1} << 31) && whole <= (std::int64_t{1} << 31));
     for (std::int64_t b : edges) {
       const Q y = Q::from_raw(b);
       check_in_range(x + y);

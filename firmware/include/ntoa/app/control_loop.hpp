@@ -180,6 +180,7 @@ class ControlLoop {
   // Replaces the obstacles between cycles (the controller's set_obstacles: the scheme's state is kept, an
   // invalid set is refused and the previous one stays).
   ConfigStatus set_obstacles(const typename Controller::Obstacles& obstacles) { return controller_.set_obstacles(obstacles); }
+  ConfigStatus set_obstacle(int index, const Obstacle<Scalar>& obstacle) { return controller_.set_obstacle(index, obstacle); }
   const Controller& controller() const { return controller_; }
 
   LoopState state() const { return state_; }

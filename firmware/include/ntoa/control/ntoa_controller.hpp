@@ -35,14 +35,36 @@ struct ControllerWorkspace {
   CriticalPointSet<Scalar, Model::kLinks, MaxObstacles> critical{};
 };
 
+// The scalar type's saturation flag is one per type (a sticky flag, like a DSP's); each evaluation reads
+// only its own part of it: cleared on entry, read on exit, what was raised before restored. So controllers
+// of one fixed-point type see each other's clamps only if one preempts another mid-step: run them in one
+// task (or at one interrupt priority).
+template <typename Scalar>
+class SaturationWindow {
+ public:
+  SaturationWindow() : raised_before_(ScalarTraits<Scalar>::saturation_occurred()) { ScalarTraits<Scalar>::clear_saturation(); }
+  ~SaturationWindow() {
+    if (raised_before_) ScalarTraits<Scalar>::raise_saturation();
+  }
+  SaturationWindow(const SaturationWindow&) = delete;
+  SaturationWindow& operator=(const SaturationWindow&) = delete;
+  SaturationWindow(SaturationWindow&&) = delete;
+  SaturationWindow& operator=(SaturationWindow&&) = delete;
+  bool occurred() const { return ScalarTraits<Scalar>::saturation_occurred(); }
+
+ private:
+  bool raised_before_;
+};
+
 // The controller for a robot model type (which fixes the scalar, the joints and the links) and an obstacle
 // capacity. Lifecycle: configure() validates and stores the model, the gains and the obstacles and resets
 // the state; step() runs one cycle. The state is the integral of e (kept as a sum) and the SVD factor the
 // next step warm-starts from; only step(), evaluate_warm(), reset() and configure() change it.
 // set_obstacles()/set_obstacle() replace obstacles between steps and keep the state.
 //
-// Not reentrant: step() uses the controller's own workspace (one controller per control task). evaluate()
-// is const and pure (bit-identical on repeat); its workspace is the caller's.
+// Not reentrant: step() uses the controller's own workspace (one controller per control task), and
+// controllers of one fixed-point type must not preempt each other (SaturationWindow). evaluate() is const
+// and pure (bit-identical on repeat); its workspace is the caller's.
 template <typename ModelType, int MaxObstacles>
 class NtoaController {
  public:
@@ -60,8 +82,8 @@ class NtoaController {
   using Svd = JacobiSvd<Scalar, kTaskDim, kJoints>;
 
   // Validates and stores everything the step needs; the step itself never allocates or re-validates.
+  // A refusal changes nothing (a configured controller keeps its configuration and state).
   ConfigStatus configure(const Model& model, const Params& params, const Obstacles& obstacles) {
-    configured_ = false;
     if (!model.is_valid()) return ConfigStatus::invalid_model;
     if (!params.is_valid()) return ConfigStatus::invalid_params;
     if (!obstacles_valid(obstacles)) return ConfigStatus::invalid_obstacle;
@@ -73,8 +95,8 @@ class NtoaController {
     return ConfigStatus::ok;
   }
 
-  // Replaces the obstacle set between steps; the integral and the warm SVD are kept. A set with an invalid
-  // obstacle is refused (invalid_obstacle) and the previous set stays.
+  // Replaces the obstacle set between steps; the integral and the warm SVD are kept. A set holds valid
+  // obstacles only (ObstacleSet::add refuses others); it is checked again here all the same.
   ConfigStatus set_obstacles(const Obstacles& obstacles) {
     if (!configured_) return ConfigStatus::not_configured;
     if (!obstacles_valid(obstacles)) return ConfigStatus::invalid_obstacle;
@@ -100,7 +122,9 @@ class NtoaController {
   // same result, bit for bit, however often it is called.
   void evaluate(const Input& in, const Vector3<Scalar>& integral_m_s, Workspace& ws, Result& r) const {
     ws.svd = workspace_.svd;
+    const SaturationWindow<Scalar> saturation;
     compute(in, integral_m_s, ws, r);
+    note_saturation(saturation, r);
   }
   // The same with a workspace on the stack (about 1-3 KiB with the PA10: for hosts and tests, not for a
   // control task's stack budget).
@@ -113,7 +137,9 @@ class NtoaController {
   // The warm-start path of a continuous-time simulation, which integrates the integral state itself:
   // evaluate() whose SVD factor becomes the warm start of the next call (so it changes the controller).
   void evaluate_warm(const Input& in, const Vector3<Scalar>& integral_m_s, Result& r) {
+    const SaturationWindow<Scalar> saturation;
     compute(in, integral_m_s, workspace_, r);
+    note_saturation(saturation, r);
   }
   Result evaluate_warm(const Input& in, const Vector3<Scalar>& integral_m_s) {
     Result r;
@@ -139,12 +165,14 @@ class NtoaController {
       r = Result{};
       return;
     }
+    const SaturationWindow<Scalar> saturation;  // the integral's update belongs to the step's verdict too
     if (period_s_ != dt_s) {
       if (period_s_ > Scalar(0)) error_sum_m_ *= period_s_ / dt_s;
       period_s_ = dt_s;
     }
     compute(in, integral_m_s(), workspace_, r);
     if (r.status != StepStatus::invalid_input) error_sum_m_ += r.error_m;
+    note_saturation(saturation, r);
     if (r.has(StepCondition::arithmetic_saturated)) ++saturated_steps_;
   }
 
@@ -166,6 +194,11 @@ class NtoaController {
     return true;
   }
   void compute(const Input& in, const Vector3<Scalar>& integral_m_s, Workspace& ws, Result& r) const;
+  static void note_saturation(const SaturationWindow<Scalar>& saturation, Result& r) {
+    if (!saturation.occurred() || r.status == StepStatus::invalid_input) return;
+    r.conditions.set(StepCondition::arithmetic_saturated);
+    r.status = status_of(r.conditions);
+  }
   NTOA_NOINLINE void track_task(const Input& in, const Vector3<Scalar>& integral_m_s, Workspace& ws, Result& r) const;
   NTOA_NOINLINE void add_escape_term(Workspace& ws, Result& r) const;
   void judge(const Svd& svd, Result& r) const;
@@ -181,25 +214,6 @@ class NtoaController {
   Workspace workspace_{};
 };
 
-// The scalar type's saturation flag is one per type (a sticky flag, like a DSP's); each evaluation reads
-// only its own part of it: cleared on entry, read on exit, what was raised before restored.
-template <typename Scalar>
-class SaturationWindow {
- public:
-  SaturationWindow() : raised_before_(ScalarTraits<Scalar>::saturation_occurred()) { ScalarTraits<Scalar>::clear_saturation(); }
-  ~SaturationWindow() {
-    if (raised_before_) ScalarTraits<Scalar>::raise_saturation();
-  }
-  SaturationWindow(const SaturationWindow&) = delete;
-  SaturationWindow& operator=(const SaturationWindow&) = delete;
-  SaturationWindow(SaturationWindow&&) = delete;
-  SaturationWindow& operator=(SaturationWindow&&) = delete;
-  bool occurred() const { return ScalarTraits<Scalar>::saturation_occurred(); }
-
- private:
-  bool raised_before_;
-};
-
 template <typename ModelType, int MaxObstacles>
 void NtoaController<ModelType, MaxObstacles>::compute(const Input& in, const Vector3<Scalar>& integral_m_s,
                                                       Workspace& ws, Result& r) const {
@@ -208,7 +222,6 @@ void NtoaController<ModelType, MaxObstacles>::compute(const Input& in, const Vec
       !all_finite(in.desired_velocity_mps) || !all_finite(in.realisation_error_mps) || !all_finite(integral_m_s)) {
     return;  // invalid_input, zero command
   }
-  const SaturationWindow<Scalar> saturation;
   if (!model_.within_joint_limits(in.theta_rad)) r.conditions.set(StepCondition::outside_joint_limits);
 
   // Phases in separate frames: each returns before the next starts, so the step's stack is the deepest
@@ -222,7 +235,6 @@ void NtoaController<ModelType, MaxObstacles>::compute(const Input& in, const Vec
     r = Result{};
     return;
   }
-  if (saturation.occurred()) r.conditions.set(StepCondition::arithmetic_saturated);
   judge(ws.svd, r);
 }
 

@@ -15,9 +15,9 @@ namespace ntoa {
 //   ok             send the command.
 //   limited        send it: a usable command that does not realise all of the scheme (the conditions say
 //                  which: velocity_saturated, rank_deficient, svd_capped, outside_joint_limits).
-//   unsafe         do not rely on it: a premise of the scheme failed (contact: a link touches an obstacle
-//                  and no escape direction exists; arithmetic_saturated: the fixed-point type clamped a
-//                  value). ControlLoop goes to SAFE_STOP.
+//   unsafe         do not rely on it: a premise of the scheme failed (contact: a link's surface touches or
+//                  overlaps an obstacle's, the clearance the escape keeps is gone; arithmetic_saturated:
+//                  the fixed-point type clamped a value). ControlLoop goes to SAFE_STOP.
 //   invalid_input  the command is zero (non-finite input, bad period, unconfigured controller, overflow).
 enum class StepStatus : std::uint8_t { ok, limited, unsafe, invalid_input };
 

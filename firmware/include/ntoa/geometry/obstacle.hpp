@@ -66,7 +66,7 @@ struct Obstacle {
   // and a finite radius >= 0.
   bool is_valid() const {
     if (static_cast<std::size_t>(kind) >= kObstacleKindNames.size() || edge_count != edge_count_of(kind)) return false;
-    if (!math::is_finite(radius_m) || !(radius_m >= Scalar(0))) return false;
+    if (!is_finite_non_negative(radius_m)) return false;
     for (int e = 0; e < edge_count; ++e) {
       const auto& edge = edges[static_cast<std::size_t>(e)];
       if (!all_finite(edge.a_m) || !all_finite(edge.b_m)) return false;

@@ -65,7 +65,7 @@ struct RobotModel {
     for (const auto& link : links) {
       if (link.body < 0 || link.body > Joints) return false;
       if (!all_finite(link.from_local_m) || !all_finite(link.to_local_m)) return false;
-      if (!math::is_finite(link.radius_m) || !(link.radius_m >= Scalar(0))) return false;
+      if (!is_finite_non_negative(link.radius_m)) return false;
     }
     return true;
   }

@@ -218,8 +218,10 @@ class Fixed {
   static constexpr std::int64_t kMinRaw = -kMaxRaw;  // symmetric range: -min is always representable
 
   constexpr Fixed() = default;
-  // From any integer, exactly (Eigen writes Scalar(0), Scalar(1), Scalar(2)); beyond +-2^31 it saturates.
-  template <typename Integer, std::enable_if_t<std::is_integral_v<Integer>, int> = 0>
+  // From an integer of at most 64 bits, exactly (Eigen writes Scalar(0), Scalar(1), Scalar(2)); beyond
+  // +-2^31 it saturates. Not from bool.
+  template <typename Integer, std::enable_if_t<std::is_integral_v<Integer> && !std::is_same_v<Integer, bool> &&
+                                                   sizeof(Integer) <= sizeof(std::int64_t), int> = 0>
   // cppcheck-suppress noExplicitConstructor ; implicit by design: Eigen's generic code writes Scalar(0) and 0
   constexpr Fixed(Integer v) : raw_(from_integer(v)) {}  // NOLINT: implicit by design
   // Not from floating point: a conversion has to be asked for by name (from_double, lit<Q32>).

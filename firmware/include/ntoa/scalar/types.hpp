@@ -31,6 +31,12 @@ bool all_finite(const Eigen::MatrixBase<Derived>& m) {
   return true;
 }
 
+// A usable radius or margin: finite and >= 0 (NaN fails both tests).
+template <typename Scalar>
+bool is_finite_non_negative(Scalar x) {
+  return math::is_finite(x) && x >= Scalar(0);
+}
+
 // Element-wise conversion to another scalar type, through double. For configuration and the host side
 // only: for a Q-format type it runs floating-point code, so a control step never calls it.
 template <typename To, typename Derived>

@@ -2,8 +2,9 @@
 // a 24-bit down-counter on the processor clock, free-running with the largest reload. now_us() extends
 // it to 64 bits by counting wraps between reads (read at least once per wrap: 0.67 s at 25 MHz, 35 ms at
 // 480 MHz; a control loop reads it every cycle), and ticks() gives the raw count difference the self-test
-// turns into instructions (QEMU -icount). Microseconds are exact and do not wrap for 584,000 years at any
-// core clock from 1 MHz to 4.29 GHz (ticks_to_us).
+// turns into instructions (QEMU -icount). Microseconds are exact for every 64-bit tick count
+// (ticks_to_us), so the clock lasts until the tick count wraps: 2^64 / core_hz, 1,218 years at 480 MHz,
+// 136 years at the largest core_hz, 2^32 - 1 Hz. A core_hz of 0 is taken as 1 Hz.
 #pragma once
 
 #include <cstdint>
@@ -20,7 +21,7 @@ constexpr std::uint64_t ticks_to_us(std::uint64_t ticks, std::uint32_t core_hz) 
 
 class SysTickClock final : public Clock {
  public:
-  explicit SysTickClock(std::uint32_t core_hz) : core_hz_(core_hz) {
+  explicit SysTickClock(std::uint32_t core_hz) : core_hz_(core_hz == 0 ? 1u : core_hz) {
     reg(kLoad) = 0x00FFFFFFu;
     reg(kValue) = 0;
     reg(kControl) = 0x5u;  // processor clock, no interrupt, enabled
