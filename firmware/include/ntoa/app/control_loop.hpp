@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cstdint>
+#include <utility>
 
 #include "ntoa/enum_names.hpp"
 #include "ntoa/compiler.hpp"
@@ -177,8 +178,8 @@ class ControlLoop {
     if (watchdog_ != nullptr) watchdog_->kick();
   }
 
-  // Replaces the obstacles between cycles (the controller's set_obstacles: the scheme's state is kept, an
-  // invalid set is refused and the previous one stays).
+  // Replaces the obstacles between cycles (the controller's set_obstacles/set_obstacle: the scheme's state
+  // is kept, an invalid obstacle is refused and the previous one stays).
   ConfigStatus set_obstacles(const typename Controller::Obstacles& obstacles) { return controller_.set_obstacles(obstacles); }
   ConfigStatus set_obstacle(int index, const Obstacle<Scalar>& obstacle) { return controller_.set_obstacle(index, obstacle); }
   const Controller& controller() const { return controller_; }
@@ -417,13 +418,11 @@ class ControlLoop {
   // E2E tolerates as many lost frames in a row as a sample may be old (counter delta max_missed + 1); the
   // freshness count decides the rest.
   static std::array<protocol::E2eChecker, J> make_checkers(int max_missed_cycles) {
-    const auto max_delta = static_cast<std::uint8_t>(max_missed_cycles + 1);
-    std::array<protocol::E2eChecker, J> c{{protocol::E2eChecker(0, max_delta), protocol::E2eChecker(0, max_delta),
-                                           protocol::E2eChecker(0, max_delta), protocol::E2eChecker(0, max_delta),
-                                           protocol::E2eChecker(0, max_delta), protocol::E2eChecker(0, max_delta),
-                                           protocol::E2eChecker(0, max_delta)}};
-    for (int j = 0; j < J; ++j) c[idx(j)] = protocol::E2eChecker(static_cast<std::uint16_t>(protocol::kJointStateBase + 1 + j), max_delta);
-    return c;
+    return make_checkers(static_cast<std::uint8_t>(max_missed_cycles + 1), std::make_index_sequence<J>{});
+  }
+  template <std::size_t... Joint>
+  static std::array<protocol::E2eChecker, J> make_checkers(std::uint8_t max_delta, std::index_sequence<Joint...>) {
+    return {{protocol::E2eChecker(static_cast<std::uint16_t>(protocol::kJointStateBase + 1 + Joint), max_delta)...}};
   }
 };
 

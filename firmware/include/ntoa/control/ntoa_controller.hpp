@@ -85,8 +85,7 @@ class NtoaController {
   // A refusal changes nothing (a configured controller keeps its configuration and state).
   ConfigStatus configure(const Model& model, const Params& params, const Obstacles& obstacles) {
     if (!model.is_valid()) return ConfigStatus::invalid_model;
-    if (!params.is_valid()) return ConfigStatus::invalid_params;
-    if (!obstacles_valid(obstacles)) return ConfigStatus::invalid_obstacle;
+    if (!params.is_valid()) return ConfigStatus::invalid_params;  // obstacles: a set holds valid ones only
     model_ = model;
     params_ = params;
     obstacles_ = obstacles;
@@ -96,14 +95,14 @@ class NtoaController {
   }
 
   // Replaces the obstacle set between steps; the integral and the warm SVD are kept. A set holds valid
-  // obstacles only (ObstacleSet::add refuses others); it is checked again here all the same.
+  // obstacles only: ObstacleSet::add and replace refuse the others.
   ConfigStatus set_obstacles(const Obstacles& obstacles) {
     if (!configured_) return ConfigStatus::not_configured;
-    if (!obstacles_valid(obstacles)) return ConfigStatus::invalid_obstacle;
     obstacles_ = obstacles;
     return ConfigStatus::ok;
   }
-  // Replaces obstacle `index` (0 <= index < obstacles().size()); refused like set_obstacles().
+  // Replaces obstacle `index` (0 <= index < obstacles().size()); an invalid obstacle or index is refused
+  // (invalid_obstacle) and the previous one stays.
   ConfigStatus set_obstacle(int index, const Obstacle<Scalar>& obstacle) {
     if (!configured_) return ConfigStatus::not_configured;
     return obstacles_.replace(index, obstacle) ? ConfigStatus::ok : ConfigStatus::invalid_obstacle;
@@ -187,12 +186,6 @@ class NtoaController {
   const Svd& last_svd() const { return workspace_.svd; }
 
  private:
-  static bool obstacles_valid(const Obstacles& obstacles) {
-    for (int o = 0; o < obstacles.size(); ++o) {
-      if (!obstacles[o].is_valid()) return false;
-    }
-    return true;
-  }
   void compute(const Input& in, const Vector3<Scalar>& integral_m_s, Workspace& ws, Result& r) const;
   static void note_saturation(const SaturationWindow<Scalar>& saturation, Result& r) {
     if (!saturation.occurred() || r.status == StepStatus::invalid_input) return;
