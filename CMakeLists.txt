@@ -9,6 +9,9 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 option(NTOA_BUILD_TESTS "Build the CppUTest suites" ${PROJECT_IS_TOP_LEVEL})
 option(NTOA_BUILD_BENCH "Build the Google Benchmark suites" ${PROJECT_IS_TOP_LEVEL})
 option(NTOA_BUILD_FUZZ "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
+# Debian ships kdl_parser and urdfdom for the build machine only (no arm64 package installs beside the
+# amd64 one): the cross builds turn this off and lose the URDF reference tests, nothing else.
+option(NTOA_URDF "The URDF reference tests (Debian's kdl_parser and urdfdom)" ON)
 
 option(NTOA_WARNINGS_AS_ERRORS "Treat warnings in the project's own code as errors" ON)
 

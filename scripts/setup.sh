@@ -9,6 +9,8 @@ packages=(
   libcpputest-dev        # tests
   libbenchmark-dev       # bench
   liborocos-kdl-dev      # tests and bench only: the KDL peer
+  libkdl-parser-dev      # tests: KDL chains read from URDF files (the built-in robots' reference)
+  liburdfdom-dev         # the same tests, and ntoa-robot (the URDF importer)
   python3                # tools that generate docs from the code
   python3-matplotlib     # host_sim figures
   nlohmann-json3-dev     # host_sim scenario files and JSON reports

@@ -8,6 +8,7 @@ add_executable(ntoa-tests
   firmware/svd_shapes_test.cpp
   firmware/svd_float_test.cpp
   firmware/kinematics_test.cpp
+  firmware/robot_models_test.cpp
   firmware/geometry_test.cpp
   firmware/avoidance_test.cpp
   firmware/control_test.cpp
@@ -25,6 +26,10 @@ add_executable(ntoa-tests
   host_sim/soak_judge_test.cpp
   firmware/enum_names_test.cpp)
 target_link_libraries(ntoa-tests PRIVATE ntoa::firmware ntoa::hal_loopback ntoa::sim ntoa_test_support PkgConfig::CPPUTEST ntoa_warnings)
+if(NTOA_URDF)
+  target_sources(ntoa-tests PRIVATE firmware/urdf_reference_test.cpp)
+  target_link_libraries(ntoa-tests PRIVATE ntoa_urdf_support)
+endif()
 target_compile_definitions(ntoa-tests PRIVATE NTOA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(ntoa-tests PRIVATE ${PROJECT_SOURCE_DIR}/hal/cortex_m/include)  # systick_clock.hpp: its arithmetic
 

@@ -66,7 +66,7 @@ TEST(EscapeVelocity, EscapeIncreasesTheDistance) {
     ntoa::CriticalPointSet<double, 4, 1> critical;
     ntoa::find_critical_points(model, pose, obstacles, critical);
     if (critical.points[2].distance_m > 0.2) continue;
-    const auto escape = ntoa::escape_velocity(pose, critical, kProfile);
+    const auto escape = ntoa::escape_velocity(model, pose, critical, kProfile);
     CHECK(escape.active >= 1);
     ntoa::ChainPose<double, 7> moved;
     ntoa::forward_kinematics(model, ntoa::Vector<double, 7>(q + 1e-5 * escape.qd_radps), moved);
@@ -102,7 +102,7 @@ TEST(EscapeVelocity, ContactIsFlaggedAndFinite) {
   ntoa::CriticalPointSet<double, 4, 1> critical;
   ntoa::find_critical_points(model, pose, obstacles, critical);
   LONGS_EQUAL(1, critical.nearest);
-  const auto escape = ntoa::escape_velocity(pose, critical, kProfile);
+  const auto escape = ntoa::escape_velocity(model, pose, critical, kProfile);
   CHECK_TRUE(escape.contact);
   CHECK_TRUE(ntoa::all_finite(escape.qd_radps));
 }

@@ -4,5 +4,7 @@
 
 #include "ntoa/control/ntoa_controller.hpp"
 #include "ntoa/kinematics/iiwa14.hpp"
+#include "ntoa/kinematics/panda.hpp"
 #include "ntoa/kinematics/pa10.hpp"
+#include "ntoa/kinematics/ur5e.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"

@@ -272,7 +272,7 @@ void NtoaController<ModelType, MaxObstacles>::add_escape_term(Workspace& ws, Res
   if (critical.nearest >= 0 && r.min_distance_m <= contact_distance_m<Scalar>()) r.conditions.set(StepCondition::contact);
   if (!params_.uses_escape()) return;
 
-  const EscapeVelocity<Scalar, kJoints> escape = escape_velocity(ws.pose, critical, params_.escape);
+  const EscapeVelocity<Scalar, kJoints> escape = escape_velocity(model_, ws.pose, critical, params_.escape);
   r.escape_points = escape.active;
   if (escape.active > 0) r.conditions.set(StepCondition::escape_active);
   r.qd_radps += params_.kappa * project_onto_null_space(ws.svd, escape.qd_radps);

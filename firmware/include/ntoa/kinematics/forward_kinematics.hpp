@@ -1,6 +1,7 @@
-// ntoa/kinematics/forward_kinematics.hpp - forward kinematics of every frame of a DH chain, the
-// end-effector position f(theta) of eq. (3), and point Jacobians: the J of eq. (4)-(6) and the
-// critical-point Jacobians J_Ci of the escape velocity (columns of joints after the point's body are zero).
+// ntoa/kinematics/forward_kinematics.hpp - forward kinematics of every frame of a DH chain (standard or
+// modified convention) and of its tool, the end-effector position f(theta) of eq. (3), and Jacobians: the
+// position Jacobian J of eq. (4)-(6), the geometric (position and orientation) Jacobian of a pose task and
+// the critical-point Jacobians J_Ci of the escape velocity (columns of joints after the point's body are zero).
 #pragma once
 
 #include <array>
@@ -27,15 +28,21 @@ Vector3<Scalar> scaled(Scalar s, const Vector3<Scalar>& v) {
 }
 }  // namespace detail
 
-// Pose of all frames: frame 0 is the base, frame k follows joint k. Axis z_k = rotation[k].col(2)
-// is the axis of joint k+1.
+// Pose of all frames: frame 0 is the base, frame k follows joint k, frame Joints + 1 is the tool (the last
+// joint's frame when the model has no tool). Joint i (0-based) turns about joint_axis(i) through
+// joint_origin_m(i): z and origin of frame i in the standard convention, of frame i + 1 in the modified one.
 template <typename Scalar, int Joints>
 struct ChainPose {
-  std::array<Matrix3<Scalar>, Joints + 1> rotation;
-  std::array<Vector3<Scalar>, Joints + 1> origin_m;
+  static constexpr int kToolFrame = Joints + 1;
+  std::array<Matrix3<Scalar>, Joints + 2> rotation;
+  std::array<Vector3<Scalar>, Joints + 2> origin_m;
+  int axis_frame_offset = 0;  // 0: standard, 1: modified
 
-  const Vector3<Scalar>& end_effector_m() const { return origin_m[Joints]; }
-  Vector3<Scalar> joint_axis(int joint) const { return rotation[static_cast<std::size_t>(joint)].col(2); }
+  const Vector3<Scalar>& end_effector_m() const { return origin_m[kToolFrame]; }
+  const Matrix3<Scalar>& end_effector_rotation() const { return rotation[kToolFrame]; }
+  Vector3<Scalar> joint_axis(int joint) const { return rotation[axis_frame(joint)].col(2); }
+  const Vector3<Scalar>& joint_origin_m(int joint) const { return origin_m[axis_frame(joint)]; }
+  std::size_t axis_frame(int joint) const { return static_cast<std::size_t>(joint) + static_cast<std::size_t>(axis_frame_offset); }
   Vector3<Scalar> to_world(int body, const Vector3<Scalar>& local_m) const {
     const auto b = static_cast<std::size_t>(body);
     // Link points usually lie on a frame axis: terms with a zero coordinate are not formed.
@@ -47,15 +54,45 @@ struct ChainPose {
   }
 };
 
+namespace detail {
+// Standard convention: frame k+1 = frame k * Rz(q) * Tz(d) * Tx(a) * Rx(alpha), applied column by column:
+// R Rz(q) mixes the first two columns (12 products), Rx(alpha) the last two (12 more; none for alpha = 0 or
+// +-pi/2 in fixed point, whose cosine and sine are exactly 0 and +-1 there), and the origin moves by d along
+// the old z axis and a along the new x axis (3 + 3, none when zero: a = 0 on the PA10). At most 30 products
+// per joint where the 3x3 and 3x1 matrix products of the full DH matrix take 42; 12 to 15 on the PA10 in
+// fixed point.
+template <typename Scalar>
+void standard_dh_frame(const DhJoint<Scalar>& dh, Scalar sq, Scalar cq, const Matrix3<Scalar>& r,
+                       const Vector3<Scalar>& o, Matrix3<Scalar>& next, Vector3<Scalar>& next_o) {
+  const Vector3<Scalar> x = r.col(0), y_old = r.col(1), z = r.col(2);
+  const Vector3<Scalar> y = combine(cq, y_old, -sq, x);
+  next.col(0) = combine(cq, x, sq, y_old);
+  next.col(1) = scaled(dh.cos_alpha, y) + scaled(dh.sin_alpha, z);
+  next.col(2) = scaled(dh.cos_alpha, z) - scaled(dh.sin_alpha, y);
+  next_o = o + scaled(dh.d_m, z) + scaled(dh.a_m, Vector3<Scalar>(next.col(0)));
+}
 
-// Frame k+1 = frame k * Rz(q) * Tz(d) * Tx(a) * Rx(alpha), applied column by column: R Rz(q) mixes the
-// first two columns (12 products), Rx(alpha) the last two (12 more; none for alpha = 0 or +-pi/2 in fixed
-// point, whose cosine and sine are exactly 0 and +-1 there), and the origin moves by d along the old z axis
-// and a along the new x axis (3 + 3, none when zero: a = 0 on the PA10). At most 30 products per joint where
-// the 3x3 and 3x1 matrix products of the full DH matrix take 42; 12 to 15 on the PA10 in fixed point.
+// Modified convention: frame k+1 = frame k * Rx(alpha) * Tx(a) * Rz(q) * Tz(d), in the same column form:
+// the twist mixes y and z first, the origin moves by a along x, the joint mixes x and y, then d along z.
+template <typename Scalar>
+void modified_dh_frame(const DhJoint<Scalar>& dh, Scalar sq, Scalar cq, const Matrix3<Scalar>& r,
+                       const Vector3<Scalar>& o, Matrix3<Scalar>& next, Vector3<Scalar>& next_o) {
+  const Vector3<Scalar> x = r.col(0), y_old = r.col(1), z_old = r.col(2);
+  const Vector3<Scalar> y = scaled(dh.cos_alpha, y_old) + scaled(dh.sin_alpha, z_old);
+  const Vector3<Scalar> z = scaled(dh.cos_alpha, z_old) - scaled(dh.sin_alpha, y_old);
+  next.col(0) = combine(cq, x, sq, y);
+  next.col(1) = combine(cq, y, -sq, x);
+  next.col(2) = z;
+  next_o = o + scaled(dh.a_m, x) + scaled(dh.d_m, z);
+}
+}  // namespace detail
+
+// All frames of the chain at theta, then the tool frame (a copy of the last frame when there is no tool).
 template <typename Scalar, int Joints, int Links>
 void forward_kinematics(const RobotModel<Scalar, Joints, Links>& model, const Vector<Scalar, Joints>& theta_rad,
                         ChainPose<Scalar, Joints>& pose) {
+  const bool modified = model.convention == DhConvention::modified;
+  pose.axis_frame_offset = modified ? 1 : 0;
   pose.rotation[0].setIdentity();
   pose.origin_m[0].setZero();
   for (int i = 0; i < Joints; ++i) {
@@ -63,16 +100,16 @@ void forward_kinematics(const RobotModel<Scalar, Joints, Links>& model, const Ve
     const Scalar q = theta_rad(i) + dh.theta_offset_rad;
     Scalar sq(0), cq(0);
     math::sin_cos(q, sq, cq);
-    const auto prev = static_cast<std::size_t>(i);
-    const Matrix3<Scalar>& r = pose.rotation[prev];
-    Matrix3<Scalar>& next = pose.rotation[prev + 1];
-    const Vector3<Scalar> x = r.col(0), y_old = r.col(1), z = r.col(2);
-    const Vector3<Scalar> y = detail::combine(cq, y_old, -sq, x);
-    next.col(0) = detail::combine(cq, x, sq, y_old);
-    next.col(1) = detail::scaled(dh.cos_alpha, y) + detail::scaled(dh.sin_alpha, z);
-    next.col(2) = detail::scaled(dh.cos_alpha, z) - detail::scaled(dh.sin_alpha, y);
-    pose.origin_m[prev + 1] = pose.origin_m[prev] + detail::scaled(dh.d_m, z) + detail::scaled(dh.a_m, Vector3<Scalar>(next.col(0)));
+    const auto k = static_cast<std::size_t>(i);
+    if (modified) {
+      detail::modified_dh_frame(dh, sq, cq, pose.rotation[k], pose.origin_m[k], pose.rotation[k + 1], pose.origin_m[k + 1]);
+    } else {
+      detail::standard_dh_frame(dh, sq, cq, pose.rotation[k], pose.origin_m[k], pose.rotation[k + 1], pose.origin_m[k + 1]);
+    }
   }
+  constexpr auto last = static_cast<std::size_t>(Joints);
+  pose.origin_m[last + 1] = pose.to_world(Joints, model.tool.position_m);
+  pose.rotation[last + 1] = model.tool.rotates() ? Matrix3<Scalar>(pose.rotation[last] * model.tool.rotation) : pose.rotation[last];
 }
 
 // Column i of the position Jacobian of a world point p rigidly attached to `body`:
@@ -82,7 +119,7 @@ template <typename Scalar, int Joints>
 void point_jacobian(const ChainPose<Scalar, Joints>& pose, int body, const Vector3<Scalar>& p_m, Matrix<Scalar, 3, Joints>& jac) {
   jac.setZero();
   for (int i = 0; i < body && i < Joints; ++i) {
-    jac.col(i) = pose.joint_axis(i).cross(p_m - pose.origin_m[static_cast<std::size_t>(i)]);
+    jac.col(i) = pose.joint_axis(i).cross(p_m - pose.joint_origin_m(i));
   }
 }
 
@@ -99,15 +136,25 @@ Vector<Scalar, Joints> point_jacobian_transpose_times(const ChainPose<Scalar, Jo
                                                       const Vector3<Scalar>& p_m, const Vector3<Scalar>& v) {
   Vector<Scalar, Joints> out = Vector<Scalar, Joints>::Zero();
   for (int i = 0; i < body && i < Joints; ++i) {
-    out(i) = pose.joint_axis(i).dot((p_m - pose.origin_m[static_cast<std::size_t>(i)]).cross(v));
+    out(i) = pose.joint_axis(i).dot((p_m - pose.joint_origin_m(i)).cross(v));
   }
   return out;
 }
 
-// The end-effector position Jacobian J(theta) of eq. (4): the point Jacobian of the last frame's origin.
+// The end-effector position Jacobian J(theta) of eq. (4): the point Jacobian of the tool centre point.
 template <typename Scalar, int Joints>
 void end_effector_jacobian(const ChainPose<Scalar, Joints>& pose, Matrix<Scalar, 3, Joints>& jac) {
   point_jacobian(pose, Joints, pose.end_effector_m(), jac);
+}
+
+// The geometric Jacobian of the tool frame, [v; omega] = J qd: column i is [z_i x (p - o_i); z_i].
+template <typename Scalar, int Joints>
+void end_effector_geometric_jacobian(const ChainPose<Scalar, Joints>& pose, Matrix<Scalar, 6, Joints>& jac) {
+  for (int i = 0; i < Joints; ++i) {
+    const Vector3<Scalar> z = pose.joint_axis(i);
+    jac.col(i).template head<3>() = z.cross(pose.end_effector_m() - pose.joint_origin_m(i));
+    jac.col(i).template tail<3>() = z;
+  }
 }
 
 template <typename Scalar, int Joints>

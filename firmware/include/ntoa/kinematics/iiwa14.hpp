@@ -1,27 +1,31 @@
 // ntoa/kinematics/iiwa14.hpp - KUKA LBR iiwa 14 R820 from its public standard DH table (flange, no tool):
 // a = 0, alpha = [-pi/2, pi/2, pi/2, -pi/2, -pi/2, pi/2, 0], d = [0.36, 0, 0.42, 0, 0.40, 0, 0.126] m,
-// range +-[170, 120, 170, 120, 170, 120, 175] deg. Other twists and lengths than the PA10: it shows the
-// chain code is generic.
+// range +-[170, 120, 170, 120, 170, 120, 175] deg, speeds [85, 85, 100, 75, 130, 135, 135] deg/s.
 #pragma once
 
-#include "ntoa/kinematics/dh_table.hpp"
+#include "ntoa/kinematics/robot_spec.hpp"
 
 namespace ntoa {
 
 template <typename Scalar>
 using Iiwa14Model = RobotModel<Scalar, 7, 4>;
 
+// The data sheet gives no acceleration limits: 5 rad/s^2 is assumed for every joint.
+inline constexpr RobotSpec<7, 4> kIiwa14Spec{
+    DhConvention::standard,
+    {{{0, -detail::kPi / 2, 0.36, 0, -degrees(170), degrees(170), degrees(85), 5.0},
+      {0, detail::kPi / 2, 0, 0, -degrees(120), degrees(120), degrees(85), 5.0},
+      {0, detail::kPi / 2, 0.42, 0, -degrees(170), degrees(170), degrees(100), 5.0},
+      {0, -detail::kPi / 2, 0, 0, -degrees(120), degrees(120), degrees(75), 5.0},
+      {0, -detail::kPi / 2, 0.40, 0, -degrees(170), degrees(170), degrees(130), 5.0},
+      {0, detail::kPi / 2, 0, 0, -degrees(120), degrees(120), degrees(135), 5.0},
+      {0, 0, 0.126, 0, -degrees(175), degrees(175), degrees(135), 5.0}}},
+    {},
+    {{z_link(0, 0.36), z_link(2, 0.42), z_link(4, 0.40), z_link(6, 0.126)}}};
+
 template <typename Scalar>
 Iiwa14Model<Scalar> iiwa14_model() {
-  constexpr double h = 1.5707963267948966;  // pi / 2
-  constexpr double deg = 3.14159265358979323846 / 180.0;
-  const DhTable<7> table{{0, 0, 0, 0, 0, 0, 0},
-                         {-h, h, h, -h, -h, h, 0},
-                         {0.36, 0, 0.42, 0, 0.40, 0, 0.126},
-                         {170, 120, 170, 120, 170, 120, 175},
-                         {85 * deg, 85 * deg, 100 * deg, 75 * deg, 130 * deg, 135 * deg, 135 * deg}};
-  const ZLink links[4] = {{0, 0.36}, {2, 0.42}, {4, 0.40}, {6, 0.126}};
-  return model_from_dh_table<Scalar>(table, links);
+  return model_from_spec<Scalar>(kIiwa14Spec);
 }
 
 }  // namespace ntoa

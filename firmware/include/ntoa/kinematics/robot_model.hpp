@@ -1,13 +1,23 @@
-// ntoa/kinematics/robot_model.hpp - a serial arm described by its standard Denavit-Hartenberg table
-// (T_i = Rot_z(theta_i + offset_i) Trans_z(d_i) Trans_x(a_i) Rot_x(alpha_i)), its joint limits and the
-// link segments (capsules) used for obstacle distances (the f(theta) of eq. 3 and the links of the escape velocity).
+// ntoa/kinematics/robot_model.hpp - a serial arm described by its Denavit-Hartenberg table, in either
+// convention, with a tool transform after the last joint, its joint limits and the link segments (capsules)
+// used for obstacle distances (the f(theta) of eq. 3 and the links of the escape velocity):
+//   standard (Denavit-Hartenberg): T_i = Rot_z(theta_i + offset_i) Trans_z(d_i) Trans_x(a_i) Rot_x(alpha_i)
+//   modified (Craig):              T_i = Rot_x(alpha_{i-1}) Trans_x(a_{i-1}) Rot_z(theta_i + offset_i) Trans_z(d_i)
+// Row i of a modified table holds (a_{i-1}, alpha_{i-1}, d_i, offset_i), as data sheets print it.
 #pragma once
 
 #include <array>
+#include <cstdint>
 
+#include "ntoa/enum_names.hpp"
 #include "ntoa/scalar/types.hpp"
 
 namespace ntoa {
+
+enum class DhConvention : std::uint8_t { standard, modified };
+
+inline constexpr std::array<const char*, 2> kDhConventionNames{{"standard", "modified"}};
+constexpr const char* to_string(DhConvention c) { return enum_name(c, kDhConventionNames); }
 
 template <typename Scalar>
 struct DhJoint {
@@ -24,31 +34,65 @@ DhJoint<Scalar> dh_joint(Scalar a_m, Scalar alpha_rad, Scalar d_m, Scalar theta_
   return {a_m, alpha_rad, d_m, theta_offset_rad, math::cos(alpha_rad), math::sin(alpha_rad)};
 }
 
-// A link modelled as a segment rigidly attached to body `body` (0 = base, k = after joint k), with its
-// two end points in that body's frame, and a radius (a capsule; 0: the paper's segments). A point on it is
-// moved by joints 1..body only.
+// The tool frame in the last joint's frame: a rotation and the tool centre point's position.
+template <typename Scalar>
+struct ToolTransform {
+  Matrix3<Scalar> rotation = Matrix3<Scalar>::Identity();
+  Vector3<Scalar> position_m = Vector3<Scalar>::Zero();
+
+  bool rotates() const { return rotation != Matrix3<Scalar>::Identity(); }
+  // Finite, and the rotation orthonormal with determinant +1 to within 1e-6.
+  bool is_valid() const {
+    if (!all_finite(rotation) || !all_finite(position_m)) return false;
+    const Scalar tolerance = lit<Scalar>(1e-6);
+    const Matrix3<Scalar> gram = rotation.transpose() * rotation;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        const Scalar expected = r == c ? Scalar(1) : Scalar(0);
+        if (math::abs(gram(r, c) - expected) > tolerance) return false;
+      }
+    }
+    return rotation.col(0).cross(rotation.col(1)).dot(rotation.col(2)) > Scalar(0);
+  }
+};
+
+// A link modelled as a segment (with a radius: a capsule; 0: the paper's segments) between a point fixed in
+// body `body` and a point fixed in body `end_body()` (0 = base, k = after joint k, Joints + 1 = the tool).
+// Most links lie in one body; a link between two bodies (the segment between two frame origins that no
+// single body holds) is moved at each of its points by the blend of its two ends' motions.
 template <typename Scalar>
 struct LinkSegment {
+  static constexpr int kSameBody = -1;
   int body = 0;
   Vector3<Scalar> from_local_m;
   Vector3<Scalar> to_local_m;
   Scalar radius_m{};
+  int to_body = kSameBody;  // the body of to_local_m; kSameBody: `body`
+
+  int end_body() const { return to_body == kSameBody ? body : to_body; }
+  bool spans_two_bodies() const { return end_body() != body; }
 };
 
 template <typename Scalar, int Joints, int Links>
 struct RobotModel {
+  static_assert(Joints >= 1, "an arm has at least one joint");
+  static_assert(Links >= 0, "links must not be negative");
   using scalar_type = Scalar;
   static constexpr int kJoints = Joints;
   static constexpr int kLinks = Links;
+  static constexpr int kToolBody = Joints + 1;  // links may be fixed in the tool frame
 
+  DhConvention convention = DhConvention::standard;
   std::array<DhJoint<Scalar>, Joints> dh{};
-  Vector<Scalar, Joints> joint_min_rad;
-  Vector<Scalar, Joints> joint_max_rad;
-  Vector<Scalar, Joints> joint_velocity_max_radps;  // symmetric limit |qd_i| <= max_i, applied after the scheme
+  Vector<Scalar, Joints> joint_min_rad = Vector<Scalar, Joints>::Zero();
+  Vector<Scalar, Joints> joint_max_rad = Vector<Scalar, Joints>::Zero();
+  Vector<Scalar, Joints> joint_velocity_max_radps = Vector<Scalar, Joints>::Zero();  // |qd_i| <= max_i, after the scheme
+  Vector<Scalar, Joints> joint_acceleration_max_radps2 = Vector<Scalar, Joints>::Zero();  // of the joint-limit term
+  ToolTransform<Scalar> tool{};
   std::array<LinkSegment<Scalar>, Links> links{};
 
-  // A model is usable when its numbers are finite, limits are ordered and velocity limits positive,
-  // and every link refers to an existing body.
+  // A model is usable when its numbers are finite, limits are ordered, velocity and acceleration limits
+  // positive, the tool a rigid transform and every link refers to an existing body.
   bool is_valid() const {
     for (const auto& j : dh) {
       if (!math::is_finite(j.a_m) || !math::is_finite(j.alpha_rad) || !math::is_finite(j.d_m) ||
@@ -56,14 +100,19 @@ struct RobotModel {
         return false;
       }
     }
-    if (!all_finite(joint_min_rad) || !all_finite(joint_max_rad) || !all_finite(joint_velocity_max_radps)) {
+    if (!all_finite(joint_min_rad) || !all_finite(joint_max_rad) || !all_finite(joint_velocity_max_radps) ||
+        !all_finite(joint_acceleration_max_radps2)) {
       return false;
     }
     for (int i = 0; i < Joints; ++i) {
-      if (!(joint_min_rad(i) < joint_max_rad(i)) || !(joint_velocity_max_radps(i) > Scalar(0))) return false;
+      if (!(joint_min_rad(i) < joint_max_rad(i)) || !(joint_velocity_max_radps(i) > Scalar(0)) ||
+          !(joint_acceleration_max_radps2(i) > Scalar(0))) {
+        return false;
+      }
     }
+    if (!tool.is_valid()) return false;
     for (const auto& link : links) {
-      if (link.body < 0 || link.body > Joints) return false;
+      if (link.body < 0 || link.body > kToolBody || link.end_body() < 0 || link.end_body() > kToolBody) return false;
       if (!all_finite(link.from_local_m) || !all_finite(link.to_local_m)) return false;
       if (!is_finite_non_negative(link.radius_m)) return false;
     }
@@ -82,6 +131,7 @@ struct RobotModel {
   template <typename Other>
   RobotModel<Other, Joints, Links> cast() const {
     RobotModel<Other, Joints, Links> out;
+    out.convention = convention;
     for (int i = 0; i < Joints; ++i) {
       const auto& j = dh[static_cast<std::size_t>(i)];
       out.dh[static_cast<std::size_t>(i)] = dh_joint(scalar_cast<Other>(j.a_m), scalar_cast<Other>(j.alpha_rad),
@@ -90,10 +140,14 @@ struct RobotModel {
     out.joint_min_rad = scalar_cast<Other>(joint_min_rad);
     out.joint_max_rad = scalar_cast<Other>(joint_max_rad);
     out.joint_velocity_max_radps = scalar_cast<Other>(joint_velocity_max_radps);
+    out.joint_acceleration_max_radps2 = scalar_cast<Other>(joint_acceleration_max_radps2);
+    out.tool.rotation = scalar_cast<Other>(tool.rotation);
+    out.tool.position_m = scalar_cast<Other>(tool.position_m);
     for (int l = 0; l < Links; ++l) {
       const auto& link = links[static_cast<std::size_t>(l)];
       out.links[static_cast<std::size_t>(l)] = {link.body, scalar_cast<Other>(link.from_local_m),
-                                                scalar_cast<Other>(link.to_local_m), scalar_cast<Other>(link.radius_m)};
+                                                scalar_cast<Other>(link.to_local_m), scalar_cast<Other>(link.radius_m),
+                                                link.to_body};
     }
     return out;
   }
