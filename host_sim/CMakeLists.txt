@@ -4,6 +4,7 @@
 #   socketcan/    the drives and the plant as a separate process on a SocketCAN interface
 #   experiments/  the paper's reproduction (runs, checks, tables, figures)
 #   soak/         the fault-injection soak and its judge
+#   robot/        the URDF importer (ntoa-robot; with NTOA_URDF)
 #   apps/         the simulator's program mains (on the command-line conventions of apps/cli)
 # Public headers (the simulator's API) are in include/ntoa/sim/; room-internal ones beside their sources,
 # included by room ("world/monitor.hpp").
@@ -31,3 +32,12 @@ target_link_libraries(ntoa-candecode PRIVATE ntoa::sim ntoa::cli ntoa_warnings)
 # checked each cycle, faults injected and detected per class.
 add_executable(ntoa-soak soak/soak_main.cpp soak/allocation_counter.cpp)
 target_link_libraries(ntoa-soak PRIVATE ntoa::sim ntoa::cli ntoa_warnings)
+
+# The URDF importer: a URDF chain as a scenario robot block and a constexpr C++ header.
+if(NTOA_URDF)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+  add_executable(ntoa-robot apps/robot_main.cpp robot/urdf_import.cpp)
+  target_include_directories(ntoa-robot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(ntoa-robot PRIVATE ntoa::firmware ntoa::cli nlohmann_json::nlohmann_json PkgConfig::URDFDOM ntoa_warnings)
+endif()

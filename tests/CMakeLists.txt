@@ -27,8 +27,29 @@ add_executable(ntoa-tests
   firmware/enum_names_test.cpp)
 target_link_libraries(ntoa-tests PRIVATE ntoa::firmware ntoa::hal_loopback ntoa::sim ntoa_test_support PkgConfig::CPPUTEST ntoa_warnings)
 if(NTOA_URDF)
+  # ntoa-robot imports every URDF of tests/support/urdf into a header at build time; the test includes them
+  # and compares each model with kdl_parser's chain of the same file.
+  set(imported_dir ${CMAKE_CURRENT_BINARY_DIR}/imported/ntoa/robots)
+  set(imported_headers)
+  foreach(robot_tip IN ITEMS pa10:base_link:tool0 iiwa14:base_link:tool0 panda:base_link:flange ur5e:base_link:flange wall_arm:world:gripper)
+    string(REPLACE ":" ";" parts ${robot_tip})
+    list(GET parts 0 robot)
+    list(GET parts 1 base)
+    list(GET parts 2 tip)
+    set(urdf ${CMAKE_CURRENT_SOURCE_DIR}/support/urdf/${robot}.urdf)
+    add_custom_command(OUTPUT ${imported_dir}/${robot}.hpp
+                       COMMAND ${CMAKE_COMMAND} -E make_directory ${imported_dir}
+                       COMMAND ntoa-robot ${urdf} --base ${base} --tip ${tip} --name ${robot} --header ${imported_dir}/${robot}.hpp
+                       DEPENDS ntoa-robot ${urdf} VERBATIM)
+    list(APPEND imported_headers ${imported_dir}/${robot}.hpp)
+  endforeach()
+  add_custom_target(ntoa-imported-robots DEPENDS ${imported_headers})
   target_sources(ntoa-tests PRIVATE firmware/urdf_reference_test.cpp)
   target_link_libraries(ntoa-tests PRIVATE ntoa_urdf_support)
+  target_include_directories(ntoa-tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/imported)
+  add_dependencies(ntoa-tests ntoa-imported-robots)
+  add_test(NAME sim.RobotCommandLine COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/robot_cli_test.sh $<TARGET_FILE:ntoa-robot>
+           ${CMAKE_CURRENT_SOURCE_DIR}/support/urdf)
 endif()
 target_compile_definitions(ntoa-tests PRIVATE NTOA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(ntoa-tests PRIVATE ${PROJECT_SOURCE_DIR}/hal/cortex_m/include)  # systick_clock.hpp: its arithmetic

@@ -13,7 +13,7 @@
 
 namespace {
 
-// A random arm: link lengths and offsets up to 0.4 m, any twist and offset, a random rigid tool.
+// A random arm: link lengths and offsets up to 0.4 m, any twist and offset, a random base and tool.
 template <int Joints>
 ntoa::RobotModel<double, Joints, 0> random_arm(ntoa::test::Random& rng, ntoa::DhConvention convention) {
   ntoa::RobotModel<double, Joints, 0> m;
@@ -25,9 +25,11 @@ ntoa::RobotModel<double, Joints, 0> random_arm(ntoa::test::Random& rng, ntoa::Dh
   m.joint_max_rad.setConstant(M_PI);
   m.joint_velocity_max_radps.setConstant(1);
   m.joint_acceleration_max_radps2.setConstant(1);
-  m.tool.rotation = rng.orthogonal<3>();
-  if (m.tool.rotation.determinant() < 0) m.tool.rotation.col(0) *= -1;
-  m.tool.position_m = rng.uniform_matrix<3, 1>() * 0.2;
+  for (ntoa::RigidTransform<double>* t : {&m.base, &m.tool}) {
+    t->rotation = rng.orthogonal<3>();
+    if (t->rotation.determinant() < 0) t->rotation.col(0) *= -1;
+    t->position_m = rng.uniform_matrix<3, 1>() * 0.2;
+  }
   return m;
 }
 
@@ -151,6 +153,9 @@ TEST(RobotModels, ModelsRefuseWhatTheyCannotRepresent) {
   CHECK_FALSE(m.is_valid());
   m = good;
   m.tool.rotation = -ntoa::Matrix3<double>::Identity();  // a reflection
+  CHECK_FALSE(m.is_valid());
+  m = good;
+  m.base.rotation(2, 2) = 1.1;
   CHECK_FALSE(m.is_valid());
   m = good;
   m.links[2].to_body = ntoa::PandaModel<double>::kToolBody + 1;

@@ -1,6 +1,8 @@
 // The built-in robots against KDL chains that Debian's kdl_parser builds from URDF files typed from the
 // manufacturers' published joint origins (tests/support/urdf): forward kinematics of the tool frame and the
-// geometric Jacobian at 1,000 random configurations, and the joint limits as urdfdom reads them.
+// geometric Jacobian at 1,000 random configurations, and the joint limits as urdfdom reads them. Then the
+// same for the headers ntoa-robot imported from those files at build time (and from a wall-mounted arm
+// that no DH table describes): the whole path URDF -> DH rows -> constexpr spec -> model.
 #include <string>
 
 #include <urdf_parser/urdf_parser.h>
@@ -10,6 +12,11 @@
 #include "ntoa/kinematics/pa10.hpp"
 #include "ntoa/kinematics/panda.hpp"
 #include "ntoa/kinematics/ur5e.hpp"
+#include "ntoa/robots/iiwa14.hpp"
+#include "ntoa/robots/pa10.hpp"
+#include "ntoa/robots/panda.hpp"
+#include "ntoa/robots/ur5e.hpp"
+#include "ntoa/robots/wall_arm.hpp"
 #include "urdf_peer.hpp"
 
 #include <CppUTest/TestHarness.h>
@@ -27,8 +34,9 @@ const bool kParsersWarm = [] {
 
 template <int Joints, int Links>
 void check_against_urdf(const char* robot, const char* tip, const ntoa::RobotModel<double, Joints, Links>& model,
-                        std::uint64_t seed) {
-  const KDL::Chain chain = ntoa::test::urdf_chain(urdf_file(robot), "base_link", tip);
+                        std::uint64_t seed, const char* base = "base_link") {
+  CHECK_TRUE(model.is_valid());
+  const KDL::Chain chain = ntoa::test::urdf_chain(urdf_file(robot), base, tip);
   const auto e = ntoa::test::compare_tool_frame(model, chain, seed, 1000);
   std::printf("\n  %s vs its URDF (kdl_parser), 1000 configurations: position %.1e m, orientation %.1e rad, Jacobian %.1e",
               robot, e.position_m, e.orientation_rad, e.jacobian);
@@ -39,13 +47,17 @@ void check_against_urdf(const char* robot, const char* tip, const ntoa::RobotMod
 
   const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(urdf_file(robot));
   CHECK_TRUE(urdf != nullptr);
-  for (int i = 0; i < Joints; ++i) {
-    const auto joint = urdf->getJoint("joint" + std::to_string(i + 1));
+  int i = 0;
+  for (const auto& segment : chain.segments) {
+    if (segment.getJoint().getType() == KDL::Joint::None) continue;
+    const auto joint = urdf->getJoint(segment.getJoint().getName());
     CHECK_TRUE(joint != nullptr && joint->limits != nullptr);
     DOUBLES_EQUAL(joint->limits->lower, model.joint_min_rad(i), 1e-12);
     DOUBLES_EQUAL(joint->limits->upper, model.joint_max_rad(i), 1e-12);
     DOUBLES_EQUAL(joint->limits->velocity, model.joint_velocity_max_radps(i), 1e-12);
+    ++i;
   }
+  CHECK_EQUAL(Joints, i);
 }
 
 }  // namespace
@@ -59,3 +71,18 @@ TEST(UrdfReference, Iiwa14MatchesItsUrdf) { check_against_urdf("iiwa14", "tool0"
 TEST(UrdfReference, PandaMatchesItsUrdf) { check_against_urdf("panda", "flange", ntoa::panda_model<double>(), 103); }
 
 TEST(UrdfReference, Ur5eMatchesItsUrdf) { check_against_urdf("ur5e", "flange", ntoa::ur5e_model<double>(), 104); }
+
+TEST(UrdfReference, ImportedPa10MatchesItsUrdf) { check_against_urdf("pa10", "tool0", ntoa::robots::pa10_model<double>(), 111); }
+
+TEST(UrdfReference, ImportedIiwa14MatchesItsUrdf) {
+  check_against_urdf("iiwa14", "tool0", ntoa::robots::iiwa14_model<double>(), 112);
+}
+
+TEST(UrdfReference, ImportedPandaMatchesItsUrdf) { check_against_urdf("panda", "flange", ntoa::robots::panda_model<double>(), 113); }
+
+TEST(UrdfReference, ImportedUr5eMatchesItsUrdf) { check_against_urdf("ur5e", "flange", ntoa::robots::ur5e_model<double>(), 114); }
+
+TEST(UrdfReference, ImportedWallMountedArmMatchesItsUrdf) {
+  check_against_urdf("wall_arm", "gripper", ntoa::robots::wall_arm_model<double>(), 115, "world");
+  CHECK_TRUE(ntoa::robots::wall_arm_model<double>().base.rotates());  // its first axis is not the world's z
+}

@@ -1,7 +1,7 @@
 // kdl_peer.hpp - the same DH chain built in Orocos KDL from the model's DH rows, the reference for FK and
 // Jacobians in the tests and the peer of the benchmarks. Standard rows map to KDL's Frame::DH after a
 // RotZ joint; modified (Craig) rows put each row's twist and length before its joint (a fixed first segment
-// holds row 1's); a tool becomes a fixed last segment. The built-in robots are also checked against chains
+// holds row 1's); base and tool become fixed first and last segments. The built-in robots are also checked against chains
 // that kdl_parser reads from URDF files (urdf_peer.hpp), which share nothing with these rows.
 #pragma once
 
@@ -17,9 +17,20 @@ inline KDL::Frame twist_then_length(double alpha_rad, double a_m) {
   return KDL::Frame(KDL::Rotation::RotX(alpha_rad), KDL::Vector(a_m, 0, 0));
 }
 
+inline bool is_identity(const RigidTransform<double>& t) { return !t.rotates() && t.position_m == Vector3<double>::Zero(); }
+
+inline KDL::Segment fixed_segment(const RigidTransform<double>& t) {
+  const auto& r = t.rotation;
+  const auto& p = t.position_m;
+  return KDL::Segment(KDL::Joint(KDL::Joint::None),
+                      KDL::Frame(KDL::Rotation(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2)),
+                                 KDL::Vector(p.x(), p.y(), p.z())));
+}
+
 template <int Joints, int Links>
 KDL::Chain kdl_chain(const RobotModel<double, Joints, Links>& model) {
   KDL::Chain chain;
+  if (!is_identity(model.base)) chain.addSegment(fixed_segment(model.base));
   const auto& dh = model.dh;
   if (model.convention == DhConvention::standard) {
     for (const auto& j : dh) {
@@ -33,13 +44,7 @@ KDL::Chain kdl_chain(const RobotModel<double, Joints, Links>& model) {
       chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), tip));
     }
   }
-  if (model.tool.rotates() || model.tool.position_m != Vector3<double>::Zero()) {
-    const auto& r = model.tool.rotation;
-    const auto& p = model.tool.position_m;
-    chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None),
-                                  KDL::Frame(KDL::Rotation(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2)),
-                                             KDL::Vector(p.x(), p.y(), p.z()))));
-  }
+  if (!is_identity(model.tool)) chain.addSegment(fixed_segment(model.tool));
   return chain;
 }
 

@@ -28,7 +28,7 @@ Vector3<Scalar> scaled(Scalar s, const Vector3<Scalar>& v) {
 }
 }  // namespace detail
 
-// Pose of all frames: frame 0 is the base, frame k follows joint k, frame Joints + 1 is the tool (the last
+// Pose of all frames in the world: frame 0 is the DH base (the model's base transform), frame k follows joint k, frame Joints + 1 is the tool (the last
 // joint's frame when the model has no tool). Joint i (0-based) turns about joint_axis(i) through
 // joint_origin_m(i): z and origin of frame i in the standard convention, of frame i + 1 in the modified one.
 template <typename Scalar, int Joints>
@@ -87,14 +87,15 @@ void modified_dh_frame(const DhJoint<Scalar>& dh, Scalar sq, Scalar cq, const Ma
 }
 }  // namespace detail
 
-// All frames of the chain at theta, then the tool frame (a copy of the last frame when there is no tool).
+// All frames of the chain at theta from the base transform, then the tool frame (a copy of the last frame
+// when there is no tool).
 template <typename Scalar, int Joints, int Links>
 void forward_kinematics(const RobotModel<Scalar, Joints, Links>& model, const Vector<Scalar, Joints>& theta_rad,
                         ChainPose<Scalar, Joints>& pose) {
   const bool modified = model.convention == DhConvention::modified;
   pose.axis_frame_offset = modified ? 1 : 0;
-  pose.rotation[0].setIdentity();
-  pose.origin_m[0].setZero();
+  pose.rotation[0] = model.base.rotation;
+  pose.origin_m[0] = model.base.position_m;
   for (int i = 0; i < Joints; ++i) {
     const auto& dh = model.dh[static_cast<std::size_t>(i)];
     const Scalar q = theta_rad(i) + dh.theta_offset_rad;

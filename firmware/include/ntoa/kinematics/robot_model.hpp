@@ -1,5 +1,6 @@
 // ntoa/kinematics/robot_model.hpp - a serial arm described by its Denavit-Hartenberg table, in either
-// convention, with a tool transform after the last joint, its joint limits and the link segments (capsules)
+// convention, with a base transform (where the DH base frame sits in the world) and a tool transform after
+// the last joint, its joint limits and the link segments (capsules)
 // used for obstacle distances (the f(theta) of eq. 3 and the links of the escape velocity):
 //   standard (Denavit-Hartenberg): T_i = Rot_z(theta_i + offset_i) Trans_z(d_i) Trans_x(a_i) Rot_x(alpha_i)
 //   modified (Craig):              T_i = Rot_x(alpha_{i-1}) Trans_x(a_{i-1}) Rot_z(theta_i + offset_i) Trans_z(d_i)
@@ -34,9 +35,10 @@ DhJoint<Scalar> dh_joint(Scalar a_m, Scalar alpha_rad, Scalar d_m, Scalar theta_
   return {a_m, alpha_rad, d_m, theta_offset_rad, math::cos(alpha_rad), math::sin(alpha_rad)};
 }
 
-// The tool frame in the last joint's frame: a rotation and the tool centre point's position.
+// A rigid transform: the base frame in the world, or the tool frame (and tool centre point) in the last
+// joint's frame.
 template <typename Scalar>
-struct ToolTransform {
+struct RigidTransform {
   Matrix3<Scalar> rotation = Matrix3<Scalar>::Identity();
   Vector3<Scalar> position_m = Vector3<Scalar>::Zero();
 
@@ -88,11 +90,12 @@ struct RobotModel {
   Vector<Scalar, Joints> joint_max_rad = Vector<Scalar, Joints>::Zero();
   Vector<Scalar, Joints> joint_velocity_max_radps = Vector<Scalar, Joints>::Zero();  // |qd_i| <= max_i, after the scheme
   Vector<Scalar, Joints> joint_acceleration_max_radps2 = Vector<Scalar, Joints>::Zero();  // of the joint-limit term
-  ToolTransform<Scalar> tool{};
+  RigidTransform<Scalar> base{};
+  RigidTransform<Scalar> tool{};
   std::array<LinkSegment<Scalar>, Links> links{};
 
   // A model is usable when its numbers are finite, limits are ordered, velocity and acceleration limits
-  // positive, the tool a rigid transform and every link refers to an existing body.
+  // positive, base and tool rigid transforms and every link refers to an existing body.
   bool is_valid() const {
     for (const auto& j : dh) {
       if (!math::is_finite(j.a_m) || !math::is_finite(j.alpha_rad) || !math::is_finite(j.d_m) ||
@@ -110,7 +113,7 @@ struct RobotModel {
         return false;
       }
     }
-    if (!tool.is_valid()) return false;
+    if (!base.is_valid() || !tool.is_valid()) return false;
     for (const auto& link : links) {
       if (link.body < 0 || link.body > kToolBody || link.end_body() < 0 || link.end_body() > kToolBody) return false;
       if (!all_finite(link.from_local_m) || !all_finite(link.to_local_m)) return false;
@@ -141,8 +144,8 @@ struct RobotModel {
     out.joint_max_rad = scalar_cast<Other>(joint_max_rad);
     out.joint_velocity_max_radps = scalar_cast<Other>(joint_velocity_max_radps);
     out.joint_acceleration_max_radps2 = scalar_cast<Other>(joint_acceleration_max_radps2);
-    out.tool.rotation = scalar_cast<Other>(tool.rotation);
-    out.tool.position_m = scalar_cast<Other>(tool.position_m);
+    out.base = {scalar_cast<Other>(base.rotation), scalar_cast<Other>(base.position_m)};
+    out.tool = {scalar_cast<Other>(tool.rotation), scalar_cast<Other>(tool.position_m)};
     for (int l = 0; l < Links; ++l) {
       const auto& link = links[static_cast<std::size_t>(l)];
       out.links[static_cast<std::size_t>(l)] = {link.body, scalar_cast<Other>(link.from_local_m),

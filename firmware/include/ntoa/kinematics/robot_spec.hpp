@@ -1,6 +1,6 @@
 // ntoa/kinematics/robot_spec.hpp - a robot as a data sheet (or the URDF importer, ntoa-robot) gives it, in
 // double and constexpr: DH rows in either convention with joint offsets, asymmetric position limits,
-// velocity and acceleration limits, the tool transform and the link capsules. model_from_spec<Scalar>()
+// velocity and acceleration limits, the base and tool transforms and the link capsules. model_from_spec<Scalar>()
 // builds the RobotModel (robot_model.hpp: the f(theta) of eq. 3) in any scalar type, so each robot header
 // holds numbers only.
 #pragma once
@@ -22,8 +22,10 @@ struct JointSpec {
   double max_acceleration_radps2;
 };
 
-struct ToolSpec {
-  double rotation[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};  // the tool frame's axes in the last joint's frame
+// A rigid transform: the columns of `rotation` are the frame's axes in its parent (the world for the base,
+// the last joint's frame for the tool), `position_m` its origin there.
+struct TransformSpec {
+  double rotation[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   double position_m[3] = {0, 0, 0};
 };
 
@@ -52,8 +54,9 @@ struct RobotSpec {
   static constexpr int kLinks = Links;
   DhConvention convention = DhConvention::standard;
   std::array<JointSpec, Joints> joints;
-  ToolSpec tool;
+  TransformSpec tool;
   std::array<LinkSpec, Links> links;
+  TransformSpec base{};  // the DH base frame in the world (identity: the world is the base)
 };
 
 namespace detail {
@@ -62,6 +65,16 @@ inline constexpr double kPi = 3.14159265358979323846;
 template <typename Scalar>
 Vector3<Scalar> vector_of(const double (&v)[3]) {
   return Vector3<Scalar>(lit<Scalar>(v[0]), lit<Scalar>(v[1]), lit<Scalar>(v[2]));
+}
+
+template <typename Scalar>
+RigidTransform<Scalar> transform_of(const TransformSpec& t) {
+  RigidTransform<Scalar> out;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) out.rotation(r, c) = lit<Scalar>(t.rotation[r][c]);
+  }
+  out.position_m = vector_of<Scalar>(t.position_m);
+  return out;
 }
 
 // A link between the origins of two consecutive frames lies in one body (standard convention: the later
@@ -104,10 +117,8 @@ RobotModel<Scalar, Joints, Links> model_from_spec(const RobotSpec<Joints, Links>
     m.joint_velocity_max_radps(i) = lit<Scalar>(j.max_velocity_radps);
     m.joint_acceleration_max_radps2(i) = lit<Scalar>(j.max_acceleration_radps2);
   }
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) m.tool.rotation(r, c) = lit<Scalar>(spec.tool.rotation[r][c]);
-  }
-  m.tool.position_m = detail::vector_of<Scalar>(spec.tool.position_m);
+  m.base = detail::transform_of<Scalar>(spec.base);
+  m.tool = detail::transform_of<Scalar>(spec.tool);
   for (int l = 0; l < Links; ++l) {
     const LinkSpec& s = spec.links[static_cast<std::size_t>(l)];
     LinkSegment<Scalar>& link = m.links[static_cast<std::size_t>(l)];

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# ntoa-robot's command line: --help works, the JSON on stdout is pure JSON with every joint, and every
+# refusal (a joint the firmware cannot represent, a chain that does not connect, bad options) exits 2 with
+# one line naming the joint or option. Usage: robot_cli_test.sh <ntoa-robot> <tests/support/urdf>
+set -u
+robot=$1
+urdf_dir=$2
+# shellcheck source=check_lib.sh
+. "$(dirname "$0")/check_lib.sh"
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+
+out=$("$robot" --help 2>&1); rc=$?
+if [ "$rc" -eq 0 ] && grep -q "Usage:" <<<"$out" && grep -q -- "--tip" <<<"$out"; then pass "--help"; else fail "--help: rc=$rc"; fi
+
+if "$robot" "$urdf_dir/panda.urdf" --base base_link --tip flange > "$scratch/panda.json" 2> "$scratch/err" &&
+   python3 -c "import json,sys; r=json.load(open(sys.argv[1]))['robot']; assert len(r['joints'])==7 and r['convention']=='modified' and len(r['links'])==6" "$scratch/panda.json" &&
+   [ ! -s "$scratch/err" ]; then
+  pass "stdout: pure JSON robot block, 7 joints"
+else
+  fail "stdout JSON: $(cat "$scratch/err")"
+fi
+if "$robot" "$urdf_dir/ur5e.urdf" --base base_link --tip flange --json "$scratch/ur5e.json" --header "$scratch/ur5e.hpp" 2>/dev/null &&
+   grep -q "RobotSpec<6, 5> k_ur5e_spec" "$scratch/ur5e.hpp" && python3 -c "import json,sys; json.load(open(sys.argv[1]))" "$scratch/ur5e.json"; then
+  pass "--json and --header written"
+else
+  fail "--json/--header"
+fi
+
+# A chain with one joint changed at a time.
+chain() {  # chain FILE JOINT_TYPE LIMIT_ELEMENT
+  cat > "$1" <<URDF
+<robot name="t"><link name="base"/><link name="a"/><link name="b"/><link name="side"/>
+<joint name="first" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="0" velocity="1"/></joint>
+<joint name="second" type="$2"><parent link="a"/><child link="b"/><origin xyz="0 0 0.3"/><axis xyz="0 1 0"/>$3</joint>
+<joint name="branch" type="fixed"><parent link="base"/><child link="side"/></joint>
+</robot>
+URDF
+}
+limit='<limit lower="-1" upper="1" effort="0" velocity="1"/>'
+chain "$scratch/prismatic.urdf" prismatic "$limit"
+chain "$scratch/continuous.urdf" continuous ""
+chain "$scratch/no_limit.urdf" revolute ""
+chain "$scratch/inverted.urdf" revolute '<limit lower="1" upper="-1" effort="0" velocity="1"/>'
+chain "$scratch/still.urdf" revolute '<limit lower="-1" upper="1" effort="0" velocity="0"/>'
+chain "$scratch/good.urdf" revolute "$limit"
+echo "not xml" > "$scratch/garbage.urdf"
+expect_usage_error "joint second: only revolute joints are supported" "$robot" "$scratch/prismatic.urdf" --base base --tip b
+expect_usage_error "joint second: continuous, so it has no position limits" "$robot" "$scratch/continuous.urdf" --base base --tip b
+expect_usage_error "not a URDF robot description (urdfdom: Joint \[second\] is of type REVOLUTE but it does not specify limits)" "$robot" "$scratch/no_limit.urdf" --base base --tip b
+expect_usage_error "joint second: limit lower must be below upper" "$robot" "$scratch/inverted.urdf" --base base --tip b
+expect_usage_error "joint second: limit velocity must be positive" "$robot" "$scratch/still.urdf" --base base --tip b
+expect_usage_error "does not reach 'a' (base and tip do not connect)" "$robot" "$scratch/good.urdf" --base a --tip side
+expect_usage_error "--tip: no link 'nowhere'" "$robot" "$scratch/good.urdf" --base base --tip nowhere
+expect_usage_error "not a URDF robot description (urdfdom: Error document empty.)" "$robot" "$scratch/garbage.urdf" --base base --tip b
+expect_usage_error "--tip is required" "$robot" "$scratch/good.urdf" --base base
+expect_usage_error "--name: '9lives' is not a C++ identifier" "$robot" "$scratch/good.urdf" --base base --tip b --name 9lives
+expect_usage_error "--max-acceleration: 0 is not in" "$robot" "$scratch/good.urdf" --base base --tip b --max-acceleration 0
+expect_usage_error "--json: cannot write into '/nonexistent'" "$robot" "$scratch/good.urdf" --base base --tip b --json /nonexistent/r.json
+expect_usage_error "File does not exist" "$robot" "$scratch/none.urdf" --base base --tip b
+finish
