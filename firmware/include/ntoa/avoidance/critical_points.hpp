@@ -39,23 +39,35 @@ Segment<Scalar> link_segment_in_world(const ChainPose<Scalar, Joints>& pose, con
   return {pose.to_world(link.body, link.from_local_m), pose.to_world(link.end_body(), link.to_local_m)};
 }
 
-// J_Ci^T v for critical point `cp`: the point's Jacobian when its link lies in one body; for a link between
-// two bodies, the blend (1 - u) J_from + u J_to of its ends' Jacobians at the point's parameter u along the
-// link (the distance's rate at the nearest point, whose own motion along the link does not change it).
+// out += J_Ci^T v for critical point `cp`: the point's Jacobian when its link lies in one body; for a link
+// between two bodies, the blend (1 - u) J_from + u J_to of its ends' Jacobians at the point's parameter u
+// along the link (the distance's rate at the nearest point, whose own motion along the link does not change it).
 template <typename Scalar, int Joints, int Links>
-Vector<Scalar, Joints> critical_point_jacobian_transpose_times(const RobotModel<Scalar, Joints, Links>& model,
-                                                               const ChainPose<Scalar, Joints>& pose,
-                                                               const CriticalPoint<Scalar>& cp, const Vector3<Scalar>& v) {
+void add_critical_point_jacobian_transpose_times(const RobotModel<Scalar, Joints, Links>& model,
+                                                 const ChainPose<Scalar, Joints>& pose, const CriticalPoint<Scalar>& cp,
+                                                 const Vector3<Scalar>& v, Vector<Scalar, Joints>& out) {
   const LinkSegment<Scalar>& link = model.links[static_cast<std::size_t>(cp.link)];
-  if (!link.spans_two_bodies()) return point_jacobian_transpose_times(pose, cp.body, cp.on_link_m, v);
+  if (!link.spans_two_bodies()) {
+    add_point_jacobian_transpose_times(pose, cp.body, cp.on_link_m, v, out);
+    return;
+  }
   const Segment<Scalar> segment = link_segment_in_world(pose, link);
   const Vector3<Scalar> d = segment.b_m - segment.a_m;
   const Scalar length_sq = d.squaredNorm();
   Scalar u = length_sq > Scalar(0) ? (cp.on_link_m - segment.a_m).dot(d) / length_sq : Scalar(0);
   if (u < Scalar(0)) u = Scalar(0);
   if (u > Scalar(1)) u = Scalar(1);
-  return (Scalar(1) - u) * point_jacobian_transpose_times(pose, link.body, segment.a_m, v) +
-         u * point_jacobian_transpose_times(pose, link.end_body(), segment.b_m, v);
+  add_point_jacobian_transpose_times(pose, link.body, segment.a_m, Vector3<Scalar>((Scalar(1) - u) * v), out);
+  add_point_jacobian_transpose_times(pose, link.end_body(), segment.b_m, Vector3<Scalar>(u * v), out);
+}
+
+template <typename Scalar, int Joints, int Links>
+Vector<Scalar, Joints> critical_point_jacobian_transpose_times(const RobotModel<Scalar, Joints, Links>& model,
+                                                               const ChainPose<Scalar, Joints>& pose,
+                                                               const CriticalPoint<Scalar>& cp, const Vector3<Scalar>& v) {
+  Vector<Scalar, Joints> out = Vector<Scalar, Joints>::Zero();
+  add_critical_point_jacobian_transpose_times(model, pose, cp, v, out);
+  return out;
 }
 
 template <typename Scalar, int Joints, int Links, int MaxObstacles>

@@ -80,7 +80,7 @@ EscapeVelocity<Scalar, Joints> escape_velocity(const RobotModel<Scalar, Joints, 
     // v_Cij = speed u_ij with u_ij = (C_i - obstacle point) / |C_i - obstacle point|, the unit vector away
     // from the obstacle (the speed follows the surface distance d_ij, the direction the centre lines).
     const Vector3<Scalar> v = (speed / cp.axis_distance_m) * (cp.on_link_m - cp.on_obstacle_m);
-    out.qd_radps += critical_point_jacobian_transpose_times(model, pose, cp, v);
+    add_critical_point_jacobian_transpose_times(model, pose, cp, v, out.qd_radps);
     ++out.active;
   }
   return out;

@@ -52,6 +52,15 @@ struct ChainPose {
     }
     return p;
   }
+  // R_body v, with the terms of zero components of v skipped.
+  Vector3<Scalar> rotated(int body, const Vector3<Scalar>& v) const {
+    const auto b = static_cast<std::size_t>(body);
+    Vector3<Scalar> out = Vector3<Scalar>::Zero();
+    for (int axis = 0; axis < 3; ++axis) {
+      if (v(axis) != Scalar(0)) out += detail::scaled(v(axis), Vector3<Scalar>(rotation[b].col(axis)));
+    }
+    return out;
+  }
 };
 
 namespace detail {
@@ -110,7 +119,13 @@ void forward_kinematics(const RobotModel<Scalar, Joints, Links>& model, const Ve
   }
   constexpr auto last = static_cast<std::size_t>(Joints);
   pose.origin_m[last + 1] = pose.to_world(Joints, model.tool.position_m);
-  pose.rotation[last + 1] = model.tool.rotates() ? Matrix3<Scalar>(pose.rotation[last] * model.tool.rotation) : pose.rotation[last];
+  if (!model.tool.rotates()) {
+    pose.rotation[last + 1] = pose.rotation[last];
+    return;
+  }
+  for (int c = 0; c < 3; ++c) {  // R_tool columns in the world: R_last times each, zero entries skipped
+    pose.rotation[last + 1].col(c) = pose.rotated(Joints, Vector3<Scalar>(model.tool.rotation.col(c)));
+  }
 }
 
 // Column i of the position Jacobian of a world point p rigidly attached to `body`:
@@ -131,14 +146,21 @@ Matrix<Scalar, 3, Joints> point_jacobian(const ChainPose<Scalar, Joints>& pose, 
   return jac;
 }
 
-// J^T v for the same point without forming J: component i is z_{i-1} . ((p - o_{i-1}) x v).
+// out += J^T v for the same point without forming J: component i is z_i . ((p - o_i) x v), for the joints
+// that move the point.
+template <typename Scalar, int Joints>
+void add_point_jacobian_transpose_times(const ChainPose<Scalar, Joints>& pose, int body, const Vector3<Scalar>& p_m,
+                                        const Vector3<Scalar>& v, Vector<Scalar, Joints>& out) {
+  for (int i = 0; i < body && i < Joints; ++i) {
+    out(i) += pose.joint_axis(i).dot((p_m - pose.joint_origin_m(i)).cross(v));
+  }
+}
+
 template <typename Scalar, int Joints>
 Vector<Scalar, Joints> point_jacobian_transpose_times(const ChainPose<Scalar, Joints>& pose, int body,
                                                       const Vector3<Scalar>& p_m, const Vector3<Scalar>& v) {
   Vector<Scalar, Joints> out = Vector<Scalar, Joints>::Zero();
-  for (int i = 0; i < body && i < Joints; ++i) {
-    out(i) = pose.joint_axis(i).dot((p_m - pose.joint_origin_m(i)).cross(v));
-  }
+  add_point_jacobian_transpose_times(pose, body, p_m, v, out);
   return out;
 }
 

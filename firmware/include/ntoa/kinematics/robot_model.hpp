@@ -43,18 +43,25 @@ struct RigidTransform {
   Vector3<Scalar> position_m = Vector3<Scalar>::Zero();
 
   bool rotates() const { return rotation != Matrix3<Scalar>::Identity(); }
-  // Finite, and the rotation orthonormal with determinant +1 to within 1e-6.
+  // Finite, and the rotation orthonormal with determinant +1 to within 1e-6. Written with column dot
+  // products and one component of x cross y (for orthonormal columns z = +-x cross y, and the largest
+  // component of z tells the sign): no 3x3 product or cross-product code in a fixed-point image.
   bool is_valid() const {
     if (!all_finite(rotation) || !all_finite(position_m)) return false;
     const Scalar tolerance = lit<Scalar>(1e-6);
-    const Matrix3<Scalar> gram = rotation.transpose() * rotation;
     for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) {
+      for (int c = r; c < 3; ++c) {
         const Scalar expected = r == c ? Scalar(1) : Scalar(0);
-        if (math::abs(gram(r, c) - expected) > tolerance) return false;
+        if (math::abs(rotation.col(r).dot(rotation.col(c)) - expected) > tolerance) return false;
       }
     }
-    return rotation.col(0).cross(rotation.col(1)).dot(rotation.col(2)) > Scalar(0);
+    int k = 0;
+    for (int i = 1; i < 3; ++i) {
+      if (math::abs(rotation(i, 2)) > math::abs(rotation(k, 2))) k = i;
+    }
+    const int i = (k + 1) % 3, j = (k + 2) % 3;
+    const Scalar cross_k = rotation(i, 0) * rotation(j, 1) - rotation(j, 0) * rotation(i, 1);
+    return (cross_k > Scalar(0)) == (rotation(k, 2) > Scalar(0));
   }
 };
 
@@ -66,10 +73,10 @@ template <typename Scalar>
 struct LinkSegment {
   static constexpr int kSameBody = -1;
   int body = 0;
+  int to_body = kSameBody;  // the body of to_local_m; kSameBody: `body`
   Vector3<Scalar> from_local_m;
   Vector3<Scalar> to_local_m;
   Scalar radius_m{};
-  int to_body = kSameBody;  // the body of to_local_m; kSameBody: `body`
 
   int end_body() const { return to_body == kSameBody ? body : to_body; }
   bool spans_two_bodies() const { return end_body() != body; }
@@ -86,10 +93,10 @@ struct RobotModel {
 
   DhConvention convention = DhConvention::standard;
   std::array<DhJoint<Scalar>, Joints> dh{};
-  Vector<Scalar, Joints> joint_min_rad = Vector<Scalar, Joints>::Zero();
-  Vector<Scalar, Joints> joint_max_rad = Vector<Scalar, Joints>::Zero();
-  Vector<Scalar, Joints> joint_velocity_max_radps = Vector<Scalar, Joints>::Zero();  // |qd_i| <= max_i, after the scheme
-  Vector<Scalar, Joints> joint_acceleration_max_radps2 = Vector<Scalar, Joints>::Zero();  // of the joint-limit term
+  Vector<Scalar, Joints> joint_min_rad;
+  Vector<Scalar, Joints> joint_max_rad;
+  Vector<Scalar, Joints> joint_velocity_max_radps;       // |qd_i| <= max_i, after the scheme
+  Vector<Scalar, Joints> joint_acceleration_max_radps2;  // of the joint-limit term
   RigidTransform<Scalar> base{};
   RigidTransform<Scalar> tool{};
   std::array<LinkSegment<Scalar>, Links> links{};
@@ -148,9 +155,8 @@ struct RobotModel {
     out.tool = {scalar_cast<Other>(tool.rotation), scalar_cast<Other>(tool.position_m)};
     for (int l = 0; l < Links; ++l) {
       const auto& link = links[static_cast<std::size_t>(l)];
-      out.links[static_cast<std::size_t>(l)] = {link.body, scalar_cast<Other>(link.from_local_m),
-                                                scalar_cast<Other>(link.to_local_m), scalar_cast<Other>(link.radius_m),
-                                                link.to_body};
+      out.links[static_cast<std::size_t>(l)] = {link.body, link.to_body, scalar_cast<Other>(link.from_local_m),
+                                                scalar_cast<Other>(link.to_local_m), scalar_cast<Other>(link.radius_m)};
     }
     return out;
   }

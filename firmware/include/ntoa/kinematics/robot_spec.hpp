@@ -122,8 +122,8 @@ RobotModel<Scalar, Joints, Links> model_from_spec(const RobotSpec<Joints, Links>
   for (int l = 0; l < Links; ++l) {
     const LinkSpec& s = spec.links[static_cast<std::size_t>(l)];
     LinkSegment<Scalar>& link = m.links[static_cast<std::size_t>(l)];
-    link = {s.from_body, detail::vector_of<Scalar>(s.from_local_m), detail::vector_of<Scalar>(s.to_local_m),
-            lit<Scalar>(s.radius_m), s.to_body == s.from_body ? LinkSegment<Scalar>::kSameBody : s.to_body};
+    link = {s.from_body, s.to_body == s.from_body ? LinkSegment<Scalar>::kSameBody : s.to_body,
+            detail::vector_of<Scalar>(s.from_local_m), detail::vector_of<Scalar>(s.to_local_m), lit<Scalar>(s.radius_m)};
     detail::attach_to_one_body(m, link);
   }
   return m;
