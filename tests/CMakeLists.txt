@@ -31,7 +31,7 @@ if(NTOA_URDF)
   # and compares each model with kdl_parser's chain of the same file.
   set(imported_dir ${CMAKE_CURRENT_BINARY_DIR}/imported/ntoa/robots)
   set(imported_headers)
-  foreach(robot_tip IN ITEMS pa10:base_link:tool0 iiwa14:base_link:tool0 panda:base_link:flange ur5e:base_link:flange wall_arm:world:gripper)
+  foreach(robot_tip IN ITEMS pa10:base_link:tool0 iiwa14:base_link:tool0 panda:base_link:flange ur5e:base_link_inertia:wrist_3_tip wall_arm:world:gripper)
     string(REPLACE ":" ";" parts ${robot_tip})
     list(GET parts 0 robot)
     list(GET parts 1 base)

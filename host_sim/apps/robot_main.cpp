@@ -17,8 +17,9 @@ namespace {
 
 int usage_error(const std::string& m) { return ntoa::cli::usage_error("ntoa-robot", m); }
 
+// A C++ identifier not reserved to the implementation (no leading underscore).
 bool valid_identifier(const std::string& s) {
-  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
+  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0])) || s[0] == '_') return false;
   for (const char c : s) {
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return false;
   }
@@ -29,7 +30,7 @@ bool valid_identifier(const std::string& s) {
 std::string identifier_of(const std::string& name) {
   std::string id;
   for (const char c : name) id += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
-  if (id.empty() || std::isdigit(static_cast<unsigned char>(id[0]))) id = "robot_" + id;
+  if (id.empty() || std::isdigit(static_cast<unsigned char>(id[0])) || id[0] == '_') id = "robot_" + id;
   return id;
 }
 

@@ -18,6 +18,7 @@ using V3 = Eigen::Vector3d;
 
 constexpr double kGeometryTolerance = 1e-12;  // below this, axes are parallel, points coincide
 constexpr double kSnap = 1e-14;               // DH values this close to 0 or k pi/2 are made exact
+constexpr double kMaxNormalOffset_m = 10.0;   // a common normal farther than this from the axes is refused
 
 struct ChainJoint {
   std::string name;
@@ -29,25 +30,28 @@ struct Refusal : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// urdfdom reports why it refuses a file through console_bridge, on stderr; kept here instead, so the
-// refusal is one line that says why.
-class FirstError : public console_bridge::OutputHandler {
+// urdfdom reports why it refuses a file through console_bridge, on stderr; kept here instead and joined
+// into the refusal's one line (its first message may not name the joint; a later one does).
+class UrdfErrors : public console_bridge::OutputHandler {
  public:
-  FirstError() { console_bridge::useOutputHandler(this); }
-  ~FirstError() override { console_bridge::restorePreviousOutputHandler(); }
-  FirstError(const FirstError&) = delete;
-  FirstError& operator=(const FirstError&) = delete;
+  UrdfErrors() { console_bridge::useOutputHandler(this); }
+  ~UrdfErrors() override { console_bridge::restorePreviousOutputHandler(); }
+  UrdfErrors(const UrdfErrors&) = delete;
+  UrdfErrors& operator=(const UrdfErrors&) = delete;
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_.empty()) first_ = text;
+    if (level < console_bridge::CONSOLE_BRIDGE_LOG_ERROR) return;
+    std::string line = text;
+    for (char& c : line) c = c == '\n' ? ' ' : c;
+    all_ += (all_.empty() ? "" : "; ") + line;
   }
-  const std::string& text() const { return first_; }
+  const std::string& text() const { return all_; }
 
  private:
-  std::string first_;
+  std::string all_;
 };
 
 urdf::ModelInterfaceSharedPtr parse_model(const std::string& urdf_text) {
-  const FirstError errors;
+  const UrdfErrors errors;
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_text);
   if (!model) {
     throw Refusal("not a URDF robot description (urdfdom: " + (errors.text().empty() ? std::string("no reason given") : errors.text()) + ")");
@@ -109,8 +113,9 @@ V3 perpendicular_unit(const V3& hint, const V3& axis) {
   return x.normalized();
 }
 
-// Frame i of the modified convention: z along axis i, origin and x along the common normal to axis i + 1
-// (the last axis, and parallel axes, keep the previous frame's x and put the origin at the previous x's foot).
+// Frame i of the modified convention: z along axis i, origin and x along the common normal to axis i + 1.
+// Parallel axes: x towards the next axis, origin at the previous origin's foot on this axis; the last axis
+// (and coincident ones) keep the previous frame's x.
 Frame dh_frame(const std::vector<ChainJoint>& axes, std::size_t i, const Frame& previous) {
   const ChainJoint& axis = axes[i];
   V3 origin = foot_on_line(axis, previous.translation());
@@ -123,6 +128,12 @@ Frame dh_frame(const std::vector<ChainJoint>& axes, std::size_t i, const Frame& 
       const V3 w = axis.point - next.point;
       const double b = axis.direction.dot(next.direction), d = axis.direction.dot(w), e = next.direction.dot(w);
       const double s = (b * e - d) / (1 - b * b);
+      if (std::abs(s) > kMaxNormalOffset_m) {
+        char reason[200];
+        std::snprintf(reason, sizeof reason, "joints %s and %s: axes nearly parallel (%.3g rad apart), their common normal lies %.3g m away",
+                      axis.name.c_str(), next.name.c_str(), std::asin(std::min(1.0, cross.norm())), std::abs(s));
+        throw Refusal(std::string(reason) + " (DH cannot hold them; make them parallel in the URDF)");
+      }
       origin = axis.point + s * axis.direction;
       const V3 gap = next.point + ((e + b * s)) * next.direction - origin;
       // Intersecting axes leave the sign of x free: the one nearer the previous x (no needless pi offsets).
@@ -234,8 +245,11 @@ bool import_urdf(const std::string& urdf_text, const std::string& file, const Im
 namespace {
 
 // Roll, pitch, yaw of R = Rz(yaw) Ry(pitch) Rx(roll), as URDF writes rotations.
+// At pitch +-pi/2 roll and yaw turn about one axis: roll is taken as 0 and yaw carries the rotation.
 V3 rpy_of(const Eigen::Matrix3d& r) {
-  const double pitch = std::atan2(-r(2, 0), std::hypot(r(0, 0), r(1, 0)));
+  const double cos_pitch = std::hypot(r(0, 0), r(1, 0));
+  const double pitch = std::atan2(-r(2, 0), cos_pitch);
+  if (cos_pitch < 1e-12) return V3(0.0, snapped(pitch), snapped(std::atan2(-r(0, 1), r(1, 1))));
   return V3(snapped(std::atan2(r(2, 1), r(2, 2))), snapped(pitch), snapped(std::atan2(r(1, 0), r(0, 0))));
 }
 
@@ -248,6 +262,12 @@ std::string number(double v) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.17g", v);
   return buffer;
+}
+
+// Text safe inside a // comment: control characters (a newline would end it) become spaces.
+std::string comment_text(std::string s) {
+  for (char& c : s) c = static_cast<unsigned char>(c) < 0x20 ? ' ' : c;
+  return s;
 }
 
 std::string transform_cpp(const RigidTransform<double>& t) {
@@ -279,7 +299,7 @@ std::string robot_block_json(const ImportedRobot& robot) {
 std::string robot_header(const ImportedRobot& robot, const std::string& identifier) {
   const std::string n = std::to_string(robot.joints.size()), l = std::to_string(robot.links.size());
   std::ostringstream h;
-  h << "// " << identifier << ".hpp - generated by ntoa-robot from " << robot.source << "; do not edit.\n"
+  h << "// " << identifier << ".hpp - generated by ntoa-robot from " << comment_text(robot.source) << "; do not edit.\n"
     << "// Modified (Craig) DH rows: a_m, alpha_rad, d_m, theta_offset_rad, min_rad, max_rad, max_velocity_radps,\n"
     << "// max_acceleration_radps2 (URDF has no acceleration limits: the importer's --max-acceleration).\n"
     << "#pragma once\n\n#include \"ntoa/kinematics/robot_spec.hpp\"\n\nnamespace ntoa::robots {\n\n"
@@ -289,7 +309,7 @@ std::string robot_header(const ImportedRobot& robot, const std::string& identifi
     h << (i ? "\n      " : "") << "{" << number(j.a_m) << ", " << number(j.alpha_rad) << ", " << number(j.d_m) << ", "
       << number(j.theta_offset_rad) << ", " << number(j.min_rad) << ", " << number(j.max_rad) << ", "
       << number(j.max_velocity_radps) << ", " << number(j.max_acceleration_radps2) << "}"
-      << (i + 1 < robot.joints.size() ? "," : "") << "  // " << j.name;
+      << (i + 1 < robot.joints.size() ? "," : "") << "  // " << comment_text(j.name);
   }
   h << "\n    }},\n    " << transform_cpp(robot.tool) << ",\n    {{";
   for (std::size_t k = 0; k < robot.links.size(); ++k) {

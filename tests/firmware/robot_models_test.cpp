@@ -42,9 +42,9 @@ void check_random_arms_against_kdl(ntoa::DhConvention convention, std::uint64_t 
     CHECK_TRUE(model.is_valid());
     const auto e = ntoa::test::compare_tool_frame(model, ntoa::test::kdl_chain(model), seed + static_cast<std::uint64_t>(arm), 50);
     CHECK_FALSE(e.solver_failed);
-    worst.position_m = std::max(worst.position_m, e.position_m);
-    worst.orientation_rad = std::max(worst.orientation_rad, e.orientation_rad);
-    worst.jacobian = std::max(worst.jacobian, e.jacobian);
+    worst.position_m = ntoa::test::worse(worst.position_m, e.position_m);
+    worst.orientation_rad = ntoa::test::worse(worst.orientation_rad, e.orientation_rad);
+    worst.jacobian = ntoa::test::worse(worst.jacobian, e.jacobian);
   }
   std::printf("\n  %d joints, %s DH, 20 arms x 50 configurations vs KDL: position %.1e m, orientation %.1e rad, Jacobian %.1e",
               Joints, ntoa::to_string(convention), worst.position_m, worst.orientation_rad, worst.jacobian);
@@ -68,7 +68,7 @@ double worst_frame_link_error(const ntoa::RobotSpec<Joints, Links>& spec, std::u
       const auto& a = pose.origin_m[static_cast<std::size_t>(s.from_body)];
       const auto& b = pose.origin_m[static_cast<std::size_t>(s.to_body)];
       // Either orientation of the segment is the same capsule.
-      worst = std::max(worst, std::min((segment.a_m - a).norm() + (segment.b_m - b).norm(),
+      worst = ntoa::test::worse(worst, std::min((segment.a_m - a).norm() + (segment.b_m - b).norm(),
                                        (segment.a_m - b).norm() + (segment.b_m - a).norm()));
     }
   }
@@ -102,14 +102,17 @@ TEST(RobotModels, FrameOriginLinksLieBetweenTheirFrameOrigins) {
   for (const auto& link : ntoa::ur5e_model<double>().links) CHECK_FALSE(link.spans_two_bodies());
 }
 
-TEST(RobotModels, TwoBodyLinkDistanceGradientMatchesCentralDifferences) {
-  // UR5e with one capsule from the base origin to the wrist-1 frame origin: no single body holds it.
-  ntoa::RobotSpec<6, 1> spec{ntoa::kUr5eSpec.convention, ntoa::kUr5eSpec.joints, {}, {{ntoa::frame_link(0, 4)}}};
+namespace {
+
+// The gradient of a two-body link's distance to random points, J_C^T n, against central differences.
+template <int Joints>
+double worst_two_body_gradient_error(const ntoa::RobotSpec<Joints, 1>& spec, std::uint64_t seed) {
   const auto model = ntoa::model_from_spec<double>(spec);
   CHECK_TRUE(model.links[0].spans_two_bodies());
   ntoa::ObstacleSet<double, 1> obstacles;
-  ntoa::test::Random rng(93);
-  const auto distance = [&](const ntoa::Vector<double, 6>& q, ntoa::CriticalPointSet<double, 1, 1>& cps, ntoa::ChainPose<double, 6>& pose) {
+  ntoa::test::Random rng(seed);
+  const auto distance = [&](const ntoa::Vector<double, Joints>& q, ntoa::CriticalPointSet<double, 1, 1>& cps,
+                            ntoa::ChainPose<double, Joints>& pose) {
     ntoa::forward_kinematics(model, q, pose);
     ntoa::find_critical_points(model, pose, obstacles, cps);
     return cps.points[0].axis_distance_m;
@@ -118,25 +121,40 @@ TEST(RobotModels, TwoBodyLinkDistanceGradientMatchesCentralDifferences) {
   for (int n = 0; n < 200; ++n) {
     obstacles.clear();
     CHECK_TRUE(obstacles.add(ntoa::Obstacle<double>::point(rng.uniform_matrix<3, 1>() * 0.6)));
-    const ntoa::Vector<double, 6> q = rng.joints_within(model);
+    const ntoa::Vector<double, Joints> q = rng.joints_within(model);
     ntoa::CriticalPointSet<double, 1, 1> cps;
-    ntoa::ChainPose<double, 6> pose;
+    ntoa::ChainPose<double, Joints> pose;
     const double d = distance(q, cps, pose);
     const ntoa::Vector3<double> n_away = (cps.points[0].on_link_m - cps.points[0].on_obstacle_m) / d;
-    const ntoa::Vector<double, 6> gradient = ntoa::critical_point_jacobian_transpose_times(model, pose, cps.points[0], n_away);
-    for (int c = 0; c < 6; ++c) {
+    const ntoa::Vector<double, Joints> gradient = ntoa::critical_point_jacobian_transpose_times(model, pose, cps.points[0], n_away);
+    for (int c = 0; c < Joints; ++c) {
       const double h = 1e-6;
-      ntoa::Vector<double, 6> qp = q, qm = q;
+      ntoa::Vector<double, Joints> qp = q, qm = q;
       qp(c) += h;
       qm(c) -= h;
       ntoa::CriticalPointSet<double, 1, 1> scratch;
-      ntoa::ChainPose<double, 6> scratch_pose;
+      ntoa::ChainPose<double, Joints> scratch_pose;
       const double fd = (distance(qp, scratch, scratch_pose) - distance(qm, scratch, scratch_pose)) / (2 * h);
-      worst = std::max(worst, std::abs(gradient(c) - fd));
+      worst = ntoa::test::worse(worst, std::abs(gradient(c) - fd));
     }
   }
-  std::printf("\n  two-body link: distance gradient vs central differences over 200 configurations: %.1e", worst);
-  CHECK(worst < 1e-7);
+  return worst;
+}
+
+}  // namespace
+
+TEST(RobotModels, TwoBodyLinkDistanceGradientMatchesCentralDifferences) {
+  // No single body holds these capsules: UR5e base origin to wrist-1 origin (standard DH), and the Panda's
+  // from the flange back to its shoulder (modified DH, ends given in reverse order).
+  const ntoa::RobotSpec<6, 1> ur5e{ntoa::kUr5eSpec.convention, ntoa::kUr5eSpec.joints, {}, {{ntoa::frame_link(0, 4)}}};
+  const ntoa::RobotSpec<7, 1> panda{ntoa::kPandaSpec.convention, ntoa::kPandaSpec.joints, ntoa::kPandaSpec.tool,
+                                    {{ntoa::frame_link(8, 2)}}};
+  const double standard = worst_two_body_gradient_error(ur5e, 93);
+  const double modified = worst_two_body_gradient_error(panda, 94);
+  std::printf("\n  two-body links: distance gradient vs central differences over 200 configurations: UR5e %.1e, Panda %.1e",
+              standard, modified);
+  CHECK(standard < 1e-7);
+  CHECK(modified < 1e-7);
 }
 
 TEST(RobotModels, ModelsRefuseWhatTheyCannotRepresent) {

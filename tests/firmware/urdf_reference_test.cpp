@@ -28,7 +28,7 @@ std::string urdf_file(const char* robot) { return std::string(NTOA_SOURCE_DIR) +
 // kdl_parser's and urdfdom's first use allocates their logging singletons for the life of the process;
 // done once before the tests, so CppUTest's leak check sees only what a test itself keeps.
 const bool kParsersWarm = [] {
-  ntoa::test::urdf_chain(urdf_file("ur5e"), "base_link", "flange");
+  ntoa::test::urdf_chain(urdf_file("ur5e"), "base_link_inertia", "wrist_3_tip");
   return urdf::parseURDFFile(urdf_file("ur5e")) != nullptr;
 }();
 
@@ -70,7 +70,9 @@ TEST(UrdfReference, Iiwa14MatchesItsUrdf) { check_against_urdf("iiwa14", "tool0"
 
 TEST(UrdfReference, PandaMatchesItsUrdf) { check_against_urdf("panda", "flange", ntoa::panda_model<double>(), 103); }
 
-TEST(UrdfReference, Ur5eMatchesItsUrdf) { check_against_urdf("ur5e", "flange", ntoa::ur5e_model<double>(), 104); }
+TEST(UrdfReference, Ur5eMatchesItsUrdf) {
+  check_against_urdf("ur5e", "wrist_3_tip", ntoa::ur5e_model<double>(), 104, "base_link_inertia");
+}
 
 TEST(UrdfReference, ImportedPa10MatchesItsUrdf) { check_against_urdf("pa10", "tool0", ntoa::robots::pa10_model<double>(), 111); }
 
@@ -80,7 +82,9 @@ TEST(UrdfReference, ImportedIiwa14MatchesItsUrdf) {
 
 TEST(UrdfReference, ImportedPandaMatchesItsUrdf) { check_against_urdf("panda", "flange", ntoa::robots::panda_model<double>(), 113); }
 
-TEST(UrdfReference, ImportedUr5eMatchesItsUrdf) { check_against_urdf("ur5e", "flange", ntoa::robots::ur5e_model<double>(), 114); }
+TEST(UrdfReference, ImportedUr5eMatchesItsUrdf) {
+  check_against_urdf("ur5e", "wrist_3_tip", ntoa::robots::ur5e_model<double>(), 114, "base_link_inertia");
+}
 
 TEST(UrdfReference, ImportedWallMountedArmMatchesItsUrdf) {
   check_against_urdf("wall_arm", "gripper", ntoa::robots::wall_arm_model<double>(), 115, "world");

@@ -20,7 +20,7 @@ if "$robot" "$urdf_dir/panda.urdf" --base base_link --tip flange > "$scratch/pan
 else
   fail "stdout JSON: $(cat "$scratch/err")"
 fi
-if "$robot" "$urdf_dir/ur5e.urdf" --base base_link --tip flange --json "$scratch/ur5e.json" --header "$scratch/ur5e.hpp" 2>/dev/null &&
+if "$robot" "$urdf_dir/ur5e.urdf" --base base_link_inertia --tip wrist_3_tip --json "$scratch/ur5e.json" --header "$scratch/ur5e.hpp" 2>/dev/null &&
    grep -q "RobotSpec<6, 5> k_ur5e_spec" "$scratch/ur5e.hpp" && python3 -c "import json,sys; json.load(open(sys.argv[1]))" "$scratch/ur5e.json"; then
   pass "--json and --header written"
 else
@@ -45,11 +45,30 @@ chain "$scratch/inverted.urdf" revolute '<limit lower="1" upper="-1" effort="0" 
 chain "$scratch/still.urdf" revolute '<limit lower="-1" upper="1" effort="0" velocity="0"/>'
 chain "$scratch/good.urdf" revolute "$limit"
 echo "not xml" > "$scratch/garbage.urdf"
+chain "$scratch/no_velocity.urdf" revolute '<limit lower="-1" upper="1" effort="0"/>'
+# Nearly parallel axes (a rounded rpy): the DH common normal would lie kilometres away.
+sed 's|<axis xyz="0 1 0"/>|<axis xyz="0.000001 0 1"/>|; s|<origin xyz="0 0 0.3"/>|<origin xyz="0.3 0 0"/>|' "$scratch/good.urdf" > "$scratch/near_parallel.urdf"
+# A tool at pitch -pi/2 (UR's flange rotation): roll and yaw are one axis there; the JSON's rpy must rebuild it.
+sed 's|<joint name="branch" type="fixed"><parent link="base"/><child link="side"/></joint>|<joint name="tool" type="fixed"><parent link="a"/><child link="side"/><origin rpy="0 -1.5707963267948966 -1.5707963267948966"/></joint>|' "$scratch/good.urdf" > "$scratch/gimbal.urdf"
 expect_usage_error "joint second: only revolute joints are supported" "$robot" "$scratch/prismatic.urdf" --base base --tip b
 expect_usage_error "joint second: continuous, so it has no position limits" "$robot" "$scratch/continuous.urdf" --base base --tip b
-expect_usage_error "not a URDF robot description (urdfdom: Joint \[second\] is of type REVOLUTE but it does not specify limits)" "$robot" "$scratch/no_limit.urdf" --base base --tip b
+expect_usage_error "not a URDF robot description (urdfdom: Joint \[second\] is of type REVOLUTE but it does not specify limits; " "$robot" "$scratch/no_limit.urdf" --base base --tip b
 expect_usage_error "joint second: limit lower must be below upper" "$robot" "$scratch/inverted.urdf" --base base --tip b
 expect_usage_error "joint second: limit velocity must be positive" "$robot" "$scratch/still.urdf" --base base --tip b
+expect_usage_error "Could not parse limit element for joint \[second\]" "$robot" "$scratch/no_velocity.urdf" --base base --tip b
+expect_usage_error "joints first and second: axes nearly parallel (1e-06 rad apart)" "$robot" "$scratch/near_parallel.urdf" --base base --tip b
+# One joint about the base z axis: the last DH frame is the base at q = 0, so the tool is the tip's rotation.
+if "$robot" "$scratch/gimbal.urdf" --base base --tip side > "$scratch/gimbal.json" 2>/dev/null && python3 - "$scratch/gimbal.json" <<'PY'
+import json, math, sys
+def rpy(r, p, y):
+    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    return [[cy*cp, cy*sp*sr - sy*cr, cy*sp*cr + sy*sr], [sy*cp, sy*sp*sr + cy*cr, sy*sp*cr - cy*sr], [-sp, cp*sr, cp*cr]]
+robot = json.load(open(sys.argv[1]))["robot"]
+got, want = rpy(*robot["tool"]["rpy_rad"]), rpy(0, -math.pi / 2, -math.pi / 2)
+assert len(robot["joints"]) == 1 and robot["joints"][0]["theta_offset_rad"] == 0 and robot["base"]["rpy_rad"] == [0, 0, 0]
+assert max(abs(got[a][b] - want[a][b]) for a in range(3) for b in range(3)) < 1e-12, (got, want)
+PY
+then pass "tool at pitch -pi/2: the JSON's rpy rebuilds it"; else fail "tool at pitch -pi/2: the JSON's rpy does not rebuild it"; fi
 expect_usage_error "does not reach 'a' (base and tip do not connect)" "$robot" "$scratch/good.urdf" --base a --tip side
 expect_usage_error "--tip: no link 'nowhere'" "$robot" "$scratch/good.urdf" --base base --tip nowhere
 expect_usage_error "not a URDF robot description (urdfdom: Error document empty.)" "$robot" "$scratch/garbage.urdf" --base base --tip b

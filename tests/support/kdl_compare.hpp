@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -14,6 +15,9 @@
 #include "random_matrices.hpp"
 
 namespace ntoa::test {
+
+// The worse of two errors, NaN counting as the worst (std::max would drop it).
+inline double worse(double worst, double error) { return std::isnan(error) ? HUGE_VAL : std::max(worst, error); }
 
 struct ToolFrameErrors {
   double position_m = 0;
@@ -45,13 +49,13 @@ ToolFrameErrors compare_tool_frame(const RobotModel<double, Joints, Links>& mode
     if (fk.JntToCart(kq, f) < 0 || jac_solver.JntToJac(kq, kj) < 0) out.solver_failed = true;
     Matrix3<double> r;
     for (int a = 0; a < 3; ++a) {
-      out.position_m = std::max(out.position_m, std::abs(pose.end_effector_m()(a) - f.p(a)));
+      out.position_m = worse(out.position_m, std::abs(pose.end_effector_m()(a) - f.p(a)));
       for (int b = 0; b < 3; ++b) r(a, b) = f.M(a, b);
     }
-    out.orientation_rad = std::max(out.orientation_rad, Eigen::AngleAxisd(pose.end_effector_rotation().transpose() * r).angle());
+    out.orientation_rad = worse(out.orientation_rad, Eigen::AngleAxisd(pose.end_effector_rotation().transpose() * r).angle());
     for (int a = 0; a < 6; ++a) {
       for (int c = 0; c < Joints; ++c) {
-        out.jacobian = std::max(out.jacobian, std::abs(j(a, c) - kj(static_cast<unsigned>(a), static_cast<unsigned>(c))));
+        out.jacobian = worse(out.jacobian, std::abs(j(a, c) - kj(static_cast<unsigned>(a), static_cast<unsigned>(c))));
       }
     }
   }

@@ -1,10 +1,10 @@
 <?xml version="1.0"?>
-<!-- Universal Robots UR5e typed from UR's published joint origins (Universal_Robots_ROS2_Description, base_link_inertia to wrist_3_link). -->
+<!-- Universal Robots UR5e typed from UR's published joint origins (Universal_Robots_ROS2_Description, base_link_inertia to wrist_3_link; wrist_3_tip is wrist_3_link's frame, which is DH frame 6 and not UR's rotated flange frame). -->
 <robot name="ur5e">
-  <link name="base_link"/>
+  <link name="base_link_inertia"/>
   <link name="link1"/>
   <joint name="joint1" type="revolute">
-    <parent link="base_link"/>
+    <parent link="base_link_inertia"/>
     <child link="link1"/>
     <origin xyz="0 0 0.1625" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
@@ -50,10 +50,10 @@
     <axis xyz="0 0 1"/>
     <limit lower="-6.283185307179586" upper="6.283185307179586" effort="0" velocity="3.141592653589793"/>
   </joint>
-  <link name="flange"/>
-  <joint name="flange_joint" type="fixed">
+  <link name="wrist_3_tip"/>
+  <joint name="wrist_3_tip_joint" type="fixed">
     <parent link="link6"/>
-    <child link="flange"/>
+    <child link="wrist_3_tip"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
 </robot>

@@ -96,7 +96,7 @@ struct RobotModel {
   Vector<Scalar, Joints> joint_min_rad;
   Vector<Scalar, Joints> joint_max_rad;
   Vector<Scalar, Joints> joint_velocity_max_radps;       // |qd_i| <= max_i, after the scheme
-  Vector<Scalar, Joints> joint_acceleration_max_radps2;  // of the joint-limit term
+  Vector<Scalar, Joints> joint_acceleration_max_radps2;  // validated; for the joint-limit term (not built yet)
   RigidTransform<Scalar> base{};
   RigidTransform<Scalar> tool{};
   std::array<LinkSegment<Scalar>, Links> links{};

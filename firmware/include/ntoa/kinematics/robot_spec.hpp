@@ -104,6 +104,8 @@ void attach_to_one_body(const RobotModel<Scalar, Joints, Links>& m, LinkSegment<
 }
 }  // namespace detail
 
+// Links between consecutive frame origins take their end points from the DH rows here: change a row
+// afterwards and the link must follow (pa10_model's tool does so for its z_link).
 template <typename Scalar, int Joints, int Links>
 RobotModel<Scalar, Joints, Links> model_from_spec(const RobotSpec<Joints, Links>& spec) {
   RobotModel<Scalar, Joints, Links> m;
