@@ -28,9 +28,10 @@ Vector3<Scalar> scaled(Scalar s, const Vector3<Scalar>& v) {
 }
 }  // namespace detail
 
-// Pose of all frames in the world: frame 0 is the DH base (the model's base transform), frame k follows joint k, frame Joints + 1 is the tool (the last
-// joint's frame when the model has no tool). Joint i (0-based) turns about joint_axis(i) through
-// joint_origin_m(i): z and origin of frame i in the standard convention, of frame i + 1 in the modified one.
+// Pose of all frames in the world: frame 0 is the DH base (the model's base transform), frame k follows
+// joint k, frame Joints + 1 is the tool (the last joint's frame when the model has no tool). Joint i
+// (0-based) turns about joint_axis(i) through joint_origin_m(i): z and origin of frame i in the standard
+// convention, of frame i + 1 in the modified one.
 template <typename Scalar, int Joints>
 struct ChainPose {
   static constexpr int kToolFrame = Joints + 1;
