@@ -45,6 +45,12 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
   return()
 endif()
 
+# urdfdom, found once for ntoa-robot (host_sim) and the URDF reference tests (tests/support).
+if(NTOA_URDF)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+endif()
+
 add_subdirectory(apps)
 add_subdirectory(host_sim)
 

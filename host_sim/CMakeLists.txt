@@ -35,8 +35,6 @@ target_link_libraries(ntoa-soak PRIVATE ntoa::sim ntoa::cli ntoa_warnings)
 
 # The URDF importer: a URDF chain as a scenario robot block and a constexpr C++ header.
 if(NTOA_URDF)
-  find_package(PkgConfig REQUIRED)
-  pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
   add_executable(ntoa-robot apps/robot_main.cpp robot/urdf_import.cpp)
   target_include_directories(ntoa-robot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(ntoa-robot PRIVATE ntoa::firmware ntoa::cli nlohmann_json::nlohmann_json PkgConfig::URDFDOM ntoa_warnings)

@@ -5,10 +5,9 @@ target_include_directories(ntoa_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DI
 target_include_directories(ntoa_test_support SYSTEM INTERFACE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(ntoa_test_support INTERFACE ntoa::firmware ${orocos_kdl_LIBRARIES})
 
-# The URDF peer: Debian's kdl_parser (its CMake package needs ROS's ament, so it is found by hand) and urdfdom.
+# The URDF peer: Debian's kdl_parser (its CMake package needs ROS's ament, so it is found by hand) and
+# urdfdom (found at the top level).
 if(NTOA_URDF)
-  find_package(PkgConfig REQUIRED)
-  pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
   find_path(KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp REQUIRED)
   find_library(KDL_PARSER_LIBRARY kdl_parser REQUIRED)
   add_library(ntoa_urdf_support INTERFACE)
