@@ -317,9 +317,10 @@ std::string robot_header(const ImportedRobot& robot, const std::string& identifi
     h << (k ? ", " : "") << "frame_link(" << link.from_frame << ", " << link.to_frame << ", " << number(link.radius_m) << ")";
   }
   h << "}},\n    " << transform_cpp(robot.base) << "};\n\n"
-    << "template <typename Scalar>\nusing " << identifier << "_model_t = RobotModel<Scalar, " << n << ", " << l << ">;\n\n"
+    << "// The model type carries only the features this robot uses (robot_feature).\n"
+    << "template <typename Scalar>\nusing " << identifier << "_model_t = ModelOf<Scalar, k_" << identifier << "_spec>;\n\n"
     << "template <typename Scalar>\n" << identifier << "_model_t<Scalar> " << identifier << "_model() {\n"
-    << "  return model_from_spec<Scalar>(k_" << identifier << "_spec);\n}\n\n}  // namespace ntoa::robots\n";
+    << "  return model_of<Scalar, k_" << identifier << "_spec>();\n}\n\n}  // namespace ntoa::robots\n";
   return h.str();
 }
 

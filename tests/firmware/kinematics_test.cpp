@@ -21,8 +21,8 @@ struct KdlComparison {
   double worst_jacobian = 0;
 };
 
-template <int Links>
-KdlComparison compare_with_kdl(const ntoa::RobotModel<double, 7, Links>& model, std::uint64_t seed) {
+template <int Links, unsigned Features>
+KdlComparison compare_with_kdl(const ntoa::RobotModel<double, 7, Links, Features>& model, std::uint64_t seed) {
   const KDL::Chain chain = ntoa::test::kdl_chain(model);
   KDL::ChainFkSolverPos_recursive fk(chain);
   KDL::ChainJntToJacSolver jac_solver(chain);
@@ -56,8 +56,8 @@ KdlComparison compare_with_kdl(const ntoa::RobotModel<double, 7, Links>& model, 
 }
 
 // Central differences of the world position of a body-fixed point; returns the worst entry error.
-template <int Links>
-double worst_finite_difference_error(const ntoa::RobotModel<double, 7, Links>& model, std::uint64_t seed) {
+template <int Links, unsigned Features>
+double worst_finite_difference_error(const ntoa::RobotModel<double, 7, Links, Features>& model, std::uint64_t seed) {
   ntoa::test::Random rng(seed);
   ntoa::ChainPose<double, 7> pose, plus, minus;
   const double h = 1e-6;
@@ -91,8 +91,8 @@ double worst_finite_difference_error(const ntoa::RobotModel<double, 7, Links>& m
 TEST_GROUP(Kinematics){};
 
 namespace {
-template <int Links>
-void check_against_kdl(const char* name, const ntoa::RobotModel<double, 7, Links>& model, std::uint64_t seed) {
+template <int Links, unsigned Features>
+void check_against_kdl(const char* name, const ntoa::RobotModel<double, 7, Links, Features>& model, std::uint64_t seed) {
   const KdlComparison c = compare_with_kdl(model, seed);
   std::printf("\n  %s vs KDL over %d configurations: position %.2e m, rotation %.2e, Jacobian %.2e", name,
               kConfigurations, c.worst_position_m, c.worst_rotation, c.worst_jacobian);

@@ -5,6 +5,8 @@
 
 #include "kdl_compare.hpp"
 #include "ntoa/control/ntoa_controller.hpp"
+#include "ntoa/kinematics/iiwa14.hpp"
+#include "ntoa/kinematics/pa10.hpp"
 #include "ntoa/kinematics/panda.hpp"
 #include "ntoa/kinematics/ur5e.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
@@ -158,7 +160,7 @@ TEST(RobotModels, TwoBodyLinkDistanceGradientMatchesCentralDifferences) {
 }
 
 TEST(RobotModels, ModelsRefuseWhatTheyCannotRepresent) {
-  const auto good = ntoa::panda_model<double>();
+  const ntoa::RobotModel<double, ntoa::kPandaJoints, ntoa::kPandaLinks> good = ntoa::panda_model<double>();
   CHECK_TRUE(good.is_valid());
   auto m = good;
   m.joint_min_rad(3) = m.joint_max_rad(3);
@@ -181,6 +183,33 @@ TEST(RobotModels, ModelsRefuseWhatTheyCannotRepresent) {
   m = good;
   m.links[2].body = -1;
   CHECK_FALSE(m.is_valid());
+
+  // The built-in type holds only what the Panda uses: the modified convention, links in one body.
+  auto narrow = ntoa::panda_model<double>();
+  CHECK_TRUE(narrow.is_valid());
+  narrow.convention = ntoa::DhConvention::standard;
+  CHECK_FALSE(narrow.is_valid());
+  narrow = ntoa::panda_model<double>();
+  narrow.links[2].to_body = narrow.links[2].body + 2;
+  CHECK_FALSE(narrow.is_valid());
+}
+
+TEST(RobotModels, BuiltInTypesCarryOnlyTheFeaturesTheirSpecsUse) {
+  using namespace ntoa::robot_feature;
+  CHECK_EQUAL(kStandardDh, ntoa::Pa10Model<double>::kFeatures);
+  CHECK_EQUAL(kStandardDh, ntoa::Iiwa14Model<double>::kFeatures);
+  CHECK_EQUAL(kModifiedDh, ntoa::PandaModel<double>::kFeatures);
+  CHECK_EQUAL(kStandardDh, ntoa::Ur5eModel<double>::kFeatures);
+  ntoa::RobotSpec<6, 2> spec{};
+  spec.links = {{ntoa::frame_link(0, 1), ntoa::frame_link(2, 3)}};
+  CHECK_EQUAL(kStandardDh, ntoa::features_of(spec));  // consecutive frame origins: one body each
+  spec.links[1] = ntoa::frame_link(2, 4);
+  CHECK_EQUAL(kStandardDh | kTwoBodyLinks, ntoa::features_of(spec));
+  spec.base.position_m[2] = 0.5;
+  spec.tool.rotation[0][0] = -1;
+  spec.tool.rotation[1][1] = -1;
+  spec.convention = ntoa::DhConvention::modified;
+  CHECK_EQUAL(kModifiedDh | kTwoBodyLinks | kBaseTransform | kToolRotation, ntoa::features_of(spec));
 }
 
 namespace {
@@ -203,7 +232,7 @@ constexpr ntoa::RobotSpec<8, 5> kEightJointSpec{
 // which needs the right Jacobian (a wrong axis or convention diverges or stalls).
 template <typename Scalar, typename Model>
 double decay_ratio(const Model& model_double, const ntoa::Vector<double, Model::kJoints>& q0) {
-  using Controller = ntoa::NtoaController<ntoa::RobotModel<Scalar, Model::kJoints, Model::kLinks>, 1>;
+  using Controller = ntoa::NtoaController<ntoa::RobotModel<Scalar, Model::kJoints, Model::kLinks, Model::kFeatures>, 1>;
   Controller c;
   const auto model = model_double.template cast<Scalar>();
   ntoa::SchemeParams<Scalar> params{};

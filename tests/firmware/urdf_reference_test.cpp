@@ -32,8 +32,8 @@ const bool kParsersWarm = [] {
   return urdf::parseURDFFile(urdf_file("ur5e")) != nullptr;
 }();
 
-template <int Joints, int Links>
-void check_against_urdf(const char* robot, const char* tip, const ntoa::RobotModel<double, Joints, Links>& model,
+template <int Joints, int Links, unsigned Features>
+void check_against_urdf(const char* robot, const char* tip, const ntoa::RobotModel<double, Joints, Links, Features>& model,
                         std::uint64_t seed, const char* base = "base_link") {
   CHECK_TRUE(model.is_valid());
   const KDL::Chain chain = ntoa::test::urdf_chain(urdf_file(robot), base, tip);

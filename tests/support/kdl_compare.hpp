@@ -26,8 +26,8 @@ struct ToolFrameErrors {
   bool solver_failed = false;
 };
 
-template <int Joints, int Links>
-ToolFrameErrors compare_tool_frame(const RobotModel<double, Joints, Links>& model, const KDL::Chain& chain,
+template <int Joints, int Links, unsigned Features>
+ToolFrameErrors compare_tool_frame(const RobotModel<double, Joints, Links, Features>& model, const KDL::Chain& chain,
                                    std::uint64_t seed, int configurations) {
   ToolFrameErrors out;
   if (chain.getNrOfJoints() != static_cast<unsigned>(Joints)) {

@@ -27,8 +27,9 @@ inline KDL::Segment fixed_segment(const RigidTransform<double>& t) {
                                  KDL::Vector(p.x(), p.y(), p.z())));
 }
 
-template <int Joints, int Links>
-KDL::Chain kdl_chain(const RobotModel<double, Joints, Links>& model) {
+template <int Joints, int Links, unsigned Features>
+KDL::Chain kdl_chain(const RobotModel<double, Joints, Links, Features>& narrow) {
+  const RobotModel<double, Joints, Links> model = narrow;  // every model type widens to the full one
   KDL::Chain chain;
   if (!is_identity(model.base)) chain.addSegment(fixed_segment(model.base));
   const auto& dh = model.dh;

@@ -38,8 +38,8 @@ class Random {
     return orthogonal<M>() * s * orthogonal<N>().transpose();
   }
 
-  template <int Joints, int Links>
-  Vector<double, Joints> joints_within(const RobotModel<double, Joints, Links>& model) {
+  template <int Joints, int Links, unsigned Features>
+  Vector<double, Joints> joints_within(const RobotModel<double, Joints, Links, Features>& model) {
     Vector<double, Joints> q;
     for (int i = 0; i < Joints; ++i) q(i) = uniform(model.joint_min_rad(i), model.joint_max_rad(i));
     return q;

@@ -118,12 +118,8 @@ class ControlLoop {
     config_ = config;
     timing_.configure(config.timing);
     checkers_ = make_checkers(config.max_missed_cycles);
-    // The accepted position range, once in the controller's scalar (no double arithmetic per frame).
-    const Scalar margin = lit<Scalar>(config.position_margin_rad);
-    for (int j = 0; j < J; ++j) {
-      accepted_min_rad_(j) = model.joint_min_rad(j) - margin;
-      accepted_max_rad_(j) = model.joint_max_rad(j) + margin;
-    }
+    // The margin once in the controller's scalar (no double arithmetic per frame).
+    position_margin_rad_ = lit<Scalar>(config.position_margin_rad);
     reset();
     return s;
   }
@@ -286,7 +282,10 @@ class ControlLoop {
     for (std::size_t i = 0; i < protocol::kJointStateBytes; ++i) payload[i] = f.data[i];
     const protocol::JointStateWire w = protocol::decode_joint_state(payload);
     const Scalar position = ScalarTraits<Scalar>::from_binary_fraction(w.position_q32, protocol::kPositionFractionBits);
-    if (position < accepted_min_rad_(j) || position > accepted_max_rad_(j)) return count(Reject::out_of_range);
+    const auto& model = controller_.model();
+    if (position < model.joint_min_rad(j) - position_margin_rad_ || position > model.joint_max_rad(j) + position_margin_rad_) {
+      return count(Reject::out_of_range);
+    }
     const int age = (static_cast<int>(cycles_ & 0x0Fu) - static_cast<int>(f.data[1] & 0x0Fu)) & 0x0F;
     if (age > config_.max_missed_cycles) return count(Reject::late);  // a sample too old to use (or a replay)
     if (age > sample_age_[idx(j)]) return;  // older than the one held
@@ -408,7 +407,7 @@ class ControlLoop {
   // The step's input (joint positions from predict_joints), a member so that it is not a temporary on the
   // stack underneath the step.
   StepInput<Scalar, J> input_{Vector<Scalar, J>::Zero(), Vector3<Scalar>::Zero(), Vector3<Scalar>::Zero()};
-  Vector<Scalar, J> accepted_min_rad_ = Vector<Scalar, J>::Zero(), accepted_max_rad_ = Vector<Scalar, J>::Zero();
+  Scalar position_margin_rad_{};  // positions accepted within [min - margin, max + margin]
   Vector<Scalar, J> last_command_ = Vector<Scalar, J>::Zero();
   StepResult<Scalar, J> last_result_{};
   std::array<std::uint32_t, static_cast<std::size_t>(Reject::count)> rejected_{};

@@ -34,20 +34,20 @@ struct CriticalPointSet {
   static constexpr Scalar no_obstacle_distance() { return lit<Scalar>(1.0e9); }
 };
 
-template <typename Scalar, int Joints>
-Segment<Scalar> link_segment_in_world(const ChainPose<Scalar, Joints>& pose, const LinkSegment<Scalar>& link) {
+template <typename Scalar, int Joints, unsigned PoseFeatures>
+Segment<Scalar> link_segment_in_world(const ChainPose<Scalar, Joints, PoseFeatures>& pose, const LinkSegment<Scalar>& link) {
   return {pose.to_world(link.body, link.from_local_m), pose.to_world(link.end_body(), link.to_local_m)};
 }
 
 // out += J_Ci^T v for critical point `cp`: the point's Jacobian when its link lies in one body; for a link
 // between two bodies, the blend (1 - u) J_from + u J_to of its ends' Jacobians at the point's parameter u
 // along the link (the distance's rate at the nearest point, whose own motion along the link does not change it).
-template <typename Scalar, int Joints, int Links>
-void add_critical_point_jacobian_transpose_times(const RobotModel<Scalar, Joints, Links>& model,
-                                                 const ChainPose<Scalar, Joints>& pose, const CriticalPoint<Scalar>& cp,
+template <typename Scalar, int Joints, int Links, unsigned Features, unsigned PoseFeatures>
+void add_critical_point_jacobian_transpose_times(const RobotModel<Scalar, Joints, Links, Features>& model,
+                                                 const ChainPose<Scalar, Joints, PoseFeatures>& pose, const CriticalPoint<Scalar>& cp,
                                                  const Vector3<Scalar>& v, Vector<Scalar, Joints>& out) {
   const LinkSegment<Scalar>& link = model.links[static_cast<std::size_t>(cp.link)];
-  if (!link.spans_two_bodies()) {
+  if (!robot_feature::has(Features, robot_feature::kTwoBodyLinks) || !link.spans_two_bodies()) {
     add_point_jacobian_transpose_times(pose, cp.body, cp.on_link_m, v, out);
     return;
   }
@@ -61,17 +61,18 @@ void add_critical_point_jacobian_transpose_times(const RobotModel<Scalar, Joints
   add_point_jacobian_transpose_times(pose, link.end_body(), segment.b_m, Vector3<Scalar>(u * v), out);
 }
 
-template <typename Scalar, int Joints, int Links>
-Vector<Scalar, Joints> critical_point_jacobian_transpose_times(const RobotModel<Scalar, Joints, Links>& model,
-                                                               const ChainPose<Scalar, Joints>& pose,
+template <typename Scalar, int Joints, int Links, unsigned Features, unsigned PoseFeatures>
+Vector<Scalar, Joints> critical_point_jacobian_transpose_times(const RobotModel<Scalar, Joints, Links, Features>& model,
+                                                               const ChainPose<Scalar, Joints, PoseFeatures>& pose,
                                                                const CriticalPoint<Scalar>& cp, const Vector3<Scalar>& v) {
   Vector<Scalar, Joints> out = Vector<Scalar, Joints>::Zero();
   add_critical_point_jacobian_transpose_times(model, pose, cp, v, out);
   return out;
 }
 
-template <typename Scalar, int Joints, int Links, int MaxObstacles>
-void find_critical_points(const RobotModel<Scalar, Joints, Links>& model, const ChainPose<Scalar, Joints>& pose,
+template <typename Scalar, int Joints, int Links, unsigned Features, unsigned PoseFeatures, int MaxObstacles>
+void find_critical_points(const RobotModel<Scalar, Joints, Links, Features>& model,
+                          const ChainPose<Scalar, Joints, PoseFeatures>& pose,
                           const ObstacleSet<Scalar, MaxObstacles>& obstacles,
                           CriticalPointSet<Scalar, Links, MaxObstacles>& out) {
   out.count = 0;

@@ -63,9 +63,9 @@ Scalar contact_distance_m() {
   return lit<Scalar>(kDistance);
 }
 
-template <typename Scalar, int Joints, int Links, int MaxObstacles>
-EscapeVelocity<Scalar, Joints> escape_velocity(const RobotModel<Scalar, Joints, Links>& model,
-                                               const ChainPose<Scalar, Joints>& pose,
+template <typename Scalar, int Joints, int Links, unsigned Features, unsigned PoseFeatures, int MaxObstacles>
+EscapeVelocity<Scalar, Joints> escape_velocity(const RobotModel<Scalar, Joints, Links, Features>& model,
+                                               const ChainPose<Scalar, Joints, PoseFeatures>& pose,
                                                const CriticalPointSet<Scalar, Links, MaxObstacles>& critical,
                                                const EscapeProfile<Scalar>& profile) {
   EscapeVelocity<Scalar, Joints> out;

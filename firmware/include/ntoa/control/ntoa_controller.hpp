@@ -30,7 +30,7 @@ template <typename Model, int MaxObstacles>
 struct ControllerWorkspace {
   using Scalar = typename Model::scalar_type;
   JacobiSvd<Scalar, 3, Model::kJoints> svd{};
-  ChainPose<Scalar, Model::kJoints> pose{};
+  ChainPose<Scalar, Model::kJoints, Model::kFeatures> pose{};
   Matrix<Scalar, 3, Model::kJoints> jacobian = Matrix<Scalar, 3, Model::kJoints>::Zero();
   CriticalPointSet<Scalar, Model::kLinks, MaxObstacles> critical{};
 };

@@ -7,9 +7,6 @@
 
 namespace ntoa {
 
-template <typename Scalar>
-using Iiwa14Model = RobotModel<Scalar, 7, 4>;
-
 // The data sheet gives no acceleration limits: 5 rad/s^2 is assumed for every joint.
 inline constexpr RobotSpec<7, 4> kIiwa14Spec{
     DhConvention::standard,
@@ -24,8 +21,11 @@ inline constexpr RobotSpec<7, 4> kIiwa14Spec{
     {{z_link(0, 0.36), z_link(2, 0.42), z_link(4, 0.40), z_link(6, 0.126)}}};
 
 template <typename Scalar>
+using Iiwa14Model = ModelOf<Scalar, kIiwa14Spec>;
+
+template <typename Scalar>
 Iiwa14Model<Scalar> iiwa14_model() {
-  return model_from_spec<Scalar>(kIiwa14Spec);
+  return model_of<Scalar, kIiwa14Spec>();
 }
 
 }  // namespace ntoa

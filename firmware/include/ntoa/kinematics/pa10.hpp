@@ -13,9 +13,6 @@ constexpr int kPa10Links = 4;
 constexpr double kPa10DefaultToolLength_m = 0.20;
 constexpr double kPa10FlangeD_m = 0.07;
 
-template <typename Scalar>
-using Pa10Model = RobotModel<Scalar, kPa10Joints, kPa10Links>;
-
 // The arm to its flange. Nominal PA10-7C joint speeds: shoulder 57 deg/s, upper arm and elbow 114 deg/s,
 // wrist 360 deg/s. The data sheet gives no acceleration limits: 5 rad/s^2 is assumed for every joint.
 inline constexpr RobotSpec<kPa10Joints, kPa10Links> kPa10Spec{
@@ -32,8 +29,11 @@ inline constexpr RobotSpec<kPa10Joints, kPa10Links> kPa10Spec{
     {{z_link(0, 0.317), z_link(2, 0.45), z_link(4, 0.48), z_link(6, kPa10FlangeD_m)}}};
 
 template <typename Scalar>
+using Pa10Model = ModelOf<Scalar, kPa10Spec>;
+
+template <typename Scalar>
 Pa10Model<Scalar> pa10_model(double tool_length_m = kPa10DefaultToolLength_m) {
-  Pa10Model<Scalar> model = model_from_spec<Scalar>(kPa10Spec);
+  Pa10Model<Scalar> model = model_of<Scalar, kPa10Spec>();
   // The tool lengthens the last DH offset and the last link (the paper's model of it); added in Scalar (no
   // double arithmetic at run time in a fixed-point image).
   const Scalar tool_m = lit<Scalar>(tool_length_m);

@@ -11,9 +11,6 @@ namespace ntoa {
 constexpr int kPandaJoints = 7;
 constexpr int kPandaLinks = 6;
 
-template <typename Scalar>
-using PandaModel = RobotModel<Scalar, kPandaJoints, kPandaLinks>;
-
 inline constexpr RobotSpec<kPandaJoints, kPandaLinks> kPandaSpec{
     DhConvention::modified,
     {{{0, 0, 0.333, 0, -2.8973, 2.8973, 2.1750, 15.0},
@@ -29,8 +26,11 @@ inline constexpr RobotSpec<kPandaJoints, kPandaLinks> kPandaSpec{
     {{frame_link(0, 1), frame_link(2, 3), frame_link(3, 4), frame_link(4, 5), frame_link(6, 7), frame_link(7, 8)}}};
 
 template <typename Scalar>
+using PandaModel = ModelOf<Scalar, kPandaSpec>;
+
+template <typename Scalar>
 PandaModel<Scalar> panda_model() {
-  return model_from_spec<Scalar>(kPandaSpec);
+  return model_of<Scalar, kPandaSpec>();
 }
 
 }  // namespace ntoa

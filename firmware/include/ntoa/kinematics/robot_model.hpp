@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <type_traits>
 
 #include "ntoa/enum_names.hpp"
 #include "ntoa/scalar/types.hpp"
@@ -19,6 +20,26 @@ enum class DhConvention : std::uint8_t { standard, modified };
 
 inline constexpr std::array<const char*, 2> kDhConventionNames{{"standard", "modified"}};
 constexpr const char* to_string(DhConvention c) { return enum_name(c, kDhConventionNames); }
+
+// What a model type can describe beyond the plainest arm (one DH convention, the world as its base, a tool
+// that only moves the tool centre point, each link fixed in one body). Every feature costs flash and RAM in
+// each image that uses the type, so the built-in arms carry only those their spec needs (features_of in
+// robot_spec.hpp); robot_feature::kAll is the type of a description read at run time. A model type with both
+// conventions chooses between them at run time.
+namespace robot_feature {
+inline constexpr unsigned kStandardDh = 1u << 0;
+inline constexpr unsigned kModifiedDh = 1u << 1;
+inline constexpr unsigned kBaseTransform = 1u << 2;  // the DH base frame placed in the world
+inline constexpr unsigned kToolRotation = 1u << 3;   // a tool frame turned against the last joint's frame
+inline constexpr unsigned kTwoBodyLinks = 1u << 4;   // links between points of two bodies
+inline constexpr unsigned kAll = kStandardDh | kModifiedDh | kBaseTransform | kToolRotation | kTwoBodyLinks;
+
+constexpr bool has(unsigned features, unsigned feature) { return (features & feature) == feature; }
+constexpr bool includes(unsigned features, unsigned others) { return (others & ~features) == 0u; }
+constexpr bool supports(unsigned features, DhConvention c) {
+  return has(features, c == DhConvention::modified ? kModifiedDh : kStandardDh);
+}
+}  // namespace robot_feature
 
 template <typename Scalar>
 struct DhJoint {
@@ -65,6 +86,20 @@ struct RigidTransform {
   }
 };
 
+// The base of a model type without robot_feature::kBaseTransform: the world is the DH base frame.
+struct WorldBase {
+  static constexpr bool is_valid() { return true; }
+};
+
+// The tool of a model type without robot_feature::kToolRotation: the tool centre point in the last joint's
+// frame, the tool frame's axes those of the last joint.
+template <typename Scalar>
+struct ToolOffset {
+  Vector3<Scalar> position_m = Vector3<Scalar>::Zero();
+  static constexpr bool rotates() { return false; }
+  bool is_valid() const { return all_finite(position_m); }
+};
+
 // A link modelled as a segment (with a radius: a capsule; 0: the paper's segments) between a point fixed in
 // body `body` and a point fixed in body `end_body()` (0 = base, k = after joint k, Joints + 1 = the tool).
 // Most links lie in one body; a link between two bodies (the segment between two frame origins that no
@@ -82,28 +117,56 @@ struct LinkSegment {
   bool spans_two_bodies() const { return end_body() != body; }
 };
 
-template <typename Scalar, int Joints, int Links>
+template <typename Scalar, int Joints, int Links, unsigned Features = robot_feature::kAll>
+struct RobotModel;
+
+namespace detail {
+// Copies a model into another scalar type or into a type with more features (the base and tool it lacks
+// become the identity); one mechanism for cast() and the widening conversion.
+template <typename To, typename From>
+void convert_model(const From& from, To& to);
+}  // namespace detail
+
+template <typename Scalar, int Joints, int Links, unsigned Features>
 struct RobotModel {
   static_assert(Joints >= 1, "an arm has at least one joint");
   static_assert(Links >= 0, "links must not be negative");
+  static_assert((Features & ~robot_feature::kAll) == 0u, "unknown robot feature");
+  static_assert((Features & (robot_feature::kStandardDh | robot_feature::kModifiedDh)) != 0u,
+                "a model type supports at least one DH convention");
   using scalar_type = Scalar;
   static constexpr int kJoints = Joints;
   static constexpr int kLinks = Links;
+  static constexpr unsigned kFeatures = Features;
   static constexpr int kToolBody = Joints + 1;  // links may be fixed in the tool frame
+  static constexpr bool has(unsigned feature) { return robot_feature::has(Features, feature); }
+  using Base = std::conditional_t<robot_feature::has(Features, robot_feature::kBaseTransform), RigidTransform<Scalar>, WorldBase>;
+  using Tool = std::conditional_t<robot_feature::has(Features, robot_feature::kToolRotation), RigidTransform<Scalar>, ToolOffset<Scalar>>;
 
-  DhConvention convention = DhConvention::standard;
+  DhConvention convention = robot_feature::has(Features, robot_feature::kStandardDh) ? DhConvention::standard : DhConvention::modified;
   std::array<DhJoint<Scalar>, Joints> dh{};
   Vector<Scalar, Joints> joint_min_rad;
   Vector<Scalar, Joints> joint_max_rad;
   Vector<Scalar, Joints> joint_velocity_max_radps;       // |qd_i| <= max_i, after the scheme
   Vector<Scalar, Joints> joint_acceleration_max_radps2;  // validated; for the joint-limit term (not built yet)
-  RigidTransform<Scalar> base{};
-  RigidTransform<Scalar> tool{};
+  Base base{};
+  Tool tool{};
   std::array<LinkSegment<Scalar>, Links> links{};
 
+  RobotModel() = default;
+  // A model of a type with fewer features converts to one with more (lossless): host code holds every arm
+  // in the full type.
+  template <unsigned Fewer, typename = std::enable_if_t<Fewer != Features && robot_feature::includes(Features, Fewer)>>
+  // cppcheck-suppress noExplicitConstructor ; implicit by design: widening loses nothing
+  RobotModel(const RobotModel<Scalar, Joints, Links, Fewer>& fewer) {  // NOLINT(google-explicit-constructor)
+    detail::convert_model(fewer, *this);
+  }
+
   // A model is usable when its numbers are finite, limits are ordered, velocity and acceleration limits
-  // positive, base and tool rigid transforms and every link refers to an existing body.
+  // positive, base and tool rigid transforms, every link refers to an existing body and the type holds what
+  // the model uses (its convention, links between two bodies).
   bool is_valid() const {
+    if (!robot_feature::supports(Features, convention)) return false;
     for (const auto& j : dh) {
       if (!math::is_finite(j.a_m) || !math::is_finite(j.alpha_rad) || !math::is_finite(j.d_m) ||
           !math::is_finite(j.theta_offset_rad)) {
@@ -125,6 +188,7 @@ struct RobotModel {
       if (link.body < 0 || link.body > kToolBody || link.end_body() < 0 || link.end_body() > kToolBody) return false;
       if (!all_finite(link.from_local_m) || !all_finite(link.to_local_m)) return false;
       if (!is_finite_non_negative(link.radius_m)) return false;
+      if (!has(robot_feature::kTwoBodyLinks) && link.spans_two_bodies()) return false;
     }
     return true;
   }
@@ -139,27 +203,40 @@ struct RobotModel {
 
   // Converts the whole model to another scalar type (e.g. a double description to float or fixed point).
   template <typename Other>
-  RobotModel<Other, Joints, Links> cast() const {
-    RobotModel<Other, Joints, Links> out;
-    out.convention = convention;
-    for (int i = 0; i < Joints; ++i) {
-      const auto& j = dh[static_cast<std::size_t>(i)];
-      out.dh[static_cast<std::size_t>(i)] = dh_joint(scalar_cast<Other>(j.a_m), scalar_cast<Other>(j.alpha_rad),
-                                                     scalar_cast<Other>(j.d_m), scalar_cast<Other>(j.theta_offset_rad));
-    }
-    out.joint_min_rad = scalar_cast<Other>(joint_min_rad);
-    out.joint_max_rad = scalar_cast<Other>(joint_max_rad);
-    out.joint_velocity_max_radps = scalar_cast<Other>(joint_velocity_max_radps);
-    out.joint_acceleration_max_radps2 = scalar_cast<Other>(joint_acceleration_max_radps2);
-    out.base = {scalar_cast<Other>(base.rotation), scalar_cast<Other>(base.position_m)};
-    out.tool = {scalar_cast<Other>(tool.rotation), scalar_cast<Other>(tool.position_m)};
-    for (int l = 0; l < Links; ++l) {
-      const auto& link = links[static_cast<std::size_t>(l)];
-      out.links[static_cast<std::size_t>(l)] = {link.body, link.to_body, scalar_cast<Other>(link.from_local_m),
-                                                scalar_cast<Other>(link.to_local_m), scalar_cast<Other>(link.radius_m)};
-    }
+  RobotModel<Other, Joints, Links, Features> cast() const {
+    RobotModel<Other, Joints, Links, Features> out;
+    detail::convert_model(*this, out);
     return out;
   }
 };
+
+namespace detail {
+template <typename To, typename From>
+void convert_model(const From& from, To& to) {
+  using Other = typename To::scalar_type;
+  static_assert(To::kJoints == From::kJoints && To::kLinks == From::kLinks, "a model converts to the same arm only");
+  static_assert(robot_feature::includes(To::kFeatures, From::kFeatures), "a conversion must not drop a feature");
+  to.convention = from.convention;
+  for (std::size_t i = 0; i < from.dh.size(); ++i) {
+    const auto& j = from.dh[i];
+    to.dh[i] = dh_joint(scalar_cast<Other>(j.a_m), scalar_cast<Other>(j.alpha_rad), scalar_cast<Other>(j.d_m),
+                        scalar_cast<Other>(j.theta_offset_rad));
+  }
+  to.joint_min_rad = scalar_cast<Other>(from.joint_min_rad);
+  to.joint_max_rad = scalar_cast<Other>(from.joint_max_rad);
+  to.joint_velocity_max_radps = scalar_cast<Other>(from.joint_velocity_max_radps);
+  to.joint_acceleration_max_radps2 = scalar_cast<Other>(from.joint_acceleration_max_radps2);
+  if constexpr (From::has(robot_feature::kBaseTransform)) {
+    to.base = {scalar_cast<Other>(from.base.rotation), scalar_cast<Other>(from.base.position_m)};
+  }
+  to.tool.position_m = scalar_cast<Other>(from.tool.position_m);
+  if constexpr (From::has(robot_feature::kToolRotation)) to.tool.rotation = scalar_cast<Other>(from.tool.rotation);
+  for (std::size_t l = 0; l < from.links.size(); ++l) {
+    const auto& link = from.links[l];
+    to.links[l] = {link.body, link.to_body, scalar_cast<Other>(link.from_local_m), scalar_cast<Other>(link.to_local_m),
+                   scalar_cast<Other>(link.radius_m)};
+  }
+}
+}  // namespace detail
 
 }  // namespace ntoa

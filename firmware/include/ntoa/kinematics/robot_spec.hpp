@@ -77,19 +77,34 @@ RigidTransform<Scalar> transform_of(const TransformSpec& t) {
   return out;
 }
 
+constexpr bool is_identity_rotation(const double (&r)[3][3]) {
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      if (r[i][j] != (i == j ? 1.0 : 0.0)) return false;
+    }
+  }
+  return true;
+}
+constexpr bool is_zero(const double (&v)[3]) { return v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0; }
+
 // A link between the origins of two consecutive frames lies in one body (standard convention: the later
 // frame's, which holds the earlier origin at Rx(alpha)^T (-a, 0, -d); modified: the earlier frame's, which
 // holds the later origin at Rx(alpha) (a, 0, d)); so does one from the last frame to the tool. Attached
 // there, its points take one Jacobian instead of a blend of two.
-template <typename Scalar, int Joints, int Links>
-void attach_to_one_body(const RobotModel<Scalar, Joints, Links>& m, LinkSegment<Scalar>& link) {
-  const bool origins = link.from_local_m == Vector3<Scalar>::Zero() && link.to_local_m == Vector3<Scalar>::Zero();
-  const int lo = link.body < link.end_body() ? link.body : link.end_body();
+constexpr bool joins_consecutive_origins(const LinkSpec& s, int joints) {
+  const int lo = s.from_body < s.to_body ? s.from_body : s.to_body;
+  const int hi = s.from_body < s.to_body ? s.to_body : s.from_body;
+  return is_zero(s.from_local_m) && is_zero(s.to_local_m) && hi == lo + 1 && lo >= 0 && hi <= joints + 1;
+}
+
+template <typename Model>
+void attach_to_one_body(const Model& m, LinkSegment<typename Model::scalar_type>& link) {
+  using Scalar = typename Model::scalar_type;
   const int hi = link.body < link.end_body() ? link.end_body() : link.body;
-  if (!link.spans_two_bodies() || !origins || hi != lo + 1 || lo < 0 || hi > Joints + 1) return;
+  const int lo = hi - 1;
   link.to_body = LinkSegment<Scalar>::kSameBody;
-  if (hi == Joints + 1) {
-    link.body = Joints;
+  if (hi == Model::kJoints + 1) {
+    link.body = Model::kJoints;
     link.to_local_m = m.tool.position_m;
     return;
   }
@@ -102,13 +117,12 @@ void attach_to_one_body(const RobotModel<Scalar, Joints, Links>& m, LinkSegment<
     link.to_local_m = Vector3<Scalar>(j.a_m, -(j.sin_alpha * j.d_m), j.cos_alpha * j.d_m);
   }
 }
-}  // namespace detail
 
-// Links between consecutive frame origins take their end points from the DH rows here: change a row
-// afterwards and the link must follow (pa10_model's tool does so for its z_link).
-template <typename Scalar, int Joints, int Links>
-RobotModel<Scalar, Joints, Links> model_from_spec(const RobotSpec<Joints, Links>& spec) {
-  RobotModel<Scalar, Joints, Links> m;
+// The model of a spec, in any model type that holds what the spec uses (model_of checks that at compile
+// time; model_from_spec's full type holds everything).
+template <typename Model, int Joints, int Links>
+void fill_from_spec(const RobotSpec<Joints, Links>& spec, Model& m) {
+  using Scalar = typename Model::scalar_type;
   m.convention = spec.convention;
   for (int i = 0; i < Joints; ++i) {
     const JointSpec& j = spec.joints[static_cast<std::size_t>(i)];
@@ -119,15 +133,54 @@ RobotModel<Scalar, Joints, Links> model_from_spec(const RobotSpec<Joints, Links>
     m.joint_velocity_max_radps(i) = lit<Scalar>(j.max_velocity_radps);
     m.joint_acceleration_max_radps2(i) = lit<Scalar>(j.max_acceleration_radps2);
   }
-  m.base = detail::transform_of<Scalar>(spec.base);
-  m.tool = detail::transform_of<Scalar>(spec.tool);
+  if constexpr (Model::has(robot_feature::kBaseTransform)) m.base = transform_of<Scalar>(spec.base);
+  if constexpr (Model::has(robot_feature::kToolRotation)) {
+    m.tool = transform_of<Scalar>(spec.tool);
+  } else {
+    m.tool.position_m = vector_of<Scalar>(spec.tool.position_m);
+  }
   for (int l = 0; l < Links; ++l) {
     const LinkSpec& s = spec.links[static_cast<std::size_t>(l)];
     LinkSegment<Scalar>& link = m.links[static_cast<std::size_t>(l)];
     link = {s.from_body, s.to_body == s.from_body ? LinkSegment<Scalar>::kSameBody : s.to_body,
-            detail::vector_of<Scalar>(s.from_local_m), detail::vector_of<Scalar>(s.to_local_m), lit<Scalar>(s.radius_m)};
-    detail::attach_to_one_body(m, link);
+            vector_of<Scalar>(s.from_local_m), vector_of<Scalar>(s.to_local_m), lit<Scalar>(s.radius_m)};
+    if (s.to_body != s.from_body && joins_consecutive_origins(s, Joints)) attach_to_one_body(m, link);
   }
+}
+}  // namespace detail
+
+// The features (robot_model.hpp) a model type needs to hold a spec.
+template <int Joints, int Links>
+constexpr unsigned features_of(const RobotSpec<Joints, Links>& spec) {
+  using namespace robot_feature;
+  unsigned f = spec.convention == DhConvention::modified ? kModifiedDh : kStandardDh;
+  if (!detail::is_identity_rotation(spec.base.rotation) || !detail::is_zero(spec.base.position_m)) f |= kBaseTransform;
+  if (!detail::is_identity_rotation(spec.tool.rotation)) f |= kToolRotation;
+  for (const LinkSpec& s : spec.links) {
+    if (s.to_body != s.from_body && !detail::joins_consecutive_origins(s, Joints)) f |= kTwoBodyLinks;
+  }
+  return f;
+}
+
+// The model type of a spec known at compile time: only the features it uses.
+template <typename Scalar, const auto& Spec>
+using ModelOf = RobotModel<Scalar, std::decay_t<decltype(Spec)>::kJoints, std::decay_t<decltype(Spec)>::kLinks, features_of(Spec)>;
+
+// The model of a spec known at compile time (a built-in arm, an imported header), of type ModelOf.
+// Links between consecutive frame origins take their end points from the DH rows here: change a row
+// afterwards and the link must follow (pa10_model's tool does so for its z_link).
+template <typename Scalar, const auto& Spec>
+ModelOf<Scalar, Spec> model_of() {
+  ModelOf<Scalar, Spec> m;
+  detail::fill_from_spec(Spec, m);
+  return m;
+}
+
+// The model of a spec known at run time, in the type that holds every feature.
+template <typename Scalar, int Joints, int Links>
+RobotModel<Scalar, Joints, Links> model_from_spec(const RobotSpec<Joints, Links>& spec) {
+  RobotModel<Scalar, Joints, Links> m;
+  detail::fill_from_spec(spec, m);
   return m;
 }
 

@@ -11,9 +11,6 @@ namespace ntoa {
 constexpr int kUr5eJoints = 6;
 constexpr int kUr5eLinks = 6;
 
-template <typename Scalar>
-using Ur5eModel = RobotModel<Scalar, kUr5eJoints, kUr5eLinks>;
-
 // The data sheet gives no acceleration limits: 10 rad/s^2 is assumed for every joint.
 inline constexpr RobotSpec<kUr5eJoints, kUr5eLinks> kUr5eSpec{
     DhConvention::standard,
@@ -28,8 +25,11 @@ inline constexpr RobotSpec<kUr5eJoints, kUr5eLinks> kUr5eSpec{
     {{frame_link(0, 1), frame_link(1, 2), frame_link(2, 3), frame_link(3, 4), frame_link(4, 5), frame_link(5, 6)}}};
 
 template <typename Scalar>
+using Ur5eModel = ModelOf<Scalar, kUr5eSpec>;
+
+template <typename Scalar>
 Ur5eModel<Scalar> ur5e_model() {
-  return model_from_spec<Scalar>(kUr5eSpec);
+  return model_of<Scalar, kUr5eSpec>();
 }
 
 }  // namespace ntoa
