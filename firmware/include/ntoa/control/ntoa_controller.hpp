@@ -1,5 +1,6 @@
 // ntoa/control/ntoa_controller.hpp - one control step of the paper's scheme family, eq. (6)-(7):
-//   e      = f(theta) - r_d
+//   e      = f(theta) - r_d                           (pose task: e = [f(theta) - r_d; e_o], e_o of
+//                                                      orientation_error.hpp, J the geometric Jacobian)
 //   v_task = r_d_dot - kP e - kI s + delta            (delta: realisation error of eq. 7, zero on a real arm)
 //   qd     = J^+ v_task + kappa V_N V_N^T qd_C         (qd_C: escape velocity, escape_velocity.hpp)
 //   s     <- s + h e                                   (discrete-time integral of e, forward rectangle,
@@ -26,12 +27,12 @@ constexpr const char* to_string(ConfigStatus s) { return enum_name(s, kConfigSta
 
 // The scratch space of one evaluation. Its SVD is also the warm start of the next: Jacobi sweeps begin
 // from the factor it holds (jacobi_svd.hpp).
-template <typename Model, int MaxObstacles>
+template <typename Model, int MaxObstacles, int TaskDim = kPositionTask>
 struct ControllerWorkspace {
   using Scalar = typename Model::scalar_type;
-  JacobiSvd<Scalar, 3, Model::kJoints> svd{};
+  JacobiSvd<Scalar, TaskDim, Model::kJoints> svd{};
   ChainPose<Scalar, Model::kJoints, Model::kFeatures> pose{};
-  Matrix<Scalar, 3, Model::kJoints> jacobian = Matrix<Scalar, 3, Model::kJoints>::Zero();
+  Matrix<Scalar, TaskDim, Model::kJoints> jacobian = Matrix<Scalar, TaskDim, Model::kJoints>::Zero();
   CriticalPointSet<Scalar, Model::kLinks, MaxObstacles> critical{};
 };
 
@@ -65,27 +66,33 @@ class SaturationWindow {
 // Not reentrant: step() uses the controller's own workspace (one controller per control task), and
 // controllers of one fixed-point type must not preempt each other (SaturationWindow). evaluate() is const
 // and pure (bit-identical on repeat); its workspace is the caller's.
-template <typename ModelType, int MaxObstacles>
+template <typename ModelType, int MaxObstacles, int TaskDim = kPositionTask>
 class NtoaController {
  public:
   using Model = ModelType;
   using Scalar = typename Model::scalar_type;
   static constexpr int kJoints = Model::kJoints;
   static constexpr int kLinks = Model::kLinks;
-  static constexpr int kTaskDim = 3;
+  static constexpr int kTaskDim = TaskDim;
+  static_assert(TaskDim == kPositionTask || TaskDim == kPoseTask, "the task is the position (3) or the pose (6)");
+  static_assert(kJoints >= TaskDim, "the arm needs at least as many joints as the task has dimensions");
+  // An escape needs a null space: n - m >= 1 (a pose task on a 6-joint arm has none; configure refuses it).
+  static constexpr bool kHasNullSpace = kJoints > TaskDim;
   using scalar_type = Scalar;
   using Obstacles = ObstacleSet<Scalar, MaxObstacles>;
   using Params = SchemeParams<Scalar>;
-  using Input = StepInput<Scalar, kJoints>;
-  using Result = StepResult<Scalar, kJoints>;
-  using Workspace = ControllerWorkspace<Model, MaxObstacles>;
+  using Input = StepInput<Scalar, kJoints, TaskDim>;
+  using Result = StepResult<Scalar, kJoints, TaskDim>;
+  using Workspace = ControllerWorkspace<Model, MaxObstacles, TaskDim>;
   using Svd = JacobiSvd<Scalar, kTaskDim, kJoints>;
+  using TaskVector = Vector<Scalar, TaskDim>;
 
   // Validates and stores everything the step needs; the step itself never allocates or re-validates.
   // A refusal changes nothing (a configured controller keeps its configuration and state).
   ConfigStatus configure(const Model& model, const Params& params, const Obstacles& obstacles) {
     if (!model.is_valid()) return ConfigStatus::invalid_model;
     if (!params.is_valid()) return ConfigStatus::invalid_params;  // obstacles: a set holds valid ones only
+    if (!kHasNullSpace && params.uses_escape()) return ConfigStatus::invalid_params;
     model_ = model;
     params_ = params;
     obstacles_ = obstacles;
@@ -119,7 +126,7 @@ class NtoaController {
   // The command for the given integral state, without changing the controller: the SVD starts from the
   // factor the next step() would start from, in the caller's workspace. Pure: the same input gives the
   // same result, bit for bit, however often it is called.
-  void evaluate(const Input& in, const Vector3<Scalar>& integral_m_s, Workspace& ws, Result& r) const {
+  void evaluate(const Input& in, const TaskVector& integral_m_s, Workspace& ws, Result& r) const {
     ws.svd = workspace_.svd;
     const SaturationWindow<Scalar> saturation;
     compute(in, integral_m_s, ws, r);
@@ -127,7 +134,7 @@ class NtoaController {
   }
   // The same with a workspace on the stack (about 1-3 KiB with the PA10: for hosts and tests, not for a
   // control task's stack budget).
-  Result evaluate(const Input& in, const Vector3<Scalar>& integral_m_s) const {
+  Result evaluate(const Input& in, const TaskVector& integral_m_s) const {
     Workspace ws;
     Result r;
     evaluate(in, integral_m_s, ws, r);
@@ -135,12 +142,12 @@ class NtoaController {
   }
   // The warm-start path of a continuous-time simulation, which integrates the integral state itself:
   // evaluate() whose SVD factor becomes the warm start of the next call (so it changes the controller).
-  void evaluate_warm(const Input& in, const Vector3<Scalar>& integral_m_s, Result& r) {
+  void evaluate_warm(const Input& in, const TaskVector& integral_m_s, Result& r) {
     const SaturationWindow<Scalar> saturation;
     compute(in, integral_m_s, workspace_, r);
     note_saturation(saturation, r);
   }
-  Result evaluate_warm(const Input& in, const Vector3<Scalar>& integral_m_s) {
+  Result evaluate_warm(const Input& in, const TaskVector& integral_m_s) {
     Result r;
     evaluate_warm(in, integral_m_s, r);
     return r;
@@ -170,13 +177,13 @@ class NtoaController {
       period_s_ = dt_s;
     }
     compute(in, integral_m_s(), workspace_, r);
-    if (r.status != StepStatus::invalid_input) error_sum_m_ += r.error_m;
+    if (r.status != StepStatus::invalid_input) add_task_error(r, error_sum_m_);
     note_saturation(saturation, r);
     if (r.has(StepCondition::arithmetic_saturated)) ++saturated_steps_;
   }
 
-  // s = dt * sum(e), in m s.
-  Vector3<Scalar> integral_m_s() const { return period_s_ * error_sum_m_; }
+  // s = dt * sum(e), in m s (a pose task's last three in rad s).
+  TaskVector integral_m_s() const { return period_s_ * error_sum_m_; }
   // Steps since reset() in which the scalar type clamped a result (always 0 in float and double).
   std::uint32_t arithmetic_saturated_steps() const { return saturated_steps_; }
   const Model& model() const { return model_; }
@@ -186,20 +193,26 @@ class NtoaController {
   const Svd& last_svd() const { return workspace_.svd; }
 
  private:
-  void compute(const Input& in, const Vector3<Scalar>& integral_m_s, Workspace& ws, Result& r) const;
+  void compute(const Input& in, const TaskVector& integral_m_s, Workspace& ws, Result& r) const;
+  static bool reference_is_valid(const Input& in);
+  static void add_task_error(const Result& r, TaskVector& sum) {
+    sum.template head<3>() += r.error_m;
+    if constexpr (TaskDim == kPoseTask) sum.template tail<3>() += r.orientation_error_rad;
+  }
   static void note_saturation(const SaturationWindow<Scalar>& saturation, Result& r) {
     if (!saturation.occurred() || r.status == StepStatus::invalid_input) return;
     r.conditions.set(StepCondition::arithmetic_saturated);
     r.status = status_of(r.conditions);
   }
-  NTOA_NOINLINE void track_task(const Input& in, const Vector3<Scalar>& integral_m_s, Workspace& ws, Result& r) const;
+  NTOA_NOINLINE void track_task(const Input& in, const TaskVector& integral_m_s, Workspace& ws, Result& r) const;
+  TaskVector task_velocity(const Input& in, const TaskVector& integral_m_s, const Result& r) const;
   NTOA_NOINLINE void add_escape_term(Workspace& ws, Result& r) const;
   void judge(const Svd& svd, Result& r) const;
 
   Model model_{};
   Params params_{};
   Obstacles obstacles_{};
-  Vector3<Scalar> error_sum_m_ = Vector3<Scalar>::Zero();  // sum of e over the steps taken
+  TaskVector error_sum_m_ = TaskVector::Zero();  // sum of e over the steps taken
   Scalar period_s_{};                                       // dt of those steps
   std::uint32_t saturated_steps_ = 0;
   bool configured_ = false;
@@ -207,14 +220,11 @@ class NtoaController {
   Workspace workspace_{};
 };
 
-template <typename ModelType, int MaxObstacles>
-void NtoaController<ModelType, MaxObstacles>::compute(const Input& in, const Vector3<Scalar>& integral_m_s,
-                                                      Workspace& ws, Result& r) const {
+template <typename ModelType, int MaxObstacles, int TaskDim>
+void NtoaController<ModelType, MaxObstacles, TaskDim>::compute(const Input& in, const TaskVector& integral_m_s,
+                                                               Workspace& ws, Result& r) const {
   r = Result{};
-  if (!configured_ || !all_finite(in.theta_rad) || !all_finite(in.desired_position_m) ||
-      !all_finite(in.desired_velocity_mps) || !all_finite(in.realisation_error_mps) || !all_finite(integral_m_s)) {
-    return;  // invalid_input, zero command
-  }
+  if (!configured_ || !reference_is_valid(in) || !all_finite(integral_m_s)) return;  // invalid_input, zero command
   if (!model_.within_joint_limits(in.theta_rad)) r.conditions.set(StepCondition::outside_joint_limits);
 
   // Phases in separate frames: each returns before the next starts, so the step's stack is the deepest
@@ -232,8 +242,8 @@ void NtoaController<ModelType, MaxObstacles>::compute(const Input& in, const Vec
 }
 
 // The verdict: the SVD's outcome joins the conditions, then status_of() decides.
-template <typename ModelType, int MaxObstacles>
-void NtoaController<ModelType, MaxObstacles>::judge(const Svd& svd, Result& r) const {
+template <typename ModelType, int MaxObstacles, int TaskDim>
+void NtoaController<ModelType, MaxObstacles, TaskDim>::judge(const Svd& svd, Result& r) const {
   if (svd.status() == SvdStatus::invalid_input) {
     r.status = StepStatus::invalid_input;
     r.qd_radps.setZero();
@@ -244,27 +254,59 @@ void NtoaController<ModelType, MaxObstacles>::judge(const Svd& svd, Result& r) c
   r.status = status_of(r.conditions);
 }
 
-// Forward kinematics, e = f(theta) - r_d, the SVD of J and the tracking command J^+ v_task into r.qd_radps.
-template <typename ModelType, int MaxObstacles>
-void NtoaController<ModelType, MaxObstacles>::track_task(const Input& in, const Vector3<Scalar>& integral_m_s,
-                                                         Workspace& ws, Result& r) const {
+template <typename ModelType, int MaxObstacles, int TaskDim>
+bool NtoaController<ModelType, MaxObstacles, TaskDim>::reference_is_valid(const Input& in) {
+  if (!all_finite(in.theta_rad) || !all_finite(in.desired_position_m) || !all_finite(in.desired_velocity_mps) ||
+      !all_finite(in.realisation_error_mps)) {
+    return false;
+  }
+  if constexpr (TaskDim == kPoseTask) {
+    const auto& o = in.orientation;
+    return o.desired.is_valid() && all_finite(o.desired_angular_velocity_radps) && all_finite(o.realisation_error_radps);
+  }
+  return true;
+}
+
+// Forward kinematics, e = f(theta) - r_d (and e_o), the SVD of J and the tracking command J^+ v_task into
+// r.qd_radps.
+template <typename ModelType, int MaxObstacles, int TaskDim>
+void NtoaController<ModelType, MaxObstacles, TaskDim>::track_task(const Input& in, const TaskVector& integral_m_s,
+                                                                  Workspace& ws, Result& r) const {
   forward_kinematics(model_, in.theta_rad, ws.pose);
   r.error_m = ws.pose.end_effector_m() - in.desired_position_m;
-
-  end_effector_jacobian(ws.pose, ws.jacobian);
+  if constexpr (TaskDim == kPoseTask) {
+    r.orientation_error_rad = orientation_error(ws.pose.end_effector_rotation(), in.orientation.desired);
+    end_effector_geometric_jacobian(ws.pose, ws.jacobian);
+  } else {
+    end_effector_jacobian(ws.pose, ws.jacobian);
+  }
   ws.svd.update(ws.jacobian);  // warm: from the factor the workspace holds
   r.rank = ws.svd.rank();
   r.svd_sweeps = ws.svd.sweeps();
+  r.qd_radps = apply_pseudoinverse(ws.svd, task_velocity(in, integral_m_s, r), params_.damping);
+}
 
-  const Vector3<Scalar> v_task = in.desired_velocity_mps - params_.kp * r.error_m - params_.ki * integral_m_s +
-                                 in.realisation_error_mps;
-  r.qd_radps = apply_pseudoinverse(ws.svd, v_task, params_.damping);
+// v_task = r_d_dot - kP e - kI s + delta, with the rotational gains on a pose task's orientation rows.
+template <typename ModelType, int MaxObstacles, int TaskDim>
+auto NtoaController<ModelType, MaxObstacles, TaskDim>::task_velocity(const Input& in, const TaskVector& integral_m_s,
+                                                                     const Result& r) const -> TaskVector {
+  if constexpr (TaskDim == kPositionTask) {
+    return in.desired_velocity_mps - params_.kp * r.error_m - params_.ki * integral_m_s + in.realisation_error_mps;
+  } else {
+    const auto& o = in.orientation;
+    TaskVector v;
+    v.template head<3>() = in.desired_velocity_mps - params_.kp * r.error_m -
+                           params_.ki * Vector3<Scalar>(integral_m_s.template head<3>()) + in.realisation_error_mps;
+    v.template tail<3>() = o.desired_angular_velocity_radps - params_.kp_rotation * r.orientation_error_rad -
+                           params_.ki_rotation * Vector3<Scalar>(integral_m_s.template tail<3>()) + o.realisation_error_radps;
+    return v;
+  }
 }
 
 // r.qd_radps += kappa * V_N V_N^T qd_C, filling the distance report of r. Distances are computed for every
 // scheme (the monitor needs d_m); the escape velocity only when kappa != 0.
-template <typename ModelType, int MaxObstacles>
-void NtoaController<ModelType, MaxObstacles>::add_escape_term(Workspace& ws, Result& r) const {
+template <typename ModelType, int MaxObstacles, int TaskDim>
+void NtoaController<ModelType, MaxObstacles, TaskDim>::add_escape_term(Workspace& ws, Result& r) const {
   CriticalPointSet<Scalar, kLinks, MaxObstacles>& critical = ws.critical;
   find_critical_points(model_, ws.pose, obstacles_, critical);
   r.min_distance_m = critical.min_distance_m();
@@ -272,10 +314,12 @@ void NtoaController<ModelType, MaxObstacles>::add_escape_term(Workspace& ws, Res
   if (critical.nearest >= 0 && r.min_distance_m <= contact_distance_m<Scalar>()) r.conditions.set(StepCondition::contact);
   if (!params_.uses_escape()) return;
 
-  const EscapeVelocity<Scalar, kJoints> escape = escape_velocity(model_, ws.pose, critical, params_.escape);
-  r.escape_points = escape.active;
-  if (escape.active > 0) r.conditions.set(StepCondition::escape_active);
-  r.qd_radps += params_.kappa * project_onto_null_space(ws.svd, escape.qd_radps);
+  if constexpr (kHasNullSpace) {
+    const EscapeVelocity<Scalar, kJoints> escape = escape_velocity(model_, ws.pose, critical, params_.escape);
+    r.escape_points = escape.active;
+    if (escape.active > 0) r.conditions.set(StepCondition::escape_active);
+    r.qd_radps += params_.kappa * project_onto_null_space(ws.svd, escape.qd_radps);
+  }
 }
 
 }  // namespace ntoa

@@ -21,13 +21,17 @@ struct SchemeParams {
   EscapeProfile<Scalar> escape{lit<Scalar>(0.20), lit<Scalar>(0.05), lit<Scalar>(2.0)};
   // 0: truncated pseudoinverse. > 0: damped least squares with this lambda (same unit as sigma, m/rad).
   Scalar damping{};
+  // The pose task's orientation gains (1/s, 1/s^2; a position task does not read them): those of the
+  // position unless set.
+  Scalar kp_rotation{};
+  Scalar ki_rotation{};
 
   static SchemeParams mvn() { return {}; }
   static SchemeParams lee_buss(Scalar kappa, const EscapeProfile<Scalar>& escape) {
     return {Scalar(0), Scalar(0), kappa, escape, Scalar(0)};
   }
   static SchemeParams ntoa(Scalar kp, Scalar ki, Scalar kappa, const EscapeProfile<Scalar>& escape) {
-    return {kp, ki, kappa, escape, Scalar(0)};
+    return {kp, ki, kappa, escape, Scalar(0), kp, ki};
   }
 
   // The parameters of `scheme` from the gains a user gives: MVN drops all three, Lee & Buss the error feedback.
@@ -43,7 +47,8 @@ struct SchemeParams {
   template <typename Other>
   SchemeParams<Other> cast() const {
     const auto c = [](Scalar x) { return scalar_cast<Other>(x); };
-    return {c(kp), c(ki), c(kappa), {c(escape.outer_m), c(escape.inner_m), c(escape.max_speed_mps)}, c(damping)};
+    return {c(kp), c(ki), c(kappa), {c(escape.outer_m), c(escape.inner_m), c(escape.max_speed_mps)}, c(damping),
+            c(kp_rotation), c(ki_rotation)};
   }
 
   SchemeKind kind() const {
@@ -54,7 +59,7 @@ struct SchemeParams {
 
   // Gains finite and non-negative, escape profile ordered (d1 > d2 >= 0, v0 >= 0).
   bool is_valid() const {
-    for (Scalar g : {kp, ki, kappa, damping}) {
+    for (Scalar g : {kp, ki, kappa, damping, kp_rotation, ki_rotation}) {
       if (!math::is_finite(g) || g < Scalar(0)) return false;
     }
     return escape.is_valid();

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "ntoa/enum_names.hpp"
+#include "ntoa/kinematics/orientation_error.hpp"
 #include "ntoa/scalar/types.hpp"
 
 namespace ntoa {
@@ -62,16 +63,42 @@ constexpr StepStatus status_of(StepConditions c) {
   return StepStatus::ok;
 }
 
-template <typename Scalar, int Joints>
+// The task dimension m: the tool's position (3, the paper's task) or its full pose (6: position and
+// orientation). A pose task's reference and report carry the orientation; a position task's carry nothing
+// more (empty members).
+inline constexpr int kPositionTask = 3;
+inline constexpr int kPoseTask = 6;
+
+template <typename Scalar, int TaskDim>
+struct OrientationReference {
+  static_assert(TaskDim == kPositionTask, "a task is the position (3) or the pose (6)");
+};
+template <typename Scalar>
+struct OrientationReference<Scalar, kPoseTask> {
+  UnitQuaternion<Scalar> desired{};                                   // q_d, the tool frame in the world
+  Vector3<Scalar> desired_angular_velocity_radps = Vector3<Scalar>::Zero();  // omega_d, in the world
+  Vector3<Scalar> realisation_error_radps = Vector3<Scalar>::Zero();         // the rotational part of delta(t)
+};
+
+template <typename Scalar, int TaskDim>
+struct OrientationReport {};
+template <typename Scalar>
+struct OrientationReport<Scalar, kPoseTask> {
+  Vector3<Scalar> orientation_error_rad = Vector3<Scalar>::Zero();  // e_o (orientation_error.hpp)
+};
+
+template <typename Scalar, int Joints, int TaskDim = kPositionTask>
 struct StepInput {
   Vector<Scalar, Joints> theta_rad;
   Vector3<Scalar> desired_position_m;    // r_d
   Vector3<Scalar> desired_velocity_mps;  // r_d_dot
   Vector3<Scalar> realisation_error_mps = Vector3<Scalar>::Zero();  // delta(t) of eq. (7)
+  OrientationReference<Scalar, TaskDim> orientation{};
 };
 
-template <typename Scalar, int Joints>
-struct StepResult {
+// A base, not a member: a position task's result carries no empty member (no byte of RAM in a loop).
+template <typename Scalar, int Joints, int TaskDim = kPositionTask>
+struct StepResult : OrientationReport<Scalar, TaskDim> {
   StepStatus status = StepStatus::invalid_input;
   StepConditions conditions{};
   Vector<Scalar, Joints> qd_radps = Vector<Scalar, Joints>::Zero();  // the command, after saturation
