@@ -10,6 +10,7 @@ add_executable(ntoa-tests
   firmware/kinematics_test.cpp
   firmware/robot_models_test.cpp
   firmware/pose_task_test.cpp
+  firmware/joint_limits_test.cpp
   firmware/geometry_test.cpp
   firmware/avoidance_test.cpp
   firmware/control_test.cpp

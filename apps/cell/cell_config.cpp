@@ -153,6 +153,11 @@ CellConfig default_cell(const std::string& name) {
 }
 
 void read_cell_fields(const json& j, CellConfig& c) {
+  c.keep_joint_limits = true;  // a scenario file is a user's cell, not the paper's experiment
+  if (j.contains("joint_limits")) {
+    if (!j["joint_limits"].is_boolean()) throw FieldError("joint_limits: expected true or false");
+    c.keep_joint_limits = j["joint_limits"].get<bool>();
+  }
   if (j.contains("name")) {
     if (!j["name"].is_string()) throw FieldError("name: expected a string");
     c.name = j["name"];

@@ -207,6 +207,7 @@ int run(const Options& opt, const ntoa::cell::CellConfig& sc) {
   if (opt.realtime > 0) hal::request_realtime(opt.realtime, rt_note);
 
   SchemeParams<double> params = SchemeParams<double>::of_kind(opt.scheme, sc.kp, sc.ki, sc.kappa, sc.escape);
+  params.keep_joint_limits = sc.keep_joint_limits;
   map_gains_to_sampled_loop(params.kp, params.ki, 1.0 / opt.rate_hz);
   ObstacleSet<Scalar, cell::kMaxObstacles> obstacles;
   for (const auto& ob : sc.obstacles) obstacles.add(ob.template cast<Scalar>());

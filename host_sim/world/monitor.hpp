@@ -43,6 +43,10 @@ class Monitor {
       r_.samples.push_back({t, s.error_m, desired + s.error_m, desired, d, theta, link_ends(theta)});
       next_record_ += interval_;
     }
+    for (int i = 0; i < 7; ++i) {
+      const double margin = std::min(theta(i) - model_.joint_min_rad(i), model_.joint_max_rad(i) - theta(i));
+      r_.joint_limit_margin_min_rad = std::min(r_.joint_limit_margin_min_rad, margin);
+    }
     if (!model_.within_joint_limits(theta)) return fail(t, "a joint left its limits", Outcome::joint_limits);
     if (tracking_expected_ && norm > sc_.divergence_limit_m) return fail(t, "error diverged beyond the divergence limit");
     return true;

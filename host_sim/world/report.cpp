@@ -43,12 +43,14 @@ nlohmann::json to_json(const RunResult& r) {
   j["kp"] = r.kp;
   j["ki"] = r.ki;
   j["kappa"] = r.kappa;
+  j["joint_limits"] = r.joint_limits;
   j["applied_kp"] = r.applied_kp;
   j["applied_ki"] = r.applied_ki;
   j["gains_mapped"] = r.gains_mapped;
   j["mav_error_m"] = {r.mav_error_m(0), r.mav_error_m(1), r.mav_error_m(2)};
   j["max_error_norm_m"] = r.max_error_norm_m;
   j["final_error_norm_m"] = r.final_error_norm_m;
+  j["joint_limit_margin_min_rad"] = r.joint_limit_margin_min_rad;  // negative: a joint left its range
   j["min_distance_m"] = std::isfinite(r.min_distance_m) ? nlohmann::json(r.min_distance_m) : nlohmann::json(nullptr);  // null: no obstacle
   j["collision_intervals_s"] = nlohmann::json::array();
   for (const auto& iv : r.collision_intervals_s) j["collision_intervals_s"].push_back({iv[0], iv[1]});

@@ -48,9 +48,11 @@ std::string check_run_limits(const Scenario& sc, const RunOptions& o) {
 SchemeParams<double> resolve_params(const Scenario& sc, const RunOptions& o, RunResult& r) {
   SchemeParams<double> params = SchemeParams<double>::of_kind(o.scheme, o.kp >= 0 ? o.kp : sc.kp, o.ki >= 0 ? o.ki : sc.ki,
                                                               o.kappa >= 0 ? o.kappa : sc.kappa, sc.escape);
+  params.keep_joint_limits = o.joint_limits == JointLimits::scenario ? sc.keep_joint_limits : o.joint_limits == JointLimits::on;
   r.kp = params.kp;
   r.ki = params.ki;
   r.kappa = params.kappa;
+  r.joint_limits = params.keep_joint_limits;
   if (o.mode == Mode::discrete) r.gains_mapped = map_gains_to_sampled_loop(params.kp, params.ki, 1.0 / o.rate_hz);
   r.applied_kp = params.kp;
   r.applied_ki = params.ki;

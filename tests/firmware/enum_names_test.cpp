@@ -46,11 +46,12 @@ TEST(EnumNames, EveryEnumeratorHasItsOwnNameThatParsesBack) {
   check_names<SchemeKind>(kSchemeKindNames, 3);
   check_names<StepStatus>(kStepStatusNames, 4);
   check_names<ConfigStatus>(kConfigStatusNames, 6);
-  check_names<StepCondition>(kStepConditionNames, 7);
+  check_names<StepCondition>(kStepConditionNames, 9);
   check_names<ObstacleKind>(kObstacleKindNames, 5);
   check_names<app::LoopConfigField>(app::kLoopConfigFieldNames, 9);
   check_names<ScalarKind>(kScalarKindNames, 3);
   check_names<sim::Mode>(sim::kModeNames, 2);
+  check_names<sim::JointLimits>(sim::kJointLimitsNames, 3);
   check_names<sim::Bus>(sim::kBusNames, 3);
   check_names<sim::NoiseKind>(sim::kNoiseKindNames, 4);
   check_names<sim::Outcome>(sim::kOutcomeNames, 6);

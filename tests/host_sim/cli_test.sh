@@ -93,6 +93,16 @@ expect_outcome 0 ok "min d_m = none" run --scenario "$dir/no_obstacle.json"
 if grep -q '"min_distance_m": null' "$tmp/outcome.json"; then pass "no obstacle: min_distance_m is null"; else fail "no obstacle: $(grep min_distance "$tmp/outcome.json")"; fi
 expect_outcome 1 diverged "error diverged" run --scenario point --scheme lee-buss --noise constant
 expect_outcome 1 joint_limits "a joint left its limits" run --scenario "$dir/iiwa_to_its_limits.json"
+# The joint-limit term (on in scenario files): the iiwa pushed by kappa = 3 towards its limits stays inside
+# them and still tracks; off, the same run leaves them.
+expect_outcome 0 ok "final |e| = [0-9.]*e-1[0-9] m" run --scenario "$dir/iiwa_elbow_kappa3.json"
+if python3 -c 'import json,sys; d = json.load(open(sys.argv[1])); assert d["joint_limits"] and 0 < d["joint_limit_margin_min_rad"] < 1e-3' "$tmp/outcome.json"; then
+  pass "joint-limit term: on by default in a file, the closest joint within 1 mrad of its limit and inside it"
+else
+  fail "joint-limit term: $(grep joint_limit "$tmp/outcome.json")"
+fi
+expect_outcome 0 ok "outcome ok" run --scenario "$dir/iiwa_elbow_kappa3.json" --mode discrete --scalar fixed
+expect_outcome 1 joint_limits "a joint left its limits at t = 4.4" run --scenario "$dir/iiwa_elbow_kappa3.json" --joint-limits off
 
 # Scenario rules: the noise block applies without --noise (and --noise overrides); defaults follow the robot.
 out=$(run_sim run --scenario "$dir/constant_noise.json" 2>&1)

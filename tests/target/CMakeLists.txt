@@ -28,10 +28,14 @@ target_compile_definitions(ntoa-selftest-portable.elf PRIVATE NTOA_SCALAR=ntoa::
 target_compile_options(ntoa-selftest-portable.elf PRIVATE ${NTOA_TARGET_FLAGS})
 target_link_libraries(ntoa-selftest-portable.elf PRIVATE ntoa::firmware ntoa::hal_loopback ntoa::hal_cortex_m ntoa_warnings)
 
-add_executable(ntoa-controller.elf controller_image.cpp)
-target_compile_definitions(ntoa-controller.elf PRIVATE NTOA_SCALAR=${NTOA_TARGET_SCALAR})
-target_compile_options(ntoa-controller.elf PRIVATE ${NTOA_TARGET_FLAGS})
-target_link_libraries(ntoa-controller.elf PRIVATE ntoa::firmware ntoa::hal_cortex_m ntoa_warnings)
+# The controller alone: the paper's scheme (the budget image), and the same with the joint-limit term.
+foreach(image IN ITEMS ntoa-controller ntoa-controller-limits)
+  add_executable(${image}.elf controller_image.cpp)
+  target_compile_options(${image}.elf PRIVATE ${NTOA_TARGET_FLAGS})
+  target_link_libraries(${image}.elf PRIVATE ntoa::firmware ntoa::hal_cortex_m ntoa_warnings)
+endforeach()
+target_compile_definitions(ntoa-controller.elf PRIVATE NTOA_SCALAR=${NTOA_TARGET_SCALAR} NTOA_CONTROLLER_FEATURES=kPaperScheme)
+target_compile_definitions(ntoa-controller-limits.elf PRIVATE NTOA_SCALAR=${NTOA_TARGET_SCALAR} NTOA_CONTROLLER_FEATURES=kAll)
 
 # The Thumb-2 fixed-point kernels against their portable definitions, on every core (all are Thumb-2).
 add_executable(ntoa-fixed-kernels.elf fixed_kernels.cpp)
@@ -51,13 +55,15 @@ add_test(NAME target.KernelGuard COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMP
 add_test(NAME target.FixedKernels COMMAND ${NTOA_QEMU} -kernel $<TARGET_FILE:ntoa-fixed-kernels.elf>)
 set_tests_properties(target.FixedKernels PROPERTIES PASS_REGULAR_EXPRESSION "FIXED KERNELS PASS" TIMEOUT 300)
 add_test(NAME target.ControllerImage COMMAND ${NTOA_QEMU} -kernel $<TARGET_FILE:ntoa-controller.elf>)
+add_test(NAME target.ControllerImageWithJointLimits COMMAND ${NTOA_QEMU} -kernel $<TARGET_FILE:ntoa-controller-limits.elf>)
 set_tests_properties(target.ControllerImage PROPERTIES PASS_REGULAR_EXPRESSION "controller image ran" TIMEOUT 120)
 add_test(NAME target.NoHeap COMMAND ${CMAKE_COMMAND} -DNM=arm-none-eabi-nm
-         -DIMAGES=$<TARGET_FILE:ntoa-selftest.elf>;$<TARGET_FILE:ntoa-controller.elf> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_heap.cmake)
+         -DIMAGES=$<TARGET_FILE:ntoa-selftest.elf>;$<TARGET_FILE:ntoa-controller.elf>;$<TARGET_FILE:ntoa-controller-limits.elf> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_heap.cmake)
 string(JOIN " " NTOA_QEMU_LINE ${NTOA_QEMU})
 # Flash, RAM, worst-case stack of the control step and instructions per step, as JSON for docs/performance.md.
 add_test(NAME target.Budget COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/budget.py --cpu ${NTOA_CPU} --build ${CMAKE_BINARY_DIR}
          --selftest $<TARGET_FILE:ntoa-selftest.elf> --controller $<TARGET_FILE:ntoa-controller.elf>
+         --controller-with-joint-limits $<TARGET_FILE:ntoa-controller-limits.elf>
          --qemu "${NTOA_QEMU_LINE}" --out ${CMAKE_BINARY_DIR}/budget-${NTOA_CPU}.json)
 set_tests_properties(target.Budget PROPERTIES TIMEOUT 900 DEPENDS target.SelfTest LABELS budget)
 

@@ -93,7 +93,8 @@ def worst_stack(nodes, edges, root):
 
 
 def stack_of_step(build):
-    files = glob.glob(f"{build}/**/ntoa-controller.elf.dir/**/*.ci", recursive=True)
+    # The image with the joint-limit term: its step calls everything the paper's scheme does, and more.
+    files = glob.glob(f"{build}/**/ntoa-controller-limits.elf.dir/**/*.ci", recursive=True)
     if not files:
         raise RuntimeError("no .ci call-graph files (built with -fcallgraph-info=su?)")
     nodes, edges = call_graph(files)
@@ -131,13 +132,14 @@ def instructions(qemu, selftest):
 
 def main():
     ap = argparse.ArgumentParser()
-    for a in ("--cpu", "--build", "--selftest", "--controller", "--qemu", "--out"):
+    for a in ("--cpu", "--build", "--selftest", "--controller", "--controller-with-joint-limits", "--qemu", "--out"):
         ap.add_argument(a, required=True)
     args = ap.parse_args()
     try:
         stack, notes, stack_path = stack_of_step(args.build)
         report = {"cpu": args.cpu, "clock_mhz_assumed": CLOCK_MHZ[args.cpu],
                   "controller": sections(args.controller), "selftest": sections(args.selftest),
+                  "controller_with_joint_limits": sections(args.controller_with_joint_limits),
                   "step_stack_bytes": stack, "stack_path": stack_path, "stack_notes": notes, "scenes": instructions(args.qemu, args.selftest)}
     except (RuntimeError, subprocess.SubprocessError, OSError) as e:
         print(f"budget: measurement failed: {e}")

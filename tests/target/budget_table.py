@@ -19,6 +19,7 @@ def row(r):
     ins = next((k for k in r["checks"] if "instructions" in k), None)
     return (f"| {r['cpu']} ({SCALAR[r['cpu']]}) | {kib(c['flash_bytes'])} ({mark('controller flash <= 32 KiB')}) | "
             f"{kib(c['ram_bytes'])} ({mark('controller static RAM <= 4 KiB')}) | {r['step_stack_bytes']} B ({mark('step stack <= 2 KiB')}) | "
+            f"{kib(r['controller_with_joint_limits']['flash_bytes'])} / {kib(r['controller_with_joint_limits']['ram_bytes'])} | "
             f"{kib(s['flash_bytes'])} / {kib(s['ram_bytes'])} | {p['instructions_per_step_mean']:,} / {p['instructions_per_step_max']:,} | "
             f"{w['instructions_per_step_mean']:,} / {w['instructions_per_step_max']:,}{' (' + mark(ins) + ')' if ins else ''} | "
             f"{w['time_per_step_us_at_clock']:.0f} us at {r['clock_mhz_assumed']} MHz | "
@@ -28,10 +29,10 @@ def row(r):
 def main():
     reports = [json.load(open(p)) for p in sys.argv[1:4]]
     doc = sys.argv[4]
-    table = ["| target | controller flash (<= 32 KiB) | controller static RAM (<= 4 KiB) | step stack (<= 2 KiB) | self-test flash / RAM | "
+    table = ["| target | controller flash (<= 32 KiB) | controller static RAM (<= 4 KiB) | step stack (<= 2 KiB) | with the joint-limit term: flash / RAM | self-test flash / RAM | "
              "instructions per step, point: mean / max | window: mean / max (M4F <= 20,000, M3 <= 60,000) | window step time (estimate, 1 IPC) | "
              "self-test d_m point / window, MAV |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|"]
     table += [row(r) for r in reports]
     text = open(doc).read()
     block = BEGIN + "\n" + "\n".join(table) + "\n" + END

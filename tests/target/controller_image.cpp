@@ -27,11 +27,12 @@ NullPort g_port;
 
 extern "C" int ntoa_app_main() {
   static ntoa::hal::SysTickClock clock(25000000u);
-  static ntoa::app::ControlLoop<ntoa::Pa10Model<Scalar>, 1> loop(g_port, clock);
+  static ntoa::app::ControlLoop<ntoa::Pa10Model<Scalar>, 1, ntoa::controller_feature::NTOA_CONTROLLER_FEATURES> loop(g_port, clock);
   ntoa::ObstacleSet<Scalar, 1> obstacles;
   obstacles.add(ntoa::Obstacle<Scalar>::point({ntoa::lit<Scalar>(-0.29), ntoa::lit<Scalar>(-0.06), ntoa::lit<Scalar>(0.72)}));
-  const auto params = ntoa::SchemeParams<Scalar>::ntoa(ntoa::lit<Scalar>(10), ntoa::lit<Scalar>(10), ntoa::lit<Scalar>(1),
+  auto params = ntoa::SchemeParams<Scalar>::ntoa(ntoa::lit<Scalar>(10), ntoa::lit<Scalar>(10), ntoa::lit<Scalar>(1),
                                                        {ntoa::lit<Scalar>(0.2), ntoa::lit<Scalar>(0.05), ntoa::lit<Scalar>(2)});
+  params.keep_joint_limits = decltype(loop)::Controller::kHasJointLimitTerm;
   if (loop.configure(ntoa::pa10_model<Scalar>(), params, obstacles, ntoa::app::LoopConfig{}) != ntoa::ConfigStatus::ok) return 1;
   for (int k = 0; k < 10; ++k) {
     loop.begin_cycle();

@@ -92,14 +92,14 @@ inline constexpr std::array<const char*, 7> kRejectNames{{"wrong_crc", "repeated
 constexpr const char* to_string(Reject r) { return enum_name(r, kRejectNames); }
 
 // For a robot model type with the protocol's joint count (Model fixes the scalar and the links).
-template <typename Model, int MaxObstacles>
+template <typename Model, int MaxObstacles, unsigned ControllerFeatures = controller_feature::kAll>
 class ControlLoop {
   static constexpr int J = protocol::kJoints;
   static_assert(Model::kJoints == J, "the bus protocol carries protocol::kJoints joints");
 
  public:
   using Scalar = typename Model::scalar_type;
-  using Controller = NtoaController<Model, MaxObstacles>;
+  using Controller = NtoaController<Model, MaxObstacles, kPositionTask, ControllerFeatures>;
 
   ControlLoop(hal::CanPort& port, hal::Clock& clock) : port_(port), clock_(clock) {}
 

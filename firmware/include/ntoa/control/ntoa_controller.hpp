@@ -10,12 +10,22 @@
 
 #include "ntoa/enum_names.hpp"
 #include "ntoa/compiler.hpp"
+#include "ntoa/control/joint_limits.hpp"
 #include "ntoa/control/saturation.hpp"
 #include "ntoa/control/scheme_params.hpp"
 #include "ntoa/control/step_result.hpp"
 #include "ntoa/linalg/pseudoinverse.hpp"
 
 namespace ntoa {
+
+// What a controller type compiles in beyond the paper's scheme: an image pays (in flash) only for what it
+// names. The joint-limit term costs about 2.7 KiB of Q31.32 code on a Cortex-M3 (docs/performance.md); a
+// controller without it refuses parameters that ask for it.
+namespace controller_feature {
+inline constexpr unsigned kJointLimitTerm = 1u << 0;
+inline constexpr unsigned kPaperScheme = 0u;
+inline constexpr unsigned kAll = kJointLimitTerm;
+}  // namespace controller_feature
 
 // invalid_loop_config: ControlLoop::configure refused its LoopConfig (refused_field() names the field).
 // not_configured: a runtime update (set_obstacles) before configure().
@@ -66,7 +76,7 @@ class SaturationWindow {
 // Not reentrant: step() uses the controller's own workspace (one controller per control task), and
 // controllers of one fixed-point type must not preempt each other (SaturationWindow). evaluate() is const
 // and pure (bit-identical on repeat); its workspace is the caller's.
-template <typename ModelType, int MaxObstacles, int TaskDim = kPositionTask>
+template <typename ModelType, int MaxObstacles, int TaskDim = kPositionTask, unsigned Features = controller_feature::kAll>
 class NtoaController {
  public:
   using Model = ModelType;
@@ -74,6 +84,8 @@ class NtoaController {
   static constexpr int kJoints = Model::kJoints;
   static constexpr int kLinks = Model::kLinks;
   static constexpr int kTaskDim = TaskDim;
+  static constexpr unsigned kFeatures = Features;
+  static constexpr bool kHasJointLimitTerm = (Features & controller_feature::kJointLimitTerm) != 0u;
   static_assert(TaskDim == kPositionTask || TaskDim == kPoseTask, "the task is the position (3) or the pose (6)");
   static_assert(kJoints >= TaskDim, "the arm needs at least as many joints as the task has dimensions");
   // An escape needs a null space: n - m >= 1 (a pose task on a 6-joint arm has none; configure refuses it).
@@ -93,6 +105,7 @@ class NtoaController {
     if (!model.is_valid()) return ConfigStatus::invalid_model;
     if (!params.is_valid()) return ConfigStatus::invalid_params;  // obstacles: a set holds valid ones only
     if (!kHasNullSpace && params.uses_escape()) return ConfigStatus::invalid_params;
+    if (!kHasJointLimitTerm && params.keep_joint_limits) return ConfigStatus::invalid_params;
     model_ = model;
     params_ = params;
     obstacles_ = obstacles;
@@ -207,7 +220,8 @@ class NtoaController {
   NTOA_NOINLINE void track_task(const Input& in, const TaskVector& integral_m_s, Workspace& ws, Result& r) const;
   TaskVector task_velocity(const Input& in, const TaskVector& integral_m_s, const Result& r) const;
   NTOA_NOINLINE void add_escape_term(Workspace& ws, Result& r) const;
-  void judge(const Svd& svd, Result& r) const;
+  NTOA_NOINLINE void keep_joint_limits(const Input& in, const TaskVector& integral_m_s, Workspace& ws, Result& r) const;
+  void judge(SvdStatus task_svd, Result& r) const;
 
   Model model_{};
   Params params_{};
@@ -220,8 +234,8 @@ class NtoaController {
   Workspace workspace_{};
 };
 
-template <typename ModelType, int MaxObstacles, int TaskDim>
-void NtoaController<ModelType, MaxObstacles, TaskDim>::compute(const Input& in, const TaskVector& integral_m_s,
+template <typename ModelType, int MaxObstacles, int TaskDim, unsigned Features>
+void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::compute(const Input& in, const TaskVector& integral_m_s,
                                                                Workspace& ws, Result& r) const {
   r = Result{};
   if (!configured_ || !reference_is_valid(in) || !all_finite(integral_m_s)) return;  // invalid_input, zero command
@@ -230,7 +244,11 @@ void NtoaController<ModelType, MaxObstacles, TaskDim>::compute(const Input& in, 
   // Phases in separate frames: each returns before the next starts, so the step's stack is the deepest
   // phase (the distance search under add_escape_term), not their sum (docs/performance.md).
   track_task(in, integral_m_s, ws, r);
+  const SvdStatus task_svd = ws.svd.status();  // the joint-limit term re-uses the SVD's space
   add_escape_term(ws, r);
+  if constexpr (kHasJointLimitTerm) {
+    if (params_.keep_joint_limits) keep_joint_limits(in, integral_m_s, ws, r);
+  }
   Vector<Scalar, kJoints>& qd = r.qd_radps;
   r.saturation_factor = saturate_uniformly(qd, model_.joint_velocity_max_radps);
   if (r.saturation_factor < Scalar(1)) r.conditions.set(StepCondition::velocity_saturated);
@@ -238,24 +256,24 @@ void NtoaController<ModelType, MaxObstacles, TaskDim>::compute(const Input& in, 
     r = Result{};
     return;
   }
-  judge(ws.svd, r);
+  judge(task_svd, r);
 }
 
 // The verdict: the SVD's outcome joins the conditions, then status_of() decides.
-template <typename ModelType, int MaxObstacles, int TaskDim>
-void NtoaController<ModelType, MaxObstacles, TaskDim>::judge(const Svd& svd, Result& r) const {
-  if (svd.status() == SvdStatus::invalid_input) {
+template <typename ModelType, int MaxObstacles, int TaskDim, unsigned Features>
+void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::judge(SvdStatus task_svd, Result& r) const {
+  if (task_svd == SvdStatus::invalid_input) {
     r.status = StepStatus::invalid_input;
     r.qd_radps.setZero();
     return;
   }
-  if (svd.status() == SvdStatus::sweep_cap_reached) r.conditions.set(StepCondition::svd_capped);
-  if (svd.rank() < kTaskDim) r.conditions.set(StepCondition::rank_deficient);
+  if (task_svd == SvdStatus::sweep_cap_reached) r.conditions.set(StepCondition::svd_capped);
+  if (r.rank < kTaskDim) r.conditions.set(StepCondition::rank_deficient);
   r.status = status_of(r.conditions);
 }
 
-template <typename ModelType, int MaxObstacles, int TaskDim>
-bool NtoaController<ModelType, MaxObstacles, TaskDim>::reference_is_valid(const Input& in) {
+template <typename ModelType, int MaxObstacles, int TaskDim, unsigned Features>
+bool NtoaController<ModelType, MaxObstacles, TaskDim, Features>::reference_is_valid(const Input& in) {
   if (!all_finite(in.theta_rad) || !all_finite(in.desired_position_m) || !all_finite(in.desired_velocity_mps) ||
       !all_finite(in.realisation_error_mps)) {
     return false;
@@ -269,8 +287,8 @@ bool NtoaController<ModelType, MaxObstacles, TaskDim>::reference_is_valid(const 
 
 // Forward kinematics, e = f(theta) - r_d (and e_o), the SVD of J and the tracking command J^+ v_task into
 // r.qd_radps.
-template <typename ModelType, int MaxObstacles, int TaskDim>
-void NtoaController<ModelType, MaxObstacles, TaskDim>::track_task(const Input& in, const TaskVector& integral_m_s,
+template <typename ModelType, int MaxObstacles, int TaskDim, unsigned Features>
+void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::track_task(const Input& in, const TaskVector& integral_m_s,
                                                                   Workspace& ws, Result& r) const {
   forward_kinematics(model_, in.theta_rad, ws.pose);
   r.error_m = ws.pose.end_effector_m() - in.desired_position_m;
@@ -287,8 +305,8 @@ void NtoaController<ModelType, MaxObstacles, TaskDim>::track_task(const Input& i
 }
 
 // v_task = r_d_dot - kP e - kI s + delta, with the rotational gains on a pose task's orientation rows.
-template <typename ModelType, int MaxObstacles, int TaskDim>
-auto NtoaController<ModelType, MaxObstacles, TaskDim>::task_velocity(const Input& in, const TaskVector& integral_m_s,
+template <typename ModelType, int MaxObstacles, int TaskDim, unsigned Features>
+auto NtoaController<ModelType, MaxObstacles, TaskDim, Features>::task_velocity(const Input& in, const TaskVector& integral_m_s,
                                                                      const Result& r) const -> TaskVector {
   if constexpr (TaskDim == kPositionTask) {
     return in.desired_velocity_mps - params_.kp * r.error_m - params_.ki * integral_m_s + in.realisation_error_mps;
@@ -303,10 +321,29 @@ auto NtoaController<ModelType, MaxObstacles, TaskDim>::task_velocity(const Input
   }
 }
 
+// The joint-limit term (joint_limits.hpp) on the scheme's command; nothing more to do while every joint is
+// within its bounds. It factorises J W in the workspace's SVD and Jacobian (their task values are recorded
+// in r before; the next step warm-starts from the J W factor, as good a start as J's), keeping the step's
+// stack within its budget.
+template <typename ModelType, int MaxObstacles, int TaskDim, unsigned Features>
+void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::keep_joint_limits(const Input& in, const TaskVector& integral_m_s,
+                                                                                   Workspace& ws, Result& r) const {
+  const JointVelocityBounds<Scalar, kJoints> bounds = joint_velocity_bounds(model_, in.theta_rad, period_s_);
+  if (furthest_beyond(r.qd_radps, bounds) < 0) return;
+  Vector<Scalar, kJoints> escape = Vector<Scalar, kJoints>::Zero();
+  if constexpr (kHasNullSpace) {
+    if (params_.uses_escape()) escape = params_.kappa * escape_velocity(model_, ws.pose, ws.critical, params_.escape).qd_radps;
+  }
+  const JointLimitOutcome o = keep_within_bounds(ws.jacobian, task_velocity(in, integral_m_s, r), escape, bounds,
+                                                 params_.damping, ws.svd, r.qd_radps);
+  if (o.active) r.conditions.set(StepCondition::joint_limits_active);
+  if (o.task_violated) r.conditions.set(StepCondition::task_violated);
+}
+
 // r.qd_radps += kappa * V_N V_N^T qd_C, filling the distance report of r. Distances are computed for every
 // scheme (the monitor needs d_m); the escape velocity only when kappa != 0.
-template <typename ModelType, int MaxObstacles, int TaskDim>
-void NtoaController<ModelType, MaxObstacles, TaskDim>::add_escape_term(Workspace& ws, Result& r) const {
+template <typename ModelType, int MaxObstacles, int TaskDim, unsigned Features>
+void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::add_escape_term(Workspace& ws, Result& r) const {
   CriticalPointSet<Scalar, kLinks, MaxObstacles>& critical = ws.critical;
   find_critical_points(model_, ws.pose, obstacles_, critical);
   r.min_distance_m = critical.min_distance_m();

@@ -25,6 +25,8 @@ struct SchemeParams {
   // position unless set.
   Scalar kp_rotation{};
   Scalar ki_rotation{};
+  // The joint-limit term (joint_limits.hpp): off in the paper's scheme, on in user scenarios.
+  bool keep_joint_limits = false;
 
   static SchemeParams mvn() { return {}; }
   static SchemeParams lee_buss(Scalar kappa, const EscapeProfile<Scalar>& escape) {
@@ -48,7 +50,7 @@ struct SchemeParams {
   SchemeParams<Other> cast() const {
     const auto c = [](Scalar x) { return scalar_cast<Other>(x); };
     return {c(kp), c(ki), c(kappa), {c(escape.outer_m), c(escape.inner_m), c(escape.max_speed_mps)}, c(damping),
-            c(kp_rotation), c(ki_rotation)};
+            c(kp_rotation), c(ki_rotation), keep_joint_limits};
   }
 
   SchemeKind kind() const {

@@ -33,31 +33,35 @@ enum class StepCondition : std::uint8_t {
   escape_active,         // the escape velocity acts (escape_points > 0)
   contact,               // a link touches or penetrates an obstacle (d_m at or below the contact distance)
   arithmetic_saturated,  // the scalar type clamped a result in this step (Q-format overflow; never in float)
+  joint_limits_active,   // the joint-limit term held a joint at its velocity bound (joint_limits.hpp)
+  task_violated,         // the joint-limit term could not keep the task velocity: J qd != v_task
 };
 
-inline constexpr std::array<const char*, 7> kStepConditionNames{{"rank_deficient", "svd_capped", "velocity_saturated",
+inline constexpr std::array<const char*, 9> kStepConditionNames{{"rank_deficient", "svd_capped", "velocity_saturated",
                                                                  "outside_joint_limits", "escape_active", "contact",
-                                                                 "arithmetic_saturated"}};
+                                                                 "arithmetic_saturated", "joint_limits_active",
+                                                                 "task_violated"}};
 constexpr const char* to_string(StepCondition c) { return enum_name(c, kStepConditionNames); }
 
 // A set of StepConditions in one byte (bit i = condition i).
 class StepConditions {
  public:
-  constexpr void set(StepCondition c) { bits_ = static_cast<std::uint8_t>(bits_ | bit(c)); }
+  constexpr void set(StepCondition c) { bits_ = static_cast<std::uint16_t>(bits_ | bit(c)); }
   constexpr bool has(StepCondition c) const { return (bits_ & bit(c)) != 0; }
   constexpr bool none() const { return bits_ == 0; }
-  constexpr std::uint8_t bits() const { return bits_; }
+  constexpr std::uint16_t bits() const { return bits_; }
 
  private:
-  static constexpr std::uint8_t bit(StepCondition c) { return static_cast<std::uint8_t>(1u << static_cast<unsigned>(c)); }
-  std::uint8_t bits_ = 0;
+  static constexpr std::uint16_t bit(StepCondition c) { return static_cast<std::uint16_t>(1u << static_cast<unsigned>(c)); }
+  std::uint16_t bits_ = 0;
 };
 
 // The status the conditions call for (the table above).
 constexpr StepStatus status_of(StepConditions c) {
   if (c.has(StepCondition::contact) || c.has(StepCondition::arithmetic_saturated)) return StepStatus::unsafe;
   if (c.has(StepCondition::rank_deficient) || c.has(StepCondition::svd_capped) ||
-      c.has(StepCondition::velocity_saturated) || c.has(StepCondition::outside_joint_limits)) {
+      c.has(StepCondition::velocity_saturated) || c.has(StepCondition::outside_joint_limits) ||
+      c.has(StepCondition::task_violated)) {
     return StepStatus::limited;
   }
   return StepStatus::ok;

@@ -204,6 +204,8 @@ struct ScalarTraits<Fixed<F>> {
   static Q cos(Q x) { return ntoa::cos(x); }
   static void sin_cos(Q x, Q& s, Q& c) { ntoa::sin_cos(x, s, c); }
   static Q abs(Q x) { return ntoa::abs(x); }
+  // The fraction bits cleared: the largest integer at or below x (two's complement).
+  static constexpr Q floor(Q x) { return Q::from_raw(x.raw() & ~((std::int64_t{1} << F) - 1)); }
   static constexpr bool is_finite(Q) { return true; }  // every bit pattern is a number
   // Nearest integer, ties toward +infinity (integer-only).
   static constexpr std::int64_t round_to_int(Q x) { return (x.raw() >> F) + ((x.raw() >> (F - 1)) & 1); }

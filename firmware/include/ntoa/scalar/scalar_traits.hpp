@@ -25,6 +25,7 @@ struct FloatingScalarTraits {
   static constexpr Float from_double(double value) { return static_cast<Float>(value); }
   static constexpr double to_double(Float value) { return static_cast<double>(value); }
   static Float sqrt(Float x) { return std::sqrt(x); }
+  static Float floor(Float x) { return std::floor(x); }
   static Float sin(Float x) { return std::sin(x); }
   static Float cos(Float x) { return std::cos(x); }
   static void sin_cos(Float x, Float& s, Float& c) {
@@ -72,6 +73,8 @@ template <typename Scalar>
 void sin_cos(Scalar x, Scalar& s, Scalar& c) { ScalarTraits<Scalar>::sin_cos(x, s, c); }
 template <typename Scalar>
 Scalar abs(Scalar x) { return ScalarTraits<Scalar>::abs(x); }
+template <typename Scalar>
+Scalar floor(Scalar x) { return ScalarTraits<Scalar>::floor(x); }
 template <typename Scalar>
 bool is_finite(Scalar x) { return ScalarTraits<Scalar>::is_finite(x); }
 template <typename Scalar>

@@ -23,6 +23,11 @@ enum class Mode { continuous, discrete };
 inline constexpr std::array<const char*, 2> kModeNames{{"continuous", "discrete"}};
 const char* to_string(Mode m);
 
+// The joint-limit term of a run: the scenario's setting (off in the paper's scenes, on in files) or forced.
+enum class JointLimits { scenario, on, off };
+inline constexpr std::array<const char*, 3> kJointLimitsNames{{"scenario", "on", "off"}};
+inline const char* to_string(JointLimits j) { return enum_name(j, kJointLimitsNames); }
+
 // How controller and plant are connected: directly (a function call per step) or over the in-process
 // loopback CAN bus, through the firmware's control-loop application and one drive emulator per joint.
 enum class Bus { direct, loopback, socketcan };
@@ -53,6 +58,7 @@ struct RunOptions {
   double rate_hz = 1000.0;
   // Overrides of the scenario's values; negative means "use the scenario's".
   double kp = -1, ki = -1, kappa = -1;
+  JointLimits joint_limits = JointLimits::scenario;
   IntegratorOptions integrator{};
   double record_interval_s = 1e-3;  // time-series sampling
   Bus bus = Bus::direct;             // loopback and socketcan need the discrete mode
@@ -99,6 +105,8 @@ struct RunResult {
   std::string scenario, scheme, noise, mode, scalar;
   bool arithmetic_saturated = false;  // the fixed-point controller clamped a result during the run
   double kp = 0, ki = 0, kappa = 0;           // as given
+  bool joint_limits = false;                  // the joint-limit term was on
+  double joint_limit_margin_min_rad = std::numeric_limits<double>::infinity();  // min over t, i of the distance to a limit
   double applied_kp = 0, applied_ki = 0;      // as used (discrete mode may pole-match them)
   bool gains_mapped = false;
   Vector3<double> mav_error_m = Vector3<double>::Zero();

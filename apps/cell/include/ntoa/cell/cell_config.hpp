@@ -32,6 +32,9 @@ struct CellConfig {
   double kappa = 1.0;
   double kp = 10.0;
   double ki = 10.0;
+  // The joint-limit term (firmware joint_limits.hpp): off in the paper's scenes, on in a scenario file
+  // unless it says "joint_limits": false.
+  bool keep_joint_limits = false;
 
   RobotModel<double, 7, 4> robot_model() const;
 };
@@ -39,7 +42,7 @@ struct CellConfig {
 // The fields of a scenario file: the cell's, read here, and the simulation's, which the simulator reads
 // and a controller ignores.
 inline const std::vector<std::string> kCellFields{"name", "extends", "robot", "tool_length_m", "theta0_rad", "path",
-                                                  "obstacles", "escape", "kappa", "kp", "ki"};
+                                                  "obstacles", "escape", "kappa", "kp", "ki", "joint_limits"};
 inline const std::vector<std::string> kSimulationFields{"safety_distance_m", "divergence_limit_m", "noise"};
 std::vector<std::string> scenario_fields();  // both
 
