@@ -42,7 +42,7 @@ void add_controller_options(CLI::App& run, RunCli& c) {
   run.add_option("--ki", c.o.ki, "integral gain kI (default: the scenario's)")->check(cli::number_in(0));
   run.add_option("--kappa", c.o.kappa, "escape gain kappa (default: the scenario's)")->check(cli::number_in(0));
   cli::add_choice(run, "--joint-limits", c.o.joint_limits, sim::kJointLimitsNames,
-                  "the joint-limit term: on, off or the scenario's (default: off in point and window, on in files)");
+                  "the joint-limit term: on, off or scenario (default scenario: off in point and window, on in files)");
   cli::add_choice(run, "--mode", c.o.mode, sim::kModeNames,
                   "continuous (the loop as an ODE; default) or discrete (the firmware loop; default on a bus)");
   run.add_option("--rate", c.o.rate_hz, "discrete mode: control rate in Hz (default 1000)")

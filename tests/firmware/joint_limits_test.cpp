@@ -23,7 +23,7 @@ namespace {
 template <typename Scalar>
 void brake_run(double& overshoot, double& worst_deceleration, double& rest_distance) {
   auto model = ntoa::iiwa14_model<Scalar>();
-  const double h = 1e-3, a = ntoa::to_double(model.joint_acceleration_max_radps2(3));
+  const double h = 1e-3;
   ntoa::Vector<Scalar, 7> q = ntoa::Vector<Scalar, 7>::Zero();
   q(3) = model.joint_max_rad(3) - ntoa::lit<Scalar>(0.5);
   double previous = ntoa::to_double(model.joint_velocity_max_radps(3));
@@ -38,7 +38,6 @@ void brake_run(double& overshoot, double& worst_deceleration, double& rest_dista
     overshoot = std::max(overshoot, ntoa::to_double(q(3) - (model.joint_max_rad(3) - ntoa::lit<Scalar>(ntoa::kJointLimitGuard_rad))));
   }
   rest_distance = ntoa::to_double(model.joint_max_rad(3) - ntoa::lit<Scalar>(ntoa::kJointLimitGuard_rad) - q(3));
-  CHECK(a > 0);
 }
 
 }  // namespace
@@ -67,20 +66,20 @@ using Iiwa = ntoa::NtoaController<ntoa::Iiwa14Model<double>, 1>;
 using PandaPose = ntoa::NtoaController<ntoa::PandaModel<double>, 1, ntoa::kPoseTask>;
 
 struct NearLimitFigures {
-  int runs = 0, limited = 0, violated = 0;
+  int runs = 0, limited = 0, violated = 0, escaping = 0;
   double worst_bound_excess = 0, worst_task_error = 0;
 };
 
 // Random configurations with one joint (a position task) or two (a pose task) 1e-4 to 0.02 rad from a
-// limit and a task velocity up to 0.3 m/s (and rad/s): every command within the bounds; where the task is
-// not reported violated, J qd = v_task.
+// limit, a task velocity up to 0.3 m/s (and rad/s) and a point obstacle 8 cm from the elbow (the escape
+// acts): every command within the bounds; where the task is not reported violated, J qd = v_task.
 template <typename Controller>
 NearLimitFigures near_limit_figures(const typename Controller::Model& model, std::uint64_t seed) {
   constexpr int kTask = Controller::kTaskDim;
   ntoa::test::Random rng(seed);
   NearLimitFigures f;
   Controller c;
-  auto params = ntoa::SchemeParams<double>{};
+  auto params = ntoa::SchemeParams<double>::ntoa(0, 0, 0.2, {0.2, 0.05, 2.0});
   params.keep_joint_limits = true;
   CHECK_EQUAL(static_cast<int>(ntoa::ConfigStatus::ok), static_cast<int>(c.configure(model, params, {})));
   for (int n = 0; n < 500; ++n) {
@@ -92,6 +91,9 @@ NearLimitFigures near_limit_figures(const typename Controller::Model& model, std
     }
     ntoa::ChainPose<double, 7> pose;
     ntoa::forward_kinematics(model, q, pose);
+    ntoa::ObstacleSet<double, 1> obstacle;
+    CHECK_TRUE(obstacle.add(ntoa::Obstacle<double>::point(pose.frame_origin_m(4) + 0.08 * rng.uniform_matrix<3, 1>().normalized())));
+    CHECK_EQUAL(static_cast<int>(ntoa::ConfigStatus::ok), static_cast<int>(c.set_obstacles(obstacle)));
     typename Controller::Input in{q, pose.end_effector_m(), 0.3 * rng.uniform_matrix<3, 1>()};
     ntoa::Vector<double, kTask> v;
     v.template head<3>() = in.desired_velocity_mps;
@@ -108,6 +110,7 @@ NearLimitFigures near_limit_figures(const typename Controller::Model& model, std
       f.worst_bound_excess = std::max({f.worst_bound_excess, r.qd_radps(i) - b.upper_radps(i), b.lower_radps(i) - r.qd_radps(i)});
     }
     f.limited += r.has(ntoa::StepCondition::joint_limits_active) ? 1 : 0;
+    f.escaping += r.has(ntoa::StepCondition::escape_active) && r.has(ntoa::StepCondition::joint_limits_active) ? 1 : 0;
     if (r.has(ntoa::StepCondition::task_violated)) {
       ++f.violated;
       continue;
@@ -125,16 +128,26 @@ TEST(JointLimits, CommandsStayWithinTheBoundsAndKeepTheTask) {
   const NearLimitFigures p = near_limit_figures<Iiwa>(ntoa::iiwa14_model<double>(), 191);
   const NearLimitFigures o = near_limit_figures<PandaPose>(ntoa::panda_model<double>(), 192);
   for (const auto* f : {&p, &o}) {
-    std::printf("\n  %s near a limit, %d runs: term active in %d, task violated in %d; worst bound excess %.1e rad/s, |J qd - v| %.1e",
-                f == &p ? "iiwa position task" : "Panda pose task", f->runs, f->limited, f->violated, f->worst_bound_excess,
-                f->worst_task_error);
+    std::printf("\n  %s near a limit, %d runs: term active in %d (%d of them escaping), task violated in %d; worst bound excess %.1e rad/s, |J qd - v| %.1e",
+                f == &p ? "iiwa position task" : "Panda pose task", f->runs, f->limited, f->escaping, f->violated,
+                f->worst_bound_excess, f->worst_task_error);
     CHECK(f->runs > 300);
-    CHECK(f->limited > 50);  // the scenes do push joints into their limits
+    CHECK(f->limited > 50);   // the scenes do push joints into their limits
+    CHECK(f->escaping > 20);  // with the escape acting beside the term
     CHECK(f->worst_bound_excess <= 1e-12);
     CHECK(f->worst_task_error < 1e-12);
   }
   CHECK(p.violated < p.limited / 10);  // a 3-D task on 7 joints: nearly always kept
   CHECK(o.violated > 0);               // a 6-D task has one spare joint: two held joints break it, and it is said
+}
+
+TEST(JointLimits, AControllerWithoutTheTermRefusesToUseIt) {
+  ntoa::NtoaController<ntoa::Iiwa14Model<double>, 1, ntoa::kPositionTask, ntoa::controller_feature::kPaperScheme> paper;
+  auto params = ntoa::SchemeParams<double>{};
+  CHECK_EQUAL(static_cast<int>(ntoa::ConfigStatus::ok), static_cast<int>(paper.configure(ntoa::iiwa14_model<double>(), params, {})));
+  params.keep_joint_limits = true;
+  CHECK_EQUAL(static_cast<int>(ntoa::ConfigStatus::invalid_params),
+              static_cast<int>(paper.configure(ntoa::iiwa14_model<double>(), params, {})));
 }
 
 TEST(JointLimits, TheTermIsOffUnlessAskedFor) {

@@ -56,7 +56,8 @@ add_test(NAME target.FixedKernels COMMAND ${NTOA_QEMU} -kernel $<TARGET_FILE:nto
 set_tests_properties(target.FixedKernels PROPERTIES PASS_REGULAR_EXPRESSION "FIXED KERNELS PASS" TIMEOUT 300)
 add_test(NAME target.ControllerImage COMMAND ${NTOA_QEMU} -kernel $<TARGET_FILE:ntoa-controller.elf>)
 add_test(NAME target.ControllerImageWithJointLimits COMMAND ${NTOA_QEMU} -kernel $<TARGET_FILE:ntoa-controller-limits.elf>)
-set_tests_properties(target.ControllerImage PROPERTIES PASS_REGULAR_EXPRESSION "controller image ran" TIMEOUT 120)
+set_tests_properties(target.ControllerImage target.ControllerImageWithJointLimits PROPERTIES
+                     PASS_REGULAR_EXPRESSION "controller image ran" TIMEOUT 120)
 add_test(NAME target.NoHeap COMMAND ${CMAKE_COMMAND} -DNM=arm-none-eabi-nm
          -DIMAGES=$<TARGET_FILE:ntoa-selftest.elf>;$<TARGET_FILE:ntoa-controller.elf>;$<TARGET_FILE:ntoa-controller-limits.elf> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_heap.cmake)
 string(JOIN " " NTOA_QEMU_LINE ${NTOA_QEMU})

@@ -6,8 +6,9 @@
 // command kept within them by saturation in the null space (in the manner of Flacco, De Luca & Khatib
 // 2012): the joint furthest beyond its bound is fixed at it and the task velocity is re-solved with the
 // other joints, qd = qd_N + (J W)^+ (v_task - J qd_N) + P_W W qd_esc, until every joint is within its
-// bounds. When the remaining joints cannot carry the task (rank(J W) < m) or all joints are fixed, the
-// task velocity is not kept and the result says so. At most `Joints` re-solutions, each one SVD.
+// bounds. When the remaining joints cannot carry the task (rank(J W) < m), the task velocity is not kept
+// and the result says so. At most `Joints` re-solutions, each one SVD; held joints sit exactly at their
+// bounds (their columns of J W are zero, and so are their rows of every right singular vector).
 #pragma once
 
 #include <cstdint>
@@ -34,7 +35,8 @@ Scalar stopping_speed(Scalar distance_rad, Scalar acceleration_radps2, Scalar pe
   const Scalar two_a_d = Scalar(2) * acceleration_radps2 * distance_rad;
   if (!(period_s > Scalar(0))) return math::sqrt(two_a_d);
   const Scalar a_h = acceleration_radps2 * period_s, half = lit<Scalar>(0.5);
-  const Scalar steps = math::floor(math::sqrt(half * a_h * (half * a_h) + two_a_d) / a_h - half);  // m
+  Scalar steps = math::floor(math::sqrt(half * a_h * (half * a_h) + two_a_d) / a_h - half);  // m
+  if (steps < Scalar(0)) steps = Scalar(0);  // rounding just below a step boundary
   return distance_rad / ((steps + Scalar(1)) * period_s) + half * a_h * steps;
 }
 }  // namespace detail
@@ -102,12 +104,7 @@ JointLimitOutcome keep_within_bounds(Matrix<Scalar, M, N>& jacobian, Vector<Scal
     if (svd.rank() < M) out.task_violated = true;
     qd = held + apply_pseudoinverse(svd, v_task, damping) + project_onto_null_space(svd, escape_radps);
   }
-  // Every joint fixed: what is left beyond a bound is clamped (the task is not kept).
-  for (int i = 0; i < N; ++i) {
-    if (qd(i) > b.upper_radps(i)) qd(i) = b.upper_radps(i), out.task_violated = true;
-    if (qd(i) < b.lower_radps(i)) qd(i) = b.lower_radps(i), out.task_violated = true;
-  }
-  return out;
+  return out;  // every joint held (J W = 0: rank 0, task_violated): qd = qd_N, on the bounds
 }
 
 }  // namespace ntoa

@@ -19,8 +19,8 @@
 namespace ntoa {
 
 // What a controller type compiles in beyond the paper's scheme: an image pays (in flash) only for what it
-// names. The joint-limit term costs about 2.7 KiB of Q31.32 code on a Cortex-M3 (docs/performance.md); a
-// controller without it refuses parameters that ask for it.
+// names. The joint-limit term costs about 2.4 KiB of Q31.32 code on a Cortex-M3 (docs/performance.md); a
+// controller without it refuses parameters that ask for it (invalid_params).
 namespace controller_feature {
 inline constexpr unsigned kJointLimitTerm = 1u << 0;
 inline constexpr unsigned kPaperScheme = 0u;
@@ -323,8 +323,10 @@ auto NtoaController<ModelType, MaxObstacles, TaskDim, Features>::task_velocity(c
 
 // The joint-limit term (joint_limits.hpp) on the scheme's command; nothing more to do while every joint is
 // within its bounds. It factorises J W in the workspace's SVD and Jacobian (their task values are recorded
-// in r before; the next step warm-starts from the J W factor, as good a start as J's), keeping the step's
-// stack within its budget.
+// in r before; the next step warm-starts from the J W factor, as good a start as J's, and last_svd() is
+// that factor), keeping the step's stack within its budget. The braking law takes the period of the last
+// step() (0 before the first and after reset(): then sqrt(2 a d), the continuous-time law), so evaluate()
+// gives the command the next step() of the same period would.
 template <typename ModelType, int MaxObstacles, int TaskDim, unsigned Features>
 void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::keep_joint_limits(const Input& in, const TaskVector& integral_m_s,
                                                                                    Workspace& ws, Result& r) const {

@@ -21,8 +21,9 @@ struct SchemeParams {
   EscapeProfile<Scalar> escape{lit<Scalar>(0.20), lit<Scalar>(0.05), lit<Scalar>(2.0)};
   // 0: truncated pseudoinverse. > 0: damped least squares with this lambda (same unit as sigma, m/rad).
   Scalar damping{};
-  // The pose task's orientation gains (1/s, 1/s^2; a position task does not read them): those of the
-  // position unless set.
+  // The pose task's orientation gains (1/s, 1/s^2; a position task does not read them). ntoa() and
+  // of_kind() set them to kp and ki; an aggregate or field-by-field initialisation leaves them 0, and a pose
+  // task then has no orientation feedback.
   Scalar kp_rotation{};
   Scalar ki_rotation{};
   // The joint-limit term (joint_limits.hpp): off in the paper's scheme, on in user scenarios.

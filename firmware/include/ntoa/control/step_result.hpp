@@ -15,7 +15,8 @@ namespace ntoa {
 // The verdict, in rising severity; what a caller does with each:
 //   ok             send the command.
 //   limited        send it: a usable command that does not realise all of the scheme (the conditions say
-//                  which: velocity_saturated, rank_deficient, svd_capped, outside_joint_limits).
+//                  which: velocity_saturated, rank_deficient, svd_capped, outside_joint_limits,
+//                  task_violated).
 //   unsafe         do not rely on it: a premise of the scheme failed (contact: a link's surface touches or
 //                  overlaps an obstacle's, the clearance the escape keeps is gone; arithmetic_saturated:
 //                  the fixed-point type clamped a value). ControlLoop goes to SAFE_STOP.
@@ -43,7 +44,7 @@ inline constexpr std::array<const char*, 9> kStepConditionNames{{"rank_deficient
                                                                  "task_violated"}};
 constexpr const char* to_string(StepCondition c) { return enum_name(c, kStepConditionNames); }
 
-// A set of StepConditions in one byte (bit i = condition i).
+// A set of StepConditions in 16 bits (bit i = condition i).
 class StepConditions {
  public:
   constexpr void set(StepCondition c) { bits_ = static_cast<std::uint16_t>(bits_ | bit(c)); }

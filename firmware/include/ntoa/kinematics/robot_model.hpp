@@ -148,7 +148,7 @@ struct RobotModel {
   Vector<Scalar, Joints> joint_min_rad;
   Vector<Scalar, Joints> joint_max_rad;
   Vector<Scalar, Joints> joint_velocity_max_radps;       // |qd_i| <= max_i, after the scheme
-  Vector<Scalar, Joints> joint_acceleration_max_radps2;  // validated; for the joint-limit term (not built yet)
+  Vector<Scalar, Joints> joint_acceleration_max_radps2;  // validated; the joint-limit term's braking
   Base base{};
   Tool tool{};
   std::array<LinkSegment<Scalar>, Links> links{};

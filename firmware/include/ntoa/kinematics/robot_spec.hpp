@@ -1,8 +1,9 @@
 // ntoa/kinematics/robot_spec.hpp - a robot as a data sheet (or the URDF importer, ntoa-robot) gives it, in
 // double and constexpr: DH rows in either convention with joint offsets, asymmetric position limits,
-// velocity and acceleration limits, the base and tool transforms and the link capsules. model_from_spec<Scalar>()
-// builds the RobotModel (robot_model.hpp: the f(theta) of eq. 3) in any scalar type, so each robot header
-// holds numbers only.
+// velocity and acceleration limits, the base and tool transforms and the link capsules. model_of<Scalar, kSpec>()
+// builds a constexpr spec's RobotModel (robot_model.hpp: the f(theta) of eq. 3) in any scalar type, in the
+// type with only the features the spec uses (features_of); model_from_spec<Scalar>(spec) a run-time spec's in
+// the full type. Each robot header holds numbers only.
 #pragma once
 
 #include <array>
