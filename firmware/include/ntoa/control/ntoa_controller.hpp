@@ -332,6 +332,8 @@ void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::keep_joint_limi
                                                                                    Workspace& ws, Result& r) const {
   const JointVelocityBounds<Scalar, kJoints> bounds = joint_velocity_bounds(model_, in.theta_rad, period_s_);
   if (furthest_beyond(r.qd_radps, bounds) < 0) return;
+  // The escape velocity again (add_escape_term added only its projection): computed twice on the rare steps
+  // with a joint at a bound, rather than held in the workspace on every step (RAM the M3 does not have).
   Vector<Scalar, kJoints> escape = Vector<Scalar, kJoints>::Zero();
   if constexpr (kHasNullSpace) {
     if (params_.uses_escape()) escape = params_.kappa * escape_velocity(model_, ws.pose, ws.critical, params_.escape).qd_radps;
