@@ -4,28 +4,62 @@
 
 #include "ntoa/cell/json_fields.hpp"
 #include "ntoa/kinematics/forward_kinematics.hpp"
-#include "ntoa/kinematics/iiwa14.hpp"
-#include "ntoa/kinematics/pa10.hpp"
 #include "ntoa/task/paper_scenes.hpp"
 
 namespace ntoa::cell {
 
-RobotModel<double, 7, 4> CellConfig::robot_model() const {
-  return robot == "iiwa14" ? iiwa14_model<double>() : pa10_model<double>(tool_length_m);
+std::string CellConfig::bus_arm_refusal() const {
+  if (robot == "pa10" || robot == "iiwa14") return "";
+  return "robot: " + robot + " has " + std::to_string(joints()) +
+         " joints; bus runs, the Linux controller and the soak carry the 7-joint, 4-link arms (pa10, iiwa14) so far";
 }
 
-Vector<double, 7> default_initial_joints(const std::string& robot) {
-  if (robot == "iiwa14") return (Vector<double, 7>() << 0.0, 0.7, 0.0, -1.0, 0.0, 1.4, 0.0).finished();
-  return paper_initial_joints();
+RobotModel<double, 7, 4> CellConfig::bus_model() const {
+  return robot == "iiwa14" ? RobotModel<double, 7, 4>(iiwa14_model<double>()) : pa10_model<double>(tool_length_m);
+}
+
+Eigen::VectorXd default_initial_joints(const std::string& robot) {
+  constexpr double kPi = detail::kPi;
+  Eigen::VectorXd q(7);
+  if (robot == "iiwa14") {
+    q << 0.0, 0.7, 0.0, -1.0, 0.0, 1.4, 0.0;
+  } else if (robot == "panda") {
+    q << 0.0, -kPi / 4, 0.0, -3 * kPi / 4, 0.0, kPi / 2, kPi / 4;
+  } else if (robot == "ur5e") {
+    q.resize(6);
+    q << 0.0, -kPi / 2, kPi / 2, -kPi / 2, -kPi / 2, 0.0;
+  } else {
+    q = paper_initial_joints();
+  }
+  return q;
 }
 
 namespace {
 
-void start_path_at_initial_tip(CellConfig& c) {
-  ChainPose<double, 7> pose;
-  forward_kinematics(c.robot_model(), c.theta0_rad, pose);
-  c.path.start_m = pose.end_effector_m();
+// The initial tool pose, from the arm's forward kinematics.
+template <typename F>
+auto with_initial_pose(const CellConfig& c, F&& f) {
+  return c.visit_arm([&](const auto& model) {
+    using Model = std::decay_t<decltype(model)>;
+    ChainPose<double, Model::kJoints> pose;
+    forward_kinematics(model, Vector<double, Model::kJoints>(c.theta0_rad), pose);
+    return f(model, pose);
+  });
 }
+
+}  // namespace
+
+Vector3<double> initial_tool_position_m(const CellConfig& c) {
+  return with_initial_pose(c, [](const auto&, const auto& pose) { return Vector3<double>(pose.end_effector_m()); });
+}
+
+Matrix3<double> initial_tool_rotation(const CellConfig& c) {
+  return with_initial_pose(c, [](const auto&, const auto& pose) { return Matrix3<double>(pose.end_effector_rotation()); });
+}
+
+namespace {
+
+void start_path_at_initial_tip(CellConfig& c) { c.path.start_m = initial_tool_position_m(c); }
 
 Obstacle<double> obstacle(const json& j, const std::string& where) {
   if (!j.is_object() || !j.contains("type") || !j["type"].is_string()) {
@@ -57,19 +91,21 @@ Obstacle<double> obstacle(const json& j, const std::string& where) {
   throw FieldError(where + ".type: unknown obstacle type '" + type + "' (point, segment, window, window_z)");
 }
 
-// The circle must stay inside the arm's reach sphere around the shoulder (frame 1).
+// The circle must stay inside the arm's reach sphere around the shoulder (frame 1): the lengths of the
+// later DH rows (and of the tool offset).
 void check_workspace(const CellConfig& c) {
-  const auto model = c.robot_model();
-  ChainPose<double, 7> pose;
-  forward_kinematics(model, c.theta0_rad, pose);
-  double reach = 0;
-  for (int i = 1; i < 7; ++i) {
-    const auto& dh = model.dh[static_cast<std::size_t>(i)];
-    reach += std::hypot(dh.a_m, dh.d_m);
-  }
+  const auto [shoulder, reach] = with_initial_pose(c, [](const auto& model, const auto& pose) {
+    using Model = std::decay_t<decltype(model)>;
+    double length = model.tool.position_m.norm();
+    for (int i = 1; i < Model::kJoints; ++i) {
+      const auto& dh = model.dh[static_cast<std::size_t>(i)];
+      length += std::hypot(dh.a_m, dh.d_m);
+    }
+    return std::pair<Vector3<double>, double>(pose.origin_m[1], length);
+  });
   for (int k = 0; k <= 200; ++k) {
     const Vector3<double> p = c.path.position_m(c.path.duration_s * k / 200.0);
-    if ((p - pose.origin_m[1]).norm() > reach) {
+    if ((p - shoulder).norm() > reach) {
       std::ostringstream msg;
       msg << "path: point (" << p.transpose() << ") m is outside the workspace (reach " << reach << " m from the shoulder)";
       throw FieldError(msg.str());
@@ -77,10 +113,19 @@ void check_workspace(const CellConfig& c) {
   }
 }
 
+Eigen::VectorXd joint_vector(const json& j, int joints, const std::string& field) {
+  if (!j.is_array() || j.size() != static_cast<std::size_t>(joints)) {
+    throw FieldError(field + ": expected " + std::to_string(joints) + " numbers (one per joint of the robot)");
+  }
+  Eigen::VectorXd v(joints);
+  for (int i = 0; i < joints; ++i) v(i) = number(j[static_cast<std::size_t>(i)], field + "[" + std::to_string(i) + "]");
+  return v;
+}
+
 void read_robot(const json& j, CellConfig& c) {
   if (j.contains("robot")) {
-    if (!j["robot"].is_string() || (j["robot"] != "pa10" && j["robot"] != "iiwa14")) {
-      throw FieldError("robot: expected \"pa10\" or \"iiwa14\"");
+    if (!j["robot"].is_string() || !is_robot_name(j["robot"].get<std::string>())) {
+      throw FieldError("robot: expected \"pa10\", \"iiwa14\", \"panda\" or \"ur5e\"");
     }
     if (c.robot != j["robot"]) c.theta0_rad = default_initial_joints(j["robot"]);  // defaults follow the robot
     c.robot = j["robot"];
@@ -89,9 +134,26 @@ void read_robot(const json& j, CellConfig& c) {
     if (c.robot != "pa10") throw FieldError("tool_length_m: applies to the pa10 only (the " + c.robot + " model ends at its flange)");
     c.tool_length_m = non_negative(j["tool_length_m"], "tool_length_m");
   }
-  if (j.contains("theta0_rad")) c.theta0_rad = vec<7>(j["theta0_rad"], "theta0_rad");
-  if (!c.robot_model().within_joint_limits(c.theta0_rad)) throw FieldError("theta0_rad: outside the robot's joint limits");
+  if (j.contains("theta0_rad")) c.theta0_rad = joint_vector(j["theta0_rad"], c.joints(), "theta0_rad");
+  const bool within = c.visit_arm([&](const auto& model) {
+    return model.within_joint_limits(Vector<double, std::decay_t<decltype(model)>::kJoints>(c.theta0_rad));
+  });
+  if (!within) throw FieldError("theta0_rad: outside the robot's joint limits");
   start_path_at_initial_tip(c);
+}
+
+void read_task(const json& j, CellConfig& c) {
+  if (!j.contains("task")) return;
+  if (!j["task"].is_string() || !enum_from_name(j["task"].get<std::string>().c_str(), kTaskNames, c.task)) {
+    throw FieldError("task: expected \"position\" or \"pose\"");
+  }
+}
+
+// A pose task takes six of the arm's degrees of freedom: the escape needs one more (no null space is left).
+void check_task_leaves_null_space(const CellConfig& c) {
+  if (c.task != TaskKind::pose || c.joints() > kPoseTask || c.kappa == 0.0) return;
+  throw FieldError("task: a pose task on the " + c.robot + " (" + std::to_string(c.joints()) +
+                   " joints) leaves no null space for the escape; set kappa to 0 or use the position task");
 }
 
 void read_path(const json& p, CirclePath& path) {
@@ -163,12 +225,14 @@ void read_cell_fields(const json& j, CellConfig& c) {
     c.name = j["name"];
   }
   read_robot(j, c);
+  read_task(j, c);
   if (j.contains("path")) read_path(j["path"], c.path);
   if (j.contains("obstacles")) read_obstacles(j["obstacles"], c.obstacles);
   if (j.contains("escape")) read_escape(j["escape"], c.escape);
   if (j.contains("kappa")) c.kappa = non_negative(j["kappa"], "kappa");
   if (j.contains("kp")) c.kp = non_negative(j["kp"], "kp");
   if (j.contains("ki")) c.ki = non_negative(j["ki"], "ki");
+  check_task_leaves_null_space(c);
   check_workspace(c);
 }
 

@@ -219,7 +219,7 @@ int run(const Options& opt, const ntoa::cell::CellConfig& sc) {
   app::ControlLoop<ntoa::RobotModel<Scalar, 7, 4>, cell::kMaxObstacles> loop(port, schedule.clock());
   StderrLog log;
   loop.attach(log);
-  const ConfigStatus status = loop.configure(sc.robot_model().template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config);
+  const ConfigStatus status = loop.configure(sc.bus_model().template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config);
   if (status == ConfigStatus::invalid_loop_config) {
     return usage_error(std::string("the loop's configuration was refused: ") + app::to_string(loop.refused_field()));
   }
@@ -289,6 +289,8 @@ int main(int argc, char** argv) {
   ntoa::cell::CellConfig sc;
   std::string error;
   if (!ntoa::cell::resolve_cell(opt.scenario, sc, error)) return usage_error(error);
+  if (!sc.bus_arm_refusal().empty()) return usage_error(sc.bus_arm_refusal());
+  if (sc.task != ntoa::cell::TaskKind::position) return usage_error("task: the controller carries the position task so far");
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   switch (opt.scalar) {

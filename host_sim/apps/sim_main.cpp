@@ -170,6 +170,10 @@ void print_summary(std::FILE* out, const sim::RunResult& r, const sim::Scenario&
                r.scenario.c_str(), r.scheme.c_str(), r.noise.c_str(), r.mode.c_str(), r.scalar.c_str(), r.mav_error_m(0),
                r.mav_error_m(1), r.mav_error_m(2), r.tracking_until_s, r.final_error_norm_m, distance, r.collision_intervals_s.size(),
                scenario.safety_distance_m, sim::to_string(r.outcome), r.outcome == sim::Outcome::ok ? "" : ": ", r.reason.c_str());
+  if (r.task == "pose") {
+    const Vector3<double>& eo = r.mav_orientation_error_rad;
+    std::fprintf(out, "  %s pose task: MAV e_o = [%.3e %.3e %.3e] rad\n", r.robot.c_str(), eo(0), eo(1), eo(2));
+  }
   if (r.gains_mapped) {
     std::fprintf(out, "  discrete gains pole-matched: kP %.4g -> %.4g, kI %.4g -> %.4g\n", r.kp, r.applied_kp, r.ki, r.applied_ki);
   }

@@ -74,8 +74,8 @@ Vector<double, 7> joint_disturbance(const RobotModel<double, 7, 4>& model, const
 
 template <typename Scalar>
 void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
-                       Monitor& m, RunResult& r) {
-  const RobotModel<double, 7, 4> model = sc.robot_model();
+                       BusMonitor& m, RunResult& r) {
+  const RobotModel<double, 7, 4> model = sc.bus_model();
   auto holder = std::make_unique<Rig<Scalar>>();
   auto& rig = holder->cycle;
   ObstacleSet<Scalar, kMaxObstacles> obstacles;
@@ -92,7 +92,7 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
   }
   FaultInjector injector(o.faults, kControllerNode, model.joint_velocity_max_radps, config.max_missed_cycles);
   rig.bus().set_fault_hook(&injector);
-  rig.boot_drives(sc.theta0_rad, model.joint_velocity_max_radps, o.drive);
+  rig.boot_drives(sc.bus_theta0_rad(), model.joint_velocity_max_radps, o.drive);
   const TruthObserver observer(sc, params);
 
   std::vector<bool> silenced(o.faults.silences.size(), false);
@@ -144,8 +144,8 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
   if (r.bus.unsafe_commands > 0 && !r.failed) m.fail(r.final_time_s, std::to_string(r.bus.unsafe_commands) + " unsafe command(s) sent", Outcome::safety_violation);
 }
 
-template void run_over_loopback<double>(const Scenario&, const RunOptions&, const NoiseSpec&, const SchemeParams<double>&, Monitor&, RunResult&);
-template void run_over_loopback<float>(const Scenario&, const RunOptions&, const NoiseSpec&, const SchemeParams<double>&, Monitor&, RunResult&);
-template void run_over_loopback<Q32>(const Scenario&, const RunOptions&, const NoiseSpec&, const SchemeParams<double>&, Monitor&, RunResult&);
+template void run_over_loopback<double>(const Scenario&, const RunOptions&, const NoiseSpec&, const SchemeParams<double>&, BusMonitor&, RunResult&);
+template void run_over_loopback<float>(const Scenario&, const RunOptions&, const NoiseSpec&, const SchemeParams<double>&, BusMonitor&, RunResult&);
+template void run_over_loopback<Q32>(const Scenario&, const RunOptions&, const NoiseSpec&, const SchemeParams<double>&, BusMonitor&, RunResult&);
 
 }  // namespace ntoa::sim

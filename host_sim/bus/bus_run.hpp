@@ -7,14 +7,18 @@
 
 namespace ntoa::sim {
 
+// Bus runs carry the 7-joint, 4-link arms (CellConfig::bus_arm_refusal).
+using BusArm = RobotModel<double, 7, 4>;
+using BusMonitor = Monitor<BusArm>;
+
 template <typename Scalar>
 void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
-                       Monitor& m, RunResult& r);
+                       BusMonitor& m, RunResult& r);
 
 // The drives and the plant alone, on a SocketCAN interface, against an ntoa-controller process; clocked by
 // the controller's SYNC (one period of physics per SYNC), timing from kernel receive timestamps.
 void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
-                        Monitor& m, RunResult& r);
+                        BusMonitor& m, RunResult& r);
 
 // The figures a bus run reports come from the TRUE joint state (the drives' axes), evaluated by the same
 // scheme in double: f(theta) - r_d(t) and d_m. Shared by the loopback and the SocketCAN runners.
@@ -23,7 +27,7 @@ class TruthObserver {
   TruthObserver(const Scenario& sc, const SchemeParams<double>& params) : sc_(sc) {
     ObstacleSet<double, kMaxObstacles> obstacles;
     for (const auto& ob : sc.obstacles) obstacles.add(ob);
-    controller_.configure(sc.robot_model(), params, obstacles);
+    controller_.configure(sc.bus_model(), params, obstacles);
   }
   StepResult<double, 7> at(double t, const Vector<double, 7>& theta) const {
     return controller_.evaluate({theta, sc_.path.position_m(t), sc_.path.velocity_mps(t), Vector3<double>::Zero()}, Vector3<double>::Zero());

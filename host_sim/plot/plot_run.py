@@ -26,6 +26,7 @@ def main():
         raise SystemExit(f"plot_run.py: {a.csv} has no samples")
     col = lambda k: [float(r[k]) for r in rows]  # noqa: E731
     t = col("t_s")
+    links = range(1, 1 + sum(1 for k in rows[0] if k.startswith("link") and k.endswith("a_x_m")))
 
     fig = plt.figure(figsize=(15, 4.8))
     ax = fig.add_subplot(1, 3, 1, projection="3d")
@@ -34,7 +35,7 @@ def main():
     step = max(1, len(rows) // 12)
     for i in range(0, len(rows), step):
         r = rows[i]
-        for l in range(1, 5):
+        for l in links:
             xs = [float(r[f"link{l}{e}_x_m"]) for e in "ab"]
             ys = [float(r[f"link{l}{e}_y_m"]) for e in "ab"]
             zs = [float(r[f"link{l}{e}_z_m"]) for e in "ab"]
@@ -47,7 +48,7 @@ def main():
                 ax.plot([a_pt[0], b_pt[0]], [a_pt[1], b_pt[1]], [a_pt[2], b_pt[2]], color="m", lw=2.5)
     # Equal scale on the three axes, so the arm and the obstacle keep their shapes.
     xs_all, ys_all, zs_all = col("x_m") + col("xd_m"), col("y_m") + col("yd_m"), col("z_m") + col("zd_m")
-    for l in range(1, 5):
+    for l in links:
         for e in "ab":
             xs_all += col(f"link{l}{e}_x_m")
             ys_all += col(f"link{l}{e}_y_m")

@@ -35,9 +35,9 @@ class JudgedPort final : public hal::CanPort {
 
 // One run's state: the drives on the shared socket, the judge, the trajectory step and the timing record.
 struct SocketRun {
-  SocketRun(const Scenario& sc_, const RunOptions& o, const NoiseSpec& noise_, const SchemeParams<double>& params, Monitor& m_,
+  SocketRun(const Scenario& sc_, const RunOptions& o, const NoiseSpec& noise_, const SchemeParams<double>& params, BusMonitor& m_,
             RunResult& r_, hal::SocketCanPort& socket)
-      : sc(sc_), noise(noise_), m(m_), r(r_), model(sc_.robot_model()), faults(o.faults),
+      : sc(sc_), noise(noise_), m(m_), r(r_), model(sc_.bus_model()), faults(o.faults),
         injector(faults, kControllerNode, model.joint_velocity_max_radps, app::LoopConfig{}.max_missed_cycles),
         port(socket, injector), observer(sc_, params), h(1.0 / o.rate_hz), steps(std::lround(sc_.path.duration_s * o.rate_hz)),
         silenced(faults.silences.size(), false) {
@@ -126,7 +126,7 @@ struct SocketRun {
 
   const Scenario& sc;
   const NoiseSpec& noise;
-  Monitor& m;
+  BusMonitor& m;
   RunResult& r;
   const RobotModel<double, 7, 4> model;
   FaultSpec faults;
@@ -145,7 +145,7 @@ struct SocketRun {
 }  // namespace
 
 void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
-                        Monitor& m, RunResult& r) {
+                        BusMonitor& m, RunResult& r) {
   r.bus.used = true;
   r.bus.kind = "socketcan";
   const hal::CanFilterSpec filters[] = {{protocol::kNmtId, 0x7FF}, {protocol::kSyncId, 0x7FF}, {protocol::kJointCommandId, 0x7FF},

@@ -13,21 +13,31 @@
 
 namespace ntoa::sim {
 
-// Accumulates the figures of merit over the observed instants and samples the time series.
+// Accumulates the figures of merit over the observed instants and samples the time series, for an arm of
+// model type Model (in double).
+template <typename Model>
 class Monitor {
  public:
-  Monitor(RunResult& r, const Scenario& sc, const RobotModel<double, 7, 4>& model, double record_interval)
+  static constexpr int kJoints = Model::kJoints;
+  static constexpr int kLinks = Model::kLinks;
+  using Joints = Vector<double, kJoints>;
+
+  Monitor(RunResult& r, const Scenario& sc, const Model& model, double record_interval)
       : r_(r), sc_(sc), model_(model), interval_(record_interval) {}
 
   // Returns false (and marks the run failed) when the arm left its joint range or the error diverged.
   // After a deliberate stop (SAFE_STOP) the target moves on without the arm: not a divergence.
   void expect_tracking(bool on) { tracking_expected_ = on; }
 
-  bool observe(double t, const StepResult<double, 7>& s, const Vector<double, 7>& theta) {
+  template <int TaskDim>
+  bool observe(double t, const StepResult<double, kJoints, TaskDim>& s, const Joints& theta) {
     const Vector3<double> desired = sc_.path.position_m(t);
     const double norm = s.error_m.norm();
+    Vector3<double> orientation_error = Vector3<double>::Zero();
+    if constexpr (TaskDim == kPoseTask) orientation_error = s.orientation_error_rad;
     if (tracking_expected_) {  // tracking figures describe the controlled motion, not the arm at rest after a stop
       r_.mav_error_m = r_.mav_error_m.cwiseMax(s.error_m.cwiseAbs());
+      r_.mav_orientation_error_rad = r_.mav_orientation_error_rad.cwiseMax(orientation_error.cwiseAbs());
       r_.max_error_norm_m = std::max(r_.max_error_norm_m, norm);
       r_.final_error_norm_m = norm;
       r_.tracking_until_s = t;
@@ -40,10 +50,10 @@ class Monitor {
     r_.min_distance_m = std::min(r_.min_distance_m, d);
     track_collision(t, d < sc_.safety_distance_m);
     if (t >= next_record_ - 1e-12) {
-      r_.samples.push_back({t, s.error_m, desired + s.error_m, desired, d, theta, link_ends(theta)});
+      r_.samples.push_back({t, s.error_m, desired + s.error_m, desired, d, orientation_error, theta, link_ends(theta)});
       next_record_ += interval_;
     }
-    for (int i = 0; i < 7; ++i) {
+    for (int i = 0; i < kJoints; ++i) {
       const double margin = std::min(theta(i) - model_.joint_min_rad(i), model_.joint_max_rad(i) - theta(i));
       r_.joint_limit_margin_min_rad = std::min(r_.joint_limit_margin_min_rad, margin);
     }
@@ -73,14 +83,14 @@ class Monitor {
     next_progress_s_ += sc_.path.duration_s / 10;
   }
 
-  std::array<Vector3<double>, 8> link_ends(const Vector<double, 7>& theta) const {
-    ChainPose<double, 7> pose;
+  std::vector<Vector3<double>> link_ends(const Joints& theta) const {
+    ChainPose<double, kJoints> pose;
     forward_kinematics(model_, theta, pose);
-    std::array<Vector3<double>, 8> ends;
-    for (std::size_t l = 0; l < 4; ++l) {
+    std::vector<Vector3<double>> ends;
+    for (std::size_t l = 0; l < static_cast<std::size_t>(kLinks); ++l) {
       const auto seg = link_segment_in_world(pose, model_.links[l]);
-      ends[2 * l] = seg.a_m;
-      ends[2 * l + 1] = seg.b_m;
+      ends.push_back(seg.a_m);
+      ends.push_back(seg.b_m);
     }
     return ends;
   }
@@ -93,7 +103,7 @@ class Monitor {
 
   RunResult& r_;
   const Scenario& sc_;
-  const RobotModel<double, 7, 4>& model_;
+  const Model& model_;
   double interval_;
   double next_record_ = 0;
   bool in_collision_ = false;
@@ -103,9 +113,10 @@ class Monitor {
   double start_ = 0;
 };
 
-template <typename Scalar>
-StepResult<double, 7> to_double_result(const StepResult<Scalar, 7>& s) {
-  StepResult<double, 7> d;
+template <typename Scalar, int Joints, int TaskDim>
+StepResult<double, Joints, TaskDim> to_double_result(const StepResult<Scalar, Joints, TaskDim>& s) {
+  StepResult<double, Joints, TaskDim> d;
+  if constexpr (TaskDim == kPoseTask) d.orientation_error_rad = scalar_cast<double>(s.orientation_error_rad);
   d.status = s.status;
   d.qd_radps = scalar_cast<double>(s.qd_radps);
   d.error_m = scalar_cast<double>(s.error_m);

@@ -39,6 +39,10 @@ nlohmann::json to_json(const RunResult& r) {
   j["noise"] = r.noise;
   j["mode"] = r.mode;
   j["scalar"] = r.scalar;
+  j["robot"] = r.robot;
+  j["joints"] = r.joints;
+  j["task"] = r.task;
+  j["start_position_m"] = {r.start_position_m(0), r.start_position_m(1), r.start_position_m(2)};
   j["arithmetic_saturated"] = r.arithmetic_saturated;
   j["kp"] = r.kp;
   j["ki"] = r.ki;
@@ -48,6 +52,10 @@ nlohmann::json to_json(const RunResult& r) {
   j["applied_ki"] = r.applied_ki;
   j["gains_mapped"] = r.gains_mapped;
   j["mav_error_m"] = {r.mav_error_m(0), r.mav_error_m(1), r.mav_error_m(2)};
+  if (r.task == "pose") {
+    const Vector3<double>& eo = r.mav_orientation_error_rad;
+    j["mav_orientation_error_rad"] = {eo(0), eo(1), eo(2)};
+  }
   j["max_error_norm_m"] = r.max_error_norm_m;
   j["final_error_norm_m"] = r.final_error_norm_m;
   j["joint_limit_margin_min_rad"] = r.joint_limit_margin_min_rad;  // negative: a joint left its range
@@ -116,18 +124,22 @@ bool write_csv(const RunResult& r, const std::string& path, std::string& error) 
     error = "cannot write CSV file '" + path + "'";
     return false;
   }
+  const bool pose = r.task == "pose";
+  const std::size_t links = r.samples.empty() ? 0 : r.samples[0].link_ends_m.size() / 2;
   std::fprintf(f, "t_s,e_x_m,e_y_m,e_z_m,x_m,y_m,z_m,xd_m,yd_m,zd_m,d_m");
-  for (int i = 1; i <= 7; ++i) std::fprintf(f, ",theta%d_rad", i);
-  for (int l = 1; l <= 4; ++l) {
-    for (const char* end : {"a", "b"}) std::fprintf(f, ",link%d%s_x_m,link%d%s_y_m,link%d%s_z_m", l, end, l, end, l, end);
+  for (int i = 1; i <= r.joints; ++i) std::fprintf(f, ",theta%d_rad", i);
+  for (std::size_t l = 1; l <= links; ++l) {
+    for (const char* end : {"a", "b"}) std::fprintf(f, ",link%zu%s_x_m,link%zu%s_y_m,link%zu%s_z_m", l, end, l, end, l, end);
   }
+  if (pose) std::fprintf(f, ",eo_x_rad,eo_y_rad,eo_z_rad");
   std::fprintf(f, "\n");
   for (const Sample& s : r.samples) {
     std::fprintf(f, "%.6f,%.9e,%.9e,%.9e,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f", s.t_s, s.error_m(0), s.error_m(1),
                  s.error_m(2), s.position_m(0), s.position_m(1), s.position_m(2), s.desired_m(0), s.desired_m(1),
                  s.desired_m(2), s.min_distance_m);
-    for (int i = 0; i < 7; ++i) std::fprintf(f, ",%.9f", s.theta_rad(i));
+    for (Eigen::Index i = 0; i < s.theta_rad.size(); ++i) std::fprintf(f, ",%.9f", s.theta_rad(i));
     for (const auto& p : s.link_ends_m) std::fprintf(f, ",%.6f,%.6f,%.6f", p(0), p(1), p(2));
+    if (pose) std::fprintf(f, ",%.9e,%.9e,%.9e", s.orientation_error_rad(0), s.orientation_error_rad(1), s.orientation_error_rad(2));
     std::fprintf(f, "\n");
   }
   const bool ok = std::fclose(f) == 0;

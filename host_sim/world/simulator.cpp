@@ -67,69 +67,126 @@ double theorem4_bound(double kp, double ki, double max_abs_noise) {
 
 namespace {
 
-using Controller = NtoaController<RobotModel<double, 7, 4>, kMaxObstacles>;
-
-StepInput<double, 7> input_at(const Scenario& sc, const NoiseSpec& noise, double t, const Vector<double, 7>& theta) {
-  return {theta, sc.path.position_m(t), sc.path.velocity_mps(t), noise.at(t)};
+// The input of a step at time t: the circle, the noise of eq. (7) on the position rows, and for a pose task
+// the desired orientation (held at the tool's initial one).
+template <int Joints, int TaskDim>
+StepInput<double, Joints, TaskDim> input_at(const Scenario& sc, const UnitQuaternion<double>& q_d, const NoiseSpec& noise,
+                                            double t, const Vector<double, Joints>& theta) {
+  StepInput<double, Joints, TaskDim> in{theta, sc.path.position_m(t), sc.path.velocity_mps(t), noise.at(t)};
+  if constexpr (TaskDim == kPoseTask) in.orientation.desired = q_d;
+  return in;
 }
 
-void run_continuous(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, Controller& c, Monitor& m,
-                    RunResult& r) {
-  using State = Vector<double, 10>;  // theta (7), int e (3)
-  State x = State::Zero();
-  x.head<7>() = sc.theta0_rad;
-  const auto rhs = [&](double t, const State& xs, State& dx) {
-    const auto s = c.evaluate_warm(input_at(sc, noise, t, xs.head<7>()), xs.tail<3>());
-    if (s.status == StepStatus::invalid_input) return false;
-    dx.head<7>() = s.qd_radps;
-    dx.tail<3>() = s.error_m;
-    return true;
-  };
-  const auto observe = [&](double t, const State& xs) {
-    return m.observe(t, c.evaluate_warm(input_at(sc, noise, t, xs.head<7>()), xs.tail<3>()), xs.head<7>());
-  };
-  observe(0.0, x);
-  IntegratorStats stats;
-  const bool ok = integrate_dopri5<10>(rhs, observe, 0.0, sc.path.duration_s, x, o.integrator, stats);
-  if (!ok && !r.failed) m.fail(r.final_time_s, "the integrator failed (step size underflow, more than 1e7 steps, or invalid state)");
-  r.steps = stats.accepted;
-  r.evaluations = stats.evaluations + stats.accepted + 1;
-}
-
-// The firmware loop as deployed, in the controller's own scalar type; the plant stays in double.
-template <typename Scalar>
-void run_discrete(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
-                  Monitor& m, RunResult& r) {
-  NtoaController<RobotModel<Scalar, 7, 4>, kMaxObstacles> c;
-  ObstacleSet<Scalar, kMaxObstacles> obstacles;
-  for (const auto& ob : sc.obstacles) obstacles.add(ob.template cast<Scalar>());
-  const ConfigStatus cs = c.configure(sc.robot_model().template cast<Scalar>(), params.template cast<Scalar>(), obstacles);
-  if (cs != ConfigStatus::ok) {
-    m.fail(0.0, std::string("controller configuration rejected: ") + ntoa::to_string(cs));
-    r.input_rejected = true;
-    return;
+template <typename Scalar, int Joints, int TaskDim>
+StepInput<Scalar, Joints, TaskDim> cast_input(const StepInput<double, Joints, TaskDim>& in) {
+  StepInput<Scalar, Joints, TaskDim> out{scalar_cast<Scalar>(in.theta_rad), scalar_cast<Scalar>(in.desired_position_m),
+                                         scalar_cast<Scalar>(in.desired_velocity_mps),
+                                         scalar_cast<Scalar>(in.realisation_error_mps)};
+  if constexpr (TaskDim == kPoseTask) {
+    const UnitQuaternion<double>& q = in.orientation.desired;
+    out.orientation.desired = {lit<Scalar>(q.w), lit<Scalar>(q.x), lit<Scalar>(q.y), lit<Scalar>(q.z)};
   }
-  const double h = 1.0 / o.rate_hz;
-  const Scalar h_scalar = ScalarTraits<Scalar>::from_double(h);
-  const long steps = std::lround(sc.path.duration_s * o.rate_hz);
-  Vector<double, 7> theta = sc.theta0_rad;
-  for (long k = 0; k <= steps; ++k) {
-    const double t = static_cast<double>(k) * h;
-    const StepInput<double, 7> in = input_at(sc, noise, t, theta);
-    const StepInput<Scalar, 7> in_s{scalar_cast<Scalar>(in.theta_rad), scalar_cast<Scalar>(in.desired_position_m),
-                                    scalar_cast<Scalar>(in.desired_velocity_mps), scalar_cast<Scalar>(in.realisation_error_mps)};
-    const StepResult<double, 7> s = to_double_result(c.step(in_s, h_scalar));
-    if (s.status == StepStatus::invalid_input) {
-      m.fail(t, "the controller refused its input");
-      break;
+  return out;
+}
+
+// The direct runs of one arm (model type Model, in double) and one task dimension.
+template <typename Model, int TaskDim>
+class ArmRun {
+ public:
+  static constexpr int kJoints = Model::kJoints;
+  using Joints = Vector<double, kJoints>;
+  template <typename Scalar>
+  using ControllerIn = NtoaController<RobotModel<Scalar, kJoints, Model::kLinks>, kMaxObstacles, TaskDim>;
+
+  ArmRun(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params, const Model& model,
+         Monitor<Model>& m, RunResult& r)
+      : sc_(sc), o_(o), noise_(noise), params_(params), model_(model), m_(m), r_(r),
+        desired_orientation_(quaternion_of(initial_tool_rotation(sc))) {}
+
+  // The closed loop of eq. (7) as an ODE in (theta, int e), adaptive Dormand-Prince 5(4).
+  void continuous() {
+    ControllerIn<double> c;
+    if (!configure(c)) return;
+    using State = Vector<double, kJoints + TaskDim>;  // theta, int e (the task error)
+    State x = State::Zero();
+    x.template head<kJoints>() = Joints(sc_.theta0_rad);
+    const auto evaluate = [&](double t, const State& xs) {
+      return c.evaluate_warm(input_at<kJoints, TaskDim>(sc_, desired_orientation_, noise_, t, xs.template head<kJoints>()),
+                             xs.template tail<TaskDim>());
+    };
+    const auto rhs = [&](double t, const State& xs, State& dx) {
+      const auto s = evaluate(t, xs);
+      if (s.status == StepStatus::invalid_input) return false;
+      dx.template head<kJoints>() = s.qd_radps;
+      dx.template segment<3>(kJoints) = s.error_m;
+      if constexpr (TaskDim == kPoseTask) dx.template tail<3>() = s.orientation_error_rad;
+      return true;
+    };
+    const auto observe = [&](double t, const State& xs) { return m_.observe(t, evaluate(t, xs), Joints(xs.template head<kJoints>())); };
+    observe(0.0, x);
+    IntegratorStats stats;
+    const bool ok = integrate_dopri5<kJoints + TaskDim>(rhs, observe, 0.0, sc_.path.duration_s, x, o_.integrator, stats);
+    if (!ok && !r_.failed) m_.fail(r_.final_time_s, "the integrator failed (step size underflow, more than 1e7 steps, or invalid state)");
+    r_.steps = stats.accepted;
+    r_.evaluations = stats.evaluations + stats.accepted + 1;
+  }
+
+  // The firmware loop as deployed, in the controller's own scalar type; the plant stays in double.
+  template <typename Scalar>
+  void discrete() {
+    ControllerIn<Scalar> c;
+    if (!configure(c)) return;
+    const double h = 1.0 / o_.rate_hz;
+    const Scalar h_scalar = ScalarTraits<Scalar>::from_double(h);
+    const long steps = std::lround(sc_.path.duration_s * o_.rate_hz);
+    Joints theta = sc_.theta0_rad;
+    for (long k = 0; k <= steps; ++k) {
+      const double t = static_cast<double>(k) * h;
+      const auto in = cast_input<Scalar>(input_at<kJoints, TaskDim>(sc_, desired_orientation_, noise_, t, theta));
+      const auto s = to_double_result(c.step(in, h_scalar));
+      if (s.status == StepStatus::invalid_input) {
+        m_.fail(t, "the controller refused its input");
+        break;
+      }
+      r_.arithmetic_saturated = r_.arithmetic_saturated || s.has(StepCondition::arithmetic_saturated);
+      if (!m_.observe(t, s, theta)) break;
+      theta += h * s.qd_radps;  // zero-order hold on an integrator: exact
+      r_.steps = k + 1;
     }
-    r.arithmetic_saturated = r.arithmetic_saturated || s.has(StepCondition::arithmetic_saturated);
-    if (!m.observe(t, s, theta)) break;
-    theta += h * s.qd_radps;  // zero-order hold on an integrator: exact
-    r.steps = k + 1;
+    r_.evaluations = r_.steps;
   }
-  r.evaluations = r.steps;
-}
+
+ private:
+  template <typename Controller>
+  bool configure(Controller& c) {
+    using Scalar = typename Controller::scalar_type;
+    if (!Controller::kHasNullSpace && params_.uses_escape()) {
+      return reject("task: a pose task on the " + sc_.robot + " (" + std::to_string(kJoints) +
+                    " joints) leaves no null space for the escape; use --kappa 0 or the position task");
+    }
+    ObstacleSet<Scalar, kMaxObstacles> obstacles;
+    for (const auto& ob : sc_.obstacles) obstacles.add(ob.template cast<Scalar>());
+    const ConfigStatus cs = c.configure(model_.template cast<Scalar>(), params_.template cast<Scalar>(), obstacles);
+    if (cs != ConfigStatus::ok) return reject(std::string("controller configuration rejected: ") + ntoa::to_string(cs));
+    return true;
+  }
+  bool reject(const std::string& why) {
+    r_.failed = true;
+    r_.outcome = Outcome::diverged;
+    r_.input_rejected = true;
+    r_.reason = why;
+    return false;
+  }
+
+  const Scenario& sc_;
+  const RunOptions& o_;
+  const NoiseSpec& noise_;
+  const SchemeParams<double>& params_;
+  const Model& model_;
+  Monitor<Model>& m_;
+  RunResult& r_;
+  UnitQuaternion<double> desired_orientation_;
+};
 
 // The outcome of a run that was not cut short: contact, then the safety distance, then a safe stop.
 void classify_outcome(const Scenario& sc, RunResult& r) {
@@ -152,6 +209,46 @@ void classify_outcome(const Scenario& sc, RunResult& r) {
   }
 }
 
+// A bus run's refusal ("" when the cell can go on the bus): 7 joints, 4 links, the position task.
+std::string bus_refusal(const Scenario& sc, const RunOptions& o) {
+  if (o.bus == Bus::direct) return "";
+  if (o.mode != Mode::discrete) return "a bus runs the discrete firmware loop; use --mode discrete";
+  if (!sc.bus_arm_refusal().empty()) return sc.bus_arm_refusal();
+  if (sc.task != cell::TaskKind::position) return "task: bus runs carry the position task so far (JOINT_COMMAND of 7 joints)";
+  return "";
+}
+
+template <typename Model, int TaskDim>
+void run_arm(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
+             const Model& model, RunResult& r) {
+  Monitor<Model> m(r, sc, model, o.record_interval_s);
+  m.show_progress(o.progress);
+  ArmRun<Model, TaskDim> run(sc, o, noise, params, model, m, r);
+  if constexpr (std::is_same_v<Model, BusArm> && TaskDim == kPositionTask) {
+    if (o.bus == Bus::socketcan) {
+      run_over_socketcan(sc, o, noise, params, m, r);
+    } else if (o.bus == Bus::loopback) {
+      switch (o.scalar) {
+        case ScalarKind::double_: run_over_loopback<double>(sc, o, noise, params, m, r); break;
+        case ScalarKind::float_: run_over_loopback<float>(sc, o, noise, params, m, r); break;
+        case ScalarKind::fixed: run_over_loopback<Q32>(sc, o, noise, params, m, r); break;
+      }
+    }
+  }
+  if (o.bus == Bus::direct && o.mode == Mode::discrete) {
+    switch (o.scalar) {
+      case ScalarKind::double_: run.template discrete<double>(); break;
+      case ScalarKind::float_: run.template discrete<float>(); break;
+      case ScalarKind::fixed: run.template discrete<Q32>(); break;
+    }
+  } else if (o.bus == Bus::direct) {
+    run.continuous();
+  }
+  if (r.input_rejected) return;
+  m.finish(r.final_time_s);
+  classify_outcome(sc, r);
+}
+
 }  // namespace
 
 RunResult run_simulation(const Scenario& sc, const RunOptions& o) {
@@ -162,55 +259,28 @@ RunResult run_simulation(const Scenario& sc, const RunOptions& o) {
   r.noise = to_string(noise_kind);
   r.mode = to_string(o.mode);
   r.scalar = to_string(o.scalar);
+  r.robot = sc.robot;
+  r.task = cell::to_string(sc.task);
+  r.joints = sc.joints();
+  r.start_position_m = cell::initial_tool_position_m(sc);
+  std::string refusal = bus_refusal(sc, o);
   if (o.mode == Mode::continuous && o.scalar != ScalarKind::double_) {
+    refusal = "the continuous mode runs in double only; use the discrete mode for float or fixed";
+  }
+  if (!refusal.empty()) {
     r.failed = true;
     r.outcome = Outcome::diverged;
     r.input_rejected = true;
-    r.reason = "the continuous mode runs in double only; use the discrete mode for float or fixed";
+    r.reason = refusal;
     return r;
   }
   const SchemeParams<double> params = resolve_params(sc, o, r);
-  const RobotModel<double, 7, 4> model = sc.robot_model();
-  Monitor m(r, sc, model, o.record_interval_s);
-  m.show_progress(o.progress);
   const NoiseSpec noise = sc.noise(noise_kind);
-  if (o.bus != Bus::direct && o.mode != Mode::discrete) {
-    r.failed = true;
-    r.outcome = Outcome::diverged;
-    r.input_rejected = true;
-    r.reason = "a bus runs the discrete firmware loop; use --mode discrete";
-    return r;
-  }
-  if (o.bus == Bus::socketcan) {
-    run_over_socketcan(sc, o, noise, params, m, r);
-  } else if (o.bus == Bus::loopback) {
-    switch (o.scalar) {
-      case ScalarKind::double_: run_over_loopback<double>(sc, o, noise, params, m, r); break;
-      case ScalarKind::float_: run_over_loopback<float>(sc, o, noise, params, m, r); break;
-      case ScalarKind::fixed: run_over_loopback<Q32>(sc, o, noise, params, m, r); break;
-    }
-  } else if (o.mode == Mode::discrete) {
-    switch (o.scalar) {
-      case ScalarKind::double_: run_discrete<double>(sc, o, noise, params, m, r); break;
-      case ScalarKind::float_: run_discrete<float>(sc, o, noise, params, m, r); break;
-      case ScalarKind::fixed: run_discrete<Q32>(sc, o, noise, params, m, r); break;
-    }
-  } else {
-    ObstacleSet<double, kMaxObstacles> obstacles;
-    for (const auto& ob : sc.obstacles) obstacles.add(ob);
-    Controller c;
-    const ConfigStatus cs = c.configure(model, params, obstacles);
-    if (cs != ConfigStatus::ok) {
-      r.failed = true;
-      r.outcome = Outcome::diverged;
-      r.input_rejected = true;
-      r.reason = std::string("controller configuration rejected: ") + ntoa::to_string(cs);
-      return r;
-    }
-    run_continuous(sc, o, noise, c, m, r);
-  }
-  m.finish(r.final_time_s);
-  classify_outcome(sc, r);
+  sc.visit_arm([&](const auto& model) {
+    cell::visit_task(sc.task, [&](auto task) {
+      run_arm<std::decay_t<decltype(model)>, decltype(task)::value>(sc, o, noise, params, model, r);
+    });
+  });
   return r;
 }
 

@@ -21,7 +21,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (const auto& o : scenario.obstacles) NTOA_FUZZ_CHECK(obstacles.add(o));
   ntoa::sim::RunResult unused;
   const auto params = ntoa::sim::resolve_params(scenario, ntoa::sim::RunOptions{}, unused);
-  ntoa::NtoaController<ntoa::RobotModel<double, 7, 4>, ntoa::sim::kMaxObstacles> controller;
-  NTOA_FUZZ_CHECK(controller.configure(scenario.robot_model(), params, obstacles) == ntoa::ConfigStatus::ok);
+  scenario.visit_arm([&](const auto& model) {
+    ntoa::cell::visit_task(scenario.task, [&](auto task) {
+      ntoa::NtoaController<std::decay_t<decltype(model)>, ntoa::sim::kMaxObstacles, decltype(task)::value> controller;
+      NTOA_FUZZ_CHECK(controller.configure(model, params, obstacles) == ntoa::ConfigStatus::ok);
+    });
+  });
   return 0;
 }

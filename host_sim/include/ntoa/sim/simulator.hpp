@@ -1,4 +1,5 @@
-// ntoa/sim/simulator.hpp - runs the firmware controller against a PA10 (or any 7-joint model) plant:
+// ntoa/sim/simulator.hpp - runs the firmware controller against the cell's arm (any built-in robot, the
+// position or the pose task) as the plant:
 //   continuous: the closed loop of eq. (7) as an ODE in (theta, int e), adaptive Dormand-Prince 5(4);
 //   discrete:   the firmware as deployed: a fixed-rate controller, zero-order hold, exact joint integration.
 // Reports the paper's figures of merit (MAV of e, d_m, collision intervals) and a sampled time series.
@@ -97,12 +98,16 @@ struct Sample {
   Vector3<double> position_m;  // f(theta)
   Vector3<double> desired_m;   // r_d
   double min_distance_m;
-  Vector<double, 7> theta_rad;
-  std::array<Vector3<double>, 8> link_ends_m;  // from, to of each of the 4 link segments
+  Vector3<double> orientation_error_rad;  // e_o of a pose task (zero for the position task)
+  Eigen::VectorXd theta_rad;              // one per joint
+  std::vector<Vector3<double>> link_ends_m;  // from, to of each link segment
 };
 
 struct RunResult {
   std::string scenario, scheme, noise, mode, scalar;
+  std::string robot, task;
+  int joints = 0;
+  Vector3<double> start_position_m = Vector3<double>::Zero();  // the tool at t = 0
   bool arithmetic_saturated = false;  // the fixed-point controller clamped a result during the run
   double kp = 0, ki = 0, kappa = 0;           // as given
   bool joint_limits = false;                  // the joint-limit term was on
@@ -110,6 +115,7 @@ struct RunResult {
   double applied_kp = 0, applied_ki = 0;      // as used (discrete mode may pole-match them)
   bool gains_mapped = false;
   Vector3<double> mav_error_m = Vector3<double>::Zero();
+  Vector3<double> mav_orientation_error_rad = Vector3<double>::Zero();  // pose task: max |e_o| per axis
   double max_error_norm_m = 0;
   double final_error_norm_m = 0;
   double min_distance_m = std::numeric_limits<double>::infinity();  // infinite: no obstacle

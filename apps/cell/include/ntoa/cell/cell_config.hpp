@@ -11,6 +11,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "ntoa/cell/arm.hpp"
 #include "ntoa/control/scheme_params.hpp"
 #include "ntoa/geometry/obstacle.hpp"
 #include "ntoa/kinematics/robot_model.hpp"
@@ -23,9 +24,10 @@ constexpr double kMaxDurationS = 600.0;  // the longest path a file may ask for
 
 struct CellConfig {
   std::string name;
-  std::string robot = "pa10";   // pa10 | iiwa14
-  double tool_length_m = 0.20;  // pa10 only (the iiwa14 model ends at its flange)
-  Vector<double, 7> theta0_rad = Vector<double, 7>::Zero();
+  std::string robot = "pa10";   // kRobotNames (arm.hpp)
+  double tool_length_m = 0.20;  // pa10 only (the other models end at their flange)
+  Eigen::VectorXd theta0_rad = Eigen::VectorXd::Zero(7);  // one per joint of the robot
+  TaskKind task = TaskKind::position;
   CirclePath path;              // start_m = f(theta0) unless the file gives "start_m"
   std::vector<Obstacle<double>> obstacles;
   EscapeProfile<double> escape{0.20, 0.05, 2.0};
@@ -36,19 +38,36 @@ struct CellConfig {
   // unless it says "joint_limits": false.
   bool keep_joint_limits = false;
 
-  RobotModel<double, 7, 4> robot_model() const;
+  // f(model) with the cell's arm (arm.hpp).
+  template <typename F>
+  decltype(auto) visit_arm(F&& f) const {
+    return cell::visit_arm(robot, tool_length_m, f);
+  }
+  int joints() const { return visit_arm([](const auto& m) { return std::decay_t<decltype(m)>::kJoints; }); }
+
+  // The bus runs, the Linux controller and the soak carry 7 joints and 4 links so far (pa10, iiwa14):
+  // "" for such a cell, else a one-line refusal naming the robot. bus_model() is its model then.
+  std::string bus_arm_refusal() const;
+  RobotModel<double, 7, 4> bus_model() const;
+  Vector<double, 7> bus_theta0_rad() const { return theta0_rad.head<7>(); }
 };
 
 // The fields of a scenario file: the cell's, read here, and the simulation's, which the simulator reads
 // and a controller ignores.
-inline const std::vector<std::string> kCellFields{"name", "extends", "robot", "tool_length_m", "theta0_rad", "path",
+inline const std::vector<std::string> kCellFields{"name", "extends", "robot", "tool_length_m", "theta0_rad", "task", "path",
                                                   "obstacles", "escape", "kappa", "kp", "ki", "joint_limits"};
 inline const std::vector<std::string> kSimulationFields{"safety_distance_m", "divergence_limit_m", "noise"};
 std::vector<std::string> scenario_fields();  // both
 
 // The initial joints a cell of `robot` starts from unless it gives theta0_rad: the paper's for the PA10, an
-// elbow-up configuration inside every joint range for the iiwa 14.
-Vector<double, 7> default_initial_joints(const std::string& robot);
+// elbow-up configuration inside every joint range for the iiwa 14, the maker's ready pose for the Panda and
+// an elbow-up pose with the tool pointing down for the UR5e.
+Eigen::VectorXd default_initial_joints(const std::string& robot);
+
+// The tool's position and orientation at the cell's initial joints: where the path starts and, for a
+// pose task, the orientation it holds.
+Vector3<double> initial_tool_position_m(const CellConfig& c);
+Matrix3<double> initial_tool_rotation(const CellConfig& c);
 
 // The paper's scenes of section 4 (`point`, `window`); false for another name.
 bool paper_cell(const std::string& name, CellConfig& out);
