@@ -34,7 +34,7 @@ struct RunCli {
 };
 
 void add_controller_options(CLI::App& run, RunCli& c) {
-  run.add_option("--scenario", c.scenario, "point, window or a scenario file (docs/scenarios.md)")->required();
+  run.add_option("--scenario", c.scenario, "point, window (the paper's), panda_pose_point, panda_pose_window, ur5e_position_elbow (reproduce --extended) or a scenario file (docs/scenarios.md)")->required();
   cli::add_scheme_option(run, c.o.scheme);
   cli::add_choice(run, "--noise", c.noise, sim::kNoiseKindNames,
                   "the realisation noise of eq. (7) (default: the scenario's noise block, else zero)");
@@ -248,7 +248,11 @@ int main(int argc, char** argv) {
   std::string out_dir = "out/reproduce";
   CLI::App* reproduce = app.add_subcommand("reproduce", "every experiment of the paper's section 4, its checks, tables and figures");
   reproduce->add_option("--out", out_dir, "the output folder (default out/reproduce)");
+  bool extended = false;
+  reproduce->add_flag("--extended", extended,
+                      "also the experiments beyond the paper: Panda pose task with a point and a window, UR5e with an obstacle "
+                      "at the elbow, MVN against NTOA at zero, constant and time-varying noise (their own checks)");
   if (const int status = cli::parse(app, argc, argv); status >= 0) return status;
   if (*run) return run_command(run_cli);
-  return ntoa::sim::reproduce(out_dir);
+  return ntoa::sim::reproduce(out_dir, extended);
 }

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 #include "ntoa/sim/report.hpp"
@@ -21,7 +22,15 @@ struct Experiment {
   Mode mode;
   double gain;  // kP = kI = gain (NTOA only)
   std::string figure;  // caption when a figure is drawn, empty otherwise
+  bool extended = false;  // beyond the paper (--extended): other arms and the pose task
 };
+
+// A built-in scene of the paper or an extended one; the paper's noise presets in both.
+Scenario scene_of(const std::string& name) {
+  Scenario sc;
+  if (builtin_scenario(name, sc) || extended_scenario(name, sc)) return sc;
+  throw std::logic_error("no scene " + name);
+}
 
 // The paper's Table 1 (zero noise) and Table 2 (constant noise), MAV of e_X, e_Y, e_Z in m.
 struct PaperRow {
@@ -41,7 +50,24 @@ std::string gain_tag(double g) {
   return buf;
 }
 
-std::vector<Experiment> experiments() {
+// Each extended scene, MVN and NTOA, at zero, constant and time-varying noise, as the firmware runs (1 kHz).
+void add_extended(std::vector<Experiment>& list) {
+  for (const char* scene_name : kExtendedScenarioNames) {
+    const std::string scene = scene_name;
+    for (NoiseKind n : {NoiseKind::zero, NoiseKind::constant, NoiseKind::time_varying}) {
+      for (SchemeKind s : {SchemeKind::mvn, SchemeKind::ntoa}) {
+        const double gain = n == NoiseKind::zero ? 10 : 1e3;
+        std::string id = scene + "_" + to_string(s) + "_" + to_string(n) + "_discrete";
+        if (s == SchemeKind::ntoa) id += "_k" + gain_tag(gain);
+        const std::string figure = scene + ": " + to_string(s) + ", " + to_string(n) + " noise, 1 kHz" +
+                                   (s == SchemeKind::ntoa ? ", kP = kI = " + gain_tag(gain) : "");
+        list.push_back({id, scene, s, n, Mode::discrete, gain, figure, true});
+      }
+    }
+  }
+}
+
+std::vector<Experiment> experiments(bool extended) {
   std::vector<Experiment> list;
   const auto add = [&](const std::string& scene, SchemeKind s, NoiseKind n, Mode m, double gain, const std::string& fig = "") {
     std::string id = scene + "_" + to_string(s) + "_" + to_string(n) + "_" + to_string(m);
@@ -70,6 +96,7 @@ std::vector<Experiment> experiments() {
   add("window", SchemeKind::ntoa, NoiseKind::constant, C, 1e3, "Fig. 7-8: NTOA kP = kI = 1e3, window, constant noise");
   add("window", SchemeKind::ntoa, NoiseKind::time_varying, C, 1e3, "Fig. 7-8: NTOA kP = kI = 1e3, window, time-varying noise");
   add("window", SchemeKind::ntoa, NoiseKind::random, C, 1e3);
+  if (extended) add_extended(list);
   return list;
 }
 
@@ -165,11 +192,13 @@ namespace fs = std::filesystem;
 
 // Everything a reproduction accumulates: the runs, their JSON, the Markdown tables and the checks.
 struct Reproduction {
-  std::vector<Experiment> ex = experiments();
+  explicit Reproduction(bool extended) : ex(experiments(extended)) {}
+  std::vector<Experiment> ex;
   std::vector<RunResult> runs;
   nlohmann::json json = {{"runs", nlohmann::json::array()}};
   std::ostringstream md;
   std::vector<Check> checks;
+  std::vector<Check> extended_checks;  // not the paper's: its checks stay as they are
   const RunResult* run(const std::string& id) const { return find(runs, ex, id); }
 };
 
@@ -193,8 +222,7 @@ bool plot_run_figure(const std::string& out_dir, const Experiment& e, const Scen
 bool run_experiments(const std::string& out_dir, Reproduction& rep) {
   for (std::size_t i = 0; i < rep.ex.size(); ++i) {
     const Experiment& e = rep.ex[i];
-    Scenario sc;
-    builtin_scenario(e.scene, sc);
+    const Scenario sc = scene_of(e.scene);
     RunOptions o;
     o.scheme = e.scheme;
     o.noise = e.noise;
@@ -210,7 +238,7 @@ bool run_experiments(const std::string& out_dir, Reproduction& rep) {
                 r.min_distance_m, to_string(r.outcome), r.outcome == Outcome::ok ? "" : ": ", r.reason.c_str());
     nlohmann::json j = to_json(r);
     j["id"] = e.id;
-    rep.json["runs"].push_back(j);
+    rep.json[e.extended ? "extended_runs" : "runs"].push_back(j);
     if (!e.figure.empty() && !plot_run_figure(out_dir, e, sc, r, j)) return false;
   }
   return true;
@@ -285,7 +313,7 @@ void distance_checks(Reproduction& rep) {
     rep.checks.push_back({std::string("Lee & Buss keeps d_m > 0.05 m, ") + scene + ", zero noise", clear(std::string(scene) + "_lee-buss_zero_continuous")});
   }
   for (const auto& e : rep.ex) {
-    if (e.scheme == SchemeKind::ntoa) rep.checks.push_back({"NTOA keeps d_m > 0.05 m: " + e.id, clear(e.id)});
+    if (e.scheme == SchemeKind::ntoa && !e.extended) rep.checks.push_back({"NTOA keeps d_m > 0.05 m: " + e.id, clear(e.id)});
   }
   const RunResult* lb_const = rep.run("point_lee-buss_constant_continuous");
   const RunResult* ntoa_const = rep.run("point_ntoa_constant_continuous_k1000");
@@ -297,6 +325,7 @@ void distance_checks(Reproduction& rep) {
 void all_runs_table(Reproduction& rep) {
   rep.md << "\n## All runs\n\n| run | MAV e_X | MAV e_Y | MAV e_Z | final abs e | min d_m | below 0.05 m during (s) | note |\n|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < rep.ex.size(); ++i) {
+    if (rep.ex[i].extended) continue;
     const RunResult& r = rep.runs[i];
     std::string intervals;
     for (const auto& iv : r.collision_intervals_s) intervals += fmt("[%.2f, ", iv[0]) + fmt("%.2f] ", iv[1]);
@@ -340,15 +369,56 @@ bool rounding_section(const std::string& out_dir, Reproduction& rep) {
   return true;
 }
 
-// The checks and figures sections, reproduce.json and tables.md; returns the number of failed checks.
-int write_results(const std::string& out_dir, Reproduction& rep) {
-  rep.md << "\n## Checks\n\n";
+// The extended runs' table and checks: for each scene MVN comes closer than the safety distance at zero
+// noise, and NTOA keeps it (outcome ok) at every noise.
+void extended_section(Reproduction& rep) {
+  if (rep.ex.back().extended == false) return;
+  rep.md << "\n## Extended experiments: other arms and the pose task (not the paper's)\n\n"
+         << "Discrete 1 kHz, double. kP = kI = 10 at zero noise, 1e3 under noise (the pose task's rotational gains equal "
+            "them); the noise of eq. (7) acts on the position rows.\n\n"
+         << "| run | max MAV e (m) | max MAV e_o (rad) | final abs e | min d_m | outcome |\n|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < rep.ex.size(); ++i) {
+    if (!rep.ex[i].extended) continue;
+    const RunResult& r = rep.runs[i];
+    rep.md << "| " << rep.ex[i].id << " | " << fmt("%.3e", r.mav_error_m.maxCoeff()) << " | "
+           << (r.task == "pose" ? fmt("%.3e", r.mav_orientation_error_rad.maxCoeff()) : std::string("-")) << " | "
+           << fmt("%.2e", r.final_error_norm_m) << " | " << fmt("%.4f", r.min_distance_m) << " | " << to_string(r.outcome)
+           << (r.outcome == Outcome::ok ? "" : ": " + r.reason) << " |\n";
+  }
+  for (const char* scene_name : kExtendedScenarioNames) {
+    const std::string name = scene_name;
+    const double safety = scene_of(name).safety_distance_m;
+    const RunResult* mvn = rep.run(name + "_mvn_zero_discrete");
+    rep.extended_checks.push_back({"MVN comes within " + fmt("%.2f", safety) + " m: " + name + " (min d_m " + fmt("%.4f", mvn->min_distance_m) + " m)",
+                                   mvn->outcome == Outcome::safety_violation});
+    for (const char* noise : {"zero_discrete_k10", "constant_discrete_k1000", "time-varying_discrete_k1000"}) {
+      const RunResult* r = rep.run(name + "_ntoa_" + noise);
+      rep.extended_checks.push_back({"NTOA keeps d_m > " + fmt("%.2f", safety) + " m: " + name + ", " + noise + " (min d_m " +
+                                         fmt("%.4f", r->min_distance_m) + " m, outcome " + to_string(r->outcome) + ")",
+                                     r->outcome == Outcome::ok && r->min_distance_m > safety});
+    }
+  }
+}
+
+int write_checks(const char* title, const std::vector<Check>& checks, Reproduction& rep, nlohmann::json& json_checks) {
+  rep.md << "\n## " << title << "\n\n";
   int failures = 0;
-  nlohmann::json json_checks = nlohmann::json::array();
-  for (const Check& c : rep.checks) {
+  for (const Check& c : checks) {
     rep.md << "- " << (c.passed ? "PASS" : "**FAIL**") << ": " << c.what << "\n";
     json_checks.push_back({{"check", c.what}, {"passed", c.passed}});
     failures += c.passed ? 0 : 1;
+  }
+  return failures;
+}
+
+// The checks and figures sections, reproduce.json and tables.md; returns the number of failed checks.
+int write_results(const std::string& out_dir, Reproduction& rep) {
+  nlohmann::json json_checks = nlohmann::json::array();
+  int failures = write_checks("Checks", rep.checks, rep, json_checks);
+  if (!rep.extended_checks.empty()) {
+    nlohmann::json extended = nlohmann::json::array();
+    failures += write_checks("Extended checks (not the paper's)", rep.extended_checks, rep, extended);
+    rep.json["extended_checks"] = extended;
   }
   rep.md << "\n## Figures\n\n";
   for (const auto& e : rep.ex) {
@@ -362,7 +432,7 @@ int write_results(const std::string& out_dir, Reproduction& rep) {
 
 }  // namespace
 
-int reproduce(const std::string& out_dir) {
+int reproduce(const std::string& out_dir, bool extended) {
   std::error_code ec;
   fs::create_directories(fs::path(out_dir) / "runs", ec);
   fs::create_directories(fs::path(out_dir) / "figures", ec);
@@ -370,7 +440,7 @@ int reproduce(const std::string& out_dir) {
     std::fprintf(stderr, "ntoa-sim: cannot create output folder '%s': %s\n", out_dir.c_str(), ec.message().c_str());
     return 2;
   }
-  Reproduction rep;
+  Reproduction rep(extended);
   const auto started = std::chrono::steady_clock::now();
   if (!run_experiments(out_dir, rep)) return 2;
   table1(rep);
@@ -379,12 +449,15 @@ int reproduce(const std::string& out_dir) {
   distance_checks(rep);
   all_runs_table(rep);
   if (!rounding_section(out_dir, rep)) return 2;
+  extended_section(rep);
   const int failures = write_results(out_dir, rep);
   std::printf("%zu runs in %.1f s; %zu checks, %d failed; wrote %s/reproduce.json, tables.md, figures/\n", rep.ex.size(),
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), rep.checks.size(), failures,
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), rep.checks.size() + rep.extended_checks.size(), failures,
               out_dir.c_str());
-  for (const Check& c : rep.checks) {
-    if (!c.passed) std::printf("FAIL: %s\n", c.what.c_str());
+  for (const auto* list : {&rep.checks, &rep.extended_checks}) {
+    for (const Check& c : *list) {
+      if (!c.passed) std::printf("FAIL: %s\n", c.what.c_str());
+    }
   }
   return failures == 0 ? 0 : 1;
 }

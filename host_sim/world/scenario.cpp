@@ -98,7 +98,28 @@ void read_scenario(const json& j, Scenario& s) {
   if (j.contains("noise")) read_noise(j["noise"], s);
 }
 
+// The extended scenes, in the order of kExtendedScenarioNames. The window needs a stronger escape than the
+// paper's (v0 6 m/s, d1 0.25 m): the pose task leaves the Panda one null-space dimension.
+const char* const kExtendedScenes[] = {
+    R"({"name": "panda_pose_point", "robot": "panda", "task": "pose", "path": {"radius_m": 0.1},
+        "obstacles": [{"type": "point", "position_m": [-0.002, 0.074, 0.67]}]})",
+    R"({"name": "panda_pose_window", "robot": "panda", "task": "pose", "path": {"radius_m": 0.1},
+        "escape": {"d1_m": 0.25, "v0_mps": 6},
+        "obstacles": [{"type": "window", "corners_m": [[-0.05, -0.11, 0.53], [-0.05, 0.09, 0.53], [-0.05, 0.09, 0.74],
+                                                        [-0.05, -0.11, 0.74]]}]})",
+    R"({"name": "ur5e_position_elbow", "robot": "ur5e", "path": {"radius_m": 0.1},
+        "obstacles": [{"type": "point", "position_m": [-0.352, 0.068, 0.568]}]})"};
+
+
 }  // namespace
+
+bool extended_scenario(const std::string& name, Scenario& out) {
+  for (std::size_t i = 0; i < kExtendedScenarioNames.size(); ++i) {
+    std::string error;
+    if (name == kExtendedScenarioNames[i]) return parse_scenario(kExtendedScenes[i], name, out, error);
+  }
+  return false;
+}
 
 bool builtin_scenario(const std::string& name, Scenario& out) {
   if (name != "point" && name != "window") return false;
@@ -121,7 +142,7 @@ bool load_scenario_file(const std::string& path, Scenario& out, std::string& err
 }
 
 bool resolve_scenario(const std::string& name_or_path, Scenario& out, std::string& error) {
-  if (builtin_scenario(name_or_path, out)) return true;
+  if (builtin_scenario(name_or_path, out) || extended_scenario(name_or_path, out)) return true;
   return load_scenario_file(name_or_path, out, error);
 }
 

@@ -57,8 +57,8 @@ TEST_GROUP(ArmRuns){};
 TEST(ArmRuns, PandaPoseTaskFollowsTheCircleAndHoldsItsOrientationInKdlsChain) {
   // An obstacle beside the forearm's path: the escape acts (NTOA keeps 0.05 m where MVN does not), in the
   // one-dimensional null space the pose task leaves, so the tool neither leaves the circle nor turns.
-  const Scenario sc = arm_scene(R"({"robot": "panda", "task": "pose", "path": {"radius_m": 0.1},
-      "obstacles": [{"type": "point", "position_m": [-0.002, 0.074, 0.67]}]})");
+  Scenario sc;
+  CHECK_TRUE(extended_scenario("panda_pose_point", sc));
   RunOptions o;
   const RunResult ntoa = run_simulation(sc, o);
   CHECK_TRUE(ntoa.outcome == Outcome::ok);
@@ -96,8 +96,8 @@ TEST(ArmRuns, PoseTaskInEveryScalarAtOneKilohertz) {
 }
 
 TEST(ArmRuns, Ur5eWithSixJointsFollowsTheCircleInKdlsChain) {
-  const Scenario sc = arm_scene(R"({"robot": "ur5e", "path": {"radius_m": 0.1},
-      "obstacles": [{"type": "point", "position_m": [-0.352, 0.068, 0.568]}]})");
+  Scenario sc;
+  CHECK_TRUE(extended_scenario("ur5e_position_elbow", sc));
   const RunResult r = run_simulation(sc, RunOptions{});
   CHECK_TRUE(r.outcome == Outcome::ok);
   LONGS_EQUAL(6, r.joints);
@@ -107,6 +107,24 @@ TEST(ArmRuns, Ur5eWithSixJointsFollowsTheCircleInKdlsChain) {
   std::printf("\n  UR5e position task, NTOA: d_m %.4f m, tool off the circle %.1e m (KDL)", r.min_distance_m, k.position_m);
   CHECK(r.min_distance_m > sc.safety_distance_m);
   CHECK(k.position_m < 1e-9);
+}
+
+TEST(ArmRuns, PandaPoseTaskPassesTheWindowAtOneKilohertz) {
+  // The window the forearm passes: MVN comes within 0.05 m, NTOA (with a stronger escape than the paper's)
+  // keeps it, and the tool keeps its orientation.
+  Scenario sc;
+  CHECK_TRUE(extended_scenario("panda_pose_window", sc));
+  RunOptions o;
+  o.mode = Mode::discrete;
+  const RunResult ntoa = run_simulation(sc, o);
+  const KdlTrack k = track_in_kdl(ntoa, "panda", "base_link", "flange");
+  std::printf("\n  Panda pose task through the window, NTOA 1 kHz: d_m %.4f m, turned %.1e rad (KDL)", ntoa.min_distance_m,
+              k.orientation_rad);
+  CHECK_TRUE(ntoa.outcome == Outcome::ok);
+  CHECK(ntoa.min_distance_m > sc.safety_distance_m);
+  CHECK(k.orientation_rad < 2e-5);
+  o.scheme = ntoa::SchemeKind::mvn;
+  CHECK_TRUE(run_simulation(sc, o).outcome == Outcome::safety_violation);
 }
 
 TEST(ArmRuns, BusRunsAndNullSpaceRefusalsNameTheirField) {

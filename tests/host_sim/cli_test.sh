@@ -106,14 +106,14 @@ expect_outcome 1 joint_limits "a joint left its limits at t = 4.4" run --scenari
 
 # Other arms and the pose task: the Panda holds its tool's orientation (JSON mav_orientation_error_rad), the
 # 6-joint UR5e writes 6 joint columns; bus runs and a pose task without a null space are refused by field.
-expect_outcome 0 ok "panda pose task: MAV e_o = \[[0-9.]*e-1[0-9]" run --scenario "$dir/panda_pose_point.json"
+expect_outcome 0 ok "panda pose task: MAV e_o = \[[0-9.]*e-1[0-9]" run --scenario panda_pose_point
 if python3 -c 'import json,sys; d = json.load(open(sys.argv[1])); assert d["task"] == "pose" and d["joints"] == 7 and max(d["mav_orientation_error_rad"]) < 1e-9 and len(d["start_position_m"]) == 3' "$tmp/outcome.json"; then
   pass "pose task JSON: task, joints, start_position_m and mav_orientation_error_rad"
 else
   fail "pose task JSON: $(head -c 600 "$tmp/outcome.json")"
 fi
-expect_outcome 1 safety_violation "closer than the safety distance" run --scenario "$dir/panda_pose_point.json" --scheme mvn
-run_sim run --scenario "$dir/ur5e_elbow_point.json" --csv "$tmp/ur5e.csv" >/dev/null 2>&1
+expect_outcome 1 safety_violation "closer than the safety distance" run --scenario panda_pose_point --scheme mvn
+run_sim run --scenario ur5e_position_elbow --csv "$tmp/ur5e.csv" >/dev/null 2>&1
 header=$(head -1 "$tmp/ur5e.csv")
 if grep -q ",theta6_rad,link1a_x_m" <<<"$header" && ! grep -q "theta7" <<<"$header" && grep -q "link6b_z_m" <<<"$header"; then
   pass "UR5e CSV: 6 joint and 6 link columns"
@@ -128,7 +128,7 @@ printf '{"robot": "ur5e", "task": "pose"}' > "$tmp/ur5e_pose.json"
 expect_error "task: a pose task on the ur5e (6 joints) leaves no null space for the escape" run --scenario "$tmp/ur5e_pose.json"
 printf '{"task": "orientation"}' > "$tmp/bad_task.json"
 expect_error 'task: expected "position" or "pose"' run --scenario "$tmp/bad_task.json"
-expect_error "robot: ur5e has 6 joints; bus runs" run --scenario "$dir/ur5e_elbow_point.json" --mode discrete --bus loopback
+expect_error "robot: ur5e has 6 joints; bus runs" run --scenario ur5e_position_elbow --mode discrete --bus loopback
 
 # Scenario rules: the noise block applies without --noise (and --noise overrides); defaults follow the robot.
 out=$(run_sim run --scenario "$dir/constant_noise.json" 2>&1)

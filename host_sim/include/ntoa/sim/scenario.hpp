@@ -4,6 +4,7 @@
 // docs/scenarios.md), validated field by field with one-line errors.
 #pragma once
 
+#include <array>
 #include <string>
 
 #include "ntoa/cell/cell_config.hpp"
@@ -28,12 +29,18 @@ struct Scenario : cell::CellConfig {
 // Built-in scenes; false for an unknown name.
 bool builtin_scenario(const std::string& name, Scenario& out);
 
+// The scenes of `reproduce --extended` beyond the paper (issue 18): the Panda's pose task past a point and
+// through a window, the UR5e's position task past an obstacle at its elbow; each obstacle where MVN's arm
+// passes within 0.05 m. `ntoa-sim run --scenario NAME` takes them too. False for another name.
+inline constexpr std::array<const char*, 3> kExtendedScenarioNames{{"panda_pose_point", "panda_pose_window", "ur5e_position_elbow"}};
+bool extended_scenario(const std::string& name, Scenario& out);
+
 // Reads a JSON scenario file. On failure returns false and a one-line message naming the problem.
 bool load_scenario_file(const std::string& path, Scenario& out, std::string& error);
 // The same from the file's text (`name` labels the messages); the fuzzer's entry point.
 bool parse_scenario(const std::string& text, const std::string& name, Scenario& out, std::string& error);
 
-// `point`, `window` or a file path.
+// `point`, `window`, an extended scene or a file path.
 bool resolve_scenario(const std::string& name_or_path, Scenario& out, std::string& error);
 
 }  // namespace ntoa::sim
