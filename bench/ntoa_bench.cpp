@@ -1,6 +1,7 @@
 // ntoa-bench: the firmware's SVD and full control step beside the peers in the same binary and run:
 // Eigen's JacobiSVD (full U and V) and Orocos KDL's FK + Jacobian + pseudoinverse velocity solver.
-// Inputs are PA10 Jacobians / joint states along the paper's circle, cycled so caches see real variety.
+// Inputs are PA10 Jacobians / joint states along the paper's circle, and Panda joint states along the
+// pose task's circle (the extended scene panda_pose_point), cycled so caches see real variety.
 // Ratios, not absolute times, are what docs/performance.md reports (bench/report.py).
 #include <benchmark/benchmark.h>
 
@@ -11,7 +12,9 @@
 #include <vector>
 
 #include "kdl_peer.hpp"
+#include "ntoa/kinematics/orientation_error.hpp"
 #include "ntoa/ntoa.hpp"
+#include "ntoa/sim/simulator.hpp"
 #include "ntoa/task/paper_scenes.hpp"
 
 namespace {
@@ -179,6 +182,86 @@ void peer_kdl(benchmark::State& state) {
   }
 }
 
+// The Panda's pose task past the point (the extended scene panda_pose_point, 1 kHz): its recorded joint
+// states (one in every 10 of 10,000 steps), desired positions and the orientation it holds.
+struct PoseTrajectory {
+  ntoa::sim::Scenario scene;
+  std::vector<ntoa::Vector<double, 7>> theta;
+  std::vector<ntoa::Vector3<double>> desired_m, desired_mps;
+  ntoa::UnitQuaternion<double> orientation;
+};
+
+const PoseTrajectory& pose_trajectory() {
+  static const PoseTrajectory t = [] {
+    PoseTrajectory out;
+    ntoa::sim::extended_scenario("panda_pose_point", out.scene);
+    ntoa::sim::RunOptions o;
+    o.mode = ntoa::sim::Mode::discrete;
+    o.record_interval_s = 1e-2;
+    for (const auto& s : ntoa::sim::run_simulation(out.scene, o).samples) {
+      out.theta.push_back(s.theta_rad);
+      out.desired_m.push_back(s.desired_m);
+      out.desired_mps.push_back(out.scene.path.velocity_mps(s.t_s));
+    }
+    out.orientation = ntoa::quaternion_of(ntoa::cell::initial_tool_rotation(out.scene));
+    return out;
+  }();
+  return t;
+}
+
+// One full pose-task step on the Panda (FK, 6 x 7 Jacobian, orientation error, SVD, critical points,
+// escape in the one-dimensional null space, saturation).
+template <typename Scalar>
+void step_pose(benchmark::State& state) {
+  const PoseTrajectory& t = pose_trajectory();
+  ntoa::NtoaController<ntoa::PandaModel<Scalar>, 1, ntoa::kPoseTask> c;
+  ntoa::ObstacleSet<Scalar, 1> obstacles;
+  obstacles.add(t.scene.obstacles.front().cast<Scalar>());
+  const auto params = ntoa::SchemeParams<double>::ntoa(10, 10, t.scene.kappa, t.scene.escape);
+  if (c.configure(ntoa::panda_model<Scalar>(), params.cast<Scalar>(), obstacles) != ntoa::ConfigStatus::ok) {
+    state.SkipWithError("configure failed");
+    return;
+  }
+  std::vector<ntoa::StepInput<Scalar, 7, ntoa::kPoseTask>> inputs;
+  const ntoa::UnitQuaternion<double>& q = t.orientation;
+  for (std::size_t k = 0; k < t.theta.size(); ++k) {
+    ntoa::StepInput<Scalar, 7, ntoa::kPoseTask> in{ntoa::scalar_cast<Scalar>(t.theta[k]), ntoa::scalar_cast<Scalar>(t.desired_m[k]),
+                                                   ntoa::scalar_cast<Scalar>(t.desired_mps[k])};
+    in.orientation.desired = {ntoa::lit<Scalar>(q.w), ntoa::lit<Scalar>(q.x), ntoa::lit<Scalar>(q.y), ntoa::lit<Scalar>(q.z)};
+    inputs.push_back(in);
+  }
+  const Scalar h = ntoa::lit<Scalar>(1e-3);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto r = c.step(inputs[i], h);
+    benchmark::DoNotOptimize(r.qd_radps.data());
+    i = (i + 1) % inputs.size();
+  }
+}
+
+// KDL for the 6-D task on the same Panda states: FK + Jacobian + J^+ twist (ChainIkSolverVel_pinv), no
+// orientation error, no obstacle.
+void peer_kdl_pose(benchmark::State& state) {
+  const KDL::Chain chain = ntoa::test::kdl_chain(ntoa::panda_model<double>());
+  KDL::ChainFkSolverPos_recursive fk(chain);
+  KDL::ChainJntToJacSolver jac(chain);
+  KDL::ChainIkSolverVel_pinv ik(chain);
+  std::vector<KDL::JntArray> states;
+  for (const auto& q : pose_trajectory().theta) states.push_back(ntoa::test::to_kdl(q));
+  KDL::Frame frame;
+  KDL::Jacobian j(7);
+  KDL::JntArray qdot(7);
+  const KDL::Twist twist(KDL::Vector(0.05, -0.02, 0.03), KDL::Vector(0.01, 0.02, -0.01));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    fk.JntToCart(states[i], frame);
+    jac.JntToJac(states[i], j);
+    ik.CartToJnt(states[i], twist, qdot);
+    benchmark::DoNotOptimize(qdot.data.data());
+    i = (i + 1) % states.size();
+  }
+}
+
 }  // namespace
 
 BENCHMARK(svd_ntoa<double, 3>)->Name("svd/ntoa/3x7/double");
@@ -195,5 +278,9 @@ BENCHMARK(step_point<float>)->Name("step/ntoa/point/float");
 BENCHMARK(step_window<float>)->Name("step/ntoa/window/float");
 BENCHMARK(step_point<ntoa::Q32>)->Name("step/ntoa/point/fixed");
 BENCHMARK(peer_kdl)->Name("peer/kdl_fk_jac_pinv");
+BENCHMARK(step_pose<double>)->Name("step/ntoa/panda_pose/double");
+BENCHMARK(step_pose<float>)->Name("step/ntoa/panda_pose/float");
+BENCHMARK(step_pose<ntoa::Q32>)->Name("step/ntoa/panda_pose/fixed");
+BENCHMARK(peer_kdl_pose)->Name("peer/kdl_panda_fk_jac_pinv_6d");
 
 BENCHMARK_MAIN();

@@ -22,6 +22,10 @@ RATIOS = [
     ("step/ntoa/window/double", "peer/kdl_fk_jac_pinv", 10.0, "full NTOA step, window obstacle, vs KDL FK+Jac+pinv"),
     ("step/ntoa/point/double", "peer/kdl_fk_jac_pinv", None, "full NTOA step, point obstacle, vs KDL FK+Jac+pinv"),
     ("step/ntoa/window/float", "peer/kdl_fk_jac_pinv", None, "full NTOA step in float, window, vs KDL (double)"),
+    ("step/ntoa/panda_pose/double", "peer/kdl_panda_fk_jac_pinv_6d", None,
+     "full NTOA pose-task step (m = 6), Panda, point, vs KDL FK+Jac+pinv for the 6-D twist"),
+    ("step/ntoa/panda_pose/float", "peer/kdl_panda_fk_jac_pinv_6d", None, "the same in float, vs KDL (double)"),
+    ("step/ntoa/panda_pose/fixed", "peer/kdl_panda_fk_jac_pinv_6d", None, "the same in Q31.32, vs KDL (double)"),
 ]
 
 
