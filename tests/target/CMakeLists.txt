@@ -37,6 +37,13 @@ endforeach()
 target_compile_definitions(ntoa-controller.elf PRIVATE NTOA_SCALAR=${NTOA_TARGET_SCALAR} NTOA_CONTROLLER_FEATURES=kPaperScheme)
 target_compile_definitions(ntoa-controller-limits.elf PRIVATE NTOA_SCALAR=${NTOA_TARGET_SCALAR} NTOA_CONTROLLER_FEATURES=kAll)
 
+# The Franka Panda's pose-task step (m = 6) alone, in the core's scalar type: the budget rows of the pose task.
+add_executable(ntoa-pose-step.elf pose_step.cpp)
+target_include_directories(ntoa-pose-step.elf PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(ntoa-pose-step.elf PRIVATE NTOA_SCALAR=${NTOA_TARGET_SCALAR})
+target_compile_options(ntoa-pose-step.elf PRIVATE ${NTOA_TARGET_FLAGS})
+target_link_libraries(ntoa-pose-step.elf PRIVATE ntoa::firmware ntoa::hal_cortex_m ntoa_warnings)
+
 # The Thumb-2 fixed-point kernels against their portable definitions, on every core (all are Thumb-2).
 add_executable(ntoa-fixed-kernels.elf fixed_kernels.cpp)
 target_compile_options(ntoa-fixed-kernels.elf PRIVATE ${NTOA_TARGET_FLAGS})
@@ -58,13 +65,16 @@ add_test(NAME target.ControllerImage COMMAND ${NTOA_QEMU} -kernel $<TARGET_FILE:
 add_test(NAME target.ControllerImageWithJointLimits COMMAND ${NTOA_QEMU} -kernel $<TARGET_FILE:ntoa-controller-limits.elf>)
 set_tests_properties(target.ControllerImage target.ControllerImageWithJointLimits PROPERTIES
                      PASS_REGULAR_EXPRESSION "controller image ran" TIMEOUT 120)
+add_test(NAME target.PoseStep COMMAND ${NTOA_QEMU} -kernel $<TARGET_FILE:ntoa-pose-step.elf>)
+set_tests_properties(target.PoseStep PROPERTIES PASS_REGULAR_EXPRESSION "POSE STEP PASS" TIMEOUT 600)
 add_test(NAME target.NoHeap COMMAND ${CMAKE_COMMAND} -DNM=arm-none-eabi-nm
-         -DIMAGES=$<TARGET_FILE:ntoa-selftest.elf>;$<TARGET_FILE:ntoa-controller.elf>;$<TARGET_FILE:ntoa-controller-limits.elf> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_heap.cmake)
+         -DIMAGES=$<TARGET_FILE:ntoa-selftest.elf>;$<TARGET_FILE:ntoa-controller.elf>;$<TARGET_FILE:ntoa-controller-limits.elf>;$<TARGET_FILE:ntoa-pose-step.elf>
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_heap.cmake)
 string(JOIN " " NTOA_QEMU_LINE ${NTOA_QEMU})
 # Flash, RAM, worst-case stack of the control step and instructions per step, as JSON for docs/performance.md.
 add_test(NAME target.Budget COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/budget.py --cpu ${NTOA_CPU} --build ${CMAKE_BINARY_DIR}
          --selftest $<TARGET_FILE:ntoa-selftest.elf> --controller $<TARGET_FILE:ntoa-controller.elf>
-         --controller-with-joint-limits $<TARGET_FILE:ntoa-controller-limits.elf>
+         --controller-with-joint-limits $<TARGET_FILE:ntoa-controller-limits.elf> --pose-step $<TARGET_FILE:ntoa-pose-step.elf>
          --qemu "${NTOA_QEMU_LINE}" --out ${CMAKE_BINARY_DIR}/budget-${NTOA_CPU}.json)
 set_tests_properties(target.Budget PROPERTIES TIMEOUT 900 DEPENDS target.SelfTest LABELS budget)
 

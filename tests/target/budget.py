@@ -92,9 +92,10 @@ def worst_stack(nodes, edges, root):
     return total, sorted(notes), path
 
 
-def stack_of_step(build):
-    # The image with the joint-limit term: its step calls everything the paper's scheme does, and more.
-    files = glob.glob(f"{build}/**/ntoa-controller-limits.elf.dir/**/*.ci", recursive=True)
+def stack_of_step(build, image="ntoa-controller-limits", root="finish_cycle"):
+    # Default: the image with the joint-limit term, whose step calls everything the paper's scheme does,
+    # and more; from the control loop's cycle.
+    files = glob.glob(f"{build}/**/{image}.elf.dir/**/*.ci", recursive=True)
     if not files:
         raise RuntimeError("no .ci call-graph files (built with -fcallgraph-info=su?)")
     nodes, edges = call_graph(files)
@@ -103,15 +104,15 @@ def stack_of_step(build):
     for t in list(nodes):
         if "__indirect_call" in t:
             nodes[t] = ("indirect call", port, "static")
-    roots = [t for t, (label, _, _) in nodes.items() if "finish_cycle" in label]
+    roots = [t for t, (label, _, _) in nodes.items() if re.search(root, label)]
     if not roots:
-        raise RuntimeError("finish_cycle not found in the call graph")
+        raise RuntimeError(f"{root} not found in the call graph of {image}")
     results = [worst_stack(nodes, edges, r) for r in roots]
     worst = max(results, key=lambda r: r[0])
     return worst[0], sorted({n for r in results for n in r[1]}), worst[2]
 
 
-def instructions(qemu, selftest):
+def instructions(qemu, selftest, expected=("point", "window")):
     cmd = shlex.split(qemu) + ["-kernel", selftest]
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
     out = done.stdout + done.stderr  # semihosting writes may land on either
@@ -125,14 +126,25 @@ def instructions(qemu, selftest):
                                   "instructions_per_step_max": int(m.group(6)) * INSTRUCTIONS_PER_TICK,
                                   "instructions_per_step_mean": int(m.group(7)) * INSTRUCTIONS_PER_TICK,
                                   "pass": m.group(8) == "PASS"}
-    if "point" not in scenes or "window" not in scenes:
-        raise RuntimeError("the self-test printed no scene results:\n" + out)
+    if any(name not in scenes for name in expected):
+        raise RuntimeError(f"{selftest} printed no results for {', '.join(expected)}:\n" + out)
     return scenes
+
+
+def pose_step(qemu, build, elf):
+    """The Panda pose task's step (pose_step.cpp): its image, its step's stack and its instructions."""
+    stack, _, stack_path = stack_of_step(build, "ntoa-pose-step", r"pose_step\(")
+    out = subprocess.run(shlex.split(qemu) + ["-kernel", elf], capture_output=True, text=True, timeout=900)
+    m = re.search(r"orientation_error_nrad (\d+)", out.stdout + out.stderr)
+    if not m:
+        raise RuntimeError(f"{elf} printed no orientation error")
+    return {"image": sections(elf), "step_stack_bytes": stack, "stack_path": stack_path,
+            "scene": instructions(qemu, elf, ("panda_pose",))["panda_pose"], "mav_orientation_error_rad": int(m.group(1)) * 1e-9}
 
 
 def main():
     ap = argparse.ArgumentParser()
-    for a in ("--cpu", "--build", "--selftest", "--controller", "--controller-with-joint-limits", "--qemu", "--out"):
+    for a in ("--cpu", "--build", "--selftest", "--controller", "--controller-with-joint-limits", "--pose-step", "--qemu", "--out"):
         ap.add_argument(a, required=True)
     args = ap.parse_args()
     try:
@@ -140,11 +152,12 @@ def main():
         report = {"cpu": args.cpu, "clock_mhz_assumed": CLOCK_MHZ[args.cpu],
                   "controller": sections(args.controller), "selftest": sections(args.selftest),
                   "controller_with_joint_limits": sections(args.controller_with_joint_limits),
-                  "step_stack_bytes": stack, "stack_path": stack_path, "stack_notes": notes, "scenes": instructions(args.qemu, args.selftest)}
+                  "step_stack_bytes": stack, "stack_path": stack_path, "stack_notes": notes, "scenes": instructions(args.qemu, args.selftest),
+                  "panda_pose": pose_step(args.qemu, args.build, args.pose_step)}
     except (RuntimeError, subprocess.SubprocessError, OSError) as e:
         print(f"budget: measurement failed: {e}")
         return 2
-    for s in report["scenes"].values():
+    for s in list(report["scenes"].values()) + [report["panda_pose"]["scene"]]:
         s["time_per_step_us_at_clock"] = s["instructions_per_step_mean"] / report["clock_mhz_assumed"]
     checks = {
         "controller flash <= 32 KiB": report["controller"]["flash_bytes"] <= BUDGET["flash_bytes"],

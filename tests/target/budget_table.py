@@ -26,6 +26,15 @@ def row(r):
             f"{p['min_distance_m']:.4f} / {w['min_distance_m']:.4f} m, MAV {p['mav_error_m']:.2e} / {w['mav_error_m']:.2e} m |")
 
 
+def pose_row(r):
+    p = r["panda_pose"]
+    s = p["scene"]
+    return (f"| {r['cpu']} ({SCALAR[r['cpu']]}) | {kib(p['image']['flash_bytes'])} / {kib(p['image']['ram_bytes'])} | "
+            f"{p['step_stack_bytes']} B | {s['instructions_per_step_mean']:,} / {s['instructions_per_step_max']:,} | "
+            f"{s['time_per_step_us_at_clock']:.0f} us at {r['clock_mhz_assumed']} MHz | {s['min_distance_m']:.4f} m, MAV e "
+            f"{s['mav_error_m']:.2e} m, MAV e_o {p['mav_orientation_error_rad']:.2e} rad |")
+
+
 def main():
     reports = [json.load(open(p)) for p in sys.argv[1:4]]
     doc = sys.argv[4]
@@ -34,6 +43,11 @@ def main():
              "self-test d_m point / window, MAV |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     table += [row(r) for r in reports]
+    table += ["", "The Franka Panda's pose task (m = 6, tests/target/pose_step.cpp: the controller alone, the paper's scheme, "
+              "the extended scene panda_pose_point, 3,000 steps at 1 kHz):", "",
+              "| target | pose-step image flash / static RAM | step stack | instructions per step: mean / max | "
+              "step time (estimate, 1 IPC) | d_m, MAV e, MAV e_o |", "|---|---|---|---|---|---|"]
+    table += [pose_row(r) for r in reports]
     text = open(doc).read()
     block = BEGIN + "\n" + "\n".join(table) + "\n" + END
     if BEGIN in text:

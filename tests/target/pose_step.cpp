@@ -1,0 +1,122 @@
+// The pose task on target: the Franka Panda's NTOA step (m = 6, the paper's scheme: escape in the one
+// null-space dimension the pose task leaves) in the core's scalar type, for the budget rows of the Panda
+// pose task. The scene is the extended panda_pose_point (docs/reproduction.md): the ready pose, a circle
+// of radius 0.1 m through the initial tool tip, the tool's orientation held, a point beside the forearm.
+// 3 s at 1 kHz with the plant integrated in double; prints d_m, MAV e, MAV e_o, worst sweeps and the
+// SysTick ticks of every step in the self-test's format, then POSE STEP PASS or FAIL.
+#include <cstdint>
+
+#include "ntoa/control/ntoa_controller.hpp"
+#include "ntoa/hal/semihosting.hpp"
+#include "ntoa/hal/systick_clock.hpp"
+#include "ntoa/kinematics/orientation_error.hpp"
+#include "ntoa/kinematics/panda.hpp"
+#include "ntoa/scalar/fixed_eigen.hpp"
+#include "ntoa/task/circle_path.hpp"
+#include "selftest_thresholds.hpp"
+
+namespace {
+
+using Scalar = NTOA_SCALAR;
+using Controller = ntoa::NtoaController<ntoa::PandaModel<Scalar>, 1, ntoa::kPoseTask, ntoa::controller_feature::kPaperScheme>;
+constexpr double kPi = 3.14159265358979323846;
+constexpr long kSteps = 3000;
+constexpr double kMaxOrientationError_rad = 1e-4;
+
+void print(const char* s) { ntoa::hal::semihosting_write(s); }
+void print_int(long long v) { ntoa::hal::semihosting_write_int(v); }
+
+struct Run {
+  double min_distance_m = 1e9, mav_m = 0, mav_rad = 0;
+  int sweeps = 0;
+  bool invalid = false;
+  std::uint64_t ticks_max = 0, ticks_sum = 0, steps = 0;
+};
+
+ntoa::StepInput<Scalar, 7, ntoa::kPoseTask> input_at(const ntoa::CirclePath& path, double t, const ntoa::Vector<double, 7>& theta,
+                                                     const ntoa::UnitQuaternion<Scalar>& q_d) {
+  ntoa::StepInput<Scalar, 7, ntoa::kPoseTask> in{ntoa::scalar_cast<Scalar>(theta), ntoa::scalar_cast<Scalar>(path.position_m(t)),
+                                                 ntoa::scalar_cast<Scalar>(path.velocity_mps(t))};
+  in.orientation.desired = q_d;
+  return in;
+}
+
+// The step alone, out of line: the root of its stack measurement (budget.py).
+__attribute__((noinline)) void pose_step(Controller& c, const Controller::Input& in, Scalar h, Controller::Result& r) {
+  c.step(in, h, r);
+}
+
+void record(const ntoa::StepResult<Scalar, 7, ntoa::kPoseTask>& s, std::uint64_t ticks, Run& r) {
+  for (int i = 0; i < 3; ++i) {
+    const double e = ntoa::to_double(ntoa::math::abs(s.error_m(i)));
+    const double o = ntoa::to_double(ntoa::math::abs(s.orientation_error_rad(i)));
+    r.mav_m = e > r.mav_m ? e : r.mav_m;
+    r.mav_rad = o > r.mav_rad ? o : r.mav_rad;
+  }
+  const double d = ntoa::to_double(s.min_distance_m);
+  r.min_distance_m = d < r.min_distance_m ? d : r.min_distance_m;
+  r.sweeps = s.svd_sweeps > r.sweeps ? s.svd_sweeps : r.sweeps;
+  r.invalid = r.invalid || s.status == ntoa::StepStatus::invalid_input;
+  r.ticks_max = ticks > r.ticks_max ? ticks : r.ticks_max;
+  r.ticks_sum += ticks;
+  ++r.steps;
+}
+
+Run run(ntoa::hal::SysTickClock& clock) {
+  static Controller c;  // static storage: the workspace stays off the stack
+  Run r;
+  ntoa::ObstacleSet<Scalar, 1> obstacles;
+  obstacles.add(ntoa::Obstacle<Scalar>::point({ntoa::lit<Scalar>(-0.002), ntoa::lit<Scalar>(0.074), ntoa::lit<Scalar>(0.67)}));
+  const auto params = ntoa::SchemeParams<Scalar>::ntoa(ntoa::lit<Scalar>(10), ntoa::lit<Scalar>(10), ntoa::lit<Scalar>(1),
+                                                       {ntoa::lit<Scalar>(0.2), ntoa::lit<Scalar>(0.05), ntoa::lit<Scalar>(2)});
+  if (c.configure(ntoa::panda_model<Scalar>(), params, obstacles) != ntoa::ConfigStatus::ok) {
+    r.invalid = true;
+    return r;
+  }
+  ntoa::Vector<double, 7> theta;
+  theta << 0.0, -kPi / 4, 0.0, -3 * kPi / 4, 0.0, kPi / 2, kPi / 4;
+  ntoa::ChainPose<double, 7> pose;
+  ntoa::forward_kinematics(ntoa::panda_model<double>(), theta, pose);
+  ntoa::CirclePath path;
+  path.radius_m = 0.1;
+  path.start_m = pose.end_effector_m();
+  const ntoa::UnitQuaternion<double> q = ntoa::quaternion_of(pose.end_effector_rotation());
+  const ntoa::UnitQuaternion<Scalar> q_d{ntoa::lit<Scalar>(q.w), ntoa::lit<Scalar>(q.x), ntoa::lit<Scalar>(q.y), ntoa::lit<Scalar>(q.z)};
+  const double h = 1.0 / ntoa::selftest::kRateHz;
+  const Scalar step_s = ntoa::ScalarTraits<Scalar>::from_double(h);
+  Controller::Result s;
+  for (long k = 0; k < kSteps; ++k) {
+    const auto in = input_at(path, static_cast<double>(k) * h, theta, q_d);  // the harness's part, not timed
+    const std::uint64_t t0 = clock.ticks();
+    pose_step(c, in, step_s, s);
+    record(s, clock.ticks() - t0, r);
+    theta += h * ntoa::scalar_cast<double>(s.qd_radps);
+  }
+  return r;
+}
+
+}  // namespace
+
+extern "C" int ntoa_app_main() {
+  static ntoa::hal::SysTickClock clock(25000000u);
+  const Run r = run(clock);
+  const bool pass = !r.invalid && r.min_distance_m > ntoa::selftest::kMinDistance_m && r.mav_m < ntoa::selftest::kMaxMavError_m &&
+                    r.mav_rad < kMaxOrientationError_rad && r.sweeps < ntoa::selftest::kMaxSweeps;
+  print("panda_pose: steps ");
+  print_int(static_cast<long long>(r.steps));
+  print(", min_distance_um ");
+  print_int(static_cast<long long>(r.min_distance_m * 1e6));
+  print(", mav_error_nm ");
+  print_int(static_cast<long long>(r.mav_m * 1e9));
+  print(", sweeps_max ");
+  print_int(r.sweeps);
+  print(", ticks_per_step_max ");
+  print_int(static_cast<long long>(r.ticks_max));
+  print(", ticks_per_step_mean ");
+  print_int(static_cast<long long>(r.steps > 0 ? r.ticks_sum / r.steps : 0));
+  print(pass ? ", PASS\n" : ", FAIL\n");
+  print("orientation_error_nrad ");
+  print_int(static_cast<long long>(r.mav_rad * 1e9));
+  print(pass ? "\nPOSE STEP PASS\n" : "\nPOSE STEP FAIL\n");
+  return pass ? 0 : 1;
+}
