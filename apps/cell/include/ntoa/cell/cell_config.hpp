@@ -1,5 +1,5 @@
 // ntoa/cell/cell_config.hpp - what a controller in a robot cell is configured with: the robot (and its
-// tool), the configuration it starts from, the desired circle of eq. (6), the obstacles and the scheme's
+// tool), the task (arm.hpp), the configuration it starts from, the desired circle of eq. (6), the obstacles and the scheme's
 // gains and escape profile (eq. (7), Lee & Buss). Read from the cell fields of a scenario file (schema in
 // docs/scenarios.md), or the paper's built-in `point` and `window`. The simulator's Scenario adds the world's
 // fields (noise, safety and divergence limits); a controller reads the same file and ignores those.
