@@ -159,19 +159,18 @@ void step_point(benchmark::State& state) { step_ntoa<Scalar>(state, ntoa::paper_
 template <typename Scalar>
 void step_window(benchmark::State& state) { step_ntoa<Scalar>(state, ntoa::paper_window_obstacle()); }
 
-// KDL: FK (ChainFkSolverPos_recursive) + Jacobian (ChainJntToJacSolver) + J^+ v (ChainIkSolverVel_pinv),
-// no obstacle handling at all, on the same chain and joint states.
-void peer_kdl(benchmark::State& state) {
-  const KDL::Chain chain = ntoa::test::kdl_chain(ntoa::pa10_model<double>());
+// KDL: FK (ChainFkSolverPos_recursive) + Jacobian (ChainJntToJacSolver) + J^+ twist (ChainIkSolverVel_pinv),
+// no obstacle handling at all, on the given chain and joint states.
+void kdl_fk_jac_pinv(benchmark::State& state, const KDL::Chain& chain, const std::vector<ntoa::Vector<double, 7>>& trajectory,
+                     const KDL::Twist& twist) {
   KDL::ChainFkSolverPos_recursive fk(chain);
   KDL::ChainJntToJacSolver jac(chain);
   KDL::ChainIkSolverVel_pinv ik(chain);
   std::vector<KDL::JntArray> states;
-  for (const auto& q : trajectory()) states.push_back(ntoa::test::to_kdl(q));
+  for (const auto& q : trajectory) states.push_back(ntoa::test::to_kdl(q));
   KDL::Frame frame;
   KDL::Jacobian j(7);
   KDL::JntArray qdot(7);
-  const KDL::Twist twist(KDL::Vector(0.05, -0.02, 0.03), KDL::Vector::Zero());
   std::size_t i = 0;
   for (auto _ : state) {
     fk.JntToCart(states[i], frame);
@@ -180,6 +179,12 @@ void peer_kdl(benchmark::State& state) {
     benchmark::DoNotOptimize(qdot.data.data());
     i = (i + 1) % states.size();
   }
+}
+
+// The PA10's 3-D task (a linear twist) on its circle past the window.
+void peer_kdl(benchmark::State& state) {
+  kdl_fk_jac_pinv(state, ntoa::test::kdl_chain(ntoa::pa10_model<double>()), trajectory(),
+                  KDL::Twist(KDL::Vector(0.05, -0.02, 0.03), KDL::Vector::Zero()));
 }
 
 // The Panda's pose task past the point (the extended scene panda_pose_point, 1 kHz): its recorded joint
@@ -239,27 +244,10 @@ void step_pose(benchmark::State& state) {
   }
 }
 
-// KDL for the 6-D task on the same Panda states: FK + Jacobian + J^+ twist (ChainIkSolverVel_pinv), no
-// orientation error, no obstacle.
+// KDL for the 6-D task on the same Panda states (no orientation error, no obstacle).
 void peer_kdl_pose(benchmark::State& state) {
-  const KDL::Chain chain = ntoa::test::kdl_chain(ntoa::panda_model<double>());
-  KDL::ChainFkSolverPos_recursive fk(chain);
-  KDL::ChainJntToJacSolver jac(chain);
-  KDL::ChainIkSolverVel_pinv ik(chain);
-  std::vector<KDL::JntArray> states;
-  for (const auto& q : pose_trajectory().theta) states.push_back(ntoa::test::to_kdl(q));
-  KDL::Frame frame;
-  KDL::Jacobian j(7);
-  KDL::JntArray qdot(7);
-  const KDL::Twist twist(KDL::Vector(0.05, -0.02, 0.03), KDL::Vector(0.01, 0.02, -0.01));
-  std::size_t i = 0;
-  for (auto _ : state) {
-    fk.JntToCart(states[i], frame);
-    jac.JntToJac(states[i], j);
-    ik.CartToJnt(states[i], twist, qdot);
-    benchmark::DoNotOptimize(qdot.data.data());
-    i = (i + 1) % states.size();
-  }
+  kdl_fk_jac_pinv(state, ntoa::test::kdl_chain(ntoa::panda_model<double>()), pose_trajectory().theta,
+                  KDL::Twist(KDL::Vector(0.05, -0.02, 0.03), KDL::Vector(0.01, 0.02, -0.01)));
 }
 
 }  // namespace

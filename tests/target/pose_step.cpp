@@ -13,7 +13,7 @@
 #include "ntoa/kinematics/panda.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
 #include "ntoa/task/circle_path.hpp"
-#include "selftest_thresholds.hpp"
+#include "scene_result.hpp"
 
 namespace {
 
@@ -26,11 +26,8 @@ constexpr double kMaxOrientationError_rad = 1e-4;
 void print(const char* s) { ntoa::hal::semihosting_write(s); }
 void print_int(long long v) { ntoa::hal::semihosting_write_int(v); }
 
-struct Run {
-  double min_distance_m = 1e9, mav_m = 0, mav_rad = 0;
-  int sweeps = 0;
-  bool invalid = false;
-  std::uint64_t ticks_max = 0, ticks_sum = 0, steps = 0;
+struct Run : ntoa::selftest::SceneResult {
+  double mav_rad = 0;  // max |e_o| over the axes
 };
 
 ntoa::StepInput<Scalar, 7, ntoa::kPoseTask> input_at(const ntoa::CirclePath& path, double t, const ntoa::Vector<double, 7>& theta,
@@ -57,9 +54,7 @@ void record(const ntoa::StepResult<Scalar, 7, ntoa::kPoseTask>& s, std::uint64_t
   r.min_distance_m = d < r.min_distance_m ? d : r.min_distance_m;
   r.sweeps = s.svd_sweeps > r.sweeps ? s.svd_sweeps : r.sweeps;
   r.invalid = r.invalid || s.status == ntoa::StepStatus::invalid_input;
-  r.ticks_max = ticks > r.ticks_max ? ticks : r.ticks_max;
-  r.ticks_sum += ticks;
-  ++r.steps;
+  r.add_ticks(ticks);
 }
 
 Run run(ntoa::hal::SysTickClock& clock) {
@@ -100,21 +95,8 @@ Run run(ntoa::hal::SysTickClock& clock) {
 extern "C" int ntoa_app_main() {
   static ntoa::hal::SysTickClock clock(25000000u);
   const Run r = run(clock);
-  const bool pass = !r.invalid && r.min_distance_m > ntoa::selftest::kMinDistance_m && r.mav_m < ntoa::selftest::kMaxMavError_m &&
-                    r.mav_rad < kMaxOrientationError_rad && r.sweeps < ntoa::selftest::kMaxSweeps;
-  print("panda_pose: steps ");
-  print_int(static_cast<long long>(r.steps));
-  print(", min_distance_um ");
-  print_int(static_cast<long long>(r.min_distance_m * 1e6));
-  print(", mav_error_nm ");
-  print_int(static_cast<long long>(r.mav_m * 1e9));
-  print(", sweeps_max ");
-  print_int(r.sweeps);
-  print(", ticks_per_step_max ");
-  print_int(static_cast<long long>(r.ticks_max));
-  print(", ticks_per_step_mean ");
-  print_int(static_cast<long long>(r.steps > 0 ? r.ticks_sum / r.steps : 0));
-  print(pass ? ", PASS\n" : ", FAIL\n");
+  const bool pass = r.passes() && r.mav_rad < kMaxOrientationError_rad;
+  ntoa::selftest::print_scene_line("panda_pose", r, pass, print, print_int);
   print("orientation_error_nrad ");
   print_int(static_cast<long long>(r.mav_rad * 1e9));
   print(pass ? "\nPOSE STEP PASS\n" : "\nPOSE STEP FAIL\n");

@@ -8,7 +8,7 @@
 #include "ntoa/scalar/fixed_eigen.hpp"
 #include "ntoa/sim/cycle_rig.hpp"
 #include "ntoa/task/paper_scenes.hpp"
-#include "selftest_thresholds.hpp"
+#include "scene_result.hpp"
 
 #if defined(__arm__)
 #include "ntoa/hal/semihosting.hpp"
@@ -42,12 +42,7 @@ namespace {
 using Scalar = NTOA_SCALAR;
 using Rig = ntoa::sim::CycleRig<Scalar, 1, 8, 16>;  // no spare node, short queues: the target's RAM
 
-struct SceneResult {
-  double min_distance_m = 1e9, mav_m = 0;
-  int sweeps = 0;
-  bool invalid = false;
-  std::uint64_t ticks_max = 0, ticks_sum = 0, steps = 0;
-};
+using ntoa::selftest::SceneResult;
 
 SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Rig& rig) {
   auto& loop = rig.loop();
@@ -94,9 +89,7 @@ SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Rig&
       r.min_distance_m = d < r.min_distance_m ? d : r.min_distance_m;
       r.sweeps = s.svd_sweeps > r.sweeps ? s.svd_sweeps : r.sweeps;
       r.invalid = r.invalid || s.status == ntoa::StepStatus::invalid_input;
-      r.ticks_max = ticks > r.ticks_max ? ticks : r.ticks_max;
-      r.ticks_sum += ticks;
-      ++r.steps;
+      r.add_ticks(ticks);
       ++k;
     }
     rig.advance(h, ntoa::Vector<double, 7>::Zero());
@@ -106,22 +99,8 @@ SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Rig&
 }
 
 bool report(const char* name, const SceneResult& r) {
-  const bool pass = !r.invalid && r.min_distance_m > ntoa::selftest::kMinDistance_m && r.mav_m < ntoa::selftest::kMaxMavError_m &&
-                    r.sweeps < ntoa::selftest::kMaxSweeps;
-  print(name);
-  print(": steps ");
-  print_int(static_cast<long long>(r.steps));
-  print(", min_distance_um ");
-  print_int(static_cast<long long>(r.min_distance_m * 1e6));
-  print(", mav_error_nm ");
-  print_int(static_cast<long long>(r.mav_m * 1e9));
-  print(", sweeps_max ");
-  print_int(r.sweeps);
-  print(", ticks_per_step_max ");
-  print_int(static_cast<long long>(r.ticks_max));
-  print(", ticks_per_step_mean ");
-  print_int(static_cast<long long>(r.steps > 0 ? r.ticks_sum / r.steps : 0));
-  print(pass ? ", PASS\n" : ", FAIL\n");
+  const bool pass = r.passes();
+  ntoa::selftest::print_scene_line(name, r, pass, print, print_int);
   return pass;
 }
 
