@@ -126,6 +126,18 @@ void pinv_eigen_jacobi(benchmark::State& state) {
   state.counters["penrose_jxj"] = worst_penrose_residual(inputs, pinv);
 }
 
+// The timed loop: one controller step per iteration at 1 kHz, cycling through the inputs.
+template <typename Controller, typename Input>
+void time_steps(benchmark::State& state, Controller& c, const std::vector<Input>& inputs) {
+  const auto h = ntoa::lit<typename Controller::scalar_type>(1e-3);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto r = c.step(inputs[i], h);
+    benchmark::DoNotOptimize(r.qd_radps.data());
+    i = (i + 1) % inputs.size();
+  }
+}
+
 // One full control step (FK, Jacobian, SVD, critical points, escape, projection, saturation).
 template <typename Scalar>
 void step_ntoa(benchmark::State& state, const ntoa::Obstacle<double>& obstacle) {
@@ -145,13 +157,7 @@ void step_ntoa(benchmark::State& state, const ntoa::Obstacle<double>& obstacle) 
     inputs.push_back({ntoa::scalar_cast<Scalar>(trajectory()[k]), ntoa::scalar_cast<Scalar>(path.position_m(t)),
                       ntoa::scalar_cast<Scalar>(path.velocity_mps(t)), ntoa::Vector3<Scalar>::Zero()});
   }
-  const Scalar h = ntoa::lit<Scalar>(1e-3);
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const auto r = c.step(inputs[i], h);
-    benchmark::DoNotOptimize(r.qd_radps.data());
-    i = (i + 1) % inputs.size();
-  }
+  time_steps(state, c, inputs);
 }
 
 template <typename Scalar>
@@ -235,13 +241,7 @@ void step_pose(benchmark::State& state) {
     in.orientation.desired = {ntoa::lit<Scalar>(q.w), ntoa::lit<Scalar>(q.x), ntoa::lit<Scalar>(q.y), ntoa::lit<Scalar>(q.z)};
     inputs.push_back(in);
   }
-  const Scalar h = ntoa::lit<Scalar>(1e-3);
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const auto r = c.step(inputs[i], h);
-    benchmark::DoNotOptimize(r.qd_radps.data());
-    i = (i + 1) % inputs.size();
-  }
+  time_steps(state, c, inputs);
 }
 
 // KDL for the 6-D task on the same Panda states (no orientation error, no obstacle).

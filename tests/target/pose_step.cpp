@@ -45,16 +45,10 @@ __attribute__((noinline)) void pose_step(Controller& c, const Controller::Input&
 
 void record(const ntoa::StepResult<Scalar, 7, ntoa::kPoseTask>& s, std::uint64_t ticks, Run& r) {
   for (int i = 0; i < 3; ++i) {
-    const double e = ntoa::to_double(ntoa::math::abs(s.error_m(i)));
     const double o = ntoa::to_double(ntoa::math::abs(s.orientation_error_rad(i)));
-    r.mav_m = e > r.mav_m ? e : r.mav_m;
     r.mav_rad = o > r.mav_rad ? o : r.mav_rad;
   }
-  const double d = ntoa::to_double(s.min_distance_m);
-  r.min_distance_m = d < r.min_distance_m ? d : r.min_distance_m;
-  r.sweeps = s.svd_sweeps > r.sweeps ? s.svd_sweeps : r.sweeps;
-  r.invalid = r.invalid || s.status == ntoa::StepStatus::invalid_input;
-  r.add_ticks(ticks);
+  r.add_step(s, ticks);
 }
 
 Run run(ntoa::hal::SysTickClock& clock) {

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 
+#include "ntoa/control/step_result.hpp"
 #include "selftest_thresholds.hpp"
 
 namespace ntoa::selftest {
@@ -16,7 +17,17 @@ struct SceneResult {
   bool invalid = false;
   std::uint64_t ticks_max = 0, ticks_sum = 0, steps = 0;
 
-  void add_ticks(std::uint64_t ticks) {
+  // One step's result (any scalar, any task) and the SysTick ticks it took.
+  template <typename Result>
+  void add_step(const Result& s, std::uint64_t ticks) {
+    for (int i = 0; i < 3; ++i) {
+      const double e = ntoa::to_double(ntoa::math::abs(s.error_m(i)));
+      mav_m = e > mav_m ? e : mav_m;
+    }
+    const double d = ntoa::to_double(s.min_distance_m);
+    min_distance_m = d < min_distance_m ? d : min_distance_m;
+    sweeps = s.svd_sweeps > sweeps ? s.svd_sweeps : sweeps;
+    invalid = invalid || s.status == ntoa::StepStatus::invalid_input;
     ticks_max = ticks > ticks_max ? ticks : ticks_max;
     ticks_sum += ticks;
     ++steps;

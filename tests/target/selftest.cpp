@@ -80,16 +80,7 @@ SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Rig&
     if (k < 0 && loop.state() == ntoa::app::LoopState::operational) k = 0;
     if (k >= 0) {
       if (loop.state() != ntoa::app::LoopState::operational) r.invalid = true;
-      const auto& s = loop.last_result();
-      for (int i = 0; i < 3; ++i) {
-        const double e = ntoa::to_double(ntoa::math::abs(s.error_m(i)));
-        r.mav_m = e > r.mav_m ? e : r.mav_m;
-      }
-      const double d = ntoa::to_double(s.min_distance_m);
-      r.min_distance_m = d < r.min_distance_m ? d : r.min_distance_m;
-      r.sweeps = s.svd_sweeps > r.sweeps ? s.svd_sweeps : r.sweeps;
-      r.invalid = r.invalid || s.status == ntoa::StepStatus::invalid_input;
-      r.add_ticks(ticks);
+      r.add_step(loop.last_result(), ticks);
       ++k;
     }
     rig.advance(h, ntoa::Vector<double, 7>::Zero());
