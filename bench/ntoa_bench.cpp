@@ -221,7 +221,7 @@ const PoseTrajectory& pose_trajectory() {
 }
 
 // One full pose-task step on the Panda (FK, 6 x 7 Jacobian, orientation error, SVD, critical points,
-// escape in the one-dimensional null space, saturation).
+// escape in the one-dimensional null space, saturation), the joint-limit term off.
 template <typename Scalar>
 void step_pose(benchmark::State& state) {
   const PoseTrajectory& t = pose_trajectory();

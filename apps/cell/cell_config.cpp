@@ -1,6 +1,7 @@
 #include "ntoa/cell/cell_config.hpp"
 
 #include <sstream>
+#include <stdexcept>
 
 #include "ntoa/cell/json_fields.hpp"
 #include "ntoa/kinematics/forward_kinematics.hpp"
@@ -10,12 +11,19 @@ namespace ntoa::cell {
 
 std::string CellConfig::bus_arm_refusal() const {
   if (robot == "pa10" || robot == "iiwa14") return "";
-  return "robot: " + robot + " has " + std::to_string(joints()) +
-         " joints; bus runs, the Linux controller and the soak carry the 7-joint, 4-link arms (pa10, iiwa14) so far";
+  const int links = visit_arm([](const auto& m) { return std::decay_t<decltype(m)>::kLinks; });
+  return "robot: " + robot + " has " + std::to_string(joints()) + " joints and " + std::to_string(links) +
+         " links; bus runs and the Linux controller carry the 7-joint, 4-link arms (pa10, iiwa14) so far";
 }
 
 RobotModel<double, 7, 4> CellConfig::bus_model() const {
+  if (!bus_arm_refusal().empty()) throw std::logic_error(bus_arm_refusal());
   return robot == "iiwa14" ? RobotModel<double, 7, 4>(iiwa14_model<double>()) : pa10_model<double>(tool_length_m);
+}
+
+Vector<double, 7> CellConfig::bus_theta0_rad() const {
+  if (!bus_arm_refusal().empty()) throw std::logic_error(bus_arm_refusal());
+  return theta0_rad.head<7>();
 }
 
 Eigen::VectorXd default_initial_joints(const std::string& robot) {
@@ -149,12 +157,6 @@ void read_task(const json& j, CellConfig& c) {
   }
 }
 
-// A pose task takes six of the arm's degrees of freedom: the escape needs one more (no null space is left).
-void check_task_leaves_null_space(const CellConfig& c) {
-  if (c.task != TaskKind::pose || c.joints() > kPoseTask || c.kappa == 0.0) return;
-  throw FieldError("task: a pose task on the " + c.robot + " (" + std::to_string(c.joints()) +
-                   " joints) leaves no null space for the escape; set kappa to 0 or use the position task");
-}
 
 void read_path(const json& p, CirclePath& path) {
   only_keys(p, "path", {"radius_m", "duration_s", "tilt_rad", "turns", "start_m"});
@@ -232,7 +234,6 @@ void read_cell_fields(const json& j, CellConfig& c) {
   if (j.contains("kappa")) c.kappa = non_negative(j["kappa"], "kappa");
   if (j.contains("kp")) c.kp = non_negative(j["kp"], "kp");
   if (j.contains("ki")) c.ki = non_negative(j["ki"], "ki");
-  check_task_leaves_null_space(c);
   check_workspace(c);
 }
 

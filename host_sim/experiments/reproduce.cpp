@@ -374,8 +374,8 @@ bool rounding_section(const std::string& out_dir, Reproduction& rep) {
 void extended_section(Reproduction& rep) {
   if (rep.ex.back().extended == false) return;
   rep.md << "\n## Extended experiments: other arms and the pose task (not the paper's)\n\n"
-         << "Discrete 1 kHz, double. kP = kI = 10 at zero noise, 1e3 under noise (the pose task's rotational gains equal "
-            "them); the noise of eq. (7) acts on the position rows.\n\n"
+         << "Discrete 1 kHz, double. kP = kI = 10 at zero noise, 1e3 under noise (pole-matched; the pose task's rotational "
+            "gains equal them); the noise of eq. (7) acts on the position rows.\n\n"
          << "| run | max MAV e (m) | max MAV e_o (rad) | final abs e | min d_m | outcome |\n|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < rep.ex.size(); ++i) {
     if (!rep.ex[i].extended) continue;

@@ -82,9 +82,16 @@ def main():
     ax.set_xlabel("t (s)")
     ax.set_ylabel("Cartesian error (m)")
     ax.set_title("(c) e(t), MAV [" + ", ".join(f"{v:.2e}" for v in meta["mav_error_m"]) + "] m", fontsize=9)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper left")
     ax.grid(alpha=0.3)
     ax.ticklabel_format(axis="y", style="sci", scilimits=(-2, 2))
+    if "eo_x_rad" in rows[0]:  # a pose task: its orientation error on a second axis
+        ax2 = ax.twinx()
+        for k, name in (("eo_x_rad", "$e_{o,X}$"), ("eo_y_rad", "$e_{o,Y}$"), ("eo_z_rad", "$e_{o,Z}$")):
+            ax2.plot(t, col(k), ls="--", lw=0.9, label=name)
+        ax2.set_ylabel("orientation error (rad)")
+        ax2.ticklabel_format(axis="y", style="sci", scilimits=(-2, 2))
+        ax2.legend(fontsize=8, loc="lower right")
 
     title = meta.get("title") or f"{meta['scenario']} {meta['scheme']} noise={meta['noise']} {meta['mode']}"
     if meta.get("outcome", "ok") != "ok":

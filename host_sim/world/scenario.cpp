@@ -1,5 +1,7 @@
 #include "ntoa/sim/scenario.hpp"
 
+#include <stdexcept>
+
 #include "ntoa/cell/json_fields.hpp"
 #include "ntoa/task/paper_scenes.hpp"
 
@@ -95,6 +97,7 @@ void read_scenario(const json& j, Scenario& s) {
   cell::read_cell_fields(j, s);
   if (j.contains("safety_distance_m")) s.safety_distance_m = non_negative(j["safety_distance_m"], "safety_distance_m");
   if (j.contains("divergence_limit_m")) s.divergence_limit_m = positive(j["divergence_limit_m"], "divergence_limit_m");
+  if (j.contains("divergence_limit_rad")) s.divergence_limit_rad = positive(j["divergence_limit_rad"], "divergence_limit_rad");
   if (j.contains("noise")) read_noise(j["noise"], s);
 }
 
@@ -116,7 +119,9 @@ const char* const kExtendedScenes[] = {
 bool extended_scenario(const std::string& name, Scenario& out) {
   for (std::size_t i = 0; i < kExtendedScenarioNames.size(); ++i) {
     std::string error;
-    if (name == kExtendedScenarioNames[i]) return parse_scenario(kExtendedScenes[i], name, out, error);
+    if (name != kExtendedScenarioNames[i]) continue;
+    if (!parse_scenario(kExtendedScenes[i], name, out, error)) throw std::logic_error("extended scene " + error);
+    return true;
   }
   return false;
 }

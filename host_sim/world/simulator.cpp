@@ -53,7 +53,10 @@ SchemeParams<double> resolve_params(const Scenario& sc, const RunOptions& o, Run
   r.ki = params.ki;
   r.kappa = params.kappa;
   r.joint_limits = params.keep_joint_limits;
-  if (o.mode == Mode::discrete) r.gains_mapped = map_gains_to_sampled_loop(params.kp, params.ki, 1.0 / o.rate_hz);
+  if (o.mode == Mode::discrete) {
+    r.gains_mapped = map_gains_to_sampled_loop(params.kp, params.ki, 1.0 / o.rate_hz);
+    map_gains_to_sampled_loop(params.kp_rotation, params.ki_rotation, 1.0 / o.rate_hz);  // a pose task's rows
+  }
   r.applied_kp = params.kp;
   r.applied_ki = params.ki;
   return params;
@@ -162,7 +165,7 @@ class ArmRun {
     using Scalar = typename Controller::scalar_type;
     if (!Controller::kHasNullSpace && params_.uses_escape()) {
       return reject("task: a pose task on the " + sc_.robot + " (" + std::to_string(kJoints) +
-                    " joints) leaves no null space for the escape; use --kappa 0 or the position task");
+                    " joints) leaves no null space for the escape; use kappa 0 (--kappa 0, or the scheme mvn) or the position task");
     }
     ObstacleSet<Scalar, kMaxObstacles> obstacles;
     for (const auto& ob : sc_.obstacles) obstacles.add(ob.template cast<Scalar>());

@@ -18,6 +18,7 @@ using namespace ntoa::sim;
 struct KdlTrack {
   double position_m = 0;     // max |p_KDL(theta(t)) - r_d(t)|
   double orientation_rad = 0;  // max angle between R_KDL(theta(t)) and R_KDL(theta(0))
+  ntoa::Vector3<double> start_m;  // p_KDL(theta(0))
 };
 
 KdlTrack track_in_kdl(const RunResult& r, const char* robot, const char* base, const char* tip) {
@@ -32,6 +33,7 @@ KdlTrack track_in_kdl(const RunResult& r, const char* robot, const char* base, c
   };
   const KDL::Frame start = frame_at(r.samples.front());
   KdlTrack k;
+  k.start_m = ntoa::Vector3<double>(start.p.x(), start.p.y(), start.p.z());
   for (const Sample& s : r.samples) {
     const KDL::Frame f = frame_at(s);
     const ntoa::Vector3<double> p(f.p.x(), f.p.y(), f.p.z());
@@ -72,7 +74,7 @@ TEST(ArmRuns, PandaPoseTaskFollowsTheCircleAndHoldsItsOrientationInKdlsChain) {
   CHECK(k.orientation_rad < 1e-9);
   CHECK(ntoa.mav_orientation_error_rad.maxCoeff() < 1e-9);
   // The start the JSON reports is KDL's tool position at theta(0).
-  CHECK((ntoa.start_position_m - ntoa.samples.front().desired_m).norm() < 1e-12);
+  CHECK((ntoa.start_position_m - k.start_m).norm() < 1e-12);
 
   o.scheme = ntoa::SchemeKind::mvn;
   const RunResult mvn = run_simulation(sc, o);
@@ -133,14 +135,40 @@ TEST(ArmRuns, BusRunsAndNullSpaceRefusalsNameTheirField) {
   o.bus = Bus::loopback;
   const RunResult ur = run_simulation(arm_scene(R"({"robot": "ur5e"})"), o);
   CHECK_TRUE(ur.input_rejected);
-  CHECK(ur.reason.rfind("robot: ur5e has 6 joints", 0) == 0);
+  CHECK(ur.reason.rfind("robot: ur5e has 6 joints and 6 links", 0) == 0);
   const RunResult pose = run_simulation(arm_scene(R"({"robot": "iiwa14", "task": "pose"})"), o);
   CHECK_TRUE(pose.input_rejected);
   CHECK(pose.reason.rfind("task: ", 0) == 0);
   // A 6-joint arm with a pose task has no null space: refused with kappa from the command line too.
   o = RunOptions{};
   o.kappa = 1.0;
-  const RunResult none = run_simulation(arm_scene(R"({"robot": "ur5e", "task": "pose", "kappa": 0})"), o);
+  const Scenario ur5e_pose = arm_scene(R"({"robot": "ur5e", "task": "pose", "path": {"radius_m": 0.1}})");
+  const RunResult none = run_simulation(ur5e_pose, o);
   CHECK_TRUE(none.input_rejected);
-  CHECK(none.reason.find("leaves no null space") != std::string::npos);
+  CHECK(none.reason.rfind("task: a pose task on the ur5e (6 joints) leaves no null space", 0) == 0);
+  // Without the escape (MVN) the same scene runs, and tracks position and orientation.
+  o.scheme = ntoa::SchemeKind::mvn;
+  const RunResult mvn = run_simulation(ur5e_pose, o);
+  CHECK_TRUE(mvn.outcome == Outcome::ok);
+  CHECK(mvn.mav_orientation_error_rad.maxCoeff() < 1e-9);
+}
+
+TEST(ArmRuns, PoseTaskGainsArePoleMatchedOnEveryRowAndItsOrientationJudged) {
+  // kP = kI = 2500 at 1 kHz: beyond h kP = 1 the discrete loop pole-matches the gains, on the orientation
+  // rows as on the position rows; a pose run whose orientation error passes the limit is diverged.
+  Scenario sc;
+  CHECK_TRUE(extended_scenario("panda_pose_point", sc));
+  RunOptions o;
+  o.mode = Mode::discrete;
+  o.kp = o.ki = 2500;
+  const RunResult r = run_simulation(sc, o);
+  std::printf("\n  Panda pose task, kP = kI = 2500 at 1 kHz: MAV e %.1e m, MAV e_o %.1e rad", r.mav_error_m.maxCoeff(),
+              r.mav_orientation_error_rad.maxCoeff());
+  CHECK_TRUE(r.gains_mapped);
+  CHECK_TRUE(r.outcome == Outcome::ok);
+  CHECK(r.mav_orientation_error_rad.maxCoeff() < 1e-5);
+  sc.divergence_limit_rad = 1e-9;
+  const RunResult tight = run_simulation(sc, o);
+  CHECK_TRUE(tight.outcome == Outcome::diverged);
+  CHECK(tight.reason.rfind("orientation error diverged", 0) == 0);
 }

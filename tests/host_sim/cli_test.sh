@@ -124,11 +124,12 @@ printf '{"robot": "ur5e", "theta0_rad": [0, 0, 0, 0, 0, 0, 0]}' > "$tmp/ur5e_sev
 expect_error "theta0_rad: expected 6 numbers (one per joint of the robot)" run --scenario "$tmp/ur5e_seven.json"
 printf '{"robot": "kr6"}' > "$tmp/kr6.json"
 expect_error 'robot: expected "pa10", "iiwa14", "panda" or "ur5e"' run --scenario "$tmp/kr6.json"
-printf '{"robot": "ur5e", "task": "pose"}' > "$tmp/ur5e_pose.json"
+printf '{"robot": "ur5e", "task": "pose", "path": {"radius_m": 0.1}}' > "$tmp/ur5e_pose.json"
 expect_error "task: a pose task on the ur5e (6 joints) leaves no null space for the escape" run --scenario "$tmp/ur5e_pose.json"
+expect_outcome 0 ok "ur5e pose task: MAV e_o" run --scenario "$tmp/ur5e_pose.json" --scheme mvn
 printf '{"task": "orientation"}' > "$tmp/bad_task.json"
 expect_error 'task: expected "position" or "pose"' run --scenario "$tmp/bad_task.json"
-expect_error "robot: ur5e has 6 joints; bus runs" run --scenario ur5e_position_elbow --mode discrete --bus loopback
+expect_error "robot: ur5e has 6 joints and 6 links; bus runs" run --scenario ur5e_position_elbow --mode discrete --bus loopback
 
 # Scenario rules: the noise block applies without --noise (and --noise overrides); defaults follow the robot.
 out=$(run_sim run --scenario "$dir/constant_noise.json" 2>&1)

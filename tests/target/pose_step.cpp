@@ -1,7 +1,8 @@
 // The pose task on target: the Franka Panda's NTOA step (m = 6, the paper's scheme: escape in the one
 // null-space dimension the pose task leaves) in the core's scalar type, for the budget rows of the Panda
-// pose task. The scene is the extended panda_pose_point (docs/reproduction.md): the ready pose, a circle
-// of radius 0.1 m through the initial tool tip, the tool's orientation held, a point beside the forearm.
+// pose task. The scene is the extended panda_pose_point (docs/reproduction.md), typed in here (the target
+// reads no JSON) and without its joint-limit term (the paper's scheme): the ready pose, a circle of radius
+// 0.1 m through the initial tool tip, the tool's orientation held, a point beside the forearm.
 // 3 s at 1 kHz with the plant integrated in double; prints d_m, MAV e, MAV e_o, worst sweeps and the
 // SysTick ticks of every step in the self-test's format, then POSE STEP PASS or FAIL.
 #include <cstdint>

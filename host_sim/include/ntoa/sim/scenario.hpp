@@ -18,6 +18,7 @@ using cell::kMaxObstacles;
 struct Scenario : cell::CellConfig {
   double safety_distance_m = 0.05;
   double divergence_limit_m = 0.1;  // |e| beyond this ends a run as failed ("error diverged")
+  double divergence_limit_rad = 0.1;  // the same for a pose task's |e_o|
   NoiseKind default_noise = NoiseKind::zero;  // the noise a run gets without --noise (the file's noise block)
   NoiseSpec constant_noise;         // presets the --noise option selects
   NoiseSpec time_varying_noise;

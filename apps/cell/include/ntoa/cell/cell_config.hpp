@@ -45,18 +45,20 @@ struct CellConfig {
   }
   int joints() const { return visit_arm([](const auto& m) { return std::decay_t<decltype(m)>::kJoints; }); }
 
-  // The bus runs, the Linux controller and the soak carry 7 joints and 4 links so far (pa10, iiwa14):
-  // "" for such a cell, else a one-line refusal naming the robot. bus_model() is its model then.
+  // The bus runs and the Linux controller carry 7 joints and 4 links so far (pa10, iiwa14): "" for such
+  // a cell, else a one-line refusal naming the robot. bus_model() is its model then (it throws
+  // std::logic_error for another cell: callers check the refusal first).
   std::string bus_arm_refusal() const;
   RobotModel<double, 7, 4> bus_model() const;
-  Vector<double, 7> bus_theta0_rad() const { return theta0_rad.head<7>(); }
+  Vector<double, 7> bus_theta0_rad() const;
 };
 
 // The fields of a scenario file: the cell's, read here, and the simulation's, which the simulator reads
 // and a controller ignores.
 inline const std::vector<std::string> kCellFields{"name", "extends", "robot", "tool_length_m", "theta0_rad", "task", "path",
                                                   "obstacles", "escape", "kappa", "kp", "ki", "joint_limits"};
-inline const std::vector<std::string> kSimulationFields{"safety_distance_m", "divergence_limit_m", "noise"};
+inline const std::vector<std::string> kSimulationFields{"safety_distance_m", "divergence_limit_m", "divergence_limit_rad",
+                                                        "noise"};
 std::vector<std::string> scenario_fields();  // both
 
 // The initial joints a cell of `robot` starts from unless it gives theta0_rad: the paper's for the PA10, an
