@@ -234,11 +234,10 @@ void step_pose(benchmark::State& state) {
     return;
   }
   std::vector<ntoa::StepInput<Scalar, 7, ntoa::kPoseTask>> inputs;
-  const ntoa::UnitQuaternion<double>& q = t.orientation;
   for (std::size_t k = 0; k < t.theta.size(); ++k) {
     ntoa::StepInput<Scalar, 7, ntoa::kPoseTask> in{ntoa::scalar_cast<Scalar>(t.theta[k]), ntoa::scalar_cast<Scalar>(t.desired_m[k]),
                                                    ntoa::scalar_cast<Scalar>(t.desired_mps[k])};
-    in.orientation.desired = {ntoa::lit<Scalar>(q.w), ntoa::lit<Scalar>(q.x), ntoa::lit<Scalar>(q.y), ntoa::lit<Scalar>(q.z)};
+    in.orientation.desired = ntoa::quaternion_cast<Scalar>(t.orientation);
     inputs.push_back(in);
   }
   time_steps(state, c, inputs);

@@ -86,8 +86,7 @@ StepInput<Scalar, Joints, TaskDim> cast_input(const StepInput<double, Joints, Ta
                                          scalar_cast<Scalar>(in.desired_velocity_mps),
                                          scalar_cast<Scalar>(in.realisation_error_mps)};
   if constexpr (TaskDim == kPoseTask) {
-    const UnitQuaternion<double>& q = in.orientation.desired;
-    out.orientation.desired = {lit<Scalar>(q.w), lit<Scalar>(q.x), lit<Scalar>(q.y), lit<Scalar>(q.z)};
+    out.orientation.desired = quaternion_cast<Scalar>(in.orientation.desired);
   }
   return out;
 }

@@ -70,8 +70,7 @@ Run run(ntoa::hal::SysTickClock& clock) {
   ntoa::CirclePath path;
   path.radius_m = 0.1;
   path.start_m = pose.end_effector_m();
-  const ntoa::UnitQuaternion<double> q = ntoa::quaternion_of(pose.end_effector_rotation());
-  const ntoa::UnitQuaternion<Scalar> q_d{ntoa::lit<Scalar>(q.w), ntoa::lit<Scalar>(q.x), ntoa::lit<Scalar>(q.y), ntoa::lit<Scalar>(q.z)};
+  const auto q_d = ntoa::quaternion_cast<Scalar>(ntoa::quaternion_of(pose.end_effector_rotation()));
   const double h = 1.0 / ntoa::selftest::kRateHz;
   const Scalar step_s = ntoa::ScalarTraits<Scalar>::from_double(h);
   Controller::Result s;

@@ -26,6 +26,12 @@ struct UnitQuaternion {
   bool is_valid() const { return is_finite() && math::abs(squared_norm() - Scalar(1)) <= lit<Scalar>(1e-3); }
 };
 
+// A quaternion given in double (a reference computed on the host or at start-up) in another scalar type.
+template <typename To>
+UnitQuaternion<To> quaternion_cast(const UnitQuaternion<double>& q) {
+  return {lit<To>(q.w), lit<To>(q.x), lit<To>(q.y), lit<To>(q.z)};
+}
+
 // a * conj(b).
 template <typename Scalar>
 UnitQuaternion<Scalar> times_conjugate(const UnitQuaternion<Scalar>& a, const UnitQuaternion<Scalar>& b) {
