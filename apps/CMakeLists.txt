@@ -12,7 +12,7 @@ add_library(ntoa::cli ALIAS ntoa_cli)
 target_include_directories(ntoa_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/cli/include)
 target_link_libraries(ntoa_cli INTERFACE CLI11::CLI11 ntoa::firmware)
 
-add_library(ntoa_cell STATIC cell/cell_config.cpp)
+add_library(ntoa_cell STATIC cell/cell_config.cpp cell/robot_block.cpp)
 add_library(ntoa::cell ALIAS ntoa_cell)
 target_include_directories(ntoa_cell PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cell/include)
 target_link_libraries(ntoa_cell PUBLIC ntoa::firmware nlohmann_json::nlohmann_json PRIVATE ntoa_warnings)

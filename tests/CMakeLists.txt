@@ -51,7 +51,7 @@ if(NTOA_URDF)
   target_include_directories(ntoa-tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/imported)
   add_dependencies(ntoa-tests ntoa-imported-robots)
   add_test(NAME sim.RobotCommandLine COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/robot_cli_test.sh $<TARGET_FILE:ntoa-robot>
-           ${CMAKE_CURRENT_SOURCE_DIR}/support/urdf)
+           ${CMAKE_CURRENT_SOURCE_DIR}/support/urdf $<TARGET_FILE:ntoa-sim>)
 endif()
 target_compile_definitions(ntoa-tests PRIVATE NTOA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(ntoa-tests PRIVATE ${PROJECT_SOURCE_DIR}/hal/cortex_m/include)  # systick_clock.hpp: its arithmetic

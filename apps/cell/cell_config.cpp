@@ -10,10 +10,11 @@
 namespace ntoa::cell {
 
 std::string CellConfig::bus_arm_refusal() const {
-  if (robot == "pa10" || robot == "iiwa14") return "";
-  const int links = visit_arm([](const auto& m) { return std::decay_t<decltype(m)>::kLinks; });
-  return "robot: " + robot + " has " + std::to_string(joints()) + " joints and " + std::to_string(links) +
-         " links; bus runs and the Linux controller carry the 7-joint, 4-link arms (pa10, iiwa14) so far";
+  if (!robot_block && (robot == "pa10" || robot == "iiwa14")) return "";
+  const int links = visit_arm([](const auto& m) { return m.link_count(); });
+  return "robot: " + std::string(robot_block ? "the robot block " : "") + robot + " has " + std::to_string(joints()) +
+         " joints and " + std::to_string(links) +
+         " links; bus runs and the Linux controller carry the built-in 7-joint, 4-link arms (pa10, iiwa14) so far";
 }
 
 RobotModel<double, 7, 4> CellConfig::bus_model() const {
@@ -130,15 +131,35 @@ Eigen::VectorXd joint_vector(const json& j, int joints, const std::string& field
   return v;
 }
 
-void read_robot(const json& j, CellConfig& c) {
-  if (j.contains("robot")) {
-    if (!j["robot"].is_string() || !is_robot_name(j["robot"].get<std::string>())) {
-      throw FieldError("robot: expected \"pa10\", \"iiwa14\", \"panda\" or \"ur5e\"");
-    }
-    if (c.robot != j["robot"]) c.theta0_rad = default_initial_joints(j["robot"]);  // defaults follow the robot
-    c.robot = j["robot"];
+// Each joint at 0 where its range holds 0, else at the middle of its range.
+Eigen::VectorXd block_initial_joints(const RobotBlock& b) {
+  Eigen::VectorXd q(static_cast<Eigen::Index>(b.joints.size()));
+  for (std::size_t i = 0; i < b.joints.size(); ++i) {
+    const JointSpec& s = b.joints[i];
+    q(static_cast<Eigen::Index>(i)) = s.min_rad <= 0.0 && 0.0 <= s.max_rad ? 0.0 : 0.5 * (s.min_rad + s.max_rad);
   }
+  return q;
+}
+
+void read_robot_choice(const json& r, CellConfig& c) {
+  if (r.is_object()) {
+    c.robot_block = read_robot_block(r);
+    c.robot = c.robot_block->name;
+    c.theta0_rad = block_initial_joints(*c.robot_block);
+    return;
+  }
+  if (!r.is_string() || !is_robot_name(r.get<std::string>())) {
+    throw FieldError("robot: expected \"pa10\", \"iiwa14\", \"panda\", \"ur5e\" or a robot object (docs/scenarios.md)");
+  }
+  if (c.robot_block || c.robot != r) c.theta0_rad = default_initial_joints(r);  // defaults follow the robot
+  c.robot_block.reset();
+  c.robot = r;
+}
+
+void read_robot(const json& j, CellConfig& c) {
+  if (j.contains("robot")) read_robot_choice(j["robot"], c);
   if (j.contains("tool_length_m")) {
+    if (c.robot_block) throw FieldError("tool_length_m: applies to the pa10 only (a robot object gives its \"tool\")");
     if (c.robot != "pa10") throw FieldError("tool_length_m: applies to the pa10 only (the " + c.robot + " model ends at its flange)");
     c.tool_length_m = non_negative(j["tool_length_m"], "tool_length_m");
   }

@@ -19,7 +19,6 @@ template <typename Model>
 class Monitor {
  public:
   static constexpr int kJoints = Model::kJoints;
-  static constexpr int kLinks = Model::kLinks;
   using Joints = Vector<double, kJoints>;
 
   Monitor(RunResult& r, const Scenario& sc, const Model& model, double record_interval)
@@ -90,7 +89,7 @@ class Monitor {
     ChainPose<double, kJoints> pose;
     forward_kinematics(model_, theta, pose);
     std::vector<Vector3<double>> ends;
-    for (std::size_t l = 0; l < static_cast<std::size_t>(kLinks); ++l) {
+    for (std::size_t l = 0; l < static_cast<std::size_t>(model_.link_count()); ++l) {
       const auto seg = link_segment_in_world(pose, model_.links[l]);
       ends.push_back(seg.a_m);
       ends.push_back(seg.b_m);

@@ -226,25 +226,33 @@ void run_arm(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, co
   Monitor<Model> m(r, sc, model, o.record_interval_s);
   m.show_progress(o.progress);
   ArmRun<Model, TaskDim> run(sc, o, noise, params, model, m, r);
-  if constexpr (std::is_same_v<Model, BusArm> && TaskDim == kPositionTask) {
-    if (o.bus == Bus::socketcan) {
-      run_over_socketcan(sc, o, noise, params, m, r);
-    } else if (o.bus == Bus::loopback) {
-      switch (o.scalar) {
-        case ScalarKind::double_: run_over_loopback<double>(sc, o, noise, params, m, r); break;
-        case ScalarKind::float_: run_over_loopback<float>(sc, o, noise, params, m, r); break;
-        case ScalarKind::fixed: run_over_loopback<Q32>(sc, o, noise, params, m, r); break;
-      }
-    }
-  }
-  if (o.bus == Bus::direct && o.mode == Mode::discrete) {
+  if (o.mode == Mode::discrete) {
     switch (o.scalar) {
       case ScalarKind::double_: run.template discrete<double>(); break;
       case ScalarKind::float_: run.template discrete<float>(); break;
       case ScalarKind::fixed: run.template discrete<Q32>(); break;
     }
-  } else if (o.bus == Bus::direct) {
+  } else {
     run.continuous();
+  }
+  if (r.input_rejected) return;
+  m.finish(r.final_time_s);
+  classify_outcome(sc, r);
+}
+
+// A run over the bus (loopback or SocketCAN): the arms and the task bus_refusal lets through.
+void run_on_bus(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
+                RunResult& r) {
+  BusMonitor m(r, sc, sc.bus_model(), o.record_interval_s);
+  m.show_progress(o.progress);
+  if (o.bus == Bus::socketcan) {
+    run_over_socketcan(sc, o, noise, params, m, r);
+  } else {
+    switch (o.scalar) {
+      case ScalarKind::double_: run_over_loopback<double>(sc, o, noise, params, m, r); break;
+      case ScalarKind::float_: run_over_loopback<float>(sc, o, noise, params, m, r); break;
+      case ScalarKind::fixed: run_over_loopback<Q32>(sc, o, noise, params, m, r); break;
+    }
   }
   if (r.input_rejected) return;
   m.finish(r.final_time_s);
@@ -278,6 +286,10 @@ RunResult run_simulation(const Scenario& sc, const RunOptions& o) {
   }
   const SchemeParams<double> params = resolve_params(sc, o, r);
   const NoiseSpec noise = sc.noise(noise_kind);
+  if (o.bus != Bus::direct) {
+    run_on_bus(sc, o, noise, params, r);
+    return r;
+  }
   sc.visit_arm([&](const auto& model) {
     cell::visit_task(sc.task, [&](auto task) {
       run_arm<std::decay_t<decltype(model)>, decltype(task)::value>(sc, o, noise, params, model, r);

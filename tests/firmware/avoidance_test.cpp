@@ -106,3 +106,41 @@ TEST(EscapeVelocity, ContactIsFlaggedAndFinite) {
   CHECK_TRUE(escape.contact);
   CHECK_TRUE(ntoa::all_finite(escape.qd_radps));
 }
+
+// A model type of larger link capacity with only its first links in use (a robot described at run time):
+// the spare links, placed right at the obstacle, take no part in the critical points or the escape.
+TEST(EscapeVelocity, OnlyTheLinksInUseHaveCriticalPoints) {
+  const ntoa::RobotModel<double, 7, 4> pa10 = ntoa::pa10_model<double>();
+  ntoa::RobotModel<double, 7, 6> spare;
+  spare.convention = pa10.convention;
+  spare.dh = pa10.dh;
+  spare.joint_min_rad = pa10.joint_min_rad;
+  spare.joint_max_rad = pa10.joint_max_rad;
+  spare.joint_velocity_max_radps = pa10.joint_velocity_max_radps;
+  spare.joint_acceleration_max_radps2 = pa10.joint_acceleration_max_radps2;
+  spare.tool = pa10.tool;
+  for (std::size_t l = 0; l < 4; ++l) spare.links[l] = pa10.links[l];
+  spare.used_links.n = 4;
+  const ntoa::Vector<double, 7> q = ntoa::Vector<double, 7>::Constant(0.3);
+  ntoa::ChainPose<double, 7> pose;
+  ntoa::forward_kinematics(pa10, q, pose);
+  const ntoa::Vector3<double> obstacle = pose.end_effector_m() + ntoa::Vector3<double>(0.12, 0, 0);
+  ntoa::ObstacleSet<double, 1> obstacles;
+  obstacles.add(ntoa::Obstacle<double>::point(obstacle));
+  for (std::size_t l = 4; l < 6; ++l) {
+    const ntoa::Vector3<double> at = pose.frame_rotation(7).transpose() * (obstacle - pose.frame_origin_m(7));
+    spare.links[l] = {7, ntoa::LinkSegment<double>::kSameBody, at + ntoa::Vector3<double>(0.01, 0, 0), at, 0.0};
+  }
+  CHECK_TRUE(spare.is_valid());
+  ntoa::CriticalPointSet<double, 4, 1> reference;
+  ntoa::find_critical_points(pa10, pose, obstacles, reference);
+  ntoa::CriticalPointSet<double, 6, 1> critical;
+  ntoa::find_critical_points(spare, pose, obstacles, critical);
+  LONGS_EQUAL(4, critical.count);
+  LONGS_EQUAL(reference.nearest, critical.nearest);
+  DOUBLES_EQUAL(reference.min_distance_m(), critical.min_distance_m(), 0.0);
+  const auto escape = ntoa::escape_velocity(spare, pose, critical, kProfile);
+  CHECK(escape.qd_radps.isApprox(ntoa::escape_velocity(pa10, pose, reference, kProfile).qd_radps, 0.0));
+  spare.used_links.n = 7;  // beyond the capacity
+  CHECK_FALSE(spare.is_valid());
+}

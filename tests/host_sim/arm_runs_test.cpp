@@ -4,6 +4,8 @@
 // keep its initial orientation, with the escape acting in the null space that remains.
 #include <string>
 
+#include <kdl/chain.hpp>
+
 #include <kdl/chainfksolverpos_recursive.hpp>
 
 #include "ntoa/sim/simulator.hpp"
@@ -21,8 +23,7 @@ struct KdlTrack {
   ntoa::Vector3<double> start_m;  // p_KDL(theta(0))
 };
 
-KdlTrack track_in_kdl(const RunResult& r, const char* robot, const char* base, const char* tip) {
-  const KDL::Chain chain = ntoa::test::urdf_chain(std::string(NTOA_SOURCE_DIR) + "/tests/support/urdf/" + robot + ".urdf", base, tip);
+KdlTrack track_in_chain(const RunResult& r, const KDL::Chain& chain) {
   KDL::ChainFkSolverPos_recursive fk(chain);
   const auto frame_at = [&](const Sample& s) {
     KDL::JntArray q(chain.getNrOfJoints());
@@ -42,6 +43,10 @@ KdlTrack track_in_kdl(const RunResult& r, const char* robot, const char* base, c
     k.orientation_rad = std::max(k.orientation_rad, (start.M.Inverse() * f.M).GetRotAngle(axis, 1e-15));
   }
   return k;
+}
+
+KdlTrack track_in_kdl(const RunResult& r, const char* robot, const char* base, const char* tip) {
+  return track_in_chain(r, ntoa::test::urdf_chain(std::string(NTOA_SOURCE_DIR) + "/tests/support/urdf/" + robot + ".urdf", base, tip));
 }
 
 Scenario arm_scene(const std::string& json) {
@@ -171,4 +176,131 @@ TEST(ArmRuns, PoseTaskGainsArePoleMatchedOnEveryRowAndItsOrientationJudged) {
   const RunResult tight = run_simulation(sc, o);
   CHECK_TRUE(tight.outcome == Outcome::diverged);
   CHECK(tight.reason.rfind("orientation error diverged", 0) == 0);
+}
+
+namespace {
+
+// The Panda typed from the data sheet's modified DH table (the issue's numbers), without "links": the
+// default links join the frame origins that differ.
+const char* const kPandaBlock = R"("robot": {"name": "my_panda", "convention": "modified", "joints": [
+    {"a_m": 0, "alpha_rad": 0, "d_m": 0.333, "min_rad": -2.8973, "max_rad": 2.8973, "max_velocity_radps": 2.175, "max_acceleration_radps2": 15},
+    {"a_m": 0, "alpha_rad": -1.5707963267948966, "d_m": 0, "min_rad": -1.7628, "max_rad": 1.7628, "max_velocity_radps": 2.175, "max_acceleration_radps2": 7.5},
+    {"a_m": 0, "alpha_rad": 1.5707963267948966, "d_m": 0.316, "min_rad": -2.8973, "max_rad": 2.8973, "max_velocity_radps": 2.175, "max_acceleration_radps2": 10},
+    {"a_m": 0.0825, "alpha_rad": 1.5707963267948966, "d_m": 0, "min_rad": -3.0718, "max_rad": -0.0698, "max_velocity_radps": 2.175, "max_acceleration_radps2": 12.5},
+    {"a_m": -0.0825, "alpha_rad": -1.5707963267948966, "d_m": 0.384, "min_rad": -2.8973, "max_rad": 2.8973, "max_velocity_radps": 2.61, "max_acceleration_radps2": 15},
+    {"a_m": 0, "alpha_rad": 1.5707963267948966, "d_m": 0, "min_rad": -0.0175, "max_rad": 3.7525, "max_velocity_radps": 2.61, "max_acceleration_radps2": 20},
+    {"a_m": 0.088, "alpha_rad": 1.5707963267948966, "d_m": 0, "min_rad": -2.8973, "max_rad": 2.8973, "max_velocity_radps": 2.61, "max_acceleration_radps2": 20}],
+  "tool": {"position_m": [0, 0, 0.107]}})";
+
+const char* const kPandaReady = R"("theta0_rad": [0, -0.7853981633974483, 0, -2.356194490192345, 0, 1.5707963267948966, 0.7853981633974483])";
+
+// An arm of 8 joints in standard DH with joint offsets, a base placed and turned in the world and a turned
+// tool, and KDL's chain of the same table built from KDL's own DH frames (Frame::DH: Rz(theta) Tz(d) Tx(a)
+// Rx(alpha)) and RPY rotations: an independent evaluation of the convention, the offsets and both transforms.
+struct EightJointArm {
+  double a[8] = {0, 0, 0.05, -0.05, 0, 0, 0, 0};
+  double alpha[8] = {-1.5707963267948966, 1.5707963267948966, -1.5707963267948966, 1.5707963267948966,
+                     -1.5707963267948966, 1.5707963267948966, -1.5707963267948966, 0};
+  double d[8] = {0.3, 0, 0.35, 0, 0.3, 0, 0.1, 0.08};
+  double offset[8] = {0, 0.3, 0, 0, 0, 0, 0, 0.2};
+  double base_position[3] = {0.1, -0.05, 0.2}, base_rpy[3] = {0, 0, 0.5};
+  double tool_position[3] = {0, 0.02, 0.1}, tool_rpy[3] = {0.2, 0, 0};
+
+  std::string json() const {
+    std::string s = R"("robot": {"name": "eight", "convention": "standard", "joints": [)";
+    for (int i = 0; i < 8; ++i) {
+      s += std::string(i ? ", " : "") + "{\"a_m\": " + std::to_string(a[i]) + ", \"alpha_rad\": " + number(alpha[i]) +
+           ", \"d_m\": " + std::to_string(d[i]) + ", \"theta_offset_rad\": " + std::to_string(offset[i]) +
+           R"(, "min_rad": -2.9, "max_rad": 2.9, "max_velocity_radps": 2, "max_acceleration_radps2": 10})";
+    }
+    return s + "], \"base\": " + transform(base_position, base_rpy) + ", \"tool\": " + transform(tool_position, tool_rpy) + "}";
+  }
+  KDL::Chain chain() const {
+    KDL::Chain c;
+    c.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), frame(base_position, base_rpy)));
+    for (int i = 0; i < 8; ++i) c.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame::DH(a[i], alpha[i], d[i], offset[i])));
+    c.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), frame(tool_position, tool_rpy)));
+    return c;
+  }
+
+ private:
+  static std::string number(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return b;
+  }
+  static std::string transform(const double (&p)[3], const double (&rpy)[3]) {
+    return "{\"position_m\": [" + number(p[0]) + ", " + number(p[1]) + ", " + number(p[2]) + "], \"rpy_rad\": [" +
+           number(rpy[0]) + ", " + number(rpy[1]) + ", " + number(rpy[2]) + "]}";
+  }
+  static KDL::Frame frame(const double (&p)[3], const double (&rpy)[3]) {
+    return KDL::Frame(KDL::Rotation::RPY(rpy[0], rpy[1], rpy[2]), KDL::Vector(p[0], p[1], p[2]));
+  }
+};
+
+std::string scenario_error(const std::string& json) {
+  Scenario sc;
+  std::string error;
+  CHECK_FALSE(parse_scenario(json, "block", sc, error));
+  return error;
+}
+
+}  // namespace
+
+TEST(ArmRuns, PandaTypedAsARobotBlockTracksItsPoseInKdlsChain) {
+  // The data sheet's table in a scenario file is the arm of the maker's URDF: the pose task with the escape
+  // acting follows the circle and holds the orientation in KDL's chain, with the built-in Panda's links.
+  const std::string scene = std::string("{") + kPandaBlock + ", " + kPandaReady +
+                            R"(, "task": "pose", "path": {"radius_m": 0.1}, "obstacles": [{"type": "point", "position_m": [-0.002, 0.074, 0.67]}]})";
+  const Scenario sc = arm_scene(scene);
+  const RunResult r = run_simulation(sc, RunOptions{});
+  CHECK_TRUE(r.outcome == Outcome::ok);
+  STRCMP_EQUAL("my_panda", r.robot.c_str());
+  LONGS_EQUAL(12, static_cast<long>(r.samples.front().link_ends_m.size()));  // 6 links: frames 1-2 and 5-6 coincide
+  const KdlTrack k = track_in_kdl(r, "panda", "base_link", "flange");
+  std::printf("\n  Panda as a robot block, pose task, NTOA: d_m %.4f m, tool off the circle %.1e m, turned %.1e rad (KDL)",
+              r.min_distance_m, k.position_m, k.orientation_rad);
+  CHECK(r.min_distance_m > sc.safety_distance_m);
+  CHECK(k.position_m < 1e-9);
+  CHECK(k.orientation_rad < 1e-9);
+  CHECK((r.start_position_m - k.start_m).norm() < 1e-12);
+}
+
+TEST(ArmRuns, EightJointStandardDhBlockWithBaseAndToolTracksInKdlsDhChain) {
+  const EightJointArm arm;
+  const Scenario sc = arm_scene("{" + arm.json() + R"(, "theta0_rad": [0, 0.4, 0, -1.0, 0, 0.8, 0, 0], "path": {"radius_m": 0.1}})");
+  for (const Mode mode : {Mode::continuous, Mode::discrete}) {
+    RunOptions o;
+    o.mode = mode;
+    const RunResult r = run_simulation(sc, o);
+    CHECK_TRUE(r.outcome == Outcome::ok);
+    LONGS_EQUAL(8, r.joints);
+    const KdlTrack k = track_in_chain(r, arm.chain());
+    std::printf("\n  8-joint standard-DH block, %s: tool off the circle %.1e m, start off KDL's %.1e m", to_string(mode),
+                k.position_m, (r.start_position_m - k.start_m).norm());
+    CHECK((r.start_position_m - k.start_m).norm() < 1e-12);
+    CHECK(k.position_m < (mode == Mode::continuous ? 1e-9 : 2e-5));
+  }
+}
+
+TEST(ArmRuns, RobotBlockFieldsAreCheckedByName) {
+  const std::string panda = std::string("{") + kPandaBlock;
+  CHECK(scenario_error(R"({"robot": {"convention": "modified", "joints": []}})").find("robot.joints: expected an array of 6 to 8 joints") != std::string::npos);
+  CHECK(scenario_error(R"({"robot": {"joints": []}})").find("robot.convention: missing") != std::string::npos);
+  std::string inverted = panda + "}";
+  inverted.replace(inverted.find("\"min_rad\": -3.0718"), 18, "\"min_rad\": -0.0500");
+  CHECK(scenario_error(inverted).find("robot.joints[3]: min_rad must be less than max_rad") != std::string::npos);
+  std::string links = panda;  // its last brace closes the robot object
+  links.replace(links.rfind('}'), 1, R"(, "links": [{"from": 0, "to": 9}]})");
+  links += "}";
+  CHECK(scenario_error(links).find("robot.links[0].to: expected a frame from 0 (the base) to 8 (the tool)") != std::string::npos);
+  CHECK(scenario_error(panda + R"(, "theta0_rad": [0, 0, 0]})").find("theta0_rad: expected 7 numbers") != std::string::npos);
+  CHECK(scenario_error(panda + R"(, "tool_length_m": 0.1})").find("tool_length_m: applies to the pa10 only") != std::string::npos);
+  // A block on the bus is refused by name, like a built-in arm of another shape.
+  RunOptions o;
+  o.mode = Mode::discrete;
+  o.bus = Bus::loopback;
+  const RunResult bus = run_simulation(arm_scene(panda + ", " + kPandaReady + "}"), o);
+  CHECK_TRUE(bus.input_rejected);
+  CHECK(bus.reason.rfind("robot: the robot block my_panda has 7 joints and 6 links", 0) == 0);
 }

@@ -123,7 +123,7 @@ fi
 printf '{"robot": "ur5e", "theta0_rad": [0, 0, 0, 0, 0, 0, 0]}' > "$tmp/ur5e_seven.json"
 expect_error "theta0_rad: expected 6 numbers (one per joint of the robot)" run --scenario "$tmp/ur5e_seven.json"
 printf '{"robot": "kr6"}' > "$tmp/kr6.json"
-expect_error 'robot: expected "pa10", "iiwa14", "panda" or "ur5e"' run --scenario "$tmp/kr6.json"
+expect_error 'robot: expected "pa10", "iiwa14", "panda", "ur5e" or a robot object' run --scenario "$tmp/kr6.json"
 printf '{"robot": "ur5e", "task": "pose", "path": {"radius_m": 0.1}}' > "$tmp/ur5e_pose.json"
 expect_error "task: a pose task on the ur5e (6 joints) leaves no null space for the escape" run --scenario "$tmp/ur5e_pose.json"
 expect_outcome 0 ok "ur5e pose task: MAV e_o" run --scenario "$tmp/ur5e_pose.json" --scheme mvn

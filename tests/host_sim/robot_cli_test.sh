@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # ntoa-robot's command line: --help works, the JSON on stdout is pure JSON with every joint, and every
 # refusal (a joint the firmware cannot represent, a chain that does not connect, bad options) exits 2 with
-# one line naming the joint or option. Usage: robot_cli_test.sh <ntoa-robot> <tests/support/urdf>
+# one line naming the joint or option; the block it writes is a scenario ntoa-sim runs. Usage:
+# robot_cli_test.sh <ntoa-robot> <tests/support/urdf> <ntoa-sim>
 set -u
 robot=$1
 urdf_dir=$2
+sim=$3
 # shellcheck source=check_lib.sh
 . "$(dirname "$0")/check_lib.sh"
 scratch=$(mktemp -d)
@@ -25,6 +27,28 @@ if "$robot" "$urdf_dir/ur5e.urdf" --base base_link_inertia --tip wrist_3_tip --j
   pass "--json and --header written"
 else
   fail "--json/--header"
+fi
+
+# The block is a scenario: alone (the default theta(0) and circle), and with a pose task around an obstacle
+# (the importer's frames are not the data sheet's, so this is the URDF's arm, not the built-in Panda).
+if "$sim" run --scenario "$scratch/panda.json" --json - > "$scratch/alone.json" 2> "$scratch/err" &&
+   python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert r['outcome']=='ok' and r['joints']==7, r" "$scratch/alone.json"; then
+  pass "the robot block alone is a scenario ntoa-sim runs"
+else
+  fail "the robot block alone: $(tail -1 "$scratch/err")"
+fi
+python3 - "$scratch/panda.json" "$scratch/panda_pose.json" <<'PY'
+import json, math, sys
+scene = json.load(open(sys.argv[1]))
+scene.update({"theta0_rad": [0, -math.pi / 4, 0, -3 * math.pi / 4, 0, math.pi / 2, math.pi / 4], "task": "pose",
+              "path": {"radius_m": 0.1}, "obstacles": [{"type": "point", "position_m": [-0.002, 0.074, 0.67]}]})
+json.dump(scene, open(sys.argv[2], "w"))
+PY
+if "$sim" run --scenario "$scratch/panda_pose.json" --mode discrete --json - > "$scratch/pose.json" 2> "$scratch/err" &&
+   python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert r['outcome']=='ok' and r['task']=='pose' and r['min_distance_m']>0.05 and max(r['mav_orientation_error_rad'])<1e-5, r" "$scratch/pose.json"; then
+  pass "the imported Panda runs a pose task past an obstacle at 1 kHz"
+else
+  fail "imported Panda pose task: $(tail -1 "$scratch/err") $(head -c 400 "$scratch/pose.json")"
 fi
 
 # A chain with one joint changed at a time.

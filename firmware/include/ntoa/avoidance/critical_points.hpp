@@ -77,7 +77,7 @@ void find_critical_points(const RobotModel<Scalar, Joints, Links, Features>& mod
                           CriticalPointSet<Scalar, Links, MaxObstacles>& out) {
   out.count = 0;
   out.nearest = -1;
-  for (int l = 0; l < Links; ++l) {
+  for (int l = 0; l < model.link_count(); ++l) {
     const LinkSegment<Scalar>& link = model.links[static_cast<std::size_t>(l)];
     const Segment<Scalar> segment = link_segment_in_world(pose, link);
     for (int o = 0; o < obstacles.size(); ++o) {

@@ -32,7 +32,8 @@ inline constexpr unsigned kModifiedDh = 1u << 1;
 inline constexpr unsigned kBaseTransform = 1u << 2;  // the DH base frame placed in the world
 inline constexpr unsigned kToolRotation = 1u << 3;   // a tool frame turned against the last joint's frame
 inline constexpr unsigned kTwoBodyLinks = 1u << 4;   // links between points of two bodies
-inline constexpr unsigned kAll = kStandardDh | kModifiedDh | kBaseTransform | kToolRotation | kTwoBodyLinks;
+inline constexpr unsigned kLinkCount = 1u << 5;      // fewer links in use than the type holds (a run-time description)
+inline constexpr unsigned kAll = kStandardDh | kModifiedDh | kBaseTransform | kToolRotation | kTwoBodyLinks | kLinkCount;
 
 constexpr bool has(unsigned features, unsigned feature) { return (features & feature) == feature; }
 constexpr bool includes(unsigned features, unsigned others) { return (others & ~features) == 0u; }
@@ -117,6 +118,20 @@ struct LinkSegment {
   bool spans_two_bodies() const { return end_body() != body; }
 };
 
+// How many of a model type's links are in use: all of them (a compile-time constant), or, with
+// robot_feature::kLinkCount, the first `count` (a description read at run time fills a type of fixed capacity).
+template <int Links>
+struct AllLinksUsed {
+  static constexpr int count() { return Links; }
+  static constexpr bool is_valid() { return true; }
+};
+template <int Links>
+struct FirstLinksUsed {
+  int n = Links;
+  int count() const { return n; }
+  bool is_valid() const { return n >= 0 && n <= Links; }
+};
+
 template <typename Scalar, int Joints, int Links, unsigned Features = robot_feature::kAll>
 struct RobotModel;
 
@@ -142,6 +157,7 @@ struct RobotModel {
   static constexpr bool has(unsigned feature) { return robot_feature::has(Features, feature); }
   using Base = std::conditional_t<robot_feature::has(Features, robot_feature::kBaseTransform), RigidTransform<Scalar>, WorldBase>;
   using Tool = std::conditional_t<robot_feature::has(Features, robot_feature::kToolRotation), RigidTransform<Scalar>, ToolOffset<Scalar>>;
+  using LinkUse = std::conditional_t<robot_feature::has(Features, robot_feature::kLinkCount), FirstLinksUsed<Links>, AllLinksUsed<Links>>;
 
   DhConvention convention = robot_feature::has(Features, robot_feature::kStandardDh) ? DhConvention::standard : DhConvention::modified;
   std::array<DhJoint<Scalar>, Joints> dh{};
@@ -151,9 +167,11 @@ struct RobotModel {
   Vector<Scalar, Joints> joint_acceleration_max_radps2;  // validated; the joint-limit term's braking
   Base base{};
   Tool tool{};
-  std::array<LinkSegment<Scalar>, Links> links{};
+  std::array<LinkSegment<Scalar>, Links> links{};  // links[0, link_count()) take part
+  LinkUse used_links{};
 
   RobotModel() = default;
+  int link_count() const { return used_links.count(); }
   // A model of a type with fewer features converts to one with more (lossless): host code holds every arm
   // in the full type.
   template <unsigned Fewer, typename = std::enable_if_t<Fewer != Features && robot_feature::includes(Features, Fewer)>>
@@ -183,8 +201,9 @@ struct RobotModel {
         return false;
       }
     }
-    if (!base.is_valid() || !tool.is_valid()) return false;
-    for (const auto& link : links) {
+    if (!base.is_valid() || !tool.is_valid() || !used_links.is_valid()) return false;  // before links[0, link_count())
+    for (int l = 0; l < link_count(); ++l) {
+      const LinkSegment<Scalar>& link = links[static_cast<std::size_t>(l)];
       if (link.body < 0 || link.body > kToolBody || link.end_body() < 0 || link.end_body() > kToolBody) return false;
       if (!all_finite(link.from_local_m) || !all_finite(link.to_local_m)) return false;
       if (!is_finite_non_negative(link.radius_m)) return false;
@@ -236,6 +255,7 @@ void convert_model(const From& from, To& to) {
     to.links[l] = {link.body, link.to_body, scalar_cast<Other>(link.from_local_m), scalar_cast<Other>(link.to_local_m),
                    scalar_cast<Other>(link.radius_m)};
   }
+  if constexpr (To::has(robot_feature::kLinkCount)) to.used_links.n = from.link_count();
 }
 }  // namespace detail
 

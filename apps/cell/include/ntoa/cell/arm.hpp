@@ -1,13 +1,16 @@
-// ntoa/cell/arm.hpp - the arms a cell may name and the task it runs. Each built-in robot has its own
-// compile-time joint and link counts (robot_spec.hpp: the f(theta) of eq. 3 and the links of eq. 6);
-// visit_arm calls a generic function with the named arm's model, so a host instantiates its code per arm
-// while the firmware's types stay fixed-size. The task is the paper's position (m = 3) or the full pose
-// (m = 6, orientation_error.hpp).
+// ntoa/cell/arm.hpp - the arms a cell may name or describe and the task it runs. Each built-in robot has its
+// own compile-time joint and link counts (robot_spec.hpp: the f(theta) of eq. 3 and the links of eq. 6); a
+// robot block (robot_block.hpp) has 6 to 8 joints and up to kMaxArmLinks links. visit_arm calls a generic
+// function with the arm's model in the host's type for its joint count (ArmModel: every feature, a fixed
+// link capacity with the arm's links in use), so a host instantiates its code once per joint count while
+// the firmware's types stay fixed-size. The task is the paper's position (m = 3) or the full pose (m = 6,
+// orientation_error.hpp).
 #pragma once
 
 #include <array>
 #include <string>
 
+#include "ntoa/cell/robot_block.hpp"
 #include "ntoa/control/step_result.hpp"
 #include "ntoa/enum_names.hpp"
 #include "ntoa/kinematics/iiwa14.hpp"
@@ -31,14 +34,46 @@ inline bool is_robot_name(const std::string& name) {
   return false;
 }
 
-// f(model) with `robot`'s model in double, in the model type of full features (what every arm widens to);
-// `tool_length_m` applies to the PA10. An unknown name is the PA10's (callers check is_robot_name first).
+template <int Joints>
+using ArmModel = RobotModel<double, Joints, kMaxArmLinks>;
+
+// A built-in model in the arm type of its joint count, its links first and in use.
+template <int Joints, int Links, unsigned Features>
+ArmModel<Joints> as_arm_model(const RobotModel<double, Joints, Links, Features>& built_in) {
+  static_assert(Links <= kMaxArmLinks, "a built-in arm fits the host's link capacity");
+  const RobotModel<double, Joints, Links> full = built_in;  // widened to every feature
+  ArmModel<Joints> m;
+  m.convention = full.convention;
+  m.dh = full.dh;
+  m.joint_min_rad = full.joint_min_rad;
+  m.joint_max_rad = full.joint_max_rad;
+  m.joint_velocity_max_radps = full.joint_velocity_max_radps;
+  m.joint_acceleration_max_radps2 = full.joint_acceleration_max_radps2;
+  m.base = full.base;
+  m.tool = full.tool;
+  for (std::size_t l = 0; l < m.links.size(); ++l) {
+    m.links[l] = l < static_cast<std::size_t>(Links) ? full.links[l] : LinkSegment<double>{0, LinkSegment<double>::kSameBody, Vector3<double>::Zero(), Vector3<double>::Zero(), 0.0};
+  }
+  m.used_links.n = Links;
+  return m;
+}
+
+// f(model) with built-in `robot`'s model in double (ArmModel); `tool_length_m` applies to the PA10. An
+// unknown name is the PA10's (callers check is_robot_name first).
 template <typename F>
 decltype(auto) visit_arm(const std::string& robot, double tool_length_m, F&& f) {
-  if (robot == "iiwa14") return f(RobotModel<double, 7, 4>(iiwa14_model<double>()));
-  if (robot == "panda") return f(RobotModel<double, kPandaJoints, kPandaLinks>(panda_model<double>()));
-  if (robot == "ur5e") return f(RobotModel<double, kUr5eJoints, kUr5eLinks>(ur5e_model<double>()));
-  return f(RobotModel<double, kPa10Joints, kPa10Links>(pa10_model<double>(tool_length_m)));
+  if (robot == "iiwa14") return f(as_arm_model(iiwa14_model<double>()));
+  if (robot == "panda") return f(as_arm_model(panda_model<double>()));
+  if (robot == "ur5e") return f(as_arm_model(ur5e_model<double>()));
+  return f(as_arm_model(pa10_model<double>(tool_length_m)));
+}
+
+// f(model) with a robot block's model (ArmModel of its joint count; read_robot_block checked it is 6 to 8).
+template <typename F>
+decltype(auto) visit_arm(const RobotBlock& block, F&& f) {
+  if (block.joints.size() == 6) return f(block_model<6>(block));
+  if (block.joints.size() == 8) return f(block_model<8>(block));
+  return f(block_model<7>(block));
 }
 
 // f(std::integral_constant<int, m>) for the task's dimension m.

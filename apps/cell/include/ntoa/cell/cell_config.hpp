@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,7 +25,8 @@ constexpr double kMaxDurationS = 600.0;  // the longest path a file may ask for
 
 struct CellConfig {
   std::string name;
-  std::string robot = "pa10";   // kRobotNames (arm.hpp)
+  std::string robot = "pa10";   // kRobotNames (arm.hpp), or the name of robot_block
+  std::optional<RobotBlock> robot_block;  // a robot given in full in the scenario file
   double tool_length_m = 0.20;  // pa10 only (the other models end at their flange)
   Eigen::VectorXd theta0_rad = Eigen::VectorXd::Zero(7);  // one per joint of the robot
   TaskKind task = TaskKind::position;
@@ -41,11 +43,12 @@ struct CellConfig {
   // f(model) with the cell's arm (arm.hpp).
   template <typename F>
   decltype(auto) visit_arm(F&& f) const {
+    if (robot_block) return cell::visit_arm(*robot_block, f);
     return cell::visit_arm(robot, tool_length_m, f);
   }
   int joints() const { return visit_arm([](const auto& m) { return std::decay_t<decltype(m)>::kJoints; }); }
 
-  // The bus runs and the Linux controller carry 7 joints and 4 links so far (pa10, iiwa14): "" for such
+  // The bus runs and the Linux controller carry the built-in 7-joint, 4-link arms so far (pa10, iiwa14): "" for such
   // a cell, else a one-line refusal naming the robot. bus_model() is its model then (it throws
   // std::logic_error for another cell: callers check the refusal first).
   std::string bus_arm_refusal() const;
