@@ -11,7 +11,7 @@
 find_package(nlohmann_json 3 REQUIRED)
 
 add_library(ntoa_sim STATIC world/noise.cpp world/scenario.cpp world/simulator.cpp world/report.cpp
-            bus/drive_emulator.cpp bus/fault_injector.cpp bus/bus_run.cpp socketcan/socketcan_run.cpp
+            bus/drive_emulator.cpp bus/fault_injector.cpp bus/bus_run.cpp bus/dbc_writer.cpp socketcan/socketcan_run.cpp
             experiments/reproduce.cpp soak/receive_tap.cpp soak/soak_judge.cpp)
 add_library(ntoa::sim ALIAS ntoa_sim)
 target_include_directories(ntoa_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -27,6 +27,10 @@ configure_file(plot/plot_rounding.py ${CMAKE_CURRENT_BINARY_DIR}/plot/plot_round
 # candump log decoder and cansend frame crafter (the vcan suite's interoperability checks).
 add_executable(ntoa-candecode apps/candecode_main.cpp)
 target_link_libraries(ntoa-candecode PRIVATE ntoa::sim ntoa::cli ntoa_warnings)
+
+# The DBC of the message table for an arm of J joints (docs/ntoa.dbc is the 7-joint arm's).
+add_executable(ntoa-dbc apps/dbc_main.cpp)
+target_link_libraries(ntoa-dbc PRIVATE ntoa::sim ntoa::cli ntoa_warnings)
 
 # The fault-injection soak (docs/reliability.md): a million cycles on the loopback bus, every invariant
 # checked each cycle, faults injected and detected per class.

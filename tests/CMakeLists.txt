@@ -98,6 +98,11 @@ add_test(NAME sim.CanDecode COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/candeco
 if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
   set_tests_properties(sim.CanDecode PROPERTIES ENVIRONMENT "NTOA_RUNNER=${NTOA_RUNNER}")
 endif()
+# ntoa-dbc: the DBC of another arm's table, read by canmatrix; bad options.
+add_test(NAME sim.DbcCommandLine COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/dbc_cli_test.sh $<TARGET_FILE:ntoa-dbc>)
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+  set_tests_properties(sim.DbcCommandLine PROPERTIES ENVIRONMENT "NTOA_RUNNER=${NTOA_RUNNER}")
+endif()
 # ntoa-soak's and ntoa-controller's command lines.
 add_test(NAME sim.ToolCommandLines COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/tools_cli_test.sh $<TARGET_FILE:ntoa-soak>
          $<TARGET_FILE:ntoa-controller>)

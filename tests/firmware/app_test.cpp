@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "ntoa/protocol/bus_load.hpp"
+
 #include <CppUTest/TestHarness.h>
 
 namespace {
@@ -312,6 +314,47 @@ TEST(ControlLoop, ConfigurationIsCheckedFieldByFieldAndARefusalChangesNothing) {
   widest.timing.budget_us = 0xFFFFFFFFu;  // beyond the period: measures, never trips
   CHECK_TRUE(r.loop.configure(ntoa::pa10_model<double>(), params, obstacles, widest) == ntoa::ConfigStatus::ok);
   CHECK_TRUE(r.loop.refused_field() == LoopConfigField::none);
+}
+
+// The bus carries the arm's message table within 60 % in the worst case, or the loop is not configured: the
+// 7-joint arm down to 940 us, an 8-joint arm (one more state frame, a 48-byte command) not at 1 kHz.
+TEST(ControlLoop, APeriodTheBusCannotCarryForTheArmIsRefused) {
+  using ntoa::app::LoopConfigField;
+  ntoa::ObstacleSet<double, 1> obstacles;
+  const auto params = ntoa::SchemeParams<double>::ntoa(10, 10, 1, {0.2, 0.05, 2.0});
+  const proto::BusTiming bus{};
+  Rig r;
+  ntoa::app::LoopConfig config;
+  config.timing.period_us = Loop::kMinPeriodUs - 1;
+  CHECK_TRUE(r.loop.configure(ntoa::pa10_model<double>(), params, obstacles, config) == ntoa::ConfigStatus::invalid_loop_config);
+  CHECK_TRUE(r.loop.refused_field() == LoopConfigField::period_us_bus_load);
+  CHECK(proto::worst_bus_load<7>(bus, config.timing.period_us) > proto::kMaxBusLoad);
+  config.timing.period_us = Loop::kMinPeriodUs;
+  CHECK(proto::worst_bus_load<7>(bus, config.timing.period_us) <= proto::kMaxBusLoad);
+  CHECK_TRUE(r.loop.configure(ntoa::pa10_model<double>(), params, obstacles, config) == ntoa::ConfigStatus::ok);
+
+  // An 8-joint arm: the PA10's rows and a wrist roll.
+  ntoa::RobotModel<double, 8, 4> eight;
+  const auto pa10 = ntoa::RobotModel<double, 7, 4>(ntoa::pa10_model<double>());
+  for (int i = 0; i < 7; ++i) {
+    eight.dh[static_cast<std::size_t>(i)] = pa10.dh[static_cast<std::size_t>(i)];
+    eight.joint_min_rad(i) = pa10.joint_min_rad(i);
+    eight.joint_max_rad(i) = pa10.joint_max_rad(i);
+  }
+  eight.dh[7] = ntoa::dh_joint(0.0, 0.0, 0.05);
+  eight.joint_min_rad(7) = -3;
+  eight.joint_max_rad(7) = 3;
+  eight.joint_velocity_max_radps.setConstant(2);
+  eight.joint_acceleration_max_radps2.setConstant(10);
+  eight.links = pa10.links;
+  ntoa::app::ControlLoop<ntoa::RobotModel<double, 8, 4>, 1> loop8{r.controller_port, r.clock};
+  CHECK_TRUE(loop8.configure(eight, params, obstacles, ntoa::app::LoopConfig{}) == ntoa::ConfigStatus::invalid_loop_config);
+  CHECK_TRUE(loop8.refused_field() == LoopConfigField::period_us_bus_load);
+  std::printf("\n  worst-case bus load at 1 kHz: 7 joints %.1f %%, 8 joints %.1f %% (shortest period %u us)",
+              100 * proto::worst_bus_load<7>(bus), 100 * proto::worst_bus_load<8>(bus), static_cast<unsigned>(loop8.kMinPeriodUs));
+  CHECK(proto::worst_bus_load<8>(bus) > proto::kMaxBusLoad);
+  config.timing.period_us = loop8.kMinPeriodUs;
+  CHECK_TRUE(loop8.configure(eight, params, obstacles, config) == ntoa::ConfigStatus::ok);
 }
 
 // One setting for both: with max_missed_cycles = 3 a drive may miss three cycles, and its next frame (alive

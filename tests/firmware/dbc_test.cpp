@@ -1,6 +1,7 @@
-// docs/ntoa.dbc against the firmware: every cyclic message of the table is in the DBC with its id and
-// length, and frames made by the firmware's encoders, decoded with the DBC's start bits, lengths, signs,
-// factors and offsets, give the values the firmware's decoders and resolutions give.
+// docs/ntoa.dbc against the firmware: every message of the table is in the DBC with its id and length,
+// and frames made by the firmware's encoders, decoded with the DBC's start bits, lengths, signs, factors and
+// offsets, give the values the firmware's decoders and resolutions give. The same for the DBCs ntoa-dbc
+// writes for 6 and 8 joints, and the committed file is what it writes for 7.
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -13,6 +14,7 @@
 #include "ntoa/protocol/bus_load.hpp"
 #include "ntoa/protocol/e2e.hpp"
 #include "ntoa/protocol/messages.hpp"
+#include "ntoa/sim/dbc_writer.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -44,24 +46,30 @@ TEST_GROUP(Dbc) {
   const std::map<int, DbcMessage>& dbc() const { return messages; }
 };
 
-TEST(Dbc, DescribesEveryMessageOfTheTable) {
-  for (const MessageSpec& m : kMessageTable) {
+namespace {
+
+template <int Joints>
+void check_every_message_of_the_table(const std::map<int, DbcMessage>& dbc) {
+  for (const MessageSpec& m : kMessageTableOf<Joints>) {
     for (int n = 0; n < m.count; ++n) {
       const int id = instance_id(m, n);
-      CHECK_TRUE(message_of(static_cast<std::uint32_t>(id)) == &m);
-      if (!dbc().count(id)) FAIL(("docs/ntoa.dbc lacks the id of " + std::string(m.name)).c_str());
+      CHECK_TRUE(message_of<Joints>(static_cast<std::uint32_t>(id)) == &m);
+      if (!dbc.count(id)) FAIL(("the DBC lacks the id of " + std::string(m.name)).c_str());
       // What leaves a port: the payload, padded to the next legal CAN FD length.
       const int frame = m.format == FrameFormat::fd ? fd_frame_bytes(m.payload_bytes) : m.payload_bytes;
       CHECK_TRUE(ntoa::hal::is_legal_frame_length(frame, m.format == FrameFormat::fd));
-      LONGS_EQUAL(frame, dbc().at(id).length);
+      LONGS_EQUAL(frame, dbc.at(id).length);
     }
   }
+  std::size_t frames = 0;
+  for (const MessageSpec& m : kMessageTableOf<Joints>) frames += m.count;
+  LONGS_EQUAL(frames, dbc.size());  // nothing beyond the table
 }
 
-TEST(Dbc, DecodesWhatTheFirmwareEncodes) {
-  std::mt19937_64 rng(71);
-  for (int j = 1; j <= kJoints; ++j) {
-    const DbcMessage& msg = dbc().at(kJointStateBase + j);
+template <int Joints>
+void check_joint_frames_decode(const std::map<int, DbcMessage>& dbc, std::mt19937_64& rng) {
+  for (int j = 1; j <= Joints; ++j) {
+    const DbcMessage& msg = dbc.at(kJointStateBase + j);
     const std::string p = "J" + std::to_string(j) + "_";
     E2eProtector tx(static_cast<std::uint16_t>(kJointStateBase + j));
     for (int n = 0; n < 2000; ++n) {
@@ -77,22 +85,65 @@ TEST(Dbc, DecodesWhatTheFirmwareEncodes) {
       DOUBLES_EQUAL(f[0], physical(msg.signals.at(p + "Crc"), f), 0.0);
     }
   }
-  const DbcMessage& cmd = dbc().at(kJointCommandId);
+  const DbcMessage& cmd = dbc.at(kJointCommandId);
   for (int n = 0; n < 2000; ++n) {
-    JointCommandWire c{};
-    for (int j = 0; j < kJoints; ++j) c.velocity_q28[j] = static_cast<std::int32_t>(rng());
+    JointCommandWireOf<Joints> c{};
+    for (int j = 0; j < Joints; ++j) c.velocity_q28[j] = static_cast<std::int32_t>(rng());
     c.controller_state = static_cast<std::uint8_t>(rng() & 15);
-    std::uint8_t f[kJointCommandBytes];
+    std::uint8_t f[joint_command_bytes(Joints)];
     encode_joint_command(c, f);
-    const JointCommandWire d = decode_joint_command(f);
-    for (int j = 0; j < kJoints; ++j) {
+    const JointCommandWireOf<Joints> d = decode_joint_command<Joints>(f);
+    for (int j = 0; j < Joints; ++j) {
       DOUBLES_EQUAL(std::ldexp(d.velocity_q28[j], -kCommandFractionBits), physical(cmd.signals.at("CMD_Velocity" + std::to_string(j + 1)), f), 1e-15);
     }
     DOUBLES_EQUAL(d.controller_state, physical(cmd.signals.at("CMD_ControllerState"), f), 0.0);
   }
+}
+
+// The DBC ntoa-dbc writes for `joints`, read back by the test's own reader.
+std::map<int, DbcMessage> written_dbc(int joints) {
+  const std::string path = "written_" + std::to_string(joints) + "_joints.dbc";
+  std::ofstream(path) << ntoa::sim::dbc_text(joints);
+  return read_dbc(path);
+}
+
+}  // namespace
+
+TEST(Dbc, DescribesEveryMessageOfTheTable) { check_every_message_of_the_table<kJoints>(dbc()); }
+
+TEST(Dbc, CommittedFileIsWhatTheWriterWritesForSevenJoints) {
+  std::ifstream in(NTOA_SOURCE_DIR "/docs/ntoa.dbc");
+  std::stringstream committed;
+  committed << in.rdbuf();
+  const std::string written = ntoa::sim::dbc_text(kJoints);
+  if (committed.str() != written) {
+    std::size_t at = 0;
+    while (at < written.size() && at < committed.str().size() && written[at] == committed.str()[at]) ++at;
+    const std::size_t line_start = written.rfind('\n', at) == std::string::npos ? 0 : written.rfind('\n', at) + 1;
+    std::printf("\n  first difference in the line: %s", written.substr(line_start, written.find('\n', at) - line_start).c_str());
+    FAIL("docs/ntoa.dbc is not `ntoa-dbc --joints 7`: regenerate it");
+  }
+}
+
+TEST(Dbc, WrittenForSixAndEightJointsDescribesAndDecodesTheirTables) {
+  std::mt19937_64 rng(72);
+  const auto six = written_dbc(6);
+  check_every_message_of_the_table<6>(six);
+  check_joint_frames_decode<6>(six, rng);
+  const auto eight = written_dbc(8);
+  check_every_message_of_the_table<8>(eight);
+  check_joint_frames_decode<8>(eight, rng);
+  LONGS_EQUAL(48, eight.at(kJointCommandId).length);  // 34 bytes of payload: the next CAN FD length
+  LONGS_EQUAL(32, six.at(kJointCommandId).length);
+  CHECK_THROWS(std::invalid_argument, ntoa::sim::dbc_text(kMaxBusJoints + 1));
+}
+
+TEST(Dbc, DecodesWhatTheFirmwareEncodes) {
+  std::mt19937_64 rng(71);
+  check_joint_frames_decode<kJoints>(dbc(), rng);
   const DbcMessage& cs = dbc().at(kControllerStateId);
   for (int n = 0; n < 500; ++n) {
-    const ControllerStateWire w{static_cast<std::uint8_t>(rng() % 5), static_cast<std::uint8_t>(rng() % 5), static_cast<std::uint8_t>(rng()),
+    const ControllerStateWire w{static_cast<std::uint8_t>(rng() % 5), static_cast<std::uint8_t>(rng() % 6), static_cast<std::uint8_t>(rng()),
                                 static_cast<std::uint16_t>(rng()), static_cast<std::uint16_t>(rng())};
     std::uint8_t f[kControllerStateBytes];
     encode_controller_state(w, f);

@@ -178,4 +178,20 @@ TEST(Protocol, BusLoadArithmetic) {
     std::printf("\n  docs/protocol.md must contain \"%s\"", quoted);
     FAIL("docs/protocol.md does not quote the computed bus load");
   }
+  // Per arm: the load at 1 kHz and the shortest period within 60 %, as the document's table gives them.
+  const auto row = [](int joints, double load_at_1khz, std::uint32_t min_period) {
+    char r[96];
+    std::snprintf(r, sizeof r, "| %d | %.1f %% | %u us | %u Hz |", joints, 100 * load_at_1khz, min_period, 1000000u / min_period);
+    return std::string(r);
+  };
+  const std::string rows[] = {row(6, worst_bus_load<6>(BusTiming{}), min_period_us<6>(BusTiming{})),
+                              row(7, worst_bus_load<7>(BusTiming{}), min_period_us<7>(BusTiming{})),
+                              row(8, worst_bus_load<8>(BusTiming{}), min_period_us<8>(BusTiming{})),
+                              row(9, worst_bus_load<9>(BusTiming{}), min_period_us<9>(BusTiming{}))};
+  for (const std::string& r : rows) {
+    std::printf("\n  %s", r.c_str());
+    if (text.str().find(r) == std::string::npos) FAIL(("docs/protocol.md lacks the row " + r).c_str());
+  }
+  CHECK(worst_bus_load<7>(BusTiming{}, min_period_us<7>(BusTiming{})) <= kMaxBusLoad);
+  CHECK(worst_bus_load<7>(BusTiming{}, min_period_us<7>(BusTiming{}) - 1) > kMaxBusLoad);
 }

@@ -21,6 +21,7 @@
 #include "ntoa/hal/can_port.hpp"
 #include "ntoa/hal/log_sink.hpp"
 #include "ntoa/hal/watchdog.hpp"
+#include "ntoa/protocol/bus_load.hpp"
 #include "ntoa/protocol/e2e.hpp"
 #include "ntoa/protocol/messages.hpp"
 
@@ -39,11 +40,12 @@ constexpr int kMaxMissedCyclesLimit = 6;
 // The LoopConfig field configure() refused (ConfigStatus::invalid_loop_config), or none.
 enum class LoopConfigField : std::uint8_t {
   none, period_us, budget_us, max_consecutive_overruns, max_missed_cycles, position_margin_rad, controller_state_every,
-  heartbeat_every, nmt_start_every
+  heartbeat_every, nmt_start_every, period_us_bus_load
 };
-inline constexpr std::array<const char*, 9> kLoopConfigFieldNames{
+inline constexpr std::array<const char*, 10> kLoopConfigFieldNames{
     {"none", "timing.period_us", "timing.budget_us", "timing.max_consecutive_overruns", "max_missed_cycles",
-     "position_margin_rad", "controller_state_every", "heartbeat_every", "nmt_start_every"}};
+     "position_margin_rad", "controller_state_every", "heartbeat_every", "nmt_start_every",
+     "timing.period_us (shorter than the arm's message table allows within 60 % bus load)"}};
 constexpr const char* to_string(LoopConfigField f) { return enum_name(f, kLoopConfigFieldNames); }
 
 // 0 <= v <= pi (NaN refused), by integer compares of the IEEE-754 bits: a non-negative double orders like
@@ -91,13 +93,17 @@ constexpr const char* to_string(FaultReason r) { return enum_name(r, kFaultReaso
 inline constexpr std::array<const char*, 7> kRejectNames{{"wrong_crc", "repeated", "wrong_sequence", "wrong_length", "out_of_range", "unknown_id", "late"}};
 constexpr const char* to_string(Reject r) { return enum_name(r, kRejectNames); }
 
-// For a robot model type with the protocol's joint count (Model fixes the scalar and the links).
+// For a robot model type of J joints (Model fixes the scalar and the links): the J-joint message table
+// (protocol/messages.hpp), at a period no shorter than that table's bus load allows.
 template <typename Model, int MaxObstacles, unsigned ControllerFeatures = controller_feature::kAll>
 class ControlLoop {
-  static constexpr int J = protocol::kJoints;
-  static_assert(Model::kJoints == J, "the bus protocol carries protocol::kJoints joints");
+  static constexpr int J = Model::kJoints;
+  static_assert(J >= 1 && J <= protocol::kMaxBusJoints, "the drives are CAN nodes 1 .. 9");
 
  public:
+  // The shortest period (whole microseconds) at which the arm's message table stays within 60 % of the bus
+  // (protocol::kMaxBusLoad, worst case, CAN FD 1/5 Mbit/s): configure() refuses a shorter one.
+  static constexpr std::uint32_t kMinPeriodUs = protocol::min_period_us<J>(protocol::BusTiming{});
   using Scalar = typename Model::scalar_type;
   using Controller = NtoaController<Model, MaxObstacles, kPositionTask, ControllerFeatures>;
 
@@ -112,6 +118,9 @@ class ControlLoop {
   ConfigStatus configure(const typename Controller::Model& model, const SchemeParams<Scalar>& params,
                          const typename Controller::Obstacles& obstacles, const LoopConfig& config) {
     refused_field_ = config.first_invalid_field();
+    if (refused_field_ == LoopConfigField::none && config.timing.period_us < kMinPeriodUs) {
+      refused_field_ = LoopConfigField::period_us_bus_load;
+    }
     if (refused_field_ != LoopConfigField::none) return ConfigStatus::invalid_loop_config;
     const ConfigStatus s = controller_.configure(model, params, obstacles);
     if (s != ConfigStatus::ok) return s;
@@ -327,12 +336,12 @@ class ControlLoop {
   }
 
   NTOA_NOINLINE void send_command(const Vector<Scalar, J>& qd) {
-    protocol::JointCommandWire w{};
+    protocol::JointCommandWireOf<J> w{};
     for (int j = 0; j < J; ++j) {
       w.velocity_q28[j] = static_cast<std::int32_t>(ScalarTraits<Scalar>::to_binary_fraction(qd(j), protocol::kCommandFractionBits));
     }
     w.controller_state = static_cast<std::uint8_t>(state_);
-    std::uint8_t payload[protocol::kJointCommandBytes];
+    std::uint8_t payload[protocol::joint_command_bytes(J)];
     protocol::encode_joint_command(w, payload);
     // The alive counter is the low nibble of this cycle's SYNC (one command per cycle, so it still advances
     // by one): a drive can tell a command that answers its latest SYNC from a late one (docs/protocol.md).

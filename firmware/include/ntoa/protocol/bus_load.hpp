@@ -1,6 +1,8 @@
 // ntoa/protocol/bus_load.hpp - worst-case frame durations (ISO 11898-1: classical CAN and CAN FD with bit
 // rate switching, 11-bit identifiers, worst-case bit stuffing, 3-bit interframe space) and the bus load of
-// the message table. docs/protocol.md quotes what this computes; a test keeps them in step.
+// the message table of an arm of J joints at a control period. docs/protocol.md quotes what this computes;
+// a test keeps them in step. A control loop whose arm and period would load the bus beyond kMaxBusLoad is
+// refused at configuration (control_loop.hpp).
 #pragma once
 
 #include "ntoa/protocol/frame_length.hpp"
@@ -13,9 +15,9 @@ struct BusTiming {
   double data_bps = 5e6;     // CAN FD data phase (bit rate switch)
 };
 
-// The frame carries the next legal size up from the payload.
-static_assert(fd_frame_bytes(static_cast<int>(kJointCommandBytes)) == static_cast<int>(kJointCommandFrameBytes),
-              "JOINT_COMMAND's frame length is the next legal CAN FD length of its payload");
+constexpr double kMaxBusLoad = 0.60;  // the budget: the rest is margin for retransmissions and other nodes
+
+static_assert(kJointCommandFrameBytes == 32, "7 joints: JOINT_COMMAND's 30 bytes travel in a 32-byte frame");
 
 // Classical base frame: 47 + 8 n bits without stuffing (incl. 3-bit IFS: 111 for n = 8), plus at most
 // floor((34 + 8 n - 1) / 4) stuff bits over SOF .. CRC (24 for n = 8): 135.
@@ -42,11 +44,24 @@ constexpr double frame_seconds_worst(const MessageSpec& m, const BusTiming& t) {
                                             : fd_frame_seconds_worst(m.payload_bytes, t);
 }
 
-// Fraction of the bus time the whole table takes in its worst second.
-constexpr double worst_bus_load(const BusTiming& t) {
+// Fraction of the bus time the J-joint table takes in its worst second, with the cyclic messages (those at
+// kCycleRateHz in the table) sent once per control period of `period_us`.
+template <int Joints = kJoints>
+constexpr double worst_bus_load(const BusTiming& t, std::uint32_t period_us = 1000000u / kCycleRateHz) {
   double busy = 0;
-  for (const MessageSpec& m : kMessageTable) busy += m.count * m.max_per_second * frame_seconds_worst(m, t);
+  for (const MessageSpec& m : kMessageTableOf<Joints>) {
+    const double rate = m.max_per_second != kCycleRateHz ? m.max_per_second : (period_us == 0 ? 1e30 : 1e6 / period_us);
+    busy += m.count * rate * frame_seconds_worst(m, t);
+  }
   return busy;
+}
+
+// The shortest control period, in whole microseconds, at which the J-joint table stays within kMaxBusLoad.
+template <int Joints>
+constexpr std::uint32_t min_period_us(const BusTiming& t) {
+  std::uint32_t period = 1;
+  while (worst_bus_load<Joints>(t, period) > kMaxBusLoad) ++period;
+  return period;
 }
 
 }  // namespace ntoa::protocol

@@ -1,35 +1,42 @@
-// ntoa/protocol/messages.hpp - the CAN message table of a 7-joint arm (CANopen-style COB-IDs: function
-// code + node id; drives are nodes 1..7, the controller is node 10) and the codecs of the cyclic,
+// ntoa/protocol/messages.hpp - the CAN message table of an arm of J joints (CANopen-style COB-IDs: function
+// code + node id; drives are nodes 1..J, the controller is node 10) and the codecs of the cyclic,
 // E2E-protected messages. Signals are little-endian integers with the resolutions below; docs/protocol.md
-// and docs/ntoa.dbc describe the same layout.
+// and docs/ntoa.dbc (the 7-joint arm's, written by ntoa-dbc from this table) describe the same layout.
+// The names without a joint count (kMessageTable, JointCommandWire, ...) are the 7-joint arm's.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
+#include "ntoa/protocol/frame_length.hpp"
+
 namespace ntoa::protocol {
 
-constexpr int kJoints = 7;
+constexpr int kJoints = 7;           // the PA10's and the iiwa's: docs/ntoa.dbc and the unsuffixed names
+constexpr int kMaxBusJoints = 9;     // drives take the node ids below the controller's
 constexpr std::uint8_t kControllerNode = 10;
+constexpr std::uint16_t kCycleRateHz = 1000;  // the cyclic messages' worst rate in the table (one per 1 ms cycle)
 
 enum class FrameFormat : std::uint8_t { classical, fd };
 
 struct MessageSpec {
-  const char* name;
-  std::uint16_t can_id;      // the first id; `count` consecutive nodes use can_id + 0 .. count - 1
-  std::uint8_t count;        // how many such frames (one per drive for per-drive messages)
-  std::uint8_t payload_bytes;
-  FrameFormat format;
-  bool e2e;
-  std::uint16_t max_per_second;  // worst-case rate of each frame (events budgeted at their maximum)
+  const char* name = "";
+  std::uint16_t can_id = 0;      // the first id; `count` consecutive nodes use can_id + 0 .. count - 1
+  std::uint8_t count = 0;        // how many such frames (one per drive for per-drive messages)
+  std::uint8_t payload_bytes = 0;
+  FrameFormat format = FrameFormat::classical;
+  bool e2e = false;
+  std::uint16_t max_per_second = 0;  // worst-case rate of each frame (events budgeted at their maximum)
+  bool controller_too = false;       // one per drive and, last, the controller's own (node 10)
 };
 
 // COB-IDs: 0x080 SYNC, 0x080 + node EMCY, 0x180 + node TPDO (state), 0x200 + node RPDO (commands),
-// 0x700 + node heartbeat, 0x000 NMT. Deviation from CANopen: the seven velocity commands travel in ONE
-// CAN FD frame from the controller (0x20A) that every drive receives, instead of seven RPDOs.
+// 0x700 + node heartbeat, 0x000 NMT. Deviation from CANopen: the J velocity commands travel in ONE
+// CAN FD frame from the controller (0x20A) that every drive receives, instead of J RPDOs.
 constexpr std::uint16_t kSyncId = 0x080;
 constexpr std::uint16_t kEmergencyBase = 0x080;
-constexpr std::uint16_t kJointStateBase = 0x180;  // + joint number 1..7
+constexpr std::uint16_t kJointStateBase = 0x180;  // + joint number 1..J
 constexpr std::uint16_t kControllerStateId = 0x180 + kControllerNode;
 constexpr std::uint16_t kJointCommandId = 0x200 + kControllerNode;
 constexpr std::uint16_t kHeartbeatBase = 0x700;
@@ -37,30 +44,49 @@ constexpr std::uint16_t kNmtId = 0x000;
 
 constexpr std::size_t kSyncBytes = 3;
 constexpr std::size_t kJointStateBytes = 8;
-constexpr std::size_t kJointCommandBytes = 2 + 4 * kJoints;  // 30 bytes of payload ...
-constexpr std::size_t kJointCommandFrameBytes = 32;           // ... in a 32-byte CAN FD frame (zero padding)
 constexpr std::size_t kControllerStateBytes = 8;
 
-constexpr MessageSpec kMessageTable[] = {
-    {"SYNC", kSyncId, 1, kSyncBytes, FrameFormat::fd, true, 1000},
-    {"JOINT_STATE", kJointStateBase + 1, kJoints, kJointStateBytes, FrameFormat::fd, true, 1000},
-    {"JOINT_COMMAND", kJointCommandId, 1, kJointCommandBytes, FrameFormat::fd, true, 1000},
-    {"CONTROLLER_STATE", kControllerStateId, 1, kControllerStateBytes, FrameFormat::fd, true, 100},
-    {"EMCY", kEmergencyBase + 1, kJoints + 1, 8, FrameFormat::fd, false, 10},  // inhibit time 100 ms each
-    {"HEARTBEAT", kHeartbeatBase + 1, kJoints + 1, 1, FrameFormat::classical, false, 10},
-    {"NMT", kNmtId, 1, 2, FrameFormat::classical, false, 10},
-};
+// JOINT_COMMAND's payload (2 header bytes and an int32 per joint) and the CAN FD frame that holds it
+// (zero padding up to the next legal length).
+constexpr std::size_t joint_command_bytes(int joints) { return 2 + 4 * static_cast<std::size_t>(joints); }
+constexpr std::size_t joint_command_frame_bytes(int joints) {
+  return static_cast<std::size_t>(fd_frame_bytes(static_cast<int>(joint_command_bytes(joints))));
+}
+constexpr std::size_t kJointCommandBytes = joint_command_bytes(kJoints);             // 30 bytes of payload ...
+constexpr std::size_t kJointCommandFrameBytes = joint_command_frame_bytes(kJoints);  // ... in a 32-byte frame
 
-// The id of the n-th frame of a message (n < count): drives 1..7 at can_id + n; for per-node messages
+template <int Joints>
+constexpr std::array<MessageSpec, 7> message_table() {
+  static_assert(Joints >= 1 && Joints <= kMaxBusJoints, "drives are nodes 1 .. 9");
+  constexpr auto count = static_cast<std::uint8_t>(Joints);
+  constexpr auto nodes = static_cast<std::uint8_t>(Joints + 1);
+  constexpr auto command = static_cast<std::uint8_t>(joint_command_bytes(Joints));
+  return {{
+      {"SYNC", kSyncId, 1, kSyncBytes, FrameFormat::fd, true, kCycleRateHz},
+      {"JOINT_STATE", kJointStateBase + 1, count, kJointStateBytes, FrameFormat::fd, true, kCycleRateHz},
+      {"JOINT_COMMAND", kJointCommandId, 1, command, FrameFormat::fd, true, kCycleRateHz},
+      {"CONTROLLER_STATE", kControllerStateId, 1, kControllerStateBytes, FrameFormat::fd, true, 100},
+      {"EMCY", kEmergencyBase + 1, nodes, 8, FrameFormat::fd, false, 10, true},  // inhibit time 100 ms each
+      {"HEARTBEAT", kHeartbeatBase + 1, nodes, 1, FrameFormat::classical, false, 10, true},
+      {"NMT", kNmtId, 1, 2, FrameFormat::classical, false, 10},
+  }};
+}
+
+template <int Joints>
+inline constexpr std::array<MessageSpec, 7> kMessageTableOf = message_table<Joints>();
+inline constexpr const std::array<MessageSpec, 7>& kMessageTable = kMessageTableOf<kJoints>;
+
+// The id of the n-th frame of a message (n < count): drives 1..J at can_id + n; for per-node messages
 // that the controller (node 10) sends too, its own is the last.
 constexpr std::uint16_t instance_id(const MessageSpec& m, int n) {
-  const bool controller_instance = m.count == kJoints + 1 && n == kJoints;
+  const bool controller_instance = m.controller_too && n == m.count - 1;
   return static_cast<std::uint16_t>(controller_instance ? m.can_id - 1 + kControllerNode : m.can_id + n);
 }
 
-// The message a frame id belongs to, or nullptr.
+// The message of the J-joint table a frame id belongs to, or nullptr.
+template <int Joints = kJoints>
 constexpr const MessageSpec* message_of(std::uint32_t id) {
-  for (const MessageSpec& m : kMessageTable) {
+  for (const MessageSpec& m : kMessageTableOf<Joints>) {
     for (int n = 0; n < m.count; ++n) {
       if (instance_id(m, n) == id) return &m;
     }
@@ -94,7 +120,7 @@ inline std::int32_t get_i32(const std::uint8_t* p) {
 inline std::int16_t get_i16(const std::uint8_t* p) { return static_cast<std::int16_t>(get_u16(p)); }
 }  // namespace detail
 
-// JOINT_STATE (0x181 .. 0x187), 8 bytes, little-endian bit numbering as in the DBC:
+// JOINT_STATE (0x181 .. 0x180 + J), 8 bytes, little-endian bit numbering as in the DBC:
 // bits 0-7 CRC, 8-11 alive counter, 12-47 position int36 (2^-32 rad), 48-63 velocity int16 (1 mrad/s).
 // The drive's NMT state is in its heartbeat; a drive sends states only while operational.
 struct JointStateWire {
@@ -122,22 +148,26 @@ inline JointStateWire decode_joint_state(const std::uint8_t (&in)[kJointStateByt
   return {position, detail::get_i16(in + 6)};
 }
 
-// JOINT_COMMAND (0x20A), 30 bytes: [0] CRC, [1] counter | controller state << 4,
+// JOINT_COMMAND (0x20A), 2 + 4 J bytes (30 for 7 joints): [0] CRC, [1] counter | controller state << 4,
 // [2 + 4 j .. 5 + 4 j] velocity of joint j + 1, int32 (2^-28 rad/s).
-struct JointCommandWire {
-  std::int32_t velocity_q28[kJoints];
+template <int Joints>
+struct JointCommandWireOf {
+  std::int32_t velocity_q28[Joints];
   std::uint8_t controller_state;
 };
+using JointCommandWire = JointCommandWireOf<kJoints>;
 
-inline void encode_joint_command(const JointCommandWire& c, std::uint8_t (&out)[kJointCommandBytes]) {
+template <int Joints>
+void encode_joint_command(const JointCommandWireOf<Joints>& c, std::uint8_t (&out)[joint_command_bytes(Joints)]) {
   out[0] = 0;
   out[1] = static_cast<std::uint8_t>((c.controller_state & 0x0Fu) << 4);
-  for (int j = 0; j < kJoints; ++j) detail::put_i32(out + 2 + 4 * static_cast<std::ptrdiff_t>(j), c.velocity_q28[j]);
+  for (int j = 0; j < Joints; ++j) detail::put_i32(out + 2 + 4 * static_cast<std::ptrdiff_t>(j), c.velocity_q28[j]);
 }
 
-inline JointCommandWire decode_joint_command(const std::uint8_t (&in)[kJointCommandBytes]) {
-  JointCommandWire c{};
-  for (int j = 0; j < kJoints; ++j) c.velocity_q28[j] = detail::get_i32(in + 2 + 4 * static_cast<std::ptrdiff_t>(j));
+template <int Joints = kJoints>
+JointCommandWireOf<Joints> decode_joint_command(const std::uint8_t (&in)[joint_command_bytes(Joints)]) {
+  JointCommandWireOf<Joints> c{};
+  for (int j = 0; j < Joints; ++j) c.velocity_q28[j] = detail::get_i32(in + 2 + 4 * static_cast<std::ptrdiff_t>(j));
   c.controller_state = static_cast<std::uint8_t>(in[1] >> 4);
   return c;
 }
@@ -170,7 +200,7 @@ constexpr std::size_t kNmtBytes = 2;
 constexpr std::size_t kHeartbeatBytes = 1;
 
 // EMCY (0x080 + node), 8 bytes: [0..1] CANopen error code, [2] error register, [3] ntoa reason code,
-// [4] joint (1..7, 0 = none), [5..7] zero. Sent once when a fault latches.
+// [4] joint (1..J, 0 = none), [5..7] zero. Sent once when a fault latches.
 constexpr std::size_t kEmergencyBytes = 8;
 constexpr std::uint16_t kEmcyCommunication = 0x8100;  // generic communication error
 constexpr std::uint16_t kEmcyHeartbeat = 0x8130;      // life guard / heartbeat error (a silent drive)
