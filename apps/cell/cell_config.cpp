@@ -66,6 +66,8 @@ Matrix3<double> initial_tool_rotation(const CellConfig& c) {
   return with_initial_pose(c, [](const auto&, const auto& pose) { return Matrix3<double>(pose.end_effector_rotation()); });
 }
 
+Matrix3<double> desired_tool_rotation(const CellConfig& c) { return c.path_rotation.value_or(initial_tool_rotation(c)); }
+
 namespace {
 
 void start_path_at_initial_tip(CellConfig& c) { c.path.start_m = initial_tool_position_m(c); }
@@ -179,8 +181,10 @@ void read_task(const json& j, CellConfig& c) {
 }
 
 
-void read_path(const json& p, CirclePath& path) {
-  only_keys(p, "path", {"radius_m", "duration_s", "tilt_rad", "turns", "start_m"});
+void read_path(const json& p, CellConfig& c) {
+  CirclePath& path = c.path;
+  only_keys(p, "path", {"radius_m", "duration_s", "tilt_rad", "turns", "start_m", "orientation_rpy_rad"});
+  if (p.contains("orientation_rpy_rad")) c.path_rotation = rpy_rotation(p["orientation_rpy_rad"], "path.orientation_rpy_rad");
   if (p.contains("turns")) path.turns = positive(p["turns"], "path.turns");
   if (p.contains("radius_m")) path.radius_m = positive(p["radius_m"], "path.radius_m");
   if (p.contains("duration_s")) path.duration_s = positive(p["duration_s"], "path.duration_s");
@@ -249,7 +253,10 @@ void read_cell_fields(const json& j, CellConfig& c) {
   }
   read_robot(j, c);
   read_task(j, c);
-  if (j.contains("path")) read_path(j["path"], c.path);
+  if (j.contains("path")) read_path(j["path"], c);
+  if (c.path_rotation && c.task != TaskKind::pose) {
+    throw FieldError("path.orientation_rpy_rad: applies to the pose task (\"task\": \"pose\")");
+  }
   if (j.contains("obstacles")) read_obstacles(j["obstacles"], c.obstacles);
   if (j.contains("escape")) read_escape(j["escape"], c.escape);
   if (j.contains("kappa")) c.kappa = non_negative(j["kappa"], "kappa");

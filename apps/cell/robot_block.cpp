@@ -31,8 +31,7 @@ JointSpec read_joint(const json& j, const std::string& where) {
   return s;
 }
 
-// {"position_m": [x, y, z], "rpy_rad": [roll, pitch, yaw]}, both optional: R = Rz(yaw) Ry(pitch) Rx(roll),
-// URDF's fixed-axis order.
+// {"position_m": [x, y, z], "rpy_rad": [roll, pitch, yaw]}, both optional (rpy_rotation).
 TransformSpec read_transform(const json& j, const std::string& where) {
   only_keys(j, where, {"position_m", "rpy_rad"});
   TransformSpec t;
@@ -41,10 +40,7 @@ TransformSpec read_transform(const json& j, const std::string& where) {
     for (int i = 0; i < 3; ++i) t.position_m[i] = p(i);
   }
   if (j.contains("rpy_rad")) {
-    const auto rpy = vec<3>(j["rpy_rad"], where + ".rpy_rad");
-    const Eigen::Matrix3d r = (Eigen::AngleAxisd(rpy(2), Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(rpy(1), Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(rpy(0), Eigen::Vector3d::UnitX())).toRotationMatrix();
+    const Matrix3<double> r = rpy_rotation(j["rpy_rad"], where + ".rpy_rad");
     for (int row = 0; row < 3; ++row) {
       for (int col = 0; col < 3; ++col) t.rotation[row][col] = r(row, col);
     }

@@ -103,7 +103,7 @@ class ArmRun {
   ArmRun(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params, const Model& model,
          Monitor<Model>& m, RunResult& r)
       : sc_(sc), o_(o), noise_(noise), params_(params), model_(model), m_(m), r_(r),
-        desired_orientation_(quaternion_of(initial_tool_rotation(sc))) {}
+        desired_orientation_(quaternion_of(desired_tool_rotation(sc))) {}
 
   // The closed loop of eq. (7) as an ODE in (theta, int e), adaptive Dormand-Prince 5(4).
   void continuous() {

@@ -3,12 +3,15 @@
 // offsets, give the values the firmware's decoders and resolutions give. The same for the DBCs ntoa-dbc
 // writes for 6 and 8 joints, and the committed file is what it writes for 7.
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <random>
 #include <regex>
 #include <sstream>
 #include <string>
+
+#include <unistd.h>
 
 #include "dbc_file.hpp"
 #include "ntoa/protocol/bus_load.hpp"
@@ -102,9 +105,12 @@ void check_joint_frames_decode(const std::map<int, DbcMessage>& dbc, std::mt1993
 
 // The DBC ntoa-dbc writes for `joints`, read back by the test's own reader.
 std::map<int, DbcMessage> written_dbc(int joints) {
-  const std::string path = "written_" + std::to_string(joints) + "_joints.dbc";
+  const std::string name = "ntoa_" + std::to_string(::getpid()) + "_" + std::to_string(joints) + "_joints.dbc";
+  const std::string path = (std::filesystem::temp_directory_path() / name).string();
   std::ofstream(path) << ntoa::sim::dbc_text(joints);
-  return read_dbc(path);
+  auto dbc = read_dbc(path);
+  std::filesystem::remove(path);
+  return dbc;
 }
 
 }  // namespace

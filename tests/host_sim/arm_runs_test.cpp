@@ -2,6 +2,7 @@
 // joint trajectory a run records is put through kdl_parser's chain of the robot's URDF (tests/support/urdf,
 // typed from the maker's joint origins), and the tool it gives must follow the circle and, for a pose task,
 // keep its initial orientation, with the escape acting in the null space that remains.
+#include <cmath>
 #include <string>
 
 #include <kdl/chain.hpp>
@@ -303,4 +304,42 @@ TEST(ArmRuns, RobotBlockFieldsAreCheckedByName) {
   const RunResult bus = run_simulation(arm_scene(panda + ", " + kPandaReady + "}"), o);
   CHECK_TRUE(bus.input_rejected);
   CHECK(bus.reason.rfind("robot: the robot block my_panda has 7 joints and 6 links", 0) == 0);
+}
+
+TEST(ArmRuns, PoseTaskTurnsTheToolToTheOrientationThePathGives) {
+  // The path's orientation, 0.05 rad about a tilted axis from the ready pose's (within the 0.1 rad
+  // divergence limit): the tool turns to it and holds it, in KDL's chain, while following the circle.
+  const KDL::Chain chain = ntoa::test::urdf_chain(std::string(NTOA_SOURCE_DIR) + "/tests/support/urdf/panda.urdf", "base_link", "flange");
+  KDL::ChainFkSolverPos_recursive fk(chain);
+  KDL::JntArray ready(7);
+  const double q0[7] = {0, -0.7853981633974483, 0, -2.356194490192345, 0, 1.5707963267948966, 0.7853981633974483};
+  for (unsigned i = 0; i < 7; ++i) ready(i) = q0[i];
+  KDL::Frame start;
+  CHECK(fk.JntToCart(ready, start) >= 0);
+  const KDL::Rotation desired = start.M * KDL::Rotation::Rot(KDL::Vector(1, 1, 0), 0.05);
+  double roll = 0, pitch = 0, yaw = 0;
+  desired.GetRPY(roll, pitch, yaw);
+  char path[256];
+  std::snprintf(path, sizeof path, R"("path": {"radius_m": 0.1, "orientation_rpy_rad": [%.17g, %.17g, %.17g]})", roll, pitch, yaw);
+  const RunResult r = run_simulation(arm_scene(std::string(R"({"robot": "panda", "task": "pose", )") + path + "}"), RunOptions{});
+  CHECK_TRUE(r.outcome == Outcome::ok);
+  const auto angle_to_desired = [&](const Sample& s) {
+    KDL::JntArray q(7);
+    for (unsigned i = 0; i < 7; ++i) q(i) = s.theta_rad(static_cast<Eigen::Index>(i));
+    KDL::Frame f;
+    CHECK(fk.JntToCart(q, f) >= 0);
+    KDL::Vector axis;
+    return (desired.Inverse() * f.M).GetRotAngle(axis, 1e-15);
+  };
+  const double first = angle_to_desired(r.samples.front()), last = angle_to_desired(r.samples.back());
+  std::printf("\n  Panda pose task to the path's orientation: %.3f rad at t = 0, %.1e rad at the end (KDL)", first, last);
+  DOUBLES_EQUAL(0.05, first, 1e-12);
+  // kP = kI = 10: e'' + kP e' + kI e = 0 has its slower root at -1.13 /s, so after the path's 10 s the error
+  // is below 0.05 e^(-10) rad (held at the start orientation it would stay at 0.05 rad).
+  CHECK(last < 0.05 * std::exp(-10.0));
+  // Not a pose task: refused by name.
+  Scenario sc;
+  std::string error;
+  CHECK_FALSE(parse_scenario(std::string("{") + path + "}", "position", sc, error));
+  CHECK(error.find("path.orientation_rpy_rad: applies to the pose task") != std::string::npos);
 }

@@ -31,6 +31,7 @@ struct CellConfig {
   Eigen::VectorXd theta0_rad = Eigen::VectorXd::Zero(7);  // one per joint of the robot
   TaskKind task = TaskKind::position;
   CirclePath path;              // start_m = f(theta0) unless the file gives "start_m"
+  std::optional<Matrix3<double>> path_rotation;  // a pose task's desired tool orientation, if the path gives one
   std::vector<Obstacle<double>> obstacles;
   EscapeProfile<double> escape{0.20, 0.05, 2.0};
   double kappa = 1.0;
@@ -73,6 +74,8 @@ Eigen::VectorXd default_initial_joints(const std::string& robot);
 // pose task, the orientation it holds.
 Vector3<double> initial_tool_position_m(const CellConfig& c);
 Matrix3<double> initial_tool_rotation(const CellConfig& c);
+// The orientation a pose task holds: the path's ("path": {"orientation_rpy_rad"}), else the initial one.
+Matrix3<double> desired_tool_rotation(const CellConfig& c);
 
 // The paper's scenes of section 4 (`point`, `window`); false for another name.
 bool paper_cell(const std::string& name, CellConfig& out);

@@ -60,6 +60,14 @@ Vector<double, N> vec(const json& j, const std::string& where) {
   return v;
 }
 
+// [roll, pitch, yaw] in rad as a rotation, in URDF's fixed-axis order: R = Rz(yaw) Ry(pitch) Rx(roll).
+inline Matrix3<double> rpy_rotation(const json& j, const std::string& where) {
+  const auto rpy = vec<3>(j, where);
+  return (Eigen::AngleAxisd(rpy(2), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy(1), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy(0), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
 // A message fit for one line: the file's own text it quotes (a key, a type name) may hold control
 // characters; each is written as \xNN.
 inline std::string one_line(const std::string& text) {
