@@ -111,16 +111,8 @@ TEST(EscapeVelocity, ContactIsFlaggedAndFinite) {
 // the spare links, placed right at the obstacle, take no part in the critical points or the escape.
 TEST(EscapeVelocity, OnlyTheLinksInUseHaveCriticalPoints) {
   const ntoa::RobotModel<double, 7, 4> pa10 = ntoa::pa10_model<double>();
-  ntoa::RobotModel<double, 7, 6> spare;
-  spare.convention = pa10.convention;
-  spare.dh = pa10.dh;
-  spare.joint_min_rad = pa10.joint_min_rad;
-  spare.joint_max_rad = pa10.joint_max_rad;
-  spare.joint_velocity_max_radps = pa10.joint_velocity_max_radps;
-  spare.joint_acceleration_max_radps2 = pa10.joint_acceleration_max_radps2;
-  spare.tool = pa10.tool;
-  for (std::size_t l = 0; l < 4; ++l) spare.links[l] = pa10.links[l];
-  spare.used_links.n = 4;
+  ntoa::RobotModel<double, 7, 6> spare = ntoa::with_link_capacity<6>(pa10);
+  LONGS_EQUAL(4, spare.link_count());
   const ntoa::Vector<double, 7> q = ntoa::Vector<double, 7>::Constant(0.3);
   ntoa::ChainPose<double, 7> pose;
   ntoa::forward_kinematics(pa10, q, pose);

@@ -233,7 +233,9 @@ namespace detail {
 template <typename To, typename From>
 void convert_model(const From& from, To& to) {
   using Other = typename To::scalar_type;
-  static_assert(To::kJoints == From::kJoints && To::kLinks == From::kLinks, "a model converts to the same arm only");
+  static_assert(To::kJoints == From::kJoints, "a model converts to the same arm only");
+  static_assert(To::kLinks == From::kLinks || (To::kLinks > From::kLinks && To::has(robot_feature::kLinkCount)),
+                "more link capacity only in a type that counts the links in use");
   static_assert(robot_feature::includes(To::kFeatures, From::kFeatures), "a conversion must not drop a feature");
   to.convention = from.convention;
   for (std::size_t i = 0; i < from.dh.size(); ++i) {
@@ -258,5 +260,15 @@ void convert_model(const From& from, To& to) {
   if constexpr (To::has(robot_feature::kLinkCount)) to.used_links.n = from.link_count();
 }
 }  // namespace detail
+
+// The same arm in the type of every feature with room for Capacity links: its own links first and in use,
+// the spare ones zero (how host code holds arms of different link counts in one type).
+template <int Capacity, typename Scalar, int Joints, int Links, unsigned Features>
+RobotModel<Scalar, Joints, Capacity> with_link_capacity(const RobotModel<Scalar, Joints, Links, Features>& arm) {
+  RobotModel<Scalar, Joints, Capacity> out;
+  for (auto& link : out.links) link = {0, LinkSegment<Scalar>::kSameBody, Vector3<Scalar>::Zero(), Vector3<Scalar>::Zero(), Scalar(0)};
+  detail::convert_model(arm, out);
+  return out;
+}
 
 }  // namespace ntoa

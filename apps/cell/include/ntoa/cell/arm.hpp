@@ -41,21 +41,7 @@ using ArmModel = RobotModel<double, Joints, kMaxArmLinks>;
 template <int Joints, int Links, unsigned Features>
 ArmModel<Joints> as_arm_model(const RobotModel<double, Joints, Links, Features>& built_in) {
   static_assert(Links <= kMaxArmLinks, "a built-in arm fits the host's link capacity");
-  const RobotModel<double, Joints, Links> full = built_in;  // widened to every feature
-  ArmModel<Joints> m;
-  m.convention = full.convention;
-  m.dh = full.dh;
-  m.joint_min_rad = full.joint_min_rad;
-  m.joint_max_rad = full.joint_max_rad;
-  m.joint_velocity_max_radps = full.joint_velocity_max_radps;
-  m.joint_acceleration_max_radps2 = full.joint_acceleration_max_radps2;
-  m.base = full.base;
-  m.tool = full.tool;
-  for (std::size_t l = 0; l < m.links.size(); ++l) {
-    m.links[l] = l < static_cast<std::size_t>(Links) ? full.links[l] : LinkSegment<double>{0, LinkSegment<double>::kSameBody, Vector3<double>::Zero(), Vector3<double>::Zero(), 0.0};
-  }
-  m.used_links.n = Links;
-  return m;
+  return with_link_capacity<kMaxArmLinks>(built_in);
 }
 
 // f(model) with built-in `robot`'s model in double (ArmModel); `tool_length_m` applies to the PA10. An
