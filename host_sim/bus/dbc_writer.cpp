@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <stdexcept>
 #include <utility>
@@ -105,9 +106,11 @@ std::string drives(int joints) {
 // The n-th frame of message m: its DBC name, sender, receivers and signals.
 Frame frame_of(const MessageSpec& m, int n, int joints) {
   const std::string name = m.name;
-  const bool controller = (m.controller_too && n == m.count - 1) || m.count == 1;
+  // One frame per drive (and, for some, the controller's own last), or one frame from the controller.
+  const bool per_node = name == "JOINT_STATE" || m.controller_too;
+  const bool controller = !per_node || (m.controller_too && n == m.count - 1);
   const std::string node = controller ? "CONTROLLER" : "DRIVE" + std::to_string(n + 1);
-  const std::string suffix = m.count == 1 ? "" : (controller ? "_CONTROLLER" : "_" + std::to_string(n + 1));
+  const std::string suffix = !per_node ? "" : (controller ? "_CONTROLLER" : "_" + std::to_string(n + 1));
   const int length = m.format == protocol::FrameFormat::fd ? protocol::fd_frame_bytes(m.payload_bytes) : m.payload_bytes;
   Frame f{protocol::instance_id(m, n), name + suffix, length, node, controller ? drives(joints) : "CONTROLLER", {},
           m.format == protocol::FrameFormat::fd};

@@ -71,7 +71,7 @@ double theorem4_bound(double kp, double ki, double max_abs_noise) {
 namespace {
 
 // The input of a step at time t: the circle, the noise of eq. (7) on the position rows, and for a pose task
-// the desired orientation (held at the tool's initial one).
+// the desired orientation (desired_tool_rotation: the path's, else the tool's initial one).
 template <int Joints, int TaskDim>
 StepInput<double, Joints, TaskDim> input_at(const Scenario& sc, const UnitQuaternion<double>& q_d, const NoiseSpec& noise,
                                             double t, const Vector<double, Joints>& theta) {
@@ -243,7 +243,8 @@ void run_arm(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, co
 // A run over the bus (loopback or SocketCAN): the arms and the task bus_refusal lets through.
 void run_on_bus(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
                 RunResult& r) {
-  BusMonitor m(r, sc, sc.bus_model(), o.record_interval_s);
+  const BusArm model = sc.bus_model();  // the monitor holds a reference: it must outlive the run
+  BusMonitor m(r, sc, model, o.record_interval_s);
   m.show_progress(o.progress);
   if (o.bus == Bus::socketcan) {
     run_over_socketcan(sc, o, noise, params, m, r);

@@ -293,7 +293,10 @@ TEST(ControlLoop, ConfigurationIsCheckedFieldByFieldAndARefusalChangesNothing) {
       {[](LoopConfig& c) { c.position_margin_rad = HUGE_VAL; }, LoopConfigField::position_margin_rad},
       {[](LoopConfig& c) { c.position_margin_rad = std::nextafter(M_PI, 4.0); }, LoopConfigField::position_margin_rad},
       {[](LoopConfig& c) { c.controller_state_every = 0; }, LoopConfigField::controller_state_every},
+      {[](LoopConfig& c) { c.controller_state_every = proto::kControllerStateEveryCycles - 1; }, LoopConfigField::controller_state_every},
       {[](LoopConfig& c) { c.heartbeat_every = 0; }, LoopConfigField::heartbeat_every},
+      {[](LoopConfig& c) { c.heartbeat_every = proto::kHeartbeatEveryCycles - 1; }, LoopConfigField::heartbeat_every},
+      {[](LoopConfig& c) { c.nmt_start_every = proto::kNmtStartEveryCycles - 1; }, LoopConfigField::nmt_start_every},
       {[](LoopConfig& c) { c.nmt_start_every = -5; }, LoopConfigField::nmt_start_every},
   };
   Rig r;
@@ -317,7 +320,7 @@ TEST(ControlLoop, ConfigurationIsCheckedFieldByFieldAndARefusalChangesNothing) {
 }
 
 // The bus carries the arm's message table within 60 % in the worst case, or the loop is not configured: the
-// 7-joint arm down to 940 us, an 8-joint arm (one more state frame, a 48-byte command) not at 1 kHz.
+// 7-joint arm down to 941 us, an 8-joint arm (one more state frame, a 48-byte command) not at 1 kHz.
 TEST(ControlLoop, APeriodTheBusCannotCarryForTheArmIsRefused) {
   using ntoa::app::LoopConfigField;
   ntoa::ObstacleSet<double, 1> obstacles;

@@ -1,7 +1,7 @@
 // Simulator runs of the arms beyond the paper's PA10 (scenario "robot" and "task"), judged by KDL: the
 // joint trajectory a run records is put through kdl_parser's chain of the robot's URDF (tests/support/urdf,
 // typed from the maker's joint origins), and the tool it gives must follow the circle and, for a pose task,
-// keep its initial orientation, with the escape acting in the null space that remains.
+// keep its initial orientation (or turn to the path's), with the escape acting in the null space that remains.
 #include <cmath>
 #include <string>
 

@@ -63,22 +63,23 @@ struct LoopConfig {
                                        // lost frames in a row: one setting for both
   double position_margin_rad = 0.1;    // accepted beyond the joint limits before a frame counts as out of range
   TimingConfig timing{};               // period, compute budget, overrun threshold
-  int controller_state_every = 10;     // cycles between CONTROLLER_STATE frames (also sent on each change)
-  int heartbeat_every = 100;           // cycles between heartbeats
-  int nmt_start_every = 100;           // while waiting for drives: cycles between NMT "start all nodes"
+  // Publishing periods, no shorter than the message table budgets (protocol/messages.hpp: the bus load).
+  int controller_state_every = protocol::kControllerStateEveryCycles;  // cycles between CONTROLLER_STATE frames (also on each change)
+  int heartbeat_every = protocol::kHeartbeatEveryCycles;               // cycles between heartbeats
+  int nmt_start_every = protocol::kNmtStartEveryCycles;                // while waiting for drives: cycles between NMT "start all nodes"
 
   // The first field out of its range, or none: a period and a budget > 0 (a budget beyond the period never
   // trips: a configuration that measures), at least one overrun before a trip, the sample age within its
-  // limit, a margin in [0, pi] rad, and publishing periods of at least one cycle.
+  // limit, a margin in [0, pi] rad, and publishing periods no shorter than the message table budgets.
   constexpr LoopConfigField first_invalid_field() const {
     if (timing.period_us == 0) return LoopConfigField::period_us;
     if (timing.budget_us == 0) return LoopConfigField::budget_us;
     if (timing.max_consecutive_overruns < 1) return LoopConfigField::max_consecutive_overruns;
     if (max_missed_cycles < 0 || max_missed_cycles > kMaxMissedCyclesLimit) return LoopConfigField::max_missed_cycles;
     if (!within_zero_to_pi(position_margin_rad)) return LoopConfigField::position_margin_rad;
-    if (controller_state_every < 1) return LoopConfigField::controller_state_every;
-    if (heartbeat_every < 1) return LoopConfigField::heartbeat_every;
-    if (nmt_start_every < 1) return LoopConfigField::nmt_start_every;
+    if (controller_state_every < protocol::kControllerStateEveryCycles) return LoopConfigField::controller_state_every;
+    if (heartbeat_every < protocol::kHeartbeatEveryCycles) return LoopConfigField::heartbeat_every;
+    if (nmt_start_every < protocol::kNmtStartEveryCycles) return LoopConfigField::nmt_start_every;
     return LoopConfigField::none;
   }
 };

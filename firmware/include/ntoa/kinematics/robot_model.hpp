@@ -136,8 +136,9 @@ template <typename Scalar, int Joints, int Links, unsigned Features = robot_feat
 struct RobotModel;
 
 namespace detail {
-// Copies a model into another scalar type or into a type with more features (the base and tool it lacks
-// become the identity); one mechanism for cast() and the widening conversion.
+// Copies a model into another scalar type, into a type with more features (the base and tool it lacks
+// become the identity) or into one with more link capacity that counts the links in use; one mechanism for
+// cast(), the widening conversion and with_link_capacity().
 template <typename To, typename From>
 void convert_model(const From& from, To& to);
 }  // namespace detail

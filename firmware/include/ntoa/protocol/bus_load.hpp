@@ -44,13 +44,13 @@ constexpr double frame_seconds_worst(const MessageSpec& m, const BusTiming& t) {
                                             : fd_frame_seconds_worst(m.payload_bytes, t);
 }
 
-// Fraction of the bus time the J-joint table takes in its worst second, with the cyclic messages (those at
-// kCycleRateHz in the table) sent once per control period of `period_us`.
+// Fraction of the bus time the J-joint table takes in its worst second at a control period of `period_us`:
+// the cycle-locked messages at one per every_cycles periods, the events at their budgeted maximum.
 template <int Joints = kJoints>
 constexpr double worst_bus_load(const BusTiming& t, std::uint32_t period_us = 1000000u / kCycleRateHz) {
   double busy = 0;
   for (const MessageSpec& m : kMessageTableOf<Joints>) {
-    const double rate = m.max_per_second != kCycleRateHz ? m.max_per_second : (period_us == 0 ? 1e30 : 1e6 / period_us);
+    const double rate = m.every_cycles == 0 ? m.max_per_second : (period_us == 0 ? 1e30 : 1e6 / (period_us * m.every_cycles));
     busy += m.count * rate * frame_seconds_worst(m, t);
   }
   return busy;

@@ -16,7 +16,11 @@ namespace ntoa::protocol {
 constexpr int kJoints = 7;           // the PA10's and the iiwa's: docs/ntoa.dbc and the unsuffixed names
 constexpr int kMaxBusJoints = 9;     // drives take the node ids below the controller's
 constexpr std::uint8_t kControllerNode = 10;
-constexpr std::uint16_t kCycleRateHz = 1000;  // the cyclic messages' worst rate in the table (one per 1 ms cycle)
+constexpr std::uint16_t kCycleRateHz = 1000;  // the table's rates are those of a 1 ms cycle
+// The publishing periods, in control cycles, the table budgets (ControlLoop refuses faster ones).
+constexpr int kControllerStateEveryCycles = 10;
+constexpr int kHeartbeatEveryCycles = 100;
+constexpr int kNmtStartEveryCycles = 100;
 
 enum class FrameFormat : std::uint8_t { classical, fd };
 
@@ -27,8 +31,9 @@ struct MessageSpec {
   std::uint8_t payload_bytes = 0;
   FrameFormat format = FrameFormat::classical;
   bool e2e = false;
-  std::uint16_t max_per_second = 0;  // worst-case rate of each frame (events budgeted at their maximum)
+  std::uint16_t max_per_second = 0;  // worst-case rate of each frame at a 1 ms cycle (events at their maximum)
   bool controller_too = false;       // one per drive and, last, the controller's own (node 10)
+  std::uint8_t every_cycles = 0;     // sent once every so many control cycles (0: events, at max_per_second)
 };
 
 // COB-IDs: 0x080 SYNC, 0x080 + node EMCY, 0x180 + node TPDO (state), 0x200 + node RPDO (commands),
@@ -62,13 +67,15 @@ constexpr std::array<MessageSpec, 7> message_table() {
   constexpr auto nodes = static_cast<std::uint8_t>(Joints + 1);
   constexpr auto command = static_cast<std::uint8_t>(joint_command_bytes(Joints));
   return {{
-      {"SYNC", kSyncId, 1, kSyncBytes, FrameFormat::fd, true, kCycleRateHz},
-      {"JOINT_STATE", kJointStateBase + 1, count, kJointStateBytes, FrameFormat::fd, true, kCycleRateHz},
-      {"JOINT_COMMAND", kJointCommandId, 1, command, FrameFormat::fd, true, kCycleRateHz},
-      {"CONTROLLER_STATE", kControllerStateId, 1, kControllerStateBytes, FrameFormat::fd, true, 100},
-      {"EMCY", kEmergencyBase + 1, nodes, 8, FrameFormat::fd, false, 10, true},  // inhibit time 100 ms each
-      {"HEARTBEAT", kHeartbeatBase + 1, nodes, 1, FrameFormat::classical, false, 10, true},
-      {"NMT", kNmtId, 1, 2, FrameFormat::classical, false, 10},
+      {"SYNC", kSyncId, 1, kSyncBytes, FrameFormat::fd, true, kCycleRateHz, false, 1},
+      {"JOINT_STATE", kJointStateBase + 1, count, kJointStateBytes, FrameFormat::fd, true, kCycleRateHz, false, 1},
+      {"JOINT_COMMAND", kJointCommandId, 1, command, FrameFormat::fd, true, kCycleRateHz, false, 1},
+      {"CONTROLLER_STATE", kControllerStateId, 1, kControllerStateBytes, FrameFormat::fd, true,
+       kCycleRateHz / kControllerStateEveryCycles, false, kControllerStateEveryCycles},
+      {"EMCY", kEmergencyBase + 1, nodes, 8, FrameFormat::fd, false, 10, true},  // events: inhibit time 100 ms each
+      {"HEARTBEAT", kHeartbeatBase + 1, nodes, 1, FrameFormat::classical, false, kCycleRateHz / kHeartbeatEveryCycles, true,
+       kHeartbeatEveryCycles},
+      {"NMT", kNmtId, 1, 2, FrameFormat::classical, false, kCycleRateHz / kNmtStartEveryCycles, false, kNmtStartEveryCycles},
   }};
 }
 

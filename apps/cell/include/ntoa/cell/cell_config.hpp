@@ -71,7 +71,7 @@ std::vector<std::string> scenario_fields();  // both
 Eigen::VectorXd default_initial_joints(const std::string& robot);
 
 // The tool's position and orientation at the cell's initial joints: where the path starts and, for a
-// pose task, the orientation it holds.
+// pose task without path.orientation_rpy_rad, the orientation it holds.
 Vector3<double> initial_tool_position_m(const CellConfig& c);
 Matrix3<double> initial_tool_rotation(const CellConfig& c);
 // The orientation a pose task holds: the path's ("path": {"orientation_rpy_rad"}), else the initial one.
