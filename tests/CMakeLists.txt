@@ -4,6 +4,7 @@ pkg_check_modules(CPPUTEST REQUIRED IMPORTED_TARGET cpputest)
 
 add_executable(ntoa-tests
   main.cpp
+  firmware/svd_reference.cpp
   firmware/svd_test.cpp
   firmware/svd_shapes_test.cpp
   firmware/svd_float_test.cpp

@@ -2,9 +2,11 @@
 // one translation unit per group, so the build compiles them side by side): random, near-singular,
 // rank-deficient and badly scaled matrices, JacobiSvd and the pseudoinverse run against Eigen's JacobiSVD,
 // and the four Moore-Penrose conditions checked in long double so the check itself adds no rounding.
+// Eigen's SVD and the long-double checks are compiled once, in svd_reference.cpp: each test translation
+// unit instantiates only our fixed-size JacobiSvd.
 #pragma once
 
-#include <Eigen/SVD>
+#include <Eigen/Core>
 #include <cstdio>
 #include <limits>
 
@@ -15,8 +17,6 @@
 #include <CppUTest/TestHarness.h>
 
 namespace ntoa::test::svd {
-
-using LongMatrix = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
 
 struct PenroseResiduals {
   long double jxj = 0, xjx = 0, jx_sym = 0, xj_sym = 0;
@@ -29,25 +29,17 @@ struct PenroseResiduals {
   }
 };
 
-inline long double relative(const LongMatrix& residual, const LongMatrix& reference) {
-  const long double scale = reference.norm();
-  return scale > 0 ? residual.norm() / scale : residual.norm();
-}
+// The four conditions J X J = J, X J X = X, (J X)^T = J X, (X J)^T = X J, each relative to its reference,
+// evaluated in long double (every float and double converts to it exactly).
+PenroseResiduals penrose(const Eigen::MatrixXd& j, const Eigen::MatrixXd& x);
 
-// The four conditions J X J = J, X J X = X, (J X)^T = J X, (X J)^T = X J, each relative to its reference.
-template <typename A, typename B>
-PenroseResiduals penrose(const A& j_in, const B& x_in) {
-  const LongMatrix j = j_in.template cast<long double>();
-  const LongMatrix x = x_in.template cast<long double>();
-  const LongMatrix jx = j * x;
-  const LongMatrix xj = x * j;
-  PenroseResiduals r;
-  r.jxj = relative(jx * j - j, j);
-  r.xjx = relative(xj * x - x, x);
-  r.jx_sym = relative(jx.transpose() - jx, jx);
-  r.xj_sym = relative(xj.transpose() - xj, xj);
-  return r;
-}
+// Eigen's JacobiSVD of j in double: its singular values, largest first.
+Eigen::VectorXd eigen_singular_values(const Eigen::MatrixXd& j);
+
+// Eigen's JacobiSVD in Scalar (float or double) with the threshold set relative to the largest singular
+// value, as setThreshold takes it: the pseudoinverse it solves for, in double.
+template <typename Scalar>
+Eigen::MatrixXd eigen_pseudoinverse(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& j, Scalar threshold);
 
 enum class Family { uniform, near_singular, rank_deficient, badly_scaled, graded, count };
 
@@ -93,7 +85,6 @@ struct SvdReport {
 // Runs `count` matrices of every family through JacobiSvd<Scalar, M, N> and Eigen (double reference).
 template <typename Scalar, int M, int N>
 SvdReport run_against_eigen(int count, double smallest_ratio, double condition_bound, std::uint64_t seed) {
-  using EigenSvd = Eigen::JacobiSVD<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>;
   const long double eps = std::numeric_limits<Scalar>::epsilon();
   ntoa::test::Random rng(seed);
   SvdReport report;
@@ -109,24 +100,24 @@ SvdReport run_against_eigen(int count, double smallest_ratio, double condition_b
     CHECK_TRUE(status != ntoa::SvdStatus::invalid_input);
     CHECK_TRUE((svd.sweeps() <= ntoa::JacobiSvd<Scalar, M, N>::kSweepCap));
 
-    Eigen::JacobiSVD<Eigen::MatrixXd> ref(jd, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    const double sigma_max = ref.singularValues()(0);
+    const Eigen::VectorXd ref_sigma = eigen_singular_values(jd);
+    const double sigma_max = ref_sigma(0);
     int ref_rank = 0;
-    for (Eigen::Index k = 0; k < ref.singularValues().size(); ++k) {
-      const double err = std::abs(ntoa::to_double(svd.singular_values()(k)) - ref.singularValues()(k));
+    for (Eigen::Index k = 0; k < ref_sigma.size(); ++k) {
+      const double err = std::abs(ntoa::to_double(svd.singular_values()(k)) - ref_sigma(k));
       report.worst_sigma_error = std::max(report.worst_sigma_error, sigma_max > 0 ? err / sigma_max : err);
       // Singular values far from our rank threshold must be classified the same way.
       const double thr = ntoa::to_double(svd.rank_threshold());
-      if (ref.singularValues()(k) > 10 * thr) ++ref_rank;
-      else if (ref.singularValues()(k) > 0.1 * thr) ref_rank = -1000;  // ambiguous, skip the rank check
+      if (ref_sigma(k) > 10 * thr) ++ref_rank;
+      else if (ref_sigma(k) > 0.1 * thr) ref_rank = -1000;  // ambiguous, skip the rank check
     }
     if (ref_rank >= 0 && ref_rank != svd.rank()) ++report.rank_mismatches;
 
     // Eigen in the same scalar type and with the same truncation threshold: the accuracy peer.
-    EigenSvd peer(j, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    peer.setThreshold(svd.rank_threshold() / std::max(svd.singular_values()(0), std::numeric_limits<Scalar>::min()));
-    const PenroseResiduals ours = penrose(jd, ntoa::pseudoinverse(svd));
-    const PenroseResiduals theirs = penrose(jd, peer.solve(Eigen::Matrix<Scalar, M, M>::Identity()));
+    const Scalar peer_threshold =
+        svd.rank_threshold() / std::max(svd.singular_values()(0), std::numeric_limits<Scalar>::min());
+    const PenroseResiduals ours = penrose(jd, ntoa::pseudoinverse(svd).template cast<double>());
+    const PenroseResiduals theirs = penrose(jd, eigen_pseudoinverse<Scalar>(j, peer_threshold));
     const long double condition =
         svd.rank() > 0 ? static_cast<long double>(svd.singular_values()(0) / svd.singular_values()(svd.rank() - 1)) : 1.0L;
     report.worst_condition = std::max(report.worst_condition, condition);
