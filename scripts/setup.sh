@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  cmake g++ make pkg-config
+  cmake g++ make ninja-build pkg-config   # Ninja: a target's sources compile while the libraries it links still build
   libeigen3-dev          # firmware: fixed-size matrices
   libcpputest-dev        # tests
   libbenchmark-dev       # bench

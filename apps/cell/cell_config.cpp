@@ -14,7 +14,7 @@ std::string CellConfig::bus_arm_refusal() const {
   const int links = visit_arm([](const auto& m) { return m.link_count(); });
   return "robot: " + std::string(robot_block ? "the robot block " : "") + robot + " has " + std::to_string(joints()) +
          " joints and " + std::to_string(links) +
-         " links; bus runs and the Linux controller carry the built-in 7-joint, 4-link arms (pa10, iiwa14) so far";
+         " links; SocketCAN runs and the Linux controller carry the built-in 7-joint, 4-link arms (pa10, iiwa14) so far";
 }
 
 RobotModel<double, 7, 4> CellConfig::bus_model() const {

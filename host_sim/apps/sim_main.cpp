@@ -98,7 +98,7 @@ bool parse_silences(const std::string& text, std::vector<std::pair<int, double>>
     const std::size_t at = item.find('@');
     int joint = 0;
     double t = 0;
-    if (at == std::string::npos || !CLI::detail::lexical_cast(item.substr(0, at), joint) || joint < 1 || joint > 7 ||
+    if (at == std::string::npos || !CLI::detail::lexical_cast(item.substr(0, at), joint) || joint < 1 || joint > protocol::kMaxBusJoints ||
         !CLI::detail::lexical_cast(item.substr(at + 1), t) || !std::isfinite(t) || t < 0) {
       return false;
     }
@@ -124,7 +124,7 @@ std::string check_combinations(RunCli& c) {
     if (c.given(option) && !loopback && !socketcan) return std::string(option) + " needs --bus loopback or socketcan";
   }
   if (c.given("--silence") && !parse_silences(c.silence, c.o.faults.silences)) {
-    return "--silence: expects JOINT@T with JOINT 1..7 and T >= 0 s, got '" + c.silence + "'";
+    return "--silence: expects JOINT@T with JOINT 1.." + std::to_string(protocol::kMaxBusJoints) + " (and at most the arm's joints) and T >= 0 s, got '" + c.silence + "'";
   }
   if (c.o.mode != Mode::discrete && c.o.scalar != ScalarKind::double_) return "--scalar float|fixed needs --mode discrete";
   if (c.o.mode == Mode::continuous && c.given("--rate")) return "--rate applies to --mode discrete only";

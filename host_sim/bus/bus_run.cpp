@@ -12,21 +12,22 @@ namespace ntoa::sim {
 
 namespace {
 
-constexpr int kControllerNode = 0;
-constexpr int kNodes = 1 + 7;
-static_assert(kControllerNode == CycleRig<double, kMaxObstacles, kNodes>::kControllerNode, "the controller's node");
 constexpr long kStartupLimitCycles = 1000;  // the drives must be fresh within a second of power-up
 
-template <typename Scalar>
+// The controller and the arm's drives on one bus, no spare node.
+template <typename Model>
+using LoopbackRig = CycleRig<Model, kMaxObstacles, 1 + Model::kJoints>;
+
+template <typename Model>
 struct Rig {
   SettableClock clock;
-  CycleRig<Scalar, kMaxObstacles, kNodes> cycle{clock};
+  LoopbackRig<Model> cycle{clock};
 };
 
-template <typename Scalar>
-DriveCounters drives_total(const CycleRig<Scalar, kMaxObstacles, kNodes>& rig) {
+template <typename Model>
+DriveCounters drives_total(const LoopbackRig<Model>& rig) {
   DriveCounters sum;
-  for (int j = 0; j < 7; ++j) sum += rig.drive(j).counters();
+  for (int j = 0; j < Model::kJoints; ++j) sum += rig.drive(j).counters();
   return sum;
 }
 
@@ -62,22 +63,14 @@ void fill_drive_report(BusReport& b, const FaultInjector& inj, const DriveCounte
   b.commands = inj.commands_seen();
 }
 
-// Equal to the controller-side injection of the direct run whenever the velocity limit is not active.
-Vector<double, 7> joint_disturbance(const RobotModel<double, 7, 4>& model, const Vector<double, 7>& theta, const Vector3<double>& delta) {
-  if (delta.isZero()) return Vector<double, 7>::Zero();
-  ChainPose<double, 7> pose;
-  forward_kinematics(model, theta, pose);
-  JacobiSvd<double, 3, 7> svd;
-  svd.compute(end_effector_jacobian(pose));
-  return apply_pseudoinverse(svd, delta, 0.0);
-}
-
-template <typename Scalar>
+template <typename Model, typename Scalar>
 void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
-                       BusMonitor& m, RunResult& r) {
-  const RobotModel<double, 7, 4> model = sc.bus_model();
-  auto holder = std::make_unique<Rig<Scalar>>();
+                       const Model& model, Monitor<Model>& m, RunResult& r) {
+  constexpr int J = Model::kJoints;
+  using ControllerModel = RobotModel<Scalar, J, Model::kLinks, Model::kFeatures>;
+  auto holder = std::make_unique<Rig<ControllerModel>>();
   auto& rig = holder->cycle;
+  constexpr int kControllerNode = std::decay_t<decltype(rig)>::kControllerNode;
   ObstacleSet<Scalar, kMaxObstacles> obstacles;
   for (const auto& ob : sc.obstacles) obstacles.add(ob.template cast<Scalar>());
   const double h = 1.0 / o.rate_hz;
@@ -92,8 +85,8 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
   }
   FaultInjector injector(o.faults, kControllerNode, model.joint_velocity_max_radps, config.max_missed_cycles);
   rig.bus().set_fault_hook(&injector);
-  rig.boot_drives(sc.bus_theta0_rad(), model.joint_velocity_max_radps, o.drive);
-  const TruthObserver observer(sc, params);
+  rig.boot_drives(Vector<double, J>(sc.theta0_rad), model.joint_velocity_max_radps, o.drive);
+  const TruthObserver<Model> observer(sc, model, params);
 
   std::vector<bool> silenced(o.faults.silences.size(), false);
   const long steps = std::lround(sc.path.duration_s * o.rate_hz);
@@ -116,27 +109,27 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
     rig.cycle(scalar_cast<Scalar>(sc.path.position_m(t)), scalar_cast<Scalar>(sc.path.velocity_mps(t)), h_scalar);
     if (k_traj < 0 && rig.loop().state() == app::LoopState::operational) k_traj = 0;
 
-    const Vector<double, 7> theta = rig.positions_rad();
+    const Vector<double, J> theta = rig.positions_rad();
     if (k_traj >= 0) {
       const bool stopped = rig.loop().state() != app::LoopState::operational;
       if (stopped && r.bus.safe_stop_at_s < 0) {
         r.bus.safe_stop_at_s = t;
         m.expect_tracking(false);
       }
-      StepResult<double, 7> s = to_double_result(rig.loop().last_result());
-      const StepResult<double, 7> truth = observer.at(t, theta);
+      StepResult<double, J> s = to_double_result(rig.loop().last_result());
+      const StepResult<double, J> truth = observer.at(t, theta);
       s.error_m = truth.error_m;
       s.min_distance_m = truth.min_distance_m;
       r.arithmetic_saturated = r.arithmetic_saturated || s.has(StepCondition::arithmetic_saturated);
       if (!m.observe(t, s, theta)) break;
       r.steps = k_traj + 1;
     }
-    const Vector<double, 7> disturbance = joint_disturbance(model, theta, noise.at(t));
+    const Vector<double, J> disturbance = joint_disturbance(model, theta, noise.at(t));
     rig.advance(h, disturbance);
     if (k_traj >= 0) ++k_traj;
   }
   r.evaluations = r.steps;
-  fill_drive_report(r.bus, injector, drives_total(rig));
+  fill_drive_report(r.bus, injector, drives_total<ControllerModel>(rig));
   r.bus.kind = "loopback";
   fill_controller_report(r.bus, rig.loop());
   r.bus.frames_sent = static_cast<long>(rig.bus().sent());
@@ -144,8 +137,16 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
   if (r.bus.unsafe_commands > 0 && !r.failed) m.fail(r.final_time_s, std::to_string(r.bus.unsafe_commands) + " unsafe command(s) sent", Outcome::safety_violation);
 }
 
-template void run_over_loopback<double>(const Scenario&, const RunOptions&, const NoiseSpec&, const SchemeParams<double>&, BusMonitor&, RunResult&);
-template void run_over_loopback<float>(const Scenario&, const RunOptions&, const NoiseSpec&, const SchemeParams<double>&, BusMonitor&, RunResult&);
-template void run_over_loopback<Q32>(const Scenario&, const RunOptions&, const NoiseSpec&, const SchemeParams<double>&, BusMonitor&, RunResult&);
+#define NTOA_LOOPBACK_RUN(JOINTS, SCALAR)                                                                             \
+  template void run_over_loopback<cell::ArmModel<JOINTS>, SCALAR>(const Scenario&, const RunOptions&, const NoiseSpec&, \
+                                                                 const SchemeParams<double>&, const cell::ArmModel<JOINTS>&, \
+                                                                 Monitor<cell::ArmModel<JOINTS>>&, RunResult&);
+#define NTOA_LOOPBACK_RUNS(JOINTS) \
+  NTOA_LOOPBACK_RUN(JOINTS, double) NTOA_LOOPBACK_RUN(JOINTS, float) NTOA_LOOPBACK_RUN(JOINTS, Q32)
+NTOA_LOOPBACK_RUNS(6)
+NTOA_LOOPBACK_RUNS(7)
+NTOA_LOOPBACK_RUNS(8)
+#undef NTOA_LOOPBACK_RUNS
+#undef NTOA_LOOPBACK_RUN
 
 }  // namespace ntoa::sim

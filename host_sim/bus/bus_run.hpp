@@ -3,17 +3,19 @@
 // loopback bus with the fault injector as its hook. Deterministic: the HAL clock is the simulated time.
 #pragma once
 
+#include "ntoa/linalg/pseudoinverse.hpp"
 #include "world/monitor.hpp"
 
 namespace ntoa::sim {
 
-// Bus runs carry the 7-joint, 4-link arms (CellConfig::bus_arm_refusal).
+// The SocketCAN runs and ntoa-controller carry the 7-joint, 4-link arms (CellConfig::bus_arm_refusal); a
+// loopback run takes any arm of the cell, in its host type (cell::ArmModel).
 using BusArm = RobotModel<double, 7, 4>;
 using BusMonitor = Monitor<BusArm>;
 
-template <typename Scalar>
+template <typename Model, typename Scalar>
 void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
-                       BusMonitor& m, RunResult& r);
+                       const Model& model, Monitor<Model>& m, RunResult& r);
 
 // The drives and the plant alone, on a SocketCAN interface, against an ntoa-controller process; clocked by
 // the controller's SYNC (one period of physics per SYNC), timing from kernel receive timestamps.
@@ -22,20 +24,22 @@ void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec
 
 // The figures a bus run reports come from the TRUE joint state (the drives' axes), evaluated by the same
 // scheme in double: f(theta) - r_d(t) and d_m. Shared by the loopback and the SocketCAN runners.
+template <typename Model>
 class TruthObserver {
  public:
-  TruthObserver(const Scenario& sc, const SchemeParams<double>& params) : sc_(sc) {
+  static constexpr int kJoints = Model::kJoints;
+  TruthObserver(const Scenario& sc, const Model& model, const SchemeParams<double>& params) : sc_(sc) {
     ObstacleSet<double, kMaxObstacles> obstacles;
     for (const auto& ob : sc.obstacles) obstacles.add(ob);
-    controller_.configure(sc.bus_model(), params, obstacles);
+    controller_.configure(model, params, obstacles);
   }
-  StepResult<double, 7> at(double t, const Vector<double, 7>& theta) const {
+  StepResult<double, kJoints> at(double t, const Vector<double, kJoints>& theta) const {
     return controller_.evaluate({theta, sc_.path.position_m(t), sc_.path.velocity_mps(t), Vector3<double>::Zero()}, Vector3<double>::Zero());
   }
 
  private:
   const Scenario& sc_;
-  NtoaController<RobotModel<double, 7, 4>, kMaxObstacles> controller_;
+  NtoaController<Model, kMaxObstacles> controller_;
 };
 
 inline Vector<double, 7> drive_positions(const std::vector<DriveEmulator>& drives) {
@@ -48,6 +52,17 @@ inline Vector<double, 7> drive_positions(const std::vector<DriveEmulator>& drive
 void fill_drive_report(BusReport& b, const FaultInjector& injector, const DriveCounters& drives_total);
 
 // J^+ delta at the true joint state: the paper's realisation error, injected at the drives in joint space.
-Vector<double, 7> joint_disturbance(const RobotModel<double, 7, 4>& model, const Vector<double, 7>& theta, const Vector3<double>& delta);
+// Equal to the controller-side injection of the direct run whenever the velocity limit is not active.
+template <typename Model>
+Vector<double, Model::kJoints> joint_disturbance(const Model& model, const Vector<double, Model::kJoints>& theta,
+                                                 const Vector3<double>& delta) {
+  constexpr int J = Model::kJoints;
+  if (delta.isZero()) return Vector<double, J>::Zero();
+  ChainPose<double, J> pose;
+  forward_kinematics(model, theta, pose);
+  JacobiSvd<double, 3, J> svd;
+  svd.compute(end_effector_jacobian(pose));
+  return apply_pseudoinverse(svd, delta, 0.0);
+}
 
 }  // namespace ntoa::sim

@@ -80,17 +80,16 @@ void DriveEmulator::on_sync(const hal::CanFrame& f) {
 }
 
 void DriveEmulator::on_command(const hal::CanFrame& f) {
-  if (f.length != protocol::kJointCommandFrameBytes) return;
+  const int joints = config_.arm_joints;
+  if (joints < 1 || joints > protocol::kMaxBusJoints || joint_ < 1 || joint_ > joints) return;  // no slot of its own
+  if (f.length != protocol::joint_command_frame_bytes(joints)) return;
   // Integrity is checked (and counted) in every NMT state, as a drive's diagnostics would; only an
   // operational drive acts on the command.
-  if (!count_e2e(command_checker_.check(f.data, protocol::kJointCommandBytes), command_checker_)) return;
+  if (!count_e2e(command_checker_.check(f.data, protocol::joint_command_bytes(joints)), command_checker_)) return;
   if (nmt_ != protocol::NmtState::operational) return;
-  std::uint8_t payload[protocol::kJointCommandBytes];
-  std::copy(f.data, f.data + protocol::kJointCommandBytes, payload);
-  const protocol::JointCommandWire c = protocol::decode_joint_command(payload);
-  const double v = std::ldexp(static_cast<double>(c.velocity_q28[joint_ - 1]), -protocol::kCommandFractionBits);
+  const double v = std::ldexp(static_cast<double>(protocol::joint_command_velocity_q28(f.data, joint_ - 1)), -protocol::kCommandFractionBits);
   target_ = std::clamp(v, -config_.velocity_limit_radps, config_.velocity_limit_radps);
-  following_ = c.controller_state == static_cast<std::uint8_t>(app::LoopState::operational);
+  following_ = protocol::joint_command_controller_state(f.data) == static_cast<std::uint8_t>(app::LoopState::operational);
   ++counters_.commands_accepted;
   // The command of this period carries the counter of the SYNC that opened it; a late one still acts.
   command_this_period_ = command_this_period_ || (f.data[1] & 0x0Fu) == (sync_cycle_ & 0x0Fu);

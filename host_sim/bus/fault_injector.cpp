@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <stdexcept>
+#include <string>
 
 #include "ntoa/enum_names.hpp"
 #include "ntoa/app/control_loop.hpp"
@@ -12,13 +14,17 @@ namespace ntoa::sim {
 constexpr std::array<const char*, 6> kFaultClassNames{{"drop", "corrupt", "delay", "duplicate", "reorder", "silence"}};
 const char* to_string(FaultClass c) { return enum_name(c, kFaultClassNames); }
 
-FaultInjector::FaultInjector(const FaultSpec& spec, int controller_node, const Vector<double, 7>& velocity_limits_radps,
+FaultInjector::FaultInjector(const FaultSpec& spec, int controller_node, const Eigen::VectorXd& velocity_limits_radps,
                              int max_missed_cycles)
     : spec_(spec),
       controller_node_(controller_node),
       limits_(velocity_limits_radps),
+      joints_(static_cast<int>(velocity_limits_radps.size())),
       max_missed_(max_missed_cycles),
       rng_(spec.seed, 1) {
+  if (joints_ < 1 || joints_ > protocol::kMaxBusJoints) {
+    throw std::invalid_argument("FaultInjector: 1 to " + std::to_string(protocol::kMaxBusJoints) + " joints, not " + std::to_string(joints_));
+  }
   newest_.fill(-1000000);  // nothing delivered yet
   delayed_.fill(-1);
 }
@@ -57,7 +63,7 @@ hal::FaultAction FaultInjector::on_send(int sender, const hal::CanFrame& frame, 
   const bool is_command = from_controller && frame.id == protocol::kJointCommandId;
   if (from_controller && frame.id == protocol::kSyncId) {
     // The bus ticked before this SYNC (every runner advances it first): delayed samples have arrived.
-    for (int j = 0; j < 7; ++j) {
+    for (int j = 0; j < joints_; ++j) {
       if (delayed_[static_cast<std::size_t>(j)] >= 0) delivered(j, delayed_[static_cast<std::size_t>(j)]);
       delayed_[static_cast<std::size_t>(j)] = -1;
     }
@@ -70,7 +76,7 @@ hal::FaultAction FaultInjector::on_send(int sender, const hal::CanFrame& frame, 
     held_joint_ = -1;
   }
   const int joint = static_cast<int>(frame.id) - protocol::kJointStateBase;
-  const bool is_state = !from_controller && joint >= 1 && joint <= 7;
+  const bool is_state = !from_controller && joint >= 1 && joint <= joints_;
   const bool is_sync = from_controller && frame.id == protocol::kSyncId;
   const bool cyclic = is_state || is_command || is_sync;
   if (held_target_ != Target::none) release_reordered(held_target_ == Target::command ? is_sync : from_controller);
@@ -164,18 +170,16 @@ void FaultInjector::note_state_frame(int joint, const hal::CanFrame& frame, hal:
 void FaultInjector::judge_command(const hal::CanFrame& frame) {
   // Stale: some joint's newest delivered sample is older than the controller's tolerance.
   bool stale = false;
-  for (long newest : newest_) stale = stale || sync_cycle_ - newest > max_missed_;
+  for (int j = 0; j < joints_; ++j) stale = stale || sync_cycle_ - newest_[static_cast<std::size_t>(j)] > max_missed_;
   ++commands_;
-  std::uint8_t payload[protocol::kJointCommandBytes];
-  for (std::size_t i = 0; i < sizeof payload; ++i) payload[i] = frame.data[i];
-  const protocol::JointCommandWire c = protocol::decode_joint_command(payload);
   bool nonzero = false, over_limit = false;
-  for (int j = 0; j < 7; ++j) {
-    nonzero = nonzero || c.velocity_q28[j] != 0;
-    const double v = std::ldexp(static_cast<double>(c.velocity_q28[j]), -protocol::kCommandFractionBits);
+  for (int j = 0; j < joints_; ++j) {
+    const std::int32_t q28 = protocol::joint_command_velocity_q28(frame.data, j);
+    nonzero = nonzero || q28 != 0;
+    const double v = std::ldexp(static_cast<double>(q28), -protocol::kCommandFractionBits);
     over_limit = over_limit || std::abs(v) > limits_(j) + std::ldexp(1.0, -protocol::kCommandFractionBits);
   }
-  const bool operational = c.controller_state == static_cast<std::uint8_t>(app::LoopState::operational);
+  const bool operational = protocol::joint_command_controller_state(frame.data) == static_cast<std::uint8_t>(app::LoopState::operational);
   if (nonzero) ++nonzero_;
   if (over_limit || (nonzero && (!operational || stale))) ++unsafe_;
 }

@@ -154,7 +154,7 @@ struct Rig {
 
   sim::SettableClock clock;
   sim::ReceiveTap controller_tap;
-  sim::CycleRig<Scalar, 1> cycle{clock, controller_tap};
+  sim::CycleRig<RobotModel<Scalar, 7, 4>, 1> cycle{clock, controller_tap};
   LoopCounts<Scalar> loop_counts;
   std::array<sim::ReceiveTap, 7> drive_taps;
   std::array<DriveCounts, 7> drive_counts;

@@ -39,7 +39,7 @@ struct SocketRun {
             RunResult& r_, hal::SocketCanPort& socket)
       : sc(sc_), noise(noise_), m(m_), r(r_), model(sc_.bus_model()), faults(o.faults),
         injector(faults, kControllerNode, model.joint_velocity_max_radps, app::LoopConfig{}.max_missed_cycles),
-        port(socket, injector), observer(sc_, params), h(1.0 / o.rate_hz), steps(std::lround(sc_.path.duration_s * o.rate_hz)),
+        port(socket, injector), observer(sc_, model, params), h(1.0 / o.rate_hz), steps(std::lround(sc_.path.duration_s * o.rate_hz)),
         silenced(faults.silences.size(), false) {
     drives.reserve(7);
     for (int j = 0; j < 7; ++j) {
@@ -133,7 +133,7 @@ struct SocketRun {
   FaultInjector injector;
   JudgedPort port;
   std::vector<DriveEmulator> drives;
-  const TruthObserver observer;
+  const TruthObserver<BusArm> observer;
   const double h;
   const long steps;
   std::vector<bool> silenced;

@@ -215,9 +215,21 @@ void classify_outcome(const Scenario& sc, RunResult& r) {
 std::string bus_refusal(const Scenario& sc, const RunOptions& o) {
   if (o.bus == Bus::direct) return "";
   if (o.mode != Mode::discrete) return "a bus runs the discrete firmware loop; use --mode discrete";
-  if (!sc.bus_arm_refusal().empty()) return sc.bus_arm_refusal();
-  if (sc.task != cell::TaskKind::position) return "task: bus runs carry the position task so far (JOINT_COMMAND of 7 joints)";
+  if (o.bus == Bus::socketcan && !sc.bus_arm_refusal().empty()) return sc.bus_arm_refusal();
+  if (sc.task != cell::TaskKind::position) return "task: bus runs carry the position task so far";
+  for (const auto& [joint, from_s] : o.faults.silences) {
+    if (joint < 1 || joint > sc.joints()) {
+      return "--silence: joint " + std::to_string(joint) + ", but the arm has " + std::to_string(sc.joints()) + " joints";
+    }
+  }
   return "";
+}
+
+template <typename Model>
+void finish_run(const Scenario& sc, Monitor<Model>& m, RunResult& r) {
+  if (r.input_rejected) return;
+  m.finish(r.final_time_s);
+  classify_outcome(sc, r);
 }
 
 template <typename Model, int TaskDim>
@@ -235,29 +247,31 @@ void run_arm(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, co
   } else {
     run.continuous();
   }
-  if (r.input_rejected) return;
-  m.finish(r.final_time_s);
-  classify_outcome(sc, r);
+  finish_run(sc, m, r);
 }
 
-// A run over the bus (loopback or SocketCAN): the arms and the task bus_refusal lets through.
+// A run over SocketCAN (the arms bus_refusal lets through) or the loopback bus (any arm).
 void run_on_bus(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
                 RunResult& r) {
-  const BusArm model = sc.bus_model();  // the monitor holds a reference: it must outlive the run
-  BusMonitor m(r, sc, model, o.record_interval_s);
-  m.show_progress(o.progress);
   if (o.bus == Bus::socketcan) {
+    const BusArm model = sc.bus_model();  // the monitor holds a reference: it must outlive the run
+    BusMonitor m(r, sc, model, o.record_interval_s);
+    m.show_progress(o.progress);
     run_over_socketcan(sc, o, noise, params, m, r);
-  } else {
-    switch (o.scalar) {
-      case ScalarKind::double_: run_over_loopback<double>(sc, o, noise, params, m, r); break;
-      case ScalarKind::float_: run_over_loopback<float>(sc, o, noise, params, m, r); break;
-      case ScalarKind::fixed: run_over_loopback<Q32>(sc, o, noise, params, m, r); break;
-    }
+    finish_run(sc, m, r);
+    return;
   }
-  if (r.input_rejected) return;
-  m.finish(r.final_time_s);
-  classify_outcome(sc, r);
+  sc.visit_arm([&](const auto& model) {
+    using Model = std::decay_t<decltype(model)>;
+    Monitor<Model> m(r, sc, model, o.record_interval_s);
+    m.show_progress(o.progress);
+    switch (o.scalar) {
+      case ScalarKind::double_: run_over_loopback<Model, double>(sc, o, noise, params, model, m, r); break;
+      case ScalarKind::float_: run_over_loopback<Model, float>(sc, o, noise, params, model, m, r); break;
+      case ScalarKind::fixed: run_over_loopback<Model, Q32>(sc, o, noise, params, model, m, r); break;
+    }
+    finish_run(sc, m, r);
+  });
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 // joint trajectory a run records is put through kdl_parser's chain of the robot's URDF (tests/support/urdf,
 // typed from the maker's joint origins), and the tool it gives must follow the circle and, for a pose task,
 // keep its initial orientation (or turn to the path's), with the escape acting in the null space that remains.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include <kdl/chain.hpp>
@@ -138,10 +140,17 @@ TEST(ArmRuns, PandaPoseTaskPassesTheWindowAtOneKilohertz) {
 TEST(ArmRuns, BusRunsAndNullSpaceRefusalsNameTheirField) {
   RunOptions o;
   o.mode = Mode::discrete;
-  o.bus = Bus::loopback;
+  o.bus = Bus::socketcan;
+  o.can_interface = "vcan0";
   const RunResult ur = run_simulation(arm_scene(R"({"robot": "ur5e"})"), o);
   CHECK_TRUE(ur.input_rejected);
-  CHECK(ur.reason.rfind("robot: ur5e has 6 joints and 6 links", 0) == 0);
+  CHECK(ur.reason.rfind("robot: ur5e has 6 joints and 6 links; SocketCAN runs", 0) == 0);
+  o.bus = Bus::loopback;
+  o.faults.silences = {{7, 1.0}};
+  const RunResult silence = run_simulation(arm_scene(R"({"robot": "ur5e"})"), o);
+  CHECK_TRUE(silence.input_rejected);
+  STRCMP_EQUAL("--silence: joint 7, but the arm has 6 joints", silence.reason.c_str());
+  o.faults.silences.clear();
   const RunResult pose = run_simulation(arm_scene(R"({"robot": "iiwa14", "task": "pose"})"), o);
   CHECK_TRUE(pose.input_rejected);
   CHECK(pose.reason.rfind("task: ", 0) == 0);
@@ -297,10 +306,11 @@ TEST(ArmRuns, RobotBlockFieldsAreCheckedByName) {
   CHECK(scenario_error(links).find("robot.links[0].to: expected a frame from 0 (the base) to 8 (the tool)") != std::string::npos);
   CHECK(scenario_error(panda + R"(, "theta0_rad": [0, 0, 0]})").find("theta0_rad: expected 7 numbers") != std::string::npos);
   CHECK(scenario_error(panda + R"(, "tool_length_m": 0.1})").find("tool_length_m: applies to the pa10 only") != std::string::npos);
-  // A block on the bus is refused by name, like a built-in arm of another shape.
+  // A block on SocketCAN is refused by name, like a built-in arm of another shape.
   RunOptions o;
   o.mode = Mode::discrete;
-  o.bus = Bus::loopback;
+  o.bus = Bus::socketcan;
+  o.can_interface = "vcan0";
   const RunResult bus = run_simulation(arm_scene(panda + ", " + kPandaReady + "}"), o);
   CHECK_TRUE(bus.input_rejected);
   CHECK(bus.reason.rfind("robot: the robot block my_panda has 7 joints and 6 links", 0) == 0);
@@ -342,4 +352,76 @@ TEST(ArmRuns, PoseTaskTurnsTheToolToTheOrientationThePathGives) {
   std::string error;
   CHECK_FALSE(parse_scenario(std::string("{") + path + "}", "position", sc, error));
   CHECK(error.find("path.orientation_rpy_rad: applies to the pose task") != std::string::npos);
+}
+
+namespace {
+
+RunResult discrete_run(const Scenario& sc, Bus bus, ntoa::ScalarKind scalar, double rate_hz, const FaultSpec& faults = {}) {
+  RunOptions o;
+  o.mode = Mode::discrete;
+  o.bus = bus;
+  o.scalar = scalar;
+  o.rate_hz = rate_hz;
+  o.faults = faults;
+  return run_simulation(sc, o);
+}
+
+double max_gap_m(const RunResult& a, const RunResult& b) {
+  LONGS_EQUAL(static_cast<long>(a.samples.size()), static_cast<long>(b.samples.size()));
+  double gap = 0;
+  for (std::size_t i = 0; i < a.samples.size(); ++i) gap = std::max(gap, (a.samples[i].position_m - b.samples[i].position_m).norm());
+  return gap;
+}
+
+}  // namespace
+
+// The drives, the fault injector's judge and the control loop for the arm's own joint count: without faults
+// a loopback run is the direct run of the same scalar; a silenced last drive stops the arm safely.
+TEST(ArmRuns, SixSevenAndEightJointArmsRunOverTheLoopbackBusAsTheyRunDirect) {
+  const EightJointArm eight;
+  const struct {
+    const char* name;
+    Scenario sc;
+    double rate_hz;
+  } arms[] = {
+      {"ur5e (6 joints)", arm_scene(R"({"robot": "ur5e", "path": {"radius_m": 0.1}})"), 1000.0},
+      {"panda block (7 joints, 6 links)",
+       arm_scene(std::string("{") + kPandaBlock + ", " + kPandaReady +
+                 R"(, "path": {"radius_m": 0.1}, "obstacles": [{"type": "point", "position_m": [-0.002, 0.074, 0.67]}]})"),
+       1000.0},
+      {"8-joint block", arm_scene("{" + eight.json() + R"(, "theta0_rad": [0, 0.4, 0, -1.0, 0, 0.8, 0, 0], "path": {"radius_m": 0.1}})"),
+       900.0},  // 8 joints do not fit 60 % of the bus at 1 kHz
+  };
+  for (const auto& arm : arms) {
+    for (const ntoa::ScalarKind scalar : {ntoa::ScalarKind::double_, ntoa::ScalarKind::fixed}) {
+      const RunResult direct = discrete_run(arm.sc, Bus::direct, scalar, arm.rate_hz);
+      const RunResult bus = discrete_run(arm.sc, Bus::loopback, scalar, arm.rate_hz);
+      CHECK_TRUE(direct.outcome == Outcome::ok);
+      CHECK_TRUE(bus.outcome == Outcome::ok);
+      // On the wire a command has 2^-28 rad/s steps (a Q31.32 controller's own are 2^-32): the PI feedback holds
+      // the rounding of each of J joints to about 2^-28 / kP rad, within a reach of 1 m. Positions go out
+      // with 2^-32 rad steps, which a double controller sees.
+      const double bound = scalar == ntoa::ScalarKind::fixed ? arm.sc.joints() * std::ldexp(1.0, -28) / arm.sc.kp * 1.0 : 1e-9;
+      const double gap = max_gap_m(direct, bus);
+      std::printf("\n  %s %s over the loopback bus: %ld commands, max |p_bus - p_direct| = %.2e m (bound %.1e m)", arm.name,
+                  ntoa::to_string(scalar), bus.bus.commands, gap, bound);
+      CHECK(gap <= bound);
+      CHECK(bus.bus.commands >= bus.steps);
+      LONGS_EQUAL(0, bus.bus.unsafe_commands);
+      LONGS_EQUAL(0, bus.bus.detected_total);
+      STRCMP_EQUAL("operational", bus.bus.final_state.c_str());
+    }
+    // The last joint's drive falls silent: the controller leaves OPERATIONAL, nothing unsafe goes out.
+    FaultSpec silence;
+    silence.silences = {{arm.sc.joints(), 1.0}};
+    const RunResult stopped = discrete_run(arm.sc, Bus::loopback, ntoa::ScalarKind::double_, arm.rate_hz, silence);
+    std::printf("\n  %s, drive %d silent from 1 s: left OPERATIONAL at %.3f s, %ld unsafe", arm.name, arm.sc.joints(),
+                stopped.bus.safe_stop_at_s, stopped.bus.unsafe_commands);
+    CHECK(stopped.bus.safe_stop_at_s >= 1.0 && stopped.bus.safe_stop_at_s < 1.01);
+    LONGS_EQUAL(0, stopped.bus.unsafe_commands);
+  }
+  // At 1 kHz the 8-joint arm's table needs 65 % of the bus: the loop refuses the period by name.
+  const RunResult fast = discrete_run(arms[2].sc, Bus::loopback, ntoa::ScalarKind::double_, 1000.0);
+  CHECK_TRUE(fast.input_rejected);
+  CHECK(fast.reason.find("timing.period_us") != std::string::npos);
 }

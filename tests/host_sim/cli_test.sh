@@ -52,7 +52,8 @@ expect_error "--bus loopback needs --mode discrete" run --scenario point --bus l
 expect_error "--drop needs --bus loopback" run --scenario point --mode discrete --drop 0.1
 expect_error "--corrupt: 1.5 is not in \[0, 1\]" run --scenario point --bus loopback --corrupt 1.5
 expect_error "add up to more than 1" run --scenario point --bus loopback --drop 0.6 --duplicate 0.6
-expect_error "--silence: expects JOINT@T" run --scenario point --bus loopback --silence 9@1
+expect_error "--silence: expects JOINT@T" run --scenario point --bus loopback --silence 10@1
+expect_error "--silence: joint 9, but the arm has 7 joints" run --scenario point --bus loopback --silence 9@1
 expect_error "--silence: expects JOINT@T" run --scenario point --bus loopback --silence 3
 expect_error "--lag: -1 is not >= 0" run --scenario point --bus loopback --lag -1
 expect_error "--fault-seed: 'x' is not a non-negative integer" run --scenario point --bus loopback --fault-seed x
@@ -105,7 +106,8 @@ expect_outcome 0 ok "outcome ok" run --scenario "$dir/iiwa_elbow_kappa3.json" --
 expect_outcome 1 joint_limits "a joint left its limits at t = 4.4" run --scenario "$dir/iiwa_elbow_kappa3.json" --joint-limits off
 
 # Other arms and the pose task: the Panda holds its tool's orientation (JSON mav_orientation_error_rad), the
-# 6-joint UR5e writes 6 joint columns; bus runs and a pose task without a null space are refused by field.
+# 6-joint UR5e writes 6 joint columns and runs over the loopback bus; SocketCAN runs of it and a pose task
+# without a null space are refused by field.
 expect_outcome 0 ok "panda pose task: MAV e_o = \[[0-9.]*e-1[0-9]" run --scenario panda_pose_point
 if python3 -c 'import json,sys; d = json.load(open(sys.argv[1])); assert d["task"] == "pose" and d["joints"] == 7 and max(d["mav_orientation_error_rad"]) < 1e-9 and len(d["start_position_m"]) == 3' "$tmp/outcome.json"; then
   pass "pose task JSON: task, joints, start_position_m and mav_orientation_error_rad"
@@ -129,7 +131,14 @@ expect_error "task: a pose task on the ur5e (6 joints) leaves no null space for 
 expect_outcome 0 ok "ur5e pose task: MAV e_o" run --scenario "$tmp/ur5e_pose.json" --scheme mvn
 printf '{"task": "orientation"}' > "$tmp/bad_task.json"
 expect_error 'task: expected "position" or "pose"' run --scenario "$tmp/bad_task.json"
-expect_error "robot: ur5e has 6 joints and 6 links; bus runs" run --scenario ur5e_position_elbow --mode discrete --bus loopback
+expect_outcome 0 ok "outcome ok" run --scenario ur5e_position_elbow --bus loopback
+if python3 -c 'import json,sys; d = json.load(open(sys.argv[1])); assert d["joints"] == 6 and d["bus"] == "loopback" and d["unsafe_commands"] == 0 and d["commands_sent"] > 0' "$tmp/outcome.json"; then
+  pass "the 6-joint UR5e over the loopback bus: its commands, none unsafe"
+else
+  fail "UR5e loopback JSON: $(head -c 600 "$tmp/outcome.json")"
+fi
+expect_error "--silence: joint 7, but the arm has 6 joints" run --scenario ur5e_position_elbow --bus loopback --silence 7@1
+expect_error "robot: ur5e has 6 joints and 6 links; SocketCAN runs" run --scenario ur5e_position_elbow --bus socketcan --can vcan0
 
 # Scenario rules: the noise block applies without --noise (and --noise overrides); defaults follow the robot.
 out=$(run_sim run --scenario "$dir/constant_noise.json" 2>&1)

@@ -32,12 +32,15 @@ class Master {
     sync_protector_.protect(payload, sizeof payload);
     send(protocol::kSyncId, payload, sizeof payload);
   }
-  void command(std::uint8_t cycle, double velocity_radps) {
-    protocol::JointCommandWire w{};
-    w.velocity_q28[0] = static_cast<std::int32_t>(velocity_radps * (1 << protocol::kCommandFractionBits));
+  void command(std::uint8_t cycle, double velocity_radps) { command_of<protocol::kJoints>(cycle, 1, velocity_radps); }
+  // A JOINT_COMMAND of a Joints-joint arm with velocity_radps for `joint` (1-based) and zero for the others.
+  template <int Joints>
+  void command_of(std::uint8_t cycle, int joint, double velocity_radps) {
+    protocol::JointCommandWireOf<Joints> w{};
+    w.velocity_q28[joint - 1] = static_cast<std::int32_t>(velocity_radps * (1 << protocol::kCommandFractionBits));
     w.controller_state = 2;  // OPERATIONAL
-    std::uint8_t payload[protocol::kJointCommandBytes];
-    protocol::encode_joint_command(w, payload);
+    std::uint8_t payload[protocol::joint_command_bytes(Joints)];
+    protocol::encode_joint_command<Joints>(w, payload);
     protocol::E2eProtector(protocol::kJointCommandId).protect(payload, sizeof payload, static_cast<std::uint8_t>(cycle & 0x0Fu));
     send(protocol::kJointCommandId, payload, sizeof payload);
   }
@@ -117,4 +120,37 @@ TEST(DriveEmulator, EveryFrameItSendsHasTheDbcLength) {
   CHECK(states >= 299);
   CHECK(heartbeats >= 1);
   CHECK(drive.counters().commands_accepted >= 299);  // the 32-byte commands were accepted
+}
+
+// A drive reads its own slot of the command of its arm's joint count, and only a frame of that length.
+TEST(DriveEmulator, FollowsItsSlotInTheCommandOfItsArmsJointCount) {
+  hal::LoopbackBus<2, 16> bus;
+  Master master(bus.port(0));
+  sim::DriveConfig eight_joints;
+  eight_joints.arm_joints = 8;
+  sim::DriveEmulator drive(8, bus.port(1), 0.0, eight_joints);
+  drive.boot();
+  master.nmt_start();
+  drive.poll();
+  master.sync(0);
+  master.command_of<8>(0, 8, 0.5);  // 2 + 32 bytes in a 48-byte frame
+  drive.poll();
+  LONGS_EQUAL(1, drive.counters().commands_accepted);
+  drive.advance(0.1, 0.0);
+  DOUBLES_EQUAL(0.05, drive.position_rad(), 1e-12);
+  master.sync(1);
+  master.command_of<7>(1, 7, 0.5);  // a 7-joint arm's 32-byte frame: not this drive's
+  master.command_of<8>(1, 7, 0.5);  // another joint's slot: this drive stops
+  drive.poll();
+  LONGS_EQUAL(2, drive.counters().commands_accepted);
+  drive.advance(0.1, 0.0);
+  DOUBLES_EQUAL(0.05, drive.position_rad(), 1e-12);
+  // Joint 8 of a drive configured for a 7-joint arm has no slot: it never follows.
+  sim::DriveEmulator stray(8, bus.port(1), 0.0, sim::DriveConfig{});
+  stray.boot();
+  master.nmt_start();
+  master.sync(2);
+  master.command_of<7>(2, 7, 0.5);
+  stray.poll();
+  LONGS_EQUAL(0, stray.counters().commands_accepted);
 }

@@ -40,7 +40,7 @@ Clock make_clock() { return Clock(); }
 namespace {
 
 using Scalar = NTOA_SCALAR;
-using Rig = ntoa::sim::CycleRig<Scalar, 1, 8, 16>;  // no spare node, short queues: the target's RAM
+using Rig = ntoa::sim::CycleRig<ntoa::RobotModel<Scalar, 7, 4>, 1, 8, 16>;  // no spare node, short queues: the target's RAM
 
 using ntoa::selftest::SceneResult;
 

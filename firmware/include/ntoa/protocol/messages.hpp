@@ -171,11 +171,17 @@ void encode_joint_command(const JointCommandWireOf<Joints>& c, std::uint8_t (&ou
   for (int j = 0; j < Joints; ++j) detail::put_i32(out + 2 + 4 * static_cast<std::ptrdiff_t>(j), c.velocity_q28[j]);
 }
 
+// What one drive reads of a JOINT_COMMAND payload: its own joint's velocity (joint 0-based) and the state.
+inline std::int32_t joint_command_velocity_q28(const std::uint8_t* payload, int joint) {
+  return detail::get_i32(payload + 2 + 4 * static_cast<std::ptrdiff_t>(joint));
+}
+inline std::uint8_t joint_command_controller_state(const std::uint8_t* payload) { return static_cast<std::uint8_t>(payload[1] >> 4); }
+
 template <int Joints = kJoints>
 JointCommandWireOf<Joints> decode_joint_command(const std::uint8_t (&in)[joint_command_bytes(Joints)]) {
   JointCommandWireOf<Joints> c{};
-  for (int j = 0; j < Joints; ++j) c.velocity_q28[j] = detail::get_i32(in + 2 + 4 * static_cast<std::ptrdiff_t>(j));
-  c.controller_state = static_cast<std::uint8_t>(in[1] >> 4);
+  for (int j = 0; j < Joints; ++j) c.velocity_q28[j] = joint_command_velocity_q28(in, j);
+  c.controller_state = joint_command_controller_state(in);
   return c;
 }
 

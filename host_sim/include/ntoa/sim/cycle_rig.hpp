@@ -1,6 +1,6 @@
 // ntoa/sim/cycle_rig.hpp - the one bus + drives + control-loop rig that every in-process run uses (the
-// loopback bus run, the soak, the on-target self-test): the firmware's ControlLoop on node 0 of a loopback
-// bus, seven drive emulators on nodes 1..7, and spare nodes for intruders. Allocation-free (the drives live
+// loopback bus run, the soak, the on-target self-test): the firmware's ControlLoop for a robot model type of
+// J joints on node 0 of a loopback bus, J drive emulators on nodes 1..J, and spare nodes for intruders. Allocation-free (the drives live
 // in the rig's own storage), so it runs on the Cortex-M targets too.
 //
 // One control period, in bus order:
@@ -31,13 +31,15 @@ class SettableClock final : public hal::Clock {
   std::uint64_t now_us_ = 0;
 };
 
-template <typename Scalar, int MaxObstacles, int Nodes = 9, int QueueDepth = 64>
+template <typename Model, int MaxObstacles, int Nodes = Model::kJoints + 2, int QueueDepth = 64>
 class CycleRig {
  public:
-  static_assert(Nodes >= 8, "the controller and seven drives");
   static constexpr int kControllerNode = 0;
-  static constexpr int kDrives = 7;
-  using Loop = app::ControlLoop<ntoa::RobotModel<Scalar, 7, 4>, MaxObstacles>;
+  static constexpr int kDrives = Model::kJoints;
+  static_assert(Nodes >= 1 + kDrives, "the controller and a drive per joint");
+  using Scalar = typename Model::scalar_type;
+  using Joints = Vector<double, kDrives>;
+  using Loop = app::ControlLoop<Model, MaxObstacles>;
   using Bus = hal::LoopbackBus<Nodes, QueueDepth>;
 
   explicit CycleRig(hal::Clock& clock) : loop_(bus_.port(kControllerNode), clock) {}
@@ -53,11 +55,12 @@ class CycleRig {
   // Node 1 + kDrives and up: for frames from outside the arm (a babbling node, a forged state).
   hal::CanPort& spare_port(int k) { return bus_.port(1 + kDrives + k); }
 
-  // (Re)creates the seven drives at theta0 with the given velocity limits, and boots them. Drive j talks
+  // (Re)creates the drives at theta0 with the given velocity limits, and boots them. Drive j talks
   // through ports[j] when given (a tap that wraps bus().port(1 + j)), else through its bus port.
-  void boot_drives(const Vector<double, 7>& theta0_rad, const Vector<double, 7>& velocity_limits_radps, DriveConfig config,
+  void boot_drives(const Joints& theta0_rad, const Joints& velocity_limits_radps, DriveConfig config,
                    hal::CanPort* const* ports = nullptr) {
     retire_drives();
+    config.arm_joints = kDrives;
     for (int j = 0; j < kDrives; ++j) {
       config.velocity_limit_radps = velocity_limits_radps(j);
       hal::CanPort& port = ports != nullptr ? *ports[j] : bus_.port(1 + j);
@@ -79,7 +82,7 @@ class CycleRig {
   void drives_answer() { poll_drives(); }
   void compute(const Vector3<Scalar>& r_d, const Vector3<Scalar>& r_d_dot, Scalar h) { loop_.finish_cycle(r_d, r_d_dot, h); }
   void drives_read() { poll_drives(); }
-  void advance(double h_s, const Vector<double, 7>& disturbance_radps) {
+  void advance(double h_s, const Joints& disturbance_radps) {
     for (int j = 0; j < kDrives; ++j) drives_[j]->advance(h_s, disturbance_radps(j));
   }
 
@@ -91,8 +94,8 @@ class CycleRig {
     drives_read();
   }
 
-  Vector<double, 7> positions_rad() const {
-    Vector<double, 7> theta;
+  Joints positions_rad() const {
+    Joints theta;
     for (int j = 0; j < kDrives; ++j) theta(j) = drives_[j]->position_rad();
     return theta;
   }

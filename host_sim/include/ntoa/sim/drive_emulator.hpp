@@ -20,6 +20,7 @@ struct DriveConfig {
   int command_timeout_syncs = 3;   // SYNC periods without a valid command before the drive stops itself
   int heartbeat_every_syncs = 100;
   double velocity_limit_radps = 1e9;
+  int arm_joints = protocol::kJoints;  // the joints JOINT_COMMAND carries (1 .. protocol::kMaxBusJoints)
 };
 
 struct DriveCounters {
@@ -47,6 +48,7 @@ struct DriveCounters {
 
 class DriveEmulator {
  public:
+  // joint: 1 .. config.arm_joints; a drive configured outside those ranges never follows a command.
   DriveEmulator(int joint, hal::CanPort& port, double theta0_rad, const DriveConfig& config);
 
   void boot();    // sends the boot-up heartbeat; the drive is then pre-operational
@@ -68,7 +70,7 @@ class DriveEmulator {
   void send_heartbeat();
   bool count_e2e(protocol::E2eStatus s, protocol::E2eChecker& checker);
 
-  int joint_;  // 1..7
+  int joint_;  // 1 .. config_.arm_joints
   hal::CanPort& port_;
   DriveConfig config_;
   double theta_;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "ntoa/hal/loopback_bus.hpp"
+#include "ntoa/protocol/messages.hpp"
 #include "ntoa/scalar/types.hpp"
 #include "ntoa/sim/splitmix64.hpp"
 
@@ -28,26 +29,36 @@ const char* to_string(FaultClass c);
 // the next SYNC for the command - or has not gone out yet; otherwise it arrived within its cycle.
 struct FrameFaults {
   static constexpr FaultClass kNone = FaultClass::count;
+  static constexpr std::size_t kMaxJoints = protocol::kMaxBusJoints;
   FaultClass sync = kNone, command = kNone;
-  std::array<FaultClass, 7> state{kNone, kNone, kNone, kNone, kNone, kNone, kNone};
+  std::array<FaultClass, kMaxJoints> state = none_per_joint();  // state[j]: joint j + 1's JOINT_STATE
   bool sync_late = false, command_late = false;
-  std::array<bool, 7> state_late{};
+  std::array<bool, kMaxJoints> state_late{};
   // Faults on joint states that answered an older SYNC (one that arrived late): their sample was stale
   // before the fault; not judged, counted by class.
   std::array<long, static_cast<std::size_t>(FaultClass::count)> on_stale_answers{};
+
+ private:
+  static std::array<FaultClass, kMaxJoints> none_per_joint() {
+    std::array<FaultClass, kMaxJoints> a{};
+    a.fill(kNone);
+    return a;
+  }
 };
 
 struct FaultSpec {
   double drop = 0, corrupt = 0, delay = 0, duplicate = 0, reorder = 0;  // probability per cyclic frame
   int delay_cycles = 1;                                                 // how late a delayed frame arrives
-  std::vector<std::pair<int, double>> silences;                         // (joint 1..7, from t seconds)
+  std::vector<std::pair<int, double>> silences;                         // (joint 1 .. the arm's joints, from t seconds)
   std::uint64_t seed = 1;
   bool any() const { return drop + corrupt + delay + duplicate + reorder > 0 || !silences.empty(); }
 };
 
 class FaultInjector final : public hal::FaultHook {
  public:
-  FaultInjector(const FaultSpec& spec, int controller_node, const Vector<double, 7>& velocity_limits_radps,
+  // One velocity limit per joint of the arm (1 .. protocol::kMaxBusJoints joints; std::invalid_argument
+  // otherwise): the commands are JOINT_COMMANDs of that many joints.
+  FaultInjector(const FaultSpec& spec, int controller_node, const Eigen::VectorXd& velocity_limits_radps,
                 int max_missed_cycles);
 
   hal::FaultAction on_send(int sender, const hal::CanFrame& frame, int& delay_ticks) override;
@@ -73,15 +84,16 @@ class FaultInjector final : public hal::FaultHook {
 
   FaultSpec spec_;
   int controller_node_;
-  Vector<double, 7> limits_;
+  Eigen::VectorXd limits_;
+  int joints_;
   int max_missed_;
   SplitMix64 rng_;
   std::array<long, static_cast<std::size_t>(FaultClass::count)> injected_{};
   // The judge's own clock: the SYNC cycles as sent, and per joint the SYNC cycle of the newest sample
   // delivered to the controller so far (a sample's cycle is known when the drive sends it).
   long sync_cycle_ = -1;
-  std::array<long, 7> newest_{};
-  std::array<long, 7> delayed_{};  // a delayed sample's cycle, delivered at the next bus tick (before the next SYNC); -1: none
+  std::array<long, protocol::kMaxBusJoints> newest_{};
+  std::array<long, protocol::kMaxBusJoints> delayed_{};  // a delayed sample's cycle, delivered at the next bus tick (before the next SYNC); -1: none
   int held_joint_ = -1;            // a state frame held back by a reorder, delivered after the next frame
   long held_cycle_ = -1;
   long unsafe_ = 0, commands_ = 0, nonzero_ = 0;

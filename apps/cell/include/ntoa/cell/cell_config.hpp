@@ -49,7 +49,7 @@ struct CellConfig {
   }
   int joints() const { return visit_arm([](const auto& m) { return std::decay_t<decltype(m)>::kJoints; }); }
 
-  // The bus runs and the Linux controller carry the built-in 7-joint, 4-link arms so far (pa10, iiwa14): "" for such
+  // SocketCAN runs and the Linux controller carry the built-in 7-joint, 4-link arms so far (pa10, iiwa14): "" for such
   // a cell, else a one-line refusal naming the robot. bus_model() is its model then (it throws
   // std::logic_error for another cell: callers check the refusal first).
   std::string bus_arm_refusal() const;
