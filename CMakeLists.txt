@@ -12,6 +12,9 @@ option(NTOA_BUILD_FUZZ "Build the libFuzzer targets (clang; the fuzz preset)" OF
 # Debian ships kdl_parser and urdfdom for the build machine only (no arm64 package installs beside the
 # amd64 one): the cross builds turn this off and lose the URDF reference tests, nothing else.
 option(NTOA_URDF "The URDF reference tests (Debian's kdl_parser and urdfdom)" ON)
+# The host-sanitize preset: the test programs that replace the allocator (unit.NoAllocation) or bring their
+# own sanitizer (unit.FixedPointUbsan), and the install test, are neither built nor run there.
+option(NTOA_SANITIZED "The whole build runs under AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 option(NTOA_WARNINGS_AS_ERRORS "Treat warnings in the project's own code as errors" ON)
 

@@ -6,7 +6,9 @@
 #
 # Suites (each a clean build of one CMake preset and its CTest run):
 #   host        unit, simulator, reproduction, soak, lint, install and vcan (in a VM where the kernel has no CAN)
-#   sanitize    the host suite under AddressSanitizer + UndefinedBehaviorSanitizer (no recovery)
+#   sanitize    the host suite under AddressSanitizer + UndefinedBehaviorSanitizer (no recovery), without the
+#               programs that replace the allocator or bring their own sanitizer, and without unit.Reproduction
+#               (sim.Reproduce runs the same simulations there)
 #   aarch64     the host suite built for aarch64 Linux, run under qemu-aarch64
 #   fuzz        the libFuzzer targets (clang), a bounded number of executions each
 #   cortex-m3, cortex-m4f, cortex-m7

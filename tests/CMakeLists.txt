@@ -69,15 +69,17 @@ foreach(source IN LISTS NTOA_TEST_SOURCES)
   endforeach()
 endforeach()
 
-# Allocation-free control step (its own program: it replaces the global allocation functions).
-add_executable(ntoa-no-alloc-test firmware/no_alloc_test.cpp)
-target_link_libraries(ntoa-no-alloc-test PRIVATE ntoa::firmware ntoa::sim ntoa_warnings)
-add_test(NAME unit.NoAllocation COMMAND ntoa-no-alloc-test)
+if(NOT NTOA_SANITIZED)
+  # Allocation-free control step (its own program: it replaces the global allocation functions).
+  add_executable(ntoa-no-alloc-test firmware/no_alloc_test.cpp)
+  target_link_libraries(ntoa-no-alloc-test PRIVATE ntoa::firmware ntoa::sim ntoa_warnings)
+  add_test(NAME unit.NoAllocation COMMAND ntoa-no-alloc-test)
 
-# cmake --install, then find_package(ntoa) from a separate project.
-add_test(NAME install.Consumer COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
-         -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
-         -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
+  # cmake --install, then find_package(ntoa) from a separate project.
+  add_test(NAME install.Consumer COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+           -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
+endif()
 
 # Q32 x = 0.5 and Q32(3) * 0.5 must not compile (the control case must).
 add_test(NAME compile.FixedMisuse COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER}
@@ -126,12 +128,14 @@ target_compile_options(ntoa_fixed_integer_only PRIVATE -fno-exceptions -fno-rtti
 add_test(NAME unit.FixedIntegerOnly COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${CMAKE_OBJDUMP} -DOBJECT=$<TARGET_OBJECTS:ntoa_fixed_integer_only>
          -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/check_no_float.cmake)
 
-# The fixed-point arithmetic under UndefinedBehaviorSanitizer (shifts, overflow, conversions).
-add_executable(ntoa-fixed-ubsan-tests main.cpp firmware/fixed_point_test.cpp)
-target_link_libraries(ntoa-fixed-ubsan-tests PRIVATE ntoa::firmware ntoa_test_support PkgConfig::CPPUTEST ntoa_warnings)
-target_compile_options(ntoa-fixed-ubsan-tests PRIVATE -fsanitize=undefined -fno-sanitize-recover=all)
-target_link_options(ntoa-fixed-ubsan-tests PRIVATE -fsanitize=undefined)
-add_test(NAME unit.FixedPointUbsan COMMAND ntoa-fixed-ubsan-tests -g FixedPoint)
+if(NOT NTOA_SANITIZED)
+  # The fixed-point arithmetic under UndefinedBehaviorSanitizer (shifts, overflow, conversions).
+  add_executable(ntoa-fixed-ubsan-tests main.cpp firmware/fixed_point_test.cpp)
+  target_link_libraries(ntoa-fixed-ubsan-tests PRIVATE ntoa::firmware ntoa_test_support PkgConfig::CPPUTEST ntoa_warnings)
+  target_compile_options(ntoa-fixed-ubsan-tests PRIVATE -fsanitize=undefined -fno-sanitize-recover=all)
+  target_link_options(ntoa-fixed-ubsan-tests PRIVATE -fsanitize=undefined)
+  add_test(NAME unit.FixedPointUbsan COMMAND ntoa-fixed-ubsan-tests -g FixedPoint)
+endif()
 
 # The vcan suite: ntoa-controller and the drives (ntoa-sim --bus socketcan) as separate processes on a
 # kernel vcan interface, can-utils interoperability, the port's error paths, every frame's length against
