@@ -5,6 +5,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
-cmake --preset host
+scripts/configure.sh host
 cmake --build --preset host --target ntoa-sim
 build/host/host_sim/ntoa-sim reproduce --out out/reproduce

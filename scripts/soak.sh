@@ -7,7 +7,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 cycles=${1:-1000000}
 seed=${2:-1}
-[ -x build/host/host_sim/ntoa-soak ] || { cmake --preset host > /dev/null && cmake --build --preset host --target ntoa-soak > /dev/null; } || exit 1
+[ -x build/host/host_sim/ntoa-soak ] || { scripts/configure.sh host > /dev/null && cmake --build --preset host --target ntoa-soak > /dev/null; } || exit 1
 summary=$(mktemp)
 part=$(mktemp)
 status=0

@@ -7,7 +7,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 for target in cortex-m3 cortex-m4f cortex-m7; do
-  cmake --preset "$target" > /dev/null && cmake --build --preset "$target" > /dev/null || exit 1
+  scripts/configure.sh "$target" > /dev/null && cmake --build --preset "$target" > /dev/null || exit 1
   ctest --preset "$target" -L budget > /dev/null  # a missed budget makes this fail; the JSON is written anyway
   [ -f "build/$target/budget-$target.json" ] || { echo "target_budget: no measurement for $target"; exit 1; }
 done

@@ -211,7 +211,8 @@ void classify_outcome(const Scenario& sc, RunResult& r) {
   }
 }
 
-// A bus run's refusal ("" when the cell can go on the bus): 7 joints, 4 links, the position task.
+// A bus run's refusal ("" when the cell can go on the bus): the position task, a silenced joint of the arm, and
+// for SocketCAN a 7-joint, 4-link arm.
 std::string bus_refusal(const Scenario& sc, const RunOptions& o) {
   if (o.bus == Bus::direct) return "";
   if (o.mode != Mode::discrete) return "a bus runs the discrete firmware loop; use --mode discrete";

@@ -13,6 +13,7 @@
 
 #include "ntoa/sim/simulator.hpp"
 #include "urdf_peer.hpp"
+#include "run_compare.hpp"  // after urdf_peer.hpp: it brings CppUTest, whose macros redefine new
 
 #include <CppUTest/TestHarness.h>
 
@@ -357,20 +358,9 @@ TEST(ArmRuns, PoseTaskTurnsTheToolToTheOrientationThePathGives) {
 namespace {
 
 RunResult discrete_run(const Scenario& sc, Bus bus, ntoa::ScalarKind scalar, double rate_hz, const FaultSpec& faults = {}) {
-  RunOptions o;
-  o.mode = Mode::discrete;
-  o.bus = bus;
-  o.scalar = scalar;
+  RunOptions o = ntoa::test::discrete_options(bus, scalar, faults);
   o.rate_hz = rate_hz;
-  o.faults = faults;
   return run_simulation(sc, o);
-}
-
-double max_gap_m(const RunResult& a, const RunResult& b) {
-  LONGS_EQUAL(static_cast<long>(a.samples.size()), static_cast<long>(b.samples.size()));
-  double gap = 0;
-  for (std::size_t i = 0; i < a.samples.size(); ++i) gap = std::max(gap, (a.samples[i].position_m - b.samples[i].position_m).norm());
-  return gap;
 }
 
 }  // namespace
@@ -402,7 +392,7 @@ TEST(ArmRuns, SixSevenAndEightJointArmsRunOverTheLoopbackBusAsTheyRunDirect) {
       // the rounding of each of J joints to about 2^-28 / kP rad, within a reach of 1 m. Positions go out
       // with 2^-32 rad steps, which a double controller sees.
       const double bound = scalar == ntoa::ScalarKind::fixed ? arm.sc.joints() * std::ldexp(1.0, -28) / arm.sc.kp * 1.0 : 1e-9;
-      const double gap = max_gap_m(direct, bus);
+      const double gap = ntoa::test::max_position_gap_m(direct, bus);
       std::printf("\n  %s %s over the loopback bus: %ld commands, max |p_bus - p_direct| = %.2e m (bound %.1e m)", arm.name,
                   ntoa::to_string(scalar), bus.bus.commands, gap, bound);
       CHECK(gap <= bound);
@@ -417,7 +407,8 @@ TEST(ArmRuns, SixSevenAndEightJointArmsRunOverTheLoopbackBusAsTheyRunDirect) {
     const RunResult stopped = discrete_run(arm.sc, Bus::loopback, ntoa::ScalarKind::double_, arm.rate_hz, silence);
     std::printf("\n  %s, drive %d silent from 1 s: left OPERATIONAL at %.3f s, %ld unsafe", arm.name, arm.sc.joints(),
                 stopped.bus.safe_stop_at_s, stopped.bus.unsafe_commands);
-    CHECK(stopped.bus.safe_stop_at_s >= 1.0 && stopped.bus.safe_stop_at_s < 1.01);
+    // The loop bridges max_missed_cycles (1) missing samples, then leaves OPERATIONAL: within two periods.
+    CHECK(stopped.bus.safe_stop_at_s >= 1.0 && stopped.bus.safe_stop_at_s <= 1.0 + 2.0 / arm.rate_hz + 1e-9);
     LONGS_EQUAL(0, stopped.bus.unsafe_commands);
   }
   // At 1 kHz the 8-joint arm's table needs 65 % of the bus: the loop refuses the period by name.

@@ -5,8 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
+#include "ntoa/app/control_loop.hpp"
+#include "ntoa/protocol/messages.hpp"
+#include "ntoa/sim/fault_injector.hpp"
 #include "ntoa/sim/simulator.hpp"
+#include "run_compare.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -19,24 +24,11 @@ RunResult simulate_point(Bus bus, ScalarKind scalar, const FaultSpec& faults = {
                          const std::string& scene = "point") {
   Scenario sc;
   CHECK_TRUE(builtin_scenario(scene, sc));
-  RunOptions o;
-  o.mode = Mode::discrete;
-  o.scalar = scalar;
-  o.bus = bus;
-  o.faults = faults;
+  RunOptions o = ntoa::test::discrete_options(bus, scalar, faults);
   o.noise = noise;
   return run_simulation(sc, o);
 }
 
-double max_position_gap(const RunResult& a, const RunResult& b) {
-  LONGS_EQUAL(static_cast<long>(a.samples.size()), static_cast<long>(b.samples.size()));
-  double gap = 0;
-  for (std::size_t i = 0; i < a.samples.size(); ++i) {
-    DOUBLES_EQUAL(a.samples[i].t_s, b.samples[i].t_s, 1e-12);
-    gap = std::max(gap, (a.samples[i].position_m - b.samples[i].position_m).norm());
-  }
-  return gap;
-}
 
 }  // namespace
 
@@ -48,7 +40,7 @@ TEST(BusRun, WithoutFaultsEqualsTheDirectRun) {
       const RunResult direct = simulate_point(Bus::direct, scalar, {}, NoiseKind::zero, scene);
       const RunResult bus = simulate_point(Bus::loopback, scalar, {}, NoiseKind::zero, scene);
       CHECK_FALSE(bus.failed);
-      const double gap = max_position_gap(direct, bus);
+      const double gap = ntoa::test::max_position_gap_m(direct, bus);
       std::printf("\n  %s %s: loopback vs direct, max |p_bus - p_direct| = %.2e m", scene, to_string(scalar), gap);
       CHECK(gap <= 1e-9);
       LONGS_EQUAL(0, bus.bus.unsafe_commands);
@@ -64,7 +56,7 @@ TEST(BusRun, FloatControllerMatchesWithinItsOwnRounding) {
   // by up to one float ulp (2.4e-7 rad at 4 rad), so the two runs agree at the float level, not to 1e-9.
   const RunResult direct = simulate_point(Bus::direct, ScalarKind::float_);
   const RunResult bus = simulate_point(Bus::loopback, ScalarKind::float_);
-  const double gap = max_position_gap(direct, bus);
+  const double gap = ntoa::test::max_position_gap_m(direct, bus);
   std::printf("\n  point float: loopback vs direct, max gap = %.2e m", gap);
   CHECK_FALSE(bus.failed);
   CHECK(gap <= 1e-6);
@@ -73,7 +65,7 @@ TEST(BusRun, FloatControllerMatchesWithinItsOwnRounding) {
 TEST(BusRun, NoiseInjectedAtTheDrivesActsLikeTheDirectRunsNoise) {
   const RunResult direct = simulate_point(Bus::direct, ScalarKind::double_, {}, NoiseKind::time_varying);
   const RunResult bus = simulate_point(Bus::loopback, ScalarKind::double_, {}, NoiseKind::time_varying);
-  const double gap = max_position_gap(direct, bus);
+  const double gap = ntoa::test::max_position_gap_m(direct, bus);
   std::printf("\n  time-varying noise: loopback vs direct, max gap = %.2e m (MAV x %.3e vs %.3e)", gap, bus.mav_error_m(0),
               direct.mav_error_m(0));
   CHECK(gap <= 1e-6);
@@ -150,4 +142,25 @@ TEST(BusRun, BridgedJointsArePredictedFromTheLastCommand) {
   }
   std::printf("\n  %ld drops bridged: max gap to the fault-free run %.2e m", dropped.bus.injected.at("drop"), gap);
   CHECK(gap <= 1e-6);
+}
+
+// The judge reads every slot of the arm's command: an over-limit velocity for joint 8 of an 8-joint arm is
+// unsafe, and a judge sized for 7 joints would not see it.
+TEST(BusRun, TheJudgeReadsEverySlotOfTheArmsCommand) {
+  ntoa::protocol::JointCommandWireOf<8> w{};
+  w.velocity_q28[7] = 2 << ntoa::protocol::kCommandFractionBits;  // 2 rad/s, over the 1 rad/s limit
+  w.controller_state = static_cast<std::uint8_t>(ntoa::app::LoopState::operational);
+  std::uint8_t payload[ntoa::protocol::joint_command_bytes(8)];
+  ntoa::protocol::encode_joint_command<8>(w, payload);
+  const ntoa::hal::CanFrame command = ntoa::hal::make_frame(ntoa::protocol::kJointCommandId, payload, sizeof payload, true);
+  const int controller = 0;  // the controller's port on the bus
+  int delay = 0;
+  FaultInjector eight({}, controller, Eigen::VectorXd::Ones(8), 1);
+  eight.on_send(controller, command, delay);
+  LONGS_EQUAL(1, eight.commands_seen());
+  LONGS_EQUAL(1, eight.unsafe_commands());
+  FaultInjector seven({}, controller, Eigen::VectorXd::Ones(7), 1);
+  seven.on_send(controller, command, delay);
+  LONGS_EQUAL(0, seven.unsafe_commands());
+  CHECK_THROWS(std::invalid_argument, FaultInjector({}, controller, Eigen::VectorXd::Ones(10), 1));
 }

@@ -122,7 +122,8 @@ TEST(DriveEmulator, EveryFrameItSendsHasTheDbcLength) {
   CHECK(drive.counters().commands_accepted >= 299);  // the 32-byte commands were accepted
 }
 
-// A drive reads its own slot of the command of its arm's joint count, and only a frame of that length.
+// A drive reads its own slot of the command of its arm's joint count: another length is ignored, and a
+// command of the same frame length for another joint count fails the CRC over the payload it expects.
 TEST(DriveEmulator, FollowsItsSlotInTheCommandOfItsArmsJointCount) {
   hal::LoopbackBus<2, 16> bus;
   Master master(bus.port(0));
@@ -139,12 +140,33 @@ TEST(DriveEmulator, FollowsItsSlotInTheCommandOfItsArmsJointCount) {
   drive.advance(0.1, 0.0);
   DOUBLES_EQUAL(0.05, drive.position_rad(), 1e-12);
   master.sync(1);
-  master.command_of<7>(1, 7, 0.5);  // a 7-joint arm's 32-byte frame: not this drive's
-  master.command_of<8>(1, 7, 0.5);  // another joint's slot: this drive stops
+  master.command_of<7>(1, 7, 0.5);  // a 7-joint arm's 32-byte frame: not this drive's, not even counted
+  drive.poll();
+  LONGS_EQUAL(1, drive.counters().commands_accepted);
+  LONGS_EQUAL(0, drive.counters().wrong_crc);
+  master.command_of<8>(1, 8, -0.5);
   drive.poll();
   LONGS_EQUAL(2, drive.counters().commands_accepted);
   drive.advance(0.1, 0.0);
-  DOUBLES_EQUAL(0.05, drive.position_rad(), 1e-12);
+  DOUBLES_EQUAL(0.0, drive.position_rad(), 1e-12);
+
+  // 6 and 7 joints share the 32-byte frame: a 6-joint arm's drive takes a 7-joint command for corrupt.
+  hal::LoopbackBus<2, 16> bus6;
+  Master master6(bus6.port(0));
+  sim::DriveConfig six_joints;
+  six_joints.arm_joints = 6;
+  sim::DriveEmulator sixth(6, bus6.port(1), 0.0, six_joints);
+  sixth.boot();
+  master6.nmt_start();
+  master6.sync(0);
+  master6.command_of<7>(0, 6, 0.5);
+  sixth.poll();
+  LONGS_EQUAL(0, sixth.counters().commands_accepted);
+  LONGS_EQUAL(1, sixth.counters().wrong_crc);
+  master6.command_of<6>(0, 6, 0.5);
+  sixth.poll();
+  LONGS_EQUAL(1, sixth.counters().commands_accepted);
+
   // Joint 8 of a drive configured for a 7-joint arm has no slot: it never follows.
   sim::DriveEmulator stray(8, bus.port(1), 0.0, sim::DriveConfig{});
   stray.boot();
