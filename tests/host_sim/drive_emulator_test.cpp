@@ -122,17 +122,33 @@ TEST(DriveEmulator, EveryFrameItSendsHasTheDbcLength) {
   CHECK(drive.counters().commands_accepted >= 299);  // the 32-byte commands were accepted
 }
 
+namespace {
+
+// The last drive of a J-joint arm on its own bus with a master, started (NMT) and polled once.
+struct LastDriveOf {
+  explicit LastDriveOf(int joints) : drive(joints, bus.port(1), 0.0, config_of(joints)) {
+    drive.boot();
+    master.nmt_start();
+    drive.poll();
+  }
+  static sim::DriveConfig config_of(int joints) {
+    sim::DriveConfig c;
+    c.arm_joints = joints;
+    return c;
+  }
+  hal::LoopbackBus<2, 16> bus;
+  Master master{bus.port(0)};
+  sim::DriveEmulator drive;
+};
+
+}  // namespace
+
 // A drive reads its own slot of the command of its arm's joint count: another length is ignored, and a
 // command of the same frame length for another joint count fails the CRC over the payload it expects.
 TEST(DriveEmulator, FollowsItsSlotInTheCommandOfItsArmsJointCount) {
-  hal::LoopbackBus<2, 16> bus;
-  Master master(bus.port(0));
-  sim::DriveConfig eight_joints;
-  eight_joints.arm_joints = 8;
-  sim::DriveEmulator drive(8, bus.port(1), 0.0, eight_joints);
-  drive.boot();
-  master.nmt_start();
-  drive.poll();
+  LastDriveOf eighth(8);
+  Master& master = eighth.master;
+  sim::DriveEmulator& drive = eighth.drive;
   master.sync(0);
   master.command_of<8>(0, 8, 0.5);  // 2 + 32 bytes in a 48-byte frame
   drive.poll();
@@ -151,24 +167,18 @@ TEST(DriveEmulator, FollowsItsSlotInTheCommandOfItsArmsJointCount) {
   DOUBLES_EQUAL(0.0, drive.position_rad(), 1e-12);
 
   // 6 and 7 joints share the 32-byte frame: a 6-joint arm's drive takes a 7-joint command for corrupt.
-  hal::LoopbackBus<2, 16> bus6;
-  Master master6(bus6.port(0));
-  sim::DriveConfig six_joints;
-  six_joints.arm_joints = 6;
-  sim::DriveEmulator sixth(6, bus6.port(1), 0.0, six_joints);
-  sixth.boot();
-  master6.nmt_start();
-  master6.sync(0);
-  master6.command_of<7>(0, 6, 0.5);
-  sixth.poll();
-  LONGS_EQUAL(0, sixth.counters().commands_accepted);
-  LONGS_EQUAL(1, sixth.counters().wrong_crc);
-  master6.command_of<6>(0, 6, 0.5);
-  sixth.poll();
-  LONGS_EQUAL(1, sixth.counters().commands_accepted);
+  LastDriveOf sixth(6);
+  sixth.master.sync(0);
+  sixth.master.command_of<7>(0, 6, 0.5);
+  sixth.drive.poll();
+  LONGS_EQUAL(0, sixth.drive.counters().commands_accepted);
+  LONGS_EQUAL(1, sixth.drive.counters().wrong_crc);
+  sixth.master.command_of<6>(0, 6, 0.5);
+  sixth.drive.poll();
+  LONGS_EQUAL(1, sixth.drive.counters().commands_accepted);
 
   // Joint 8 of a drive configured for a 7-joint arm has no slot: it never follows.
-  sim::DriveEmulator stray(8, bus.port(1), 0.0, sim::DriveConfig{});
+  sim::DriveEmulator stray(8, eighth.bus.port(1), 0.0, sim::DriveConfig{});
   stray.boot();
   master.nmt_start();
   master.sync(2);
