@@ -9,6 +9,7 @@ DriveEmulator::DriveEmulator(int joint, hal::CanPort& port, double theta0_rad, c
     : joint_(joint),
       port_(port),
       config_(config),
+      has_slot_(config.arm_joints >= 1 && config.arm_joints <= protocol::kMaxBusJoints && joint >= 1 && joint <= config.arm_joints),
       theta_(theta0_rad),
       state_protector_(static_cast<std::uint16_t>(protocol::kJointStateBase + joint)) {}
 
@@ -81,7 +82,7 @@ void DriveEmulator::on_sync(const hal::CanFrame& f) {
 
 void DriveEmulator::on_command(const hal::CanFrame& f) {
   const int joints = config_.arm_joints;
-  if (joints < 1 || joints > protocol::kMaxBusJoints || joint_ < 1 || joint_ > joints) return;  // no slot of its own
+  if (!has_slot_) return;
   if (f.length != protocol::joint_command_frame_bytes(joints)) return;
   // Integrity is checked (and counted) in every NMT state, as a drive's diagnostics would; only an
   // operational drive acts on the command.

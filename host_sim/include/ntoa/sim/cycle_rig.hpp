@@ -1,7 +1,7 @@
 // ntoa/sim/cycle_rig.hpp - the one bus + drives + control-loop rig that every in-process run uses (the
 // loopback bus run, the soak, the on-target self-test): the firmware's ControlLoop for a robot model type of
-// J joints on node 0 of a loopback bus, J drive emulators on nodes 1..J, and spare nodes for intruders. Allocation-free (the drives live
-// in the rig's own storage), so it runs on the Cortex-M targets too.
+// J joints on node 0 of a loopback bus, J drive emulators on nodes 1..J, and spare nodes for intruders.
+// Allocation-free (the drives live in the rig's own storage), so it runs on the Cortex-M targets too.
 //
 // One control period, in bus order:
 //   start_cycle   the clock reads the cycle's time, the bus ticks (delayed frames arrive), SYNC goes out

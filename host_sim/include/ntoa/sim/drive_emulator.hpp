@@ -73,6 +73,7 @@ class DriveEmulator {
   int joint_;  // 1 .. config_.arm_joints
   hal::CanPort& port_;
   DriveConfig config_;
+  bool has_slot_;  // joint_ is one of the config_.arm_joints (1 .. protocol::kMaxBusJoints) a command carries
   double theta_;
   double velocity_ = 0.0;  // actual (after the lag)
   double target_ = 0.0;    // commanded
