@@ -17,5 +17,7 @@ add_library(ntoa::cell ALIAS ntoa_cell)
 target_include_directories(ntoa_cell PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cell/include)
 target_link_libraries(ntoa_cell PUBLIC ntoa::firmware nlohmann_json::nlohmann_json PRIVATE ntoa_warnings)
 
-add_executable(ntoa-controller linux_controller/main.cpp)
+# One translation unit per joint count: the firmware loop in three scalars compiles on every core at once.
+add_executable(ntoa-controller linux_controller/main.cpp linux_controller/run_joints_6.cpp linux_controller/run_joints_7.cpp
+               linux_controller/run_joints_8.cpp)
 target_link_libraries(ntoa-controller PRIVATE ntoa::cell ntoa::cli ntoa::hal_linux ntoa::firmware ntoa_warnings)

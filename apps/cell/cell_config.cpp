@@ -9,24 +9,6 @@
 
 namespace ntoa::cell {
 
-std::string CellConfig::bus_arm_refusal() const {
-  if (!robot_block && (robot == "pa10" || robot == "iiwa14")) return "";
-  const int links = visit_arm([](const auto& m) { return m.link_count(); });
-  return "robot: " + std::string(robot_block ? "the robot block " : "") + robot + " has " + std::to_string(joints()) +
-         " joints and " + std::to_string(links) +
-         " links; SocketCAN runs and the Linux controller carry the built-in 7-joint, 4-link arms (pa10, iiwa14) so far";
-}
-
-RobotModel<double, 7, 4> CellConfig::bus_model() const {
-  if (!bus_arm_refusal().empty()) throw std::logic_error(bus_arm_refusal());
-  return robot == "iiwa14" ? RobotModel<double, 7, 4>(iiwa14_model<double>()) : pa10_model<double>(tool_length_m);
-}
-
-Vector<double, 7> CellConfig::bus_theta0_rad() const {
-  if (!bus_arm_refusal().empty()) throw std::logic_error(bus_arm_refusal());
-  return theta0_rad.head<7>();
-}
-
 Eigen::VectorXd default_initial_joints(const std::string& robot) {
   constexpr double kPi = detail::kPi;
   Eigen::VectorXd q(7);

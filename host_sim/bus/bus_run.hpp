@@ -8,19 +8,16 @@
 
 namespace ntoa::sim {
 
-// The SocketCAN runs and ntoa-controller carry the 7-joint, 4-link arms (CellConfig::bus_arm_refusal); a
-// loopback run takes any arm of the cell, in its host type (cell::ArmModel).
-using BusArm = RobotModel<double, 7, 4>;
-using BusMonitor = Monitor<BusArm>;
-
+// Bus runs take any arm of the cell, in its host type (cell::ArmModel); the monitor holds `model` by reference.
 template <typename Model, typename Scalar>
 void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
                        const Model& model, Monitor<Model>& m, RunResult& r);
 
 // The drives and the plant alone, on a SocketCAN interface, against an ntoa-controller process; clocked by
 // the controller's SYNC (one period of physics per SYNC), timing from kernel receive timestamps.
+template <typename Model>
 void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
-                        BusMonitor& m, RunResult& r);
+                        const Model& model, Monitor<Model>& m, RunResult& r);
 
 // The figures a bus run reports come from the TRUE joint state (the drives' axes), evaluated by the same
 // scheme in double: f(theta) - r_d(t) and d_m. Shared by the loopback and the SocketCAN runners.
@@ -42,9 +39,10 @@ class TruthObserver {
   NtoaController<Model, kMaxObstacles> controller_;
 };
 
-inline Vector<double, 7> drive_positions(const std::vector<DriveEmulator>& drives) {
-  Vector<double, 7> theta;
-  for (int j = 0; j < 7; ++j) theta(j) = drives[static_cast<std::size_t>(j)].position_rad();
+template <int J>
+Vector<double, J> drive_positions(const std::vector<DriveEmulator>& drives) {
+  Vector<double, J> theta;
+  for (int j = 0; j < J; ++j) theta(j) = drives[static_cast<std::size_t>(j)].position_rad();
   return theta;
 }
 

@@ -1,4 +1,4 @@
-// The drives and the plant on a SocketCAN interface. One socket carries all seven drives (the frames of
+// The drives and the plant on a SocketCAN interface. One socket carries all of the arm's drives (the frames of
 // the bus reach them in one ordered stream, as on a real cable); every SYNC first moves the plant by one
 // period with the commands in force, then the drives answer it with their new positions. The command of a
 // period is judged (unsafe-command rules of the fault injector) and observed as it arrives.
@@ -17,11 +17,11 @@ constexpr int kControllerNode = 0;
 // Sends on the shared socket and shows each drive's frame to the injector (which tracks deliveries).
 class JudgedPort final : public hal::CanPort {
  public:
-  JudgedPort(hal::SocketCanPort& port, FaultInjector& injector) : port_(port), injector_(injector) {}
+  JudgedPort(hal::SocketCanPort& port, FaultInjector& injector, int joints) : port_(port), injector_(injector), joints_(joints) {}
   hal::CanStatus send(const hal::CanFrame& f) override {
     int ticks = 0;
     const int joint = static_cast<int>(f.id) - protocol::kJointStateBase;
-    if (joint >= 1 && joint <= 7) injector_.on_send(joint, f, ticks);
+    if (joint >= 1 && joint <= joints_) injector_.on_send(joint, f, ticks);
     return port_.send(f);
   }
   hal::CanStatus receive(hal::CanFrame&) override { return hal::CanStatus::would_block; }  // the runner reads
@@ -30,20 +30,24 @@ class JudgedPort final : public hal::CanPort {
  private:
   hal::SocketCanPort& port_;
   FaultInjector& injector_;
+  int joints_;
 };
 
 
 // One run's state: the drives on the shared socket, the judge, the trajectory step and the timing record.
+template <typename Model>
 struct SocketRun {
-  SocketRun(const Scenario& sc_, const RunOptions& o, const NoiseSpec& noise_, const SchemeParams<double>& params, BusMonitor& m_,
-            RunResult& r_, hal::SocketCanPort& socket)
-      : sc(sc_), noise(noise_), m(m_), r(r_), model(sc_.bus_model()), faults(o.faults),
+  static constexpr int J = Model::kJoints;
+  SocketRun(const Scenario& sc_, const RunOptions& o, const NoiseSpec& noise_, const SchemeParams<double>& params, const Model& model_,
+            Monitor<Model>& m_, RunResult& r_, hal::SocketCanPort& socket)
+      : sc(sc_), noise(noise_), m(m_), r(r_), model(model_), faults(o.faults),
         injector(faults, kControllerNode, model.joint_velocity_max_radps, app::LoopConfig{}.max_missed_cycles),
-        port(socket, injector), observer(sc_, model, params), h(1.0 / o.rate_hz), steps(std::lround(sc_.path.duration_s * o.rate_hz)),
+        port(socket, injector, J), observer(sc_, model, params), h(1.0 / o.rate_hz), steps(std::lround(sc_.path.duration_s * o.rate_hz)),
         silenced(faults.silences.size(), false) {
-    drives.reserve(7);
-    for (int j = 0; j < 7; ++j) {
+    drives.reserve(J);
+    for (int j = 0; j < J; ++j) {
       DriveConfig dc = o.drive;
+      dc.arm_joints = J;
       dc.velocity_limit_radps = model.joint_velocity_max_radps(j);
       drives.emplace_back(j + 1, port, sc.theta0_rad(j), dc);
       drives.back().boot();
@@ -56,8 +60,8 @@ struct SocketRun {
   void on_sync(const hal::CanFrame& f) {
     const double t = static_cast<double>(k_traj) * h;
     if (syncs > 0) {
-      const Vector<double, 7> d = joint_disturbance(model, drive_positions(drives), noise.at(t > h ? t - h : 0.0));
-      for (int j = 0; j < 7; ++j) drives[static_cast<std::size_t>(j)].advance(h, d(j));
+      const Vector<double, J> d = joint_disturbance(model, drive_positions<J>(drives), noise.at(t > h ? t - h : 0.0));
+      for (int j = 0; j < J; ++j) drives[static_cast<std::size_t>(j)].advance(h, d(j));
       if (f.timestamp_us > last_sync_ts && last_sync_ts > 0) r.bus.sync_period_us.push_back(static_cast<double>(f.timestamp_us - last_sync_ts));
     }
     if (command_pending) ++r.bus.late_commands;
@@ -84,7 +88,7 @@ struct SocketRun {
     if (command_pending && f.timestamp_us >= last_sync_ts) r.bus.response_latency_us.push_back(static_cast<double>(f.timestamp_us - last_sync_ts));
     command_pending = false;
     const double t = static_cast<double>(k_traj) * h;
-    const auto state = static_cast<std::uint8_t>(f.data[1] >> 4);
+    const std::uint8_t state = protocol::joint_command_controller_state(f.data);
     const bool operational = state == static_cast<std::uint8_t>(app::LoopState::operational);
     if (!operational && k_traj == 0) return true;  // still starting up
     if (!operational && r.bus.safe_stop_at_s < 0) {
@@ -92,7 +96,7 @@ struct SocketRun {
       r.bus.final_state = state == static_cast<std::uint8_t>(app::LoopState::fault) ? "fault" : "safe_stop";
       m.expect_tracking(false);
     }
-    const Vector<double, 7> theta = drive_positions(drives);
+    const Vector<double, J> theta = drive_positions<J>(drives);
     if (!m.observe(t, observer.at(t, theta), theta)) return false;
     r.steps = ++k_traj;
     return true;
@@ -126,14 +130,14 @@ struct SocketRun {
 
   const Scenario& sc;
   const NoiseSpec& noise;
-  BusMonitor& m;
+  Monitor<Model>& m;
   RunResult& r;
-  const RobotModel<double, 7, 4> model;
+  const Model& model;
   FaultSpec faults;
   FaultInjector injector;
   JudgedPort port;
   std::vector<DriveEmulator> drives;
-  const TruthObserver<BusArm> observer;
+  const TruthObserver<Model> observer;
   const double h;
   const long steps;
   std::vector<bool> silenced;
@@ -144,8 +148,9 @@ struct SocketRun {
 
 }  // namespace
 
+template <typename Model>
 void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
-                        BusMonitor& m, RunResult& r) {
+                        const Model& model, Monitor<Model>& m, RunResult& r) {
   r.bus.used = true;
   r.bus.kind = "socketcan";
   const hal::CanFilterSpec filters[] = {{protocol::kNmtId, 0x7FF}, {protocol::kSyncId, 0x7FF}, {protocol::kJointCommandId, 0x7FF},
@@ -159,7 +164,7 @@ void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec
     r.reason = error;
     return;
   }
-  SocketRun run(sc, o, noise, params, m, r, socket);
+  SocketRun<Model> run(sc, o, noise, params, model, m, r, socket);
   r.bus.period_us = 1e6 * run.h;
   r.bus.latency_budget_us = 1e6 * run.h;  // a command must arrive within its own period
   std::uint64_t last_frame = hal::monotonic_now_us();
@@ -185,5 +190,14 @@ void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec
     m.fail(r.final_time_s, std::to_string(r.bus.unsafe_commands) + " unsafe command(s) sent", Outcome::safety_violation);
   }
 }
+
+#define NTOA_SOCKETCAN_RUN(JOINTS)                                                                                          \
+  template void run_over_socketcan<cell::ArmModel<JOINTS>>(const Scenario&, const RunOptions&, const NoiseSpec&,                 \
+                                                           const SchemeParams<double>&, const cell::ArmModel<JOINTS>&,          \
+                                                           Monitor<cell::ArmModel<JOINTS>>&, RunResult&);
+NTOA_SOCKETCAN_RUN(6)
+NTOA_SOCKETCAN_RUN(7)
+NTOA_SOCKETCAN_RUN(8)
+#undef NTOA_SOCKETCAN_RUN
 
 }  // namespace ntoa::sim

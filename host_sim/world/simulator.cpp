@@ -211,12 +211,10 @@ void classify_outcome(const Scenario& sc, RunResult& r) {
   }
 }
 
-// A bus run's refusal ("" when the cell can go on the bus): the position task, a silenced joint of the arm, and
-// for SocketCAN a 7-joint, 4-link arm.
+// A bus run's refusal ("" when the cell can go on the bus): the position task and a silenced joint of the arm.
 std::string bus_refusal(const Scenario& sc, const RunOptions& o) {
   if (o.bus == Bus::direct) return "";
   if (o.mode != Mode::discrete) return "a bus runs the discrete firmware loop; use --mode discrete";
-  if (o.bus == Bus::socketcan && !sc.bus_arm_refusal().empty()) return sc.bus_arm_refusal();
   if (sc.task != cell::TaskKind::position) return "task: bus runs carry the position task so far";
   for (const auto& [joint, from_s] : o.faults.silences) {
     if (joint < 1 || joint > sc.joints()) {
@@ -251,25 +249,21 @@ void run_arm(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, co
   finish_run(sc, m, r);
 }
 
-// A run over SocketCAN (the arms bus_refusal lets through) or the loopback bus (any arm).
+// A run over SocketCAN or the loopback bus, for any arm.
 void run_on_bus(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
                 RunResult& r) {
-  if (o.bus == Bus::socketcan) {
-    const BusArm model = sc.bus_model();  // the monitor holds a reference: it must outlive the run
-    BusMonitor m(r, sc, model, o.record_interval_s);
-    m.show_progress(o.progress);
-    run_over_socketcan(sc, o, noise, params, m, r);
-    finish_run(sc, m, r);
-    return;
-  }
   sc.visit_arm([&](const auto& model) {
     using Model = std::decay_t<decltype(model)>;
     Monitor<Model> m(r, sc, model, o.record_interval_s);
     m.show_progress(o.progress);
-    switch (o.scalar) {
-      case ScalarKind::double_: run_over_loopback<Model, double>(sc, o, noise, params, model, m, r); break;
-      case ScalarKind::float_: run_over_loopback<Model, float>(sc, o, noise, params, model, m, r); break;
-      case ScalarKind::fixed: run_over_loopback<Model, Q32>(sc, o, noise, params, model, m, r); break;
+    if (o.bus == Bus::socketcan) {
+      run_over_socketcan(sc, o, noise, params, model, m, r);
+    } else {
+      switch (o.scalar) {
+        case ScalarKind::double_: run_over_loopback<Model, double>(sc, o, noise, params, model, m, r); break;
+        case ScalarKind::float_: run_over_loopback<Model, float>(sc, o, noise, params, model, m, r); break;
+        case ScalarKind::fixed: run_over_loopback<Model, Q32>(sc, o, noise, params, model, m, r); break;
+      }
     }
     finish_run(sc, m, r);
   });

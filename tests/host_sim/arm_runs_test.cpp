@@ -142,10 +142,10 @@ TEST(ArmRuns, BusRunsAndNullSpaceRefusalsNameTheirField) {
   RunOptions o;
   o.mode = Mode::discrete;
   o.bus = Bus::socketcan;
-  o.can_interface = "vcan0";
+  o.can_interface = "ntoa-none0";  // no such interface: the run gets as far as opening it (the vcan suite runs it)
   const RunResult ur = run_simulation(arm_scene(R"({"robot": "ur5e"})"), o);
-  CHECK_TRUE(ur.input_rejected);
-  CHECK(ur.reason.rfind("robot: ur5e has 6 joints and 6 links; SocketCAN runs", 0) == 0);
+  CHECK_FALSE(ur.input_rejected);
+  CHECK_FALSE(ur.bus.open_error.empty());
   o.bus = Bus::loopback;
   o.faults.silences = {{7, 1.0}};
   const RunResult silence = run_simulation(arm_scene(R"({"robot": "ur5e"})"), o);
@@ -307,14 +307,14 @@ TEST(ArmRuns, RobotBlockFieldsAreCheckedByName) {
   CHECK(scenario_error(links).find("robot.links[0].to: expected a frame from 0 (the base) to 8 (the tool)") != std::string::npos);
   CHECK(scenario_error(panda + R"(, "theta0_rad": [0, 0, 0]})").find("theta0_rad: expected 7 numbers") != std::string::npos);
   CHECK(scenario_error(panda + R"(, "tool_length_m": 0.1})").find("tool_length_m: applies to the pa10 only") != std::string::npos);
-  // A block on SocketCAN is refused by name, like a built-in arm of another shape.
+  // A block on SocketCAN gets as far as the interface, like every built-in arm.
   RunOptions o;
   o.mode = Mode::discrete;
   o.bus = Bus::socketcan;
-  o.can_interface = "vcan0";
+  o.can_interface = "ntoa-none0";
   const RunResult bus = run_simulation(arm_scene(panda + ", " + kPandaReady + "}"), o);
-  CHECK_TRUE(bus.input_rejected);
-  CHECK(bus.reason.rfind("robot: the robot block my_panda has 7 joints and 6 links", 0) == 0);
+  CHECK_FALSE(bus.input_rejected);
+  CHECK_FALSE(bus.bus.open_error.empty());
 }
 
 TEST(ArmRuns, PoseTaskTurnsTheToolToTheOrientationThePathGives) {

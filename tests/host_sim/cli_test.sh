@@ -138,7 +138,8 @@ else
   fail "UR5e loopback JSON: $(head -c 600 "$tmp/outcome.json")"
 fi
 expect_error "--silence: joint 7, but the arm has 6 joints" run --scenario ur5e_position_elbow --bus loopback --silence 7@1
-expect_error "robot: ur5e has 6 joints and 6 links; SocketCAN runs" run --scenario ur5e_position_elbow --bus socketcan --can vcan0
+# Every arm goes on SocketCAN: the UR5e gets as far as the interface (the vcan suite runs it).
+expect_error "ntoa-sim: .*CAN" run --scenario ur5e_position_elbow --bus socketcan --can ntoa-none0
 
 # Scenario rules: the noise block applies without --noise (and --noise overrides); defaults follow the robot.
 out=$(run_sim run --scenario "$dir/constant_noise.json" 2>&1)

@@ -36,9 +36,10 @@ echo '{"extends": "point", "noise": {"kind": "constant"}, "divergence_limit_m": 
 expect_error "bad_gain.json': kp: must be >= 0" "$controller" --can vcan0 --scenario "$scratch/bad_gain.json"
 expect_error "obstacles\[0\].type: unknown obstacle type 'sphere'" "$controller" --can vcan0 --scenario "$scratch/bad_obstacle.json"
 expect_error "cannot open scenario file '$scratch/none.json'" "$controller" --can vcan0 --scenario "$scratch/none.json"
-# The controller's bus carries the 7-joint, 4-link arms and the position task so far: others are refused by field.
+# The controller takes any arm (a UR5e gets as far as the CAN port) and the position task so far (a pose task
+# is refused by field).
 printf '{"robot": "ur5e"}' > "$scratch/ur5e.json"
-expect_error "robot: ur5e has 6 joints and 6 links; SocketCAN runs and the Linux controller" "$controller" --can vcan0 --scenario "$scratch/ur5e.json"
+expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario "$scratch/ur5e.json"
 printf '{"robot": "iiwa14", "task": "pose"}' > "$scratch/iiwa_pose.json"
 expect_error "task: the controller carries the position task so far" "$controller" --can vcan0 --scenario "$scratch/iiwa_pose.json"
 expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario "$scratch/with_world.json"

@@ -129,6 +129,29 @@ check_point_run() {
   fi
 }
 
+# 2b. Another arm: the UR5e (6 joints, 6 links, its command in the same 32-byte frame) with an obstacle
+# near its elbow, controller and drives in separate processes; in lock-step its loopback run's.
+check_ur5e_run() {
+  printf '%s' '{"robot": "ur5e", "path": {"radius_m": 0.1}, "obstacles": [{"type": "point", "position_m": [-0.352, 0.068, 0.568]}]}' > "$out/ur5e.json"
+  "$bin/ntoa-sim" run --scenario "$out/ur5e.json" --mode discrete --rate "$rate" --bus loopback --json "$out/ur5e_loopback.json" > "$out/ur5e_loopback.txt" 2>&1
+  "$bin/ntoa-sim" run --scenario "$out/ur5e.json" --rate "$rate" --bus socketcan --can vcan0 --json "$out/ur5e_sim.json" > "$out/ur5e_sim.txt" 2>&1 &
+  sim=$!
+  wait_for_line "$out/ur5e_sim.txt" "waiting for the controller's SYNC" "$sim" || echo "  ntoa-sim did not start: $(cat "$out/ur5e_sim.txt")"
+  "$bin/ntoa-controller" --can vcan0 --scenario "$out/ur5e.json" --rate "$rate" --lockstep --lockstep-timeout 2 --report "$out/ur5e_controller.json" 2> "$out/ur5e_controller.txt"
+  ctl=$?
+  wait "$sim"; simrc=$?
+  d=$(field min_distance_m "$out/ur5e_sim.json"); d_lb=$(field min_distance_m "$out/ur5e_loopback.json")
+  unsafe=$(field unsafe_commands "$out/ur5e_sim.json")
+  stale=$(field stale_joint_cycles "$out/ur5e_controller.json")
+  mav_vcan=$(max_mav "$out/ur5e_sim.json"); mav_lb=$(max_mav "$out/ur5e_loopback.json")
+  if [ "$ctl" -eq 0 ] && [ "$simrc" -eq 0 ] && [ "$unsafe" = "0" ] && [ "$stale" = "0" ] &&
+     awk -v d="$d" -v e="$d_lb" -v a="$mav_vcan" -v b="$mav_lb" 'BEGIN { exit !(d > 0.05 && d <= e * (1 + 1e-6) && d >= e * (1 - 1e-6) && a <= b * (1 + 1e-6) && a >= b * (1 - 1e-6)) }'; then
+    pass "ur5e over vcan (lock-step): d_m = $d m and max MAV = $mav_vcan m, the loopback run's ($d_lb m, $mav_lb m), every cycle with all six states, unsafe = 0"
+  else
+    fail "ur5e over vcan (lock-step): controller rc=$ctl sim rc=$simrc d_m=$d (loopback $d_lb) MAV=$mav_vcan (loopback $mav_lb) stale joint-cycles=$stale unsafe=$unsafe $(cat "$out/ur5e_sim.txt" "$out/ur5e_controller.txt")"
+  fi
+}
+
 # 3. can-utils interoperate: the candump log decodes into the run's message sequence, and every frame on
 # the wire has a legal CAN / CAN FD length. candump_kinds.log keeps the first frame of each id, format and
 # length for the host's comparison with the DBC.
@@ -271,6 +294,7 @@ echo "vcan: checks in lock-step (ntoa-controller --lockstep) at $rate Hz; the ti
 check_error_paths
 check_point_run
 check_candump_log
+check_ur5e_run
 check_replay
 check_malformed_frames
 check_silenced_drive

@@ -48,13 +48,6 @@ struct CellConfig {
     return cell::visit_arm(robot, tool_length_m, f);
   }
   int joints() const { return visit_arm([](const auto& m) { return std::decay_t<decltype(m)>::kJoints; }); }
-
-  // SocketCAN runs and the Linux controller carry the built-in 7-joint, 4-link arms so far (pa10, iiwa14): "" for such
-  // a cell, else a one-line refusal naming the robot. bus_model() is its model then (it throws
-  // std::logic_error for another cell: callers check the refusal first).
-  std::string bus_arm_refusal() const;
-  RobotModel<double, 7, 4> bus_model() const;
-  Vector<double, 7> bus_theta0_rad() const;
 };
 
 // The fields of a scenario file: the cell's, read here, and the simulation's, which the simulator reads
