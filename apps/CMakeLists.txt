@@ -12,12 +12,12 @@ add_library(ntoa::cli ALIAS ntoa_cli)
 target_include_directories(ntoa_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/cli/include)
 target_link_libraries(ntoa_cli INTERFACE CLI11::CLI11 ntoa::firmware)
 
-add_library(ntoa_cell STATIC cell/cell_config.cpp cell/robot_block.cpp)
+# arm_instances_J.cpp: the controller and loop types of every arm, compiled once for all programs.
+add_library(ntoa_cell STATIC cell/cell_config.cpp cell/robot_block.cpp cell/arm_instances_6.cpp cell/arm_instances_7.cpp
+            cell/arm_instances_8.cpp)
 add_library(ntoa::cell ALIAS ntoa_cell)
 target_include_directories(ntoa_cell PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cell/include)
-target_link_libraries(ntoa_cell PUBLIC ntoa::firmware nlohmann_json::nlohmann_json PRIVATE ntoa_warnings)
+target_link_libraries(ntoa_cell PUBLIC ntoa::firmware ntoa::hal nlohmann_json::nlohmann_json PRIVATE ntoa_warnings)
 
-# One translation unit per joint count: the firmware loop in three scalars compiles on every core at once.
-add_executable(ntoa-controller linux_controller/main.cpp linux_controller/run_joints_6.cpp linux_controller/run_joints_7.cpp
-               linux_controller/run_joints_8.cpp)
+add_executable(ntoa-controller linux_controller/main.cpp linux_controller/controller_run.cpp)
 target_link_libraries(ntoa-controller PRIVATE ntoa::cell ntoa::cli ntoa::hal_linux ntoa::firmware ntoa_warnings)

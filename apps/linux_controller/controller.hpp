@@ -1,6 +1,5 @@
-// ntoa-controller's parts (main.cpp: the command line; controller_run.hpp: the cycles, instantiated once per
-// joint count in run_joints_N.cpp so the firmware's loop compiles in parallel): the options, the stop
-// request and the one-line errors.
+// ntoa-controller's parts (main.cpp: the command line; controller_run.hpp: the cycles, instantiated for 6, 7
+// and 8 joints in controller_run.cpp): the options, the stop request and the one-line errors.
 #pragma once
 
 #include <atomic>

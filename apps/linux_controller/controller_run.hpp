@@ -9,11 +9,10 @@
 #include <nlohmann/json.hpp>
 
 #include "controller.hpp"
-#include "ntoa/app/control_loop.hpp"
+#include "ntoa/cell/arm_instances.hpp"
 #include "ntoa/control/discrete_gains.hpp"
 #include "ntoa/hal/posix_clock.hpp"
 #include "ntoa/hal/socketcan_port.hpp"
-#include "ntoa/scalar/fixed_eigen.hpp"
 
 namespace ntoa::controller {
 
@@ -174,7 +173,7 @@ int run(const Options& opt, const cell::CellConfig& sc, const cell::ArmModel<Joi
   config.timing.budget_us = static_cast<std::uint32_t>(opt.budget_us);
   config.timing.late_after_us = config.timing.period_us / 10;
   CycleSchedule schedule(opt, config.timing.period_us);
-  app::ControlLoop<RobotModel<Scalar, Joints, cell::kMaxArmLinks>, cell::kMaxObstacles> loop(port, schedule.clock());
+  cell::ArmLoop<Scalar, Joints> loop(port, schedule.clock());
   StderrLog log;
   loop.attach(log);
   const ConfigStatus status = loop.configure(model.template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config);

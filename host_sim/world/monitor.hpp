@@ -8,6 +8,7 @@
 #include <limits>
 #include <string>
 
+#include "ntoa/cell/arm_instances.hpp"  // the arms' controllers, compiled once
 #include "ntoa/control/ntoa_controller.hpp"
 #include "ntoa/sim/simulator.hpp"
 

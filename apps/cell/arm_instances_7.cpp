@@ -1,0 +1,4 @@
+// The firmware types of a cell's 7-joint arm in every scalar (arm_instances.hpp).
+#include "ntoa/cell/arm_instances.hpp"
+
+NTOA_ARM_INSTANCES(, 7)
