@@ -162,6 +162,13 @@ foreach(scalar double float fixed)
   add_test(NAME ${name} COMMAND ntoa-soak --cycles 1000000 --seed 1 --scalar ${scalar} --json ${CMAKE_CURRENT_BINARY_DIR}/soak-${scalar}.json)
   set_tests_properties(${name} PROPERTIES LABELS soak TIMEOUT 1200)
 endforeach()
+# Other arms, in the scalars the PA10's soak does not judge them in: the UR5e (6 drives) with an obstacle at
+# its elbow in Q31.32, the Panda past a point in float.
+add_test(NAME sim.SoakUr5eFixed COMMAND ntoa-soak --cycles 1000000 --seed 2 --scalar fixed
+         --scenario ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/scenarios/ur5e_elbow.json --json ${CMAKE_CURRENT_BINARY_DIR}/soak-ur5e-fixed.json)
+add_test(NAME sim.SoakPandaFloat COMMAND ntoa-soak --cycles 1000000 --seed 3 --scalar float
+         --scenario ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/scenarios/panda_point.json --json ${CMAKE_CURRENT_BINARY_DIR}/soak-panda-float.json)
+set_tests_properties(sim.SoakUr5eFixed sim.SoakPandaFloat PROPERTIES LABELS soak TIMEOUT 1200)
 
 # Static analysis of firmware/ and hal/ (tests/lint/run_lint.sh, .clang-tidy): zero findings, or a
 # suppression with its reason beside it.

@@ -4,10 +4,23 @@
 #include <stdexcept>
 
 #include "ntoa/cell/json_fields.hpp"
+#include "ntoa/control/discrete_gains.hpp"
 #include "ntoa/kinematics/forward_kinematics.hpp"
 #include "ntoa/task/paper_scenes.hpp"
 
 namespace ntoa::cell {
+
+SchemeParams<double> CellConfig::loop_params(SchemeKind scheme, double rate_hz) const {
+  SchemeParams<double> params = SchemeParams<double>::of_kind(scheme, kp, ki, kappa, escape);
+  params.keep_joint_limits = keep_joint_limits;
+  map_gains_to_sampled_loop(params.kp, params.ki, 1.0 / rate_hz);
+  return params;
+}
+
+bool same_arm(const CellConfig& a, const CellConfig& b) {
+  return a.robot == b.robot && a.robot_block.has_value() == b.robot_block.has_value() && a.joints() == b.joints() &&
+         (a.robot != "pa10" || a.robot_block || a.tool_length_m == b.tool_length_m);
+}
 
 Eigen::VectorXd default_initial_joints(const std::string& robot) {
   constexpr double kPi = detail::kPi;

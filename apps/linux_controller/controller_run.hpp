@@ -10,7 +10,6 @@
 
 #include "controller.hpp"
 #include "ntoa/cell/arm_instances.hpp"
-#include "ntoa/control/discrete_gains.hpp"
 #include "ntoa/hal/posix_clock.hpp"
 #include "ntoa/hal/socketcan_port.hpp"
 
@@ -163,9 +162,7 @@ int run(const Options& opt, const cell::CellConfig& sc, const cell::ArmModel<Joi
   std::string rt_note = "normal scheduling (no --realtime)";
   if (opt.realtime > 0) hal::request_realtime(opt.realtime, rt_note);
 
-  SchemeParams<double> params = SchemeParams<double>::of_kind(opt.scheme, sc.kp, sc.ki, sc.kappa, sc.escape);
-  params.keep_joint_limits = sc.keep_joint_limits;
-  map_gains_to_sampled_loop(params.kp, params.ki, 1.0 / opt.rate_hz);
+  const SchemeParams<double> params = sc.loop_params(opt.scheme, opt.rate_hz);
   ObstacleSet<Scalar, cell::kMaxObstacles> obstacles;
   for (const auto& ob : sc.obstacles) obstacles.add(ob.template cast<Scalar>());
   app::LoopConfig config;

@@ -38,7 +38,7 @@ void judge_frame_faults(const FrameFaults& f, const CycleView& v, long cycle, So
   for (FaultClass fc : {FaultClass::drop, FaultClass::delay, FaultClass::reorder}) {
     s.classes[name(fc)].masked += f.on_stale_answers[static_cast<std::size_t>(fc)];
   }
-  for (int j = 0; j < 7; ++j) {
+  for (int j = 0; j < v.joints; ++j) {
     const auto jj = static_cast<std::size_t>(j);
     const FaultClass fault = f.state[jj];
     if (fault == FrameFaults::kNone || fault == FaultClass::duplicate) continue;
@@ -60,8 +60,8 @@ void judge_frame_faults(const FrameFaults& f, const CycleView& v, long cycle, So
   if (f.sync != FrameFaults::kNone && f.sync != FaultClass::duplicate) {
     FaultTally& c = tally(f.sync);
     bool all_missing = true, drives_answered = true;
-    for (int j = 0; j < 7; ++j) all_missing = all_missing && v.sample_age[static_cast<std::size_t>(j)] > 0;
-    for (int j = 0; j < 7; ++j) drives_answered = drives_answered && (!v.drive_operational[static_cast<std::size_t>(j)] || v.sample_age[static_cast<std::size_t>(j)] == 0 || f.state[static_cast<std::size_t>(j)] != FrameFaults::kNone || v.out_of_range_joint == j);
+    for (int j = 0; j < v.joints; ++j) all_missing = all_missing && v.sample_age[static_cast<std::size_t>(j)] > 0;
+    for (int j = 0; j < v.joints; ++j) drives_answered = drives_answered && (!v.drive_operational[static_cast<std::size_t>(j)] || v.sample_age[static_cast<std::size_t>(j)] == 0 || f.state[static_cast<std::size_t>(j)] != FrameFaults::kNone || v.out_of_range_joint == j);
     if (lost_or_late(f.sync, f.sync_late) != FrameFaults::kNone) {
       if (all_missing) detect(c, 0, 0, cycle, s, name(f.sync));
       if (!all_missing) s.violation(cycle, "SYNC %s but some joint has a sample of this cycle", name(f.sync));
@@ -73,10 +73,11 @@ void judge_frame_faults(const FrameFaults& f, const CycleView& v, long cycle, So
   }
   if (f.command != FrameFaults::kNone && f.command != FaultClass::duplicate) {
     FaultTally& c = tally(f.command);
-    bool all_missed = true, none_missed = true, any_operational = false;
-    for (int j = 0; j < 7; ++j) {
+    bool all_missed = true, none_missed = true, any_operational = false, any_resynchronised = false;
+    for (int j = 0; j < v.joints; ++j) {
       if (!v.drive_operational[static_cast<std::size_t>(j)]) continue;
       any_operational = true;
+      any_resynchronised = any_resynchronised || v.drive_resynchronised[static_cast<std::size_t>(j)];
       all_missed = all_missed && v.missed_delta[static_cast<std::size_t>(j)] > 0;
       none_missed = none_missed && v.missed_delta[static_cast<std::size_t>(j)] == 0;
     }
@@ -87,8 +88,10 @@ void judge_frame_faults(const FrameFaults& f, const CycleView& v, long cycle, So
       if (!all_missed) s.violation(cycle, "command %s not counted as missed by every drive", name(f.command));
     } else if (none_missed) {
       ++c.harmless;
-    } else if (f.sync != FrameFaults::kNone) {
-      ++c.masked;  // drives without this cycle's SYNC cannot match the command to their period
+    } else if (f.sync != FrameFaults::kNone || any_resynchronised) {
+      // Drives without this cycle's SYNC (lost, or refused as the first after a gap while their checker
+      // resynchronises) cannot match the command to their period.
+      ++c.masked;
     } else {
       s.violation(cycle, "a command reordered within its cycle was missed");
     }

@@ -1,6 +1,7 @@
 // ntoa-soak: the fault-injection soak on the loopback bus (docs/reliability.md). The firmware ControlLoop
-// (in double, float or Q31.32: --scalar) and seven drive emulators run episode after episode of the
-// paper's point and window scenes for a given number of 1 kHz cycles, under a seeded random mix of dropped, corrupted, delayed,
+// (in double, float or Q31.32: --scalar) and a drive emulator per joint run episode after episode of its
+// scenes (the paper's point and window unless --scenario names one to four cells of one arm: any built-in
+// arm or robot block, the position task) for a given number of 1 kHz cycles, under a seeded random mix of dropped, corrupted, delayed,
 // duplicated and reordered frames, silenced drives, a babbling (flooding) node, bus-off windows and
 // protected joint states carrying out-of-range positions. After a SAFE_STOP or FAULT the soak clears the
 // fault and sends the reset command, as an operator would, and measures the recovery.
@@ -13,9 +14,12 @@
 // by one from the receivers' E2E verdicts: account_duplicates), recoveries, peak RSS constant after the
 // first episode. Exit 0 when every check held, 1 otherwise.
 //
-// Usage: ntoa-soak [--cycles N] [--seed S] [--scalar double|float|fixed] [--json FILE] [--markdown FILE]
+// Usage: ntoa-soak [--cycles N] [--seed S] [--scalar double|float|fixed] [--scenario point|window|FILE]... [--json FILE]
+//                  [--markdown FILE]
 #include "ntoa/cli/cli_support.hpp"
 #include <sys/resource.h>
+
+#include <nlohmann/json.hpp>
 
 #include <array>
 #include <cmath>
@@ -28,13 +32,12 @@
 #include <new>
 #include <string>
 
-#include "ntoa/app/control_loop.hpp"
+#include "ntoa/cell/arm_instances.hpp"
+#include "ntoa/control/discrete_gains.hpp"
 #include "ntoa/hal/loopback_bus.hpp"
-#include "ntoa/scalar/fixed_eigen.hpp"
 #include "ntoa/sim/cycle_rig.hpp"
 #include "ntoa/sim/drive_emulator.hpp"
 #include "ntoa/sim/fault_injector.hpp"
-#include "ntoa/task/paper_scenes.hpp"
 #include "ntoa/sim/receive_tap.hpp"
 #include "ntoa/sim/soak_judge.hpp"
 #include "ntoa/sim/splitmix64.hpp"
@@ -81,12 +84,12 @@ long peak_rss_kb() {
   return u.ru_maxrss;
 }
 
-Episode plan_episode(Random& rnd) {
+Episode plan_episode(Random& rnd, int joints) {
   Episode e;
-  if (rnd.chance(0.5)) e.silence = {rnd.in(1500, 9000), rnd.in(5, 300), static_cast<int>(rnd.in(1, 7)), 0};
+  if (rnd.chance(0.5)) e.silence = {rnd.in(1500, 9000), rnd.in(5, 300), static_cast<int>(rnd.in(1, joints)), 0};
   if (rnd.chance(0.3)) e.bus_off = {rnd.in(1500, 9000), rnd.in(2, 100), 0, 0};
   if (rnd.chance(0.5)) e.babble = {rnd.in(1500, 9000), rnd.in(5, 400), 0, static_cast<int>(rnd.in(1, 40))};
-  if (rnd.chance(0.5)) e.out_of_range = {rnd.in(1500, 9000), rnd.in(1, 50), static_cast<int>(rnd.in(1, 7)), 0};
+  if (rnd.chance(0.5)) e.out_of_range = {rnd.in(1500, 9000), rnd.in(1, 50), static_cast<int>(rnd.in(1, joints)), 0};
   return e;
 }
 
@@ -113,9 +116,9 @@ void send_out_of_range(hal::CanPort& port, int joint, std::uint64_t cycle, Rando
 }
 
 // The receivers' reject counters, for the taps between them and the bus (sim::ReceiveTap).
-template <typename Scalar>
+template <typename Scalar, int J>
 struct LoopCounts final : sim::E2eCountSource {
-  const app::ControlLoop<ntoa::RobotModel<Scalar, 7, 4>, 1>* loop = nullptr;
+  const cell::ArmLoop<Scalar, J>* loop = nullptr;
   sim::E2eCounts e2e_counts() const override {
     return {loop->rejected(app::Reject::repeated), loop->rejected(app::Reject::wrong_sequence), loop->rejected(app::Reject::wrong_crc),
             loop->rejected(app::Reject::out_of_range)};
@@ -130,63 +133,67 @@ struct DriveCounts final : sim::E2eCountSource {
   }
 };
 
-constexpr std::uint32_t kStateIds[7] = {protocol::kJointStateBase + 1, protocol::kJointStateBase + 2, protocol::kJointStateBase + 3,
-                                        protocol::kJointStateBase + 4, protocol::kJointStateBase + 5, protocol::kJointStateBase + 6,
-                                        protocol::kJointStateBase + 7};
+// The joint states' ids, drive 1 first (an arm of J joints uses the first J).
+constexpr std::array<std::uint32_t, protocol::kMaxBusJoints> state_ids() {
+  std::array<std::uint32_t, protocol::kMaxBusJoints> ids{};
+  for (std::size_t j = 0; j < ids.size(); ++j) ids[j] = static_cast<std::uint32_t>(protocol::kJointStateBase + 1 + j);
+  return ids;
+}
+constexpr std::array<std::uint32_t, protocol::kMaxBusJoints> kStateIds = state_ids();
 constexpr std::uint32_t kDriveStreamIds[2] = {protocol::kSyncId, protocol::kJointCommandId};
 
 // The controller and every drive read the bus through a tap.
-template <typename Scalar>
+template <typename Scalar, int J>
 struct Rig {
   Rig() {
-    controller_tap.attach(cycle.bus().port(kController), kStateIds, 7);
+    controller_tap.attach(cycle.bus().port(kController), kStateIds.data(), J);
     loop_counts.loop = &cycle.loop();
     controller_tap.set_source(loop_counts);
-    for (int j = 0; j < 7; ++j) {
+    for (int j = 0; j < J; ++j) {
       const auto jj = static_cast<std::size_t>(j);
       drive_taps[jj].attach(cycle.bus().port(1 + j), kDriveStreamIds, 2);
       drive_counts[jj].drive = cycle.drive_slot(j);
       drive_ports[jj] = &drive_taps[jj];
     }
   }
-  app::ControlLoop<ntoa::RobotModel<Scalar, 7, 4>, 1>& loop() { return cycle.loop(); }
-  const app::ControlLoop<ntoa::RobotModel<Scalar, 7, 4>, 1>& loop() const { return cycle.loop(); }
+  cell::ArmLoop<Scalar, J>& loop() { return cycle.loop(); }
+  const cell::ArmLoop<Scalar, J>& loop() const { return cycle.loop(); }
 
   sim::SettableClock clock;
   sim::ReceiveTap controller_tap;
-  sim::CycleRig<RobotModel<Scalar, 7, 4>, 1> cycle{clock, controller_tap};
-  LoopCounts<Scalar> loop_counts;
-  std::array<sim::ReceiveTap, 7> drive_taps;
-  std::array<DriveCounts, 7> drive_counts;
-  std::array<hal::CanPort*, 7> drive_ports{};
+  sim::CycleRig<cell::ArmControllerModel<Scalar, J>, cell::kMaxObstacles> cycle{clock, controller_tap};
+  LoopCounts<Scalar, J> loop_counts;
+  std::array<sim::ReceiveTap, J> drive_taps;
+  std::array<DriveCounts, J> drive_counts;
+  std::array<hal::CanPort*, J> drive_ports{};
   sim::DriveCounters retired;  // counters of the drives of finished episodes
 };
 
-template <typename Scalar>
-void home_drives(Rig<Scalar>& rig, const RobotModel<double, 7, 4>& model) {
+template <typename Scalar, int J>
+void home_drives(Rig<Scalar, J>& rig, const cell::ArmModel<J>& model, const Vector<double, J>& home_rad) {
   if (rig.cycle.has_drives()) {
-    for (int j = 0; j < 7; ++j) {
+    for (int j = 0; j < J; ++j) {
       const auto& c = rig.cycle.drive(j).counters();
       rig.retired.wrong_crc += c.wrong_crc;
       rig.retired.repeated += c.repeated;
       rig.retired.commands_lost += c.commands_lost;
     }
   }
-  rig.cycle.boot_drives(paper_initial_joints(), model.joint_velocity_max_radps, sim::DriveConfig{}, rig.drive_ports.data());
-  for (std::size_t j = 0; j < 7; ++j) rig.drive_taps[j].set_source(rig.drive_counts[j]);
+  rig.cycle.boot_drives(home_rad, model.joint_velocity_max_radps, sim::DriveConfig{}, rig.drive_ports.data());
+  for (std::size_t j = 0; j < J; ++j) rig.drive_taps[j].set_source(rig.drive_counts[j]);
 }
 
-template <typename Scalar>
-long drives_total(const Rig<Scalar>& rig, long sim::DriveCounters::*field) {
+template <typename Scalar, int J>
+long drives_total(const Rig<Scalar, J>& rig, long sim::DriveCounters::*field) {
   long n = rig.retired.*field;
-  for (int j = 0; j < 7; ++j) n += rig.cycle.drive(j).counters().*field;
+  for (int j = 0; j < J; ++j) n += rig.cycle.drive(j).counters().*field;
   return n;
 }
 
-template <typename Scalar>
-void check_command(const app::ControlLoop<ntoa::RobotModel<Scalar, 7, 4>, 1>& loop, const Vector<double, 7>& limit, long cycle, Soak& s) {
-  const Vector<double, 7> qd = scalar_cast<double>(loop.last_command());
-  for (int j = 0; j < 7; ++j) {
+template <typename Scalar, int J>
+void check_command(const cell::ArmLoop<Scalar, J>& loop, const Vector<double, J>& limit, long cycle, Soak& s) {
+  const Vector<double, J> qd = scalar_cast<double>(loop.last_command());
+  for (int j = 0; j < J; ++j) {
     if (!std::isfinite(qd(j))) s.violation(cycle, "non-finite command");
     if (std::fabs(qd(j)) > limit(j)) s.violation(cycle, "command beyond the joint's velocity limit");
     if (loop.state() != app::LoopState::operational && qd(j) != 0.0) s.violation(cycle, "non-zero command outside OPERATIONAL");
@@ -198,14 +205,14 @@ void check_command(const app::ControlLoop<ntoa::RobotModel<Scalar, 7, 4>, 1>& lo
 // must have a cause that is no duplicate (a crafted state with the counter, a wrapped counter), and the
 // taps must have seen every repeat the receivers counted; the drives all see the same SYNC and command
 // frames, so each drive's tally must be the first drive's.
-template <typename Scalar>
-void account_duplicates(const Rig<Scalar>& rig, const sim::FaultInjector& injector, long cycles, Soak& s) {
+template <typename Scalar, int J>
+void account_duplicates(const Rig<Scalar, J>& rig, const sim::FaultInjector& injector, long cycles, Soak& s) {
   const sim::RepeatTally& at_controller = rig.controller_tap.tally();
   const sim::RepeatTally& at_drives = rig.drive_taps[0].tally();
   for (const auto& tap : rig.drive_taps) {
     if (tap.tally() != at_drives) s.violation(cycles, "the drives differ in the SYNC and command frames they refused as repeated");
   }
-  if (at_controller.repeats != rig.loop().rejected(app::Reject::repeated) || 7 * at_drives.repeats != drives_total(rig, &sim::DriveCounters::repeated)) {
+  if (at_controller.repeats != rig.loop().rejected(app::Reject::repeated) || J * at_drives.repeats != drives_total(rig, &sim::DriveCounters::repeated)) {
     s.violation(cycles, "a repeated frame the receivers counted was not seen through their taps");
   }
   const long unexplained = at_controller.unexplained + at_drives.unexplained;
@@ -220,18 +227,25 @@ void account_duplicates(const Rig<Scalar>& rig, const sim::FaultInjector& inject
   s.repeats_wrapped = at_controller.wrapped + at_drives.wrapped;
 }
 
+constexpr std::size_t kMaxScenes = 4;
+
 struct Options {
   long cycles = 1000000;
   std::uint64_t seed = 1;
   std::string scalar = "double", json_path, md_path;
+  std::vector<std::string> scenarios{"point", "window"};
+  std::vector<cell::CellConfig> scenes;  // resolved from `scenarios`: one arm, the position task
 };
 
 int write_reports(const Soak& s, const Options& o) {
   const std::string& json_path = o.json_path;
   const std::string& md_path = o.md_path;
   const std::uint64_t seed = o.seed;
-  std::printf("\nsoak: %ld cycles, %ld episodes, seed %llu, controller in %s\n", s.cycles, s.episodes,
-              static_cast<unsigned long long>(seed), o.scalar.c_str());
+  std::string scenes;
+  for (const auto& c : o.scenes) scenes += (scenes.empty() ? "" : ", ") + c.name;
+  const std::string& robot = o.scenes.front().robot;
+  std::printf("\nsoak: %ld cycles, %ld episodes, seed %llu, controller in %s, %s (%d joints): %s\n", s.cycles, s.episodes,
+              static_cast<unsigned long long>(seed), o.scalar.c_str(), robot.c_str(), o.scenes.front().joints(), scenes.c_str());
   std::printf("%-12s %10s %10s %10s %8s %8s  %s\n", "fault", "injected", "detected", "harmless", "hidden", "latency", "detected as");
   for (const auto& [name, c] : s.classes) {
     std::printf("%-12s %10ld %10ld %10ld %8ld %8ld  %s\n", name.c_str(), c.injected, c.detected, c.harmless, c.masked, c.worst_latency,
@@ -247,7 +261,8 @@ int write_reports(const Soak& s, const Options& o) {
               s.rss_after_first_kb, s.rss_end_kb);
   if (!json_path.empty()) {
     std::ofstream j(json_path);
-    j << "{\"scalar\": \"" << o.scalar << "\", \"cycles\": " << s.cycles << ", \"episodes\": " << s.episodes << ", \"seed\": " << seed << ", \"classes\": {";
+    j << "{\"scalar\": \"" << o.scalar << "\", \"robot\": " << nlohmann::json(robot) << ", \"joints\": " << o.scenes.front().joints()
+      << ", \"scenes\": " << nlohmann::json(o.scenarios) << ", \"cycles\": " << s.cycles << ", \"episodes\": " << s.episodes << ", \"seed\": " << seed << ", \"classes\": {";
     bool first = true;
     for (const auto& [name, c] : s.classes) {
       j << (first ? "" : ", ") << "\"" << name << "\": {\"injected\": " << c.injected << ", \"detected\": " << c.detected
@@ -261,7 +276,7 @@ int write_reports(const Soak& s, const Options& o) {
   }
   if (!md_path.empty()) {
     std::ofstream m(md_path);
-    m << "Soak of the " << o.scalar << " controller: " << s.cycles << " cycles (1 kHz, " << s.cycles / 1000 << " s simulated), " << s.episodes << " episodes, seed " << seed
+    m << "Soak of the " << o.scalar << " controller (" << robot << ": " << scenes << "): " << s.cycles << " cycles (1 kHz, " << s.cycles / 1000 << " s simulated), " << s.episodes << " episodes, seed " << seed
       << ".\n\n| fault class | injected | detected | reordered within the cycle: verified harmless | hidden by another fault or a resynchronisation | worst latency (cycles) | detected as |\n|---|---:|---:|---:|---:|---:|---|\n";
     for (const auto& [name, c] : s.classes) {
       m << "| " << name << " | " << c.injected << " | " << c.detected << " | " << c.harmless << " | " << c.masked << " | " << c.worst_latency
@@ -281,18 +296,17 @@ int write_reports(const Soak& s, const Options& o) {
 struct CycleFaults {
   bool running = false, bus_off_now = false, operational_before = false, inject_range = false;
   std::uint32_t out_of_range_before = 0;
-  std::array<long, 7> missed_before{};
-  std::array<bool, 7> operational_at_start{};
+  std::array<long, protocol::kMaxBusJoints> missed_before{}, wrong_sequence_before{};
+  std::array<bool, protocol::kMaxBusJoints> operational_at_start{};
 };
 
-template <typename Scalar>
+template <typename Scalar, int J>
 class SoakRun {
  public:
-  SoakRun(const Options& o, Rig<Scalar>& rig)
-      : o_(o), rig_(rig), rnd_(o.seed), model_(pa10_model<double>()),
-        params_(SchemeParams<double>::ntoa(10, 10, kPaperKappa, paper_escape_profile())), spec_(fault_spec(o.seed)),
+  SoakRun(const Options& o, const cell::ArmModel<J>& model, Rig<Scalar, J>& rig)
+      : o_(o), rig_(rig), rnd_(o.seed), model_(model), spec_(fault_spec(o.seed)),
         injector_(spec_, kController, model_.joint_velocity_max_radps, config_.max_missed_cycles), intruder_(rig.cycle.spare_port(0)),
-        path_(paper_circle()), step_s_(ScalarTraits<Scalar>::from_double(kH)) {
+        step_s_(ScalarTraits<Scalar>::from_double(kH)) {
     rig_.cycle.bus().set_fault_hook(&injector_);
     for (const char* name : {"babbling", "bus_off", "corrupt", "delay", "drop", "duplicate", "out_of_range", "reorder", "silence"}) {
       s_.classes[name];  // every key exists before the loop: the map allocates nothing inside it
@@ -325,7 +339,7 @@ class SoakRun {
     return spec;
   }
 
-  // A new episode: the other scene, drives at home, a new fault plan.
+  // A new episode: the next scene, drives at home, a new fault plan.
   bool start_episode(long cycle) {
     auto& s = s_;
     auto& rig = rig_;
@@ -333,14 +347,21 @@ class SoakRun {
       s.rss_after_first_kb = peak_rss_kb();
       allocations_at_first_episode_ = allocations_so_far();
     }
-    ObstacleSet<double, 1> obstacles;
-    obstacles.add(s.episodes % 2 == 0 ? paper_point_obstacle() : paper_window_obstacle());
-    ObstacleSet<Scalar, 1> scalar_obstacles;
-    scalar_obstacles.add(obstacles[0].template cast<Scalar>());
-    if (rig.loop().configure(pa10_model<Scalar>(), params_.template cast<Scalar>(), scalar_obstacles, config_) != ConfigStatus::ok) return false;
+    scene_ = &o_.scenes[static_cast<std::size_t>(s.episodes) % o_.scenes.size()];
+    path_steps_ = std::lround(scene_->path.duration_s / kH);
+    ObstacleSet<Scalar, cell::kMaxObstacles> obstacles;
+    for (const auto& ob : scene_->obstacles) obstacles.add(ob.template cast<Scalar>());
+    const SchemeParams<double> params = scene_->loop_params(SchemeKind::ntoa, 1.0 / kH);
+    const ConfigStatus status = rig.loop().configure(model_.template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config_);
+    if (status != ConfigStatus::ok) {
+      const bool loop_field = status == ConfigStatus::invalid_loop_config;
+      std::fprintf(stderr, "ntoa-soak: %s: the controller's configuration was refused: %s%s%s\n", scene_->name.c_str(), ntoa::to_string(status),
+                   loop_field ? ", " : "", loop_field ? app::to_string(rig.loop().refused_field()) : "");
+      return false;
+    }
     rig.cycle.bus().set_bus_state(hal::BusState::error_active);
-    home_drives(rig, model_);
-    ep_ = plan_episode(rnd_);
+    home_drives(rig, model_, Vector<double, J>(scene_->theta0_rad));
+    ep_ = plan_episode(rnd_, J);
     ++s.episodes;
     episode_cycle_ = 0;
     k_traj_ = -1;
@@ -359,8 +380,9 @@ class SoakRun {
     injector_.clear_frame_faults();
     rig.controller_tap.begin_cycle(cycle);
     for (auto& tap : rig.drive_taps) tap.begin_cycle(cycle);
-    for (int j = 0; j < 7; ++j) {
+    for (int j = 0; j < J; ++j) {
       f.missed_before[static_cast<std::size_t>(j)] = rig.cycle.drive(j).counters().commands_missed;
+      f.wrong_sequence_before[static_cast<std::size_t>(j)] = rig.cycle.drive(j).counters().wrong_sequence;
       f.operational_at_start[static_cast<std::size_t>(j)] = rig.cycle.drive(j).nmt_state() == protocol::NmtState::operational;
     }
     if (ep.silence.length > 0) {
@@ -392,7 +414,7 @@ class SoakRun {
     auto& rig = rig_;
     auto& ep = ep_;
     const long episode_cycle = episode_cycle_;
-    const double t = static_cast<double>(k_traj_ < 0 ? 0 : k_traj_ % 10001) * kH;
+    const double t = static_cast<double>(k_traj_ < 0 ? 0 : k_traj_ % (path_steps_ + 1)) * kH;  // the path repeats
     rig.clock.set_us(static_cast<std::uint64_t>(cycle) * 1000u);
     rig.cycle.start_cycle();
     if (ep.babble.active(episode_cycle) && !f.bus_off_now) {
@@ -408,25 +430,27 @@ class SoakRun {
       rig.cycle.bus().set_fault_hook(&injector_);
     }
     rig.cycle.drives_answer();
-    rig.cycle.compute(scalar_cast<Scalar>(path_.position_m(t)), scalar_cast<Scalar>(path_.velocity_mps(t)), step_s_);
+    rig.cycle.compute(scalar_cast<Scalar>(scene_->path.position_m(t)), scalar_cast<Scalar>(scene_->path.velocity_mps(t)), step_s_);
     rig.controller_tap.settle();  // its read is bounded: the last frame read may be followed by no request
     rig.cycle.drives_read();
     hal::CanFrame drain;
     while (intruder_.receive(drain) == hal::CanStatus::ok) {
     }
-    rig.cycle.advance(kH, Vector<double, 7>::Zero());
+    rig.cycle.advance(kH, Vector<double, J>::Zero());
   }
 
   void judge_cycle(long cycle, const CycleFaults& f) {
     auto& s = s_;
     auto& rig = rig_;
     CycleView view;
-    for (int j = 0; j < 7; ++j) {
+    view.joints = J;
+    for (int j = 0; j < J; ++j) {
       const auto jj = static_cast<std::size_t>(j);
       view.sample_age[jj] = rig.loop().sample_age(j);
       view.missed_delta[jj] = rig.cycle.drive(j).counters().commands_missed - f.missed_before[jj];
       view.drive_operational[jj] = f.operational_at_start[jj] && rig.cycle.drive(j).nmt_state() == protocol::NmtState::operational;
       view.state_verdict[jj] = rig.controller_tap.verdict(j);
+      view.drive_resynchronised[jj] = rig.cycle.drive(j).counters().wrong_sequence > f.wrong_sequence_before[jj];
     }
     view.out_of_range_joint = f.inject_range ? ep_.out_of_range.joint - 1 : -1;
     const bool sync_fault_now = injector_.frame_faults().sync != sim::FrameFaults::kNone;
@@ -514,8 +538,8 @@ class SoakRun {
       c.detected_as = how;
     };
     frame_class("corrupt", sim::FaultClass::corrupt,
-                rig.loop().rejected(app::Reject::wrong_crc) + drives_total(rig, &sim::DriveCounters::wrong_crc) / 7,
-                "E2E CRC (controller rejects + drive rejects / 7)");
+                rig.loop().rejected(app::Reject::wrong_crc) + drives_total(rig, &sim::DriveCounters::wrong_crc) / J,
+                "E2E CRC (controller rejects + drive rejects / the number of drives)");
     account_duplicates(rig, injector_, cycles, s);
     // Drops, delays and reorders: injected from the injector_, detected frame by frame (judge_frame_faults).
     const auto judged_class = [&](const char* name, sim::FaultClass fc, const char* how) {
@@ -542,16 +566,16 @@ class SoakRun {
   }
 
   const Options& o_;
-  Rig<Scalar>& rig_;
+  Rig<Scalar, J>& rig_;
   Soak s_;
   Random rnd_;
-  const RobotModel<double, 7, 4> model_;
-  const SchemeParams<double> params_;
+  const cell::ArmModel<J> model_;
   app::LoopConfig config_;
   sim::FaultSpec spec_;
   sim::FaultInjector injector_;
   hal::CanPort& intruder_;
-  const CirclePath path_;
+  const cell::CellConfig* scene_ = nullptr;  // this episode's, one of o_.scenes
+  long path_steps_ = 0;
   const Scalar step_s_;
   long allocations_at_first_episode_ = -1;
   Episode ep_;
@@ -563,10 +587,27 @@ class SoakRun {
   std::uint32_t last_rejected_ = 0;
 };
 
-template <typename Scalar>
-int run_soak(const Options& o) {
-  static Rig<Scalar> rig;
-  return SoakRun<Scalar>(o, rig).run();
+template <typename Scalar, int J>
+int run_soak(const Options& o, const cell::ArmModel<J>& model) {
+  static Rig<Scalar, J> rig;
+  return SoakRun<Scalar, J>(o, model, rig).run();
+}
+
+// The soak's scenes: each a cell (point, window or a scenario file) of the first one's arm, with the
+// position task. Returns "" or a one-line refusal naming the option.
+std::string resolve_scenes(Options& o) {
+  if (o.scenarios.size() > kMaxScenes) return "--scenario: at most " + std::to_string(kMaxScenes) + " scenes";
+  for (const std::string& name : o.scenarios) {
+    cell::CellConfig c;
+    std::string error;
+    if (!cell::resolve_cell(name, c, error)) return error;
+    if (c.task != cell::TaskKind::position) return "--scenario " + name + ": task: the soak runs the position task";
+    if (!o.scenes.empty() && !cell::same_arm(c, o.scenes.front())) {
+      return "--scenario " + name + ": its arm (" + c.robot + ") is not the first scene's (" + o.scenes.front().robot + "); one soak runs one arm";
+    }
+    o.scenes.push_back(c);
+  }
+  return "";
 }
 
 }  // namespace
@@ -580,14 +621,22 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.seed, "the seed of the fault schedule and the soak's own schedule (default 1)")->check(cli::count());
   ScalarKind scalar = ScalarKind::double_;
   cli::add_scalar_option(app, scalar);
+  app.add_option("--scenario", o.scenarios, "a scene, point, window or a scenario file (1 to 4, episodes take them in turn; default: point and window)")
+      ->take_all();
   app.add_option("--json", o.json_path, "the summary as JSON")->check(cli::writable_file());
   app.add_option("--markdown", o.md_path, "the summary as a Markdown section (docs/reliability.md)")->check(cli::writable_file());
   if (const int status = cli::parse(app, argc, argv); status >= 0) return status;
   o.scalar = to_string(scalar);
-  switch (scalar) {
-    case ScalarKind::double_: return run_soak<double>(o);
-    case ScalarKind::float_: return run_soak<float>(o);
-    case ScalarKind::fixed: return run_soak<Q32>(o);
+  if (const std::string refusal = resolve_scenes(o); !refusal.empty()) {
+    std::fprintf(stderr, "ntoa-soak: %s\n", refusal.c_str());
+    return cli::kExitUsage;
   }
-  return cli::kExitUsage;
+  return o.scenes.front().visit_arm([&](const auto& model) {
+    switch (scalar) {
+      case ScalarKind::double_: return run_soak<double>(o, model);
+      case ScalarKind::float_: return run_soak<float>(o, model);
+      case ScalarKind::fixed: return run_soak<Q32>(o, model);
+    }
+    return cli::kExitUsage;
+  });
 }

@@ -8,8 +8,10 @@
 #include "ntoa/app/control_loop.hpp"
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/kinematics/pa10.hpp"
+#include "ntoa/sim/cycle_rig.hpp"
 #include "ntoa/sim/receive_tap.hpp"
 #include "ntoa/sim/soak_judge.hpp"
+#include "ntoa/task/paper_scenes.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -156,4 +158,53 @@ TEST(SoakJudge, EveryRepeatedRejectHasItsCause) {
 
   rig.run({1, 2, 3, 4, 5, 6, 7, 4});  // a frame delivered twice, not back to back: no cause the E2E design has
   LONGS_EQUAL(1, rig.tap.tally().unexplained);
+}
+
+// Found by the soak (a UR5e, seed 2, cycle 977470): the first SYNC after a bus-off window is out of sequence,
+// so every drive refuses it while its checker resynchronises and cannot match that cycle's command to a
+// period; that command had been reordered within its cycle. Drives and loop as the soak runs them.
+TEST(SoakJudge, ACommandInTheCycleTheDrivesResynchroniseIsHiddenNotMissed) {
+  sim::SettableClock clock;
+  sim::CycleRig<Pa10Model<double>, 1> rig{clock};
+  ObstacleSet<double, 1> obstacles;
+  CHECK_TRUE(rig.loop().configure(pa10_model<double>(), SchemeParams<double>::ntoa(10, 10, 1, {0.2, 0.05, 2.0}), obstacles,
+                                  app::LoopConfig{}) == ConfigStatus::ok);
+  rig.boot_drives(paper_initial_joints(), pa10_model<double>().joint_velocity_max_radps, sim::DriveConfig{});
+  long cycle = 0;
+  const auto run = [&] {
+    clock.set_us(static_cast<std::uint64_t>(cycle++) * 1000u);
+    rig.cycle(paper_circle().position_m(0.0), Vector3<double>::Zero(), 1e-3);
+    rig.advance(1e-3, Vector<double, 7>::Zero());  // each drive's deadline check for the period
+  };
+  for (int k = 0; k < 50; ++k) run();
+  CHECK_TRUE(rig.drive(0).nmt_state() == protocol::NmtState::operational);
+  rig.bus().set_bus_state(hal::BusState::bus_off);
+  for (int k = 0; k < 76; ++k) run();  // the soak's window: the SYNC counter moves on by 12 (mod 16)
+  rig.bus().set_bus_state(hal::BusState::error_active);
+  std::array<long, 7> missed{}, resynced{};
+  for (int j = 0; j < 7; ++j) {
+    missed[static_cast<std::size_t>(j)] = rig.drive(j).counters().commands_missed;
+    resynced[static_cast<std::size_t>(j)] = rig.drive(j).counters().wrong_sequence;
+  }
+  run();  // the bus is back: SYNC and command go out, every drive refuses the SYNC
+  sim::CycleView v;
+  for (int j = 0; j < 7; ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    v.drive_operational[jj] = rig.drive(j).nmt_state() == protocol::NmtState::operational;
+    v.missed_delta[jj] = rig.drive(j).counters().commands_missed - missed[jj];
+    v.drive_resynchronised[jj] = rig.drive(j).counters().wrong_sequence > resynced[jj];
+    CHECK_TRUE(v.drive_operational[jj]);
+    CHECK_TRUE(v.missed_delta[jj] > 0);
+    CHECK_TRUE(v.drive_resynchronised[jj]);
+  }
+  sim::FrameFaults reordered_command;
+  reordered_command.command = sim::FaultClass::reorder;
+  sim::Soak s;
+  sim::judge_frame_faults(reordered_command, v, cycle, s);
+  LONGS_EQUAL(0, s.violations);
+  LONGS_EQUAL(1, s.classes["reorder"].masked);
+
+  v.drive_resynchronised.fill(false);  // missed by every drive for no such reason: still a violation
+  sim::judge_frame_faults(reordered_command, v, cycle, s);
+  LONGS_EQUAL(1, s.violations);
 }

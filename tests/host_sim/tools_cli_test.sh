@@ -18,6 +18,29 @@ expect_error "--cycles: Value 0 not in range" "$soak" --cycles 0
 expect_error "--seed: '-1' is not a non-negative integer" "$soak" --seed -1
 expect_error "--cycles: At Most 1 required but received 2" "$soak" --cycles 5 --cycles 6
 expect_error "--json: cannot write into '/nonexistent'" "$soak" --cycles 10 --json /nonexistent/soak.json
+# The soak's scenes: one arm, the position task, at most four, a period the arm's table can carry at 1 kHz.
+scenes=$(dirname "$0")/scenarios
+expect_error "--scenario $scenes/ur5e_elbow.json: its arm (ur5e) is not the first scene's (pa10); one soak runs one arm" "$soak" --scenario point "$scenes/ur5e_elbow.json"
+expect_error "--scenario: at most 4 scenes" "$soak" --scenario point window point window point
+expect_error "cannot open scenario file 'none.json'" "$soak" --scenario none.json
+soak_scratch=$(mktemp -d)
+printf '{"robot": "panda", "task": "pose"}' > "$soak_scratch/pose.json"
+expect_error "--scenario $soak_scratch/pose.json: task: the soak runs the position task" "$soak" --scenario "$soak_scratch/pose.json"
+python3 - "$soak_scratch/eight.json" <<'PY'
+import json, sys
+joint = {"a_m": 0.0, "alpha_rad": 1.5707963267948966, "d_m": 0.1, "min_rad": -2.9, "max_rad": 2.9, "max_velocity_radps": 2,
+         "max_acceleration_radps2": 10}
+json.dump({"robot": {"name": "eight", "convention": "standard", "joints": [joint] * 8}, "path": {"radius_m": 0.05}}, open(sys.argv[1], "w"))
+PY
+expect_error "eight.json: the controller's configuration was refused: invalid_loop_config, timing.period_us" "$soak" --cycles 10 --scenario "$soak_scratch/eight.json"
+# shellcheck disable=SC2086
+out=$(${NTOA_RUNNER:-} "$soak" --cycles 30000 --scenario "$scenes/ur5e_elbow.json" --json "$soak_scratch/ur5e.json" 2>&1); rc=$?
+if [ "$rc" -eq 0 ] && grep -q '"robot": "ur5e", "joints": 6' "$soak_scratch/ur5e.json" && grep -q '"violations": 0' "$soak_scratch/ur5e.json"; then
+  pass "a UR5e soak of 30,000 cycles: 6 drives, no violation"
+else
+  fail "UR5e soak: rc=$rc $(tail -n 3 <<<"$out")"
+fi
+rm -rf "$soak_scratch"
 expect_error "--scenario is required" "$controller" --can vcan0
 expect_error "--can is required" "$controller" --scenario point
 expect_error "--linger: 1e300 is not in \[0, 3600\]" "$controller" --can vcan0 --scenario point --linger 1e300

@@ -18,6 +18,7 @@
 #include <cstdint>
 
 #include "ntoa/hal/can_port.hpp"
+#include "ntoa/protocol/messages.hpp"
 
 namespace ntoa::sim {
 
@@ -53,7 +54,7 @@ struct RepeatTally {
 
 class ReceiveTap final : public hal::CanPort {
  public:
-  static constexpr int kMaxStreams = 7;
+  static constexpr int kMaxStreams = protocol::kMaxBusJoints;  // a controller's: one joint state per drive
   // Frames a counter wraps over at the earliest: 16 cycles, less one for a frame that arrived a cycle late.
   static constexpr long kWrapGapCycles = 15;
 

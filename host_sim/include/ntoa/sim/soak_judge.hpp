@@ -37,10 +37,13 @@ void detect(FaultTally& c, long latency, long tolerance, long cycle, Soak& s, co
 
 // What the receivers saw of this cycle, for judging its frame faults one by one.
 struct CycleView {
-  std::array<int, 7> sample_age{};     // the controller's, after finish_cycle
-  std::array<long, 7> missed_delta{};  // each drive's commands_missed over the cycle
-  std::array<bool, 7> drive_operational{};
-  std::array<E2eVerdict, 7> state_verdict{};  // the controller's E2E verdict on each joint's last state this cycle
+  static constexpr std::size_t kMaxJoints = protocol::kMaxBusJoints;
+  int joints = 7;                                     // the arm's; the arrays' first `joints` entries are used
+  std::array<int, kMaxJoints> sample_age{};           // the controller's, after finish_cycle
+  std::array<long, kMaxJoints> missed_delta{};        // each drive's commands_missed over the cycle
+  std::array<bool, kMaxJoints> drive_operational{};
+  std::array<E2eVerdict, kMaxJoints> state_verdict{};  // the controller's E2E verdict on each joint's last state this cycle
+  std::array<bool, kMaxJoints> drive_resynchronised{};  // the drive refused a frame as out of sequence this cycle
   int out_of_range_joint = -1;         // 0-based joint of a crafted out-of-range state this cycle
   bool sync_fault_near = false;        // a SYNC fault this cycle or the last: drives may answer twice
 };

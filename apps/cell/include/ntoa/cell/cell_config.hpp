@@ -48,7 +48,15 @@ struct CellConfig {
     return cell::visit_arm(robot, tool_length_m, f);
   }
   int joints() const { return visit_arm([](const auto& m) { return std::decay_t<decltype(m)>::kJoints; }); }
+
+  // The scheme's parameters as a loop sampled at `rate_hz` runs them: the cell's gains (pole-matched where
+  // h kP >= 1: discrete_gains.hpp), kappa, escape profile and joint-limit term.
+  SchemeParams<double> loop_params(SchemeKind scheme, double rate_hz) const;
 };
+
+// Whether two cells name the same arm: the same built-in robot (and PA10 tool), or robot blocks of the same
+// name and joint count.
+bool same_arm(const CellConfig& a, const CellConfig& b);
 
 // The fields of a scenario file: the cell's, read here, and the simulation's, which the simulator reads
 // and a controller ignores.
