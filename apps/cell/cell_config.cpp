@@ -1,10 +1,12 @@
 #include "ntoa/cell/cell_config.hpp"
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
 #include "ntoa/cell/json_fields.hpp"
 #include "ntoa/control/discrete_gains.hpp"
+#include "ntoa/protocol/bus_load.hpp"
 #include "ntoa/kinematics/forward_kinematics.hpp"
 #include "ntoa/task/paper_scenes.hpp"
 
@@ -14,7 +16,20 @@ SchemeParams<double> CellConfig::loop_params(SchemeKind scheme, double rate_hz) 
   SchemeParams<double> params = SchemeParams<double>::of_kind(scheme, kp, ki, kappa, escape);
   params.keep_joint_limits = keep_joint_limits;
   map_gains_to_sampled_loop(params.kp, params.ki, 1.0 / rate_hz);
+  map_gains_to_sampled_loop(params.kp_rotation, params.ki_rotation, 1.0 / rate_hz);  // a pose task's rows
   return params;
+}
+
+std::string CellConfig::bus_rate_refusal(double rate_hz, const std::string& option) const {
+  const std::uint32_t min_us = visit_arm([](const auto& m) {
+    constexpr std::uint32_t kMinUs = protocol::min_period_us<std::decay_t<decltype(m)>::kJoints>(protocol::BusTiming{});
+    return kMinUs;
+  });
+  if (std::lround(1e6 / rate_hz) >= static_cast<long>(min_us)) return "";
+  std::ostringstream out;
+  out << option << ": " << rate_hz << " Hz is faster than the " << joints() << "-joint arm's message table allows within 60 % of the bus "
+      << "(a period of at least " << min_us << " us: at most " << static_cast<long>(1e6 / (min_us - 0.5)) << " Hz)";
+  return out.str();
 }
 
 bool same_arm(const CellConfig& a, const CellConfig& b) {

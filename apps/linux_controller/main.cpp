@@ -90,6 +90,7 @@ int main(int argc, char** argv) {
   std::string error;
   if (!ntoa::cell::resolve_cell(opt.scenario, sc, error)) return usage_error(error);
   if (sc.task != ntoa::cell::TaskKind::position) return usage_error("task: the controller carries the position task so far");
+  if (const std::string rate = sc.bus_rate_refusal(opt.rate_hz, "--rate"); !rate.empty()) return usage_error(rate);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   return sc.visit_arm([&](const auto& model) { return ntoa::controller::run_arm(opt, sc, model); });

@@ -602,6 +602,7 @@ std::string resolve_scenes(Options& o) {
     std::string error;
     if (!cell::resolve_cell(name, c, error)) return error;
     if (c.task != cell::TaskKind::position) return "--scenario " + name + ": task: the soak runs the position task";
+    if (std::string rate = c.bus_rate_refusal(1000.0, "--scenario " + name + " (the soak runs at 1 kHz)"); !rate.empty()) return rate;
     if (!o.scenes.empty() && !cell::same_arm(c, o.scenes.front())) {
       return "--scenario " + name + ": its arm (" + c.robot + ") is not the first scene's (" + o.scenes.front().robot + "); one soak runs one arm";
     }

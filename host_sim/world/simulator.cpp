@@ -216,6 +216,7 @@ std::string bus_refusal(const Scenario& sc, const RunOptions& o) {
   if (o.bus == Bus::direct) return "";
   if (o.mode != Mode::discrete) return "a bus runs the discrete firmware loop; use --mode discrete";
   if (sc.task != cell::TaskKind::position) return "task: bus runs carry the position task so far";
+  if (std::string rate = sc.bus_rate_refusal(o.rate_hz, "--rate"); !rate.empty()) return rate;
   for (const auto& [joint, from_s] : o.faults.silences) {
     if (joint < 1 || joint > sc.joints()) {
       return "--silence: joint " + std::to_string(joint) + ", but the arm has " + std::to_string(sc.joints()) + " joints";

@@ -411,8 +411,12 @@ TEST(ArmRuns, SixSevenAndEightJointArmsRunOverTheLoopbackBusAsTheyRunDirect) {
     CHECK(stopped.bus.safe_stop_at_s >= 1.0 && stopped.bus.safe_stop_at_s <= 1.0 + 2.0 / arm.rate_hz + 1e-9);
     LONGS_EQUAL(0, stopped.bus.unsafe_commands);
   }
-  // At 1 kHz the 8-joint arm's table needs 65 % of the bus: the loop refuses the period by name.
+  // At 1 kHz the 8-joint arm's table needs 65 % of the bus: the run is refused naming --rate (the loop
+  // itself would refuse the period naming timing.period_us: unit.App), and 916 Hz (a period of 1092 us once rounded) is the fastest it takes.
   const RunResult fast = discrete_run(arms[2].sc, Bus::loopback, ntoa::ScalarKind::double_, 1000.0);
   CHECK_TRUE(fast.input_rejected);
-  CHECK(fast.reason.find("timing.period_us") != std::string::npos);
+  STRCMP_EQUAL("--rate: 1000 Hz is faster than the 8-joint arm's message table allows within 60 % of the bus (a period of at "
+               "least 1092 us: at most 916 Hz)", fast.reason.c_str());
+  CHECK_TRUE(discrete_run(arms[2].sc, Bus::socketcan, ntoa::ScalarKind::double_, 917.0).input_rejected);  // 1091 us
+  CHECK_TRUE(arms[2].sc.bus_rate_refusal(916.0, "--rate").empty());                                        // 1092 us
 }

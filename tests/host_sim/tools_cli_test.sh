@@ -32,7 +32,7 @@ joint = {"a_m": 0.0, "alpha_rad": 1.5707963267948966, "d_m": 0.1, "min_rad": -2.
          "max_acceleration_radps2": 10}
 json.dump({"robot": {"name": "eight", "convention": "standard", "joints": [joint] * 8}, "path": {"radius_m": 0.05}}, open(sys.argv[1], "w"))
 PY
-expect_error "eight.json: the controller's configuration was refused: invalid_loop_config, timing.period_us" "$soak" --cycles 10 --scenario "$soak_scratch/eight.json"
+expect_error "eight.json (the soak runs at 1 kHz): 1000 Hz is faster than the 8-joint arm.s message table allows" "$soak" --cycles 10 --scenario "$soak_scratch/eight.json"
 # shellcheck disable=SC2086
 out=$(${NTOA_RUNNER:-} "$soak" --cycles 30000 --scenario "$scenes/ur5e_elbow.json" --json "$soak_scratch/ur5e.json" 2>&1); rc=$?
 if [ "$rc" -eq 0 ] && grep -q '"robot": "ur5e", "joints": 6' "$soak_scratch/ur5e.json" && grep -q '"violations": 0' "$soak_scratch/ur5e.json"; then
@@ -40,6 +40,7 @@ if [ "$rc" -eq 0 ] && grep -q '"robot": "ur5e", "joints": 6' "$soak_scratch/ur5e
 else
   fail "UR5e soak: rc=$rc $(tail -n 3 <<<"$out")"
 fi
+expect_error "--rate: 1000 Hz is faster than the 8-joint arm's message table allows within 60 % of the bus (a period of at least 1092 us: at most 916 Hz)" "$controller" --can ntoa-none0 --scenario "$soak_scratch/eight.json"
 rm -rf "$soak_scratch"
 expect_error "--scenario is required" "$controller" --can vcan0
 expect_error "--can is required" "$controller" --scenario point

@@ -52,6 +52,11 @@ struct CellConfig {
   // The scheme's parameters as a loop sampled at `rate_hz` runs them: the cell's gains (pole-matched where
   // h kP >= 1: discrete_gains.hpp), kappa, escape profile and joint-limit term.
   SchemeParams<double> loop_params(SchemeKind scheme, double rate_hz) const;
+
+  // A bus run at `rate_hz` needs a period (whole microseconds, as the loop is configured) no shorter than the
+  // arm's message table allows within 60 % of the bus (protocol::min_period_us): "" when it fits, else a
+  // one-line refusal naming `option` and the fastest whole rate whose rounded period fits.
+  std::string bus_rate_refusal(double rate_hz, const std::string& option) const;
 };
 
 // Whether two cells name the same arm: the same built-in robot (and PA10 tool), or robot blocks of the same
