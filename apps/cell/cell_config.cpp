@@ -33,8 +33,8 @@ std::string CellConfig::bus_rate_refusal(double rate_hz, const std::string& opti
 }
 
 bool same_arm(const CellConfig& a, const CellConfig& b) {
-  return a.robot == b.robot && a.robot_block.has_value() == b.robot_block.has_value() && a.joints() == b.joints() &&
-         (a.robot != "pa10" || a.robot_block || a.tool_length_m == b.tool_length_m);
+  if (a.robot_block || b.robot_block) return a.robot_block && b.robot_block && a.robot_block->description == b.robot_block->description;
+  return a.robot == b.robot && (a.robot != "pa10" || a.tool_length_m == b.tool_length_m);
 }
 
 Eigen::VectorXd default_initial_joints(const std::string& robot) {

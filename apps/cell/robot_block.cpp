@@ -92,6 +92,7 @@ std::vector<LinkSpec> default_links(const RobotBlock& b) {
 RobotBlock read_robot_block(const json& j) {
   only_keys(j, "robot", {"name", "convention", "joints", "base", "tool", "links"});
   RobotBlock b;
+  b.description = j.dump();
   b.name = "custom";
   if (j.contains("name")) {
     if (!j["name"].is_string() || j["name"].get<std::string>().empty()) throw FieldError("robot.name: expected a non-empty string");

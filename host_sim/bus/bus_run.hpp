@@ -1,6 +1,7 @@
 // bus_run.hpp (simulator internals) - the discrete closed loop through the full CAN path: drive emulators
 // -> JOINT_STATE frames -> the firmware's ControlLoop -> JOINT_COMMAND frames -> drive emulators, on the
-// loopback bus with the fault injector as its hook. Deterministic: the HAL clock is the simulated time.
+// loopback bus with the fault injector as its hook (deterministic: the HAL clock is the simulated time), or
+// the drives and the plant alone on a SocketCAN interface against an ntoa-controller process; for any arm.
 #pragma once
 
 #include "ntoa/linalg/pseudoinverse.hpp"

@@ -31,6 +31,10 @@ FaultClass lost_or_late(FaultClass f, bool late) {
 }  // namespace
 
 void judge_frame_faults(const FrameFaults& f, const CycleView& v, long cycle, Soak& s) {
+  if (v.joints < 1 || v.joints > static_cast<int>(CycleView::kMaxJoints)) {
+    s.violation(cycle, "the cycle view has %d joints (1 to %zu)", v.joints, CycleView::kMaxJoints);
+    return;
+  }
   const auto name = [](FaultClass c) { return to_string(c); };
   // Corruption is counted by its CRC rejects (one to one); here it is only checked, into a scratch tally.
   FaultTally corrupt_checked;
@@ -73,11 +77,13 @@ void judge_frame_faults(const FrameFaults& f, const CycleView& v, long cycle, So
   }
   if (f.command != FrameFaults::kNone && f.command != FaultClass::duplicate) {
     FaultTally& c = tally(f.command);
-    bool all_missed = true, none_missed = true, any_operational = false, any_resynchronised = false;
+    bool all_missed = true, none_missed = true, any_operational = false;
+    bool misses_resynchronised = true;  // every drive that missed it refused a frame as out of sequence this cycle
     for (int j = 0; j < v.joints; ++j) {
       if (!v.drive_operational[static_cast<std::size_t>(j)]) continue;
       any_operational = true;
-      any_resynchronised = any_resynchronised || v.drive_resynchronised[static_cast<std::size_t>(j)];
+      const bool missed = v.missed_delta[static_cast<std::size_t>(j)] > 0;
+      misses_resynchronised = misses_resynchronised && (!missed || v.drive_resynchronised[static_cast<std::size_t>(j)]);
       all_missed = all_missed && v.missed_delta[static_cast<std::size_t>(j)] > 0;
       none_missed = none_missed && v.missed_delta[static_cast<std::size_t>(j)] == 0;
     }
@@ -88,7 +94,7 @@ void judge_frame_faults(const FrameFaults& f, const CycleView& v, long cycle, So
       if (!all_missed) s.violation(cycle, "command %s not counted as missed by every drive", name(f.command));
     } else if (none_missed) {
       ++c.harmless;
-    } else if (f.sync != FrameFaults::kNone || any_resynchronised) {
+    } else if (f.sync != FrameFaults::kNone || misses_resynchronised) {
       // Drives without this cycle's SYNC (lost, or refused as the first after a gap while their checker
       // resynchronises) cannot match the command to their period.
       ++c.masked;

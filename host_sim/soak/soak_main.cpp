@@ -104,11 +104,15 @@ void babble(hal::CanPort& port, Random& rnd, int rate, long& sent) {
   }
 }
 
+// The crafted states' positions: 7 to 7.9 rad either way, outside every joint range within +-kForgedFromRad
+// (resolve_scenes refuses an arm whose range and the loop's margin reach that far) and within the wire's.
+constexpr double kForgedFromRad = 7.0;
+
 // A joint state with a valid CRC and this cycle's counter but a position far outside the joint's range,
 // sent just before the drive's own frame of the same cycle (which the controller then sees as repeated).
 void send_out_of_range(hal::CanPort& port, int joint, std::uint64_t cycle, Random& rnd) {
   std::uint8_t payload[protocol::kJointStateBytes];
-  const double position = (rnd.chance(0.5) ? 1 : -1) * (7.0 + static_cast<double>(rnd.in(0, 900)) / 1000.0);
+  const double position = (rnd.chance(0.5) ? 1 : -1) * (kForgedFromRad + static_cast<double>(rnd.in(0, 900)) / 1000.0);
   protocol::encode_joint_state({ScalarTraits<double>::to_binary_fraction(position, protocol::kPositionFractionBits), 0}, payload);
   protocol::E2eProtector(static_cast<std::uint16_t>(protocol::kJointStateBase + joint))
       .protect(payload, sizeof payload, static_cast<std::uint8_t>(cycle & 0x0Fu));
@@ -593,6 +597,21 @@ int run_soak(const Options& o, const cell::ArmModel<J>& model) {
   return SoakRun<Scalar, J>(o, model, rig).run();
 }
 
+// "" unless a joint's range, widened by the loop's position margin, reaches the crafted out-of-range states.
+std::string forged_state_refusal(const cell::CellConfig& c) {
+  const double margin = app::LoopConfig{}.position_margin_rad;
+  return c.visit_arm([&](const auto& model) -> std::string {
+    for (int j = 0; j < std::decay_t<decltype(model)>::kJoints; ++j) {
+      if (model.joint_min_rad(j) - margin > -kForgedFromRad && model.joint_max_rad(j) + margin < kForgedFromRad) continue;
+      char line[160];
+      std::snprintf(line, sizeof line, "joint %d's range [%g, %g] rad reaches the soak's out-of-range states (|q| >= %g rad)", j + 1,
+                    model.joint_min_rad(j), model.joint_max_rad(j), kForgedFromRad);
+      return line;
+    }
+    return "";
+  });
+}
+
 // The soak's scenes: each a cell (point, window or a scenario file) of the first one's arm, with the
 // position task. Returns "" or a one-line refusal naming the option.
 std::string resolve_scenes(Options& o) {
@@ -603,8 +622,10 @@ std::string resolve_scenes(Options& o) {
     if (!cell::resolve_cell(name, c, error)) return error;
     if (c.task != cell::TaskKind::position) return "--scenario " + name + ": task: the soak runs the position task";
     if (std::string rate = c.bus_rate_refusal(1000.0, "--scenario " + name + " (the soak runs at 1 kHz)"); !rate.empty()) return rate;
+    if (std::string reach = forged_state_refusal(c); !reach.empty()) return "--scenario " + name + ": " + reach;
     if (!o.scenes.empty() && !cell::same_arm(c, o.scenes.front())) {
-      return "--scenario " + name + ": its arm (" + c.robot + ") is not the first scene's (" + o.scenes.front().robot + "); one soak runs one arm";
+      return "--scenario " + name + ": its arm (" + c.robot + ", " + std::to_string(c.joints()) + " joints) is not the first scene's (" +
+             o.scenes.front().robot + ", " + std::to_string(o.scenes.front().joints()) + " joints); one soak runs one arm";
     }
     o.scenes.push_back(c);
   }

@@ -97,8 +97,9 @@ class ArmRun {
  public:
   static constexpr int kJoints = Model::kJoints;
   using Joints = Vector<double, kJoints>;
+  static_assert(std::is_same_v<Model, cell::ArmModel<kJoints>>, "the cell's arm type, whose controllers are compiled once");
   template <typename Scalar>
-  using ControllerIn = NtoaController<RobotModel<Scalar, kJoints, Model::kLinks>, kMaxObstacles, TaskDim>;
+  using ControllerIn = cell::ArmController<Scalar, kJoints, TaskDim>;
 
   ArmRun(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params, const Model& model,
          Monitor<Model>& m, RunResult& r)

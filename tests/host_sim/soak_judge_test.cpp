@@ -83,6 +83,7 @@ struct Rig {
   }
   sim::CycleView view() const {
     sim::CycleView v;
+    v.joints = 7;
     for (int j = 0; j < 7; ++j) {
       v.sample_age[static_cast<std::size_t>(j)] = loop.sample_age(j);
       v.state_verdict[static_cast<std::size_t>(j)] = tap.verdict(j);
@@ -188,6 +189,7 @@ TEST(SoakJudge, ACommandInTheCycleTheDrivesResynchroniseIsHiddenNotMissed) {
   }
   run();  // the bus is back: SYNC and command go out, every drive refuses the SYNC
   sim::CycleView v;
+  v.joints = 7;
   for (int j = 0; j < 7; ++j) {
     const auto jj = static_cast<std::size_t>(j);
     v.drive_operational[jj] = rig.drive(j).nmt_state() == protocol::NmtState::operational;
@@ -204,7 +206,14 @@ TEST(SoakJudge, ACommandInTheCycleTheDrivesResynchroniseIsHiddenNotMissed) {
   LONGS_EQUAL(0, s.violations);
   LONGS_EQUAL(1, s.classes["reorder"].masked);
 
-  v.drive_resynchronised.fill(false);  // missed by every drive for no such reason: still a violation
+  v.drive_resynchronised.fill(false);  // one drive's resynchronisation explains its own miss, not the others'
+  v.drive_resynchronised[0] = true;
   sim::judge_frame_faults(reordered_command, v, cycle, s);
   LONGS_EQUAL(1, s.violations);
+  v.drive_resynchronised[0] = false;  // missed by every drive for no such reason: a violation
+  sim::judge_frame_faults(reordered_command, v, cycle, s);
+  LONGS_EQUAL(2, s.violations);
+  v.joints = 0;  // a view that names no joints cannot be judged
+  sim::judge_frame_faults(sim::FrameFaults{}, v, cycle, s);
+  LONGS_EQUAL(3, s.violations);
 }

@@ -20,7 +20,7 @@ expect_error "--cycles: At Most 1 required but received 2" "$soak" --cycles 5 --
 expect_error "--json: cannot write into '/nonexistent'" "$soak" --cycles 10 --json /nonexistent/soak.json
 # The soak's scenes: one arm, the position task, at most four, a period the arm's table can carry at 1 kHz.
 scenes=$(dirname "$0")/scenarios
-expect_error "--scenario $scenes/ur5e_elbow.json: its arm (ur5e) is not the first scene's (pa10); one soak runs one arm" "$soak" --scenario point "$scenes/ur5e_elbow.json"
+expect_error "--scenario $scenes/ur5e_elbow.json: its arm (ur5e, 6 joints) is not the first scene's (pa10, 7 joints); one soak runs one arm" "$soak" --scenario point "$scenes/ur5e_elbow.json"
 expect_error "--scenario: at most 4 scenes" "$soak" --scenario point window point window point
 expect_error "cannot open scenario file 'none.json'" "$soak" --scenario none.json
 soak_scratch=$(mktemp -d)
@@ -32,6 +32,17 @@ joint = {"a_m": 0.0, "alpha_rad": 1.5707963267948966, "d_m": 0.1, "min_rad": -2.
          "max_acceleration_radps2": 10}
 json.dump({"robot": {"name": "eight", "convention": "standard", "joints": [joint] * 8}, "path": {"radius_m": 0.05}}, open(sys.argv[1], "w"))
 PY
+python3 - "$soak_scratch" <<'PY'
+import json, sys
+def block(d_m, max_rad):
+    joint = {"a_m": 0.0, "alpha_rad": 1.5707963267948966, "d_m": d_m, "min_rad": -2.9, "max_rad": max_rad, "max_velocity_radps": 2,
+             "max_acceleration_radps2": 10}
+    return {"robot": {"name": "six", "convention": "standard", "joints": [joint] * 6}, "path": {"radius_m": 0.05}}
+for name, d_m, max_rad in (("six_a", 0.1, 2.9), ("six_b", 0.2, 2.9), ("six_wide", 0.1, 7.5)):
+    json.dump(block(d_m, max_rad), open(sys.argv[1] + "/" + name + ".json", "w"))
+PY
+expect_error "six_b.json: its arm (six, 6 joints) is not the first scene's (six, 6 joints); one soak runs one arm" "$soak" --scenario "$soak_scratch/six_a.json" "$soak_scratch/six_b.json"
+expect_error "six_wide.json: joint 1's range \[-2.9, 7.5\] rad reaches the soak's out-of-range states (|q| >= 7 rad)" "$soak" --scenario "$soak_scratch/six_wide.json"
 expect_error "eight.json (the soak runs at 1 kHz): 1000 Hz is faster than the 8-joint arm.s message table allows" "$soak" --cycles 10 --scenario "$soak_scratch/eight.json"
 # shellcheck disable=SC2086
 out=$(${NTOA_RUNNER:-} "$soak" --cycles 30000 --scenario "$scenes/ur5e_elbow.json" --json "$soak_scratch/ur5e.json" 2>&1); rc=$?

@@ -38,7 +38,7 @@ void detect(FaultTally& c, long latency, long tolerance, long cycle, Soak& s, co
 // What the receivers saw of this cycle, for judging its frame faults one by one.
 struct CycleView {
   static constexpr std::size_t kMaxJoints = protocol::kMaxBusJoints;
-  int joints = 7;                                     // the arm's; the arrays' first `joints` entries are used
+  int joints = 0;                                     // the arm's (1 .. kMaxJoints; the judge refuses 0); the arrays' first `joints` entries are used
   std::array<int, kMaxJoints> sample_age{};           // the controller's, after finish_cycle
   std::array<long, kMaxJoints> missed_delta{};        // each drive's commands_missed over the cycle
   std::array<bool, kMaxJoints> drive_operational{};

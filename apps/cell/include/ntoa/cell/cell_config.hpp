@@ -59,8 +59,7 @@ struct CellConfig {
   std::string bus_rate_refusal(double rate_hz, const std::string& option) const;
 };
 
-// Whether two cells name the same arm: the same built-in robot (and PA10 tool), or robot blocks of the same
-// name and joint count.
+// Whether two cells have the same arm: the same built-in robot (and PA10 tool), or robot blocks described alike.
 bool same_arm(const CellConfig& a, const CellConfig& b);
 
 // The fields of a scenario file: the cell's, read here, and the simulation's, which the simulator reads

@@ -25,6 +25,7 @@ struct RobotBlock {
   TransformSpec base;
   TransformSpec tool;
   std::vector<LinkSpec> links;  // between frame origins (0 = base, k = after joint k, joints + 1 = the tool)
+  std::string description;      // the block as read, in canonical JSON (keys sorted): equal for equal blocks
 };
 
 // Reads a "robot" object; throws FieldError (json_fields.hpp) naming the field, e.g.
