@@ -412,7 +412,8 @@ TEST(ArmRuns, SixSevenAndEightJointArmsRunOverTheLoopbackBusAsTheyRunDirect) {
     LONGS_EQUAL(0, stopped.bus.unsafe_commands);
   }
   // At 1 kHz the 8-joint arm's table needs 65 % of the bus: the run is refused naming --rate (the loop
-  // itself would refuse the period naming timing.period_us: unit.ControlLoop), and 916 Hz (a period of 1092 us once rounded) is the fastest it takes.
+  // itself would refuse the period naming timing.period_us: unit.ControlLoop), and 916 Hz (a period of
+  // 1092 us once rounded) is the fastest it takes.
   const RunResult fast = discrete_run(arms[2].sc, Bus::loopback, ntoa::ScalarKind::double_, 1000.0);
   CHECK_TRUE(fast.input_rejected);
   STRCMP_EQUAL("--rate: 1000 Hz is faster than the 8-joint arm's message table allows within 60 % of the bus (a period of at "
