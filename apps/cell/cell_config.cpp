@@ -1,6 +1,5 @@
 #include "ntoa/cell/cell_config.hpp"
 
-#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -25,7 +24,7 @@ std::string CellConfig::bus_rate_refusal(double rate_hz, const std::string& opti
     constexpr std::uint32_t kMinUs = protocol::min_period_us<std::decay_t<decltype(m)>::kJoints>(protocol::BusTiming{});
     return kMinUs;
   });
-  if (std::lround(1e6 / rate_hz) >= static_cast<long>(min_us)) return "";
+  if (loop_period_us(rate_hz) >= min_us) return "";
   std::ostringstream out;
   out << option << ": " << rate_hz << " Hz is faster than the " << joints() << "-joint arm's message table allows within 60 % of the bus "
       << "(a period of at least " << min_us << " us: at most " << static_cast<long>(1e6 / (min_us - 0.5)) << " Hz)";

@@ -166,7 +166,7 @@ int run(const Options& opt, const cell::CellConfig& sc, const cell::ArmModel<Joi
   ObstacleSet<Scalar, cell::kMaxObstacles> obstacles;
   for (const auto& ob : sc.obstacles) obstacles.add(ob.template cast<Scalar>());
   app::LoopConfig config;
-  config.timing.period_us = static_cast<std::uint32_t>(std::lround(1e6 / opt.rate_hz));
+  config.timing.period_us = cell::loop_period_us(opt.rate_hz);
   config.timing.budget_us = static_cast<std::uint32_t>(opt.budget_us);
   config.timing.late_after_us = config.timing.period_us / 10;
   CycleSchedule schedule(opt, config.timing.period_us);

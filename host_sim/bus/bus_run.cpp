@@ -75,7 +75,7 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
   for (const auto& ob : sc.obstacles) obstacles.add(ob.template cast<Scalar>());
   const double h = 1.0 / o.rate_hz;
   app::LoopConfig config;
-  config.timing.period_us = static_cast<std::uint32_t>(std::lround(1e6 / o.rate_hz));  // as CellConfig::bus_rate_refusal rounds it
+  config.timing.period_us = cell::loop_period_us(o.rate_hz);
   const ConfigStatus cs = rig.loop().configure(model.template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config);
   if (cs != ConfigStatus::ok) {
     m.fail(0.0, std::string("controller configuration rejected: ") + ntoa::to_string(cs) +

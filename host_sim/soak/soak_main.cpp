@@ -33,7 +33,6 @@
 #include <string>
 
 #include "ntoa/cell/arm_instances.hpp"
-#include "ntoa/control/discrete_gains.hpp"
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/sim/cycle_rig.hpp"
 #include "ntoa/sim/drive_emulator.hpp"

@@ -6,6 +6,8 @@
 #pragma once
 
 #include <array>
+#include <cmath>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -58,6 +60,9 @@ struct CellConfig {
   // one-line refusal naming `option` and the fastest whole rate whose rounded period fits.
   std::string bus_rate_refusal(double rate_hz, const std::string& option) const;
 };
+
+// The loop period (whole microseconds) of a control rate, as every bus run and ntoa-controller configure it.
+inline std::uint32_t loop_period_us(double rate_hz) { return static_cast<std::uint32_t>(std::lround(1e6 / rate_hz)); }
 
 // Whether two cells have the same arm: the same built-in robot (and PA10 tool), or robot blocks described alike.
 bool same_arm(const CellConfig& a, const CellConfig& b);
