@@ -31,6 +31,12 @@ std::string CellConfig::bus_rate_refusal(double rate_hz, const std::string& opti
   return out.str();
 }
 
+std::string CellConfig::null_space_refusal(bool uses_escape) const {
+  if (!uses_escape || joints() > task_dimension(task)) return "";
+  return "task: a pose task on the " + robot + " (" + std::to_string(joints()) +
+         " joints) leaves no null space for the escape; use kappa 0 or the scheme mvn, or the position task";
+}
+
 bool same_arm(const CellConfig& a, const CellConfig& b) {
   if (a.robot_block || b.robot_block) return a.robot_block && b.robot_block && a.robot_block->description == b.robot_block->description;
   return a.robot == b.robot && (a.robot != "pa10" || a.tool_length_m == b.tool_length_m);

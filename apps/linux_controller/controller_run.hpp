@@ -10,6 +10,7 @@
 
 #include "controller.hpp"
 #include "ntoa/cell/arm_instances.hpp"
+#include "ntoa/cell/cell_reference.hpp"
 #include "ntoa/hal/posix_clock.hpp"
 #include "ntoa/hal/socketcan_port.hpp"
 
@@ -127,6 +128,7 @@ int run_cycles(Loop& loop, hal::SocketCanPort& port, CycleSchedule& schedule, co
                long& commands) {
   const double h = 1.0 / opt.rate_hz;
   const long steps = std::lround(sc.path.duration_s * opt.rate_hz);
+  const cell::CellReference reference(sc);
   long k_traj = -1, linger_cycles = -1;
   int cycles_after_stop = 0;
   for (std::uint64_t k = 0;; ++k) {
@@ -136,8 +138,7 @@ int run_cycles(Loop& loop, hal::SocketCanPort& port, CycleSchedule& schedule, co
     loop.begin_cycle();
     wait_for_states(port, deadline, Loop::Controller::kJoints);
     const double t = static_cast<double>(k_traj < 0 ? 0 : k_traj) * h;
-    loop.finish_cycle(scalar_cast<Scalar>(sc.path.position_m(t)), scalar_cast<Scalar>(sc.path.velocity_mps(t)),
-                      ScalarTraits<Scalar>::from_double(h));
+    loop.finish_cycle(reference.at<Scalar, Loop::Controller::kTaskDim>(t), ScalarTraits<Scalar>::from_double(h));
     ++commands;
     const bool operational = loop.state() == app::LoopState::operational;
     if (k_traj < 0 && operational) k_traj = 0;
@@ -153,7 +154,7 @@ int run_cycles(Loop& loop, hal::SocketCanPort& port, CycleSchedule& schedule, co
   }
 }
 
-template <typename Scalar, int Joints>
+template <typename Scalar, int Joints, int TaskDim>
 int run(const Options& opt, const cell::CellConfig& sc, const cell::ArmModel<Joints>& model) {
   hal::SocketCanPort port;
   std::string error;
@@ -170,7 +171,7 @@ int run(const Options& opt, const cell::CellConfig& sc, const cell::ArmModel<Joi
   config.timing.budget_us = static_cast<std::uint32_t>(opt.budget_us);
   config.timing.late_after_us = config.timing.period_us / 10;
   CycleSchedule schedule(opt, config.timing.period_us);
-  cell::ArmLoop<Scalar, Joints> loop(port, schedule.clock());
+  cell::ArmLoop<Scalar, Joints, TaskDim> loop(port, schedule.clock());
   StderrLog log;
   loop.attach(log);
   const ConfigStatus status = loop.configure(model.template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config);
@@ -197,12 +198,15 @@ int run(const Options& opt, const cell::CellConfig& sc, const cell::ArmModel<Joi
 
 template <int Joints>
 int run_arm(const Options& opt, const cell::CellConfig& sc, const cell::ArmModel<Joints>& model) {
-  switch (opt.scalar) {
-    case ScalarKind::double_: return run<double>(opt, sc, model);
-    case ScalarKind::float_: return run<float>(opt, sc, model);
-    case ScalarKind::fixed: return run<Q32>(opt, sc, model);
-  }
-  return 2;
+  return cell::visit_task(sc.task, [&](auto task) {
+    constexpr int kTaskDim = decltype(task)::value;
+    switch (opt.scalar) {
+      case ScalarKind::double_: return run<double, Joints, kTaskDim>(opt, sc, model);
+      case ScalarKind::float_: return run<float, Joints, kTaskDim>(opt, sc, model);
+      case ScalarKind::fixed: return run<Q32, Joints, kTaskDim>(opt, sc, model);
+    }
+    return 2;
+  });
 }
 
 }  // namespace ntoa::controller

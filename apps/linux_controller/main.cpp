@@ -89,7 +89,9 @@ int main(int argc, char** argv) {
   ntoa::cell::CellConfig sc;
   std::string error;
   if (!ntoa::cell::resolve_cell(opt.scenario, sc, error)) return usage_error(error);
-  if (sc.task != ntoa::cell::TaskKind::position) return usage_error("task: the controller carries the position task so far");
+  if (const std::string task = sc.null_space_refusal(sc.loop_params(opt.scheme, opt.rate_hz).uses_escape()); !task.empty()) {
+    return usage_error(task);
+  }
   if (const std::string rate = sc.bus_rate_refusal(opt.rate_hz, "--rate"); !rate.empty()) return usage_error(rate);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

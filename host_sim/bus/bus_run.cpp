@@ -14,20 +14,20 @@ namespace {
 
 constexpr long kStartupLimitCycles = 1000;  // the drives must be fresh within a second of power-up
 
-// The controller and the arm's drives on one bus, no spare node.
-template <typename Model>
-using LoopbackRig = CycleRig<Model, kMaxObstacles, 1 + Model::kJoints>;
+// The controller (tracking a task of TaskDim) and the arm's drives on one bus, no spare node.
+template <typename Model, int TaskDim>
+using LoopbackRig = CycleRig<Model, kMaxObstacles, 1 + Model::kJoints, 64, TaskDim>;
 
-template <typename Model>
+template <typename Model, int TaskDim>
 struct Rig {
   SettableClock clock;
-  LoopbackRig<Model> cycle{clock};
+  LoopbackRig<Model, TaskDim> cycle{clock};
 };
 
-template <typename Model>
-DriveCounters drives_total(const LoopbackRig<Model>& rig) {
+template <typename Rig>
+DriveCounters drives_total(const Rig& rig) {
   DriveCounters sum;
-  for (int j = 0; j < Model::kJoints; ++j) sum += rig.drive(j).counters();
+  for (int j = 0; j < Rig::kDrives; ++j) sum += rig.drive(j).counters();
   return sum;
 }
 
@@ -63,12 +63,12 @@ void fill_drive_report(BusReport& b, const FaultInjector& inj, const DriveCounte
   b.commands = inj.commands_seen();
 }
 
-template <typename Model, typename Scalar>
+template <typename Model, typename Scalar, int TaskDim>
 void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
                        const Model& model, Monitor<Model>& m, RunResult& r) {
   constexpr int J = Model::kJoints;
   using ControllerModel = RobotModel<Scalar, J, Model::kLinks, Model::kFeatures>;
-  auto holder = std::make_unique<Rig<ControllerModel>>();
+  auto holder = std::make_unique<Rig<ControllerModel, TaskDim>>();
   auto& rig = holder->cycle;
   constexpr int kControllerNode = std::decay_t<decltype(rig)>::kControllerNode;
   ObstacleSet<Scalar, kMaxObstacles> obstacles;
@@ -86,7 +86,8 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
   FaultInjector injector(o.faults, kControllerNode, model.joint_velocity_max_radps, config.max_missed_cycles);
   rig.bus().set_fault_hook(&injector);
   rig.boot_drives(Vector<double, J>(sc.theta0_rad), model.joint_velocity_max_radps, o.drive);
-  const TruthObserver<Model> observer(sc, model, params);
+  const TruthObserver<Model, TaskDim> observer(sc, model, params);
+  const cell::CellReference reference(sc);
 
   std::vector<bool> silenced(o.faults.silences.size(), false);
   const long steps = std::lround(sc.path.duration_s * o.rate_hz);
@@ -106,7 +107,7 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
       }
     }
     holder->clock.set_us(static_cast<std::uint64_t>(cycle) * config.timing.period_us);
-    rig.cycle(scalar_cast<Scalar>(sc.path.position_m(t)), scalar_cast<Scalar>(sc.path.velocity_mps(t)), h_scalar);
+    rig.cycle(reference.at<Scalar, TaskDim>(t), h_scalar);
     if (k_traj < 0 && rig.loop().state() == app::LoopState::operational) k_traj = 0;
 
     const Vector<double, J> theta = rig.positions_rad();
@@ -116,20 +117,21 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
         r.bus.safe_stop_at_s = t;
         m.expect_tracking(false);
       }
-      StepResult<double, J> s = to_double_result(rig.loop().last_result());
-      const StepResult<double, J> truth = observer.at(t, theta);
+      StepResult<double, J, TaskDim> s = to_double_result(rig.loop().last_result());
+      const StepResult<double, J, TaskDim> truth = observer.at(t, theta);
       s.error_m = truth.error_m;
+      if constexpr (TaskDim == kPoseTask) s.orientation_error_rad = truth.orientation_error_rad;
       s.min_distance_m = truth.min_distance_m;
       r.arithmetic_saturated = r.arithmetic_saturated || s.has(StepCondition::arithmetic_saturated);
       if (!m.observe(t, s, theta)) break;
       r.steps = k_traj + 1;
     }
-    const Vector<double, J> disturbance = joint_disturbance(model, theta, noise.at(t));
+    const Vector<double, J> disturbance = joint_disturbance<TaskDim>(model, theta, noise.at(t));
     rig.advance(h, disturbance);
     if (k_traj >= 0) ++k_traj;
   }
   r.evaluations = r.steps;
-  fill_drive_report(r.bus, injector, drives_total<ControllerModel>(rig));
+  fill_drive_report(r.bus, injector, drives_total(rig));
   r.bus.kind = "loopback";
   fill_controller_report(r.bus, rig.loop());
   r.bus.frames_sent = static_cast<long>(rig.bus().sent());
@@ -137,16 +139,18 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
   if (r.bus.unsafe_commands > 0 && !r.failed) m.fail(r.final_time_s, std::to_string(r.bus.unsafe_commands) + " unsafe command(s) sent", Outcome::safety_violation);
 }
 
-#define NTOA_LOOPBACK_RUN(JOINTS, SCALAR)                                                                             \
-  template void run_over_loopback<cell::ArmModel<JOINTS>, SCALAR>(const Scenario&, const RunOptions&, const NoiseSpec&, \
-                                                                 const SchemeParams<double>&, const cell::ArmModel<JOINTS>&, \
-                                                                 Monitor<cell::ArmModel<JOINTS>>&, RunResult&);
-#define NTOA_LOOPBACK_RUNS(JOINTS) \
-  NTOA_LOOPBACK_RUN(JOINTS, double) NTOA_LOOPBACK_RUN(JOINTS, float) NTOA_LOOPBACK_RUN(JOINTS, Q32)
+#define NTOA_LOOPBACK_RUN(JOINTS, SCALAR, TASK)                                                                            \
+  template void run_over_loopback<cell::ArmModel<JOINTS>, SCALAR, TASK>(const Scenario&, const RunOptions&, const NoiseSpec&, \
+                                                                       const SchemeParams<double>&, const cell::ArmModel<JOINTS>&, \
+                                                                       Monitor<cell::ArmModel<JOINTS>>&, RunResult&);
+#define NTOA_LOOPBACK_RUNS_OF(JOINTS, TASK) \
+  NTOA_LOOPBACK_RUN(JOINTS, double, TASK) NTOA_LOOPBACK_RUN(JOINTS, float, TASK) NTOA_LOOPBACK_RUN(JOINTS, Q32, TASK)
+#define NTOA_LOOPBACK_RUNS(JOINTS) NTOA_LOOPBACK_RUNS_OF(JOINTS, kPositionTask) NTOA_LOOPBACK_RUNS_OF(JOINTS, kPoseTask)
 NTOA_LOOPBACK_RUNS(6)
 NTOA_LOOPBACK_RUNS(7)
 NTOA_LOOPBACK_RUNS(8)
 #undef NTOA_LOOPBACK_RUNS
+#undef NTOA_LOOPBACK_RUNS_OF
 #undef NTOA_LOOPBACK_RUN
 
 }  // namespace ntoa::sim

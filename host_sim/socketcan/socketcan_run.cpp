@@ -35,7 +35,7 @@ class JudgedPort final : public hal::CanPort {
 
 
 // One run's state: the drives on the shared socket, the judge, the trajectory step and the timing record.
-template <typename Model>
+template <typename Model, int TaskDim>
 struct SocketRun {
   static constexpr int J = Model::kJoints;
   SocketRun(const Scenario& sc_, const RunOptions& o, const NoiseSpec& noise_, const SchemeParams<double>& params, const Model& model_,
@@ -60,7 +60,7 @@ struct SocketRun {
   void on_sync(const hal::CanFrame& f) {
     const double t = static_cast<double>(k_traj) * h;
     if (syncs > 0) {
-      const Vector<double, J> d = joint_disturbance(model, drive_positions<J>(drives), noise.at(t > h ? t - h : 0.0));
+      const Vector<double, J> d = joint_disturbance<TaskDim>(model, drive_positions<J>(drives), noise.at(t > h ? t - h : 0.0));
       for (int j = 0; j < J; ++j) drives[static_cast<std::size_t>(j)].advance(h, d(j));
       if (f.timestamp_us > last_sync_ts && last_sync_ts > 0) r.bus.sync_period_us.push_back(static_cast<double>(f.timestamp_us - last_sync_ts));
     }
@@ -137,7 +137,7 @@ struct SocketRun {
   FaultInjector injector;
   JudgedPort port;
   std::vector<DriveEmulator> drives;
-  const TruthObserver<Model> observer;
+  const TruthObserver<Model, TaskDim> observer;
   const double h;
   const long steps;
   std::vector<bool> silenced;
@@ -148,7 +148,7 @@ struct SocketRun {
 
 }  // namespace
 
-template <typename Model>
+template <typename Model, int TaskDim>
 void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
                         const Model& model, Monitor<Model>& m, RunResult& r) {
   r.bus.used = true;
@@ -164,7 +164,7 @@ void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec
     r.reason = error;
     return;
   }
-  SocketRun<Model> run(sc, o, noise, params, model, m, r, socket);
+  SocketRun<Model, TaskDim> run(sc, o, noise, params, model, m, r, socket);
   r.bus.period_us = 1e6 * run.h;
   r.bus.latency_budget_us = 1e6 * run.h;  // a command must arrive within its own period
   std::uint64_t last_frame = hal::monotonic_now_us();
@@ -191,13 +191,15 @@ void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec
   }
 }
 
-#define NTOA_SOCKETCAN_RUN(JOINTS)                                                                                          \
-  template void run_over_socketcan<cell::ArmModel<JOINTS>>(const Scenario&, const RunOptions&, const NoiseSpec&,                 \
-                                                           const SchemeParams<double>&, const cell::ArmModel<JOINTS>&,          \
-                                                           Monitor<cell::ArmModel<JOINTS>>&, RunResult&);
-NTOA_SOCKETCAN_RUN(6)
-NTOA_SOCKETCAN_RUN(7)
-NTOA_SOCKETCAN_RUN(8)
+#define NTOA_SOCKETCAN_RUN(JOINTS, TASK)                                                                                 \
+  template void run_over_socketcan<cell::ArmModel<JOINTS>, TASK>(const Scenario&, const RunOptions&, const NoiseSpec&,         \
+                                                                 const SchemeParams<double>&, const cell::ArmModel<JOINTS>&,    \
+                                                                 Monitor<cell::ArmModel<JOINTS>>&, RunResult&);
+#define NTOA_SOCKETCAN_RUNS(JOINTS) NTOA_SOCKETCAN_RUN(JOINTS, kPositionTask) NTOA_SOCKETCAN_RUN(JOINTS, kPoseTask)
+NTOA_SOCKETCAN_RUNS(6)
+NTOA_SOCKETCAN_RUNS(7)
+NTOA_SOCKETCAN_RUNS(8)
+#undef NTOA_SOCKETCAN_RUNS
 #undef NTOA_SOCKETCAN_RUN
 
 }  // namespace ntoa::sim

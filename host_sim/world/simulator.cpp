@@ -91,6 +91,14 @@ StepInput<Scalar, Joints, TaskDim> cast_input(const StepInput<double, Joints, Ta
   return out;
 }
 
+// A run refused before it started: its input, not the scheme, was at fault.
+void refuse(RunResult& r, const std::string& why) {
+  r.failed = true;
+  r.outcome = Outcome::diverged;
+  r.input_rejected = true;
+  r.reason = why;
+}
+
 // The direct runs of one arm (model type Model, in double) and one task dimension.
 template <typename Model, int TaskDim>
 class ArmRun {
@@ -163,10 +171,6 @@ class ArmRun {
   template <typename Controller>
   bool configure(Controller& c) {
     using Scalar = typename Controller::scalar_type;
-    if (!Controller::kHasNullSpace && params_.uses_escape()) {
-      return reject("task: a pose task on the " + sc_.robot + " (" + std::to_string(kJoints) +
-                    " joints) leaves no null space for the escape; use kappa 0 (--kappa 0, or the scheme mvn) or the position task");
-    }
     ObstacleSet<Scalar, kMaxObstacles> obstacles;
     for (const auto& ob : sc_.obstacles) obstacles.add(ob.template cast<Scalar>());
     const ConfigStatus cs = c.configure(model_.template cast<Scalar>(), params_.template cast<Scalar>(), obstacles);
@@ -174,10 +178,7 @@ class ArmRun {
     return true;
   }
   bool reject(const std::string& why) {
-    r_.failed = true;
-    r_.outcome = Outcome::diverged;
-    r_.input_rejected = true;
-    r_.reason = why;
+    refuse(r_, why);
     return false;
   }
 
@@ -212,11 +213,11 @@ void classify_outcome(const Scenario& sc, RunResult& r) {
   }
 }
 
-// A bus run's refusal ("" when the cell can go on the bus): the position task and a silenced joint of the arm.
+// A bus run's refusal ("" when the cell can go on the bus): the discrete mode, a rate the arm's message table
+// fits and a silenced joint of the arm.
 std::string bus_refusal(const Scenario& sc, const RunOptions& o) {
   if (o.bus == Bus::direct) return "";
   if (o.mode != Mode::discrete) return "a bus runs the discrete firmware loop; use --mode discrete";
-  if (sc.task != cell::TaskKind::position) return "task: bus runs carry the position task so far";
   if (std::string rate = sc.bus_rate_refusal(o.rate_hz, "--rate"); !rate.empty()) return rate;
   for (const auto& [joint, from_s] : o.faults.silences) {
     if (joint < 1 || joint > sc.joints()) {
@@ -251,24 +252,22 @@ void run_arm(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, co
   finish_run(sc, m, r);
 }
 
-// A run over SocketCAN or the loopback bus, for any arm.
+// A run over SocketCAN or the loopback bus, for any arm and either task.
+template <typename Model, int TaskDim>
 void run_on_bus(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
-                RunResult& r) {
-  sc.visit_arm([&](const auto& model) {
-    using Model = std::decay_t<decltype(model)>;
-    Monitor<Model> m(r, sc, model, o.record_interval_s);
-    m.show_progress(o.progress);
-    if (o.bus == Bus::socketcan) {
-      run_over_socketcan(sc, o, noise, params, model, m, r);
-    } else {
-      switch (o.scalar) {
-        case ScalarKind::double_: run_over_loopback<Model, double>(sc, o, noise, params, model, m, r); break;
-        case ScalarKind::float_: run_over_loopback<Model, float>(sc, o, noise, params, model, m, r); break;
-        case ScalarKind::fixed: run_over_loopback<Model, Q32>(sc, o, noise, params, model, m, r); break;
-      }
+                const Model& model, RunResult& r) {
+  Monitor<Model> m(r, sc, model, o.record_interval_s);
+  m.show_progress(o.progress);
+  if (o.bus == Bus::socketcan) {
+    run_over_socketcan<Model, TaskDim>(sc, o, noise, params, model, m, r);
+  } else {
+    switch (o.scalar) {
+      case ScalarKind::double_: run_over_loopback<Model, double, TaskDim>(sc, o, noise, params, model, m, r); break;
+      case ScalarKind::float_: run_over_loopback<Model, float, TaskDim>(sc, o, noise, params, model, m, r); break;
+      case ScalarKind::fixed: run_over_loopback<Model, Q32, TaskDim>(sc, o, noise, params, model, m, r); break;
     }
-    finish_run(sc, m, r);
-  });
+  }
+  finish_run(sc, m, r);
 }
 
 }  // namespace
@@ -290,21 +289,24 @@ RunResult run_simulation(const Scenario& sc, const RunOptions& o) {
     refusal = "the continuous mode runs in double only; use the discrete mode for float or fixed";
   }
   if (!refusal.empty()) {
-    r.failed = true;
-    r.outcome = Outcome::diverged;
-    r.input_rejected = true;
-    r.reason = refusal;
+    refuse(r, refusal);
     return r;
   }
   const SchemeParams<double> params = resolve_params(sc, o, r);
-  const NoiseSpec noise = sc.noise(noise_kind);
-  if (o.bus != Bus::direct) {
-    run_on_bus(sc, o, noise, params, r);
+  if (const std::string task = sc.null_space_refusal(params.uses_escape()); !task.empty()) {
+    refuse(r, task);
     return r;
   }
+  const NoiseSpec noise = sc.noise(noise_kind);
   sc.visit_arm([&](const auto& model) {
     cell::visit_task(sc.task, [&](auto task) {
-      run_arm<std::decay_t<decltype(model)>, decltype(task)::value>(sc, o, noise, params, model, r);
+      using Model = std::decay_t<decltype(model)>;
+      constexpr int kTaskDim = decltype(task)::value;
+      if (o.bus == Bus::direct) {
+        run_arm<Model, kTaskDim>(sc, o, noise, params, model, r);
+      } else {
+        run_on_bus<Model, kTaskDim>(sc, o, noise, params, model, r);
+      }
     });
   });
   return r;

@@ -49,8 +49,40 @@ KdlTrack track_in_chain(const RunResult& r, const KDL::Chain& chain) {
   return k;
 }
 
+KDL::Chain maker_chain(const char* robot, const char* base, const char* tip) {
+  return ntoa::test::urdf_chain(std::string(NTOA_SOURCE_DIR) + "/tests/support/urdf/" + robot + ".urdf", base, tip);
+}
+
 KdlTrack track_in_kdl(const RunResult& r, const char* robot, const char* base, const char* tip) {
-  return track_in_chain(r, ntoa::test::urdf_chain(std::string(NTOA_SOURCE_DIR) + "/tests/support/urdf/" + robot + ".urdf", base, tip));
+  return track_in_chain(r, maker_chain(robot, base, tip));
+}
+
+// How far apart two runs of one arm put its tool at equal sample times, in KDL's chain: the largest distance
+// and the largest angle between the two tool frames.
+struct KdlGap {
+  double position_m = 0;
+  double orientation_rad = 0;
+};
+
+KdlGap gap_in_chain(const RunResult& a, const RunResult& b, const KDL::Chain& chain) {
+  KDL::ChainFkSolverPos_recursive fk(chain);
+  const auto frame_at = [&](const Sample& s) {
+    KDL::JntArray q(chain.getNrOfJoints());
+    for (unsigned i = 0; i < chain.getNrOfJoints(); ++i) q(i) = s.theta_rad(static_cast<Eigen::Index>(i));
+    KDL::Frame f;
+    CHECK(fk.JntToCart(q, f) >= 0);
+    return f;
+  };
+  LONGS_EQUAL(static_cast<long>(a.samples.size()), static_cast<long>(b.samples.size()));
+  KdlGap g;
+  for (std::size_t i = 0; i < a.samples.size(); ++i) {
+    DOUBLES_EQUAL(a.samples[i].t_s, b.samples[i].t_s, 1e-12);
+    const KDL::Frame fa = frame_at(a.samples[i]), fb = frame_at(b.samples[i]);
+    KDL::Vector axis;
+    g.position_m = std::max(g.position_m, (fa.p - fb.p).Norm());
+    g.orientation_rad = std::max(g.orientation_rad, (fa.M.Inverse() * fb.M).GetRotAngle(axis, 1e-15));
+  }
+  return g;
 }
 
 Scenario arm_scene(const std::string& json) {
@@ -152,13 +184,14 @@ TEST(ArmRuns, BusRunsAndNullSpaceRefusalsNameTheirField) {
   CHECK_TRUE(silence.input_rejected);
   STRCMP_EQUAL("--silence: joint 7, but the arm has 6 joints", silence.reason.c_str());
   o.faults.silences.clear();
-  const RunResult pose = run_simulation(arm_scene(R"({"robot": "iiwa14", "task": "pose"})"), o);
-  CHECK_TRUE(pose.input_rejected);
-  CHECK(pose.reason.rfind("task: ", 0) == 0);
-  // A 6-joint arm with a pose task has no null space: refused with kappa from the command line too.
+  // A 6-joint arm with a pose task has no null space: refused, on the bus and direct, with kappa from the
+  // command line too.
+  const Scenario ur5e_pose = arm_scene(R"({"robot": "ur5e", "task": "pose", "path": {"radius_m": 0.1}})");
+  const RunResult on_bus = run_simulation(ur5e_pose, o);
+  CHECK_TRUE(on_bus.input_rejected);
+  CHECK(on_bus.reason.rfind("task: a pose task on the ur5e (6 joints) leaves no null space", 0) == 0);
   o = RunOptions{};
   o.kappa = 1.0;
-  const Scenario ur5e_pose = arm_scene(R"({"robot": "ur5e", "task": "pose", "path": {"radius_m": 0.1}})");
   const RunResult none = run_simulation(ur5e_pose, o);
   CHECK_TRUE(none.input_rejected);
   CHECK(none.reason.rfind("task: a pose task on the ur5e (6 joints) leaves no null space", 0) == 0);
@@ -420,4 +453,61 @@ TEST(ArmRuns, SixSevenAndEightJointArmsRunOverTheLoopbackBusAsTheyRunDirect) {
                "least 1092 us: at most 916 Hz)", fast.reason.c_str());
   CHECK_TRUE(discrete_run(arms[2].sc, Bus::socketcan, ntoa::ScalarKind::double_, 917.0).input_rejected);  // 1091 us
   CHECK_TRUE(arms[2].sc.bus_rate_refusal(916.0, "--rate").empty());                                        // 1092 us
+}
+
+// The pose task on the bus: the loop tracks the whole TaskReference (r_d, r_d_dot and q_d), and without
+// faults a loopback run moves the arm as the direct run of the same scalar does: the two tool frames, put
+// through KDL's chain of the maker's joint origins (or of the block's DH table), coincide in position and
+// orientation; over the bus the Panda's tool, in KDL, stays on the circle with its orientation held.
+TEST(ArmRuns, PoseTaskRunsOverTheLoopbackBusAsItRunsDirect) {
+  Scenario panda;
+  CHECK_TRUE(extended_scenario("panda_pose_point", panda));
+  const EightJointArm eight;
+  const struct {
+    const char* name;
+    Scenario sc;
+    ntoa::SchemeKind scheme;
+    double rate_hz;
+    KDL::Chain chain;
+  } arms[] = {
+      {"panda pose past a point (7 joints, NTOA)", panda, ntoa::SchemeKind::ntoa, 1000.0, maker_chain("panda", "base_link", "flange")},
+      {"ur5e pose (6 joints, MVN: no null space)", arm_scene(R"({"robot": "ur5e", "task": "pose", "path": {"radius_m": 0.1}})"),
+       ntoa::SchemeKind::mvn, 1000.0, maker_chain("ur5e", "base_link_inertia", "wrist_3_tip")},
+      {"8-joint block pose (NTOA)",
+       arm_scene("{" + eight.json() + R"(, "task": "pose", "theta0_rad": [0, 0.4, 0, -1.0, 0, 0.8, 0, 0], "path": {"radius_m": 0.1}})"),
+       ntoa::SchemeKind::ntoa, 900.0, eight.chain()},
+  };
+  for (const auto& arm : arms) {
+    for (const ntoa::ScalarKind scalar : {ntoa::ScalarKind::double_, ntoa::ScalarKind::fixed}) {
+      RunOptions o = ntoa::test::discrete_options(Bus::direct, scalar);
+      o.rate_hz = arm.rate_hz;
+      o.scheme = arm.scheme;
+      const RunResult direct = run_simulation(arm.sc, o);
+      o.bus = Bus::loopback;
+      const RunResult bus = run_simulation(arm.sc, o);
+      CHECK_TRUE(direct.outcome == Outcome::ok);
+      CHECK_TRUE(bus.outcome == Outcome::ok);
+      STRCMP_EQUAL("pose", bus.task.c_str());
+      // The wire's 2^-28 rad/s command steps, as for the position task; on the rotational rows each joint's
+      // step turns the tool by at most the step (unit joint axes), within the same bound.
+      const double bound = scalar == ntoa::ScalarKind::fixed ? arm.sc.joints() * std::ldexp(1.0, -28) / arm.sc.kp : 1e-9;
+      const KdlGap g = gap_in_chain(direct, bus, arm.chain);
+      std::printf("\n  %s %s over the loopback bus: tool frames of bus and direct run %.2e m, %.2e rad apart (bound %.1e), "
+                  "MAV e_o %.1e rad, d_m %.4f m",
+                  arm.name, ntoa::to_string(scalar), g.position_m, g.orientation_rad, bound, bus.mav_orientation_error_rad.maxCoeff(),
+                  bus.min_distance_m);
+      CHECK(g.position_m <= bound);
+      CHECK(g.orientation_rad <= bound);
+      CHECK(bus.mav_orientation_error_rad.maxCoeff() > 0);  // the orientation error is observed, not left at zero
+      LONGS_EQUAL(0, bus.bus.unsafe_commands);
+      LONGS_EQUAL(0, bus.bus.detected_total);
+      STRCMP_EQUAL("operational", bus.bus.final_state.c_str());
+    }
+  }
+  const RunResult bus = run_simulation(panda, ntoa::test::discrete_options(Bus::loopback, ntoa::ScalarKind::double_));
+  const KdlTrack k = track_in_kdl(bus, "panda", "base_link", "flange");
+  std::printf("\n  panda pose over the loopback bus, in KDL: tool off the circle %.1e m, turned %.1e rad", k.position_m, k.orientation_rad);
+  CHECK(k.position_m < 2e-5);
+  CHECK(k.orientation_rad < 2e-5);
+  CHECK(bus.min_distance_m > panda.safety_distance_m);
 }

@@ -174,7 +174,7 @@ TEST(SoakJudge, ACommandInTheCycleTheDrivesResynchroniseIsHiddenNotMissed) {
   long cycle = 0;
   const auto run = [&] {
     clock.set_us(static_cast<std::uint64_t>(cycle++) * 1000u);
-    rig.cycle(paper_circle().position_m(0.0), Vector3<double>::Zero(), 1e-3);
+    rig.cycle({paper_circle().position_m(0.0), Vector3<double>::Zero()}, 1e-3);
     rig.advance(1e-3, Vector<double, 7>::Zero());  // each drive's deadline check for the period
   };
   for (int k = 0; k < 50; ++k) run();

@@ -71,11 +71,16 @@ echo '{"extends": "point", "noise": {"kind": "constant"}, "divergence_limit_m": 
 expect_error "bad_gain.json': kp: must be >= 0" "$controller" --can vcan0 --scenario "$scratch/bad_gain.json"
 expect_error "obstacles\[0\].type: unknown obstacle type 'sphere'" "$controller" --can vcan0 --scenario "$scratch/bad_obstacle.json"
 expect_error "cannot open scenario file '$scratch/none.json'" "$controller" --can vcan0 --scenario "$scratch/none.json"
-# The controller takes any arm (a UR5e gets as far as the CAN port) and the position task so far (a pose task
-# is refused by field).
+# The controller takes any arm and either task (a UR5e and an iiwa's pose task get as far as the CAN port),
+# but not the escape where a pose task leaves no null space (a 6-joint arm: refused naming the task, unless
+# the scheme is MVN).
 printf '{"robot": "ur5e"}' > "$scratch/ur5e.json"
 expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario "$scratch/ur5e.json"
 printf '{"robot": "iiwa14", "task": "pose"}' > "$scratch/iiwa_pose.json"
-expect_error "task: the controller carries the position task so far" "$controller" --can vcan0 --scenario "$scratch/iiwa_pose.json"
+expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario "$scratch/iiwa_pose.json"
+printf '{"robot": "ur5e", "task": "pose", "path": {"radius_m": 0.1}}' > "$scratch/ur5e_pose.json"
+expect_error "task: a pose task on the ur5e (6 joints) leaves no null space for the escape; use kappa 0 or the scheme mvn, or the position task" \
+  "$controller" --can ntoa-none0 --scenario "$scratch/ur5e_pose.json"
+expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario "$scratch/ur5e_pose.json" --scheme mvn
 expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario "$scratch/with_world.json"
 finish

@@ -27,7 +27,8 @@ NullPort g_port;
 
 extern "C" int ntoa_app_main() {
   static ntoa::hal::SysTickClock clock(25000000u);
-  static ntoa::app::ControlLoop<ntoa::Pa10Model<Scalar>, 1, ntoa::controller_feature::NTOA_CONTROLLER_FEATURES> loop(g_port, clock);
+  static ntoa::app::ControlLoop<ntoa::Pa10Model<Scalar>, 1, ntoa::kPositionTask, ntoa::controller_feature::NTOA_CONTROLLER_FEATURES>
+      loop(g_port, clock);
   ntoa::ObstacleSet<Scalar, 1> obstacles;
   obstacles.add(ntoa::Obstacle<Scalar>::point({ntoa::lit<Scalar>(-0.29), ntoa::lit<Scalar>(-0.06), ntoa::lit<Scalar>(0.72)}));
   auto params = ntoa::SchemeParams<Scalar>::ntoa(ntoa::lit<Scalar>(10), ntoa::lit<Scalar>(10), ntoa::lit<Scalar>(1),

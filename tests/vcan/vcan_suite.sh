@@ -103,7 +103,8 @@ check_error_paths() {
   if [ "$rc" -eq 2 ] && echo "$msg" | grep -q "no CAN interface 'vcan9'"; then pass "ntoa-sim, missing interface"; else fail "ntoa-sim missing interface: rc=$rc $msg"; fi
 }
 
-max_mav() { sed -n '/"mav_error_m"/,/]/p' "$1" | grep -o '[0-9.e+-]*[0-9]' | sort -g | tail -n 1; }
+max_of() { sed -n "/\"$1\"/,/]/p" "$2" | grep -o '[0-9.e+-]*[0-9]' | sort -g | tail -n 1; }  # the largest of a JSON array
+max_mav() { max_of mav_error_m "$1"; }
 
 # 2. The point scenario, NTOA, controller and drives in separate processes, candump recording: in
 # lock-step the run is the loopback run's, frame for frame.
@@ -129,26 +130,31 @@ check_point_run() {
   fi
 }
 
-# 2b. Another arm: the UR5e (6 joints, 6 links, its command in the same 32-byte frame) with an obstacle
-# near its elbow, controller and drives in separate processes; in lock-step its loopback run's.
-check_ur5e_run() {
-  printf '%s' '{"robot": "ur5e", "path": {"radius_m": 0.1}, "obstacles": [{"type": "point", "position_m": [-0.352, 0.068, 0.568]}]}' > "$out/ur5e.json"
-  "$bin/ntoa-sim" run --scenario "$out/ur5e.json" --mode discrete --rate "$rate" --bus loopback --json "$out/ur5e_loopback.json" > "$out/ur5e_loopback.txt" 2>&1
-  "$bin/ntoa-sim" run --scenario "$out/ur5e.json" --rate "$rate" --bus socketcan --can vcan0 --json "$out/ur5e_sim.json" > "$out/ur5e_sim.txt" 2>&1 &
+# 2b. Other arms and the pose task, controller and drives in separate processes (lock-step): NAME's scene
+# (JSON) over vcan equals its loopback run: d_m, the largest MAV of e and, for a pose task, of e_o; a state
+# from each of the arm's JOINTS drives in every cycle (no stale joint-cycle), no unsafe command.
+check_arm_run() {
+  name=$1; scene=$2; joints=$3
+  printf '%s' "$scene" > "$out/$name.json"
+  "$bin/ntoa-sim" run --scenario "$out/$name.json" --mode discrete --rate "$rate" --bus loopback --json "$out/${name}_loopback.json" > "$out/${name}_loopback.txt" 2>&1
+  "$bin/ntoa-sim" run --scenario "$out/$name.json" --rate "$rate" --bus socketcan --can vcan0 --json "$out/${name}_sim.json" > "$out/${name}_sim.txt" 2>&1 &
   sim=$!
-  wait_for_line "$out/ur5e_sim.txt" "waiting for the controller's SYNC" "$sim" || echo "  ntoa-sim did not start: $(cat "$out/ur5e_sim.txt")"
-  "$bin/ntoa-controller" --can vcan0 --scenario "$out/ur5e.json" --rate "$rate" --lockstep --lockstep-timeout 2 --report "$out/ur5e_controller.json" 2> "$out/ur5e_controller.txt"
+  wait_for_line "$out/${name}_sim.txt" "waiting for the controller's SYNC" "$sim" || echo "  ntoa-sim did not start: $(cat "$out/${name}_sim.txt")"
+  "$bin/ntoa-controller" --can vcan0 --scenario "$out/$name.json" --rate "$rate" --lockstep --lockstep-timeout 2 --report "$out/${name}_controller.json" 2> "$out/${name}_controller.txt"
   ctl=$?
   wait "$sim"; simrc=$?
-  d=$(field min_distance_m "$out/ur5e_sim.json"); d_lb=$(field min_distance_m "$out/ur5e_loopback.json")
-  unsafe=$(field unsafe_commands "$out/ur5e_sim.json")
-  stale=$(field stale_joint_cycles "$out/ur5e_controller.json")
-  mav_vcan=$(max_mav "$out/ur5e_sim.json"); mav_lb=$(max_mav "$out/ur5e_loopback.json")
+  d=$(field min_distance_m "$out/${name}_sim.json"); d_lb=$(field min_distance_m "$out/${name}_loopback.json")
+  unsafe=$(field unsafe_commands "$out/${name}_sim.json")
+  stale=$(field stale_joint_cycles "$out/${name}_controller.json")
+  mav_vcan=$(max_of mav_error_m "$out/${name}_sim.json"); mav_lb=$(max_of mav_error_m "$out/${name}_loopback.json")
+  turn_vcan=$(max_of mav_orientation_error_rad "$out/${name}_sim.json"); turn_lb=$(max_of mav_orientation_error_rad "$out/${name}_loopback.json")
   if [ "$ctl" -eq 0 ] && [ "$simrc" -eq 0 ] && [ "$unsafe" = "0" ] && [ "$stale" = "0" ] &&
-     awk -v d="$d" -v e="$d_lb" -v a="$mav_vcan" -v b="$mav_lb" 'BEGIN { exit !(d > 0.05 && d <= e * (1 + 1e-6) && d >= e * (1 - 1e-6) && a <= b * (1 + 1e-6) && a >= b * (1 - 1e-6)) }'; then
-    pass "ur5e over vcan (lock-step): d_m = $d m and max MAV = $mav_vcan m, the loopback run's ($d_lb m, $mav_lb m), every cycle with all six states, unsafe = 0"
+     awk -v d="$d" -v e="$d_lb" -v a="$mav_vcan" -v b="$mav_lb" -v o="${turn_vcan:-0}" -v p="${turn_lb:-0}" '
+       function same(x, y) { return x <= y * (1 + 1e-6) && x >= y * (1 - 1e-6) }
+       BEGIN { exit !(d > 0.05 && same(d, e) && same(a, b) && same(o, p)) }'; then
+    pass "$name over vcan (lock-step): d_m = $d m, max MAV = $mav_vcan m${turn_vcan:+, max MAV e_o = $turn_vcan rad}, the loopback run's ($d_lb m, $mav_lb m${turn_lb:+, $turn_lb rad}), every cycle with all $joints states, unsafe = 0"
   else
-    fail "ur5e over vcan (lock-step): controller rc=$ctl sim rc=$simrc d_m=$d (loopback $d_lb) MAV=$mav_vcan (loopback $mav_lb) stale joint-cycles=$stale unsafe=$unsafe $(cat "$out/ur5e_sim.txt" "$out/ur5e_controller.txt")"
+    fail "$name over vcan (lock-step): controller rc=$ctl sim rc=$simrc d_m=$d (loopback $d_lb) MAV=$mav_vcan (loopback $mav_lb) MAV e_o=$turn_vcan (loopback $turn_lb) stale joint-cycles=$stale unsafe=$unsafe $(cat "$out/${name}_sim.txt" "$out/${name}_controller.txt")"
   fi
 }
 
@@ -294,7 +300,8 @@ echo "vcan: checks in lock-step (ntoa-controller --lockstep) at $rate Hz; the ti
 check_error_paths
 check_point_run
 check_candump_log
-check_ur5e_run
+check_arm_run ur5e '{"robot": "ur5e", "path": {"radius_m": 0.1}, "obstacles": [{"type": "point", "position_m": [-0.352, 0.068, 0.568]}]}' six
+check_arm_run panda_pose '{"robot": "panda", "task": "pose", "path": {"radius_m": 0.1}, "obstacles": [{"type": "point", "position_m": [-0.002, 0.074, 0.67]}]}' seven
 check_replay
 check_malformed_frames
 check_silenced_drive

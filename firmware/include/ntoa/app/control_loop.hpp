@@ -4,6 +4,8 @@
 //   finish_cycle(): reads and validates the state frames (known id, length, E2E, range, freshness), runs the
 //                   scheme of eq. (6) on validated joint positions only, saturates, sends the packed
 //                   velocity command, and publishes controller state, heartbeat, NMT and EMCY.
+// The task is the tool's position (m = 3, the paper's) or its full pose (m = 6): the cycle's TaskReference
+// (task_reference.hpp) carries r_d, r_d_dot and, for the pose task, q_d and omega_d.
 // State machine: INIT -> WAITING_FOR_DRIVES -> OPERATIONAL -> SAFE_STOP | FAULT, and back to WAITING only
 // by reset(). Outside OPERATIONAL every command is exactly zero. Faults latch with a reason (sent once as
 // EMCY, then in every CONTROLLER_STATE); rejected frames are counted by reason; compute time and lateness
@@ -17,6 +19,7 @@
 #include "ntoa/enum_names.hpp"
 #include "ntoa/compiler.hpp"
 #include "ntoa/app/cycle_timing.hpp"
+#include "ntoa/app/task_reference.hpp"
 #include "ntoa/control/ntoa_controller.hpp"
 #include "ntoa/hal/can_port.hpp"
 #include "ntoa/hal/log_sink.hpp"
@@ -95,8 +98,9 @@ inline constexpr std::array<const char*, 7> kRejectNames{{"wrong_crc", "repeated
 constexpr const char* to_string(Reject r) { return enum_name(r, kRejectNames); }
 
 // For a robot model type of J joints (Model fixes the scalar and the links): the J-joint message table
-// (protocol/messages.hpp), at a period no shorter than that table's bus load allows.
-template <typename Model, int MaxObstacles, unsigned ControllerFeatures = controller_feature::kAll>
+// (protocol/messages.hpp), at a period no shorter than that table's bus load allows. TaskDim and
+// ControllerFeatures are the NtoaController's (the position or the pose task; the compiled-in terms).
+template <typename Model, int MaxObstacles, int TaskDim = kPositionTask, unsigned ControllerFeatures = controller_feature::kAll>
 class ControlLoop {
   static constexpr int J = Model::kJoints;
   static_assert(J >= 1 && J <= protocol::kMaxBusJoints, "the drives are CAN nodes 1 .. 9");
@@ -106,7 +110,8 @@ class ControlLoop {
   // (protocol::kMaxBusLoad, worst case, CAN FD 1/5 Mbit/s): configure() refuses a shorter one.
   static constexpr std::uint32_t kMinPeriodUs = protocol::min_period_us<J>(protocol::BusTiming{});
   using Scalar = typename Model::scalar_type;
-  using Controller = NtoaController<Model, MaxObstacles, kPositionTask, ControllerFeatures>;
+  using Controller = NtoaController<Model, MaxObstacles, TaskDim, ControllerFeatures>;
+  using Reference = TaskReference<Scalar, TaskDim>;
 
   ControlLoop(hal::CanPort& port, hal::Clock& clock) : port_(port), clock_(clock) {}
 
@@ -156,32 +161,23 @@ class ControlLoop {
     send(protocol::kSyncId, payload, sizeof payload, true);
   }
 
-  // Phase 2, once the drives have answered: validate, compute, command, publish.
+  // Phase 2, once the drives have answered: validate, compute, command, publish, tracking `reference`.
+  void finish_cycle(const Reference& reference, Scalar dt_s) {
+    input_.desired_position_m = reference.position_m;
+    input_.desired_velocity_mps = reference.velocity_mps;
+    if constexpr (TaskDim == kPoseTask) {
+      input_.orientation.desired = reference.orientation.desired;
+      input_.orientation.desired_angular_velocity_radps = reference.orientation.angular_velocity_radps;
+    }
+    run_cycle(dt_s);
+  }
+  // The position task's cycle, given r_d and r_d_dot (no TaskReference built and copied on the way).
+  template <int D = TaskDim>
   void finish_cycle(const Vector3<Scalar>& desired_position_m, const Vector3<Scalar>& desired_velocity_mps, Scalar dt_s) {
-    const std::uint64_t start = clock_.now_us();
-    const LoopState before = state_;
-    receive_frames();
-    update_state_machine();
-    if (state_ == LoopState::operational) predict_joints(dt_s);
-    Vector<Scalar, J> command = Vector<Scalar, J>::Zero();
-    if (state_ == LoopState::operational) {
-      input_.desired_position_m = desired_position_m;
-      input_.desired_velocity_mps = desired_velocity_mps;
-      controller_.step(input_, dt_s, last_result_);
-      if (last_result_.status == StepStatus::invalid_input) latch(LoopState::fault, FaultReason::scheme_invalid);
-      else if (last_result_.status == StepStatus::unsafe) latch(LoopState::safe_stop, FaultReason::step_unsafe);
-      else command = last_result_.qd_radps;
-    }
-    if (state_ != LoopState::operational) command.setZero();
-    send_command(command);
-    publish(before);
-    if (timing_.compute_finished(clock_.now_us() - start) && state_ == LoopState::operational) {
-      latch(LoopState::safe_stop, FaultReason::overrun);  // this cycle's command is out; the next is zero
-    }
-    if (state_ != before) log_transition(before);
-    ++cycles_;
-    ++cycles_in_state_;
-    if (watchdog_ != nullptr) watchdog_->kick();
+    static_assert(D == kPositionTask, "a pose task's cycle takes a TaskReference, which carries the orientation");
+    input_.desired_position_m = desired_position_m;
+    input_.desired_velocity_mps = desired_velocity_mps;
+    run_cycle(dt_s);
   }
 
   // Replaces the obstacles between cycles (the controller's set_obstacles/set_obstacle: the scheme's state
@@ -207,11 +203,37 @@ class ControlLoop {
   std::uint32_t worst_compute_us() const { return timing_.compute().worst_us(); }
   const CycleTiming& timing() const { return timing_; }
   std::uint64_t cycles() const { return cycles_; }
-  const StepResult<Scalar, J>& last_result() const { return last_result_; }
+  const typename Controller::Result& last_result() const { return last_result_; }
   const Vector<Scalar, J>& last_command() const { return last_command_; }
 
  private:
   static constexpr std::size_t idx(int j) { return static_cast<std::size_t>(j); }
+
+  // The cycle of phase 2 with the reference in input_.
+  void run_cycle(Scalar dt_s) {
+    const std::uint64_t start = clock_.now_us();
+    const LoopState before = state_;
+    receive_frames();
+    update_state_machine();
+    if (state_ == LoopState::operational) predict_joints(dt_s);
+    Vector<Scalar, J> command = Vector<Scalar, J>::Zero();
+    if (state_ == LoopState::operational) {
+      controller_.step(input_, dt_s, last_result_);
+      if (last_result_.status == StepStatus::invalid_input) latch(LoopState::fault, FaultReason::scheme_invalid);
+      else if (last_result_.status == StepStatus::unsafe) latch(LoopState::safe_stop, FaultReason::step_unsafe);
+      else command = last_result_.qd_radps;
+    }
+    if (state_ != LoopState::operational) command.setZero();
+    send_command(command);
+    publish(before);
+    if (timing_.compute_finished(clock_.now_us() - start) && state_ == LoopState::operational) {
+      latch(LoopState::safe_stop, FaultReason::overrun);  // this cycle's command is out; the next is zero
+    }
+    if (state_ != before) log_transition(before);
+    ++cycles_;
+    ++cycles_in_state_;
+    if (watchdog_ != nullptr) watchdog_->kick();
+  }
 
   NTOA_NOINLINE void latch(LoopState s, FaultReason reason, int joint = 0) {
     state_ = s;
@@ -416,10 +438,10 @@ class ControlLoop {
   Vector<Scalar, J> sample_position_ = Vector<Scalar, J>::Zero();  // that sample
   // The step's input (joint positions from predict_joints), a member so that it is not a temporary on the
   // stack underneath the step.
-  StepInput<Scalar, J> input_{Vector<Scalar, J>::Zero(), Vector3<Scalar>::Zero(), Vector3<Scalar>::Zero()};
+  typename Controller::Input input_{Vector<Scalar, J>::Zero(), Vector3<Scalar>::Zero(), Vector3<Scalar>::Zero()};
   Scalar position_margin_rad_{};  // positions accepted within [min - margin, max + margin]
   Vector<Scalar, J> last_command_ = Vector<Scalar, J>::Zero();
-  StepResult<Scalar, J> last_result_{};
+  typename Controller::Result last_result_{};
   std::array<std::uint32_t, static_cast<std::size_t>(Reject::count)> rejected_{};
   std::uint32_t send_failures_ = 0, stale_joint_cycles_ = 0;
   std::uint64_t cycles_ = 0, cycles_in_state_ = 0;

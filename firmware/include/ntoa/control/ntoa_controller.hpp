@@ -294,10 +294,8 @@ void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::track_task(cons
   r.error_m = ws.pose.end_effector_m() - in.desired_position_m;
   if constexpr (TaskDim == kPoseTask) {
     r.orientation_error_rad = orientation_error(ws.pose.end_effector_rotation(), in.orientation.desired);
-    end_effector_geometric_jacobian(ws.pose, ws.jacobian);
-  } else {
-    end_effector_jacobian(ws.pose, ws.jacobian);
   }
+  task_jacobian(ws.pose, ws.jacobian);
   ws.svd.update(ws.jacobian);  // warm: from the factor the workspace holds
   r.rank = ws.svd.rank();
   r.svd_sweeps = ws.svd.sweeps();

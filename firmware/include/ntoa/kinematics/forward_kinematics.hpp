@@ -219,4 +219,14 @@ Matrix<Scalar, 3, Joints> end_effector_jacobian(const ChainPose<Scalar, Joints, 
   return point_jacobian(pose, Joints, pose.end_effector_m());
 }
 
+// The Jacobian of a task of `jac`'s rows: the tool's position (3) or its pose (6, the geometric Jacobian).
+template <typename Scalar, int Joints, unsigned F>
+void task_jacobian(const ChainPose<Scalar, Joints, F>& pose, Matrix<Scalar, 3, Joints>& jac) {
+  end_effector_jacobian(pose, jac);
+}
+template <typename Scalar, int Joints, unsigned F>
+void task_jacobian(const ChainPose<Scalar, Joints, F>& pose, Matrix<Scalar, 6, Joints>& jac) {
+  end_effector_geometric_jacobian(pose, jac);
+}
+
 }  // namespace ntoa

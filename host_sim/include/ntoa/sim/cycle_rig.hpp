@@ -1,6 +1,7 @@
 // ntoa/sim/cycle_rig.hpp - the one bus + drives + control-loop rig that every in-process run uses (the
 // loopback bus run, the soak, the on-target self-test): the firmware's ControlLoop for a robot model type of
-// J joints on node 0 of a loopback bus, J drive emulators on nodes 1..J, and spare nodes for intruders.
+// J joints on node 0 of a loopback bus (tracking the position or the pose task: TaskDim), J drive emulators
+// on nodes 1..J, and spare nodes for intruders.
 // Allocation-free (the drives live in the rig's own storage), so it runs on the Cortex-M targets too.
 //
 // One control period, in bus order:
@@ -31,7 +32,7 @@ class SettableClock final : public hal::Clock {
   std::uint64_t now_us_ = 0;
 };
 
-template <typename Model, int MaxObstacles, int Nodes = Model::kJoints + 2, int QueueDepth = 64>
+template <typename Model, int MaxObstacles, int Nodes = Model::kJoints + 2, int QueueDepth = 64, int TaskDim = kPositionTask>
 class CycleRig {
  public:
   static constexpr int kControllerNode = 0;
@@ -39,7 +40,8 @@ class CycleRig {
   static_assert(Nodes >= 1 + kDrives, "the controller and a drive per joint");
   using Scalar = typename Model::scalar_type;
   using Joints = Vector<double, kDrives>;
-  using Loop = app::ControlLoop<Model, MaxObstacles>;
+  using Loop = app::ControlLoop<Model, MaxObstacles, TaskDim>;
+  using Reference = typename Loop::Reference;
   using Bus = hal::LoopbackBus<Nodes, QueueDepth>;
 
   explicit CycleRig(hal::Clock& clock) : loop_(bus_.port(kControllerNode), clock) {}
@@ -80,6 +82,7 @@ class CycleRig {
     loop_.begin_cycle();
   }
   void drives_answer() { poll_drives(); }
+  void compute(const Reference& reference, Scalar h) { loop_.finish_cycle(reference, h); }
   void compute(const Vector3<Scalar>& r_d, const Vector3<Scalar>& r_d_dot, Scalar h) { loop_.finish_cycle(r_d, r_d_dot, h); }
   void drives_read() { poll_drives(); }
   void advance(double h_s, const Joints& disturbance_radps) {
@@ -87,10 +90,10 @@ class CycleRig {
   }
 
   // One whole period without anything between the phases.
-  void cycle(const Vector3<Scalar>& r_d, const Vector3<Scalar>& r_d_dot, Scalar h) {
+  void cycle(const Reference& reference, Scalar h) {
     start_cycle();
     drives_answer();
-    compute(r_d, r_d_dot, h);
+    compute(reference, h);
     drives_read();
   }
 

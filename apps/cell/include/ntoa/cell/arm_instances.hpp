@@ -1,5 +1,5 @@
 // ntoa/cell/arm_instances.hpp - the firmware types every host program uses for a cell's arm, compiled once:
-// NtoaController (eqs. 5-7, the position and the pose task) and app::ControlLoop for the cell's arm types
+// NtoaController (eqs. 5-7) and app::ControlLoop, each for the position and the pose task, for the cell's arm types
 // (cell::ArmModel in each scalar) of 6, 7 and 8 joints. The explicit instantiations live in
 // arm_instances_J.cpp (one translation unit per joint count, so they compile in parallel); every program
 // that includes this header uses them instead of compiling its own copies.
@@ -18,8 +18,8 @@ using ArmControllerModel = RobotModel<Scalar, Joints, kMaxArmLinks>;
 template <typename Scalar, int Joints, int TaskDim = kPositionTask>
 using ArmController = NtoaController<ArmControllerModel<Scalar, Joints>, kMaxObstacles, TaskDim>;
 
-template <typename Scalar, int Joints>
-using ArmLoop = app::ControlLoop<ArmControllerModel<Scalar, Joints>, kMaxObstacles>;
+template <typename Scalar, int Joints, int TaskDim = kPositionTask>
+using ArmLoop = app::ControlLoop<ArmControllerModel<Scalar, Joints>, kMaxObstacles, TaskDim>;
 
 }  // namespace ntoa::cell
 
@@ -29,7 +29,10 @@ using ArmLoop = app::ControlLoop<ArmControllerModel<Scalar, Joints>, kMaxObstacl
                                              ntoa::cell::kMaxObstacles, ntoa::kPositionTask>;           \
   EXTERN template class ntoa::NtoaController<ntoa::cell::ArmControllerModel<SCALAR, JOINTS>,            \
                                              ntoa::cell::kMaxObstacles, ntoa::kPoseTask>;               \
-  EXTERN template class ntoa::app::ControlLoop<ntoa::cell::ArmControllerModel<SCALAR, JOINTS>, ntoa::cell::kMaxObstacles>;
+  EXTERN template class ntoa::app::ControlLoop<ntoa::cell::ArmControllerModel<SCALAR, JOINTS>, ntoa::cell::kMaxObstacles, \
+                                               ntoa::kPositionTask>;                                    \
+  EXTERN template class ntoa::app::ControlLoop<ntoa::cell::ArmControllerModel<SCALAR, JOINTS>, ntoa::cell::kMaxObstacles, \
+                                               ntoa::kPoseTask>;
 #define NTOA_ARM_INSTANCES(EXTERN, JOINTS)           \
   NTOA_ARM_INSTANCES_OF(EXTERN, JOINTS, double)      \
   NTOA_ARM_INSTANCES_OF(EXTERN, JOINTS, float)       \

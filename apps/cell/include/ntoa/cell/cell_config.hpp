@@ -59,6 +59,10 @@ struct CellConfig {
   // arm's message table allows within 60 % of the bus (protocol::min_period_us): "" when it fits, else a
   // one-line refusal naming `option` and the fastest whole rate whose rounded period fits.
   std::string bus_rate_refusal(double rate_hz, const std::string& option) const;
+
+  // The escape acts in the null space the task leaves: "" when there is one (or the escape is off), else a
+  // one-line refusal naming `task` (a pose task on a 6-joint arm).
+  std::string null_space_refusal(bool uses_escape) const;
 };
 
 // The loop period (whole microseconds) of a control rate, as every bus run and ntoa-controller configure it.
