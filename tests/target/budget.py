@@ -92,9 +92,9 @@ def worst_stack(nodes, edges, root):
     return total, sorted(notes), path
 
 
-def stack_of_step(build, image="ntoa-controller-limits", root="finish_cycle"):
+def stack_of_step(build, image="ntoa-controller-limits", root="finish_cycle|run_cycle"):
     # Default: the image with the joint-limit term, whose step calls everything the paper's scheme does,
-    # and more; from the control loop's cycle.
+    # and more; from the control loop's cycle (finish_cycle, or the run_cycle it calls where it was inlined).
     files = glob.glob(f"{build}/**/{image}.elf.dir/**/*.ci", recursive=True)
     if not files:
         raise RuntimeError("no .ci call-graph files (built with -fcallgraph-info=su?)")
