@@ -168,7 +168,10 @@ add_test(NAME sim.SoakUr5eFixed COMMAND ntoa-soak --cycles 1000000 --seed 2 --sc
          --scenario ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/scenarios/ur5e_elbow.json --json ${CMAKE_CURRENT_BINARY_DIR}/soak-ur5e-fixed.json)
 add_test(NAME sim.SoakPandaFloat COMMAND ntoa-soak --cycles 1000000 --seed 3 --scalar float
          --scenario ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/scenarios/panda_point.json --json ${CMAKE_CURRENT_BINARY_DIR}/soak-panda-float.json)
-set_tests_properties(sim.SoakUr5eFixed sim.SoakPandaFloat PROPERTIES LABELS soak TIMEOUT 1200)
+# An 8-joint robot block (standard DH, base and tool transforms) at 900 Hz: its table does not fit 1 kHz.
+add_test(NAME sim.SoakEightJoints COMMAND ntoa-soak --cycles 1000000 --seed 4 --rate 900
+         --scenario ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/scenarios/eight_joints.json --json ${CMAKE_CURRENT_BINARY_DIR}/soak-eight.json)
+set_tests_properties(sim.SoakUr5eFixed sim.SoakPandaFloat sim.SoakEightJoints PROPERTIES LABELS soak TIMEOUT 1200)
 
 # Static analysis of firmware/ and hal/ (tests/lint/run_lint.sh, .clang-tidy): zero findings, or a
 # suppression with its reason beside it.

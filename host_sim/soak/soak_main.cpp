@@ -1,7 +1,8 @@
 // ntoa-soak: the fault-injection soak on the loopback bus (docs/reliability.md). The firmware ControlLoop
 // (in double, float or Q31.32: --scalar) and a drive emulator per joint run episode after episode of its
 // scenes (the paper's point and window unless --scenario names one to four cells of one arm: any built-in
-// arm or robot block, the position task) for a given number of 1 kHz cycles, under a seeded random mix of dropped, corrupted, delayed,
+// arm or robot block, the position task) for a given number of cycles at 1 kHz (--rate: no faster than the
+// arm's message table allows, 916 Hz for 8 joints), under a seeded random mix of dropped, corrupted, delayed,
 // duplicated and reordered frames, silenced drives, a babbling (flooding) node, bus-off windows and
 // protected joint states carrying out-of-range positions. After a SAFE_STOP or FAULT the soak clears the
 // fault and sends the reset command, as an operator would, and measures the recovery.
@@ -14,8 +15,8 @@
 // by one from the receivers' E2E verdicts: account_duplicates), recoveries, peak RSS constant after the
 // first episode. Exit 0 when every check held, 1 otherwise.
 //
-// Usage: ntoa-soak [--cycles N] [--seed S] [--scalar double|float|fixed] [--scenario point|window|FILE]... [--json FILE]
-//                  [--markdown FILE]
+// Usage: ntoa-soak [--cycles N] [--rate HZ] [--seed S] [--scalar double|float|fixed] [--scenario point|window|FILE]...
+//                  [--json FILE] [--markdown FILE]
 #include "ntoa/cli/cli_support.hpp"
 #include <sys/resource.h>
 
@@ -231,9 +232,11 @@ void account_duplicates(const Rig<Scalar, J>& rig, const sim::FaultInjector& inj
 }
 
 constexpr std::size_t kMaxScenes = 4;
+constexpr double kMaxRateHz = 10000.0;  // a 100 us period, as ntoa-controller's fastest
 
 struct Options {
   long cycles = 1000000;
+  double rate_hz = 1000.0;  // the loop's rate: cycles per simulated second
   std::uint64_t seed = 1;
   std::string scalar = "double", json_path, md_path;
   std::vector<std::string> scenarios{"point", "window"};
@@ -265,7 +268,7 @@ int write_reports(const Soak& s, const Options& o) {
   if (!json_path.empty()) {
     std::ofstream j(json_path);
     j << "{\"scalar\": \"" << o.scalar << "\", \"robot\": " << nlohmann::json(robot) << ", \"joints\": " << o.scenes.front().joints()
-      << ", \"scenes\": " << nlohmann::json(o.scenarios) << ", \"cycles\": " << s.cycles << ", \"episodes\": " << s.episodes << ", \"seed\": " << seed << ", \"classes\": {";
+      << ", \"scenes\": " << nlohmann::json(o.scenarios) << ", \"rate_hz\": " << o.rate_hz << ", \"cycles\": " << s.cycles << ", \"episodes\": " << s.episodes << ", \"seed\": " << seed << ", \"classes\": {";
     bool first = true;
     for (const auto& [name, c] : s.classes) {
       j << (first ? "" : ", ") << "\"" << name << "\": {\"injected\": " << c.injected << ", \"detected\": " << c.detected
@@ -279,7 +282,8 @@ int write_reports(const Soak& s, const Options& o) {
   }
   if (!md_path.empty()) {
     std::ofstream m(md_path);
-    m << "Soak of the " << o.scalar << " controller (" << robot << ": " << scenes << "): " << s.cycles << " cycles (1 kHz, " << s.cycles / 1000 << " s simulated), " << s.episodes << " episodes, seed " << seed
+    m << "Soak of the " << o.scalar << " controller (" << robot << ": " << scenes << "): " << s.cycles << " cycles (" << o.rate_hz << " Hz, "
+      << std::lround(static_cast<double>(s.cycles) / o.rate_hz) << " s simulated), " << s.episodes << " episodes, seed " << seed
       << ".\n\n| fault class | injected | detected | reordered within the cycle: verified harmless | hidden by another fault or a resynchronisation | worst latency (cycles) | detected as |\n|---|---:|---:|---:|---:|---:|---|\n";
     for (const auto& [name, c] : s.classes) {
       m << "| " << name << " | " << c.injected << " | " << c.detected << " | " << c.harmless << " | " << c.masked << " | " << c.worst_latency
@@ -309,7 +313,8 @@ class SoakRun {
   SoakRun(const Options& o, const cell::ArmModel<J>& model, Rig<Scalar, J>& rig)
       : o_(o), rig_(rig), rnd_(o.seed), model_(model), spec_(fault_spec(o.seed)),
         injector_(spec_, kController, model_.joint_velocity_max_radps, config_.max_missed_cycles), intruder_(rig.cycle.spare_port(0)),
-        step_s_(ScalarTraits<Scalar>::from_double(kH)) {
+        h_(1.0 / o.rate_hz), step_s_(ScalarTraits<Scalar>::from_double(h_)) {
+    config_.timing.period_us = cell::loop_period_us(o.rate_hz);
     rig_.cycle.bus().set_fault_hook(&injector_);
     for (const char* name : {"babbling", "bus_off", "corrupt", "delay", "drop", "duplicate", "out_of_range", "reorder", "silence"}) {
       s_.classes[name];  // every key exists before the loop: the map allocates nothing inside it
@@ -332,8 +337,6 @@ class SoakRun {
   }
 
  private:
-  static constexpr double kH = 1e-3;
-
   static sim::FaultSpec fault_spec(std::uint64_t seed) {
     sim::FaultSpec spec;
     spec.drop = spec.corrupt = 0.002;
@@ -351,10 +354,10 @@ class SoakRun {
       allocations_at_first_episode_ = allocations_so_far();
     }
     scene_ = &o_.scenes[static_cast<std::size_t>(s.episodes) % o_.scenes.size()];
-    path_steps_ = std::lround(scene_->path.duration_s / kH);
+    path_steps_ = std::lround(scene_->path.duration_s / h_);
     ObstacleSet<Scalar, cell::kMaxObstacles> obstacles;
     for (const auto& ob : scene_->obstacles) obstacles.add(ob.template cast<Scalar>());
-    const SchemeParams<double> params = scene_->loop_params(SchemeKind::ntoa, 1.0 / kH);
+    const SchemeParams<double> params = scene_->loop_params(SchemeKind::ntoa, o_.rate_hz);
     const ConfigStatus status = rig.loop().configure(model_.template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config_);
     if (status != ConfigStatus::ok) {
       const bool loop_field = status == ConfigStatus::invalid_loop_config;
@@ -417,8 +420,8 @@ class SoakRun {
     auto& rig = rig_;
     auto& ep = ep_;
     const long episode_cycle = episode_cycle_;
-    const double t = static_cast<double>(k_traj_ < 0 ? 0 : k_traj_ % (path_steps_ + 1)) * kH;  // the path repeats
-    rig.clock.set_us(static_cast<std::uint64_t>(cycle) * 1000u);
+    const double t = static_cast<double>(k_traj_ < 0 ? 0 : k_traj_ % (path_steps_ + 1)) * h_;  // the path repeats
+    rig.clock.set_us(static_cast<std::uint64_t>(cycle) * config_.timing.period_us);
     rig.cycle.start_cycle();
     if (ep.babble.active(episode_cycle) && !f.bus_off_now) {
       if (episode_cycle == ep.babble.start) {
@@ -439,7 +442,7 @@ class SoakRun {
     hal::CanFrame drain;
     while (intruder_.receive(drain) == hal::CanStatus::ok) {
     }
-    rig.cycle.advance(kH, Vector<double, J>::Zero());
+    rig.cycle.advance(h_, Vector<double, J>::Zero());
   }
 
   void judge_cycle(long cycle, const CycleFaults& f) {
@@ -579,6 +582,7 @@ class SoakRun {
   hal::CanPort& intruder_;
   const cell::CellConfig* scene_ = nullptr;  // this episode's, one of o_.scenes
   long path_steps_ = 0;
+  const double h_;  // the period, s
   const Scalar step_s_;
   long allocations_at_first_episode_ = -1;
   Episode ep_;
@@ -620,7 +624,7 @@ std::string resolve_scenes(Options& o) {
     std::string error;
     if (!cell::resolve_cell(name, c, error)) return error;
     if (c.task != cell::TaskKind::position) return "--scenario " + name + ": task: the soak runs the position task";
-    if (std::string rate = c.bus_rate_refusal(1000.0, "--scenario " + name + " (the soak runs at 1 kHz)"); !rate.empty()) return rate;
+    if (std::string rate = c.bus_rate_refusal(o.rate_hz, "--rate"); !rate.empty()) return "--scenario " + name + ": " + rate;
     if (std::string reach = forged_state_refusal(c); !reach.empty()) return "--scenario " + name + ": " + reach;
     if (!o.scenes.empty() && !cell::same_arm(c, o.scenes.front())) {
       return "--scenario " + name + ": its arm (" + c.robot + ", " + std::to_string(c.joints()) + " joints) is not the first scene's (" +
@@ -638,7 +642,9 @@ int main(int argc, char** argv) {
   CLI::App app("ntoa-soak: the fault-injection soak of the control loop on the loopback bus (docs/reliability.md)", "ntoa-soak");
   cli::strict_options(app);
   app.footer("Exit status: 0 every invariant held, 1 one was violated, 2 bad input.");
-  app.add_option("--cycles", o.cycles, "1 kHz cycles to run (default 1,000,000)")->check(CLI::Range(1L, 100000000L));
+  app.add_option("--cycles", o.cycles, "control cycles to run (default 1,000,000)")->check(CLI::Range(1L, 100000000L));
+  app.add_option("--rate", o.rate_hz, "control rate in Hz (default 1000; no faster than the arm's message table allows)")
+      ->check(cli::number_in(1.0, kMaxRateHz));
   app.add_option("--seed", o.seed, "the seed of the fault schedule and the soak's own schedule (default 1)")->check(cli::count());
   ScalarKind scalar = ScalarKind::double_;
   cli::add_scalar_option(app, scalar);

@@ -18,7 +18,8 @@ expect_error "--cycles: Value 0 not in range" "$soak" --cycles 0
 expect_error "--seed: '-1' is not a non-negative integer" "$soak" --seed -1
 expect_error "--cycles: At Most 1 required but received 2" "$soak" --cycles 5 --cycles 6
 expect_error "--json: cannot write into '/nonexistent'" "$soak" --cycles 10 --json /nonexistent/soak.json
-# The soak's scenes: one arm, the position task, at most four, a period the arm's table can carry at 1 kHz.
+# The soak's scenes: one arm, the position task, at most four, a period the arm's table can carry at the
+# soak's rate (1 kHz unless --rate).
 scenes=$(dirname "$0")/scenarios
 expect_error "--scenario $scenes/ur5e_elbow.json: its arm (ur5e, 6 joints) is not the first scene's (pa10, 7 joints); one soak runs one arm" "$soak" --scenario point "$scenes/ur5e_elbow.json"
 expect_error "--scenario: at most 4 scenes" "$soak" --scenario point window point window point
@@ -43,7 +44,9 @@ for name, d_m, max_rad in (("six_a", 0.1, 2.9), ("six_b", 0.2, 2.9), ("six_wide"
 PY
 expect_error "six_b.json: its arm (six, 6 joints) is not the first scene's (six, 6 joints); one soak runs one arm" "$soak" --scenario "$soak_scratch/six_a.json" "$soak_scratch/six_b.json"
 expect_error "six_wide.json: joint 1's range \[-2.9, 7.5\] rad reaches the soak's out-of-range states (|q| >= 7 rad)" "$soak" --scenario "$soak_scratch/six_wide.json"
-expect_error "eight.json (the soak runs at 1 kHz): 1000 Hz is faster than the 8-joint arm.s message table allows" "$soak" --cycles 10 --scenario "$soak_scratch/eight.json"
+expect_error "eight.json: --rate: 1000 Hz is faster than the 8-joint arm.s message table allows within 60 % of the bus (a period of at least 1092 us: at most 916 Hz)" "$soak" --cycles 10 --scenario "$soak_scratch/eight.json"
+expect_error "eight.json: --rate: 917 Hz is faster" "$soak" --cycles 10 --rate 917 --scenario "$soak_scratch/eight.json"
+expect_error "--rate: 0 is not in \[1, 10000\]" "$soak" --rate 0
 # shellcheck disable=SC2086
 out=$(${NTOA_RUNNER:-} "$soak" --cycles 30000 --scenario "$scenes/ur5e_elbow.json" --json "$soak_scratch/ur5e.json" 2>&1); rc=$?
 if [ "$rc" -eq 0 ] && grep -q '"robot": "ur5e", "joints": 6' "$soak_scratch/ur5e.json" && grep -q '"violations": 0' "$soak_scratch/ur5e.json"; then
