@@ -6,6 +6,7 @@
 #include "ntoa/hal/log_sink.hpp"
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/hal/watchdog.hpp"
+#include "ntoa/linalg/dense_qp.hpp"
 #include "ntoa/ntoa.hpp"
 #include "ntoa/protocol/bus_load.hpp"
 #include "ntoa/protocol/crc8.hpp"
@@ -20,3 +21,6 @@ template class ntoa::app::ControlLoop<ntoa::Pa10Model<double>, 1>;
 template class ntoa::app::ControlLoop<ntoa::Pa10Model<float>, 1>;
 template class ntoa::app::ControlLoop<ntoa::Pa10Model<ntoa::Q32>, 1>;
 template class ntoa::hal::LoopbackBus<8, 16>;
+template class ntoa::DenseQp<double, 8, 32>;
+template class ntoa::DenseQp<float, 8, 32>;
+template class ntoa::DenseQp<ntoa::Q32, 8, 32>;

@@ -1,0 +1,238 @@
+// DenseQp (linalg/dense_qp.hpp) against two references that do not share its method: the optimum found by
+// enumerating every active set (the KKT system of each solved with Eigen's FullPivLU, the one that is
+// primal and dual feasible kept: a strictly convex QP has exactly one), for small problems; and the KKT
+// conditions themselves (stationarity, primal and dual feasibility, complementarity: sufficient for a
+// convex QP) for the largest size the damper mode builds (8 variables, 32 constraints). Also infeasible
+// constraints, the iteration cap, the warm start, and float and Q31.32 against double.
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+
+#include "ntoa/linalg/dense_qp.hpp"
+#include "ntoa/scalar/fixed_eigen.hpp"
+
+#include <CppUTest/TestHarness.h>
+
+namespace {
+
+template <int N, int M>
+struct Problem {
+  Eigen::Matrix<double, N, N> h;
+  Eigen::Matrix<double, N, 1> g;
+  Eigen::Matrix<double, M, N> c;
+  Eigen::Matrix<double, M, 1> b;
+};
+
+// The damper mode's shape: H = J^T J + mu I for a random 3 x N task Jacobian, g = -(J^T v + mu J^+ v),
+// rows of random unit normals through a random feasible point (so the constraints can all hold).
+template <int N, int M>
+Problem<N, M> random_problem(std::mt19937_64& rng, int rows) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  Problem<N, M> p;
+  Eigen::Matrix<double, 3, N> jac;
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < N; ++k) jac(i, k) = normal(rng);
+  const double mu = 1e-2;
+  p.h = jac.transpose() * jac + mu * Eigen::Matrix<double, N, N>::Identity();
+  Eigen::Vector3d v(normal(rng), normal(rng), normal(rng));
+  const Eigen::Matrix<double, N, 1> min_norm = jac.completeOrthogonalDecomposition().solve(v);
+  p.g = -(jac.transpose() * v + mu * min_norm);
+  Eigen::Matrix<double, N, 1> feasible;
+  for (int k = 0; k < N; ++k) feasible(k) = 0.5 * normal(rng);
+  p.c.setZero();
+  p.b.setZero();
+  for (int i = 0; i < rows; ++i) {
+    Eigen::Matrix<double, N, 1> n;
+    for (int k = 0; k < N; ++k) n(k) = normal(rng);
+    p.c.row(i) = n.normalized().transpose();
+    p.b(i) = p.c.row(i).dot(feasible) - uniform(rng);  // feasible by a margin in [0, 1)
+  }
+  return p;
+}
+
+// The optimum by enumeration of the active sets (rows <= 12): for each subset A, the KKT system
+// [H -C_A^T; C_A 0] [x; l] = [-g; b_A]; the solution that is feasible with l >= 0 is the optimum.
+template <int N, int M>
+bool enumerated_optimum(const Problem<N, M>& p, int rows, Eigen::Matrix<double, N, 1>& best) {
+  bool found = false;
+  double best_cost = 0;
+  for (unsigned mask = 0; mask < (1u << rows); ++mask) {
+    const int q = __builtin_popcount(mask);
+    if (q > N) continue;
+    Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(N + q, N + q);
+    Eigen::VectorXd rhs(N + q);
+    kkt.topLeftCorner(N, N) = p.h;
+    rhs.head(N) = -p.g;
+    int k = 0;
+    for (int i = 0; i < rows; ++i) {
+      if ((mask & (1u << i)) == 0) continue;
+      kkt.block(0, N + k, N, 1) = -p.c.row(i).transpose();
+      kkt.block(N + k, 0, 1, N) = p.c.row(i);
+      rhs(N + k) = p.b(i);
+      ++k;
+    }
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(kkt);
+    if (lu.rank() < N + q) continue;
+    const Eigen::VectorXd sol = lu.solve(rhs);
+    const Eigen::Matrix<double, N, 1> x = sol.head(N);
+    if ((sol.tail(q).array() < -1e-9).any()) continue;
+    if (((p.c.topRows(rows) * x - p.b.head(rows)).array() < -1e-9).any()) continue;
+    const double cost = 0.5 * x.dot(p.h * x) + p.g.dot(x);
+    if (!found || cost < best_cost) {
+      best = x;
+      best_cost = cost;
+      found = true;
+    }
+  }
+  return found;
+}
+
+// The largest violation of the KKT conditions at (x, multipliers).
+template <int N, int M, typename Qp>
+double kkt_residual(const Problem<N, M>& p, int rows, const Eigen::Matrix<double, N, 1>& x, const Qp& qp) {
+  Eigen::Matrix<double, N, 1> stationarity = p.h * x + p.g;
+  double worst = 0;
+  for (int i = 0; i < rows; ++i) {
+    const double l = ntoa::to_double(qp.multiplier(i));
+    const double s = p.c.row(i).dot(x) - p.b(i);
+    stationarity -= l * p.c.row(i).transpose();
+    worst = std::max({worst, -l, -s, std::fabs(l * s)});
+  }
+  return std::max(worst, stationarity.cwiseAbs().maxCoeff());
+}
+
+template <typename Scalar, int N, int M>
+ntoa::QpStatus solve_in(ntoa::DenseQp<Scalar, N, M>& qp, const Problem<N, M>& p, int rows, Eigen::Matrix<double, N, 1>& x) {
+  ntoa::Vector<Scalar, N> xs;
+  const ntoa::QpStatus s = qp.solve(ntoa::scalar_cast<Scalar>(p.h), ntoa::scalar_cast<Scalar>(p.g), ntoa::scalar_cast<Scalar>(p.c),
+                                    ntoa::scalar_cast<Scalar>(p.b), rows, xs);
+  x = ntoa::scalar_cast<double>(xs);
+  return s;
+}
+
+}  // namespace
+
+TEST_GROUP(DenseQp){};
+
+TEST(DenseQp, SevenVariablesMatchTheEnumeratedOptimumWithin1e10) {
+  std::mt19937_64 rng(11);
+  double worst = 0;
+  int most_active = 0, most_iterations = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int rows = 1 + trial % 12;
+    const auto p = random_problem<7, 12>(rng, rows);
+    Eigen::Matrix<double, 7, 1> reference = Eigen::Matrix<double, 7, 1>::Zero(), x = reference;
+    CHECK_TRUE(enumerated_optimum(p, rows, reference));
+    ntoa::DenseQp<double, 7, 12> qp;
+    CHECK_TRUE(solve_in(qp, p, rows, x) == ntoa::QpStatus::optimal);
+    worst = std::max(worst, (x - reference).cwiseAbs().maxCoeff());
+    most_active = std::max(most_active, qp.active_count());
+    most_iterations = std::max(most_iterations, qp.iterations());
+  }
+  std::printf("\n  300 problems of 7 variables, 1-12 constraints: max |x - x_enumerated| = %.2e, up to %d active, %d iterations",
+              worst, most_active, most_iterations);
+  CHECK(worst < 1e-10);
+  CHECK(most_active >= 4);  // the family exercises real active sets, not only the unconstrained optimum
+}
+
+TEST(DenseQp, EightVariablesAndThirtyTwoConstraintsMeetTheKktConditions) {
+  std::mt19937_64 rng(12);
+  double worst = 0;
+  int most_iterations = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const auto p = random_problem<8, 32>(rng, 32);
+    Eigen::Matrix<double, 8, 1> x;
+    ntoa::DenseQp<double, 8, 32> qp;
+    CHECK_TRUE(solve_in(qp, p, 32, x) == ntoa::QpStatus::optimal);
+    worst = std::max(worst, kkt_residual(p, 32, x, qp));
+    most_iterations = std::max(most_iterations, qp.iterations());
+  }
+  std::printf("\n  300 problems of 8 variables, 32 constraints: KKT residual <= %.2e, at most %d iterations (cap %d)", worst,
+              most_iterations, ntoa::DenseQp<double, 8, 32>::kMaxIterations);
+  CHECK(worst < 1e-10);
+}
+
+TEST(DenseQp, ContradictoryConstraintsAreInfeasibleAndABadHessianIsRefused) {
+  ntoa::DenseQp<double, 2, 4> qp;
+  const Eigen::Matrix2d h = Eigen::Matrix2d::Identity();
+  Eigen::Matrix<double, 4, 2> c = Eigen::Matrix<double, 4, 2>::Zero();
+  Eigen::Vector4d b = Eigen::Vector4d::Zero();
+  c(0, 0) = 1;  // x0 >= 1
+  b(0) = 1;
+  c(1, 0) = -1;  // x0 <= 0
+  Eigen::Vector2d x;
+  CHECK_TRUE(qp.solve(h, Eigen::Vector2d::Zero(), c, b, 2, x) == ntoa::QpStatus::infeasible);
+  // One of the two alone is feasible.
+  CHECK_TRUE(qp.solve(h, Eigen::Vector2d::Zero(), c, b, 1, x) == ntoa::QpStatus::optimal);
+  DOUBLES_EQUAL(1.0, x(0), 1e-15);
+  Eigen::Matrix2d indefinite = h;
+  indefinite(1, 1) = -1;
+  CHECK_TRUE(qp.solve(indefinite, Eigen::Vector2d::Zero(), c, b, 1, x) == ntoa::QpStatus::not_positive_definite);
+}
+
+TEST(DenseQp, TheIterationCapStopsWithItsStatus) {
+  // x >= 1 in each of 4 coordinates from the origin: four additions.
+  Eigen::Matrix4d h = Eigen::Matrix4d::Identity();
+  Eigen::Matrix4d c = Eigen::Matrix4d::Identity();
+  Eigen::Vector4d b = Eigen::Vector4d::Ones(), x;
+  ntoa::DenseQp<double, 4, 4, 3> capped;
+  CHECK_TRUE(capped.solve(h, Eigen::Vector4d::Zero(), c, b, 4, x) == ntoa::QpStatus::iteration_cap);
+  ntoa::DenseQp<double, 4, 4, 4> enough;
+  CHECK_TRUE(enough.solve(h, Eigen::Vector4d::Zero(), c, b, 4, x) == ntoa::QpStatus::optimal);
+  CHECK(x.isApproxToConstant(1.0, 1e-15));
+  LONGS_EQUAL(4, enough.iterations());
+}
+
+// A control loop's QP moves little between steps: warm, the active rows are tried first and the solve
+// needs no more additions and drops than cold, and fewer on the family's average.
+TEST(DenseQp, TheWarmStartAddsLastStepsActiveRowsFirst) {
+  std::mt19937_64 rng(13);
+  long cold_total = 0, warm_total = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    auto p = random_problem<7, 24>(rng, 24);
+    ntoa::DenseQp<double, 7, 24> warm;
+    Eigen::Matrix<double, 7, 1> x, x_cold;
+    CHECK_TRUE(solve_in(warm, p, 24, x) == ntoa::QpStatus::optimal);
+    p.g += 1e-3 * Eigen::Matrix<double, 7, 1>::Ones();  // the next step's task
+    ntoa::DenseQp<double, 7, 24> cold;
+    CHECK_TRUE(solve_in(warm, p, 24, x) == ntoa::QpStatus::optimal);
+    CHECK_TRUE(solve_in(cold, p, 24, x_cold) == ntoa::QpStatus::optimal);
+    CHECK((x - x_cold).cwiseAbs().maxCoeff() < 1e-10);
+    warm_total += warm.iterations();
+    cold_total += cold.iterations();
+  }
+  std::printf("\n  100 perturbed problems: %ld additions and drops warm, %ld cold", warm_total, cold_total);
+  CHECK(warm_total < cold_total);
+}
+
+// Rounding in a scalar of unit roundoff eps moves the solution by about cond(H) eps |x| (cond(H) up to a few
+// thousand in this family: mu = 1e-2 against J^T J): each solve is held to 10 times that, for float's eps
+// and for Q31.32's 2^-32 steps.
+TEST(DenseQp, FloatAndFixedPointSolveAsDoubleDoesWithinConditionTimesRoundoff) {
+  std::mt19937_64 rng(14);
+  double worst_float = 0, worst_fixed = 0, ratio_float = 0, ratio_fixed = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const auto p = random_problem<7, 16>(rng, 16);
+    Eigen::Matrix<double, 7, 1> xd, xf, xq;
+    ntoa::DenseQp<double, 7, 16> qd;
+    ntoa::DenseQp<float, 7, 16> qf;
+    ntoa::DenseQp<ntoa::Q32, 7, 16> qq;
+    CHECK_TRUE(solve_in(qd, p, 16, xd) == ntoa::QpStatus::optimal);
+    CHECK_TRUE(solve_in(qf, p, 16, xf) == ntoa::QpStatus::optimal);
+    CHECK_TRUE(solve_in(qq, p, 16, xq) == ntoa::QpStatus::optimal);
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 7, 7>> eig(p.h);
+    const double scale = eig.eigenvalues().maxCoeff() / eig.eigenvalues().minCoeff() * (1.0 + xd.cwiseAbs().maxCoeff());
+    const double e_float = (xf - xd).cwiseAbs().maxCoeff(), e_fixed = (xq - xd).cwiseAbs().maxCoeff();
+    worst_float = std::max(worst_float, e_float);
+    worst_fixed = std::max(worst_fixed, e_fixed);
+    ratio_float = std::max(ratio_float, e_float / (scale * static_cast<double>(std::numeric_limits<float>::epsilon())));
+    ratio_fixed = std::max(ratio_fixed, e_fixed / (scale * std::ldexp(1.0, -32)));
+  }
+  std::printf("\n  200 problems of 7 x 16: max |x - x_double| = %.2e (float), %.2e (Q31.32); at most %.2f and %.2f times "
+              "cond(H) (1 + |x|) eps", worst_float, worst_fixed, ratio_float, ratio_fixed);
+  CHECK(ratio_float < 10.0);
+  CHECK(ratio_fixed < 10.0);
+}
