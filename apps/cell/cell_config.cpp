@@ -34,7 +34,7 @@ std::string CellConfig::bus_rate_refusal(double rate_hz, const std::string& opti
 std::string CellConfig::null_space_refusal(bool uses_escape) const {
   if (!uses_escape || joints() > task_dimension(task)) return "";
   return "task: a pose task on the " + robot + " (" + std::to_string(joints()) +
-         " joints) leaves no null space for the escape; use kappa 0 or the scheme mvn, or the position task";
+         " joints) leaves no null space for the escape; use kappa 0 (the scenario's \"kappa\", or ntoa-sim's --kappa) or the scheme mvn, or the position task";
 }
 
 bool same_arm(const CellConfig& a, const CellConfig& b) {

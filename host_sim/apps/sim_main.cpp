@@ -55,7 +55,7 @@ void add_controller_options(CLI::App& run, RunCli& c) {
 
 void add_bus_options(CLI::App& run, RunCli& c) {
   cli::add_choice(run, "--bus", c.bus, sim::kBusNames,
-                  "direct (default), loopback (the firmware loop and 7 drives in-process) or socketcan");
+                  "direct (default), loopback (the firmware loop and a drive per joint in-process) or socketcan");
   const CLI::Validator probability = cli::number_in(0.0, 1.0);
   run.add_option("--drop", c.o.faults.drop, "loopback: drop probability per cyclic frame")->check(probability);
   run.add_option("--corrupt", c.o.faults.corrupt, "loopback: corruption probability per cyclic frame")->check(probability);

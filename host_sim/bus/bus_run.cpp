@@ -12,7 +12,7 @@ namespace ntoa::sim {
 
 namespace {
 
-constexpr long kStartupLimitCycles = 1000;  // the drives must be fresh within a second of power-up
+constexpr long kStartupLimitCycles = 1000;  // the drives must be fresh within 1000 cycles of power-up (1 s at 1 kHz)
 
 // The controller (tracking a task of TaskDim) and the arm's drives on one bus, no spare node.
 template <typename Model, int TaskDim>

@@ -36,9 +36,8 @@ class TruthObserver {
     controller_.configure(model, params, obstacles);
   }
   typename Controller::Result at(double t, const Vector<double, kJoints>& theta) const {
-    const auto ref = reference_.at<double, TaskDim>(t);
-    typename Controller::Input in{theta, ref.position_m, ref.velocity_mps, Vector3<double>::Zero()};
-    if constexpr (TaskDim == kPoseTask) in.orientation.desired = ref.orientation.desired;
+    typename Controller::Input in{theta, Vector3<double>::Zero(), Vector3<double>::Zero(), Vector3<double>::Zero()};
+    app::set_reference(in, reference_.at<double, TaskDim>(t));
     return controller_.evaluate(in, Vector<double, TaskDim>::Zero());
   }
 

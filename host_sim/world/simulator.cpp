@@ -73,10 +73,10 @@ namespace {
 // The input of a step at time t: the circle, the noise of eq. (7) on the position rows, and for a pose task
 // the desired orientation (desired_tool_rotation: the path's, else the tool's initial one).
 template <int Joints, int TaskDim>
-StepInput<double, Joints, TaskDim> input_at(const Scenario& sc, const UnitQuaternion<double>& q_d, const NoiseSpec& noise,
-                                            double t, const Vector<double, Joints>& theta) {
-  StepInput<double, Joints, TaskDim> in{theta, sc.path.position_m(t), sc.path.velocity_mps(t), noise.at(t)};
-  if constexpr (TaskDim == kPoseTask) in.orientation.desired = q_d;
+StepInput<double, Joints, TaskDim> input_at(const cell::CellReference& reference, const NoiseSpec& noise, double t,
+                                            const Vector<double, Joints>& theta) {
+  StepInput<double, Joints, TaskDim> in{theta, Vector3<double>::Zero(), Vector3<double>::Zero(), noise.at(t)};
+  app::set_reference(in, reference.at<double, TaskDim>(t));
   return in;
 }
 
@@ -112,7 +112,7 @@ class ArmRun {
   ArmRun(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params, const Model& model,
          Monitor<Model>& m, RunResult& r)
       : sc_(sc), o_(o), noise_(noise), params_(params), model_(model), m_(m), r_(r),
-        desired_orientation_(quaternion_of(desired_tool_rotation(sc))) {}
+        reference_(sc) {}
 
   // The closed loop of eq. (7) as an ODE in (theta, int e), adaptive Dormand-Prince 5(4).
   void continuous() {
@@ -122,7 +122,7 @@ class ArmRun {
     State x = State::Zero();
     x.template head<kJoints>() = Joints(sc_.theta0_rad);
     const auto evaluate = [&](double t, const State& xs) {
-      return c.evaluate_warm(input_at<kJoints, TaskDim>(sc_, desired_orientation_, noise_, t, xs.template head<kJoints>()),
+      return c.evaluate_warm(input_at<kJoints, TaskDim>(reference_, noise_, t, xs.template head<kJoints>()),
                              xs.template tail<TaskDim>());
     };
     const auto rhs = [&](double t, const State& xs, State& dx) {
@@ -153,7 +153,7 @@ class ArmRun {
     Joints theta = sc_.theta0_rad;
     for (long k = 0; k <= steps; ++k) {
       const double t = static_cast<double>(k) * h;
-      const auto in = cast_input<Scalar>(input_at<kJoints, TaskDim>(sc_, desired_orientation_, noise_, t, theta));
+      const auto in = cast_input<Scalar>(input_at<kJoints, TaskDim>(reference_, noise_, t, theta));
       const auto s = to_double_result(c.step(in, h_scalar));
       if (s.status == StepStatus::invalid_input) {
         m_.fail(t, "the controller refused its input");
@@ -189,7 +189,7 @@ class ArmRun {
   const Model& model_;
   Monitor<Model>& m_;
   RunResult& r_;
-  UnitQuaternion<double> desired_orientation_;
+  cell::CellReference reference_;
 };
 
 // The outcome of a run that was not cut short: contact, then the safety distance, then a safe stop.

@@ -18,7 +18,9 @@
 
 namespace {
 
-using Loop = ntoa::app::ControlLoop<ntoa::Pa10Model<double>, 1>;
+template <int TaskDim>
+using LoopOf = ntoa::app::ControlLoop<ntoa::Pa10Model<double>, 1, TaskDim>;
+using Loop = LoopOf<ntoa::kPositionTask>;
 using ntoa::app::LoopState;
 namespace proto = ntoa::protocol;
 
@@ -29,17 +31,20 @@ class FakeClock final : public ntoa::hal::Clock {
   std::uint64_t step_ = 10;  // each reading advances: compute time = step per cycle
 };
 
-struct Rig {
+// The loop of a position (or pose) task on a bus with the PA10's drives played by hand.
+template <int TaskDim = ntoa::kPositionTask>
+struct RigOf {
   ntoa::hal::LoopbackBus<2, 64> bus;
   FakeClock clock;
   ntoa::test::RecordingPort controller_port{bus.port(0)};  // what the loop tries to send, before the bus judges it
   ntoa::hal::CanPort& drives = bus.port(1);
-  Loop loop{controller_port, clock};
+  LoopOf<TaskDim> loop{controller_port, clock};
   std::array<proto::E2eProtector, 7> protectors{{proto::E2eProtector(0x181), proto::E2eProtector(0x182), proto::E2eProtector(0x183),
                                                  proto::E2eProtector(0x184), proto::E2eProtector(0x185), proto::E2eProtector(0x186),
                                                  proto::E2eProtector(0x187)}};
   ntoa::Vector<double, 7> theta;
   ntoa::Vector3<double> target;
+  typename LoopOf<TaskDim>::Reference reference{};  // a pose task's cycles track this (with target as its position)
   std::vector<ntoa::hal::CanFrame> seen;  // every frame the controller sent in the last step
 
   const ntoa::hal::CanFrame* find(std::uint32_t id) const {
@@ -48,7 +53,7 @@ struct Rig {
     return nullptr;
   }
 
-  explicit Rig(const ntoa::app::LoopConfig& config = {}) {
+  explicit RigOf(const ntoa::app::LoopConfig& config = {}) {
     theta << 0, -0.785398, 0, 1.570796, 0, -0.785398, 0;
     ntoa::ChainPose<double, 7> pose;
     ntoa::forward_kinematics(ntoa::pa10_model<double>(), theta, pose);
@@ -73,7 +78,12 @@ struct Rig {
     for (int j = 1; j <= 7; ++j) {
       if (j != silent) send_state(j);
     }
-    loop.finish_cycle(target, ntoa::Vector3<double>::Zero(), 1e-3);
+    if constexpr (TaskDim == ntoa::kPoseTask) {
+      reference.position_m = target;
+      loop.finish_cycle(reference, 1e-3);
+    } else {
+      loop.finish_cycle(target, ntoa::Vector3<double>::Zero(), 1e-3);
+    }
     proto::JointCommandWire cmd{};
     ntoa::hal::CanFrame f;
     seen.clear();
@@ -88,6 +98,8 @@ struct Rig {
     return cmd;
   }
 };
+
+using Rig = RigOf<>;
 
 bool all_zero(const proto::JointCommandWire& c) {
   for (int j = 0; j < 7; ++j)
@@ -415,4 +427,31 @@ TEST(ControlLoop, AnObstacleUpdatedOntoALinkStopsTheArm) {
   CHECK_TRUE(emcy != nullptr);
   LONGS_EQUAL(static_cast<int>(ntoa::app::FaultReason::step_unsafe), emcy->data[3]);
   CHECK_TRUE(all_zero(r.step()));
+}
+
+// A pose loop tracks the whole reference it is given: the command is the pose controller's for the same
+// joints, q_d and omega_d (omega_d changes it); a reference that names no orientation is refused (FAULT).
+TEST(ControlLoop, APoseLoopTracksTheOrientationItIsGivenAndRefusesNone) {
+  RigOf<ntoa::kPoseTask> r;
+  r.step();
+  CHECK_TRUE(r.loop.state() == LoopState::fault);
+  CHECK_TRUE(r.loop.fault() == ntoa::app::FaultReason::scheme_invalid);
+  ntoa::ChainPose<double, 7> pose;
+  ntoa::forward_kinematics(ntoa::pa10_model<double>(), r.theta, pose);
+  r.reference.orientation.desired = ntoa::quaternion_of(pose.end_effector_rotation());
+  r.reference.orientation.angular_velocity_radps = ntoa::Vector3<double>(0, 0, 0.2);
+  r.loop.reset();
+  r.step();
+  CHECK_TRUE(r.loop.state() == LoopState::operational);
+  ntoa::NtoaController<ntoa::Pa10Model<double>, 1, ntoa::kPoseTask> alone;
+  CHECK_TRUE(alone.configure(ntoa::pa10_model<double>(), ntoa::SchemeParams<double>::ntoa(10, 10, 1, {0.2, 0.05, 2.0}), {}) ==
+             ntoa::ConfigStatus::ok);
+  ntoa::StepInput<double, 7, ntoa::kPoseTask> in{r.theta, ntoa::Vector3<double>::Zero(), ntoa::Vector3<double>::Zero()};
+  ntoa::app::set_reference(in, r.reference);
+  const auto with_omega = alone.evaluate(in, ntoa::Vector<double, 6>::Zero());
+  in.orientation.desired_angular_velocity_radps.setZero();
+  const auto without = alone.evaluate(in, ntoa::Vector<double, 6>::Zero());
+  // The joints reach the loop as 2^-32 rad steps: the commands agree to that resolution.
+  CHECK((r.loop.last_command() - with_omega.qd_radps).cwiseAbs().maxCoeff() < 1e-8);
+  CHECK((with_omega.qd_radps - without.qd_radps).cwiseAbs().maxCoeff() > 0.05);
 }

@@ -190,6 +190,11 @@ TEST(ArmRuns, BusRunsAndNullSpaceRefusalsNameTheirField) {
   const RunResult on_bus = run_simulation(ur5e_pose, o);
   CHECK_TRUE(on_bus.input_rejected);
   CHECK(on_bus.reason.rfind("task: a pose task on the ur5e (6 joints) leaves no null space", 0) == 0);
+  o.bus = Bus::socketcan;
+  const RunResult on_socket = run_simulation(ur5e_pose, o);  // refused before the interface is opened
+  CHECK_TRUE(on_socket.input_rejected);
+  CHECK(on_socket.bus.open_error.empty());
+  CHECK(on_socket.reason.rfind("task: a pose task on the ur5e (6 joints) leaves no null space", 0) == 0);
   o = RunOptions{};
   o.kappa = 1.0;
   const RunResult none = run_simulation(ur5e_pose, o);
@@ -471,8 +476,9 @@ TEST(ArmRuns, PoseTaskRunsOverTheLoopbackBusAsItRunsDirect) {
     KDL::Chain chain;
   } arms[] = {
       {"panda pose past a point (7 joints, NTOA)", panda, ntoa::SchemeKind::ntoa, 1000.0, maker_chain("panda", "base_link", "flange")},
-      {"ur5e pose (6 joints, MVN: no null space)", arm_scene(R"({"robot": "ur5e", "task": "pose", "path": {"radius_m": 0.1}})"),
-       ntoa::SchemeKind::mvn, 1000.0, maker_chain("ur5e", "base_link_inertia", "wrist_3_tip")},
+      {"ur5e pose (6 joints, NTOA with kappa 0: no null space)",
+       arm_scene(R"({"robot": "ur5e", "task": "pose", "kappa": 0, "path": {"radius_m": 0.1}})"), ntoa::SchemeKind::ntoa, 1000.0,
+       maker_chain("ur5e", "base_link_inertia", "wrist_3_tip")},
       {"8-joint block pose (NTOA)",
        arm_scene("{" + eight.json() + R"(, "task": "pose", "theta0_rad": [0, 0.4, 0, -1.0, 0, 0.8, 0, 0], "path": {"radius_m": 0.1}})"),
        ntoa::SchemeKind::ntoa, 900.0, eight.chain()},
@@ -498,12 +504,30 @@ TEST(ArmRuns, PoseTaskRunsOverTheLoopbackBusAsItRunsDirect) {
                   bus.min_distance_m);
       CHECK(g.position_m <= bound);
       CHECK(g.orientation_rad <= bound);
-      CHECK(bus.mav_orientation_error_rad.maxCoeff() > 0);  // the orientation error is observed, not left at zero
+      // The truth observer's orientation error is the direct run's (in double the controller's own e_o is true).
+      if (scalar == ntoa::ScalarKind::double_) {
+        CHECK((bus.mav_orientation_error_rad - direct.mav_orientation_error_rad).cwiseAbs().maxCoeff() <= bound);
+      }
       LONGS_EQUAL(0, bus.bus.unsafe_commands);
       LONGS_EQUAL(0, bus.bus.detected_total);
       STRCMP_EQUAL("operational", bus.bus.final_state.c_str());
     }
   }
+  // With the noise of eq. (7): the direct run adds delta to the position rows of v_task, the bus run adds
+  // J^+ [delta; 0] at the drives; the same motion while no joint velocity saturates.
+  RunOptions noisy = ntoa::test::discrete_options(Bus::direct, ntoa::ScalarKind::double_);
+  noisy.noise = NoiseKind::time_varying;
+  const RunResult noisy_direct = run_simulation(panda, noisy);
+  noisy.bus = Bus::loopback;
+  const RunResult noisy_bus = run_simulation(panda, noisy);
+  const KdlGap noisy_gap = gap_in_chain(noisy_direct, noisy_bus, arms[0].chain);
+  std::printf("\n  panda pose with time-varying noise: bus and direct tool frames %.2e m, %.2e rad apart, MAV e %.2e m",
+              noisy_gap.position_m, noisy_gap.orientation_rad, noisy_bus.mav_error_m.maxCoeff());
+  CHECK_TRUE(noisy_bus.outcome == Outcome::ok);
+  LONGS_EQUAL(0, noisy_bus.saturated_steps);
+  CHECK(noisy_bus.mav_error_m.maxCoeff() > 1e-4);  // the noise acts
+  CHECK(noisy_gap.position_m <= 1e-9);
+  CHECK(noisy_gap.orientation_rad <= 1e-9);
   const RunResult bus = run_simulation(panda, ntoa::test::discrete_options(Bus::loopback, ntoa::ScalarKind::double_));
   const KdlTrack k = track_in_kdl(bus, "panda", "base_link", "flange");
   std::printf("\n  panda pose over the loopback bus, in KDL: tool off the circle %.1e m, turned %.1e rad", k.position_m, k.orientation_rad);

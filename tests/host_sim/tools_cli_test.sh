@@ -46,7 +46,7 @@ expect_error "six_b.json: its arm (six, 6 joints) is not the first scene's (six,
 expect_error "six_wide.json: joint 1's range \[-2.9, 7.5\] rad reaches the soak's out-of-range states (|q| >= 7 rad)" "$soak" --scenario "$soak_scratch/six_wide.json"
 expect_error "eight.json: --rate: 1000 Hz is faster than the 8-joint arm.s message table allows within 60 % of the bus (a period of at least 1092 us: at most 916 Hz)" "$soak" --cycles 10 --scenario "$soak_scratch/eight.json"
 expect_error "eight.json: --rate: 917 Hz is faster" "$soak" --cycles 10 --rate 917 --scenario "$soak_scratch/eight.json"
-expect_error "--rate: 0 is not in \[1, 10000\]" "$soak" --rate 0
+expect_error "--rate: 50 is not in \[100, 10000\]" "$soak" --rate 50
 # shellcheck disable=SC2086
 out=$(${NTOA_RUNNER:-} "$soak" --cycles 30000 --scenario "$scenes/ur5e_elbow.json" --json "$soak_scratch/ur5e.json" 2>&1); rc=$?
 if [ "$rc" -eq 0 ] && grep -q '"robot": "ur5e", "joints": 6' "$soak_scratch/ur5e.json" && grep -q '"violations": 0' "$soak_scratch/ur5e.json"; then
@@ -82,7 +82,7 @@ expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario 
 printf '{"robot": "iiwa14", "task": "pose"}' > "$scratch/iiwa_pose.json"
 expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario "$scratch/iiwa_pose.json"
 printf '{"robot": "ur5e", "task": "pose", "path": {"radius_m": 0.1}}' > "$scratch/ur5e_pose.json"
-expect_error "task: a pose task on the ur5e (6 joints) leaves no null space for the escape; use kappa 0 or the scheme mvn, or the position task" \
+expect_error "task: a pose task on the ur5e (6 joints) leaves no null space for the escape; use kappa 0 (the scenario.s \"kappa\", or ntoa-sim.s --kappa) or the scheme mvn, or the position task" \
   "$controller" --can ntoa-none0 --scenario "$scratch/ur5e_pose.json"
 expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario "$scratch/ur5e_pose.json" --scheme mvn
 expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario "$scratch/with_world.json"

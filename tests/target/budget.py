@@ -3,7 +3,7 @@
 
 flash = .text + .ARM.exidx + .data, static RAM = .data + .bss (the reserved stack excluded), both for the
 controller-alone image and the self-test image (arm-none-eabi-size -A); worst-case stack of one control
-step (ControlLoop::finish_cycle) from GCC's -fcallgraph-info=su call graph with -fstack-usage sizes;
+step (ControlLoop::finish_cycle, or the run_cycle it calls where it was inlined) from GCC's -fcallgraph-info=su call graph with -fstack-usage sizes;
 instructions per control step from the self-test under QEMU -icount shift=0, where SysTick (25 MHz)
 advances one tick per 40 instructions. Exit status 1 if a budget is missed, 2 if a measurement failed.
 """

@@ -122,7 +122,10 @@ check_point_run() {
   stale=$(field stale_joint_cycles "$out/vcan_controller.json")
   mav_vcan=$(max_mav "$out/vcan_sim.json")
   mav_lb=$(max_mav "$out/loopback.json")
-  if [ "$ctl" -eq 0 ] && [ "$simrc" -eq 0 ] && [ "$unsafe" = "0" ] && [ "$stale" = "0" ] &&
+  # A pose task's reports must both carry the orientation error, not be equal by its absence.
+  pose_ok=1
+  case $scene in *'"pose"'*) [ -n "$turn_vcan" ] && [ -n "$turn_lb" ] || pose_ok=0 ;; esac
+  if [ "$ctl" -eq 0 ] && [ "$simrc" -eq 0 ] && [ "$unsafe" = "0" ] && [ "$stale" = "0" ] && [ "$pose_ok" -eq 1 ] &&
      awk -v d="$d" -v a="$mav_vcan" -v b="$mav_lb" 'BEGIN { exit !(d > 0.05 && a <= b * (1 + 1e-6) && a >= b * (1 - 1e-6)) }'; then
     pass "point over vcan (lock-step): d_m = $d m, max MAV = $mav_vcan m = the loopback run's $mav_lb m, every cycle with all seven states, unsafe = 0"
   else
@@ -148,7 +151,10 @@ check_arm_run() {
   stale=$(field stale_joint_cycles "$out/${name}_controller.json")
   mav_vcan=$(max_of mav_error_m "$out/${name}_sim.json"); mav_lb=$(max_of mav_error_m "$out/${name}_loopback.json")
   turn_vcan=$(max_of mav_orientation_error_rad "$out/${name}_sim.json"); turn_lb=$(max_of mav_orientation_error_rad "$out/${name}_loopback.json")
-  if [ "$ctl" -eq 0 ] && [ "$simrc" -eq 0 ] && [ "$unsafe" = "0" ] && [ "$stale" = "0" ] &&
+  # A pose task's reports must both carry the orientation error, not be equal by its absence.
+  pose_ok=1
+  case $scene in *'"pose"'*) [ -n "$turn_vcan" ] && [ -n "$turn_lb" ] || pose_ok=0 ;; esac
+  if [ "$ctl" -eq 0 ] && [ "$simrc" -eq 0 ] && [ "$unsafe" = "0" ] && [ "$stale" = "0" ] && [ "$pose_ok" -eq 1 ] &&
      awk -v d="$d" -v e="$d_lb" -v a="$mav_vcan" -v b="$mav_lb" -v o="${turn_vcan:-0}" -v p="${turn_lb:-0}" '
        function same(x, y) { return x <= y * (1 + 1e-6) && x >= y * (1 - 1e-6) }
        BEGIN { exit !(d > 0.05 && same(d, e) && same(a, b) && same(o, p)) }'; then

@@ -163,12 +163,7 @@ class ControlLoop {
 
   // Phase 2, once the drives have answered: validate, compute, command, publish, tracking `reference`.
   void finish_cycle(const Reference& reference, Scalar dt_s) {
-    input_.desired_position_m = reference.position_m;
-    input_.desired_velocity_mps = reference.velocity_mps;
-    if constexpr (TaskDim == kPoseTask) {
-      input_.orientation.desired = reference.orientation.desired;
-      input_.orientation.desired_angular_velocity_radps = reference.orientation.angular_velocity_radps;
-    }
+    set_reference(input_, reference);
     run_cycle(dt_s);
   }
   // The position task's cycle, given r_d and r_d_dot (no TaskReference built and copied on the way).
