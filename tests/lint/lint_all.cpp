@@ -6,6 +6,7 @@
 #include "ntoa/hal/log_sink.hpp"
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/hal/watchdog.hpp"
+#include "ntoa/avoidance/velocity_damper.hpp"
 #include "ntoa/linalg/dense_qp.hpp"
 #include "ntoa/ntoa.hpp"
 #include "ntoa/protocol/bus_load.hpp"
