@@ -5,7 +5,9 @@
 // along the motion it makes.
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <random>
+#include <vector>
 
 #include "ntoa/avoidance/velocity_damper.hpp"
 #include "ntoa/kinematics/pa10.hpp"
@@ -90,10 +92,13 @@ TEST(VelocityDamper, EachRowIsTheRateOfItsCriticalPointsDistance) {
     const Damper d = damper_rows(s, theta, wide);
     const Points points = s.points(theta);
     LONGS_EQUAL(points.count + 14, d.rows);  // one row per link (one obstacle), then the bounds
-    for (int k = 0; k < points.count; ++k) {
+    for (int row = 0; row < points.count; ++row) {
+      int k = 0;  // the row's point: rows come nearest first, each with b = damper_bound(its distance)
+      while (k + 1 < points.count && std::fabs(ntoa::damper_bound(wide, points.points[static_cast<std::size_t>(k)].distance_m) - d.b(row)) > 0) ++k;
       const double eps = 1e-6;
       const double rate = (s.distance(theta + eps * qd, k) - s.distance(theta - eps * qd, k)) / (2 * eps);
-      worst = std::max(worst, std::fabs(d.c.row(k).dot(qd) - rate));
+      worst = std::max(worst, std::fabs(d.c.row(row).dot(qd) - rate));
+      if (row > 0) CHECK(d.b(row) <= d.b(row - 1));  // nearer points first: the bound falls with the distance
       ++rows_checked;
     }
   }
@@ -151,4 +156,23 @@ TEST(VelocityDamper, DrivingTheToolAtTheObstacleKeepsTheSafeDistance) {
   CHECK(closest_free < p.safe_m);  // the scene does threaten the clearance
   CHECK(closest >= p.safe_m - 1e-6);
   LONGS_EQUAL(0, infeasible);
+}
+
+// With fewer rows left than points inside the influence distance, the nearest points get them.
+TEST(VelocityDamper, WhenRowsRunOutTheNearestPointsGetThem) {
+  const Scene s;
+  const ntoa::DamperParams<double> wide{1.0, 10.0, 0.05};
+  const Joints theta = ntoa::paper_initial_joints();
+  ntoa::ChainPose<double, 7> pose;
+  ntoa::forward_kinematics(s.model, theta, pose);
+  const Points points = s.points(theta);
+  ntoa::Matrix<double, 2, 7> c;
+  ntoa::Vector<double, 2> b;
+  LONGS_EQUAL(2, ntoa::add_damper_rows(s.model, pose, points, wide, c, b, 0));
+  std::vector<double> distances;
+  for (int k = 0; k < points.count; ++k) distances.push_back(points.points[static_cast<std::size_t>(k)].distance_m);
+  std::sort(distances.begin(), distances.end());
+  CHECK(points.count > 2);
+  DOUBLES_EQUAL(ntoa::damper_bound(wide, distances[0]), b(0), 1e-15);
+  DOUBLES_EQUAL(ntoa::damper_bound(wide, distances[1]), b(1), 1e-15);
 }

@@ -9,6 +9,7 @@
 // active the mode changes nothing, and a constraint is met first through the null space (mu is small).
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "ntoa/avoidance/critical_points.hpp"
@@ -35,15 +36,24 @@ Scalar damper_bound(const DamperParams<Scalar>& p, Scalar distance_m) {
 }
 
 // Appends one row per critical point inside the influence distance, c_i = (J_Ci^T n_i)^T and b_i =
-// damper_bound(d_i) (a still obstacle), from row `rows`; returns the new row count (at most M). A point on
-// the obstacle's centre line has no direction and adds no row (contact is the controller's verdict).
+// damper_bound(d_i) (a still obstacle), from row `rows`; returns the new row count. When more points lie
+// inside than the M - rows rows left, the nearest ones get rows (bounded: one pass over the points per row).
+// A point on the obstacle's centre line has no direction and adds no row (contact is the controller's verdict).
 template <typename Scalar, int Joints, int Links, unsigned Features, unsigned PoseFeatures, int MaxObstacles, int M>
 int add_damper_rows(const RobotModel<Scalar, Joints, Links, Features>& model, const ChainPose<Scalar, Joints, PoseFeatures>& pose,
                     const CriticalPointSet<Scalar, Links, MaxObstacles>& critical, const DamperParams<Scalar>& params,
                     Matrix<Scalar, M, Joints>& c, Vector<Scalar, M>& b, int rows) {
-  for (int k = 0; k < critical.count && rows < M; ++k) {
-    const CriticalPoint<Scalar>& cp = critical.points[static_cast<std::size_t>(k)];
-    if (cp.distance_m >= params.influence_m || !(cp.axis_distance_m > Scalar(0))) continue;
+  std::array<bool, static_cast<std::size_t>(Links * MaxObstacles)> taken{};
+  while (rows < M) {
+    int next = -1;  // the nearest point inside the influence distance not yet taken
+    for (int k = 0; k < critical.count; ++k) {
+      const CriticalPoint<Scalar>& cp = critical.points[static_cast<std::size_t>(k)];
+      if (taken[static_cast<std::size_t>(k)] || cp.distance_m >= params.influence_m || !(cp.axis_distance_m > Scalar(0))) continue;
+      if (next < 0 || cp.distance_m < critical.points[static_cast<std::size_t>(next)].distance_m) next = k;
+    }
+    if (next < 0) break;
+    taken[static_cast<std::size_t>(next)] = true;
+    const CriticalPoint<Scalar>& cp = critical.points[static_cast<std::size_t>(next)];
     const Vector3<Scalar> n = (cp.on_link_m - cp.on_obstacle_m) / cp.axis_distance_m;
     c.row(rows) = critical_point_jacobian_transpose_times(model, pose, cp, n).transpose();
     b(rows) = damper_bound(params, cp.distance_m);
