@@ -27,15 +27,26 @@ struct KdlTrack {
   ntoa::Vector3<double> start_m;  // p_KDL(theta(0))
 };
 
-KdlTrack track_in_chain(const RunResult& r, const KDL::Chain& chain) {
-  KDL::ChainFkSolverPos_recursive fk(chain);
-  const auto frame_at = [&](const Sample& s) {
-    KDL::JntArray q(chain.getNrOfJoints());
-    for (unsigned i = 0; i < chain.getNrOfJoints(); ++i) q(i) = s.theta_rad(static_cast<Eigen::Index>(i));
+// The tool frames of a chain, by KDL's recursive solver, at the joints of a run's samples.
+class ChainFrames {
+ public:
+  explicit ChainFrames(const KDL::Chain& chain) : chain_(chain), fk_(chain_) {}
+  KDL::Frame at(const Sample& s) {
+    KDL::JntArray q(chain_.getNrOfJoints());
+    for (unsigned i = 0; i < chain_.getNrOfJoints(); ++i) q(i) = s.theta_rad(static_cast<Eigen::Index>(i));
     KDL::Frame f;
-    CHECK(fk.JntToCart(q, f) >= 0);
+    CHECK(fk_.JntToCart(q, f) >= 0);
     return f;
-  };
+  }
+
+ private:
+  KDL::Chain chain_;
+  KDL::ChainFkSolverPos_recursive fk_;
+};
+
+KdlTrack track_in_chain(const RunResult& r, const KDL::Chain& chain) {
+  ChainFrames frames(chain);
+  const auto frame_at = [&](const Sample& s) { return frames.at(s); };
   const KDL::Frame start = frame_at(r.samples.front());
   KdlTrack k;
   k.start_m = ntoa::Vector3<double>(start.p.x(), start.p.y(), start.p.z());
@@ -65,14 +76,8 @@ struct KdlGap {
 };
 
 KdlGap gap_in_chain(const RunResult& a, const RunResult& b, const KDL::Chain& chain) {
-  KDL::ChainFkSolverPos_recursive fk(chain);
-  const auto frame_at = [&](const Sample& s) {
-    KDL::JntArray q(chain.getNrOfJoints());
-    for (unsigned i = 0; i < chain.getNrOfJoints(); ++i) q(i) = s.theta_rad(static_cast<Eigen::Index>(i));
-    KDL::Frame f;
-    CHECK(fk.JntToCart(q, f) >= 0);
-    return f;
-  };
+  ChainFrames frames(chain);
+  const auto frame_at = [&](const Sample& s) { return frames.at(s); };
   LONGS_EQUAL(static_cast<long>(a.samples.size()), static_cast<long>(b.samples.size()));
   KdlGap g;
   for (std::size_t i = 0; i < a.samples.size(); ++i) {
