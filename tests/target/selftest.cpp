@@ -73,6 +73,10 @@ SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Rig&
     const auto desired_position = ntoa::scalar_cast<Scalar>(path.position_m(t));
     const auto desired_velocity = ntoa::scalar_cast<Scalar>(path.velocity_mps(t));
     const Scalar step_s = ntoa::ScalarTraits<Scalar>::from_double(h);
+    // Their addresses escape into an empty asm before the clock is read: the compiler must have computed them
+    // by then, and cannot sink the path's (soft-float, on a single-precision FPU) arithmetic into the timed
+    // region, as it did once the loop's position shorthand was inlined here (+920 instructions on the M4F).
+    __asm__ volatile("" : : "r"(&desired_position), "r"(&desired_velocity), "r"(&step_s) : "memory");
     const std::uint64_t t0 = clock.ticks();
     rig.compute(desired_position, desired_velocity, step_s);
     const std::uint64_t ticks = clock.ticks() - t0;
