@@ -20,7 +20,6 @@ class CellReference {
     if constexpr (TaskDim == kPoseTask) ref.orientation.desired = quaternion_cast<Scalar>(orientation_);
     return ref;
   }
-  const UnitQuaternion<double>& orientation() const { return orientation_; }
 
  private:
   CirclePath path_;
