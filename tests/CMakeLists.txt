@@ -10,6 +10,7 @@ add_executable(ntoa-tests
   firmware/svd_float_test.cpp
   firmware/dense_qp_test.cpp
   firmware/velocity_damper_test.cpp
+  firmware/clearance_test.cpp
   firmware/kinematics_test.cpp
   firmware/robot_models_test.cpp
   firmware/pose_task_test.cpp

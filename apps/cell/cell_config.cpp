@@ -1,11 +1,13 @@
 #include "ntoa/cell/cell_config.hpp"
 
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
 #include "ntoa/cell/json_fields.hpp"
 #include "ntoa/control/discrete_gains.hpp"
 #include "ntoa/protocol/bus_load.hpp"
+#include "ntoa/avoidance/critical_points.hpp"
 #include "ntoa/kinematics/forward_kinematics.hpp"
 #include "ntoa/task/paper_scenes.hpp"
 
@@ -14,6 +16,8 @@ namespace ntoa::cell {
 SchemeParams<double> CellConfig::loop_params(SchemeKind scheme, double rate_hz) const {
   SchemeParams<double> params = SchemeParams<double>::of_kind(scheme, kp, ki, kappa, escape);
   params.keep_joint_limits = keep_joint_limits;
+  params.avoidance = avoidance;
+  params.damper = damper;
   map_gains_to_sampled_loop(params.kp, params.ki, 1.0 / rate_hz);
   map_gains_to_sampled_loop(params.kp_rotation, params.ki_rotation, 1.0 / rate_hz);  // a pose task's rows
   return params;
@@ -35,6 +39,25 @@ std::string CellConfig::null_space_refusal(bool uses_escape) const {
   if (!uses_escape || joints() > task_dimension(task)) return "";
   return "task: a pose task on the " + robot + " (" + std::to_string(joints()) +
          " joints) leaves no null space for the escape; use kappa 0 (the scenario's \"kappa\", or ntoa-sim's --kappa) or the scheme mvn, or the position task";
+}
+
+std::string CellConfig::clearance_refusal() const {
+  if (avoidance != AvoidanceMode::damper || obstacles.empty()) return "";
+  const double d = visit_arm([&](const auto& model) {
+    using Model = std::decay_t<decltype(model)>;
+    ChainPose<double, Model::kJoints, Model::kFeatures> pose;
+    forward_kinematics(model, Vector<double, Model::kJoints>(theta0_rad), pose);
+    ObstacleSet<double, kMaxObstacles> set;
+    for (const auto& o : obstacles) set.add(o);
+    CriticalPointSet<double, Model::kLinks, kMaxObstacles> points;
+    find_critical_points(model, pose, set, points);
+    return points.min_distance_m();
+  });
+  if (d >= damper.safe_m) return "";
+  char buf[240];
+  std::snprintf(buf, sizeof buf, "damper.safe_m: the start configuration is %.6g m closer than the safe distance %.6g m (d = %.6g m at theta0_rad)",
+                damper.safe_m - d, damper.safe_m, d);
+  return buf;
 }
 
 bool same_arm(const CellConfig& a, const CellConfig& b) {
@@ -227,6 +250,23 @@ void read_escape(const json& e, EscapeProfile<double>& escape) {
   if (!escape.is_valid()) throw FieldError("escape: d1_m must be greater than d2_m");
 }
 
+void read_damper(const json& e, DamperParams<double>& damper) {
+  only_keys(e, "damper", {"xi", "influence_m", "safe_m"});
+  if (e.contains("xi")) damper.gain_xi = positive(e["xi"], "damper.xi");
+  if (e.contains("influence_m")) damper.influence_m = positive(e["influence_m"], "damper.influence_m");
+  if (e.contains("safe_m")) damper.safe_m = non_negative(e["safe_m"], "damper.safe_m");
+  if (!(damper.influence_m > damper.safe_m)) throw FieldError("damper.influence_m: must be greater than damper.safe_m");
+}
+
+void read_avoidance(const json& j, CellConfig& c) {
+  if (j.contains("avoidance")) {
+    const json& a = j["avoidance"];
+    if (!a.is_string() || (a != "escape" && a != "damper")) throw FieldError("avoidance: expected \"escape\" or \"damper\"");
+    c.avoidance = a == "damper" ? AvoidanceMode::damper : AvoidanceMode::escape;
+  }
+  if (j.contains("damper")) read_damper(j["damper"], c.damper);
+}
+
 }  // namespace
 
 std::vector<std::string> scenario_fields() {
@@ -277,7 +317,9 @@ void read_cell_fields(const json& j, CellConfig& c) {
   if (j.contains("kappa")) c.kappa = non_negative(j["kappa"], "kappa");
   if (j.contains("kp")) c.kp = non_negative(j["kp"], "kp");
   if (j.contains("ki")) c.ki = non_negative(j["ki"], "ki");
+  read_avoidance(j, c);
   check_workspace(c);
+  if (const std::string refusal = c.clearance_refusal(); !refusal.empty()) throw FieldError(refusal);
 }
 
 bool resolve_cell(const std::string& name_or_path, CellConfig& out, std::string& error) {

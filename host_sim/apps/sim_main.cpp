@@ -29,6 +29,7 @@ struct RunCli {
   double lag_s = 0;
   int realtime = 0;
   sim::NoiseKind noise = sim::NoiseKind::zero;
+  AvoidanceMode avoidance = AvoidanceMode::escape;
   CLI::App* app = nullptr;
   bool given(const char* option) const { return app->count(option) > 0; }
 };
@@ -41,6 +42,8 @@ void add_controller_options(CLI::App& run, RunCli& c) {
   run.add_option("--kp", c.o.kp, "feedback gain kP (default: the scenario's)")->check(cli::number_in(0));
   run.add_option("--ki", c.o.ki, "integral gain kI (default: the scenario's)")->check(cli::number_in(0));
   run.add_option("--kappa", c.o.kappa, "escape gain kappa (default: the scenario's)")->check(cli::number_in(0));
+  cli::add_choice(run, "--avoidance", c.avoidance, kAvoidanceModeNames,
+                  "escape (the paper's escape velocity) or damper (the velocity-damper constraint; default: the scenario's)");
   cli::add_choice(run, "--joint-limits", c.o.joint_limits, sim::kJointLimitsNames,
                   "the joint-limit term: on, off or scenario (default scenario: off in point and window, on in files)");
   cli::add_choice(run, "--mode", c.o.mode, sim::kModeNames,
@@ -135,6 +138,7 @@ void apply_options(RunCli& c, sim::Scenario& scenario) {
   c.o.bus = c.bus;
   c.o.can_interface = c.can;
   if (c.given("--noise")) c.o.noise = c.noise;
+  if (c.given("--avoidance")) c.o.avoidance = c.avoidance;
   if (c.given("--seed")) scenario.random_noise.seed = c.seed;
   if (c.given("--fault-seed")) c.o.faults.seed = c.fault_seed;
   if (c.given("--lag")) c.o.drive.velocity_lag_s = c.lag_s;

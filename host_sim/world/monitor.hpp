@@ -45,6 +45,9 @@ class Monitor {
     report_progress(t);
     r_.final_time_s = t;
     r_.saturated_steps += s.has(StepCondition::velocity_saturated) ? 1 : 0;
+    r_.clearance_active_steps += s.has(StepCondition::clearance_active) ? 1 : 0;
+    r_.clearance_infeasible_steps += s.has(StepCondition::clearance_infeasible) ? 1 : 0;
+    r_.max_joint_speed_sum_radps = std::max(r_.max_joint_speed_sum_radps, s.qd_radps.cwiseAbs().sum());
     r_.worst_svd_sweeps = std::max(r_.worst_svd_sweeps, s.svd_sweeps);
     const double d = sc_.obstacles.empty() ? std::numeric_limits<double>::infinity() : s.min_distance_m;
     r_.min_distance_m = std::min(r_.min_distance_m, d);
@@ -126,6 +129,8 @@ StepResult<double, Joints, TaskDim> to_double_result(const StepResult<Scalar, Jo
   d.min_distance_m = to_double(s.min_distance_m);
   d.conditions = s.conditions;
   d.svd_sweeps = s.svd_sweeps;
+  d.clearance_rows = s.clearance_rows;
+  d.clearance_violation_mps = to_double(s.clearance_violation_mps);
   return d;
 }
 

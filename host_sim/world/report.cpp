@@ -30,6 +30,21 @@ nlohmann::json distribution_json(const std::vector<double>& v, double budget_us)
   for (double x : v) misses += budget_us > 0 && x > budget_us ? 1 : 0;
   return {{"samples", v.size()}, {"p50_us", p[0]}, {"p99_us", p[1]}, {"max_us", p[2]}, {"budget_us", budget_us}, {"over_budget", misses}};
 }
+
+// The damper mode's figures: its parameters, verdicts and margins (none for the escape).
+void add_damper_json(const RunResult& r, nlohmann::json& j) {
+  j["avoidance"] = r.avoidance;
+  if (r.avoidance != "damper") return;
+  j["damper"] = {{"xi", r.damper.gain_xi}, {"influence_m", r.damper.influence_m}, {"safe_m", r.damper.safe_m}};
+  j["clearance_active_steps"] = r.clearance_active_steps;
+  j["clearance_infeasible_steps"] = r.clearance_infeasible_steps;
+  j["max_joint_speed_sum_radps"] = r.max_joint_speed_sum_radps;
+  // Discrete runs: d >= safe_m - margin (the run's joint speeds; at the limits: a priori). Continuous runs:
+  // null (in continuous time d >= safe_m itself).
+  const bool discrete = r.mode == "discrete";
+  j["clearance_margin_m"] = discrete ? nlohmann::json(r.clearance_margin.margin_m) : nlohmann::json(nullptr);
+  j["clearance_margin_at_limits_m"] = discrete ? nlohmann::json(r.clearance_margin_at_limits.margin_m) : nlohmann::json(nullptr);
+}
 }  // namespace
 
 nlohmann::json to_json(const RunResult& r) {
@@ -48,6 +63,7 @@ nlohmann::json to_json(const RunResult& r) {
   j["ki"] = r.ki;
   j["kappa"] = r.kappa;
   j["joint_limits"] = r.joint_limits;
+  add_damper_json(r, j);
   j["applied_kp"] = r.applied_kp;
   j["applied_ki"] = r.applied_ki;
   j["gains_mapped"] = r.gains_mapped;

@@ -49,6 +49,10 @@ SchemeParams<double> resolve_params(const Scenario& sc, const RunOptions& o, Run
   SchemeParams<double> params = SchemeParams<double>::of_kind(o.scheme, o.kp >= 0 ? o.kp : sc.kp, o.ki >= 0 ? o.ki : sc.ki,
                                                               o.kappa >= 0 ? o.kappa : sc.kappa, sc.escape);
   params.keep_joint_limits = o.joint_limits == JointLimits::scenario ? sc.keep_joint_limits : o.joint_limits == JointLimits::on;
+  params.avoidance = o.avoidance.value_or(sc.avoidance);
+  params.damper = sc.damper;
+  r.avoidance = to_string(params.avoidance);
+  r.damper = params.damper;
   r.kp = params.kp;
   r.ki = params.ki;
   r.kappa = params.kappa;
@@ -192,6 +196,36 @@ class ArmRun {
   cell::CellReference reference_;
 };
 
+// The damper mode's premises: a start that keeps d_s, and in discrete time h xi / (d_i' - d_s) <= 1 (the
+// margin's recursion; clearance_margin.hpp).
+std::string damper_refusal(const Scenario& sc, const RunOptions& o, const SchemeParams<double>& params) {
+  if (!params.uses_damper()) return "";
+  cell::CellConfig cell = sc;
+  cell.avoidance = params.avoidance;
+  if (std::string start = cell.clearance_refusal(); !start.empty()) return start;
+  const DamperParams<double>& p = params.damper;
+  const double hk = p.gain_xi / (p.influence_m - p.safe_m) / o.rate_hz;
+  if (o.mode == Mode::discrete && hk > 1.0) {
+    char buf[220];
+    std::snprintf(buf, sizeof buf, "damper.xi: xi / (influence_m - safe_m) is %.4g per period at %g Hz, above 1 (the damper would overshoot d_s)",
+                  hk, o.rate_hz);
+    return buf;
+  }
+  return "";
+}
+
+// The damper mode's margin (clearance_margin.hpp) of a discrete run: from the run's largest joint speed
+// sum and from the joint velocity limits.
+template <typename Model>
+void note_clearance_margin(const Scenario& sc, const RunOptions& o, const Model& model, RunResult& r) {
+  if (r.avoidance != to_string(AvoidanceMode::damper) || o.mode != Mode::discrete) return;
+  double radius = 0;
+  for (const auto& ob : sc.obstacles) radius = std::max(radius, ob.radius_m);
+  const double turning = turning_radius_m(model, r.damper, radius), h = 1.0 / o.rate_hz;
+  r.clearance_margin = clearance_margin(r.damper, h, turning, r.max_joint_speed_sum_radps);
+  r.clearance_margin_at_limits = clearance_margin(r.damper, h, turning, joint_speed_sum_limit_radps(model));
+}
+
 // The outcome of a run that was not cut short: contact, then the safety distance, then a safe stop.
 void classify_outcome(const Scenario& sc, RunResult& r) {
   if (r.outcome != Outcome::ok) return;
@@ -249,6 +283,7 @@ void run_arm(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, co
   } else {
     run.continuous();
   }
+  note_clearance_margin(sc, o, model, r);
   finish_run(sc, m, r);
 }
 
@@ -267,6 +302,7 @@ void run_on_bus(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise,
       case ScalarKind::fixed: run_over_loopback<Model, Q32, TaskDim>(sc, o, noise, params, model, m, r); break;
     }
   }
+  note_clearance_margin(sc, o, model, r);
   finish_run(sc, m, r);
 }
 
@@ -295,6 +331,10 @@ RunResult run_simulation(const Scenario& sc, const RunOptions& o) {
   const SchemeParams<double> params = resolve_params(sc, o, r);
   if (const std::string task = sc.null_space_refusal(params.uses_escape()); !task.empty()) {
     refuse(r, task);
+    return r;
+  }
+  if (const std::string clearance = damper_refusal(sc, o, params); !clearance.empty()) {
+    refuse(r, clearance);
     return r;
   }
   const NoiseSpec noise = sc.noise(noise_kind);

@@ -129,6 +129,26 @@ expect_error 'robot: expected "pa10", "iiwa14", "panda", "ur5e" or a robot objec
 printf '{"robot": "ur5e", "task": "pose", "path": {"radius_m": 0.1}}' > "$tmp/ur5e_pose.json"
 expect_error "task: a pose task on the ur5e (6 joints) leaves no null space for the escape" run --scenario "$tmp/ur5e_pose.json"
 expect_outcome 0 ok "ur5e pose task: MAV e_o" run --scenario "$tmp/ur5e_pose.json" --scheme mvn
+# The damper mode (issue 19): bad parameters, a start inside the safe distance and a period too long for
+# the damper are refused naming the field; a discrete run reports its verdicts and its margin.
+expect_error "--avoidance: 'sideways' is not one of escape|damper" run --scenario point --avoidance sideways
+printf '{"extends": "point", "avoidance": "damper", "damper": {"xi": 0}}' > "$tmp/damper_xi.json"
+expect_error "damper.xi: must be > 0" run --scenario "$tmp/damper_xi.json"
+printf '{"extends": "point", "avoidance": "damper", "damper": {"influence_m": 0.05, "safe_m": 0.05}}' > "$tmp/damper_influence.json"
+expect_error "damper.influence_m: must be greater than damper.safe_m" run --scenario "$tmp/damper_influence.json"
+printf '{"extends": "point", "avoidance": "damper", "damper": {"safe_m": 0.4, "influence_m": 0.6}}' > "$tmp/damper_start.json"
+expect_error "damper.safe_m: the start configuration is 0.[0-9]* m closer than the safe distance 0.4 m" run --scenario "$tmp/damper_start.json"
+printf '{"extends": "point", "avoidance": "sideways"}' > "$tmp/damper_mode.json"
+expect_error 'avoidance: expected "escape" or "damper"' run --scenario "$tmp/damper_mode.json"
+printf '{"extends": "point", "damper": {"xi": 100}}' > "$tmp/damper_fast.json"
+expect_error "damper.xi: xi / (influence_m - safe_m) is 6.667 per period at 100 Hz, above 1" \
+  run --scenario "$tmp/damper_fast.json" --avoidance damper --mode discrete --rate 100
+expect_outcome 0 ok "outcome ok" run --scenario window --avoidance damper --mode discrete
+if python3 -c 'import json,sys; d = json.load(open(sys.argv[1])); assert d["avoidance"] == "damper" and d["damper"]["safe_m"] == 0.05 and d["clearance_infeasible_steps"] == 0 and d["clearance_active_steps"] > 0 and 0 < d["clearance_margin_m"] < d["clearance_margin_at_limits_m"] and d["min_distance_m"] >= 0.05 - d["clearance_margin_m"]' "$tmp/outcome.json"; then
+  pass "damper JSON: avoidance, damper, clearance steps and margins, d_m >= d_s - margin"
+else
+  fail "damper JSON: $(head -c 900 "$tmp/outcome.json")"
+fi
 printf '{"task": "orientation"}' > "$tmp/bad_task.json"
 expect_error 'task: expected "position" or "pose"' run --scenario "$tmp/bad_task.json"
 expect_outcome 0 ok "outcome ok" run --scenario ur5e_position_elbow --bus loopback

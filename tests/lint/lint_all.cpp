@@ -7,6 +7,8 @@
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/hal/watchdog.hpp"
 #include "ntoa/avoidance/velocity_damper.hpp"
+#include "ntoa/avoidance/clearance_constraint.hpp"
+#include "ntoa/avoidance/clearance_margin.hpp"
 #include "ntoa/linalg/dense_qp.hpp"
 #include "ntoa/ntoa.hpp"
 #include "ntoa/protocol/bus_load.hpp"

@@ -35,7 +35,7 @@ foreach(image IN ITEMS ntoa-controller ntoa-controller-limits)
   target_link_libraries(${image}.elf PRIVATE ntoa::firmware ntoa::hal_cortex_m ntoa_warnings)
 endforeach()
 target_compile_definitions(ntoa-controller.elf PRIVATE NTOA_SCALAR=${NTOA_TARGET_SCALAR} NTOA_CONTROLLER_FEATURES=kPaperScheme)
-target_compile_definitions(ntoa-controller-limits.elf PRIVATE NTOA_SCALAR=${NTOA_TARGET_SCALAR} NTOA_CONTROLLER_FEATURES=kAll)
+target_compile_definitions(ntoa-controller-limits.elf PRIVATE NTOA_SCALAR=${NTOA_TARGET_SCALAR} NTOA_CONTROLLER_FEATURES=kJointLimitTerm)
 
 # The Franka Panda's pose-task step (m = 6) alone, in the core's scalar type: the budget rows of the pose task.
 add_executable(ntoa-pose-step.elf pose_step.cpp)

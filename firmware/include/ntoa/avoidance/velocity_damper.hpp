@@ -19,7 +19,7 @@ namespace ntoa {
 
 template <typename Scalar>
 struct DamperParams {
-  Scalar gain_xi;       // xi > 0, 1/s: how fast the approach slows towards d_s
+  Scalar gain_xi;       // xi > 0, m/s: the approach speed the damper allows at the influence distance
   Scalar influence_m;   // d_i': no constraint beyond it
   Scalar safe_m;        // d_s: the distance the constraint keeps, 0 <= d_s < d_i'
 
@@ -36,13 +36,15 @@ Scalar damper_bound(const DamperParams<Scalar>& p, Scalar distance_m) {
 }
 
 // Appends one row per critical point inside the influence distance, c_i = (J_Ci^T n_i)^T and b_i =
-// damper_bound(d_i) (a still obstacle), from row `rows`; returns the new row count. When more points lie
+// damper_bound(d_i) (a still obstacle), from row `rows`; returns the new row count. The rows' first Joints
+// columns are written; further columns (a solver's own variables) are left as they are. When more points lie
 // inside than the M - rows rows left, the nearest ones get rows (bounded: one pass over the points per row).
 // A point on the obstacle's centre line has no direction and adds no row (contact is the controller's verdict).
-template <typename Scalar, int Joints, int Links, unsigned Features, unsigned PoseFeatures, int MaxObstacles, int M>
+template <typename Scalar, int Joints, int Links, unsigned Features, unsigned PoseFeatures, int MaxObstacles, int M, int Cols>
 int add_damper_rows(const RobotModel<Scalar, Joints, Links, Features>& model, const ChainPose<Scalar, Joints, PoseFeatures>& pose,
                     const CriticalPointSet<Scalar, Links, MaxObstacles>& critical, const DamperParams<Scalar>& params,
-                    Matrix<Scalar, M, Joints>& c, Vector<Scalar, M>& b, int rows) {
+                    Matrix<Scalar, M, Cols>& c, Vector<Scalar, M>& b, int rows) {
+  static_assert(Cols >= Joints, "a column per joint");
   std::array<bool, static_cast<std::size_t>(Links * MaxObstacles)> taken{};
   while (rows < M) {
     int next = -1;  // the nearest point inside the influence distance not yet taken
@@ -55,38 +57,45 @@ int add_damper_rows(const RobotModel<Scalar, Joints, Links, Features>& model, co
     taken[static_cast<std::size_t>(next)] = true;
     const CriticalPoint<Scalar>& cp = critical.points[static_cast<std::size_t>(next)];
     const Vector3<Scalar> n = (cp.on_link_m - cp.on_obstacle_m) / cp.axis_distance_m;
-    c.row(rows) = critical_point_jacobian_transpose_times(model, pose, cp, n).transpose();
+    c.row(rows).template head<Joints>() = critical_point_jacobian_transpose_times(model, pose, cp, n).transpose();
     b(rows) = damper_bound(params, cp.distance_m);
     ++rows;
   }
   return rows;
 }
 
-// Appends the joint velocity bounds qd_j <= max_j and -qd_j <= max_j (2 Joints rows) from row `rows`.
-template <typename Scalar, int Joints, int M>
-int add_velocity_bound_rows(const Vector<Scalar, Joints>& max_radps, Matrix<Scalar, M, Joints>& c, Vector<Scalar, M>& b, int rows) {
-  static_assert(M >= 2 * Joints, "room for both bounds of every joint");
+// Appends the joint velocity bounds lower_j <= qd_j <= upper_j (2 Joints rows: -qd_j >= -upper_j and
+// qd_j >= lower_j) from row `rows`; the rows are zero beyond column j.
+template <typename Scalar, int Joints, int M, int Cols>
+int add_velocity_bound_rows(const Vector<Scalar, Joints>& lower_radps, const Vector<Scalar, Joints>& upper_radps,
+                            Matrix<Scalar, M, Cols>& c, Vector<Scalar, M>& b, int rows) {
+  static_assert(M >= 2 * Joints && Cols >= Joints, "room for both bounds of every joint");
   for (int j = 0; j < Joints && rows + 2 <= M; ++j) {
     c.row(rows).setZero();
     c(rows, j) = Scalar(-1);
-    b(rows) = -max_radps(j);
+    b(rows) = -upper_radps(j);
     c.row(rows + 1).setZero();
     c(rows + 1, j) = Scalar(1);
-    b(rows + 1) = -max_radps(j);
+    b(rows + 1) = lower_radps(j);
     rows += 2;
   }
   return rows;
 }
+template <typename Scalar, int Joints, int M, int Cols>
+int add_velocity_bound_rows(const Vector<Scalar, Joints>& max_radps, Matrix<Scalar, M, Cols>& c, Vector<Scalar, M>& b, int rows) {
+  return add_velocity_bound_rows(Vector<Scalar, Joints>(-max_radps), max_radps, c, b, rows);
+}
 
 // The tracking QP's objective for the task Jacobian J (TaskDim x Joints), the task velocity v_task and the
-// tracking command J^+ v_task: H = J^T J + mu I, g = -(J^T v_task + mu J^+ v_task).
-template <typename Scalar, int TaskDim, int Joints>
+// tracking command J^+ v_task: H = J^T J + mu I, g = -(J^T v_task + mu J^+ v_task), in the first Joints
+// rows and columns of h and g (a solver's own variables, beyond them, are left as they are).
+template <typename Scalar, int TaskDim, int Joints, int V>
 void tracking_objective(const Matrix<Scalar, TaskDim, Joints>& jacobian, const Vector<Scalar, TaskDim>& v_task,
-                        const Vector<Scalar, Joints>& tracking_radps, Scalar mu, Matrix<Scalar, Joints, Joints>& h,
-                        Vector<Scalar, Joints>& g) {
-  h = jacobian.transpose() * jacobian;
+                        const Vector<Scalar, Joints>& tracking_radps, Scalar mu, Matrix<Scalar, V, V>& h, Vector<Scalar, V>& g) {
+  static_assert(V >= Joints, "a variable per joint");
+  h.template topLeftCorner<Joints, Joints>() = jacobian.transpose() * jacobian;
   for (int j = 0; j < Joints; ++j) h(j, j) += mu;
-  g = -(jacobian.transpose() * v_task + mu * tracking_radps);
+  g.template head<Joints>() = -(jacobian.transpose() * v_task + mu * tracking_radps);
 }
 
 }  // namespace ntoa

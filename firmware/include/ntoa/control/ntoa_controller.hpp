@@ -2,7 +2,8 @@
 //   e      = f(theta) - r_d                           (pose task: e = [f(theta) - r_d; e_o], e_o of
 //                                                      orientation_error.hpp, J the geometric Jacobian)
 //   v_task = r_d_dot - kP e - kI s + delta            (delta: realisation error of eq. 7, zero on a real arm)
-//   qd     = J^+ v_task + kappa V_N V_N^T qd_C         (qd_C: escape velocity, escape_velocity.hpp)
+//   qd     = J^+ v_task + kappa V_N V_N^T qd_C         (qd_C: escape velocity, escape_velocity.hpp; in the
+//                                                        damper mode instead the QP of clearance_constraint.hpp)
 //   s     <- s + h e                                   (discrete-time integral of e, forward rectangle,
 //                                                        kept as h * sum(e): see step())
 // followed by uniform joint-velocity saturation. Fixed-size throughout; no heap, no exceptions, bounded.
@@ -10,6 +11,7 @@
 
 #include "ntoa/enum_names.hpp"
 #include "ntoa/compiler.hpp"
+#include "ntoa/avoidance/clearance_constraint.hpp"
 #include "ntoa/control/joint_limits.hpp"
 #include "ntoa/control/saturation.hpp"
 #include "ntoa/control/scheme_params.hpp"
@@ -19,12 +21,14 @@
 namespace ntoa {
 
 // What a controller type compiles in beyond the paper's scheme: an image pays (in flash) only for what it
-// names. The joint-limit term costs about 2.4 KiB of Q31.32 code on a Cortex-M3 (docs/performance.md); a
-// controller without it refuses parameters that ask for it (invalid_params).
+// names. The joint-limit term costs about 2.4 KiB of Q31.32 code on a Cortex-M3, the clearance constraint
+// (the damper mode) its solver's code and about 3-4 KiB of workspace (docs/performance.md); a controller
+// without a feature refuses parameters that ask for it (invalid_params).
 namespace controller_feature {
 inline constexpr unsigned kJointLimitTerm = 1u << 0;
+inline constexpr unsigned kClearanceConstraint = 1u << 1;
 inline constexpr unsigned kPaperScheme = 0u;
-inline constexpr unsigned kAll = kJointLimitTerm;
+inline constexpr unsigned kAll = kJointLimitTerm | kClearanceConstraint;
 }  // namespace controller_feature
 
 // invalid_loop_config: ControlLoop::configure refused its LoopConfig (refused_field() names the field).
@@ -35,15 +39,18 @@ inline constexpr std::array<const char*, 6> kConfigStatusNames{
     {"ok", "invalid_model", "invalid_params", "invalid_obstacle", "invalid_loop_config", "not_configured"}};
 constexpr const char* to_string(ConfigStatus s) { return enum_name(s, kConfigStatusNames); }
 
+struct NoClearanceSolver {};
+
 // The scratch space of one evaluation. Its SVD is also the warm start of the next: Jacobi sweeps begin
-// from the factor it holds (jacobi_svd.hpp).
-template <typename Model, int MaxObstacles, int TaskDim = kPositionTask>
+// from the factor it holds (jacobi_svd.hpp); so is the clearance solver's active set (dense_qp.hpp).
+template <typename Model, int MaxObstacles, int TaskDim = kPositionTask, bool Clearance = true>
 struct ControllerWorkspace {
   using Scalar = typename Model::scalar_type;
   JacobiSvd<Scalar, TaskDim, Model::kJoints> svd{};
   ChainPose<Scalar, Model::kJoints, Model::kFeatures> pose{};
   Matrix<Scalar, TaskDim, Model::kJoints> jacobian = Matrix<Scalar, TaskDim, Model::kJoints>::Zero();
   CriticalPointSet<Scalar, Model::kLinks, MaxObstacles> critical{};
+  std::conditional_t<Clearance, ClearanceSolver<Scalar, Model::kJoints>, NoClearanceSolver> clearance{};
 };
 
 // The scalar type's saturation flag is one per type (a sticky flag, like a DSP's); each evaluation reads
@@ -86,6 +93,7 @@ class NtoaController {
   static constexpr int kTaskDim = TaskDim;
   static constexpr unsigned kFeatures = Features;
   static constexpr bool kHasJointLimitTerm = (Features & controller_feature::kJointLimitTerm) != 0u;
+  static constexpr bool kHasClearanceConstraint = (Features & controller_feature::kClearanceConstraint) != 0u;
   static_assert(TaskDim == kPositionTask || TaskDim == kPoseTask, "the task is the position (3) or the pose (6)");
   static_assert(kJoints >= TaskDim, "the arm needs at least as many joints as the task has dimensions");
   // An escape needs a null space: n - m >= 1 (a pose task on a 6-joint arm has none; configure refuses it).
@@ -95,7 +103,7 @@ class NtoaController {
   using Params = SchemeParams<Scalar>;
   using Input = StepInput<Scalar, kJoints, TaskDim>;
   using Result = StepResult<Scalar, kJoints, TaskDim>;
-  using Workspace = ControllerWorkspace<Model, MaxObstacles, TaskDim>;
+  using Workspace = ControllerWorkspace<Model, MaxObstacles, TaskDim, kHasClearanceConstraint>;
   using Svd = JacobiSvd<Scalar, kTaskDim, kJoints>;
   using TaskVector = Vector<Scalar, TaskDim>;
 
@@ -106,6 +114,7 @@ class NtoaController {
     if (!params.is_valid()) return ConfigStatus::invalid_params;  // obstacles: a set holds valid ones only
     if (!kHasNullSpace && params.uses_escape()) return ConfigStatus::invalid_params;
     if (!kHasJointLimitTerm && params.keep_joint_limits) return ConfigStatus::invalid_params;
+    if (!kHasClearanceConstraint && params.uses_damper()) return ConfigStatus::invalid_params;
     model_ = model;
     params_ = params;
     obstacles_ = obstacles;
@@ -131,6 +140,7 @@ class NtoaController {
   void reset() {
     error_sum_m_.setZero();
     workspace_.svd.restart();  // the next step factorises from scratch
+    if constexpr (kHasClearanceConstraint) workspace_.clearance = {};  // and solves without a warm start
     period_s_ = Scalar(0);
     saturated_steps_ = 0;
   }
@@ -141,6 +151,9 @@ class NtoaController {
   // same result, bit for bit, however often it is called.
   void evaluate(const Input& in, const TaskVector& integral_m_s, Workspace& ws, Result& r) const {
     ws.svd = workspace_.svd;
+    if constexpr (kHasClearanceConstraint) {
+      if (params_.uses_damper()) ws.clearance = workspace_.clearance;
+    }
     const SaturationWindow<Scalar> saturation;
     compute(in, integral_m_s, ws, r);
     note_saturation(saturation, r);
@@ -221,6 +234,7 @@ class NtoaController {
   TaskVector task_velocity(const Input& in, const TaskVector& integral_m_s, const Result& r) const;
   NTOA_NOINLINE void add_escape_term(Workspace& ws, Result& r) const;
   NTOA_NOINLINE void keep_joint_limits(const Input& in, const TaskVector& integral_m_s, Workspace& ws, Result& r) const;
+  NTOA_NOINLINE void constrain_clearance(const Input& in, const TaskVector& integral_m_s, Workspace& ws, Result& r) const;
   void judge(SvdStatus task_svd, Result& r) const;
 
   Model model_{};
@@ -246,8 +260,13 @@ void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::compute(const I
   track_task(in, integral_m_s, ws, r);
   const SvdStatus task_svd = ws.svd.status();  // the joint-limit term re-uses the SVD's space
   add_escape_term(ws, r);
+  bool constrained = false;  // the damper mode's QP, which holds the joint-limit bounds itself
+  if constexpr (kHasClearanceConstraint) {
+    constrained = params_.uses_damper();
+    if (constrained) constrain_clearance(in, integral_m_s, ws, r);
+  }
   if constexpr (kHasJointLimitTerm) {
-    if (params_.keep_joint_limits) keep_joint_limits(in, integral_m_s, ws, r);
+    if (params_.keep_joint_limits && !constrained) keep_joint_limits(in, integral_m_s, ws, r);
   }
   Vector<Scalar, kJoints>& qd = r.qd_radps;
   r.saturation_factor = saturate_uniformly(qd, model_.joint_velocity_max_radps);
@@ -340,6 +359,26 @@ void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::keep_joint_limi
                                                  params_.damping, ws.svd, r.qd_radps);
   if (o.active) r.conditions.set(StepCondition::joint_limits_active);
   if (o.task_violated) r.conditions.set(StepCondition::task_violated);
+}
+
+// The damper mode: r.qd_radps (J^+ v_task) becomes the clearance QP's command, within the joint velocity
+// limits and, with keep_joint_limits, the joint-limit term's braking bounds (joint_limits.hpp).
+template <typename ModelType, int MaxObstacles, int TaskDim, unsigned Features>
+void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::constrain_clearance(const Input& in, const TaskVector& integral_m_s,
+                                                                                     Workspace& ws, Result& r) const {
+  Vector<Scalar, kJoints> upper = model_.joint_velocity_max_radps, lower = -model_.joint_velocity_max_radps;
+  if (params_.keep_joint_limits) {
+    const JointVelocityBounds<Scalar, kJoints> braking = joint_velocity_bounds(model_, in.theta_rad, period_s_);
+    upper = upper.cwiseMin(braking.upper_radps);
+    lower = lower.cwiseMax(braking.lower_radps);
+  }
+  const Vector<Scalar, kJoints> tracking = r.qd_radps;
+  const ClearanceOutcome o = ws.clearance.solve(model_, ws.pose, ws.critical, params_.damper, ws.jacobian,
+                                                task_velocity(in, integral_m_s, r), tracking, lower, upper, r.qd_radps);
+  r.clearance_rows = o.damper_rows;
+  r.clearance_violation_mps = ws.clearance.violation_mps();
+  if (o.active_damper_rows > 0) r.conditions.set(StepCondition::clearance_active);
+  if (o.infeasible) r.conditions.set(StepCondition::clearance_infeasible);
 }
 
 // r.qd_radps += kappa * V_N V_N^T qd_C, filling the distance report of r. Distances are computed for every

@@ -1,10 +1,13 @@
 // ntoa/control/scheme_params.hpp - the parameters of the paper's scheme family, eq. (6)-(7):
 //   qd = J^+ (r_d_dot - kP e - kI int e) + kappa V_N V_N^T qd_C
 // MVN is kP = kI = kappa = 0; Lee & Buss (2007) is kP = kI = 0 with the escape term; NTOA uses all.
+// The avoidance is the paper's escape term (the default) or, beside it, the velocity-damper constraint of
+// issue 19 (clearance_constraint.hpp), which replaces the escape term and ignores kappa.
 #pragma once
 
 #include "ntoa/enum_names.hpp"
 #include "ntoa/avoidance/escape_velocity.hpp"
+#include "ntoa/avoidance/velocity_damper.hpp"
 
 namespace ntoa {
 
@@ -12,6 +15,18 @@ enum class SchemeKind : std::uint8_t { mvn, lee_buss, ntoa };
 
 inline constexpr std::array<const char*, 3> kSchemeKindNames{{"mvn", "lee-buss", "ntoa"}};
 constexpr const char* to_string(SchemeKind k) { return enum_name(k, kSchemeKindNames); }
+
+enum class AvoidanceMode : std::uint8_t { escape, damper };
+
+inline constexpr std::array<const char*, 2> kAvoidanceModeNames{{"escape", "damper"}};
+constexpr const char* to_string(AvoidanceMode m) { return enum_name(m, kAvoidanceModeNames); }
+
+// The damper's defaults: the paper's safety distance d_s = 0.05 m, the influence distance at the escape's
+// d1 (0.20 m), an approach of at most 0.5 m/s at the influence distance.
+template <typename Scalar>
+DamperParams<Scalar> default_damper() {
+  return {lit<Scalar>(0.5), lit<Scalar>(0.20), lit<Scalar>(0.05)};
+}
 
 template <typename Scalar>
 struct SchemeParams {
@@ -28,6 +43,8 @@ struct SchemeParams {
   Scalar ki_rotation{};
   // The joint-limit term (joint_limits.hpp): off in the paper's scheme, on in user scenarios.
   bool keep_joint_limits = false;
+  AvoidanceMode avoidance = AvoidanceMode::escape;
+  DamperParams<Scalar> damper = default_damper<Scalar>();  // read in the damper mode only
 
   static SchemeParams mvn() { return {}; }
   static SchemeParams lee_buss(Scalar kappa, const EscapeProfile<Scalar>& escape) {
@@ -51,20 +68,25 @@ struct SchemeParams {
   SchemeParams<Other> cast() const {
     const auto c = [](Scalar x) { return scalar_cast<Other>(x); };
     return {c(kp), c(ki), c(kappa), {c(escape.outer_m), c(escape.inner_m), c(escape.max_speed_mps)}, c(damping),
-            c(kp_rotation), c(ki_rotation), keep_joint_limits};
+            c(kp_rotation), c(ki_rotation), keep_joint_limits, avoidance,
+            {c(damper.gain_xi), c(damper.influence_m), c(damper.safe_m)}};
   }
 
   SchemeKind kind() const {
     if (kp == Scalar(0) && ki == Scalar(0)) return kappa == Scalar(0) ? SchemeKind::mvn : SchemeKind::lee_buss;
     return SchemeKind::ntoa;
   }
-  bool uses_escape() const { return kappa != Scalar(0); }
+  bool uses_escape() const { return avoidance == AvoidanceMode::escape && kappa != Scalar(0); }
+  bool uses_damper() const { return avoidance == AvoidanceMode::damper; }
 
-  // Gains finite and non-negative, escape profile ordered (d1 > d2 >= 0, v0 >= 0).
+  // Gains finite and non-negative, escape profile ordered (d1 > d2 >= 0, v0 >= 0), in the damper mode the
+  // damper's parameters valid (xi > 0, d_i' > d_s >= 0).
   bool is_valid() const {
     for (Scalar g : {kp, ki, kappa, damping, kp_rotation, ki_rotation}) {
       if (!math::is_finite(g) || g < Scalar(0)) return false;
     }
+    if (avoidance != AvoidanceMode::escape && avoidance != AvoidanceMode::damper) return false;
+    if (uses_damper() && !damper.is_valid()) return false;
     return escape.is_valid();
   }
 };

@@ -19,7 +19,9 @@ namespace ntoa {
 //                  task_violated).
 //   unsafe         do not rely on it: a premise of the scheme failed (contact: a link's surface touches or
 //                  overlaps an obstacle's, the clearance the escape keeps is gone; arithmetic_saturated:
-//                  the fixed-point type clamped a value). ControlLoop goes to SAFE_STOP.
+//                  the fixed-point type clamped a value; clearance_infeasible: the damper mode found no
+//                  command that keeps the safety distance and commands the least-violating one). ControlLoop
+//                  goes to SAFE_STOP.
 //   invalid_input  the command is zero (non-finite input, bad period, unconfigured controller, overflow).
 enum class StepStatus : std::uint8_t { ok, limited, unsafe, invalid_input };
 
@@ -36,12 +38,16 @@ enum class StepCondition : std::uint8_t {
   arithmetic_saturated,  // the scalar type clamped a result in this step (Q-format overflow; never in float)
   joint_limits_active,   // the joint-limit term held a joint at its velocity bound (joint_limits.hpp)
   task_violated,         // the joint-limit term could not keep the task velocity: J qd != v_task
+  clearance_active,      // the damper mode: a damper row holds with equality (the constraint shapes the command)
+  clearance_infeasible,  // the damper mode: no command keeps every damper row within the velocity bounds
+                         // (or its solver reached its cap); the least-violating command was given
 };
 
-inline constexpr std::array<const char*, 9> kStepConditionNames{{"rank_deficient", "svd_capped", "velocity_saturated",
-                                                                 "outside_joint_limits", "escape_active", "contact",
-                                                                 "arithmetic_saturated", "joint_limits_active",
-                                                                 "task_violated"}};
+inline constexpr std::array<const char*, 11> kStepConditionNames{{"rank_deficient", "svd_capped", "velocity_saturated",
+                                                                  "outside_joint_limits", "escape_active", "contact",
+                                                                  "arithmetic_saturated", "joint_limits_active",
+                                                                  "task_violated", "clearance_active",
+                                                                  "clearance_infeasible"}};
 constexpr const char* to_string(StepCondition c) { return enum_name(c, kStepConditionNames); }
 
 // A set of StepConditions in 16 bits (bit i = condition i).
@@ -59,7 +65,10 @@ class StepConditions {
 
 // The status the conditions call for (the table above).
 constexpr StepStatus status_of(StepConditions c) {
-  if (c.has(StepCondition::contact) || c.has(StepCondition::arithmetic_saturated)) return StepStatus::unsafe;
+  if (c.has(StepCondition::contact) || c.has(StepCondition::arithmetic_saturated) ||
+      c.has(StepCondition::clearance_infeasible)) {
+    return StepStatus::unsafe;
+  }
   if (c.has(StepCondition::rank_deficient) || c.has(StepCondition::svd_capped) ||
       c.has(StepCondition::velocity_saturated) || c.has(StepCondition::outside_joint_limits) ||
       c.has(StepCondition::task_violated)) {
@@ -112,6 +121,9 @@ struct StepResult : OrientationReport<Scalar, TaskDim> {
   Scalar min_distance_m{};
   int nearest_link = -1;
   int escape_points = 0;                 // critical points inside d1 that contribute to the escape velocity
+  int clearance_rows = 0;                // the damper mode: critical points inside d_i' that got a damper row
+  Scalar clearance_violation_mps{};      // the damper mode: the least-violating command's worst shortfall
+                                         // of a damper row's rate (0 unless clearance_infeasible)
   Scalar saturation_factor = Scalar(1);  // the uniform scale of the velocity limits (1: none)
   int rank = 0;                          // rank of J found by the SVD
   int svd_sweeps = 0;

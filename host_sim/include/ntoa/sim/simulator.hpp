@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "ntoa/avoidance/clearance_margin.hpp"
 #include "ntoa/sim/dormand_prince.hpp"
 #include "ntoa/sim/drive_emulator.hpp"
 #include "ntoa/sim/fault_injector.hpp"
@@ -60,6 +61,7 @@ struct RunOptions {
   // Overrides of the scenario's values; negative means "use the scenario's".
   double kp = -1, ki = -1, kappa = -1;
   JointLimits joint_limits = JointLimits::scenario;
+  std::optional<AvoidanceMode> avoidance;  // unset: the scenario's
   IntegratorOptions integrator{};
   double record_interval_s = 1e-3;  // time-series sampling
   Bus bus = Bus::direct;             // loopback and socketcan need the discrete mode
@@ -111,6 +113,12 @@ struct RunResult {
   bool arithmetic_saturated = false;  // the fixed-point controller clamped a result during the run
   double kp = 0, ki = 0, kappa = 0;           // as given
   bool joint_limits = false;                  // the joint-limit term was on
+  std::string avoidance = "escape";           // escape | damper
+  DamperParams<double> damper{};              // the damper mode's parameters
+  long clearance_active_steps = 0, clearance_infeasible_steps = 0;  // the damper mode's verdicts
+  double max_joint_speed_sum_radps = 0;       // max over the steps of sum_j |qd_j|: the margin's S
+  ClearanceMargin clearance_margin{};         // discrete damper runs: from the run's S; the limits' below
+  ClearanceMargin clearance_margin_at_limits{};
   double joint_limit_margin_min_rad = std::numeric_limits<double>::infinity();  // min over t, i of the distance to a limit
   double applied_kp = 0, applied_ki = 0;      // as used (discrete mode may pole-match them)
   bool gains_mapped = false;

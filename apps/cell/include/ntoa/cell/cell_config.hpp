@@ -42,6 +42,10 @@ struct CellConfig {
   // The joint-limit term (firmware joint_limits.hpp): off in the paper's scenes, on in a scenario file
   // unless it says "joint_limits": false.
   bool keep_joint_limits = false;
+  // The avoidance: the paper's escape (default) or the velocity-damper constraint ("avoidance": "damper",
+  // with the "damper" block's xi, influence and safe distances: firmware clearance_constraint.hpp).
+  AvoidanceMode avoidance = AvoidanceMode::escape;
+  DamperParams<double> damper = default_damper<double>();
 
   // f(model) with the cell's arm (arm.hpp).
   template <typename F>
@@ -63,6 +67,11 @@ struct CellConfig {
   // The escape acts in the null space the task leaves: "" when there is one (or the escape is off), else a
   // one-line refusal naming `task` (a pose task on a 6-joint arm).
   std::string null_space_refusal(bool uses_escape) const;
+
+  // The damper keeps d >= d_s from a start with d >= d_s: "" when the start configuration keeps the
+  // damper's safe distance from every obstacle (or the avoidance is the escape), else a one-line refusal
+  // naming damper.safe_m and by how much the start is closer.
+  std::string clearance_refusal() const;
 };
 
 // The loop period (whole microseconds) of a control rate, as every bus run and ntoa-controller configure it.
@@ -74,7 +83,8 @@ bool same_arm(const CellConfig& a, const CellConfig& b);
 // The fields of a scenario file: the cell's, read here, and the simulation's, which the simulator reads
 // and a controller ignores.
 inline const std::vector<std::string> kCellFields{"name", "extends", "robot", "tool_length_m", "theta0_rad", "task", "path",
-                                                  "obstacles", "escape", "kappa", "kp", "ki", "joint_limits"};
+                                                  "obstacles", "escape", "kappa", "kp", "ki", "joint_limits",
+                                                  "avoidance", "damper"};
 inline const std::vector<std::string> kSimulationFields{"safety_distance_m", "divergence_limit_m", "divergence_limit_rad",
                                                         "noise"};
 std::vector<std::string> scenario_fields();  // both
