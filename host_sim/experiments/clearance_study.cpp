@@ -44,22 +44,24 @@ Vector3<double> unit_vector(SplitMix64& rng) {
 // A point of a link of the MVN motion, a direction normal to the link and an offset of 0.01-0.04 m: a
 // point there, a 0.2 m segment through it across the offset, or a window whose frame edge passes through it.
 Obstacle<double> place(const RunResult& mvn, SplitMix64& rng, int shape, std::string& name) {
-  const Sample& s = mvn.samples[static_cast<std::size_t>(rng.uniform() * static_cast<double>(mvn.samples.size()))];
+  // After the first tenth of the path: an obstacle at the start refuses the damper's run (and is no test).
+  const double n = static_cast<double>(mvn.samples.size());
+  const Sample& s = mvn.samples[static_cast<std::size_t>((0.1 + 0.9 * rng.uniform()) * n) % mvn.samples.size()];
   const std::size_t links = s.link_ends_m.size() / 2;
   const std::size_t l = static_cast<std::size_t>(rng.uniform() * static_cast<double>(links));
   const Vector3<double> a = s.link_ends_m[2 * l], b = s.link_ends_m[2 * l + 1];
   const Vector3<double> p = a + rng.uniform() * (b - a);
   const Vector3<double> axis = (b - a).norm() > 1e-9 ? Vector3<double>((b - a).normalized()) : Vector3<double>::UnitZ();
-  Vector3<double> n = unit_vector(rng);
-  n = (n - n.dot(axis) * axis).normalized();
-  const Vector3<double> c = p + (0.01 + 0.03 * rng.uniform()) * n;
+  Vector3<double> normal = unit_vector(rng);
+  normal = (normal - normal.dot(axis) * axis).normalized();
+  const Vector3<double> c = p + (0.01 + 0.03 * rng.uniform()) * normal;
   if (shape == 0) {
     name = "point";
     return Obstacle<double>::point(c);
   }
   if (shape == 1) {
     name = "segment";
-    const Vector3<double> along = n.cross(unit_vector(rng)).normalized();
+    const Vector3<double> along = normal.cross(unit_vector(rng)).normalized();
     return Obstacle<double>::segment(c - 0.1 * along, c + 0.1 * along);
   }
   name = "window";
@@ -83,7 +85,7 @@ void study_arm(const std::string& arm, int arm_index, int per_arm, ClearanceStud
   const Scenario base = base_scene(arm);
   const RunResult free_motion = run_simulation(base, options(SchemeKind::mvn, NoiseKind::zero, AvoidanceMode::escape, 0.01));
   int kept = 0;
-  for (int i = 0; i < 4 * per_arm && kept < per_arm; ++i) {
+  for (int i = 0; i < 8 * per_arm && kept < per_arm; ++i) {
     ++study.candidates;
     SplitMix64 rng(study.seed, static_cast<std::uint64_t>(arm_index) * 100000u + static_cast<std::uint64_t>(i));
     StudyPlacement pl;

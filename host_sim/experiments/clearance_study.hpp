@@ -39,7 +39,7 @@ struct ClearanceStudy {
   int candidates = 0, cleared_by_mvn = 0, start_too_close = 0;
 };
 
-// `per_arm` kept placements for each arm (at most 4 x per_arm candidates each); progress on stdout.
+// `per_arm` kept placements for each arm (at most 8 x per_arm candidates each); progress on stdout.
 ClearanceStudy run_clearance_study(std::uint64_t seed, int per_arm);
 
 }  // namespace ntoa::sim

@@ -452,12 +452,30 @@ bool write_family_csv(const ClearanceStudy& st, const std::string& path) {
   return static_cast<bool>(f);
 }
 
+// Each kept placement's obstacle as a scenario file's obstacle (docs/scenarios.md): a run of one of them
+// is `ntoa-sim run` of a scene with that obstacle.
+nlohmann::json scenario_obstacle(const Obstacle<double>& o) {
+  const auto v = [](const Vector3<double>& x) { return nlohmann::json::array({x(0), x(1), x(2)}); };
+  const auto& e = o.edges;
+  if (o.kind == ObstacleKind::point) return {{"type", "point"}, {"position_m", v(e[0].a_m)}};
+  if (o.kind == ObstacleKind::segment) return {{"type", "segment"}, {"a_m", v(e[0].a_m)}, {"b_m", v(e[0].b_m)}};
+  return {{"type", "window"}, {"corners_m", {v(e[0].a_m), v(e[1].a_m), v(e[2].a_m), v(e[3].a_m)}}};
+}
+
+bool write_family_obstacles(const ClearanceStudy& st, const std::string& path) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const StudyPlacement& p : st.kept) list.push_back({{"arm", p.arm}, {"shape", p.shape}, {"obstacle", scenario_obstacle(p.obstacle)}});
+  std::ofstream f(path);
+  f << list.dump(1) << "\n";
+  return static_cast<bool>(f);
+}
+
 bool clearance_section(const std::string& out_dir, Reproduction& rep) {
   if (rep.ex.back().extended == false) return true;
   const ClearanceStudy st = run_clearance_study(kClearanceSeed, kClearancePlacementsPerArm);
   const std::string csv = (fs::path(out_dir) / "runs" / "clearance_family.csv").string();
   std::string error;
-  if (!write_family_csv(st, csv) ||
+  if (!write_family_csv(st, csv) || !write_family_obstacles(st, (fs::path(out_dir) / "runs" / "clearance_family_obstacles.json").string()) ||
       !run_plot_script("plot_clearance.py", {"--csv", csv, "--safety", fmt("%g", st.safety_distance_m), "--out",
                                              (fs::path(out_dir) / "figures" / "clearance_family.png").string()}, error)) {
     std::fprintf(stderr, "ntoa-sim: clearance family: %s\n", error.empty() ? "cannot write the CSV" : error.c_str());

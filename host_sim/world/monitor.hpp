@@ -130,7 +130,6 @@ StepResult<double, Joints, TaskDim> to_double_result(const StepResult<Scalar, Jo
   d.conditions = s.conditions;
   d.svd_sweeps = s.svd_sweeps;
   d.clearance_rows = s.clearance_rows;
-  d.clearance_violation_mps = to_double(s.clearance_violation_mps);
   return d;
 }
 

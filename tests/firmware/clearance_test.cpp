@@ -204,13 +204,13 @@ TEST(Clearance, AnInfeasibleClearanceSaysSoAndCommandsTheLeastViolatingVelocity)
     const auto r = c.step({s.theta, s.tip, V3::Zero()}, 1e-3);
     const double required = ntoa::damper_bound(p.damper, cp.distance_m);
     std::printf("\n  infeasible: required %.4f m/s, best within the bounds %.4f m/s, commanded %.4f m/s, reported shortfall %.4f m/s",
-                required, best_rate, row.dot(r.qd_radps), r.clearance_violation_mps);
+                required, best_rate, row.dot(r.qd_radps), c.last_clearance_violation_mps());
     CHECK_TRUE(r.status == ntoa::StepStatus::unsafe);
     CHECK_TRUE(r.has(ntoa::StepCondition::clearance_infeasible));
     LONGS_EQUAL(1, r.clearance_rows);
     DOUBLES_EQUAL(factor * best_rate, required, 1e-9 * required);
     DOUBLES_EQUAL(best_rate, row.dot(r.qd_radps), 1e-6 * best_rate);
-    DOUBLES_EQUAL(required - best_rate, r.clearance_violation_mps, 1e-6 * required);
+    DOUBLES_EQUAL(required - best_rate, c.last_clearance_violation_mps(), 1e-6 * required);
     CHECK((r.qd_radps.cwiseAbs() - s.model.joint_velocity_max_radps).maxCoeff() <= 0);
   }
 }

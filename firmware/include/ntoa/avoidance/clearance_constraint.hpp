@@ -81,6 +81,8 @@ class ClearanceSolver {
   // the worst row's rate is, m/s.
   Scalar violation_mps() const { return violation_; }
   const Qp& qp() const { return qp_; }
+  // The next solve starts cold (the controller's reset: no copy of the solver's matrices in the step).
+  void forget_warm_start() { qp_.forget_warm_start(); }
 
  private:
   static Scalar slack_weight() { return lit<Scalar>(1000.0); }

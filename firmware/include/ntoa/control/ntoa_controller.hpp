@@ -39,18 +39,22 @@ inline constexpr std::array<const char*, 6> kConfigStatusNames{
     {"ok", "invalid_model", "invalid_params", "invalid_obstacle", "invalid_loop_config", "not_configured"}};
 constexpr const char* to_string(ConfigStatus s) { return enum_name(s, kConfigStatusNames); }
 
-struct NoClearanceSolver {};
+template <typename Scalar, int Joints, bool Clearance>
+struct ClearanceScratch {
+  ClearanceSolver<Scalar, Joints> clearance{};
+};
+template <typename Scalar, int Joints>
+struct ClearanceScratch<Scalar, Joints, false> {};  // an empty base: no byte of RAM without the feature
 
 // The scratch space of one evaluation. Its SVD is also the warm start of the next: Jacobi sweeps begin
 // from the factor it holds (jacobi_svd.hpp); so is the clearance solver's active set (dense_qp.hpp).
 template <typename Model, int MaxObstacles, int TaskDim = kPositionTask, bool Clearance = true>
-struct ControllerWorkspace {
+struct ControllerWorkspace : ClearanceScratch<typename Model::scalar_type, Model::kJoints, Clearance> {
   using Scalar = typename Model::scalar_type;
   JacobiSvd<Scalar, TaskDim, Model::kJoints> svd{};
   ChainPose<Scalar, Model::kJoints, Model::kFeatures> pose{};
   Matrix<Scalar, TaskDim, Model::kJoints> jacobian = Matrix<Scalar, TaskDim, Model::kJoints>::Zero();
   CriticalPointSet<Scalar, Model::kLinks, MaxObstacles> critical{};
-  std::conditional_t<Clearance, ClearanceSolver<Scalar, Model::kJoints>, NoClearanceSolver> clearance{};
 };
 
 // The scalar type's saturation flag is one per type (a sticky flag, like a DSP's); each evaluation reads
@@ -140,7 +144,7 @@ class NtoaController {
   void reset() {
     error_sum_m_.setZero();
     workspace_.svd.restart();  // the next step factorises from scratch
-    if constexpr (kHasClearanceConstraint) workspace_.clearance = {};  // and solves without a warm start
+    if constexpr (kHasClearanceConstraint) workspace_.clearance.forget_warm_start();  // and solves cold
     period_s_ = Scalar(0);
     saturated_steps_ = 0;
   }
@@ -215,6 +219,12 @@ class NtoaController {
   const Model& model() const { return model_; }
   const Params& params() const { return params_; }
   const Obstacles& obstacles() const { return obstacles_; }
+  // The damper mode: the shortfall t (m/s) of the last step()'s least-violating command, 0 when its
+  // constraints held (clearance_constraint.hpp).
+  Scalar last_clearance_violation_mps() const {
+    if constexpr (kHasClearanceConstraint) return workspace_.clearance.violation_mps();
+    return Scalar(0);
+  }
   // The SVD of the last step() or evaluate_warm(): the next one's warm start (diagnostics, benchmarks).
   const Svd& last_svd() const { return workspace_.svd; }
 
@@ -376,7 +386,6 @@ void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::constrain_clear
   const ClearanceOutcome o = ws.clearance.solve(model_, ws.pose, ws.critical, params_.damper, ws.jacobian,
                                                 task_velocity(in, integral_m_s, r), tracking, lower, upper, r.qd_radps);
   r.clearance_rows = o.damper_rows;
-  r.clearance_violation_mps = ws.clearance.violation_mps();
   if (o.active_damper_rows > 0) r.conditions.set(StepCondition::clearance_active);
   if (o.infeasible) r.conditions.set(StepCondition::clearance_infeasible);
 }

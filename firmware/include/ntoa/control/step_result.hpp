@@ -115,15 +115,15 @@ template <typename Scalar, int Joints, int TaskDim = kPositionTask>
 struct StepResult : OrientationReport<Scalar, TaskDim> {
   StepStatus status = StepStatus::invalid_input;
   StepConditions conditions{};
+  // The damper mode: critical points inside d_i' that got a damper row (here, in the padding before qd: no
+  // RAM). The least-violating command's shortfall is the controller's last_clearance_violation_mps().
+  int clearance_rows = 0;
   Vector<Scalar, Joints> qd_radps = Vector<Scalar, Joints>::Zero();  // the command, after saturation
   Vector3<Scalar> error_m = Vector3<Scalar>::Zero();                 // e = f(theta) - r_d
   // d_m: smallest link-obstacle surface distance (negative inside an obstacle; 1e9 m without obstacles).
   Scalar min_distance_m{};
   int nearest_link = -1;
   int escape_points = 0;                 // critical points inside d1 that contribute to the escape velocity
-  int clearance_rows = 0;                // the damper mode: critical points inside d_i' that got a damper row
-  Scalar clearance_violation_mps{};      // the damper mode: the least-violating command's worst shortfall
-                                         // of a damper row's rate (0 unless clearance_infeasible)
   Scalar saturation_factor = Scalar(1);  // the uniform scale of the velocity limits (1: none)
   int rank = 0;                          // rank of J found by the SVD
   int svd_sweeps = 0;
