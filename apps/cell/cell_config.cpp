@@ -261,8 +261,9 @@ void read_damper(const json& e, DamperParams<double>& damper) {
 void read_avoidance(const json& j, CellConfig& c) {
   if (j.contains("avoidance")) {
     const json& a = j["avoidance"];
-    if (!a.is_string() || (a != "escape" && a != "damper")) throw FieldError("avoidance: expected \"escape\" or \"damper\"");
-    c.avoidance = a == "damper" ? AvoidanceMode::damper : AvoidanceMode::escape;
+    if (!a.is_string() || !enum_from_name(a.get<std::string>().c_str(), kAvoidanceModeNames, c.avoidance)) {
+      throw FieldError("avoidance: expected \"escape\" or \"damper\"");
+    }
   }
   if (j.contains("damper")) read_damper(j["damper"], c.damper);
 }
