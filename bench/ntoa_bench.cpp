@@ -141,7 +141,8 @@ void time_steps(benchmark::State& state, Controller& c, const std::vector<Input>
 // One full control step (FK, Jacobian, SVD, critical points, escape, projection, saturation).
 template <typename Scalar>
 void step_ntoa(benchmark::State& state, const ntoa::Obstacle<double>& obstacle, ntoa::AvoidanceMode mode = ntoa::AvoidanceMode::escape) {
-  ntoa::NtoaController<ntoa::Pa10Model<Scalar>, 1> c;
+  // Every feature, so that the escape and the damper mode are timed in the same controller type.
+  ntoa::NtoaController<ntoa::Pa10Model<Scalar>, 1, ntoa::kPositionTask, ntoa::controller_feature::kAll> c;
   ntoa::ObstacleSet<Scalar, 1> obstacles;
   obstacles.add(obstacle.cast<Scalar>());
   auto params = ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::kPaperKappa, ntoa::paper_escape_profile());

@@ -155,6 +155,11 @@ set_tests_properties(vcan.Suite vcan.SuiteUnderLoad PROPERTIES LABELS vcan TIMEO
 # The fault-injection soak: a million 1 kHz cycles on the loopback bus, every invariant checked each cycle
 # and every frame fault judged one by one, for the controller in each scalar type (host_sim/soak/soak_main.cpp;
 # scripts/soak.sh writes the summaries into docs/reliability.md).
+# The sanitizer and emulator presets run shorter soaks (the same fault mix, NTOA_SOAK_CYCLES cycles).
+set(NTOA_SOAK_CYCLES 1000000 CACHE STRING "Cycles of each sim.Soak* test")
+if(NOT NTOA_SOAK_CYCLES MATCHES "^[1-9][0-9]*$")
+  message(FATAL_ERROR "NTOA_SOAK_CYCLES must be a positive integer, not '${NTOA_SOAK_CYCLES}'")
+endif()
 foreach(scalar double float fixed)
   set(name sim.Soak)
   if(NOT scalar STREQUAL "double")
@@ -162,17 +167,17 @@ foreach(scalar double float fixed)
     string(REPLACE "float" "Float" suffix ${suffix})
     set(name sim.Soak${suffix})
   endif()
-  add_test(NAME ${name} COMMAND ntoa-soak --cycles 1000000 --seed 1 --scalar ${scalar} --json ${CMAKE_CURRENT_BINARY_DIR}/soak-${scalar}.json)
+  add_test(NAME ${name} COMMAND ntoa-soak --cycles ${NTOA_SOAK_CYCLES} --seed 1 --scalar ${scalar} --json ${CMAKE_CURRENT_BINARY_DIR}/soak-${scalar}.json)
   set_tests_properties(${name} PROPERTIES LABELS soak TIMEOUT 1200)
 endforeach()
 # Other arms, in the scalars the PA10's soak does not judge them in: the UR5e (6 drives) with an obstacle at
 # its elbow in Q31.32, the Panda past a point in float.
-add_test(NAME sim.SoakUr5eFixed COMMAND ntoa-soak --cycles 1000000 --seed 2 --scalar fixed
+add_test(NAME sim.SoakUr5eFixed COMMAND ntoa-soak --cycles ${NTOA_SOAK_CYCLES} --seed 2 --scalar fixed
          --scenario ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/scenarios/ur5e_elbow.json --json ${CMAKE_CURRENT_BINARY_DIR}/soak-ur5e-fixed.json)
-add_test(NAME sim.SoakPandaFloat COMMAND ntoa-soak --cycles 1000000 --seed 3 --scalar float
+add_test(NAME sim.SoakPandaFloat COMMAND ntoa-soak --cycles ${NTOA_SOAK_CYCLES} --seed 3 --scalar float
          --scenario ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/scenarios/panda_point.json --json ${CMAKE_CURRENT_BINARY_DIR}/soak-panda-float.json)
 # An 8-joint robot block (standard DH, base and tool transforms) at 900 Hz: its table does not fit 1 kHz.
-add_test(NAME sim.SoakEightJoints COMMAND ntoa-soak --cycles 1000000 --seed 4 --rate 900
+add_test(NAME sim.SoakEightJoints COMMAND ntoa-soak --cycles ${NTOA_SOAK_CYCLES} --seed 4 --rate 900
          --scenario ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/scenarios/eight_joints.json --json ${CMAKE_CURRENT_BINARY_DIR}/soak-eight.json)
 set_tests_properties(sim.SoakUr5eFixed sim.SoakPandaFloat sim.SoakEightJoints PROPERTIES LABELS soak TIMEOUT 1200)
 

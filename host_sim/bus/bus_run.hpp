@@ -29,7 +29,7 @@ template <typename Model, int TaskDim>
 class TruthObserver {
  public:
   static constexpr int kJoints = Model::kJoints;
-  using Controller = NtoaController<Model, kMaxObstacles, TaskDim>;
+  using Controller = NtoaController<Model, kMaxObstacles, TaskDim, controller_feature::kAll>;
   TruthObserver(const Scenario& sc, const Model& model, const SchemeParams<double>& params) : reference_(sc) {
     ObstacleSet<double, kMaxObstacles> obstacles;
     for (const auto& ob : sc.obstacles) obstacles.add(ob);

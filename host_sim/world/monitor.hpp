@@ -47,6 +47,8 @@ class Monitor {
     r_.saturated_steps += s.has(StepCondition::velocity_saturated) ? 1 : 0;
     r_.clearance_active_steps += s.has(StepCondition::clearance_active) ? 1 : 0;
     r_.clearance_infeasible_steps += s.has(StepCondition::clearance_infeasible) ? 1 : 0;
+    r_.clearance_unsolved_steps += s.has(StepCondition::clearance_unsolved) ? 1 : 0;
+    r_.clearance_rows_dropped_steps += s.has(StepCondition::clearance_rows_dropped) ? 1 : 0;
     r_.max_joint_speed_sum_radps = std::max(r_.max_joint_speed_sum_radps, s.qd_radps.cwiseAbs().sum());
     r_.worst_svd_sweeps = std::max(r_.worst_svd_sweeps, s.svd_sweeps);
     const double d = sc_.obstacles.empty() ? std::numeric_limits<double>::infinity() : s.min_distance_m;

@@ -38,6 +38,8 @@ void add_damper_json(const RunResult& r, nlohmann::json& j) {
   j["damper"] = {{"xi", r.damper.gain_xi}, {"influence_m", r.damper.influence_m}, {"safe_m", r.damper.safe_m}};
   j["clearance_active_steps"] = r.clearance_active_steps;
   j["clearance_infeasible_steps"] = r.clearance_infeasible_steps;
+  j["clearance_unsolved_steps"] = r.clearance_unsolved_steps;
+  j["clearance_rows_dropped_steps"] = r.clearance_rows_dropped_steps;
   j["max_joint_speed_sum_radps"] = r.max_joint_speed_sum_radps;
   // Discrete runs: d >= safe_m - margin (the run's joint speeds; at the limits: a priori). Continuous runs:
   // null (in continuous time d >= safe_m itself).

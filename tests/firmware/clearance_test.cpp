@@ -23,6 +23,8 @@ namespace {
 using V3 = ntoa::Vector3<double>;
 using Q = ntoa::Vector<double, 7>;
 using ntoa::AvoidanceMode;
+// The damper mode is compiled in only where named (the default, controller_feature::kDefault, leaves it out).
+constexpr unsigned kDamperFeatures = ntoa::controller_feature::kAll;
 
 ntoa::Obstacle<double> issue_window() { return ntoa::Obstacle<double>::window_in_plane_z(1.12, -0.40, 0.10, -0.22, 0.15); }
 
@@ -70,21 +72,22 @@ struct WindowRun {
   double noise_rate_mps = 0;               // the largest distance rate of the joint noise
   double speed_sum_radps = 0;              // the largest sum_j |qd_j| of the realised joint velocity
   ntoa::ClearanceMargin margin{};
-  long infeasible_steps = 0, active_steps = 0;
+  long infeasible_steps = 0, active_steps = 0, unsolved_steps = 0, dropped_steps = 0;
   double mav_error_m = 0;
 };
 
 // The discrete loop at rate_hz in the controller's Scalar (the plant in double), `joint_noise_mps` added
 // at the joints as J^+ delta after the command.
 template <typename Scalar>
-WindowRun run_window(AvoidanceMode mode, double rate_hz = 1000, const V3& joint_noise_mps = V3::Zero()) {
+WindowRun run_window(AvoidanceMode mode, double rate_hz = 1000, const V3& joint_noise_mps = V3::Zero(),
+                     const ntoa::Obstacle<double>& window = issue_window()) {
   const double h = 1.0 / rate_hz;
   const ntoa::SchemeParams<double> params = window_params(mode, h);
-  ntoa::NtoaController<ntoa::Pa10Model<Scalar>, 1> c;
+  ntoa::NtoaController<ntoa::Pa10Model<Scalar>, 1, ntoa::kPositionTask, kDamperFeatures> c;
   ntoa::ObstacleSet<Scalar, 1> obstacles;
-  obstacles.add(issue_window().cast<Scalar>());
+  obstacles.add(window.cast<Scalar>());
   CHECK_TRUE(c.configure(ntoa::pa10_model<Scalar>(), params.template cast<Scalar>(), obstacles) == ntoa::ConfigStatus::ok);
-  Truth truth(issue_window());
+  Truth truth(window);
   const ntoa::CirclePath path = ntoa::paper_circle();
   const ntoa::DamperParams<double>& damper = params.damper;
   const double k = damper.gain_xi / (damper.influence_m - damper.safe_m);
@@ -100,6 +103,8 @@ WindowRun run_window(AvoidanceMode mode, double rate_hz = 1000, const V3& joint_
     const auto r = c.step(in, ntoa::ScalarTraits<Scalar>::from_double(h));
     CHECK_TRUE(r.status != ntoa::StepStatus::invalid_input);
     run.infeasible_steps += r.has(ntoa::StepCondition::clearance_infeasible) ? 1 : 0;
+    run.unsolved_steps += r.has(ntoa::StepCondition::clearance_unsolved) ? 1 : 0;
+    run.dropped_steps += r.has(ntoa::StepCondition::clearance_rows_dropped) ? 1 : 0;
     run.active_steps += r.has(ntoa::StepCondition::clearance_active) ? 1 : 0;
     run.mav_error_m = std::max(run.mav_error_m, ntoa::scalar_cast<double>(r.error_m).cwiseAbs().maxCoeff());
     const double d = truth.distance(theta);  // also leaves the pose of theta in `truth`
@@ -172,6 +177,24 @@ TEST(Clearance, TheDamperHoldsInFloatAndQ31_32) {
   }
 }
 
+// A window of the random family (reproduce --extended, seed 19) 1.00 m up, below the circle, whose edge the
+// PA10's forearm comes to lie nearly parallel to: its distance's nearest pair alternates between the ends of
+// the link from step to step. With a row on the nearest pair alone the distance zigzagged down to 0.0185 m
+// against a margin of 1.8 mm; a row per distance branch (distance_branches.hpp) holds it.
+TEST(Clearance, AWindowEdgeNearlyParallelToALinkIsHeldByARowPerBranch) {
+  const double z = 1.0044591830017393, x0 = -0.20917446933410724, x1 = 0.1766314954529515;
+  const double y0 = -0.3236160680071834, y1 = 0.06218989677987535;
+  const ntoa::Obstacle<double> window = ntoa::Obstacle<double>::window_in_plane_z(z, x0, x1, y0, y1);
+  const WindowRun r = run_window<double>(AvoidanceMode::damper, 1000, V3::Zero(), window);
+  print("damper, a window edge parallel to a link", r);
+  CHECK_TRUE(r.margin.valid);
+  CHECK(r.min_distance_m >= ntoa::kSafetyDistance_m - r.margin.margin_m);
+  CHECK(r.worst_recursion_excess_m <= 0);
+  LONGS_EQUAL(0, r.infeasible_steps);
+  LONGS_EQUAL(0, r.unsolved_steps);
+  LONGS_EQUAL(0, r.dropped_steps);
+}
+
 // Noise at the joints is invisible to the constraint: the violation may grow, by at most nu / k.
 TEST(Clearance, NoiseAtTheJointsGrowsTheMarginByItsRate) {
   const WindowRun noisy = run_window<double>(AvoidanceMode::damper, 1000, V3(0.02, -0.02, 0.02));
@@ -196,7 +219,7 @@ TEST(Clearance, AnInfeasibleClearanceSaysSoAndCommandsTheLeastViolatingVelocity)
   const Q row = ntoa::critical_point_jacobian_transpose_times(s.model, pose, cp, n);
   const double best_rate = row.cwiseAbs().dot(s.model.joint_velocity_max_radps);
   for (const double factor : {1.05, 50.0}) {
-    ntoa::NtoaController<ntoa::Pa10Model<double>, 1> c;
+    ntoa::NtoaController<ntoa::Pa10Model<double>, 1, ntoa::kPositionTask, kDamperFeatures> c;
     ntoa::SchemeParams<double> p = ntoa::SchemeParams<double>::ntoa(10, 10, 0, ntoa::paper_escape_profile());
     p.avoidance = AvoidanceMode::damper;
     p.damper = {factor * best_rate * 0.01 / (0.05 - cp.distance_m), 0.06, 0.05};
@@ -221,7 +244,7 @@ TEST(Clearance, WhereNoRowBindsTheCommandIsThePapersTrackingCommand) {
   ntoa::ObstacleSet<double, 1> far;
   far.add(ntoa::Obstacle<double>::point(s.tip + V3(1.5, 1.5, 0)));
   ntoa::SchemeParams<double> p = ntoa::SchemeParams<double>::ntoa(10, 10, 0, ntoa::paper_escape_profile());
-  ntoa::NtoaController<ntoa::Pa10Model<double>, 1> paper, damper;
+  ntoa::NtoaController<ntoa::Pa10Model<double>, 1, ntoa::kPositionTask, kDamperFeatures> paper, damper;
   CHECK_TRUE(paper.configure(s.model, p, far) == ntoa::ConfigStatus::ok);
   p.avoidance = AvoidanceMode::damper;
   CHECK_TRUE(damper.configure(s.model, p, far) == ntoa::ConfigStatus::ok);
@@ -238,7 +261,9 @@ TEST(Clearance, BadDamperParametersAndAControllerWithoutTheFeatureRefuseTheMode)
   p.avoidance = AvoidanceMode::damper;
   ntoa::NtoaController<ntoa::Pa10Model<double>, 1, ntoa::kPositionTask, ntoa::controller_feature::kPaperScheme> paper_only;
   CHECK_TRUE(paper_only.configure(s.model, p, s.obstacles) == ntoa::ConfigStatus::invalid_params);
-  ntoa::NtoaController<ntoa::Pa10Model<double>, 1> c;
+  ntoa::NtoaController<ntoa::Pa10Model<double>, 1> default_features;
+  CHECK_TRUE(default_features.configure(s.model, p, s.obstacles) == ntoa::ConfigStatus::invalid_params);
+  ntoa::NtoaController<ntoa::Pa10Model<double>, 1, ntoa::kPositionTask, kDamperFeatures> c;
   for (const ntoa::DamperParams<double>& bad : {ntoa::DamperParams<double>{0.0, 0.2, 0.05}, ntoa::DamperParams<double>{0.5, 0.05, 0.05},
                                                 ntoa::DamperParams<double>{0.5, 0.2, -0.01}}) {
     p.damper = bad;

@@ -236,3 +236,24 @@ TEST(DenseQp, FloatAndFixedPointSolveAsDoubleDoesWithinConditionTimesRoundoff) {
   CHECK(ratio_float < 10.0);
   CHECK(ratio_fixed < 10.0);
 }
+
+// A constraint whose normal has two components below 1.5e-5: in Q31.32 their squares sum to zero, and the
+// rotation that folds them into the active set divided by that sum (it saturated and the solve ended
+// infeasible on the damper mode's rows). minimise |x|^2 / 2 subject to x_0 + 1e-6 (x_1 + x_2) >= 1.
+TEST(DenseQp, FixedPointFoldsTinyNormalComponentsWithoutDividingByZero) {
+  Problem<3, 1> p;
+  p.h.setIdentity();
+  p.g.setZero();
+  p.c << 1.0, 1e-6, 1e-6;
+  p.b << 1.0;
+  const Eigen::Vector3d exact = p.c.row(0).transpose() / p.c.row(0).squaredNorm();
+  Eigen::Vector3d xq, xf;
+  ntoa::Q32::clear_saturation();
+  ntoa::DenseQp<ntoa::Q32, 3, 1> qq;
+  ntoa::DenseQp<float, 3, 1> qf;
+  CHECK_TRUE(solve_in(qq, p, 1, xq) == ntoa::QpStatus::optimal);
+  CHECK_TRUE(solve_in(qf, p, 1, xf) == ntoa::QpStatus::optimal);
+  CHECK_FALSE(ntoa::Q32::saturation_occurred());
+  CHECK((xq - exact).cwiseAbs().maxCoeff() < 1e-8);
+  CHECK((xf - exact).cwiseAbs().maxCoeff() < 1e-6);
+}

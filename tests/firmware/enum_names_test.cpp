@@ -46,7 +46,7 @@ TEST(EnumNames, EveryEnumeratorHasItsOwnNameThatParsesBack) {
   check_names<SchemeKind>(kSchemeKindNames, 3);
   check_names<StepStatus>(kStepStatusNames, 4);
   check_names<ConfigStatus>(kConfigStatusNames, 6);
-  check_names<StepCondition>(kStepConditionNames, 11);
+  check_names<StepCondition>(kStepConditionNames, 13);
   check_names<ObstacleKind>(kObstacleKindNames, 5);
   check_names<app::LoopConfigField>(app::kLoopConfigFieldNames, 10);
   check_names<ScalarKind>(kScalarKindNames, 3);

@@ -144,7 +144,7 @@ printf '{"extends": "point", "damper": {"xi": 100}}' > "$tmp/damper_fast.json"
 expect_error "damper.xi: xi / (influence_m - safe_m) is 6.667 per period at 100 Hz, above 1" \
   run --scenario "$tmp/damper_fast.json" --avoidance damper --mode discrete --rate 100
 expect_outcome 0 ok "outcome ok" run --scenario window --avoidance damper --mode discrete
-if python3 -c 'import json,sys; d = json.load(open(sys.argv[1])); assert d["avoidance"] == "damper" and d["damper"]["safe_m"] == 0.05 and d["clearance_infeasible_steps"] == 0 and d["clearance_active_steps"] > 0 and 0 < d["clearance_margin_m"] < d["clearance_margin_at_limits_m"] and d["min_distance_m"] >= 0.05 - d["clearance_margin_m"]' "$tmp/outcome.json"; then
+if python3 -c 'import json,sys; d = json.load(open(sys.argv[1])); assert d["avoidance"] == "damper" and d["damper"]["safe_m"] == 0.05 and d["clearance_infeasible_steps"] == 0 and d["clearance_unsolved_steps"] == 0 and d["clearance_rows_dropped_steps"] == 0 and d["clearance_active_steps"] > 0 and 0 < d["clearance_margin_m"] < d["clearance_margin_at_limits_m"] and d["min_distance_m"] >= 0.05 - d["clearance_margin_m"]' "$tmp/outcome.json"; then
   pass "damper JSON: avoidance, damper, clearance steps and margins, d_m >= d_s - margin"
 else
   fail "damper JSON: $(head -c 900 "$tmp/outcome.json")"

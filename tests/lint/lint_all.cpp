@@ -8,6 +8,7 @@
 #include "ntoa/hal/watchdog.hpp"
 #include "ntoa/avoidance/velocity_damper.hpp"
 #include "ntoa/avoidance/clearance_constraint.hpp"
+#include "ntoa/avoidance/distance_branches.hpp"
 #include "ntoa/avoidance/clearance_margin.hpp"
 #include "ntoa/linalg/dense_qp.hpp"
 #include "ntoa/ntoa.hpp"

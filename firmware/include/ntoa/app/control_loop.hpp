@@ -100,7 +100,7 @@ constexpr const char* to_string(Reject r) { return enum_name(r, kRejectNames); }
 // For a robot model type of J joints (Model fixes the scalar and the links): the J-joint message table
 // (protocol/messages.hpp), at a period no shorter than that table's bus load allows. TaskDim and
 // ControllerFeatures are the NtoaController's (the position or the pose task; the compiled-in terms).
-template <typename Model, int MaxObstacles, int TaskDim = kPositionTask, unsigned ControllerFeatures = controller_feature::kAll>
+template <typename Model, int MaxObstacles, int TaskDim = kPositionTask, unsigned ControllerFeatures = controller_feature::kDefault>
 class ControlLoop {
   static constexpr int J = Model::kJoints;
   static_assert(J >= 1 && J <= protocol::kMaxBusJoints, "the drives are CAN nodes 1 .. 9");

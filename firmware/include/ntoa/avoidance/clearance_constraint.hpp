@@ -9,19 +9,25 @@
 // whose rho (1000) is far above the objective's slope over the bounded velocities, so t is the least
 // common violation the bounds allow. The slack is a variable of the one solver in both phases: in the
 // first it touches no row and its optimum is 0, so the first phase is the constrained QP itself.
+// The damper rows are those of the distance branches (distance_branches.hpp): a row per branch, nearest first.
 // Fixed sizes, no allocation: Rows rows in all (2 per joint for the bounds, the damper rows, one for t >= 0).
+// When a phase ends at the solver's iteration cap (or H is not positive definite), the command is not
+// verified: the outcome says `unsolved` and the command is the last iterate within the bounds (or the stop).
 #pragma once
 
+#include "ntoa/avoidance/distance_branches.hpp"
 #include "ntoa/avoidance/velocity_damper.hpp"
 #include "ntoa/linalg/dense_qp.hpp"
 
 namespace ntoa {
 
 struct ClearanceOutcome {
-  int damper_rows = 0;       // critical points inside the influence distance that got a row
-  int active_damper_rows = 0;  // of those, the rows the command holds with equality (the damper acts)
-  bool infeasible = false;   // no command keeps every row: the least-violating one was commanded
-  int iterations = 0;        // the solver's additions and drops, both phases
+  int damper_rows = 0;         // distance branches inside the influence distance that got a row
+  int dropped_damper_rows = 0;  // branches inside it beyond the rows there are (the farthest ones)
+  int active_damper_rows = 0;   // of the rows, those the command holds with equality (the damper acts)
+  bool infeasible = false;      // no command keeps every row: the least-violating one was commanded
+  bool unsolved = false;        // a phase reached the iteration cap (or H was not positive definite)
+  int iterations = 0;           // the solver's additions and drops, both phases
 };
 
 // The regularisation mu of the tracking objective: small beside J^T J's non-zero eigenvalues (sigma^2 of
@@ -45,6 +51,7 @@ class ClearanceSolver {
   // limits, or the joint-limit term's braking bounds), which must contain 0.
   template <typename Model, unsigned PoseFeatures, int MaxObstacles, int TaskDim>
   ClearanceOutcome solve(const Model& model, const ChainPose<Scalar, Joints, PoseFeatures>& pose,
+                         const ObstacleSet<Scalar, MaxObstacles>& obstacles,
                          const CriticalPointSet<Scalar, Model::kLinks, MaxObstacles>& critical, const DamperParams<Scalar>& params,
                          const Matrix<Scalar, TaskDim, Joints>& jacobian, const Vector<Scalar, TaskDim>& v_task,
                          const Vector<Scalar, Joints>& tracking_radps, const Vector<Scalar, Joints>& lower_radps,
@@ -59,16 +66,20 @@ class ClearanceSolver {
     c_.setZero();
     int rows = add_velocity_bound_rows(lower_radps, upper_radps, c_, b_, 0);
     const int first_damper = rows;
-    rows = add_damper_rows(model, pose, critical, params, c_, b_, rows);
-    if (rows > first_damper + kMaxDamperRows) rows = first_damper + kMaxDamperRows;  // the slack's row stays free
-    out.damper_rows = rows - first_damper;
-    out.iterations = 0;
-    if (qp_.solve(h_, g_, c_, b_, rows, x_) != QpStatus::optimal) {
+    collect_distance_branches(model, pose, obstacles, critical, params.influence_m, branches_);
+    for (int i = 0; i < branches_.size(); ++i) set_damper_row(model, pose, branches_[i], params, c_, b_, rows++);
+    out.damper_rows = branches_.size();
+    out.dropped_damper_rows = branches_.dropped();
+    const QpStatus first = qp_.solve(h_, g_, c_, b_, rows, x_);
+    out.iterations = qp_.iterations();
+    if (first == QpStatus::infeasible) {
       out.infeasible = true;
-      out.iterations = qp_.iterations();
-      least_violating(first_damper, rows);
+      out.unsolved = least_violating(first_damper, rows) != QpStatus::optimal;
+      out.iterations += qp_.iterations();
+    } else if (first != QpStatus::optimal) {
+      out.unsolved = true;
+      if (first == QpStatus::not_positive_definite) x_.setZero();  // the stop
     }
-    out.iterations += qp_.iterations();
     qd = x_.template head<Joints>();
     clamp(lower_radps, upper_radps, qd);  // never beyond a bound (the solver meets them to its tolerance)
     for (int i = first_damper; i < first_damper + out.damper_rows; ++i) {
@@ -87,14 +98,16 @@ class ClearanceSolver {
  private:
   static Scalar slack_weight() { return lit<Scalar>(1000.0); }
 
-  void least_violating(int first_damper, int rows) {
+  QpStatus least_violating(int first_damper, int rows) {
     for (int i = first_damper; i < rows; ++i) c_(i, Joints) = Scalar(1);
     c_.row(rows).setZero();
     c_(rows, Joints) = Scalar(1);  // t >= 0
     b_(rows) = Scalar(0);
     g_(Joints) = slack_weight();
-    if (qp_.solve(h_, g_, c_, b_, rows + 1, x_) == QpStatus::not_positive_definite) x_.setZero();  // stop
+    const QpStatus status = qp_.solve(h_, g_, c_, b_, rows + 1, x_);
+    if (status == QpStatus::not_positive_definite) x_.setZero();  // the stop
     violation_ = x_(Joints) > Scalar(0) ? x_(Joints) : Scalar(0);
+    return status;
   }
 
   // Within [lower, upper] (which contain 0: a non-finite result becomes the stop).
@@ -104,6 +117,7 @@ class ClearanceSolver {
   }
 
   Qp qp_{};
+  DistanceBranches<Scalar, kMaxDamperRows> branches_{};
   Matrix<Scalar, kVariables, kVariables> h_ = Matrix<Scalar, kVariables, kVariables>::Zero();
   Vector<Scalar, kVariables> g_ = Vector<Scalar, kVariables>::Zero();
   Matrix<Scalar, Rows, kVariables> c_ = Matrix<Scalar, Rows, kVariables>::Zero();

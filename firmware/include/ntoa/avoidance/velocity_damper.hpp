@@ -35,6 +35,18 @@ Scalar damper_bound(const DamperParams<Scalar>& p, Scalar distance_m) {
   return -p.gain_xi * (distance_m - p.safe_m) / (p.influence_m - p.safe_m);
 }
 
+// Row `row` for critical point cp (off the obstacle's centre line: axis_distance_m > 0): c = (J_Ci^T n)^T in
+// the first Joints columns, b = damper_bound(d).
+template <typename Scalar, int Joints, int Links, unsigned Features, unsigned PoseFeatures, int M, int Cols>
+void set_damper_row(const RobotModel<Scalar, Joints, Links, Features>& model, const ChainPose<Scalar, Joints, PoseFeatures>& pose,
+                    const CriticalPoint<Scalar>& cp, const DamperParams<Scalar>& params, Matrix<Scalar, M, Cols>& c,
+                    Vector<Scalar, M>& b, int row) {
+  static_assert(Cols >= Joints, "a column per joint");
+  const Vector3<Scalar> n = (cp.on_link_m - cp.on_obstacle_m) / cp.axis_distance_m;
+  c.row(row).template head<Joints>() = critical_point_jacobian_transpose_times(model, pose, cp, n).transpose();
+  b(row) = damper_bound(params, cp.distance_m);
+}
+
 // Appends one row per critical point inside the influence distance, c_i = (J_Ci^T n_i)^T and b_i =
 // damper_bound(d_i) (a still obstacle), from row `rows`; returns the new row count. The rows' first Joints
 // columns are written; further columns (a solver's own variables) are left as they are. When more points lie
@@ -55,11 +67,7 @@ int add_damper_rows(const RobotModel<Scalar, Joints, Links, Features>& model, co
     }
     if (next < 0) break;
     taken[static_cast<std::size_t>(next)] = true;
-    const CriticalPoint<Scalar>& cp = critical.points[static_cast<std::size_t>(next)];
-    const Vector3<Scalar> n = (cp.on_link_m - cp.on_obstacle_m) / cp.axis_distance_m;
-    c.row(rows).template head<Joints>() = critical_point_jacobian_transpose_times(model, pose, cp, n).transpose();
-    b(rows) = damper_bound(params, cp.distance_m);
-    ++rows;
+    set_damper_row(model, pose, critical.points[static_cast<std::size_t>(next)], params, c, b, rows++);
   }
   return rows;
 }

@@ -23,12 +23,15 @@ namespace ntoa {
 // What a controller type compiles in beyond the paper's scheme: an image pays (in flash) only for what it
 // names. The joint-limit term costs about 2.4 KiB of Q31.32 code on a Cortex-M3, the clearance constraint
 // (the damper mode) its solver's code and about 3-4 KiB of workspace (docs/performance.md); a controller
-// without a feature refuses parameters that ask for it (invalid_params).
+// without a feature refuses parameters that ask for it (invalid_params). The default, kDefault, leaves the
+// clearance constraint out: its solver also doubles the compile time of every translation unit that
+// instantiates a controller; name kAll (or kClearanceConstraint) to get the damper mode.
 namespace controller_feature {
 inline constexpr unsigned kJointLimitTerm = 1u << 0;
 inline constexpr unsigned kClearanceConstraint = 1u << 1;
 inline constexpr unsigned kPaperScheme = 0u;
 inline constexpr unsigned kAll = kJointLimitTerm | kClearanceConstraint;
+inline constexpr unsigned kDefault = kJointLimitTerm;
 }  // namespace controller_feature
 
 // invalid_loop_config: ControlLoop::configure refused its LoopConfig (refused_field() names the field).
@@ -87,7 +90,7 @@ class SaturationWindow {
 // Not reentrant: step() uses the controller's own workspace (one controller per control task), and
 // controllers of one fixed-point type must not preempt each other (SaturationWindow). evaluate() is const
 // and pure (bit-identical on repeat); its workspace is the caller's.
-template <typename ModelType, int MaxObstacles, int TaskDim = kPositionTask, unsigned Features = controller_feature::kAll>
+template <typename ModelType, int MaxObstacles, int TaskDim = kPositionTask, unsigned Features = controller_feature::kDefault>
 class NtoaController {
  public:
   using Model = ModelType;
@@ -245,6 +248,10 @@ class NtoaController {
   NTOA_NOINLINE void add_escape_term(Workspace& ws, Result& r) const;
   NTOA_NOINLINE void keep_joint_limits(const Input& in, const TaskVector& integral_m_s, Workspace& ws, Result& r) const;
   NTOA_NOINLINE void constrain_clearance(const Input& in, const TaskVector& integral_m_s, Workspace& ws, Result& r) const;
+  // The solver's part, a template so that a controller without the feature (whose workspace has no solver)
+  // can still be instantiated explicitly.
+  template <typename ClearanceWorkspace>
+  void constrain_clearance_with_solver(const Input& in, const TaskVector& integral_m_s, ClearanceWorkspace& ws, Result& r) const;
   void judge(SvdStatus task_svd, Result& r) const;
 
   Model model_{};
@@ -376,6 +383,13 @@ void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::keep_joint_limi
 template <typename ModelType, int MaxObstacles, int TaskDim, unsigned Features>
 void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::constrain_clearance(const Input& in, const TaskVector& integral_m_s,
                                                                                      Workspace& ws, Result& r) const {
+  if constexpr (kHasClearanceConstraint) constrain_clearance_with_solver(in, integral_m_s, ws, r);
+}
+
+template <typename ModelType, int MaxObstacles, int TaskDim, unsigned Features>
+template <typename ClearanceWorkspace>
+void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::constrain_clearance_with_solver(const Input& in, const TaskVector& integral_m_s,
+                                                                                                 ClearanceWorkspace& ws, Result& r) const {
   Vector<Scalar, kJoints> upper = model_.joint_velocity_max_radps, lower = -model_.joint_velocity_max_radps;
   if (params_.keep_joint_limits) {
     const JointVelocityBounds<Scalar, kJoints> braking = joint_velocity_bounds(model_, in.theta_rad, period_s_);
@@ -383,11 +397,13 @@ void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::constrain_clear
     lower = lower.cwiseMax(braking.lower_radps);
   }
   const Vector<Scalar, kJoints> tracking = r.qd_radps;
-  const ClearanceOutcome o = ws.clearance.solve(model_, ws.pose, ws.critical, params_.damper, ws.jacobian,
+  const ClearanceOutcome o = ws.clearance.solve(model_, ws.pose, obstacles_, ws.critical, params_.damper, ws.jacobian,
                                                 task_velocity(in, integral_m_s, r), tracking, lower, upper, r.qd_radps);
   r.clearance_rows = o.damper_rows;
   if (o.active_damper_rows > 0) r.conditions.set(StepCondition::clearance_active);
   if (o.infeasible) r.conditions.set(StepCondition::clearance_infeasible);
+  if (o.unsolved) r.conditions.set(StepCondition::clearance_unsolved);
+  if (o.dropped_damper_rows > 0) r.conditions.set(StepCondition::clearance_rows_dropped);
 }
 
 // r.qd_radps += kappa * V_N V_N^T qd_C, filling the distance report of r. Distances are computed for every

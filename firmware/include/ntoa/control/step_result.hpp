@@ -16,12 +16,12 @@ namespace ntoa {
 //   ok             send the command.
 //   limited        send it: a usable command that does not realise all of the scheme (the conditions say
 //                  which: velocity_saturated, rank_deficient, svd_capped, outside_joint_limits,
-//                  task_violated).
+//                  task_violated, clearance_rows_dropped).
 //   unsafe         do not rely on it: a premise of the scheme failed (contact: a link's surface touches or
 //                  overlaps an obstacle's, the clearance the escape keeps is gone; arithmetic_saturated:
 //                  the fixed-point type clamped a value; clearance_infeasible: the damper mode found no
-//                  command that keeps the safety distance and commands the least-violating one). ControlLoop
-//                  goes to SAFE_STOP.
+//                  command that keeps the safety distance and commands the least-violating one;
+//                  clearance_unsolved: its solver reached its iteration cap). ControlLoop goes to SAFE_STOP.
 //   invalid_input  the command is zero (non-finite input, bad period, unconfigured controller, overflow).
 enum class StepStatus : std::uint8_t { ok, limited, unsafe, invalid_input };
 
@@ -39,15 +39,20 @@ enum class StepCondition : std::uint8_t {
   joint_limits_active,   // the joint-limit term held a joint at its velocity bound (joint_limits.hpp)
   task_violated,         // the joint-limit term could not keep the task velocity: J qd != v_task
   clearance_active,      // the damper mode: a damper row holds with equality (the constraint shapes the command)
-  clearance_infeasible,  // the damper mode: no command keeps every damper row within the velocity bounds
-                         // (or its solver reached its cap); the least-violating command was given
+  clearance_infeasible,  // the damper mode: no command keeps every damper row within the velocity bounds;
+                         // the least-violating command was given
+  clearance_unsolved,    // the damper mode's solver reached its iteration cap: the command (its last
+                         // iterate within the bounds) is not verified to keep the rows
+  clearance_rows_dropped,  // the damper mode: more distance branches inside the influence distance than
+                           // rows; the farthest got none
 };
 
-inline constexpr std::array<const char*, 11> kStepConditionNames{{"rank_deficient", "svd_capped", "velocity_saturated",
+inline constexpr std::array<const char*, 13> kStepConditionNames{{"rank_deficient", "svd_capped", "velocity_saturated",
                                                                   "outside_joint_limits", "escape_active", "contact",
                                                                   "arithmetic_saturated", "joint_limits_active",
                                                                   "task_violated", "clearance_active",
-                                                                  "clearance_infeasible"}};
+                                                                  "clearance_infeasible", "clearance_unsolved",
+                                                                  "clearance_rows_dropped"}};
 constexpr const char* to_string(StepCondition c) { return enum_name(c, kStepConditionNames); }
 
 // A set of StepConditions in 16 bits (bit i = condition i).
@@ -66,12 +71,12 @@ class StepConditions {
 // The status the conditions call for (the table above).
 constexpr StepStatus status_of(StepConditions c) {
   if (c.has(StepCondition::contact) || c.has(StepCondition::arithmetic_saturated) ||
-      c.has(StepCondition::clearance_infeasible)) {
+      c.has(StepCondition::clearance_infeasible) || c.has(StepCondition::clearance_unsolved)) {
     return StepStatus::unsafe;
   }
   if (c.has(StepCondition::rank_deficient) || c.has(StepCondition::svd_capped) ||
       c.has(StepCondition::velocity_saturated) || c.has(StepCondition::outside_joint_limits) ||
-      c.has(StepCondition::task_violated)) {
+      c.has(StepCondition::task_violated) || c.has(StepCondition::clearance_rows_dropped)) {
     return StepStatus::limited;
   }
   return StepStatus::ok;

@@ -223,13 +223,16 @@ class DenseQp {
     for (int i = 0; i < N; ++i) r_(i, q_) = Scalar(0);
   }
 
-  // A rotation taking (a, b) to (h, 0), h = |(a, b)|; false when both are zero (nothing to rotate).
+  // A rotation taking (a, b) to (h, 0), h = |(a, b)|; false when both are zero (nothing to rotate). Scaled
+  // by max(|a|, |b|) first: in Q31.32, a^2 + b^2 is 0 below 1.5e-5 and the rotation would divide by it.
   static bool givens(Scalar& a, Scalar& b, Scalar& cs, Scalar& sn) {
     if (a == Scalar(0) && b == Scalar(0)) return false;
-    const Scalar h = math::sqrt(a * a + b * b);
-    cs = a / h;
-    sn = b / h;
-    a = h;
+    const Scalar scale = math::abs(a) > math::abs(b) ? math::abs(a) : math::abs(b);
+    const Scalar as = a / scale, bs = b / scale;
+    const Scalar unit = math::sqrt(as * as + bs * bs);  // in [1, sqrt 2]
+    cs = as / unit;
+    sn = bs / unit;
+    a = scale * unit;
     b = Scalar(0);
     return true;
   }

@@ -40,7 +40,7 @@ class CycleRig {
   static_assert(Nodes >= 1 + kDrives, "the controller and a drive per joint");
   using Scalar = typename Model::scalar_type;
   using Joints = Vector<double, kDrives>;
-  using Loop = app::ControlLoop<Model, MaxObstacles, TaskDim>;
+  using Loop = app::ControlLoop<Model, MaxObstacles, TaskDim, controller_feature::kAll>;
   using Reference = typename Loop::Reference;
   using Bus = hal::LoopbackBus<Nodes, QueueDepth>;
 

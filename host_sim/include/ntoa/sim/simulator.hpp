@@ -116,6 +116,7 @@ struct RunResult {
   std::string avoidance = "escape";           // escape | damper
   DamperParams<double> damper{};              // the damper mode's parameters
   long clearance_active_steps = 0, clearance_infeasible_steps = 0;  // the damper mode's verdicts
+  long clearance_unsolved_steps = 0, clearance_rows_dropped_steps = 0;
   double max_joint_speed_sum_radps = 0;       // max over the steps of sum_j |qd_j|: the margin's S
   ClearanceMargin clearance_margin{};         // discrete damper runs: from the run's S; the limits' below
   ClearanceMargin clearance_margin_at_limits{};

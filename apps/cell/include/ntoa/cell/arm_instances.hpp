@@ -11,28 +11,29 @@
 
 namespace ntoa::cell {
 
-// The arm of `Joints` in the controller's scalar: the host's link capacity, every feature.
+// The arm of `Joints` in the controller's scalar: the host's link capacity; the controller has every feature
+// (the damper mode included).
 template <typename Scalar, int Joints>
 using ArmControllerModel = RobotModel<Scalar, Joints, kMaxArmLinks>;
 
 template <typename Scalar, int Joints, int TaskDim = kPositionTask>
-using ArmController = NtoaController<ArmControllerModel<Scalar, Joints>, kMaxObstacles, TaskDim>;
+using ArmController = NtoaController<ArmControllerModel<Scalar, Joints>, kMaxObstacles, TaskDim, controller_feature::kAll>;
 
 template <typename Scalar, int Joints, int TaskDim = kPositionTask>
-using ArmLoop = app::ControlLoop<ArmControllerModel<Scalar, Joints>, kMaxObstacles, TaskDim>;
+using ArmLoop = app::ControlLoop<ArmControllerModel<Scalar, Joints>, kMaxObstacles, TaskDim, controller_feature::kAll>;
 
 }  // namespace ntoa::cell
 
 // EXTERN is `extern` for the declarations below and empty for the definitions in arm_instances_J.cpp.
 #define NTOA_ARM_INSTANCES_OF(EXTERN, JOINTS, SCALAR)                                                   \
   EXTERN template class ntoa::NtoaController<ntoa::cell::ArmControllerModel<SCALAR, JOINTS>,            \
-                                             ntoa::cell::kMaxObstacles, ntoa::kPositionTask>;           \
+                                             ntoa::cell::kMaxObstacles, ntoa::kPositionTask, ntoa::controller_feature::kAll>;           \
   EXTERN template class ntoa::NtoaController<ntoa::cell::ArmControllerModel<SCALAR, JOINTS>,            \
-                                             ntoa::cell::kMaxObstacles, ntoa::kPoseTask>;               \
+                                             ntoa::cell::kMaxObstacles, ntoa::kPoseTask, ntoa::controller_feature::kAll>;               \
   EXTERN template class ntoa::app::ControlLoop<ntoa::cell::ArmControllerModel<SCALAR, JOINTS>, ntoa::cell::kMaxObstacles, \
-                                               ntoa::kPositionTask>;                                    \
+                                               ntoa::kPositionTask, ntoa::controller_feature::kAll>;                                    \
   EXTERN template class ntoa::app::ControlLoop<ntoa::cell::ArmControllerModel<SCALAR, JOINTS>, ntoa::cell::kMaxObstacles, \
-                                               ntoa::kPoseTask>;
+                                               ntoa::kPoseTask, ntoa::controller_feature::kAll>;
 #define NTOA_ARM_INSTANCES(EXTERN, JOINTS)           \
   NTOA_ARM_INSTANCES_OF(EXTERN, JOINTS, double)      \
   NTOA_ARM_INSTANCES_OF(EXTERN, JOINTS, float)       \
