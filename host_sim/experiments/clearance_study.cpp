@@ -76,6 +76,8 @@ StudyRun study_run(const Scenario& sc, SchemeKind scheme, NoiseKind noise, Avoid
   out.mav_error_m = r.mav_error_m.maxCoeff();
   out.margin_m = avoidance == AvoidanceMode::damper ? r.clearance_margin.margin_m : 0;
   out.infeasible_steps = r.clearance_infeasible_steps;
+  out.unsolved_steps = r.clearance_unsolved_steps;
+  out.dropped_row_steps = r.clearance_rows_dropped_steps;
   out.failed = r.failed;
   return out;
 }

@@ -22,6 +22,8 @@ struct StudyRun {
   double mav_error_m = 0;      // max over the axes
   double margin_m = 0;         // the damper's (clearance_margin_m); 0 for the escape
   long infeasible_steps = 0;   // the damper's clearance_infeasible steps
+  long unsolved_steps = 0;     // its clearance_unsolved steps (the solver's iteration cap)
+  long dropped_row_steps = 0;  // its clearance_rows_dropped steps
   bool failed = false;         // cut short (diverged, joint limits) or refused
 };
 

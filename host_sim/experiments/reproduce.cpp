@@ -409,7 +409,7 @@ constexpr std::uint64_t kClearanceSeed = 19;
 constexpr int kClearancePlacementsPerArm = 50;
 
 struct FamilyCell {
-  int runs = 0, escape_below = 0, damper_below_margin = 0, damper_infeasible = 0, failed = 0;
+  int runs = 0, escape_below = 0, damper_below_margin = 0, damper_infeasible = 0, failed = 0, vacuous_margin = 0;
   double escape_min = 1e9, damper_slack_min = 1e9, margin_max = 0, escape_mav_max = 0, damper_mav_max = 0;
   double escape_mav_sum = 0, damper_mav_sum = 0;
 };
@@ -428,25 +428,27 @@ FamilyCell family_cell(const ClearanceStudy& st, const std::string& arm, std::si
     c.escape_mav_sum += e.mav_error_m;
     c.damper_mav_sum += d.mav_error_m;
     c.damper_mav_max = std::max(c.damper_mav_max, d.mav_error_m);
-    if (d.infeasible_steps > 0 || d.failed) {
+    if (d.infeasible_steps > 0 || d.unsolved_steps > 0 || d.failed) {
       ++c.damper_infeasible;
       continue;
     }
     c.damper_below_margin += d.min_distance_m < ds - d.margin_m ? 1 : 0;
     c.damper_slack_min = std::min(c.damper_slack_min, d.min_distance_m - ds);
     c.margin_max = std::max(c.margin_max, d.margin_m);
+    c.vacuous_margin += d.margin_m >= ds ? 1 : 0;
   }
   return c;
 }
 
 bool write_family_csv(const ClearanceStudy& st, const std::string& path) {
   std::ofstream f(path);
-  f << "arm,shape,noise,mvn_d_m,escape_d_m,damper_d_m,damper_margin_m,damper_infeasible_steps,escape_mav_m,damper_mav_m\n";
+  f << "arm,shape,noise,mvn_d_m,escape_d_m,damper_d_m,damper_margin_m,damper_infeasible_steps,damper_unsolved_steps,damper_rows_dropped_steps,escape_mav_m,damper_mav_m\n";
   for (const StudyPlacement& p : st.kept) {
     for (std::size_t k = 0; k < kStudyNoises.size(); ++k) {
       f << p.arm << "," << p.shape << "," << to_string(kStudyNoises[k]) << "," << fmt("%.6g", p.mvn_min_distance_m) << ","
         << fmt("%.6g", p.escape[k].min_distance_m) << "," << fmt("%.6g", p.damper[k].min_distance_m) << "," << fmt("%.3g", p.damper[k].margin_m)
-        << "," << p.damper[k].infeasible_steps << "," << fmt("%.4g", p.escape[k].mav_error_m) << "," << fmt("%.4g", p.damper[k].mav_error_m) << "\n";
+        << "," << p.damper[k].infeasible_steps << "," << p.damper[k].unsolved_steps << "," << p.damper[k].dropped_row_steps << ","
+        << fmt("%.4g", p.escape[k].mav_error_m) << "," << fmt("%.4g", p.damper[k].mav_error_m) << "\n";
     }
   }
   return static_cast<bool>(f);
@@ -486,10 +488,11 @@ bool clearance_section(const std::string& out_dir, Reproduction& rep) {
          << " discarded because MVN clears them, " << st.start_too_close << " because the start is within 0.06 m). NTOA kP = kI = 1e3, "
          << "1 kHz discrete, double; escape: the paper's d1, d2, v0, kappa; damper: xi 0.5 m/s, d_i' 0.20 m, d_s 0.05 m. The noise "
          << "of eq. (7) enters v_task (the paper's model), inside the command the damper constrains. Feasible: no "
-         << "`clearance_infeasible` step.\n\n"
-         << "| arm | noise | runs | escape below d_s | escape min d_m | damper feasible runs below d_s - margin | damper infeasible "
-            "| damper min d_m - d_s | largest margin | mean / max MAV e, escape | mean / max MAV e, damper |\n"
-         << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+         << "`clearance_infeasible` or `clearance_unsolved` step, not cut short. A margin >= d_s (from a run's largest joint speeds) is a "
+         << "valid bound that says nothing; such runs are counted.\n\n"
+         << "| arm | noise | runs | escape below d_s | escape min d_m | damper feasible runs below d_s - margin | damper runs infeasible or cut short "
+            "| damper min d_m - d_s | largest margin | margins >= d_s | mean / max MAV e, escape | mean / max MAV e, damper |\n"
+         << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   int below = 0, feasible = 0, kept = static_cast<int>(st.kept.size());
   for (const char* arm : {"pa10", "panda"}) {
     for (std::size_t k = 0; k < kStudyNoises.size(); ++k) {
@@ -499,7 +502,7 @@ bool clearance_section(const std::string& out_dir, Reproduction& rep) {
       rep.md << "| " << arm << " | " << to_string(kStudyNoises[k]) << " | " << c.runs << " | " << c.escape_below << " ("
              << fmt("%.0f", 100.0 * c.escape_below / std::max(c.runs, 1)) << " %) | " << fmt("%.4f", c.escape_min) << " | "
              << c.damper_below_margin << " | " << c.damper_infeasible << " | " << fmt("%.2e", c.damper_slack_min) << " | "
-             << fmt("%.1e", c.margin_max) << " | " << fmt("%.2e", c.escape_mav_sum / std::max(c.runs, 1)) << " / "
+             << fmt("%.1e", c.margin_max) << " | " << c.vacuous_margin << " | " << fmt("%.2e", c.escape_mav_sum / std::max(c.runs, 1)) << " / "
              << fmt("%.2e", c.escape_mav_max) << " | " << fmt("%.2e", c.damper_mav_sum / std::max(c.runs, 1)) << " / "
              << fmt("%.2e", c.damper_mav_max) << " |\n";
     }
