@@ -8,8 +8,10 @@
 #   host        unit, simulator, reproduction, soak, lint, install and vcan (in a VM where the kernel has no CAN)
 #   sanitize    the host suite under AddressSanitizer + UndefinedBehaviorSanitizer (no recovery), without the
 #               programs that replace the allocator or bring their own sanitizer, and without unit.Reproduction
-#               (sim.Reproduce runs the same simulations there)
-#   aarch64     the host suite built for aarch64 Linux, run under qemu-aarch64
+#               (sim.Reproduce runs the same simulations there); sanitize and aarch64 soak 200,000 cycles
+#               (NTOA_SOAK_CYCLES), not 1,000,000
+#   aarch64     the host suite built for aarch64 Linux, run under qemu-aarch64, without sim.Reproduce (the paper's
+#               simulations run once, in unit.Reproduction) and unit.FixedPointUbsan (a host build only)
 #   fuzz        the libFuzzer targets (clang), a bounded number of executions each
 #   cortex-m3, cortex-m4f, cortex-m7
 #               the firmware on QEMU's mps2 boards: self-test, controller image, no heap, kernels

@@ -131,8 +131,9 @@ target_compile_options(ntoa_fixed_integer_only PRIVATE -fno-exceptions -fno-rtti
 add_test(NAME unit.FixedIntegerOnly COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${CMAKE_OBJDUMP} -DOBJECT=$<TARGET_OBJECTS:ntoa_fixed_integer_only>
          -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/check_no_float.cmake)
 
-if(NOT NTOA_SANITIZED)
-  # The fixed-point arithmetic under UndefinedBehaviorSanitizer (shifts, overflow, conversions).
+if(NOT NTOA_SANITIZED AND NOT CMAKE_CROSSCOMPILING)
+  # The fixed-point arithmetic under UndefinedBehaviorSanitizer (shifts, overflow, conversions): the host's
+  # build only (undefined behaviour is the language's, not the target's).
   add_executable(ntoa-fixed-ubsan-tests main.cpp firmware/fixed_point_test.cpp)
   target_link_libraries(ntoa-fixed-ubsan-tests PRIVATE ntoa::firmware ntoa_test_support PkgConfig::CPPUTEST ntoa_warnings)
   target_compile_options(ntoa-fixed-ubsan-tests PRIVATE -fsanitize=undefined -fno-sanitize-recover=all)

@@ -25,6 +25,7 @@ struct Experiment {
   double gain;  // kP = kI = gain (NTOA only)
   std::string figure;  // caption when a figure is drawn, empty otherwise
   bool extended = false;  // beyond the paper (--extended): other arms and the pose task
+  AvoidanceMode avoidance = AvoidanceMode::escape;  // the damper mode (issue 19) in the extended runs only
 };
 
 // A built-in scene of the paper or an extended one; the paper's noise presets in both.
@@ -65,6 +66,15 @@ void add_extended(std::vector<Experiment>& list) {
                                    (s == SchemeKind::ntoa ? ", kP = kI = " + gain_tag(gain) : "");
         list.push_back({id, scene, s, n, Mode::discrete, gain, figure, true});
       }
+    }
+  }
+  // The paper's two scenes in the damper mode (issue 19), NTOA at the same gains.
+  for (const char* scene : {"point", "window"}) {
+    for (NoiseKind n : {NoiseKind::zero, NoiseKind::constant, NoiseKind::time_varying}) {
+      const double gain = n == NoiseKind::zero ? 10 : 1e3;
+      const std::string id = std::string(scene) + "_ntoa_damper_" + to_string(n) + "_discrete_k" + gain_tag(gain);
+      const std::string figure = n == NoiseKind::zero ? std::string(scene) + ": NTOA in the damper mode, zero noise, 1 kHz, kP = kI = 10" : "";
+      list.push_back({id, scene, SchemeKind::ntoa, n, Mode::discrete, gain, figure, true, AvoidanceMode::damper});
     }
   }
 }
@@ -230,6 +240,7 @@ bool run_experiments(const std::string& out_dir, Reproduction& rep) {
     o.noise = e.noise;
     o.mode = e.mode;
     if (e.scheme == SchemeKind::ntoa) o.kp = o.ki = e.gain;
+    if (e.avoidance != AvoidanceMode::escape) o.avoidance = e.avoidance;
     std::printf("[%2zu/%zu] %-48s ", i + 1, rep.ex.size(), e.id.c_str());
     std::fflush(stdout);
     const auto t0 = std::chrono::steady_clock::now();
@@ -371,6 +382,20 @@ bool rounding_section(const std::string& out_dir, Reproduction& rep) {
   return true;
 }
 
+// The damper runs of the paper's scenes: d_m >= d_s - margin, no infeasible or unsolved step.
+void damper_scene_checks(Reproduction& rep) {
+  for (std::size_t i = 0; i < rep.ex.size(); ++i) {
+    if (rep.ex[i].avoidance != AvoidanceMode::damper) continue;
+    const RunResult& r = rep.runs[i];
+    const double floor = r.damper.safe_m - r.clearance_margin.margin_m;
+    rep.extended_checks.push_back({"damper keeps d_m >= d_s - margin: " + rep.ex[i].id + " (min d_m " + fmt("%.6f", r.min_distance_m) +
+                                       " m, margin " + fmt("%.1e", r.clearance_margin.margin_m) + " m, MAV e " +
+                                       fmt("%.2e", r.mav_error_m.maxCoeff()) + " m)",
+                                   !r.failed && r.clearance_margin.valid && r.min_distance_m >= floor &&
+                                       r.clearance_infeasible_steps == 0 && r.clearance_unsolved_steps == 0});
+  }
+}
+
 // The extended runs' table and checks: for each scene MVN comes closer than the safety distance at zero
 // noise, and NTOA keeps it (outcome ok) at every noise.
 void extended_section(Reproduction& rep) {
@@ -400,7 +425,9 @@ void extended_section(Reproduction& rep) {
                                      r->outcome == Outcome::ok && r->min_distance_m > safety});
     }
   }
+  damper_scene_checks(rep);
 }
+
 
 // Issue 19's family (clearance_study.hpp): per arm and noise, how often the paper's escape comes below d_s,
 // whether the damper keeps d_s minus its margin in every run it finds feasible, and what each costs in

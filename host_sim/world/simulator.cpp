@@ -204,7 +204,7 @@ std::string damper_refusal(const Scenario& sc, const RunOptions& o, const Scheme
   cell.avoidance = params.avoidance;
   if (std::string start = cell.clearance_refusal(); !start.empty()) return start;
   const DamperParams<double>& p = params.damper;
-  const double hk = p.gain_xi / (p.influence_m - p.safe_m) / o.rate_hz;
+  const double hk = damper_gain_per_period(p, 1.0 / o.rate_hz);
   if (o.mode == Mode::discrete && hk > 1.0) {
     char buf[220];
     std::snprintf(buf, sizeof buf, "damper.xi: xi / (influence_m - safe_m) is %.4g per period at %g Hz, above 1 (the damper would overshoot d_s)",

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "ntoa/protocol/bus_load.hpp"
+#include "ntoa/cell/arm.hpp"
+#include "ntoa/cell/arm_instances.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -454,4 +456,28 @@ TEST(ControlLoop, APoseLoopTracksTheOrientationItIsGivenAndRefusesNone) {
   // The joints reach the loop as 2^-32 rad steps: the commands agree to that resolution.
   CHECK((r.loop.last_command() - with_omega.qd_radps).cwiseAbs().maxCoeff() < 1e-8);
   CHECK((with_omega.qd_radps - without.qd_radps).cwiseAbs().maxCoeff() > 0.05);
+}
+
+// The damper mode's premise h xi / (d_i' - d_s) <= 1 (docs/math.md) at the configured period: xi 0.5 m/s over
+// d_i' - d_s = 0.15 m allows periods up to 300 ms; a loop with the damper compiled in (the cell's) refuses
+// 301 ms and takes 300 ms; the escape mode takes any period.
+TEST(ControlLoop, ThePeriodTheDamperModeWouldOvershootAtIsRefused) {
+  using ntoa::app::LoopConfigField;
+  using ArmLoop = ntoa::cell::ArmLoop<double, 7>;
+  Rig r;
+  ArmLoop loop{r.controller_port, r.clock};
+  const ntoa::cell::ArmControllerModel<double, 7> model = ntoa::cell::as_arm_model(ntoa::pa10_model<double>());
+  ntoa::ObstacleSet<double, ntoa::cell::kMaxObstacles> obstacles;
+  auto params = ntoa::SchemeParams<double>::ntoa(10, 10, 1, {0.2, 0.05, 2.0});
+  params.avoidance = ntoa::AvoidanceMode::damper;
+  params.damper = {0.5, 0.2, 0.05};
+  ntoa::app::LoopConfig config;
+  config.timing.period_us = 301000;
+  CHECK_TRUE(loop.configure(model, params, obstacles, config) == ntoa::ConfigStatus::invalid_loop_config);
+  CHECK_TRUE(loop.refused_field() == LoopConfigField::period_us_damper);
+  config.timing.period_us = 300000;
+  CHECK_TRUE(loop.configure(model, params, obstacles, config) == ntoa::ConfigStatus::ok);
+  params.avoidance = ntoa::AvoidanceMode::escape;
+  config.timing.period_us = 0xFFFFFFFFu;
+  CHECK_TRUE(loop.configure(model, params, obstacles, config) == ntoa::ConfigStatus::ok);
 }

@@ -10,6 +10,7 @@
 #include <algorithm>
 
 #include "ntoa/avoidance/clearance_margin.hpp"
+#include "ntoa/avoidance/distance_branches.hpp"
 #include "ntoa/control/discrete_gains.hpp"
 #include "ntoa/control/ntoa_controller.hpp"
 #include "ntoa/kinematics/pa10.hpp"
@@ -271,4 +272,34 @@ TEST(Clearance, BadDamperParametersAndAControllerWithoutTheFeatureRefuseTheMode)
   }
   p.avoidance = AvoidanceMode::escape;  // the escape mode does not read the damper's parameters
   CHECK_TRUE(c.configure(s.model, p, s.obstacles) == ntoa::ConfigStatus::ok);
+}
+
+// The branch list keeps the nearest Capacity pairs in distance order, a pair it holds not twice, and counts
+// the offers that found no room.
+TEST(Clearance, TheBranchListKeepsTheNearestPairsOnceInDistanceOrder) {
+  const auto branch = [](double d, double x) {
+    ntoa::CriticalPoint<double> p;
+    p.link = 1;
+    p.on_link_m = V3(x, 0, 0);
+    p.on_obstacle_m = V3(x, 0, -d);
+    p.distance_m = p.axis_distance_m = d;
+    return p;
+  };
+  ntoa::DistanceBranches<double, 3> list;
+  for (const auto& p : {branch(0.10, 0.0), branch(0.05, 0.1), branch(0.20, 0.2), branch(0.07, 0.3), branch(0.05, 0.1 + 2e-6),
+                        branch(0.30, 0.4)}) {
+    list.offer(p);
+  }
+  LONGS_EQUAL(3, list.size());
+  DOUBLES_EQUAL(0.05, list[0].distance_m, 0);
+  DOUBLES_EQUAL(0.07, list[1].distance_m, 0);
+  DOUBLES_EQUAL(0.10, list[2].distance_m, 0);
+  LONGS_EQUAL(2, list.dropped());  // 0.20 (evicted by 0.07) and 0.30; the second 0.05 is the same pair
+  list.offer(branch(0.05, 0.1 + 2e-5));  // 20 um along: another pair
+  LONGS_EQUAL(3, list.size());
+  DOUBLES_EQUAL(0.07, list[2].distance_m, 0);
+  LONGS_EQUAL(3, list.dropped());
+  list.clear();
+  LONGS_EQUAL(0, list.size());
+  LONGS_EQUAL(0, list.dropped());
 }

@@ -48,7 +48,7 @@ TEST(EnumNames, EveryEnumeratorHasItsOwnNameThatParsesBack) {
   check_names<ConfigStatus>(kConfigStatusNames, 6);
   check_names<StepCondition>(kStepConditionNames, 13);
   check_names<ObstacleKind>(kObstacleKindNames, 5);
-  check_names<app::LoopConfigField>(app::kLoopConfigFieldNames, 10);
+  check_names<app::LoopConfigField>(app::kLoopConfigFieldNames, 11);
   check_names<ScalarKind>(kScalarKindNames, 3);
   check_names<sim::Mode>(sim::kModeNames, 2);
   check_names<sim::JointLimits>(sim::kJointLimitsNames, 3);

@@ -112,7 +112,7 @@ def stack_of_step(build, image="ntoa-controller-limits", root="finish_cycle|run_
     return worst[0], sorted({n for r in results for n in r[1]}), worst[2]
 
 
-def instructions(qemu, selftest, expected=("point", "window")):
+def instructions(qemu, selftest, expected=("point", "window", "window_damper")):
     cmd = shlex.split(qemu) + ["-kernel", selftest]
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
     out = done.stdout + done.stderr  # semihosting writes may land on either
@@ -167,6 +167,10 @@ def main():
     if args.cpu in WINDOW_INSTRUCTIONS:
         limit = WINDOW_INSTRUCTIONS[args.cpu]
         checks[f"window step <= {limit} instructions"] = report["scenes"]["window"]["instructions_per_step_max"] <= limit
+    # Issue 19: the damper mode's window step at most twice the escape's (means and maxima).
+    escape, damper = report["scenes"]["window"], report["scenes"]["window_damper"]
+    report["damper_to_escape"] = {k: damper[k] / escape[k] for k in ("instructions_per_step_mean", "instructions_per_step_max")}
+    checks["damper window step <= 2x the escape's"] = max(report["damper_to_escape"].values()) <= 2.0
     report["checks"] = checks
     with open(args.out, "w") as f:
         json.dump(report, f, indent=2)

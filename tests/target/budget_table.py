@@ -26,6 +26,16 @@ def row(r):
             f"{p['min_distance_m']:.4f} / {w['min_distance_m']:.4f} m, MAV {p['mav_error_m']:.2e} / {w['mav_error_m']:.2e} m |")
 
 
+def damper_row(r):
+    w, d = r["scenes"]["window"], r["scenes"]["window_damper"]
+    q = r["damper_to_escape"]
+    mark = "met" if r["checks"].get("damper window step <= 2x the escape's", True) else "**missed**"
+    return (f"| {r['cpu']} ({SCALAR[r['cpu']]}) | {w['instructions_per_step_mean']:,} / {w['instructions_per_step_max']:,} | "
+            f"{d['instructions_per_step_mean']:,} / {d['instructions_per_step_max']:,} | "
+            f"{q['instructions_per_step_mean']:.2f} / {q['instructions_per_step_max']:.2f} ({mark}) | "
+            f"{d['time_per_step_us_at_clock']:.0f} us at {r['clock_mhz_assumed']} MHz | {d['min_distance_m']:.4f} m, MAV {d['mav_error_m']:.2e} m |")
+
+
 def pose_row(r):
     p = r["panda_pose"]
     s = p["scene"]
@@ -48,6 +58,10 @@ def main():
               "| target | pose-step image flash / static RAM | step stack | instructions per step: mean / max | "
               "step time (estimate, 1 IPC) | d_m, MAV e, MAV e_o |", "|---|---|---|---|---|---|"]
     table += [pose_row(r) for r in reports]
+    table += ["", "The damper mode (issue 19) on the paper's window, d_s = 0.065 m (the self-test's third scene, the same image):", "",
+              "| target | escape window: mean / max | damper window: mean / max | damper / escape: mean / max (<= 2) | "
+              "damper step time (estimate, 1 IPC) | damper d_m, MAV e |", "|---|---|---|---|---|---|"]
+    table += [damper_row(r) for r in reports]
     text = open(doc).read()
     block = BEGIN + "\n" + "\n".join(table) + "\n" + END
     if BEGIN in text:

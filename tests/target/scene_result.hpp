@@ -13,6 +13,7 @@ namespace ntoa::selftest {
 
 struct SceneResult {
   double min_distance_m = 1e9, mav_m = 0;
+  double speed_sum_max_radps = 0;  // max over the steps of sum_j |qd_j| (the damper's margin takes it)
   int sweeps = 0;
   bool invalid = false;
   std::uint64_t ticks_max = 0, ticks_sum = 0, steps = 0;
@@ -27,12 +28,18 @@ struct SceneResult {
     const double d = ntoa::to_double(s.min_distance_m);
     min_distance_m = d < min_distance_m ? d : min_distance_m;
     sweeps = s.svd_sweeps > sweeps ? s.svd_sweeps : sweeps;
+    double speed_sum = 0;
+    for (int j = 0; j < s.qd_radps.size(); ++j) speed_sum += ntoa::to_double(ntoa::math::abs(s.qd_radps(j)));
+    speed_sum_max_radps = speed_sum > speed_sum_max_radps ? speed_sum : speed_sum_max_radps;
     invalid = invalid || s.status == ntoa::StepStatus::invalid_input;
     ticks_max = ticks > ticks_max ? ticks : ticks_max;
     ticks_sum += ticks;
     ++steps;
   }
-  bool passes() const { return !invalid && min_distance_m > kMinDistance_m && mav_m < kMaxMavError_m && sweeps < kMaxSweeps; }
+  bool passes() const { return passes(kMinDistance_m, kMaxMavError_m); }
+  bool passes(double min_distance_m_above, double mav_m_below) const {
+    return !invalid && min_distance_m > min_distance_m_above && mav_m < mav_m_below && sweeps < kMaxSweeps;
+  }
 };
 
 // Prints the scene's line with the program's own print functions (semihosting on target, stdio on a host).

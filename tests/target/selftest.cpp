@@ -1,10 +1,11 @@
 // The on-target closed-loop self-test: the firmware's ControlLoop and seven drive models exchange CAN
-// frames in memory (loopback bus) for one full circle of the paper's point scene and of its window scene
-// at 1 kHz; prints d_m, MAV e, worst SVD sweeps and the SysTick ticks of every control step (compute phase:
+// frames in memory (loopback bus) for one full circle of the paper's point scene, of its window scene and of
+// the window scene in the damper mode (issue 19) at 1 kHz; prints d_m, MAV e, worst SVD sweeps and the SysTick ticks of every control step (compute phase:
 // validate, step, command), then PASS or FAIL, and exits with 0 / 1. The same source builds for the host
 // (a test of the program itself) and for each Cortex-M target (NTOA_SCALAR selects the arithmetic).
 #include <cstdint>
 
+#include "ntoa/avoidance/clearance_margin.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
 #include "ntoa/sim/cycle_rig.hpp"
 #include "ntoa/task/paper_scenes.hpp"
@@ -44,14 +45,23 @@ using Rig = ntoa::sim::CycleRig<ntoa::RobotModel<Scalar, 7, 4>, 1, 8, 16>;  // n
 
 using ntoa::selftest::SceneResult;
 
-SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Rig& rig) {
+// The paper's NTOA; in the damper mode with a safe distance above the 0.0577 m the escape keeps on the
+// window, so that the distance check tells the modes apart.
+ntoa::SchemeParams<double> scene_params(ntoa::AvoidanceMode mode) {
+  auto params = ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::kPaperKappa, ntoa::paper_escape_profile());
+  params.avoidance = mode;
+  params.damper.safe_m = ntoa::selftest::kDamperSafeDistance_m;
+  return params;
+}
+
+SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Rig& rig, ntoa::AvoidanceMode mode = ntoa::AvoidanceMode::escape) {
   auto& loop = rig.loop();
   SceneResult r;
   const auto path = ntoa::paper_circle();
   const auto theta0 = ntoa::paper_initial_joints();
   ntoa::ObstacleSet<Scalar, 1> obstacles;
   obstacles.add(obstacle.template cast<Scalar>());
-  const auto params = ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::kPaperKappa, ntoa::paper_escape_profile());
+  const auto params = scene_params(mode);
   // The self-test judges the closed loop's numbers; the compute time is measured and reported (target.Budget)
   // rather than allowed to trip SAFE_STOP: under QEMU SysTick time is not the target's real clock.
   ntoa::app::LoopConfig config;
@@ -93,10 +103,23 @@ SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Rig&
   return r;
 }
 
-bool report(const char* name, const SceneResult& r) {
-  const bool pass = r.passes();
+bool report(const char* name, const SceneResult& r, bool pass) {
   ntoa::selftest::print_scene_line(name, r, pass, print, print_int);
   return pass;
+}
+
+// The paper's window in the damper mode: never closer than d_s minus the margin the run's own joint speeds
+// give (docs/math.md, computed after the run), the task given way within kMaxDamperMavError_m.
+bool damper_scene(Clock& clock, Rig& rig) {
+  const SceneResult r = run_scene(ntoa::paper_window_obstacle(), clock, rig, ntoa::AvoidanceMode::damper);
+  const auto damper = scene_params(ntoa::AvoidanceMode::damper).damper;
+  const double h = 1.0 / ntoa::selftest::kRateHz;
+  const ntoa::ClearanceMargin margin =
+      ntoa::clearance_margin(damper, h, ntoa::turning_radius_m(ntoa::pa10_model<double>(), damper), r.speed_sum_max_radps, 0.0);
+  print("window_damper margin_um ");
+  print_int(static_cast<long long>(margin.margin_m * 1e6));
+  print("\n");
+  return report("window_damper", r, margin.valid && r.passes(damper.safe_m - margin.margin_m, ntoa::selftest::kMaxDamperMavError_m));
 }
 
 }  // namespace
@@ -107,10 +130,14 @@ extern "C" int ntoa_app_main() {
   print(ntoa::kFixedKernels);
   print("\n");
   static Rig rig(clock);  // static storage: nothing of the self-test lives on the heap, and the stack stays small
-  const bool point = report("point", run_scene(ntoa::paper_point_obstacle(), clock, rig));
-  const bool window = report("window", run_scene(ntoa::paper_window_obstacle(), clock, rig));
-  print(point && window ? "SELFTEST PASS\n" : "SELFTEST FAIL\n");
-  return point && window ? 0 : 1;
+  const SceneResult point_run = run_scene(ntoa::paper_point_obstacle(), clock, rig);
+  const bool point = report("point", point_run, point_run.passes());
+  const SceneResult window_run = run_scene(ntoa::paper_window_obstacle(), clock, rig);
+  const bool window = report("window", window_run, window_run.passes());
+  const bool damper = damper_scene(clock, rig);
+  const bool pass = point && window && damper;
+  print(pass ? "SELFTEST PASS\n" : "SELFTEST FAIL\n");
+  return pass ? 0 : 1;
 }
 
 #if !defined(__arm__)

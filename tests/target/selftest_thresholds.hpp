@@ -9,5 +9,9 @@ constexpr double kMinDistance_m = 0.05;    // the paper's safety distance
 constexpr double kMaxMavError_m = 1.0e-5;  // max over the axes of max |e_i|
 constexpr int kMaxSweeps = 12;             // the SVD's cap: reaching it fails the test
 constexpr int kRateHz = 1000;
+// The window scene in the damper mode, d_s = 0.065 m (the escape comes to 0.058 m there): judged against d_s
+// minus the margin of the run's own joint speeds; it gives way on the task where the window blocks the circle.
+constexpr double kDamperSafeDistance_m = 0.065;
+constexpr double kMaxDamperMavError_m = 6.5e-3;  // host, double: 3.2e-3 m (d_m 0.06516 m, margin 0.79 mm)
 
 }  // namespace ntoa::selftest

@@ -43,12 +43,13 @@ constexpr int kMaxMissedCyclesLimit = 6;
 // The LoopConfig field configure() refused (ConfigStatus::invalid_loop_config), or none.
 enum class LoopConfigField : std::uint8_t {
   none, period_us, budget_us, max_consecutive_overruns, max_missed_cycles, position_margin_rad, controller_state_every,
-  heartbeat_every, nmt_start_every, period_us_bus_load
+  heartbeat_every, nmt_start_every, period_us_bus_load, period_us_damper
 };
-inline constexpr std::array<const char*, 10> kLoopConfigFieldNames{
+inline constexpr std::array<const char*, 11> kLoopConfigFieldNames{
     {"none", "timing.period_us", "timing.budget_us", "timing.max_consecutive_overruns", "max_missed_cycles",
      "position_margin_rad", "controller_state_every", "heartbeat_every", "nmt_start_every",
-     "timing.period_us (shorter than the arm's message table allows within 60 % bus load)"}};
+     "timing.period_us (shorter than the arm's message table allows within 60 % bus load)",
+     "timing.period_us (the damper mode's h xi / (influence_m - safe_m) is above 1: it would overshoot d_s)"}};
 constexpr const char* to_string(LoopConfigField f) { return enum_name(f, kLoopConfigFieldNames); }
 
 // 0 <= v <= pi (NaN refused), by integer compares of the IEEE-754 bits: a non-negative double orders like
@@ -126,6 +127,9 @@ class ControlLoop {
     refused_field_ = config.first_invalid_field();
     if (refused_field_ == LoopConfigField::none && config.timing.period_us < kMinPeriodUs) {
       refused_field_ = LoopConfigField::period_us_bus_load;
+    }
+    if (refused_field_ == LoopConfigField::none && damper_overshoots(params, config.timing.period_us)) {
+      refused_field_ = LoopConfigField::period_us_damper;
     }
     if (refused_field_ != LoopConfigField::none) return ConfigStatus::invalid_loop_config;
     const ConfigStatus s = controller_.configure(model, params, obstacles);
@@ -425,6 +429,14 @@ class ControlLoop {
   FaultReason fault_ = FaultReason::none;
   int fault_joint_ = 0;
   LoopConfigField refused_field_ = LoopConfigField::none;
+
+  // The damper mode's h k above 1 at the configured period (clearance_margin.hpp's premise). The period in
+  // whole milliseconds and the rest, so that no Scalar (Q31.32 included) overflows on a long one.
+  static bool damper_overshoots(const SchemeParams<Scalar>& params, std::uint32_t period_us) {
+    if (!Controller::kHasClearanceConstraint || !params.uses_damper() || !params.damper.is_valid()) return false;
+    const Scalar period_ms = Scalar(static_cast<int>(period_us / 1000u)) + Scalar(static_cast<int>(period_us % 1000u)) / Scalar(1000);
+    return damper_gain_per_period(params.damper, period_ms / Scalar(1000)) > Scalar(1);
+  }
   std::array<protocol::E2eChecker, J> checkers_ = make_checkers(LoopConfig{}.max_missed_cycles);
   protocol::E2eProtector command_protector_{protocol::kJointCommandId};
   protocol::E2eProtector sync_protector_{protocol::kSyncId};

@@ -26,7 +26,8 @@ class DistanceBranches {
     dropped_ = 0;
   }
   int size() const { return count_; }
-  // Branches inside the influence distance that found no room (the farthest ones).
+  // Offers inside the influence distance that found no room, or whose room a nearer one took (the farthest;
+  // a pair offered again after it was dropped counts again: a count of offers, read as "any dropped").
   int dropped() const { return dropped_; }
   const CriticalPoint<Scalar>& operator[](int i) const { return points_[static_cast<std::size_t>(i)]; }
 

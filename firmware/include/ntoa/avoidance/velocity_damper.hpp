@@ -29,6 +29,13 @@ struct DamperParams {
   }
 };
 
+// h k = h xi / (d_i' - d_s), the share of the distance to d_s the damper lets one period of h close: at most
+// 1 for the discrete-time margin (clearance_margin.hpp); beyond it the damper overshoots d_s.
+template <typename Scalar>
+Scalar damper_gain_per_period(const DamperParams<Scalar>& p, Scalar period_s) {
+  return period_s * p.gain_xi / (p.influence_m - p.safe_m);
+}
+
 // The least rate of d_i the damper allows at distance d_i: -xi (d_i - d_s) / (d_i' - d_s).
 template <typename Scalar>
 Scalar damper_bound(const DamperParams<Scalar>& p, Scalar distance_m) {

@@ -22,7 +22,8 @@ namespace ntoa {
 
 // What a controller type compiles in beyond the paper's scheme: an image pays (in flash) only for what it
 // names. The joint-limit term costs about 2.4 KiB of Q31.32 code on a Cortex-M3, the clearance constraint
-// (the damper mode) its solver's code and about 3-4 KiB of workspace (docs/performance.md); a controller
+// (the damper mode) its solver's code and workspace (PA10: 3.0 KiB in float, 5.6 KiB in double and Q31.32,
+// of a controller of 4.7 and 9.0 KiB); a controller
 // without a feature refuses parameters that ask for it (invalid_params). The default, kDefault, leaves the
 // clearance constraint out: its solver also doubles the compile time of every translation unit that
 // instantiates a controller; name kAll (or kClearanceConstraint) to get the damper mode.
@@ -165,8 +166,8 @@ class NtoaController {
     compute(in, integral_m_s, ws, r);
     note_saturation(saturation, r);
   }
-  // The same with a workspace on the stack (about 1-3 KiB with the PA10: for hosts and tests, not for a
-  // control task's stack budget).
+  // The same with a workspace on the stack (about 1-3 KiB with the PA10, 3-6 KiB more with the damper mode's
+  // solver: for hosts and tests, not for a control task's stack budget).
   Result evaluate(const Input& in, const TaskVector& integral_m_s) const {
     Workspace ws;
     Result r;

@@ -21,7 +21,8 @@ namespace ntoa {
 //                  overlaps an obstacle's, the clearance the escape keeps is gone; arithmetic_saturated:
 //                  the fixed-point type clamped a value; clearance_infeasible: the damper mode found no
 //                  command that keeps the safety distance and commands the least-violating one;
-//                  clearance_unsolved: its solver reached its iteration cap). ControlLoop goes to SAFE_STOP.
+//                  clearance_unsolved: its solver reached its iteration cap, or H was not positive
+//                  definite). ControlLoop goes to SAFE_STOP.
 //   invalid_input  the command is zero (non-finite input, bad period, unconfigured controller, overflow).
 enum class StepStatus : std::uint8_t { ok, limited, unsafe, invalid_input };
 
@@ -42,7 +43,8 @@ enum class StepCondition : std::uint8_t {
   clearance_infeasible,  // the damper mode: no command keeps every damper row within the velocity bounds;
                          // the least-violating command was given
   clearance_unsolved,    // the damper mode's solver reached its iteration cap: the command (its last
-                         // iterate within the bounds) is not verified to keep the rows
+                         // iterate within the bounds) is not verified to keep the rows (H not positive
+                         // definite: the stop)
   clearance_rows_dropped,  // the damper mode: more distance branches inside the influence distance than
                            // rows; the farthest got none
 };
