@@ -1,6 +1,7 @@
 // Fuzz target: the bounded SVD and the NTOA step on arbitrary numbers. The input's bytes are read as
 // doubles (so NaN, Inf, subnormals and 1e308 come up on their own): 7 joint angles, r_d, r_d_dot and an
-// integral state for the step of each scalar type (double, float, Q31.32), and a 3x7 matrix for the SVD.
+// integral state for the step of each scalar type (double, float, Q31.32), in the paper's escape and in the
+// damper mode (issue 19: the clearance QP), and a 3x7 matrix for the SVD.
 // Properties: non-finite input gives status invalid_input and a zero command; otherwise the command is
 // finite and within every joint's velocity limit; the SVD of a finite matrix reports finite, non-negative,
 // sorted singular values within its sweep cap, and flags as invalid input a non-finite matrix and one whose
@@ -36,16 +37,17 @@ class Numbers {
 
 bool finite(double v) { return std::isfinite(v); }
 
-template <typename Scalar>
+template <typename Scalar, ntoa::AvoidanceMode Mode>
 void check_step(const ntoa::Vector<double, 7>& theta, const ntoa::Vector3<double>& r_d, const ntoa::Vector3<double>& v_d,
                 const ntoa::Vector3<double>& integral) {
-  using Controller = ntoa::NtoaController<ntoa::Pa10Model<Scalar>, 1>;
+  using Controller = ntoa::NtoaController<ntoa::Pa10Model<Scalar>, 1, ntoa::kPositionTask, ntoa::controller_feature::kAll>;
   static Controller controller;
   static bool configured = false;
   if (!configured) {
     ntoa::ObstacleSet<Scalar, 1> obstacles;
     obstacles.add(ntoa::paper_window_obstacle().template cast<Scalar>());
-    const auto params = ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::kPaperKappa, ntoa::paper_escape_profile());
+    auto params = ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::kPaperKappa, ntoa::paper_escape_profile());
+    params.avoidance = Mode;
     NTOA_FUZZ_CHECK(controller.configure(ntoa::pa10_model<Scalar>(), params.template cast<Scalar>(), obstacles) ==
                     ntoa::ConfigStatus::ok);
     configured = true;
@@ -104,9 +106,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (int i = 0; i < 3; ++i) r_d(i) = n.next();
   for (int i = 0; i < 3; ++i) v_d(i) = n.next();
   for (int i = 0; i < 3; ++i) integral(i) = n.next();
-  check_step<double>(theta, r_d, v_d, integral);
-  check_step<float>(theta, r_d, v_d, integral);
-  check_step<ntoa::Q32>(theta, r_d, v_d, integral);
+  constexpr auto escape = ntoa::AvoidanceMode::escape, damper = ntoa::AvoidanceMode::damper;
+  check_step<double, escape>(theta, r_d, v_d, integral);
+  check_step<float, escape>(theta, r_d, v_d, integral);
+  check_step<ntoa::Q32, escape>(theta, r_d, v_d, integral);
+  check_step<double, damper>(theta, r_d, v_d, integral);
+  check_step<float, damper>(theta, r_d, v_d, integral);
+  check_step<ntoa::Q32, damper>(theta, r_d, v_d, integral);
   check_svd(n);
   return 0;
 }
