@@ -109,8 +109,8 @@ void collect_distance_branches(const RobotModel<Scalar, Joints, Links, Features>
     const Obstacle<Scalar>& obstacle = obstacles[cp.obstacle];
     const LinkSegment<Scalar>& link = model.links[static_cast<std::size_t>(cp.link)];
     const Scalar radii = link.radius_m + obstacle.radius_m;
-    if (obstacle.is_point_like()) {
-      detail::offer_branch(cp, cp.on_link_m, cp.on_obstacle_m, radii, influence_m, out);
+    if (obstacle.is_point_like()) {  // the critical point is the one branch, its distances already computed
+      if (cp.axis_distance_m > Scalar(0)) out.offer(cp);
       continue;
     }
     const Segment<Scalar> segment = link_segment_in_world(pose, link);
