@@ -155,6 +155,81 @@ TEST(DenseQp, EightVariablesAndThirtyTwoConstraintsMeetTheKktConditions) {
   CHECK(worst < 1e-10);
 }
 
+// The factored form (solve_factored: H as a factor F with F F^T = H^-1, g as the unconstrained minimum) is
+// the same QP: given Eigen's symmetric H^-1/2 (an eigendecomposition, not the solver's Cholesky factor), it
+// meets the enumerated optimum as solve(H, g) does; a non-finite factor is refused.
+TEST(DenseQp, TheFactoredFormSolvesTheSameQpFromAnySquareRootOfTheInverse) {
+  std::mt19937_64 rng(15);
+  double worst = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int rows = 1 + trial % 12;
+    const auto p = random_problem<7, 12>(rng, rows);
+    Eigen::Matrix<double, 7, 1> reference = Eigen::Matrix<double, 7, 1>::Zero(), x;
+    CHECK_TRUE(enumerated_optimum(p, rows, reference));
+    const Eigen::Matrix<double, 7, 7> factor = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 7, 7>>(p.h).operatorInverseSqrt();
+    const Eigen::Matrix<double, 7, 1> minimum = -p.h.ldlt().solve(p.g);
+    ntoa::DenseQp<double, 7, 12> qp;
+    CHECK_TRUE(qp.solve_factored(factor, minimum, p.c, p.b, rows, x) == ntoa::QpStatus::optimal);
+    worst = std::max(worst, (x - reference).cwiseAbs().maxCoeff());
+  }
+  std::printf("\n  300 problems from H^-1/2 and the unconstrained minimum: max |x - x_enumerated| = %.2e", worst);
+  CHECK(worst < 1e-10);
+  Eigen::Matrix2d bad = Eigen::Matrix2d::Identity();
+  bad(1, 0) = std::numeric_limits<double>::quiet_NaN();
+  Eigen::Matrix<double, 1, 2> c(1.0, 0.0);
+  Eigen::Matrix<double, 1, 1> b(1.0);
+  Eigen::Vector2d x;
+  ntoa::DenseQp<double, 2, 1> qp;
+  CHECK_TRUE(qp.solve_factored(bad, Eigen::Vector2d::Zero(), c, b, 1, x) == ntoa::QpStatus::not_positive_definite);
+  CHECK_TRUE(qp.solve_factored(Eigen::Matrix2d::Identity(), Eigen::Vector2d::Zero(), c, b, 1, x) == ntoa::QpStatus::optimal);
+  DOUBLES_EQUAL(1.0, x(0), 1e-15);
+}
+
+// Simple bounds beside the rows (the damper mode's joint velocity bounds): the KKT conditions with the bounds'
+// multipliers (stationarity H x + g = sum l_i c_i + sum (l_lower_j - l_upper_j) e_j), for 8 variables, 18 rows and
+// 16 bounds through a feasible point inside the box; and the bounds do bind.
+TEST(DenseQp, SimpleBoundsHoldBesideTheRowsAndMeetTheKktConditions) {
+  using Qp = ntoa::DenseQp<double, 8, 18>;
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  double worst = 0;
+  int binding = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    auto p = random_problem<8, 18>(rng, 18);
+    Qp::Box box;
+    box.count = 8;
+    for (int j = 0; j < 8; ++j) {
+      box.lower(j) = -0.2 - uniform(rng);
+      box.upper(j) = 0.2 + uniform(rng);
+    }
+    Eigen::Matrix<double, 8, 1> inside;  // the rows through a point strictly inside the box, by a margin
+    for (int j = 0; j < 8; ++j) inside(j) = 0.1 * (2 * uniform(rng) - 1);
+    for (int i = 0; i < 18; ++i) p.b(i) = p.c.row(i).dot(inside) - uniform(rng);
+    const Eigen::Matrix<double, 8, 8> factor = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 8, 8>>(p.h).operatorInverseSqrt();
+    Eigen::Matrix<double, 8, 1> x;
+    Qp qp;
+    CHECK_TRUE(qp.solve_factored(factor, -p.h.ldlt().solve(p.g), box, p.c, p.b, 18, x) == ntoa::QpStatus::optimal);
+    Eigen::Matrix<double, 8, 1> stationarity = p.h * x + p.g;
+    double r = 0;
+    for (int i = 0; i < 18; ++i) {
+      const double l = qp.multiplier(i), slack = p.c.row(i).dot(x) - p.b(i);
+      stationarity -= l * p.c.row(i).transpose();
+      r = std::max({r, -l, -slack, std::fabs(l * slack)});
+    }
+    for (int j = 0; j < 8; ++j) {
+      const double lu = qp.multiplier(Qp::upper_bound(j)), ll = qp.multiplier(Qp::lower_bound(j));
+      const double su = box.upper(j) - x(j), sl = x(j) - box.lower(j);
+      stationarity(j) -= ll - lu;
+      r = std::max({r, -lu, -ll, -su, -sl, std::fabs(lu * su), std::fabs(ll * sl)});
+      binding += (lu > 0 || ll > 0) ? 1 : 0;
+    }
+    worst = std::max({worst, r, stationarity.cwiseAbs().maxCoeff()});
+  }
+  std::printf("\n  300 problems of 8 variables, 18 rows, 16 bounds: KKT residual <= %.2e, %d binding bounds", worst, binding);
+  CHECK(worst < 1e-10);
+  CHECK(binding > 100);
+}
+
 TEST(DenseQp, ContradictoryConstraintsAreInfeasibleAndABadHessianIsRefused) {
   ntoa::DenseQp<double, 2, 4> qp;
   const Eigen::Matrix2d h = Eigen::Matrix2d::Identity();

@@ -1,6 +1,7 @@
 // The velocity damper (avoidance/velocity_damper.hpp) on the PA10 and the paper's point obstacle: each
 // row's n^T J_C qd is the rate of its critical point's distance (against central differences of the
 // distance itself), the tracking QP changes nothing where no constraint binds (its optimum is J^+ v_task),
+// its H given as the factor H^-1/2 from the SVD is H (against Eigen's inverse),
 // and where the task drives a link at the obstacle the QP's command keeps the damper's rate and d >= d_s
 // along the motion it makes.
 #include <cmath>
@@ -9,8 +10,10 @@
 #include <random>
 #include <vector>
 
+#include "ntoa/avoidance/distance_branches.hpp"
 #include "ntoa/avoidance/velocity_damper.hpp"
 #include "ntoa/kinematics/pa10.hpp"
+#include "ntoa/linalg/dense_qp.hpp"
 #include "ntoa/linalg/pseudoinverse.hpp"
 #include "ntoa/task/paper_scenes.hpp"
 
@@ -20,7 +23,8 @@ namespace {
 
 using Model = ntoa::Pa10Model<double>;
 using Joints = ntoa::Vector<double, 7>;
-constexpr int kRows = 32;
+constexpr int kRows = 18;  // the controller's: 32 constraints, 14 of them the velocity bounds (held as a box)
+using Qp = ntoa::DenseQp<double, 7, kRows>;
 using Points = ntoa::CriticalPointSet<double, Model::kLinks, 1>;
 
 struct Scene {
@@ -44,32 +48,38 @@ struct Damper {
   int rows = 0;
 };
 
+// A row per distance branch inside the influence distance, nearest first (on the point obstacle, a branch
+// per link: its critical point).
 Damper damper_rows(const Scene& s, const Joints& theta, const ntoa::DamperParams<double>& p) {
   ntoa::ChainPose<double, 7> pose;
   ntoa::forward_kinematics(s.model, theta, pose);
   Points points;
   ntoa::find_critical_points(s.model, pose, s.obstacles, points);
+  ntoa::DistanceBranches<double, kRows> branches;
+  ntoa::collect_distance_branches(s.model, pose, s.obstacles, points, p.influence_m, branches);
   Damper d;
-  d.rows = ntoa::add_damper_rows(s.model, pose, points, p, d.c, d.b, 0);
-  d.rows = ntoa::add_velocity_bound_rows(s.model.joint_velocity_max_radps, d.c, d.b, d.rows);
+  for (int i = 0; i < branches.size(); ++i) ntoa::set_damper_row(s.model, pose, branches[i], ntoa::damper_law(p), d.c, d.b, d.rows++);
   return d;
 }
 
 // The damper-mode command for a desired tool velocity v at theta.
 Joints damper_command(const Scene& s, const Joints& theta, const ntoa::Vector3<double>& v, const ntoa::DamperParams<double>& p,
-                      ntoa::DenseQp<double, 7, kRows>& qp, ntoa::QpStatus& status) {
+                      Qp& qp, ntoa::QpStatus& status) {
   ntoa::ChainPose<double, 7> pose;
   ntoa::forward_kinematics(s.model, theta, pose);
   const ntoa::Matrix<double, 3, 7> jac = ntoa::end_effector_jacobian(pose);
   ntoa::JacobiSvd<double, 3, 7> svd;
   svd.compute(jac);
   const Joints tracking = ntoa::apply_pseudoinverse(svd, v, 0.0);
-  ntoa::Matrix<double, 7, 7> h;
-  Joints g;
-  ntoa::tracking_objective(jac, v, tracking, 1e-3, h, g);
+  ntoa::Matrix<double, 7, 7> factor;
+  ntoa::tracking_factor(svd.row_basis(), svd.singular_values(), std::sqrt(1e-3), factor);
   const Damper d = damper_rows(s, theta, p);
   Joints qd;
-  status = qp.solve(h, g, d.c, d.b, d.rows, qd);
+  Qp::Box box;  // |qd_j| <= qd_max_j
+  box.upper = s.model.joint_velocity_max_radps;
+  box.lower = -box.upper;
+  box.count = 7;
+  status = qp.solve_factored(factor, tracking, box, d.c, d.b, d.rows, qd);
   return qd;
 }
 
@@ -91,7 +101,7 @@ TEST(VelocityDamper, EachRowIsTheRateOfItsCriticalPointsDistance) {
     for (int j = 0; j < 7; ++j) qd(j) = normal(rng);
     const Damper d = damper_rows(s, theta, wide);
     const Points points = s.points(theta);
-    LONGS_EQUAL(points.count + 14, d.rows);  // one row per link (one obstacle), then the bounds
+    LONGS_EQUAL(points.count, d.rows);  // one row per link (one obstacle)
     for (int row = 0; row < points.count; ++row) {
       int k = 0;  // the row's point: rows come nearest first, each with b = damper_bound(its distance)
       while (k + 1 < points.count && std::fabs(ntoa::damper_bound(wide, points.points[static_cast<std::size_t>(k)].distance_m) - d.b(row)) > 0) ++k;
@@ -110,7 +120,7 @@ TEST(VelocityDamper, WithNoConstraintBindingTheCommandIsTheTrackingCommand) {
   const Scene s;
   const ntoa::DamperParams<double> near{1.0, 0.02, 0.01};  // the obstacle is far beyond 2 cm at the paper's start
   const Joints theta = ntoa::paper_initial_joints();
-  ntoa::DenseQp<double, 7, kRows> qp;
+  Qp qp;
   ntoa::QpStatus status{};
   const ntoa::Vector3<double> v(0.02, -0.01, 0.03);
   const Joints qd = damper_command(s, theta, v, near, qp, status);
@@ -129,7 +139,7 @@ TEST(VelocityDamper, WithNoConstraintBindingTheCommandIsTheTrackingCommand) {
 TEST(VelocityDamper, DrivingTheToolAtTheObstacleKeepsTheSafeDistance) {
   const Scene s;
   const ntoa::DamperParams<double> p{2.0, 0.15, 0.05};
-  ntoa::DenseQp<double, 7, kRows> qp;
+  Qp qp;
   Joints theta = ntoa::paper_initial_joints(), free_theta = theta;
   ntoa::ChainPose<double, 7> pose;
   ntoa::forward_kinematics(s.model, theta, pose);
@@ -158,7 +168,7 @@ TEST(VelocityDamper, DrivingTheToolAtTheObstacleKeepsTheSafeDistance) {
   LONGS_EQUAL(0, infeasible);
 }
 
-// With fewer rows left than points inside the influence distance, the nearest points get them.
+// With fewer rows than branches inside the influence distance, the nearest get them.
 TEST(VelocityDamper, WhenRowsRunOutTheNearestPointsGetThem) {
   const Scene s;
   const ntoa::DamperParams<double> wide{1.0, 10.0, 0.05};
@@ -166,13 +176,54 @@ TEST(VelocityDamper, WhenRowsRunOutTheNearestPointsGetThem) {
   ntoa::ChainPose<double, 7> pose;
   ntoa::forward_kinematics(s.model, theta, pose);
   const Points points = s.points(theta);
-  ntoa::Matrix<double, 2, 7> c;
-  ntoa::Vector<double, 2> b;
-  LONGS_EQUAL(2, ntoa::add_damper_rows(s.model, pose, points, wide, c, b, 0));
+  ntoa::DistanceBranches<double, 2> branches;
+  ntoa::collect_distance_branches(s.model, pose, s.obstacles, points, wide.influence_m, branches);
+  LONGS_EQUAL(2, branches.size());
+  LONGS_EQUAL(points.count - 2, branches.dropped());
   std::vector<double> distances;
   for (int k = 0; k < points.count; ++k) distances.push_back(points.points[static_cast<std::size_t>(k)].distance_m);
   std::sort(distances.begin(), distances.end());
   CHECK(points.count > 2);
-  DOUBLES_EQUAL(ntoa::damper_bound(wide, distances[0]), b(0), 1e-15);
-  DOUBLES_EQUAL(ntoa::damper_bound(wide, distances[1]), b(1), 1e-15);
+  DOUBLES_EQUAL(distances[0], branches[0].distance_m, 1e-15);
+  DOUBLES_EQUAL(distances[1], branches[1].distance_m, 1e-15);
+}
+
+// The tracking QP's H = J^T J + mu I given as F = (H / mu)^-1/2 from the SVD of J (tracking_factor): F F^T
+// against mu times Eigen's inverse of H, for random 3 x 7 Jacobians of full rank and of rank 2 (two parallel
+// rows), and for 6 x 7 pose-task Jacobians; F symmetric, its entries within [-1, 1].
+TEST(VelocityDamper, TheTrackingFactorIsTheInverseSquareRootOfTheRegularisedGram) {
+  std::mt19937_64 rng(22);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const double mu = 1e-2;
+  double worst = 0, worst_pose = 0, largest = 0;
+  const auto error = [mu](const ntoa::Matrix<double, 7, 7>& f, const auto& jac) {
+    const ntoa::Matrix<double, 7, 7> reference = mu * (jac.transpose() * jac + mu * ntoa::Matrix<double, 7, 7>::Identity()).inverse();
+    return (f * f.transpose() - reference).cwiseAbs().maxCoeff() / reference.cwiseAbs().maxCoeff();
+  };
+  for (int trial = 0; trial < 200; ++trial) {
+    ntoa::Matrix<double, 3, 7> jac;
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 7; ++k) jac(i, k) = normal(rng);
+    if (trial % 2 == 1) jac.row(2) = 0.5 * jac.row(0);  // rank 2
+    ntoa::JacobiSvd<double, 3, 7> svd;
+    svd.compute(jac);
+    ntoa::Matrix<double, 7, 7> f;
+    ntoa::tracking_factor(svd.row_basis(), svd.singular_values(), std::sqrt(mu), f);
+    worst = std::max(worst, error(f, jac));
+    largest = std::max(largest, f.cwiseAbs().maxCoeff());
+    CHECK((f - f.transpose()).cwiseAbs().maxCoeff() == 0.0);
+    ntoa::Matrix<double, 6, 7> pose_jac;
+    for (int i = 0; i < 6; ++i)
+      for (int k = 0; k < 7; ++k) pose_jac(i, k) = normal(rng);
+    ntoa::JacobiSvd<double, 6, 7> pose_svd;
+    pose_svd.compute(pose_jac);
+    ntoa::tracking_factor(pose_svd.row_basis(), pose_svd.singular_values(), std::sqrt(mu), f);
+    worst_pose = std::max(worst_pose, error(f, pose_jac));
+    largest = std::max(largest, f.cwiseAbs().maxCoeff());
+  }
+  std::printf("\n  F F^T against mu (J^T J + mu I)^-1, relative: %.2e (3 x 7, full rank and rank 2), %.2e (6 x 7); max |F_ij| %.6f",
+              worst, worst_pose, largest);
+  CHECK(worst < 1e-10);
+  CHECK(worst_pose < 1e-10);
+  CHECK(largest <= 1.0 + 1e-12);
 }

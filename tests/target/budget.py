@@ -3,7 +3,8 @@
 
 flash = .text + .ARM.exidx + .data, static RAM = .data + .bss (the reserved stack excluded), both for the
 controller-alone image and the self-test image (arm-none-eabi-size -A); worst-case stack of one control
-step (ControlLoop::finish_cycle, or the run_cycle it calls where it was inlined) from GCC's -fcallgraph-info=su call graph with -fstack-usage sizes;
+step (ControlLoop::finish_cycle, or the run_cycle it calls where it was inlined) from GCC's -fcallgraph-info=su call graph with -fstack-usage sizes,
+in the controller image and in the self-test image (whose loop compiles the damper mode too);
 instructions per control step from the self-test under QEMU -icount shift=0, where SysTick (25 MHz)
 advances one tick per 40 instructions. Exit status 1 if a budget is missed, 2 if a measurement failed.
 """
@@ -149,10 +150,14 @@ def main():
     args = ap.parse_args()
     try:
         stack, notes, stack_path = stack_of_step(args.build)
+        # The self-test's loop compiles both avoidance modes: its worst path is the deeper of the two.
+        both_modes_stack, _, both_modes_path = stack_of_step(args.build, image="ntoa-selftest")
         report = {"cpu": args.cpu, "clock_mhz_assumed": CLOCK_MHZ[args.cpu],
                   "controller": sections(args.controller), "selftest": sections(args.selftest),
                   "controller_with_joint_limits": sections(args.controller_with_joint_limits),
-                  "step_stack_bytes": stack, "stack_path": stack_path, "stack_notes": notes, "scenes": instructions(args.qemu, args.selftest),
+                  "step_stack_bytes": stack, "stack_path": stack_path, "stack_notes": notes,
+                  "both_modes_step_stack_bytes": both_modes_stack, "both_modes_stack_path": both_modes_path,
+                  "scenes": instructions(args.qemu, args.selftest),
                   "panda_pose": pose_step(args.qemu, args.build, args.pose_step)}
     except (RuntimeError, subprocess.SubprocessError, OSError) as e:
         print(f"budget: measurement failed: {e}")
@@ -163,6 +168,7 @@ def main():
         "controller flash <= 32 KiB": report["controller"]["flash_bytes"] <= BUDGET["flash_bytes"],
         "controller static RAM <= 4 KiB": report["controller"]["ram_bytes"] <= BUDGET["ram_bytes"],
         "step stack <= 2 KiB": stack <= BUDGET["stack_bytes"],
+        "step stack with the damper mode <= 2 KiB": both_modes_stack <= BUDGET["stack_bytes"],
     }
     if args.cpu in WINDOW_INSTRUCTIONS:
         limit = WINDOW_INSTRUCTIONS[args.cpu]

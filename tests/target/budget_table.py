@@ -33,7 +33,8 @@ def damper_row(r):
     return (f"| {r['cpu']} ({SCALAR[r['cpu']]}) | {w['instructions_per_step_mean']:,} / {w['instructions_per_step_max']:,} | "
             f"{d['instructions_per_step_mean']:,} / {d['instructions_per_step_max']:,} | "
             f"{q['instructions_per_step_mean']:.2f} / {q['instructions_per_step_max']:.2f} ({mark}) | "
-            f"{d['time_per_step_us_at_clock']:.0f} us at {r['clock_mhz_assumed']} MHz | {d['min_distance_m']:.4f} m, MAV {d['mav_error_m']:.2e} m |")
+            f"{d['time_per_step_us_at_clock']:.0f} us at {r['clock_mhz_assumed']} MHz | {r['both_modes_step_stack_bytes']} B | "
+            f"{d['min_distance_m']:.4f} m, MAV {d['mav_error_m']:.2e} m |")
 
 
 def pose_row(r):
@@ -60,7 +61,8 @@ def main():
     table += [pose_row(r) for r in reports]
     table += ["", "The damper mode (issue 19) on the paper's window, d_s = 0.065 m (the self-test's third scene, the same image):", "",
               "| target | escape window: mean / max | damper window: mean / max | damper / escape: mean / max (<= 2) | "
-              "damper step time (estimate, 1 IPC) | damper d_m, MAV e |", "|---|---|---|---|---|---|"]
+              "damper step time (estimate, 1 IPC) | step stack, both modes (self-test image, <= 2 KiB) | damper d_m, MAV e |",
+              "|---|---|---|---|---|---|---|"]
     table += [damper_row(r) for r in reports]
     text = open(doc).read()
     block = BEGIN + "\n" + "\n".join(table) + "\n" + END

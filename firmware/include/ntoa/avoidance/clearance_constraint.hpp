@@ -1,7 +1,7 @@
 // ntoa/avoidance/clearance_constraint.hpp - the damper mode's command (issue 19, beside the paper's escape
 // velocity of eq. 6): the joint velocity closest to NTOA's tracking command J^+ v_task (the objective of
 // velocity_damper.hpp) that keeps every velocity-damper row and the joint velocity bounds,
-//   minimise 1/2 |J qd - v_task|^2 + mu/2 |qd - J^+ v_task|^2
+//   minimise 1/2 |J (qd - qd_t)|^2 + mu/2 |qd - qd_t|^2,   qd_t = J^+ v_task
 //   subject to  n_i^T J_Ci qd >= -xi (d_i - d_s) / (d_i' - d_s),   lower_j <= qd_j <= upper_j,
 // solved by DenseQp. When no command meets them all (the arm cannot move away fast enough within its
 // bounds), the least-violating one: the damper rows relaxed by one common slack t >= 0 (a rate, m/s),
@@ -10,7 +10,10 @@
 // common violation the bounds allow. The slack is a variable of the one solver in both phases: in the
 // first it touches no row and its optimum is 0, so the first phase is the constrained QP itself.
 // The damper rows are those of the distance branches (distance_branches.hpp): a row per branch, nearest first.
-// Fixed sizes, no allocation: Rows rows in all (2 per joint for the bounds, the damper rows, one for t >= 0).
+// H is given to the solver as the factor (H / mu)^-1/2 (the objective scaled by 1/mu: the same solution),
+// from the SVD of J the step already has (tracking_factor); t's block is 1, so the factor is block diagonal.
+// Fixed sizes, no allocation: Rows constraints in all: the joint velocity bounds (2 per joint, held by the
+// solver as simple bounds, without rows), the damper rows and one row for t >= 0.
 // When a phase ends at the solver's iteration cap (or H is not positive definite), the command is not
 // verified: the outcome says `unsolved` and the command is the last iterate within the bounds (or the stop).
 #pragma once
@@ -18,6 +21,7 @@
 #include "ntoa/avoidance/distance_branches.hpp"
 #include "ntoa/avoidance/velocity_damper.hpp"
 #include "ntoa/linalg/dense_qp.hpp"
+#include "ntoa/linalg/jacobi_svd.hpp"
 
 namespace ntoa {
 
@@ -30,12 +34,12 @@ struct ClearanceOutcome {
   int iterations = 0;           // the solver's additions and drops, both phases
 };
 
-// The regularisation mu of the tracking objective: small beside J^T J's non-zero eigenvalues (sigma^2 of
-// an arm's Jacobian, 0.01 to 4 m^2), so the null space is used first, large enough for Q31.32's rounding
-// (cond(H) <= 400).
+// The regularisation mu of the tracking objective, given by its square root (tracking_factor's r): small
+// beside J^T J's non-zero eigenvalues (sigma^2 of an arm's Jacobian, 0.01 to 4 m^2), so the null space is
+// used first, large enough for Q31.32's rounding (cond(H) <= 400). mu = 0.01.
 template <typename Scalar>
-Scalar clearance_tracking_regularisation() {
-  return lit<Scalar>(0.01);
+Scalar clearance_tracking_regularisation_root() {
+  return lit<Scalar>(0.1);
 }
 
 template <typename Scalar, int Joints, int Rows = 32>
@@ -43,38 +47,43 @@ class ClearanceSolver {
  public:
   static constexpr int kVariables = Joints + 1;  // qd and the slack t
   static constexpr int kRows = Rows;
-  static constexpr int kMaxDamperRows = Rows - 2 * Joints - 1;
+  static constexpr int kGeneralRows = Rows - 2 * Joints;  // the damper rows and t >= 0
+  static constexpr int kMaxDamperRows = kGeneralRows - 1;
   static_assert(kMaxDamperRows >= 1, "room for the bounds, one damper row and the slack's row");
-  using Qp = DenseQp<Scalar, kVariables, Rows>;
+  using Qp = DenseQp<Scalar, kVariables, kGeneralRows>;
 
-  // The command into qd. `tracking_radps` is J^+ v_task; `lower`/`upper` the joint velocity bounds (the
-  // limits, or the joint-limit term's braking bounds), which must contain 0.
-  template <typename Model, unsigned PoseFeatures, int MaxObstacles, int TaskDim>
+  // The command into qd. `svd` is that of the task Jacobian J, `tracking_radps` NTOA's command J^+ v_task;
+  // `lower`/`upper` the joint velocity bounds (the limits, or the joint-limit term's braking bounds), which
+  // must contain 0.
+  template <typename Model, unsigned PoseFeatures, int MaxObstacles, int TaskDim, int SvdSweeps>
   ClearanceOutcome solve(const Model& model, const ChainPose<Scalar, Joints, PoseFeatures>& pose,
                          const ObstacleSet<Scalar, MaxObstacles>& obstacles,
                          const CriticalPointSet<Scalar, Model::kLinks, MaxObstacles>& critical, const DamperParams<Scalar>& params,
-                         const Matrix<Scalar, TaskDim, Joints>& jacobian, const Vector<Scalar, TaskDim>& v_task,
-                         const Vector<Scalar, Joints>& tracking_radps, const Vector<Scalar, Joints>& lower_radps,
-                         const Vector<Scalar, Joints>& upper_radps, Vector<Scalar, Joints>& qd) {
+                         const JacobiSvd<Scalar, TaskDim, Joints, SvdSweeps>& svd, const Vector<Scalar, Joints>& tracking_radps,
+                         const Vector<Scalar, Joints>& lower_radps, const Vector<Scalar, Joints>& upper_radps, Vector<Scalar, Joints>& qd) {
     ClearanceOutcome out;
     violation_ = Scalar(0);
-    tracking_objective(jacobian, v_task, tracking_radps, clearance_tracking_regularisation<Scalar>(), h_, g_);
-    h_.row(Joints).setZero();
-    h_.col(Joints).setZero();
-    h_(Joints, Joints) = Scalar(1);
-    g_(Joints) = Scalar(0);
+    factor_.setZero();
+    const Scalar root_mu = clearance_tracking_regularisation_root<Scalar>();
+    tracking_factor(svd.row_basis(), svd.singular_values(), root_mu, factor_);
+    factor_(Joints, Joints) = root_mu;  // t's block of H / mu is 1 / mu
+    minimum_.template head<Joints>() = tracking_radps;
+    minimum_(Joints) = Scalar(0);
+    box_.lower.template head<Joints>() = lower_radps;
+    box_.upper.template head<Joints>() = upper_radps;
+    box_.count = Joints;
     c_.setZero();
-    int rows = add_velocity_bound_rows(lower_radps, upper_radps, c_, b_, 0);
-    const int first_damper = rows;
+    int rows = 0;
     collect_distance_branches(model, pose, obstacles, critical, params.influence_m, branches_);
-    for (int i = 0; i < branches_.size(); ++i) set_damper_row(model, pose, branches_[i], params, c_, b_, rows++);
+    const DamperLaw<Scalar> law = damper_law(params);
+    for (int i = 0; i < branches_.size(); ++i) set_damper_row(model, pose, branches_[i], law, c_, b_, rows++);
     out.damper_rows = branches_.size();
     out.dropped_damper_rows = branches_.dropped();
-    const QpStatus first = qp_.solve(h_, g_, c_, b_, rows, x_);
+    const QpStatus first = qp_.solve_factored(factor_, minimum_, box_, c_, b_, rows, x_);
     out.iterations = qp_.iterations();
     if (first == QpStatus::infeasible) {
       out.infeasible = true;
-      out.unsolved = least_violating(first_damper, rows) != QpStatus::optimal;
+      out.unsolved = least_violating(rows) != QpStatus::optimal;
       out.iterations += qp_.iterations();
     } else if (first != QpStatus::optimal) {
       out.unsolved = true;
@@ -82,7 +91,7 @@ class ClearanceSolver {
     }
     qd = x_.template head<Joints>();
     clamp(lower_radps, upper_radps, qd);  // never beyond a bound (the solver meets them to its tolerance)
-    for (int i = first_damper; i < first_damper + out.damper_rows; ++i) {
+    for (int i = 0; i < out.damper_rows; ++i) {
       if (qp_.multiplier(i) > Scalar(0)) ++out.active_damper_rows;
     }
     return out;
@@ -98,13 +107,13 @@ class ClearanceSolver {
  private:
   static Scalar slack_weight() { return lit<Scalar>(1000.0); }
 
-  QpStatus least_violating(int first_damper, int rows) {
-    for (int i = first_damper; i < rows; ++i) c_(i, Joints) = Scalar(1);
+  QpStatus least_violating(int rows) {
+    for (int i = 0; i < rows; ++i) c_(i, Joints) = Scalar(1);
     c_.row(rows).setZero();
     c_(rows, Joints) = Scalar(1);  // t >= 0
     b_(rows) = Scalar(0);
-    g_(Joints) = slack_weight();
-    const QpStatus status = qp_.solve(h_, g_, c_, b_, rows + 1, x_);
+    minimum_(Joints) = -slack_weight();  // of rho t + 1/2 t^2
+    const QpStatus status = qp_.solve_factored(factor_, minimum_, box_, c_, b_, rows + 1, x_);
     if (status == QpStatus::not_positive_definite) x_.setZero();  // the stop
     violation_ = x_(Joints) > Scalar(0) ? x_(Joints) : Scalar(0);
     return status;
@@ -118,10 +127,11 @@ class ClearanceSolver {
 
   Qp qp_{};
   DistanceBranches<Scalar, kMaxDamperRows> branches_{};
-  Matrix<Scalar, kVariables, kVariables> h_ = Matrix<Scalar, kVariables, kVariables>::Zero();
-  Vector<Scalar, kVariables> g_ = Vector<Scalar, kVariables>::Zero();
-  Matrix<Scalar, Rows, kVariables> c_ = Matrix<Scalar, Rows, kVariables>::Zero();
-  Vector<Scalar, Rows> b_ = Vector<Scalar, Rows>::Zero();
+  Matrix<Scalar, kVariables, kVariables> factor_ = Matrix<Scalar, kVariables, kVariables>::Zero();  // H^-1/2
+  Vector<Scalar, kVariables> minimum_ = Vector<Scalar, kVariables>::Zero();                         // -H^-1 g
+  typename Qp::Box box_{};  // the joint velocity bounds (t is free)
+  Matrix<Scalar, kGeneralRows, kVariables> c_ = Matrix<Scalar, kGeneralRows, kVariables>::Zero();
+  Vector<Scalar, kGeneralRows> b_ = Vector<Scalar, kGeneralRows>::Zero();
   Vector<Scalar, kVariables> x_ = Vector<Scalar, kVariables>::Zero();
   Scalar violation_{};
 };

@@ -34,9 +34,17 @@ class DistanceBranches {
   // Keeps `p` in distance order unless the same pair of points (to 10 um) is kept already; when full, the
   // farthest of the kept ones and p is dropped.
   void offer(const CriticalPoint<Scalar>& p) {
+    if (!holds(p)) insert(p);
+  }
+  // Whether the pair of p's points (its link and obstacle, to 10 um; its distance is not read) is kept.
+  bool holds(const CriticalPoint<Scalar>& p) const {
     for (int i = 0; i < count_; ++i) {
-      if (same_pair(points_[static_cast<std::size_t>(i)], p)) return;
+      if (same_pair(points_[static_cast<std::size_t>(i)], p)) return true;
     }
+    return false;
+  }
+  // offer() for a p that holds() has found new.
+  void insert(const CriticalPoint<Scalar>& p) {
     int at = count_;
     while (at > 0 && p.distance_m < points_[static_cast<std::size_t>(at - 1)].distance_m) --at;
     if (at == Capacity) {
@@ -66,15 +74,21 @@ class DistanceBranches {
 
 namespace detail {
 // `cp` (link, obstacle, body and radii from the critical point it refines) at the pair (on the link, on the
-// obstacle), offered when inside the influence distance and off the obstacle's centre line.
+// obstacle) whose squared distance is `axis_sq`, offered when inside the influence distance and off the
+// obstacle's centre line. The squared distance (the nearest-point search's own) is tested first, and the
+// list for the same pair: only a new pair inside pays for its square root.
 template <typename Scalar, int Capacity>
-void offer_branch(CriticalPoint<Scalar> cp, const Vector3<Scalar>& on_link_m, const Vector3<Scalar>& on_obstacle_m, Scalar radii_m,
-                  Scalar influence_m, DistanceBranches<Scalar, Capacity>& out) {
-  cp.on_link_m = on_link_m;
-  cp.on_obstacle_m = on_obstacle_m;
-  cp.axis_distance_m = math::sqrt((on_link_m - on_obstacle_m).squaredNorm());
-  cp.distance_m = cp.axis_distance_m - radii_m;
-  if (cp.distance_m < influence_m && cp.axis_distance_m > Scalar(0)) out.offer(cp);
+void offer_branch(const CriticalPoint<Scalar>& cp, const Vector3<Scalar>& on_link_m, const Vector3<Scalar>& on_obstacle_m,
+                  Scalar axis_sq, Scalar radii_m, Scalar influence_m, DistanceBranches<Scalar, Capacity>& out) {
+  const Scalar reach = influence_m + radii_m;
+  if (!(axis_sq < reach * reach) || !(axis_sq > Scalar(0))) return;
+  CriticalPoint<Scalar> branch = cp;
+  branch.on_link_m = on_link_m;
+  branch.on_obstacle_m = on_obstacle_m;
+  if (out.holds(branch)) return;  // another branch's pair (a nearest pair at an end): no second root
+  branch.axis_distance_m = math::sqrt(axis_sq);
+  branch.distance_m = branch.axis_distance_m - radii_m;
+  if (branch.distance_m < influence_m && branch.axis_distance_m > Scalar(0)) out.insert(branch);
 }
 
 // The five branches of the link's distance to one edge (the file's comment).
@@ -83,14 +97,16 @@ void offer_edge_branches(const CriticalPoint<Scalar>& cp, const Segment<Scalar>&
                          const Segment<Scalar>& edge, const SegmentRay<Scalar>& edge_ray, Scalar radii_m, Scalar influence_m,
                          DistanceBranches<Scalar, Capacity>& out) {
   const NearestPair<Scalar> between = nearest_between(link_ray, edge_ray);
-  offer_branch(cp, between.on_first_m, between.on_second_m, radii_m, influence_m, out);
+  const Scalar reach = influence_m + radii_m;
+  if (!(between.distance_sq < reach * reach)) return;  // the least of the five: none is inside
+  offer_branch(cp, between.on_first_m, between.on_second_m, between.distance_sq, radii_m, influence_m, out);
   for (const Vector3<Scalar>* end : {&link.a_m, &link.b_m}) {
-    const NearestPair<Scalar> to_edge = nearest_to_point(edge_ray, *end);
-    offer_branch(cp, *end, to_edge.on_first_m, radii_m, influence_m, out);
+    const NearestPair<Scalar> to_edge = nearest_to_point(edge_ray, *end);  // (on the edge, the link's end)
+    offer_branch(cp, *end, to_edge.on_first_m, to_edge.distance_sq, radii_m, influence_m, out);
   }
   for (const Vector3<Scalar>* end : {&edge.a_m, &edge.b_m}) {
-    const NearestPair<Scalar> to_link = nearest_to_point(link_ray, *end);
-    offer_branch(cp, to_link.on_first_m, *end, radii_m, influence_m, out);
+    const NearestPair<Scalar> to_link = nearest_to_point(link_ray, *end);  // (on the link, the edge's end)
+    offer_branch(cp, to_link.on_first_m, *end, to_link.distance_sq, radii_m, influence_m, out);
   }
 }
 }  // namespace detail

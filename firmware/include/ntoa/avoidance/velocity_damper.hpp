@@ -4,16 +4,12 @@
 //   n_i^T J_Ci(theta) qd - n_i^T v_obstacle >= -xi (d_i - d_s) / (d_i' - d_s),
 // n_i the unit vector from the obstacle to C_i (so n_i^T J_Ci qd is the rate of d_i), with the joint
 // velocity bounds |qd_j| <= qd_max_j; and the QP that tracks NTOA's command as closely as these allow:
-//   minimise 1/2 |J qd - v_task|^2 + mu/2 |qd - J^+ v_task|^2    (H = J^T J + mu I, positive definite)
-// whose unconstrained minimum is J^+ v_task itself, the paper's tracking command: where no constraint is
-// active the mode changes nothing, and a constraint is met first through the null space (mu is small).
+//   minimise 1/2 |J (qd - qd_t)|^2 + mu/2 |qd - qd_t|^2,   qd_t = J^+ v_task   (H = J^T J + mu I, positive definite)
+// whose unconstrained minimum is qd_t itself, the paper's tracking command: where no constraint is active
+// the mode changes nothing, and a constraint is met first through the null space (mu is small).
 #pragma once
 
-#include <array>
-#include <cstdint>
-
 #include "ntoa/avoidance/critical_points.hpp"
-#include "ntoa/linalg/dense_qp.hpp"
 
 namespace ntoa {
 
@@ -29,88 +25,68 @@ struct DamperParams {
   }
 };
 
-// h k = h xi / (d_i' - d_s), the share of the distance to d_s the damper lets one period of h close: at most
-// 1 for the discrete-time margin (clearance_margin.hpp); beyond it the damper overshoots d_s.
+// The damper's bound as its rows take it: the least rate of d_i it allows at distance d_i,
+//   -xi (d_i - d_s) / (d_i' - d_s) = -k (d_i - d_s),   k = xi / (d_i' - d_s)   (1/s),
+// k computed once (one quotient per step, not one per row).
 template <typename Scalar>
-Scalar damper_gain_per_period(const DamperParams<Scalar>& p, Scalar period_s) {
-  return period_s * p.gain_xi / (p.influence_m - p.safe_m);
+struct DamperLaw {
+  Scalar gain_per_s;
+  Scalar safe_m;
+  Scalar bound(Scalar distance_m) const { return -gain_per_s * (distance_m - safe_m); }
+};
+template <typename Scalar>
+DamperLaw<Scalar> damper_law(const DamperParams<Scalar>& p) {
+  return {p.gain_xi / (p.influence_m - p.safe_m), p.safe_m};
 }
-
-// The least rate of d_i the damper allows at distance d_i: -xi (d_i - d_s) / (d_i' - d_s).
 template <typename Scalar>
 Scalar damper_bound(const DamperParams<Scalar>& p, Scalar distance_m) {
-  return -p.gain_xi * (distance_m - p.safe_m) / (p.influence_m - p.safe_m);
+  return damper_law(p).bound(distance_m);
+}
+
+// h k, the share of the distance to d_s the damper lets one period of h close: at most 1 for the
+// discrete-time margin (clearance_margin.hpp); beyond it the damper overshoots d_s.
+template <typename Scalar>
+Scalar damper_gain_per_period(const DamperParams<Scalar>& p, Scalar period_s) {
+  return period_s * damper_law(p).gain_per_s;
 }
 
 // Row `row` for critical point cp (off the obstacle's centre line: axis_distance_m > 0): c = (J_Ci^T n)^T in
-// the first Joints columns, b = damper_bound(d).
+// the first Joints columns, b = law.bound(d).
 template <typename Scalar, int Joints, int Links, unsigned Features, unsigned PoseFeatures, int M, int Cols>
 void set_damper_row(const RobotModel<Scalar, Joints, Links, Features>& model, const ChainPose<Scalar, Joints, PoseFeatures>& pose,
-                    const CriticalPoint<Scalar>& cp, const DamperParams<Scalar>& params, Matrix<Scalar, M, Cols>& c,
-                    Vector<Scalar, M>& b, int row) {
+                    const CriticalPoint<Scalar>& cp, const DamperLaw<Scalar>& law, Matrix<Scalar, M, Cols>& c, Vector<Scalar, M>& b,
+                    int row) {
   static_assert(Cols >= Joints, "a column per joint");
-  const Vector3<Scalar> n = (cp.on_link_m - cp.on_obstacle_m) / cp.axis_distance_m;
+  const Vector3<Scalar> n = (Scalar(1) / cp.axis_distance_m) * (cp.on_link_m - cp.on_obstacle_m);  // one quotient
   c.row(row).template head<Joints>() = critical_point_jacobian_transpose_times(model, pose, cp, n).transpose();
-  b(row) = damper_bound(params, cp.distance_m);
+  b(row) = law.bound(cp.distance_m);
 }
 
-// Appends one row per critical point inside the influence distance, c_i = (J_Ci^T n_i)^T and b_i =
-// damper_bound(d_i) (a still obstacle), from row `rows`; returns the new row count. The rows' first Joints
-// columns are written; further columns (a solver's own variables) are left as they are. When more points lie
-// inside than the M - rows rows left, the nearest ones get rows (bounded: one pass over the points per row).
-// A point on the obstacle's centre line has no direction and adds no row (contact is the controller's verdict).
-template <typename Scalar, int Joints, int Links, unsigned Features, unsigned PoseFeatures, int MaxObstacles, int M, int Cols>
-int add_damper_rows(const RobotModel<Scalar, Joints, Links, Features>& model, const ChainPose<Scalar, Joints, PoseFeatures>& pose,
-                    const CriticalPointSet<Scalar, Links, MaxObstacles>& critical, const DamperParams<Scalar>& params,
-                    Matrix<Scalar, M, Cols>& c, Vector<Scalar, M>& b, int rows) {
-  static_assert(Cols >= Joints, "a column per joint");
-  std::array<bool, static_cast<std::size_t>(Links * MaxObstacles)> taken{};
-  while (rows < M) {
-    int next = -1;  // the nearest point inside the influence distance not yet taken
-    for (int k = 0; k < critical.count; ++k) {
-      const CriticalPoint<Scalar>& cp = critical.points[static_cast<std::size_t>(k)];
-      if (taken[static_cast<std::size_t>(k)] || cp.distance_m >= params.influence_m || !(cp.axis_distance_m > Scalar(0))) continue;
-      if (next < 0 || cp.distance_m < critical.points[static_cast<std::size_t>(next)].distance_m) next = k;
-    }
-    if (next < 0) break;
-    taken[static_cast<std::size_t>(next)] = true;
-    set_damper_row(model, pose, critical.points[static_cast<std::size_t>(next)], params, c, b, rows++);
-  }
-  return rows;
-}
-
-// Appends the joint velocity bounds lower_j <= qd_j <= upper_j (2 Joints rows: -qd_j >= -upper_j and
-// qd_j >= lower_j) from row `rows`; the rows are zero beyond column j.
-template <typename Scalar, int Joints, int M, int Cols>
-int add_velocity_bound_rows(const Vector<Scalar, Joints>& lower_radps, const Vector<Scalar, Joints>& upper_radps,
-                            Matrix<Scalar, M, Cols>& c, Vector<Scalar, M>& b, int rows) {
-  static_assert(M >= 2 * Joints && Cols >= Joints, "room for both bounds of every joint");
-  for (int j = 0; j < Joints && rows + 2 <= M; ++j) {
-    c.row(rows).setZero();
-    c(rows, j) = Scalar(-1);
-    b(rows) = -upper_radps(j);
-    c.row(rows + 1).setZero();
-    c(rows + 1, j) = Scalar(1);
-    b(rows + 1) = lower_radps(j);
-    rows += 2;
-  }
-  return rows;
-}
-template <typename Scalar, int Joints, int M, int Cols>
-int add_velocity_bound_rows(const Vector<Scalar, Joints>& max_radps, Matrix<Scalar, M, Cols>& c, Vector<Scalar, M>& b, int rows) {
-  return add_velocity_bound_rows(Vector<Scalar, Joints>(-max_radps), max_radps, c, b, rows);
-}
-
-// The tracking QP's objective for the task Jacobian J (TaskDim x Joints), the task velocity v_task and the
-// tracking command J^+ v_task: H = J^T J + mu I, g = -(J^T v_task + mu J^+ v_task), in the first Joints
-// rows and columns of h and g (a solver's own variables, beyond them, are left as they are).
-template <typename Scalar, int TaskDim, int Joints, int V>
-void tracking_objective(const Matrix<Scalar, TaskDim, Joints>& jacobian, const Vector<Scalar, TaskDim>& v_task,
-                        const Vector<Scalar, Joints>& tracking_radps, Scalar mu, Matrix<Scalar, V, V>& h, Vector<Scalar, V>& g) {
+// The tracking QP's objective 1/2 (qd - qd_t)^T H (qd - qd_t), H = J^T J + mu I, qd_t = J^+ v_task, in the
+// form DenseQp::solve_factored takes, scaled by 1/mu (the same QP): with J = U S V_r^T (jacobi_svd.hpp; V_r's
+// columns are zero beyond the rank),  H / mu = I + V_r (S^2 / mu) V_r^T,  so
+//   F = (H / mu)^-1/2 = I - V_r diag(1 - r / sqrt(s_k^2 + mu)) V_r^T,   F F^T = mu H^-1,   r = sqrt(mu),
+// from the SVD the step has already computed: no factorisation and no inverse. F's eigenvalues lie in
+// (0, 1], so its entries and those of every J the solver derives from it lie in [-1, 1] (in Q31.32 their
+// products take the short form). `root_mu` is r; F fills the first Joints rows and columns of f (a
+// solver's own variables, beyond them, are left as they are).
+template <typename Scalar, int Joints, int TaskDim, int V>
+void tracking_factor(const Matrix<Scalar, Joints, TaskDim>& row_basis, const Vector<Scalar, TaskDim>& singular_values, Scalar root_mu,
+                     Matrix<Scalar, V, V>& f) {
   static_assert(V >= Joints, "a variable per joint");
-  h.template topLeftCorner<Joints, Joints>() = jacobian.transpose() * jacobian;
-  for (int j = 0; j < Joints; ++j) h(j, j) += mu;
-  g.template head<Joints>() = -(jacobian.transpose() * v_task + mu * tracking_radps);
+  const Scalar mu = root_mu * root_mu;
+  Matrix<Scalar, Joints, TaskDim> shrunk;  // V_r diag(1 - r / sqrt(s_k^2 + mu))
+  for (int k = 0; k < TaskDim; ++k) {
+    const Scalar s = singular_values(k);
+    shrunk.col(k) = (Scalar(1) - root_mu / math::sqrt(s * s + mu)) * row_basis.col(k);
+  }
+  for (int i = 0; i < Joints; ++i) {
+    for (int j = 0; j <= i; ++j) {
+      f(i, j) = -shrunk.row(i).dot(row_basis.row(j));
+      f(j, i) = f(i, j);
+    }
+    f(i, i) += Scalar(1);
+  }
 }
 
 }  // namespace ntoa

@@ -248,11 +248,11 @@ class NtoaController {
   TaskVector task_velocity(const Input& in, const TaskVector& integral_m_s, const Result& r) const;
   NTOA_NOINLINE void add_escape_term(Workspace& ws, Result& r) const;
   NTOA_NOINLINE void keep_joint_limits(const Input& in, const TaskVector& integral_m_s, Workspace& ws, Result& r) const;
-  NTOA_NOINLINE void constrain_clearance(const Input& in, const TaskVector& integral_m_s, Workspace& ws, Result& r) const;
+  NTOA_NOINLINE void constrain_clearance(const Input& in, Workspace& ws, Result& r) const;
   // The solver's part, a template so that a controller without the feature (whose workspace has no solver)
   // can still be instantiated explicitly.
   template <typename ClearanceWorkspace>
-  void constrain_clearance_with_solver(const Input& in, const TaskVector& integral_m_s, ClearanceWorkspace& ws, Result& r) const;
+  void constrain_clearance_with_solver(const Input& in, ClearanceWorkspace& ws, Result& r) const;
   void judge(SvdStatus task_svd, Result& r) const;
 
   Model model_{};
@@ -281,7 +281,7 @@ void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::compute(const I
   bool constrained = false;  // the damper mode's QP, which holds the joint-limit bounds itself
   if constexpr (kHasClearanceConstraint) {
     constrained = params_.uses_damper();
-    if (constrained) constrain_clearance(in, integral_m_s, ws, r);
+    if (constrained) constrain_clearance(in, ws, r);
   }
   if constexpr (kHasJointLimitTerm) {
     if (params_.keep_joint_limits && !constrained) keep_joint_limits(in, integral_m_s, ws, r);
@@ -382,15 +382,14 @@ void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::keep_joint_limi
 // The damper mode: r.qd_radps (J^+ v_task) becomes the clearance QP's command, within the joint velocity
 // limits and, with keep_joint_limits, the joint-limit term's braking bounds (joint_limits.hpp).
 template <typename ModelType, int MaxObstacles, int TaskDim, unsigned Features>
-void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::constrain_clearance(const Input& in, const TaskVector& integral_m_s,
-                                                                                     Workspace& ws, Result& r) const {
-  if constexpr (kHasClearanceConstraint) constrain_clearance_with_solver(in, integral_m_s, ws, r);
+void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::constrain_clearance(const Input& in, Workspace& ws, Result& r) const {
+  if constexpr (kHasClearanceConstraint) constrain_clearance_with_solver(in, ws, r);
 }
 
 template <typename ModelType, int MaxObstacles, int TaskDim, unsigned Features>
 template <typename ClearanceWorkspace>
-void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::constrain_clearance_with_solver(const Input& in, const TaskVector& integral_m_s,
-                                                                                                 ClearanceWorkspace& ws, Result& r) const {
+void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::constrain_clearance_with_solver(const Input& in, ClearanceWorkspace& ws,
+                                                                                                 Result& r) const {
   Vector<Scalar, kJoints> upper = model_.joint_velocity_max_radps, lower = -model_.joint_velocity_max_radps;
   if (params_.keep_joint_limits) {
     const JointVelocityBounds<Scalar, kJoints> braking = joint_velocity_bounds(model_, in.theta_rad, period_s_);
@@ -398,8 +397,8 @@ void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::constrain_clear
     lower = lower.cwiseMax(braking.lower_radps);
   }
   const Vector<Scalar, kJoints> tracking = r.qd_radps;
-  const ClearanceOutcome o = ws.clearance.solve(model_, ws.pose, obstacles_, ws.critical, params_.damper, ws.jacobian,
-                                                task_velocity(in, integral_m_s, r), tracking, lower, upper, r.qd_radps);
+  const ClearanceOutcome o =
+      ws.clearance.solve(model_, ws.pose, obstacles_, ws.critical, params_.damper, ws.svd, tracking, lower, upper, r.qd_radps);
   r.clearance_rows = o.damper_rows;
   if (o.active_damper_rows > 0) r.conditions.set(StepCondition::clearance_active);
   if (o.infeasible) r.conditions.set(StepCondition::clearance_infeasible);
