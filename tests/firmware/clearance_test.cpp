@@ -16,6 +16,7 @@
 #include "ntoa/avoidance/clearance_margin.hpp"
 #include "ntoa/avoidance/distance_branches.hpp"
 #include "ntoa/control/discrete_gains.hpp"
+#include "ntoa/control/joint_limits.hpp"
 #include "ntoa/control/ntoa_controller.hpp"
 #include "ntoa/kinematics/pa10.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
@@ -235,6 +236,7 @@ TEST(Clearance, AnInfeasibleClearanceSaysSoAndCommandsTheLeastViolatingVelocity)
                 required, best_rate, row.dot(r.qd_radps), c.last_clearance_violation_mps());
     CHECK_TRUE(r.status == ntoa::StepStatus::unsafe);
     CHECK_TRUE(r.has(ntoa::StepCondition::clearance_infeasible));
+    CHECK_TRUE(r.has(ntoa::StepCondition::velocity_saturated));  // the command sits on the velocity limits
     LONGS_EQUAL(1, r.clearance_rows);
     DOUBLES_EQUAL(factor * best_rate, required, 1e-9 * required);
     DOUBLES_EQUAL(best_rate, row.dot(r.qd_radps), 1e-6 * best_rate);
@@ -256,8 +258,49 @@ TEST(Clearance, WhereNoRowBindsTheCommandIsThePapersTrackingCommand) {
   const ntoa::StepInput<double, 7> in{s.theta, s.tip + V3(0.01, -0.01, 0.02), V3(0.05, 0, 0)};
   const auto a = paper.step(in, 1e-3), b = damper.step(in, 1e-3);
   CHECK_TRUE(b.status == ntoa::StepStatus::ok);
+  CHECK_FALSE(b.has(ntoa::StepCondition::velocity_saturated));
+  CHECK_FALSE(b.has(ntoa::StepCondition::joint_limits_active));
   LONGS_EQUAL(0, b.clearance_rows);
   CHECK((a.qd_radps - b.qd_radps).cwiseAbs().maxCoeff() < 1e-12);
+}
+
+// A joint the damper mode's QP holds at the joint-limit term's braking bound sets joint_limits_active (as the
+// escape mode's joint-limit term does on the same step), not velocity_saturated: joint 0 just below its
+// upper limit, the tracking command asking 0.05 rad/s of it (every joint within its velocity limit), no
+// obstacle near.
+TEST(Clearance, AJointHeldAtItsBrakingBoundSaysSo) {
+  const NearTool s;
+  ntoa::ObstacleSet<double, 1> far;
+  far.add(ntoa::Obstacle<double>::point(s.tip + V3(1.5, 1.5, 0)));
+  Q theta = s.theta;
+  theta(0) = s.model.joint_max_rad(0) - 2e-4;
+  ntoa::ChainPose<double, 7> pose;
+  ntoa::forward_kinematics(s.model, theta, pose);
+  // The tool velocity whose tracking command J^+ v moves joint 0 most, scaled to 0.05 rad/s on joint 0.
+  const ntoa::Matrix<double, 3, 7> j = ntoa::end_effector_jacobian(pose);
+  const Eigen::Matrix3d gram_inverse = (j * j.transpose()).inverse();
+  const V3 u = gram_inverse * j.col(0);
+  const V3 v = 0.05 / (j.transpose() * gram_inverse * u)(0) * u;
+  const ntoa::StepInput<double, 7> in{theta, pose.end_effector_m(), v};
+  ntoa::SchemeParams<double> p = ntoa::SchemeParams<double>::ntoa(10, 10, 0, ntoa::paper_escape_profile());
+  p.keep_joint_limits = true;
+  ntoa::NtoaController<ntoa::Pa10Model<double>, 1, ntoa::kPositionTask, kDamperFeatures> escape, damper;
+  CHECK_TRUE(escape.configure(s.model, p, far) == ntoa::ConfigStatus::ok);
+  p.avoidance = AvoidanceMode::damper;
+  CHECK_TRUE(damper.configure(s.model, p, far) == ntoa::ConfigStatus::ok);
+  const auto a = escape.step(in, 1e-3), b = damper.step(in, 1e-3);
+  const double braking = ntoa::joint_velocity_bounds(s.model, theta, 1e-3).upper_radps(0);
+  const Q tracking = j.transpose() * gram_inverse * v;
+  std::printf("\n  joint 0 %.0e rad below its limit, tracking asks %.2f rad/s (largest share of a limit %.2f): braking bound %.4f "
+              "rad/s, commanded %.4f (escape mode), %.4f (damper mode)",
+              2e-4, tracking(0), tracking.cwiseQuotient(s.model.joint_velocity_max_radps).cwiseAbs().maxCoeff(), braking, a.qd_radps(0),
+              b.qd_radps(0));
+  CHECK(braking < tracking(0) && tracking.cwiseQuotient(s.model.joint_velocity_max_radps).cwiseAbs().maxCoeff() < 1);
+  CHECK_TRUE(a.has(ntoa::StepCondition::joint_limits_active));
+  CHECK_TRUE(b.has(ntoa::StepCondition::joint_limits_active));
+  CHECK_FALSE(b.has(ntoa::StepCondition::velocity_saturated));
+  CHECK(b.qd_radps(0) <= braking + 1e-12);
+  DOUBLES_EQUAL(braking, b.qd_radps(0), 1e-9);
 }
 
 TEST(Clearance, BadDamperParametersAndAControllerWithoutTheFeatureRefuseTheMode) {

@@ -18,6 +18,8 @@
 // verified: the outcome says `unsolved` and the command is the last iterate within the bounds (or the stop).
 #pragma once
 
+#include <cstdint>
+
 #include "ntoa/avoidance/distance_branches.hpp"
 #include "ntoa/avoidance/velocity_damper.hpp"
 #include "ntoa/linalg/dense_qp.hpp"
@@ -32,6 +34,7 @@ struct ClearanceOutcome {
   bool infeasible = false;      // no command keeps every row: the least-violating one was commanded
   bool unsolved = false;        // a phase reached the iteration cap (or H was not positive definite)
   int iterations = 0;           // the solver's additions and drops, both phases
+  std::uint32_t held_at_upper = 0, held_at_lower = 0;  // bit j: joint j's upper / lower bound is active
 };
 
 // The regularisation mu of the tracking objective, given by its square root (tracking_factor's r): small
@@ -50,6 +53,7 @@ class ClearanceSolver {
   static constexpr int kGeneralRows = Rows - 2 * Joints;  // the damper rows and t >= 0
   static constexpr int kMaxDamperRows = kGeneralRows - 1;
   static_assert(kMaxDamperRows >= 1, "room for the bounds, one damper row and the slack's row");
+  static_assert(Joints <= 32, "a bit per joint in ClearanceOutcome");
   using Qp = DenseQp<Scalar, kVariables, kGeneralRows>;
 
   // The command into qd. `svd` is that of the task Jacobian J, `tracking_radps` NTOA's command J^+ v_task;
@@ -93,6 +97,10 @@ class ClearanceSolver {
     clamp(lower_radps, upper_radps, qd);  // never beyond a bound (the solver meets them to its tolerance)
     for (int i = 0; i < out.damper_rows; ++i) {
       if (qp_.multiplier(i) > Scalar(0)) ++out.active_damper_rows;
+    }
+    for (int j = 0; j < Joints; ++j) {
+      if (qp_.multiplier(Qp::upper_bound(j)) > Scalar(0)) out.held_at_upper |= std::uint32_t{1} << j;
+      if (qp_.multiplier(Qp::lower_bound(j)) > Scalar(0)) out.held_at_lower |= std::uint32_t{1} << j;
     }
     return out;
   }

@@ -404,6 +404,14 @@ void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::constrain_clear
   if (o.infeasible) r.conditions.set(StepCondition::clearance_infeasible);
   if (o.unsolved) r.conditions.set(StepCondition::clearance_unsolved);
   if (o.dropped_damper_rows > 0) r.conditions.set(StepCondition::clearance_rows_dropped);
+  // A joint the QP held at a bound: at its velocity limit (as the escape mode's saturation would have
+  // scaled it), or at the joint-limit term's tighter braking bound.
+  for (int j = 0; j < kJoints; ++j) {
+    const bool upper_held = (o.held_at_upper >> j) & 1u, lower_held = (o.held_at_lower >> j) & 1u;
+    if (!upper_held && !lower_held) continue;
+    const bool braking = upper_held ? upper(j) < model_.joint_velocity_max_radps(j) : lower(j) > -model_.joint_velocity_max_radps(j);
+    r.conditions.set(braking ? StepCondition::joint_limits_active : StepCondition::velocity_saturated);
+  }
 }
 
 // r.qd_radps += kappa * V_N V_N^T qd_C, filling the distance report of r. Distances are computed for every

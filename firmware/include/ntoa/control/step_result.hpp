@@ -32,12 +32,14 @@ constexpr const char* to_string(StepStatus s) { return enum_name(s, kStepStatusN
 enum class StepCondition : std::uint8_t {
   rank_deficient,        // rank(J) < m: the truncated J^+ leaves the missing task direction uncontrolled
   svd_capped,            // the SVD hit its sweep cap; the command is computed from the unconverged factors
-  velocity_saturated,    // the command was scaled down to the joint velocity limits (saturation_factor < 1)
+  velocity_saturated,    // the command was scaled down to the joint velocity limits (saturation_factor < 1);
+                         // in the damper mode, its QP held a joint at its velocity limit
   outside_joint_limits,  // theta is outside the model's position limits
   escape_active,         // the escape velocity acts (escape_points > 0)
   contact,               // a link touches or penetrates an obstacle (d_m at or below the contact distance)
   arithmetic_saturated,  // the scalar type clamped a result in this step (Q-format overflow; never in float)
-  joint_limits_active,   // the joint-limit term held a joint at its velocity bound (joint_limits.hpp)
+  joint_limits_active,   // the joint-limit term held a joint at its velocity bound (joint_limits.hpp); in the
+                         // damper mode, its QP held one at the term's braking bound
   task_violated,         // the joint-limit term could not keep the task velocity: J qd != v_task
   clearance_active,      // the damper mode: a damper row holds with equality (the constraint shapes the command)
   clearance_infeasible,  // the damper mode: no command keeps every damper row within the velocity bounds;
