@@ -2,8 +2,9 @@
 // enumerating every active set (the KKT system of each solved with Eigen's FullPivLU, the one that is
 // primal and dual feasible kept: a strictly convex QP has exactly one), for small problems; and the KKT
 // conditions themselves (stationarity, primal and dual feasibility, complementarity: sufficient for a
-// convex QP) for the largest size the damper mode builds (8 variables, 32 constraints). Also infeasible
-// constraints, the iteration cap, the warm start, and float and Q31.32 against double.
+// convex QP) for 8 variables and 32 rows, and for the damper mode's size (8 variables, 18 rows, 16 simple
+// bounds). Also the factored form, infeasible constraints, the iteration cap, the warm start, and float and
+// Q31.32 against double (from H and g, and in the damper mode's factored forms with a box).
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
@@ -25,8 +26,8 @@ struct Problem {
   Eigen::Matrix<double, M, 1> b;
 };
 
-// The damper mode's shape: H = J^T J + mu I for a random 3 x N task Jacobian, g = -(J^T v + mu J^+ v),
-// rows of random unit normals through a random feasible point (so the constraints can all hold).
+// The damper mode's H = J^T J + mu I for a random 3 x N task Jacobian, g = -(J^T v + mu J^+ v) (the minimum
+// near J^+ v), rows of random unit normals through a random feasible point (so the constraints can all hold).
 template <int N, int M>
 Problem<N, M> random_problem(std::mt19937_64& rng, int rows) {
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -310,6 +311,73 @@ TEST(DenseQp, FloatAndFixedPointSolveAsDoubleDoesWithinConditionTimesRoundoff) {
               "cond(H) (1 + |x|) eps", worst_float, worst_fixed, ratio_float, ratio_fixed);
   CHECK(ratio_float < 10.0);
   CHECK(ratio_fixed < 10.0);
+}
+
+// The damper mode's forms against double, with a box: Q31.32 given the factor (H / mu)^-1/2 (mu = 0.01,
+// entries within [-1, 1]), float H^-1/2 (clearance_constraint.hpp); half the problems with a short row in
+// H's stiffest direction (|c| = 0.1), violated at the unconstrained minimum. At H / mu's scale float's
+// absolute threshold (1024 ulp) would call that row dependent and the solve infeasible (seen: it does).
+TEST(DenseQp, TheDamperModesFactorsAndABoxSolveInFloatAndFixedPointAsInDouble) {
+  using Qd = ntoa::DenseQp<double, 7, 16>;
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const double mu = 1e-2;
+  double worst_float = 0, worst_fixed = 0;  // as multiples of cond(H) (1 + |x|) eps
+  double worst_violation_float = 0, worst_violation_fixed = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    auto p = random_problem<7, 16>(rng, 16);
+    const Eigen::Matrix<double, 7, 1> minimum = -p.h.ldlt().solve(p.g);
+    Eigen::Matrix<double, 7, 1> inside;  // every row through a point inside the box, by a margin
+    for (int j = 0; j < 7; ++j) inside(j) = 0.1 * (2 * uniform(rng) - 1);
+    for (int i = 0; i < 16; ++i) p.b(i) = p.c.row(i).dot(inside) - uniform(rng);
+    if (trial % 2 == 0) {  // the short stiff row, half way from the minimum to the inside point
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 7, 7>> eig(p.h);
+      p.c.row(0) = 0.1 * eig.eigenvectors().col(6).transpose();
+      if (p.c.row(0).dot(inside - minimum) < 0) p.c.row(0) *= -1;
+      p.b(0) = p.c.row(0).dot(0.5 * (minimum + inside));
+    }
+    const Eigen::Matrix<double, 7, 7> factor = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 7, 7>>(p.h).operatorInverseSqrt();
+    Qd::Box box;
+    box.count = 7;
+    for (int j = 0; j < 7; ++j) {
+      box.lower(j) = -2.0 - uniform(rng);
+      box.upper(j) = 2.0 + uniform(rng);
+    }
+    Eigen::Matrix<double, 7, 1> xd;
+    Qd qd;
+    CHECK_TRUE(qd.solve_factored(factor, minimum, box, p.c, p.b, 16, xd) == ntoa::QpStatus::optimal);
+    const auto in = [&](auto scalar, double factor_scale, Eigen::Matrix<double, 7, 1>& x) {
+      using S = decltype(scalar);
+      ntoa::DenseQp<S, 7, 16> q;
+      typename ntoa::DenseQp<S, 7, 16>::Box b;
+      b.lower = ntoa::scalar_cast<S>(box.lower);
+      b.upper = ntoa::scalar_cast<S>(box.upper);
+      b.count = 7;
+      ntoa::Vector<S, 7> xs;
+      const ntoa::QpStatus status = q.solve_factored(ntoa::scalar_cast<S>(Eigen::Matrix<double, 7, 7>(factor_scale * factor)), ntoa::scalar_cast<S>(minimum), b,
+                                                     ntoa::scalar_cast<S>(p.c), ntoa::scalar_cast<S>(p.b), 16, xs);
+      x = ntoa::scalar_cast<double>(xs);
+      return status;
+    };
+    Eigen::Matrix<double, 7, 1> xf, xq;
+    CHECK_TRUE(in(0.0f, 1.0, xf) == ntoa::QpStatus::optimal);
+    CHECK_TRUE(in(ntoa::Q32(0), std::sqrt(mu), xq) == ntoa::QpStatus::optimal);
+    // Every row and bound holds, to the scalar's rounding.
+    worst_violation_float = std::max(worst_violation_float, -std::min((p.c * xf - p.b).minCoeff(), (xf - box.lower).cwiseMin(box.upper - xf).minCoeff()));
+    worst_violation_fixed = std::max(worst_violation_fixed, -std::min((p.c * xq - p.b).minCoeff(), (xq - box.lower).cwiseMin(box.upper - xq).minCoeff()));
+    if (trial % 2 == 0) continue;  // the short row's problems: the solution's sensitivity is not the bound below
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 7, 7>> eig(p.h);
+    const double scale = eig.eigenvalues().maxCoeff() / eig.eigenvalues().minCoeff() * (1.0 + xd.cwiseAbs().maxCoeff());
+    worst_float = std::max(worst_float, (xf - xd).cwiseAbs().maxCoeff() / (scale * static_cast<double>(std::numeric_limits<float>::epsilon())));
+    worst_fixed = std::max(worst_fixed, (xq - xd).cwiseAbs().maxCoeff() / (scale * std::ldexp(1.0, -32)));
+  }
+  std::printf("\n  200 problems in the damper mode's forms (box; half with a short stiff row): all optimal, rows and bounds held "
+              "to %.1e (float) and %.1e (Q31.32); without the short row |x - x_double| at most %.2f and %.2f times cond(H) (1 + |x|) eps",
+              worst_violation_float, worst_violation_fixed, worst_float, worst_fixed);
+  CHECK(worst_violation_float < 1e-4);
+  CHECK(worst_violation_fixed < 1e-6);
+  CHECK(worst_float < 10.0);
+  CHECK(worst_fixed < 10.0);
 }
 
 // A constraint whose normal has two components below 1.5e-5: in Q31.32 their squares sum to zero, and the

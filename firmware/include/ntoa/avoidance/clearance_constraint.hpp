@@ -10,11 +10,14 @@
 // common violation the bounds allow. The slack is a variable of the one solver in both phases: in the
 // first it touches no row and its optimum is 0, so the first phase is the constrained QP itself.
 // The damper rows are those of the distance branches (distance_branches.hpp): a row per branch, nearest first.
-// H is given to the solver as the factor (H / mu)^-1/2 (the objective scaled by 1/mu: the same solution),
-// from the SVD of J the step already has (tracking_factor); t's block is 1, so the factor is block diagonal.
+// H is given to the solver as a factor, from the SVD of J the step already has (tracking_factor): in
+// fixed point that of H / mu (the objective scaled by 1/mu: the same solution; the factor's entries within
+// [-1, 1], where Q31.32's products take the short form), in floating point that of H itself (float's
+// threshold of 1024 ulp would call a short row in a stiff direction dependent at H / mu's scale). t's block
+// of H is 1, so the factor is block diagonal.
 // Fixed sizes, no allocation: Rows constraints in all: the joint velocity bounds (2 per joint, held by the
 // solver as simple bounds, without rows), the damper rows and one row for t >= 0.
-// When a phase ends at the solver's iteration cap (or H is not positive definite), the command is not
+// When a phase ends at the solver's iteration cap (or its factor of H is not finite), the command is not
 // verified: the outcome says `unsolved` and the command is the last iterate within the bounds (or the stop).
 #pragma once
 
@@ -32,7 +35,7 @@ struct ClearanceOutcome {
   int dropped_damper_rows = 0;  // branches inside it beyond the rows there are (the farthest ones)
   int active_damper_rows = 0;   // of the rows, those the command holds with equality (the damper acts)
   bool infeasible = false;      // no command keeps every row: the least-violating one was commanded
-  bool unsolved = false;        // a phase reached the iteration cap (or H was not positive definite)
+  bool unsolved = false;        // a phase reached the iteration cap (or the factor of H was not finite)
   int iterations = 0;           // the solver's additions and drops, both phases
   std::uint32_t held_at_upper = 0, held_at_lower = 0;  // bit j: joint j's upper / lower bound is active
 };
@@ -69,8 +72,13 @@ class ClearanceSolver {
     violation_ = Scalar(0);
     factor_.setZero();
     const Scalar root_mu = clearance_tracking_regularisation_root<Scalar>();
-    tracking_factor(svd.row_basis(), svd.singular_values(), root_mu, factor_);
-    factor_(Joints, Joints) = root_mu;  // t's block of H / mu is 1 / mu
+    tracking_factor(svd.row_basis(), svd.singular_values(), root_mu, factor_);  // (H / mu)^-1/2
+    if constexpr (ScalarTraits<Scalar>::kHasExponent) {
+      factor_ *= Scalar(1) / root_mu;  // H^-1/2: the scale DenseQp's absolute degeneracy threshold is set for
+      factor_(Joints, Joints) = Scalar(1);
+    } else {
+      factor_(Joints, Joints) = root_mu;  // H / mu, its factor's entries within [-1, 1]: t's block is 1 / mu
+    }
     minimum_.template head<Joints>() = tracking_radps;
     minimum_(Joints) = Scalar(0);
     box_.lower.template head<Joints>() = lower_radps;

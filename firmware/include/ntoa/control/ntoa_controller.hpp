@@ -22,8 +22,8 @@ namespace ntoa {
 
 // What a controller type compiles in beyond the paper's scheme: an image pays (in flash) only for what it
 // names. The joint-limit term costs about 2.4 KiB of Q31.32 code on a Cortex-M3, the clearance constraint
-// (the damper mode) its solver's code and workspace (PA10: 3.0 KiB in float, 5.6 KiB in double and Q31.32,
-// of a controller of 4.7 and 9.0 KiB); a controller
+// (the damper mode) its solver's code and workspace (PA10: 2.5 KiB in float, 4.8 KiB in double and Q31.32,
+// of a controller of 4.4 and 8.4 KiB); a controller
 // without a feature refuses parameters that ask for it (invalid_params). The default, kDefault, leaves the
 // clearance constraint out: its solver also doubles the compile time of every translation unit that
 // instantiates a controller; name kAll (or kClearanceConstraint) to get the damper mode.

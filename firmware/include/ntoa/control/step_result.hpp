@@ -45,8 +45,8 @@ enum class StepCondition : std::uint8_t {
   clearance_infeasible,  // the damper mode: no command keeps every damper row within the velocity bounds;
                          // the least-violating command was given
   clearance_unsolved,    // the damper mode's solver reached its iteration cap: the command (its last
-                         // iterate within the bounds) is not verified to keep the rows (H not positive
-                         // definite: the stop)
+                         // iterate within the bounds) is not verified to keep the rows (a non-finite
+                         // factor of H: the stop)
   clearance_rows_dropped,  // the damper mode: more distance branches inside the influence distance than
                            // rows; the farthest got none
 };

@@ -29,7 +29,8 @@ enum class QpStatus : std::uint8_t {
   optimal,                // every constraint holds (to the tolerance) and every multiplier is >= 0
   infeasible,             // a violated constraint cannot be satisfied with the active ones held
   iteration_cap,          // MaxIterations additions and drops: x is the last, dual feasible iterate
-  not_positive_definite,  // H's Cholesky factorisation met a pivot <= 0 (or a non-finite value)
+  not_positive_definite,  // H's Cholesky factorisation met a pivot <= 0 (or a non-finite value); from
+                          // solve_factored: a non-finite factor or minimum
 };
 
 inline constexpr std::array<const char*, 4> kQpStatusNames{{"optimal", "infeasible", "iteration_cap", "not_positive_definite"}};
@@ -97,6 +98,9 @@ class DenseQp {
   // Violation and degeneracy threshold: 1024 units in the last place at 1 (2.3e-13 in double, 1.2e-4 in
   // float, 2.4e-7 in Q31.32), the scale of the constraints' rounding.
   static Scalar tolerance() { return math::epsilon<Scalar>() * lit<Scalar>(1024.0); }
+  // Below it a reciprocal 1 / s is not taken (the quotients are): in Q31.32 it would pass 2^20 and lose
+  // its range (and saturate below 2^-31); in float it could overflow for denormals.
+  static Scalar smallest_reciprocal() { return lit<Scalar>(1.0 / 1048576.0); }
 
   void begin(int rows) {
     rows_ = rows < 0 ? 0 : (rows > M ? M : rows);
@@ -247,6 +251,9 @@ class DenseQp {
           block = k;
         }
       }
+      // zn = |d_2|^2 (z = J_2 d_2): n_p's part outside the active normals' span, in H^-1's metric, tested
+      // against an absolute threshold: H's scale matters (a caller who scales H by 1/mu makes an
+      // independent normal look dependent 1/mu times sooner).
       const Scalar zn = normal_dot(c, p, z);
       const bool full = zn > tolerance();
       if (!full && block < 0) return QpStatus::infeasible;
@@ -280,18 +287,19 @@ class DenseQp {
 
   // One Householder reflection P = I - beta v v^T of entries q.. (P a = alpha e_q for a, d's tail), applied to
   // J's columns q.. (J <- J P): one square root and two quotients, where a rotation per entry took a root
-  // and two quotients each. Computed on a / max|a_k| (entries in [-1, 1], beta in [1/16, 1] for N <= 8):
+  // and four quotients each. Computed on a / max|a_k| (entries in [-1, 1], beta in [1/16, 1] for N <= 8):
   // in Q31.32 the squares of small entries would otherwise vanish, and beta lose its digits.
   // Returns d reflected: its head, alpha |a| at q, zeros after.
   VectorN reflect_tail(const VectorN& d) {
     Scalar scale(0);
     for (int k = q_; k < N; ++k) scale = math::abs(d(k)) > scale ? math::abs(d(k)) : scale;
     if (!(scale > Scalar(0))) return d;  // nothing to reflect
-    const Scalar inverse_scale = Scalar(1) / scale;
+    const bool tiny = scale < smallest_reciprocal();
+    const Scalar inverse_scale = tiny ? Scalar(0) : Scalar(1) / scale;
     VectorN v = VectorN::Zero();
     Scalar norm_sq(0);
     for (int k = q_; k < N; ++k) {
-      v(k) = d(k) * inverse_scale;
+      v(k) = tiny ? d(k) / scale : d(k) * inverse_scale;
       norm_sq += v(k) * v(k);
     }
     const Scalar norm = math::sqrt(norm_sq);                  // in [1, sqrt N]
@@ -339,8 +347,9 @@ class DenseQp {
   static bool givens(Scalar& a, Scalar& b, Scalar& cs, Scalar& sn) {
     if (a == Scalar(0) && b == Scalar(0)) return false;
     const Scalar scale = math::abs(a) > math::abs(b) ? math::abs(a) : math::abs(b);
-    const Scalar inverse_scale = Scalar(1) / scale;
-    const Scalar as = a * inverse_scale, bs = b * inverse_scale;
+    const bool tiny = scale < smallest_reciprocal();
+    const Scalar inverse_scale = tiny ? Scalar(0) : Scalar(1) / scale;
+    const Scalar as = tiny ? a / scale : a * inverse_scale, bs = tiny ? b / scale : b * inverse_scale;
     const Scalar unit = math::sqrt(as * as + bs * bs);  // in [1, sqrt 2]
     const Scalar inverse_unit = Scalar(1) / unit;
     cs = as * inverse_unit;
