@@ -103,8 +103,12 @@ TEST(VelocityDamper, EachRowIsTheRateOfItsCriticalPointsDistance) {
     const Points points = s.points(theta);
     LONGS_EQUAL(points.count, d.rows);  // one row per link (one obstacle)
     for (int row = 0; row < points.count; ++row) {
-      int k = 0;  // the row's point: rows come nearest first, each with b = damper_bound(its distance)
-      while (k + 1 < points.count && std::fabs(ntoa::damper_bound(wide, points.points[static_cast<std::size_t>(k)].distance_m) - d.b(row)) > 0) ++k;
+      int k = 0;  // the row's point: the one whose damper_bound(distance) is the row's b (to rounding: a
+                  // compiler may fuse the bound's product and difference in one place and not the other)
+      for (int m = 1; m < points.count; ++m) {
+        const auto gap = [&](int i) { return std::fabs(ntoa::damper_bound(wide, points.points[static_cast<std::size_t>(i)].distance_m) - d.b(row)); };
+        if (gap(m) < gap(k)) k = m;
+      }
       const double eps = 1e-6;
       const double rate = (s.distance(theta + eps * qd, k) - s.distance(theta - eps * qd, k)) / (2 * eps);
       worst = std::max(worst, std::fabs(d.c.row(row).dot(qd) - rate));
