@@ -49,6 +49,7 @@ struct Truth {
   ntoa::ChainPose<double, 7> pose;
   ntoa::CriticalPointSet<double, ntoa::Pa10Model<double>::kLinks, 1> points;
   explicit Truth(const ntoa::Obstacle<double>& o) { obstacles.add(o); }
+  void move_to(const ntoa::Obstacle<double>& o) { CHECK_TRUE(obstacles.replace(0, o)); }
   double distance(const Q& theta) {
     ntoa::forward_kinematics(model, theta, pose);
     ntoa::find_critical_points(model, pose, obstacles, points);
@@ -77,16 +78,32 @@ struct WindowRun {
   double worst_recursion_excess_m = -1e9;  // max over steps of (1 - h k) e_n - c_n - e_{n+1}: <= 0 is the claim
   double noise_rate_mps = 0;               // the largest distance rate of the joint noise
   double speed_sum_radps = 0;              // the largest sum_j |qd_j| of the realised joint velocity
+  double obstacle_speed_mps = 0;           // the obstacle's largest speed
   ntoa::ClearanceMargin margin{};
   long infeasible_steps = 0, active_steps = 0, unsolved_steps = 0, dropped_steps = 0;
   double mav_error_m = 0;
 };
 
+// How the obstacle moves: at its own velocity (Obstacle::velocity_mps) until `until_s`, then not at all;
+// the controller is told the velocity, or (told_velocity false) only the positions.
+struct Motion {
+  double until_s = 0;
+  bool told_velocity = true;
+  // The obstacle at t (the true one) and as the controller is given it.
+  ntoa::Obstacle<double> at(const ntoa::Obstacle<double>& start, double t) const {
+    const bool moving = t < until_s;
+    return start.translated(std::min(t, until_s) * start.velocity_mps).moving_at(moving ? start.velocity_mps : V3::Zero());
+  }
+  ntoa::Obstacle<double> given(const ntoa::Obstacle<double>& true_one) const {
+    return told_velocity ? true_one : true_one.moving_at(V3::Zero());
+  }
+};
+
 // The discrete loop at rate_hz in the controller's Scalar (the plant in double), `joint_noise_mps` added
-// at the joints as J^+ delta after the command.
+// at the joints as J^+ delta after the command; the obstacle moving as `motion` says.
 template <typename Scalar>
 WindowRun run_window(AvoidanceMode mode, double rate_hz = 1000, const V3& joint_noise_mps = V3::Zero(),
-                     const ntoa::Obstacle<double>& window = issue_window()) {
+                     const ntoa::Obstacle<double>& window = issue_window(), const Motion& motion = Motion{}) {
   const double h = 1.0 / rate_hz;
   const ntoa::SchemeParams<double> params = window_params(mode, h);
   ntoa::NtoaController<ntoa::Pa10Model<Scalar>, 1, ntoa::kPositionTask, kDamperFeatures> c;
@@ -104,6 +121,10 @@ WindowRun run_window(AvoidanceMode mode, double rate_hz = 1000, const V3& joint_
   const long steps = std::lround(path.duration_s * rate_hz);
   for (long n = 0; n <= steps; ++n) {
     const double t = static_cast<double>(n) * h;
+    const ntoa::Obstacle<double> obstacle = motion.at(window, t);
+    truth.move_to(obstacle);
+    CHECK_TRUE(c.set_obstacle(0, motion.given(obstacle).template cast<Scalar>()) == ntoa::ConfigStatus::ok);
+    const double obstacle_speed = std::sqrt(obstacle.velocity_mps.squaredNorm());
     const ntoa::StepInput<Scalar, 7> in{ntoa::scalar_cast<Scalar>(theta), ntoa::scalar_cast<Scalar>(path.position_m(t)),
                                         ntoa::scalar_cast<Scalar>(path.velocity_mps(t))};
     const auto r = c.step(in, ntoa::ScalarTraits<Scalar>::from_double(h));
@@ -124,11 +145,12 @@ WindowRun run_window(AvoidanceMode mode, double rate_hz = 1000, const V3& joint_
     const double noise_rate = truth.rate_of(noise, damper.influence_m), speed_sum = realised.cwiseAbs().sum();
     run.noise_rate_mps = std::max(run.noise_rate_mps, noise_rate);
     run.speed_sum_radps = std::max(run.speed_sum_radps, speed_sum);
-    c_previous = ntoa::clearance_margin(damper, h, radius, speed_sum, noise_rate).per_period_m;
+    run.obstacle_speed_mps = std::max(run.obstacle_speed_mps, obstacle_speed);
+    c_previous = ntoa::clearance_margin(damper, h, radius, speed_sum, noise_rate, obstacle_speed).per_period_m;
     e_previous = e;
     theta += h * realised;
   }
-  run.margin = ntoa::clearance_margin(damper, h, radius, run.speed_sum_radps, run.noise_rate_mps);
+  run.margin = ntoa::clearance_margin(damper, h, radius, run.speed_sum_radps, run.noise_rate_mps, run.obstacle_speed_mps);
   return run;
 }
 
@@ -199,6 +221,40 @@ TEST(Clearance, AWindowEdgeNearlyParallelToALinkIsHeldByARowPerBranch) {
   LONGS_EQUAL(0, r.infeasible_steps);
   LONGS_EQUAL(0, r.unsolved_steps);
   LONGS_EQUAL(0, r.dropped_steps);
+}
+
+// A point obstacle that comes at the PA10's tool at 0.3 m/s from 0.25 m away, for 1 s (0.3 m: past where
+// the tool was), then stops. Told the obstacle's velocity, the damper's rows ask for the rate at which it
+// comes closer (velocity_damper.hpp) and hold d_s in every scalar type, the recursion with it; given the
+// positions alone (a still obstacle at each step) the damper lets the obstacle in: the distance falls to
+// where the arm's retreat k |e| matches the obstacle's 0.3 m/s, and the recursion fails.
+TEST(Clearance, AnObstacleMovingIntoTheArmIsHeldOffWhenTheDamperIsToldItsVelocity) {
+  ntoa::ChainPose<double, 7> pose;
+  ntoa::forward_kinematics(ntoa::pa10_model<double>(), ntoa::paper_initial_joints(), pose);
+  const V3 tip = pose.end_effector_m(), towards(0, 1, 0);
+  const ntoa::Obstacle<double> point = ntoa::Obstacle<double>::point(tip - 0.25 * towards).moving_at(0.3 * towards);
+  const ntoa::Obstacle<double> sphere = ntoa::Obstacle<double>::sphere(tip - 0.30 * towards, 0.05).moving_at(0.3 * towards);
+  const WindowRun told = run_window<double>(AvoidanceMode::damper, 1000, V3::Zero(), point, Motion{1.0, true});
+  const WindowRun told_f = run_window<float>(AvoidanceMode::damper, 1000, V3::Zero(), point, Motion{1.0, true});
+  const WindowRun told_q = run_window<ntoa::Q32>(AvoidanceMode::damper, 1000, V3::Zero(), point, Motion{1.0, true});
+  const WindowRun told_sphere = run_window<double>(AvoidanceMode::damper, 1000, V3::Zero(), sphere, Motion{1.0, true});
+  const WindowRun positions_only = run_window<double>(AvoidanceMode::damper, 1000, V3::Zero(), point, Motion{1.0, false});
+  print("moving point, told its velocity, double", told);
+  print("moving point, told its velocity, float", told_f);
+  print("moving point, told its velocity, Q31.32", told_q);
+  print("moving sphere, told its velocity, double", told_sphere);
+  print("moving point, positions only, double", positions_only);
+  for (const WindowRun* r : {&told, &told_f, &told_q, &told_sphere}) {
+    DOUBLES_EQUAL(0.3, r->obstacle_speed_mps, 1e-12);
+    CHECK(r->worst_recursion_excess_m <= 0);
+    CHECK(r->min_distance_m >= ntoa::kSafetyDistance_m - 1e-4);  // measured: within 0.1 mm of d_s, not the margin
+    CHECK(r->active_steps > 0);
+    LONGS_EQUAL(0, r->infeasible_steps);
+    LONGS_EQUAL(0, r->unsolved_steps);
+  }
+  CHECK(positions_only.worst_recursion_excess_m > 1e-4);
+  CHECK(positions_only.min_distance_m < ntoa::kSafetyDistance_m - 0.02);  // measured: 8.5 mm, a fifth of d_s
+  // (the margins here, from the runs' S of 14 to 19 rad/s, are vacuous: the arm dodges at full speed)
 }
 
 // Noise at the joints is invisible to the constraint: the violation may grow, by at most nu / k.

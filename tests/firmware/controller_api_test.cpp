@@ -3,6 +3,7 @@
 // (the fixed-point saturation of one controller never shows in another's).
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "ntoa/ntoa.hpp"
 #include "ntoa/task/paper_scenes.hpp"
@@ -131,6 +132,9 @@ TEST(ControllerApi, AnInvalidObstacleUpdateIsRefusedAndThePreviousSetStays) {
   bad = ntoa::Obstacle<double>::point(V3d(0, 0, 1));
   bad.edges[0].b_m = V3d(0, 0, 2);  // a point whose edge has length
   CHECK_TRUE(c.set_obstacle(0, bad) == ntoa::ConfigStatus::invalid_obstacle);
+  unchanged();
+  bad = ntoa::Obstacle<double>::point(V3d(0, 0, 1)).moving_at(V3d(0, std::numeric_limits<double>::infinity(), 0));
+  CHECK_TRUE(c.set_obstacle(0, bad) == ntoa::ConfigStatus::invalid_obstacle);  // a velocity that is not finite
   unchanged();
   CHECK_TRUE(c.configure(ntoa::pa10_model<double>(), ntoa::SchemeParams<double>::ntoa(-1, 10, 1, kEscape), set) ==
              ntoa::ConfigStatus::invalid_params);  // a refused reconfiguration changes nothing either

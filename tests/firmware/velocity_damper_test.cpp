@@ -30,7 +30,7 @@ using Points = ntoa::CriticalPointSet<double, Model::kLinks, 1>;
 struct Scene {
   Model model = ntoa::pa10_model<double>();
   ntoa::ObstacleSet<double, 1> obstacles;
-  Scene() { obstacles.add(ntoa::paper_point_obstacle()); }
+  explicit Scene(const ntoa::Obstacle<double>& o = ntoa::paper_point_obstacle()) { obstacles.add(o); }
 
   Points points(const Joints& theta) const {
     ntoa::ChainPose<double, 7> pose;
@@ -41,6 +41,17 @@ struct Scene {
   }
   double distance(const Joints& theta, int k) const { return points(theta).points[static_cast<std::size_t>(k)].distance_m; }
 };
+
+// The point whose damper_bound(distance) is b (to rounding: a compiler may fuse the bound's product and
+// difference in one place and not the other).
+int point_of_bound(const Points& points, const ntoa::DamperParams<double>& p, double b) {
+  const auto gap = [&](int i) { return std::fabs(ntoa::damper_bound(p, points.points[static_cast<std::size_t>(i)].distance_m) - b); };
+  int k = 0;
+  for (int m = 1; m < points.count; ++m) {
+    if (gap(m) < gap(k)) k = m;
+  }
+  return k;
+}
 
 struct Damper {
   ntoa::Matrix<double, kRows, 7> c = ntoa::Matrix<double, kRows, 7>::Zero();
@@ -58,7 +69,10 @@ Damper damper_rows(const Scene& s, const Joints& theta, const ntoa::DamperParams
   ntoa::DistanceBranches<double, kRows> branches;
   ntoa::collect_distance_branches(s.model, pose, s.obstacles, points, p.influence_m, branches);
   Damper d;
-  for (int i = 0; i < branches.size(); ++i) ntoa::set_damper_row(s.model, pose, branches[i], ntoa::damper_law(p), d.c, d.b, d.rows++);
+  for (int i = 0; i < branches.size(); ++i) {
+    const ntoa::Vector3<double>* v = ntoa::velocity_if_moving(s.obstacles, branches[i].obstacle);
+    ntoa::set_damper_row(s.model, pose, branches[i], ntoa::damper_law(p), v, d.c, d.b, d.rows++);
+  }
   return d;
 }
 
@@ -103,12 +117,7 @@ TEST(VelocityDamper, EachRowIsTheRateOfItsCriticalPointsDistance) {
     const Points points = s.points(theta);
     LONGS_EQUAL(points.count, d.rows);  // one row per link (one obstacle)
     for (int row = 0; row < points.count; ++row) {
-      int k = 0;  // the row's point: the one whose damper_bound(distance) is the row's b (to rounding: a
-                  // compiler may fuse the bound's product and difference in one place and not the other)
-      for (int m = 1; m < points.count; ++m) {
-        const auto gap = [&](int i) { return std::fabs(ntoa::damper_bound(wide, points.points[static_cast<std::size_t>(i)].distance_m) - d.b(row)); };
-        if (gap(m) < gap(k)) k = m;
-      }
+      const int k = point_of_bound(points, wide, d.b(row));
       const double eps = 1e-6;
       const double rate = (s.distance(theta + eps * qd, k) - s.distance(theta - eps * qd, k)) / (2 * eps);
       worst = std::max(worst, std::fabs(d.c.row(row).dot(qd) - rate));
@@ -117,6 +126,41 @@ TEST(VelocityDamper, EachRowIsTheRateOfItsCriticalPointsDistance) {
     }
   }
   std::printf("\n  %d damper rows against central differences of the distance: max |n^T J_C qd - d'| = %.2e", rows_checked, worst);
+  CHECK(worst < 1e-6);
+}
+
+// A moving obstacle's row asks for its approach rate on top of the damper's: b - damper_bound(d) is the rate
+// at which the obstacle's own motion closes d (against central differences of d with the obstacle moved).
+TEST(VelocityDamper, AMovingObstaclesRowAddsTheRateAtWhichItComesCloser) {
+  const ntoa::DamperParams<double> wide{1.0, 10.0, 0.05};
+  std::mt19937_64 rng(22);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  double worst = 0, largest = 0;
+  int rows_checked = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    const ntoa::Vector3<double> v(normal(rng), normal(rng), normal(rng));
+    const ntoa::Vector3<double> centre = ntoa::paper_point_obstacle().edges[0].a_m;
+    const ntoa::Obstacle<double> still = trial % 2 == 0 ? ntoa::paper_point_obstacle() : ntoa::Obstacle<double>::sphere(centre, 0.05);
+    const Scene s_still(still), s_moving(still.moving_at(v));
+    Joints theta = ntoa::paper_initial_joints();
+    for (int j = 0; j < 7; ++j) theta(j) += 0.3 * normal(rng);
+    const Damper d_still = damper_rows(s_still, theta, wide), d_moving = damper_rows(s_moving, theta, wide);
+    LONGS_EQUAL(d_still.rows, d_moving.rows);
+    CHECK_TRUE(d_still.c == d_moving.c);  // the joints' part does not depend on the obstacle's motion
+    const Points points = s_still.points(theta);
+    for (int row = 0; row < d_still.rows; ++row) {
+      const int k = point_of_bound(points, wide, d_still.b(row));
+      const double eps = 1e-6;
+      const Scene ahead(still.translated(eps * v)), behind(still.translated(-eps * v));
+      const double closing = -(ahead.distance(theta, k) - behind.distance(theta, k)) / (2 * eps);
+      worst = std::max(worst, std::fabs((d_moving.b(row) - d_still.b(row)) - closing));
+      largest = std::max(largest, std::fabs(closing));
+      ++rows_checked;
+    }
+  }
+  std::printf("\n  %d moving-obstacle rows against central differences: max |b - bound - closing rate| = %.2e (rates up to %.2f m/s)",
+              rows_checked, worst, largest);
+  CHECK(largest > 0.5);  // the obstacles did move the distances
   CHECK(worst < 1e-6);
 }
 

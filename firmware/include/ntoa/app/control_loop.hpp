@@ -61,16 +61,16 @@ constexpr bool within_zero_to_pi(double v) {
   return bits == kNegativeZero || bits <= __builtin_bit_cast(std::uint64_t, 3.14159265358979323846);
 }
 
-struct LoopConfig {
-  int max_missed_cycles = 1;           // a joint's newest sample may be this many cycles old (bridged by prediction);
-                                       // 0 .. kMaxMissedCyclesLimit, and the E2E checkers accept max_missed_cycles
-                                       // lost frames in a row: one setting for both
+struct LoopConfig {  // (members widest first: no padding)
   double position_margin_rad = 0.1;    // accepted beyond the joint limits before a frame counts as out of range
   TimingConfig timing{};               // period, compute budget, overrun threshold
   // Publishing periods, no shorter than the message table budgets (protocol/messages.hpp: the bus load).
   int controller_state_every = protocol::kControllerStateEveryCycles;  // cycles between CONTROLLER_STATE frames (also on each change)
   int heartbeat_every = protocol::kHeartbeatEveryCycles;               // cycles between heartbeats
   int nmt_start_every = protocol::kNmtStartEveryCycles;                // while waiting for drives: cycles between NMT "start all nodes"
+  int max_missed_cycles = 1;  // a joint's newest sample may be this many cycles old (bridged by prediction);
+                              // 0 .. kMaxMissedCyclesLimit, and the E2E checkers accept max_missed_cycles
+                              // lost frames in a row: one setting for both
 
   // The first field out of its range, or none: a period and a budget > 0 (a budget beyond the period never
   // trips: a configuration that measures), at least one overrun before a trip, the sample age within its
@@ -427,7 +427,6 @@ class ControlLoop {
   CycleTiming timing_{};
   LoopState state_ = LoopState::init;
   FaultReason fault_ = FaultReason::none;
-  int fault_joint_ = 0;
   LoopConfigField refused_field_ = LoopConfigField::none;
 
   // The damper mode's h k above 1 at the configured period (clearance_margin.hpp's premise). The period in
@@ -451,6 +450,7 @@ class ControlLoop {
   typename Controller::Result last_result_{};
   std::array<std::uint32_t, static_cast<std::size_t>(Reject::count)> rejected_{};
   std::uint32_t send_failures_ = 0, stale_joint_cycles_ = 0;
+  int fault_joint_ = 0;  // (beside the counters: no padding before the 64-bit ones for 7 joints)
   std::uint64_t cycles_ = 0, cycles_in_state_ = 0;
 
   // E2E tolerates as many lost frames in a row as a sample may be old (counter delta max_missed + 1); the

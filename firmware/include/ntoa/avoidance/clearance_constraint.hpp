@@ -2,9 +2,10 @@
 // velocity of eq. 6): the joint velocity closest to NTOA's tracking command J^+ v_task (the objective of
 // velocity_damper.hpp) that keeps every velocity-damper row and the joint velocity bounds,
 //   minimise 1/2 |J (qd - qd_t)|^2 + mu/2 |qd - qd_t|^2,   qd_t = J^+ v_task
-//   subject to  n_i^T J_Ci qd >= -xi (d_i - d_s) / (d_i' - d_s),   lower_j <= qd_j <= upper_j,
+//   subject to  n_i^T J_Ci qd >= -xi (d_i - d_s) / (d_i' - d_s) + n_i^T v_obstacle,   lower_j <= qd_j <= upper_j,
 // solved by DenseQp. When no command meets them all (the arm cannot move away fast enough within its
-// bounds), the least-violating one: the damper rows relaxed by one common slack t >= 0 (a rate, m/s),
+// bounds: from below d_s, or from an obstacle that comes closer faster than the arm can retreat), the
+// least-violating one: the damper rows relaxed by one common slack t >= 0 (a rate, m/s),
 //   minimise the same + rho t + 1/2 t^2   subject to   n_i^T J_Ci qd + t >= b_i,  the bounds held exactly,
 // whose rho (1000) is far above the objective's slope over the bounded velocities, so t is the least
 // common violation the bounds allow. The slack is a variable of the one solver in both phases: in the
@@ -88,7 +89,10 @@ class ClearanceSolver {
     int rows = 0;
     collect_distance_branches(model, pose, obstacles, critical, params.influence_m, branches_);
     const DamperLaw<Scalar> law = damper_law(params);
-    for (int i = 0; i < branches_.size(); ++i) set_damper_row(model, pose, branches_[i], law, c_, b_, rows++);
+    for (int i = 0; i < branches_.size(); ++i) {
+      const CriticalPoint<Scalar>& branch = branches_[i];
+      set_damper_row(model, pose, branch, law, velocity_if_moving(obstacles, branch.obstacle), c_, b_, rows++);
+    }
     out.damper_rows = branches_.size();
     out.dropped_damper_rows = branches_.dropped();
     const QpStatus first = qp_.solve_factored(factor_, minimum_, box_, c_, b_, rows, x_);

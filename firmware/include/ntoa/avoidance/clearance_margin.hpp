@@ -2,9 +2,10 @@
 // control period h, derived in docs/math.md ("The discrete-time margin"). With e = d - d_s, k = xi / (d_i' -
 // d_s) and a command qd held for one period, each period gives
 //   e_{n+1} >= (1 - h k) e_n - c,    c = h^2 B / 2 + h nu,
-// where B = R S^2 bounds how fast the distance's rate can change under the held command (S = sum_j |qd_j|,
-// R = 3 reach + 2 (d_i' + obstacle radius): the obstacle point seen from a link turns about the joint axes)
-// and nu is the rate at which an unmodelled joint velocity (the noise of eq. 7 at the joints) changes d.
+// where B = R S^2 + 2 S w bounds how fast the distance's rate can change under the held command (S = sum_j
+// |qd_j|, R = 3 reach + 2 (d_i' + obstacle radius): the obstacle point seen from a link turns about the
+// joint axes; w the speed of an obstacle moving at constant velocity, seen from a link that turns at up to
+// S) and nu is the rate at which an unmodelled joint velocity (the noise of eq. 7 at the joints) changes d.
 // For h k <= 1 and e_0 >= 0,
 //   e_n >= -c / (h k)  at the samples,   and  >= -(c / (h k) + c)  between them:
 // the margin. Proven for point and sphere obstacles and links within one body (the distance to a convex
@@ -53,13 +54,13 @@ struct ClearanceMargin {
 };
 
 // The margin at period h for a turning radius R (turning_radius_m), joint speeds summing to at most
-// `speed_sum_radps` (joint_speed_sum_limit_radps, or a run's largest) and an unmodelled distance rate of at
-// most `noise_rate_mps`.
+// `speed_sum_radps` (joint_speed_sum_limit_radps, or a run's largest), an unmodelled distance rate of at
+// most `noise_rate_mps` and obstacles moving at constant velocities of at most `obstacle_speed_mps`.
 inline ClearanceMargin clearance_margin(const DamperParams<double>& p, double period_s, double turning_radius_m,
-                                        double speed_sum_radps, double noise_rate_mps = 0) {
+                                        double speed_sum_radps, double noise_rate_mps = 0, double obstacle_speed_mps = 0) {
   ClearanceMargin m;
   const double k = p.gain_xi / (p.influence_m - p.safe_m);
-  m.curvature_mps2 = turning_radius_m * speed_sum_radps * speed_sum_radps;
+  m.curvature_mps2 = speed_sum_radps * (turning_radius_m * speed_sum_radps + 2 * obstacle_speed_mps);
   m.per_period_m = 0.5 * period_s * period_s * m.curvature_mps2 + period_s * noise_rate_mps;
   m.valid = period_s > 0 && period_s * k <= 1.0;
   m.margin_m = m.per_period_m / (period_s * k) + m.per_period_m;

@@ -2,8 +2,9 @@
 // velocity: for every critical point C_i (critical_points.hpp) whose distance d_i lies inside the influence
 // distance d_i', the velocity damper of Faverjon & Tournassoud (1987)
 //   n_i^T J_Ci(theta) qd - n_i^T v_obstacle >= -xi (d_i - d_s) / (d_i' - d_s),
-// n_i the unit vector from the obstacle to C_i (so n_i^T J_Ci qd is the rate of d_i), with the joint
-// velocity bounds |qd_j| <= qd_max_j; and the QP that tracks NTOA's command as closely as these allow:
+// n_i the unit vector from the obstacle to C_i and v_obstacle the obstacle's velocity (Obstacle::velocity_mps),
+// so n_i^T J_Ci qd - n_i^T v_obstacle is the rate of d_i; with the joint velocity bounds |qd_j| <= qd_max_j;
+// and the QP that tracks NTOA's command as closely as these allow:
 //   minimise 1/2 |J (qd - qd_t)|^2 + mu/2 |qd - qd_t|^2,   qd_t = J^+ v_task   (H = J^T J + mu I, positive definite)
 // whose unconstrained minimum is qd_t itself, the paper's tracking command: where no constraint is active
 // the mode changes nothing, and a constraint is met first through the null space (mu is small).
@@ -50,16 +51,25 @@ Scalar damper_gain_per_period(const DamperParams<Scalar>& p, Scalar period_s) {
   return period_s * damper_law(p).gain_per_s;
 }
 
-// Row `row` for critical point cp (off the obstacle's centre line: axis_distance_m > 0): c = (J_Ci^T n)^T in
-// the first Joints columns, b = law.bound(d).
+// Row `row` for critical point cp (off the obstacle's centre line: axis_distance_m > 0) of an obstacle moving
+// at *obstacle_velocity_mps (nullptr: a still one, no products): c = (J_Ci^T n)^T in the first Joints
+// columns, b = law.bound(d) + n^T v_obstacle (an obstacle coming closer asks the point to move away at
+// least as fast).
 template <typename Scalar, int Joints, int Links, unsigned Features, unsigned PoseFeatures, int M, int Cols>
 void set_damper_row(const RobotModel<Scalar, Joints, Links, Features>& model, const ChainPose<Scalar, Joints, PoseFeatures>& pose,
-                    const CriticalPoint<Scalar>& cp, const DamperLaw<Scalar>& law, Matrix<Scalar, M, Cols>& c, Vector<Scalar, M>& b,
-                    int row) {
+                    const CriticalPoint<Scalar>& cp, const DamperLaw<Scalar>& law, const Vector3<Scalar>* obstacle_velocity_mps,
+                    Matrix<Scalar, M, Cols>& c, Vector<Scalar, M>& b, int row) {
   static_assert(Cols >= Joints, "a column per joint");
   const Vector3<Scalar> n = (Scalar(1) / cp.axis_distance_m) * (cp.on_link_m - cp.on_obstacle_m);  // one quotient
   c.row(row).template head<Joints>() = critical_point_jacobian_transpose_times(model, pose, cp, n).transpose();
   b(row) = law.bound(cp.distance_m);
+  if (obstacle_velocity_mps != nullptr) b(row) += n.dot(*obstacle_velocity_mps);
+}
+
+// The velocity set_damper_row takes for obstacle o of a set: nullptr for a still one.
+template <typename Scalar, int Capacity>
+const Vector3<Scalar>* velocity_if_moving(const ObstacleSet<Scalar, Capacity>& obstacles, int o) {
+  return obstacles.is_moving(o) ? &obstacles[o].velocity_mps : nullptr;
 }
 
 // The tracking QP's objective 1/2 (qd - qd_t)^T H (qd - qd_t), H = J^T J + mu I, qd_t = J^+ v_task, in the

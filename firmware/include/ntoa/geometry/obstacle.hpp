@@ -2,7 +2,9 @@
 // and a window-shaped obstacle (4.2): a rectangular frame of four edges through which the arm reaches;
 // and their swept-sphere forms: a sphere (a point with a radius) and a capsule (a segment with a radius).
 // Any shape may have a radius: its distances are to the surface, the centre-line distance minus the
-// radius. ObstacleSet holds a fixed number of them; its capacity is part of the type (no heap).
+// radius. An obstacle may move: its velocity is a rigid translation (the damper's rate term, issue 19:
+// velocity_damper.hpp; the escape of the paper does not read it). ObstacleSet holds a fixed number of them;
+// its capacity is part of the type (no heap).
 #pragma once
 
 #include <array>
@@ -25,26 +27,44 @@ template <typename Scalar>
 struct Obstacle {
   static constexpr int kMaxEdges = 4;
 
+  // (kind and edge_count share the first 8 bytes: no padding after a narrow member but there, RAM on the M3)
   ObstacleKind kind = ObstacleKind::point;
-  std::array<Segment<Scalar>, kMaxEdges> edges{};  // a point is one zero-length edge
   int edge_count = 0;
-  Scalar radius_m{};  // 0 for the paper's shapes
+  std::array<Segment<Scalar>, kMaxEdges> edges{};  // a point is one zero-length edge
+  Scalar radius_m{};                                // 0 for the paper's shapes
+  Vector3<Scalar> velocity_mps = Vector3<Scalar>::Zero();  // of every point of the obstacle; zero: it stands still
 
-  static Obstacle point(const Vector3<Scalar>& p_m) { return {ObstacleKind::point, {{{p_m, p_m}}}, 1, Scalar(0)}; }
+  static Obstacle point(const Vector3<Scalar>& p_m) { return of(ObstacleKind::point, {{{p_m, p_m}}}, 1); }
   static Obstacle segment(const Vector3<Scalar>& a_m, const Vector3<Scalar>& b_m) {
-    return {ObstacleKind::segment, {{{a_m, b_m}}}, 1, Scalar(0)};
+    return of(ObstacleKind::segment, {{{a_m, b_m}}}, 1);
   }
   static Obstacle sphere(const Vector3<Scalar>& centre_m, Scalar radius_m) {
-    return {ObstacleKind::sphere, {{{centre_m, centre_m}}}, 1, radius_m};
+    return of(ObstacleKind::sphere, {{{centre_m, centre_m}}}, 1, radius_m);
   }
   static Obstacle capsule(const Vector3<Scalar>& a_m, const Vector3<Scalar>& b_m, Scalar radius_m) {
-    return {ObstacleKind::capsule, {{{a_m, b_m}}}, 1, radius_m};
+    return of(ObstacleKind::capsule, {{{a_m, b_m}}}, 1, radius_m);
+  }
+  // This obstacle moving at v_mps.
+  Obstacle moving_at(const Vector3<Scalar>& v_mps) const {
+    Obstacle out = *this;
+    out.velocity_mps = v_mps;
+    return out;
+  }
+  // This obstacle displaced by offset_m (its velocity kept): where it is after t at its velocity, offset = v t.
+  Obstacle translated(const Vector3<Scalar>& offset_m) const {
+    Obstacle out = *this;
+    for (int e = 0; e < edge_count; ++e) {
+      auto& edge = out.edges[static_cast<std::size_t>(e)];
+      edge = {edge.a_m + offset_m, edge.b_m + offset_m};
+    }
+    return out;
   }
   bool is_point_like() const { return kind == ObstacleKind::point || kind == ObstacleKind::sphere; }
+  bool is_moving() const { return velocity_mps(0) != Scalar(0) || velocity_mps(1) != Scalar(0) || velocity_mps(2) != Scalar(0); }
   // The frame through the corners c0 -> c1 -> c2 -> c3 -> c0.
   static Obstacle window(const Vector3<Scalar>& c0, const Vector3<Scalar>& c1, const Vector3<Scalar>& c2,
                          const Vector3<Scalar>& c3) {
-    return {ObstacleKind::window, {{{c0, c1}, {c1, c2}, {c2, c3}, {c3, c0}}}, 4, Scalar(0)};
+    return of(ObstacleKind::window, {{{c0, c1}, {c1, c2}, {c2, c3}, {c3, c0}}}, 4);
   }
   // An axis-aligned window frame in the horizontal plane z = z_m.
   static Obstacle window_in_plane_z(Scalar z_m, Scalar x_min_m, Scalar x_max_m, Scalar y_min_m, Scalar y_max_m) {
@@ -58,20 +78,26 @@ struct Obstacle {
     out.kind = kind;
     out.edge_count = edge_count;
     out.radius_m = scalar_cast<Other>(radius_m);
+    out.velocity_mps = scalar_cast<Other>(velocity_mps);
     for (std::size_t e = 0; e < edges.size(); ++e) out.edges[e] = {scalar_cast<Other>(edges[e].a_m), scalar_cast<Other>(edges[e].b_m)};
     return out;
   }
 
-  // A known kind with its number of edges, finite coordinates, a point-like shape's edge of zero length,
-  // and a finite radius >= 0.
+  // A known kind with its number of edges, finite coordinates and velocity, a point-like shape's edge of
+  // zero length, and a finite radius >= 0.
   bool is_valid() const {
     if (static_cast<std::size_t>(kind) >= kObstacleKindNames.size() || edge_count != edge_count_of(kind)) return false;
-    if (!is_finite_non_negative(radius_m)) return false;
+    if (!is_finite_non_negative(radius_m) || !all_finite(velocity_mps)) return false;
     for (int e = 0; e < edge_count; ++e) {
       const auto& edge = edges[static_cast<std::size_t>(e)];
       if (!all_finite(edge.a_m) || !all_finite(edge.b_m)) return false;
     }
     return !is_point_like() || edges[0].a_m == edges[0].b_m;
+  }
+
+ private:
+  static Obstacle of(ObstacleKind k, const std::array<Segment<Scalar>, kMaxEdges>& e, int count, Scalar radius = Scalar(0)) {
+    return {k, count, e, radius, Vector3<Scalar>::Zero()};
   }
 };
 
@@ -124,6 +150,7 @@ class ObstacleSet {
   bool add(const Obstacle<Scalar>& obstacle) {
     if (count_ >= Capacity || !obstacle.is_valid()) return false;
     rays_[static_cast<std::size_t>(count_)] = edge_rays(obstacle);
+    moving_[static_cast<std::size_t>(count_)] = obstacle.is_moving();
     items_[static_cast<std::size_t>(count_++)] = obstacle;
     return true;
   }
@@ -131,6 +158,7 @@ class ObstacleSet {
   bool replace(int i, const Obstacle<Scalar>& obstacle) {
     if (i < 0 || i >= count_ || !obstacle.is_valid()) return false;
     rays_[static_cast<std::size_t>(i)] = edge_rays(obstacle);
+    moving_[static_cast<std::size_t>(i)] = obstacle.is_moving();
     items_[static_cast<std::size_t>(i)] = obstacle;
     return true;
   }
@@ -139,11 +167,14 @@ class ObstacleSet {
   const Obstacle<Scalar>& operator[](int i) const { return items_[static_cast<std::size_t>(i)]; }
   // The edges of obstacle i in ray form, derived once when it was added.
   const EdgeRays<Scalar>& rays(int i) const { return rays_[static_cast<std::size_t>(i)]; }
+  // Whether obstacle i has a velocity, decided once when it was added (a flag the step reads per row).
+  bool is_moving(int i) const { return moving_[static_cast<std::size_t>(i)]; }
 
  private:
   std::array<Obstacle<Scalar>, Capacity> items_{};
   std::array<EdgeRays<Scalar>, Capacity> rays_{};
   int count_ = 0;
+  std::array<bool, Capacity> moving_{};  // (after count_: in its padding for up to 4 obstacles)
 };
 
 }  // namespace ntoa
