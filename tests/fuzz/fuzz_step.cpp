@@ -1,7 +1,8 @@
 // Fuzz target: the bounded SVD and the NTOA step on arbitrary numbers. The input's bytes are read as
 // doubles (so NaN, Inf, subnormals and 1e308 come up on their own): 7 joint angles, r_d, r_d_dot and an
 // integral state for the step of each scalar type (double, float, Q31.32), in the paper's escape and in the
-// damper mode (issue 19: the clearance QP), and a 3x7 matrix for the SVD.
+// damper mode (issue 19: the clearance QP), a 3x7 matrix for the SVD, then the window's velocity (a moving
+// obstacle: the damper rows' rate term; a velocity that is not finite is refused as invalid_obstacle).
 // Properties: non-finite input gives status invalid_input and a zero command; otherwise the command is
 // finite and within every joint's velocity limit; the SVD of a finite matrix reports finite, non-negative,
 // sorted singular values within its sweep cap, and flags as invalid input a non-finite matrix and one whose
@@ -39,7 +40,7 @@ bool finite(double v) { return std::isfinite(v); }
 
 template <typename Scalar, ntoa::AvoidanceMode Mode>
 void check_step(const ntoa::Vector<double, 7>& theta, const ntoa::Vector3<double>& r_d, const ntoa::Vector3<double>& v_d,
-                const ntoa::Vector3<double>& integral) {
+                const ntoa::Vector3<double>& integral, const ntoa::Vector3<double>& obstacle_velocity) {
   using Controller = ntoa::NtoaController<ntoa::Pa10Model<Scalar>, 1, ntoa::kPositionTask, ntoa::controller_feature::kAll>;
   static Controller controller;
   static bool configured = false;
@@ -52,6 +53,10 @@ void check_step(const ntoa::Vector<double, 7>& theta, const ntoa::Vector3<double
                     ntoa::ConfigStatus::ok);
     configured = true;
   }
+  const ntoa::Vector3<Scalar> velocity = ntoa::scalar_cast<Scalar>(obstacle_velocity);
+  const auto moving = ntoa::paper_window_obstacle().template cast<Scalar>().moving_at(velocity);
+  const ntoa::ConfigStatus set = controller.set_obstacle(0, moving);
+  NTOA_FUZZ_CHECK(set == (ntoa::all_finite(velocity) ? ntoa::ConfigStatus::ok : ntoa::ConfigStatus::invalid_obstacle));
   // A double beyond the scalar's range is not finite once converted (float overflows to Inf; Q31.32
   // saturates, which is finite): the property is judged on the values the controller receives.
   const typename Controller::Input in{ntoa::scalar_cast<Scalar>(theta), ntoa::scalar_cast<Scalar>(r_d), ntoa::scalar_cast<Scalar>(v_d)};
@@ -106,13 +111,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (int i = 0; i < 3; ++i) r_d(i) = n.next();
   for (int i = 0; i < 3; ++i) v_d(i) = n.next();
   for (int i = 0; i < 3; ++i) integral(i) = n.next();
+  Numbers tail = n;
+  for (int i = 0; i < 21; ++i) (void)tail.next();  // past the SVD's numbers: the corpus keeps its meaning
+  ntoa::Vector3<double> obstacle_velocity;
+  for (int i = 0; i < 3; ++i) obstacle_velocity(i) = tail.next();
   constexpr auto escape = ntoa::AvoidanceMode::escape, damper = ntoa::AvoidanceMode::damper;
-  check_step<double, escape>(theta, r_d, v_d, integral);
-  check_step<float, escape>(theta, r_d, v_d, integral);
-  check_step<ntoa::Q32, escape>(theta, r_d, v_d, integral);
-  check_step<double, damper>(theta, r_d, v_d, integral);
-  check_step<float, damper>(theta, r_d, v_d, integral);
-  check_step<ntoa::Q32, damper>(theta, r_d, v_d, integral);
+  check_step<double, escape>(theta, r_d, v_d, integral, obstacle_velocity);
+  check_step<float, escape>(theta, r_d, v_d, integral, obstacle_velocity);
+  check_step<ntoa::Q32, escape>(theta, r_d, v_d, integral, obstacle_velocity);
+  check_step<double, damper>(theta, r_d, v_d, integral, obstacle_velocity);
+  check_step<float, damper>(theta, r_d, v_d, integral, obstacle_velocity);
+  check_step<ntoa::Q32, damper>(theta, r_d, v_d, integral, obstacle_velocity);
   check_svd(n);
   return 0;
 }

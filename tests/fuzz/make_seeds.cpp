@@ -2,7 +2,7 @@
 //   frames/   valid frames of every message from the protocol's encoders, and the frame stream a loopback
 //             run puts on the bus (what candump records on a real bus), in the target's input format;
 //   app/      operation sequences for the receive path: quiet cycles, protected states, arbitrary frames;
-//   step/     the paper's start, the circle's points, a stretched (singular) arm, NaN / Inf / huge values;
+//   step/     the paper's start, the circle's points, a stretched (singular) arm, NaN / Inf / huge values, the window moving;
 //   scenario/ the built-in scenes as JSON (written by hand below) and the test suite's scenario files.
 // Usage: ntoa-fuzz-seeds <dir> <scenario files...>
 #include <cmath>
@@ -117,13 +117,15 @@ void step_seeds(const std::string& dir) {
   const auto theta0 = ntoa::paper_initial_joints();
   const auto path = ntoa::paper_circle();
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  const auto seed = [&](const std::string& name, const ntoa::Vector<double, 7>& theta, const ntoa::Vector3<double>& r_d, double extra) {
+  const auto seed = [&](const std::string& name, const ntoa::Vector<double, 7>& theta, const ntoa::Vector3<double>& r_d, double extra,
+                        const ntoa::Vector3<double>& obstacle_velocity = ntoa::Vector3<double>::Zero()) {
     Bytes b;
     for (int i = 0; i < 7; ++i) append_double(b, theta(i));
     for (int i = 0; i < 3; ++i) append_double(b, r_d(i));
     for (int i = 0; i < 3; ++i) append_double(b, 0.0);
     for (int i = 0; i < 3; ++i) append_double(b, extra);
     for (int i = 0; i < 21; ++i) append_double(b, std::sin(0.3 * i + extra));
+    for (int i = 0; i < 3; ++i) append_double(b, obstacle_velocity(i));
     write(dir + "/" + name, b);
   };
   seed("paper_start", theta0, path.position_m(0.0), 0.0);
@@ -134,6 +136,10 @@ void step_seeds(const std::string& dir) {
   seed("nan_joint", bad, path.position_m(0.0), 0.0);
   seed("inf_integral", theta0, path.position_m(0.0), inf);
   seed("huge", theta0 * 1e300, path.position_m(0.0), 1e300);
+  // The window moving: down onto the arm at 0.3 m/s, faster than the arm can retreat, and not finite.
+  seed("window_coming_down", theta0, path.position_m(0.0), 0.0, ntoa::Vector3<double>(0, 0, -0.3));
+  seed("window_too_fast", theta0, path.position_m(0.0), 0.0, ntoa::Vector3<double>(0, 0, -50));
+  seed("window_velocity_nan", theta0, path.position_m(0.0), 0.0, ntoa::Vector3<double>(nan, 0, 0));
 }
 
 void scenario_seeds(const std::string& dir, int argc, char** argv) {

@@ -50,22 +50,22 @@ class E2eProtector {
   std::uint8_t counter_ = 0;
 };
 
-// Receiver side: checks CRC and counter. The first valid frame (or the first after resync()) is
-// accepted with any counter value.
-class E2eChecker {
- public:
-  constexpr E2eChecker(std::uint16_t data_id, std::uint8_t max_delta) : data_id_(data_id), max_delta_(max_delta) {}
+// The receiver's judgement of a counter of `Modulus` values (16 here, 256 in the CRC-16 profile of
+// e2e_long.hpp) in a frame whose CRC held. The first counter (or the first after resync()) is accepted
+// with any value; then one that advanced by 1 is ok, by 2 .. max_delta ok_some_lost.
+template <unsigned Modulus>
+class AliveCounter {
+  static_assert(Modulus == 16 || Modulus == 256, "a nibble or a byte");
 
-  E2eStatus check(const std::uint8_t* payload, std::size_t length) {
-    if (length < 2) return E2eStatus::too_short;
-    if (payload[0] != e2e_crc(data_id_, payload, length)) return E2eStatus::wrong_crc;
-    const std::uint8_t counter = payload[1] & 0x0Fu;
+ public:
+  explicit constexpr AliveCounter(std::uint8_t max_delta) : max_delta_(max_delta) {}
+  E2eStatus judge(std::uint8_t counter) {
     if (!synchronised_) {
       synchronised_ = true;
       last_ = counter;
       return E2eStatus::ok;
     }
-    const std::uint8_t delta = static_cast<std::uint8_t>((counter - last_) & 0x0Fu);
+    const auto delta = static_cast<std::uint8_t>(static_cast<unsigned>(counter - last_) & (Modulus - 1u));
     if (delta == 0) return E2eStatus::repeated;
     if (delta > max_delta_) return E2eStatus::wrong_sequence;
     last_ = counter;
@@ -74,10 +74,26 @@ class E2eChecker {
   void resync() { synchronised_ = false; }
 
  private:
-  std::uint16_t data_id_;
   std::uint8_t max_delta_;
   std::uint8_t last_ = 0;
   bool synchronised_ = false;
+};
+
+// Receiver side: checks CRC and counter.
+class E2eChecker {
+ public:
+  constexpr E2eChecker(std::uint16_t data_id, std::uint8_t max_delta) : data_id_(data_id), counter_(max_delta) {}
+
+  E2eStatus check(const std::uint8_t* payload, std::size_t length) {
+    if (length < 2) return E2eStatus::too_short;
+    if (payload[0] != e2e_crc(data_id_, payload, length)) return E2eStatus::wrong_crc;
+    return counter_.judge(payload[1] & 0x0Fu);
+  }
+  void resync() { counter_.resync(); }
+
+ private:
+  std::uint16_t data_id_;
+  AliveCounter<16> counter_;
 };
 
 }  // namespace ntoa::protocol

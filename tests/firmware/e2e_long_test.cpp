@@ -1,0 +1,181 @@
+// The CRC-16 end-to-end profile for long frames (protocol/e2e_long.hpp, in the manner of AUTOSAR E2E
+// Profile 5): CRC-16/CCITT-FALSE against its catalogue check value and AUTOSAR's published examples, the
+// header's layout against a frame worked with Python's binascii.crc_hqx, every fault class (repetition,
+// loss, sequence, masquerade, corruption: every 1- and 2-bit error of a 64-byte frame, every 3-bit error of
+// a 16-byte one: the polynomial's Hamming distance of 4; the number of undetected 4-bit errors of a
+// 64-byte frame, which docs/protocol.md's residual error rate uses) and the counter's wrap.
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "ntoa/protocol/e2e_long.hpp"
+#include "ntoa/protocol/messages.hpp"
+
+#include <CppUTest/TestHarness.h>
+
+using namespace ntoa::protocol;
+
+namespace {
+
+// The bit-serial definition, a byte at a time.
+std::uint16_t crc16_by_definition(const std::uint8_t* data, std::size_t length) {
+  std::uint16_t reg = kCrc16Init;
+  for (std::size_t i = 0; i < length; ++i) reg = crc16_bits(reg, data[i], 8);
+  return reg;
+}
+
+// Whether a frame with the bits `flips` flipped passes the check (a fresh checker: the CRC alone decides).
+template <std::size_t N>
+bool passes_with_flips(const std::uint8_t (&frame)[N], std::uint16_t id, std::initializer_list<std::size_t> flips) {
+  std::uint8_t g[N];
+  std::memcpy(g, frame, N);
+  for (const std::size_t bit : flips) g[bit / 8] = static_cast<std::uint8_t>(g[bit / 8] ^ (1u << (bit % 8)));
+  E2eLongChecker rx(id, 1);
+  return rx.check(g, N) != E2eStatus::wrong_crc;
+}
+
+}  // namespace
+
+TEST_GROUP(E2eLong){};
+
+TEST(E2eLong, Crc16CcittFalseCheckValues) {
+  const char* check = "123456789";
+  LONGS_EQUAL(0x29B1, crc16_ccitt_false(reinterpret_cast<const std::uint8_t*>(check), 9));
+  // AUTOSAR's published examples for CRC16 (CCITT-FALSE).
+  const std::uint8_t zeros[4] = {0, 0, 0, 0};
+  LONGS_EQUAL(0x84C0, crc16_ccitt_false(zeros, 4));
+  const std::uint8_t ones[4] = {0xFF, 0xFF, 0xFF, 0xFF};
+  LONGS_EQUAL(0x1D0F, crc16_ccitt_false(ones, 4));
+  const std::uint8_t mixed[3] = {0xF2, 0x01, 0x83};
+  LONGS_EQUAL(0xD374, crc16_ccitt_false(mixed, 3));
+  // The nibble table against the bit-serial definition.
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::uint8_t data[64];
+    const std::size_t length = rng() % 65;
+    for (std::size_t i = 0; i < length; ++i) data[i] = static_cast<std::uint8_t>(rng());
+    LONGS_EQUAL(crc16_by_definition(data, length), crc16_ccitt_false(data, length));
+  }
+}
+
+// Bytes 0..15 = 0, 1, .., 15 with the counter (byte 2) at 7 and data id 0x0123: CRC 0xCBFA, from Python's
+// binascii.crc_hqx(bytes 2..15 + [0x23, 0x01], 0xFFFF), stored low byte first.
+TEST(E2eLong, TheHeaderIsTheProfilesLayout) {
+  std::uint8_t f[16];
+  for (int i = 0; i < 16; ++i) f[i] = static_cast<std::uint8_t>(i);
+  E2eLongProtector tx(0x0123);
+  for (int k = 0; k < 8; ++k) tx.protect(f, sizeof f);  // counters 0 .. 7
+  LONGS_EQUAL(7, f[2]);
+  LONGS_EQUAL(0xFA, f[0]);
+  LONGS_EQUAL(0xCB, f[1]);
+  for (int i = 3; i < 16; ++i) LONGS_EQUAL(i, f[i]);  // the data untouched
+}
+
+TEST(E2eLong, DetectsEveryFaultClass) {
+  const std::uint16_t id = kJointCommandId;
+  E2eLongProtector tx(id);
+  E2eLongChecker rx(id, 2);  // one lost frame may be bridged
+  std::uint8_t f[32] = {};
+  const auto next = [&] {
+    for (std::size_t i = kE2eLongHeaderBytes; i < sizeof f; ++i) f[i] = static_cast<std::uint8_t>(f[i] + 3 * i + 1);
+    tx.protect(f, sizeof f);
+  };
+  next();
+  CHECK_TRUE(rx.check(f, sizeof f) == E2eStatus::ok);
+  CHECK_TRUE(rx.check(f, sizeof f) == E2eStatus::repeated);
+  next();
+  next();  // one frame lost
+  CHECK_TRUE(rx.check(f, sizeof f) == E2eStatus::ok_some_lost);
+  next();
+  next();
+  next();  // two lost: beyond the tolerance
+  CHECK_TRUE(rx.check(f, sizeof f) == E2eStatus::wrong_sequence);
+  rx.resync();
+  CHECK_TRUE(rx.check(f, sizeof f) == E2eStatus::ok);
+  CHECK_TRUE(rx.check(f, 2) == E2eStatus::too_short);
+  // Masquerade: the same frame under any other id of the message table fails.
+  for (const std::uint16_t other : {kSyncId, kControllerStateId, static_cast<std::uint16_t>(kHeartbeatBase + kControllerNode),
+                                    static_cast<std::uint16_t>(kJointStateBase + 1), static_cast<std::uint16_t>(kJointCommandId ^ 0x100u)}) {
+    E2eLongChecker wrong(other, 2);
+    CHECK_TRUE(wrong.check(f, sizeof f) == E2eStatus::wrong_crc);
+  }
+  // 16 frames lost: the counter is 8 bits wide, so this is a jump of 17, not a step of 1.
+  for (int k = 0; k < 17; ++k) next();
+  CHECK_TRUE(rx.check(f, sizeof f) == E2eStatus::wrong_sequence);
+  rx.resync();
+  // The counter wraps from 255 to 0 as one step.
+  for (int k = 0; k < 300; ++k) {
+    next();
+    CHECK_TRUE(rx.check(f, sizeof f) == E2eStatus::ok);
+  }
+}
+
+TEST(E2eLong, EveryErrorOfUpToThreeBitsIsDetected) {
+  std::uint8_t long_frame[64] = {}, short_frame[16] = {};
+  std::mt19937 rng(7);
+  for (auto& b : long_frame) b = static_cast<std::uint8_t>(rng());
+  for (auto& b : short_frame) b = static_cast<std::uint8_t>(rng());
+  E2eLongProtector(kJointCommandId).protect(long_frame, sizeof long_frame);
+  E2eLongProtector(kJointCommandId).protect(short_frame, sizeof short_frame);
+  CHECK_TRUE(passes_with_flips(long_frame, kJointCommandId, {}));
+  long undetected = 0, tried = 0;
+  const std::size_t long_bits = 8 * sizeof long_frame, short_bits = 8 * sizeof short_frame;
+  for (std::size_t a = 0; a < long_bits; ++a) {
+    undetected += passes_with_flips(long_frame, kJointCommandId, {a}) ? 1 : 0;
+    for (std::size_t b = a + 1; b < long_bits; ++b, ++tried) undetected += passes_with_flips(long_frame, kJointCommandId, {a, b}) ? 1 : 0;
+  }
+  for (std::size_t a = 0; a < short_bits; ++a) {
+    for (std::size_t b = a + 1; b < short_bits; ++b) {
+      for (std::size_t c = b + 1; c < short_bits; ++c, ++tried) undetected += passes_with_flips(short_frame, kJointCommandId, {a, b, c}) ? 1 : 0;
+    }
+  }
+  std::printf("\n  %ld 2- and 3-bit errors (64- and 16-byte frames), %ld undetected", tried, undetected);
+  LONGS_EQUAL(0, undetected);
+}
+
+// The CRC is linear: an error pattern goes undetected exactly when the XOR of its bits' syndromes (the CRC of
+// the pattern alone, from a zero register) is 0. The syndromes of the 512 single bits of a 64-byte frame are
+// distinct and non-zero (every 1- and 2-bit error detected), so each undetected 4-bit error {a, b, c, d}
+// is one of the 3 ways to split it into two pairs with equal pair syndromes: A_4 = sum_v C(n_v, 2) / 3 over
+// the pairs' syndrome values v. Cross-checked by brute force on a 12-byte frame (96 bits, 3.3 million 4-sets).
+namespace {
+std::vector<std::uint16_t> bit_syndromes(std::size_t bytes) {
+  std::vector<std::uint16_t> s;
+  std::vector<std::uint8_t> e(bytes, 0);
+  for (std::size_t bit = 0; bit < 8 * bytes; ++bit) {
+    e[bit / 8] = static_cast<std::uint8_t>(1u << (bit % 8));
+    s.push_back(crc16_update(0, e.data(), bytes));
+    e[bit / 8] = 0;
+  }
+  return s;
+}
+long undetected_four_bit_errors(const std::vector<std::uint16_t>& s) {
+  std::vector<long> pairs(65536, 0);
+  for (std::size_t a = 0; a < s.size(); ++a) {
+    for (std::size_t b = a + 1; b < s.size(); ++b) ++pairs[s[a] ^ s[b]];
+  }
+  long sum = 0;
+  for (const long n : pairs) sum += n * (n - 1) / 2;
+  return sum / 3;
+}
+}  // namespace
+
+TEST(E2eLong, TheUndetectedFourBitErrorsAreCounted) {
+  const std::vector<std::uint16_t> small = bit_syndromes(12);
+  long brute = 0;
+  for (std::size_t a = 0; a < small.size(); ++a) {
+    for (std::size_t b = a + 1; b < small.size(); ++b) {
+      for (std::size_t c = b + 1; c < small.size(); ++c) {
+        for (std::size_t d = c + 1; d < small.size(); ++d) brute += (small[a] ^ small[b] ^ small[c] ^ small[d]) == 0 ? 1 : 0;
+      }
+    }
+  }
+  LONGS_EQUAL(brute, undetected_four_bit_errors(small));
+  const long a4 = undetected_four_bit_errors(bit_syndromes(64));
+  std::printf("\n  undetected 4-bit errors: %ld of 12-byte frames, %ld of 64-byte frames (of %.3g 4-bit errors)", brute, a4,
+              512.0 * 511 * 510 * 509 / 24);
+  CHECK(brute > 0);  // the Hamming distance is 4, not more
+  CHECK(a4 > 0);
+}
