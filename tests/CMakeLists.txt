@@ -22,6 +22,7 @@ add_executable(ntoa-tests
   firmware/fixed_point_test.cpp
   firmware/protocol_test.cpp
   firmware/e2e_long_test.cpp
+  firmware/setpoint_interpolator_test.cpp
   firmware/dbc_test.cpp
   hal/loopback_test.cpp
   hal/systick_clock_test.cpp
