@@ -5,18 +5,15 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "ntoa/protocol/crc_shift.hpp"
+
 namespace ntoa::protocol {
 
 constexpr std::uint16_t kCrc16Init = 0xFFFF;
 
 // Bit-serial update of the register by the top `bits` bits of `in` (the definition the table is built from).
 constexpr std::uint16_t crc16_bits(std::uint16_t reg, std::uint8_t in, int bits) {
-  reg = static_cast<std::uint16_t>(reg ^ (static_cast<unsigned>(in) << 8u));
-  for (int bit = 0; bit < bits; ++bit) {
-    const auto shifted = static_cast<std::uint16_t>(reg << 1u);
-    reg = (reg & 0x8000u) != 0 ? static_cast<std::uint16_t>(shifted ^ 0x1021u) : shifted;
-  }
-  return reg;
+  return crc_shift<std::uint16_t, 0x1021>(static_cast<std::uint16_t>(reg ^ (static_cast<unsigned>(in) << 8u)), bits);
 }
 
 // A 16-entry table (32 bytes of flash, against 512 for a byte table): two lookups per byte, one per nibble.

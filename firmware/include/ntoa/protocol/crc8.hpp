@@ -5,20 +5,15 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "ntoa/protocol/crc_shift.hpp"
+
 namespace ntoa::protocol {
 
 constexpr std::uint8_t kCrc8Init = 0xFF;
 constexpr std::uint8_t kCrc8XorOut = 0xFF;
 
-// Continues a running CRC register (before the final XOR) over `data`.
 // Bit-serial update of one byte: the definition (the table below is built from it).
-constexpr std::uint8_t crc8_byte(std::uint8_t reg) {
-  for (int bit = 0; bit < 8; ++bit) {
-    const auto shifted = static_cast<std::uint8_t>(reg << 1u);
-    reg = (reg & 0x80u) != 0 ? static_cast<std::uint8_t>(shifted ^ 0x1Du) : shifted;
-  }
-  return reg;
-}
+constexpr std::uint8_t crc8_byte(std::uint8_t reg) { return crc_shift<std::uint8_t, 0x1D>(reg, 8); }
 
 // 256-byte table computed at compile time: one lookup per byte instead of eight shift-xor steps
 // (about 6x fewer instructions on a Cortex-M for the eight frames of each cycle).
@@ -30,6 +25,7 @@ struct Crc8Table {
 };
 inline constexpr Crc8Table kCrc8Table{};
 
+// Continues a running CRC register (before the final XOR) over `data`.
 constexpr std::uint8_t crc8_update(std::uint8_t reg, const std::uint8_t* data, std::size_t length) {
   for (std::size_t i = 0; i < length; ++i) reg = kCrc8Table.entry[static_cast<std::uint8_t>(reg ^ data[i])];
   return reg;
