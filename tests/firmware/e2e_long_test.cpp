@@ -124,6 +124,7 @@ TEST(E2eLong, EveryErrorOfUpToThreeBitsIsDetected) {
   const std::size_t long_bits = 8 * sizeof long_frame, short_bits = 8 * sizeof short_frame;
   for (std::size_t a = 0; a < long_bits; ++a) {
     undetected += passes_with_flips(long_frame, kJointCommandId, {a}) ? 1 : 0;
+    ++tried;
     for (std::size_t b = a + 1; b < long_bits; ++b, ++tried) undetected += passes_with_flips(long_frame, kJointCommandId, {a, b}) ? 1 : 0;
   }
   for (std::size_t a = 0; a < short_bits; ++a) {
@@ -131,23 +132,27 @@ TEST(E2eLong, EveryErrorOfUpToThreeBitsIsDetected) {
       for (std::size_t c = b + 1; c < short_bits; ++c, ++tried) undetected += passes_with_flips(short_frame, kJointCommandId, {a, b, c}) ? 1 : 0;
     }
   }
-  std::printf("\n  %ld 2- and 3-bit errors (64- and 16-byte frames), %ld undetected", tried, undetected);
+  std::printf("\n  %ld 1- and 2-bit errors of a 64-byte frame and 3-bit errors of a 16-byte one, %ld undetected", tried, undetected);
   LONGS_EQUAL(0, undetected);
 }
 
-// The CRC is linear: an error pattern goes undetected exactly when the XOR of its bits' syndromes (the CRC of
-// the pattern alone, from a zero register) is 0. The syndromes of the 512 single bits of a 64-byte frame are
-// distinct and non-zero (every 1- and 2-bit error detected), so each undetected 4-bit error {a, b, c, d}
-// is one of the 3 ways to split it into two pairs with equal pair syndromes: A_4 = sum_v C(n_v, 2) / 3 over
-// the pairs' syndrome values v. Cross-checked by brute force on a 12-byte frame (96 bits, 3.3 million 4-sets).
+// The check is linear: for a protected frame, flipping a set of bits leaves the frame passing exactly when
+// the XOR of the bits' own differences (stored check value XOR recomputed one, each bit flipped alone) is 0.
+// Those of the 512 bits of a 64-byte frame (its check value's bits included, the data id's tail in the
+// CRC) are distinct and non-zero, so each undetected 4-bit error {a, b, c, d} is one of the 3 ways to split
+// it into two pairs with equal pair differences: A_4 = sum_v C(n_v, 2) / 3 over the pairs' values v. Checked
+// against the checker itself on every 4-bit error of a 12-byte frame (96 bits, 3.3 million), and against
+// an independent count in Python (83,713 on 64 bytes, 226 on 12).
 namespace {
-std::vector<std::uint16_t> bit_syndromes(std::size_t bytes) {
+template <std::size_t N>
+std::vector<std::uint16_t> bit_differences(const std::uint8_t (&frame)[N]) {
   std::vector<std::uint16_t> s;
-  std::vector<std::uint8_t> e(bytes, 0);
-  for (std::size_t bit = 0; bit < 8 * bytes; ++bit) {
-    e[bit / 8] = static_cast<std::uint8_t>(1u << (bit % 8));
-    s.push_back(crc16_update(0, e.data(), bytes));
-    e[bit / 8] = 0;
+  for (std::size_t bit = 0; bit < 8 * N; ++bit) {
+    std::uint8_t g[N];
+    std::memcpy(g, frame, N);
+    g[bit / 8] = static_cast<std::uint8_t>(g[bit / 8] ^ (1u << (bit % 8)));
+    const auto stored = static_cast<std::uint16_t>(g[0] | (g[1] << 8));
+    s.push_back(static_cast<std::uint16_t>(stored ^ e2e_long_crc(kJointCommandId, g, N)));
   }
   return s;
 }
@@ -163,19 +168,25 @@ long undetected_four_bit_errors(const std::vector<std::uint16_t>& s) {
 }  // namespace
 
 TEST(E2eLong, TheUndetectedFourBitErrorsAreCounted) {
-  const std::vector<std::uint16_t> small = bit_syndromes(12);
+  std::uint8_t small[12] = {}, large[64] = {};
+  std::mt19937 rng(9);
+  for (auto& b : small) b = static_cast<std::uint8_t>(rng());
+  for (auto& b : large) b = static_cast<std::uint8_t>(rng());
+  E2eLongProtector(kJointCommandId).protect(small, sizeof small);
+  E2eLongProtector(kJointCommandId).protect(large, sizeof large);
   long brute = 0;
-  for (std::size_t a = 0; a < small.size(); ++a) {
-    for (std::size_t b = a + 1; b < small.size(); ++b) {
-      for (std::size_t c = b + 1; c < small.size(); ++c) {
-        for (std::size_t d = c + 1; d < small.size(); ++d) brute += (small[a] ^ small[b] ^ small[c] ^ small[d]) == 0 ? 1 : 0;
+  const std::size_t bits = 8 * sizeof small;
+  for (std::size_t a = 0; a < bits; ++a) {
+    for (std::size_t b = a + 1; b < bits; ++b) {
+      for (std::size_t c = b + 1; c < bits; ++c) {
+        for (std::size_t d = c + 1; d < bits; ++d) brute += passes_with_flips(small, kJointCommandId, {a, b, c, d}) ? 1 : 0;
       }
     }
   }
-  LONGS_EQUAL(brute, undetected_four_bit_errors(small));
-  const long a4 = undetected_four_bit_errors(bit_syndromes(64));
+  LONGS_EQUAL(brute, undetected_four_bit_errors(bit_differences(small)));
+  const long a4 = undetected_four_bit_errors(bit_differences(large));
   std::printf("\n  undetected 4-bit errors: %ld of 12-byte frames, %ld of 64-byte frames (of %.3g 4-bit errors)", brute, a4,
               512.0 * 511 * 510 * 509 / 24);
-  CHECK(brute > 0);  // the Hamming distance is 4, not more
-  CHECK(a4 > 0);
+  LONGS_EQUAL(226, brute);   // the independent count
+  LONGS_EQUAL(83713, a4);
 }

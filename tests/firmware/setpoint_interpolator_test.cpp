@@ -22,7 +22,7 @@ using V3 = ntoa::Vector3<double>;
 template <typename Scalar>
 ntoa::SetpointLimits<Scalar> limits(double speed = 0.5, double accel = 5.0) {
   return {ntoa::lit<Scalar>(speed), ntoa::lit<Scalar>(accel), ntoa::scalar_cast<Scalar>(V3(-1.5, -1.5, 0.0)),
-          ntoa::scalar_cast<Scalar>(V3(1.5, 1.5, 2.0)), 20000};
+          ntoa::scalar_cast<Scalar>(V3(1.5, 1.5, 2.0)), 20000, 1000};
 }
 
 template <typename Scalar>
@@ -114,7 +114,9 @@ TEST(SetpointInterpolator, EveryRejectionIsCountedAndChangesNothing) {
   using R = ntoa::SetpointReject;
   ntoa::SetpointInterpolator<double> interp(limits<double>(0.5, 500.0));
   const V3 p0(0.2, 0.1, 1.0);
-  interp.start(p0, 0);
+  CHECK_FALSE(interp.offer(setpoint<double>(1, 10000, p0, V3::Zero()), 0));  // before start()
+  LONGS_EQUAL(1, interp.rejected(R::not_started));
+  CHECK_TRUE(interp.start(p0, 0));
   CHECK_TRUE(interp.offer(setpoint<double>(7, 10000, p0 + V3(0.001, 0, 0), V3(0.1, 0, 0)), 0));
   const auto before = interp.reference(5000);
   const double nan = std::nan("");
@@ -126,6 +128,7 @@ TEST(SetpointInterpolator, EveryRejectionIsCountedAndChangesNothing) {
       {R::not_finite, setpoint<double>(8, 20000, V3(nan, 0, 1), V3::Zero())},
       {R::out_of_sequence, setpoint<double>(7, 20000, p0, V3::Zero())},
       {R::late, setpoint<double>(8, 10000, p0, V3::Zero())},
+      {R::too_soon, setpoint<double>(8, 10000 + 999, p0 + V3(0.001, 0, 0), V3(0.1, 0, 0))},
       {R::too_far_ahead, setpoint<double>(8, 10000 + 20001, p0, V3::Zero())},
       {R::out_of_workspace, setpoint<double>(8, 20000, V3(0.2, 0.1, 2.5), V3::Zero())},
       {R::too_abrupt, setpoint<double>(8, 20000, p0 + V3(0.05, 0, 0), V3(0.1, 0, 0))},  // 5 cm in 10 ms
@@ -138,8 +141,39 @@ TEST(SetpointInterpolator, EveryRejectionIsCountedAndChangesNothing) {
     const auto after = interp.reference(5000);
     CHECK_TRUE(after.position_m == before.position_m && after.velocity_mps == before.velocity_mps);
   }
+  // A gap in the sequence is fine, and so is a segment of exactly max_interval_us; then the four knots are
+  // full while the second is still ahead of now.
+  CHECK_TRUE(interp.offer(setpoint<double>(9, 20000, p0 + V3(0.002, 0, 0), V3(0.1, 0, 0)), 5000));
+  CHECK_TRUE(interp.offer(setpoint<double>(10, 40000, p0 + V3(0.004, 0, 0), V3(0.1, 0, 0)), 5000));
+  CHECK_FALSE(interp.offer(setpoint<double>(11, 50000, p0 + V3(0.005, 0, 0), V3(0.1, 0, 0)), 5000));
   for (int r = 0; r < static_cast<int>(R::count); ++r) LONGS_EQUAL(1, interp.rejected(static_cast<R>(r)));
-  CHECK_TRUE(interp.offer(setpoint<double>(9, 20000, p0 + V3(0.002, 0, 0), V3(0.1, 0, 0)), 5000));  // a gap in sequence is fine
+  CHECK_TRUE(interp.offer(setpoint<double>(11, 50000, p0 + V3(0.005, 0, 0), V3(0.1, 0, 0)), 10000));  // once the first is past
+}
+
+TEST(SetpointInterpolator, TheWorkspaceHoldsWhereBrakingWouldStopAndBadLimitsRefuseToStart) {
+  ntoa::SetpointInterpolator<double> interp(limits<double>(0.5, 5.0));
+  CHECK_TRUE(interp.start(V3(1.48, 0.1, 1.0), 0));
+  // At 1.49 m moving +x at 0.5 m/s, braking at 5 m/s^2 stops 25 mm further: beyond the box's 1.5 m.
+  CHECK_FALSE(interp.offer(setpoint<double>(1, 20000, V3(1.49, 0.1, 1.0), V3(0.5, 0, 0)), 0));
+  LONGS_EQUAL(1, interp.rejected(ntoa::SetpointReject::out_of_workspace));
+  CHECK_TRUE(interp.offer(setpoint<double>(1, 20000, V3(1.4805, 0.1, 1.0), V3(0.05, 0, 0)), 0));  // stops at 1.48075 m
+  // A sequence number that wraps is newer.
+  ntoa::SetpointInterpolator<double> wrapping(limits<double>(0.5, 5.0));
+  CHECK_TRUE(wrapping.start(V3(0.2, 0.1, 1.0), 0));
+  CHECK_TRUE(wrapping.offer(setpoint<double>(0xFFFFFFFFu, 10000, V3(0.2, 0.1, 1.0), V3::Zero()), 0));
+  CHECK_TRUE(wrapping.offer(setpoint<double>(0, 20000, V3(0.2, 0.1, 1.0), V3::Zero()), 0));
+  CHECK_FALSE(wrapping.offer(setpoint<double>(0xFFFFFFFFu, 30000, V3(0.2, 0.1, 1.0), V3::Zero()), 0));
+  // Limits that are not valid: start() refuses, every setpoint is not_started.
+  ntoa::SetpointLimits<double> bad[4] = {limits<double>(0.5, 0.0), limits<double>(0.5, 5.0), limits<double>(0.5, 5.0),
+                                         limits<double>(std::nan(""), 5.0)};
+  bad[1].workspace_min_m(2) = 3.0;      // min above max
+  bad[2].max_interval_us = 10000001;    // beyond 10 s
+  for (const auto& l : bad) {
+    ntoa::SetpointInterpolator<double> refused(l);
+    CHECK_FALSE(refused.start(V3(0.2, 0.1, 1.0), 0));
+    CHECK_FALSE(refused.offer(setpoint<double>(1, 10000, V3(0.2, 0.1, 1.0), V3::Zero()), 0));
+    LONGS_EQUAL(1, refused.rejected(ntoa::SetpointReject::not_started));
+  }
 }
 
 TEST(SetpointInterpolator, AcceptedSegmentsKeepTheSpeedAndAccelerationLimits) {

@@ -17,7 +17,7 @@ enum class E2eStatus : std::uint8_t {
   wrong_crc,      // corrupted, or masquerade (valid layout from another data id)
   repeated,       // same counter as the last accepted frame
   wrong_sequence, // counter advanced by more than max_delta (or went backwards)
-  too_short,      // fewer than 2 bytes: no room for CRC and counter
+  too_short,      // no room for CRC and counter: fewer than 2 bytes (3 in the CRC-16 profile, e2e_long.hpp)
 };
 
 inline constexpr std::array<const char*, 6> kE2eStatusNames{{"ok", "ok_some_lost", "wrong_crc", "repeated", "wrong_sequence", "too_short"}};

@@ -20,11 +20,13 @@ constexpr std::uint16_t e2e_long_crc(std::uint16_t data_id, const std::uint8_t* 
   return crc16_update(crc16_update(kCrc16Init, payload + 2, length - 2), id, 2);
 }
 
-// Sender side: writes the counter (then advances it, mod 256) and the CRC into payload[0..2].
+// Sender side: writes the counter (then advances it, mod 256) and the CRC into payload[0..2]; a payload
+// shorter than the header is left as it is.
 class E2eLongProtector {
  public:
   explicit constexpr E2eLongProtector(std::uint16_t data_id) : data_id_(data_id) {}
   void protect(std::uint8_t* payload, std::size_t length) {
+    if (length < kE2eLongHeaderBytes) return;
     payload[2] = counter_++;
     const std::uint16_t crc = e2e_long_crc(data_id_, payload, length);
     payload[0] = static_cast<std::uint8_t>(crc & 0xFFu);

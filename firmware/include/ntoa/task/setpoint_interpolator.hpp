@@ -5,11 +5,13 @@
 // counted by reason (the previous knots are kept). Past the newest knot (the planner late or silent) the
 // reference brakes from that knot's velocity to rest at the acceleration limit and holds there.
 //
-// Why the checks are exact for acceleration: on a Hermite segment of duration T the acceleration is affine
-// in time, a(0) = (6 dp - (4 v0 + 2 v1) T) / T^2 and a(T) = (-6 dp + (2 v0 + 4 v1) T) / T^2 (dp = p1 - p0), so
-// its norm is largest at an end. The speed is then at most (|v0| + |v1| + A T) / 2 with A = max |a| (from
-// either end the speed grows by at most A per second): a bound, not the maximum, so a segment near the
-// limit may be refused that would have kept it.
+// Why the acceleration check is exact (to the scalar's rounding): on a Hermite segment of duration T the
+// acceleration is affine in time, a(0) = (6 dp - (4 v0 + 2 v1) T) / T^2 and a(T) = (-6 dp + (2 v0 + 4 v1) T) /
+// T^2 (dp = p1 - p0), so its norm is largest at an end. The speed is then at most (|v0| + |v1| + A T) / 2 with
+// A = max |a| (from either end the speed grows by at most A per second): a bound, not the maximum, so a
+// segment near the limit may be refused that would have kept it. The workspace box holds the knots and the
+// point where braking from a knot would stop (|v|^2 / 2A further on); between two knots a segment may
+// bulge beyond the box by its curvature (less than A T^2 / 8).
 //
 // Fixed capacity (Knots, the newest first in time order), no heap, bounded work per call.
 #pragma once
@@ -37,12 +39,30 @@ struct SetpointLimits {
   Scalar max_speed_mps;
   Scalar max_acceleration_mps2;
   Vector3<Scalar> workspace_min_m, workspace_max_m;  // an axis-aligned box the positions must lie in
-  std::uint32_t max_interval_us = 20000;             // the longest segment: 50 Hz setpoints
+  std::uint32_t max_interval_us = 20000;             // the longest segment: 50 Hz setpoints (at most 10 s)
+  std::uint32_t min_interval_us = 1000;              // the shortest: one control period at 1 kHz
+
+  // Positive finite limits, an ordered box, and 0 < min_interval_us <= max_interval_us <= 10 s.
+  bool is_valid() const {
+    if (!math::is_finite(max_speed_mps) || !math::is_finite(max_acceleration_mps2)) return false;
+    if (!(max_speed_mps > Scalar(0)) || !(max_acceleration_mps2 > Scalar(0))) return false;
+    if (!all_finite(workspace_min_m) || !all_finite(workspace_max_m)) return false;
+    for (int i = 0; i < 3; ++i) {
+      if (workspace_min_m(i) > workspace_max_m(i)) return false;
+    }
+    return min_interval_us > 0 && min_interval_us <= max_interval_us && max_interval_us <= 10000000u;
+  }
 };
 
-enum class SetpointReject : std::uint8_t { not_finite, out_of_sequence, late, too_far_ahead, out_of_workspace, too_fast, too_abrupt, count };
-inline constexpr std::array<const char*, 7> kSetpointRejectNames{
-    {"not_finite", "out_of_sequence", "late", "too_far_ahead", "out_of_workspace", "too_fast", "too_abrupt"}};
+// not_started: before start(), or with limits that are not valid; too_soon: a segment shorter than
+// min_interval_us (in Q31.32 T^2 of a few microseconds is not representable); queue_full: the knots
+// ahead of now fill the interpolator.
+enum class SetpointReject : std::uint8_t {
+  not_started, not_finite, out_of_sequence, late, too_soon, too_far_ahead, queue_full, out_of_workspace, too_fast, too_abrupt, count
+};
+inline constexpr std::array<const char*, 10> kSetpointRejectNames{{"not_started", "not_finite", "out_of_sequence", "late", "too_soon",
+                                                                   "too_far_ahead", "queue_full", "out_of_workspace", "too_fast",
+                                                                   "too_abrupt"}};
 constexpr const char* to_string(SetpointReject r) { return enum_name(r, kSetpointRejectNames); }
 
 template <typename Scalar>
@@ -53,22 +73,25 @@ struct TaskPoint {
 
 template <typename Scalar, int Knots = 4>
 class SetpointInterpolator {
-  static_assert(Knots >= 2, "a segment needs two knots");
+  static_assert(Knots >= 3, "the current segment's two knots and one ahead");
 
  public:
   explicit SetpointInterpolator(const SetpointLimits<Scalar>& limits) : limits_(limits) {}
 
-  // The reference starts at rest at `position_m` at `now_us` (the tool where it is): the first knot.
-  void start(const Vector3<Scalar>& position_m, std::uint64_t now_us) {
-    count_ = 1;
+  // The reference starts at rest at `position_m` at `now_us` (the tool where it is): the first knot. False
+  // (and every setpoint refused as not_started) when the limits are not valid.
+  bool start(const Vector3<Scalar>& position_m, std::uint64_t now_us) {
+    count_ = limits_.is_valid() ? 1 : 0;
     knots_[0] = {last_sequence_, now_us, position_m, Vector3<Scalar>::Zero()};
     synchronised_ = false;
+    return count_ == 1;
   }
 
   // Accepts s as the newest knot, or rejects it (counted; nothing changes). A setpoint offered after the
-  // newest knot's time starts its segment from where the reference is now.
+  // newest knot's time starts its segment from where the reference is now. now_us is the clock at() is
+  // given, and never goes back.
   bool offer(const Setpoint<Scalar>& s, std::uint64_t now_us) {
-    if (count_ == 0) return reject(SetpointReject::late);  // not started
+    if (count_ == 0) return reject(SetpointReject::not_started);
     const auto why = first_fault(s, now_us);
     if (why != SetpointReject::count) return reject(why);
     if (knots_[static_cast<std::size_t>(count_ - 1)].time_us < now_us) anchor_at(now_us);
@@ -117,6 +140,18 @@ class SetpointInterpolator {
     return Scalar(capped) * lit<Scalar>(1e-6);
   }
   static Scalar norm(const Vector3<Scalar>& v) { return math::sqrt(v.squaredNorm()); }
+  bool inside(const Vector3<Scalar>& p) const {
+    for (int i = 0; i < 3; ++i) {
+      if (p(i) < limits_.workspace_min_m(i) || p(i) > limits_.workspace_max_m(i)) return false;
+    }
+    return true;
+  }
+  // Where braking from knot s at the acceleration limit comes to rest.
+  Vector3<Scalar> stopping_point(const Setpoint<Scalar>& s) const {
+    const Scalar speed = norm(s.velocity_mps);
+    if (!(speed > Scalar(0))) return s.position_m;
+    return s.position_m + (speed / (Scalar(2) * limits_.max_acceleration_mps2)) * s.velocity_mps;
+  }
   static TaskPoint<Scalar> hermite(const Setpoint<Scalar>& a, const Setpoint<Scalar>& b, std::uint64_t now_us);
   TaskPoint<Scalar> braking(const Setpoint<Scalar>& a, std::uint64_t now_us) const;
 
@@ -135,16 +170,16 @@ SetpointReject SetpointInterpolator<Scalar, Knots>::first_fault(const Setpoint<S
   const Setpoint<Scalar>& newest = knots_[static_cast<std::size_t>(count_ - 1)];
   const std::uint64_t from_us = newest.time_us < now_us ? now_us : newest.time_us;
   if (s.time_us <= from_us) return SetpointReject::late;
-  if (s.time_us - from_us > limits_.max_interval_us || (count_ == Knots && knots_[1].time_us > now_us)) return SetpointReject::too_far_ahead;
-  for (int i = 0; i < 3; ++i) {
-    if (s.position_m(i) < limits_.workspace_min_m(i) || s.position_m(i) > limits_.workspace_max_m(i)) return SetpointReject::out_of_workspace;
-  }
+  if (s.time_us - from_us < limits_.min_interval_us) return SetpointReject::too_soon;
+  if (s.time_us - from_us > limits_.max_interval_us) return SetpointReject::too_far_ahead;
+  if (count_ == Knots && knots_[1].time_us > now_us) return SetpointReject::queue_full;
+  if (!inside(s.position_m) || !inside(stopping_point(s))) return SetpointReject::out_of_workspace;
   // The segment it would end: from the newest knot, or from where the reference is now.
   const TaskPoint<Scalar> start = newest.time_us < now_us ? reference(now_us) : TaskPoint<Scalar>{newest.position_m, newest.velocity_mps};
   const Scalar t = seconds(s.time_us - from_us);
   const Vector3<Scalar> dp = s.position_m - start.position_m;
-  const Vector3<Scalar> a0 = (Scalar(6) * dp - t * (Scalar(4) * start.velocity_mps + Scalar(2) * s.velocity_mps)) / (t * t);
-  const Vector3<Scalar> a1 = (t * (Scalar(2) * start.velocity_mps + Scalar(4) * s.velocity_mps) - Scalar(6) * dp) / (t * t);
+  const Vector3<Scalar> a0 = ((Scalar(6) * dp / t - (Scalar(4) * start.velocity_mps + Scalar(2) * s.velocity_mps))) / t;
+  const Vector3<Scalar> a1 = ((Scalar(2) * start.velocity_mps + Scalar(4) * s.velocity_mps) - Scalar(6) * dp / t) / t;
   const Scalar a_max = norm(a0) > norm(a1) ? norm(a0) : norm(a1);
   if (a_max > limits_.max_acceleration_mps2) return SetpointReject::too_abrupt;
   if ((norm(start.velocity_mps) + norm(s.velocity_mps) + a_max * t) / Scalar(2) > limits_.max_speed_mps) return SetpointReject::too_fast;
