@@ -244,9 +244,14 @@ TEST(Clearance, AnObstacleMovingIntoTheArmIsHeldOffWhenTheDamperIsToldItsVelocit
   print("moving point, told its velocity, Q31.32", told_q);
   print("moving sphere, told its velocity, double", told_sphere);
   print("moving point, positions only, double", positions_only);
+  // Float rounds the moving obstacle's coordinates afresh each step, each to within half an ulp (2^-24 m
+  // below 2 m), so the obstacle it holds off lies up to sqrt(3) 2^-24 m from the true one at either end of a
+  // step: the recursion may be missed by twice that, 2.1e-7 m (aarch64 measured 3.7e-8 m, x86-64 none).
+  // Double and Q31.32 are held to 0.
+  const double float_rounding_m = 2 * std::sqrt(3.0) * std::ldexp(1.0, -24);
   for (const WindowRun* r : {&told, &told_f, &told_q, &told_sphere}) {
     DOUBLES_EQUAL(0.3, r->obstacle_speed_mps, 1e-12);
-    CHECK(r->worst_recursion_excess_m <= 0);
+    CHECK(r->worst_recursion_excess_m <= (r == &told_f ? float_rounding_m : 0.0));
     CHECK(r->min_distance_m >= ntoa::kSafetyDistance_m - 1e-4);  // measured: within 0.1 mm of d_s, not the margin
     CHECK(r->active_steps > 0);
     LONGS_EQUAL(0, r->infeasible_steps);

@@ -13,7 +13,7 @@
 // point where braking from a knot would stop (|v|^2 / 2A further on); between two knots a segment may
 // bulge beyond the box by its curvature (less than A T^2 / 8).
 //
-// Fixed capacity (Knots, the newest first in time order), no heap, bounded work per call.
+// Fixed capacity (Knots, kept in time order), no heap, bounded work per call.
 #pragma once
 
 #include <array>
