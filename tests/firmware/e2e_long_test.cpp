@@ -12,6 +12,7 @@
 
 #include "ntoa/protocol/e2e_long.hpp"
 #include "ntoa/protocol/messages.hpp"
+#include "e2e_checks.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -41,15 +42,7 @@ bool passes_with_flips(const std::uint8_t (&frame)[N], std::uint16_t id, std::in
 TEST_GROUP(E2eLong){};
 
 TEST(E2eLong, Crc16CcittFalseCheckValues) {
-  const char* check = "123456789";
-  LONGS_EQUAL(0x29B1, crc16_ccitt_false(reinterpret_cast<const std::uint8_t*>(check), 9));
-  // AUTOSAR's published examples for CRC16 (CCITT-FALSE).
-  const std::uint8_t zeros[4] = {0, 0, 0, 0};
-  LONGS_EQUAL(0x84C0, crc16_ccitt_false(zeros, 4));
-  const std::uint8_t ones[4] = {0xFF, 0xFF, 0xFF, 0xFF};
-  LONGS_EQUAL(0x1D0F, crc16_ccitt_false(ones, 4));
-  const std::uint8_t mixed[3] = {0xF2, 0x01, 0x83};
-  LONGS_EQUAL(0xD374, crc16_ccitt_false(mixed, 3));
+  check_crc_examples(crc16_ccitt_false, 0x29B1, 0x84C0, 0x1D0F, 0xD374);
   // The nibble table against the bit-serial definition.
   std::mt19937 rng(5);
   for (int trial = 0; trial < 200; ++trial) {
@@ -82,16 +75,7 @@ TEST(E2eLong, DetectsEveryFaultClass) {
     for (std::size_t i = kE2eLongHeaderBytes; i < sizeof f; ++i) f[i] = static_cast<std::uint8_t>(f[i] + 3 * i + 1);
     tx.protect(f, sizeof f);
   };
-  next();
-  CHECK_TRUE(rx.check(f, sizeof f) == E2eStatus::ok);
-  CHECK_TRUE(rx.check(f, sizeof f) == E2eStatus::repeated);
-  next();
-  next();  // one frame lost
-  CHECK_TRUE(rx.check(f, sizeof f) == E2eStatus::ok_some_lost);
-  next();
-  next();
-  next();  // two lost: beyond the tolerance
-  CHECK_TRUE(rx.check(f, sizeof f) == E2eStatus::wrong_sequence);
+  check_counter_fault_classes(next, [&] { return rx.check(f, sizeof f); });
   rx.resync();
   CHECK_TRUE(rx.check(f, sizeof f) == E2eStatus::ok);
   CHECK_TRUE(rx.check(f, 2) == E2eStatus::too_short);

@@ -13,6 +13,7 @@
 #include "ntoa/protocol/e2e.hpp"
 #include "ntoa/protocol/messages.hpp"
 #include "ntoa/scalar/fixed_math.hpp"
+#include "e2e_checks.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -21,15 +22,7 @@ using namespace ntoa::protocol;
 TEST_GROUP(Protocol){};
 
 TEST(Protocol, Crc8SaeJ1850CheckValues) {
-  const char* check = "123456789";
-  LONGS_EQUAL(0x4B, crc8_sae_j1850(reinterpret_cast<const std::uint8_t*>(check), 9));
-  // AUTOSAR's published examples for CRC8 (SAE J1850).
-  const std::uint8_t zeros[4] = {0, 0, 0, 0};
-  LONGS_EQUAL(0x59, crc8_sae_j1850(zeros, 4));
-  const std::uint8_t ones[4] = {0xFF, 0xFF, 0xFF, 0xFF};
-  LONGS_EQUAL(0x74, crc8_sae_j1850(ones, 4));
-  const std::uint8_t mixed[3] = {0xF2, 0x01, 0x83};
-  LONGS_EQUAL(0x37, crc8_sae_j1850(mixed, 3));
+  check_crc_examples([](const std::uint8_t* d, std::size_t n) { return crc8_sae_j1850(d, n); }, 0x4B, 0x59, 0x74, 0x37);
 }
 
 TEST(Protocol, E2eDetectsEveryFaultClass) {
@@ -40,16 +33,7 @@ TEST(Protocol, E2eDetectsEveryFaultClass) {
     encode_joint_state({123456, -250}, f);
     tx.protect(f, sizeof f);
   };
-  next();
-  CHECK_TRUE(rx.check(f, sizeof f) == E2eStatus::ok);
-  CHECK_TRUE(rx.check(f, sizeof f) == E2eStatus::repeated);  // repetition
-  next();
-  next();  // one frame lost
-  CHECK_TRUE(rx.check(f, sizeof f) == E2eStatus::ok_some_lost);
-  next();
-  next();
-  next();  // two lost: beyond the tolerance
-  CHECK_TRUE(rx.check(f, sizeof f) == E2eStatus::wrong_sequence);
+  check_counter_fault_classes(next, [&] { return rx.check(f, sizeof f); });
   rx.resync();
   CHECK_TRUE(rx.check(f, sizeof f) == E2eStatus::ok);
   // Every single-bit corruption of any byte is detected.

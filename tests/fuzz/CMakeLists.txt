@@ -13,9 +13,11 @@ foreach(target frames app_receive step scenario)
 endforeach()
 
 set(_scenarios ${PROJECT_SOURCE_DIR}/tests/host_sim/scenarios)
-# The receive path runs a whole control loop per input: fewer executions in the same time.
+# The receive path runs a whole control loop per input: fewer executions in the same time. The step runs six
+# controllers (three scalars, two modes, the obstacle moved before each) and an SVD per input: half the
+# executions (it was the suite's longest test, 305 s for 200,000).
 set(_runs_frames ${NTOA_FUZZ_RUNS})
-set(_runs_step ${NTOA_FUZZ_RUNS})
+math(EXPR _runs_step "${NTOA_FUZZ_RUNS} / 2")
 set(_runs_scenario ${NTOA_FUZZ_RUNS})
 math(EXPR _runs_app_receive "${NTOA_FUZZ_RUNS} / 10")
 foreach(target frames app_receive step scenario)
