@@ -429,12 +429,10 @@ class ControlLoop {
   FaultReason fault_ = FaultReason::none;
   LoopConfigField refused_field_ = LoopConfigField::none;
 
-  // The damper mode's h k above 1 at the configured period (clearance_margin.hpp's premise). The period in
-  // whole milliseconds and the rest, so that no Scalar (Q31.32 included) overflows on a long one.
+  // The damper mode's h k above 1 at the configured period (clearance_margin.hpp's premise).
   static bool damper_overshoots(const SchemeParams<Scalar>& params, std::uint32_t period_us) {
     if (!Controller::kHasClearanceConstraint || !params.uses_damper() || !params.damper.is_valid()) return false;
-    const Scalar period_ms = Scalar(static_cast<int>(period_us / 1000u)) + Scalar(static_cast<int>(period_us % 1000u)) / Scalar(1000);
-    return damper_gain_per_period(params.damper, period_ms / Scalar(1000)) > Scalar(1);
+    return damper_gain_per_period(params.damper, seconds_of_us<Scalar>(period_us)) > Scalar(1);
   }
   std::array<protocol::E2eChecker, J> checkers_ = make_checkers(LoopConfig{}.max_missed_cycles);
   protocol::E2eProtector command_protector_{protocol::kJointCommandId};

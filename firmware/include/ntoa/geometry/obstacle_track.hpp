@@ -37,10 +37,9 @@ class ObstacleTrack {
   // The obstacle at now_us: the last update moved by v * age, the age capped at max_prediction_us.
   Obstacle<Scalar> at(std::uint64_t now_us) const {
     const std::uint64_t age = age_us(now_us);
-    const auto capped = static_cast<int>(age < max_prediction_us_ ? age : max_prediction_us_);
+    const std::uint64_t capped = age < max_prediction_us_ ? age : max_prediction_us_;
     if (capped == 0 || !last_.is_moving()) return last_;
-    const Scalar seconds = Scalar(capped / 1000) * lit<Scalar>(1e-3) + Scalar(capped % 1000) * lit<Scalar>(1e-6);
-    return last_.translated(seconds * last_.velocity_mps);
+    return last_.translated(seconds_of_us<Scalar>(capped) * last_.velocity_mps);
   }
 
  private:

@@ -90,4 +90,12 @@ constexpr Scalar lit(double value) { return ScalarTraits<Scalar>::from_double(va
 template <typename Scalar>
 constexpr double to_double(Scalar value) { return ScalarTraits<Scalar>::to_double(value); }
 
+// A duration in microseconds as seconds in the algorithm's scalar: whole milliseconds and the rest apart,
+// so that no Scalar (Q31.32 included) overflows on a long one. For durations below 2^31 ms.
+template <typename Scalar>
+Scalar seconds_of_us(std::uint64_t us) {
+  const Scalar ms = Scalar(static_cast<int>(us / 1000u)) + Scalar(static_cast<int>(us % 1000u)) / Scalar(1000);
+  return ms / Scalar(1000);
+}
+
 }  // namespace ntoa

@@ -136,8 +136,7 @@ class SetpointInterpolator {
     --count_;
   }
   static Scalar seconds(std::uint64_t us) {  // at most 10 s (the braking is over by then at any sane limit)
-    const auto capped = static_cast<int>(us < 10000000u ? us : 10000000u);
-    return Scalar(capped) * lit<Scalar>(1e-6);
+    return seconds_of_us<Scalar>(us < 10000000u ? us : 10000000u);
   }
   static Scalar norm(const Vector3<Scalar>& v) { return math::sqrt(v.squaredNorm()); }
   bool inside(const Vector3<Scalar>& p) const {
@@ -180,7 +179,8 @@ SetpointReject SetpointInterpolator<Scalar, Knots>::first_fault(const Setpoint<S
   const Vector3<Scalar> dp = s.position_m - start.position_m;
   const Vector3<Scalar> a0 = ((Scalar(6) * dp / t - (Scalar(4) * start.velocity_mps + Scalar(2) * s.velocity_mps))) / t;
   const Vector3<Scalar> a1 = ((Scalar(2) * start.velocity_mps + Scalar(4) * s.velocity_mps) - Scalar(6) * dp / t) / t;
-  const Scalar a_max = norm(a0) > norm(a1) ? norm(a0) : norm(a1);
+  const Scalar a0_norm = norm(a0), a1_norm = norm(a1);
+  const Scalar a_max = a0_norm > a1_norm ? a0_norm : a1_norm;
   if (a_max > limits_.max_acceleration_mps2) return SetpointReject::too_abrupt;
   if ((norm(start.velocity_mps) + norm(s.velocity_mps) + a_max * t) / Scalar(2) > limits_.max_speed_mps) return SetpointReject::too_fast;
   return SetpointReject::count;
