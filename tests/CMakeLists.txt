@@ -28,6 +28,7 @@ add_executable(ntoa-tests
   hal/loopback_test.cpp
   hal/systick_clock_test.cpp
   firmware/app_test.cpp
+  firmware/cell_inputs_test.cpp
   host_sim/reproduction_test.cpp
   host_sim/bus_run_test.cpp
   host_sim/drive_emulator_test.cpp
@@ -180,8 +181,8 @@ add_test(NAME sim.SoakUr5eFixed COMMAND ntoa-soak --cycles ${NTOA_SOAK_CYCLES} -
          --scenario ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/scenarios/ur5e_elbow.json --json ${CMAKE_CURRENT_BINARY_DIR}/soak-ur5e-fixed.json)
 add_test(NAME sim.SoakPandaFloat COMMAND ntoa-soak --cycles ${NTOA_SOAK_CYCLES} --seed 3 --scalar float
          --scenario ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/scenarios/panda_point.json --json ${CMAKE_CURRENT_BINARY_DIR}/soak-panda-float.json)
-# An 8-joint robot block (standard DH, base and tool transforms) at 900 Hz: its table does not fit 1 kHz.
-add_test(NAME sim.SoakEightJoints COMMAND ntoa-soak --cycles ${NTOA_SOAK_CYCLES} --seed 4 --rate 900
+# An 8-joint robot block (standard DH, base and tool transforms) at 850 Hz: its table does not fit 1 kHz.
+add_test(NAME sim.SoakEightJoints COMMAND ntoa-soak --cycles ${NTOA_SOAK_CYCLES} --seed 4 --rate 850
          --scenario ${CMAKE_CURRENT_SOURCE_DIR}/host_sim/scenarios/eight_joints.json --json ${CMAKE_CURRENT_BINARY_DIR}/soak-eight.json)
 set_tests_properties(sim.SoakUr5eFixed sim.SoakPandaFloat sim.SoakEightJoints PROPERTIES LABELS soak TIMEOUT 1200)
 

@@ -18,6 +18,7 @@
 #include "ntoa/cli/cli_support.hpp"
 #include "ntoa/hal/can_port.hpp"
 #include "ntoa/protocol/e2e.hpp"
+#include "ntoa/protocol/e2e_long.hpp"
 #include "ntoa/protocol/messages.hpp"
 
 namespace {
@@ -62,6 +63,7 @@ int decode_log(const std::string& path, const std::string& json_out) {
   if (!in) return usage_error("cannot open log '" + path + "'");
   std::map<std::string, long> counts;
   std::map<std::uint32_t, E2eChecker> checkers;
+  std::map<std::uint32_t, E2eLongChecker> long_checkers;
   std::map<std::string, long> e2e;
   std::map<std::string, long> wrong_length;
   long lines = 0, sync_gaps = 0, commands_nonzero_outside_operational = 0, line_number = 0;
@@ -79,11 +81,12 @@ int decode_log(const std::string& path, const std::string& json_out) {
     ++counts[name];
     const int length = static_cast<int>(d.size());
     if (!ntoa::hal::is_legal_frame_length(length, fd) || (expected_length(id) >= 0 && length != expected_length(id))) ++wrong_length[name];
-    if (const MessageSpec* spec = message_of(id); spec != nullptr && spec->e2e) {
-      auto it = checkers.try_emplace(id, static_cast<std::uint16_t>(id), 2).first;
-      // E2E protects the payload, not the zero padding up to a legal CAN FD length (30 of JOINT_COMMAND's 32).
+    if (const MessageSpec* spec = message_of(id); spec != nullptr && spec->e2e != E2eProfile::none) {
+      // E2E protects the payload, not the zero padding up to a legal CAN FD length (34 of an 8-joint command's 48).
       const std::size_t payload = std::min<std::size_t>(d.size(), spec->payload_bytes);
-      ++e2e[to_string(it->second.check(d.data(), payload))];
+      const auto data_id = static_cast<std::uint16_t>(id);
+      ++e2e[to_string(spec->e2e == E2eProfile::crc8 ? checkers.try_emplace(id, data_id, 2).first->second.check(d.data(), payload)
+                                                    : long_checkers.try_emplace(id, data_id, 2).first->second.check(d.data(), payload))];
     }
     if (name == "SYNC" && d.size() == kSyncBytes) {
       if (last_cycle >= 0 && d[2] != ((last_cycle + 1) & 0xFF)) ++sync_gaps;

@@ -10,6 +10,7 @@
 
 #include "ntoa/app/control_loop.hpp"
 #include "ntoa/protocol/bus_load.hpp"
+#include "ntoa/protocol/cell_messages.hpp"
 #include "ntoa/protocol/messages.hpp"
 
 namespace ntoa::sim {
@@ -54,6 +55,19 @@ Signal unsigned_field(const std::string& name, int start, int length, double max
 
 Signal crc(const std::string& prefix) { return unsigned_field(prefix + "Crc", 0, 8, 255); }
 Signal counter(const std::string& prefix) { return unsigned_field(prefix + "Counter", 8, 4, 15); }
+// The CRC-16 profile's header (e2e_long.hpp): the CRC in bytes 0..1, the counter in byte 2.
+std::vector<Signal> long_header(const std::string& prefix) {
+  return {unsigned_field(prefix + "Crc", 0, 16, 65535), unsigned_field(prefix + "Counter", 16, 8, 255)};
+}
+// An int32 at 2^-bits from bit `start`.
+Signal fixed_field(const std::string& name, int start, int bits, const char* unit) {
+  const double max = std::ldexp(1.0, 31 - bits);
+  return {name, start, 32, true, binary_resolution(bits), -max, max, unit};
+}
+void add_vector(std::vector<Signal>& s, const std::string& name, int start, const char* unit, int bits = protocol::kCellLengthFractionBits) {
+  const char* axes[] = {"X", "Y", "Z"};
+  for (int i = 0; i < 3; ++i) s.push_back(fixed_field(name + axes[i], start + 32 * i, bits, unit));
+}
 
 std::vector<Signal> emergency_signals(const std::string& prefix, int joints) {
   return {unsigned_field(prefix + "_ErrorCode", 0, 16, 65535), unsigned_field(prefix + "_ErrorRegister", 16, 8, 255),
@@ -71,12 +85,35 @@ std::vector<Signal> joint_state_signals(int joint) {
 }
 
 std::vector<Signal> joint_command_signals(int joints) {
-  std::vector<Signal> s{crc("CMD_"), counter("CMD_"), unsigned_field("CMD_ControllerState", 12, 4, 15)};
-  const double max = std::ldexp(1.0, 31 - protocol::kCommandFractionBits);
-  for (int j = 0; j < joints; ++j) {
-    s.push_back({"CMD_Velocity" + std::to_string(j + 1), 16 + 32 * j, 32, true, binary_resolution(protocol::kCommandFractionBits),
-                 -max, max, "rad/s"});
-  }
+  std::vector<Signal> s = long_header("CMD_");
+  s.push_back(unsigned_field("CMD_ControllerState", 24, 8, 255));
+  for (int j = 0; j < joints; ++j) s.push_back(fixed_field("CMD_Velocity" + std::to_string(j + 1), 32 + 32 * j, protocol::kCommandFractionBits, "rad/s"));
+  return s;
+}
+
+std::vector<Signal> task_setpoint_signals() {
+  std::vector<Signal> s = long_header("SP_");
+  s.push_back(unsigned_field("SP_SyncCycle", 24, 8, 255));
+  s.push_back(unsigned_field("SP_Sequence", 32, 16, 65535));
+  s.push_back({"SP_Lead", 48, 16, false, "1", 0, 65535, "us"});
+  add_vector(s, "SP_Position", 64, "m");
+  add_vector(s, "SP_Velocity", 160, "m/s");
+  const char* q[] = {"W", "X", "Y", "Z"};
+  for (int i = 0; i < 4; ++i) s.push_back(fixed_field(std::string("SP_Quaternion") + q[i], 256 + 32 * i, protocol::kQuaternionFractionBits, ""));
+  add_vector(s, "SP_AngularVelocity", 384, "rad/s");
+  return s;
+}
+
+std::vector<Signal> obstacle_update_signals() {
+  std::vector<Signal> s = long_header("OB_");
+  s.push_back(unsigned_field("OB_SyncCycle", 24, 8, 255));
+  s.push_back(unsigned_field("OB_Slot", 32, 8, 255));
+  s.push_back(unsigned_field("OB_Shape", 40, 8, 4));
+  s.push_back({"OB_Offset", 48, 16, true, "1", -32768, 32767, "us"});
+  add_vector(s, "OB_A", 64, "m");
+  add_vector(s, "OB_B", 160, "m");
+  s.push_back(fixed_field("OB_Radius", 256, protocol::kCellLengthFractionBits, "m"));
+  add_vector(s, "OB_Velocity", 288, "m/s");
   return s;
 }
 
@@ -114,6 +151,11 @@ Frame frame_of(const MessageSpec& m, int n, int joints) {
   const int length = m.format == protocol::FrameFormat::fd ? protocol::fd_frame_bytes(m.payload_bytes) : m.payload_bytes;
   Frame f{protocol::instance_id(m, n), name + suffix, length, node, controller ? drives(joints) : "CONTROLLER", {},
           m.format == protocol::FrameFormat::fd};
+  if (name == "TASK_SETPOINT" || name == "OBSTACLE_UPDATE") {  // the cell's inputs, to the controller alone
+    f.sender = name == "TASK_SETPOINT" ? "PLANNER" : "PERCEPTION";
+    f.receivers = "CONTROLLER";
+    f.signals = name == "TASK_SETPOINT" ? task_setpoint_signals() : obstacle_update_signals();
+  }
   const std::string tag = controller ? "C" : std::to_string(n + 1);
   if (name == "NMT") f.signals = {unsigned_field("NMT_Command", 0, 8, 255), unsigned_field("NMT_Node", 8, 8, 127)};
   if (name == "SYNC") f.signals = {crc("SYNC_"), counter("SYNC_"), unsigned_field("SYNC_Cycle", 16, 8, 255)};
@@ -147,7 +189,7 @@ template <int Joints>
 std::string dbc_of() {
   std::string out = "VERSION \"ntoa 0.2\"\n\nNS_ :\n\nBS_:\n\nBU_: CONTROLLER";
   for (int j = 1; j <= Joints; ++j) out += " DRIVE" + std::to_string(j);
-  out += "\n\n";
+  out += " PLANNER PERCEPTION\n\n";
   const std::map<int, Frame> frames = frames_of<Joints>();
   for (const auto& [id, f] : frames) {
     out += "BO_ " + std::to_string(id) + " " + f.name + ": " + std::to_string(f.length) + " " + f.sender + "\n";
@@ -158,8 +200,9 @@ std::string dbc_of() {
     out += "\n";
   }
   out += "CM_ \"ntoa CAN FD protocol: 1 Mbit/s arbitration, 5 Mbit/s data, " + rate_text<Joints>() +
-         ". See docs/protocol.md. Byte 0 of every E2E-protected message is CRC-8 SAE J1850 over the CAN id and bytes "
-         "1..n-1; the low nibble of byte 1 is the alive counter.\";\n";
+         ". See docs/protocol.md. Byte 0 of the E2E-protected messages of up to 8 bytes is CRC-8 SAE J1850 over the CAN id "
+         "and bytes 1..n-1, the low nibble of byte 1 their alive counter; the longer ones carry CRC-16/CCITT-FALSE in bytes "
+         "0..1 over bytes 2..n-1 and the CAN id, and their counter in byte 2.\";\n";
   out += "BA_DEF_ BO_ \"VFrameFormat\" ENUM \"StandardCAN\",\"ExtendedCAN\"";
   for (int i = 0; i < 12; ++i) out += ",\"reserved\"";
   out += ",\"StandardCAN_FD\",\"ExtendedCAN_FD\";\nBA_DEF_DEF_ \"VFrameFormat\" \"StandardCAN\";\n";

@@ -44,7 +44,8 @@ void DriveEmulator::on_nmt(const hal::CanFrame& f) {
   }
 }
 
-bool DriveEmulator::count_e2e(protocol::E2eStatus s, protocol::E2eChecker& checker) {
+template <typename Checker>
+bool DriveEmulator::count_e2e(protocol::E2eStatus s, Checker& checker) {
   switch (s) {
     case protocol::E2eStatus::ok: return true;
     case protocol::E2eStatus::ok_some_lost: ++counters_.commands_lost; return true;
@@ -93,7 +94,7 @@ void DriveEmulator::on_command(const hal::CanFrame& f) {
   following_ = protocol::joint_command_controller_state(f.data) == static_cast<std::uint8_t>(app::LoopState::operational);
   ++counters_.commands_accepted;
   // The command of this period carries the counter of the SYNC that opened it; a late one still acts.
-  command_this_period_ = command_this_period_ || (f.data[1] & 0x0Fu) == (sync_cycle_ & 0x0Fu);
+  command_this_period_ = command_this_period_ || protocol::joint_command_counter(f.data) == sync_cycle_;
   syncs_since_command_ = 0;
   timed_out_ = false;
 }

@@ -2,7 +2,7 @@
 // (in double, float or Q31.32: --scalar) and a drive emulator per joint run episode after episode of its
 // scenes (the paper's point and window unless --scenario names one to four cells of one arm: any built-in
 // arm or robot block, the position task) for a given number of cycles at 1 kHz (--rate: no faster than the
-// arm's message table allows, 916 Hz for 8 joints), under a seeded random mix of dropped, corrupted, delayed,
+// arm's message table allows, 869 Hz for 8 joints), under a seeded random mix of dropped, corrupted, delayed,
 // duplicated and reordered frames, silenced drives, a babbling (flooding) node, bus-off windows and
 // protected joint states carrying out-of-range positions. After a SAFE_STOP or FAULT the soak clears the
 // fault and sends the reset command, as an operator would, and measures the recovery.

@@ -39,8 +39,10 @@ TEST_GROUP(EnumNames){};
 TEST(EnumNames, EveryEnumeratorHasItsOwnNameThatParsesBack) {
   using namespace ntoa;
   check_names<app::LoopState>(app::kLoopStateNames, 5);
-  check_names<app::FaultReason>(app::kFaultReasonNames, 6);
+  check_names<app::FaultReason>(app::kFaultReasonNames, 8);
   check_names<app::Reject>(app::kRejectNames, static_cast<int>(app::Reject::count));
+  check_names<app::CellReject>(app::kCellRejectNames, static_cast<int>(app::CellReject::count));
+  check_names<app::CellVerdict>(app::kCellVerdictNames, 5);
   check_names<protocol::E2eStatus>(protocol::kE2eStatusNames, 6);
   check_names<SvdStatus>(kSvdStatusNames, 3);
   check_names<SchemeKind>(kSchemeKindNames, 3);

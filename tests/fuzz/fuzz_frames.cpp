@@ -8,7 +8,11 @@
 #include <cstring>
 
 #include "fuzz_check.hpp"
+#include <type_traits>
+
+#include "ntoa/protocol/cell_messages.hpp"
 #include "ntoa/protocol/e2e.hpp"
+#include "ntoa/protocol/e2e_long.hpp"
 #include "ntoa/protocol/messages.hpp"
 
 namespace {
@@ -30,6 +34,7 @@ void check_joint_state(const std::uint8_t* p, std::size_t n) {
   }
 }
 
+// Bytes 3.. are the data of the CRC-16 profile's frames (0..2: CRC and counter).
 void check_joint_command(const std::uint8_t* p, std::size_t n) {
   if (n != kJointCommandBytes) return;
   std::uint8_t in[kJointCommandBytes];
@@ -37,8 +42,20 @@ void check_joint_command(const std::uint8_t* p, std::size_t n) {
   const JointCommandWire w = decode_joint_command(in);
   std::uint8_t out[kJointCommandBytes];
   encode_joint_command(w, out);
-  NTOA_FUZZ_CHECK((out[1] & 0xF0u) == (in[1] & 0xF0u));
-  NTOA_FUZZ_CHECK(std::memcmp(out + 2, in + 2, kJointCommandBytes - 2) == 0);
+  NTOA_FUZZ_CHECK(std::memcmp(out + 3, in + 3, kJointCommandBytes - 3) == 0);
+}
+
+void check_cell_messages(const std::uint8_t* p, std::size_t n) {
+  if (n == kTaskSetpointBytes) {
+    std::uint8_t out[kTaskSetpointBytes];
+    encode_task_setpoint(decode_task_setpoint(p), out);
+    NTOA_FUZZ_CHECK(std::memcmp(out + 3, p + 3, kTaskSetpointBytes - 7) == 0);  // [60..63] are zero on the wire
+  }
+  if (n == kObstacleUpdateBytes) {
+    std::uint8_t out[kObstacleUpdateBytes];
+    encode_obstacle_update(decode_obstacle_update(p), out);
+    NTOA_FUZZ_CHECK(std::memcmp(out + 3, p + 3, kObstacleUpdateBytes - 3) == 0);
+  }
 }
 
 void check_controller_state(const std::uint8_t* p, std::size_t n) {
@@ -53,16 +70,19 @@ void check_controller_state(const std::uint8_t* p, std::size_t n) {
   NTOA_FUZZ_CHECK(again.rejected_frames == w.rejected_frames && again.overruns == w.overruns);
 }
 
+template <typename Checker>
 struct CheckedStream {
-  E2eChecker checker;
+  Checker checker;
   std::uint8_t last_accepted[64] = {};
   std::size_t last_length = 0;
   bool have_last = false;
 };
 
-void check_e2e(std::uint16_t id, const std::uint8_t* p, std::size_t n, CheckedStream& s) {
+template <typename Checker>
+void check_e2e(std::uint16_t id, const std::uint8_t* p, std::size_t n, CheckedStream<Checker>& s) {
+  constexpr bool kLong = std::is_same_v<Checker, E2eLongChecker>;
   const E2eStatus status = s.checker.check(p, n);
-  if (n < 2) {
+  if (n < (kLong ? kE2eLongHeaderBytes : 2)) {
     NTOA_FUZZ_CHECK(status == E2eStatus::too_short);
     return;
   }
@@ -71,8 +91,13 @@ void check_e2e(std::uint16_t id, const std::uint8_t* p, std::size_t n, CheckedSt
     // The CRC must be exactly what a protector with this data id writes for these bytes and counter.
     std::uint8_t copy[64];
     std::memcpy(copy, p, n);
-    E2eProtector(id).protect(copy, n, static_cast<std::uint8_t>(p[1] & 0x0Fu));
-    NTOA_FUZZ_CHECK(copy[0] == p[0]);
+    if constexpr (kLong) {
+      E2eLongProtector(id).protect(copy, n, p[2]);
+      NTOA_FUZZ_CHECK(copy[0] == p[0] && copy[1] == p[1]);
+    } else {
+      E2eProtector(id).protect(copy, n, static_cast<std::uint8_t>(p[1] & 0x0Fu));
+      NTOA_FUZZ_CHECK(copy[0] == p[0]);
+    }
     // The same frame again, straight after, is a repeat.
     NTOA_FUZZ_CHECK(!(s.have_last && s.last_length == n && std::memcmp(s.last_accepted, p, n) == 0));
     std::memcpy(s.last_accepted, p, n);
@@ -88,8 +113,11 @@ void check_e2e(std::uint16_t id, const std::uint8_t* p, std::size_t n, CheckedSt
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  CheckedStream streams[3] = {{E2eChecker(kJointStateBase + 1, 3)}, {E2eChecker(kJointCommandId, 3)}, {E2eChecker(kSyncId, 3)}};
-  const std::uint16_t ids[3] = {kJointStateBase + 1, kJointCommandId, kSyncId};
+  CheckedStream<E2eChecker> streams[2] = {{E2eChecker(kJointStateBase + 1, 3)}, {E2eChecker(kSyncId, 3)}};
+  const std::uint16_t ids[2] = {kJointStateBase + 1, kSyncId};
+  CheckedStream<E2eLongChecker> long_streams[3] = {
+      {E2eLongChecker(kJointCommandId, 3)}, {E2eLongChecker(kTaskSetpointId, 3)}, {E2eLongChecker(kObstacleUpdateId, 3)}};
+  const std::uint16_t long_ids[3] = {kJointCommandId, kTaskSetpointId, kObstacleUpdateId};
   std::size_t at = 0;
   for (int frames = 0; frames < 64 && at + 3 <= size; ++frames) {
     const auto id = static_cast<std::uint16_t>((data[at] | (data[at + 1] << 8)) & 0x7FF);
@@ -101,8 +129,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     check_joint_state(payload, length);
     check_joint_command(payload, length);
     check_controller_state(payload, length);
-    const int stream = id % 3;
-    check_e2e(ids[stream], payload, length, streams[stream]);
+    check_cell_messages(payload, length);
+    const int stream = id % 5;
+    if (stream < 2) check_e2e(ids[stream], payload, length, streams[stream]);
+    else check_e2e(long_ids[stream - 2], payload, length, long_streams[stream - 2]);
   }
   return 0;
 }

@@ -85,7 +85,7 @@ void frame_seeds(const std::string& dir) {
   for (int j = 0; j < kJoints; ++j) w.velocity_q28[j] = (j - 3) * (1 << 26);
   std::uint8_t command[kJointCommandBytes];
   encode_joint_command(w, command);
-  E2eProtector(kJointCommandId).protect(command, sizeof command, 5);
+  E2eLongProtector(kJointCommandId).protect(command, sizeof command, 5);
   b.clear();
   append_frame(b, kJointCommandId, command, sizeof command);
   write(dir + "/joint_command", b);

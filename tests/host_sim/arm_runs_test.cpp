@@ -423,7 +423,7 @@ TEST(ArmRuns, SixSevenAndEightJointArmsRunOverTheLoopbackBusAsTheyRunDirect) {
                  R"(, "path": {"radius_m": 0.1}, "obstacles": [{"type": "point", "position_m": [-0.002, 0.074, 0.67]}]})"),
        1000.0},
       {"8-joint block", arm_scene("{" + eight.json() + R"(, "theta0_rad": [0, 0.4, 0, -1.0, 0, 0.8, 0, 0], "path": {"radius_m": 0.1}})"),
-       900.0},  // 8 joints do not fit 60 % of the bus at 1 kHz
+       850.0},  // 8 joints do not fit 60 % of the bus at 1 kHz
   };
   for (const auto& arm : arms) {
     for (const ntoa::ScalarKind scalar : {ntoa::ScalarKind::double_, ntoa::ScalarKind::fixed}) {
@@ -454,15 +454,15 @@ TEST(ArmRuns, SixSevenAndEightJointArmsRunOverTheLoopbackBusAsTheyRunDirect) {
     CHECK(stopped.bus.safe_stop_at_s >= 1.0 && stopped.bus.safe_stop_at_s <= 1.0 + 2.0 / arm.rate_hz + 1e-9);
     LONGS_EQUAL(0, stopped.bus.unsafe_commands);
   }
-  // At 1 kHz the 8-joint arm's table needs 65 % of the bus: the run is refused naming --rate (the loop
-  // itself would refuse the period naming timing.period_us: unit.ControlLoop), and 916 Hz (a period of
-  // 1092 us once rounded) is the fastest it takes.
+  // At 1 kHz the 8-joint arm's table needs 69 % of the bus: the run is refused naming --rate (the loop
+  // itself would refuse the period naming timing.period_us: unit.ControlLoop), and 869 Hz (a period of
+  // 1151 us once rounded) is the fastest it takes.
   const RunResult fast = discrete_run(arms[2].sc, Bus::loopback, ntoa::ScalarKind::double_, 1000.0);
   CHECK_TRUE(fast.input_rejected);
   STRCMP_EQUAL("--rate: 1000 Hz is faster than the 8-joint arm's message table allows within 60 % of the bus (a period of at "
-               "least 1092 us: at most 916 Hz)", fast.reason.c_str());
-  CHECK_TRUE(discrete_run(arms[2].sc, Bus::socketcan, ntoa::ScalarKind::double_, 917.0).input_rejected);  // 1091 us
-  CHECK_TRUE(arms[2].sc.bus_rate_refusal(916.0, "--rate").empty());                                        // 1092 us
+               "least 1151 us: at most 869 Hz)", fast.reason.c_str());
+  CHECK_TRUE(discrete_run(arms[2].sc, Bus::socketcan, ntoa::ScalarKind::double_, 870.0).input_rejected);  // 1149 us
+  CHECK_TRUE(arms[2].sc.bus_rate_refusal(869.0, "--rate").empty());                                        // 1151 us
 }
 
 // The pose task on the bus: the loop tracks the whole TaskReference (r_d, r_d_dot and q_d), and without
@@ -486,7 +486,7 @@ TEST(ArmRuns, PoseTaskRunsOverTheLoopbackBusAsItRunsDirect) {
        maker_chain("ur5e", "base_link_inertia", "wrist_3_tip")},
       {"8-joint block pose (NTOA)",
        arm_scene("{" + eight.json() + R"(, "task": "pose", "theta0_rad": [0, 0.4, 0, -1.0, 0, 0.8, 0, 0], "path": {"radius_m": 0.1}})"),
-       ntoa::SchemeKind::ntoa, 900.0, eight.chain()},
+       ntoa::SchemeKind::ntoa, 850.0, eight.chain()},
   };
   for (const auto& arm : arms) {
     for (const ntoa::ScalarKind scalar : {ntoa::ScalarKind::double_, ntoa::ScalarKind::fixed}) {

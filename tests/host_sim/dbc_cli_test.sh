@@ -25,12 +25,14 @@ import canmatrix.formats
 joints = int(sys.argv[2])
 db = canmatrix.formats.loadp_flat(sys.argv[1])
 frames = {f.arbitration_id.id: f for f in db.frames}
-assert len(frames) == 1 + joints + 1 + 1 + 2 * (joints + 1) + 1, sorted(frames)
+assert len(frames) == 1 + joints + 1 + 1 + 2 * (joints + 1) + 1 + 2, sorted(frames)
 states = [frames[0x180 + j] for j in range(1, joints + 1)]
 assert all(f.size == 8 and f.is_fd for f in states), [(f.name, f.size) for f in states]
 command = frames[0x20A]
-assert command.is_fd and command.size == (32 if 2 + 4 * joints <= 32 else 48), command.size
+assert command.is_fd and command.size == (32 if 4 + 4 * joints <= 32 else 48), command.size
 assert len([s for s in command.signals if s.name.startswith("CMD_Velocity")]) == joints
+assert frames[0x30A].is_fd and frames[0x30A].size == 64 and len(frames[0x30A].signals) == 18, frames[0x30A].size
+assert frames[0x40A].is_fd and frames[0x40A].size == 48 and len(frames[0x40A].signals) == 16, frames[0x40A].size
 assert not frames[0x701].is_fd and frames[0x700 + joints].size == 1 and (0x700 + joints + 1) not in frames
 PY
   then

@@ -41,7 +41,7 @@ class Master {
     w.controller_state = 2;  // OPERATIONAL
     std::uint8_t payload[protocol::joint_command_bytes(Joints)];
     protocol::encode_joint_command<Joints>(w, payload);
-    protocol::E2eProtector(protocol::kJointCommandId).protect(payload, sizeof payload, static_cast<std::uint8_t>(cycle & 0x0Fu));
+    protocol::E2eLongProtector(protocol::kJointCommandId).protect(payload, sizeof payload, cycle);
     send(protocol::kJointCommandId, payload, sizeof payload);
   }
 

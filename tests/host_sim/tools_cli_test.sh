@@ -44,8 +44,8 @@ for name, d_m, max_rad in (("six_a", 0.1, 2.9), ("six_b", 0.2, 2.9), ("six_wide"
 PY
 expect_error "six_b.json: its arm (six, 6 joints) is not the first scene's (six, 6 joints); one soak runs one arm" "$soak" --scenario "$soak_scratch/six_a.json" "$soak_scratch/six_b.json"
 expect_error "six_wide.json: joint 1's range \[-2.9, 7.5\] rad reaches the soak's out-of-range states (|q| >= 7 rad)" "$soak" --scenario "$soak_scratch/six_wide.json"
-expect_error "eight.json: --rate: 1000 Hz is faster than the 8-joint arm.s message table allows within 60 % of the bus (a period of at least 1092 us: at most 916 Hz)" "$soak" --cycles 10 --scenario "$soak_scratch/eight.json"
-expect_error "eight.json: --rate: 917 Hz is faster" "$soak" --cycles 10 --rate 917 --scenario "$soak_scratch/eight.json"
+expect_error "eight.json: --rate: 1000 Hz is faster than the 8-joint arm.s message table allows within 60 % of the bus (a period of at least 1151 us: at most 869 Hz)" "$soak" --cycles 10 --scenario "$soak_scratch/eight.json"
+expect_error "eight.json: --rate: 870 Hz is faster" "$soak" --cycles 10 --rate 870 --scenario "$soak_scratch/eight.json"
 expect_error "--rate: 50 is not in \[100, 10000\]" "$soak" --rate 50
 # shellcheck disable=SC2086
 out=$(${NTOA_RUNNER:-} "$soak" --cycles 30000 --scenario "$scenes/ur5e_elbow.json" --json "$soak_scratch/ur5e.json" 2>&1); rc=$?
@@ -54,7 +54,7 @@ if [ "$rc" -eq 0 ] && grep -q '"robot": "ur5e", "joints": 6' "$soak_scratch/ur5e
 else
   fail "UR5e soak: rc=$rc $(tail -n 3 <<<"$out")"
 fi
-expect_error "--rate: 1000 Hz is faster than the 8-joint arm's message table allows within 60 % of the bus (a period of at least 1092 us: at most 916 Hz)" "$controller" --can ntoa-none0 --scenario "$soak_scratch/eight.json"
+expect_error "--rate: 1000 Hz is faster than the 8-joint arm's message table allows within 60 % of the bus (a period of at least 1151 us: at most 869 Hz)" "$controller" --can ntoa-none0 --scenario "$soak_scratch/eight.json"
 rm -rf "$soak_scratch"
 expect_error "--scenario is required" "$controller" --can vcan0
 expect_error "--can is required" "$controller" --scenario point

@@ -13,26 +13,32 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <utility>
 
 #include "ntoa/enum_names.hpp"
 #include "ntoa/compiler.hpp"
+#include "ntoa/app/cell_inputs.hpp"
 #include "ntoa/app/cycle_timing.hpp"
 #include "ntoa/app/task_reference.hpp"
 #include "ntoa/control/ntoa_controller.hpp"
+#include "ntoa/control/saturation.hpp"
 #include "ntoa/hal/can_port.hpp"
 #include "ntoa/hal/log_sink.hpp"
 #include "ntoa/hal/watchdog.hpp"
 #include "ntoa/protocol/bus_load.hpp"
 #include "ntoa/protocol/e2e.hpp"
+#include "ntoa/protocol/e2e_long.hpp"
 #include "ntoa/protocol/messages.hpp"
 
 namespace ntoa::app {
 
 enum class LoopState : std::uint8_t { init, waiting_for_drives, operational, safe_stop, fault };
 // step_unsafe: the controller's verdict was StepStatus::unsafe (contact, or a fixed-point value clamped).
-enum class FaultReason : std::uint8_t { none, joint_stale, scheme_invalid, overrun, bus_off, step_unsafe };
+// setpoint_stale / obstacle_stale: the cell's inputs (cell_inputs.hpp) too old to move on.
+enum class FaultReason : std::uint8_t { none, joint_stale, scheme_invalid, overrun, bus_off, step_unsafe, setpoint_stale, obstacle_stale };
 enum class Reject : std::uint8_t { wrong_crc, repeated, wrong_sequence, wrong_length, out_of_range, unknown_id, late, count };
 
 // The most cycles a joint sample may wait. A sample's age is read from the 4-bit alive counter, and the E2E
@@ -91,8 +97,8 @@ struct LoopConfig {  // (members widest first: no padding)
 inline constexpr std::array<const char*, 5> kLoopStateNames{{"init", "waiting_for_drives", "operational", "safe_stop", "fault"}};
 constexpr const char* to_string(LoopState s) { return enum_name(s, kLoopStateNames); }
 
-inline constexpr std::array<const char*, 6> kFaultReasonNames{
-    {"none", "joint_stale", "scheme_invalid", "overrun", "bus_off", "step_unsafe"}};
+inline constexpr std::array<const char*, 8> kFaultReasonNames{
+    {"none", "joint_stale", "scheme_invalid", "overrun", "bus_off", "step_unsafe", "setpoint_stale", "obstacle_stale"}};
 constexpr const char* to_string(FaultReason r) { return enum_name(r, kFaultReasonNames); }
 
 inline constexpr std::array<const char*, 7> kRejectNames{{"wrong_crc", "repeated", "wrong_sequence", "wrong_length", "out_of_range", "unknown_id", "late"}};
@@ -113,6 +119,7 @@ class ControlLoop {
   using Scalar = typename Model::scalar_type;
   using Controller = NtoaController<Model, MaxObstacles, TaskDim, ControllerFeatures>;
   using Reference = TaskReference<Scalar, TaskDim>;
+  using Cell = CellInputs<Scalar, MaxObstacles>;
 
   ControlLoop(hal::CanPort& port, hal::Clock& clock) : port_(port), clock_(clock) {}
 
@@ -168,7 +175,15 @@ class ControlLoop {
   // Phase 2, once the drives have answered: validate, compute, command, publish, tracking `reference`.
   void finish_cycle(const Reference& reference, Scalar dt_s) {
     set_reference(input_, reference);
-    run_cycle(dt_s);
+    run_cycle(dt_s, kNoCell);
+  }
+  // The cycle with the reference and the obstacles from the bus: TASK_SETPOINT and OBSTACLE_UPDATE frames
+  // go to `cell`, which gives r_d, r_d_dot and the tracked obstacles and judges the inputs' age (the
+  // staleness policy: cell_inputs.hpp). The position task's only, for now.
+  template <int D = TaskDim>
+  void finish_cycle(Cell& cell, Scalar dt_s) {
+    static_assert(D == kPositionTask, "the bus's setpoints carry the pose task's orientation, which the interpolator does not yet take");
+    run_cycle(dt_s, &cell);
   }
   // The position task's cycle, given r_d and r_d_dot (no TaskReference built and copied on the way).
   template <int D = TaskDim>
@@ -176,7 +191,7 @@ class ControlLoop {
     static_assert(D == kPositionTask, "a pose task's cycle takes a TaskReference, which carries the orientation");
     input_.desired_position_m = desired_position_m;
     input_.desired_velocity_mps = desired_velocity_mps;
-    run_cycle(dt_s);
+    run_cycle(dt_s, kNoCell);
   }
 
   // Replaces the obstacles between cycles (the controller's set_obstacles/set_obstacle: the scheme's state
@@ -186,6 +201,7 @@ class ControlLoop {
   const Controller& controller() const { return controller_; }
 
   LoopState state() const { return state_; }
+  CellVerdict cell_verdict() const { return cell_verdict_; }  // this cycle's, in cycles with the bus's inputs
   FaultReason fault() const { return fault_; }
   LoopConfigField refused_field() const { return refused_field_; }  // after configure() returned invalid_loop_config
   std::uint32_t rejected(Reject r) const { return rejected_[static_cast<std::size_t>(r)]; }
@@ -208,19 +224,30 @@ class ControlLoop {
  private:
   static constexpr std::size_t idx(int j) { return static_cast<std::size_t>(j); }
 
-  // The cycle of phase 2 with the reference in input_.
-  void run_cycle(Scalar dt_s) {
+  // The cycle of phase 2 with the reference in input_, or from the bus's inputs (`cell` not kNoCell).
+  static constexpr std::nullptr_t kNoCell = nullptr;
+  template <typename CellPointer>
+  void run_cycle(Scalar dt_s, CellPointer cell) {
+    constexpr bool kFromBus = !std::is_same_v<CellPointer, std::nullptr_t>;
     const std::uint64_t start = clock_.now_us();
     const LoopState before = state_;
-    receive_frames();
+    receive_frames(cell);
     update_state_machine();
     if (state_ == LoopState::operational) predict_joints(dt_s);
+    if constexpr (kFromBus) {
+      if (state_ == LoopState::operational) apply_cell_inputs(*cell, before != LoopState::operational);
+    }
     Vector<Scalar, J> command = Vector<Scalar, J>::Zero();
     if (state_ == LoopState::operational) {
       controller_.step(input_, dt_s, last_result_);
       if (last_result_.status == StepStatus::invalid_input) latch(LoopState::fault, FaultReason::scheme_invalid);
       else if (last_result_.status == StepStatus::unsafe) latch(LoopState::safe_stop, FaultReason::step_unsafe);
       else command = last_result_.qd_radps;
+    }
+    if constexpr (kFromBus) {
+      if (cell_verdict_ == CellVerdict::reduced_speed) {
+        saturate_uniformly(command, Vector<Scalar, J>(cell->reduced_speed_fraction() * controller_.model().joint_velocity_max_radps));
+      }
     }
     if (state_ != LoopState::operational) command.setZero();
     send_command(command);
@@ -232,6 +259,26 @@ class ControlLoop {
     ++cycles_;
     ++cycles_in_state_;
     if (watchdog_ != nullptr) watchdog_->kick();
+  }
+
+  // The bus's inputs this cycle: on entering OPERATIONAL the reference starts at rest where the tool is;
+  // then r_d, r_d_dot from the setpoints, each tracked obstacle where its track predicts it, the verdict.
+  void apply_cell_inputs(Cell& cell, bool entered) {
+    const std::uint64_t now_us = cycles_ * config_.timing.period_us;
+    if (entered) {
+      ChainPose<Scalar, J, Model::kFeatures> pose;
+      forward_kinematics(controller_.model(), input_.theta_rad, pose);
+      cell.start(pose.end_effector_m(), now_us);
+    }
+    const TaskPoint<Scalar> r = cell.reference(now_us);
+    input_.desired_position_m = r.position_m;
+    input_.desired_velocity_mps = r.velocity_mps;
+    for (int k = 0; k < controller_.obstacles().size(); ++k) {
+      if (cell.tracked(k)) controller_.set_obstacle(k, cell.obstacle(k, now_us));
+    }
+    cell_verdict_ = cell.verdict(now_us);
+    if (cell_verdict_ == CellVerdict::setpoint_stale) latch(LoopState::safe_stop, FaultReason::setpoint_stale);
+    if (cell_verdict_ == CellVerdict::obstacle_stale) latch(LoopState::safe_stop, FaultReason::obstacle_stale);
   }
 
   NTOA_NOINLINE void latch(LoopState s, FaultReason reason, int joint = 0) {
@@ -269,13 +316,22 @@ class ControlLoop {
 
   // Each drive's E2E counter is the low nibble of the SYNC cycle it answered, so every sample has an age
   // in cycles: 0 = taken at this cycle's SYNC. Held samples grow one cycle older per cycle.
-  NTOA_NOINLINE void receive_frames() {
+  template <typename CellPointer>
+  NTOA_NOINLINE void receive_frames(CellPointer cell) {
     for (int j = 0; j < J; ++j) {
       if (sample_age_[idx(j)] < kAgeCap) ++sample_age_[idx(j)];
     }
     hal::CanFrame f;
     // Bounded: at most this many frames per cycle; a babbling node cannot hold the loop.
-    for (int n = 0; n < kMaxFramesPerCycle && port_.receive(f) == hal::CanStatus::ok; ++n) accept(f);
+    for (int n = 0; n < kMaxFramesPerCycle && port_.receive(f) == hal::CanStatus::ok; ++n) {
+      if constexpr (!std::is_same_v<CellPointer, std::nullptr_t>) {
+        if (Cell::owns(f.id)) {
+          cell->take(f, cycles_, config_.timing.period_us, controller_.obstacles().size());
+          continue;
+        }
+      }
+      accept(f);
+    }
     for (int j = 0; j < J; ++j) {
       if (state_ == LoopState::operational && sample_age_[idx(j)] > 0 && stale_joint_cycles_ < UINT32_MAX) ++stale_joint_cycles_;
     }
@@ -287,7 +343,7 @@ class ControlLoop {
     const bool heartbeat = id > protocol::kHeartbeatBase && id <= protocol::kHeartbeatBase + protocol::kControllerNode;
     const bool emergency = id > protocol::kEmergencyBase && id <= protocol::kEmergencyBase + protocol::kControllerNode;
     return heartbeat || emergency || id == protocol::kSyncId || id == protocol::kNmtId || id == protocol::kJointCommandId ||
-           id == protocol::kControllerStateId;
+           id == protocol::kControllerStateId || Cell::owns(id);
   }
 
   void accept(const hal::CanFrame& f) {
@@ -365,9 +421,9 @@ class ControlLoop {
     w.controller_state = static_cast<std::uint8_t>(state_);
     std::uint8_t payload[protocol::joint_command_bytes(J)];
     protocol::encode_joint_command(w, payload);
-    // The alive counter is the low nibble of this cycle's SYNC (one command per cycle, so it still advances
+    // The alive counter is the low byte of this cycle's SYNC (one command per cycle, so it still advances
     // by one): a drive can tell a command that answers its latest SYNC from a late one (docs/protocol.md).
-    command_protector_.protect(payload, sizeof payload, static_cast<std::uint8_t>(cycles_ & 0x0Fu));
+    command_protector_.protect(payload, sizeof payload, static_cast<std::uint8_t>(cycles_ & 0xFFu));
     send(protocol::kJointCommandId, payload, sizeof payload, true);
     last_command_ = qd;
   }
@@ -428,6 +484,7 @@ class ControlLoop {
   LoopState state_ = LoopState::init;
   FaultReason fault_ = FaultReason::none;
   LoopConfigField refused_field_ = LoopConfigField::none;
+  CellVerdict cell_verdict_ = CellVerdict::go;
 
   // The damper mode's h k above 1 at the configured period (clearance_margin.hpp's premise).
   static bool damper_overshoots(const SchemeParams<Scalar>& params, std::uint32_t period_us) {
@@ -435,7 +492,7 @@ class ControlLoop {
     return damper_gain_per_period(params.damper, seconds_of_us<Scalar>(period_us)) > Scalar(1);
   }
   std::array<protocol::E2eChecker, J> checkers_ = make_checkers(LoopConfig{}.max_missed_cycles);
-  protocol::E2eProtector command_protector_{protocol::kJointCommandId};
+  protocol::E2eLongProtector command_protector_{protocol::kJointCommandId};
   protocol::E2eProtector sync_protector_{protocol::kSyncId};
   protocol::E2eProtector state_protector_{protocol::kControllerStateId};
   std::array<int, J> sample_age_{};                              // cycles since each joint's newest sample

@@ -16,6 +16,7 @@ class ObstacleTrack {
  public:
   static constexpr std::uint32_t kMaxPredictionLimitUs = 10000000;  // 10 s: a longer setting is taken as 10 s
 
+  ObstacleTrack() : max_prediction_us_(0) {}
   explicit ObstacleTrack(std::uint32_t max_prediction_us)
       : max_prediction_us_(max_prediction_us < kMaxPredictionLimitUs ? max_prediction_us : kMaxPredictionLimitUs) {}
 

@@ -10,30 +10,17 @@
 namespace ntoa::protocol {
 
 constexpr std::uint16_t kCrc16Init = 0xFFFF;
+constexpr std::uint16_t kCrc16Poly = 0x1021;
 
-// Bit-serial update of the register by the top `bits` bits of `in` (the definition the table is built from).
+// Bit-serial update of the register by the top `bits` bits of `in` (the definition; the
+// e2e_long test's reference).
 constexpr std::uint16_t crc16_bits(std::uint16_t reg, std::uint8_t in, int bits) {
-  return crc_shift<std::uint16_t, 0x1021>(static_cast<std::uint16_t>(reg ^ (static_cast<unsigned>(in) << 8u)), bits);
+  return crc_shift<std::uint16_t, kCrc16Poly>(static_cast<std::uint16_t>(reg ^ (static_cast<unsigned>(in) << 8u)), bits);
 }
 
-// A 16-entry table (32 bytes of flash, against 512 for a byte table): two lookups per byte, one per nibble.
-struct Crc16NibbleTable {
-  std::uint16_t entry[16];
-  constexpr Crc16NibbleTable() : entry() {
-    for (int i = 0; i < 16; ++i) entry[i] = crc16_bits(0, static_cast<std::uint8_t>(i << 4), 4);
-  }
-};
-inline constexpr Crc16NibbleTable kCrc16Table{};
-
-// Continues a running CRC register over `data`.
+// Continues a running CRC register over `data` (nibble table: crc_shift.hpp).
 constexpr std::uint16_t crc16_update(std::uint16_t reg, const std::uint8_t* data, std::size_t length) {
-  for (std::size_t i = 0; i < length; ++i) {
-    for (int half = 0; half < 2; ++half) {
-      const unsigned nibble = half == 0 ? data[i] >> 4u : data[i] & 0x0Fu;
-      reg = static_cast<std::uint16_t>((reg << 4u) ^ kCrc16Table.entry[(reg >> 12u) ^ nibble]);
-    }
-  }
-  return reg;
+  return crc_nibbles<std::uint16_t, kCrc16Poly>(reg, data, length);
 }
 
 constexpr std::uint16_t crc16_ccitt_false(const std::uint8_t* data, std::size_t length) {

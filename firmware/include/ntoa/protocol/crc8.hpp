@@ -12,23 +12,11 @@ namespace ntoa::protocol {
 constexpr std::uint8_t kCrc8Init = 0xFF;
 constexpr std::uint8_t kCrc8XorOut = 0xFF;
 
-// Bit-serial update of one byte: the definition (the table below is built from it).
-constexpr std::uint8_t crc8_byte(std::uint8_t reg) { return crc_shift<std::uint8_t, 0x1D>(reg, 8); }
+constexpr std::uint8_t kCrc8Poly = 0x1D;
 
-// 256-byte table computed at compile time: one lookup per byte instead of eight shift-xor steps
-// (about 6x fewer instructions on a Cortex-M for the eight frames of each cycle).
-struct Crc8Table {
-  std::uint8_t entry[256];
-  constexpr Crc8Table() : entry() {
-    for (int i = 0; i < 256; ++i) entry[i] = crc8_byte(static_cast<std::uint8_t>(i));
-  }
-};
-inline constexpr Crc8Table kCrc8Table{};
-
-// Continues a running CRC register (before the final XOR) over `data`.
+// Continues a running CRC register (before the final XOR) over `data` (nibble table: crc_shift.hpp).
 constexpr std::uint8_t crc8_update(std::uint8_t reg, const std::uint8_t* data, std::size_t length) {
-  for (std::size_t i = 0; i < length; ++i) reg = kCrc8Table.entry[static_cast<std::uint8_t>(reg ^ data[i])];
-  return reg;
+  return crc_nibbles<std::uint8_t, kCrc8Poly>(reg, data, length);
 }
 
 constexpr std::uint8_t crc8_sae_j1850(const std::uint8_t* data, std::size_t length) {

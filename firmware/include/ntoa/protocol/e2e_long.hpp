@@ -25,9 +25,12 @@ constexpr std::uint16_t e2e_long_crc(std::uint16_t data_id, const std::uint8_t* 
 class E2eLongProtector {
  public:
   explicit constexpr E2eLongProtector(std::uint16_t data_id) : data_id_(data_id) {}
-  void protect(std::uint8_t* payload, std::size_t length) {
+  void protect(std::uint8_t* payload, std::size_t length) { protect(payload, length, counter_++); }
+  // With a counter the sender derives itself: the controller's JOINT_COMMAND carries the low byte of the
+  // SYNC cycle it answers (docs/protocol.md).
+  void protect(std::uint8_t* payload, std::size_t length, std::uint8_t counter) const {
     if (length < kE2eLongHeaderBytes) return;
-    payload[2] = counter_++;
+    payload[2] = counter;
     const std::uint16_t crc = e2e_long_crc(data_id_, payload, length);
     payload[0] = static_cast<std::uint8_t>(crc & 0xFFu);
     payload[1] = static_cast<std::uint8_t>(crc >> 8);

@@ -23,6 +23,8 @@ constexpr int kHeartbeatEveryCycles = 100;
 constexpr int kNmtStartEveryCycles = 100;
 
 enum class FrameFormat : std::uint8_t { classical, fd };
+// The E2E profile that protects a message: none, CRC-8 (e2e.hpp, up to 8 bytes) or CRC-16 (e2e_long.hpp).
+enum class E2eProfile : std::uint8_t { none, crc8, crc16 };
 
 struct MessageSpec {
   const char* name = "";
@@ -30,7 +32,7 @@ struct MessageSpec {
   std::uint8_t count = 0;        // how many such frames (one per drive for per-drive messages)
   std::uint8_t payload_bytes = 0;
   FrameFormat format = FrameFormat::classical;
-  bool e2e = false;
+  E2eProfile e2e = E2eProfile::none;
   std::uint16_t max_per_second = 0;  // worst-case rate of each frame at a 1 ms cycle (events at their maximum)
   bool controller_too = false;       // one per drive and, last, the controller's own (node 10)
   std::uint8_t every_cycles = 0;     // sent once every so many control cycles (0: events, at max_per_second)
@@ -51,37 +53,51 @@ constexpr std::size_t kSyncBytes = 3;
 constexpr std::size_t kJointStateBytes = 8;
 constexpr std::size_t kControllerStateBytes = 8;
 
-// JOINT_COMMAND's payload (2 header bytes and an int32 per joint) and the CAN FD frame that holds it
-// (zero padding up to the next legal length).
-constexpr std::size_t joint_command_bytes(int joints) { return 2 + 4 * static_cast<std::size_t>(joints); }
+// JOINT_COMMAND's payload (4 header bytes, CRC-16 profile: e2e_long.hpp, and an int32 per joint) and the
+// CAN FD frame that holds it (zero padding up to the next legal length).
+constexpr std::size_t kJointCommandHeaderBytes = 4;
+constexpr std::size_t joint_command_bytes(int joints) { return kJointCommandHeaderBytes + 4 * static_cast<std::size_t>(joints); }
 constexpr std::size_t joint_command_frame_bytes(int joints) {
   return static_cast<std::size_t>(fd_frame_bytes(static_cast<int>(joint_command_bytes(joints))));
 }
-constexpr std::size_t kJointCommandBytes = joint_command_bytes(kJoints);             // 30 bytes of payload ...
+constexpr std::size_t kJointCommandBytes = joint_command_bytes(kJoints);             // 32 bytes of payload ...
 constexpr std::size_t kJointCommandFrameBytes = joint_command_frame_bytes(kJoints);  // ... in a 32-byte frame
 
+// The cell's inputs (cell_messages.hpp has their codecs): a planner's TASK_SETPOINT and a perception
+// system's OBSTACLE_UPDATE, to the controller (RPDO 2 and 3 of node 10), CRC-16 profile. They are not
+// locked to the control cycle: the table budgets them at their worst rates (docs/protocol.md).
+constexpr std::uint16_t kTaskSetpointId = 0x300 + kControllerNode;
+constexpr std::uint16_t kObstacleUpdateId = 0x400 + kControllerNode;
+constexpr std::size_t kTaskSetpointBytes = 64;      // the pose task's layout; the position task ignores q_d, omega_d
+constexpr std::size_t kObstacleUpdateBytes = 48;
+constexpr std::uint16_t kSetpointMaxPerSecond = 100;        // the planner's budget (the interpolator takes up to the control rate)
+constexpr std::uint16_t kObstacleUpdatesMaxPerSecond = 100; // the perception's, all obstacles together
+
 template <int Joints>
-constexpr std::array<MessageSpec, 7> message_table() {
+constexpr std::array<MessageSpec, 9> message_table() {
   static_assert(Joints >= 1 && Joints <= kMaxBusJoints, "drives are nodes 1 .. 9");
   constexpr auto count = static_cast<std::uint8_t>(Joints);
   constexpr auto nodes = static_cast<std::uint8_t>(Joints + 1);
   constexpr auto command = static_cast<std::uint8_t>(joint_command_bytes(Joints));
   return {{
-      {"SYNC", kSyncId, 1, kSyncBytes, FrameFormat::fd, true, kCycleRateHz, false, 1},
-      {"JOINT_STATE", kJointStateBase + 1, count, kJointStateBytes, FrameFormat::fd, true, kCycleRateHz, false, 1},
-      {"JOINT_COMMAND", kJointCommandId, 1, command, FrameFormat::fd, true, kCycleRateHz, false, 1},
-      {"CONTROLLER_STATE", kControllerStateId, 1, kControllerStateBytes, FrameFormat::fd, true,
+      {"SYNC", kSyncId, 1, kSyncBytes, FrameFormat::fd, E2eProfile::crc8, kCycleRateHz, false, 1},
+      {"JOINT_STATE", kJointStateBase + 1, count, kJointStateBytes, FrameFormat::fd, E2eProfile::crc8, kCycleRateHz, false, 1},
+      {"JOINT_COMMAND", kJointCommandId, 1, command, FrameFormat::fd, E2eProfile::crc16, kCycleRateHz, false, 1},
+      {"CONTROLLER_STATE", kControllerStateId, 1, kControllerStateBytes, FrameFormat::fd, E2eProfile::crc8,
        kCycleRateHz / kControllerStateEveryCycles, false, kControllerStateEveryCycles},
-      {"EMCY", kEmergencyBase + 1, nodes, 8, FrameFormat::fd, false, 10, true},  // events: inhibit time 100 ms each
-      {"HEARTBEAT", kHeartbeatBase + 1, nodes, 1, FrameFormat::classical, false, kCycleRateHz / kHeartbeatEveryCycles, true,
+      {"EMCY", kEmergencyBase + 1, nodes, 8, FrameFormat::fd, E2eProfile::none, 10, true},  // events: inhibit time 100 ms each
+      {"HEARTBEAT", kHeartbeatBase + 1, nodes, 1, FrameFormat::classical, E2eProfile::none, kCycleRateHz / kHeartbeatEveryCycles, true,
        kHeartbeatEveryCycles},
-      {"NMT", kNmtId, 1, 2, FrameFormat::classical, false, kCycleRateHz / kNmtStartEveryCycles, false, kNmtStartEveryCycles},
+      {"NMT", kNmtId, 1, 2, FrameFormat::classical, E2eProfile::none, kCycleRateHz / kNmtStartEveryCycles, false, kNmtStartEveryCycles},
+      {"TASK_SETPOINT", kTaskSetpointId, 1, kTaskSetpointBytes, FrameFormat::fd, E2eProfile::crc16, kSetpointMaxPerSecond, false, 0},
+      {"OBSTACLE_UPDATE", kObstacleUpdateId, 1, kObstacleUpdateBytes, FrameFormat::fd, E2eProfile::crc16, kObstacleUpdatesMaxPerSecond,
+       false, 0},
   }};
 }
 
 template <int Joints>
-inline constexpr std::array<MessageSpec, 7> kMessageTableOf = message_table<Joints>();
-inline constexpr const std::array<MessageSpec, 7>& kMessageTable = kMessageTableOf<kJoints>;
+inline constexpr std::array<MessageSpec, 9> kMessageTableOf = message_table<Joints>();
+inline constexpr const std::array<MessageSpec, 9>& kMessageTable = kMessageTableOf<kJoints>;
 
 // The id of the n-th frame of a message (n < count): drives 1..J at can_id + n; for per-node messages
 // that the controller (node 10) sends too, its own is the last.
@@ -155,8 +171,8 @@ inline JointStateWire decode_joint_state(const std::uint8_t (&in)[kJointStateByt
   return {position, detail::get_i16(in + 6)};
 }
 
-// JOINT_COMMAND (0x20A), 2 + 4 J bytes (30 for 7 joints): [0] CRC, [1] counter | controller state << 4,
-// [2 + 4 j .. 5 + 4 j] velocity of joint j + 1, int32 (2^-28 rad/s).
+// JOINT_COMMAND (0x20A), 4 + 4 J bytes (32 for 7 joints): [0..1] CRC-16, [2] counter (the SYNC cycle it
+// answers), [3] controller state, [4 + 4 j .. 7 + 4 j] velocity of joint j + 1, int32 (2^-28 rad/s).
 template <int Joints>
 struct JointCommandWireOf {
   std::int32_t velocity_q28[Joints];
@@ -166,16 +182,17 @@ using JointCommandWire = JointCommandWireOf<kJoints>;
 
 template <int Joints>
 void encode_joint_command(const JointCommandWireOf<Joints>& c, std::uint8_t (&out)[joint_command_bytes(Joints)]) {
-  out[0] = 0;
-  out[1] = static_cast<std::uint8_t>((c.controller_state & 0x0Fu) << 4);
-  for (int j = 0; j < Joints; ++j) detail::put_i32(out + 2 + 4 * static_cast<std::ptrdiff_t>(j), c.velocity_q28[j]);
+  out[0] = out[1] = out[2] = 0;
+  out[3] = c.controller_state;
+  for (int j = 0; j < Joints; ++j) detail::put_i32(out + kJointCommandHeaderBytes + 4 * static_cast<std::ptrdiff_t>(j), c.velocity_q28[j]);
 }
 
 // What one drive reads of a JOINT_COMMAND payload: its own joint's velocity (joint 0-based) and the state.
 inline std::int32_t joint_command_velocity_q28(const std::uint8_t* payload, int joint) {
-  return detail::get_i32(payload + 2 + 4 * static_cast<std::ptrdiff_t>(joint));
+  return detail::get_i32(payload + kJointCommandHeaderBytes + 4 * static_cast<std::ptrdiff_t>(joint));
 }
-inline std::uint8_t joint_command_controller_state(const std::uint8_t* payload) { return static_cast<std::uint8_t>(payload[1] >> 4); }
+inline std::uint8_t joint_command_controller_state(const std::uint8_t* payload) { return payload[3]; }
+inline std::uint8_t joint_command_counter(const std::uint8_t* payload) { return payload[2]; }
 
 template <int Joints = kJoints>
 JointCommandWireOf<Joints> decode_joint_command(const std::uint8_t (&in)[joint_command_bytes(Joints)]) {

@@ -110,14 +110,15 @@ class SetpointInterpolator {
   // The same without letting knots go.
   TaskPoint<Scalar> reference(std::uint64_t now_us) const {
     int k = 0;
-    while (k + 1 < count_ && knots_[static_cast<std::size_t>(k + 1)].time_us <= now_us) ++k;
+    while (k + 1 < count_ && knots_[static_cast<std::size_t>(k) + 1].time_us <= now_us) ++k;
     const Setpoint<Scalar>& a = knots_[static_cast<std::size_t>(k)];
-    if (k + 1 < count_ && now_us >= a.time_us) return hermite(a, knots_[static_cast<std::size_t>(k + 1)], now_us);
+    if (k + 1 < count_ && now_us >= a.time_us) return hermite(a, knots_[static_cast<std::size_t>(k) + 1], now_us);
     return braking(a, now_us < a.time_us ? a.time_us : now_us);
   }
 
   // Past the newest knot: the reference brakes or holds.
-  bool past_newest(std::uint64_t now_us) const { return count_ >= 1 && knots_[static_cast<std::size_t>(count_ - 1)].time_us < now_us; }
+  bool past_newest(std::uint64_t now_us) const { return count_ >= 1 && newest_time_us() < now_us; }
+  std::uint64_t newest_time_us() const { return count_ >= 1 ? knots_[static_cast<std::size_t>(count_ - 1)].time_us : 0; }
   std::uint32_t rejected(SetpointReject r) const { return rejected_[static_cast<std::size_t>(r)]; }
 
  private:
@@ -174,15 +175,15 @@ SetpointReject SetpointInterpolator<Scalar, Knots>::first_fault(const Setpoint<S
   if (count_ == Knots && knots_[1].time_us > now_us) return SetpointReject::queue_full;
   if (!inside(s.position_m) || !inside(stopping_point(s))) return SetpointReject::out_of_workspace;
   // The segment it would end: from the newest knot, or from where the reference is now.
-  const TaskPoint<Scalar> start = newest.time_us < now_us ? reference(now_us) : TaskPoint<Scalar>{newest.position_m, newest.velocity_mps};
+  const TaskPoint<Scalar> from = newest.time_us < now_us ? reference(now_us) : TaskPoint<Scalar>{newest.position_m, newest.velocity_mps};
   const Scalar t = seconds(s.time_us - from_us);
-  const Vector3<Scalar> dp = s.position_m - start.position_m;
-  const Vector3<Scalar> a0 = ((Scalar(6) * dp / t - (Scalar(4) * start.velocity_mps + Scalar(2) * s.velocity_mps))) / t;
-  const Vector3<Scalar> a1 = ((Scalar(2) * start.velocity_mps + Scalar(4) * s.velocity_mps) - Scalar(6) * dp / t) / t;
+  const Vector3<Scalar> dp = s.position_m - from.position_m;
+  const Vector3<Scalar> a0 = ((Scalar(6) * dp / t - (Scalar(4) * from.velocity_mps + Scalar(2) * s.velocity_mps))) / t;
+  const Vector3<Scalar> a1 = ((Scalar(2) * from.velocity_mps + Scalar(4) * s.velocity_mps) - Scalar(6) * dp / t) / t;
   const Scalar a0_norm = norm(a0), a1_norm = norm(a1);
   const Scalar a_max = a0_norm > a1_norm ? a0_norm : a1_norm;
   if (a_max > limits_.max_acceleration_mps2) return SetpointReject::too_abrupt;
-  if ((norm(start.velocity_mps) + norm(s.velocity_mps) + a_max * t) / Scalar(2) > limits_.max_speed_mps) return SetpointReject::too_fast;
+  if ((norm(from.velocity_mps) + norm(s.velocity_mps) + a_max * t) / Scalar(2) > limits_.max_speed_mps) return SetpointReject::too_fast;
   return SetpointReject::count;
 }
 

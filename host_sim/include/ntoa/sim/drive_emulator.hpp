@@ -11,6 +11,7 @@
 #include "ntoa/app/control_loop.hpp"
 #include "ntoa/hal/can_port.hpp"
 #include "ntoa/protocol/e2e.hpp"
+#include "ntoa/protocol/e2e_long.hpp"
 #include "ntoa/protocol/messages.hpp"
 
 namespace ntoa::sim {
@@ -68,7 +69,8 @@ class DriveEmulator {
   void on_command(const hal::CanFrame& f);
   void send_state();
   void send_heartbeat();
-  bool count_e2e(protocol::E2eStatus s, protocol::E2eChecker& checker);
+  template <typename Checker>
+  bool count_e2e(protocol::E2eStatus s, Checker& checker);
 
   int joint_;  // 1 .. config_.arm_joints
   hal::CanPort& port_;
@@ -79,7 +81,7 @@ class DriveEmulator {
   double target_ = 0.0;    // commanded
   protocol::NmtState nmt_ = protocol::NmtState::boot_up;
   protocol::E2eChecker sync_checker_{protocol::kSyncId, 2};
-  protocol::E2eChecker command_checker_{protocol::kJointCommandId, 2};
+  protocol::E2eLongChecker command_checker_{protocol::kJointCommandId, 2};
   protocol::E2eProtector state_protector_;
   int syncs_since_command_ = 0;
   long syncs_ = 0;

@@ -1,0 +1,206 @@
+// ntoa/app/cell_inputs.hpp - the control loop's inputs from the cell over the bus (issue 20): TASK_SETPOINT
+// frames from a planner become knots of the setpoint interpolator (r_d, r_d_dot of eq. (6) at the control
+// rate), OBSTACLE_UPDATE frames from a perception system become obstacle tracks (predicted at their own
+// velocity, which the damper's rate term takes). Every frame is checked before it is used: length, the
+// CRC-16 profile (e2e_long.hpp), the SYNC it names (at most 255 cycles back), every field's range; a refusal
+// is counted by reason and changes nothing (the interpolator counts its own reasons). And the staleness
+// policy (docs/protocol.md, "The cell's inputs"): past the newest knot the reference brakes to rest at the
+// acceleration limit (hold) and `setpoint_timeout_us` later the loop stops; an obstacle track older than
+// `obstacle_age_limit_us` reduces the speed, one older than `obstacle_timeout_us` stops the loop.
+// The time base is the loop's: cycles x period, in microseconds. No heap; bounded work per frame.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "ntoa/enum_names.hpp"
+#include "ntoa/geometry/obstacle_track.hpp"
+#include "ntoa/hal/can_port.hpp"
+#include "ntoa/protocol/cell_messages.hpp"
+#include "ntoa/protocol/e2e_long.hpp"
+#include "ntoa/task/setpoint_interpolator.hpp"
+
+namespace ntoa::app {
+
+// Why a cell frame was refused before it reached the interpolator or a track. stale_sync: the SYNC it
+// names is in the future or more than 255 cycles back; out_of_range: a radius below 0 or above
+// kMaxObstacleRadius or a speed above max_obstacle_speed_mps, a lead of 0; unknown_slot: an obstacle
+// index beyond the loop's configured set (perception updates the obstacles configure() gave); wrong_shape: not a point, segment, sphere or capsule, or
+// a point-like shape whose b is not a; refused_update: not newer than the slot's last.
+enum class CellReject : std::uint8_t {
+  wrong_crc, repeated, wrong_sequence, wrong_length, stale_sync, out_of_range, unknown_slot, wrong_shape, refused_update, count
+};
+inline constexpr std::array<const char*, 9> kCellRejectNames{{"wrong_crc", "repeated", "wrong_sequence", "wrong_length", "stale_sync",
+                                                              "out_of_range", "unknown_slot", "wrong_shape", "refused_update"}};
+constexpr const char* to_string(CellReject r) { return enum_name(r, kCellRejectNames); }
+
+// What the inputs allow this cycle, worst first in the order the loop acts on them.
+enum class CellVerdict : std::uint8_t { go, holding, reduced_speed, setpoint_stale, obstacle_stale };
+inline constexpr std::array<const char*, 5> kCellVerdictNames{{"go", "holding", "reduced_speed", "setpoint_stale", "obstacle_stale"}};
+constexpr const char* to_string(CellVerdict v) { return enum_name(v, kCellVerdictNames); }
+
+template <typename Scalar>
+struct CellPolicy {
+  SetpointLimits<Scalar> setpoints;
+  std::uint32_t setpoint_timeout_us = 500000;     // past the newest knot this long: SAFE_STOP (T2)
+  std::uint32_t obstacle_age_limit_us = 100000;   // an older track: reduced speed, its prediction stops
+  std::uint32_t obstacle_timeout_us = 300000;     // an older track: SAFE_STOP
+  Scalar reduced_speed_fraction = Scalar(0.25);   // of every joint's velocity limit, while reduced
+  Scalar max_obstacle_speed_mps = Scalar(5);      // faster reported obstacles are refused (out_of_range)
+
+  bool is_valid() const {
+    return setpoints.is_valid() && setpoint_timeout_us > 0 && obstacle_age_limit_us > 0 &&
+           obstacle_age_limit_us <= obstacle_timeout_us && obstacle_timeout_us <= ObstacleTrack<Scalar>::kMaxPredictionLimitUs &&
+           reduced_speed_fraction > Scalar(0) && reduced_speed_fraction <= Scalar(1) && max_obstacle_speed_mps > Scalar(0);
+  }
+};
+
+constexpr double kMaxObstacleRadius = 2.0;  // m
+
+template <typename Scalar, int MaxObstacles, int Knots = 4>
+class CellInputs {
+ public:
+  explicit CellInputs(const CellPolicy<Scalar>& policy)
+      : policy_(policy), interpolator_(policy.setpoints), tracks_(make_tracks(policy.obstacle_age_limit_us)) {}
+
+  static constexpr bool owns(std::uint32_t id) { return id == protocol::kTaskSetpointId || id == protocol::kObstacleUpdateId; }
+  bool is_valid() const { return policy_.is_valid(); }
+
+  // The loop enters OPERATIONAL with the tool at `tool_m`: the reference starts there at rest, and the
+  // streams resynchronise (the tracks are kept: what perception saw is still true).
+  void start(const Vector3<Scalar>& tool_m, std::uint64_t now_us) {
+    interpolator_.start(tool_m, now_us);
+    setpoint_checker_.resync();
+    obstacle_checker_.resync();
+    has_sequence_ = false;
+  }
+
+  // A frame of an owned id, received in cycle `cycle` of `period_us`, for a loop of `slots` obstacles.
+  void take(const hal::CanFrame& f, std::uint64_t cycle, std::uint32_t period_us, int slots) {
+    if (f.id == protocol::kTaskSetpointId) take_setpoint(f, cycle, period_us);
+    else take_obstacle(f, cycle, period_us, slots);
+  }
+
+  TaskPoint<Scalar> reference(std::uint64_t now_us) { return interpolator_.at(now_us); }
+  bool tracked(int slot) const { return tracks_[idx(slot)].has_update(); }
+  Obstacle<Scalar> obstacle(int slot, std::uint64_t now_us) const { return tracks_[idx(slot)].at(now_us); }
+
+  CellVerdict verdict(std::uint64_t now_us) const {
+    std::uint64_t oldest = 0;
+    for (const auto& t : tracks_) {
+      if (t.has_update() && t.age_us(now_us) > oldest) oldest = t.age_us(now_us);
+    }
+    if (interpolator_.past_newest(now_us) && now_us - interpolator_.newest_time_us() > policy_.setpoint_timeout_us) {
+      return CellVerdict::setpoint_stale;
+    }
+    if (oldest > policy_.obstacle_timeout_us) return CellVerdict::obstacle_stale;
+    if (oldest > policy_.obstacle_age_limit_us) return CellVerdict::reduced_speed;
+    return interpolator_.past_newest(now_us) ? CellVerdict::holding : CellVerdict::go;
+  }
+  Scalar reduced_speed_fraction() const { return policy_.reduced_speed_fraction; }
+
+  std::uint32_t rejected(CellReject r) const { return rejected_[static_cast<std::size_t>(r)]; }
+  std::uint32_t setpoint_rejected(SetpointReject r) const { return interpolator_.rejected(r); }
+  std::uint32_t setpoints_accepted() const { return setpoints_accepted_; }
+  std::uint32_t obstacle_updates_accepted() const { return obstacles_accepted_; }
+
+ private:
+  static constexpr std::size_t idx(int i) { return static_cast<std::size_t>(i); }
+  static Scalar length_of(std::int32_t raw) { return ScalarTraits<Scalar>::from_binary_fraction(raw, protocol::kCellLengthFractionBits); }
+  static Vector3<Scalar> vector_of(const std::int32_t (&raw)[3]) { return {length_of(raw[0]), length_of(raw[1]), length_of(raw[2])}; }
+
+  bool count(CellReject r) {
+    auto& n = rejected_[static_cast<std::size_t>(r)];
+    if (n < UINT32_MAX) ++n;
+    return false;
+  }
+
+  // Length and E2E (a counter gap resynchronises, as the joint states do) then the SYNC the frame names:
+  // its time in the loop's clock, or false (counted).
+  bool admit(const hal::CanFrame& f, std::size_t bytes, protocol::E2eLongChecker& checker, std::uint64_t cycle, std::uint32_t period_us,
+             std::uint64_t& sync_time_us) {
+    if (f.length != bytes) return count(CellReject::wrong_length);
+    switch (checker.check(f.data, bytes)) {
+      case protocol::E2eStatus::ok:
+      case protocol::E2eStatus::ok_some_lost: break;
+      case protocol::E2eStatus::wrong_crc:
+      case protocol::E2eStatus::too_short: return count(CellReject::wrong_crc);
+      case protocol::E2eStatus::repeated: return count(CellReject::repeated);
+      case protocol::E2eStatus::wrong_sequence: checker.resync(); return count(CellReject::wrong_sequence);
+    }
+    const std::uint64_t back = (cycle - f.data[3]) & 0xFFu;  // the latest cycle with that low byte
+    if (back > cycle) return count(CellReject::stale_sync);  // before the loop's first cycle
+    sync_time_us = (cycle - back) * period_us;
+    return true;
+  }
+
+  void take_setpoint(const hal::CanFrame& f, std::uint64_t cycle, std::uint32_t period_us);
+  void take_obstacle(const hal::CanFrame& f, std::uint64_t cycle, std::uint32_t period_us, int slots);
+
+  static std::array<ObstacleTrack<Scalar>, static_cast<std::size_t>(MaxObstacles)> make_tracks(std::uint32_t age_limit_us) {
+    std::array<ObstacleTrack<Scalar>, static_cast<std::size_t>(MaxObstacles)> t{};
+    for (auto& track : t) track = ObstacleTrack<Scalar>(age_limit_us);
+    return t;
+  }
+
+  CellPolicy<Scalar> policy_;
+  SetpointInterpolator<Scalar, Knots> interpolator_;
+  std::array<ObstacleTrack<Scalar>, static_cast<std::size_t>(MaxObstacles)> tracks_;
+  protocol::E2eLongChecker setpoint_checker_{protocol::kTaskSetpointId, 15};  // a planner's frames may be lost in runs
+  protocol::E2eLongChecker obstacle_checker_{protocol::kObstacleUpdateId, 15};
+  std::array<std::uint32_t, static_cast<std::size_t>(CellReject::count)> rejected_{};
+  std::uint32_t setpoints_accepted_ = 0, obstacles_accepted_ = 0;
+  std::uint32_t sequence_ = 0;  // the last accepted setpoint's, extended from the wire's 16 bits
+  bool has_sequence_ = false;
+};
+
+template <typename Scalar, int MaxObstacles, int Knots>
+void CellInputs<Scalar, MaxObstacles, Knots>::take_setpoint(const hal::CanFrame& f, std::uint64_t cycle, std::uint32_t period_us) {
+  std::uint64_t sync_us = 0;
+  if (!admit(f, protocol::kTaskSetpointBytes, setpoint_checker_, cycle, period_us, sync_us)) return;
+  const protocol::TaskSetpointWire w = protocol::decode_task_setpoint(f.data);
+  if (w.lead_us == 0) return static_cast<void>(count(CellReject::out_of_range));
+  Setpoint<Scalar> s;
+  // The wire's 16-bit number extended around the last accepted one: a newer knot is within 2^15 ahead.
+  const auto step = static_cast<std::int16_t>(static_cast<std::uint16_t>(w.sequence - static_cast<std::uint16_t>(sequence_)));
+  s.sequence = has_sequence_ ? sequence_ + static_cast<std::uint32_t>(static_cast<std::int32_t>(step)) : w.sequence;
+  s.time_us = sync_us + w.lead_us;
+  s.position_m = vector_of(w.position_q28);
+  s.velocity_mps = vector_of(w.velocity_q28);
+  if (!interpolator_.offer(s, cycle * period_us)) return;
+  sequence_ = s.sequence;
+  has_sequence_ = true;
+  if (setpoints_accepted_ < UINT32_MAX) ++setpoints_accepted_;
+}
+
+template <typename Scalar, int MaxObstacles, int Knots>
+void CellInputs<Scalar, MaxObstacles, Knots>::take_obstacle(const hal::CanFrame& f, std::uint64_t cycle, std::uint32_t period_us, int slots) {
+  std::uint64_t sync_us = 0;
+  if (!admit(f, protocol::kObstacleUpdateBytes, obstacle_checker_, cycle, period_us, sync_us)) return;
+  const protocol::ObstacleUpdateWire w = protocol::decode_obstacle_update(f.data);
+  if (w.slot >= slots || w.slot >= MaxObstacles) return static_cast<void>(count(CellReject::unknown_slot));
+  const Vector3<Scalar> a = vector_of(w.a_q28), b = vector_of(w.b_q28), v = vector_of(w.velocity_q28);
+  const Scalar radius = length_of(w.radius_q28);
+  if (w.radius_q28 < 0 || radius > lit<Scalar>(kMaxObstacleRadius) || v.squaredNorm() > policy_.max_obstacle_speed_mps * policy_.max_obstacle_speed_mps) {
+    return static_cast<void>(count(CellReject::out_of_range));
+  }
+  const auto kind = static_cast<ObstacleKind>(w.shape);
+  const bool point_like = kind == ObstacleKind::point || kind == ObstacleKind::sphere;
+  const bool same_ends = w.a_q28[0] == w.b_q28[0] && w.a_q28[1] == w.b_q28[1] && w.a_q28[2] == w.b_q28[2];
+  if (!(point_like || kind == ObstacleKind::segment || kind == ObstacleKind::capsule) || (point_like && !same_ends) ||
+      ((kind == ObstacleKind::point || kind == ObstacleKind::segment) && w.radius_q28 != 0)) {
+    return static_cast<void>(count(CellReject::wrong_shape));
+  }
+  Obstacle<Scalar> o = kind == ObstacleKind::point     ? Obstacle<Scalar>::point(a)
+                       : kind == ObstacleKind::sphere  ? Obstacle<Scalar>::sphere(a, radius)
+                       : kind == ObstacleKind::segment ? Obstacle<Scalar>::segment(a, b)
+                                                       : Obstacle<Scalar>::capsule(a, b, radius);
+  o = o.moving_at(v);
+  const std::int64_t stamp = static_cast<std::int64_t>(sync_us) + w.offset_us;
+  if (stamp < 0 || !tracks_[idx(w.slot)].update(o, static_cast<std::uint64_t>(stamp))) {
+    return static_cast<void>(count(CellReject::refused_update));
+  }
+  if (obstacles_accepted_ < UINT32_MAX) ++obstacles_accepted_;
+}
+
+}  // namespace ntoa::app

@@ -1,0 +1,350 @@
+// The control loop with its path and obstacles from the bus (app/cell_inputs.hpp): a planner's setpoints
+// at 100 Hz are followed (the reference against the closed form of the planner's path), a silent planner
+// brings the tool to rest and the loop to SAFE_STOP at the documented time, a perception system's obstacle
+// is predicted at its velocity (against p + v t), a silent perception reduces the speed and then stops,
+// and every malformed frame is counted by reason and changes nothing.
+#include "ntoa/app/control_loop.hpp"
+#include "ntoa/hal/loopback_bus.hpp"
+#include "ntoa/kinematics/forward_kinematics.hpp"
+#include "ntoa/kinematics/pa10.hpp"
+#include "ntoa/protocol/cell_messages.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include <CppUTest/TestHarness.h>
+
+namespace {
+
+using Loop = ntoa::app::ControlLoop<ntoa::Pa10Model<double>, 1>;
+using Cell = Loop::Cell;
+using ntoa::app::CellReject;
+using ntoa::app::CellVerdict;
+using ntoa::app::FaultReason;
+using ntoa::app::LoopState;
+using V3 = ntoa::Vector3<double>;
+namespace proto = ntoa::protocol;
+
+constexpr std::uint32_t kPeriodUs = 1000;
+constexpr double kH = 1e-3;
+
+class StepClock final : public ntoa::hal::Clock {
+ public:
+  std::uint64_t now_us() const override { return t_ += 10; }
+  mutable std::uint64_t t_ = 0;
+};
+
+std::int32_t q28(double v) { return static_cast<std::int32_t>(std::llround(std::ldexp(v, proto::kCellLengthFractionBits))); }
+void put(const V3& v, std::int32_t (&out)[3]) {
+  for (int i = 0; i < 3; ++i) out[i] = q28(v(i));
+}
+
+ntoa::app::CellPolicy<double> policy() {
+  ntoa::app::CellPolicy<double> p;
+  p.setpoints = {0.5, 5.0, V3(-2, -2, -2), V3(2, 2, 2)};
+  return p;
+}
+
+// The PA10's loop on a loopback bus with ideal drives (theta += h qd), a planner and a perception node.
+struct CellRig {
+  ntoa::hal::LoopbackBus<2, 64> bus;
+  StepClock clock;
+  ntoa::hal::CanPort& cell_port = bus.port(1);
+  Loop loop{bus.port(0), clock};
+  Cell cell{policy()};
+  std::array<proto::E2eProtector, 7> states{{proto::E2eProtector(0x181), proto::E2eProtector(0x182), proto::E2eProtector(0x183),
+                                             proto::E2eProtector(0x184), proto::E2eProtector(0x185), proto::E2eProtector(0x186),
+                                             proto::E2eProtector(0x187)}};
+  proto::E2eLongProtector planner{proto::kTaskSetpointId}, perception{proto::kObstacleUpdateId};
+  ntoa::Vector<double, 7> theta;
+  V3 tool0;
+  double worst_ratio = 0;  // max_j |qd_j| / qd_max_j of the last step's command
+
+  CellRig() {
+    theta << 0, -0.785398, 0, 1.570796, 0, -0.785398, 0;
+    tool0 = tool();
+    ntoa::ObstacleSet<double, 1> obstacles;
+    obstacles.add(ntoa::Obstacle<double>::point(V3(2, 2, 2)));  // far away until perception reports it
+    ntoa::app::LoopConfig config;
+    config.timing.period_us = kPeriodUs;
+    CHECK_TRUE(loop.configure(ntoa::pa10_model<double>(), ntoa::SchemeParams<double>::ntoa(10, 10, 1, {0.2, 0.05, 2.0}), obstacles,
+                              config) == ntoa::ConfigStatus::ok);
+  }
+  V3 tool() const {
+    ntoa::ChainPose<double, 7> pose;
+    ntoa::forward_kinematics(ntoa::pa10_model<double>(), theta, pose);
+    return pose.end_effector_m();
+  }
+  std::uint64_t now_us() const { return loop.cycles() * kPeriodUs; }
+
+  void send_setpoint(std::uint16_t sequence, std::uint16_t lead_us, const V3& p, const V3& v) {
+    proto::TaskSetpointWire w;
+    w.sync_cycle = static_cast<std::uint8_t>(loop.cycles() & 0xFFu);
+    w.sequence = sequence;
+    w.lead_us = lead_us;
+    put(p, w.position_q28);
+    put(v, w.velocity_q28);
+    std::uint8_t b[proto::kTaskSetpointBytes];
+    proto::encode_task_setpoint(w, b);
+    planner.protect(b, sizeof b);
+    cell_port.send(ntoa::hal::make_frame(proto::kTaskSetpointId, b, sizeof b, true));
+  }
+  proto::ObstacleUpdateWire point_update(const V3& p, const V3& v) const {
+    proto::ObstacleUpdateWire w;
+    w.sync_cycle = static_cast<std::uint8_t>(loop.cycles() & 0xFFu);
+    w.shape = static_cast<std::uint8_t>(ntoa::ObstacleKind::point);
+    put(p, w.a_q28);
+    put(p, w.b_q28);
+    put(v, w.velocity_q28);
+    return w;
+  }
+  // A planner that swings the tool along x from where it started, from rest: 0.05 (1 - cos 6t) m, up to
+  // 0.3 m/s and 1.8 m/s^2 (every 10 ms, the knot 10 ms ahead; t = 0 when the loop's clock is 0).
+  void swing_planner() {
+    if (now_us() % 10000 != 0) return;
+    const double t = static_cast<double>(now_us() + 10000) * 1e-6 - 0.01;
+    send_setpoint(planner_sequence++, 10000, tool0 + V3(0.05 * (1 - std::cos(6 * t)), 0, 0), V3(0.3 * std::sin(6 * t), 0, 0));
+  }
+  std::uint16_t planner_sequence = 1;
+  void send_obstacle(const proto::ObstacleUpdateWire& w, std::size_t length = proto::kObstacleUpdateBytes, bool corrupt = false) {
+    std::uint8_t b[proto::kObstacleUpdateBytes];
+    proto::encode_obstacle_update(w, b);
+    perception.protect(b, sizeof b);
+    if (corrupt) b[10] ^= 0x10;
+    cell_port.send(ntoa::hal::make_frame(proto::kObstacleUpdateId, b, length, true));
+  }
+
+  // One cycle: SYNC, the drives' states, the loop's step on the bus's inputs, the drives move.
+  void step() {
+    loop.begin_cycle();
+    for (int j = 1; j <= 7; ++j) {
+      std::uint8_t p[proto::kJointStateBytes];
+      proto::encode_joint_state({std::llround(std::ldexp(theta(j - 1), proto::kPositionFractionBits)), 0}, p);
+      states[static_cast<std::size_t>(j - 1)].protect(p, sizeof p, static_cast<std::uint8_t>(loop.cycles() & 0x0Fu));
+      cell_port.send(ntoa::hal::make_frame(static_cast<std::uint32_t>(0x180 + j), p, sizeof p, true));
+    }
+    loop.finish_cycle(cell, kH);
+    ntoa::hal::CanFrame f;
+    while (cell_port.receive(f) == ntoa::hal::CanStatus::ok) {
+    }
+    const auto& qd = loop.last_command();
+    const auto& limit = ntoa::pa10_model<double>().joint_velocity_max_radps;
+    worst_ratio = 0;
+    for (int j = 0; j < 7; ++j) worst_ratio = std::max(worst_ratio, std::fabs(qd(j)) / limit(j));
+    desired = tool() - loop.last_result().error_m;
+    theta += kH * qd;
+  }
+  V3 desired = V3::Zero();  // r_d of the last step: f(theta) - e at that step's theta
+};
+
+// The planner's path: rest to rest over 2 s, p0 + d (1 - cos(pi t / T)) / 2.
+struct RestToRest {
+  V3 p0, d;
+  double T = 2.0;
+  V3 at(double t) const { return p0 + d * (t >= T ? 1.0 : (1 - std::cos(M_PI * t / T)) / 2); }
+  V3 velocity(double t) const { return t >= T ? V3::Zero() : V3(d * (M_PI / (2 * T) * std::sin(M_PI * t / T))); }
+};
+
+}  // namespace
+
+TEST_GROUP(CellInputs){};
+
+// 100 Hz setpoints sent 10 ms ahead: the loop's r_d is the planner's path at the control rate, within the
+// Hermite interpolation bound (h^4 / 384 max |p^(4)| = 1e-8 / 384 |d| (pi / T)^4 / 2: 1.1e-11 m), the wire's
+// rounding (half of 2^-28 m per coordinate) and 2e-10 m for f(theta) from the wire's 2^-32 rad positions.
+TEST(CellInputs, SetpointsFromTheBusAreInterpolatedToTheControlRate) {
+  CellRig r;
+  r.step();
+  CHECK_TRUE(r.loop.state() == LoopState::operational);
+  const RestToRest path{r.tool0, V3(0.05, 0.05, 0)};
+  const std::uint64_t t0 = 10000;  // the path's t = 0: the reference's anchor when the first setpoint comes
+  std::uint16_t sequence = 1;
+  double worst_reference = 0, worst_error = 0;
+  for (int k = 0; k < 2600; ++k) {
+    const std::uint64_t now = r.now_us();
+    // Every 10 ms the knot 10 ms ahead.
+    if (now % 10000 == 0) {
+      const double t = static_cast<double>(now + 10000 - t0) * 1e-6;
+      r.send_setpoint(sequence++, 10000, path.at(t), path.velocity(t));
+    }
+    r.step();
+    CHECK_TRUE(r.loop.state() == LoopState::operational);
+    if (now >= t0) {
+      const double t = static_cast<double>(now - t0) * 1e-6;
+      worst_reference = std::max(worst_reference, (r.desired - path.at(t)).norm());
+      worst_error = std::max(worst_error, r.loop.last_result().error_m.norm());
+    }
+  }
+  std::printf("\n  100 Hz setpoints: max |r_d - path| = %.2e m, max |e| = %.2e m, %u accepted", worst_reference, worst_error,
+              r.cell.setpoints_accepted());
+  CHECK(worst_reference <= 1.1e-11 + std::sqrt(3.0) * std::ldexp(1.0, -29) + 2e-10);
+  CHECK(worst_error <= 1e-3);
+  LONGS_EQUAL(260, r.cell.setpoints_accepted());
+}
+
+// A planner that falls silent: the reference runs to the newest knot, then brakes to rest at the
+// acceleration limit (holding), and the loop latches SAFE_STOP (setpoint_stale) in the first cycle more
+// than setpoint_timeout_us after the newest knot; no command before exceeds a limit, every one after is 0.
+TEST(CellInputs, APlannerThatFallsSilentHoldsThenStops) {
+  CellRig r;
+  r.step();
+  // x(t) from the first knot's anchor (10 ms): 0.25 t^2 up to 0.2 s (0.5 m/s^2), then 0.1 m/s: moving
+  // at 0.1 m/s when the planner stops.
+  std::uint16_t sequence = 1;
+  std::uint64_t newest = 0;
+  for (int k = 0; k < 300; ++k) {
+    if (r.now_us() % 10000 == 0) {
+      const double t = static_cast<double>(r.now_us()) * 1e-6;
+      const V3 p = r.tool0 + V3(t <= 0.2 ? 0.25 * t * t : 0.01 + 0.1 * (t - 0.2), 0, 0);
+      r.send_setpoint(sequence++, 10000, p, V3(t <= 0.2 ? 0.5 * t : 0.1, 0, 0));
+      newest = r.now_us() + 10000;
+    }
+    r.step();
+  }
+  LONGS_EQUAL(sequence - 1, r.cell.setpoints_accepted());
+  const std::uint64_t timeout = policy().setpoint_timeout_us;
+  long stopped_at = -1;
+  V3 at_rest_from = V3::Zero();
+  for (int k = 0; k < 800 && stopped_at < 0; ++k) {
+    r.step();
+    if (r.now_us() - kPeriodUs > newest) CHECK_TRUE(r.loop.cell_verdict() == CellVerdict::holding || r.loop.state() != LoopState::operational);
+    CHECK(r.worst_ratio <= 1.0 + 1e-12);
+    if (r.now_us() == newest + 100000) at_rest_from = r.tool();  // braking from 0.1 m/s at 5 m/s^2 takes 20 ms
+    if (r.loop.state() == LoopState::safe_stop) stopped_at = static_cast<long>(r.loop.cycles() - 1);
+  }
+  CHECK_TRUE(r.loop.fault() == FaultReason::setpoint_stale);
+  // The stopping cycle is the first whose time is more than the timeout past the newest knot.
+  LONGS_EQUAL(static_cast<long>((newest + timeout) / kPeriodUs + 1), stopped_at);
+  std::printf("\n  planner silent: hold from the newest knot (%.3f s), SAFE_STOP at %.3f s; tool moved %.2e m in its last 0.4 s",
+              static_cast<double>(newest) * 1e-6, static_cast<double>(stopped_at) * 1e-3, (r.tool() - at_rest_from).norm());
+  CHECK((r.tool() - at_rest_from).norm() < 1e-4);
+  for (int k = 0; k < 5; ++k) {
+    r.step();
+    CHECK(r.loop.last_command().isZero(0));
+  }
+}
+
+// Perception at 50 Hz reports a point moving at 0.3 m/s, each update measured 2 ms before the SYNC it
+// names: between updates the loop's obstacle is p + v (t - stamp), against the closed form of the true
+// motion (the updates carry it exactly, to the wire's rounding). Then perception falls silent: beyond
+// obstacle_age_limit_us the speed is reduced (every joint within the fraction of its limit), beyond
+// obstacle_timeout_us the loop latches SAFE_STOP (obstacle_stale), each in the first cycle past its age.
+TEST(CellInputs, APerceivedObstacleIsPredictedThenItsSilenceReducesSpeedThenStops) {
+  CellRig r;
+  r.step();
+  const V3 p0(0.3, 0.6, 0.2), v(0, -0.3, 0);
+  const auto truth = [&](double t_s) { return V3(p0 + t_s * v); };
+  double worst = 0, fastest = 0, fastest_reduced = 0;
+  std::uint64_t last_stamp = 0;
+  for (int k = 0; k < 400; ++k) {
+    if (r.now_us() % 20000 == 0) {
+      last_stamp = r.now_us() - 2000;
+      proto::ObstacleUpdateWire w = r.point_update(truth(static_cast<double>(last_stamp) * 1e-6), v);
+      w.offset_us = -2000;
+      r.send_obstacle(w);
+    }
+    r.swing_planner();
+    r.step();
+    if (r.cell.obstacle_updates_accepted() > 0) {
+      const double t = static_cast<double>(r.loop.cycles() - 1) * 1e-3;  // the step's time
+      worst = std::max(worst, (r.loop.controller().obstacles()[0].edges[0].a_m - truth(t)).norm());
+    }
+    if (r.cell.setpoints_accepted() > 0) CHECK_TRUE(r.loop.cell_verdict() == CellVerdict::go);
+    fastest = std::max(fastest, r.worst_ratio);
+  }
+  CHECK(fastest > 1.2 * policy().reduced_speed_fraction);  // at full speed the swing takes more than the reduced fraction
+  std::printf("\n  perceived point at 0.3 m/s, 50 Hz updates: max |predicted - true| = %.2e m", worst);
+  CHECK(worst <= std::sqrt(3.0) * std::ldexp(1.0, -29) + 1e-15);
+  const auto p = policy();
+  long reduced_at = -1, stopped_at = -1;
+  for (int k = 0; k < 400 && stopped_at < 0; ++k) {
+    r.swing_planner();
+    r.step();
+    const auto cycle = static_cast<long>(r.loop.cycles() - 1);
+    if (reduced_at < 0 && r.loop.cell_verdict() == CellVerdict::reduced_speed) reduced_at = cycle;
+    if (r.loop.cell_verdict() == CellVerdict::reduced_speed) fastest_reduced = std::max(fastest_reduced, r.worst_ratio);
+    if (r.loop.state() == LoopState::safe_stop) stopped_at = cycle;
+  }
+  LONGS_EQUAL(static_cast<long>((last_stamp + p.obstacle_age_limit_us) / kPeriodUs + 1), reduced_at);
+  LONGS_EQUAL(static_cast<long>((last_stamp + p.obstacle_timeout_us) / kPeriodUs + 1), stopped_at);
+  CHECK_TRUE(r.loop.fault() == FaultReason::obstacle_stale);
+  // The cap held, and it was what limited the command (the swing asked for more).
+  CHECK(fastest_reduced <= p.reduced_speed_fraction * (1 + 1e-12));
+  CHECK(fastest_reduced >= p.reduced_speed_fraction * (1 - 1e-9));
+  std::printf("; silent from %.3f s: reduced speed at %.3f s, SAFE_STOP at %.3f s", static_cast<double>(last_stamp) * 1e-6,
+              static_cast<double>(reduced_at) * 1e-3, static_cast<double>(stopped_at) * 1e-3);
+  std::printf("; max |qd_j| / qd_max_j %.3f before, %.3f while reduced", fastest, fastest_reduced);
+}
+
+// Every malformed cell frame is refused, counted under its reason, and leaves the obstacle where it was.
+TEST(CellInputs, EveryMalformedFrameIsCountedByReasonAndChangesNothing) {
+  CellRig r;
+  r.step();
+  const V3 p(0.3, 0.6, 0.2);
+  const auto send_then_step = [&](const proto::ObstacleUpdateWire& w, std::size_t length = proto::kObstacleUpdateBytes, bool corrupt = false) {
+    r.send_obstacle(w, length, corrupt);
+    r.step();
+  };
+  send_then_step(r.point_update(p, V3::Zero()));
+  LONGS_EQUAL(1, r.cell.obstacle_updates_accepted());
+  const V3 held = r.loop.controller().obstacles()[0].edges[0].a_m;
+  const V3 elsewhere(0.5, 0.5, 0.5);
+  proto::ObstacleUpdateWire w = r.point_update(elsewhere, V3::Zero());
+  send_then_step(w, 32);
+  LONGS_EQUAL(1, r.cell.rejected(CellReject::wrong_length));
+  send_then_step(w, proto::kObstacleUpdateBytes, true);
+  LONGS_EQUAL(1, r.cell.rejected(CellReject::wrong_crc));
+  w.slot = 1;  // the loop has one obstacle
+  send_then_step(w);
+  LONGS_EQUAL(1, r.cell.rejected(CellReject::unknown_slot));
+  w = r.point_update(elsewhere, V3::Zero());
+  w.shape = static_cast<std::uint8_t>(ntoa::ObstacleKind::window);
+  send_then_step(w);
+  w.shape = 9;
+  send_then_step(w);
+  w = r.point_update(elsewhere, V3::Zero());
+  w.b_q28[0] += 1;  // a point whose ends differ
+  send_then_step(w);
+  LONGS_EQUAL(3, r.cell.rejected(CellReject::wrong_shape));
+  w = r.point_update(elsewhere, V3::Zero());
+  w.shape = static_cast<std::uint8_t>(ntoa::ObstacleKind::sphere);
+  w.radius_q28 = -1;
+  send_then_step(w);
+  w.radius_q28 = q28(2.5);
+  send_then_step(w);
+  w = r.point_update(elsewhere, V3(0, 6, 0));  // faster than max_obstacle_speed_mps
+  send_then_step(w);
+  LONGS_EQUAL(3, r.cell.rejected(CellReject::out_of_range));
+  w = r.point_update(elsewhere, V3::Zero());
+  w.offset_us = -30000;  // measured before the update the slot has
+  send_then_step(w);
+  LONGS_EQUAL(1, r.cell.rejected(CellReject::refused_update));
+  LONGS_EQUAL(1, r.cell.obstacle_updates_accepted());
+  CHECK_TRUE(r.loop.controller().obstacles()[0].edges[0].a_m == held);
+  // A repeated frame (the same counter) and a jump of the counter.
+  std::uint8_t b[proto::kObstacleUpdateBytes];
+  proto::encode_obstacle_update(r.point_update(elsewhere, V3::Zero()), b);
+  r.perception.protect(b, sizeof b, 200);
+  r.cell_port.send(ntoa::hal::make_frame(proto::kObstacleUpdateId, b, sizeof b, true));
+  r.cell_port.send(ntoa::hal::make_frame(proto::kObstacleUpdateId, b, sizeof b, true));
+  r.step();
+  LONGS_EQUAL(1, r.cell.rejected(CellReject::wrong_sequence));  // 200 after the last counter: beyond the window
+  LONGS_EQUAL(0, r.cell.rejected(CellReject::repeated));        // the second resynchronised the stream: accepted
+  LONGS_EQUAL(2, r.cell.obstacle_updates_accepted());
+  r.cell_port.send(ntoa::hal::make_frame(proto::kObstacleUpdateId, b, sizeof b, true));
+  r.step();
+  LONGS_EQUAL(1, r.cell.rejected(CellReject::repeated));
+  // Setpoints: a zero lead, a knot outside the workspace, one out of sequence.
+  r.send_setpoint(5, 0, r.tool0, V3::Zero());
+  r.step();
+  LONGS_EQUAL(4, r.cell.rejected(CellReject::out_of_range));  // the obstacles' three and this
+  r.send_setpoint(6, 10000, V3(3, 0, 0), V3::Zero());
+  r.step();
+  LONGS_EQUAL(1, r.cell.setpoint_rejected(ntoa::SetpointReject::out_of_workspace));
+  r.send_setpoint(7, 10000, r.tool0, V3::Zero());
+  r.step();
+  r.send_setpoint(7, 20000, r.tool0, V3::Zero());
+  r.step();
+  LONGS_EQUAL(1, r.cell.setpoint_rejected(ntoa::SetpointReject::out_of_sequence));
+  LONGS_EQUAL(1, r.cell.setpoints_accepted());
+}
