@@ -7,6 +7,7 @@
 #include "ntoa/cell/json_fields.hpp"
 #include "ntoa/control/discrete_gains.hpp"
 #include "ntoa/protocol/bus_load.hpp"
+#include "ntoa/app/cell_inputs.hpp"
 #include "ntoa/avoidance/critical_points.hpp"
 #include "ntoa/kinematics/forward_kinematics.hpp"
 #include "ntoa/task/paper_scenes.hpp"
@@ -110,34 +111,84 @@ namespace {
 
 void start_path_at_initial_tip(CellConfig& c) { c.path.start_m = initial_tool_position_m(c); }
 
+double radius(const json& j, const std::string& where) {
+  const double r = number(field(j, "radius_m", where), where + ".radius_m");
+  if (!(r > 0) || r > app::kMaxObstacleRadius) throw FieldError(where + ".radius_m: must be in (0, 2] m");
+  return r;
+}
+
 Obstacle<double> obstacle(const json& j, const std::string& where) {
   if (!j.is_object() || !j.contains("type") || !j["type"].is_string()) {
     throw FieldError(where + ": expected an object with a \"type\"");
   }
   const std::string type = j["type"];
   if (type == "point") {
-    only_keys(j, where, {"type", "position_m"});
-    return Obstacle<double>::point(vec<3>(j.at("position_m"), where + ".position_m"));
+    only_keys(j, where, {"type", "position_m", "motion"});
+    return Obstacle<double>::point(vec_field<3>(j, "position_m", where));
+  }
+  if (type == "sphere") {
+    only_keys(j, where, {"type", "position_m", "radius_m", "motion"});
+    return Obstacle<double>::sphere(vec_field<3>(j, "position_m", where), radius(j, where));
   }
   if (type == "segment") {
-    only_keys(j, where, {"type", "a_m", "b_m"});
-    return Obstacle<double>::segment(vec<3>(j.at("a_m"), where + ".a_m"), vec<3>(j.at("b_m"), where + ".b_m"));
+    only_keys(j, where, {"type", "a_m", "b_m", "motion"});
+    return Obstacle<double>::segment(vec_field<3>(j, "a_m", where), vec_field<3>(j, "b_m", where));
+  }
+  if (type == "capsule") {
+    only_keys(j, where, {"type", "a_m", "b_m", "radius_m", "motion"});
+    return Obstacle<double>::capsule(vec_field<3>(j, "a_m", where), vec_field<3>(j, "b_m", where), radius(j, where));
   }
   if (type == "window") {
-    only_keys(j, where, {"type", "corners_m"});
-    const json& c = j.at("corners_m");
+    only_keys(j, where, {"type", "corners_m", "motion"});
+    const json& c = field(j, "corners_m", where);
     if (!c.is_array() || c.size() != 4) throw FieldError(where + ".corners_m: expected 4 corners");
     return Obstacle<double>::window(vec<3>(c[0], where + ".corners_m[0]"), vec<3>(c[1], where + ".corners_m[1]"),
                                     vec<3>(c[2], where + ".corners_m[2]"), vec<3>(c[3], where + ".corners_m[3]"));
   }
   if (type == "window_z") {
-    only_keys(j, where, {"type", "z_m", "x_m", "y_m"});
-    const auto x = vec<2>(j.at("x_m"), where + ".x_m");
-    const auto y = vec<2>(j.at("y_m"), where + ".y_m");
+    only_keys(j, where, {"type", "z_m", "x_m", "y_m", "motion"});
+    const auto x = vec_field<2>(j, "x_m", where);
+    const auto y = vec_field<2>(j, "y_m", where);
     if (!(x(0) < x(1)) || !(y(0) < y(1))) throw FieldError(where + ": x_m and y_m must be [min, max] with min < max");
-    return Obstacle<double>::window_in_plane_z(number(j.at("z_m"), where + ".z_m"), x(0), x(1), y(0), y(1));
+    return Obstacle<double>::window_in_plane_z(number(field(j, "z_m", where), where + ".z_m"), x(0), x(1), y(0), y(1));
   }
-  throw FieldError(where + ".type: unknown obstacle type '" + type + "' (point, segment, window, window_z)");
+  throw FieldError(where + ".type: unknown obstacle type '" + type + "' (point, sphere, segment, capsule, window, window_z)");
+}
+
+// A speed the controller takes from perception (app::CellPolicy::max_obstacle_speed_mps's default).
+void check_speed(const Vector3<double>& v, const std::string& where) {
+  if (v.norm() > kMaxObstacleSpeedMps) throw FieldError(where + ": faster than 5 m/s");
+}
+
+ObstacleMotion motion(const json& j, const std::string& where) {
+  if (!j.is_object() || !j.contains("type") || !j["type"].is_string()) throw FieldError(where + ": expected an object with a \"type\"");
+  ObstacleMotion m;
+  const std::string type = j["type"];
+  if (type == "linear") {
+    only_keys(j, where, {"type", "velocity_mps"});
+    m.kind = ObstacleMotion::Kind::linear;
+    m.velocity_mps = vec_field<3>(j, "velocity_mps", where);
+    check_speed(m.velocity_mps, where + ".velocity_mps");
+    return m;
+  }
+  if (type != "waypoints") throw FieldError(where + ".type: unknown motion '" + one_line(type) + "' (linear, waypoints)");
+  only_keys(j, where, {"type", "points"});
+  const json& points = field(j, "points", where);
+  if (!points.is_array() || points.empty() || points.size() > kMaxWaypoints) {
+    throw FieldError(where + ".points: expected 1 to " + std::to_string(kMaxWaypoints) + " points [t, x, y, z]");
+  }
+  m.kind = ObstacleMotion::Kind::waypoints;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const std::string at = where + ".points[" + std::to_string(i) + "]";
+    const Vector<double, 4> w = vec<4>(points[i], at);
+    if (w(0) < 0 || (i > 0 && !(w(0) > m.points.back()[0]))) throw FieldError(at + ": times must be >= 0 and increasing");
+    if (i > 0) {
+      const auto& a = m.points.back();
+      check_speed((w.tail<3>() - Vector3<double>(a[1], a[2], a[3])) / (w(0) - a[0]), at);
+    }
+    m.points.push_back({w(0), w(1), w(2), w(3)});
+  }
+  return m;
 }
 
 // The circle must stay inside the arm's reach sphere around the shoulder (frame 1): the lengths of the
@@ -233,13 +284,19 @@ void read_path(const json& p, CellConfig& c) {
   if (p.contains("start_m")) path.start_m = vec<3>(p["start_m"], "path.start_m");
 }
 
-void read_obstacles(const json& list, std::vector<Obstacle<double>>& out) {
+void read_obstacles(const json& list, CellConfig& c) {
   if (!list.is_array()) throw FieldError("obstacles: expected an array");
   if (list.size() > static_cast<std::size_t>(kMaxObstacles)) {
     throw FieldError("obstacles: at most " + std::to_string(kMaxObstacles) + " obstacles");
   }
-  out.clear();
-  for (std::size_t i = 0; i < list.size(); ++i) out.push_back(obstacle(list[i], "obstacles[" + std::to_string(i) + "]"));
+  c.obstacles.clear();
+  c.motions.clear();
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string where = "obstacles[" + std::to_string(i) + "]";
+    const Obstacle<double> shape = obstacle(list[i], where);
+    c.motions.push_back(list[i].contains("motion") ? motion(list[i]["motion"], where + ".motion") : ObstacleMotion{});
+    c.obstacles.push_back(c.motions.back().at(shape, 0.0));  // where it is, and how fast, at t = 0
+  }
 }
 
 void read_escape(const json& e, EscapeProfile<double>& escape) {
@@ -313,7 +370,7 @@ void read_cell_fields(const json& j, CellConfig& c) {
   if (c.path_rotation && c.task != TaskKind::pose) {
     throw FieldError("path.orientation_rpy_rad: applies to the pose task (\"task\": \"pose\")");
   }
-  if (j.contains("obstacles")) read_obstacles(j["obstacles"], c.obstacles);
+  if (j.contains("obstacles")) read_obstacles(j["obstacles"], c);
   if (j.contains("escape")) read_escape(j["escape"], c.escape);
   if (j.contains("kappa")) c.kappa = non_negative(j["kappa"], "kappa");
   if (j.contains("kp")) c.kp = non_negative(j["kp"], "kp");

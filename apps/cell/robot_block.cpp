@@ -8,11 +8,6 @@ namespace ntoa::cell {
 
 namespace {
 
-const json& field(const json& j, const char* key, const std::string& where) {
-  if (!j.contains(key)) throw FieldError(where + "." + key + ": missing");
-  return j[key];
-}
-
 JointSpec read_joint(const json& j, const std::string& where) {
   only_keys(j, where,
             {"name", "a_m", "alpha_rad", "d_m", "theta_offset_rad", "min_rad", "max_rad", "max_velocity_radps",

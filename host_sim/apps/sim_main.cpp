@@ -65,7 +65,7 @@ void add_bus_options(CLI::App& run, RunCli& c) {
   run.add_option("--delay", c.o.faults.delay, "loopback: one-cycle delay probability per cyclic frame")->check(probability);
   run.add_option("--duplicate", c.o.faults.duplicate, "loopback: duplication probability per cyclic frame")->check(probability);
   run.add_option("--reorder", c.o.faults.reorder, "loopback: reorder probability per cyclic frame")->check(probability);
-  run.add_option("--silence", c.silence, "loopback, socketcan: JOINT@T[,JOINT@T...] stops drive JOINT from trajectory time T s");
+  run.add_option("--silence", c.silence, "loopback, socketcan: JOINT@T[,...] stops drive JOINT from trajectory time T s; planner@T, perception@T (loopback, with setpoint_rate_hz / obstacle_rate_hz) the cell's nodes");
   run.add_option("--fault-seed", c.fault_seed, "loopback: the fault schedule's seed (default 1)")->check(cli::count());
   run.add_option("--lag", c.lag_s, "loopback, socketcan: the drives' velocity time constant in s")->check(cli::number_in(0));
   run.add_option("--can", c.can, "socketcan: the interface (vcan0, can0)");
@@ -92,8 +92,9 @@ void add_output_options(CLI::App& run, RunCli& c) {
       }, "FILE.png"));
 }
 
-// "3@2.5,5@4" -> (3, 2.5), (5, 4).
-bool parse_silences(const std::string& text, std::vector<std::pair<int, double>>& out) {
+// "3@2.5,5@4,planner@1" -> joints (3, 2.5), (5, 4) and the planner from 1 s.
+bool parse_silences(const std::string& text, sim::FaultSpec& faults) {
+  auto& out = faults.silences;
   std::size_t begin = 0;
   while (begin <= text.size()) {
     const std::size_t comma = std::min(text.find(',', begin), text.size());
@@ -101,14 +102,20 @@ bool parse_silences(const std::string& text, std::vector<std::pair<int, double>>
     const std::size_t at = item.find('@');
     int joint = 0;
     double t = 0;
-    if (at == std::string::npos || !CLI::detail::lexical_cast(item.substr(0, at), joint) || joint < 1 || joint > protocol::kMaxBusJoints ||
-        !CLI::detail::lexical_cast(item.substr(at + 1), t) || !std::isfinite(t) || t < 0) {
+    if (at == std::string::npos || !CLI::detail::lexical_cast(item.substr(at + 1), t) || !std::isfinite(t) || t < 0) return false;
+    const std::string node = item.substr(0, at);
+    if (node == "planner") {
+      faults.planner_silent_from_s = t;
+    } else if (node == "perception") {
+      faults.perception_silent_from_s = t;
+    } else if (CLI::detail::lexical_cast(node, joint) && joint >= 1 && joint <= protocol::kMaxBusJoints) {
+      out.emplace_back(joint, t);
+    } else {
       return false;
     }
-    out.emplace_back(joint, t);
     begin = comma + 1;
   }
-  return !out.empty();
+  return true;
 }
 
 // The combinations the options alone cannot check; an empty string when the run may start.
@@ -126,8 +133,8 @@ std::string check_combinations(RunCli& c) {
   for (const char* option : {"--silence", "--lag"}) {
     if (c.given(option) && !loopback && !socketcan) return std::string(option) + " needs --bus loopback or socketcan";
   }
-  if (c.given("--silence") && !parse_silences(c.silence, c.o.faults.silences)) {
-    return "--silence: expects JOINT@T with JOINT 1.." + std::to_string(protocol::kMaxBusJoints) + " (and at most the arm's joints) and T >= 0 s, got '" + c.silence + "'";
+  if (c.given("--silence") && !parse_silences(c.silence, c.o.faults)) {
+    return "--silence: expects JOINT@T, planner@T or perception@T with JOINT 1.." + std::to_string(protocol::kMaxBusJoints) + " (and at most the arm's joints) and T >= 0 s, got '" + c.silence + "'";
   }
   if (c.o.mode != Mode::discrete && c.o.scalar != ScalarKind::double_) return "--scalar float|fixed needs --mode discrete";
   if (c.o.mode == Mode::continuous && c.given("--rate")) return "--rate applies to --mode discrete only";

@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include "bus/cell_nodes.hpp"
 #include "ntoa/app/control_loop.hpp"
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/sim/cycle_rig.hpp"
@@ -14,15 +15,49 @@ namespace {
 
 constexpr long kStartupLimitCycles = 1000;  // the drives must be fresh within 1000 cycles of power-up (1 s at 1 kHz)
 
-// The controller (tracking a task of TaskDim) and the arm's drives on one bus, no spare node.
+// The controller (tracking a task of TaskDim), the arm's drives and the cell's node (planner and
+// perception: cell_nodes.hpp) on one bus.
 template <typename Model, int TaskDim>
-using LoopbackRig = CycleRig<Model, kMaxObstacles, 1 + Model::kJoints, 64, TaskDim>;
+using LoopbackRig = CycleRig<Model, kMaxObstacles, 2 + Model::kJoints, 64, TaskDim>;
 
 template <typename Model, int TaskDim>
 struct Rig {
+  using Scalar = typename Model::scalar_type;
+  static constexpr int kTaskDim = TaskDim;
   SettableClock clock;
   LoopbackRig<Model, TaskDim> cycle{clock};
+  typename LoopbackRig<Model, TaskDim>::Loop::Cell cell{simulated_cell_policy<Scalar>()};
 };
+
+// The controller's refusals of the cell's frames, by reason (none counted in a clean run).
+template <typename Cell>
+void fill_cell_report(BusReport& b, const Cell& cell) {
+  for (int k = 0; k < static_cast<int>(app::CellReject::count); ++k) {
+    b.detected[std::string("controller_cell_") + app::to_string(static_cast<app::CellReject>(k))] = cell.rejected(static_cast<app::CellReject>(k));
+  }
+  for (int k = 0; k < static_cast<int>(SetpointReject::count); ++k) {
+    b.detected[std::string("controller_setpoint_") + to_string(static_cast<SetpointReject>(k))] = cell.setpoint_rejected(static_cast<SetpointReject>(k));
+  }
+  b.setpoints_accepted = cell.setpoints_accepted();
+  b.obstacle_updates_accepted = cell.obstacle_updates_accepted();
+}
+
+// One period of the loop: the reference from the planner's frames (cell inputs) or handed over directly,
+// and the obstacles from the perception's frames or moved by the harness (exact perception).
+template <typename Rig, typename Reference>
+void compute_cycle(Rig& holder, const Scenario& sc, bool from_bus, const Reference& reference, double t, typename Rig::Scalar h) {
+  auto& rig = holder.cycle;
+  using Scalar = typename Rig::Scalar;
+  if (sc.obstacle_rate_hz <= 0) {
+    for (std::size_t k = 0; k < sc.motions.size(); ++k) {
+      if (sc.motions[k].moves()) rig.loop().set_obstacle(static_cast<int>(k), sc.obstacle_at(k, t).template cast<Scalar>());
+    }
+  }
+  if constexpr (Rig::kTaskDim == kPositionTask) {
+    if (from_bus) return rig.loop().finish_cycle(holder.cell, h);
+  }
+  rig.compute(reference, h);
+}
 
 template <typename Rig>
 DriveCounters drives_total(const Rig& rig) {
@@ -44,6 +79,18 @@ void fill_controller_report(BusReport& b, const Loop& loop) {
   b.overruns = loop.overruns();
   b.late_cycles = loop.timing().late_cycles();
   b.worst_compute_us = loop.worst_compute_us();
+}
+
+// The drives --silence names fall silent from their time on.
+template <typename CycleRig>
+void silence_drives(const FaultSpec& faults, double t, std::vector<bool>& silenced, CycleRig& rig, FaultInjector& injector) {
+  for (std::size_t i = 0; i < silenced.size(); ++i) {
+    if (!silenced[i] && t >= faults.silences[i].second) {
+      silenced[i] = true;
+      rig.drive(faults.silences[i].first - 1).set_silent(true);
+      injector.count_silence();
+    }
+  }
 }
 
 }  // namespace
@@ -88,6 +135,8 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
   rig.boot_drives(Vector<double, J>(sc.theta0_rad), model.joint_velocity_max_radps, o.drive);
   const TruthObserver<Model, TaskDim> observer(sc, model, params);
   const cell::CellReference reference(sc);
+  CellNodes cell_nodes(sc, o.faults, o.rate_hz, rig.spare_port(0));
+  const bool from_bus = cell_nodes.planner() || cell_nodes.perception();
 
   std::vector<bool> silenced(o.faults.silences.size(), false);
   const long steps = std::lround(sc.path.duration_s * o.rate_hz);
@@ -99,15 +148,13 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
       break;
     }
     const double t = static_cast<double>(k_traj < 0 ? 0 : k_traj) * h;
-    for (std::size_t i = 0; i < silenced.size(); ++i) {
-      if (!silenced[i] && t >= o.faults.silences[i].second) {
-        silenced[i] = true;
-        rig.drive(o.faults.silences[i].first - 1).set_silent(true);
-        injector.count_silence();
-      }
-    }
+    silence_drives(o.faults, t, silenced, rig, injector);
     holder->clock.set_us(static_cast<std::uint64_t>(cycle) * config.timing.period_us);
-    rig.cycle(reference.at<Scalar, TaskDim>(t), h_scalar);
+    rig.start_cycle();
+    cell_nodes.send(cycle, t, k_traj >= 0);
+    rig.drives_answer();
+    compute_cycle(*holder, sc, from_bus, reference.at<Scalar, TaskDim>(t), t, h_scalar);
+    rig.drives_read();
     if (k_traj < 0 && rig.loop().state() == app::LoopState::operational) k_traj = 0;
 
     const Vector<double, J> theta = rig.positions_rad();
@@ -133,6 +180,7 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
   r.evaluations = r.steps;
   fill_drive_report(r.bus, injector, drives_total(rig));
   r.bus.kind = "loopback";
+  if (from_bus) fill_cell_report(r.bus, holder->cell);
   fill_controller_report(r.bus, rig.loop());
   r.bus.frames_sent = static_cast<long>(rig.bus().sent());
   r.bus.queue_overflows = static_cast<long>(rig.bus().overflows());

@@ -30,20 +30,25 @@ class TruthObserver {
  public:
   static constexpr int kJoints = Model::kJoints;
   using Controller = NtoaController<Model, kMaxObstacles, TaskDim, controller_feature::kAll>;
-  TruthObserver(const Scenario& sc, const Model& model, const SchemeParams<double>& params) : reference_(sc) {
+  TruthObserver(const Scenario& sc, const Model& model, const SchemeParams<double>& params) : sc_(sc), reference_(sc) {
     ObstacleSet<double, kMaxObstacles> obstacles;
     for (const auto& ob : sc.obstacles) obstacles.add(ob);
     controller_.configure(model, params, obstacles);
   }
+  // At trajectory time t, the world's clock: d_m from the obstacles where they truly are then.
   typename Controller::Result at(double t, const Vector<double, kJoints>& theta) const {
+    for (std::size_t k = 0; k < sc_.motions.size(); ++k) {
+      if (sc_.motions[k].moves()) controller_.set_obstacle(static_cast<int>(k), sc_.obstacle_at(k, t));
+    }
     typename Controller::Input in{theta, Vector3<double>::Zero(), Vector3<double>::Zero(), Vector3<double>::Zero()};
     app::set_reference(in, reference_.at<double, TaskDim>(t));
     return controller_.evaluate(in, Vector<double, TaskDim>::Zero());
   }
 
  private:
+  const Scenario& sc_;
   cell::CellReference reference_;
-  Controller controller_;
+  mutable Controller controller_;  // its obstacles move with the world's clock
 };
 
 template <int J>

@@ -1,8 +1,10 @@
 #include "ntoa/sim/scenario.hpp"
 
+#include <cstdio>
 #include <stdexcept>
 
 #include "ntoa/cell/json_fields.hpp"
+#include "ntoa/protocol/messages.hpp"
 #include "ntoa/task/paper_scenes.hpp"
 
 namespace ntoa::sim {
@@ -23,6 +25,7 @@ using cell::FieldError;
 using cell::json;
 using cell::non_negative;
 using cell::only_keys;
+using cell::number;
 using cell::positive;
 using cell::vec;
 
@@ -87,6 +90,29 @@ void read_noise(const json& j, Scenario& s) {
   }
 }
 
+double rate_within(const json& j, const char* key, double lo, double hi) {
+  const double r = number(j.at(key), key);
+  if (!(r >= lo && r <= hi)) {
+    char b[96];
+    std::snprintf(b, sizeof b, "%s: %g is not in [%g, %g] Hz", key, r, lo, hi);
+    throw FieldError(b);
+  }
+  return r;
+}
+
+void read_cell_rates(const json& j, Scenario& s) {
+  if (j.contains("setpoint_rate_hz")) s.setpoint_rate_hz = rate_within(j, "setpoint_rate_hz", 50, protocol::kSetpointMaxPerSecond);
+  if (!j.contains("obstacle_rate_hz")) return;
+  s.obstacle_rate_hz = rate_within(j, "obstacle_rate_hz", 10, protocol::kObstacleUpdatesMaxPerSecond);
+  const double per_second = s.obstacle_rate_hz * static_cast<double>(s.obstacles.size());
+  if (per_second > protocol::kObstacleUpdatesMaxPerSecond) {
+    char b[160];
+    std::snprintf(b, sizeof b, "obstacle_rate_hz: %zu obstacles at %g Hz are %g updates/s, beyond the bus budget of %d/s", s.obstacles.size(),
+                  s.obstacle_rate_hz, per_second, protocol::kObstacleUpdatesMaxPerSecond);
+    throw FieldError(b);
+  }
+}
+
 void read_scenario(const json& j, Scenario& s) {
   only_keys(j, "scenario", cell::scenario_fields());
   if (j.contains("extends")) {
@@ -99,6 +125,7 @@ void read_scenario(const json& j, Scenario& s) {
   if (j.contains("divergence_limit_m")) s.divergence_limit_m = positive(j["divergence_limit_m"], "divergence_limit_m");
   if (j.contains("divergence_limit_rad")) s.divergence_limit_rad = positive(j["divergence_limit_rad"], "divergence_limit_rad");
   if (j.contains("noise")) read_noise(j["noise"], s);
+  read_cell_rates(j, s);
 }
 
 // The extended scenes, in the order of kExtendedScenarioNames. The window needs a stronger escape than the

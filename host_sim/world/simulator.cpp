@@ -158,6 +158,7 @@ class ArmRun {
     for (long k = 0; k <= steps; ++k) {
       const double t = static_cast<double>(k) * h;
       const auto in = cast_input<Scalar>(input_at<kJoints, TaskDim>(reference_, noise_, t, theta));
+      move_obstacles(c, t);
       const auto s = to_double_result(c.step(in, h_scalar));
       if (s.status == StepStatus::invalid_input) {
         m_.fail(t, "the controller refused its input");
@@ -180,6 +181,14 @@ class ArmRun {
     const ConfigStatus cs = c.configure(model_.template cast<Scalar>(), params_.template cast<Scalar>(), obstacles);
     if (cs != ConfigStatus::ok) return reject(std::string("controller configuration rejected: ") + ntoa::to_string(cs));
     return true;
+  }
+  // A moving obstacle where it is at t, with its velocity then (a perception that is exact and instant).
+  template <typename Controller>
+  void move_obstacles(Controller& c, double t) {
+    using Scalar = typename Controller::scalar_type;
+    for (std::size_t k = 0; k < sc_.motions.size(); ++k) {
+      if (sc_.motions[k].moves()) c.set_obstacle(static_cast<int>(k), sc_.obstacle_at(k, t).template cast<Scalar>());
+    }
   }
   bool reject(const std::string& why) {
     refuse(r_, why);
@@ -249,7 +258,32 @@ void classify_outcome(const Scenario& sc, RunResult& r) {
 
 // A bus run's refusal ("" when the cell can go on the bus): the discrete mode, a rate the arm's message table
 // fits and a silenced joint of the arm.
+// The cell's inputs: moving obstacles in discrete runs, the planner and the perception on the loopback bus
+// (the position task's setpoints only, no faster than the loop), their silences with them.
+std::string cell_input_refusal(const Scenario& sc, const RunOptions& o) {
+  if (sc.has_moving_obstacles() && o.mode != Mode::discrete) return "obstacles: a moving obstacle needs --mode discrete";
+  const bool on_bus = sc.setpoint_rate_hz > 0 || sc.obstacle_rate_hz > 0;
+  if (on_bus && o.bus == Bus::socketcan) {
+    return sc.setpoint_rate_hz > 0 ? "setpoint_rate_hz: the planner runs over --bus loopback only (so far)"
+                                   : "obstacle_rate_hz: the perception runs over --bus loopback only (so far)";
+  }
+  if (sc.setpoint_rate_hz > o.rate_hz) return "setpoint_rate_hz: faster than the control rate (--rate)";
+  if (sc.obstacle_rate_hz > o.rate_hz) return "obstacle_rate_hz: faster than the control rate (--rate)";
+  if (sc.setpoint_rate_hz > 0 && sc.task == cell::TaskKind::pose) return "setpoint_rate_hz: the pose task's setpoints are not interpolated yet";
+  for (const auto& ob : sc.obstacles) {
+    if (sc.obstacle_rate_hz > 0 && ob.kind == ObstacleKind::window) return "obstacle_rate_hz: a window cannot be reported over the bus (point, segment, sphere, capsule)";
+  }
+  if (o.faults.planner_silent_from_s >= 0 && !(sc.setpoint_rate_hz > 0 && o.bus == Bus::loopback)) {
+    return "--silence planner@T: needs the scenario's setpoint_rate_hz and --bus loopback";
+  }
+  if (o.faults.perception_silent_from_s >= 0 && !(sc.obstacle_rate_hz > 0 && o.bus == Bus::loopback)) {
+    return "--silence perception@T: needs the scenario's obstacle_rate_hz and --bus loopback";
+  }
+  return "";
+}
+
 std::string bus_refusal(const Scenario& sc, const RunOptions& o) {
+  if (std::string cell = cell_input_refusal(sc, o); !cell.empty()) return cell;
   if (o.bus == Bus::direct) return "";
   if (o.mode != Mode::discrete) return "a bus runs the discrete firmware loop; use --mode discrete";
   if (std::string rate = sc.bus_rate_refusal(o.rate_hz, "--rate"); !rate.empty()) return rate;

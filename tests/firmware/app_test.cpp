@@ -334,7 +334,7 @@ TEST(ControlLoop, ConfigurationIsCheckedFieldByFieldAndARefusalChangesNothing) {
 }
 
 // The bus carries the arm's message table within 60 % in the worst case, or the loop is not configured: the
-// 7-joint arm down to 941 us, an 8-joint arm (one more state frame, a 48-byte command) not at 1 kHz.
+// 7-joint arm down to 992 us, an 8-joint arm (one more state frame, a 48-byte command) not at 1 kHz.
 TEST(ControlLoop, APeriodTheBusCannotCarryForTheArmIsRefused) {
   using ntoa::app::LoopConfigField;
   ntoa::ObstacleSet<double, 1> obstacles;

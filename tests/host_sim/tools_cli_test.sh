@@ -69,10 +69,12 @@ expect_error "--budget-us: 0 is not in \[1, 1e+06\]" "$controller" --can vcan0 -
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 echo '{"extends": "point", "kp": -1}' > "$scratch/bad_gain.json"
-echo '{"extends": "window", "obstacles": [{"type": "sphere"}]}' > "$scratch/bad_obstacle.json"
+echo '{"extends": "window", "obstacles": [{"type": "cylinder"}]}' > "$scratch/bad_obstacle.json"
+echo '{"extends": "window", "obstacles": [{"type": "sphere", "position_m": [0, 0, 1]}]}' > "$scratch/no_radius.json"
 echo '{"extends": "point", "noise": {"kind": "constant"}, "divergence_limit_m": 0.2, "safety_distance_m": 0.04}' > "$scratch/with_world.json"
 expect_error "bad_gain.json': kp: must be >= 0" "$controller" --can vcan0 --scenario "$scratch/bad_gain.json"
-expect_error "obstacles\[0\].type: unknown obstacle type 'sphere'" "$controller" --can vcan0 --scenario "$scratch/bad_obstacle.json"
+expect_error "obstacles\[0\].type: unknown obstacle type 'cylinder'" "$controller" --can vcan0 --scenario "$scratch/bad_obstacle.json"
+expect_error "obstacles\[0\].radius_m: missing" "$controller" --can vcan0 --scenario "$scratch/no_radius.json"
 expect_error "cannot open scenario file '$scratch/none.json'" "$controller" --can vcan0 --scenario "$scratch/none.json"
 # The controller takes any arm and either task (a UR5e and an iiwa's pose task get as far as the CAN port),
 # but not the escape where a pose task leaves no null space (a 6-joint arm: refused naming the task, unless

@@ -45,8 +45,8 @@ struct CellPolicy {
   std::uint32_t setpoint_timeout_us = 500000;     // past the newest knot this long: SAFE_STOP (T2)
   std::uint32_t obstacle_age_limit_us = 100000;   // an older track: reduced speed, its prediction stops
   std::uint32_t obstacle_timeout_us = 300000;     // an older track: SAFE_STOP
-  Scalar reduced_speed_fraction = Scalar(0.25);   // of every joint's velocity limit, while reduced
-  Scalar max_obstacle_speed_mps = Scalar(5);      // faster reported obstacles are refused (out_of_range)
+  Scalar reduced_speed_fraction = lit<Scalar>(0.25);  // of every joint's velocity limit, while reduced
+  Scalar max_obstacle_speed_mps = lit<Scalar>(5.0);   // faster reported obstacles are refused (out_of_range)
 
   bool is_valid() const {
     return setpoints.is_valid() && setpoint_timeout_us > 0 && obstacle_age_limit_us > 0 &&

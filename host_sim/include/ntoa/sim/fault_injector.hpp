@@ -50,8 +50,11 @@ struct FaultSpec {
   double drop = 0, corrupt = 0, delay = 0, duplicate = 0, reorder = 0;  // probability per cyclic frame
   int delay_cycles = 1;                                                 // how late a delayed frame arrives
   std::vector<std::pair<int, double>> silences;                         // (joint 1 .. the arm's joints, from t seconds)
+  double planner_silent_from_s = -1, perception_silent_from_s = -1;     // the cell's nodes (< 0: never)
   std::uint64_t seed = 1;
-  bool any() const { return drop + corrupt + delay + duplicate + reorder > 0 || !silences.empty(); }
+  bool any() const {
+    return drop + corrupt + delay + duplicate + reorder > 0 || !silences.empty() || planner_silent_from_s >= 0 || perception_silent_from_s >= 0;
+  }
 };
 
 class FaultInjector final : public hal::FaultHook {

@@ -19,6 +19,11 @@ struct Scenario : cell::CellConfig {
   double safety_distance_m = 0.05;
   double divergence_limit_m = 0.1;  // |e| beyond this ends a run as failed ("error diverged")
   double divergence_limit_rad = 0.1;  // the same for a pose task's |e_o|
+  // The planner's and the perception's rates in bus runs (issue 20): 0 = the harness hands the loop its
+  // reference (and moves its obstacles) directly; else TASK_SETPOINT frames at 50 .. 100 Hz and
+  // OBSTACLE_UPDATE frames at 10 .. 100 Hz per obstacle, at most 100 updates/s in all (the bus budget).
+  double setpoint_rate_hz = 0;
+  double obstacle_rate_hz = 0;
   NoiseKind default_noise = NoiseKind::zero;  // the noise a run gets without --noise (the file's noise block)
   NoiseSpec constant_noise;         // presets the --noise option selects
   NoiseSpec time_varying_noise;

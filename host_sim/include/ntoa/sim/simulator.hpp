@@ -87,6 +87,7 @@ struct BusReport {
   std::string final_state, fault_reason;
   long unsafe_commands = 0, commands = 0, frames_sent = 0, queue_overflows = 0;
   std::uint32_t overruns = 0, late_cycles = 0, worst_compute_us = 0;
+  long setpoints_accepted = -1, obstacle_updates_accepted = -1;  // the cell's inputs over the bus (-1: not used)
   // socketcan: wall-clock timing from kernel receive timestamps
   std::vector<double> sync_period_us, response_latency_us;  // SYNC to SYNC; SYNC to the cycle's command
   double period_us = 0, latency_budget_us = 0;

@@ -15,6 +15,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "ntoa/cell/arm.hpp"
+#include "ntoa/cell/obstacle_motion.hpp"
 #include "ntoa/control/scheme_params.hpp"
 #include "ntoa/geometry/obstacle.hpp"
 #include "ntoa/kinematics/robot_model.hpp"
@@ -24,6 +25,8 @@ namespace ntoa::cell {
 
 constexpr int kMaxObstacles = 8;
 constexpr double kMaxDurationS = 600.0;  // the longest path a file may ask for
+constexpr std::size_t kMaxWaypoints = 64;  // of an obstacle's "motion"
+constexpr double kMaxObstacleSpeedMps = 5.0;  // what the controller takes from perception (app::CellPolicy)
 
 struct CellConfig {
   std::string name;
@@ -34,7 +37,8 @@ struct CellConfig {
   TaskKind task = TaskKind::position;
   CirclePath path;              // start_m = f(theta0) unless the file gives "start_m"
   std::optional<Matrix3<double>> path_rotation;  // a pose task's desired tool orientation, if the path gives one
-  std::vector<Obstacle<double>> obstacles;
+  std::vector<Obstacle<double>> obstacles;  // at t = 0 (a moving one with its velocity then)
+  std::vector<ObstacleMotion> motions;      // obstacles[k] moves by motions[k] (none or still: it stays)
   EscapeProfile<double> escape{0.20, 0.05, 2.0};
   double kappa = 1.0;
   double kp = 10.0;
@@ -52,6 +56,16 @@ struct CellConfig {
   decltype(auto) visit_arm(F&& f) const {
     if (robot_block) return cell::visit_arm(*robot_block, f);
     return cell::visit_arm(robot, tool_length_m, f);
+  }
+  // Obstacle k at time t, and whether any obstacle moves.
+  Obstacle<double> obstacle_at(std::size_t k, double t_s) const {
+    return k < motions.size() ? motions[k].at(obstacles[k], t_s) : obstacles[k];
+  }
+  bool has_moving_obstacles() const {
+    for (const auto& m : motions) {
+      if (m.moves()) return true;
+    }
+    return false;
   }
   int joints() const { return visit_arm([](const auto& m) { return std::decay_t<decltype(m)>::kJoints; }); }
 
@@ -86,7 +100,7 @@ inline const std::vector<std::string> kCellFields{"name", "extends", "robot", "t
                                                   "obstacles", "escape", "kappa", "kp", "ki", "joint_limits",
                                                   "avoidance", "damper"};
 inline const std::vector<std::string> kSimulationFields{"safety_distance_m", "divergence_limit_m", "divergence_limit_rad",
-                                                        "noise"};
+                                                        "noise", "setpoint_rate_hz", "obstacle_rate_hz"};
 std::vector<std::string> scenario_fields();  // both
 
 // The initial joints a cell of `robot` starts from unless it gives theta0_rad: the paper's for the PA10, an

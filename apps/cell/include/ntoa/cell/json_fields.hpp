@@ -31,6 +31,12 @@ inline void only_keys(const json& j, const std::string& where, const std::vector
   }
 }
 
+// j[key], or FieldError "where.key: missing".
+inline const json& field(const json& j, const char* key, const std::string& where) {
+  if (!j.contains(key)) throw FieldError(where + "." + key + ": missing");
+  return j[key];
+}
+
 inline double number(const json& j, const std::string& where) {
   if (!j.is_number()) throw FieldError(where + ": expected a number");
   const double v = j.get<double>();
@@ -58,6 +64,12 @@ Vector<double, N> vec(const json& j, const std::string& where) {
   Vector<double, N> v;
   for (int i = 0; i < N; ++i) v(i) = number(j[static_cast<std::size_t>(i)], where + "[" + std::to_string(i) + "]");
   return v;
+}
+
+// The N-vector j[key], or FieldError naming where.key.
+template <int N>
+Vector<double, N> vec_field(const json& j, const char* key, const std::string& where) {
+  return vec<N>(field(j, key, where), where + "." + key);
 }
 
 // [roll, pitch, yaw] in rad as a rotation, in URDF's fixed-axis order: R = Rz(yaw) Ry(pitch) Rx(roll).
