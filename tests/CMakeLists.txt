@@ -31,6 +31,7 @@ add_executable(ntoa-tests
   firmware/cell_inputs_test.cpp
   host_sim/reproduction_test.cpp
   host_sim/bus_run_test.cpp
+  host_sim/cell_bus_test.cpp
   host_sim/drive_emulator_test.cpp
   host_sim/random_streams_test.cpp
   host_sim/soak_judge_test.cpp

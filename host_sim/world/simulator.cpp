@@ -231,8 +231,10 @@ void note_clearance_margin(const Scenario& sc, const RunOptions& o, const Model&
   double radius = 0;
   for (const auto& ob : sc.obstacles) radius = std::max(radius, ob.radius_m);
   const double turning = turning_radius_m(model, r.damper, radius), h = 1.0 / o.rate_hz;
-  r.clearance_margin = clearance_margin(r.damper, h, turning, r.max_joint_speed_sum_radps);
-  r.clearance_margin_at_limits = clearance_margin(r.damper, h, turning, joint_speed_sum_limit_radps(model));
+  double obstacle_speed = 0;
+  for (const auto& motion : sc.motions) obstacle_speed = std::max(obstacle_speed, motion.max_speed_mps());
+  r.clearance_margin = clearance_margin(r.damper, h, turning, r.max_joint_speed_sum_radps, 0.0, obstacle_speed);
+  r.clearance_margin_at_limits = clearance_margin(r.damper, h, turning, joint_speed_sum_limit_radps(model), 0.0, obstacle_speed);
 }
 
 // The outcome of a run that was not cut short: contact, then the safety distance, then a safe stop.

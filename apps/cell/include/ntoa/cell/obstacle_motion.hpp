@@ -5,6 +5,7 @@
 // velocity it has then (Obstacle::velocity_mps), which the damper's rate term takes.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <vector>
 
@@ -19,6 +20,14 @@ struct ObstacleMotion {
   std::vector<std::array<double, 4>> points;               // waypoints: t (s, increasing), x, y, z (m)
 
   bool moves() const { return kind != Kind::still; }
+  // The fastest it moves (the damper margin's w: clearance_margin.hpp).
+  double max_speed_mps() const {
+    double w = kind == Kind::linear ? velocity_mps.norm() : 0.0;
+    for (std::size_t i = 0; kind == Kind::waypoints && i + 1 < points.size(); ++i) {
+      w = std::max(w, (point(points[i + 1]) - point(points[i])).norm() / (points[i + 1][0] - points[i][0]));
+    }
+    return w;
+  }
 
   // The obstacle at time t, from its shape at t = 0 (`shape0`, whose first point is where it starts).
   Obstacle<double> at(const Obstacle<double>& shape0, double t_s) const {
