@@ -151,7 +151,7 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
     silence_drives(o.faults, t, silenced, rig, injector);
     holder->clock.set_us(static_cast<std::uint64_t>(cycle) * config.timing.period_us);
     rig.start_cycle();
-    cell_nodes.send(cycle, t, k_traj >= 0);
+    cell_nodes.send(static_cast<long>(rig.loop().cycles()), t, k_traj >= 0);  // the SYNC just sent
     rig.drives_answer();
     compute_cycle(*holder, sc, from_bus, reference.at<Scalar, TaskDim>(t), t, h_scalar);
     rig.drives_read();

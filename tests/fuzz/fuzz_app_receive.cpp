@@ -3,7 +3,9 @@
 // input says: arbitrary frames, or joint states with a valid E2E CRC and counter but arbitrary positions
 // (random bytes alone would almost never pass the CRC). Checked after every cycle, on the command frame
 // the controller put on the bus: finite, within each joint's velocity limit, and zero whenever the
-// controller is not OPERATIONAL.
+// controller is not OPERATIONAL. An input whose first byte is odd runs the loop on the bus's inputs
+// (finish_cycle(cell): app/cell_inputs.hpp), and the attacker also sends TASK_SETPOINT and OBSTACLE_UPDATE
+// frames with a valid CRC-16 and arbitrary fields; then the controller's obstacle stays a valid one.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -12,6 +14,7 @@
 
 #include "fuzz_check.hpp"
 #include "ntoa/app/control_loop.hpp"
+#include "ntoa/protocol/cell_messages.hpp"
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/sim/drive_emulator.hpp"
 #include "ntoa/task/paper_scenes.hpp"
@@ -93,6 +96,27 @@ void check_commands(ntoa::hal::CanPort& port, const Loop& loop, const ntoa::Vect
   }
 }
 
+// A TASK_SETPOINT or OBSTACLE_UPDATE that passes E2E (CRC-16, a counter from the input), arbitrary
+// fields, naming this cycle's SYNC or another.
+void send_protected_cell_frame(Input& in, ntoa::hal::CanPort& port, std::uint64_t cycle) {
+  const bool setpoint = (in.byte() & 1u) != 0;
+  const std::uint16_t id = setpoint ? ntoa::protocol::kTaskSetpointId : ntoa::protocol::kObstacleUpdateId;
+  std::uint8_t payload[ntoa::protocol::kTaskSetpointBytes] = {};
+  const std::size_t length = setpoint ? ntoa::protocol::kTaskSetpointBytes : ntoa::protocol::kObstacleUpdateBytes;
+  in.take(payload, length);
+  const std::uint8_t sync = in.byte();
+  payload[3] = (sync & 0x80u) != 0 ? sync : static_cast<std::uint8_t>(cycle & 0xFFu);
+  if (!setpoint) payload[4] &= 0x01u;  // mostly the loop's own slot 0
+  ntoa::protocol::E2eLongProtector(id).protect(payload, length, in.byte());
+  port.send(ntoa::hal::make_frame(id, payload, length, true));
+}
+
+ntoa::app::CellPolicy<double> fuzz_cell_policy() {
+  ntoa::app::CellPolicy<double> p;
+  p.setpoints = {1.0, 10.0, ntoa::Vector3<double>::Constant(-2.0), ntoa::Vector3<double>::Constant(2.0)};
+  return p;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -117,6 +141,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   ntoa::hal::CanPort& attacker = bus.port(kAttacker);
   Input in(data, size);
   const ntoa::Vector3<double> r_d = ntoa::paper_circle().position_m(0.0);
+  const bool from_bus = size > 0 && (data[0] & 1u) != 0;
+  Loop::Cell cell(fuzz_cell_policy());
   for (int cycle = 0; cycle < kMaxCycles && !in.empty(); ++cycle) {
     clock.advance(1000);
     bus.advance();
@@ -125,10 +151,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::uint8_t op = in.byte();
     for (int k = 0; k < (op & 0x3); ++k) {
       if ((op & 0x4u) != 0) send_protected_state(in, attacker, loop.cycles());
+      else if (from_bus && (op & 0x40u) != 0) send_protected_cell_frame(in, attacker, loop.cycles());
       else send_arbitrary(in, attacker);
     }
     if ((op & 0x8u) != 0) drives[op % 7]->set_silent((op & 0x10u) != 0);
-    loop.finish_cycle(r_d, ntoa::Vector3<double>::Zero(), 0.001);
+    if (from_bus) {
+      loop.finish_cycle(cell, 0.001);
+      NTOA_FUZZ_CHECK(loop.controller().obstacles()[0].is_valid());
+    } else {
+      loop.finish_cycle(r_d, ntoa::Vector3<double>::Zero(), 0.001);
+    }
     check_commands(attacker, loop, model.joint_velocity_max_radps);
     for (auto* d : drives) {
       d->poll();

@@ -1,7 +1,8 @@
 // Writes the seed corpora of the fuzz targets (tests/fuzz/run_fuzz.sh calls it before each run):
 //   frames/   valid frames of every message from the protocol's encoders, and the frame stream a loopback
 //             run puts on the bus (what candump records on a real bus), in the target's input format;
-//   app/      operation sequences for the receive path: quiet cycles, protected states, arbitrary frames;
+//   app/      operation sequences for the receive path: quiet cycles, protected states, arbitrary frames,
+//             protected cell frames (setpoints and obstacle updates);
 //   step/     the paper's start, the circle's points, a stretched (singular) arm, NaN / Inf / huge values, the window moving;
 //   scenario/ the built-in scenes as JSON (written by hand below) and the test suite's scenario files.
 // Usage: ntoa-fuzz-seeds <dir> <scenario files...>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "ntoa/app/control_loop.hpp"
+#include "ntoa/protocol/cell_messages.hpp"
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/sim/drive_emulator.hpp"
 #include "ntoa/task/paper_scenes.hpp"
@@ -93,6 +95,7 @@ void frame_seeds(const std::string& dir) {
 }
 
 void app_seeds(const std::string& dir) {
+  using namespace ntoa::protocol;
   write(dir + "/quiet", Bytes(40, 0));  // op 0: nothing injected, the loop runs
   Bytes states;
   for (int c = 0; c < 20; ++c) {
@@ -111,6 +114,33 @@ void app_seeds(const std::string& dir) {
   }
   write(dir + "/replayed_frames", arbitrary);
   write(dir + "/silence", Bytes{0x08, 0x18, 0x00, 0x08, 0x00, 0x00, 0x00, 0x00});
+  // The loop on the bus's inputs (first byte odd): each cycle one protected cell frame (op 0x41), a
+  // setpoint at the paper's start or a point obstacle 0.2 m beside it, then the SYNC byte and the counter.
+  Bytes cell;
+  for (int c = 0; c < 24; ++c) {
+    const bool setpoint = c % 2 == 0;
+    cell.push_back(0x41);
+    cell.push_back(setpoint ? 1 : 0);
+    std::uint8_t payload[kTaskSetpointBytes] = {};
+    const ntoa::Vector3<double> tool(0.0212, 0.0, 1.2446), point(0.0212, 0.2, 1.2446);
+    if (setpoint) {
+      TaskSetpointWire w;
+      w.sequence = static_cast<std::uint16_t>(c);
+      w.lead_us = 2000;
+      for (int i = 0; i < 3; ++i) w.position_q28[i] = static_cast<std::int32_t>(std::llround(std::ldexp(tool(i), kCellLengthFractionBits)));
+      encode_task_setpoint(w, payload);
+    } else {
+      ObstacleUpdateWire w;
+      for (int i = 0; i < 3; ++i) w.a_q28[i] = w.b_q28[i] = static_cast<std::int32_t>(std::llround(std::ldexp(point(i), kCellLengthFractionBits)));
+      std::uint8_t update[kObstacleUpdateBytes];
+      encode_obstacle_update(w, update);
+      std::memcpy(payload, update, sizeof update);
+    }
+    cell.insert(cell.end(), payload, payload + (setpoint ? kTaskSetpointBytes : kObstacleUpdateBytes));
+    cell.push_back(0x00);                           // this cycle's SYNC
+    cell.push_back(static_cast<std::uint8_t>(c));  // the counter
+  }
+  write(dir + "/cell_frames", cell);
 }
 
 void step_seeds(const std::string& dir) {

@@ -5,7 +5,10 @@
 // (a test of the program itself) and for each Cortex-M target (NTOA_SCALAR selects the arithmetic).
 #include <cstdint>
 
+#include <cmath>
+
 #include "ntoa/avoidance/clearance_margin.hpp"
+#include "ntoa/protocol/cell_messages.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
 #include "ntoa/sim/cycle_rig.hpp"
 #include "ntoa/task/paper_scenes.hpp"
@@ -41,7 +44,9 @@ Clock make_clock() { return Clock(); }
 namespace {
 
 using Scalar = NTOA_SCALAR;
-using Rig = ntoa::sim::CycleRig<ntoa::RobotModel<Scalar, 7, 4>, 1, 8, 16>;  // no spare node, short queues: the target's RAM
+// One spare node (the cell's planner and perception), short queues: the target's RAM.
+using Rig = ntoa::sim::CycleRig<ntoa::RobotModel<Scalar, 7, 4>, 1, 9, 16>;
+using Cell = Rig::Loop::Cell;
 
 using ntoa::selftest::SceneResult;
 
@@ -54,7 +59,56 @@ ntoa::SchemeParams<double> scene_params(ntoa::AvoidanceMode mode) {
   return params;
 }
 
-SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Rig& rig, ntoa::AvoidanceMode mode = ntoa::AvoidanceMode::escape) {
+// The cell scene's point: from 0.25 m beside the tool's start it comes at it along +y at 0.3 m/s for 1 s.
+constexpr double kCellPointSpeed_mps = 0.3;
+ntoa::Obstacle<double> cell_point_at(double t) {
+  const ntoa::Vector3<double> start = ntoa::paper_circle().position_m(0.0) - ntoa::Vector3<double>(0, 0.25, 0);
+  const bool moving = t < 1.0;
+  return ntoa::Obstacle<double>::point(start + ntoa::Vector3<double>(0, kCellPointSpeed_mps * (moving ? t : 1.0), 0))
+      .moving_at(ntoa::Vector3<double>(0, moving ? kCellPointSpeed_mps : 0.0, 0));
+}
+
+std::int32_t q28(double v) { return static_cast<std::int32_t>(std::llround(std::ldexp(v, ntoa::protocol::kCellLengthFractionBits))); }
+
+// The cell's node, every 10 cycles (100 Hz): the point where it is, and (once the loop is operational) the
+// circle's knot 10 ms ahead; both name this cycle's SYNC.
+void send_cell_frames(Rig& rig, long cycle, double t, bool operational) {
+  namespace proto = ntoa::protocol;
+  static proto::E2eLongProtector planner{proto::kTaskSetpointId}, perception{proto::kObstacleUpdateId};
+  if (cycle % 10 != 0) return;
+  const auto sync = static_cast<std::uint8_t>(rig.loop().cycles() & 0xFFu);  // the SYNC just sent (the loop counts on across scenes)
+  const ntoa::Obstacle<double> o = cell_point_at(t);
+  proto::ObstacleUpdateWire u;
+  u.sync_cycle = sync;
+  for (int i = 0; i < 3; ++i) {
+    u.a_q28[i] = u.b_q28[i] = q28(o.edges[0].a_m(i));
+    u.velocity_q28[i] = q28(o.velocity_mps(i));
+  }
+  std::uint8_t update[proto::kObstacleUpdateBytes];
+  proto::encode_obstacle_update(u, update);
+  perception.protect(update, sizeof update);
+  rig.spare_port(0).send(ntoa::hal::make_frame(proto::kObstacleUpdateId, update, sizeof update, true));
+  if (!operational) return;
+  static std::uint16_t sequence = 1;
+  proto::TaskSetpointWire w;
+  w.sync_cycle = sync;
+  w.sequence = sequence++;
+  w.lead_us = 10000;
+  const auto path = ntoa::paper_circle();
+  for (int i = 0; i < 3; ++i) {
+    w.position_q28[i] = q28(path.position_m(t + 0.01)(i));
+    w.velocity_q28[i] = q28(path.velocity_mps(t + 0.01)(i));
+  }
+  std::uint8_t setpoint[proto::kTaskSetpointBytes];
+  proto::encode_task_setpoint(w, setpoint);
+  planner.protect(setpoint, sizeof setpoint);
+  rig.spare_port(0).send(ntoa::hal::make_frame(proto::kTaskSetpointId, setpoint, sizeof setpoint, true));
+}
+
+// Without `cell` the loop is handed the circle directly; with it the loop takes the circle and the
+// obstacle from the cell's frames (send_cell_frames), and the timed compute phase includes their receive path.
+SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Rig& rig, ntoa::AvoidanceMode mode = ntoa::AvoidanceMode::escape,
+                      Cell* cell = nullptr) {
   auto& loop = rig.loop();
   SceneResult r;
   const auto path = ntoa::paper_circle();
@@ -77,6 +131,7 @@ SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Rig&
   for (long cycle = 0; k <= steps && cycle < steps + 100; ++cycle) {
     const double t = static_cast<double>(k < 0 ? 0 : k) * h;
     rig.start_cycle();
+    if (cell != nullptr) send_cell_frames(rig, cycle, t, k >= 0);
     rig.drives_answer();
     // The desired path is the test's input, evaluated in double before the clock starts: only the
     // controller's compute phase is measured, not the harness's (soft-float) trajectory generator.
@@ -88,7 +143,8 @@ SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Rig&
     // region, as it did once the loop's position shorthand was inlined here (+920 instructions on the M4F).
     __asm__ volatile("" : : "r"(&desired_position), "r"(&desired_velocity), "r"(&step_s) : "memory");
     const std::uint64_t t0 = clock.ticks();
-    rig.compute(desired_position, desired_velocity, step_s);
+    if (cell != nullptr) rig.loop().finish_cycle(*cell, step_s);
+    else rig.compute(desired_position, desired_velocity, step_s);
     const std::uint64_t ticks = clock.ticks() - t0;
     rig.drives_read();
     if (k < 0 && loop.state() == ntoa::app::LoopState::operational) k = 0;
@@ -122,6 +178,28 @@ bool damper_scene(Clock& clock, Rig& rig) {
   return report("window_damper", r, margin.valid && r.passes(damper.safe_m - margin.margin_m, ntoa::selftest::kMaxDamperMavError_m));
 }
 
+// The cell scene (issue 20): the damper told the moving point's velocity by the perception keeps d_s
+// minus the margin (its joint speeds and the point's 0.3 m/s), the task given way while the point passes.
+bool cell_scene(Clock& clock, Rig& rig) {
+  ntoa::app::CellPolicy<Scalar> policy;
+  policy.setpoints = {ntoa::lit<Scalar>(1.0), ntoa::lit<Scalar>(50.0), ntoa::Vector3<Scalar>::Constant(ntoa::lit<Scalar>(-3.0)),
+                      ntoa::Vector3<Scalar>::Constant(ntoa::lit<Scalar>(3.0))};
+  static Cell cell(policy);  // static storage, as the rig's
+  const SceneResult r = run_scene(cell_point_at(0.0), clock, rig, ntoa::AvoidanceMode::damper, &cell);
+  const auto damper = scene_params(ntoa::AvoidanceMode::damper).damper;
+  const ntoa::ClearanceMargin margin = ntoa::clearance_margin(damper, 1.0 / ntoa::selftest::kRateHz, ntoa::turning_radius_m(ntoa::pa10_model<double>(), damper),
+                                                              r.speed_sum_max_radps, 0.0, kCellPointSpeed_mps);
+  print("cell_moving_point margin_um ");
+  print_int(static_cast<long long>(margin.margin_m * 1e6));
+  print(" setpoints ");
+  print_int(cell.setpoints_accepted());
+  print(" updates ");
+  print_int(cell.obstacle_updates_accepted());
+  print("\n");
+  const bool fed = cell.setpoints_accepted() >= 999 && cell.obstacle_updates_accepted() >= 1000;
+  return report("cell_moving_point", r, fed && margin.valid && r.passes(damper.safe_m - margin.margin_m, ntoa::selftest::kMaxCellMavError_m));
+}
+
 }  // namespace
 
 extern "C" int ntoa_app_main() {
@@ -135,7 +213,8 @@ extern "C" int ntoa_app_main() {
   const SceneResult window_run = run_scene(ntoa::paper_window_obstacle(), clock, rig);
   const bool window = report("window", window_run, window_run.passes());
   const bool damper = damper_scene(clock, rig);
-  const bool pass = point && window && damper;
+  const bool cell = cell_scene(clock, rig);
+  const bool pass = point && window && damper && cell;
   print(pass ? "SELFTEST PASS\n" : "SELFTEST FAIL\n");
   return pass ? 0 : 1;
 }

@@ -142,6 +142,9 @@ class ControlLoop {
     const ConfigStatus s = controller_.configure(model, params, obstacles);
     if (s != ConfigStatus::ok) return s;
     config_ = config;
+    // The publishing phases follow the cycle count, as cycles_ % every did.
+    state_countdown_ = countdown_to_next(config.controller_state_every);
+    heartbeat_countdown_ = countdown_to_next(config.heartbeat_every);
     timing_.configure(config.timing);
     checkers_ = make_checkers(config.max_missed_cycles);
     // The margin once in the controller's scalar (no double arithmetic per frame).
@@ -160,7 +163,7 @@ class ControlLoop {
       checkers_[idx(j)].resync();
       sample_age_[idx(j)] = config_.max_missed_cycles + 1;  // nothing fresh yet
     }
-    cycles_in_state_ = 0;
+    nmt_countdown_ = 0;
   }
 
   // Phase 1, at the cycle's due time: SYNC.
@@ -225,9 +228,10 @@ class ControlLoop {
   static constexpr std::size_t idx(int j) { return static_cast<std::size_t>(j); }
 
   // The cycle of phase 2 with the reference in input_, or from the bus's inputs (`cell` not kNoCell).
+  // (Out of line, as one copy per kind of input: the stack budget is measured from it, tests/target/budget.py.)
   static constexpr std::nullptr_t kNoCell = nullptr;
   template <typename CellPointer>
-  void run_cycle(Scalar dt_s, CellPointer cell) {
+  NTOA_NOINLINE void run_cycle(Scalar dt_s, CellPointer cell) {
     constexpr bool kFromBus = !std::is_same_v<CellPointer, std::nullptr_t>;
     const std::uint64_t start = clock_.now_us();
     const LoopState before = state_;
@@ -257,7 +261,6 @@ class ControlLoop {
     }
     if (state_ != before) log_transition(before);
     ++cycles_;
-    ++cycles_in_state_;
     if (watchdog_ != nullptr) watchdog_->kick();
   }
 
@@ -285,7 +288,7 @@ class ControlLoop {
     state_ = s;
     if (fault_ != FaultReason::none) return;
     fault_ = reason;
-    fault_joint_ = joint;
+    fault_joint_ = static_cast<std::uint8_t>(joint);
     send_emergency();
   }
 
@@ -430,18 +433,33 @@ class ControlLoop {
 
   // Controller state (periodic and on change), heartbeat, and NMT start while waiting for drives.
   NTOA_NOINLINE void publish(LoopState before) {
-    if (state_ != before) cycles_in_state_ = 0;
-    if (state_ != before || cycles_ % static_cast<std::uint64_t>(config_.controller_state_every) == 0) send_controller_state();
-    if (cycles_ % static_cast<std::uint64_t>(config_.heartbeat_every) == 0) {
+    if (state_ != before) nmt_countdown_ = 0;
+    if (due(state_countdown_, config_.controller_state_every) || state_ != before) send_controller_state();
+    if (due(heartbeat_countdown_, config_.heartbeat_every)) {
       const auto nmt = state_ == LoopState::init || state_ == LoopState::waiting_for_drives ? protocol::NmtState::pre_operational
                                                                                              : protocol::NmtState::operational;
       const std::uint8_t payload[protocol::kHeartbeatBytes] = {static_cast<std::uint8_t>(nmt)};
       send(static_cast<std::uint16_t>(protocol::kHeartbeatBase + protocol::kControllerNode), payload, sizeof payload, false);
     }
-    if (state_ == LoopState::waiting_for_drives && cycles_in_state_ % static_cast<std::uint64_t>(config_.nmt_start_every) == 0) {
+    if (state_ == LoopState::waiting_for_drives && due(nmt_countdown_, config_.nmt_start_every)) {
       const std::uint8_t payload[protocol::kNmtBytes] = {static_cast<std::uint8_t>(protocol::NmtCommand::start), 0};
       send(protocol::kNmtId, payload, sizeof payload, false);
     }
+  }
+
+  // Publishing periods as countdowns: a 64-bit cycles_ % every per cycle is a libgcc division on a 32-bit
+  // core (a few hundred instructions on the M3's critical path). True when due, and restarts the countdown.
+  static bool due(std::uint32_t& countdown, int every) {
+    if (countdown != 0) {
+      --countdown;
+      return false;
+    }
+    countdown = static_cast<std::uint32_t>(every - 1);
+    return true;
+  }
+  std::uint32_t countdown_to_next(int every) const {
+    const auto n = static_cast<std::uint64_t>(every);
+    return static_cast<std::uint32_t>((n - cycles_ % n) % n);
   }
 
   void send_controller_state() {
@@ -485,6 +503,7 @@ class ControlLoop {
   FaultReason fault_ = FaultReason::none;
   LoopConfigField refused_field_ = LoopConfigField::none;
   CellVerdict cell_verdict_ = CellVerdict::go;
+  std::uint8_t fault_joint_ = 0;  // 1 .. J, 0 none (beside the other bytes: in their padding)
 
   // The damper mode's h k above 1 at the configured period (clearance_margin.hpp's premise).
   static bool damper_overshoots(const SchemeParams<Scalar>& params, std::uint32_t period_us) {
@@ -505,8 +524,8 @@ class ControlLoop {
   typename Controller::Result last_result_{};
   std::array<std::uint32_t, static_cast<std::size_t>(Reject::count)> rejected_{};
   std::uint32_t send_failures_ = 0, stale_joint_cycles_ = 0;
-  int fault_joint_ = 0;  // (beside the counters: no padding before the 64-bit ones for 7 joints)
-  std::uint64_t cycles_ = 0, cycles_in_state_ = 0;
+  std::uint32_t state_countdown_ = 0, heartbeat_countdown_ = 0, nmt_countdown_ = 0;  // cycles to the next (publish)
+  std::uint64_t cycles_ = 0;
 
   // E2E tolerates as many lost frames in a row as a sample may be old (counter delta max_missed + 1); the
   // freshness count decides the rest.

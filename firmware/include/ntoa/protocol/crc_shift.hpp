@@ -34,16 +34,17 @@ struct CrcNibbleTable {
 template <typename Reg, Reg Poly>
 inline constexpr CrcNibbleTable<Reg, Poly> kCrcNibbleTable{};
 
-// Continues a running CRC register over `data`, high nibble first. One copy per CRC, not one per frame
-// kind it protects (about 300 B less flash on the M3).
+// Continues a running CRC register over `data`: each byte enters the register's top, then two shifts of
+// four bits each take their table entry. One copy per CRC, not one per frame kind it protects (about 300 B
+// less flash on the M3).
 template <typename Reg, Reg Poly>
 NTOA_NOINLINE constexpr Reg crc_nibbles(Reg reg, const std::uint8_t* data, std::size_t length) {
   constexpr unsigned kTop = CrcNibbleTable<Reg, Poly>::kTopShift;
+  const Reg* table = kCrcNibbleTable<Reg, Poly>.entry;
   for (std::size_t i = 0; i < length; ++i) {
-    for (int half = 0; half < 2; ++half) {
-      const unsigned nibble = half == 0 ? data[i] >> 4u : data[i] & 0x0Fu;
-      reg = static_cast<Reg>(static_cast<Reg>(reg << 4u) ^ kCrcNibbleTable<Reg, Poly>.entry[((reg >> kTop) ^ nibble) & 0x0Fu]);
-    }
+    reg = static_cast<Reg>(reg ^ static_cast<Reg>(static_cast<unsigned>(data[i]) << (kTop - 4u)));
+    reg = static_cast<Reg>(static_cast<Reg>(reg << 4u) ^ table[reg >> kTop]);
+    reg = static_cast<Reg>(static_cast<Reg>(reg << 4u) ^ table[reg >> kTop]);
   }
   return reg;
 }
