@@ -24,9 +24,10 @@ template <typename Model, int TaskDim>
 struct Rig {
   using Scalar = typename Model::scalar_type;
   static constexpr int kTaskDim = TaskDim;
+  explicit Rig(const Scenario& sc) : cell(simulated_cell_policy<Scalar>(sc)) {}
   SettableClock clock;
   LoopbackRig<Model, TaskDim> cycle{clock};
-  typename LoopbackRig<Model, TaskDim>::Loop::Cell cell{simulated_cell_policy<Scalar>()};
+  typename LoopbackRig<Model, TaskDim>::Loop::Cell cell;
 };
 
 // The controller's refusals of the cell's frames, by reason (none counted in a clean run).
@@ -115,7 +116,7 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
                        const Model& model, Monitor<Model>& m, RunResult& r) {
   constexpr int J = Model::kJoints;
   using ControllerModel = RobotModel<Scalar, J, Model::kLinks, Model::kFeatures>;
-  auto holder = std::make_unique<Rig<ControllerModel, TaskDim>>();
+  auto holder = std::make_unique<Rig<ControllerModel, TaskDim>>(sc);
   auto& rig = holder->cycle;
   constexpr int kControllerNode = std::decay_t<decltype(rig)>::kControllerNode;
   ObstacleSet<Scalar, kMaxObstacles> obstacles;

@@ -21,10 +21,12 @@ namespace ntoa::sim {
 // The limits and ages the simulated cell's controller runs its inputs with. The paper's circle starts at
 // full speed: from rest that takes 4 v / T (25 m/s^2 over a 10 ms first segment), hence the generous
 // acceleration limit; the workspace is the box 3 m around the base.
+// Every obstacle is perception's when the scenario has an obstacle rate.
 template <typename Scalar>
-app::CellPolicy<Scalar> simulated_cell_policy() {
+app::CellPolicy<Scalar> simulated_cell_policy(const Scenario& sc) {
   app::CellPolicy<Scalar> p;
   p.setpoints = {lit<Scalar>(1.0), lit<Scalar>(50.0), Vector3<Scalar>::Constant(lit<Scalar>(-3.0)), Vector3<Scalar>::Constant(lit<Scalar>(3.0))};
+  p.perceived_slots = sc.obstacle_rate_hz > 0 ? (1u << sc.obstacles.size()) - 1u : 0u;
   return p;
 }
 

@@ -5,7 +5,8 @@
 // the controller put on the bus: finite, within each joint's velocity limit, and zero whenever the
 // controller is not OPERATIONAL. An input whose first byte is odd runs the loop on the bus's inputs
 // (finish_cycle(cell): app/cell_inputs.hpp), and the attacker also sends TASK_SETPOINT and OBSTACLE_UPDATE
-// frames with a valid CRC-16 and arbitrary fields; then the controller's obstacle stays a valid one.
+// frames with a valid CRC-16 and arbitrary fields; while the inputs reduce the speed every command stays
+// within the fraction of its limit.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -111,10 +112,21 @@ void send_protected_cell_frame(Input& in, ntoa::hal::CanPort& port, std::uint64_
   port.send(ntoa::hal::make_frame(id, payload, length, true));
 }
 
+// Short ages, so that 48 cycles see the policy act: perception's slot 0 stale after 10 ms, stopped after 30.
 ntoa::app::CellPolicy<double> fuzz_cell_policy() {
   ntoa::app::CellPolicy<double> p;
   p.setpoints = {1.0, 10.0, ntoa::Vector3<double>::Constant(-2.0), ntoa::Vector3<double>::Constant(2.0)};
+  p.setpoint_timeout_us = 20000;
+  p.obstacle_age_limit_us = 10000;
+  p.obstacle_timeout_us = 30000;
+  p.perceived_slots = 1;
   return p;
+}
+
+// While the inputs reduce the speed, no joint's command exceeds the fraction of its limit.
+void check_reduced_speed(const Loop& loop, const ntoa::Vector<double, 7>& limit, double fraction) {
+  if (loop.state() != ntoa::app::LoopState::operational || loop.cell_verdict() != ntoa::app::CellVerdict::reduced_speed) return;
+  for (int j = 0; j < 7; ++j) NTOA_FUZZ_CHECK(std::fabs(loop.last_command()(j)) <= fraction * limit(j) * (1 + 1e-12));
 }
 
 }  // namespace
@@ -157,7 +169,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if ((op & 0x8u) != 0) drives[op % 7]->set_silent((op & 0x10u) != 0);
     if (from_bus) {
       loop.finish_cycle(cell, 0.001);
-      NTOA_FUZZ_CHECK(loop.controller().obstacles()[0].is_valid());
+      check_reduced_speed(loop, model.joint_velocity_max_radps, cell.reduced_speed_fraction());
     } else {
       loop.finish_cycle(r_d, ntoa::Vector3<double>::Zero(), 0.001);
     }

@@ -179,11 +179,13 @@ bool damper_scene(Clock& clock, Rig& rig) {
 }
 
 // The cell scene (issue 20): the damper told the moving point's velocity by the perception keeps d_s
+// (the controller's own d_m, against the point as its track predicts it)
 // minus the margin (its joint speeds and the point's 0.3 m/s), the task given way while the point passes.
 bool cell_scene(Clock& clock, Rig& rig) {
   ntoa::app::CellPolicy<Scalar> policy;
   policy.setpoints = {ntoa::lit<Scalar>(1.0), ntoa::lit<Scalar>(50.0), ntoa::Vector3<Scalar>::Constant(ntoa::lit<Scalar>(-3.0)),
                       ntoa::Vector3<Scalar>::Constant(ntoa::lit<Scalar>(3.0))};
+  policy.perceived_slots = 1;  // the point is perception's
   static Cell cell(policy);  // static storage, as the rig's
   const SceneResult r = run_scene(cell_point_at(0.0), clock, rig, ntoa::AvoidanceMode::damper, &cell);
   const auto damper = scene_params(ntoa::AvoidanceMode::damper).damper;

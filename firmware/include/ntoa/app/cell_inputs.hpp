@@ -6,7 +6,8 @@
 // is counted by reason and changes nothing (the interpolator counts its own reasons). And the staleness
 // policy (docs/protocol.md, "The cell's inputs"): past the newest knot the reference brakes to rest at the
 // acceleration limit (hold) and `setpoint_timeout_us` later the loop stops; an obstacle track older than
-// `obstacle_age_limit_us` reduces the speed, one older than `obstacle_timeout_us` stops the loop.
+// `obstacle_age_limit_us` reduces the speed, one older than `obstacle_timeout_us` stops the loop (the
+// track predicts at its velocity until then).
 // The time base is the loop's: cycles x period, in microseconds. No heap; bounded work per frame.
 #pragma once
 
@@ -23,8 +24,12 @@
 namespace ntoa::app {
 
 // Why a cell frame was refused before it reached the interpolator or a track. stale_sync: the SYNC it
-// names is in the future or more than 255 cycles back; out_of_range: a radius below 0 or above
-// kMaxObstacleRadius or a speed above max_obstacle_speed_mps, a lead of 0; unknown_slot: an obstacle
+// names (by the low byte of its cycle) is more than kMaxSyncAgeCycles back, or before the loop's first
+// cycle: a sender names the latest SYNC it saw, so a frame delayed that long is refused (and one naming a
+// SYNC in the future aliases to 256 - k cycles back and is refused too; one delayed by a multiple of 256
+// cycles cannot be told apart: the E2E counter's gap check is the guard there); out_of_range: a radius
+// below 0 or above kMaxObstacleRadius or a speed above max_obstacle_speed_mps, a lead of 0, a measurement
+// time after the cycle it arrives in or before the loop's start; unknown_slot: an obstacle
 // index beyond the loop's configured set (perception updates the obstacles configure() gave); wrong_shape: not a point, segment, sphere or capsule, or
 // a point-like shape whose b is not a; refused_update: not newer than the slot's last.
 enum class CellReject : std::uint8_t {
@@ -47,6 +52,9 @@ struct CellPolicy {
   std::uint32_t obstacle_timeout_us = 300000;     // an older track: SAFE_STOP
   Scalar reduced_speed_fraction = lit<Scalar>(0.25);  // of every joint's velocity limit, while reduced
   Scalar max_obstacle_speed_mps = lit<Scalar>(5.0);   // faster reported obstacles are refused (out_of_range)
+  // The slots perception reports (bit k: slot k). Each must be fresh: a perceived slot with no update yet
+  // ages from the loop's entry into OPERATIONAL, so a perception that never reports stops the arm too.
+  std::uint32_t perceived_slots = 0;
 
   bool is_valid() const {
     return setpoints.is_valid() && setpoint_timeout_us > 0 && obstacle_age_limit_us > 0 &&
@@ -56,12 +64,13 @@ struct CellPolicy {
 };
 
 constexpr double kMaxObstacleRadius = 2.0;  // m
+constexpr std::uint64_t kMaxSyncAgeCycles = 16;  // the oldest SYNC a cell frame may name
 
 template <typename Scalar, int MaxObstacles, int Knots = 4>
 class CellInputs {
  public:
   explicit CellInputs(const CellPolicy<Scalar>& policy)
-      : policy_(policy), interpolator_(policy.setpoints), tracks_(make_tracks(policy.obstacle_age_limit_us)) {}
+      : policy_(policy), interpolator_(policy.setpoints), tracks_(make_tracks(policy.obstacle_timeout_us)) {}
 
   static constexpr bool owns(std::uint32_t id) { return id == protocol::kTaskSetpointId || id == protocol::kObstacleUpdateId; }
   bool is_valid() const { return policy_.is_valid(); }
@@ -70,6 +79,7 @@ class CellInputs {
   // streams resynchronise (the tracks are kept: what perception saw is still true).
   void start(const Vector3<Scalar>& tool_m, std::uint64_t now_us) {
     interpolator_.start(tool_m, now_us);
+    started_us_ = now_us;
     setpoint_checker_.resync();
     obstacle_checker_.resync();
     has_sequence_ = false;
@@ -87,8 +97,11 @@ class CellInputs {
 
   CellVerdict verdict(std::uint64_t now_us) const {
     std::uint64_t oldest = 0;
-    for (const auto& t : tracks_) {
-      if (t.has_update() && t.age_us(now_us) > oldest) oldest = t.age_us(now_us);
+    for (std::size_t k = 0; k < tracks_.size(); ++k) {
+      const bool perceived = k < 32 && ((policy_.perceived_slots >> k) & 1u) != 0;
+      const std::uint64_t since_start = now_us > started_us_ ? now_us - started_us_ : 0;
+      const std::uint64_t age = tracks_[k].has_update() ? tracks_[k].age_us(now_us) : (perceived ? since_start : 0);
+      if (age > oldest) oldest = age;
     }
     if (interpolator_.past_newest(now_us) && now_us - interpolator_.newest_time_us() > policy_.setpoint_timeout_us) {
       return CellVerdict::setpoint_stale;
@@ -129,7 +142,7 @@ class CellInputs {
       case protocol::E2eStatus::wrong_sequence: checker.resync(); return count(CellReject::wrong_sequence);
     }
     const std::uint64_t back = (cycle - f.data[3]) & 0xFFu;  // the latest cycle with that low byte
-    if (back > cycle) return count(CellReject::stale_sync);  // before the loop's first cycle
+    if (back > cycle || back > kMaxSyncAgeCycles) return count(CellReject::stale_sync);
     sync_time_us = (cycle - back) * period_us;
     return true;
   }
@@ -150,6 +163,7 @@ class CellInputs {
   protocol::E2eLongChecker obstacle_checker_{protocol::kObstacleUpdateId, 15};
   std::array<std::uint32_t, static_cast<std::size_t>(CellReject::count)> rejected_{};
   std::uint32_t setpoints_accepted_ = 0, obstacles_accepted_ = 0;
+  std::uint64_t started_us_ = 0;  // when the loop entered OPERATIONAL
   std::uint32_t sequence_ = 0;  // the last accepted setpoint's, extended from the wire's 16 bits
   bool has_sequence_ = false;
 };
@@ -197,9 +211,8 @@ void CellInputs<Scalar, MaxObstacles, Knots>::take_obstacle(const hal::CanFrame&
                                                        : Obstacle<Scalar>::capsule(a, b, radius);
   o = o.moving_at(v);
   const std::int64_t stamp = static_cast<std::int64_t>(sync_us) + w.offset_us;
-  if (stamp < 0 || !tracks_[idx(w.slot)].update(o, static_cast<std::uint64_t>(stamp))) {
-    return static_cast<void>(count(CellReject::refused_update));
-  }
+  if (stamp < 0 || static_cast<std::uint64_t>(stamp) > cycle * period_us) return static_cast<void>(count(CellReject::out_of_range));
+  if (!tracks_[idx(w.slot)].update(o, static_cast<std::uint64_t>(stamp))) return static_cast<void>(count(CellReject::refused_update));
   if (obstacles_accepted_ < UINT32_MAX) ++obstacles_accepted_;
 }
 

@@ -267,6 +267,7 @@ class ControlLoop {
   // The bus's inputs this cycle: on entering OPERATIONAL the reference starts at rest where the tool is;
   // then r_d, r_d_dot from the setpoints, each tracked obstacle where its track predicts it, the verdict.
   void apply_cell_inputs(Cell& cell, bool entered) {
+    if (!cell.is_valid()) return latch(LoopState::fault, FaultReason::scheme_invalid);  // a policy that cannot judge
     const std::uint64_t now_us = cycles_ * config_.timing.period_us;
     if (entered) {
       ChainPose<Scalar, J, Model::kFeatures> pose;
