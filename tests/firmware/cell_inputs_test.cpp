@@ -135,6 +135,26 @@ struct CellRig {
     theta += kH * qd;
   }
   V3 desired = V3::Zero();  // r_d of the last step: f(theta) - e at that step's theta
+
+  // With the swinging planner until the loop stops (at most `cycles`): the cycles where the speed was first
+  // reduced and where the loop stopped, and the fastest command (|qd_j| / qd_max_j) while reduced.
+  struct PolicyRun {
+    long reduced_at = -1, stopped_at = -1;
+    double fastest_reduced = 0;
+  };
+  PolicyRun until_stopped(int cycles) {
+    PolicyRun p;
+    for (int k = 0; k < cycles && p.stopped_at < 0; ++k) {
+      swing_planner();
+      step();
+      const auto cycle = static_cast<long>(loop.cycles() - 1);
+      const bool reduced = loop.cell_verdict() == CellVerdict::reduced_speed;
+      if (p.reduced_at < 0 && reduced) p.reduced_at = cycle;
+      if (reduced) p.fastest_reduced = std::max(p.fastest_reduced, worst_ratio);
+      if (loop.state() == LoopState::safe_stop) p.stopped_at = cycle;
+    }
+    return p;
+  }
 };
 
 // The planner's path: rest to rest over 2 s, p0 + d (1 - cos(pi t / T)) / 2.
@@ -235,7 +255,7 @@ TEST(CellInputs, APerceivedObstacleIsPredictedThenItsSilenceReducesSpeedThenStop
   r.step();
   const V3 p0(0.3, 0.6, 0.2), v(0, -0.3, 0);
   const auto truth = [&](double t_s) { return V3(p0 + t_s * v); };
-  double worst = 0, fastest = 0, fastest_reduced = 0;
+  double worst = 0, fastest = 0;
   std::uint64_t last_stamp = 0;
   for (int k = 0; k < 400; ++k) {
     if (r.now_us() % 20000 == 0) {
@@ -257,15 +277,9 @@ TEST(CellInputs, APerceivedObstacleIsPredictedThenItsSilenceReducesSpeedThenStop
   std::printf("\n  perceived point at 0.3 m/s, 50 Hz updates: max |predicted - true| = %.2e m", worst);
   CHECK(worst <= std::sqrt(3.0) * std::ldexp(1.0, -29) + 1e-15);
   const auto p = policy();
-  long reduced_at = -1, stopped_at = -1;
-  for (int k = 0; k < 400 && stopped_at < 0; ++k) {
-    r.swing_planner();
-    r.step();
-    const auto cycle = static_cast<long>(r.loop.cycles() - 1);
-    if (reduced_at < 0 && r.loop.cell_verdict() == CellVerdict::reduced_speed) reduced_at = cycle;
-    if (r.loop.cell_verdict() == CellVerdict::reduced_speed) fastest_reduced = std::max(fastest_reduced, r.worst_ratio);
-    if (r.loop.state() == LoopState::safe_stop) stopped_at = cycle;
-  }
+  const auto run = r.until_stopped(400);
+  const long reduced_at = run.reduced_at, stopped_at = run.stopped_at;
+  const double fastest_reduced = run.fastest_reduced;
   LONGS_EQUAL(static_cast<long>((last_stamp + p.obstacle_age_limit_us) / kPeriodUs + 1), reduced_at);
   LONGS_EQUAL(static_cast<long>((last_stamp + p.obstacle_timeout_us) / kPeriodUs + 1), stopped_at);
   CHECK_TRUE(r.loop.fault() == FaultReason::obstacle_stale);
@@ -370,16 +384,9 @@ TEST(CellInputs, APerceptionThatNeverReportsStopsTheArm) {
   auto perceived = policy();
   perceived.perceived_slots = 1;
   CellRig r(perceived);
-  long reduced_at = -1, stopped_at = -1;
-  for (int k = 0; k < 400 && stopped_at < 0; ++k) {
-    r.swing_planner();
-    r.step();
-    const auto cycle = static_cast<long>(r.loop.cycles() - 1);
-    if (reduced_at < 0 && r.loop.cell_verdict() == CellVerdict::reduced_speed) reduced_at = cycle;
-    if (r.loop.state() == LoopState::safe_stop) stopped_at = cycle;
-  }
-  LONGS_EQUAL(101, reduced_at);
-  LONGS_EQUAL(301, stopped_at);
+  const auto run = r.until_stopped(400);
+  LONGS_EQUAL(101, run.reduced_at);
+  LONGS_EQUAL(301, run.stopped_at);
   CHECK_TRUE(r.loop.fault() == FaultReason::obstacle_stale);
   LONGS_EQUAL(0, r.cell.obstacle_updates_accepted());
 }
