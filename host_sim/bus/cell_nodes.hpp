@@ -52,9 +52,8 @@ class CellNodes {
  private:
   static long every(double rate_hz, double node_rate_hz) { return std::max(1L, std::lround(rate_hz / node_rate_hz)); }
   static bool silent(double from_s, double t) { return from_s >= 0 && t >= from_s; }
-  static std::int32_t q28(double v) { return static_cast<std::int32_t>(std::llround(std::ldexp(v, protocol::kCellLengthFractionBits))); }
   static void put(const Vector3<double>& v, std::int32_t (&out)[3]) {
-    for (int i = 0; i < 3; ++i) out[i] = q28(v(i));
+    for (int i = 0; i < 3; ++i) out[i] = ntoa::protocol::cell_wire_q28(v(i));
   }
 
   void send_setpoint(std::uint8_t sync, double t) {

@@ -34,9 +34,8 @@ class StepClock final : public ntoa::hal::Clock {
   mutable std::uint64_t t_ = 0;
 };
 
-std::int32_t q28(double v) { return static_cast<std::int32_t>(std::llround(std::ldexp(v, proto::kCellLengthFractionBits))); }
 void put(const V3& v, std::int32_t (&out)[3]) {
-  for (int i = 0; i < 3; ++i) out[i] = q28(v(i));
+  for (int i = 0; i < 3; ++i) out[i] = ntoa::protocol::cell_wire_q28(v(i));
 }
 
 ntoa::app::CellPolicy<double> policy() {
@@ -325,7 +324,7 @@ TEST(CellInputs, EveryMalformedFrameIsCountedByReasonAndChangesNothing) {
   w.shape = static_cast<std::uint8_t>(ntoa::ObstacleKind::sphere);
   w.radius_q28 = -1;
   send_then_step(w);
-  w.radius_q28 = q28(2.5);
+  w.radius_q28 = ntoa::protocol::cell_wire_q28(2.5);
   send_then_step(w);
   w = r.point_update(elsewhere, V3(0, 6, 0));  // faster than max_obstacle_speed_mps
   send_then_step(w);

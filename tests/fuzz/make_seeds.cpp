@@ -127,11 +127,11 @@ void app_seeds(const std::string& dir) {
       TaskSetpointWire w;
       w.sequence = static_cast<std::uint16_t>(c);
       w.lead_us = 2000;
-      for (int i = 0; i < 3; ++i) w.position_q28[i] = static_cast<std::int32_t>(std::llround(std::ldexp(tool(i), kCellLengthFractionBits)));
+      for (int i = 0; i < 3; ++i) w.position_q28[i] = cell_wire_q28(tool(i));
       encode_task_setpoint(w, payload);
     } else {
       ObstacleUpdateWire w;
-      for (int i = 0; i < 3; ++i) w.a_q28[i] = w.b_q28[i] = static_cast<std::int32_t>(std::llround(std::ldexp(point(i), kCellLengthFractionBits)));
+      for (int i = 0; i < 3; ++i) w.a_q28[i] = w.b_q28[i] = cell_wire_q28(point(i));
       std::uint8_t update[kObstacleUpdateBytes];
       encode_obstacle_update(w, update);
       std::memcpy(payload, update, sizeof update);

@@ -68,7 +68,6 @@ ntoa::Obstacle<double> cell_point_at(double t) {
       .moving_at(ntoa::Vector3<double>(0, moving ? kCellPointSpeed_mps : 0.0, 0));
 }
 
-std::int32_t q28(double v) { return static_cast<std::int32_t>(std::llround(std::ldexp(v, ntoa::protocol::kCellLengthFractionBits))); }
 
 // The cell's node, every 10 cycles (100 Hz): the point where it is, and (once the loop is operational) the
 // circle's knot 10 ms ahead; both name this cycle's SYNC.
@@ -81,8 +80,8 @@ void send_cell_frames(Rig& rig, long cycle, double t, bool operational) {
   proto::ObstacleUpdateWire u;
   u.sync_cycle = sync;
   for (int i = 0; i < 3; ++i) {
-    u.a_q28[i] = u.b_q28[i] = q28(o.edges[0].a_m(i));
-    u.velocity_q28[i] = q28(o.velocity_mps(i));
+    u.a_q28[i] = u.b_q28[i] = ntoa::protocol::cell_wire_q28(o.edges[0].a_m(i));
+    u.velocity_q28[i] = ntoa::protocol::cell_wire_q28(o.velocity_mps(i));
   }
   std::uint8_t update[proto::kObstacleUpdateBytes];
   proto::encode_obstacle_update(u, update);
@@ -96,8 +95,8 @@ void send_cell_frames(Rig& rig, long cycle, double t, bool operational) {
   w.lead_us = 10000;
   const auto path = ntoa::paper_circle();
   for (int i = 0; i < 3; ++i) {
-    w.position_q28[i] = q28(path.position_m(t + 0.01)(i));
-    w.velocity_q28[i] = q28(path.velocity_mps(t + 0.01)(i));
+    w.position_q28[i] = ntoa::protocol::cell_wire_q28(path.position_m(t + 0.01)(i));
+    w.velocity_q28[i] = ntoa::protocol::cell_wire_q28(path.velocity_mps(t + 0.01)(i));
   }
   std::uint8_t setpoint[proto::kTaskSetpointBytes];
   proto::encode_task_setpoint(w, setpoint);
