@@ -12,7 +12,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_library(ntoa_sim STATIC world/noise.cpp world/scenario.cpp world/simulator.cpp world/report.cpp
             bus/drive_emulator.cpp bus/fault_injector.cpp bus/bus_run.cpp bus/dbc_writer.cpp socketcan/socketcan_run.cpp
-            experiments/reproduce.cpp experiments/clearance_study.cpp soak/receive_tap.cpp soak/soak_judge.cpp)
+            experiments/reproduce.cpp experiments/clearance_study.cpp experiments/cell_study.cpp soak/receive_tap.cpp soak/soak_judge.cpp)
 add_library(ntoa::sim ALIAS ntoa_sim)
 target_include_directories(ntoa_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ntoa_sim PUBLIC ntoa::firmware ntoa::cell ntoa::hal_loopback ntoa::hal_linux nlohmann_json::nlohmann_json PRIVATE ntoa_warnings)
@@ -24,6 +24,7 @@ target_include_directories(ntoa-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # expe
 configure_file(plot/plot_run.py ${CMAKE_CURRENT_BINARY_DIR}/plot/plot_run.py COPYONLY)
 configure_file(plot/plot_rounding.py ${CMAKE_CURRENT_BINARY_DIR}/plot/plot_rounding.py COPYONLY)
 configure_file(plot/plot_clearance.py ${CMAKE_CURRENT_BINARY_DIR}/plot/plot_clearance.py COPYONLY)
+configure_file(plot/plot_cell.py ${CMAKE_CURRENT_BINARY_DIR}/plot/plot_cell.py COPYONLY)
 
 # candump log decoder and cansend frame crafter (the vcan suite's interoperability checks).
 add_executable(ntoa-candecode apps/candecode_main.cpp)

@@ -380,10 +380,42 @@ void read_cell_fields(const json& j, CellConfig& c) {
   if (const std::string refusal = c.clearance_refusal(); !refusal.empty()) throw FieldError(refusal);
 }
 
+namespace {
+
+// The cell scenes (issue 20), in the order of kCellSceneNames: obstacles that move, told by the perception
+// and the path by the planner, both at 100 Hz over the bus; the damper mode. The point crosses 0.3 m over
+// 1 s into the tool's path; the sphere (r 0.03 m) crosses the circle at 0.1 m/s.
+const char* const kCellScenes[] = {
+    R"({"name": "pa10_moving_point", "extends": "point", "avoidance": "damper",
+        "obstacles": [{"type": "point", "position_m": [0.0212132, -0.25, 1.2446093],
+                       "motion": {"type": "waypoints", "points": [[0, 0.0212132, -0.25, 1.2446093], [1, 0.0212132, 0.05, 1.2446093]]}}],
+        "setpoint_rate_hz": 100, "obstacle_rate_hz": 100})",
+    R"({"name": "pa10_crossing_sphere", "extends": "point", "avoidance": "damper",
+        "obstacles": [{"type": "sphere", "position_m": [-0.057647, 0.262818, 1.107672], "radius_m": 0.03,
+                       "motion": {"type": "linear", "velocity_mps": [0, -0.05, 0.0866025]}}],
+        "divergence_limit_m": 0.5, "setpoint_rate_hz": 100, "obstacle_rate_hz": 100})",
+    R"({"name": "panda_moving_point", "robot": "panda", "path": {"radius_m": 0.1}, "avoidance": "damper",
+        "obstacles": [{"type": "point", "position_m": [0.3068906, -0.25, 0.5902821],
+                       "motion": {"type": "waypoints", "points": [[0, 0.3068906, -0.25, 0.5902821], [1, 0.3068906, 0.05, 0.5902821]]}}],
+        "setpoint_rate_hz": 100, "obstacle_rate_hz": 100})"};
+
+}  // namespace
+
+const char* cell_scene_text(const std::string& name) {
+  for (std::size_t i = 0; i < kCellSceneNames.size(); ++i) {
+    if (name == kCellSceneNames[i]) return kCellScenes[i];
+  }
+  return nullptr;
+}
+
 bool resolve_cell(const std::string& name_or_path, CellConfig& out, std::string& error) {
   if (paper_cell(name_or_path, out)) return true;
   std::string text;
-  if (!read_text_file(name_or_path, text, error)) return false;
+  if (const char* scene = cell_scene_text(name_or_path); scene != nullptr) {
+    text = scene;
+  } else if (!read_text_file(name_or_path, text, error)) {
+    return false;
+  }
   CellConfig c = default_cell(name_or_path);
   const auto read = [&c](const json& j) {
     only_keys(j, "scenario", scenario_fields());

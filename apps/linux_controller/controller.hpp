@@ -23,6 +23,10 @@ struct Options {
   double lockstep_timeout_s = 0.5;
   int realtime = 0;
   bool filter = false, lockstep = false;
+  // --inputs bus: the path from the planner's TASK_SETPOINT frames and every obstacle of the scenario (its
+  // slot: shape and start) from the perception's OBSTACLE_UPDATE frames (app::CellInputs, issue 20).
+  std::string inputs = "scenario";
+  bool bus_inputs = false;
 };
 
 // Set by SIGINT / SIGTERM: the loop stops at a cycle boundary.

@@ -5,11 +5,13 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "controller.hpp"
 #include "ntoa/cell/arm_instances.hpp"
+#include "ntoa/cell/cell_input_policy.hpp"
 #include "ntoa/cell/cell_reference.hpp"
 #include "ntoa/hal/posix_clock.hpp"
 #include "ntoa/hal/socketcan_port.hpp"
@@ -103,6 +105,19 @@ nlohmann::json report_json(const Loop& loop, const hal::SocketCanPort& port, con
           {"realtime", realtime_note}};
 }
 
+// What the loop took from the planner and the perception (--inputs bus), and what it refused, by reason.
+template <typename Cell>
+nlohmann::json cell_inputs_json(const Cell& cell) {
+  nlohmann::json rejected;
+  for (int k = 0; k < static_cast<int>(app::CellReject::count); ++k) {
+    rejected[app::to_string(static_cast<app::CellReject>(k))] = cell.rejected(static_cast<app::CellReject>(k));
+  }
+  for (int k = 0; k < static_cast<int>(SetpointReject::count); ++k) {
+    rejected[std::string("setpoint_") + to_string(static_cast<SetpointReject>(k))] = cell.setpoint_rejected(static_cast<SetpointReject>(k));
+  }
+  return {{"setpoints_accepted", cell.setpoints_accepted()}, {"obstacle_updates_accepted", cell.obstacle_updates_accepted()}, {"rejected", rejected}};
+}
+
 // Reads frames until each of the arm's `joints` drives has answered this cycle's SYNC or the deadline passes.
 inline bool wait_for_states(hal::SocketCanPort& port, std::uint64_t deadline_us, int joints) {
   static_assert(protocol::kMaxBusJoints < 16, "one bit per joint");
@@ -123,9 +138,18 @@ constexpr int kMaxCyclesAfterStop = 100;
 
 // The cycles, until the path is done, the drives never answered (1), a stop request, or the linger after
 // leaving OPERATIONAL has passed. Returns the exit status so far.
+// One cycle's computation: from the bus's inputs (`cell`, --inputs bus) or the scenario's path at time t.
 template <typename Scalar, typename Loop>
-int run_cycles(Loop& loop, hal::SocketCanPort& port, CycleSchedule& schedule, const Options& opt, const cell::CellConfig& sc,
-               long& commands) {
+void compute(Loop& loop, typename Loop::Cell* cell, const cell::CellReference& reference, double t, double h) {
+  if constexpr (Loop::Controller::kTaskDim == kPositionTask) {
+    if (cell != nullptr) return loop.finish_cycle(*cell, ScalarTraits<Scalar>::from_double(h));
+  }
+  loop.finish_cycle(reference.at<Scalar, Loop::Controller::kTaskDim>(t), ScalarTraits<Scalar>::from_double(h));
+}
+
+template <typename Scalar, typename Loop>
+int run_cycles(Loop& loop, typename Loop::Cell* cell, hal::SocketCanPort& port, CycleSchedule& schedule, const Options& opt,
+               const cell::CellConfig& sc, long& commands) {
   const double h = 1.0 / opt.rate_hz;
   const long steps = std::lround(sc.path.duration_s * opt.rate_hz);
   const cell::CellReference reference(sc);
@@ -138,7 +162,7 @@ int run_cycles(Loop& loop, hal::SocketCanPort& port, CycleSchedule& schedule, co
     loop.begin_cycle();
     wait_for_states(port, deadline, Loop::Controller::kJoints);
     const double t = static_cast<double>(k_traj < 0 ? 0 : k_traj) * h;
-    loop.finish_cycle(reference.at<Scalar, Loop::Controller::kTaskDim>(t), ScalarTraits<Scalar>::from_double(h));
+    compute<Scalar>(loop, cell, reference, t, h);
     ++commands;
     const bool operational = loop.state() == app::LoopState::operational;
     if (k_traj < 0 && operational) k_traj = 0;
@@ -158,8 +182,10 @@ template <typename Scalar, int Joints, int TaskDim>
 int run(const Options& opt, const cell::CellConfig& sc, const cell::ArmModel<Joints>& model) {
   hal::SocketCanPort port;
   std::string error;
-  const hal::CanFilterSpec filters[] = {{protocol::kJointStateBase, 0x7F0}, {protocol::kHeartbeatBase, 0x7F0}, {protocol::kEmergencyBase, 0x7F0}};
-  if (port.open(opt.can, filters, opt.filter ? 3 : 0, error) != hal::OpenStatus::ok) return usage_error(error);
+  const hal::CanFilterSpec filters[] = {{protocol::kJointStateBase, 0x7F0}, {protocol::kHeartbeatBase, 0x7F0}, {protocol::kEmergencyBase, 0x7F0},
+                                        {protocol::kTaskSetpointId, 0x7FF}, {protocol::kObstacleUpdateId, 0x7FF}};
+  const int filter_count = !opt.filter ? 0 : opt.bus_inputs ? 5 : 3;
+  if (port.open(opt.can, filters, filter_count, error) != hal::OpenStatus::ok) return usage_error(error);
   std::string rt_note = "normal scheduling (no --realtime)";
   if (opt.realtime > 0) hal::request_realtime(opt.realtime, rt_note);
 
@@ -183,9 +209,13 @@ int run(const Options& opt, const cell::CellConfig& sc, const cell::ArmModel<Joi
   std::fprintf(stderr, "ntoa-controller: %s on %s at %.0f Hz (%s, %s); %s\n", sc.name.c_str(), opt.can.c_str(), opt.rate_hz,
                to_string(opt.scalar), opt.lockstep ? "lock-step" : "wall clock", rt_note.c_str());
   long commands = 0;
-  int exit_code = run_cycles<Scalar>(loop, port, schedule, opt, sc, commands);
+  using Cell = typename decltype(loop)::Cell;
+  std::optional<Cell> cell;
+  if (opt.bus_inputs) cell.emplace(cell::bus_input_policy<Scalar>(sc, true));
+  int exit_code = run_cycles<Scalar>(loop, cell ? &*cell : nullptr, port, schedule, opt, sc, commands);
   if (exit_code == 0 && loop.state() != app::LoopState::operational) exit_code = 3;
-  const nlohmann::json report = report_json(loop, port, schedule, rt_note, commands);
+  nlohmann::json report = report_json(loop, port, schedule, rt_note, commands);
+  if (cell) report["cell_inputs"] = cell_inputs_json(*cell);
   std::fprintf(stderr, "ntoa-controller: %s, fault %s, %llu cycles, %u frames rejected, %u overruns, %u late cycles\n",
                app::to_string(loop.state()), app::to_string(loop.fault()), static_cast<unsigned long long>(loop.cycles()),
                loop.rejected_total(), loop.overruns(), loop.timing().late_cycles());

@@ -1,6 +1,6 @@
 // ntoa-controller: the firmware's control-loop application on the Linux HAL (SocketCAN + POSIX clock),
 // the way it runs on a Linux controller box; built on firmware/, hal/ and apps/ only (no simulator code). It
-// reads its cell (robot, start, desired circle, obstacles, gains: apps/cell) from `point`, `window` or a
+// reads its cell (robot, start, desired circle, obstacles, gains: apps/cell) from `point`, `window`, a cell scene or a
 // scenario file, whose simulation-only fields it ignores. It plays the desired path, runs one cycle per
 // period (SYNC, wait for the drives' states up to a window, compute, command), and writes its counters and
 // timing report as JSON on exit, on SIGINT / SIGTERM, or when the path ends.
@@ -11,9 +11,11 @@
 // not on how fast or how busy the machine is (the vcan suite's checks run so).
 // On SIGINT / SIGTERM the loop stops at a cycle boundary once every frame received before the signal has
 // been validated and counted, then writes its report.
-//   ntoa-controller --can IF --scenario point|window|FILE [--scheme mvn|lee-buss|ntoa] [--scalar double|float|fixed]
+//   ntoa-controller --can IF --scenario point|window|CELL_SCENE|FILE [--scheme mvn|lee-buss|ntoa] [--scalar double|float|fixed]
 //                   [--rate HZ] [--window-us US] [--budget-us US] [--linger S] [--wait-drives S] [--realtime PRIO]
-//                   [--lockstep [--lockstep-timeout S]] [--filter] [--report FILE.json]
+//                   [--lockstep [--lockstep-timeout S]] [--filter] [--inputs scenario|bus] [--report FILE.json]
+// --inputs bus: the path from the planner's TASK_SETPOINT frames, each obstacle of the scenario (its slot)
+// from the perception's OBSTACLE_UPDATE frames, judged by the staleness policy (docs/protocol.md).
 // Exit: 0 path completed in OPERATIONAL, 3 ended in SAFE_STOP or FAULT (reported), 1 the drives never
 // answered, 2 bad input or the CAN interface cannot be used (one line on stderr).
 #include <csignal>
@@ -45,7 +47,7 @@ constexpr int kRunProgram = -1;  // parse_arguments: the options are complete, r
 
 void add_options(CLI::App& app, Options& opt) {
   app.add_option("--can", opt.can, "the CAN interface (vcan0, can0)")->required();
-  app.add_option("--scenario", opt.scenario, "point, window or a scenario file: the robot, obstacles, gains and desired path")->required();
+  app.add_option("--scenario", opt.scenario, "point, window, a cell scene (pa10_moving_point, pa10_crossing_sphere, panda_moving_point) or a scenario file: the robot, obstacles, gains and desired path")->required();
   ntoa::cli::add_scheme_option(app, opt.scheme);
   ntoa::cli::add_scalar_option(app, opt.scalar);
   app.add_option("--rate", opt.rate_hz, "control rate in Hz (default 1000)")->check(ntoa::cli::number_in(1.0, ntoa::controller::kMaxRateHz));
@@ -60,7 +62,10 @@ void add_options(CLI::App& app, Options& opt) {
   app.add_flag("--lockstep", opt.lockstep, "each cycle waits for the states of all the arm's drives; the loop's clock advances one period per cycle");
   app.add_option("--lockstep-timeout", opt.lockstep_timeout_s, "lock-step: the longest wait for the states in s (default 0.5)")
       ->check(ntoa::cli::number_in(1e-3, 60.0));
-  app.add_flag("--filter", opt.filter, "kernel CAN filters: receive only the drives' frames");
+  app.add_flag("--filter", opt.filter, "kernel CAN filters: receive only the drives' frames (and the cell's, with --inputs bus)");
+  app.add_option("--inputs", opt.inputs, "scenario (default): the path and obstacles of the scenario; bus: the path from TASK_SETPOINT "
+                                              "frames, each obstacle of the scenario (a slot) from OBSTACLE_UPDATE frames")
+      ->check(CLI::IsMember({"scenario", "bus"}));
   app.add_option("--report", opt.report, "the counters and timing report as JSON")->check(ntoa::cli::writable_file());
 }
 
@@ -72,12 +77,23 @@ int parse_arguments(int argc, char** argv, Options& opt) {
              "or the CAN interface cannot be used.");
   add_options(app, opt);
   if (const int status = ntoa::cli::parse(app, argc, argv); status >= 0) return status;
+  opt.bus_inputs = opt.inputs == "bus";
   if (app.count("--lockstep-timeout") > 0 && !opt.lockstep) return usage_error("--lockstep-timeout needs --lockstep");
   const double period_us = 1e6 / opt.rate_hz;
   if (opt.window_us < 0) opt.window_us = 0.6 * period_us;
   if (opt.budget_us < 0) opt.budget_us = 0.3 * period_us;
   if (opt.window_us >= period_us) return usage_error("--window-us must be shorter than the period");
   return kRunProgram;
+}
+
+// --inputs bus takes the position task's setpoints and the obstacles a frame can describe: "" or a refusal.
+std::string bus_inputs_refusal(const Options& opt, const ntoa::cell::CellConfig& sc) {
+  if (!opt.bus_inputs) return "";
+  if (sc.task == ntoa::cell::TaskKind::pose) return "--inputs bus: the pose task's setpoints are not interpolated yet (position task only)";
+  for (const auto& ob : sc.obstacles) {
+    if (ob.kind == ntoa::ObstacleKind::window) return "--inputs bus: a window cannot be reported over the bus (point, segment, sphere, capsule)";
+  }
+  return "";
 }
 
 }  // namespace
@@ -93,6 +109,7 @@ int main(int argc, char** argv) {
     return usage_error(task);
   }
   if (const std::string rate = sc.bus_rate_refusal(opt.rate_hz, "--rate"); !rate.empty()) return usage_error(rate);
+  if (const std::string inputs = bus_inputs_refusal(opt, sc); !inputs.empty()) return usage_error(inputs);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   return sc.visit_arm([&](const auto& model) { return ntoa::controller::run_arm(opt, sc, model); });

@@ -35,7 +35,7 @@ struct RunCli {
 };
 
 void add_controller_options(CLI::App& run, RunCli& c) {
-  run.add_option("--scenario", c.scenario, "point, window (the paper's), panda_pose_point, panda_pose_window, ur5e_position_elbow (reproduce --extended) or a scenario file (docs/scenarios.md)")->required();
+  run.add_option("--scenario", c.scenario, "point, window (the paper's), panda_pose_point, panda_pose_window, ur5e_position_elbow, pa10_moving_point, pa10_crossing_sphere, panda_moving_point (reproduce --extended) or a scenario file (docs/scenarios.md)")->required();
   cli::add_scheme_option(run, c.o.scheme);
   cli::add_choice(run, "--noise", c.noise, sim::kNoiseKindNames,
                   "the realisation noise of eq. (7) (default: the scenario's noise block, else zero)");
@@ -65,7 +65,7 @@ void add_bus_options(CLI::App& run, RunCli& c) {
   run.add_option("--delay", c.o.faults.delay, "loopback: one-cycle delay probability per cyclic frame")->check(probability);
   run.add_option("--duplicate", c.o.faults.duplicate, "loopback: duplication probability per cyclic frame")->check(probability);
   run.add_option("--reorder", c.o.faults.reorder, "loopback: reorder probability per cyclic frame")->check(probability);
-  run.add_option("--silence", c.silence, "loopback, socketcan: JOINT@T[,...] stops drive JOINT from trajectory time T s; planner@T, perception@T (loopback, with setpoint_rate_hz / obstacle_rate_hz) the cell's nodes");
+  run.add_option("--silence", c.silence, "loopback, socketcan: JOINT@T[,...] stops drive JOINT from trajectory time T s; planner@T, perception@T (with setpoint_rate_hz / obstacle_rate_hz) the cell's nodes");
   run.add_option("--fault-seed", c.fault_seed, "loopback: the fault schedule's seed (default 1)")->check(cli::count());
   run.add_option("--lag", c.lag_s, "loopback, socketcan: the drives' velocity time constant in s")->check(cli::number_in(0));
   run.add_option("--can", c.can, "socketcan: the interface (vcan0, can0)");

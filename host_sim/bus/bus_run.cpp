@@ -181,7 +181,11 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
   r.evaluations = r.steps;
   fill_drive_report(r.bus, injector, drives_total(rig));
   r.bus.kind = "loopback";
-  if (from_bus) fill_cell_report(r.bus, holder->cell);
+  if (from_bus) {
+    fill_cell_report(r.bus, holder->cell);
+    r.bus.setpoints_sent = cell_nodes.setpoints_sent();
+    r.bus.obstacle_updates_sent = cell_nodes.obstacle_updates_sent();
+  }
   fill_controller_report(r.bus, rig.loop());
   r.bus.frames_sent = static_cast<long>(rig.bus().sent());
   r.bus.queue_overflows = static_cast<long>(rig.bus().overflows());

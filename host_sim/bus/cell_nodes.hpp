@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "ntoa/app/cell_inputs.hpp"
+#include "ntoa/cell/cell_input_policy.hpp"
 #include "ntoa/cell/cell_reference.hpp"
 #include "ntoa/hal/can_port.hpp"
 #include "ntoa/protocol/cell_messages.hpp"
@@ -18,16 +19,11 @@
 
 namespace ntoa::sim {
 
-// The limits and ages the simulated cell's controller runs its inputs with. The paper's circle starts at
-// full speed: from rest that takes 4 v / T (25 m/s^2 over a 10 ms first segment), hence the generous
-// acceleration limit; the workspace is the box 3 m around the base.
-// Every obstacle is perception's when the scenario has an obstacle rate.
+// The controller's policy for the simulated cell's inputs: every obstacle is perception's when the scenario
+// has an obstacle rate.
 template <typename Scalar>
 app::CellPolicy<Scalar> simulated_cell_policy(const Scenario& sc) {
-  app::CellPolicy<Scalar> p;
-  p.setpoints = {lit<Scalar>(1.0), lit<Scalar>(50.0), Vector3<Scalar>::Constant(lit<Scalar>(-3.0)), Vector3<Scalar>::Constant(lit<Scalar>(3.0))};
-  p.perceived_slots = sc.obstacle_rate_hz > 0 ? (1u << sc.obstacles.size()) - 1u : 0u;
-  return p;
+  return cell::bus_input_policy<Scalar>(sc, sc.obstacle_rate_hz > 0);
 }
 
 class CellNodes {
@@ -39,8 +35,11 @@ class CellNodes {
 
   bool planner() const { return planner_every_ > 0; }
   bool perception() const { return perception_every_ > 0; }
+  long setpoints_sent() const { return setpoints_sent_; }
+  long obstacle_updates_sent() const { return updates_sent_; }
 
-  // After cycle `cycle`'s SYNC, at trajectory time t; the planner only once the loop is operational.
+  // After the SYNC of cycle `cycle` (the controller's count, whose low byte the SYNC carries), at trajectory
+  // time t; the planner only once the loop is operational.
   void send(long cycle, double t, bool operational) {
     const auto sync = static_cast<std::uint8_t>(cycle & 0xFF);
     if (planner() && operational && cycle % planner_every_ == 0 && !silent(faults_.planner_silent_from_s, t)) send_setpoint(sync, t);
@@ -68,7 +67,7 @@ class CellNodes {
     std::uint8_t b[protocol::kTaskSetpointBytes];
     protocol::encode_task_setpoint(w, b);
     setpoint_protector_.protect(b, sizeof b);
-    port_.send(hal::make_frame(protocol::kTaskSetpointId, b, sizeof b, true));
+    if (port_.send(hal::make_frame(protocol::kTaskSetpointId, b, sizeof b, true)) == hal::CanStatus::ok) ++setpoints_sent_;
   }
 
   void send_obstacle(std::uint8_t sync, std::size_t k, double t) {
@@ -84,7 +83,7 @@ class CellNodes {
     std::uint8_t b[protocol::kObstacleUpdateBytes];
     protocol::encode_obstacle_update(w, b);
     obstacle_protector_.protect(b, sizeof b);
-    port_.send(hal::make_frame(protocol::kObstacleUpdateId, b, sizeof b, true));
+    if (port_.send(hal::make_frame(protocol::kObstacleUpdateId, b, sizeof b, true)) == hal::CanStatus::ok) ++updates_sent_;
   }
 
   const Scenario& sc_;
@@ -94,6 +93,7 @@ class CellNodes {
   std::uint32_t period_us_;
   long planner_every_, perception_every_;
   std::uint16_t sequence_ = 1;
+  long setpoints_sent_ = 0, updates_sent_ = 0;
   protocol::E2eLongProtector setpoint_protector_{protocol::kTaskSetpointId}, obstacle_protector_{protocol::kObstacleUpdateId};
 };
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "bus/bus_run.hpp"
+#include "bus/cell_nodes.hpp"
 #include "ntoa/hal/posix_clock.hpp"
 #include "ntoa/hal/socketcan_port.hpp"
 
@@ -42,7 +43,7 @@ struct SocketRun {
             Monitor<Model>& m_, RunResult& r_, hal::SocketCanPort& socket)
       : sc(sc_), noise(noise_), m(m_), r(r_), model(model_), faults(o.faults),
         injector(faults, kControllerNode, model.joint_velocity_max_radps, app::LoopConfig{}.max_missed_cycles),
-        port(socket, injector, J), observer(sc_, model, params), h(1.0 / o.rate_hz), steps(std::lround(sc_.path.duration_s * o.rate_hz)),
+        port(socket, injector, J), cell_nodes(sc_, faults, o.rate_hz, port), observer(sc_, model, params), h(1.0 / o.rate_hz), steps(std::lround(sc_.path.duration_s * o.rate_hz)),
         silenced(faults.silences.size(), false) {
     drives.reserve(J);
     for (int j = 0; j < J; ++j) {
@@ -76,8 +77,17 @@ struct SocketRun {
     }
     int ticks = 0;
     injector.on_send(kControllerNode, f, ticks);  // the judge counts SYNC cycles (sample ages)
+    cell_nodes.send(controller_cycle(f), t, k_traj > 0);  // the planner once a command said OPERATIONAL
     for (auto& d : drives) d.handle(f);
     command_pending = true;
+  }
+
+  // The controller's cycle count of a SYNC, extended from the low byte it carries (the cell's frames name it).
+  long controller_cycle(const hal::CanFrame& f) {
+    const auto low = static_cast<std::uint8_t>(f.length > 2 ? f.data[2] : 0);
+    cycle = syncs == 1 ? low : cycle + ((low - last_cycle_byte) & 0xFF);
+    last_cycle_byte = low;
+    return cycle;
   }
 
   // The command of a period is judged and observed as it arrives; false ends the run.
@@ -136,12 +146,14 @@ struct SocketRun {
   FaultSpec faults;
   FaultInjector injector;
   JudgedPort port;
+  CellNodes cell_nodes;
   std::vector<DriveEmulator> drives;
   const TruthObserver<Model, TaskDim> observer;
   const double h;
   const long steps;
   std::vector<bool> silenced;
-  long k_traj = 0, syncs = 0;
+  long k_traj = 0, syncs = 0, cycle = 0;
+  std::uint8_t last_cycle_byte = 0;
   std::uint64_t last_sync_ts = 0;
   bool command_pending = false;  // a SYNC was answered, its command not yet seen
 };
@@ -186,6 +198,10 @@ void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec
   fill_drive_report(r.bus, run.injector, drives_total);
   if (r.bus.final_state.empty()) r.bus.final_state = "operational";
   r.bus.frames_sent = static_cast<long>(socket.counters().sent);
+  if (run.cell_nodes.planner() || run.cell_nodes.perception()) {
+    r.bus.setpoints_sent = run.cell_nodes.setpoints_sent();
+    r.bus.obstacle_updates_sent = run.cell_nodes.obstacle_updates_sent();
+  }
   if (r.bus.unsafe_commands > 0 && !r.failed) {
     m.fail(r.final_time_s, std::to_string(r.bus.unsafe_commands) + " unsafe command(s) sent", Outcome::safety_violation);
   }

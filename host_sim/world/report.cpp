@@ -103,8 +103,12 @@ nlohmann::json to_json(const RunResult& r) {
     j["queue_overflows"] = b.queue_overflows;
     j["controller_final_state"] = b.final_state;
     j["controller_fault"] = b.fault_reason;
-    if (b.setpoints_accepted >= 0) {
-      j["cell_inputs"] = {{"setpoints_accepted", b.setpoints_accepted}, {"obstacle_updates_accepted", b.obstacle_updates_accepted}};
+    if (b.setpoints_sent >= 0) {
+      j["cell_inputs"] = {{"setpoints_sent", b.setpoints_sent}, {"obstacle_updates_sent", b.obstacle_updates_sent}};
+      if (b.setpoints_accepted >= 0) {
+        j["cell_inputs"]["setpoints_accepted"] = b.setpoints_accepted;
+        j["cell_inputs"]["obstacle_updates_accepted"] = b.obstacle_updates_accepted;
+      }
     }
     if (b.kind == "loopback") {
       j["timing"] = {{"overruns", b.overruns}, {"late_cycles", b.late_cycles}, {"worst_compute_us", b.worst_compute_us},

@@ -141,17 +141,24 @@ const char* const kExtendedScenes[] = {
         "obstacles": [{"type": "point", "position_m": [-0.352, 0.068, 0.568]}]})"};
 
 
+// A built-in scene from its JSON (one that does not parse is a bug); false when there is none (`text` null).
+bool builtin_text_scene(const char* text, const std::string& name, Scenario& out) {
+  std::string error;
+  if (text == nullptr) return false;
+  if (!parse_scenario(text, name, out, error)) throw std::logic_error("built-in scene " + error);
+  return true;
+}
+
 }  // namespace
 
 bool extended_scenario(const std::string& name, Scenario& out) {
   for (std::size_t i = 0; i < kExtendedScenarioNames.size(); ++i) {
-    std::string error;
-    if (name != kExtendedScenarioNames[i]) continue;
-    if (!parse_scenario(kExtendedScenes[i], name, out, error)) throw std::logic_error("extended scene " + error);
-    return true;
+    if (name == kExtendedScenarioNames[i]) return builtin_text_scene(kExtendedScenes[i], name, out);
   }
   return false;
 }
+
+bool cell_scenario(const std::string& name, Scenario& out) { return builtin_text_scene(cell::cell_scene_text(name), name, out); }
 
 bool builtin_scenario(const std::string& name, Scenario& out) {
   if (name != "point" && name != "window") return false;
@@ -174,7 +181,7 @@ bool load_scenario_file(const std::string& path, Scenario& out, std::string& err
 }
 
 bool resolve_scenario(const std::string& name_or_path, Scenario& out, std::string& error) {
-  if (builtin_scenario(name_or_path, out) || extended_scenario(name_or_path, out)) return true;
+  if (builtin_scenario(name_or_path, out) || extended_scenario(name_or_path, out) || cell_scenario(name_or_path, out)) return true;
   return load_scenario_file(name_or_path, out, error);
 }
 

@@ -260,26 +260,21 @@ void classify_outcome(const Scenario& sc, RunResult& r) {
 
 // A bus run's refusal ("" when the cell can go on the bus): the discrete mode, a rate the arm's message table
 // fits and a silenced joint of the arm.
-// The cell's inputs: moving obstacles in discrete runs, the planner and the perception on the loopback bus
-// (the position task's setpoints only, no faster than the loop), their silences with them.
+// The cell's inputs: moving obstacles in discrete runs, the planner and the perception on a bus (the position
+// task's setpoints only, no faster than the loop), their silences with them.
 std::string cell_input_refusal(const Scenario& sc, const RunOptions& o) {
   if (sc.has_moving_obstacles() && o.mode != Mode::discrete) return "obstacles: a moving obstacle needs --mode discrete";
-  const bool on_bus = sc.setpoint_rate_hz > 0 || sc.obstacle_rate_hz > 0;
-  if (on_bus && o.bus == Bus::socketcan) {
-    return sc.setpoint_rate_hz > 0 ? "setpoint_rate_hz: the planner runs over --bus loopback only (so far)"
-                                   : "obstacle_rate_hz: the perception runs over --bus loopback only (so far)";
-  }
   if (sc.setpoint_rate_hz > o.rate_hz) return "setpoint_rate_hz: faster than the control rate (--rate)";
   if (sc.obstacle_rate_hz > o.rate_hz) return "obstacle_rate_hz: faster than the control rate (--rate)";
   if (sc.setpoint_rate_hz > 0 && sc.task == cell::TaskKind::pose) return "setpoint_rate_hz: the pose task's setpoints are not interpolated yet";
   for (const auto& ob : sc.obstacles) {
     if (sc.obstacle_rate_hz > 0 && ob.kind == ObstacleKind::window) return "obstacle_rate_hz: a window cannot be reported over the bus (point, segment, sphere, capsule)";
   }
-  if (o.faults.planner_silent_from_s >= 0 && !(sc.setpoint_rate_hz > 0 && o.bus == Bus::loopback)) {
-    return "--silence planner@T: needs the scenario's setpoint_rate_hz and --bus loopback";
+  if (o.faults.planner_silent_from_s >= 0 && !(sc.setpoint_rate_hz > 0 && o.bus != Bus::direct)) {
+    return "--silence planner@T: needs the scenario's setpoint_rate_hz and a --bus";
   }
-  if (o.faults.perception_silent_from_s >= 0 && !(sc.obstacle_rate_hz > 0 && o.bus == Bus::loopback)) {
-    return "--silence perception@T: needs the scenario's obstacle_rate_hz and --bus loopback";
+  if (o.faults.perception_silent_from_s >= 0 && !(sc.obstacle_rate_hz > 0 && o.bus != Bus::direct)) {
+    return "--silence perception@T: needs the scenario's obstacle_rate_hz and a --bus";
   }
   return "";
 }

@@ -55,12 +55,12 @@ expect_error "add up to more than 1" run --scenario point --bus loopback --drop 
 expect_error "--silence: expects JOINT@T" run --scenario point --bus loopback --silence 10@1
 expect_error "--silence: joint 9, but the arm has 7 joints" run --scenario point --bus loopback --silence 9@1
 # The cell's inputs (issue 20): moving obstacles, the planner's and the perception's rates, their silences.
-moving="$dir/pa10_moving_point.json"
+moving=pa10_moving_point
 expect_error "--silence: expects JOINT@T, planner@T or perception@T" run --scenario "$moving" --bus loopback --silence robot@1
-expect_error "--silence planner@T: needs the scenario's setpoint_rate_hz and --bus loopback" run --scenario point --bus loopback --silence planner@1
-expect_error "--silence perception@T: needs the scenario's obstacle_rate_hz and --bus loopback" run --scenario point --bus loopback --silence perception@1
+expect_error "--silence planner@T: needs the scenario's setpoint_rate_hz and a --bus" run --scenario point --bus loopback --silence planner@1
+expect_error "--silence perception@T: needs the scenario's obstacle_rate_hz and a --bus" run --scenario point --bus loopback --silence perception@1
 expect_error "obstacles: a moving obstacle needs --mode discrete" run --scenario "$moving"
-expect_error "setpoint_rate_hz: the planner runs over --bus loopback only" run --scenario "$moving" --bus socketcan --can vcan0
+expect_error "--silence needs --bus loopback or socketcan" run --scenario "$moving" --mode discrete --silence planner@1
 expect_error "setpoint_rate_hz: faster than the control rate" run --scenario "$moving" --bus loopback --rate 80
 echo '{"extends": "point", "setpoint_rate_hz": 200}' > "$tmp/fast_planner.json"
 expect_error "setpoint_rate_hz: 200 is not in \[50, 100\] Hz" run --scenario "$tmp/fast_planner.json"
@@ -109,9 +109,9 @@ expect_outcome() {
 }
 expect_outcome 1 contact "min d_m = 0.0000 m" run --scenario "$dir/obstacle_on_path.json"
 expect_outcome 1 safety_violation "first during \[4.7" run --scenario point --scheme mvn
-expect_outcome 1 safe_stop "fault setpoint_stale" run --scenario "$dir/pa10_moving_point.json" --bus loopback --silence planner@2
-expect_outcome 1 safe_stop "fault obstacle_stale" run --scenario "$dir/pa10_moving_point.json" --bus loopback --silence perception@2
-expect_outcome 1 safety_violation "min d_m = 0.0015 m" run --scenario "$dir/pa10_moving_point.json" --bus loopback --avoidance escape
+expect_outcome 1 safe_stop "fault setpoint_stale" run --scenario pa10_moving_point --bus loopback --silence planner@2
+expect_outcome 1 safe_stop "fault obstacle_stale" run --scenario pa10_moving_point --bus loopback --silence perception@2
+expect_outcome 1 safety_violation "min d_m = 0.0015 m" run --scenario pa10_moving_point --bus loopback --avoidance escape
 expect_outcome 1 safe_stop "over \[0, 0.01" run --scenario point --bus loopback --silence 3@0.011
 expect_outcome 0 ok "min d_m = none" run --scenario "$dir/no_obstacle.json"
 if grep -q '"min_distance_m": null' "$tmp/outcome.json"; then pass "no obstacle: min_distance_m is null"; else fail "no obstacle: $(grep min_distance "$tmp/outcome.json")"; fi

@@ -164,8 +164,64 @@ check_arm_run() {
   fi
 }
 
+# 2c. The cell's inputs (issue 20), planner and perception in the ntoa-sim process beside the drives, the
+# controller a separate process taking its path and obstacle from the bus (--inputs bus): a point moving
+# into the PA10's tool, the damper told its velocity. The run equals its loopback run (d_m against the true
+# motion, the largest MAV), the controller took every setpoint and update sent and refused none, and the
+# cell's frames decode from candump with every E2E check passing. Then the perception falls silent at 2 s:
+# SAFE_STOP (obstacle_stale) at the loopback run's time, no unsafe command.
+cell_scene() {
+  cell_rate=$rate; [ "$rate" -gt 100 ] && cell_rate=100
+  printf '{"name": "moving_point", "extends": "point", "avoidance": "damper", "obstacles": [{"type": "point", "position_m": [0.0212132, -0.25, 1.2446093], "motion": {"type": "waypoints", "points": [[0, 0.0212132, -0.25, 1.2446093], [1, 0.0212132, 0.05, 1.2446093]]}}], "setpoint_rate_hz": %s, "obstacle_rate_hz": %s}' "$cell_rate" "$cell_rate"
+}
+run_cell_pair() {
+  name=$1; shift
+  "$bin/ntoa-sim" run --scenario "$out/cell.json" --mode discrete --rate "$rate" --bus loopback "$@" --json "$out/${name}_loopback.json" > "$out/${name}_loopback.txt" 2>&1
+  "$bin/ntoa-sim" run --scenario "$out/cell.json" --rate "$rate" --bus socketcan --can vcan0 "$@" --json "$out/${name}_sim.json" > "$out/${name}_sim.txt" 2>&1 &
+  sim=$!
+  wait_for_line "$out/${name}_sim.txt" "waiting for the controller's SYNC" "$sim" || echo "  ntoa-sim did not start: $(cat "$out/${name}_sim.txt")"
+  "$bin/ntoa-controller" --can vcan0 --scenario "$out/cell.json" --inputs bus --filter --rate "$rate" --lockstep --lockstep-timeout 2 --linger 0.1 \
+    --report "$out/${name}_controller.json" 2> "$out/${name}_controller.txt"
+  ctl=$?
+  wait "$sim"; simrc=$?
+}
+check_cell_run() {
+  cell_scene > "$out/cell.json"
+  start_candump "$out/candump_cell_probed.log" || fail "candump did not start recording"
+  run_cell_pair cell
+  stop_candump "$out/candump_cell_probed.log" "$out/candump_cell.log"
+  d=$(field min_distance_m "$out/cell_sim.json"); d_lb=$(field min_distance_m "$out/cell_loopback.json")
+  mav=$(max_of mav_error_m "$out/cell_sim.json"); mav_lb=$(max_of mav_error_m "$out/cell_loopback.json")
+  unsafe=$(field unsafe_commands "$out/cell_sim.json")
+  sent=$(field setpoints_sent "$out/cell_sim.json"); updates=$(field obstacle_updates_sent "$out/cell_sim.json")
+  inputs=$(json_object cell_inputs "$out/cell_controller.json")
+  taken=$(echo "$inputs" | sed -n 's/.*"setpoints_accepted": *\([0-9]*\).*/\1/p')
+  taken_updates=$(echo "$inputs" | sed -n 's/.*"obstacle_updates_accepted": *\([0-9]*\).*/\1/p')
+  refused=$(echo "$inputs" | sed -n 's/.*"rejected": *{\([^}]*\)}.*/\1/p' | grep -o ': *[0-9]*' | tr -d ': ' | awk '{ n += $1 } END { print n + 0 }')
+  "$bin/ntoa-candecode" log "$out/candump_cell.log" --json "$out/candump_cell_decoded.json" > /dev/null; decoded=$?
+  logged=$(sed -n 's/.*"TASK_SETPOINT": *\([0-9]*\).*/\1/p' "$out/candump_cell_decoded.json")
+  if [ "$ctl" -eq 0 ] && [ "$simrc" -eq 0 ] && [ "$unsafe" = "0" ] && [ -n "$sent" ] && [ "$sent" -gt 0 ] && [ "$taken" = "$sent" ] &&
+     [ "$taken_updates" = "$updates" ] && [ "$refused" = "0" ] && [ "$decoded" -eq 0 ] && [ "$logged" = "$sent" ] &&
+     awk -v d="$d" -v e="$d_lb" -v a="$mav" -v b="$mav_lb" '
+       function same(x, y) { return x <= y * (1 + 1e-6) && x >= y * (1 - 1e-6) }
+       BEGIN { exit !(same(d, e) && same(a, b)) }'; then
+    pass "cell inputs over vcan (lock-step, --inputs bus): d_m = $d m against the true motion, max MAV = $mav m, the loopback run's; $taken of $sent setpoints and $taken_updates of $updates updates taken, 0 refused; candump decodes them, every E2E check passing"
+  else
+    fail "cell inputs over vcan: controller rc=$ctl sim rc=$simrc d_m=$d (loopback $d_lb) MAV=$mav (loopback $mav_lb) setpoints $taken/$sent updates $taken_updates/$updates refused=$refused decode rc=$decoded logged=$logged unsafe=$unsafe $(cat "$out/cell_sim.txt" "$out/cell_controller.txt")"
+  fi
+  run_cell_pair cell_silence --silence perception@2
+  fault=$(field fault "$out/cell_silence_controller.json"); unsafe=$(field unsafe_commands "$out/cell_silence_sim.json")
+  stop=$(field safe_stop_at_s "$out/cell_silence_sim.json"); stop_lb=$(field safe_stop_at_s "$out/cell_silence_loopback.json")
+  if [ "$ctl" -eq 3 ] && [ "$fault" = "obstacle_stale" ] && [ "$unsafe" = "0" ] && [ -n "$stop" ] && [ "$stop" = "$stop_lb" ]; then
+    pass "perception silent from 2 s over vcan: controller SAFE_STOP (obstacle_stale) at t = $stop s as in the loopback run, unsafe = 0"
+  else
+    fail "perception silence over vcan: rc=$ctl fault=$fault unsafe=$unsafe stop=$stop (loopback $stop_lb) $(cat "$out/cell_silence_controller.txt")"
+  fi
+}
+
 # 3. can-utils interoperate: the candump log decodes into the run's message sequence, and every frame on
-# the wire has a legal CAN / CAN FD length. candump_kinds.log keeps the first frame of each id, format and
+# the wire (and on the cell run's, check_cell_run) has a legal CAN / CAN FD length. candump_kinds.log keeps
+# the first frame of each id, format and
 # length for the host's comparison with the DBC.
 check_candump_log() {
   "$bin/ntoa-candecode" log "$out/candump.log" --json "$out/candump_decoded.json" > /dev/null; rc=$?
@@ -191,7 +247,7 @@ check_candump_log() {
     END {
       for (k in bad) { split(k, p, " "); printf "%d frame(s) id %s, %s, %d bytes: not a CAN FD length; ", bad[k], p[1], p[2], p[3]; illegal = 1 }
       if (!illegal) printf "all %d frames", frames
-    }' "$out/candump.log")
+    }' "$out/candump.log" "$out/candump_cell.log")
   case $lengths in
     all*) pass "frame lengths on the wire: $lengths of a legal CAN / CAN FD length" ;;
     *) fail "frame lengths on the wire: $lengths" ;;
@@ -305,6 +361,7 @@ ip link add dev vcan1 type vcan 2>/dev/null; ip link set down vcan1
 echo "vcan: checks in lock-step (ntoa-controller --lockstep) at $rate Hz; the timing report from a wall-clock run (not judged)"
 check_error_paths
 check_point_run
+check_cell_run
 check_candump_log
 check_arm_run ur5e '{"robot": "ur5e", "path": {"radius_m": 0.1}, "obstacles": [{"type": "point", "position_m": [-0.352, 0.068, 0.568]}]}' six
 check_arm_run panda_pose '{"robot": "panda", "task": "pose", "path": {"radius_m": 0.1}, "obstacles": [{"type": "point", "position_m": [-0.002, 0.074, 0.67]}]}' seven

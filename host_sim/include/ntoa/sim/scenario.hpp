@@ -41,12 +41,16 @@ bool builtin_scenario(const std::string& name, Scenario& out);
 inline constexpr std::array<const char*, 3> kExtendedScenarioNames{{"panda_pose_point", "panda_pose_window", "ur5e_position_elbow"}};
 bool extended_scenario(const std::string& name, Scenario& out);
 
+// The cell scenes of `reproduce --extended` (cell_config.hpp: cell::cell_scene_text). False for another name.
+inline constexpr const auto& kCellScenarioNames = cell::kCellSceneNames;
+bool cell_scenario(const std::string& name, Scenario& out);
+
 // Reads a JSON scenario file. On failure returns false and a one-line message naming the problem.
 bool load_scenario_file(const std::string& path, Scenario& out, std::string& error);
 // The same from the file's text (`name` labels the messages); the fuzzer's entry point.
 bool parse_scenario(const std::string& text, const std::string& name, Scenario& out, std::string& error);
 
-// `point`, `window`, an extended scene or a file path.
+// `point`, `window`, an extended or a cell scene, or a file path.
 bool resolve_scenario(const std::string& name_or_path, Scenario& out, std::string& error);
 
 }  // namespace ntoa::sim

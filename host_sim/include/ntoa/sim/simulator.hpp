@@ -88,6 +88,9 @@ struct BusReport {
   long unsafe_commands = 0, commands = 0, frames_sent = 0, queue_overflows = 0;
   std::uint32_t overruns = 0, late_cycles = 0, worst_compute_us = 0;
   long setpoints_accepted = -1, obstacle_updates_accepted = -1;  // the cell's inputs over the bus (-1: not used)
+  // The planner's and the perception's frames sent (-1: no cell node on the bus); accepted: the controller's
+  // count, known in loopback runs only (over SocketCAN the controller reports it).
+  long setpoints_sent = -1, obstacle_updates_sent = -1;
   // socketcan: wall-clock timing from kernel receive timestamps
   std::vector<double> sync_period_us, response_latency_us;  // SYNC to SYNC; SYNC to the cycle's command
   double period_us = 0, latency_budget_us = 0;

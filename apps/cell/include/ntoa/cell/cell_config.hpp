@@ -125,7 +125,14 @@ CellConfig default_cell(const std::string& name);
 // checks the circle against the arm's reach. Throws FieldError (json_fields.hpp) naming the field.
 void read_cell_fields(const nlohmann::json& j, CellConfig& c);
 
-// `point`, `window` or a scenario file, for a controller: the simulation's fields are accepted and unused.
+// The cell scenes (issue 20): a point moving at 0.3 m/s into the PA10's and the Panda's tool, a sphere
+// crossing the PA10's circle; the planner's setpoints and the perception's updates at 100 Hz over the bus,
+// the damper mode. Their scenario JSON (simulation fields included), or nullptr for another name.
+inline constexpr std::array<const char*, 3> kCellSceneNames{{"pa10_moving_point", "pa10_crossing_sphere", "panda_moving_point"}};
+const char* cell_scene_text(const std::string& name);
+
+// `point`, `window`, a cell scene or a scenario file, for a controller: the simulation's fields are
+// accepted and unused.
 bool resolve_cell(const std::string& name_or_path, CellConfig& out, std::string& error);
 
 }  // namespace ntoa::cell

@@ -1,0 +1,22 @@
+// ntoa/cell/cell_input_policy.hpp - the limits and ages a cell's controller takes its inputs from the bus
+// with (app::CellPolicy, issue 20), the same for ntoa-controller --inputs bus and the simulator's bus runs:
+// setpoints within 1 m/s and 50 m/s^2 (the paper's circle starts at full speed: from rest that takes
+// 4 v / T, 25 m/s^2 over a 10 ms first segment) inside the box 3 m around the base; the staleness ages of
+// app::CellPolicy's defaults. `perceived`: every obstacle of the cell is a slot the perception reports,
+// which must stay fresh.
+#pragma once
+
+#include "ntoa/app/cell_inputs.hpp"
+#include "ntoa/cell/cell_config.hpp"
+
+namespace ntoa::cell {
+
+template <typename Scalar>
+app::CellPolicy<Scalar> bus_input_policy(const CellConfig& c, bool perceived) {
+  app::CellPolicy<Scalar> p;
+  p.setpoints = {lit<Scalar>(1.0), lit<Scalar>(50.0), Vector3<Scalar>::Constant(lit<Scalar>(-3.0)), Vector3<Scalar>::Constant(lit<Scalar>(3.0))};
+  p.perceived_slots = perceived ? (1u << c.obstacles.size()) - 1u : 0u;
+  return p;
+}
+
+}  // namespace ntoa::cell
