@@ -65,6 +65,8 @@ void add_bus_options(CLI::App& run, RunCli& c) {
   run.add_option("--delay", c.o.faults.delay, "loopback: one-cycle delay probability per cyclic frame")->check(probability);
   run.add_option("--duplicate", c.o.faults.duplicate, "loopback: duplication probability per cyclic frame")->check(probability);
   run.add_option("--reorder", c.o.faults.reorder, "loopback: reorder probability per cyclic frame")->check(probability);
+  cli::add_choice(run, "--fault-streams", c.o.faults.streams, sim::kFaultStreamsNames,
+                  "loopback: the streams --drop ... --reorder act on: all (default), drives (SYNC, states, commands) or cell (setpoints, obstacle updates)");
   run.add_option("--silence", c.silence, "loopback, socketcan: JOINT@T[,...] stops drive JOINT from trajectory time T s; planner@T, perception@T (with setpoint_rate_hz / obstacle_rate_hz) the cell's nodes");
   run.add_option("--fault-seed", c.fault_seed, "loopback: the fault schedule's seed (default 1)")->check(cli::count());
   run.add_option("--lag", c.lag_s, "loopback, socketcan: the drives' velocity time constant in s")->check(cli::number_in(0));
@@ -125,7 +127,7 @@ std::string check_combinations(RunCli& c) {
   if ((loopback || socketcan) && c.o.mode != Mode::discrete) return "--bus " + std::string(sim::to_string(c.bus)) + " needs --mode discrete";
   if (socketcan != c.given("--can")) return socketcan ? "--bus socketcan needs --can IF (vcan0, can0)" : "--can needs --bus socketcan";
   if (c.given("--realtime") && !socketcan) return "--realtime needs --bus socketcan";
-  for (const char* option : {"--drop", "--corrupt", "--delay", "--duplicate", "--reorder", "--fault-seed"}) {
+  for (const char* option : {"--drop", "--corrupt", "--delay", "--duplicate", "--reorder", "--fault-seed", "--fault-streams"}) {
     if (c.given(option) && !loopback) return std::string(option) + " needs --bus loopback";
   }
   const auto& f = c.o.faults;

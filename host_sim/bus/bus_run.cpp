@@ -32,7 +32,11 @@ struct Rig {
 
 // The controller's refusals of the cell's frames, by reason (none counted in a clean run).
 template <typename Cell>
-void fill_cell_report(BusReport& b, const Cell& cell) {
+void fill_cell_report(BusReport& b, const Cell& cell, const FaultInjector& injector) {
+  for (int c = 0; c < static_cast<int>(FaultClass::count); ++c) {
+    const auto fault = static_cast<FaultClass>(c);
+    if (fault != FaultClass::silence) b.injected[std::string("cell_") + to_string(fault)] = injector.injected_on_cell_streams(fault);
+  }
   for (int k = 0; k < static_cast<int>(app::CellReject::count); ++k) {
     b.detected[std::string("controller_cell_") + app::to_string(static_cast<app::CellReject>(k))] = cell.rejected(static_cast<app::CellReject>(k));
   }
@@ -133,6 +137,7 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
   }
   FaultInjector injector(o.faults, kControllerNode, model.joint_velocity_max_radps, config.max_missed_cycles);
   rig.bus().set_fault_hook(&injector);
+  injector.set_cell_node(1 + J);  // spare_port(0), the cell's node
   rig.boot_drives(Vector<double, J>(sc.theta0_rad), model.joint_velocity_max_radps, o.drive);
   const TruthObserver<Model, TaskDim> observer(sc, model, params);
   const cell::CellReference reference(sc);
@@ -182,7 +187,7 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
   fill_drive_report(r.bus, injector, drives_total(rig));
   r.bus.kind = "loopback";
   if (from_bus) {
-    fill_cell_report(r.bus, holder->cell);
+    fill_cell_report(r.bus, holder->cell, injector);
     r.bus.setpoints_sent = cell_nodes.setpoints_sent();
     r.bus.obstacle_updates_sent = cell_nodes.obstacle_updates_sent();
   }

@@ -1,6 +1,6 @@
 // cell_nodes.hpp (simulator internals) - the planner and the perception of a robot cell as bus nodes
 // (issue 20): the planner sends TASK_SETPOINT frames at the scenario's setpoint_rate_hz, each a knot of the
-// desired path one planner period ahead; the perception sends an OBSTACLE_UPDATE per obstacle at
+// desired path kPlannerLeadPeriods planner periods ahead; the perception sends an OBSTACLE_UPDATE per obstacle at
 // obstacle_rate_hz, where the obstacle truly is (the scenario's motion) and how fast it moves, measured at
 // the SYNC it names. Either falls silent from its --silence time. Both share one port (one node).
 #pragma once
@@ -25,6 +25,13 @@ template <typename Scalar>
 app::CellPolicy<Scalar> simulated_cell_policy(const Scenario& sc) {
   return cell::bus_input_policy<Scalar>(sc, sc.obstacle_rate_hz > 0);
 }
+
+// How many planner periods ahead each knot lies. With one, a single lost knot leaves the reference past its
+// newest knot (holding: braking to rest) and every later knot, one period ahead of a path the braked
+// reference can no longer reach within the acceleration limit, is refused as too_abrupt until the
+// setpoints go stale; with three, a lost knot (or two) only lengthens a segment between the knots ahead.
+// 3 x 20 ms at a 50 Hz planner is within the frame's 16-bit lead.
+constexpr long kPlannerLeadPeriods = 3;
 
 class CellNodes {
  public:
@@ -56,7 +63,7 @@ class CellNodes {
   }
 
   void send_setpoint(std::uint8_t sync, double t) {
-    const auto lead_us = static_cast<std::uint16_t>(planner_every_ * period_us_);
+    const auto lead_us = static_cast<std::uint16_t>(kPlannerLeadPeriods * planner_every_ * period_us_);
     const auto knot = reference_.at<double, kPositionTask>(t + lead_us * 1e-6);
     protocol::TaskSetpointWire w;
     w.sync_cycle = sync;

@@ -29,6 +29,22 @@ FaultInjector::FaultInjector(const FaultSpec& spec, int controller_node, const E
   delayed_.fill(-1);
 }
 
+namespace {
+
+FaultClass fault_class_of(hal::FaultAction action) {
+  switch (action) {
+    case hal::FaultAction::drop: return FaultClass::drop;
+    case hal::FaultAction::corrupt: return FaultClass::corrupt;
+    case hal::FaultAction::delay: return FaultClass::delay;
+    case hal::FaultAction::duplicate: return FaultClass::duplicate;
+    case hal::FaultAction::reorder: return FaultClass::reorder;
+    case hal::FaultAction::deliver: break;
+  }
+  return FrameFaults::kNone;
+}
+
+}  // namespace
+
 long FaultInjector::injected_total() const {
   long n = 0;
   for (long v : injected_) n += v;
@@ -78,8 +94,9 @@ hal::FaultAction FaultInjector::on_send(int sender, const hal::CanFrame& frame, 
   const int joint = static_cast<int>(frame.id) - protocol::kJointStateBase;
   const bool is_state = !from_controller && joint >= 1 && joint <= joints_;
   const bool is_sync = from_controller && frame.id == protocol::kSyncId;
-  const bool cyclic = is_state || is_command || is_sync;
   if (held_target_ != Target::none) release_reordered(held_target_ == Target::command ? is_sync : from_controller);
+  if (sender == cell_node_ && app::CellInputs<double, 1>::owns(frame.id)) return draw_on_cell_stream(delay_ticks);
+  const bool cyclic = (is_state || is_command || is_sync) && spec_.streams != FaultStreams::cell;
   if (is_command) judge_command(frame);  // as sent, before any fault touches it
   if (held_joint_ >= 0 && is_command) {  // held behind the command: the controller reads it next cycle
     delivered(held_joint_, held_cycle_);
@@ -95,16 +112,19 @@ hal::FaultAction FaultInjector::on_send(int sender, const hal::CanFrame& frame, 
   return action;
 }
 
+// The planner's and the perception's frames take the same faults as the cyclic ones; the loop's refusals
+// of them (app::CellReject) are its detections.
+hal::FaultAction FaultInjector::draw_on_cell_stream(int& delay_ticks) {
+  const hal::FaultAction action = draw(spec_.streams != FaultStreams::drives);
+  if (action == hal::FaultAction::deliver) return action;
+  if (action == hal::FaultAction::delay) delay_ticks = spec_.delay_cycles;
+  ++cell_injected_[static_cast<std::size_t>(fault_class_of(action))];
+  return action;
+}
+
 void FaultInjector::record(Target target, int joint, hal::FaultAction action, bool current_sample) {
-  FaultClass fault = FrameFaults::kNone;
-  switch (action) {
-    case hal::FaultAction::drop: fault = FaultClass::drop; break;
-    case hal::FaultAction::corrupt: fault = FaultClass::corrupt; break;
-    case hal::FaultAction::delay: fault = FaultClass::delay; break;
-    case hal::FaultAction::duplicate: fault = FaultClass::duplicate; break;
-    case hal::FaultAction::reorder: fault = FaultClass::reorder; break;
-    case hal::FaultAction::deliver: return;
-  }
+  if (action == hal::FaultAction::deliver) return;
+  const FaultClass fault = fault_class_of(action);
   FrameFaults& f = frame_faults_;
   if (!current_sample) {
     ++f.on_stale_answers[static_cast<std::size_t>(fault)];

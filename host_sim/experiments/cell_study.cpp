@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "bus/cell_nodes.hpp"
 #include "ntoa/app/cell_inputs.hpp"
 
 namespace ntoa::sim {
@@ -67,7 +68,8 @@ CellTimingStudy run_cell_timing() {
   const double h = 1.0 / kRateHz, t = CellTimingStudy::kSilentFromS;
   const double planner_period = 1.0 / moving.setpoint_rate_hz, update_period = 1.0 / moving.obstacle_rate_hz;
   const double setpoint_timeout = policy.setpoint_timeout_us * 1e-6, obstacle_timeout = policy.obstacle_timeout_us * 1e-6;
-  st.planner_window = {t + setpoint_timeout, t + planner_period + setpoint_timeout + h + 1e-9};
+  const double lead = static_cast<double>(kPlannerLeadPeriods) * planner_period;
+  st.planner_window = {t + lead - planner_period + setpoint_timeout, t + lead + setpoint_timeout + h + 1e-9};
   st.perception_window = {t - update_period + obstacle_timeout, t + obstacle_timeout + h + 1e-9};
   return st;
 }

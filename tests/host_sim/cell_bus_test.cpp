@@ -2,6 +2,7 @@
 // TASK_SETPOINT and OBSTACLE_UPDATE frames, the firmware loop tracks the interpolated setpoints and
 // avoids the tracked obstacles; the truth observer measures d_m against the obstacles' true motion. The
 // runs are the cell study's (ntoa/sim/cell_study.hpp), which `reproduce --extended` reports.
+#include <algorithm>
 #include <cstdio>
 
 #include "ntoa/sim/cell_study.hpp"
@@ -61,4 +62,58 @@ TEST(CellBus, SetpointsAt100HzTrackAndASilentNodeStopsTheArmAtTheDocumentedTime)
   LONGS_EQUAL(0, p.bus.unsafe_commands);
   LONGS_EQUAL(0, q.bus.unsafe_commands);
   CHECK_TRUE(p.outcome == Outcome::safe_stop && q.outcome == Outcome::safe_stop);
+}
+
+// The fault options act on the planner's and the perception's streams as on the drives': every corrupted
+// cell frame is refused as wrong_crc and every duplicate as repeated (counted by the loop, against what
+// the injector did). With 2 % of the cell's frames dropped, corrupted, delayed, duplicated and reordered
+// (--fault-streams cell) the damper keeps the moving point out to the end of the path. With every stream
+// faulted (0.1 % each) the clearance holds while the loop is OPERATIONAL: a loop that stops on stale
+// joints leaves a standing arm, which a point that moves on can reach (docs/protocol.md).
+RunResult cell_faults_run(FaultStreams streams, double p) {
+  Scenario sc;
+  CHECK_TRUE(cell_scenario("pa10_moving_point", sc));
+  RunOptions o;
+  o.mode = Mode::discrete;
+  o.bus = Bus::loopback;
+  o.faults.drop = o.faults.corrupt = o.faults.delay = o.faults.duplicate = o.faults.reorder = p;
+  o.faults.streams = streams;
+  o.faults.seed = 20;
+  return run_simulation(sc, o);
+}
+
+double min_distance_until_m(const RunResult& r, double stop_s) {
+  double d = 1e9;
+  for (const Sample& x : r.samples) {
+    if (x.t_s < stop_s) d = std::min(d, x.min_distance_m);
+  }
+  return d;
+}
+
+TEST(CellBus, FaultsOnTheCellStreamsAreCaughtAndTheDamperStillHolds) {
+  RunResult cell = cell_faults_run(FaultStreams::cell, 0.02), all = cell_faults_run(FaultStreams::all, 0.001);
+  for (RunResult* r : {&cell, &all}) {
+    auto& injected = r->bus.injected;
+    auto& detected = r->bus.detected;
+    std::printf("\n  on the cell's streams: %ld dropped, %ld corrupted, %ld delayed, %ld duplicated, %ld reordered; refused %ld wrong_crc, %ld repeated, "
+                "%ld other; %ld setpoints taken; d_m %.4f m, outcome %s",
+                injected["cell_drop"], injected["cell_corrupt"], injected["cell_delay"], injected["cell_duplicate"], injected["cell_reorder"],
+                detected["controller_cell_wrong_crc"], detected["controller_cell_repeated"],
+                detected["controller_cell_wrong_sequence"] + detected["controller_cell_refused_update"] + detected["controller_cell_stale_sync"],
+                r->bus.setpoints_accepted, r->min_distance_m, to_string(r->outcome));
+    for (const char* fault : {"cell_drop", "cell_corrupt", "cell_delay", "cell_duplicate", "cell_reorder"}) CHECK(injected[fault] > 0);
+    LONGS_EQUAL(injected["cell_corrupt"], detected["controller_cell_wrong_crc"]);
+    LONGS_EQUAL(injected["cell_duplicate"], detected["controller_cell_repeated"]);
+    LONGS_EQUAL(0, r->bus.unsafe_commands);
+  }
+  Scenario sc;
+  cell_scenario("pa10_moving_point", sc);
+  CHECK_TRUE(cell.outcome == Outcome::ok);
+  LONGS_EQUAL(0, cell.bus.injected["drop"] - cell.bus.injected["cell_drop"]);  // the drives' streams untouched
+  CHECK(cell.min_distance_m >= sc.damper.safe_m - cell.clearance_margin.margin_m);
+  const double stop_s = all.bus.safe_stop_at_s >= 0 ? all.bus.safe_stop_at_s : all.final_time_s + 1;
+  std::printf("\n  every stream faulted: %s (%s, left OPERATIONAL at %.3f s), min d_m while OPERATIONAL %.4f m", to_string(all.outcome),
+              all.bus.fault_reason.c_str(), all.bus.safe_stop_at_s, min_distance_until_m(all, stop_s));
+  CHECK(stop_s > 2.0);  // past the point's approach (it stops at 1 s, the arm passes it until about 2 s)
+  CHECK(min_distance_until_m(all, stop_s) >= sc.damper.safe_m);
 }

@@ -60,6 +60,8 @@ expect_error "--silence: expects JOINT@T, planner@T or perception@T" run --scena
 expect_error "--silence planner@T: needs the scenario's setpoint_rate_hz and a --bus" run --scenario point --bus loopback --silence planner@1
 expect_error "--silence perception@T: needs the scenario's obstacle_rate_hz and a --bus" run --scenario point --bus loopback --silence perception@1
 expect_error "obstacles: a moving obstacle needs --mode discrete" run --scenario "$moving"
+expect_error "--fault-streams: 'plc' is not one of all|drives|cell" run --scenario "$moving" --bus loopback --fault-streams plc
+expect_error "--fault-streams needs --bus loopback" run --scenario "$moving" --mode discrete --fault-streams cell
 expect_error "--silence needs --bus loopback or socketcan" run --scenario "$moving" --mode discrete --silence planner@1
 expect_error "setpoint_rate_hz: faster than the control rate" run --scenario "$moving" --bus loopback --rate 80
 echo '{"extends": "point", "setpoint_rate_hz": 200}' > "$tmp/fast_planner.json"

@@ -30,8 +30,8 @@ struct CellTimingStudy {
   static constexpr double kSilentFromS = 3.0;
   RunResult setpoints_bus, setpoints_direct;    // the paper's point scene (escape, no joint limits)
   RunResult planner_silent, perception_silent;  // pa10_moving_point, silent from kSilentFromS
-  // The planner's newest knot was sent before kSilentFromS, one planner period ahead: the loop must stop in
-  // the first cycle setpoint_timeout past it. The perception's last update was measured within one update
+  // The planner's newest knot was sent within one planner period before kSilentFromS, its lead ahead
+  // (cell_nodes.hpp: three planner periods): the loop must stop in the first cycle setpoint_timeout past it. The perception's last update was measured within one update
   // period before kSilentFromS: the loop must stop in the first cycle obstacle_timeout past it.
   StopWindow planner_window, perception_window;
 };

@@ -46,12 +46,18 @@ struct FrameFaults {
   }
 };
 
+// Which frames the per-frame faults act on: every cyclic stream, the drives' (SYNC, JOINT_STATE,
+// JOINT_COMMAND) only, or the cell's (TASK_SETPOINT, OBSTACLE_UPDATE) only.
+enum class FaultStreams : std::uint8_t { all, drives, cell };
+inline constexpr std::array<const char*, 3> kFaultStreamsNames{{"all", "drives", "cell"}};
+
 struct FaultSpec {
   double drop = 0, corrupt = 0, delay = 0, duplicate = 0, reorder = 0;  // probability per cyclic frame
   int delay_cycles = 1;                                                 // how late a delayed frame arrives
   std::vector<std::pair<int, double>> silences;                         // (joint 1 .. the arm's joints, from t seconds)
   double planner_silent_from_s = -1, perception_silent_from_s = -1;     // the cell's nodes (< 0: never)
   std::uint64_t seed = 1;
+  FaultStreams streams = FaultStreams::all;  // which the probabilities act on
   bool any() const {
     return drop + corrupt + delay + duplicate + reorder > 0 || !silences.empty() || planner_silent_from_s >= 0 || perception_silent_from_s >= 0;
   }
@@ -66,8 +72,12 @@ class FaultInjector final : public hal::FaultHook {
 
   hal::FaultAction on_send(int sender, const hal::CanFrame& frame, int& delay_ticks) override;
 
+  // The node the planner and the perception send from (none by default): its TASK_SETPOINT and
+  // OBSTACLE_UPDATE frames take the faults too (FaultSpec::streams).
+  void set_cell_node(int node) { cell_node_ = node; }
   void count_silence() { ++injected_[static_cast<std::size_t>(FaultClass::silence)]; }
-  long injected(FaultClass c) const { return injected_[static_cast<std::size_t>(c)]; }
+  long injected(FaultClass c) const { return injected_[static_cast<std::size_t>(c)]; }  // on every stream
+  long injected_on_cell_streams(FaultClass c) const { return cell_injected_[static_cast<std::size_t>(c)]; }  // of those, the planner's and the perception's
   long injected_total() const;
   long unsafe_commands() const { return unsafe_; }
   long commands_seen() const { return commands_; }
@@ -77,6 +87,7 @@ class FaultInjector final : public hal::FaultHook {
 
  private:
   hal::FaultAction draw(bool cyclic);
+  hal::FaultAction draw_on_cell_stream(int& delay_ticks);
   long sample_cycle_of(const hal::CanFrame& state_frame) const;
   void note_state_frame(int joint, const hal::CanFrame& frame, hal::FaultAction action);
   void delivered(int joint, long sample_cycle);
@@ -87,11 +98,12 @@ class FaultInjector final : public hal::FaultHook {
 
   FaultSpec spec_;
   int controller_node_;
+  int cell_node_ = -1;
   Eigen::VectorXd limits_;
   int joints_;
   int max_missed_;
   SplitMix64 rng_;
-  std::array<long, static_cast<std::size_t>(FaultClass::count)> injected_{};
+  std::array<long, static_cast<std::size_t>(FaultClass::count)> injected_{}, cell_injected_{};
   // The judge's own clock: the SYNC cycles as sent, and per joint the SYNC cycle of the newest sample
   // delivered to the controller so far (a sample's cycle is known when the drive sends it).
   long sync_cycle_ = -1;

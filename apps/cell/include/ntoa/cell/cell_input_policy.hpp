@@ -1,7 +1,8 @@
 // ntoa/cell/cell_input_policy.hpp - the limits and ages a cell's controller takes its inputs from the bus
 // with (app::CellPolicy, issue 20), the same for ntoa-controller --inputs bus and the simulator's bus runs:
 // setpoints within 1 m/s and 50 m/s^2 (the paper's circle starts at full speed: from rest that takes
-// 4 v / T, 25 m/s^2 over a 10 ms first segment) inside the box 3 m around the base; the staleness ages of
+// 4 v / T, 25 m/s^2 over a 10 ms first segment) inside the box 3 m around the base, knots up to 100 ms
+// apart (a planner's lead of several periods, and the knots a lost frame leaves apart); the staleness ages of
 // app::CellPolicy's defaults. `perceived`: every obstacle of the cell is a slot the perception reports,
 // which must stay fresh.
 #pragma once
@@ -15,6 +16,7 @@ template <typename Scalar>
 app::CellPolicy<Scalar> bus_input_policy(const CellConfig& c, bool perceived) {
   app::CellPolicy<Scalar> p;
   p.setpoints = {lit<Scalar>(1.0), lit<Scalar>(50.0), Vector3<Scalar>::Constant(lit<Scalar>(-3.0)), Vector3<Scalar>::Constant(lit<Scalar>(3.0))};
+  p.setpoints.max_interval_us = 100000;  // a knot may lie a few 50 Hz periods ahead, a lost one or two between
   p.perceived_slots = perceived ? (1u << c.obstacles.size()) - 1u : 0u;
   return p;
 }
