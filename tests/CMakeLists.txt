@@ -23,6 +23,7 @@ add_executable(ntoa-tests
   firmware/protocol_test.cpp
   firmware/e2e_long_test.cpp
   firmware/setpoint_interpolator_test.cpp
+  firmware/orientation_interpolator_test.cpp
   firmware/obstacle_track_test.cpp
   firmware/dbc_test.cpp
   hal/loopback_test.cpp

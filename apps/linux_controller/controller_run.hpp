@@ -141,9 +141,7 @@ constexpr int kMaxCyclesAfterStop = 100;
 // One cycle's computation: from the bus's inputs (`cell`, --inputs bus) or the scenario's path at time t.
 template <typename Scalar, typename Loop>
 void compute(Loop& loop, typename Loop::Cell* cell, const cell::CellReference& reference, double t, double h) {
-  if constexpr (Loop::Controller::kTaskDim == kPositionTask) {
-    if (cell != nullptr) return loop.finish_cycle(*cell, ScalarTraits<Scalar>::from_double(h));
-  }
+  if (cell != nullptr) return loop.finish_cycle(*cell, ScalarTraits<Scalar>::from_double(h));
   loop.finish_cycle(reference.at<Scalar, Loop::Controller::kTaskDim>(t), ScalarTraits<Scalar>::from_double(h));
 }
 

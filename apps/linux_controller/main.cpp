@@ -86,10 +86,9 @@ int parse_arguments(int argc, char** argv, Options& opt) {
   return kRunProgram;
 }
 
-// --inputs bus takes the position task's setpoints and the obstacles a frame can describe: "" or a refusal.
+// --inputs bus takes the obstacles a frame can describe: "" or a refusal.
 std::string bus_inputs_refusal(const Options& opt, const ntoa::cell::CellConfig& sc) {
   if (!opt.bus_inputs) return "";
-  if (sc.task == ntoa::cell::TaskKind::pose) return "--inputs bus: the pose task's setpoints are not interpolated yet (position task only)";
   for (const auto& ob : sc.obstacles) {
     if (ob.kind == ntoa::ObstacleKind::window) return "--inputs bus: a window cannot be reported over the bus (point, segment, sphere, capsule)";
   }

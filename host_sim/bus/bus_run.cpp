@@ -58,9 +58,7 @@ void compute_cycle(Rig& holder, const Scenario& sc, bool from_bus, const Referen
       if (sc.motions[k].moves()) rig.loop().set_obstacle(static_cast<int>(k), sc.obstacle_at(k, t).template cast<Scalar>());
     }
   }
-  if constexpr (Rig::kTaskDim == kPositionTask) {
-    if (from_bus) return rig.loop().finish_cycle(holder.cell, h);
-  }
+  if (from_bus) return rig.loop().finish_cycle(holder.cell, h);
   rig.compute(reference, h);
 }
 

@@ -64,13 +64,17 @@ class CellNodes {
 
   void send_setpoint(std::uint8_t sync, double t) {
     const auto lead_us = static_cast<std::uint16_t>(kPlannerLeadPeriods * planner_every_ * period_us_);
-    const auto knot = reference_.at<double, kPositionTask>(t + lead_us * 1e-6);
+    const auto knot = reference_.at<double, kPoseTask>(t + lead_us * 1e-6);  // a position task ignores q_d, omega_d
     protocol::TaskSetpointWire w;
     w.sync_cycle = sync;
     w.sequence = sequence_++;
     w.lead_us = lead_us;
     put(knot.position_m, w.position_q28);
     put(knot.velocity_mps, w.velocity_q28);
+    const UnitQuaternion<double>& q = knot.orientation.desired;
+    const double components[4] = {q.w, q.x, q.y, q.z};
+    for (int i = 0; i < 4; ++i) w.orientation_q30[i] = static_cast<std::int32_t>(std::llround(std::ldexp(components[i], protocol::kQuaternionFractionBits)));
+    put(knot.orientation.angular_velocity_radps, w.angular_velocity_q28);
     std::uint8_t b[protocol::kTaskSetpointBytes];
     protocol::encode_task_setpoint(w, b);
     setpoint_protector_.protect(b, sizeof b);

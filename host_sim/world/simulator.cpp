@@ -260,13 +260,12 @@ void classify_outcome(const Scenario& sc, RunResult& r) {
 
 // A bus run's refusal ("" when the cell can go on the bus): the discrete mode, a rate the arm's message table
 // fits and a silenced joint of the arm.
-// The cell's inputs: moving obstacles in discrete runs, the planner and the perception on a bus (the position
-// task's setpoints only, no faster than the loop), their silences with them.
+// The cell's inputs: moving obstacles in discrete runs, the planner and the perception on a bus (no faster
+// than the loop), their silences with them.
 std::string cell_input_refusal(const Scenario& sc, const RunOptions& o) {
   if (sc.has_moving_obstacles() && o.mode != Mode::discrete) return "obstacles: a moving obstacle needs --mode discrete";
   if (sc.setpoint_rate_hz > o.rate_hz) return "setpoint_rate_hz: faster than the control rate (--rate)";
   if (sc.obstacle_rate_hz > o.rate_hz) return "obstacle_rate_hz: faster than the control rate (--rate)";
-  if (sc.setpoint_rate_hz > 0 && sc.task == cell::TaskKind::pose) return "setpoint_rate_hz: the pose task's setpoints are not interpolated yet";
   for (const auto& ob : sc.obstacles) {
     if (sc.obstacle_rate_hz > 0 && ob.kind == ObstacleKind::window) return "obstacle_rate_hz: a window cannot be reported over the bus (point, segment, sphere, capsule)";
   }

@@ -117,3 +117,30 @@ TEST(CellBus, FaultsOnTheCellStreamsAreCaughtAndTheDamperStillHolds) {
   CHECK(stop_s > 2.0);  // past the point's approach (it stops at 1 s, the arm passes it until about 2 s)
   CHECK(min_distance_until_m(all, stop_s) >= sc.damper.safe_m);
 }
+
+// The pose task from the planner's setpoints (q_d and omega_d in each knot) at 100 Hz over the bus: the
+// Panda past a point holding its tool's orientation tracks within twice the 1 kHz direct run's MAV of e and
+// of e_o, and keeps the same distance from the obstacle.
+TEST(CellBus, PoseSetpointsAt100HzTrackWithinTwiceTheDirectRunsError) {
+  Scenario sc;
+  std::string error;
+  CHECK_TRUE(extended_scenario("panda_pose_point", sc));
+  sc.setpoint_rate_hz = 100;
+  RunOptions o;
+  o.mode = Mode::discrete;
+  o.bus = Bus::loopback;
+  const RunResult bus = run_simulation(sc, o);
+  sc.setpoint_rate_hz = 0;
+  o.bus = Bus::direct;
+  const RunResult direct = run_simulation(sc, o);
+  std::printf("\n  Panda pose from 100 Hz setpoints: max MAV e %.4e m, e_o %.4e rad, d_m %.4f m; direct at 1 kHz %.4e m, %.4e rad, %.4f m; %ld setpoints",
+              bus.mav_error_m.maxCoeff(), bus.mav_orientation_error_rad.maxCoeff(), bus.min_distance_m, direct.mav_error_m.maxCoeff(),
+              direct.mav_orientation_error_rad.maxCoeff(), direct.min_distance_m, bus.bus.setpoints_accepted);
+  CHECK_TRUE(bus.outcome == Outcome::ok);
+  for (int i = 0; i < 3; ++i) {
+    CHECK(bus.mav_error_m(i) <= 2 * direct.mav_error_m(i));
+    CHECK(bus.mav_orientation_error_rad(i) <= 2 * direct.mav_orientation_error_rad(i) + 1e-9);
+  }
+  CHECK(bus.min_distance_m > sc.safety_distance_m);
+  LONGS_EQUAL(1000, bus.bus.setpoints_accepted);
+}

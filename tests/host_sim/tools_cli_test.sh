@@ -90,7 +90,7 @@ expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario 
 expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario "$scratch/with_world.json"
 # --inputs bus (issue 20): the position task's setpoints and the obstacles a frame can describe.
 expect_error "--inputs: bux not in {scenario,bus}" "$controller" --can vcan0 --scenario point --inputs bux
-expect_error "--inputs bus: the pose task's setpoints are not interpolated yet (position task only)" "$controller" --can ntoa-none0 --scenario "$scratch/iiwa_pose.json" --inputs bus
+expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario "$scratch/iiwa_pose.json" --inputs bus
 expect_error "--inputs bus: a window cannot be reported over the bus (point, segment, sphere, capsule)" "$controller" --can ntoa-none0 --scenario window --inputs bus
 expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario point --inputs bus
 finish

@@ -8,17 +8,22 @@
 // acceleration limit (hold) and `setpoint_timeout_us` later the loop stops; an obstacle track older than
 // `obstacle_age_limit_us` reduces the speed, one older than `obstacle_timeout_us` stops the loop (the
 // track predicts at its velocity until then).
+// The pose task's knots carry the orientation too (q_d, omega_d: orientation_interpolator.hpp), refused as
+// out_of_range unless q is of unit length (within 1e-3) and |omega| within max_angular_speed_radps.
 // The time base is the loop's: cycles x period, in microseconds. No heap; bounded work per frame.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <type_traits>
 
+#include "ntoa/control/step_result.hpp"
 #include "ntoa/enum_names.hpp"
 #include "ntoa/geometry/obstacle_track.hpp"
 #include "ntoa/hal/can_port.hpp"
 #include "ntoa/protocol/cell_messages.hpp"
 #include "ntoa/protocol/e2e_long.hpp"
+#include "ntoa/task/orientation_interpolator.hpp"
 #include "ntoa/task/setpoint_interpolator.hpp"
 
 namespace ntoa::app {
@@ -52,6 +57,7 @@ struct CellPolicy {
   std::uint32_t obstacle_timeout_us = 300000;     // an older track: SAFE_STOP
   Scalar reduced_speed_fraction = lit<Scalar>(0.25);  // of every joint's velocity limit, while reduced
   Scalar max_obstacle_speed_mps = lit<Scalar>(5.0);   // faster reported obstacles are refused (out_of_range)
+  Scalar max_angular_speed_radps = lit<Scalar>(3.0);  // the pose task's knots: a faster omega_d is refused (out_of_range)
   // The slots perception reports (bit k: slot k). Each must be fresh: a perceived slot with no update yet
   // ages from the loop's entry into OPERATIONAL, so a perception that never reports stops the arm too.
   std::uint32_t perceived_slots = 0;
@@ -59,15 +65,26 @@ struct CellPolicy {
   bool is_valid() const {
     return setpoints.is_valid() && setpoint_timeout_us > 0 && obstacle_age_limit_us > 0 &&
            obstacle_age_limit_us <= obstacle_timeout_us && obstacle_timeout_us <= ObstacleTrack<Scalar>::kMaxPredictionLimitUs &&
-           reduced_speed_fraction > Scalar(0) && reduced_speed_fraction <= Scalar(1) && max_obstacle_speed_mps > Scalar(0);
+           reduced_speed_fraction > Scalar(0) && reduced_speed_fraction <= Scalar(1) && max_obstacle_speed_mps > Scalar(0) &&
+           max_angular_speed_radps > Scalar(0);
   }
 };
 
 constexpr double kMaxObstacleRadius = 2.0;  // m
 constexpr std::uint64_t kMaxSyncAgeCycles = 16;  // the oldest SYNC a cell frame may name
 
-template <typename Scalar, int MaxObstacles, int Knots = 4>
-class CellInputs {
+// The pose task's part of CellInputs: the orientation of its knots (empty for the position task, so the
+// position task's inputs take no more memory).
+template <typename Scalar, int Knots, int TaskDim>
+class CellOrientation {};
+template <typename Scalar, int Knots>
+class CellOrientation<Scalar, Knots, kPoseTask> {
+ protected:
+  OrientationInterpolator<Scalar, Knots> orientation_;
+};
+
+template <typename Scalar, int MaxObstacles, int Knots = 4, int TaskDim = kPositionTask>
+class CellInputs : private CellOrientation<Scalar, Knots, TaskDim> {
  public:
   explicit CellInputs(const CellPolicy<Scalar>& policy)
       : policy_(policy), interpolator_(policy.setpoints), tracks_(make_tracks(policy.obstacle_timeout_us)) {}
@@ -91,7 +108,18 @@ class CellInputs {
     else take_obstacle(f, cycle, period_us, slots);
   }
 
+  // The pose task's start: the orientation held at rest is the tool's, `tool_q`.
+  template <int D = TaskDim, std::enable_if_t<D == kPoseTask, int> = 0>
+  void start(const Vector3<Scalar>& tool_m, const UnitQuaternion<Scalar>& tool_q, std::uint64_t now_us) {
+    start(tool_m, now_us);
+    this->orientation_.start(tool_q, now_us);
+  }
+
   TaskPoint<Scalar> reference(std::uint64_t now_us) { return interpolator_.at(now_us); }
+  template <int D = TaskDim, std::enable_if_t<D == kPoseTask, int> = 0>
+  OrientationPoint<Scalar> orientation(std::uint64_t now_us) {
+    return this->orientation_.at(now_us);
+  }
   bool tracked(int slot) const { return tracks_[idx(slot)].has_update(); }
   Obstacle<Scalar> obstacle(int slot, std::uint64_t now_us) const { return tracks_[idx(slot)].at(now_us); }
 
@@ -121,6 +149,10 @@ class CellInputs {
   static constexpr std::size_t idx(int i) { return static_cast<std::size_t>(i); }
   static Scalar length_of(std::int32_t raw) { return ScalarTraits<Scalar>::from_binary_fraction(raw, protocol::kCellLengthFractionBits); }
   static Vector3<Scalar> vector_of(const std::int32_t (&raw)[3]) { return {length_of(raw[0]), length_of(raw[1]), length_of(raw[2])}; }
+  static UnitQuaternion<Scalar> orientation_of(const std::int32_t (&raw)[4]) {
+    const auto c = [&raw](int i) { return ScalarTraits<Scalar>::from_binary_fraction(raw[i], protocol::kQuaternionFractionBits); };
+    return {c(0), c(1), c(2), c(3)};
+  }
 
   bool count(CellReject r) {
     auto& n = rejected_[static_cast<std::size_t>(r)];
@@ -168,8 +200,8 @@ class CellInputs {
   bool has_sequence_ = false;
 };
 
-template <typename Scalar, int MaxObstacles, int Knots>
-void CellInputs<Scalar, MaxObstacles, Knots>::take_setpoint(const hal::CanFrame& f, std::uint64_t cycle, std::uint32_t period_us) {
+template <typename Scalar, int MaxObstacles, int Knots, int TaskDim>
+void CellInputs<Scalar, MaxObstacles, Knots, TaskDim>::take_setpoint(const hal::CanFrame& f, std::uint64_t cycle, std::uint32_t period_us) {
   std::uint64_t sync_us = 0;
   if (!admit(f, protocol::kTaskSetpointBytes, setpoint_checker_, cycle, period_us, sync_us)) return;
   const protocol::TaskSetpointWire w = protocol::decode_task_setpoint(f.data);
@@ -181,14 +213,22 @@ void CellInputs<Scalar, MaxObstacles, Knots>::take_setpoint(const hal::CanFrame&
   s.time_us = sync_us + w.lead_us;
   s.position_m = vector_of(w.position_q28);
   s.velocity_mps = vector_of(w.velocity_q28);
-  if (!interpolator_.offer(s, cycle * period_us)) return;
+  if constexpr (TaskDim == kPoseTask) {
+    const OrientationKnot<Scalar> o{s.time_us, orientation_of(w.orientation_q30), vector_of(w.angular_velocity_q28)};
+    const Scalar limit = policy_.max_angular_speed_radps;
+    if (!o.q.is_valid() || o.angular_velocity_radps.squaredNorm() > limit * limit) return static_cast<void>(count(CellReject::out_of_range));
+    if (!interpolator_.offer(s, cycle * period_us)) return;
+    this->orientation_.add(o, cycle * period_us);
+  } else if (!interpolator_.offer(s, cycle * period_us)) {
+    return;
+  }
   sequence_ = s.sequence;
   has_sequence_ = true;
   if (setpoints_accepted_ < UINT32_MAX) ++setpoints_accepted_;
 }
 
-template <typename Scalar, int MaxObstacles, int Knots>
-void CellInputs<Scalar, MaxObstacles, Knots>::take_obstacle(const hal::CanFrame& f, std::uint64_t cycle, std::uint32_t period_us, int slots) {
+template <typename Scalar, int MaxObstacles, int Knots, int TaskDim>
+void CellInputs<Scalar, MaxObstacles, Knots, TaskDim>::take_obstacle(const hal::CanFrame& f, std::uint64_t cycle, std::uint32_t period_us, int slots) {
   std::uint64_t sync_us = 0;
   if (!admit(f, protocol::kObstacleUpdateBytes, obstacle_checker_, cycle, period_us, sync_us)) return;
   const protocol::ObstacleUpdateWire w = protocol::decode_obstacle_update(f.data);

@@ -119,7 +119,7 @@ class ControlLoop {
   using Scalar = typename Model::scalar_type;
   using Controller = NtoaController<Model, MaxObstacles, TaskDim, ControllerFeatures>;
   using Reference = TaskReference<Scalar, TaskDim>;
-  using Cell = CellInputs<Scalar, MaxObstacles>;
+  using Cell = CellInputs<Scalar, MaxObstacles, 4, TaskDim>;
 
   ControlLoop(hal::CanPort& port, hal::Clock& clock) : port_(port), clock_(clock) {}
 
@@ -182,12 +182,8 @@ class ControlLoop {
   }
   // The cycle with the reference and the obstacles from the bus: TASK_SETPOINT and OBSTACLE_UPDATE frames
   // go to `cell`, which gives r_d, r_d_dot and the tracked obstacles and judges the inputs' age (the
-  // staleness policy: cell_inputs.hpp). The position task's only, for now.
-  template <int D = TaskDim>
-  void finish_cycle(Cell& cell, Scalar dt_s) {
-    static_assert(D == kPositionTask, "the bus's setpoints carry the pose task's orientation, which the interpolator does not yet take");
-    run_cycle(dt_s, &cell);
-  }
+  // staleness policy: cell_inputs.hpp); a pose task's q_d and omega_d too.
+  void finish_cycle(Cell& cell, Scalar dt_s) { run_cycle(dt_s, &cell); }
   // The position task's cycle, given r_d and r_d_dot (no TaskReference built and copied on the way).
   template <int D = TaskDim>
   void finish_cycle(const Vector3<Scalar>& desired_position_m, const Vector3<Scalar>& desired_velocity_mps, Scalar dt_s) {
@@ -272,11 +268,17 @@ class ControlLoop {
     if (entered) {
       ChainPose<Scalar, J, Model::kFeatures> pose;
       forward_kinematics(controller_.model(), input_.theta_rad, pose);
-      cell.start(pose.end_effector_m(), now_us);
+      if constexpr (TaskDim == kPoseTask) cell.start(pose.end_effector_m(), quaternion_of(pose.end_effector_rotation()), now_us);
+      else cell.start(pose.end_effector_m(), now_us);
     }
     const TaskPoint<Scalar> r = cell.reference(now_us);
     input_.desired_position_m = r.position_m;
     input_.desired_velocity_mps = r.velocity_mps;
+    if constexpr (TaskDim == kPoseTask) {
+      const OrientationPoint<Scalar> o = cell.orientation(now_us);
+      input_.orientation.desired = o.q;
+      input_.orientation.desired_angular_velocity_radps = o.angular_velocity_radps;
+    }
     for (int k = 0; k < controller_.obstacles().size(); ++k) {
       if (cell.tracked(k)) controller_.set_obstacle(k, cell.obstacle(k, now_us));
     }

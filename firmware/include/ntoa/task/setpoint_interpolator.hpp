@@ -26,6 +26,20 @@
 
 namespace ntoa {
 
+// The cubic Hermite basis at s = (t - t0) / T in [0, 1]: p(s) = h00 p0 + h10 T v0 + h01 p1 + h11 T v1, and
+// dp/dt = (d00 p0 + d10 T v0 + d01 p1 + d11 T v1) / T (d01 = -d00). The orientation interpolator's (the
+// position's hermite() writes it out, for its stack).
+template <typename Scalar>
+struct HermiteWeights {
+  Scalar h00, h10, h01, h11, d00, d10, d11;
+};
+template <typename Scalar>
+HermiteWeights<Scalar> hermite_weights(Scalar s) {
+  const Scalar s2 = s * s, s3 = s2 * s;
+  return {Scalar(2) * s3 - Scalar(3) * s2 + Scalar(1), s3 - Scalar(2) * s2 + s, Scalar(3) * s2 - Scalar(2) * s3, s3 - s2,
+          Scalar(6) * s2 - Scalar(6) * s, Scalar(3) * s2 - Scalar(4) * s + Scalar(1), Scalar(3) * s2 - Scalar(2) * s};
+}
+
 template <typename Scalar>
 struct Setpoint {
   std::uint32_t sequence = 0;                          // newer setpoints have larger numbers (mod 2^32)
@@ -189,6 +203,8 @@ SetpointReject SetpointInterpolator<Scalar, Knots>::first_fault(const Setpoint<S
 
 template <typename Scalar, int Knots>
 TaskPoint<Scalar> SetpointInterpolator<Scalar, Knots>::hermite(const Setpoint<Scalar>& a, const Setpoint<Scalar>& b, std::uint64_t now_us) {
+  // hermite_weights' basis, written out: through the weights' struct this frame took 912 bytes of the
+  // Cortex-M3's stack in Q31.32 against 248 (the step stack budget, tests/target/budget.py).
   const Scalar t = seconds(b.time_us - a.time_us);
   const Scalar s = seconds(now_us - a.time_us) / t, s2 = s * s, s3 = s2 * s;
   const Vector3<Scalar> tv0 = t * a.velocity_mps, tv1 = t * b.velocity_mps;
