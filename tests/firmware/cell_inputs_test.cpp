@@ -412,3 +412,38 @@ TEST(CellInputs, AnInvalidPolicyFaultsTheLoop) {
   CHECK_TRUE(r.loop.fault() == FaultReason::scheme_invalid);
   CHECK(r.loop.last_command().isZero(0));
 }
+
+// The pose task's knots: q_d and omega_d taken with the position (the orientation reaches the knot's q at
+// its time, turning at its omega), and a knot whose q_d is not of unit length or whose omega_d is faster
+// than the policy allows refused as out_of_range, the previous knots kept.
+TEST(CellInputs, APoseKnotCarriesItsOrientationOrIsRefusedAsOne) {
+  using PoseCell = ntoa::app::CellInputs<double, 1, 4, ntoa::kPoseTask>;
+  PoseCell cell(policy());
+  const V3 p0(0.3, 0.1, 1.0);
+  cell.start(p0, ntoa::UnitQuaternion<double>{}, 0);
+  proto::E2eLongProtector planner{proto::kTaskSetpointId};
+  const double half = 0.05;  // a 0.1 rad turn about z
+  const auto send = [&](std::uint16_t sequence, std::uint8_t cycle, const std::array<double, 4>& q, const V3& omega) {
+    proto::TaskSetpointWire w;
+    w.sync_cycle = cycle;
+    w.sequence = sequence;
+    w.lead_us = 10000;
+    put(p0, w.position_q28);
+    for (int i = 0; i < 4; ++i) w.orientation_q30[i] = static_cast<std::int32_t>(std::llround(std::ldexp(q[static_cast<std::size_t>(i)], 30)));
+    put(omega, w.angular_velocity_q28);
+    std::uint8_t b[proto::kTaskSetpointBytes];
+    proto::encode_task_setpoint(w, b);
+    planner.protect(b, sizeof b);
+    cell.take(ntoa::hal::make_frame(proto::kTaskSetpointId, b, sizeof b, true), cycle, kPeriodUs, 1);
+  };
+  send(1, 10, {std::cos(half), 0, 0, std::sin(half)}, V3(0, 0, 0.5));
+  send(2, 12, {0.9, 0, 0, 0.1}, V3::Zero());                            // |q| = 0.906: not a rotation
+  send(3, 14, {std::cos(half), 0, 0, std::sin(half)}, V3(0, 0, 3.5));  // beyond 3 rad/s
+  LONGS_EQUAL(1, cell.setpoints_accepted());
+  LONGS_EQUAL(2, cell.rejected(CellReject::out_of_range));
+  (void)cell.reference(20000);
+  const ntoa::OrientationPoint<double> at_knot = cell.orientation(20000);
+  DOUBLES_EQUAL(std::cos(half), at_knot.q.w, 1e-9);
+  DOUBLES_EQUAL(std::sin(half), at_knot.q.z, 1e-9);
+  DOUBLES_EQUAL(0.5, at_knot.angular_velocity_radps(2), 1e-8);
+}
