@@ -136,8 +136,6 @@ inline bool wait_for_states(hal::SocketCanPort& port, std::uint64_t deadline_us,
 // A bound on the cycles a stop request may add while frames keep arriving (a babbling bus).
 constexpr int kMaxCyclesAfterStop = 100;
 
-// The cycles, until the path is done, the drives never answered (1), a stop request, or the linger after
-// leaving OPERATIONAL has passed. Returns the exit status so far.
 // One cycle's computation: from the bus's inputs (`cell`, --inputs bus) or the scenario's path at time t.
 template <typename Scalar, typename Loop>
 void compute(Loop& loop, typename Loop::Cell* cell, const cell::CellReference& reference, double t, double h) {
@@ -145,6 +143,8 @@ void compute(Loop& loop, typename Loop::Cell* cell, const cell::CellReference& r
   loop.finish_cycle(reference.at<Scalar, Loop::Controller::kTaskDim>(t), ScalarTraits<Scalar>::from_double(h));
 }
 
+// The cycles, until the path is done, the drives never answered (1), a stop request, or the linger after
+// leaving OPERATIONAL has passed. Returns the exit status so far.
 template <typename Scalar, typename Loop>
 int run_cycles(Loop& loop, typename Loop::Cell* cell, hal::SocketCanPort& port, CycleSchedule& schedule, const Options& opt,
                const cell::CellConfig& sc, long& commands) {

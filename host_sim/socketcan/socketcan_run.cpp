@@ -43,8 +43,8 @@ struct SocketRun {
             Monitor<Model>& m_, RunResult& r_, hal::SocketCanPort& socket)
       : sc(sc_), noise(noise_), m(m_), r(r_), model(model_), faults(o.faults),
         injector(faults, kControllerNode, model.joint_velocity_max_radps, app::LoopConfig{}.max_missed_cycles),
-        port(socket, injector, J), cell_nodes(sc_, faults, o.rate_hz, port), observer(sc_, model, params), h(1.0 / o.rate_hz), steps(std::lround(sc_.path.duration_s * o.rate_hz)),
-        silenced(faults.silences.size(), false) {
+        port(socket, injector, J), cell_nodes(sc_, faults, o.rate_hz, port), observer(sc_, model, params), h(1.0 / o.rate_hz),
+        steps(std::lround(sc_.path.duration_s * o.rate_hz)), silenced(faults.silences.size(), false) {
     drives.reserve(J);
     for (int j = 0; j < J; ++j) {
       DriveConfig dc = o.drive;
