@@ -5,6 +5,7 @@
 // the SYNC it names. Either falls silent from its --silence time. Both share one port (one node).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -30,8 +31,10 @@ app::CellPolicy<Scalar> simulated_cell_policy(const Scenario& sc) {
 // newest knot (holding: braking to rest) and every later knot, one period ahead of a path the braked
 // reference can no longer reach within the acceleration limit, is refused as too_abrupt until the
 // setpoints go stale; with three, a lost knot (or two) only lengthens a segment between the knots ahead.
-// 3 x 20 ms at a 50 Hz planner is within the frame's 16-bit lead.
+// The frame's lead is 16 bits: a planner period longer than 20 ms (a rate that does not divide the loop's,
+// rounded) leads by 65 ms at most, still more than two periods.
 constexpr long kPlannerLeadPeriods = 3;
+constexpr long kMaxLeadUs = 65000;
 
 class CellNodes {
  public:
@@ -63,7 +66,7 @@ class CellNodes {
   }
 
   void send_setpoint(std::uint8_t sync, double t) {
-    const auto lead_us = static_cast<std::uint16_t>(kPlannerLeadPeriods * planner_every_ * period_us_);
+    const auto lead_us = static_cast<std::uint16_t>(std::min<long>(kPlannerLeadPeriods * planner_every_ * period_us_, kMaxLeadUs));
     const auto knot = reference_.at<double, kPoseTask>(t + lead_us * 1e-6);  // a position task ignores q_d, omega_d
     protocol::TaskSetpointWire w;
     w.sync_cycle = sync;

@@ -414,15 +414,16 @@ TEST(CellInputs, AnInvalidPolicyFaultsTheLoop) {
 }
 
 // The pose task's knots: q_d and omega_d taken with the position (the orientation reaches the knot's q at
-// its time, turning at its omega), and a knot whose q_d is not of unit length or whose omega_d is faster
-// than the policy allows refused as out_of_range, the previous knots kept.
+// its time, turning at its omega), and a knot whose q_d is not of unit length, whose omega_d is faster than
+// the policy allows or that turns faster than that from where its segment starts (1 rad in 4 ms) refused
+// as out_of_range, the previous knots kept.
 TEST(CellInputs, APoseKnotCarriesItsOrientationOrIsRefusedAsOne) {
   using PoseCell = ntoa::app::CellInputs<double, 1, 4, ntoa::kPoseTask>;
   PoseCell cell(policy());
   const V3 p0(0.3, 0.1, 1.0);
   cell.start(p0, ntoa::UnitQuaternion<double>{}, 0);
   proto::E2eLongProtector planner{proto::kTaskSetpointId};
-  const double half = 0.05;  // a 0.1 rad turn about z
+  const double half = 0.01;  // a 0.02 rad turn about z in the 10 ms from the anchor (3 rad/s allow 0.03)
   const auto send = [&](std::uint16_t sequence, std::uint8_t cycle, const std::array<double, 4>& q, const V3& omega) {
     proto::TaskSetpointWire w;
     w.sync_cycle = cycle;
@@ -439,8 +440,9 @@ TEST(CellInputs, APoseKnotCarriesItsOrientationOrIsRefusedAsOne) {
   send(1, 10, {std::cos(half), 0, 0, std::sin(half)}, V3(0, 0, 0.5));
   send(2, 12, {0.9, 0, 0, 0.1}, V3::Zero());                            // |q| = 0.906: not a rotation
   send(3, 14, {std::cos(half), 0, 0, std::sin(half)}, V3(0, 0, 3.5));  // beyond 3 rad/s
+  send(4, 14, {std::cos(0.5), 0, 0, std::sin(0.5)}, V3::Zero());       // 1 rad from the knot 4 ms before
   LONGS_EQUAL(1, cell.setpoints_accepted());
-  LONGS_EQUAL(2, cell.rejected(CellReject::out_of_range));
+  LONGS_EQUAL(3, cell.rejected(CellReject::out_of_range));
   (void)cell.reference(20000);
   const ntoa::OrientationPoint<double> at_knot = cell.orientation(20000);
   DOUBLES_EQUAL(std::cos(half), at_knot.q.w, 1e-9);

@@ -88,7 +88,7 @@ expect_error "task: a pose task on the ur5e (6 joints) leaves no null space for 
   "$controller" --can ntoa-none0 --scenario "$scratch/ur5e_pose.json"
 expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario "$scratch/ur5e_pose.json" --scheme mvn
 expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario "$scratch/with_world.json"
-# --inputs bus (issue 20): the position task's setpoints and the obstacles a frame can describe.
+# --inputs bus (issue 20): either task (the pose task's knots carry q_d), the obstacles a frame can describe.
 expect_error "--inputs: bux not in {scenario,bus}" "$controller" --can vcan0 --scenario point --inputs bux
 expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario "$scratch/iiwa_pose.json" --inputs bus
 expect_error "--inputs bus: a window cannot be reported over the bus (point, segment, sphere, capsule)" "$controller" --can ntoa-none0 --scenario window --inputs bus

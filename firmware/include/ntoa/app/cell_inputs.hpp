@@ -9,7 +9,8 @@
 // `obstacle_age_limit_us` reduces the speed, one older than `obstacle_timeout_us` stops the loop (the
 // track predicts at its velocity until then).
 // The pose task's knots carry the orientation too (q_d, omega_d: orientation_interpolator.hpp), refused as
-// out_of_range unless q is of unit length (within 1e-3) and |omega| within max_angular_speed_radps.
+// out_of_range unless q is of unit length (within 1e-3), |omega| within max_angular_speed_radps and the
+// turn from where its segment starts within that speed over the segment's time.
 // The time base is the loop's: cycles x period, in microseconds. No heap; bounded work per frame.
 #pragma once
 
@@ -216,7 +217,9 @@ void CellInputs<Scalar, MaxObstacles, Knots, TaskDim>::take_setpoint(const hal::
   if constexpr (TaskDim == kPoseTask) {
     const OrientationKnot<Scalar> o{s.time_us, orientation_of(w.orientation_q30), vector_of(w.angular_velocity_q28)};
     const Scalar limit = policy_.max_angular_speed_radps;
-    if (!o.q.is_valid() || o.angular_velocity_radps.squaredNorm() > limit * limit) return static_cast<void>(count(CellReject::out_of_range));
+    if (!o.q.is_valid() || o.angular_velocity_radps.squaredNorm() > limit * limit || !this->orientation_.turn_within(o, cycle * period_us, limit)) {
+      return static_cast<void>(count(CellReject::out_of_range));
+    }
     if (!interpolator_.offer(s, cycle * period_us)) return;
     this->orientation_.add(o, cycle * period_us);
   } else if (!interpolator_.offer(s, cycle * period_us)) {

@@ -47,14 +47,30 @@ class OrientationInterpolator {
     count_ = 1;
     knots_[0] = {now_us, q, Vector3<Scalar>::Zero()};
   }
-  // After the position interpolator accepted the knot of k.time_us at now_us (start() came first).
+  // Whether knot k turns from where its segment would start (the newest knot, or the reference at now_us
+  // past it) by no more than max_speed_radps over the segment's time: 2 (1 - |q0 . q1|) <= (w T / 2)^2, a
+  // bound from the chord of unit quaternions (4 sin^2(angle / 4) <= (angle / 2)^2). Before add().
+  bool turn_within(const OrientationKnot<Scalar>& k, std::uint64_t now_us, Scalar max_speed_radps) const {
+    if (count_ == 0) return false;
+    const OrientationKnot<Scalar>& newest = knots_[static_cast<std::size_t>(count_ - 1)];
+    const std::uint64_t from_us = newest.time_us < now_us ? now_us : newest.time_us;
+    if (k.time_us <= from_us) return false;
+    const UnitQuaternion<Scalar> from = newest.time_us < now_us ? reference(now_us).q : newest.q;
+    const Scalar dot = math::abs(from.w * k.q.w + from.x * k.q.x + from.y * k.q.y + from.z * k.q.z);
+    const Scalar half_turn = max_speed_radps * seconds_of_us<Scalar>(k.time_us - from_us) / Scalar(2);
+    return Scalar(2) * (Scalar(1) - dot) <= half_turn * half_turn;
+  }
+  // After the position interpolator accepted the knot of k.time_us at now_us (start() came first). Its q
+  // is stored normalised.
   void add(OrientationKnot<Scalar> k, std::uint64_t now_us) {
     if (count_ == 0) return;
     if (knots_[static_cast<std::size_t>(count_ - 1)].time_us < now_us) anchor_at(now_us);
     if (count_ == Knots) drop_oldest();
+    const Scalar n = math::sqrt(k.q.squared_norm());
     // q and -q are one rotation: the curve must not take the long way round.
     const UnitQuaternion<Scalar>& newest = knots_[static_cast<std::size_t>(count_ - 1)].q;
-    if (newest.w * k.q.w + newest.x * k.q.x + newest.y * k.q.y + newest.z * k.q.z < Scalar(0)) k.q = {-k.q.w, -k.q.x, -k.q.y, -k.q.z};
+    const Scalar sign = newest.w * k.q.w + newest.x * k.q.x + newest.y * k.q.y + newest.z * k.q.z < Scalar(0) ? Scalar(-1) : Scalar(1);
+    k.q = {sign * k.q.w / n, sign * k.q.x / n, sign * k.q.y / n, sign * k.q.z / n};
     knots_[static_cast<std::size_t>(count_++)] = k;
   }
   Reference at(std::uint64_t now_us) {
