@@ -24,7 +24,8 @@ template <typename Model, int TaskDim>
 struct Rig {
   using Scalar = typename Model::scalar_type;
   static constexpr int kTaskDim = TaskDim;
-  explicit Rig(const Scenario& sc) : cell(simulated_cell_policy<Scalar>(sc)) {}
+  // Every obstacle is perception's when the scenario has an obstacle rate.
+  explicit Rig(const Scenario& sc) : cell(cell::bus_input_policy<Scalar>(sc, sc.obstacle_rate_hz > 0)) {}
   SettableClock clock;
   LoopbackRig<Model, TaskDim> cycle{clock};
   typename LoopbackRig<Model, TaskDim>::Loop::Cell cell;

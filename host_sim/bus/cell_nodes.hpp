@@ -20,13 +20,6 @@
 
 namespace ntoa::sim {
 
-// The controller's policy for the simulated cell's inputs: every obstacle is perception's when the scenario
-// has an obstacle rate.
-template <typename Scalar>
-app::CellPolicy<Scalar> simulated_cell_policy(const Scenario& sc) {
-  return cell::bus_input_policy<Scalar>(sc, sc.obstacle_rate_hz > 0);
-}
-
 // How many planner periods ahead each knot lies. With one, a single lost knot leaves the reference past its
 // newest knot (holding: braking to rest) and every later knot, one period ahead of a path the braked
 // reference can no longer reach within the acceleration limit, is refused as too_abrupt until the
