@@ -38,6 +38,16 @@ add_executable(ntoa-tests
   host_sim/soak_judge_test.cpp
   firmware/enum_names_test.cpp)
 target_link_libraries(ntoa-tests PRIVATE ntoa::firmware ntoa::hal_loopback ntoa::sim ntoa_test_support PkgConfig::CPPUTEST ntoa_warnings)
+
+# Under the sanitizers, the linear-algebra tests (the SVD's and the QP's random-matrix families) are built
+# without UBSan's null and alignment checks: they instrument every reference Eigen binds, a third of these
+# files' compile time (dense_qp_test 183 -> 124 s). Their code, the fixed-size SVD and QP, runs in every
+# controller of the other test files, which keep the whole UBSan set; ASan stays on here too.
+if(NTOA_SANITIZED)
+  set_source_files_properties(firmware/svd_reference.cpp firmware/svd_test.cpp firmware/svd_shapes_test.cpp
+                              firmware/svd_float_test.cpp firmware/dense_qp_test.cpp
+                              PROPERTIES COMPILE_OPTIONS "-fno-sanitize=null,alignment")
+endif()
 if(NTOA_URDF)
   # ntoa-robot imports every URDF of tests/support/urdf into a header at build time; the test includes them
   # and compares each model with kdl_parser's chain of the same file.

@@ -123,30 +123,30 @@ Obstacle<double> obstacle(const json& j, const std::string& where) {
   }
   const std::string type = j["type"];
   if (type == "point") {
-    only_keys(j, where, {"type", "position_m", "motion"});
+    only_keys(j, where, {"type", "position_m", "motion", "perceived"});
     return Obstacle<double>::point(vec_field<3>(j, "position_m", where));
   }
   if (type == "sphere") {
-    only_keys(j, where, {"type", "position_m", "radius_m", "motion"});
+    only_keys(j, where, {"type", "position_m", "radius_m", "motion", "perceived"});
     return Obstacle<double>::sphere(vec_field<3>(j, "position_m", where), radius(j, where));
   }
   if (type == "segment") {
-    only_keys(j, where, {"type", "a_m", "b_m", "motion"});
+    only_keys(j, where, {"type", "a_m", "b_m", "motion", "perceived"});
     return Obstacle<double>::segment(vec_field<3>(j, "a_m", where), vec_field<3>(j, "b_m", where));
   }
   if (type == "capsule") {
-    only_keys(j, where, {"type", "a_m", "b_m", "radius_m", "motion"});
+    only_keys(j, where, {"type", "a_m", "b_m", "radius_m", "motion", "perceived"});
     return Obstacle<double>::capsule(vec_field<3>(j, "a_m", where), vec_field<3>(j, "b_m", where), radius(j, where));
   }
   if (type == "window") {
-    only_keys(j, where, {"type", "corners_m", "motion"});
+    only_keys(j, where, {"type", "corners_m", "motion", "perceived"});
     const json& c = field(j, "corners_m", where);
     if (!c.is_array() || c.size() != 4) throw FieldError(where + ".corners_m: expected 4 corners");
     return Obstacle<double>::window(vec<3>(c[0], where + ".corners_m[0]"), vec<3>(c[1], where + ".corners_m[1]"),
                                     vec<3>(c[2], where + ".corners_m[2]"), vec<3>(c[3], where + ".corners_m[3]"));
   }
   if (type == "window_z") {
-    only_keys(j, where, {"type", "z_m", "x_m", "y_m", "motion"});
+    only_keys(j, where, {"type", "z_m", "x_m", "y_m", "motion", "perceived"});
     const auto x = vec_field<2>(j, "x_m", where);
     const auto y = vec_field<2>(j, "y_m", where);
     if (!(x(0) < x(1)) || !(y(0) < y(1))) throw FieldError(where + ": x_m and y_m must be [min, max] with min < max");
@@ -291,11 +291,16 @@ void read_obstacles(const json& list, CellConfig& c) {
   }
   c.obstacles.clear();
   c.motions.clear();
+  c.perceived.clear();
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string where = "obstacles[" + std::to_string(i) + "]";
     const Obstacle<double> shape = obstacle(list[i], where);
     c.motions.push_back(list[i].contains("motion") ? motion(list[i]["motion"], where + ".motion") : ObstacleMotion{});
     c.obstacles.push_back(c.motions.back().at(shape, 0.0));  // where it is, and how fast, at t = 0
+    c.perceived.push_back(!list[i].contains("perceived") || boolean(list[i]["perceived"], where + ".perceived"));
+    if (!c.perceived.back() && c.motions.back().moves()) {
+      throw FieldError(where + ".perceived: a moving obstacle is known only from the perception (false is for a fixture)");
+    }
   }
 }
 
@@ -356,10 +361,7 @@ CellConfig default_cell(const std::string& name) {
 
 void read_cell_fields(const json& j, CellConfig& c) {
   c.keep_joint_limits = true;  // a scenario file is a user's cell, not the paper's experiment
-  if (j.contains("joint_limits")) {
-    if (!j["joint_limits"].is_boolean()) throw FieldError("joint_limits: expected true or false");
-    c.keep_joint_limits = j["joint_limits"].get<bool>();
-  }
+  if (j.contains("joint_limits")) c.keep_joint_limits = boolean(j["joint_limits"], "joint_limits");
   if (j.contains("name")) {
     if (!j["name"].is_string()) throw FieldError("name: expected a string");
     c.name = j["name"];
@@ -384,7 +386,8 @@ namespace {
 
 // The cell scenes (issue 20), in the order of kCellSceneNames: obstacles that move, told by the perception
 // and the path by the planner, both at 100 Hz over the bus; the damper mode. The point crosses 0.3 m over
-// 1 s into the tool's path; the sphere (r 0.03 m) crosses the circle at 0.1 m/s.
+// 1 s into the tool's path; the sphere (r 0.03 m) crosses the circle at 0.1 m/s, its centre on the desired
+// tool position at 2.5 s (a quarter of the circle), having come 0.25 m along (0, -1/2, sqrt(3)/2).
 const char* const kCellScenes[] = {
     R"({"name": "pa10_moving_point", "extends": "point", "avoidance": "damper",
         "obstacles": [{"type": "point", "position_m": [0.0212132, -0.25, 1.2446093],
@@ -397,7 +400,12 @@ const char* const kCellScenes[] = {
     R"({"name": "panda_moving_point", "robot": "panda", "path": {"radius_m": 0.1}, "avoidance": "damper",
         "obstacles": [{"type": "point", "position_m": [0.3068906, -0.25, 0.5902821],
                        "motion": {"type": "waypoints", "points": [[0, 0.3068906, -0.25, 0.5902821], [1, 0.3068906, 0.05, 0.5902821]]}}],
-        "setpoint_rate_hz": 100, "obstacle_rate_hz": 100})"};
+        "setpoint_rate_hz": 100, "obstacle_rate_hz": 100})",
+    R"({"name": "panda_crossing_sphere", "robot": "panda", "path": {"radius_m": 0.1}, "avoidance": "damper",
+        "obstacles": [{"type": "sphere", "position_m": [0.2674606, 0.1939091, 0.4135667], "radius_m": 0.03,
+                       "motion": {"type": "linear", "velocity_mps": [0, -0.05, 0.0866025]}}],
+        "divergence_limit_m": 0.5, "setpoint_rate_hz": 100, "obstacle_rate_hz": 100})"};
+static_assert(sizeof kCellScenes / sizeof kCellScenes[0] == kCellSceneNames.size(), "a text for every cell scene name");
 
 }  // namespace
 

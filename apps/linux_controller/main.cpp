@@ -47,7 +47,7 @@ constexpr int kRunProgram = -1;  // parse_arguments: the options are complete, r
 
 void add_options(CLI::App& app, Options& opt) {
   app.add_option("--can", opt.can, "the CAN interface (vcan0, can0)")->required();
-  app.add_option("--scenario", opt.scenario, "point, window, a cell scene (pa10_moving_point, pa10_crossing_sphere, panda_moving_point) or a scenario file: the robot, obstacles, gains and desired path")->required();
+  app.add_option("--scenario", opt.scenario, "point, window, a cell scene (pa10_moving_point, pa10_crossing_sphere, panda_moving_point, panda_crossing_sphere) or a scenario file: the robot, obstacles, gains and desired path")->required();
   ntoa::cli::add_scheme_option(app, opt.scheme);
   ntoa::cli::add_scalar_option(app, opt.scalar);
   app.add_option("--rate", opt.rate_hz, "control rate in Hz (default 1000)")->check(ntoa::cli::number_in(1.0, ntoa::controller::kMaxRateHz));
@@ -89,8 +89,11 @@ int parse_arguments(int argc, char** argv, Options& opt) {
 // --inputs bus takes the obstacles a frame can describe: "" or a refusal.
 std::string bus_inputs_refusal(const Options& opt, const ntoa::cell::CellConfig& sc) {
   if (!opt.bus_inputs) return "";
-  for (const auto& ob : sc.obstacles) {
-    if (ob.kind == ntoa::ObstacleKind::window) return "--inputs bus: a window cannot be reported over the bus (point, segment, sphere, capsule)";
+  for (std::size_t k = 0; k < sc.obstacles.size(); ++k) {
+    if (sc.is_perceived(k) && sc.obstacles[k].kind == ntoa::ObstacleKind::window) {
+      return "--inputs bus: obstacles[" + std::to_string(k) + "]: a window cannot be reported over the bus (point, segment, sphere, capsule); "
+             "\"perceived\": false makes it a fixture";
+    }
   }
   return "";
 }

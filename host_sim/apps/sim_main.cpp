@@ -35,7 +35,7 @@ struct RunCli {
 };
 
 void add_controller_options(CLI::App& run, RunCli& c) {
-  run.add_option("--scenario", c.scenario, "point, window (the paper's), panda_pose_point, panda_pose_window, ur5e_position_elbow, pa10_moving_point, pa10_crossing_sphere, panda_moving_point (reproduce --extended) or a scenario file (docs/scenarios.md)")->required();
+  run.add_option("--scenario", c.scenario, "point, window (the paper's), panda_pose_point, panda_pose_window, ur5e_position_elbow, pa10_moving_point, pa10_crossing_sphere, panda_moving_point, panda_crossing_sphere (reproduce --extended) or a scenario file (docs/scenarios.md)")->required();
   cli::add_scheme_option(run, c.o.scheme);
   cli::add_choice(run, "--noise", c.noise, sim::kNoiseKindNames,
                   "the realisation noise of eq. (7) (default: the scenario's noise block, else zero)");

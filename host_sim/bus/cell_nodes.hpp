@@ -47,7 +47,9 @@ class CellNodes {
     const auto sync = static_cast<std::uint8_t>(cycle & 0xFF);
     if (planner() && operational && cycle % planner_every_ == 0 && !silent(faults_.planner_silent_from_s, t)) send_setpoint(sync, t);
     if (perception() && cycle % perception_every_ == 0 && !silent(faults_.perception_silent_from_s, t)) {
-      for (std::size_t k = 0; k < sc_.obstacles.size(); ++k) send_obstacle(sync, k, t);
+      for (std::size_t k = 0; k < sc_.obstacles.size(); ++k) {
+        if (sc_.is_perceived(k)) send_obstacle(sync, k, t);
+      }
     }
   }
 

@@ -104,10 +104,12 @@ void read_cell_rates(const json& j, Scenario& s) {
   if (j.contains("setpoint_rate_hz")) s.setpoint_rate_hz = rate_within(j, "setpoint_rate_hz", 50, protocol::kSetpointMaxPerSecond);
   if (!j.contains("obstacle_rate_hz")) return;
   s.obstacle_rate_hz = rate_within(j, "obstacle_rate_hz", 10, protocol::kObstacleUpdatesMaxPerSecond);
-  const double per_second = s.obstacle_rate_hz * static_cast<double>(s.obstacles.size());
+  std::size_t perceived = 0;
+  for (std::size_t k = 0; k < s.obstacles.size(); ++k) perceived += s.is_perceived(k) ? 1 : 0;
+  const double per_second = s.obstacle_rate_hz * static_cast<double>(perceived);
   if (per_second > protocol::kObstacleUpdatesMaxPerSecond) {
     char b[160];
-    std::snprintf(b, sizeof b, "obstacle_rate_hz: %zu obstacles at %g Hz are %g updates/s, beyond the bus budget of %d/s", s.obstacles.size(),
+    std::snprintf(b, sizeof b, "obstacle_rate_hz: %zu perceived obstacles at %g Hz are %g updates/s, beyond the bus budget of %d/s", perceived,
                   s.obstacle_rate_hz, per_second, protocol::kObstacleUpdatesMaxPerSecond);
     throw FieldError(b);
   }

@@ -4,7 +4,9 @@
 // conditions themselves (stationarity, primal and dual feasibility, complementarity: sufficient for a
 // convex QP) for 8 variables and 32 rows, and for the damper mode's size (8 variables, 18 rows, 16 simple
 // bounds). Also the factored form, infeasible constraints, the iteration cap, the warm start, and float and
-// Q31.32 against double (from H and g, and in the damper mode's factored forms with a box).
+// Q31.32 against double (from H and g, and in the damper mode's factored forms with a box). A problem with
+// fewer rows than the solver holds passes its row count, as the controller does: one solver size per
+// variable count and scalar keeps this file's compile time (each size is a separate instantiation).
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
@@ -124,10 +126,10 @@ TEST(DenseQp, SevenVariablesMatchTheEnumeratedOptimumWithin1e10) {
   int most_active = 0, most_iterations = 0;
   for (int trial = 0; trial < 300; ++trial) {
     const int rows = 1 + trial % 12;
-    const auto p = random_problem<7, 12>(rng, rows);
+    const auto p = random_problem<7, 24>(rng, rows);
     Eigen::Matrix<double, 7, 1> reference = Eigen::Matrix<double, 7, 1>::Zero(), x = reference;
     CHECK_TRUE(enumerated_optimum(p, rows, reference));
-    ntoa::DenseQp<double, 7, 12> qp;
+    ntoa::DenseQp<double, 7, 24> qp;
     CHECK_TRUE(solve_in(qp, p, rows, x) == ntoa::QpStatus::optimal);
     worst = std::max(worst, (x - reference).cwiseAbs().maxCoeff());
     most_active = std::max(most_active, qp.active_count());
@@ -164,12 +166,12 @@ TEST(DenseQp, TheFactoredFormSolvesTheSameQpFromAnySquareRootOfTheInverse) {
   double worst = 0;
   for (int trial = 0; trial < 300; ++trial) {
     const int rows = 1 + trial % 12;
-    const auto p = random_problem<7, 12>(rng, rows);
+    const auto p = random_problem<7, 24>(rng, rows);
     Eigen::Matrix<double, 7, 1> reference = Eigen::Matrix<double, 7, 1>::Zero(), x;
     CHECK_TRUE(enumerated_optimum(p, rows, reference));
     const Eigen::Matrix<double, 7, 7> factor = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 7, 7>>(p.h).operatorInverseSqrt();
     const Eigen::Matrix<double, 7, 1> minimum = -p.h.ldlt().solve(p.g);
-    ntoa::DenseQp<double, 7, 12> qp;
+    ntoa::DenseQp<double, 7, 24> qp;
     CHECK_TRUE(qp.solve_factored(factor, minimum, p.c, p.b, rows, x) == ntoa::QpStatus::optimal);
     worst = std::max(worst, (x - reference).cwiseAbs().maxCoeff());
   }
@@ -177,10 +179,12 @@ TEST(DenseQp, TheFactoredFormSolvesTheSameQpFromAnySquareRootOfTheInverse) {
   CHECK(worst < 1e-10);
   Eigen::Matrix2d bad = Eigen::Matrix2d::Identity();
   bad(1, 0) = std::numeric_limits<double>::quiet_NaN();
-  Eigen::Matrix<double, 1, 2> c(1.0, 0.0);
-  Eigen::Matrix<double, 1, 1> b(1.0);
+  Eigen::Matrix<double, 4, 2> c = Eigen::Matrix<double, 4, 2>::Zero();
+  Eigen::Vector4d b = Eigen::Vector4d::Zero();
+  c(0, 0) = 1.0;
+  b(0) = 1.0;
   Eigen::Vector2d x;
-  ntoa::DenseQp<double, 2, 1> qp;
+  ntoa::DenseQp<double, 2, 4> qp;
   CHECK_TRUE(qp.solve_factored(bad, Eigen::Vector2d::Zero(), c, b, 1, x) == ntoa::QpStatus::not_positive_definite);
   CHECK_TRUE(qp.solve_factored(Eigen::Matrix2d::Identity(), Eigen::Vector2d::Zero(), c, b, 1, x) == ntoa::QpStatus::optimal);
   DOUBLES_EQUAL(1.0, x(0), 1e-15);
@@ -190,13 +194,13 @@ TEST(DenseQp, TheFactoredFormSolvesTheSameQpFromAnySquareRootOfTheInverse) {
 // multipliers (stationarity H x + g = sum l_i c_i + sum (l_lower_j - l_upper_j) e_j), for 8 variables, 18 rows and
 // 16 bounds through a feasible point inside the box; and the bounds do bind.
 TEST(DenseQp, SimpleBoundsHoldBesideTheRowsAndMeetTheKktConditions) {
-  using Qp = ntoa::DenseQp<double, 8, 18>;
+  using Qp = ntoa::DenseQp<double, 8, 32>;
   std::mt19937_64 rng(16);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   double worst = 0;
   int binding = 0;
   for (int trial = 0; trial < 300; ++trial) {
-    auto p = random_problem<8, 18>(rng, 18);
+    auto p = random_problem<8, 32>(rng, 18);
     Qp::Box box;
     box.count = 8;
     for (int j = 0; j < 8; ++j) {
@@ -291,11 +295,11 @@ TEST(DenseQp, FloatAndFixedPointSolveAsDoubleDoesWithinConditionTimesRoundoff) {
   std::mt19937_64 rng(14);
   double worst_float = 0, worst_fixed = 0, ratio_float = 0, ratio_fixed = 0;
   for (int trial = 0; trial < 200; ++trial) {
-    const auto p = random_problem<7, 16>(rng, 16);
+    const auto p = random_problem<7, 24>(rng, 16);
     Eigen::Matrix<double, 7, 1> xd, xf, xq;
-    ntoa::DenseQp<double, 7, 16> qd;
-    ntoa::DenseQp<float, 7, 16> qf;
-    ntoa::DenseQp<ntoa::Q32, 7, 16> qq;
+    ntoa::DenseQp<double, 7, 24> qd;
+    ntoa::DenseQp<float, 7, 24> qf;
+    ntoa::DenseQp<ntoa::Q32, 7, 24> qq;
     CHECK_TRUE(solve_in(qd, p, 16, xd) == ntoa::QpStatus::optimal);
     CHECK_TRUE(solve_in(qf, p, 16, xf) == ntoa::QpStatus::optimal);
     CHECK_TRUE(solve_in(qq, p, 16, xq) == ntoa::QpStatus::optimal);
@@ -318,14 +322,14 @@ TEST(DenseQp, FloatAndFixedPointSolveAsDoubleDoesWithinConditionTimesRoundoff) {
 // H's stiffest direction (|c| = 0.1), violated at the unconstrained minimum. At H / mu's scale float's
 // absolute threshold (1024 ulp) would call that row dependent and the solve infeasible (seen: it does).
 TEST(DenseQp, TheDamperModesFactorsAndABoxSolveInFloatAndFixedPointAsInDouble) {
-  using Qd = ntoa::DenseQp<double, 7, 16>;
+  using Qd = ntoa::DenseQp<double, 7, 24>;
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   const double mu = 1e-2;
   double worst_float = 0, worst_fixed = 0;  // as multiples of cond(H) (1 + |x|) eps
   double worst_violation_float = 0, worst_violation_fixed = 0;
   for (int trial = 0; trial < 200; ++trial) {
-    auto p = random_problem<7, 16>(rng, 16);
+    auto p = random_problem<7, 24>(rng, 16);
     const Eigen::Matrix<double, 7, 1> minimum = -p.h.ldlt().solve(p.g);
     Eigen::Matrix<double, 7, 1> inside;  // every row through a point inside the box, by a margin
     for (int j = 0; j < 7; ++j) inside(j) = 0.1 * (2 * uniform(rng) - 1);
@@ -348,8 +352,8 @@ TEST(DenseQp, TheDamperModesFactorsAndABoxSolveInFloatAndFixedPointAsInDouble) {
     CHECK_TRUE(qd.solve_factored(factor, minimum, box, p.c, p.b, 16, xd) == ntoa::QpStatus::optimal);
     const auto in = [&](auto scalar, double factor_scale, Eigen::Matrix<double, 7, 1>& x) {
       using S = decltype(scalar);
-      ntoa::DenseQp<S, 7, 16> q;
-      typename ntoa::DenseQp<S, 7, 16>::Box b;
+      ntoa::DenseQp<S, 7, 24> q;
+      typename ntoa::DenseQp<S, 7, 24>::Box b;
       b.lower = ntoa::scalar_cast<S>(box.lower);
       b.upper = ntoa::scalar_cast<S>(box.upper);
       b.count = 7;
@@ -363,8 +367,8 @@ TEST(DenseQp, TheDamperModesFactorsAndABoxSolveInFloatAndFixedPointAsInDouble) {
     CHECK_TRUE(in(0.0f, 1.0, xf) == ntoa::QpStatus::optimal);
     CHECK_TRUE(in(ntoa::Q32(0), std::sqrt(mu), xq) == ntoa::QpStatus::optimal);
     // Every row and bound holds, to the scalar's rounding.
-    worst_violation_float = std::max(worst_violation_float, -std::min((p.c * xf - p.b).minCoeff(), (xf - box.lower).cwiseMin(box.upper - xf).minCoeff()));
-    worst_violation_fixed = std::max(worst_violation_fixed, -std::min((p.c * xq - p.b).minCoeff(), (xq - box.lower).cwiseMin(box.upper - xq).minCoeff()));
+    worst_violation_float = std::max(worst_violation_float, -std::min((p.c.topRows(16) * xf - p.b.head(16)).minCoeff(), (xf - box.lower).cwiseMin(box.upper - xf).minCoeff()));
+    worst_violation_fixed = std::max(worst_violation_fixed, -std::min((p.c.topRows(16) * xq - p.b.head(16)).minCoeff(), (xq - box.lower).cwiseMin(box.upper - xq).minCoeff()));
     if (trial % 2 == 0) continue;  // the short row's problems: the solution's sensitivity is not the bound below
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 7, 7>> eig(p.h);
     const double scale = eig.eigenvalues().maxCoeff() / eig.eigenvalues().minCoeff() * (1.0 + xd.cwiseAbs().maxCoeff());

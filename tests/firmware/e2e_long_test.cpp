@@ -43,7 +43,19 @@ TEST_GROUP(E2eLong){};
 
 TEST(E2eLong, Crc16CcittFalseCheckValues) {
   check_crc_examples(crc16_ccitt_false, 0x29B1, 0x84C0, 0x1D0F, 0xD374);
-  // The nibble table against the bit-serial definition.
+  // The table-free byte step against the bit-serial definition: every high byte of the register (its low
+  // byte only shifts up) with four low bytes, every input byte; then whole random messages.
+  int mismatches = 0;
+  for (unsigned high = 0; high < 256; ++high) {
+    for (const unsigned low : {0x00u, 0xFFu, 0x5Au, 0xA5u}) {
+      for (unsigned byte = 0; byte < 256; ++byte) {
+        const auto reg = static_cast<std::uint16_t>(high << 8u | low);
+        const auto in = static_cast<std::uint8_t>(byte);
+        mismatches += crc16_update(reg, &in, 1) != crc16_bits(reg, in, 8) ? 1 : 0;
+      }
+    }
+  }
+  LONGS_EQUAL(0, mismatches);
   std::mt19937 rng(5);
   for (int trial = 0; trial < 200; ++trial) {
     std::uint8_t data[64];

@@ -3,7 +3,9 @@
 // read at 1 kHz, the rotation between the interpolated and the true orientation and the angular velocity
 // error stay within the Hermite's error (T^4 / 384 of the curve's fourth derivative, (w / 2)^4: 2e-13 rad
 // here) plus the scalar's rounding, in double and Q31.32; a knot given as -q (the same rotation) turns the
-// same way; past the newest knot the orientation holds, at rest.
+// same way. Past the newest knot the orientation brakes: omega_d falls from the knot's to zero within
+// |omega| / alpha about the knot's axis, the angular acceleration within 5 % of alpha, and it comes to rest
+// turned by 2 atan(|omega|^2 / (4 alpha)) (the closed form of the normalised quadratic), then holds.
 #include <cmath>
 #include <cstdio>
 
@@ -17,6 +19,7 @@ namespace {
 using V3 = ntoa::Vector3<double>;
 const V3 kAxis = V3(1.0, 2.0, 2.0) / 3.0;
 constexpr double kRateRadps = 2.0;
+constexpr double kAlphaRadps2 = 10.0;
 
 // The rotation by w t about n (in the world) after a fixed one of 1 rad about x, whose axis is not n's:
 // q(t) = (cos(w t / 2), sin(w t / 2) n) q0.
@@ -50,7 +53,7 @@ struct Errors {
 // `flip` sends every other knot as -q.
 template <typename Scalar>
 Errors steady_rotation_errors(bool flip) {
-  ntoa::OrientationInterpolator<Scalar, 4> interp;
+  ntoa::OrientationInterpolator<Scalar, 4> interp(ntoa::ScalarTraits<Scalar>::from_double(kAlphaRadps2));
   interp.start(ntoa::quaternion_cast<Scalar>(steady(0.0)), 0);
   Errors worst;
   const std::uint64_t planner_us = 10000, lead_us = 30000;
@@ -87,14 +90,37 @@ TEST(OrientationInterpolator, FollowsASteadyRotationWithinTheHermiteErrorAndRoun
   CHECK(flipped.angle_rad < 1e-12);
 }
 
-TEST(OrientationInterpolator, PastTheNewestKnotTheOrientationHoldsAtRest) {
-  ntoa::OrientationInterpolator<double, 4> interp;
-  interp.start(steady(0.0), 0);
-  interp.add({10000, steady(0.01), kRateRadps * kAxis}, 0);
-  const auto at_knot = interp.at(10000);
-  CHECK(angle_between(at_knot.q, steady(0.01)) < 1e-15);
-  CHECK((at_knot.angular_velocity_radps - kRateRadps * kAxis).norm() < 1e-12);
-  const auto later = interp.at(50000);
-  CHECK(angle_between(later.q, steady(0.01)) < 1e-15);
-  CHECK(later.angular_velocity_radps.norm() == 0.0);
+TEST(OrientationInterpolator, PastTheNewestKnotTheOrientationBrakesToRestWithinItsAccelerationLimit) {
+  for (const double rate : {kRateRadps, 3.0}) {
+    ntoa::OrientationInterpolator<double, 4> interp(kAlphaRadps2);
+    interp.start(steady(0.0), 0);
+    const V3 omega = rate * kAxis;
+    interp.add({10000, steady(0.01), omega}, 0);
+    const auto at_knot = interp.at(10000);
+    CHECK(angle_between(at_knot.q, steady(0.01)) < 1e-15);
+    CHECK((at_knot.angular_velocity_radps - omega).norm() < 1e-12);
+    // Read every 0.1 ms from the knot until well past the stop.
+    const double stop_s = rate / kAlphaRadps2;
+    V3 previous = omega;
+    double worst_acceleration = 0, worst_off_axis = 0, stopped_at_s = -1;
+    for (std::uint64_t now = 10100; now <= 10000 + static_cast<std::uint64_t>(2e6 * stop_s); now += 100) {
+      const auto r = interp.at(now);
+      CHECK(std::abs(r.q.squared_norm() - 1.0) < 1e-14);
+      worst_acceleration = std::max(worst_acceleration, (r.angular_velocity_radps - previous).norm() / 1e-4);
+      worst_off_axis = std::max(worst_off_axis, r.angular_velocity_radps.cross(kAxis).norm());
+      if (stopped_at_s < 0 && r.angular_velocity_radps.norm() == 0.0) stopped_at_s = static_cast<double>(now - 10000) * 1e-6;
+      previous = r.angular_velocity_radps;
+    }
+    const auto rest = interp.at(10000 + 10000000);
+    const double turned = angle_between(rest.q, steady(0.01)), expected = 2.0 * std::atan(rate * rate / (4.0 * kAlphaRadps2));
+    std::printf("\n  braking from %.1f rad/s at %.0f rad/s^2: at rest after %.4f s (|omega| / alpha %.4f s), worst angular acceleration %.3f rad/s^2, "
+                "turned %.6f rad (closed form %.6f, constant deceleration %.6f), off-axis %.1e rad/s",
+                rate, kAlphaRadps2, stopped_at_s, stop_s, worst_acceleration, turned, expected, rate * stop_s / 2, worst_off_axis);
+    CHECK(stopped_at_s >= stop_s - 1e-9 && stopped_at_s <= stop_s + 1e-4 + 1e-9);
+    CHECK(worst_acceleration <= 1.05 * kAlphaRadps2);
+    CHECK(worst_acceleration >= 0.95 * kAlphaRadps2);  // it brakes at the limit, not more gently
+    CHECK(std::abs(turned - expected) < 1e-12);
+    CHECK(worst_off_axis < 1e-12);
+    CHECK(rest.angular_velocity_radps.norm() == 0.0);
+  }
 }

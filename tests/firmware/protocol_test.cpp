@@ -23,6 +23,16 @@ TEST_GROUP(Protocol){};
 
 TEST(Protocol, Crc8SaeJ1850CheckValues) {
   check_crc_examples([](const std::uint8_t* d, std::size_t n) { return crc8_sae_j1850(d, n); }, 0x4B, 0x59, 0x74, 0x37);
+  // The two nibble tables' byte step against the bit-serial definition, for every register and byte.
+  int mismatches = 0;
+  for (unsigned reg = 0; reg < 256; ++reg) {
+    for (unsigned byte = 0; byte < 256; ++byte) {
+      const auto in = static_cast<std::uint8_t>(byte);
+      const auto expected = crc_shift<std::uint8_t, kCrc8Poly>(static_cast<std::uint8_t>(reg ^ byte), 8);
+      mismatches += crc8_update(static_cast<std::uint8_t>(reg), &in, 1) != expected ? 1 : 0;
+    }
+  }
+  LONGS_EQUAL(0, mismatches);
 }
 
 TEST(Protocol, E2eDetectsEveryFaultClass) {

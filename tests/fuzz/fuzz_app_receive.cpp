@@ -6,7 +6,9 @@
 // controller is not OPERATIONAL. An input whose first byte is odd runs the loop on the bus's inputs
 // (finish_cycle(cell): app/cell_inputs.hpp), and the attacker also sends TASK_SETPOINT and OBSTACLE_UPDATE
 // frames with a valid CRC-16 and arbitrary fields; while the inputs reduce the speed every command stays
-// within the fraction of its limit.
+// within the fraction of its limit. If its second bit is set too, the loop runs the pose task (m = 6, no
+// escape: its scheme's kappa is 0) and each TASK_SETPOINT's orientation fields reach CellInputs' pose
+// checks as well.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -22,7 +24,8 @@
 
 namespace {
 
-using Loop = ntoa::app::ControlLoop<ntoa::Pa10Model<double>, 1>;
+template <int TaskDim>
+using LoopOf = ntoa::app::ControlLoop<ntoa::Pa10Model<double>, 1, TaskDim>;
 using Bus = ntoa::hal::LoopbackBus<9, 64>;
 constexpr int kAttacker = 8;
 constexpr int kMaxCycles = 48;
@@ -78,6 +81,7 @@ void send_protected_state(Input& in, ntoa::hal::CanPort& port, std::uint64_t cyc
 }
 
 // The attacker's port hears the controller too: check every command it sent this cycle.
+template <typename Loop>
 void check_commands(ntoa::hal::CanPort& port, const Loop& loop, const ntoa::Vector<double, 7>& limit) {
   ntoa::hal::CanFrame f;
   while (port.receive(f) == ntoa::hal::CanStatus::ok) {
@@ -124,21 +128,24 @@ ntoa::app::CellPolicy<double> fuzz_cell_policy() {
 }
 
 // While the inputs reduce the speed, no joint's command exceeds the fraction of its limit.
+template <typename Loop>
 void check_reduced_speed(const Loop& loop, const ntoa::Vector<double, 7>& limit, double fraction) {
   if (loop.state() != ntoa::app::LoopState::operational || loop.cell_verdict() != ntoa::app::CellVerdict::reduced_speed) return;
   for (int j = 0; j < 7; ++j) NTOA_FUZZ_CHECK(std::fabs(loop.last_command()(j)) <= fraction * limit(j) * (1 + 1e-12));
 }
 
-}  // namespace
-
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+// One input's cycles, the loop running the task of dimension TaskDim (the pose task on the bus's inputs only).
+template <int TaskDim>
+void run_input(const std::uint8_t* data, std::size_t size, bool from_bus) {
+  using Loop = LoopOf<TaskDim>;
   static Bus bus;
   bus = Bus{};
   CycleClock clock;
   Loop loop(bus.port(0), clock);
   ntoa::ObstacleSet<double, 1> obstacles;
   obstacles.add(ntoa::paper_window_obstacle());
-  const auto params = ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::kPaperKappa, ntoa::paper_escape_profile());
+  const double kappa = TaskDim == ntoa::kPoseTask ? 0.0 : ntoa::kPaperKappa;
+  const auto params = ntoa::SchemeParams<double>::ntoa(10, 10, kappa, ntoa::paper_escape_profile());
   const auto model = ntoa::pa10_model<double>();
   NTOA_FUZZ_CHECK(loop.configure(model, params, obstacles, ntoa::app::LoopConfig{}) == ntoa::ConfigStatus::ok);
   alignas(ntoa::sim::DriveEmulator) static unsigned char storage[7][sizeof(ntoa::sim::DriveEmulator)];
@@ -152,9 +159,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   ntoa::hal::CanPort& attacker = bus.port(kAttacker);
   Input in(data, size);
-  const ntoa::Vector3<double> r_d = ntoa::paper_circle().position_m(0.0);
-  const bool from_bus = size > 0 && (data[0] & 1u) != 0;
-  Loop::Cell cell(fuzz_cell_policy());
+  typename Loop::Cell cell(fuzz_cell_policy());
   for (int cycle = 0; cycle < kMaxCycles && !in.empty(); ++cycle) {
     clock.advance(1000);
     bus.advance();
@@ -170,8 +175,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (from_bus) {
       loop.finish_cycle(cell, 0.001);
       check_reduced_speed(loop, model.joint_velocity_max_radps, cell.reduced_speed_fraction());
-    } else {
-      loop.finish_cycle(r_d, ntoa::Vector3<double>::Zero(), 0.001);
+    } else if constexpr (TaskDim == ntoa::kPositionTask) {
+      loop.finish_cycle(ntoa::paper_circle().position_m(0.0), ntoa::Vector3<double>::Zero(), 0.001);
     }
     check_commands(attacker, loop, model.joint_velocity_max_radps);
     for (auto* d : drives) {
@@ -180,5 +185,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   }
   for (auto* d : drives) d->~DriveEmulator();
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const bool from_bus = size > 0 && (data[0] & 1u) != 0;
+  if (from_bus && (data[0] & 2u) != 0) run_input<ntoa::kPoseTask>(data, size, true);
+  else run_input<ntoa::kPositionTask>(data, size, from_bus);
   return 0;
 }

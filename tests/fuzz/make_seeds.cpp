@@ -94,6 +94,8 @@ void frame_seeds(const std::string& dir) {
   write(dir + "/recorded_bus", recorded_bus_stream(12));
 }
 
+Bytes cell_seed(bool pose);
+
 void app_seeds(const std::string& dir) {
   using namespace ntoa::protocol;
   write(dir + "/quiet", Bytes(40, 0));  // op 0: nothing injected, the loop runs
@@ -116,10 +118,19 @@ void app_seeds(const std::string& dir) {
   write(dir + "/silence", Bytes{0x08, 0x18, 0x00, 0x08, 0x00, 0x00, 0x00, 0x00});
   // The loop on the bus's inputs (first byte odd): each cycle one protected cell frame (op 0x41), a
   // setpoint at the paper's start or a point obstacle 0.2 m beside it, then the SYNC byte and the counter.
+  // The pose task's seed (first byte 0x43: its bit 1 set) has three frames in its first cycle, and its
+  // setpoints carry the identity orientation (a unit quaternion, 2^30 in w) at rest.
+  write(dir + "/cell_frames", cell_seed(false));
+  write(dir + "/cell_pose_frames", cell_seed(true));
+}
+
+Bytes cell_seed(bool pose) {
+  using namespace ntoa::protocol;
   Bytes cell;
   for (int c = 0; c < 24; ++c) {
     const bool setpoint = c % 2 == 0;
-    cell.push_back(0x41);
+    if (pose && c == 0) cell.push_back(0x43);
+    else if (!pose || c > 2) cell.push_back(0x41);
     cell.push_back(setpoint ? 1 : 0);
     std::uint8_t payload[kTaskSetpointBytes] = {};
     const ntoa::Vector3<double> tool(0.0212, 0.0, 1.2446), point(0.0212, 0.2, 1.2446);
@@ -128,6 +139,7 @@ void app_seeds(const std::string& dir) {
       w.sequence = static_cast<std::uint16_t>(c);
       w.lead_us = 2000;
       for (int i = 0; i < 3; ++i) w.position_q28[i] = cell_wire_q28(tool(i));
+      if (pose) w.orientation_q30[0] = 1 << 30;
       encode_task_setpoint(w, payload);
     } else {
       ObstacleUpdateWire w;
@@ -140,7 +152,7 @@ void app_seeds(const std::string& dir) {
     cell.push_back(0x00);                           // this cycle's SYNC
     cell.push_back(static_cast<std::uint8_t>(c));  // the counter
   }
-  write(dir + "/cell_frames", cell);
+  return cell;
 }
 
 void step_seeds(const std::string& dir) {

@@ -13,7 +13,7 @@ using namespace ntoa::sim;
 
 TEST_GROUP(CellBus){};
 
-// A point moving into the tool at 0.3 m/s (PA10, Panda) and a sphere crossing the PA10's circle at 0.1 m/s:
+// A point moving into the tool at 0.3 m/s and a sphere crossing the circle at 0.1 m/s, PA10 and Panda:
 // with the damper, told each obstacle's position and velocity by the perception at 100 Hz and its path by
 // the planner at 100 Hz, NTOA keeps d_m >= d_s - margin (in fact >= d_s), in double and in Q31.32; MVN and
 // the paper's escape, which do not know the motion, come within 6 mm (or touch).
@@ -143,4 +143,30 @@ TEST(CellBus, PoseSetpointsAt100HzTrackWithinTwiceTheDirectRunsError) {
   }
   CHECK(bus.min_distance_m > sc.safety_distance_m);
   LONGS_EQUAL(1000, bus.bus.setpoints_accepted);
+}
+
+// A fixture the perception does not report ("perceived": false) beside the moving point: the controller
+// avoids it from its configuration, it never goes stale, and the perception sends the moving point's
+// updates only (both rates 100 Hz).
+TEST(CellBus, AFixtureThePerceptionDoesNotReportNeverGoesStale) {
+  Scenario sc;
+  std::string error;
+  const bool parsed = parse_scenario(R"({"extends": "point", "avoidance": "damper", "setpoint_rate_hz": 100, "obstacle_rate_hz": 100,
+      "obstacles": [{"type": "point", "position_m": [0.0212132, -0.25, 1.2446093],
+                     "motion": {"type": "waypoints", "points": [[0, 0.0212132, -0.25, 1.2446093], [1, 0.0212132, 0.05, 1.2446093]]}},
+                    {"type": "point", "position_m": [-0.29, -0.06, 0.72], "perceived": false}]})",
+                                     "fixture", sc, error);
+  STRCMP_EQUAL("", error.c_str());
+  CHECK_TRUE(parsed);
+  RunOptions o;
+  o.mode = Mode::discrete;
+  o.bus = Bus::loopback;
+  o.avoidance = ntoa::AvoidanceMode::damper;
+  const RunResult r = run_simulation(sc, o);
+  std::printf("\n  moving point and a fixture: outcome %s, d_m %.4f m, %ld of %ld updates taken", to_string(r.outcome), r.min_distance_m,
+              r.bus.obstacle_updates_accepted, r.bus.obstacle_updates_sent);
+  CHECK_TRUE(r.outcome == Outcome::ok);
+  LONGS_EQUAL(1001, r.bus.obstacle_updates_sent);  // one obstacle's, at 100 Hz over 10 s
+  LONGS_EQUAL(r.bus.obstacle_updates_sent, r.bus.obstacle_updates_accepted);
+  CHECK(r.min_distance_m >= sc.damper.safe_m - r.clearance_margin.margin_m);
 }

@@ -67,7 +67,17 @@ expect_error "setpoint_rate_hz: faster than the control rate" run --scenario "$m
 echo '{"extends": "point", "setpoint_rate_hz": 200}' > "$tmp/fast_planner.json"
 expect_error "setpoint_rate_hz: 200 is not in \[50, 100\] Hz" run --scenario "$tmp/fast_planner.json"
 echo '{"extends": "point", "obstacles": [{"type": "point", "position_m": [1, 0, 1]}, {"type": "point", "position_m": [0, 1, 1]}], "obstacle_rate_hz": 100}' > "$tmp/busy_perception.json"
-expect_error "obstacle_rate_hz: 2 obstacles at 100 Hz are 200 updates/s, beyond the bus budget of 100/s" run --scenario "$tmp/busy_perception.json"
+expect_error "obstacle_rate_hz: 2 perceived obstacles at 100 Hz are 200 updates/s, beyond the bus budget of 100/s" run --scenario "$tmp/busy_perception.json"
+# A fixture ("perceived": false) is not reported, so it takes no bus budget; a moving one must be perceived.
+echo '{"extends": "point", "obstacles": [{"type": "point", "position_m": [1, 0, 1]}, {"type": "point", "position_m": [0, 1, 1], "perceived": false}], "obstacle_rate_hz": 100, "setpoint_rate_hz": 100}' > "$tmp/fixture.json"
+echo '{"extends": "point", "obstacle_rate_hz": 100}' > "$tmp/perception_only.json"
+expect_error "obstacle_rate_hz: needs setpoint_rate_hz on a bus" run --scenario "$tmp/perception_only.json" --bus loopback
+if run_sim run --scenario "$tmp/fixture.json" --bus loopback > "$tmp/fixture.txt" 2>&1; then pass "a fixture beside a perceived obstacle runs at 100 updates/s"
+else fail "fixture run: $(cat "$tmp/fixture.txt")"; fi
+echo '{"extends": "point", "obstacles": [{"type": "point", "position_m": [1, 0, 1], "perceived": false, "motion": {"type": "linear", "velocity_mps": [0, 0.1, 0]}}]}' > "$tmp/unseen_mover.json"
+expect_error "obstacles\[0\].perceived: a moving obstacle is known only from the perception (false is for a fixture)" run --scenario "$tmp/unseen_mover.json"
+echo '{"extends": "point", "obstacles": [{"type": "point", "position_m": [1, 0, 1], "perceived": 0}]}' > "$tmp/perceived_number.json"
+expect_error "obstacles\[0\].perceived: expected true or false" run --scenario "$tmp/perceived_number.json"
 echo '{"extends": "point", "obstacles": [{"type": "point", "position_m": [1, 0, 1], "motion": {"type": "spiral"}}]}' > "$tmp/spiral.json"
 expect_error "obstacles\[0\].motion.type: unknown motion 'spiral' (linear, waypoints)" run --scenario "$tmp/spiral.json"
 echo '{"extends": "point", "obstacles": [{"type": "point", "position_m": [1, 0, 1], "motion": {"type": "waypoints", "points": [[1, 1, 0, 1], [0.5, 1, 0, 1]]}}]}' > "$tmp/backwards.json"

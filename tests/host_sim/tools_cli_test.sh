@@ -91,6 +91,8 @@ expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario 
 # --inputs bus (issue 20): either task (the pose task's knots carry q_d), the obstacles a frame can describe.
 expect_error "--inputs: bux not in {scenario,bus}" "$controller" --can vcan0 --scenario point --inputs bux
 expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario "$scratch/iiwa_pose.json" --inputs bus
-expect_error "--inputs bus: a window cannot be reported over the bus (point, segment, sphere, capsule)" "$controller" --can ntoa-none0 --scenario window --inputs bus
+expect_error "--inputs bus: obstacles\[0\]: a window cannot be reported over the bus (point, segment, sphere, capsule); \"perceived\": false makes it a fixture" "$controller" --can ntoa-none0 --scenario window --inputs bus
+printf '%s' '{"extends": "window", "obstacles": [{"type": "window_z", "z_m": 1.15, "x_m": [-0.45, 0.14], "y_m": [-0.25, 0.17], "perceived": false}]}' > "$scratch/window_fixture.json"
+expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario "$scratch/window_fixture.json" --inputs bus
 expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario point --inputs bus
 finish

@@ -169,26 +169,47 @@ check_arm_run() {
 # into the PA10's tool, the damper told its velocity. The run equals its loopback run (d_m against the true
 # motion, the largest MAV), the controller took every setpoint and update sent and refused none, and the
 # cell's frames decode from candump with every E2E check passing. Then the perception falls silent at 2 s:
-# SAFE_STOP (obstacle_stale) at the loopback run's time, no unsafe command.
+# SAFE_STOP (obstacle_stale) at the loopback run's time, no unsafe command; and the planner at 2 s: the
+# reference holds, then SAFE_STOP (setpoint_stale) at the loopback run's time, no unsafe command. Last the
+# Panda's pose task from the planner's knots (q_d and omega_d in each): the loopback run's d_m and MAV of e
+# and e_o.
 cell_scene() {
-  cell_rate=$rate; [ "$rate" -gt 100 ] && cell_rate=100
   printf '{"name": "moving_point", "extends": "point", "avoidance": "damper", "obstacles": [{"type": "point", "position_m": [0.0212132, -0.25, 1.2446093], "motion": {"type": "waypoints", "points": [[0, 0.0212132, -0.25, 1.2446093], [1, 0.0212132, 0.05, 1.2446093]]}}], "setpoint_rate_hz": %s, "obstacle_rate_hz": %s}' "$cell_rate" "$cell_rate"
 }
+cell_pose_scene() {
+  printf '{"name": "pose_setpoints", "robot": "panda", "task": "pose", "path": {"radius_m": 0.1}, "obstacles": [{"type": "point", "position_m": [-0.002, 0.074, 0.67]}], "setpoint_rate_hz": %s, "obstacle_rate_hz": %s}' "$cell_rate" "$cell_rate"
+}
+# run_cell_pair NAME SCENE [ntoa-sim options]: the loopback run, then ntoa-sim over vcan beside the
+# controller (--inputs bus); sets ctl and simrc.
 run_cell_pair() {
-  name=$1; shift
-  "$bin/ntoa-sim" run --scenario "$out/cell.json" --mode discrete --rate "$rate" --bus loopback "$@" --json "$out/${name}_loopback.json" > "$out/${name}_loopback.txt" 2>&1
-  "$bin/ntoa-sim" run --scenario "$out/cell.json" --rate "$rate" --bus socketcan --can vcan0 "$@" --json "$out/${name}_sim.json" > "$out/${name}_sim.txt" 2>&1 &
+  name=$1; scene_file=$2; shift 2
+  "$bin/ntoa-sim" run --scenario "$scene_file" --mode discrete --rate "$rate" --bus loopback "$@" --json "$out/${name}_loopback.json" > "$out/${name}_loopback.txt" 2>&1
+  "$bin/ntoa-sim" run --scenario "$scene_file" --rate "$rate" --bus socketcan --can vcan0 "$@" --json "$out/${name}_sim.json" > "$out/${name}_sim.txt" 2>&1 &
   sim=$!
   wait_for_line "$out/${name}_sim.txt" "waiting for the controller's SYNC" "$sim" || echo "  ntoa-sim did not start: $(cat "$out/${name}_sim.txt")"
-  "$bin/ntoa-controller" --can vcan0 --scenario "$out/cell.json" --inputs bus --filter --rate "$rate" --lockstep --lockstep-timeout 2 --linger 0.1 \
+  "$bin/ntoa-controller" --can vcan0 --scenario "$scene_file" --inputs bus --filter --rate "$rate" --lockstep --lockstep-timeout 2 --linger 0.1 \
     --report "$out/${name}_controller.json" 2> "$out/${name}_controller.txt"
   ctl=$?
   wait "$sim"; simrc=$?
 }
+# check_cell_silence NODE FAULT: NODE silent from 2 s stops the controller (rc 3) with FAULT at the
+# loopback run's time, no unsafe command.
+check_cell_silence() {
+  node=$1; expected=$2
+  run_cell_pair "cell_${node}_silence" "$out/cell.json" --silence "$node@2"
+  fault=$(field fault "$out/cell_${node}_silence_controller.json"); unsafe=$(field unsafe_commands "$out/cell_${node}_silence_sim.json")
+  stop=$(field safe_stop_at_s "$out/cell_${node}_silence_sim.json"); stop_lb=$(field safe_stop_at_s "$out/cell_${node}_silence_loopback.json")
+  if [ "$ctl" -eq 3 ] && [ "$fault" = "$expected" ] && [ "$unsafe" = "0" ] && [ -n "$stop" ] && [ "$stop" = "$stop_lb" ]; then
+    pass "$node silent from 2 s over vcan: controller SAFE_STOP ($expected) at t = $stop s as in the loopback run, unsafe = 0"
+  else
+    fail "$node silence over vcan: rc=$ctl fault=$fault unsafe=$unsafe stop=$stop (loopback $stop_lb) $(cat "$out/cell_${node}_silence_controller.txt")"
+  fi
+}
 check_cell_run() {
+  cell_rate=$rate; [ "$rate" -gt 100 ] && cell_rate=100
   cell_scene > "$out/cell.json"
   start_candump "$out/candump_cell_probed.log" || fail "candump did not start recording"
-  run_cell_pair cell
+  run_cell_pair cell "$out/cell.json"
   stop_candump "$out/candump_cell_probed.log" "$out/candump_cell.log"
   d=$(field min_distance_m "$out/cell_sim.json"); d_lb=$(field min_distance_m "$out/cell_loopback.json")
   mav=$(max_of mav_error_m "$out/cell_sim.json"); mav_lb=$(max_of mav_error_m "$out/cell_loopback.json")
@@ -200,22 +221,32 @@ check_cell_run() {
   refused=$(echo "$inputs" | sed -n 's/.*"rejected": *{\([^}]*\)}.*/\1/p' | grep -o ': *[0-9]*' | tr -d ': ' | awk '{ n += $1 } END { print n + 0 }')
   "$bin/ntoa-candecode" log "$out/candump_cell.log" --json "$out/candump_cell_decoded.json" > /dev/null; decoded=$?
   logged=$(sed -n 's/.*"TASK_SETPOINT": *\([0-9]*\).*/\1/p' "$out/candump_cell_decoded.json")
+  logged_updates=$(sed -n 's/.*"OBSTACLE_UPDATE": *\([0-9]*\).*/\1/p' "$out/candump_cell_decoded.json")
   if [ "$ctl" -eq 0 ] && [ "$simrc" -eq 0 ] && [ "$unsafe" = "0" ] && [ -n "$sent" ] && [ "$sent" -gt 0 ] && [ "$taken" = "$sent" ] &&
-     [ "$taken_updates" = "$updates" ] && [ "$refused" = "0" ] && [ "$decoded" -eq 0 ] && [ "$logged" = "$sent" ] &&
+     [ "$taken_updates" = "$updates" ] && [ "$refused" = "0" ] && [ "$decoded" -eq 0 ] && [ "$logged" = "$sent" ] && [ "$logged_updates" = "$updates" ] &&
      awk -v d="$d" -v e="$d_lb" -v a="$mav" -v b="$mav_lb" '
        function same(x, y) { return x <= y * (1 + 1e-6) && x >= y * (1 - 1e-6) }
        BEGIN { exit !(same(d, e) && same(a, b)) }'; then
-    pass "cell inputs over vcan (lock-step, --inputs bus): d_m = $d m against the true motion, max MAV = $mav m, the loopback run's; $taken of $sent setpoints and $taken_updates of $updates updates taken, 0 refused; candump decodes them, every E2E check passing"
+    pass "cell inputs over vcan (lock-step, --inputs bus): d_m = $d m against the true motion, max MAV = $mav m, the loopback run's; $taken of $sent setpoints and $taken_updates of $updates updates taken, 0 refused; candump decodes all of them, every E2E check passing"
   else
-    fail "cell inputs over vcan: controller rc=$ctl sim rc=$simrc d_m=$d (loopback $d_lb) MAV=$mav (loopback $mav_lb) setpoints $taken/$sent updates $taken_updates/$updates refused=$refused decode rc=$decoded logged=$logged unsafe=$unsafe $(cat "$out/cell_sim.txt" "$out/cell_controller.txt")"
+    fail "cell inputs over vcan: controller rc=$ctl sim rc=$simrc d_m=$d (loopback $d_lb) MAV=$mav (loopback $mav_lb) setpoints $taken/$sent updates $taken_updates/$updates refused=$refused decode rc=$decoded logged=$logged/$logged_updates unsafe=$unsafe $(cat "$out/cell_sim.txt" "$out/cell_controller.txt")"
   fi
-  run_cell_pair cell_silence --silence perception@2
-  fault=$(field fault "$out/cell_silence_controller.json"); unsafe=$(field unsafe_commands "$out/cell_silence_sim.json")
-  stop=$(field safe_stop_at_s "$out/cell_silence_sim.json"); stop_lb=$(field safe_stop_at_s "$out/cell_silence_loopback.json")
-  if [ "$ctl" -eq 3 ] && [ "$fault" = "obstacle_stale" ] && [ "$unsafe" = "0" ] && [ -n "$stop" ] && [ "$stop" = "$stop_lb" ]; then
-    pass "perception silent from 2 s over vcan: controller SAFE_STOP (obstacle_stale) at t = $stop s as in the loopback run, unsafe = 0"
+  check_cell_silence perception obstacle_stale
+  check_cell_silence planner setpoint_stale
+  cell_pose_scene > "$out/cell_pose.json"
+  run_cell_pair cell_pose "$out/cell_pose.json"
+  d=$(field min_distance_m "$out/cell_pose_sim.json"); d_lb=$(field min_distance_m "$out/cell_pose_loopback.json")
+  mav=$(max_of mav_error_m "$out/cell_pose_sim.json"); mav_lb=$(max_of mav_error_m "$out/cell_pose_loopback.json")
+  turn=$(max_of mav_orientation_error_rad "$out/cell_pose_sim.json"); turn_lb=$(max_of mav_orientation_error_rad "$out/cell_pose_loopback.json")
+  sent=$(field setpoints_sent "$out/cell_pose_sim.json"); unsafe=$(field unsafe_commands "$out/cell_pose_sim.json")
+  taken=$(json_object cell_inputs "$out/cell_pose_controller.json" | sed -n 's/.*"setpoints_accepted": *\([0-9]*\).*/\1/p')
+  if [ "$ctl" -eq 0 ] && [ "$simrc" -eq 0 ] && [ "$unsafe" = "0" ] && [ -n "$turn" ] && [ -n "$turn_lb" ] && [ -n "$sent" ] && [ "$sent" -gt 0 ] &&
+     [ "$taken" = "$sent" ] && awk -v d="$d" -v e="$d_lb" -v a="$mav" -v b="$mav_lb" -v o="$turn" -v p="$turn_lb" '
+       function same(x, y) { return x <= y * (1 + 1e-6) && x >= y * (1 - 1e-6) }
+       BEGIN { exit !(same(d, e) && same(a, b) && same(o, p)) }'; then
+    pass "the Panda's pose task from the planner's knots over vcan: d_m = $d m, max MAV e = $mav m, e_o = $turn rad, the loopback run's; $taken of $sent setpoints taken"
   else
-    fail "perception silence over vcan: rc=$ctl fault=$fault unsafe=$unsafe stop=$stop (loopback $stop_lb) $(cat "$out/cell_silence_controller.txt")"
+    fail "pose setpoints over vcan: controller rc=$ctl sim rc=$simrc d_m=$d (loopback $d_lb) MAV=$mav (loopback $mav_lb) e_o=$turn (loopback $turn_lb) setpoints $taken/$sent unsafe=$unsafe $(cat "$out/cell_pose_sim.txt" "$out/cell_pose_controller.txt")"
   fi
 }
 

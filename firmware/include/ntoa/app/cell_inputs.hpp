@@ -10,7 +10,8 @@
 // track predicts at its velocity until then).
 // The pose task's knots carry the orientation too (q_d, omega_d: orientation_interpolator.hpp), refused as
 // out_of_range unless q is of unit length (within 1e-3), |omega| within max_angular_speed_radps and the
-// turn from where its segment starts within that speed over the segment's time.
+// turn from where its segment starts within that speed over the segment's time; past the newest knot the
+// orientation brakes to rest at max_angular_acceleration_radps2, as the position does at its limit.
 // The time base is the loop's: cycles x period, in microseconds. No heap; bounded work per frame.
 #pragma once
 
@@ -59,6 +60,9 @@ struct CellPolicy {
   Scalar reduced_speed_fraction = lit<Scalar>(0.25);  // of every joint's velocity limit, while reduced
   Scalar max_obstacle_speed_mps = lit<Scalar>(5.0);   // faster reported obstacles are refused (out_of_range)
   Scalar max_angular_speed_radps = lit<Scalar>(3.0);  // the pose task's knots: a faster omega_d is refused (out_of_range)
+  // Past the newest knot the pose task's orientation brakes at this (the normalised curve's own curvature adds
+  // up to 4 % at 3 rad/s: orientation_interpolator.hpp).
+  Scalar max_angular_acceleration_radps2 = lit<Scalar>(10.0);
   // The slots perception reports (bit k: slot k). Each must be fresh: a perceived slot with no update yet
   // ages from the loop's entry into OPERATIONAL, so a perception that never reports stops the arm too.
   std::uint32_t perceived_slots = 0;
@@ -67,7 +71,7 @@ struct CellPolicy {
     return setpoints.is_valid() && setpoint_timeout_us > 0 && obstacle_age_limit_us > 0 &&
            obstacle_age_limit_us <= obstacle_timeout_us && obstacle_timeout_us <= ObstacleTrack<Scalar>::kMaxPredictionLimitUs &&
            reduced_speed_fraction > Scalar(0) && reduced_speed_fraction <= Scalar(1) && max_obstacle_speed_mps > Scalar(0) &&
-           max_angular_speed_radps > Scalar(0);
+           max_angular_speed_radps > Scalar(0) && max_angular_acceleration_radps2 > Scalar(0);
   }
 };
 
@@ -77,10 +81,18 @@ constexpr std::uint64_t kMaxSyncAgeCycles = 16;  // the oldest SYNC a cell frame
 // The pose task's part of CellInputs: the orientation of its knots (empty for the position task, so the
 // position task's inputs take no more memory).
 template <typename Scalar, int Knots, int TaskDim>
-class CellOrientation {};
+class CellOrientation {
+ protected:
+  explicit CellOrientation(const CellPolicy<Scalar>&) {}
+};
 template <typename Scalar, int Knots>
 class CellOrientation<Scalar, Knots, kPoseTask> {
  protected:
+  explicit CellOrientation(const CellPolicy<Scalar>& policy) : orientation_(policy.max_angular_acceleration_radps2) {}
+  OrientationInterpolator<Scalar, Knots>& orientation_interpolator() { return orientation_; }
+  const OrientationInterpolator<Scalar, Knots>& orientation_interpolator() const { return orientation_; }
+
+ private:
   OrientationInterpolator<Scalar, Knots> orientation_;
 };
 
@@ -88,7 +100,7 @@ template <typename Scalar, int MaxObstacles, int Knots = 4, int TaskDim = kPosit
 class CellInputs : private CellOrientation<Scalar, Knots, TaskDim> {
  public:
   explicit CellInputs(const CellPolicy<Scalar>& policy)
-      : policy_(policy), interpolator_(policy.setpoints), tracks_(make_tracks(policy.obstacle_timeout_us)) {}
+      : CellOrientation<Scalar, Knots, TaskDim>(policy), policy_(policy), interpolator_(policy.setpoints), tracks_(make_tracks(policy.obstacle_timeout_us)) {}
 
   static constexpr bool owns(std::uint32_t id) { return id == protocol::kTaskSetpointId || id == protocol::kObstacleUpdateId; }
   bool is_valid() const { return policy_.is_valid(); }
@@ -113,13 +125,13 @@ class CellInputs : private CellOrientation<Scalar, Knots, TaskDim> {
   template <int D = TaskDim, std::enable_if_t<D == kPoseTask, int> = 0>
   void start(const Vector3<Scalar>& tool_m, const UnitQuaternion<Scalar>& tool_q, std::uint64_t now_us) {
     start(tool_m, now_us);
-    this->orientation_.start(tool_q, now_us);
+    this->orientation_interpolator().start(tool_q, now_us);
   }
 
   TaskPoint<Scalar> reference(std::uint64_t now_us) { return interpolator_.at(now_us); }
   template <int D = TaskDim, std::enable_if_t<D == kPoseTask, int> = 0>
   OrientationPoint<Scalar> orientation(std::uint64_t now_us) {
-    return this->orientation_.at(now_us);
+    return this->orientation_interpolator().at(now_us);
   }
   bool tracked(int slot) const { return tracks_[idx(slot)].has_update(); }
   Obstacle<Scalar> obstacle(int slot, std::uint64_t now_us) const { return tracks_[idx(slot)].at(now_us); }
@@ -217,11 +229,11 @@ void CellInputs<Scalar, MaxObstacles, Knots, TaskDim>::take_setpoint(const hal::
   if constexpr (TaskDim == kPoseTask) {
     const OrientationKnot<Scalar> o{s.time_us, orientation_of(w.orientation_q30), vector_of(w.angular_velocity_q28)};
     const Scalar limit = policy_.max_angular_speed_radps;
-    if (!o.q.is_valid() || o.angular_velocity_radps.squaredNorm() > limit * limit || !this->orientation_.turn_within(o, cycle * period_us, limit)) {
+    if (!o.q.is_valid() || o.angular_velocity_radps.squaredNorm() > limit * limit || !this->orientation_interpolator().turn_within(o, cycle * period_us, limit)) {
       return static_cast<void>(count(CellReject::out_of_range));
     }
     if (!interpolator_.offer(s, cycle * period_us)) return;
-    this->orientation_.add(o, cycle * period_us);
+    this->orientation_interpolator().add(o, cycle * period_us);
   } else if (!interpolator_.offer(s, cycle * period_us)) {
     return;
   }

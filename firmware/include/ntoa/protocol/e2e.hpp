@@ -23,17 +23,23 @@ enum class E2eStatus : std::uint8_t {
 inline constexpr std::array<const char*, 6> kE2eStatusNames{{"ok", "ok_some_lost", "wrong_crc", "repeated", "wrong_sequence", "too_short"}};
 constexpr const char* to_string(E2eStatus s) { return enum_name(s, kE2eStatusNames); }
 
-constexpr std::uint8_t e2e_crc(std::uint16_t data_id, const std::uint8_t* payload, std::size_t length) {
+// The CRC register after the data id's two bytes: every frame of that id continues from it, so a sender
+// and a checker keep it instead of the id (two bytes and a call less per frame).
+constexpr std::uint8_t e2e_id_register(std::uint16_t data_id) {
   const std::uint8_t id[2] = {static_cast<std::uint8_t>(data_id & 0xFFu), static_cast<std::uint8_t>(data_id >> 8)};
-  std::uint8_t reg = crc8_update(kCrc8Init, id, 2);
-  reg = crc8_update(reg, payload + 1, length - 1);
-  return static_cast<std::uint8_t>(reg ^ kCrc8XorOut);
+  return crc8_update(kCrc8Init, id, 2);
+}
+constexpr std::uint8_t e2e_crc_from(std::uint8_t id_register, const std::uint8_t* payload, std::size_t length) {
+  return static_cast<std::uint8_t>(crc8_update(id_register, payload + 1, length - 1) ^ kCrc8XorOut);
+}
+constexpr std::uint8_t e2e_crc(std::uint16_t data_id, const std::uint8_t* payload, std::size_t length) {
+  return e2e_crc_from(e2e_id_register(data_id), payload, length);
 }
 
 // Sender side: writes the counter (then advances it, mod 16) and the CRC into payload[0..1].
 class E2eProtector {
  public:
-  explicit constexpr E2eProtector(std::uint16_t data_id) : data_id_(data_id) {}
+  explicit constexpr E2eProtector(std::uint16_t data_id) : id_register_(e2e_id_register(data_id)) {}
   void protect(std::uint8_t* payload, std::size_t length) {
     protect(payload, length, counter_);
     counter_ = static_cast<std::uint8_t>((counter_ + 1u) & 0x0Fu);
@@ -42,11 +48,11 @@ class E2eProtector {
   // so the receiver can tell how old a sample is (docs/protocol.md).
   void protect(std::uint8_t* payload, std::size_t length, std::uint8_t counter) const {
     payload[1] = static_cast<std::uint8_t>((payload[1] & 0xF0u) | (counter & 0x0Fu));
-    payload[0] = e2e_crc(data_id_, payload, length);
+    payload[0] = e2e_crc_from(id_register_, payload, length);
   }
 
  private:
-  std::uint16_t data_id_;
+  std::uint8_t id_register_;
   std::uint8_t counter_ = 0;
 };
 
@@ -82,17 +88,17 @@ class AliveCounter {
 // Receiver side: checks CRC and counter.
 class E2eChecker {
  public:
-  constexpr E2eChecker(std::uint16_t data_id, std::uint8_t max_delta) : data_id_(data_id), counter_(max_delta) {}
+  constexpr E2eChecker(std::uint16_t data_id, std::uint8_t max_delta) : id_register_(e2e_id_register(data_id)), counter_(max_delta) {}
 
   E2eStatus check(const std::uint8_t* payload, std::size_t length) {
     if (length < 2) return E2eStatus::too_short;
-    if (payload[0] != e2e_crc(data_id_, payload, length)) return E2eStatus::wrong_crc;
+    if (payload[0] != e2e_crc_from(id_register_, payload, length)) return E2eStatus::wrong_crc;
     return counter_.judge(payload[1] & 0x0Fu);
   }
   void resync() { counter_.resync(); }
 
  private:
-  std::uint16_t data_id_;
+  std::uint8_t id_register_;
   AliveCounter<16> counter_;
 };
 

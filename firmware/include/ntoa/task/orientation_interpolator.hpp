@@ -9,8 +9,13 @@
 //
 // Its knots keep step with the position interpolator's (SetpointInterpolator): the same start, an add()
 // after each accepted position knot with the same time and the same now, the same at(); so a pose knot is
-// accepted or refused as one. Past the newest knot the orientation holds that knot's, at rest (omega_d = 0:
-// the position brakes at its acceleration limit, the orientation stops at once).
+// accepted or refused as one. Past the newest knot the orientation brakes to rest, as the position does:
+// p(tau) = q + (tau - tau^2 / (2 T)) q_dot, normalised, with T = |omega| / alpha (the angular acceleration
+// limit), then holds where it came to rest. Before normalising that is a constant deceleration from omega to
+// zero (the cubic Hermite to q + q_dot T / 2 with zero end derivative is exactly this quadratic); the
+// normalised curve turns by 2 atan(|omega| T / 4) about omega's axis, against the constant deceleration's
+// |omega| T / 2 (0.7 % less at |omega| = 3 rad/s and alpha = 10 rad/s^2), and its angular acceleration
+// exceeds alpha by the normalisation's curvature, 4 % at that speed (the test measures both).
 #pragma once
 
 #include <array>
@@ -41,6 +46,9 @@ class OrientationInterpolator {
 
  public:
   using Reference = OrientationPoint<Scalar>;
+
+  // Past the newest knot the orientation brakes at max_angular_acceleration_radps2 (> 0).
+  explicit OrientationInterpolator(Scalar max_angular_acceleration_radps2) : alpha_(max_angular_acceleration_radps2) {}
 
   // The loop enters OPERATIONAL holding `q` (the tool's) at rest.
   void start(const UnitQuaternion<Scalar>& q, std::uint64_t now_us) {
@@ -83,7 +91,8 @@ class OrientationInterpolator {
     const OrientationKnot<Scalar>& a = knots_[static_cast<std::size_t>(k)];
     if (k + 1 < count_ && now_us >= a.time_us) return hermite(a, knots_[static_cast<std::size_t>(k) + 1], now_us);
     if (count_ == 0) return Reference{};
-    return {a.q, now_us <= a.time_us ? a.angular_velocity_radps : Vector3<Scalar>::Zero()};
+    if (now_us <= a.time_us) return {a.q, a.angular_velocity_radps};
+    return braking(a, now_us);
   }
 
  private:
@@ -102,7 +111,22 @@ class OrientationInterpolator {
     const Vector4 q0 = components(a.q), q1 = components(b.q);
     const Vector4 td0 = t * derivative(a.q, a.angular_velocity_radps), td1 = t * derivative(b.q, b.angular_velocity_radps);
     const Vector4 p = w.h00 * q0 + w.h10 * td0 + w.h01 * q1 + w.h11 * td1;
-    const Vector4 p_dot = (w.d00 * (q0 - q1) + w.d10 * td0 + w.d11 * td1) / t;
+    return normalised(p, (w.d00 * (q0 - q1) + w.d10 * td0 + w.d11 * td1) / t);
+  }
+  // From knot a (the newest, before now_us) to rest at the angular acceleration limit, then at rest.
+  Reference braking(const OrientationKnot<Scalar>& a, std::uint64_t now_us) const {
+    const Scalar speed = math::sqrt(a.angular_velocity_radps.squaredNorm());
+    if (!(speed > Scalar(0))) return {a.q, Vector3<Scalar>::Zero()};
+    const Scalar stop_s = speed / alpha_;
+    const std::uint64_t since_us = now_us - a.time_us;
+    const Scalar since_s = seconds_of_us<Scalar>(since_us < 10000000u ? since_us : 10000000u);
+    const Scalar tau = since_s < stop_s ? since_s : stop_s;
+    const Vector4 d = derivative(a.q, a.angular_velocity_radps);
+    const Scalar left = Scalar(1) - tau / stop_s;  // of the knot's rate
+    return normalised(components(a.q) + (tau * (Scalar(1) + left) / Scalar(2)) * d, left * d);
+  }
+  // The point p / |p| of the unit sphere and its angular velocity from p_dot.
+  static Reference normalised(const Vector4& p, const Vector4& p_dot) {
     const Scalar n2 = p.squaredNorm(), n = math::sqrt(n2);
     const Vector3<Scalar> pv(p(1), p(2), p(3)), dv(p_dot(1), p_dot(2), p_dot(3));
     Reference out;
@@ -120,6 +144,7 @@ class OrientationInterpolator {
     --count_;
   }
 
+  Scalar alpha_;
   std::array<OrientationKnot<Scalar>, Knots> knots_{};
   int count_ = 0;
 };

@@ -39,6 +39,9 @@ struct CellConfig {
   std::optional<Matrix3<double>> path_rotation;  // a pose task's desired tool orientation, if the path gives one
   std::vector<Obstacle<double>> obstacles;  // at t = 0 (a moving one with its velocity then)
   std::vector<ObstacleMotion> motions;      // obstacles[k] moves by motions[k] (none or still: it stays)
+  // obstacles[k] is reported by the perception when the cell has one ("perceived", default true); a fixture
+  // with "perceived": false is known from the configuration alone and never goes stale.
+  std::vector<bool> perceived;
   EscapeProfile<double> escape{0.20, 0.05, 2.0};
   double kappa = 1.0;
   double kp = 10.0;
@@ -61,6 +64,7 @@ struct CellConfig {
   Obstacle<double> obstacle_at(std::size_t k, double t_s) const {
     return k < motions.size() ? motions[k].at(obstacles[k], t_s) : obstacles[k];
   }
+  bool is_perceived(std::size_t k) const { return k >= perceived.size() || perceived[k]; }
   bool has_moving_obstacles() const {
     for (const auto& m : motions) {
       if (m.moves()) return true;
@@ -128,7 +132,8 @@ void read_cell_fields(const nlohmann::json& j, CellConfig& c);
 // The cell scenes (issue 20): a point moving at 0.3 m/s into the PA10's and the Panda's tool, a sphere
 // crossing the PA10's circle; the planner's setpoints and the perception's updates at 100 Hz over the bus,
 // the damper mode. Their scenario JSON (simulation fields included), or nullptr for another name.
-inline constexpr std::array<const char*, 3> kCellSceneNames{{"pa10_moving_point", "pa10_crossing_sphere", "panda_moving_point"}};
+inline constexpr std::array<const char*, 4> kCellSceneNames{{"pa10_moving_point", "pa10_crossing_sphere", "panda_moving_point",
+                                                             "panda_crossing_sphere"}};
 const char* cell_scene_text(const std::string& name);
 
 // `point`, `window`, a cell scene or a scenario file, for a controller: the simulation's fields are

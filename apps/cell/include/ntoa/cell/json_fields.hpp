@@ -44,6 +44,11 @@ inline double number(const json& j, const std::string& where) {
   return v;
 }
 
+inline bool boolean(const json& j, const std::string& where) {
+  if (!j.is_boolean()) throw FieldError(where + ": expected true or false");
+  return j.get<bool>();
+}
+
 inline double positive(const json& j, const std::string& where) {
   const double v = number(j, where);
   if (!(v > 0)) throw FieldError(where + ": must be > 0");
