@@ -449,3 +449,18 @@ TEST(CellInputs, APoseKnotCarriesItsOrientationOrIsRefusedAsOne) {
   DOUBLES_EQUAL(std::sin(half), at_knot.q.z, 1e-9);
   DOUBLES_EQUAL(0.5, at_knot.angular_velocity_radps(2), 1e-8);
 }
+
+// A policy that names its perceived slots keeps the others as configured fixtures: an update for one is
+// refused (unknown_slot) and the obstacle stays where configure() put it.
+TEST(CellInputs, AnUpdateForAFixtureSlotIsRefused) {
+  auto p = policy();
+  p.perceived_slots = 2u;  // slot 1 only: slot 0 is a fixture
+  CellRig r(p);
+  r.step();
+  const V3 configured = r.loop.controller().obstacles()[0].edges[0].a_m;
+  r.send_obstacle(r.point_update(V3(0.3, 0.6, 0.2), V3::Zero()));
+  r.step();
+  LONGS_EQUAL(1, r.cell.rejected(CellReject::unknown_slot));
+  LONGS_EQUAL(0, r.cell.obstacle_updates_accepted());
+  CHECK((r.loop.controller().obstacles()[0].edges[0].a_m - configured).norm() == 0.0);
+}

@@ -2,8 +2,8 @@
 // enumerating every active set (the KKT system of each solved with Eigen's FullPivLU, the one that is
 // primal and dual feasible kept: a strictly convex QP has exactly one), for small problems; and the KKT
 // conditions themselves (stationarity, primal and dual feasibility, complementarity: sufficient for a
-// convex QP) for 8 variables and 32 rows, and for the damper mode's size (8 variables, 18 rows, 16 simple
-// bounds). Also the factored form, infeasible constraints, the iteration cap, the warm start, and float and
+// convex QP) for 8 variables and 32 rows, and for the damper mode's problem (8 variables, 18 rows, 16 simple
+// bounds, in a solver of 32 rows). Also the factored form, infeasible constraints, the iteration cap, the warm start, and float and
 // Q31.32 against double (from H and g, and in the damper mode's factored forms with a box). A problem with
 // fewer rows than the solver holds passes its row count, as the controller does: one solver size per
 // variable count and scalar keeps this file's compile time (each size is a separate instantiation).

@@ -133,13 +133,20 @@ Bytes cell_seed(bool pose) {
     else if (!pose || c > 2) cell.push_back(0x41);
     cell.push_back(setpoint ? 1 : 0);
     std::uint8_t payload[kTaskSetpointBytes] = {};
-    const ntoa::Vector3<double> tool(0.0212, 0.0, 1.2446), point(0.0212, 0.2, 1.2446);
+    const ntoa::Vector3<double> tool = ntoa::paper_circle().position_m(0.0), point = tool + ntoa::Vector3<double>(0.0, 0.2, 0.0);
     if (setpoint) {
       TaskSetpointWire w;
       w.sequence = static_cast<std::uint16_t>(c);
       w.lead_us = 2000;
       for (int i = 0; i < 3; ++i) w.position_q28[i] = cell_wire_q28(tool(i));
-      if (pose) w.orientation_q30[0] = 1 << 30;
+      if (pose) {  // the tool's own orientation, turning about z at 0.5 rad/s: the knots' segments and, past the last, the braking run
+        ntoa::ChainPose<double, 7> chain;
+        ntoa::forward_kinematics(ntoa::pa10_model<double>(), ntoa::paper_initial_joints(), chain);
+        const auto q = ntoa::quaternion_of(chain.end_effector_rotation());
+        const double components[4] = {q.w, q.x, q.y, q.z};
+        for (int i = 0; i < 4; ++i) w.orientation_q30[i] = static_cast<std::int32_t>(std::llround(std::ldexp(components[i], kQuaternionFractionBits)));
+        w.angular_velocity_q28[2] = 1 << 27;
+      }
       encode_task_setpoint(w, payload);
     } else {
       ObstacleUpdateWire w;

@@ -223,6 +223,7 @@ check_cell_run() {
   logged=$(sed -n 's/.*"TASK_SETPOINT": *\([0-9]*\).*/\1/p' "$out/candump_cell_decoded.json")
   logged_updates=$(sed -n 's/.*"OBSTACLE_UPDATE": *\([0-9]*\).*/\1/p' "$out/candump_cell_decoded.json")
   if [ "$ctl" -eq 0 ] && [ "$simrc" -eq 0 ] && [ "$unsafe" = "0" ] && [ -n "$sent" ] && [ "$sent" -gt 0 ] && [ "$taken" = "$sent" ] &&
+     [ -n "$updates" ] && [ "$updates" -gt 0 ] && [ -n "$d" ] && [ -n "$mav" ] &&
      [ "$taken_updates" = "$updates" ] && [ "$refused" = "0" ] && [ "$decoded" -eq 0 ] && [ "$logged" = "$sent" ] && [ "$logged_updates" = "$updates" ] &&
      awk -v d="$d" -v e="$d_lb" -v a="$mav" -v b="$mav_lb" '
        function same(x, y) { return x <= y * (1 + 1e-6) && x >= y * (1 - 1e-6) }
@@ -241,6 +242,7 @@ check_cell_run() {
   sent=$(field setpoints_sent "$out/cell_pose_sim.json"); unsafe=$(field unsafe_commands "$out/cell_pose_sim.json")
   taken=$(json_object cell_inputs "$out/cell_pose_controller.json" | sed -n 's/.*"setpoints_accepted": *\([0-9]*\).*/\1/p')
   if [ "$ctl" -eq 0 ] && [ "$simrc" -eq 0 ] && [ "$unsafe" = "0" ] && [ -n "$turn" ] && [ -n "$turn_lb" ] && [ -n "$sent" ] && [ "$sent" -gt 0 ] &&
+     [ -n "$d" ] && [ -n "$d_lb" ] && [ -n "$mav" ] && [ -n "$mav_lb" ] &&
      [ "$taken" = "$sent" ] && awk -v d="$d" -v e="$d_lb" -v a="$mav" -v b="$mav_lb" -v o="$turn" -v p="$turn_lb" '
        function same(x, y) { return x <= y * (1 + 1e-6) && x >= y * (1 - 1e-6) }
        BEGIN { exit !(same(d, e) && same(a, b) && same(o, p)) }'; then

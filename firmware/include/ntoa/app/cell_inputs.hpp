@@ -37,7 +37,8 @@ namespace ntoa::app {
 // cycles cannot be told apart: the E2E counter's gap check is the guard there); out_of_range: a radius
 // below 0 or above kMaxObstacleRadius or a speed above max_obstacle_speed_mps, a lead of 0, a measurement
 // time after the cycle it arrives in or before the loop's start; unknown_slot: an obstacle
-// index beyond the loop's configured set (perception updates the obstacles configure() gave); wrong_shape: not a point, segment, sphere or capsule, or
+// index beyond the loop's configured set (perception updates the obstacles configure() gave), or a fixture's
+// (a slot outside perceived_slots, when the policy names any); wrong_shape: not a point, segment, sphere or capsule, or
 // a point-like shape whose b is not a; refused_update: not newer than the slot's last.
 enum class CellReject : std::uint8_t {
   wrong_crc, repeated, wrong_sequence, wrong_length, stale_sync, out_of_range, unknown_slot, wrong_shape, refused_update, count
@@ -247,7 +248,9 @@ void CellInputs<Scalar, MaxObstacles, Knots, TaskDim>::take_obstacle(const hal::
   std::uint64_t sync_us = 0;
   if (!admit(f, protocol::kObstacleUpdateBytes, obstacle_checker_, cycle, period_us, sync_us)) return;
   const protocol::ObstacleUpdateWire w = protocol::decode_obstacle_update(f.data);
-  if (w.slot >= slots || w.slot >= MaxObstacles) return static_cast<void>(count(CellReject::unknown_slot));
+  // A policy that names perceived slots keeps the others (fixtures) as configured: an update for one is refused.
+  const bool fixture = policy_.perceived_slots != 0 && (w.slot >= 32 || ((policy_.perceived_slots >> w.slot) & 1u) == 0);
+  if (w.slot >= slots || w.slot >= MaxObstacles || fixture) return static_cast<void>(count(CellReject::unknown_slot));
   const Vector3<Scalar> a = vector_of(w.a_q28), b = vector_of(w.b_q28), v = vector_of(w.velocity_q28);
   const Scalar radius = length_of(w.radius_q28);
   if (w.radius_q28 < 0 || radius > lit<Scalar>(kMaxObstacleRadius) || v.squaredNorm() > policy_.max_obstacle_speed_mps * policy_.max_obstacle_speed_mps) {

@@ -535,9 +535,12 @@ class ControlLoop {
   static std::array<protocol::E2eChecker, J> make_checkers(int max_missed_cycles) {
     return make_checkers(static_cast<std::uint8_t>(max_missed_cycles + 1), std::make_index_sequence<J>{});
   }
+  // The data ids' CRC registers are constant expressions: no CRC is run to build the checkers (each would be
+  // a call in flash).
   template <std::size_t... Joint>
   static std::array<protocol::E2eChecker, J> make_checkers(std::uint8_t max_delta, std::index_sequence<Joint...>) {
-    return {{protocol::E2eChecker(static_cast<std::uint16_t>(protocol::kJointStateBase + 1 + Joint), max_delta)...}};
+    constexpr std::uint8_t kRegisters[] = {protocol::e2e_id_register(static_cast<std::uint16_t>(protocol::kJointStateBase + 1 + Joint))...};
+    return {{protocol::E2eChecker::from_id_register(kRegisters[Joint], max_delta)...}};
   }
 };
 

@@ -88,7 +88,9 @@ class AliveCounter {
 // Receiver side: checks CRC and counter.
 class E2eChecker {
  public:
-  constexpr E2eChecker(std::uint16_t data_id, std::uint8_t max_delta) : id_register_(e2e_id_register(data_id)), counter_(max_delta) {}
+  constexpr E2eChecker(std::uint16_t data_id, std::uint8_t max_delta) : E2eChecker(IdRegister{e2e_id_register(data_id)}, max_delta) {}
+  // Given e2e_id_register(data_id) (a constant where the id is one).
+  static constexpr E2eChecker from_id_register(std::uint8_t id_register, std::uint8_t max_delta) { return E2eChecker(IdRegister{id_register}, max_delta); }
 
   E2eStatus check(const std::uint8_t* payload, std::size_t length) {
     if (length < 2) return E2eStatus::too_short;
@@ -98,6 +100,11 @@ class E2eChecker {
   void resync() { counter_.resync(); }
 
  private:
+  struct IdRegister {
+    std::uint8_t value;
+  };
+  constexpr E2eChecker(IdRegister r, std::uint8_t max_delta) : id_register_(r.value), counter_(max_delta) {}
+
   std::uint8_t id_register_;
   AliveCounter<16> counter_;
 };

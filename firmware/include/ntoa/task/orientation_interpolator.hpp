@@ -14,7 +14,7 @@
 // limit), then holds where it came to rest. Before normalising that is a constant deceleration from omega to
 // zero (the cubic Hermite to q + q_dot T / 2 with zero end derivative is exactly this quadratic); the
 // normalised curve turns by 2 atan(|omega| T / 4) about omega's axis, against the constant deceleration's
-// |omega| T / 2 (0.7 % less at |omega| = 3 rad/s and alpha = 10 rad/s^2), and its angular acceleration
+// |omega| T / 2 (1.6 % less at |omega| = 3 rad/s and alpha = 10 rad/s^2), and its angular acceleration
 // exceeds alpha by the normalisation's curvature, 4 % at that speed (the test measures both).
 #pragma once
 
@@ -118,6 +118,7 @@ class OrientationInterpolator {
     const Scalar speed = math::sqrt(a.angular_velocity_radps.squaredNorm());
     if (!(speed > Scalar(0))) return {a.q, Vector3<Scalar>::Zero()};
     const Scalar stop_s = speed / alpha_;
+    if (!(stop_s > Scalar(0))) return {a.q, Vector3<Scalar>::Zero()};  // a stop shorter than the scalar resolves
     const std::uint64_t since_us = now_us - a.time_us;
     const Scalar since_s = seconds_of_us<Scalar>(since_us < 10000000u ? since_us : 10000000u);
     const Scalar tau = since_s < stop_s ? since_s : stop_s;
