@@ -24,6 +24,16 @@ SchemeParams<double> CellConfig::loop_params(SchemeKind scheme, double rate_hz) 
   return params;
 }
 
+std::string CellConfig::unreportable_obstacle_refusal() const {
+  for (std::size_t k = 0; k < obstacles.size(); ++k) {
+    if (is_perceived(k) && obstacles[k].kind == ObstacleKind::window) {
+      return "obstacles[" + std::to_string(k) + "]: a window cannot be reported over the bus (point, segment, sphere, capsule); "
+             "\"perceived\": false makes it a fixture";
+    }
+  }
+  return "";
+}
+
 std::string CellConfig::bus_rate_refusal(double rate_hz, const std::string& option) const {
   const std::uint32_t min_us = visit_arm([](const auto& m) {
     constexpr std::uint32_t kMinUs = protocol::min_period_us<std::decay_t<decltype(m)>::kJoints>(protocol::BusTiming{});

@@ -89,13 +89,8 @@ int parse_arguments(int argc, char** argv, Options& opt) {
 // --inputs bus takes the obstacles a frame can describe: "" or a refusal.
 std::string bus_inputs_refusal(const Options& opt, const ntoa::cell::CellConfig& sc) {
   if (!opt.bus_inputs) return "";
-  for (std::size_t k = 0; k < sc.obstacles.size(); ++k) {
-    if (sc.is_perceived(k) && sc.obstacles[k].kind == ntoa::ObstacleKind::window) {
-      return "--inputs bus: obstacles[" + std::to_string(k) + "]: a window cannot be reported over the bus (point, segment, sphere, capsule); "
-             "\"perceived\": false makes it a fixture";
-    }
-  }
-  return "";
+  const std::string refusal = sc.unreportable_obstacle_refusal();
+  return refusal.empty() ? "" : "--inputs bus: " + refusal;
 }
 
 }  // namespace

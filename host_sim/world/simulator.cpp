@@ -269,10 +269,8 @@ std::string cell_input_refusal(const Scenario& sc, const RunOptions& o) {
   if (sc.obstacle_rate_hz > 0 && !(sc.setpoint_rate_hz > 0) && o.bus != Bus::direct) {
     return "obstacle_rate_hz: needs setpoint_rate_hz on a bus (the loop takes its path and its obstacles from the cell together)";
   }
-  for (std::size_t k = 0; k < sc.obstacles.size(); ++k) {
-    if (sc.obstacle_rate_hz > 0 && sc.is_perceived(k) && sc.obstacles[k].kind == ObstacleKind::window) {
-      return "obstacles[" + std::to_string(k) + "]: a window cannot be reported over the bus (point, segment, sphere, capsule); \"perceived\": false makes it a fixture";
-    }
+  if (sc.obstacle_rate_hz > 0) {
+    if (std::string refusal = sc.unreportable_obstacle_refusal(); !refusal.empty()) return refusal;
   }
   if (o.faults.planner_silent_from_s >= 0 && !(sc.setpoint_rate_hz > 0 && o.bus != Bus::direct)) {
     return "--silence planner@T: needs the scenario's setpoint_rate_hz and a --bus";

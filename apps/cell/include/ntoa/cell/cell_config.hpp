@@ -81,6 +81,9 @@ struct CellConfig {
   // arm's message table allows within 60 % of the bus (protocol::min_period_us): "" when it fits, else a
   // one-line refusal naming `option` and the fastest whole rate whose rounded period fits.
   std::string bus_rate_refusal(double rate_hz, const std::string& option) const;
+  // "" when every perceived obstacle is a shape an OBSTACLE_UPDATE can describe, else a one-line refusal
+  // naming the first that is not (a window: only a fixture may be one).
+  std::string unreportable_obstacle_refusal() const;
 
   // The escape acts in the null space the task leaves: "" when there is one (or the escape is off), else a
   // one-line refusal naming `task` (a pose task on a 6-joint arm).
