@@ -1,6 +1,9 @@
+# SPDX-License-Identifier: Apache-2.0
 cmake_minimum_required(VERSION 3.22)
 project(ntoa VERSION 0.1.0 DESCRIPTION "Noise-tolerant obstacle avoidance firmware for redundant arms"
         LANGUAGES CXX)
+# The licence of every file in the project (LICENSE); the installed package names it as ntoa_LICENSE.
+set(NTOA_LICENSE "Apache-2.0")
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -22,8 +25,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 # Bare-metal images: Eigen unrolls fixed-size expressions up to a cost of 110 by default, which on a
 # Cortex-M3 (where every Q31.32 product is a call) costs flash without saving time; 20 keeps the short
-# dot products unrolled and turns the 3x3 and 7x3 updates back into loops (docs/performance.md, measured:
-# M3 controller flash 35.8 -> 30.5 KiB, window step 80,560 -> 79,680 instructions). Set for every
+# dot products unrolled and turns the 3x3 and 7x3 updates back into loops (measured: CHANGELOG.md, the
+# Cortex-M entry; the current figures: docs/performance.md). Set for every
 # translation unit of the build, so each Eigen template has one definition.
 if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
   add_compile_definitions(EIGEN_UNROLLING_LIMIT=20)

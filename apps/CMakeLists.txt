@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The programs a Linux controller box runs, and what they share with the host tools:
 #   cli/              the command-line conventions of every program (CLI11): ntoa::cli
 #   cell/             the cell's configuration (robot, start, desired circle, obstacles, gains) read from a

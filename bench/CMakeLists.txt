@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 find_package(benchmark REQUIRED)
 add_executable(ntoa-bench ntoa_bench.cpp)
 target_link_libraries(ntoa-bench PRIVATE ntoa::firmware ntoa::sim ntoa_test_support benchmark::benchmark ntoa_warnings)

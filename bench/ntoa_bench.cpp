@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa-bench: the firmware's SVD and full control step beside the peers in the same binary and run:
 // Eigen's JacobiSVD (full U and V) and Orocos KDL's FK + Jacobian + pseudoinverse velocity solver.
 // Inputs are PA10 Jacobians / joint states along the paper's circle, and Panda joint states along the
@@ -165,13 +166,13 @@ template <typename Scalar>
 void step_point(benchmark::State& state) { step_ntoa<Scalar>(state, ntoa::paper_point_obstacle()); }
 template <typename Scalar>
 void step_window(benchmark::State& state) { step_ntoa<Scalar>(state, ntoa::paper_window_obstacle()); }
-// Issue 19's window (z = 1.12 m), which the circle passes within the damper's influence distance: the
+// The damper's window (z = 1.12 m), which the circle passes within the damper's influence distance: the
 // escape and the damper mode side by side (4 window edges x 4 links).
-ntoa::Obstacle<double> issue19_window() { return ntoa::Obstacle<double>::window_in_plane_z(1.12, -0.40, 0.10, -0.22, 0.15); }
+ntoa::Obstacle<double> clearance_window() { return ntoa::Obstacle<double>::window_in_plane_z(1.12, -0.40, 0.10, -0.22, 0.15); }
 template <typename Scalar>
-void step_issue_window_escape(benchmark::State& state) { step_ntoa<Scalar>(state, issue19_window()); }
+void step_clearance_window_escape(benchmark::State& state) { step_ntoa<Scalar>(state, clearance_window()); }
 template <typename Scalar>
-void step_issue_window_damper(benchmark::State& state) { step_ntoa<Scalar>(state, issue19_window(), ntoa::AvoidanceMode::damper); }
+void step_clearance_window_damper(benchmark::State& state) { step_ntoa<Scalar>(state, clearance_window(), ntoa::AvoidanceMode::damper); }
 
 // KDL: FK (ChainFkSolverPos_recursive) + Jacobian (ChainJntToJacSolver) + J^+ twist (ChainIkSolverVel_pinv),
 // no obstacle handling at all, on the given chain and joint states.
@@ -272,10 +273,10 @@ BENCHMARK(step_window<double>)->Name("step/ntoa/window/double");
 BENCHMARK(step_point<float>)->Name("step/ntoa/point/float");
 BENCHMARK(step_window<float>)->Name("step/ntoa/window/float");
 BENCHMARK(step_point<ntoa::Q32>)->Name("step/ntoa/point/fixed");
-BENCHMARK(step_issue_window_escape<double>)->Name("step/ntoa/issue19_window/escape/double");
-BENCHMARK(step_issue_window_damper<double>)->Name("step/ntoa/issue19_window/damper/double");
-BENCHMARK(step_issue_window_escape<ntoa::Q32>)->Name("step/ntoa/issue19_window/escape/fixed");
-BENCHMARK(step_issue_window_damper<ntoa::Q32>)->Name("step/ntoa/issue19_window/damper/fixed");
+BENCHMARK(step_clearance_window_escape<double>)->Name("step/ntoa/clearance_window/escape/double");
+BENCHMARK(step_clearance_window_damper<double>)->Name("step/ntoa/clearance_window/damper/double");
+BENCHMARK(step_clearance_window_escape<ntoa::Q32>)->Name("step/ntoa/clearance_window/escape/fixed");
+BENCHMARK(step_clearance_window_damper<ntoa::Q32>)->Name("step/ntoa/clearance_window/damper/fixed");
 BENCHMARK(peer_kdl)->Name("peer/kdl_fk_jac_pinv");
 BENCHMARK(step_pose<double>)->Name("step/ntoa/panda_pose/double");
 BENCHMARK(step_pose<float>)->Name("step/ntoa/panda_pose/float");

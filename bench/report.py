@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Runs ntoa-bench and writes the measured ratios into docs/performance.md (between the markers).
 
 Usage: bench/report.py [--bench build/host/bench/ntoa-bench] [--doc docs/performance.md] [--repetitions 5]

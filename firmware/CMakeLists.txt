@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # ntoa::firmware - header templates plus a translation unit that instantiates them for the shipped
 # robots and scalars, so the library itself is compiled with the firmware flags (-fno-exceptions -fno-rtti).
 include(GNUInstallDirs)  # before the first use of CMAKE_INSTALL_INCLUDEDIR
@@ -29,3 +30,4 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ntoaConfigVersion.c
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ntoaConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/ntoaConfigVersion.cmake
   DESTINATION ${NTOA_CMAKE_DIR})
+install(FILES ${PROJECT_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/ntoa)

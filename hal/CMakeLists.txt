@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The HAL: interfaces (include/) and the ports that implement them.
 include(GNUInstallDirs)
 # The interfaces are installed with the firmware (ntoa::hal in the ntoa package): a user's firmware implements

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The host simulator: the world the firmware controls, in rooms by what each part is:
 #   world/        scenario files, noise, the plant and its integrator, the simulator, the truth monitor, reports
 #   bus/          drive emulators, the fault injector, the in-process bus runs
@@ -43,5 +44,5 @@ target_link_libraries(ntoa-soak PRIVATE ntoa::sim ntoa::cli ntoa_warnings)
 if(NTOA_URDF)
   add_executable(ntoa-robot apps/robot_main.cpp robot/urdf_import.cpp)
   target_include_directories(ntoa-robot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(ntoa-robot PRIVATE ntoa::firmware ntoa::cli nlohmann_json::nlohmann_json PkgConfig::URDFDOM ntoa_warnings)
+  target_link_libraries(ntoa-robot PRIVATE ntoa::firmware ntoa::cell ntoa::cli nlohmann_json::nlohmann_json PkgConfig::URDFDOM ntoa_warnings)
 endif()

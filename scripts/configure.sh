@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Configures one CMake preset (build/PRESET). A build directory that an earlier checkout generated with
 # another generator (Unix Makefiles, before the presets named Ninja) is removed first: CMake refuses to
 # switch generators in place.

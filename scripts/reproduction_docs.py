@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """The generated parts of docs/reproduction.md (the tables of `ntoa-sim reproduce`) and of README.md (the
 summary table of the main job), written from a reproduce output folder, or checked against it; and the
 figures the prose of docs/reproduction.md quotes, checked against the same run (prose is edited by hand).

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Installs every Debian package ntoa uses. Idempotent, non-interactive, run as root.
 # Usage: scripts/setup.sh
 set -euo pipefail

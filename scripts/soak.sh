@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Runs the fault-injection soak (1,000,000 cycles unless given) for the controller in double, float and
 # Q31.32 and writes the summaries into docs/reliability.md between the "soak" markers. Exits non-zero if an
 # invariant failed in any of them.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Builds each Cortex-M target, measures flash, static RAM, the control step's worst-case stack and the
 # instructions per step under QEMU -icount (tests/target/budget.py through CTest's target.Budget), and
 # writes the table into docs/performance.md between the "targets" markers. Reports every figure, met or not.

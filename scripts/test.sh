@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The whole test suite from a clean build. Installs what is missing (scripts/setup.sh), then runs each
 # suite in turn, every one of them even when an earlier one fails, and ends with a table of suites and the
 # line "N passed, N failed". Exit status: 0 when every test of every chosen suite passed, 1 otherwise,

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Regenerates the measured part of docs/reproduction.md, the README's summary table and docs/figures/ from
 # `ntoa-sim reproduce` (scripts/reproduction_docs.py; the test docs.ReproductionCurrent checks them).
 # Usage: scripts/update_reproduction_doc.sh   (after cmake --build --preset host)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Debian's CppUTestConfig.cmake points at a non-existent include directory; its pkg-config file is right.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CPPUTEST REQUIRED IMPORTED_TARGET cpputest)
@@ -41,7 +42,7 @@ target_link_libraries(ntoa-tests PRIVATE ntoa::firmware ntoa::hal_loopback ntoa:
 
 # Under the sanitizers, the linear-algebra tests (the SVD's and the QP's random-matrix families) are built
 # without UBSan's null and alignment checks: they instrument every reference Eigen binds, a third of these
-# files' compile time (dense_qp_test 183 -> 124 s). Their code, the fixed-size SVD and QP, runs in every
+# files' compile time. Their code, the fixed-size SVD and QP, runs in every
 # controller of the other test files, which keep the whole UBSan set; ASan stays on here too.
 if(NTOA_SANITIZED)
   set_source_files_properties(firmware/svd_reference.cpp firmware/svd_test.cpp firmware/svd_shapes_test.cpp
@@ -51,7 +52,7 @@ endif()
 if(NTOA_URDF)
   # ntoa-robot imports every URDF of tests/support/urdf into a header at build time; the test includes them
   # and compares each model with kdl_parser's chain of the same file.
-  set(imported_dir ${CMAKE_CURRENT_BINARY_DIR}/imported/ntoa/robots)
+  set(imported_dir ${CMAKE_CURRENT_BINARY_DIR}/imported/ntoa/imported)
   set(imported_headers)
   foreach(robot_tip IN ITEMS pa10:base_link:tool0 iiwa14:base_link:tool0 panda:base_link:flange ur5e:base_link_inertia:wrist_3_tip wall_arm:world:gripper)
     string(REPLACE ":" ";" parts ${robot_tip})
@@ -215,6 +216,16 @@ if(NOT CMAKE_CROSSCOMPILING)
            ${PROJECT_SOURCE_DIR}/host_sim ${PROJECT_SOURCE_DIR}/apps ${PROJECT_SOURCE_DIR}/hal ${PROJECT_SOURCE_DIR}/firmware)
   add_test(NAME lint.IncludeDirection COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/lint/include_direction.py ${PROJECT_SOURCE_DIR})
   set_tests_properties(lint.FunctionLength lint.IncludeDirection PROPERTIES LABELS lint)
+  # The house rules (tests/lint/house_rules.py): licence lines, no issue numbers, doc line widths, the README's
+  # size and its API snippet (the one install.Consumer compiles), no firmware header over 300 lines.
+  foreach(test_and_rule Spdx:spdx NoIssueNumbers:issue-numbers DocLines:doc-lines ReadmeSize:readme ReadmeSnippet:readme-snippet
+                        HeaderLength:header-length)
+    string(REPLACE ":" ";" test_and_rule ${test_and_rule})
+    list(GET test_and_rule 0 name)
+    list(GET test_and_rule 1 rule)
+    add_test(NAME lint.${name} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/lint/house_rules.py ${PROJECT_SOURCE_DIR} ${rule})
+    set_tests_properties(lint.${name} PROPERTIES LABELS lint)
+  endforeach()
 endif()
 
 # The on-target self-test program, built for the host: the same pass criteria as on the Cortex-M images.

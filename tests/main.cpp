@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // CppUTest runner for every suite of the host test executable.
 #include <CppUTest/CommandLineTestRunner.h>
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # aarch64 Linux controllers with Debian's g++-aarch64-linux-gnu; the test suite runs under qemu-aarch64
 # (user mode) through CMAKE_CROSSCOMPILING_EMULATOR. Target libraries (CppUTest, KDL) come from Debian's
 # arm64 packages (multiarch; scripts/setup.sh --aarch64 installs them).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Bare-metal Cortex-M with Debian's arm-none-eabi-gcc (newlib, libstdc++). Choose the core with
 # -DNTOA_CPU=cortex-m3 | cortex-m4f | cortex-m7 (the presets do): M3 has no FPU (fixed point), M4F a
 # single-precision FPU (float), M7 a double-precision FPU (double).

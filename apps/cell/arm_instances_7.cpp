@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The firmware types of a cell's 7-joint arm in every scalar (arm_instances.hpp).
 #include "ntoa/cell/arm_instances.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "ntoa/cell/cell_config.hpp"
 
 #include <cstdio>
@@ -53,8 +54,12 @@ std::string CellConfig::null_space_refusal(bool uses_escape) const {
 }
 
 std::string CellConfig::clearance_refusal() const {
-  if (avoidance != AvoidanceMode::damper || obstacles.empty()) return "";
-  const double d = visit_arm([&](const auto& model) {
+  if (obstacles.empty()) return "";
+  struct Nearest {
+    double distance_m;
+    int link, obstacle;
+  };
+  const Nearest n = visit_arm([&](const auto& model) {
     using Model = std::decay_t<decltype(model)>;
     ChainPose<double, Model::kJoints, Model::kFeatures> pose;
     forward_kinematics(model, Vector<double, Model::kJoints>(theta0_rad), pose);
@@ -62,12 +67,20 @@ std::string CellConfig::clearance_refusal() const {
     for (const auto& o : obstacles) set.add(o);
     CriticalPointSet<double, Model::kLinks, kMaxObstacles> points;
     find_critical_points(model, pose, set, points);
-    return points.min_distance_m();
+    if (points.nearest < 0) return Nearest{points.min_distance_m(), -1, -1};
+    const auto& cp = points.points[static_cast<std::size_t>(points.nearest)];
+    return Nearest{cp.distance_m, cp.link, cp.obstacle};
   });
-  if (d >= damper.safe_m) return "";
   char buf[240];
+  // In every mode: an arm that starts inside an obstacle has collided before the run begins.
+  if (n.link >= 0 && n.distance_m <= 0) {
+    std::snprintf(buf, sizeof buf, "obstacles[%d]: link %d starts inside it (d = %.6g m at theta0_rad)", n.obstacle, n.link + 1,
+                  n.distance_m);
+    return buf;
+  }
+  if (avoidance != AvoidanceMode::damper || n.distance_m >= damper.safe_m) return "";
   std::snprintf(buf, sizeof buf, "damper.safe_m: the start configuration is %.6g m closer than the safe distance %.6g m (d = %.6g m at theta0_rad)",
-                damper.safe_m - d, damper.safe_m, d);
+                damper.safe_m - n.distance_m, damper.safe_m, n.distance_m);
   return buf;
 }
 
@@ -163,6 +176,18 @@ Obstacle<double> obstacle(const json& j, const std::string& where) {
     return Obstacle<double>::window_in_plane_z(number(field(j, "z_m", where), where + ".z_m"), x(0), x(1), y(0), y(1));
   }
   throw FieldError(where + ".type: unknown obstacle type '" + type + "' (point, sphere, segment, capsule, window, window_z)");
+}
+
+// Every coordinate of a shape within kMaxObstacleCoordinateM of the base: any distance to the arm is then finite
+// (a shape at 1e200 m has no finite distance: its squares overflow) and fits every scalar of the controller.
+void check_reach(const Obstacle<double>& shape, const std::string& where) {
+  for (int e = 0; e < shape.edge_count; ++e) {
+    const Segment<double>& edge = shape.edges[static_cast<std::size_t>(e)];
+    if (edge.a_m.cwiseAbs().maxCoeff() > kMaxObstacleCoordinateM || edge.b_m.cwiseAbs().maxCoeff() > kMaxObstacleCoordinateM) {
+      throw FieldError(where + ": a coordinate beyond " + std::to_string(static_cast<int>(kMaxObstacleCoordinateM)) +
+                       " m of the base (the limit of a scenario's obstacles)");
+    }
+  }
 }
 
 // A speed the controller takes from perception (app::CellPolicy::max_obstacle_speed_mps's default).
@@ -265,10 +290,17 @@ void read_robot(const json& j, CellConfig& c) {
     c.tool_length_m = non_negative(j["tool_length_m"], "tool_length_m");
   }
   if (j.contains("theta0_rad")) c.theta0_rad = joint_vector(j["theta0_rad"], c.joints(), "theta0_rad");
-  const bool within = c.visit_arm([&](const auto& model) {
-    return model.within_joint_limits(Vector<double, std::decay_t<decltype(model)>::kJoints>(c.theta0_rad));
+  const std::string outside = c.visit_arm([&](const auto& model) -> std::string {
+    for (int i = 0; i < std::decay_t<decltype(model)>::kJoints; ++i) {
+      const double q = c.theta0_rad(i), lo = model.joint_min_rad(i), hi = model.joint_max_rad(i);
+      if (q >= lo && q <= hi) continue;
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "theta0_rad[%d]: %.6g rad is outside joint %d's limits [%.6g, %.6g] rad", i, q, i + 1, lo, hi);
+      return buf;
+    }
+    return "";
   });
-  if (!within) throw FieldError("theta0_rad: outside the robot's joint limits");
+  if (!outside.empty()) throw FieldError(outside);
   start_path_at_initial_tip(c);
 }
 
@@ -305,6 +337,7 @@ void read_obstacles(const json& list, CellConfig& c) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string where = "obstacles[" + std::to_string(i) + "]";
     const Obstacle<double> shape = obstacle(list[i], where);
+    check_reach(shape, where);
     c.motions.push_back(list[i].contains("motion") ? motion(list[i]["motion"], where + ".motion") : ObstacleMotion{});
     c.obstacles.push_back(c.motions.back().at(shape, 0.0));  // where it is, and how fast, at t = 0
     c.perceived.push_back(!list[i].contains("perceived") || boolean(list[i]["perceived"], where + ".perceived"));
@@ -394,7 +427,7 @@ void read_cell_fields(const json& j, CellConfig& c) {
 
 namespace {
 
-// The cell scenes (issue 20), in the order of kCellSceneNames: obstacles that move, told by the perception
+// The cell scenes, in the order of kCellSceneNames: obstacles that move, told by the perception
 // and the path by the planner, both at 100 Hz over the bus; the damper mode. The point crosses 0.3 m over
 // 1 s into the tool's path; the sphere (r 0.03 m) crosses the circle at 0.1 m/s, its centre on the desired
 // tool position at 2.5 s (a quarter of the circle), having come 0.25 m along (0, -1/2, sqrt(3)/2).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa-controller's parts (main.cpp: the command line; controller_run.hpp: the cycles, instantiated for 6, 7
 // and 8 joints in controller_run.cpp): the options, the stop request and the one-line errors.
 #pragma once
@@ -24,7 +25,7 @@ struct Options {
   int realtime = 0;
   bool filter = false, lockstep = false;
   // --inputs bus: the path from the planner's TASK_SETPOINT frames and every obstacle of the scenario (its
-  // slot: shape and start) from the perception's OBSTACLE_UPDATE frames (app::CellInputs, issue 20).
+  // slot: shape and start) from the perception's OBSTACLE_UPDATE frames (app::CellInputs).
   std::string inputs = "scenario";
   bool bus_inputs = false;
 };

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa-controller's cycles for arms of 6, 7 and 8 joints (controller_run.hpp; the loop types themselves are
 // compiled once, in ntoa::cell's arm_instances_J.cpp).
 #include "controller_run.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa-controller's cycles (controller.hpp): the schedule (wall clock or lock-step), the wait for the arm's
 // drives, the firmware's ControlLoop for the cell's arm in the chosen scalar, and the JSON report.
 #pragma once
@@ -232,6 +233,7 @@ int run_arm(const Options& opt, const cell::CellConfig& sc, const cell::ArmModel
       case ScalarKind::double_: return run<double, Joints, kTaskDim>(opt, sc, model);
       case ScalarKind::float_: return run<float, Joints, kTaskDim>(opt, sc, model);
       case ScalarKind::fixed: return run<Q32, Joints, kTaskDim>(opt, sc, model);
+      case ScalarKind::count: break;
     }
     return 2;
   });

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa-controller: the firmware's control-loop application on the Linux HAL (SocketCAN + POSIX clock),
 // the way it runs on a Linux controller box; built on firmware/, hal/ and apps/ only (no simulator code). It
 // reads its cell (robot, start, desired circle, obstacles, gains: apps/cell) from `point`, `window`, a cell scene or a

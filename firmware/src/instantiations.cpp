@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Explicit instantiations of the firmware templates for the shipped robots and scalar types. Compiling
 // them here, with -fno-exceptions -fno-rtti and the project's warnings, proves the headers are firmware-clean
 // (the controllers with every feature: the damper mode's solver included).

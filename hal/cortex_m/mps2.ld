@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Linker script for QEMU's MPS2 boards (AN385 Cortex-M3, AN386 Cortex-M4, AN500 Cortex-M7): code and
    read-only data in ZBT SSRAM1 at 0x00000000 (booted from there: the vector table is at 0), data, bss,
    and the stack in SSRAM2/3 at 0x20000000. No heap: nothing provides one, and the image test checks

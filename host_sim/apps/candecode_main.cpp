@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa-candecode: the project's decoder for `candump -L` logs, and a frame crafter for `cansend`.
 //   ntoa-candecode log FILE [--json OUT]   decodes every frame with the firmware's codecs, checks each frame's
 //                                          length against the message table, E2E per id, the SYNC sequence

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa-dbc: the DBC file of the message table for an arm of J joints (host_sim/bus/dbc_writer.hpp).
 //   ntoa-dbc [--joints J] [--out FILE|-]
 // docs/ntoa.dbc is `ntoa-dbc --joints 7`. Exit: 0 written, 2 bad input (one line naming the option).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa-robot: the URDF importer. Reads a URDF file with urdfdom, takes the chain from --base to --tip and
 // writes it as a scenario file's robot block (JSON) and as a C++ header with a constexpr RobotSpec a firmware
 // build can include (host_sim/robot/urdf_import.hpp says how the DH rows are found).

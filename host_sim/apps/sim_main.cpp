@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa-sim: the host simulator's command line (`ntoa-sim run --help`, `ntoa-sim reproduce --help`).
 // Exit status: 0 the run's outcome is ok, 1 it is not (the reason in the summary and the JSON), 2 bad input.
 // The summary goes to stdout, or to stderr when the JSON does (--json -), so stdout is pure JSON then.
@@ -120,6 +121,22 @@ bool parse_silences(const std::string& text, sim::FaultSpec& faults) {
   return true;
 }
 
+// A gain the chosen scheme does not read (MVN reads none, Lee & Buss kappa alone; the damper mode no kappa):
+// refused, not dropped. Empty when every gain given is used.
+std::string ignored_gain(const RunCli& c) {
+  const bool mvn = c.o.scheme == SchemeKind::mvn, lee_buss = c.o.scheme == SchemeKind::lee_buss;
+  for (const char* option : {"--kp", "--ki"}) {
+    if (c.given(option) && (mvn || lee_buss)) {
+      return std::string(option) + ": --scheme " + to_string(c.o.scheme) + " has no error feedback (only --scheme ntoa reads it)";
+    }
+  }
+  if (c.given("--kappa") && mvn) return "--kappa: --scheme mvn has no escape term (lee-buss and ntoa read it)";
+  if (c.given("--kappa") && c.given("--avoidance") && c.avoidance == AvoidanceMode::damper) {
+    return "--kappa: --avoidance damper replaces the escape term that kappa scales";
+  }
+  return "";
+}
+
 // The combinations the options alone cannot check; an empty string when the run may start.
 std::string check_combinations(RunCli& c) {
   const bool loopback = c.bus == sim::Bus::loopback, socketcan = c.bus == sim::Bus::socketcan;
@@ -138,6 +155,7 @@ std::string check_combinations(RunCli& c) {
   if (c.given("--silence") && !parse_silences(c.silence, c.o.faults)) {
     return "--silence: expects JOINT@T, planner@T or perception@T with JOINT 1.." + std::to_string(protocol::kMaxBusJoints) + " (and at most the arm's joints) and T >= 0 s, got '" + c.silence + "'";
   }
+  if (const std::string ignored = ignored_gain(c); !ignored.empty()) return ignored;
   if (c.o.mode != Mode::discrete && c.o.scalar != ScalarKind::double_) return "--scalar float|fixed needs --mode discrete";
   if (c.o.mode == Mode::continuous && c.given("--rate")) return "--rate applies to --mode discrete only";
   return "";
@@ -177,12 +195,17 @@ void print_bus_summary(std::FILE* out, const sim::BusReport& b) {
 
 void print_summary(std::FILE* out, const sim::RunResult& r, const sim::Scenario& scenario) {
   char distance[48] = "none (no obstacle)";
-  if (std::isfinite(r.min_distance_m)) std::snprintf(distance, sizeof distance, "%.4f m", r.min_distance_m);
-  std::fprintf(out, "%s %s noise=%s %s %s: MAV e = [%.3e %.3e %.3e] m over [0, %.3f] s, final |e| = %.3e m, min d_m = %s, "
+  if (!scenario.obstacles.empty()) std::snprintf(distance, sizeof distance, "%.4f m at link %d", r.min_distance_m, r.nearest_link);
+  std::fprintf(out, "%s %s avoidance=%s noise=%s %s %s: MAV e = [%.3e %.3e %.3e] m over [0, %.3f] s, final |e| = %.3e m, min d_m = %s, "
                "%zu interval(s) below %.3f m; outcome %s%s%s\n",
-               r.scenario.c_str(), r.scheme.c_str(), r.noise.c_str(), r.mode.c_str(), r.scalar.c_str(), r.mav_error_m(0),
+               r.scenario.c_str(), r.scheme.c_str(), r.avoidance.c_str(), r.noise.c_str(), r.mode.c_str(), r.scalar.c_str(), r.mav_error_m(0),
                r.mav_error_m(1), r.mav_error_m(2), r.tracking_until_s, r.final_error_norm_m, distance, r.collision_intervals_s.size(),
                scenario.safety_distance_m, sim::to_string(r.outcome), r.outcome == sim::Outcome::ok ? "" : ": ", r.reason.c_str());
+  if (!scenario.obstacles.empty()) {
+    const bool damper = r.avoidance == "damper";
+    std::fprintf(out, "  avoidance %s: %s in %ld of %ld steps\n", r.avoidance.c_str(), damper ? "damper rows active" : "escape acted",
+                 damper ? r.clearance_active_steps : r.escape_active_steps, r.steps);
+  }
   if (r.task == "pose") {
     const Vector3<double>& eo = r.mav_orientation_error_rad;
     std::fprintf(out, "  %s pose task: MAV e_o = [%.3e %.3e %.3e] rad\n", r.robot.c_str(), eo(0), eo(1), eo(2));
@@ -239,7 +262,7 @@ int run_command(RunCli& c) {
   apply_options(c, scenario);
   const sim::RunResult r = sim::run_simulation(scenario, c.o);
   if (!r.bus.open_error.empty()) return cli::usage_error("ntoa-sim", r.bus.open_error);
-  if (r.input_rejected) return cli::usage_error("ntoa-sim", r.reason);
+  if (r.input_rejected()) return cli::usage_error("ntoa-sim", r.reason);
   print_summary(c.json == "-" ? stderr : stdout, r, scenario);
   if (const int status = write_outputs(c, r, scenario); status != cli::kExitOk) return status;
   return r.outcome == sim::Outcome::ok ? cli::kExitOk : cli::kExitOutcome;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "bus/bus_run.hpp"
 
 #include <memory>
@@ -6,6 +7,7 @@
 #include "ntoa/app/control_loop.hpp"
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/sim/cycle_rig.hpp"
+#include "ntoa/sim/config_refusal.hpp"
 #include "ntoa/linalg/pseudoinverse.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
 
@@ -114,6 +116,21 @@ void fill_drive_report(BusReport& b, const FaultInjector& inj, const DriveCounte
   b.commands = inj.commands_seen();
 }
 
+// The loop configured for the scenario, or the run failed as refused input naming the field.
+template <typename Loop, typename Model>
+bool configure_loop(Loop& loop, const Scenario& sc, const Model& model, const SchemeParams<double>& params,
+                    const app::LoopConfig& config, Monitor<Model>& m) {
+  using Scalar = typename Loop::Scalar;
+  ObstacleSet<Scalar, kMaxObstacles> obstacles;
+  for (const auto& ob : sc.obstacles) obstacles.add(ob.template cast<Scalar>());
+  const auto scalar_params = params.template cast<Scalar>();
+  const ConfigStatus cs = loop.configure(model.template cast<Scalar>(), scalar_params, obstacles, config);
+  if (cs == ConfigStatus::ok) return true;
+  m.fail(0.0, config_refusal<typename Loop::Controller>(cs, scalar_params, app::to_string(loop.refused_field())),
+         Outcome::input_rejected);
+  return false;
+}
+
 template <typename Model, typename Scalar, int TaskDim>
 void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
                        const Model& model, Monitor<Model>& m, RunResult& r) {
@@ -122,18 +139,10 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
   auto holder = std::make_unique<Rig<ControllerModel, TaskDim>>(sc);
   auto& rig = holder->cycle;
   constexpr int kControllerNode = std::decay_t<decltype(rig)>::kControllerNode;
-  ObstacleSet<Scalar, kMaxObstacles> obstacles;
-  for (const auto& ob : sc.obstacles) obstacles.add(ob.template cast<Scalar>());
   const double h = 1.0 / o.rate_hz;
   app::LoopConfig config;
   config.timing.period_us = cell::loop_period_us(o.rate_hz);
-  const ConfigStatus cs = rig.loop().configure(model.template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config);
-  if (cs != ConfigStatus::ok) {
-    m.fail(0.0, std::string("controller configuration rejected: ") + ntoa::to_string(cs) +
-                    (cs == ConfigStatus::invalid_loop_config ? std::string(" (") + app::to_string(rig.loop().refused_field()) + ")" : ""));
-    r.input_rejected = true;
-    return;
-  }
+  if (!configure_loop(rig.loop(), sc, model, params, config, m)) return;
   FaultInjector injector(o.faults, kControllerNode, model.joint_velocity_max_radps, config.max_missed_cycles);
   rig.bus().set_fault_hook(&injector);
   injector.set_cell_node(1 + J);  // spare_port(0), the cell's node
@@ -174,6 +183,7 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
       s.error_m = truth.error_m;
       if constexpr (TaskDim == kPoseTask) s.orientation_error_rad = truth.orientation_error_rad;
       s.min_distance_m = truth.min_distance_m;
+      s.nearest_link = truth.nearest_link;
       r.arithmetic_saturated = r.arithmetic_saturated || s.has(StepCondition::arithmetic_saturated);
       if (!m.observe(t, s, theta)) break;
       r.steps = k_traj + 1;

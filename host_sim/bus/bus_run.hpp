@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // bus_run.hpp (simulator internals) - the discrete closed loop through the full CAN path: drive emulators
 // -> JOINT_STATE frames -> the firmware's ControlLoop -> JOINT_COMMAND frames -> drive emulators, on the
 // loopback bus with the fault injector as its hook (deterministic: the HAL clock is the simulated time), or

@@ -1,5 +1,6 @@
+// SPDX-License-Identifier: Apache-2.0
 // cell_nodes.hpp (simulator internals) - the planner and the perception of a robot cell as bus nodes
-// (issue 20): the planner sends TASK_SETPOINT frames at the scenario's setpoint_rate_hz, each a knot of the
+//: the planner sends TASK_SETPOINT frames at the scenario's setpoint_rate_hz, each a knot of the
 // desired path kPlannerLeadPeriods planner periods ahead; the perception sends an OBSTACLE_UPDATE per obstacle at
 // obstacle_rate_hz, where the obstacle truly is (the scenario's motion) and how fast it moves, measured at
 // the SYNC it names. Either falls silent from its --silence time. Both share one port (one node).
@@ -44,6 +45,7 @@ class CellNodes {
   // After the SYNC of cycle `cycle` (the controller's count, whose low byte the SYNC carries), at trajectory
   // time t; the planner only once the loop is operational.
   void send(long cycle, double t, bool operational) {
+    drain();
     const auto sync = static_cast<std::uint8_t>(cycle & 0xFF);
     if (planner() && operational && cycle % planner_every_ == 0 && !silent(faults_.planner_silent_from_s, t)) send_setpoint(sync, t);
     if (perception() && cycle % perception_every_ == 0 && !silent(faults_.perception_silent_from_s, t)) {
@@ -54,6 +56,13 @@ class CellNodes {
   }
 
  private:
+  // The cell's nodes take no frames: they read their queue empty, as a CAN controller's acceptance filter drops
+  // what it does not take, so that the bus's overflows count frames a listening node lost, not these.
+  void drain() {
+    hal::CanFrame f;
+    while (port_.receive(f) == hal::CanStatus::ok) {
+    }
+  }
   static long every(double rate_hz, double node_rate_hz) { return std::max(1L, std::lround(rate_hz / node_rate_hz)); }
   static bool silent(double from_s, double t) { return from_s >= 0 && t >= from_s; }
   static void put(const Vector3<double>& v, std::int32_t (&out)[3]) {

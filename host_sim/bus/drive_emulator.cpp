@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "ntoa/sim/drive_emulator.hpp"
 
 #include <algorithm>
@@ -50,7 +51,8 @@ bool DriveEmulator::count_e2e(protocol::E2eStatus s, Checker& checker) {
     case protocol::E2eStatus::ok: return true;
     case protocol::E2eStatus::ok_some_lost: ++counters_.commands_lost; return true;
     case protocol::E2eStatus::wrong_crc:
-    case protocol::E2eStatus::too_short: ++counters_.wrong_crc; return false;
+    case protocol::E2eStatus::too_short:
+    case protocol::E2eStatus::count: ++counters_.wrong_crc; return false;
     case protocol::E2eStatus::repeated: ++counters_.repeated; return false;
     case protocol::E2eStatus::wrong_sequence:
       ++counters_.wrong_sequence;

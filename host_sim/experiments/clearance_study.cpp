@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "experiments/clearance_study.hpp"
 
 #include <cmath>

@@ -1,4 +1,5 @@
-// clearance_study.hpp (ntoa-sim internals) - issue 19's family of random obstacles for `reproduce
+// SPDX-License-Identifier: Apache-2.0
+// clearance_study.hpp (ntoa-sim internals) - the clearance family of random obstacles for `reproduce
 // --extended`: points, segments and windows placed within 0.01-0.04 m of a link of the arm's MVN motion
 // along its circle (PA10 and Panda, position task), seeded; a placement MVN clears (d_m >= the safety
 // distance) or that the start configuration is already within 0.06 m of is discarded. Each kept placement

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "experiments/reproduce.hpp"
 
 #include <algorithm>
@@ -26,7 +27,7 @@ struct Experiment {
   double gain;  // kP = kI = gain (NTOA only)
   std::string figure;  // caption when a figure is drawn, empty otherwise
   bool extended = false;  // beyond the paper (--extended): other arms and the pose task
-  AvoidanceMode avoidance = AvoidanceMode::escape;  // the damper mode (issue 19) in the extended runs only
+  AvoidanceMode avoidance = AvoidanceMode::escape;  // the damper mode in the extended runs only
 };
 
 // A built-in scene of the paper or an extended one; the paper's noise presets in both.
@@ -69,7 +70,7 @@ void add_extended(std::vector<Experiment>& list) {
       }
     }
   }
-  // The paper's two scenes in the damper mode (issue 19), NTOA at the same gains.
+  // The paper's two scenes in the damper mode, NTOA at the same gains.
   for (const char* scene : {"point", "window"}) {
     for (NoiseKind n : {NoiseKind::zero, NoiseKind::constant, NoiseKind::time_varying}) {
       const double gain = n == NoiseKind::zero ? 10 : 1e3;
@@ -306,7 +307,7 @@ void theorem4(Reproduction& rep) {
   rep.json["theorem4"] = {{"kp", 1e3}, {"ki", 1e3}, {"bound_m", bound}, {"observed_max_error_m", steady},
                           {"observed_max_error_whole_run_m", tv->max_error_norm_m}};
   rep.md << "\n## Theorem 4: time-varying noise 0.2 [sin t, sin 2t, sin 3t] m/s, kP = kI = 1e3\n\n"
-         << "Bound 2 sqrt(m / (kP^2 - 4 kI)) max|delta_i| = " << fmt("%.3e", bound) << " m; observed steady-state max |e| "
+         << "Bound 2 sqrt(m / (kP^2 - 4 kI)) max|delta_i| = " << fmt("%.3e", bound) << " m;\nobserved steady-state max |e| "
          << fmt("%.3e", steady) << " m (whole run " << fmt("%.3e", tv->max_error_norm_m) << " m).\n";
   rep.checks.push_back({"Theorem 4: steady-state |e| " + fmt("%.2e", steady) + " m under the bound " + fmt("%.2e", bound) + " m", steady < bound});
 }
@@ -430,7 +431,7 @@ void extended_section(Reproduction& rep) {
 }
 
 
-// Issue 19's family (clearance_study.hpp): per arm and noise, how often the paper's escape comes below d_s,
+// The clearance family (clearance_study.hpp): per arm and noise, how often the paper's escape comes below d_s,
 // whether the damper keeps d_s minus its margin in every run it finds feasible, and what each costs in
 // tracking; a CSV and a figure of every placement.
 constexpr std::uint64_t kClearanceSeed = 19;
@@ -511,7 +512,7 @@ bool clearance_section(const std::string& out_dir, Reproduction& rep) {
     std::fprintf(stderr, "ntoa-sim: clearance family: %s\n", error.empty() ? "cannot write the CSV" : error.c_str());
     return false;
   }
-  rep.md << "\n## Guaranteed clearance: the damper beside the escape over random obstacles (issue 19, not the paper's)\n\n"
+  rep.md << "\n## Guaranteed clearance: the damper beside the escape over random obstacles (not the paper's)\n\n"
          << st.kept.size() << " placements kept of " << st.candidates << " candidates (seed " << st.seed << "; " << st.cleared_by_mvn
          << " discarded because MVN clears them, " << st.start_too_close << " because the start is within 0.06 m). NTOA kP = kI = 1e3, "
          << "1 kHz discrete, double; escape: the paper's d1, d2, v0, kappa; damper: xi 0.5 m/s, d_i' 0.20 m, d_s 0.05 m. The noise "
@@ -544,7 +545,7 @@ bool clearance_section(const std::string& out_dir, Reproduction& rep) {
   return true;
 }
 
-// Issue 20's cell experiments (cell_study.hpp): per cell scene d(t) of the damper over the bus, MVN and the
+// The cell experiments (cell_study.hpp): per cell scene d(t) of the damper over the bus, MVN and the
 // paper's escape in runs/cell_distance.csv and figures/cell_distance.png; the 100 Hz setpoints and the
 // silences in a table.
 bool write_cell_csv(const std::vector<CellSceneStudy>& scenes, const std::string& path) {
@@ -628,7 +629,7 @@ bool cell_section(const std::string& out_dir, Reproduction& rep) {
     std::fprintf(stderr, "ntoa-sim: cell experiments: %s\n", error.empty() ? "cannot write the CSV" : error.c_str());
     return false;
   }
-  rep.md << "\n## The cell's inputs: moving obstacles and setpoints over the bus (issue 20, not the paper's)\n\n"
+  rep.md << "\n## The cell's inputs: moving obstacles and setpoints over the bus (not the paper's)\n\n"
          << "1 kHz discrete; the planner's TASK_SETPOINT and the perception's OBSTACLE_UPDATE frames at 100 Hz over the loopback bus; "
          << "NTOA kP = kI = 10; d_m measured against the obstacles' true motion. The damper is told each obstacle's velocity, "
          << "MVN and the escape take the same frames.\n\n";

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // reproduce.hpp - `ntoa-sim reproduce`: every experiment of the paper's section 4 (and with --extended the
 // same comparisons on the Panda's pose task and the UR5e).
 #pragma once

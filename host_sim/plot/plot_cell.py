@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""The cell experiments' figure (issue 20): per cell scene, the closest distance between the arm and the
+# SPDX-License-Identifier: Apache-2.0
+"""The cell experiments' figure: per cell scene, the closest distance between the arm and the
 moving obstacle over time for NTOA in the damper mode (told the obstacle's velocity over the bus), MVN and
 NTOA with the paper's escape; the line is the damper's safe distance d_s."""
 import argparse

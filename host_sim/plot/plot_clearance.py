@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""The clearance family figure (issue 19): per random placement, the closest approach of NTOA with the
+# SPDX-License-Identifier: Apache-2.0
+"""The clearance family figure: per random placement, the closest approach of NTOA with the
 paper's escape against NTOA with the velocity damper, and the tracking error each costs."""
 import argparse
 import csv

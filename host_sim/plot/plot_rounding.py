@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """The rounding-noise figure: |e_fixed(t) - e_double(t)| of MVN, Lee & Buss and NTOA over ten circles."""
 import argparse
 import csv

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Draws one run in the spirit of the paper's figures: (a) the arm and the end-effector path against the
 desired circle with the obstacle, (b) d_m(t) against the safety distance, (c) e(t) per axis."""
 import argparse
@@ -6,10 +7,32 @@ import csv
 import json
 
 import matplotlib
+import numpy
 
 matplotlib.use("Agg")
 import matplotlib.ticker  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
+
+
+def draw_sphere(ax, centre, radius):
+    """A wireframe sphere: the surface a sphere's or a capsule's end keeps the links from."""
+    u, v = numpy.mgrid[0:2 * numpy.pi:16j, 0:numpy.pi:9j]
+    ax.plot_wireframe(centre[0] + radius * numpy.cos(u) * numpy.sin(v), centre[1] + radius * numpy.sin(u) * numpy.sin(v),
+                      centre[2] + radius * numpy.cos(v), color="m", lw=0.5, alpha=0.6)
+
+
+def draw_obstacle(ax, ob):
+    """A point as a dot, a segment or a window's edges as lines; with a radius (sphere, capsule) the surface too."""
+    radius = ob.get("radius_m", 0.0)
+    for a_pt, b_pt in ob["edges"]:
+        if a_pt == b_pt and radius == 0.0:
+            ax.scatter([a_pt[0]], [a_pt[1]], [a_pt[2]], color="m", s=40, label="obstacle")
+        elif a_pt != b_pt:
+            ax.plot([a_pt[0], b_pt[0]], [a_pt[1], b_pt[1]], [a_pt[2], b_pt[2]], color="m", lw=2.5)
+        if radius > 0.0:
+            draw_sphere(ax, a_pt, radius)
+            if a_pt != b_pt:
+                draw_sphere(ax, b_pt, radius)
 
 
 def main():
@@ -41,11 +64,7 @@ def main():
             zs = [float(r[f"link{l}{e}_z_m"]) for e in "ab"]
             ax.plot(xs, ys, zs, color="tab:blue", lw=0.8, alpha=0.5)
     for ob in meta.get("obstacles", []):
-        for a_pt, b_pt in ob["edges"]:
-            if ob["kind"] == "point":
-                ax.scatter([a_pt[0]], [a_pt[1]], [a_pt[2]], color="m", s=40, label="obstacle")
-            else:
-                ax.plot([a_pt[0], b_pt[0]], [a_pt[1], b_pt[1]], [a_pt[2], b_pt[2]], color="m", lw=2.5)
+        draw_obstacle(ax, ob)
     # Equal scale on the three axes, so the arm and the obstacle keep their shapes.
     xs_all, ys_all, zs_all = col("x_m") + col("xd_m"), col("y_m") + col("yd_m"), col("z_m") + col("zd_m")
     for l in links:
@@ -93,7 +112,8 @@ def main():
         ax2.ticklabel_format(axis="y", style="sci", scilimits=(-2, 2))
         ax2.legend(fontsize=8, loc="lower right")
 
-    title = meta.get("title") or f"{meta['scenario']} {meta['scheme']} noise={meta['noise']} {meta['mode']}"
+    title = meta.get("title") or (f"{meta['scenario']} {meta['scheme']} avoidance={meta.get('avoidance', 'escape')} "
+                                  f"noise={meta['noise']} {meta['mode']}")
     if meta.get("outcome", "ok") != "ok":
         title += f"  [{meta['outcome']}: {meta.get('reason', '')}]"
     fig.suptitle(title)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // urdf_import.hpp - a URDF chain (read with Debian's urdfdom) as a modified (Craig) DH robot: the joint
 // axes at zero configuration give the frames (z along each axis, x along the common normal to the next),
 // the frames give the DH rows (robot_model.hpp) and their offsets, and what is left over becomes the base
@@ -11,8 +12,6 @@
 #include "ntoa/kinematics/robot_model.hpp"
 
 namespace ntoa::robot {
-
-constexpr int kMaxImportedJoints = 8;  // the largest arm the builds test (tests/firmware/robot_models_test.cpp)
 
 struct ImportedJoint {
   std::string name;
@@ -50,5 +49,8 @@ bool import_urdf(const std::string& urdf_text, const std::string& file, const Im
 std::string robot_block_json(const ImportedRobot& robot);
 // The robot as a C++ header holding a constexpr RobotSpec and its model function, in namespace ntoa::robots.
 std::string robot_header(const ImportedRobot& robot, const std::string& identifier);
+// The spec and model names of a snake_case identifier, as the built-in robots are named: "wall_arm" gives
+// kWallArmSpec, WallArmModel<Scalar> and wall_arm_model<Scalar>().
+std::string camel_case(const std::string& identifier);
 
 }  // namespace ntoa::robot

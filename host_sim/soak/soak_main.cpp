@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa-soak: the fault-injection soak on the loopback bus (docs/reliability.md). The firmware ControlLoop
 // (in double, float or Q31.32: --scalar) and a drive emulator per joint run episode after episode of its
 // scenes (the paper's point and window unless --scenario names one to four cells of one arm: any built-in
@@ -292,11 +293,13 @@ int write_reports(const Soak& s, const Options& o) {
       m << "| " << name << " | " << c.injected << " | " << c.detected << " | " << c.harmless << " | " << c.masked << " | " << c.worst_latency
         << " | " << c.detected_as << " |\n";
     }
+    // (a line per clause: the document's lines stay within 120 characters)
     m << "\nCommands sent " << s.commands << " (non-zero " << s.nonzero_commands << "), **unsafe commands " << s.unsafe
-      << "**; stops " << s.stops << ", recoveries after reset " << s.recoveries << " (worst " << s.worst_recovery
-      << " cycles to OPERATIONAL); receive-queue overflows " << s.queue_overflows << "; E2E repeats that were no duplicate: "
-      << s.repeats_after_crafted << " after a crafted out-of-range state, " << s.repeats_wrapped << " alive-counter wraps over a gap of 16+ cycles; invariant violations " << s.violations << "; heap allocations after the first episode "
-      << s.allocations_in_loop << "; peak RSS " << s.rss_after_first_kb
+      << "**;\nstops " << s.stops << ", recoveries after reset " << s.recoveries << " (worst " << s.worst_recovery
+      << " cycles to OPERATIONAL);\nreceive-queue overflows " << s.queue_overflows << "; E2E repeats that were no duplicate: "
+      << s.repeats_after_crafted << " after a crafted out-of-range state,\n" << s.repeats_wrapped
+      << " alive-counter wraps over a gap of 16+ cycles; invariant violations " << s.violations
+      << ";\nheap allocations after the first episode " << s.allocations_in_loop << "; peak RSS " << s.rss_after_first_kb
       << " kB after the first episode, " << s.rss_end_kb << " kB at the end.\n";
   }
   return s.violations == 0 && s.unsafe == 0 ? 0 : 1;
@@ -666,6 +669,7 @@ int main(int argc, char** argv) {
       case ScalarKind::double_: return run_soak<double>(o, model);
       case ScalarKind::float_: return run_soak<float>(o, model);
       case ScalarKind::fixed: return run_soak<Q32>(o, model);
+      case ScalarKind::count: break;
     }
     return cli::kExitUsage;
   });

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The drives and the plant on a SocketCAN interface. One socket carries all of the arm's drives (the frames of
 // the bus reach them in one ordered stream, as on a real cable); every SYNC first moves the plant by one
 // period with the commands in force, then the drives answer it with their new positions. The command of a

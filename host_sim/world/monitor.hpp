@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // monitor.hpp (simulator internals) - the figures of merit of a run (MAV of e, d_m, collision intervals,
 // failure reasons) accumulated over the observed instants, and the sampled time series. Shared by the
 // direct runners (simulator.cpp) and the bus runner (bus_run.cpp).
@@ -52,11 +53,15 @@ class Monitor {
     r_.max_joint_speed_sum_radps = std::max(r_.max_joint_speed_sum_radps, s.qd_radps.cwiseAbs().sum());
     r_.worst_svd_sweeps = std::max(r_.worst_svd_sweeps, s.svd_sweeps);
     const double d = sc_.obstacles.empty() ? std::numeric_limits<double>::infinity() : s.min_distance_m;
+    if (d < r_.min_distance_m) r_.nearest_link = s.nearest_link + 1;
     r_.min_distance_m = std::min(r_.min_distance_m, d);
+    r_.escape_active_steps += s.escape_points > 0 ? 1 : 0;
     track_collision(t, d < sc_.safety_distance_m);
-    if (t >= next_record_ - 1e-12) {
+    // The k-th sample is due at k intervals (not a sum of intervals, whose rounding drifts past a step),
+    // within a millionth of an interval.
+    if (t >= static_cast<double>(records_) * interval_ - 1e-6 * interval_) {
       r_.samples.push_back({t, s.error_m, desired + s.error_m, desired, d, orientation_error, theta, link_ends(theta)});
-      next_record_ += interval_;
+      ++records_;
     }
     for (int i = 0; i < kJoints; ++i) {
       const double margin = std::min(theta(i) - model_.joint_min_rad(i), model_.joint_max_rad(i) - theta(i));
@@ -113,7 +118,7 @@ class Monitor {
   const Scenario& sc_;
   const Model& model_;
   double interval_;
-  double next_record_ = 0;
+  long records_ = 0;  // samples recorded
   bool in_collision_ = false;
   bool tracking_expected_ = true;
   bool progress_ = false;

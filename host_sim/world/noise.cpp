@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "ntoa/sim/noise.hpp"
 
 #include <algorithm>
@@ -36,6 +37,7 @@ Vector3<double> NoiseSpec::at(double t_s) const {
       return random_bound_mps * Vector3<double>(uniform_pm1(seed, index, 0), uniform_pm1(seed, index, 1),
                                                 uniform_pm1(seed, index, 2));
     }
+    case NoiseKind::count: break;
   }
   return Vector3<double>::Zero();
 }
@@ -46,6 +48,7 @@ double NoiseSpec::max_abs_component() const {
     case NoiseKind::constant: return constant_mps.cwiseAbs().maxCoeff();
     case NoiseKind::time_varying: return amplitude_mps.cwiseAbs().maxCoeff();
     case NoiseKind::random: return random_bound_mps;
+    case NoiseKind::count: break;
   }
   return 0.0;
 }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "ntoa/sim/report.hpp"
 
 #include <algorithm>
@@ -34,6 +35,7 @@ nlohmann::json distribution_json(const std::vector<double>& v, double budget_us)
 // The damper mode's figures: its parameters, verdicts and margins (none for the escape).
 void add_damper_json(const RunResult& r, nlohmann::json& j) {
   j["avoidance"] = r.avoidance;
+  j["escape_active_steps"] = r.escape_active_steps;
   if (r.avoidance != "damper") return;
   j["damper"] = {{"xi", r.damper.gain_xi}, {"influence_m", r.damper.influence_m}, {"safe_m", r.damper.safe_m}};
   j["clearance_active_steps"] = r.clearance_active_steps;
@@ -78,6 +80,7 @@ nlohmann::json to_json(const RunResult& r) {
   j["final_error_norm_m"] = r.final_error_norm_m;
   j["joint_limit_margin_min_rad"] = r.joint_limit_margin_min_rad;  // negative: a joint left its range
   j["min_distance_m"] = std::isfinite(r.min_distance_m) ? nlohmann::json(r.min_distance_m) : nlohmann::json(nullptr);  // null: no obstacle
+  j["nearest_link"] = r.nearest_link > 0 ? nlohmann::json(r.nearest_link) : nlohmann::json(nullptr);
   j["collision_intervals_s"] = nlohmann::json::array();
   for (const auto& iv : r.collision_intervals_s) j["collision_intervals_s"].push_back({iv[0], iv[1]});
   j["final_time_s"] = r.final_time_s;
@@ -137,8 +140,7 @@ nlohmann::json obstacles_json(const Scenario& s) {
       const auto& edge = o.edges[static_cast<std::size_t>(e)];
       edges.push_back({{edge.a_m(0), edge.a_m(1), edge.a_m(2)}, {edge.b_m(0), edge.b_m(1), edge.b_m(2)}});
     }
-    list.push_back({{"kind", to_string(o.kind)},
-                    {"edges", edges}});
+    list.push_back({{"kind", to_string(o.kind)}, {"edges", edges}, {"radius_m", o.radius_m}});
   }
   return list;
 }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "ntoa/sim/scenario.hpp"
 
 #include <cstdio>
@@ -15,6 +16,7 @@ NoiseSpec Scenario::noise(NoiseKind kind) const {
     case NoiseKind::constant: return constant_noise;
     case NoiseKind::time_varying: return time_varying_noise;
     case NoiseKind::random: return random_noise;
+    case NoiseKind::count: break;
   }
   return NoiseSpec{};
 }

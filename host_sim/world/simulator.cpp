@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "ntoa/sim/simulator.hpp"
 
 #include <cmath>
@@ -7,6 +8,7 @@
 #include "ntoa/control/discrete_gains.hpp"
 #include "ntoa/control/ntoa_controller.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
+#include "ntoa/sim/config_refusal.hpp"
 #include "bus/bus_run.hpp"
 #include "world/monitor.hpp"
 
@@ -24,6 +26,16 @@ std::string check_run_limits(const Scenario& sc, const RunOptions& o) {
   const double duration = sc.path.duration_s;
   if (duration > kMaxDurationS) {
     std::snprintf(buf, sizeof buf, "path.duration_s: %g s exceeds the limit of %g s", duration, kMaxDurationS);
+    return buf;
+  }
+  // At least one recorded interval and one control period: a shorter run would report no samples at all.
+  if (duration < o.record_interval_s) {
+    std::snprintf(buf, sizeof buf, "path.duration_s: %g s is shorter than the recording interval of %g s", duration, o.record_interval_s);
+    return buf;
+  }
+  if (o.mode == Mode::discrete && duration * o.rate_hz < 1.0) {
+    std::snprintf(buf, sizeof buf, "path.duration_s: %g s is shorter than one control period (%g s at --rate %g)", duration,
+                  1.0 / o.rate_hz, o.rate_hz);
     return buf;
   }
   if (o.mode == Mode::discrete) {
@@ -98,8 +110,7 @@ StepInput<Scalar, Joints, TaskDim> cast_input(const StepInput<double, Joints, Ta
 // A run refused before it started: its input, not the scheme, was at fault.
 void refuse(RunResult& r, const std::string& why) {
   r.failed = true;
-  r.outcome = Outcome::diverged;
-  r.input_rejected = true;
+  r.outcome = Outcome::input_rejected;
   r.reason = why;
 }
 
@@ -178,8 +189,9 @@ class ArmRun {
     using Scalar = typename Controller::scalar_type;
     ObstacleSet<Scalar, kMaxObstacles> obstacles;
     for (const auto& ob : sc_.obstacles) obstacles.add(ob.template cast<Scalar>());
-    const ConfigStatus cs = c.configure(model_.template cast<Scalar>(), params_.template cast<Scalar>(), obstacles);
-    if (cs != ConfigStatus::ok) return reject(std::string("controller configuration rejected: ") + ntoa::to_string(cs));
+    const auto params = params_.template cast<Scalar>();
+    const ConfigStatus cs = c.configure(model_.template cast<Scalar>(), params, obstacles);
+    if (cs != ConfigStatus::ok) return reject(config_refusal<Controller>(cs, params));
     return true;
   }
   // A moving obstacle where it is at t, with its velocity then (a perception that is exact and instant).
@@ -296,7 +308,7 @@ std::string bus_refusal(const Scenario& sc, const RunOptions& o) {
 
 template <typename Model>
 void finish_run(const Scenario& sc, Monitor<Model>& m, RunResult& r) {
-  if (r.input_rejected) return;
+  if (r.input_rejected()) return;
   m.finish(r.final_time_s);
   classify_outcome(sc, r);
 }
@@ -312,6 +324,7 @@ void run_arm(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, co
       case ScalarKind::double_: run.template discrete<double>(); break;
       case ScalarKind::float_: run.template discrete<float>(); break;
       case ScalarKind::fixed: run.template discrete<Q32>(); break;
+      case ScalarKind::count: break;
     }
   } else {
     run.continuous();
@@ -333,6 +346,7 @@ void run_on_bus(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise,
       case ScalarKind::double_: run_over_loopback<Model, double, TaskDim>(sc, o, noise, params, model, m, r); break;
       case ScalarKind::float_: run_over_loopback<Model, float, TaskDim>(sc, o, noise, params, model, m, r); break;
       case ScalarKind::fixed: run_over_loopback<Model, Q32, TaskDim>(sc, o, noise, params, model, m, r); break;
+      case ScalarKind::count: break;
     }
   }
   note_clearance_margin(sc, o, model, r);

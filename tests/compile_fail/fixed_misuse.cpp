@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Misuses of the Q31.32 type that must not compile (run.cmake compiles each CASE). CASE 0 is the control:
 // the same file with the conversions asked for by name, which must compile.
 #include "ntoa/scalar/fixed_math.hpp"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Compiles fixed_misuse.cpp once per CASE: the control (0) must compile, every misuse (1..5) must fail, and
 # fail on the conversion (deleted for floating point, absent for bool), not on some unrelated error.
 # Arguments: -DCXX=<compiler> -DINCLUDE_DIR=<firmware/include> -DSOURCE=<fixed_misuse.cpp>.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The control-loop application on the loopback bus: no command before every drive is fresh, OPERATIONAL
 // commands finite and within limits, a silenced joint trips SAFE_STOP after the tolerated misses with zero
 // commands from then on, corrupt frames are counted and never used, overruns trip SAFE_STOP, reset recovers.
@@ -6,7 +7,7 @@
 #include "ntoa/app/control_loop.hpp"
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/kinematics/forward_kinematics.hpp"
-#include "ntoa/kinematics/pa10.hpp"
+#include "ntoa/robots/pa10.hpp"
 
 #include <cmath>
 #include <string>

@@ -1,10 +1,11 @@
+// SPDX-License-Identifier: Apache-2.0
 // The escape profile of the paper at and around d1 and d2, the escape direction (away from the obstacle),
 // and the critical points of the PA10 links.
 #include <cmath>
 #include <limits>
 
 #include "ntoa/avoidance/escape_velocity.hpp"
-#include "ntoa/kinematics/pa10.hpp"
+#include "ntoa/robots/pa10.hpp"
 #include "ntoa/scalar/fixed_math.hpp"
 #include "random_matrices.hpp"
 

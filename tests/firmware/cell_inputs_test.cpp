@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The control loop with its path and obstacles from the bus (app/cell_inputs.hpp): a planner's setpoints
 // at 100 Hz are followed (the reference against the closed form of the planner's path), a silent planner
 // brings the tool to rest and the loop to SAFE_STOP at the documented time, a perception system's obstacle
@@ -6,7 +7,7 @@
 #include "ntoa/app/control_loop.hpp"
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/kinematics/forward_kinematics.hpp"
-#include "ntoa/kinematics/pa10.hpp"
+#include "ntoa/robots/pa10.hpp"
 #include "ntoa/protocol/cell_messages.hpp"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Fails if the object file OBJECT contains floating-point arithmetic or conversions: x87 / SSE on x86-64,
 # the scalar FP instructions on aarch64. OBJDUMP is the toolchain's objdump.
 execute_process(COMMAND ${OBJDUMP} -d --no-show-raw-insn ${OBJECT} OUTPUT_VARIABLE asm RESULT_VARIABLE rc)

@@ -1,5 +1,6 @@
+// SPDX-License-Identifier: Apache-2.0
 // The damper mode of NtoaController (avoidance/clearance_constraint.hpp): on the PA10's circle past the
-// window of issue 19 (plane z = 1.12 m, x in [-0.40, 0.10] m, y in [-0.22, 0.15] m, kP = kI = 1e3), where
+// window of the damper mode's tests (plane z = 1.12 m, x in [-0.40, 0.10] m, y in [-0.22, 0.15] m, kP = kI = 1e3), where
 // the paper's escape comes below the safety distance, the damper keeps d >= d_s minus the margin of
 // clearance_margin.hpp, step by step (the recursion e_{n+1} >= (1 - h k) e_n - c of docs/math.md) and in
 // every scalar type; noise at the joints grows the margin as derived; an infeasible constraint says so and
@@ -18,7 +19,7 @@
 #include "ntoa/control/discrete_gains.hpp"
 #include "ntoa/control/joint_limits.hpp"
 #include "ntoa/control/ntoa_controller.hpp"
-#include "ntoa/kinematics/pa10.hpp"
+#include "ntoa/robots/pa10.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
 #include "ntoa/task/paper_scenes.hpp"
 
@@ -32,7 +33,7 @@ using ntoa::AvoidanceMode;
 // The damper mode is compiled in only where named (the default, controller_feature::kDefault, leaves it out).
 constexpr unsigned kDamperFeatures = ntoa::controller_feature::kAll;
 
-ntoa::Obstacle<double> issue_window() { return ntoa::Obstacle<double>::window_in_plane_z(1.12, -0.40, 0.10, -0.22, 0.15); }
+ntoa::Obstacle<double> clearance_window() { return ntoa::Obstacle<double>::window_in_plane_z(1.12, -0.40, 0.10, -0.22, 0.15); }
 
 ntoa::SchemeParams<double> window_params(AvoidanceMode mode, double period_s) {
   double kp = 1e3, ki = 1e3;
@@ -103,7 +104,7 @@ struct Motion {
 // at the joints as J^+ delta after the command; the obstacle moving as `motion` says.
 template <typename Scalar>
 WindowRun run_window(AvoidanceMode mode, double rate_hz = 1000, const V3& joint_noise_mps = V3::Zero(),
-                     const ntoa::Obstacle<double>& window = issue_window(), const Motion& motion = Motion{}) {
+                     const ntoa::Obstacle<double>& window = clearance_window(), const Motion& motion = Motion{}) {
   const double h = 1.0 / rate_hz;
   const ntoa::SchemeParams<double> params = window_params(mode, h);
   ntoa::NtoaController<ntoa::Pa10Model<Scalar>, 1, ntoa::kPositionTask, kDamperFeatures> c;
@@ -372,11 +373,13 @@ TEST(Clearance, BadDamperParametersAndAControllerWithoutTheFeatureRefuseTheMode)
   CHECK_TRUE(paper_only.configure(s.model, p, s.obstacles) == ntoa::ConfigStatus::invalid_params);
   ntoa::NtoaController<ntoa::Pa10Model<double>, 1> default_features;
   CHECK_TRUE(default_features.configure(s.model, p, s.obstacles) == ntoa::ConfigStatus::invalid_params);
+  CHECK_TRUE(decltype(default_features)::refused_field(p) == ntoa::ParamsField::damper_not_compiled);
   ntoa::NtoaController<ntoa::Pa10Model<double>, 1, ntoa::kPositionTask, kDamperFeatures> c;
   for (const ntoa::DamperParams<double>& bad : {ntoa::DamperParams<double>{0.0, 0.2, 0.05}, ntoa::DamperParams<double>{0.5, 0.05, 0.05},
                                                 ntoa::DamperParams<double>{0.5, 0.2, -0.01}}) {
     p.damper = bad;
     CHECK_TRUE(c.configure(s.model, p, s.obstacles) == ntoa::ConfigStatus::invalid_params);
+    CHECK_TRUE(decltype(c)::refused_field(p) == ntoa::ParamsField::damper);
   }
   p.avoidance = AvoidanceMode::escape;  // the escape mode does not read the damper's parameters
   CHECK_TRUE(c.configure(s.model, p, s.obstacles) == ntoa::ConfigStatus::ok);
@@ -482,7 +485,7 @@ double gap(const ntoa::CriticalPoint<double>& p, const Branch& b) {
 TEST(Clearance, TheBranchesInsideTheInfluenceDistanceAreThoseABruteForceFinds) {
   const ntoa::Pa10Model<double> model = ntoa::pa10_model<double>();
   ntoa::ObstacleSet<double, 1> obstacles;
-  obstacles.add(issue_window());
+  obstacles.add(clearance_window());
   const double influence = 0.2;
   std::mt19937_64 rng(23);
   std::normal_distribution<double> normal(0.0, 0.25);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The scheme family of eq. (6)-(7): task tracking, the closed-form error dynamics of NTOA, the three
 // schemes' parameters, saturation, configuration errors and every kind of bad input.
 #include <cmath>
@@ -275,8 +276,14 @@ TEST(Scheme, ConfigurationIsValidated) {
   ntoa::ObstacleSet<double, 2> none;
   auto model = ntoa::pa10_model<double>();
   CHECK_TRUE(c.configure(model, ntoa::SchemeParams<double>::ntoa(-1, 10, 1, kEscape), none) == ntoa::ConfigStatus::invalid_params);
+  CHECK_TRUE(Controller::refused_field(ntoa::SchemeParams<double>::ntoa(-1, 10, 1, kEscape)) == ntoa::ParamsField::kp);
   CHECK_TRUE(c.configure(model, ntoa::SchemeParams<double>::ntoa(10, 10, 1, {0.05, 0.2, 2.0}), none) ==
              ntoa::ConfigStatus::invalid_params);
+  CHECK_TRUE(Controller::refused_field(ntoa::SchemeParams<double>::ntoa(10, 10, 1, {0.05, 0.2, 2.0})) == ntoa::ParamsField::escape);
+  ntoa::SchemeParams<double> nan_ki = ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape);
+  nan_ki.ki_rotation = std::numeric_limits<double>::quiet_NaN();
+  STRCMP_EQUAL("ki_rotation (finite, >= 0)", ntoa::to_string(Controller::refused_field(nan_ki)));
+  CHECK_TRUE(Controller::refused_field(ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape)) == ntoa::ParamsField::none);
   model.joint_velocity_max_radps(2) = 0;
   CHECK_TRUE(c.configure(model, ntoa::SchemeParams<double>::mvn(), none) == ntoa::ConfigStatus::invalid_model);
   CHECK_FALSE(c.configured());

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The controller's API contract: a const evaluation is pure, obstacles are a runtime input that keeps the
 // scheme's state, spheres and capsules measure to their surfaces, and the verdict of a step is its own
 // (the fixed-point saturation of one controller never shows in another's).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // docs/ntoa.dbc against the firmware: every message of the table is in the DBC with its id and length,
 // and frames made by the firmware's encoders, decoded with the DBC's start bits, lengths, signs, factors and
 // offsets, give the values the firmware's decoders and resolutions give. The same for the DBCs ntoa-dbc

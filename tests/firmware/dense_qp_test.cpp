@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // DenseQp (linalg/dense_qp.hpp) against two references that do not share its method: the optimum found by
 // enumerating every active set (the KKT system of each solved with Eigen's FullPivLU, the one that is
 // primal and dual feasible kept: a strictly convex QP has exactly one), for small problems; and the KKT

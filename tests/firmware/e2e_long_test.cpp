@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The CRC-16 end-to-end profile for long frames (protocol/e2e_long.hpp, in the manner of AUTOSAR E2E
 // Profile 5): CRC-16/CCITT-FALSE against its catalogue check value and AUTOSAR's published examples, the
 // header's layout against a frame worked with Python's binascii.crc_hqx, every fault class (repetition,

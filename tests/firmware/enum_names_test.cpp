@@ -1,6 +1,9 @@
+// SPDX-License-Identifier: Apache-2.0
 // The names of enumerators (enum_names.hpp): every enumerator of every named enum, in firmware and in the
 // simulator, has its own name, a name parses back to its enumerator, and a value outside the table reads
-// "unknown". The enumerator counts are typed here a second time: a table that loses or gains a name fails.
+// "unknown". Each table is an EnumNames<Enum>, sized by the enum's count sentinel, and a static_assert beside it
+// refuses a missing name at compile time; this test takes the table by that type, so one of another size
+// does not compile here either.
 #include <set>
 #include <string>
 
@@ -14,9 +17,9 @@
 
 namespace {
 
-template <typename Enum, std::size_t N>
-void check_names(const std::array<const char*, N>& names, int enumerators) {
-  LONGS_EQUAL(enumerators, static_cast<long>(N));
+template <typename Enum>
+void check_names(const ntoa::EnumNames<Enum>& names) {
+  constexpr std::size_t N = static_cast<std::size_t>(Enum::count);
   std::set<std::string> seen;
   for (std::size_t i = 0; i < N; ++i) {
     const auto value = static_cast<Enum>(i);
@@ -38,25 +41,31 @@ TEST_GROUP(EnumNames){};
 
 TEST(EnumNames, EveryEnumeratorHasItsOwnNameThatParsesBack) {
   using namespace ntoa;
-  check_names<app::LoopState>(app::kLoopStateNames, 5);
-  check_names<app::FaultReason>(app::kFaultReasonNames, 8);
-  check_names<app::Reject>(app::kRejectNames, static_cast<int>(app::Reject::count));
-  check_names<app::CellReject>(app::kCellRejectNames, static_cast<int>(app::CellReject::count));
-  check_names<app::CellVerdict>(app::kCellVerdictNames, 5);
-  check_names<protocol::E2eStatus>(protocol::kE2eStatusNames, 6);
-  check_names<SvdStatus>(kSvdStatusNames, 3);
-  check_names<SchemeKind>(kSchemeKindNames, 3);
-  check_names<StepStatus>(kStepStatusNames, 4);
-  check_names<ConfigStatus>(kConfigStatusNames, 6);
-  check_names<StepCondition>(kStepConditionNames, 13);
-  check_names<ObstacleKind>(kObstacleKindNames, 5);
-  check_names<app::LoopConfigField>(app::kLoopConfigFieldNames, 11);
-  check_names<ScalarKind>(kScalarKindNames, 3);
-  check_names<sim::Mode>(sim::kModeNames, 2);
-  check_names<sim::JointLimits>(sim::kJointLimitsNames, 3);
-  check_names<sim::Bus>(sim::kBusNames, 3);
-  check_names<sim::NoiseKind>(sim::kNoiseKindNames, 4);
-  check_names<sim::Outcome>(sim::kOutcomeNames, 6);
+  check_names<app::LoopState>(app::kLoopStateNames);
+  check_names<app::FaultReason>(app::kFaultReasonNames);
+  check_names<app::Reject>(app::kRejectNames);
+  check_names<app::CellReject>(app::kCellRejectNames);
+  check_names<app::CellVerdict>(app::kCellVerdictNames);
+  check_names<protocol::E2eStatus>(protocol::kE2eStatusNames);
+  check_names<SvdStatus>(kSvdStatusNames);
+  check_names<SchemeKind>(kSchemeKindNames);
+  check_names<StepStatus>(kStepStatusNames);
+  check_names<ConfigStatus>(kConfigStatusNames);
+  check_names<StepCondition>(kStepConditionNames);
+  check_names<ObstacleKind>(kObstacleKindNames);
+  check_names<app::LoopConfigField>(app::kLoopConfigFieldNames);
+  check_names<ScalarKind>(kScalarKindNames);
+  check_names<sim::Mode>(sim::kModeNames);
+  check_names<sim::JointLimits>(sim::kJointLimitsNames);
+  check_names<sim::Bus>(sim::kBusNames);
+  check_names<sim::NoiseKind>(sim::kNoiseKindNames);
+  check_names<sim::Outcome>(sim::kOutcomeNames);
+  check_names<ParamsField>(kParamsFieldNames);
+  check_names<AvoidanceMode>(kAvoidanceModeNames);
+  check_names<QpStatus>(kQpStatusNames);
+  check_names<DhConvention>(kDhConventionNames);
+  check_names<SetpointReject>(kSetpointRejectNames);
+  check_names<sim::FaultStreams>(sim::kFaultStreamsNames);
   STRCMP_EQUAL("lee-buss", to_string(SchemeKind::lee_buss));
   STRCMP_EQUAL("time-varying", to_string(sim::NoiseKind::time_varying));
   STRCMP_EQUAL("safety_violation", to_string(sim::Outcome::safety_violation));

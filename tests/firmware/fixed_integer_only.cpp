@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One fixed-point control step compiled alone: tests/firmware/check_no_float.cmake disassembles it and
 // fails on any floating-point instruction (the Q31.32 build must be integer-only).
 #include "ntoa/ntoa.hpp"

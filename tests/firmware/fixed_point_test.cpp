@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The Q31.32 scalar against exact 128-bit integer references (rounding, saturation and the sticky flag on
 // random operands and on the edges), its math functions against long double, and the SVD and
 // pseudoinverse in fixed point against double on PA10 Jacobians.
@@ -9,7 +10,7 @@
 
 #include "ntoa/linalg/pseudoinverse.hpp"
 #include "ntoa/kinematics/forward_kinematics.hpp"
-#include "ntoa/kinematics/pa10.hpp"
+#include "ntoa/robots/pa10.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
 #include "random_matrices.hpp"
 

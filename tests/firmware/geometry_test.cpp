@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Closest points point-segment, segment-segment and link-window against brute-force sampling, plus the
 // parallel, collinear and zero-length cases that break naive formulas.
 #include "ntoa/geometry/obstacle.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The joint-limit term (joint_limits.hpp): a joint driven at full speed towards its limit comes to rest at
 // it within its acceleration limit and never passes it; near a limit the command stays within the bounds
 // while the task velocity is kept (J qd = v_task) wherever the other joints can carry it, and the result
@@ -6,8 +7,8 @@
 #include <cstdio>
 
 #include "ntoa/control/ntoa_controller.hpp"
-#include "ntoa/kinematics/iiwa14.hpp"
-#include "ntoa/kinematics/panda.hpp"
+#include "ntoa/robots/iiwa14.hpp"
+#include "ntoa/robots/panda.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
 #include "random_matrices.hpp"
 

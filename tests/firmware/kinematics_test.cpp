@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Forward kinematics and Jacobians of the PA10 and the iiwa 14 against Orocos KDL on random joint
 // configurations, and point Jacobians of arbitrary link points against central finite differences.
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -5,8 +6,8 @@
 
 #include "kdl_peer.hpp"
 #include "ntoa/kinematics/forward_kinematics.hpp"
-#include "ntoa/kinematics/iiwa14.hpp"
-#include "ntoa/kinematics/pa10.hpp"
+#include "ntoa/robots/iiwa14.hpp"
+#include "ntoa/robots/pa10.hpp"
 #include "random_matrices.hpp"
 
 #include <CppUTest/TestHarness.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Allocation-free control step: the global allocation functions (malloc family and every operator
 // new/delete) are replaced by counting versions, and 10,000 closed-loop steps of each scheme and scalar
 // type must not allocate once. Eigen's own runtime malloc check is armed as a second guard.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // An obstacle from perception between its updates (geometry/obstacle_track.hpp): the prediction is the
 // update moved at its velocity (against the closed form p + v t, in double, float and Q31.32), it stops at
 // the prediction limit, where the track turns stale; malformed updates and stamps not newer are refused and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The pose task's orientation between the planner's knots (task/orientation_interpolator.hpp), against the
 // closed form of a steady rotation, q(t) = (cos(w t / 2), sin(w t / 2) n) q0 with omega = w n: knots at 100 Hz,
 // read at 1 kHz, the rotation between the interpolated and the true orientation and the angular velocity

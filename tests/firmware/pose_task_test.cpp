@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The pose task (m = 6): the orientation error against Eigen's quaternions and angle-axis, the 6 x n
 // command against KDL's ChainIkSolverVel_pinv, decay of position and orientation errors at their own gains
 // in double, float and Q31.32, the escape confined to the one-dimensional null space of a 7-joint arm,
@@ -10,8 +11,8 @@
 
 #include "kdl_peer.hpp"
 #include "ntoa/control/ntoa_controller.hpp"
-#include "ntoa/kinematics/panda.hpp"
-#include "ntoa/kinematics/ur5e.hpp"
+#include "ntoa/robots/panda.hpp"
+#include "ntoa/robots/ur5e.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
 #include "random_matrices.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The wire protocol: CRC-8 SAE J1850 check values, every E2E fault class, codec round trips over the
 // whole value range, and the bus-load arithmetic (which docs/protocol.md must quote exactly).
 #include <cmath>

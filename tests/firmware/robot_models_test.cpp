@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Robot descriptions beyond the paper's: standard and modified DH with joint offsets and a tool transform
 // against KDL for random 6-, 7- and 8-joint arms; links between frame origins (one body or two) against the
 // frame origins and central differences; what a model refuses; the controller on 6-, 7- and 8-joint arms.
@@ -5,10 +6,10 @@
 
 #include "kdl_compare.hpp"
 #include "ntoa/control/ntoa_controller.hpp"
-#include "ntoa/kinematics/iiwa14.hpp"
-#include "ntoa/kinematics/pa10.hpp"
-#include "ntoa/kinematics/panda.hpp"
-#include "ntoa/kinematics/ur5e.hpp"
+#include "ntoa/robots/iiwa14.hpp"
+#include "ntoa/robots/pa10.hpp"
+#include "ntoa/robots/panda.hpp"
+#include "ntoa/robots/ur5e.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
 
 #include <CppUTest/TestHarness.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The planner's setpoints to the control rate (task/setpoint_interpolator.hpp): a cubic sampled at the
 // knots comes back exactly (Hermite reproduces cubics); the paper's circle sent at 100 Hz comes back within
 // the Hermite error bound h^4 / 384 max |r''''| at 1 kHz, in double, float and Q31.32; every reason for a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // JacobiSvd against Eigen's JacobiSVD in float, 3 x 7 and 6 x 7: Penrose residuals within 1e-5.
 #include "svd_reference.hpp"
 

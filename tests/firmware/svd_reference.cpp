@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // svd_reference.cpp - the Eigen side of the JacobiSvd tests (svd_reference.hpp), compiled once: Eigen's
 // dynamic-size JacobiSVD in double and float and the long-double Moore-Penrose checks.
 #include <Eigen/SVD>  // before the header: CppUTest's leak-detection macros redefine new

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // svd_reference.hpp - what the JacobiSvd tests share (svd_test.cpp, svd_shapes_test.cpp, svd_float_test.cpp:
 // one translation unit per group, so the build compiles them side by side): random, near-singular,
 // rank-deficient and badly scaled matrices, JacobiSvd and the pseudoinverse run against Eigen's JacobiSVD,

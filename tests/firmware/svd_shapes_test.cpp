@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // JacobiSvd against Eigen's JacobiSVD on the square (6 x 6, 3 x 3) and tall (6 x 3) shapes, in double.
 #include "svd_reference.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // JacobiSvd and the pseudoinverse against Eigen's JacobiSVD: 3 x 7 and 6 x 7 in double (singular values,
 // Moore-Penrose conditions), the sweep cap, invalid input, extreme entries, the null-space projection and
 // the damped pseudoinverse. The other shapes and float: svd_shapes_test.cpp, svd_float_test.cpp.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The built-in robots against KDL chains that Debian's kdl_parser builds from URDF files typed from the
 // manufacturers' published joint origins (tests/support/urdf): forward kinematics of the tool frame and the
 // geometric Jacobian at 1,000 random configurations, and the joint limits as urdfdom reads them. Then the
@@ -8,15 +9,15 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "kdl_compare.hpp"
-#include "ntoa/kinematics/iiwa14.hpp"
-#include "ntoa/kinematics/pa10.hpp"
-#include "ntoa/kinematics/panda.hpp"
-#include "ntoa/kinematics/ur5e.hpp"
+#include "ntoa/imported/iiwa14.hpp"
+#include "ntoa/imported/pa10.hpp"
+#include "ntoa/imported/panda.hpp"
+#include "ntoa/imported/ur5e.hpp"
+#include "ntoa/imported/wall_arm.hpp"
 #include "ntoa/robots/iiwa14.hpp"
 #include "ntoa/robots/pa10.hpp"
 #include "ntoa/robots/panda.hpp"
 #include "ntoa/robots/ur5e.hpp"
-#include "ntoa/robots/wall_arm.hpp"
 #include "urdf_peer.hpp"
 
 #include <CppUTest/TestHarness.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The velocity damper (avoidance/velocity_damper.hpp) on the PA10 and the paper's point obstacle: each
 // row's n^T J_C qd is the rate of its critical point's distance (against central differences of the
 // distance itself), the tracking QP changes nothing where no constraint binds (its optimum is J^+ v_task),
@@ -12,7 +13,7 @@
 
 #include "ntoa/avoidance/distance_branches.hpp"
 #include "ntoa/avoidance/velocity_damper.hpp"
-#include "ntoa/kinematics/pa10.hpp"
+#include "ntoa/robots/pa10.hpp"
 #include "ntoa/linalg/dense_qp.hpp"
 #include "ntoa/linalg/pseudoinverse.hpp"
 #include "ntoa/task/paper_scenes.hpp"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # libFuzzer targets (clang, the `fuzz` preset): every place outside data enters the firmware or the
 # simulator. Each CTest entry runs one target for a bounded number of executions from its seed corpus
 # (tests/fuzz/run_fuzz.sh); docs/reliability.md has the command for long runs.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzz target: the firmware app's receive path. A running ControlLoop (double, PA10, the paper's window
 // obstacle) and seven drive emulators share a loopback bus with an eighth node that sends whatever the
 // input says: arbitrary frames, or joint states with a valid E2E CRC and counter but arbitrary positions

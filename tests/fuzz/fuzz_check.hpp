@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // fuzz_check.hpp - the fuzz targets' assertion: a violated property prints what and where, then aborts,
 // which libFuzzer reports as a crash and saves the input that caused it.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzz target: the CAN frame decoders and the E2E checker on arbitrary bytes. The input is a sequence of
 // frames [id low, id high, length, payload...]; every frame goes through every decoder whose length it
 // has and through a persistent E2E checker per data id (as a receiver sees a stream). Properties: a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzz target: the simulator's scenario-file parser (JSON in, Scenario or a one-line error out). Property:
 // it never crashes or throws out, a failure always says why in one line, and a scenario it accepts is one
 // the controller accepts too (its robot, parameters and obstacles configure without error).

@@ -1,7 +1,8 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzz target: the bounded SVD and the NTOA step on arbitrary numbers. The input's bytes are read as
 // doubles (so NaN, Inf, subnormals and 1e308 come up on their own): 7 joint angles, r_d, r_d_dot and an
 // integral state for the step of each scalar type (double, float, Q31.32), in the paper's escape and in the
-// damper mode (issue 19: the clearance QP), a 3x7 matrix for the SVD, then the window's velocity (a moving
+// damper mode (the clearance QP), a 3x7 matrix for the SVD, then the window's velocity (a moving
 // obstacle: the damper rows' rate term; a velocity that is not finite is refused as invalid_obstacle).
 // Properties: non-finite input gives status invalid_input and a zero command; otherwise the command is
 // finite and within every joint's velocity limit; the SVD of a finite matrix reports finite, non-negative,

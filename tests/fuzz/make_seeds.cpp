@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Writes the seed corpora of the fuzz targets (tests/fuzz/run_fuzz.sh calls it before each run):
 //   frames/   valid frames of every message from the protocol's encoders, and the frame stream a loopback
 //             run puts on the bus (what candump records on a real bus), in the target's input format;

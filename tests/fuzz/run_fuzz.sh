@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Runs one fuzz target for a bounded number of executions from a fresh copy of its seed corpus and prints
 # libFuzzer's final line (executions, coverage). A crash, leak or violated property fails the test and
 # leaves the input in the work directory (crash-*), to replay with: <fuzzer> <that file>.

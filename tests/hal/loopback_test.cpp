@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The loopback bus: delivery to every other node in order, never to the sender, bounded queues, and each
 // fault action of the hook.
 #include "ntoa/hal/loopback_bus.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The Cortex-M SysTick clock's conversion of ticks to microseconds (ticks_to_us), on the host: exact
 // against a 128-bit reference for every core clock a controller runs at, from the first tick to ten years
 // and to the last 64-bit tick count.

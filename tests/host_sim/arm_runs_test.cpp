@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Simulator runs of the arms beyond the paper's PA10 (scenario "robot" and "task"), judged by KDL: the
 // joint trajectory a run records is put through kdl_parser's chain of the robot's URDF (tests/support/urdf,
 // typed from the maker's joint origins), and the tool it gives must follow the circle and, for a pose task,
@@ -181,29 +182,29 @@ TEST(ArmRuns, BusRunsAndNullSpaceRefusalsNameTheirField) {
   o.bus = Bus::socketcan;
   o.can_interface = "ntoa-none0";  // no such interface: the run gets as far as opening it (the vcan suite runs it)
   const RunResult ur = run_simulation(arm_scene(R"({"robot": "ur5e"})"), o);
-  CHECK_FALSE(ur.input_rejected);
+  CHECK_FALSE(ur.input_rejected());
   CHECK_FALSE(ur.bus.open_error.empty());
   o.bus = Bus::loopback;
   o.faults.silences = {{7, 1.0}};
   const RunResult silence = run_simulation(arm_scene(R"({"robot": "ur5e"})"), o);
-  CHECK_TRUE(silence.input_rejected);
+  CHECK_TRUE(silence.input_rejected());
   STRCMP_EQUAL("--silence: joint 7, but the arm has 6 joints", silence.reason.c_str());
   o.faults.silences.clear();
   // A 6-joint arm with a pose task has no null space: refused, on the bus and direct, with kappa from the
   // command line too.
   const Scenario ur5e_pose = arm_scene(R"({"robot": "ur5e", "task": "pose", "path": {"radius_m": 0.1}})");
   const RunResult on_bus = run_simulation(ur5e_pose, o);
-  CHECK_TRUE(on_bus.input_rejected);
+  CHECK_TRUE(on_bus.input_rejected());
   CHECK(on_bus.reason.rfind("task: a pose task on the ur5e (6 joints) leaves no null space", 0) == 0);
   o.bus = Bus::socketcan;
   const RunResult on_socket = run_simulation(ur5e_pose, o);  // refused before the interface is opened
-  CHECK_TRUE(on_socket.input_rejected);
+  CHECK_TRUE(on_socket.input_rejected());
   CHECK(on_socket.bus.open_error.empty());
   CHECK(on_socket.reason.rfind("task: a pose task on the ur5e (6 joints) leaves no null space", 0) == 0);
   o = RunOptions{};
   o.kappa = 1.0;
   const RunResult none = run_simulation(ur5e_pose, o);
-  CHECK_TRUE(none.input_rejected);
+  CHECK_TRUE(none.input_rejected());
   CHECK(none.reason.rfind("task: a pose task on the ur5e (6 joints) leaves no null space", 0) == 0);
   // Without the escape (MVN) the same scene runs, and tracks position and orientation.
   o.scheme = ntoa::SchemeKind::mvn;
@@ -356,7 +357,7 @@ TEST(ArmRuns, RobotBlockFieldsAreCheckedByName) {
   o.bus = Bus::socketcan;
   o.can_interface = "ntoa-none0";
   const RunResult bus = run_simulation(arm_scene(panda + ", " + kPandaReady + "}"), o);
-  CHECK_FALSE(bus.input_rejected);
+  CHECK_FALSE(bus.input_rejected());
   CHECK_FALSE(bus.bus.open_error.empty());
 }
 
@@ -458,10 +459,10 @@ TEST(ArmRuns, SixSevenAndEightJointArmsRunOverTheLoopbackBusAsTheyRunDirect) {
   // itself would refuse the period naming timing.period_us: unit.ControlLoop), and 869 Hz (a period of
   // 1151 us once rounded) is the fastest it takes.
   const RunResult fast = discrete_run(arms[2].sc, Bus::loopback, ntoa::ScalarKind::double_, 1000.0);
-  CHECK_TRUE(fast.input_rejected);
+  CHECK_TRUE(fast.input_rejected());
   STRCMP_EQUAL("--rate: 1000 Hz is faster than the 8-joint arm's message table allows within 60 % of the bus (a period of at "
                "least 1151 us: at most 869 Hz)", fast.reason.c_str());
-  CHECK_TRUE(discrete_run(arms[2].sc, Bus::socketcan, ntoa::ScalarKind::double_, 870.0).input_rejected);  // 1149 us
+  CHECK_TRUE(discrete_run(arms[2].sc, Bus::socketcan, ntoa::ScalarKind::double_, 870.0).input_rejected());  // 1149 us
   CHECK_TRUE(arms[2].sc.bus_rate_refusal(869.0, "--rate").empty());                                        // 1151 us
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The scenario through the full CAN path (drive emulators -> frames -> firmware ControlLoop -> frames ->
 // drives) on the loopback bus: without faults it equals the direct discrete run to 1e-9 m; with faults
 // injected no unsafe command leaves the controller, every corruption and duplicate is detected, and a

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # ntoa-candecode as a user meets it: frames it crafts decode cleanly, a frame of the wrong length (a 30-byte
 # JOINT_COMMAND, as the SocketCAN port once sent) is reported and fails the log, a file that is not a
 # candump -L log is bad input, and bad arguments are one-line errors.

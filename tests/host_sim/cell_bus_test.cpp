@@ -1,4 +1,5 @@
-// The cell's inputs over the loopback bus (issue 20): the simulator's planner and perception send
+// SPDX-License-Identifier: Apache-2.0
+// The cell's inputs over the loopback bus: the simulator's planner and perception send
 // TASK_SETPOINT and OBSTACLE_UPDATE frames, the firmware loop tracks the interpolated setpoints and
 // avoids the tracked obstacles; the truth observer measures d_m against the obstacles' true motion. The
 // runs are the cell study's (ntoa/sim/cell_study.hpp), which `reproduce --extended` reports.

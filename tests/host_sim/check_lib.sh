@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # check_lib.sh - what the command-line test scripts share (sourced, not run): ok / FAIL lines with a
 # failure count, the check that a program refuses bad input (exit 2, one line naming the problem), and
 # the closing verdict. NTOA_RUNNER (e.g. "qemu-aarch64 -L /usr/aarch64-linux-gnu") runs cross-built programs.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # ntoa-sim's command line as a user meets it: bad input exits 2 with one line naming the problem (before
 # any run), --help works on every subcommand, --json - is pure JSON, runs that end badly exit 1 with their
 # outcome, limits are enforced, fault seeds change the faults, scenario-file rules hold.
@@ -26,6 +27,33 @@ expect_error "--kp: 'ten' is not a finite number" run --scenario point --kp ten
 expect_error "--kp: 'nan' is not a finite number" run --scenario point --kp nan
 expect_error "--kp: needs a value, got the option '--ki'" run --scenario point --kp --ki 5
 expect_error "--kp: At Most 1 required but received 2" run --scenario point --kp 1 --kp 2
+# A run shorter than a recorded interval or a control period would report nothing: refused.
+echo '{"name": "blink", "path": {"duration_s": 1e-9}}' > "$tmp/blink.json"
+expect_error "path.duration_s: 1e-09 s is shorter than the recording interval of 0.001 s" run --scenario "$tmp/blink.json"
+echo '{"name": "blink", "path": {"duration_s": 0.05}}' > "$tmp/short.json"
+expect_error "path.duration_s: 0.05 s is shorter than one control period (0.1 s at --rate 10)" run --scenario "$tmp/short.json" --mode discrete --rate 10
+# The discrete CSV has a row per step, none skipped by the recording's rounding: 10 s at 1 kHz is 10,001 rows.
+echo '{"name": "ten", "path": {"duration_s": 10}}' > "$tmp/ten.json"
+if run_sim run --scenario "$tmp/ten.json" --mode discrete --csv "$tmp/ten.csv" > /dev/null 2>&1 &&
+   python3 - "$tmp/ten.csv" <<'PY'
+import csv, sys
+t = [float(row["t_s"]) for row in csv.DictReader(open(sys.argv[1]))]
+assert len(t) == 10001 and t[-1] == 10.0, (len(t), t[-1])
+assert max(b - a for a, b in zip(t, t[1:])) < 1.5e-3, "a step's row is missing"
+PY
+then pass "discrete CSV: 10,001 rows for 10 s at 1 kHz"; else fail "discrete CSV rows"; fi
+# On a fault-free loopback bus no listening node loses a frame: queue_overflows 0 of every frame sent.
+if run_sim run --scenario "$dir/short_point.json" --bus loopback --json - 2>/dev/null |
+   python3 -c "import json,sys; r=json.load(sys.stdin); assert r['queue_overflows'] == 0 and r['frames_sent'] > 10000, r"; then
+  pass "loopback: no receive queue overflows"
+else
+  fail "loopback: receive queue overflows on a fault-free bus"
+fi
+# A gain the scheme does not read is refused, not dropped.
+expect_error "--kp: --scheme mvn has no error feedback" run --scenario point --scheme mvn --kp 5 --kappa 2
+expect_error "--ki: --scheme lee-buss has no error feedback" run --scenario point --scheme lee-buss --ki 5
+expect_error "--kappa: --scheme mvn has no escape term" run --scenario point --scheme mvn --kappa 2
+expect_error "--kappa: --avoidance damper replaces the escape term" run --scenario point --avoidance damper --kappa 2
 expect_error "--rate: 0 is not in \[1, 100000\]" run --scenario point --mode discrete --rate 0
 expect_error "--rate: 1e9 is not in \[1, 100000\]" run --scenario point --mode discrete --rate 1e9
 expect_error "--rate applies to --mode discrete only" run --scenario point --rate 500
@@ -37,6 +65,21 @@ expect_error "--json: cannot write into '/nonexistent'" run --scenario point --j
 expect_error "out.txt' does not end in .png" run --scenario point --plot "$tmp/out.txt"
 expect_error "cannot open scenario file" run --scenario "$dir/does_not_exist.json"
 expect_error "is not valid JSON" run --scenario "$dir/malformed.json"
+# A number JSON cannot hold names its field.
+echo '{"name": "big", "path": {"duration_s": 2, "radius_m": 1e400}}' > "$tmp/overflow.json"
+expect_error "is not valid JSON at path.radius_m: .*number overflow" run --scenario "$tmp/overflow.json"
+echo '{"name": "big", "obstacles": [{"type": "point", "position_m": [0, 1e999, 0]}]}' > "$tmp/overflow_array.json"
+expect_error "is not valid JSON at obstacles\[0\].position_m\[1\]: " run --scenario "$tmp/overflow_array.json"
+# An obstacle inside the arm at the start is refused in either avoidance mode.
+echo '{"name": "inside", "obstacles": [{"type": "sphere", "position_m": [0, 0, 0.2], "radius_m": 0.1}]}' > "$tmp/inside.json"
+expect_error "obstacles\[0\]: link 1 starts inside it" run --scenario "$tmp/inside.json"
+expect_error "obstacles\[0\]: link 1 starts inside it" run --scenario "$tmp/inside.json" --avoidance damper
+# A start outside the joint limits names the joint.
+echo '{"name": "bent", "theta0_rad": [0, -0.785398, 0, 9, 0, -0.785398, 0]}' > "$tmp/bent.json"
+expect_error "theta0_rad\[3\]: 9 rad is outside joint 4's limits \[" run --scenario "$tmp/bent.json"
+# An obstacle no finite distance reaches is refused, not reported as no obstacle.
+echo '{"name": "far", "obstacles": [{"type": "point", "position_m": [0, 1e200, 0]}]}' > "$tmp/far.json"
+expect_error "obstacles\[0\]: a coordinate beyond 100 m of the base" run --scenario "$tmp/far.json"
 expect_error "escape: d1_m must be greater than d2_m" run --scenario "$dir/bad_thresholds.json"
 expect_error "outside the workspace" run --scenario "$dir/outside_workspace.json"
 expect_error "obstacles\[0\].position_m: expected an array of 3 numbers" run --scenario "$dir/bad_vector.json"
@@ -54,7 +97,7 @@ expect_error "--corrupt: 1.5 is not in \[0, 1\]" run --scenario point --bus loop
 expect_error "add up to more than 1" run --scenario point --bus loopback --drop 0.6 --duplicate 0.6
 expect_error "--silence: expects JOINT@T" run --scenario point --bus loopback --silence 10@1
 expect_error "--silence: joint 9, but the arm has 7 joints" run --scenario point --bus loopback --silence 9@1
-# The cell's inputs (issue 20): moving obstacles, the planner's and the perception's rates, their silences.
+# The cell's inputs: moving obstacles, the planner's and the perception's rates, their silences.
 moving=pa10_moving_point
 expect_error "--silence: expects JOINT@T, planner@T or perception@T" run --scenario "$moving" --bus loopback --silence robot@1
 expect_error "--silence planner@T: needs the scenario's setpoint_rate_hz and a --bus" run --scenario point --bus loopback --silence planner@1
@@ -164,7 +207,7 @@ expect_error 'robot: expected "pa10", "iiwa14", "panda", "ur5e" or a robot objec
 printf '{"robot": "ur5e", "task": "pose", "path": {"radius_m": 0.1}}' > "$tmp/ur5e_pose.json"
 expect_error "task: a pose task on the ur5e (6 joints) leaves no null space for the escape" run --scenario "$tmp/ur5e_pose.json"
 expect_outcome 0 ok "ur5e pose task: MAV e_o" run --scenario "$tmp/ur5e_pose.json" --scheme mvn
-# The damper mode (issue 19): bad parameters, a start inside the safe distance and a period too long for
+# The damper mode: bad parameters, a start inside the safe distance and a period too long for
 # the damper are refused naming the field; a discrete run reports its verdicts and its margin.
 expect_error "--avoidance: 'sideways' is not one of escape|damper" run --scenario point --avoidance sideways
 printf '{"extends": "point", "avoidance": "damper", "damper": {"xi": 0}}' > "$tmp/damper_xi.json"
@@ -201,6 +244,13 @@ out=$(run_sim run --scenario "$dir/constant_noise.json" 2>&1)
 grep -q "noise=constant" <<<"$out" && pass "the scenario's noise block applies" || fail "noise block: $out"
 out=$(run_sim run --scenario "$dir/constant_noise.json" --noise zero 2>&1)
 grep -q "noise=zero" <<<"$out" && pass "--noise overrides the noise block" || fail "--noise override: $out"
+out=$(run_sim run --scenario point --avoidance damper --mode discrete 2>&1)
+grep -q "point ntoa avoidance=damper noise=zero" <<<"$out" && pass "the summary names the avoidance mode" || fail "avoidance in the summary: $out"
+grep -q "avoidance damper: damper rows active in [1-9][0-9]* of 10001 steps" <<<"$out" && pass "the summary says how often the damper acted" ||
+  fail "damper activity in the summary: $out"
+out=$(run_sim run --scenario point 2>&1)
+grep -q "min d_m = 0.07[0-9]* m at link [1-9]" <<<"$out" && grep -q "avoidance escape: escape acted in [1-9][0-9]* of" <<<"$out" &&
+  pass "the summary names the nearest link and how often the escape acted" || fail "nearest link, escape activity: $out"
 out=$(run_sim run --scenario "$dir/iiwa_alone.json" 2>&1); rc=$?
 [ "$rc" -eq 0 ] && pass "{\"robot\": \"iiwa14\"} alone runs from the iiwa's own initial joints" || fail "iiwa alone: rc=$rc $out"
 

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # ntoa-dbc's command line: --help works, stdout is a DBC that canmatrix (a standard reader, not ntoa's)
 # loads with every frame of the J-joint table at its length and format, and bad options exit 2 with one
 # line naming the option. Usage: dbc_cli_test.sh <ntoa-dbc>; NTOA_RUNNER runs a cross-built one.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The drive emulator's command deadline: a period (SYNC to advance) counts as missed unless a valid command
 // carrying that SYNC's counter arrived in it; a late command still acts but does not count for the period.
 #include <cstring>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Random streams: distinct seeds and distinct streams of one seed are independent. The fault schedule of
 // a seed is not the schedule of a neighbouring seed shifted by a draw, and the number of faults over 20
 // seeds spreads like the binomial it is (standard deviation within a factor 2 of sqrt(n p (1 - p))).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What the reproduction must show, asserted on the built-in scenes through the simulator library:
 // MVN collides, the avoidance schemes keep 0.05 m, Table 2 within 10 % of the paper, Theorem 4's bound,
 // Lee & Buss failing under constant noise, and the discrete mode's gain mapping.
@@ -142,7 +143,7 @@ TEST(Reproduction, NoiseModelsMatchThePaper) {
   CHECK(spread > 0.1);
 }
 
-// Issue 4's acceptance: the Q31.32 controller on the built-in scenes, zero noise, kP = kI = 10, 1 kHz,
+// The fixed-point acceptance: the Q31.32 controller on the built-in scenes, zero noise, kP = kI = 10, 1 kHz,
 // keeps d_m > 0.05 m with a MAV error at most 3x the double result plus 1e-6 m, without saturating.
 TEST(Reproduction, FixedPointNtoaTracksLikeDouble) {
   for (const char* scene : {"point", "window"}) {

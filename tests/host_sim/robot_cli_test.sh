@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # ntoa-robot's command line: --help works, the JSON on stdout is pure JSON with every joint, and every
 # refusal (a joint the firmware cannot represent, a chain that does not connect, bad options) exits 2 with
 # one line naming the joint or option; the block it writes is a scenario ntoa-sim runs. Usage:
@@ -23,7 +24,7 @@ else
   fail "stdout JSON: $(cat "$scratch/err")"
 fi
 if "$robot" "$urdf_dir/ur5e.urdf" --base base_link_inertia --tip wrist_3_tip --json "$scratch/ur5e.json" --header "$scratch/ur5e.hpp" 2>/dev/null &&
-   grep -q "RobotSpec<6, 5> k_ur5e_spec" "$scratch/ur5e.hpp" && python3 -c "import json,sys; json.load(open(sys.argv[1]))" "$scratch/ur5e.json"; then
+   grep -q "RobotSpec<6, 5> kUr5eSpec" "$scratch/ur5e.hpp" && grep -q "using Ur5eModel = " "$scratch/ur5e.hpp" && grep -q "Ur5eModel<Scalar> ur5e_model()" "$scratch/ur5e.hpp" && python3 -c "import json,sys; json.load(open(sys.argv[1]))" "$scratch/ur5e.json"; then
   pass "--json and --header written"
 else
   fail "--json/--header"
@@ -73,7 +74,16 @@ chain "$scratch/no_velocity.urdf" revolute '<limit lower="-1" upper="1" effort="
 # Nearly parallel axes (a rounded rpy): the DH common normal would lie kilometres away.
 sed 's|<axis xyz="0 1 0"/>|<axis xyz="0.000001 0 1"/>|; s|<origin xyz="0 0 0.3"/>|<origin xyz="0.3 0 0"/>|' "$scratch/good.urdf" > "$scratch/near_parallel.urdf"
 # A tool at pitch -pi/2 (UR's flange rotation): roll and yaw are one axis there; the JSON's rpy must rebuild it.
-sed 's|<joint name="branch" type="fixed"><parent link="base"/><child link="side"/></joint>|<joint name="tool" type="fixed"><parent link="a"/><child link="side"/><origin rpy="0 -1.5707963267948966 -1.5707963267948966"/></joint>|' "$scratch/good.urdf" > "$scratch/gimbal.urdf"
+# Six joints about the base z axis (the tools take 6 to 8), so every DH frame at q = 0 is the base.
+z_joints() {
+  local parent=base k
+  for k in 1 2 3 4 5; do
+    printf '%s' "<link name=\"z$k\"/><joint name=\"z$k\" type=\"revolute\"><parent link=\"$parent\"/><child link=\"z$k\"/><axis xyz=\"0 0 1\"/>$limit</joint>"
+    parent=z$k
+  done
+}
+sed 's|<joint name="branch" type="fixed"><parent link="base"/><child link="side"/></joint>|<joint name="tool" type="fixed"><parent link="a"/><child link="side"/><origin rpy="0 -1.5707963267948966 -1.5707963267948966"/></joint>|; s|<joint name="first" type="revolute"><parent link="base"/>|<joint name="first" type="revolute"><parent link="z5"/>|' "$scratch/good.urdf" |
+  sed "s|<link name=\"base\"/>|<link name=\"base\"/>$(z_joints)|" > "$scratch/gimbal.urdf"
 expect_usage_error "joint second: only revolute joints are supported" "$robot" "$scratch/prismatic.urdf" --base base --tip b
 expect_usage_error "joint second: continuous, so it has no position limits" "$robot" "$scratch/continuous.urdf" --base base --tip b
 expect_usage_error "not a URDF robot description (urdfdom: Joint \[second\] is of type REVOLUTE but it does not specify limits; " "$robot" "$scratch/no_limit.urdf" --base base --tip b
@@ -89,10 +99,11 @@ def rpy(r, p, y):
     return [[cy*cp, cy*sp*sr - sy*cr, cy*sp*cr + sy*sr], [sy*cp, sy*sp*sr + cy*cr, sy*sp*cr - cy*sr], [-sp, cp*sr, cp*cr]]
 robot = json.load(open(sys.argv[1]))["robot"]
 got, want = rpy(*robot["tool"]["rpy_rad"]), rpy(0, -math.pi / 2, -math.pi / 2)
-assert len(robot["joints"]) == 1 and robot["joints"][0]["theta_offset_rad"] == 0 and robot["base"]["rpy_rad"] == [0, 0, 0]
+assert len(robot["joints"]) == 6 and all(j["theta_offset_rad"] == 0 for j in robot["joints"]) and robot["base"]["rpy_rad"] == [0, 0, 0]
 assert max(abs(got[a][b] - want[a][b]) for a in range(3) for b in range(3)) < 1e-12, (got, want)
 PY
 then pass "tool at pitch -pi/2: the JSON's rpy rebuilds it"; else fail "tool at pitch -pi/2: the JSON's rpy does not rebuild it"; fi
+expect_usage_error "has 2 revolute joints; the tools take 6 to 8" "$robot" "$scratch/good.urdf" --base base --tip b
 expect_usage_error "does not reach 'a' (base and tip do not connect)" "$robot" "$scratch/good.urdf" --base a --tip side
 expect_usage_error "--tip: no link 'nowhere'" "$robot" "$scratch/good.urdf" --base base --tip nowhere
 expect_usage_error "not a URDF robot description (urdfdom: Error document empty.)" "$robot" "$scratch/garbage.urdf" --base base --tip b

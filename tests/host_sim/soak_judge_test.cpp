@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The soak's judge against what the firmware's receive side really does (docs/reliability.md). A 4-bit
 // alive counter makes a frame after a gap "out of sequence" (the checker resynchronises and refuses that
 // frame, whatever order the frames of the cycle came in) or, after a gap of 16 frames, "repeated" (no
@@ -7,7 +8,7 @@
 
 #include "ntoa/app/control_loop.hpp"
 #include "ntoa/hal/loopback_bus.hpp"
-#include "ntoa/kinematics/pa10.hpp"
+#include "ntoa/robots/pa10.hpp"
 #include "ntoa/sim/cycle_rig.hpp"
 #include "ntoa/sim/receive_tap.hpp"
 #include "ntoa/sim/soak_judge.hpp"

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # ntoa-soak's and ntoa-controller's command lines: --help works, bad input exits 2 with one line naming the
 # option (before anything runs), the scalar vocabulary is double|float|fixed, limits are enforced.
 # Usage: tools_cli_test.sh <ntoa-soak> <ntoa-controller>; NTOA_RUNNER runs cross-built binaries.
@@ -88,7 +89,7 @@ expect_error "task: a pose task on the ur5e (6 joints) leaves no null space for 
   "$controller" --can ntoa-none0 --scenario "$scratch/ur5e_pose.json"
 expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario "$scratch/ur5e_pose.json" --scheme mvn
 expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario "$scratch/with_world.json"
-# --inputs bus (issue 20): either task (the pose task's knots carry q_d), the obstacles a frame can describe.
+# --inputs bus: either task (the pose task's knots carry q_d), the obstacles a frame can describe.
 expect_error "--inputs: bux not in {scenario,bus}" "$controller" --can vcan0 --scenario point --inputs bux
 expect_error "ntoa-controller: .*CAN" "$controller" --can ntoa-none0 --scenario "$scratch/iiwa_pose.json" --inputs bus
 expect_error "--inputs bus: obstacles\[0\]: a window cannot be reported over the bus (point, segment, sphere, capsule); \"perceived\": false makes it a fixture" "$controller" --can ntoa-none0 --scenario window --inputs bus

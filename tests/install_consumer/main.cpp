@@ -1,8 +1,10 @@
+// SPDX-License-Identifier: Apache-2.0
 // A user's firmware, built against the installed package only (ntoa::firmware and ntoa::hal): the README's
-// one-step example, then the control-loop application for 1,000 cycles at 1 kHz with a CAN port, a clock
+// example (the text between the snippet markers is the README's, checked by docs.ReadmeSnippet), then the control-loop application for 1,000 cycles at 1 kHz with a CAN port, a clock
 // and seven joint drives that this program writes itself. The drives answer each SYNC with their position
 // (E2E-protected, the SYNC's counter) and integrate the commanded velocity; the loop must go OPERATIONAL,
 // command every cycle and bring the tool to within 1 mm of a target 5 mm away.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <deque>
@@ -80,22 +82,42 @@ class Drives {
   long commands_ = 0;
 };
 
-int one_step() {
-  ntoa::NtoaController<ntoa::Pa10Model<double>, 1> controller;
+// README snippet begin
+#include "ntoa/ntoa.hpp"
+
+// The Panda follows the paper's circle past a sphere in the damper mode, at 1 kHz, with ideal drives.
+int follow_circle(double& closest_m) {
+  using Arm = ntoa::PandaModel<double>;  // a built-in robot (ntoa/robots/) or a header ntoa-robot wrote
+  const Arm arm = ntoa::panda_model<double>();
+  ntoa::NtoaController<Arm, 1, ntoa::kPositionTask, ntoa::controller_feature::kAll> controller;
   ntoa::ObstacleSet<double, 1> obstacles;
-  obstacles.add(ntoa::Obstacle<double>::point({-0.29, -0.06, 0.72}));
-  const auto params = ntoa::SchemeParams<double>::ntoa(10.0, 10.0, 1.0, {0.20, 0.05, 2.0});
-  if (controller.configure(ntoa::pa10_model<double>(), params, obstacles) != ntoa::ConfigStatus::ok) return 1;
-  ntoa::StepInput<double, 7> in;
-  in.theta_rad << 0, -0.785398, 0, 1.570796, 0, -0.785398, 0;
-  in.desired_position_m << -0.3, -0.05, 1.0;
-  in.desired_velocity_mps.setZero();
-  const auto result = controller.step(in, 1e-3);
-  const bool saturated = result.has(ntoa::StepCondition::velocity_saturated);
-  std::printf("status %s%s, |qd| = %.4f rad/s, d_m = %.3f m\n", ntoa::to_string(result.status),
-              saturated ? " (velocity_saturated)" : "", result.qd_radps.norm(), result.min_distance_m);
-  // A target 0.3 m away at kP = 10 asks for more than the joints allow: a saturated command to send.
-  return result.status == ntoa::StepStatus::limited && saturated && ntoa::all_finite(result.qd_radps) ? 0 : 1;
+  obstacles.add(ntoa::Obstacle<double>::sphere({0.30, 0.12, 0.50}, 0.05));
+  const auto params = ntoa::SchemeParams<double>::ntoa(10.0, 10.0, 1.0, ntoa::EscapeProfile<double>::paper())
+                          .with_damper();  // without it: the paper's escape velocity
+  if (controller.configure(arm, params, obstacles) != ntoa::ConfigStatus::ok) return 1;
+
+  ntoa::Vector<double, 7> theta;
+  theta << 0, -0.785, 0, -2.356, 0, 1.571, 0.785;
+  const ntoa::CirclePath path{ntoa::tool_position_m(arm, theta)};  // 0.2 m radius, 10 s, from the tool
+  const double h = 1e-3;
+  closest_m = 1.0;
+  for (int k = 0; k <= 10000; ++k) {
+    const ntoa::StepInput<double, 7> in{theta, path.position_m(k * h), path.velocity_mps(k * h)};
+    const auto r = controller.step(in, h);
+    if (r.status == ntoa::StepStatus::unsafe || r.status == ntoa::StepStatus::invalid_input) return 1;  // stop
+    if (r.has_obstacle()) closest_m = std::min(closest_m, r.min_distance_m);  // the nearest link's clearance
+    theta += h * r.qd_radps;  // ok or limited: within the joint-velocity limits, send it to the drives
+  }
+  return 0;
+}
+// README snippet end
+
+int one_step() {
+  double closest_m = 0;
+  if (follow_circle(closest_m) != 0) return 1;
+  std::printf("damper mode: the Panda's circle past a sphere, closest %.4f m\n", closest_m);
+  // The damper's safe distance is 0.05 m; the sphere lies within its influence on the circle's way.
+  return closest_m >= 0.05 - 1e-3 && closest_m < 0.1 ? 0 : 1;
 }
 
 ntoa::Vector3<double> tool_tip(const ntoa::Vector<double, 7>& theta) {

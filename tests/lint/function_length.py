@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Function length: no function body in the given source folders longer than the limit (default 80
 lines, the project's rule). A function is a definition whose signature starts at the line's first column
 of its scope and whose body closes with a brace at the same indentation; class bodies are skipped, their

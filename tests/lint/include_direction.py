@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Include direction: every project header a source file includes belongs to its own layer or one below it
 (docs/design.md, "Layers and include direction"):
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The translation unit the static analysers read (tests/lint/run_lint.sh): every firmware and HAL header,
 // with the control loop instantiated for the three scalar types the targets ship, so that clang-tidy and
 // cppcheck see each template's code for real.

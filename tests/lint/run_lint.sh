@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Static analysis of firmware/ and hal/: clang-tidy (.clang-tidy at the top) and cppcheck, zero findings
 # or a suppression with its reason beside it. Exit 0 when clean, 1 with the findings printed.
 # Usage: tests/lint/run_lint.sh clang-tidy|cppcheck

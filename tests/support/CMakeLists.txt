@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Helpers shared by the tests and the benchmarks: random matrices, the KDL peer chain.
 find_package(orocos_kdl REQUIRED)
 add_library(ntoa_test_support INTERFACE)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // dbc_file.hpp - docs/ntoa.dbc as the tests read it (message id -> name, length, signals), and the
 // check that a frame a port sends has a legal length and the DBC's length for its id.
 #pragma once

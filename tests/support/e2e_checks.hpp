@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Checks shared by the tests of the two end-to-end profiles (protocol/e2e.hpp, protocol/e2e_long.hpp): a
 // CRC against its catalogue check value and AUTOSAR's three published examples, and the counter's fault
 // classes in order.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // kdl_compare.hpp - ntoa's forward kinematics and geometric Jacobian of the tool frame against a KDL chain
 // over random configurations inside the joint limits: worst position (m), orientation (rad, the angle of
 // R_ntoa^T R_kdl) and Jacobian entry errors.

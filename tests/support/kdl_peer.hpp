@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // kdl_peer.hpp - the same DH chain built in Orocos KDL from the model's DH rows, the reference for FK and
 // Jacobians in the tests and the peer of the benchmarks. Standard rows map to KDL's Frame::DH after a
 // RotZ joint; modified (Craig) rows put each row's twist and length before its joint (a fixed first segment

@@ -1,8 +1,9 @@
+// SPDX-License-Identifier: Apache-2.0
 // The PA10's tool tip f(theta) in double, for tests that aim a target near the arm.
 #pragma once
 
 #include "ntoa/kinematics/forward_kinematics.hpp"
-#include "ntoa/kinematics/pa10.hpp"
+#include "ntoa/robots/pa10.hpp"
 
 namespace ntoa::test {
 

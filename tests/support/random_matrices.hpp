@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // random_matrices.hpp - seeded generators of test matrices with a chosen singular spectrum, and random
 // joint configurations inside a robot's limits.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // recording_port.hpp - a CAN port in front of another that keeps a copy of every frame sent through it,
 // before the port below judges it: a test sees what a node tried to send, legal or not.
 #pragma once

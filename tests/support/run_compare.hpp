@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // run_compare.hpp - what the simulator tests share to compare two runs of one scene (over the bus and
 // direct, say): the options of a discrete run, and the tool's largest distance between the two runs at
 // equal sample times.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // urdf_peer.hpp - a KDL chain read by Debian's kdl_parser from a URDF file: the reference for the built-in
 // robots, typed from the manufacturers' published joint origins (tests/support/urdf), not from ntoa's DH rows.
 #pragma once

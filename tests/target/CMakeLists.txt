@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # On-target images for one Cortex-M core (NTOA_CPU): the closed-loop self-test and the controller alone,
 # run under qemu-system-arm with semihosting; the heap check on the linked ELFs; the budget report.
 if(NTOA_CPU STREQUAL "cortex-m3")

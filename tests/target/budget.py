@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Measures one Cortex-M target against the issue's budgets and writes them as JSON.
 
 flash = .text + .ARM.exidx + .data, static RAM = .data + .bss (the reserved stack excluded), both for the
@@ -173,7 +174,7 @@ def main():
     if args.cpu in WINDOW_INSTRUCTIONS:
         limit = WINDOW_INSTRUCTIONS[args.cpu]
         checks[f"window step <= {limit} instructions"] = report["scenes"]["window"]["instructions_per_step_max"] <= limit
-    # Issue 19: the damper mode's window step at most twice the escape's (means and maxima).
+    # The damper mode's window step at most twice the escape's (means and maxima).
     escape, damper = report["scenes"]["window"], report["scenes"]["window_damper"]
     report["damper_to_escape"] = {k: damper[k] / escape[k] for k in ("instructions_per_step_mean", "instructions_per_step_max")}
     checks["damper window step <= 2x the escape's"] = max(report["damper_to_escape"].values()) <= 2.0

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Writes the Cortex-M budget table (from budget.py's JSON files) into docs/performance.md between
 <!-- targets:begin --> and <!-- targets:end -->. Usage: budget_table.py M3.json M4F.json M7.json DOC.md"""
 import json
@@ -54,12 +55,12 @@ def main():
              "self-test d_m point / window, MAV |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     table += [row(r) for r in reports]
-    table += ["", "The Franka Panda's pose task (m = 6, tests/target/pose_step.cpp: the controller alone, the paper's scheme, "
+    table += ["", "The Franka Panda's pose task (m = 6, tests/target/pose_step.cpp: the controller alone, the paper's scheme,",
               "the extended scene panda_pose_point, 3,000 steps at 1 kHz):", "",
               "| target | pose-step image flash / static RAM | step stack | instructions per step: mean / max | "
               "step time (estimate, 1 IPC) | d_m, MAV e, MAV e_o |", "|---|---|---|---|---|---|"]
     table += [pose_row(r) for r in reports]
-    table += ["", "The damper mode (issue 19) on the paper's window, d_s = 0.065 m (the self-test's third scene, the same image):", "",
+    table += ["", "The damper mode on the paper's window, d_s = 0.065 m (the self-test's third scene, the same image):", "",
               "| target | escape window: mean / max | damper window: mean / max | damper / escape: mean / max (<= 2) | "
               "damper step time (estimate, 1 IPC) | step stack, both modes (self-test image, <= 2 KiB) | damper d_m, MAV e |",
               "|---|---|---|---|---|---|---|"]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Fails if a linked image contains an allocator: malloc, free, realloc, calloc, _sbrk, operator new / delete.
 foreach(image IN LISTS IMAGES)
   execute_process(COMMAND ${NM} -C ${image} OUTPUT_VARIABLE symbols RESULT_VARIABLE rc)

@@ -1,10 +1,11 @@
+// SPDX-License-Identifier: Apache-2.0
 // The controller alone, for the flash / RAM / stack budget: the firmware's ControlLoop for one scalar type
 // with the PA10 and one obstacle, linked against a port that drops everything it is given. No drives,
 // no simulator: what a user's image would add to its own HAL and main.
 #include "ntoa/app/control_loop.hpp"
 #include "ntoa/hal/semihosting.hpp"
 #include "ntoa/hal/systick_clock.hpp"
-#include "ntoa/kinematics/pa10.hpp"
+#include "ntoa/robots/pa10.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
 
 namespace {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // On-target check of the Thumb-2 fixed-point kernels (fixed_point.hpp, fixed_detail::thumb2): Q31.32
 // sums, differences and products through the operators against the portable definitions that the host
 // tests hold to exact 128-bit references, on the edges of every short path and on pseudo-random operands

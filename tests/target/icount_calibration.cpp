@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Calibrates the instruction measurement of target.Budget: runs a loop of exactly known length (written in
 // assembly, so the compiler cannot change it) between two SysTick reads and prints the ticks and the
 // instructions executed, and checks the factor the budget assumes: under -icount shift=0 one instruction

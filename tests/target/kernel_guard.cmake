@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The Thumb-2 kernel guard: the default build takes the kernels; NTOA_PORTABLE_FIXED, a big-endian core and
 # a compiler without asm goto outputs (GCC before 11, simulated by redefining __GNUC__) take the portable code.
 # Arguments: -DCXX=<arm compiler> -DCPU=<-mcpu value> -DINCLUDE_DIR=<firmware/include> -DSOURCE=<kernel_guard.cpp>.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The pose task on target: the Franka Panda's NTOA step (m = 6, the paper's scheme: escape in the one
 // null-space dimension the pose task leaves) in the core's scalar type, for the budget rows of the Panda
 // pose task. The scene is the extended panda_pose_point (docs/reproduction.md), typed in here (the target
@@ -11,7 +12,7 @@
 #include "ntoa/hal/semihosting.hpp"
 #include "ntoa/hal/systick_clock.hpp"
 #include "ntoa/kinematics/orientation_error.hpp"
-#include "ntoa/kinematics/panda.hpp"
+#include "ntoa/robots/panda.hpp"
 #include "ntoa/scalar/fixed_eigen.hpp"
 #include "ntoa/task/circle_path.hpp"
 #include "scene_result.hpp"

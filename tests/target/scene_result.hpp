@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // scene_result.hpp - what an on-target run of a scene measures (d_m, MAV e, worst SVD sweeps, SysTick ticks
 // per step) and the one line it prints, which budget.py parses: "NAME: steps N, min_distance_um D,
 // mav_error_nm E, sweeps_max S, ticks_per_step_max M, ticks_per_step_mean A, PASS|FAIL". Shared by the

@@ -1,6 +1,7 @@
+// SPDX-License-Identifier: Apache-2.0
 // The on-target closed-loop self-test: the firmware's ControlLoop and seven drive models exchange CAN
 // frames in memory (loopback bus) for one full circle of the paper's point scene, of its window scene and of
-// the window scene in the damper mode (issue 19) at 1 kHz; prints d_m, MAV e, worst SVD sweeps and the SysTick ticks of every control step (compute phase:
+// the window scene in the damper mode at 1 kHz; prints d_m, MAV e, worst SVD sweeps and the SysTick ticks of every control step (compute phase:
 // validate, step, command), then PASS or FAIL, and exits with 0 / 1. The same source builds for the host
 // (a test of the program itself) and for each Cortex-M target (NTOA_SCALAR selects the arithmetic).
 #include <cstdint>
@@ -139,7 +140,7 @@ SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Rig&
     const Scalar step_s = ntoa::ScalarTraits<Scalar>::from_double(h);
     // Their addresses escape into an empty asm before the clock is read: the compiler must have computed them
     // by then, and cannot sink the path's (soft-float, on a single-precision FPU) arithmetic into the timed
-    // region, as it did once the loop's position shorthand was inlined here (+920 instructions on the M4F).
+    // region, as it did once the loop's position shorthand was inlined here.
     __asm__ volatile("" : : "r"(&desired_position), "r"(&desired_velocity), "r"(&step_s) : "memory");
     const std::uint64_t t0 = clock.ticks();
     if (cell != nullptr) rig.loop().finish_cycle(*cell, step_s);
@@ -177,7 +178,7 @@ bool damper_scene(Clock& clock, Rig& rig) {
   return report("window_damper", r, margin.valid && r.passes(damper.safe_m - margin.margin_m, ntoa::selftest::kMaxDamperMavError_m));
 }
 
-// The cell scene (issue 20): the damper told the moving point's velocity by the perception keeps d_s
+// The cell scene: the damper told the moving point's velocity by the perception keeps d_s
 // (the controller's own d_m, against the point as its track predicts it)
 // minus the margin (its joint speeds and the point's 0.3 m/s), the task given way while the point passes.
 bool cell_scene(Clock& clock, Rig& rig) {

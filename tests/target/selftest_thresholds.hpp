@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The closed-loop self-test's pass criteria, shared by the on-target images and their host build so both
 // judge by the same numbers: the host's discrete 1 kHz point and window runs reach max-axis MAV 7.4e-6 m
 // (double, Q31.32) and 7.4e-6 m (float), d_m 0.072 m and 0.058 m, at most 5 SVD sweeps.

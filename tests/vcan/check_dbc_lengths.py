@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Every kind of frame in a `candump -L` log against the DBC, read with canmatrix (a standard DBC
 reader, independent of the firmware's own message table): its id is a message of the DBC, and its
 frame format (CAN FD or classical) and payload length are the DBC's for that id.

@@ -1,4 +1,5 @@
 #!/bin/bash
+# SPDX-License-Identifier: Apache-2.0
 # Runs tests/vcan/vcan_suite.sh on a kernel CAN stack: directly where this kernel has vcan (as root), or
 # else inside Debian's own kernel (linux-image-amd64) booted under qemu-system-x86_64 with an initramfs
 # built here from busybox-static, the CAN modules, the project's binaries (with their shared libraries)

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # The vcan suite: controller and drives as separate processes over a kernel vcan interface.
 # Usage: vcan_suite.sh BIN_DIR OUT_DIR [RATE_HZ] [HOST_LOAD]   (root; vcan0 and vcan1 are created here)
 # What it CHECKS runs in lock-step (ntoa-controller --lockstep: each cycle waits for the drives' answers
@@ -164,7 +165,7 @@ check_arm_run() {
   fi
 }
 
-# 2c. The cell's inputs (issue 20), planner and perception in the ntoa-sim process beside the drives, the
+# 2c. The cell's inputs, planner and perception in the ntoa-sim process beside the drives, the
 # controller a separate process taking its path and obstacle from the bus (--inputs bus): a point moving
 # into the PA10's tool, the damper told its velocity. The run equals its loopback run (d_m against the true
 # motion, the largest MAV), the controller took every setpoint and update sent and refused none, and the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/compiler.hpp - the compiler attributes the firmware relies on, in one place.
 //
 // NTOA_NOINLINE keeps a helper out of its caller. Used on the control loop's frame-handling helpers and the

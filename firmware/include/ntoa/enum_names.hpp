@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/enum_names.hpp - one pattern for the names of enumerators (status values, states, reasons, kinds):
 // each enum keeps its names once, in declaration order, in a constexpr table beside it, and its
 // to_string is one enum_name() call; parsing a name back is enum_from_name(). A value outside the table
@@ -8,6 +9,20 @@
 #include <cstddef>
 
 namespace ntoa {
+
+// The names table of an enum that ends in a `count` sentinel: one entry per enumerator before it. A table
+// given fewer names leaves the rest null, which names_complete() finds: each table is checked by a
+// static_assert beside it, so an enumerator added without a name does not compile.
+template <typename Enum>
+using EnumNames = std::array<const char*, static_cast<std::size_t>(Enum::count)>;
+
+template <std::size_t N>
+constexpr bool names_complete(const std::array<const char*, N>& names) {
+  for (const char* n : names) {
+    if (n == nullptr || *n == '\0') return false;
+  }
+  return true;
+}
 
 template <typename Enum, std::size_t N>
 constexpr const char* enum_name(Enum value, const std::array<const char*, N>& names) {

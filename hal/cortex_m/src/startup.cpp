@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Startup for ARMv7-M (Cortex-M3/M4/M7), from the ARMv7-M Architecture Reference Manual: the vector table
 // holds the initial stack pointer and the reset handler; reset copies .data from flash, zeroes .bss,
 // enables the FPU where the build uses one (CPACR: full access to CP10/CP11), runs the static

@@ -1,4 +1,5 @@
-// ntoa/app/cell_inputs.hpp - the control loop's inputs from the cell over the bus (issue 20): TASK_SETPOINT
+// SPDX-License-Identifier: Apache-2.0
+// ntoa/app/cell_inputs.hpp - the control loop's inputs from the cell over the bus: TASK_SETPOINT
 // frames from a planner become knots of the setpoint interpolator (r_d, r_d_dot of eq. (6) at the control
 // rate), OBSTACLE_UPDATE frames from a perception system become obstacle tracks (predicted at their own
 // velocity, which the damper's rate term takes). Every frame is checked before it is used: length, the
@@ -43,13 +44,15 @@ namespace ntoa::app {
 enum class CellReject : std::uint8_t {
   wrong_crc, repeated, wrong_sequence, wrong_length, stale_sync, out_of_range, unknown_slot, wrong_shape, refused_update, count
 };
-inline constexpr std::array<const char*, 9> kCellRejectNames{{"wrong_crc", "repeated", "wrong_sequence", "wrong_length", "stale_sync",
+inline constexpr EnumNames<CellReject> kCellRejectNames{{"wrong_crc", "repeated", "wrong_sequence", "wrong_length", "stale_sync",
                                                               "out_of_range", "unknown_slot", "wrong_shape", "refused_update"}};
+static_assert(names_complete(kCellRejectNames), "every CellReject has a name");
 constexpr const char* to_string(CellReject r) { return enum_name(r, kCellRejectNames); }
 
 // What the inputs allow this cycle, worst first in the order the loop acts on them.
-enum class CellVerdict : std::uint8_t { go, holding, reduced_speed, setpoint_stale, obstacle_stale };
-inline constexpr std::array<const char*, 5> kCellVerdictNames{{"go", "holding", "reduced_speed", "setpoint_stale", "obstacle_stale"}};
+enum class CellVerdict : std::uint8_t { go, holding, reduced_speed, setpoint_stale, obstacle_stale, count };
+inline constexpr EnumNames<CellVerdict> kCellVerdictNames{{"go", "holding", "reduced_speed", "setpoint_stale", "obstacle_stale"}};
+static_assert(names_complete(kCellVerdictNames), "every CellVerdict has a name");
 constexpr const char* to_string(CellVerdict v) { return enum_name(v, kCellVerdictNames); }
 
 template <typename Scalar>
@@ -183,7 +186,8 @@ class CellInputs : private CellOrientation<Scalar, Knots, TaskDim> {
       case protocol::E2eStatus::ok:
       case protocol::E2eStatus::ok_some_lost: break;
       case protocol::E2eStatus::wrong_crc:
-      case protocol::E2eStatus::too_short: return count(CellReject::wrong_crc);
+      case protocol::E2eStatus::too_short:
+      case protocol::E2eStatus::count: return count(CellReject::wrong_crc);
       case protocol::E2eStatus::repeated: return count(CellReject::repeated);
       case protocol::E2eStatus::wrong_sequence: checker.resync(); return count(CellReject::wrong_sequence);
     }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/app/cycle_timing.hpp - per-cycle timing of the control loop, measured through the HAL clock and
 // kept without heap: compute time (start of the compute phase to the command sent) against a budget,
 // and lateness (how far a cycle started after its due time, due = previous start + period). Each has a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/app/task_reference.hpp - what the control loop is told to track in one cycle: the desired tool
 // position r_d and velocity r_d_dot of eq. (6), and for a pose task (m = 6) the desired orientation q_d and
 // angular velocity omega_d (orientation_error.hpp). The realisation error delta of eq. (7) is not part of

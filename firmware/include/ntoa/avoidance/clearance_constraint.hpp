@@ -1,4 +1,5 @@
-// ntoa/avoidance/clearance_constraint.hpp - the damper mode's command (issue 19, beside the paper's escape
+// SPDX-License-Identifier: Apache-2.0
+// ntoa/avoidance/clearance_constraint.hpp - the damper mode's command (beside the paper's escape
 // velocity of eq. 6): the joint velocity closest to NTOA's tracking command J^+ v_task (the objective of
 // velocity_damper.hpp) that keeps every velocity-damper row and the joint velocity bounds,
 //   minimise 1/2 |J (qd - qd_t)|^2 + mu/2 |qd - qd_t|^2,   qd_t = J^+ v_task

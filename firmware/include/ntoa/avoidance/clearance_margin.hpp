@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/avoidance/clearance_margin.hpp - what the damper mode (clearance_constraint.hpp) guarantees at a
 // control period h, derived in docs/math.md ("The discrete-time margin"). With e = d - d_s, k = xi / (d_i' -
 // d_s) and a command qd held for one period, each period gives

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/avoidance/critical_points.hpp - the critical points C_i of Lee & Buss (2007) as used in the
 // paper's eq. (6): for each link and each obstacle, the point of the link closest to the obstacle and the
 // distance d_ij between them. Links and obstacles may have radii (capsules, spheres): d_ij is then the
@@ -5,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 
 #include "ntoa/geometry/obstacle.hpp"
 #include "ntoa/kinematics/forward_kinematics.hpp"
@@ -26,12 +28,15 @@ template <typename Scalar, int Links, int MaxObstacles>
 struct CriticalPointSet {
   std::array<CriticalPoint<Scalar>, static_cast<std::size_t>(Links * MaxObstacles)> points{};
   int count = 0;
-  // Smallest d_ij and its index; min_distance_m is 1e9 m when there is no obstacle (representable in
-  // every scalar type, Q31.32 included).
+  // Smallest d_ij and its index (-1: no obstacle). Without an obstacle min_distance_m is +infinity, or in
+  // fixed point the largest value (Q31.32 has no infinity; nothing computes with it, it is only reported).
   int nearest = -1;
 
   Scalar min_distance_m() const { return nearest < 0 ? no_obstacle_distance() : points[static_cast<std::size_t>(nearest)].distance_m; }
-  static constexpr Scalar no_obstacle_distance() { return lit<Scalar>(1.0e9); }
+  static Scalar no_obstacle_distance() {
+    if constexpr (ScalarTraits<Scalar>::kHasExponent) return std::numeric_limits<Scalar>::infinity();
+    else return Scalar::max();
+  }
 };
 
 template <typename Scalar, int Joints, unsigned PoseFeatures>

@@ -1,5 +1,6 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/avoidance/distance_branches.hpp - the pairs of points whose distances make up a link's distance to an
-// obstacle, for the damper mode's rows (issue 19; velocity_damper.hpp). The distance between a link segment L
+// obstacle, for the damper mode's rows (velocity_damper.hpp). The distance between a link segment L
 // and an edge E of an obstacle is the least of five branches: the pair nearest_between finds, and the
 // distances from each end of L to E and from each end of E to L (each the distance from a point to a
 // segment, a convex set). On a window it is the least of those over the four edges. Where two branches are

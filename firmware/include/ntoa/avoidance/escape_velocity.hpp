@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/avoidance/escape_velocity.hpp - the escape velocity of Lee & Buss (2007) that replaces grad H in the
 // paper's eq. (6): qd_C = sum_i J_Ci^T(theta) v_Cij, with the speed |v_Cij| following the paper's cosine
 // profile between the inner threshold d2 and the outer threshold d1, capped at v0.
@@ -13,9 +14,18 @@ namespace ntoa {
 
 template <typename Scalar>
 struct EscapeProfile {
-  Scalar outer_m;         // d1: no escape beyond it
-  Scalar inner_m;         // d2: full speed v0 at and inside it
-  Scalar max_speed_mps;   // v0
+  Scalar outer_m{};        // d1: no escape beyond it
+  Scalar inner_m{};        // d2: full speed v0 at and inside it
+  Scalar max_speed_mps{};  // v0
+
+  // The paper's section 4: d1 = 0.20 m, d2 = 0.05 m, v0 = 2 m/s.
+  static EscapeProfile paper() {
+    return EscapeProfile{}.with_outer_m(lit<Scalar>(0.20)).with_inner_m(lit<Scalar>(0.05)).with_max_speed_mps(Scalar(2));
+  }
+  // Named fields for a profile of one's own: EscapeProfile<double>{}.with_outer_m(0.3).with_inner_m(0.1)...
+  EscapeProfile with_outer_m(Scalar d1) const { return {d1, inner_m, max_speed_mps}; }
+  EscapeProfile with_inner_m(Scalar d2) const { return {outer_m, d2, max_speed_mps}; }
+  EscapeProfile with_max_speed_mps(Scalar v0) const { return {outer_m, inner_m, v0}; }
 
   bool is_valid() const {
     return math::is_finite(outer_m) && math::is_finite(inner_m) && math::is_finite(max_speed_mps) &&

@@ -1,4 +1,5 @@
-// ntoa/avoidance/velocity_damper.hpp - the clearance constraint of issue 19 beside the paper's escape
+// SPDX-License-Identifier: Apache-2.0
+// ntoa/avoidance/velocity_damper.hpp - the clearance constraint beside the paper's escape
 // velocity: for every critical point C_i (critical_points.hpp) whose distance d_i lies inside the influence
 // distance d_i', the velocity damper of Faverjon & Tournassoud (1987)
 //   n_i^T J_Ci(theta) qd - n_i^T v_obstacle >= -xi (d_i - d_s) / (d_i' - d_s),

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/control/discrete_gains.hpp - gains for the discrete-time NTOA loop that place the poles of the
 // sampled error dynamics where the continuous design of eq. (2) puts them.
 //

@@ -1,4 +1,5 @@
-// ntoa/control/joint_limits.hpp - the joint-limit term (issue 18; not in the paper, off in its
+// SPDX-License-Identifier: Apache-2.0
+// ntoa/control/joint_limits.hpp - the joint-limit term (not in the paper, off in its
 // experiments). Velocity bounds that let each joint come to rest at its position limit within its
 // acceleration limit a_i, from the distance d to that limit: the largest speed from which braking at a_i in
 // steps of period h stops within d (zero at or beyond the limit; sqrt(2 a d) when h = 0), d measured to a

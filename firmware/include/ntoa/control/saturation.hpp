@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/control/saturation.hpp - joint-velocity limiting applied after the scheme. The command is scaled
 // as a whole by the largest ratio |qd_i| / qd_max_i, so its direction (and hence the direction of the
 // task-space motion) is kept; clipping each joint separately would bend the end-effector path.

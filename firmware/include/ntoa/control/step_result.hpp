@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/control/step_result.hpp - what one control step of eq. (6)-(7) takes and gives: the input (theta,
 // r_d, r_d_dot, the realisation error delta of eq. 7) and one verdict on the command, a StepStatus the
 // caller acts on plus the set of conditions that led to it (docs/design.md, "Integrating ntoa").
@@ -24,9 +25,10 @@ namespace ntoa {
 //                  clearance_unsolved: its solver reached its iteration cap, or H was not positive
 //                  definite). ControlLoop goes to SAFE_STOP.
 //   invalid_input  the command is zero (non-finite input, bad period, unconfigured controller, overflow).
-enum class StepStatus : std::uint8_t { ok, limited, unsafe, invalid_input };
+enum class StepStatus : std::uint8_t { ok, limited, unsafe, invalid_input, count };
 
-inline constexpr std::array<const char*, 4> kStepStatusNames{{"ok", "limited", "unsafe", "invalid_input"}};
+inline constexpr EnumNames<StepStatus> kStepStatusNames{{"ok", "limited", "unsafe", "invalid_input"}};
+static_assert(names_complete(kStepStatusNames), "every StepStatus has a name");
 constexpr const char* to_string(StepStatus s) { return enum_name(s, kStepStatusNames); }
 
 enum class StepCondition : std::uint8_t {
@@ -49,14 +51,16 @@ enum class StepCondition : std::uint8_t {
                          // factor of H: the stop)
   clearance_rows_dropped,  // the damper mode: more distance branches inside the influence distance than
                            // rows; the farthest got none
+  count
 };
 
-inline constexpr std::array<const char*, 13> kStepConditionNames{{"rank_deficient", "svd_capped", "velocity_saturated",
+inline constexpr EnumNames<StepCondition> kStepConditionNames{{"rank_deficient", "svd_capped", "velocity_saturated",
                                                                   "outside_joint_limits", "escape_active", "contact",
                                                                   "arithmetic_saturated", "joint_limits_active",
                                                                   "task_violated", "clearance_active",
                                                                   "clearance_infeasible", "clearance_unsolved",
                                                                   "clearance_rows_dropped"}};
+static_assert(names_complete(kStepConditionNames), "every StepCondition has a name");
 constexpr const char* to_string(StepCondition c) { return enum_name(c, kStepConditionNames); }
 
 // A set of StepConditions in 16 bits (bit i = condition i).
@@ -129,15 +133,17 @@ struct StepResult : OrientationReport<Scalar, TaskDim> {
   int clearance_rows = 0;
   Vector<Scalar, Joints> qd_radps = Vector<Scalar, Joints>::Zero();  // the command, after saturation
   Vector3<Scalar> error_m = Vector3<Scalar>::Zero();                 // e = f(theta) - r_d
-  // d_m: smallest link-obstacle surface distance (negative inside an obstacle; 1e9 m without obstacles).
+  // d_m: smallest link-obstacle surface distance (negative inside an obstacle; without an obstacle
+  // +infinity, the largest value in fixed point: has_obstacle() tells).
   Scalar min_distance_m{};
-  int nearest_link = -1;
+  int nearest_link = -1;  // the link d_m is measured from; -1 without an obstacle
   int escape_points = 0;                 // critical points inside d1 that contribute to the escape velocity
   Scalar saturation_factor = Scalar(1);  // the uniform scale of the velocity limits (1: none)
   int rank = 0;                          // rank of J found by the SVD
   int svd_sweeps = 0;
 
   bool has(StepCondition c) const { return conditions.has(c); }
+  bool has_obstacle() const { return nearest_link >= 0; }
 };
 
 }  // namespace ntoa

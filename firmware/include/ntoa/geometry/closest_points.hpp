@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/geometry/closest_points.hpp - closest points between a point and a segment and between two
 // segments, robust for parallel and zero-length segments. They give the critical point C_i and the
 // minimum distance d_ij of the escape velocity (Lee & Buss 2007, used in the paper's eq. 6).
@@ -12,9 +13,9 @@
 namespace ntoa {
 
 template <typename Scalar>
-struct Segment {
-  Vector3<Scalar> a_m;
-  Vector3<Scalar> b_m;
+struct Segment {  // zero unless given: an obstacle's unused edges are never indeterminate when copied
+  Vector3<Scalar> a_m = Vector3<Scalar>::Zero();
+  Vector3<Scalar> b_m = Vector3<Scalar>::Zero();
 };
 
 template <typename Scalar>
@@ -26,34 +27,35 @@ struct ClosestPoints {
 
 // A segment as the closest-point formulas use it: points a + u d for u in [0, 1], with its axis-aligned box.
 template <typename Scalar>
-struct SegmentRay {
-  Vector3<Scalar> a_m;
-  Vector3<Scalar> d_m;         // b - a
-  Scalar length_sq{};          // |d|^2
-  Scalar inverse_length_sq{};  // 1 / |d|^2; zero where it is not representable: the segment is then a point
-  Vector3<Scalar> box_min_m;   // componentwise min(a, b)
-  Vector3<Scalar> box_max_m;   // componentwise max(a, b)
+struct SegmentRay {  // zero unless given, as Segment: an obstacle's unused rays are never indeterminate
+  Vector3<Scalar> a_m = Vector3<Scalar>::Zero();
+  Vector3<Scalar> d_m = Vector3<Scalar>::Zero();        // b - a
+  Scalar length_sq{};                                   // |d|^2
+  Scalar inverse_length_sq{};                           // 1 / |d|^2; zero where it is not representable: the segment is then a point
+  Vector3<Scalar> box_min_m = Vector3<Scalar>::Zero();  // componentwise min(a, b)
+  Vector3<Scalar> box_max_m = Vector3<Scalar>::Zero();  // componentwise max(a, b)
 };
 
 template <typename Scalar>
 SegmentRay<Scalar> ray_of(const Segment<Scalar>& s) {
-  SegmentRay<Scalar> ray;
-  ray.a_m = s.a_m;
-  ray.d_m = s.b_m - s.a_m;
-  ray.length_sq = ray.d_m.squaredNorm();
+  // Every member given: the defaults (zeros) are not stored first on this per-step path.
+  const Vector3<Scalar> d = s.b_m - s.a_m;
+  const Scalar length_sq = d.squaredNorm();
+  Scalar inverse_length_sq{};
   // Floating point: any length whose reciprocal is finite. Fixed point: 1 / |d|^2 must stay below the
   // range (2^31 in Q31.32), so segments shorter than 2^-15 m (31 um) count as points instead of saturating.
   constexpr double kShortestReciprocal = ScalarTraits<Scalar>::kHasExponent ? 0.0 : 1.0 / 1073741824.0;  // 2^-30
-  if (ray.length_sq > lit<Scalar>(kShortestReciprocal)) {
-    const Scalar inverse = Scalar(1) / ray.length_sq;
-    if (math::is_finite(inverse)) ray.inverse_length_sq = inverse;
+  if (length_sq > lit<Scalar>(kShortestReciprocal)) {
+    const Scalar inverse = Scalar(1) / length_sq;
+    if (math::is_finite(inverse)) inverse_length_sq = inverse;
   }
+  Vector3<Scalar> box_min, box_max;
   for (int k = 0; k < 3; ++k) {
     const bool a_lower = s.a_m(k) < s.b_m(k);
-    ray.box_min_m(k) = a_lower ? s.a_m(k) : s.b_m(k);
-    ray.box_max_m(k) = a_lower ? s.b_m(k) : s.a_m(k);
+    box_min(k) = a_lower ? s.a_m(k) : s.b_m(k);
+    box_max(k) = a_lower ? s.b_m(k) : s.a_m(k);
   }
-  return ray;
+  return {s.a_m, d, length_sq, inverse_length_sq, box_min, box_max};
 }
 
 // Closest points with the squared distance between them (the form candidates are compared in).

@@ -1,8 +1,9 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/geometry/obstacle.hpp - the obstacle shapes of the paper's section 4: a point (4.1), a segment,
 // and a window-shaped obstacle (4.2): a rectangular frame of four edges through which the arm reaches;
 // and their swept-sphere forms: a sphere (a point with a radius) and a capsule (a segment with a radius).
 // Any shape may have a radius: its distances are to the surface, the centre-line distance minus the
-// radius. An obstacle may move: its velocity is a rigid translation (the damper's rate term, issue 19:
+// radius. An obstacle may move: its velocity is a rigid translation (the damper's rate term:
 // velocity_damper.hpp; the escape of the paper does not read it). ObstacleSet holds a fixed number of them;
 // its capacity is part of the type (no heap).
 #pragma once
@@ -15,9 +16,10 @@
 
 namespace ntoa {
 
-enum class ObstacleKind : std::uint8_t { point, segment, window, sphere, capsule };
+enum class ObstacleKind : std::uint8_t { point, segment, window, sphere, capsule, count };
 
-inline constexpr std::array<const char*, 5> kObstacleKindNames{{"point", "segment", "window", "sphere", "capsule"}};
+inline constexpr EnumNames<ObstacleKind> kObstacleKindNames{{"point", "segment", "window", "sphere", "capsule"}};
+static_assert(names_complete(kObstacleKindNames), "every ObstacleKind has a name");
 constexpr const char* to_string(ObstacleKind k) { return enum_name(k, kObstacleKindNames); }
 
 // The number of edges a shape has (a point or a sphere: one edge of zero length).

@@ -1,4 +1,5 @@
-// ntoa/geometry/obstacle_track.hpp - one obstacle as a perception system reports it (issue 20): the latest
+// SPDX-License-Identifier: Apache-2.0
+// ntoa/geometry/obstacle_track.hpp - one obstacle as a perception system reports it: the latest
 // update, measured at a time stamp, predicted between updates at its own velocity (Obstacle::velocity_mps,
 // a constant-velocity model: the damper's rate term and margin assume the same, docs/math.md) for at most
 // `max_prediction_us`. Beyond that the prediction stops where it got to and the track is stale: what the

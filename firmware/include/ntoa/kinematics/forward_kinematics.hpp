@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/kinematics/forward_kinematics.hpp - forward kinematics of every frame of a DH chain (standard or
 // modified convention) and of its tool, the end-effector position f(theta) of eq. (3), and Jacobians: the
 // position Jacobian J of eq. (4)-(6), the geometric (position and orientation) Jacobian of a pose task and
@@ -165,6 +166,14 @@ void forward_kinematics(const RobotModel<Scalar, Joints, Links, Features>& model
 // Column i of the position Jacobian of a world point p rigidly attached to `body`:
 // z_{i-1} x (p - o_{i-1}) for joints 1..body, zero beyond. Written into `jac` (the step's form: no
 // 3 x Joints temporary on its stack).
+// The tool's position f(theta) of eq. (3) alone: where a path starts, or a check of where the tool went.
+template <typename Scalar, int Joints, int Links, unsigned Features>
+Vector3<Scalar> tool_position_m(const RobotModel<Scalar, Joints, Links, Features>& model, const Vector<Scalar, Joints>& theta_rad) {
+  ChainPose<Scalar, Joints, Features> pose;
+  forward_kinematics(model, theta_rad, pose);
+  return pose.end_effector_m();
+}
+
 template <typename Scalar, int Joints, unsigned F>
 void point_jacobian(const ChainPose<Scalar, Joints, F>& pose, int body, const Vector3<Scalar>& p_m, Matrix<Scalar, 3, Joints>& jac) {
   jac.setZero();

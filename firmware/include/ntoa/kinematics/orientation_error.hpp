@@ -1,4 +1,5 @@
-// ntoa/kinematics/orientation_error.hpp - the orientation part of a pose task (issue 18's m = 6 task; the
+// SPDX-License-Identifier: Apache-2.0
+// ntoa/kinematics/orientation_error.hpp - the orientation part of a pose task (the m = 6 task; the
 // paper's eq. 5-6 with the task extended by orientation): unit quaternions, the quaternion of a rotation
 // matrix, and the orientation error
 //   e_o = 2 sgn(w_e) vec(q_e),  q_e = q(R) * conj(q_d)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/kinematics/robot_model.hpp - a serial arm described by its Denavit-Hartenberg table, in either
 // convention, with a base transform (where the DH base frame sits in the world) and a tool transform after
 // the last joint, its joint limits and the link segments (capsules)
@@ -16,9 +17,10 @@
 
 namespace ntoa {
 
-enum class DhConvention : std::uint8_t { standard, modified };
+enum class DhConvention : std::uint8_t { standard, modified, count };
 
-inline constexpr std::array<const char*, 2> kDhConventionNames{{"standard", "modified"}};
+inline constexpr EnumNames<DhConvention> kDhConventionNames{{"standard", "modified"}};
+static_assert(names_complete(kDhConventionNames), "every DhConvention has a name");
 constexpr const char* to_string(DhConvention c) { return enum_name(c, kDhConventionNames); }
 
 // What a model type can describe beyond the plainest arm (one DH convention, the world as its base, a tool

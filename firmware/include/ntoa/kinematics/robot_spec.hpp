@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/kinematics/robot_spec.hpp - a robot as a data sheet (or the URDF importer, ntoa-robot) gives it, in
 // double and constexpr: DH rows in either convention with joint offsets, asymmetric position limits,
 // velocity and acceleration limits, the base and tool transforms and the link capsules. model_of<Scalar, kSpec>()

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/linalg/pseudoinverse.hpp - the pseudoinverse J^+ of eq. (5)-(6) and the null-space projection
 // (I - J^+ J) z = V_N V_N^T z of eq. (6), both from a JacobiSvd and without forming N x N products.
 //

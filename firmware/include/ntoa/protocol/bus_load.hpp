@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/protocol/bus_load.hpp - worst-case frame durations (ISO 11898-1: classical CAN and CAN FD with bit
 // rate switching, 11-bit identifiers, worst-case bit stuffing, 3-bit interframe space) and the bus load of
 // the message table of an arm of J joints at a control period. docs/protocol.md quotes what this computes;

@@ -1,4 +1,5 @@
-// ntoa/protocol/cell_messages.hpp - the codecs of the cell's inputs to the controller (issue 20): a
+// SPDX-License-Identifier: Apache-2.0
+// ntoa/protocol/cell_messages.hpp - the codecs of the cell's inputs to the controller: a
 // planner's TASK_SETPOINT (0x30A, a knot r_d, r_d_dot of eq. (6), and for the pose task q_d, omega_d) and a
 // perception system's OBSTACLE_UPDATE (0x40A, one obstacle: shape, position(s), radius, velocity). Both are
 // CAN FD frames under the CRC-16 profile (e2e_long.hpp: bytes 0..1 CRC, byte 2 counter). Times are given

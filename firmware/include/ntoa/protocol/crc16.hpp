@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/protocol/crc16.hpp - CRC-16/CCITT-FALSE as used by AUTOSAR E2E Profile 5: polynomial 0x1021, initial
 // value 0xFFFF, no final XOR, no reflection; check value over "123456789" is 0x29B1.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/protocol/crc8.hpp - CRC-8 SAE J1850 as used by AUTOSAR E2E Profile 1: polynomial 0x1D, initial
 // value 0xFF, final XOR 0xFF, no reflection; check value over "123456789" is 0x4B.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/protocol/crc_shift.hpp - the bit-serial definition of a CRC without reflection (most significant bit
 // first). The byte-at-a-time updates of the CRC-8 (crc8.hpp) and the CRC-16 (crc16.hpp) are derived from
 // it, and their tests hold them to it for every register and byte.

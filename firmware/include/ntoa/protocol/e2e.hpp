@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/protocol/e2e.hpp - end-to-end protection in the style of AUTOSAR E2E Profile 1. Byte 0 of every
 // protected payload is a CRC-8 SAE J1850 over (data id low byte, data id high byte, payload bytes 1..n-1);
 // the low nibble of byte 1 is a 4-bit alive counter. The data id (here: the frame's CAN id) never travels
@@ -18,9 +19,11 @@ enum class E2eStatus : std::uint8_t {
   repeated,       // same counter as the last accepted frame
   wrong_sequence, // counter advanced by more than max_delta (or went backwards)
   too_short,      // no room for CRC and counter: fewer than 2 bytes (3 in the CRC-16 profile, e2e_long.hpp)
+  count
 };
 
-inline constexpr std::array<const char*, 6> kE2eStatusNames{{"ok", "ok_some_lost", "wrong_crc", "repeated", "wrong_sequence", "too_short"}};
+inline constexpr EnumNames<E2eStatus> kE2eStatusNames{{"ok", "ok_some_lost", "wrong_crc", "repeated", "wrong_sequence", "too_short"}};
+static_assert(names_complete(kE2eStatusNames), "every E2eStatus has a name");
 constexpr const char* to_string(E2eStatus s) { return enum_name(s, kE2eStatusNames); }
 
 // The CRC register after the data id's two bytes: every frame of that id continues from it, so a sender

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/protocol/e2e_long.hpp - end-to-end protection for frames longer than 8 bytes, in the manner of
 // AUTOSAR E2E Profile 5 (header at offset 0): bytes 0..1 carry a CRC-16/CCITT-FALSE (low byte first) over
 // the payload's bytes 2..n-1 followed by the data id (low byte, high byte); byte 2 is an 8-bit counter.

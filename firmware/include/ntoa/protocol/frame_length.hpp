@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/protocol/frame_length.hpp - the lengths a CAN frame may have on the wire (ISO 11898-1): classical
 // 0..8 bytes; CAN FD 0..8, 12, 16, 20, 24, 32, 48 or 64 bytes (its data length codes). The message table,
 // the bus-load arithmetic and the HAL's frames (hal/can_port.hpp) all take their lengths from here.

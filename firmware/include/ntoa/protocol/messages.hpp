@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/protocol/messages.hpp - the CAN message table of an arm of J joints (CANopen-style COB-IDs: function
 // code + node id; drives are nodes 1..J, the controller is node 10) and the codecs of the cyclic,
 // E2E-protected messages. Signals are little-endian integers with the resolutions below; docs/protocol.md

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/scalar/fixed_eigen.hpp - Eigen integration of the Q-format scalar: NumTraits, so that fixed-size
 // Eigen matrices of Fixed<F> work in the same templates as float and double. Eigen reaches abs and sqrt
 // through argument-dependent lookup (ntoa::abs, ntoa::sqrt).

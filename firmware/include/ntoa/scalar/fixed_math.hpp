@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/scalar/fixed_math.hpp - the math the algorithms need, for the Q-format scalar, integer-only:
 // sqrt (exact integer square root, rounded; Newton steps from a 32-bit estimate), sin and cos
 // (Cody-Waite reduction by pi/2 with a 62-bit constant, then Taylor polynomials on [-pi/4, pi/4]), abs;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/scalar/scalar_traits.hpp - the single point through which every algorithm reaches the math of its
 // scalar type (sqrt, sin, cos, abs, epsilon, literals). Algorithms never call std:: math on a Scalar
 // directly, so a Q-format fixed-point type only has to specialise ScalarTraits to run all of them.

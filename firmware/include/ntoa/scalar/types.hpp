@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/scalar/types.hpp - fixed-size Eigen aliases used across the firmware. Every matrix has its
 // dimensions in the type, so nothing in the control step can allocate.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/task/circle_path.hpp - the desired end-effector path of the paper's section 4: a circle of radius
 // rho traversed `turns` times (once in the paper) in T seconds, in a plane tilted by `tilt` about the x axis,
 // starting at r0 with the smooth phase phi(t) = 2 pi turns sin^2(pi t / (2 T)) (zero speed at both ends).

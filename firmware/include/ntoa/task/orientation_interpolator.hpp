@@ -1,5 +1,6 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/task/orientation_interpolator.hpp - the pose task's q_d and omega_d at the control rate from a
-// planner's knots (issue 20; the orientation rows of the task of eq. (5)-(6) extended to the pose, as
+// planner's knots (the orientation rows of the task of eq. (5)-(6) extended to the pose, as
 // kinematics/orientation_error.hpp). Each knot is a unit quaternion q and an angular velocity omega (in the
 // world) at a time. Between two knots the four components follow the cubic Hermite curve (the position
 // interpolator's basis, setpoint_interpolator.hpp) from q0 to q1 with the end derivatives

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/task/paper_scenes.hpp - the built-in scenes of the paper's section 4 on the PA10: the initial
 // joints theta(0) = [0, -pi/4, 0, pi/2, 0, -pi/4, 0], the circle through the initial tool tip, the
 // point obstacle (4.1) and the window-shaped obstacle (4.2), and the escape parameters.
@@ -5,7 +6,7 @@
 
 #include "ntoa/control/scheme_params.hpp"
 #include "ntoa/kinematics/forward_kinematics.hpp"
-#include "ntoa/kinematics/pa10.hpp"
+#include "ntoa/robots/pa10.hpp"
 #include "ntoa/task/circle_path.hpp"
 
 namespace ntoa {
@@ -24,7 +25,7 @@ inline Obstacle<double> paper_window_obstacle() {
 }
 
 // kappa = 1 with d1 = 0.20 m, d2 = 0.05 m, v0 = 2 m/s.
-inline EscapeProfile<double> paper_escape_profile() { return {0.20, 0.05, 2.0}; }
+inline EscapeProfile<double> paper_escape_profile() { return EscapeProfile<double>::paper(); }
 constexpr double kPaperKappa = 1.0;
 constexpr double kSafetyDistance_m = 0.05;
 

@@ -1,5 +1,6 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/task/setpoint_interpolator.hpp - r_d and r_d_dot of eq. (6) at the control rate from a planner's
-// setpoints (issue 20): each setpoint is a knot (time, position, velocity) of a cubic Hermite curve, so the
+// setpoints: each setpoint is a knot (time, position, velocity) of a cubic Hermite curve, so the
 // reference is continuous in position and velocity and passes every knot with its velocity. A setpoint is
 // accepted only if the segment it ends keeps the configured speed and acceleration, otherwise rejected and
 // counted by reason (the previous knots are kept). Past the newest knot (the planner late or silent) the
@@ -74,9 +75,10 @@ struct SetpointLimits {
 enum class SetpointReject : std::uint8_t {
   not_started, not_finite, out_of_sequence, late, too_soon, too_far_ahead, queue_full, out_of_workspace, too_fast, too_abrupt, count
 };
-inline constexpr std::array<const char*, 10> kSetpointRejectNames{{"not_started", "not_finite", "out_of_sequence", "late", "too_soon",
+inline constexpr EnumNames<SetpointReject> kSetpointRejectNames{{"not_started", "not_finite", "out_of_sequence", "late", "too_soon",
                                                                    "too_far_ahead", "queue_full", "out_of_workspace", "too_fast",
                                                                    "too_abrupt"}};
+static_assert(names_complete(kSetpointRejectNames), "every SetpointReject has a name");
 constexpr const char* to_string(SetpointReject r) { return enum_name(r, kSetpointRejectNames); }
 
 template <typename Scalar>

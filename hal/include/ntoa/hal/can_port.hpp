@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/hal/can_port.hpp - the CAN port the firmware application talks through: send and non-blocking
 // receive of classical and CAN FD frames, and the bus state. Ports: loopback (in-process, tests and
 // simulator), linux (SocketCAN), cortex_m (QEMU mps2 boards: the self-test uses loopback).

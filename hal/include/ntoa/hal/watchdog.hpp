@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/hal/watchdog.hpp - the hardware watchdog the control loop kicks once per completed cycle: if the
 // loop hangs (or a cycle never finishes), the watchdog resets the controller and the drives' command
 // timeout stops the arm.

@@ -1,4 +1,5 @@
-// ntoa/sim/cell_study.hpp - the cell experiments of issue 20, as `reproduce --extended` reports them and
+// SPDX-License-Identifier: Apache-2.0
+// ntoa/sim/cell_study.hpp - the cell experiments, as `reproduce --extended` reports them and
 // unit.CellBus judges them: each cell scene (scenario.hpp, kCellScenarioNames) run by NTOA in the damper
 // mode over the loopback bus (the planner's setpoints and the perception's updates as frames) in double and
 // Q31.32, by the same in double without the bus (the harness moves the obstacles exactly), and by MVN and by

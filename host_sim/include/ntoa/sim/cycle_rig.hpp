@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/sim/cycle_rig.hpp - the one bus + drives + control-loop rig that every in-process run uses (the
 // loopback bus run, the soak, the on-target self-test): the firmware's ControlLoop for a robot model type of
 // J joints on node 0 of a loopback bus (tracking the position or the pose task: TaskDim), J drive emulators

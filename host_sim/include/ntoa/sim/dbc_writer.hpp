@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/sim/dbc_writer.hpp - the DBC file of the message table for an arm of J joints (firmware
 // protocol/messages.hpp): every frame of the table with its id, its length on the wire (the CAN FD length
 // that holds the payload), its sender and receivers, and the signals of its codec with their start bits,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/sim/dormand_prince.hpp - adaptive embedded Runge-Kutta 5(4) of Dormand & Prince (1980) for the
 // continuous-time closed loop. Error control on the 4th/5th-order difference with the mixed tolerance
 // atol + rtol |x|, step-size control with safety 0.9 and factor limits [0.2, 5].

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/sim/drive_emulator.hpp - one simulated joint drive on the CAN bus, as the firmware sees a real one:
 // a CANopen-like node (NMT: boot-up -> pre-operational -> operational / stopped) that, while operational,
 // answers every valid SYNC with its JOINT_STATE, follows the E2E-checked velocity command (clamped to its

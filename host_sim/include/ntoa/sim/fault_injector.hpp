@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/sim/fault_injector.hpp - the simulator's hand on the loopback bus. It sees every frame as sent and
 //  - injects faults into the cyclic, E2E-protected frames (SYNC, JOINT_STATE, JOINT_COMMAND): drop,
 //    corrupt, delay by whole cycles, duplicate, reorder, each with its own probability (seeded, repeatable);
@@ -15,6 +16,7 @@
 
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/protocol/messages.hpp"
+#include "ntoa/enum_names.hpp"
 #include "ntoa/scalar/types.hpp"
 #include "ntoa/sim/splitmix64.hpp"
 
@@ -48,8 +50,10 @@ struct FrameFaults {
 
 // Which frames the per-frame faults act on: every cyclic stream, the drives' (SYNC, JOINT_STATE,
 // JOINT_COMMAND) only, or the cell's (TASK_SETPOINT, OBSTACLE_UPDATE) only.
-enum class FaultStreams : std::uint8_t { all, drives, cell };
-inline constexpr std::array<const char*, 3> kFaultStreamsNames{{"all", "drives", "cell"}};
+enum class FaultStreams : std::uint8_t { all, drives, cell, count };
+inline constexpr EnumNames<FaultStreams> kFaultStreamsNames{{"all", "drives", "cell"}};
+static_assert(names_complete(kFaultStreamsNames), "every FaultStreams has a name");
+inline const char* to_string(FaultStreams s) { return enum_name(s, kFaultStreamsNames); }
 
 struct FaultSpec {
   double drop = 0, corrupt = 0, delay = 0, duplicate = 0, reorder = 0;  // probability per cyclic frame

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/sim/noise.hpp - the realisation noise delta(t) of the paper's eq. (7), injected by the world:
 // zero, constant c, time-varying a_i sin(w_i t) (or cos, the window case of sec. 4.2), and a seeded,
 // bounded random noise held piecewise constant, so delta is a deterministic function of t (an adaptive
@@ -9,12 +10,14 @@
 #include <cstdint>
 #include <string>
 
+#include "ntoa/enum_names.hpp"
 #include "ntoa/scalar/types.hpp"
 
 namespace ntoa::sim {
 
-enum class NoiseKind { zero, constant, time_varying, random };
-inline constexpr std::array<const char*, 4> kNoiseKindNames{{"zero", "constant", "time-varying", "random"}};
+enum class NoiseKind { zero, constant, time_varying, random, count };
+inline constexpr EnumNames<NoiseKind> kNoiseKindNames{{"zero", "constant", "time-varying", "random"}};
+static_assert(names_complete(kNoiseKindNames), "every NoiseKind has a name");
 
 const char* to_string(NoiseKind k);
 bool parse_noise_kind(const std::string& text, NoiseKind& out);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/sim/receive_tap.hpp - the soak's view of one receiver: a CanPort between the receiver and its bus
 // port that records what the receiver's E2E check made of each cyclic frame, and accounts for every
 // "repeated" reject by its cause.

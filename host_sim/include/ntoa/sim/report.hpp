@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/sim/report.hpp - what a run leaves behind: the JSON summary, the CSV time series, and figures
 // drawn by the matplotlib scripts beside the executable.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/sim/scenario.hpp - a simulation scene: the cell (robot, initial joints, desired circle, obstacles,
 // escape parameters, gains: ntoa/cell/cell_config.hpp) and the world's part, the noise presets of the paper's
 // section 4 and the limits the run is judged by. Built-in `point` and `window`, or a JSON file (schema in
@@ -19,7 +20,7 @@ struct Scenario : cell::CellConfig {
   double safety_distance_m = 0.05;
   double divergence_limit_m = 0.1;  // |e| beyond this ends a run as failed ("error diverged")
   double divergence_limit_rad = 0.1;  // the same for a pose task's |e_o|
-  // The planner's and the perception's rates in bus runs (issue 20): 0 = the harness hands the loop its
+  // The planner's and the perception's rates in bus runs: 0 = the harness hands the loop its
   // reference (and moves its obstacles) directly; else TASK_SETPOINT frames at 50 .. 100 Hz and
   // OBSTACLE_UPDATE frames at 10 .. 100 Hz per obstacle, at most 100 updates/s in all (the bus budget).
   double setpoint_rate_hz = 0;
@@ -35,7 +36,7 @@ struct Scenario : cell::CellConfig {
 // Built-in scenes; false for an unknown name.
 bool builtin_scenario(const std::string& name, Scenario& out);
 
-// The scenes of `reproduce --extended` beyond the paper (issue 18): the Panda's pose task past a point and
+// The scenes of `reproduce --extended` beyond the paper: the Panda's pose task past a point and
 // through a window, the UR5e's position task past an obstacle at its elbow; each obstacle where MVN's arm
 // passes within 0.05 m. `ntoa-sim run --scenario NAME` takes them too. False for another name.
 inline constexpr std::array<const char*, 3> kExtendedScenarioNames{{"panda_pose_point", "panda_pose_window", "ur5e_position_elbow"}};

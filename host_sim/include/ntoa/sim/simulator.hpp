@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/sim/simulator.hpp - runs the firmware controller against the cell's arm (any built-in robot, the
 // position or the pose task) as the plant:
 //   continuous: the closed loop of eq. (7) as an ODE in (theta, int e), adaptive Dormand-Prince 5(4);
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "ntoa/avoidance/clearance_margin.hpp"
+#include "ntoa/enum_names.hpp"
 #include "ntoa/sim/dormand_prince.hpp"
 #include "ntoa/sim/drive_emulator.hpp"
 #include "ntoa/sim/fault_injector.hpp"
@@ -21,19 +23,22 @@
 
 namespace ntoa::sim {
 
-enum class Mode { continuous, discrete };
-inline constexpr std::array<const char*, 2> kModeNames{{"continuous", "discrete"}};
+enum class Mode { continuous, discrete, count };
+inline constexpr EnumNames<Mode> kModeNames{{"continuous", "discrete"}};
+static_assert(names_complete(kModeNames), "every Mode has a name");
 const char* to_string(Mode m);
 
 // The joint-limit term of a run: the scenario's setting (off in the paper's scenes, on in files) or forced.
-enum class JointLimits { scenario, on, off };
-inline constexpr std::array<const char*, 3> kJointLimitsNames{{"scenario", "on", "off"}};
+enum class JointLimits { scenario, on, off, count };
+inline constexpr EnumNames<JointLimits> kJointLimitsNames{{"scenario", "on", "off"}};
+static_assert(names_complete(kJointLimitsNames), "every JointLimits has a name");
 inline const char* to_string(JointLimits j) { return enum_name(j, kJointLimitsNames); }
 
 // How controller and plant are connected: directly (a function call per step) or over the in-process
 // loopback CAN bus, through the firmware's control-loop application and one drive emulator per joint.
-enum class Bus { direct, loopback, socketcan };
-inline constexpr std::array<const char*, 3> kBusNames{{"direct", "loopback", "socketcan"}};
+enum class Bus { direct, loopback, socketcan, count };
+inline constexpr EnumNames<Bus> kBusNames{{"direct", "loopback", "socketcan"}};
+static_assert(names_complete(kBusNames), "every Bus has a name");
 const char* to_string(Bus b);
 
 // How a run ended. Anything but `ok` makes ntoa-sim exit 1 with the reason in the summary.
@@ -42,8 +47,11 @@ const char* to_string(Bus b);
 //   safe_stop         the control loop left OPERATIONAL (a bus run) before the path ended
 //   diverged          the tracking error passed the divergence limit, or the run could not go on
 //   joint_limits      a joint left its position range
-enum class Outcome { ok, safety_violation, contact, safe_stop, diverged, joint_limits };
-inline constexpr std::array<const char*, 6> kOutcomeNames{{"ok", "safety_violation", "contact", "safe_stop", "diverged", "joint_limits"}};
+// input_rejected: the run never started, its input was refused (ntoa-sim exits 2 with the reason).
+enum class Outcome { ok, safety_violation, contact, safe_stop, diverged, joint_limits, input_rejected, count };
+inline constexpr EnumNames<Outcome> kOutcomeNames{{"ok", "safety_violation", "contact", "safe_stop", "diverged", "joint_limits",
+                                                   "input_rejected"}};
+static_assert(names_complete(kOutcomeNames), "every Outcome has a name");
 const char* to_string(Outcome o);
 
 // Limits of one run, enforced before it starts (docs/scenarios.md): a run records a sample per
@@ -132,12 +140,14 @@ struct RunResult {
   double max_error_norm_m = 0;
   double final_error_norm_m = 0;
   double min_distance_m = std::numeric_limits<double>::infinity();  // infinite: no obstacle
+  int nearest_link = 0;            // the link (from 1) that came closest, at min_distance_m; 0: no obstacle
+  long escape_active_steps = 0;    // steps in which the escape velocity acted (a critical point inside d1)
   std::vector<std::array<double, 2>> collision_intervals_s;
   double final_time_s = 0;
   double tracking_until_s = 0;  // the tracking statistics (MAV, final |e|) cover [0, tracking_until_s]
   bool failed = false;          // the run was cut short (outcome diverged or joint_limits, or no controller)
   Outcome outcome = Outcome::ok;
-  bool input_rejected = false;  // the controller refused its configuration: bad input, not an outcome of a run
+  bool input_rejected() const { return outcome == Outcome::input_rejected; }  // refused before it ran
   std::string reason;           // why the outcome is not ok
   long steps = 0;
   long evaluations = 0;

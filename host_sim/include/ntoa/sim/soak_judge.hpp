@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/sim/soak_judge.hpp - the fault-injection soak's record and judge (host_sim/soak/soak_main.cpp,
 // docs/reliability.md): the tally per fault class, the violations, what the receivers saw of one cycle,
 // and the frame-by-frame judgement of that cycle's faults on the cyclic frames.

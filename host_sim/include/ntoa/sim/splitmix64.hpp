@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/sim/splitmix64.hpp - the simulator's random streams (splitmix64): the same numbers on every
 // platform and standard library, so a seed reproduces a run exactly.
 //

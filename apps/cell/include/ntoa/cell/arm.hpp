@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/cell/arm.hpp - the arms a cell may name or describe and the task it runs. Each built-in robot has its
 // own compile-time joint and link counts (robot_spec.hpp: the f(theta) of eq. 3 and the links of eq. 6); a
 // robot block (robot_block.hpp) has 6 to 8 joints and up to kMaxArmLinks links. visit_arm calls a generic
@@ -13,17 +14,18 @@
 #include "ntoa/cell/robot_block.hpp"
 #include "ntoa/control/step_result.hpp"
 #include "ntoa/enum_names.hpp"
-#include "ntoa/kinematics/iiwa14.hpp"
-#include "ntoa/kinematics/pa10.hpp"
-#include "ntoa/kinematics/panda.hpp"
-#include "ntoa/kinematics/ur5e.hpp"
+#include "ntoa/robots/iiwa14.hpp"
+#include "ntoa/robots/pa10.hpp"
+#include "ntoa/robots/panda.hpp"
+#include "ntoa/robots/ur5e.hpp"
 
 namespace ntoa::cell {
 
 inline constexpr std::array<const char*, 4> kRobotNames{{"pa10", "iiwa14", "panda", "ur5e"}};
 
-enum class TaskKind { position, pose };
-inline constexpr std::array<const char*, 2> kTaskNames{{"position", "pose"}};
+enum class TaskKind { position, pose, count };
+inline constexpr EnumNames<TaskKind> kTaskNames{{"position", "pose"}};
+static_assert(names_complete(kTaskNames), "every TaskKind has a name");
 inline const char* to_string(TaskKind t) { return enum_name(t, kTaskNames); }
 constexpr int task_dimension(TaskKind t) { return t == TaskKind::pose ? kPoseTask : kPositionTask; }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/cell/arm_instances.hpp - the firmware types every host program uses for a cell's arm, compiled once:
 // NtoaController (eqs. 5-7) and app::ControlLoop, each for the position and the pose task, for the cell's arm types
 // (cell::ArmModel in each scalar) of 6, 7 and 8 joints. The explicit instantiations live in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/cell/cell_config.hpp - what a controller in a robot cell is configured with: the robot (and its
 // tool), the task (arm.hpp), the configuration it starts from, the desired circle of eq. (6), the obstacles and the scheme's
 // gains and escape profile (eq. (7), Lee & Buss). Read from the cell fields of a scenario file (schema in
@@ -27,6 +28,7 @@ constexpr int kMaxObstacles = 8;
 constexpr double kMaxDurationS = 600.0;  // the longest path a file may ask for
 constexpr std::size_t kMaxWaypoints = 64;  // of an obstacle's "motion"
 constexpr double kMaxObstacleSpeedMps = 5.0;  // what the controller takes from perception (app::CellPolicy)
+constexpr double kMaxObstacleCoordinateM = 100.0;  // a scenario obstacle lies within this of the base, per axis
 
 struct CellConfig {
   std::string name;
@@ -89,9 +91,9 @@ struct CellConfig {
   // one-line refusal naming `task` (a pose task on a 6-joint arm).
   std::string null_space_refusal(bool uses_escape) const;
 
-  // The damper keeps d >= d_s from a start with d >= d_s: "" when the start configuration keeps the
-  // damper's safe distance from every obstacle (or the avoidance is the escape), else a one-line refusal
-  // naming damper.safe_m and by how much the start is closer.
+  // "" when the start may run, else a one-line refusal: in every mode a link that starts inside an obstacle
+  // (naming the obstacle and the link); in the damper mode, which keeps d >= d_s from a start with d >= d_s,
+  // a start closer than the safe distance (naming damper.safe_m and by how much).
   std::string clearance_refusal() const;
 };
 
@@ -132,7 +134,7 @@ CellConfig default_cell(const std::string& name);
 // checks the circle against the arm's reach. Throws FieldError (json_fields.hpp) naming the field.
 void read_cell_fields(const nlohmann::json& j, CellConfig& c);
 
-// The cell scenes (issue 20): a point moving at 0.3 m/s into the PA10's and the Panda's tool, a sphere
+// The cell scenes: a point moving at 0.3 m/s into the PA10's and the Panda's tool, a sphere
 // crossing the PA10's circle; the planner's setpoints and the perception's updates at 100 Hz over the bus,
 // the damper mode. Their scenario JSON (simulation fields included), or nullptr for another name.
 inline constexpr std::array<const char*, 4> kCellSceneNames{{"pa10_moving_point", "pa10_crossing_sphere", "panda_moving_point",

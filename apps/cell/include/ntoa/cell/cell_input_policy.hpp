@@ -1,5 +1,6 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/cell/cell_input_policy.hpp - the limits and ages a cell's controller takes its inputs from the bus
-// with (app::CellPolicy, issue 20), the same for ntoa-controller --inputs bus and the simulator's bus runs:
+// with (app::CellPolicy), the same for ntoa-controller --inputs bus and the simulator's bus runs:
 // setpoints within 1 m/s and 50 m/s^2 (the paper's circle starts at full speed: from rest that takes
 // 4 v / T, 25 m/s^2 over a 10 ms first segment) inside the box 3 m around the base, knots up to 100 ms
 // apart (a planner's lead of several periods, and the knots a lost frame leaves apart); the staleness ages of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/cell/cell_reference.hpp - what a cell's controller is told to track at time t (app::TaskReference):
 // the desired circle's r_d and r_d_dot of eq. (6) and, for a pose task, the orientation it holds
 // (desired_tool_rotation: the path's, else the tool's initial one; omega_d = 0), in the controller's scalar.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/cell/json_fields.hpp - reading a JSON configuration field by field: each reader checks one value and
 // throws a FieldError whose text names the field ("path.radius_m: must be > 0"); parse_json_text turns the
 // first one into the one-line error a program prints (control characters escaped: one_line). Exceptions stay on the Linux side, never in firmware/.
@@ -103,15 +104,77 @@ inline std::string one_line(const std::string& text) {
   return out;
 }
 
+// Where in the document a parse error lies, as a field path ("path.radius_m", "obstacles[1].position_m[2]"):
+// a SAX pass that follows the keys and array indices up to the error. Empty at the top level.
+class ErrorPath final : public nlohmann::json_sax<json> {
+ public:
+  static std::string of(const std::string& text) {
+    ErrorPath p;
+    json::sax_parse(text, &p);
+    return p.path_;
+  }
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  // A number beyond double's range arrives as infinity (the DOM parser's "number overflow"): the error is here.
+  bool number_float(number_float_t v, const string_t&) override { return value() && (std::isfinite(v) || record()); }
+  bool string(string_t&) override { return value(); }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override { return open(false); }
+  bool key(string_t& k) override { return levels_.back().key = k, true; }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t) override { return open(true); }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    if (!levels_.empty() && levels_.back().array) ++levels_.back().index;  // the element that failed
+    return record();
+  }
+
+ private:
+  struct Level {
+    bool array = false;
+    long index = -1;
+    std::string key;
+  };
+  bool value() {
+    if (!levels_.empty() && levels_.back().array) ++levels_.back().index;
+    return true;
+  }
+  bool open(bool array) {
+    value();
+    levels_.push_back({array, -1, {}});
+    return true;
+  }
+  bool close() {
+    levels_.pop_back();
+    return true;
+  }
+  bool record() {  // the path to here; false stops the parse
+    for (const Level& l : levels_) {
+      if (l.array) path_ += "[" + std::to_string(l.index) + "]";
+      else if (!l.key.empty()) path_ += (path_.empty() ? "" : ".") + l.key;
+    }
+    return false;
+  }
+  std::vector<Level> levels_;
+  std::string path_;
+};
+
 // Parses `text` (a file named `name` in the messages) and hands the document to `read`, which throws on a bad
 // field. False with the one-line error on invalid JSON or a refused field.
 template <typename Reader>
 bool parse_json_text(const std::string& text, const std::string& name, Reader&& read, std::string& error) {
+  json document;
   try {
-    read(json::parse(text));
-  } catch (const json::parse_error& e) {
-    error = one_line("scenario file '" + name + "' is not valid JSON: " + e.what());
+    document = json::parse(text);
+  } catch (const json::exception& e) {  // a syntax error, or a number no double holds
+    const std::string at = ErrorPath::of(text);
+    error = one_line("scenario file '" + name + "' is not valid JSON" + (at.empty() ? "" : " at " + at) + ": " + e.what());
     return false;
+  }
+  try {
+    read(document);
   } catch (const std::exception& e) {
     error = one_line("scenario file '" + name + "': " + e.what());
     return false;

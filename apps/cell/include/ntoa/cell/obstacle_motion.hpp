@@ -1,4 +1,5 @@
-// ntoa/cell/obstacle_motion.hpp - how an obstacle of a scenario moves (issue 20): still, at a constant
+// SPDX-License-Identifier: Apache-2.0
+// ntoa/cell/obstacle_motion.hpp - how an obstacle of a scenario moves: still, at a constant
 // velocity ("motion": {"type": "linear", "velocity_mps": [...]}) or through timed waypoints of its first
 // point ("motion": {"type": "waypoints", "points": [[t, x, y, z], ...]}: straight lines between them, at
 // rest before the first and after the last). The shape moves rigidly; the obstacle at a time carries the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/cell/robot_block.hpp - a robot given in full in a scenario file's "robot" object (docs/scenarios.md),
 // as ntoa-robot writes it: DH rows in either convention with joint offsets, asymmetric position limits,
 // velocity and acceleration limits, the base and tool transforms and the link capsules of eq. (6). Held in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/cli/cli_support.hpp - what every program's command line shares (CLI11): one-line errors naming the
 // option, repeated options refused, output paths checked before a run, the scalar vocabulary
 // double|float|fixed, and the exit codes 0 ok, 1 the outcome was not ok, 2 bad input (ntoa-controller adds

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/hal/semihosting.hpp - the ARM semihosting console and exit (the debugger or QEMU with
 // -semihosting carries them): BKPT 0xAB with the operation in r0 and its argument in r1. A LogSink
 // writing through it, for the control loop's event lines.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/hal/systick_clock.hpp - the HAL clock on a Cortex-M from the SysTick timer (ARMv7-M ARM, B3.3):
 // a 24-bit down-counter on the processor clock, free-running with the largest reload. now_us() extends
 // it to 64 bits by counting wraps between reads (read at least once per wrap: 0.67 s at 25 MHz, 35 ms at

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/hal/posix_clock.hpp - the HAL clock on Linux: CLOCK_MONOTONIC in microseconds, and a periodic
 // loop helper in the real-time style: absolute-time sleeps (clock_nanosleep, TIMER_ABSTIME) so lateness
 // never accumulates, optional SCHED_FIFO priority and mlockall where permitted.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/hal/socketcan_port.hpp - the CanPort over Linux SocketCAN: a raw CAN socket (PF_CAN, SOCK_RAW,
 // CAN_RAW) bound to a named interface (vcan0, can0), CAN FD frames enabled (CAN_RAW_FD_FRAMES), receive
 // filters for the protocol's ids, error frames (CAN_RAW_ERR_FILTER) mapped to the HAL's bus state,

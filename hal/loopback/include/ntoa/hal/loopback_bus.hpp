@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ntoa/hal/loopback_bus.hpp - an in-process CAN bus for tests and the simulator: fixed capacity, no heap,
 // deterministic. Each node's port sees every frame the other nodes send (never its own, as on CAN), in
 // order, unless a FaultHook decides otherwise: drop, corrupt, delay by some deliveries, duplicate, or

@@ -1,4 +1,5 @@
-// ntoa/kinematics/panda.hpp - Franka Emika Panda from its published modified (Craig) DH table, to the flange:
+// SPDX-License-Identifier: Apache-2.0
+// ntoa/robots/panda.hpp - Franka Emika Panda from its published modified (Craig) DH table, to the flange:
 // a = [0, 0, 0, 0.0825, -0.0825, 0, 0.088] m, d = [0.333, 0, 0.316, 0, 0.384, 0, 0] m,
 // alpha = [0, -pi/2, pi/2, pi/2, -pi/2, pi/2, pi/2], flange d = 0.107 m (the tool transform).
 // Limits from the data sheet: position (q4 and q6 asymmetric), velocity and acceleration.

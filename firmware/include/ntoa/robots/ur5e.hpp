@@ -1,4 +1,5 @@
-// ntoa/kinematics/ur5e.hpp - Universal Robots UR5e from its published standard DH table, to the flange:
+// SPDX-License-Identifier: Apache-2.0
+// ntoa/robots/ur5e.hpp - Universal Robots UR5e from its published standard DH table, to the flange:
 // d = [0.1625, 0, 0, 0.1333, 0.0997, 0.0996] m, a = [0, -0.425, -0.3922, 0, 0, 0] m,
 // alpha = [pi/2, 0, 0, pi/2, -pi/2, 0]. Data sheet: every joint +-360 deg at up to 180 deg/s.
 // A 6-joint arm: a position task leaves a 3-dimensional null space, a pose task none.

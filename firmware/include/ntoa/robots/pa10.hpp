@@ -1,4 +1,5 @@
-// ntoa/kinematics/pa10.hpp - the Mitsubishi PA10-7C of the paper's section 4, with its long tool.
+// SPDX-License-Identifier: Apache-2.0
+// ntoa/robots/pa10.hpp - the Mitsubishi PA10-7C of the paper's section 4, with its long tool.
 // Standard DH: a = 0, alpha = [-pi/2, pi/2, -pi/2, pi/2, -pi/2, pi/2, 0],
 // d = [0.317, 0, 0.45, 0, 0.48, 0, 0.07 + tool] m, joint range +-[177, 94, 174, 137, 255, 165, 255] deg.
 // Links for obstacle distances: base-shoulder, shoulder-elbow, elbow-wrist, wrist-tool tip.

@@ -1,4 +1,5 @@
-// ntoa/kinematics/iiwa14.hpp - KUKA LBR iiwa 14 R820 from its public standard DH table (flange, no tool):
+// SPDX-License-Identifier: Apache-2.0
+// ntoa/robots/iiwa14.hpp - KUKA LBR iiwa 14 R820 from its public standard DH table (flange, no tool):
 // a = 0, alpha = [-pi/2, pi/2, pi/2, -pi/2, -pi/2, pi/2, 0], d = [0.36, 0, 0.42, 0, 0.40, 0, 0.126] m,
 // range +-[170, 120, 170, 120, 170, 120, 175] deg, speeds [85, 85, 100, 75, 130, 135, 135] deg/s.
 #pragma once
