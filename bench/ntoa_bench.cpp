@@ -20,7 +20,6 @@
 
 namespace {
 
-
 // Joint states of one NTOA run along the circle past the window (1 in every 10 of 10,000 steps).
 const std::vector<ntoa::Vector<double, 7>>& trajectory() {
   static const std::vector<ntoa::Vector<double, 7>> states = [] {
@@ -28,8 +27,7 @@ const std::vector<ntoa::Vector<double, 7>>& trajectory() {
     ntoa::ObstacleSet<double, 1> obstacles;
     obstacles.add(ntoa::paper_window_obstacle());
     c.configure(ntoa::pa10_model<double>(),
-                ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::kPaperKappa, ntoa::paper_escape_profile()),
-                obstacles);
+                ntoa::SchemeParams<double>::ntoa(10, 10, ntoa::kPaperKappa, ntoa::paper_escape_profile()), obstacles);
     const ntoa::CirclePath path = ntoa::paper_circle();
     std::vector<ntoa::Vector<double, 7>> out;
     ntoa::Vector<double, 7> q = ntoa::paper_initial_joints();
@@ -141,7 +139,8 @@ void time_steps(benchmark::State& state, Controller& c, const std::vector<Input>
 
 // One full control step (FK, Jacobian, SVD, critical points, escape, projection, saturation).
 template <typename Scalar>
-void step_ntoa(benchmark::State& state, const ntoa::Obstacle<double>& obstacle, ntoa::AvoidanceMode mode = ntoa::AvoidanceMode::escape) {
+void step_ntoa(benchmark::State& state, const ntoa::Obstacle<double>& obstacle,
+               ntoa::AvoidanceMode mode = ntoa::AvoidanceMode::escape) {
   // Every feature, so that the escape and the damper mode are timed in the same controller type.
   ntoa::NtoaController<ntoa::Pa10Model<Scalar>, 1, ntoa::kPositionTask, ntoa::controller_feature::kAll> c;
   ntoa::ObstacleSet<Scalar, 1> obstacles;
@@ -163,21 +162,31 @@ void step_ntoa(benchmark::State& state, const ntoa::Obstacle<double>& obstacle, 
 }
 
 template <typename Scalar>
-void step_point(benchmark::State& state) { step_ntoa<Scalar>(state, ntoa::paper_point_obstacle()); }
+void step_point(benchmark::State& state) {
+  step_ntoa<Scalar>(state, ntoa::paper_point_obstacle());
+}
 template <typename Scalar>
-void step_window(benchmark::State& state) { step_ntoa<Scalar>(state, ntoa::paper_window_obstacle()); }
+void step_window(benchmark::State& state) {
+  step_ntoa<Scalar>(state, ntoa::paper_window_obstacle());
+}
 // The damper's window (z = 1.12 m), which the circle passes within the damper's influence distance: the
 // escape and the damper mode side by side (4 window edges x 4 links).
-ntoa::Obstacle<double> clearance_window() { return ntoa::Obstacle<double>::window_in_plane_z(1.12, -0.40, 0.10, -0.22, 0.15); }
+ntoa::Obstacle<double> clearance_window() {
+  return ntoa::Obstacle<double>::window_in_plane_z(1.12, -0.40, 0.10, -0.22, 0.15);
+}
 template <typename Scalar>
-void step_clearance_window_escape(benchmark::State& state) { step_ntoa<Scalar>(state, clearance_window()); }
+void step_clearance_window_escape(benchmark::State& state) {
+  step_ntoa<Scalar>(state, clearance_window());
+}
 template <typename Scalar>
-void step_clearance_window_damper(benchmark::State& state) { step_ntoa<Scalar>(state, clearance_window(), ntoa::AvoidanceMode::damper); }
+void step_clearance_window_damper(benchmark::State& state) {
+  step_ntoa<Scalar>(state, clearance_window(), ntoa::AvoidanceMode::damper);
+}
 
 // KDL: FK (ChainFkSolverPos_recursive) + Jacobian (ChainJntToJacSolver) + J^+ twist (ChainIkSolverVel_pinv),
 // no obstacle handling at all, on the given chain and joint states.
-void kdl_fk_jac_pinv(benchmark::State& state, const KDL::Chain& chain, const std::vector<ntoa::Vector<double, 7>>& trajectory,
-                     const KDL::Twist& twist) {
+void kdl_fk_jac_pinv(benchmark::State& state, const KDL::Chain& chain,
+                     const std::vector<ntoa::Vector<double, 7>>& trajectory, const KDL::Twist& twist) {
   KDL::ChainFkSolverPos_recursive fk(chain);
   KDL::ChainJntToJacSolver jac(chain);
   KDL::ChainIkSolverVel_pinv ik(chain);
@@ -244,7 +253,8 @@ void step_pose(benchmark::State& state) {
   }
   std::vector<ntoa::StepInput<Scalar, 7, ntoa::kPoseTask>> inputs;
   for (std::size_t k = 0; k < t.theta.size(); ++k) {
-    ntoa::StepInput<Scalar, 7, ntoa::kPoseTask> in{ntoa::scalar_cast<Scalar>(t.theta[k]), ntoa::scalar_cast<Scalar>(t.desired_m[k]),
+    ntoa::StepInput<Scalar, 7, ntoa::kPoseTask> in{ntoa::scalar_cast<Scalar>(t.theta[k]),
+                                                   ntoa::scalar_cast<Scalar>(t.desired_m[k]),
                                                    ntoa::scalar_cast<Scalar>(t.desired_mps[k])};
     in.orientation.desired = ntoa::quaternion_cast<Scalar>(t.orientation);
     inputs.push_back(in);

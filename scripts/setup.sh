@@ -34,6 +34,7 @@ packages=(
   clang                  # fuzz preset: libFuzzer targets ...
   libclang-rt-14-dev     # ... with clang's fuzzer and sanitizer runtimes
   clang-tidy             # lint tests: static analysis of firmware/ and hal/
+  clang-format           # lint.ClangFormat: the C++ layout (.clang-format)
   cppcheck
 )
 

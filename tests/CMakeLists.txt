@@ -217,9 +217,10 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_test(NAME lint.IncludeDirection COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/lint/include_direction.py ${PROJECT_SOURCE_DIR})
   set_tests_properties(lint.FunctionLength lint.IncludeDirection PROPERTIES LABELS lint)
   # The house rules (tests/lint/house_rules.py): licence lines, no issue numbers, doc line widths, the README's
-  # size and its API snippet (the one install.Consumer compiles), no firmware header over 300 lines.
+  # size and its API snippet (the one install.Consumer compiles), no firmware header over 300 lines, the C++
+  # laid out as .clang-format says.
   foreach(test_and_rule Spdx:spdx NoIssueNumbers:issue-numbers DocLines:doc-lines ReadmeSize:readme ReadmeSnippet:readme-snippet
-                        HeaderLength:header-length)
+                        HeaderLength:header-length ClangFormat:clang-format)
     string(REPLACE ":" ";" test_and_rule ${test_and_rule})
     list(GET test_and_rule 0 name)
     list(GET test_and_rule 1 rule)

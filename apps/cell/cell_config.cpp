@@ -28,7 +28,8 @@ SchemeParams<double> CellConfig::loop_params(SchemeKind scheme, double rate_hz) 
 std::string CellConfig::unreportable_obstacle_refusal() const {
   for (std::size_t k = 0; k < obstacles.size(); ++k) {
     if (is_perceived(k) && obstacles[k].kind == ObstacleKind::window) {
-      return "obstacles[" + std::to_string(k) + "]: a window cannot be reported over the bus (point, segment, sphere, capsule); "
+      return "obstacles[" + std::to_string(k) +
+             "]: a window cannot be reported over the bus (point, segment, sphere, capsule); "
              "\"perceived\": false makes it a fixture";
     }
   }
@@ -42,7 +43,8 @@ std::string CellConfig::bus_rate_refusal(double rate_hz, const std::string& opti
   });
   if (loop_period_us(rate_hz) >= min_us) return "";
   std::ostringstream out;
-  out << option << ": " << rate_hz << " Hz is faster than the " << joints() << "-joint arm's message table allows within 60 % of the bus "
+  out << option << ": " << rate_hz << " Hz is faster than the " << joints()
+      << "-joint arm's message table allows within 60 % of the bus "
       << "(a period of at least " << min_us << " us: at most " << static_cast<long>(1e6 / (min_us - 0.5)) << " Hz)";
   return out.str();
 }
@@ -50,7 +52,8 @@ std::string CellConfig::bus_rate_refusal(double rate_hz, const std::string& opti
 std::string CellConfig::null_space_refusal(bool uses_escape) const {
   if (!uses_escape || joints() > task_dimension(task)) return "";
   return "task: a pose task on the " + robot + " (" + std::to_string(joints()) +
-         " joints) leaves no null space for the escape; use kappa 0 (the scenario's \"kappa\", or ntoa-sim's --kappa) or the scheme mvn, or the position task";
+         " joints) leaves no null space for the escape; use kappa 0 (the scenario's \"kappa\", or ntoa-sim's --kappa) "
+         "or the scheme mvn, or the position task";
 }
 
 std::string CellConfig::clearance_refusal() const {
@@ -74,18 +77,21 @@ std::string CellConfig::clearance_refusal() const {
   char buf[240];
   // In every mode: an arm that starts inside an obstacle has collided before the run begins.
   if (n.link >= 0 && n.distance_m <= 0) {
-    std::snprintf(buf, sizeof buf, "obstacles[%d]: link %d starts inside it (d = %.6g m at theta0_rad)", n.obstacle, n.link + 1,
-                  n.distance_m);
+    std::snprintf(buf, sizeof buf, "obstacles[%d]: link %d starts inside it (d = %.6g m at theta0_rad)", n.obstacle,
+                  n.link + 1, n.distance_m);
     return buf;
   }
   if (avoidance != AvoidanceMode::damper || n.distance_m >= damper.safe_m) return "";
-  std::snprintf(buf, sizeof buf, "damper.safe_m: the start configuration is %.6g m closer than the safe distance %.6g m (d = %.6g m at theta0_rad)",
+  std::snprintf(buf, sizeof buf,
+                "damper.safe_m: the start configuration is %.6g m closer than the safe distance %.6g m (d = %.6g m at "
+                "theta0_rad)",
                 damper.safe_m - n.distance_m, damper.safe_m, n.distance_m);
   return buf;
 }
 
 bool same_arm(const CellConfig& a, const CellConfig& b) {
-  if (a.robot_block || b.robot_block) return a.robot_block && b.robot_block && a.robot_block->description == b.robot_block->description;
+  if (a.robot_block || b.robot_block)
+    return a.robot_block && b.robot_block && a.robot_block->description == b.robot_block->description;
   return a.robot == b.robot && (a.robot != "pa10" || a.tool_length_m == b.tool_length_m);
 }
 
@@ -125,10 +131,13 @@ Vector3<double> initial_tool_position_m(const CellConfig& c) {
 }
 
 Matrix3<double> initial_tool_rotation(const CellConfig& c) {
-  return with_initial_pose(c, [](const auto&, const auto& pose) { return Matrix3<double>(pose.end_effector_rotation()); });
+  return with_initial_pose(c,
+                           [](const auto&, const auto& pose) { return Matrix3<double>(pose.end_effector_rotation()); });
 }
 
-Matrix3<double> desired_tool_rotation(const CellConfig& c) { return c.path_rotation.value_or(initial_tool_rotation(c)); }
+Matrix3<double> desired_tool_rotation(const CellConfig& c) {
+  return c.path_rotation.value_or(initial_tool_rotation(c));
+}
 
 namespace {
 
@@ -175,7 +184,8 @@ Obstacle<double> obstacle(const json& j, const std::string& where) {
     if (!(x(0) < x(1)) || !(y(0) < y(1))) throw FieldError(where + ": x_m and y_m must be [min, max] with min < max");
     return Obstacle<double>::window_in_plane_z(number(field(j, "z_m", where), where + ".z_m"), x(0), x(1), y(0), y(1));
   }
-  throw FieldError(where + ".type: unknown obstacle type '" + type + "' (point, sphere, segment, capsule, window, window_z)");
+  throw FieldError(where + ".type: unknown obstacle type '" + type +
+                   "' (point, sphere, segment, capsule, window, window_z)");
 }
 
 // Every coordinate of a shape within kMaxObstacleCoordinateM of the base: any distance to the arm is then finite
@@ -183,7 +193,8 @@ Obstacle<double> obstacle(const json& j, const std::string& where) {
 void check_reach(const Obstacle<double>& shape, const std::string& where) {
   for (int e = 0; e < shape.edge_count; ++e) {
     const Segment<double>& edge = shape.edges[static_cast<std::size_t>(e)];
-    if (edge.a_m.cwiseAbs().maxCoeff() > kMaxObstacleCoordinateM || edge.b_m.cwiseAbs().maxCoeff() > kMaxObstacleCoordinateM) {
+    if (edge.a_m.cwiseAbs().maxCoeff() > kMaxObstacleCoordinateM ||
+        edge.b_m.cwiseAbs().maxCoeff() > kMaxObstacleCoordinateM) {
       throw FieldError(where + ": a coordinate beyond " + std::to_string(static_cast<int>(kMaxObstacleCoordinateM)) +
                        " m of the base (the limit of a scenario's obstacles)");
     }
@@ -196,7 +207,8 @@ void check_speed(const Vector3<double>& v, const std::string& where) {
 }
 
 ObstacleMotion motion(const json& j, const std::string& where) {
-  if (!j.is_object() || !j.contains("type") || !j["type"].is_string()) throw FieldError(where + ": expected an object with a \"type\"");
+  if (!j.is_object() || !j.contains("type") || !j["type"].is_string())
+    throw FieldError(where + ": expected an object with a \"type\"");
   ObstacleMotion m;
   const std::string type = j["type"];
   if (type == "linear") {
@@ -206,7 +218,8 @@ ObstacleMotion motion(const json& j, const std::string& where) {
     check_speed(m.velocity_mps, where + ".velocity_mps");
     return m;
   }
-  if (type != "waypoints") throw FieldError(where + ".type: unknown motion '" + one_line(type) + "' (linear, waypoints)");
+  if (type != "waypoints")
+    throw FieldError(where + ".type: unknown motion '" + one_line(type) + "' (linear, waypoints)");
   only_keys(j, where, {"type", "points"});
   const json& points = field(j, "points", where);
   if (!points.is_array() || points.empty() || points.size() > kMaxWaypoints) {
@@ -216,7 +229,8 @@ ObstacleMotion motion(const json& j, const std::string& where) {
   for (std::size_t i = 0; i < points.size(); ++i) {
     const std::string at = where + ".points[" + std::to_string(i) + "]";
     const Vector<double, 4> w = vec<4>(points[i], at);
-    if (w(0) < 0 || (i > 0 && !(w(0) > m.points.back()[0]))) throw FieldError(at + ": times must be >= 0 and increasing");
+    if (w(0) < 0 || (i > 0 && !(w(0) > m.points.back()[0])))
+      throw FieldError(at + ": times must be >= 0 and increasing");
     if (i > 0) {
       const auto& a = m.points.back();
       check_speed((w.tail<3>() - Vector3<double>(a[1], a[2], a[3])) / (w(0) - a[0]), at);
@@ -242,7 +256,8 @@ void check_workspace(const CellConfig& c) {
     const Vector3<double> p = c.path.position_m(c.path.duration_s * k / 200.0);
     if ((p - shoulder).norm() > reach) {
       std::ostringstream msg;
-      msg << "path: point (" << p.transpose() << ") m is outside the workspace (reach " << reach << " m from the shoulder)";
+      msg << "path: point (" << p.transpose() << ") m is outside the workspace (reach " << reach
+          << " m from the shoulder)";
       throw FieldError(msg.str());
     }
   }
@@ -286,7 +301,8 @@ void read_robot(const json& j, CellConfig& c) {
   if (j.contains("robot")) read_robot_choice(j["robot"], c);
   if (j.contains("tool_length_m")) {
     if (c.robot_block) throw FieldError("tool_length_m: applies to the pa10 only (a robot object gives its \"tool\")");
-    if (c.robot != "pa10") throw FieldError("tool_length_m: applies to the pa10 only (the " + c.robot + " model ends at its flange)");
+    if (c.robot != "pa10")
+      throw FieldError("tool_length_m: applies to the pa10 only (the " + c.robot + " model ends at its flange)");
     c.tool_length_m = non_negative(j["tool_length_m"], "tool_length_m");
   }
   if (j.contains("theta0_rad")) c.theta0_rad = joint_vector(j["theta0_rad"], c.joints(), "theta0_rad");
@@ -295,7 +311,8 @@ void read_robot(const json& j, CellConfig& c) {
       const double q = c.theta0_rad(i), lo = model.joint_min_rad(i), hi = model.joint_max_rad(i);
       if (q >= lo && q <= hi) continue;
       char buf[160];
-      std::snprintf(buf, sizeof buf, "theta0_rad[%d]: %.6g rad is outside joint %d's limits [%.6g, %.6g] rad", i, q, i + 1, lo, hi);
+      std::snprintf(buf, sizeof buf, "theta0_rad[%d]: %.6g rad is outside joint %d's limits [%.6g, %.6g] rad", i, q,
+                    i + 1, lo, hi);
       return buf;
     }
     return "";
@@ -311,11 +328,11 @@ void read_task(const json& j, CellConfig& c) {
   }
 }
 
-
 void read_path(const json& p, CellConfig& c) {
   CirclePath& path = c.path;
   only_keys(p, "path", {"radius_m", "duration_s", "tilt_rad", "turns", "start_m", "orientation_rpy_rad"});
-  if (p.contains("orientation_rpy_rad")) c.path_rotation = rpy_rotation(p["orientation_rpy_rad"], "path.orientation_rpy_rad");
+  if (p.contains("orientation_rpy_rad"))
+    c.path_rotation = rpy_rotation(p["orientation_rpy_rad"], "path.orientation_rpy_rad");
   if (p.contains("turns")) path.turns = positive(p["turns"], "path.turns");
   if (p.contains("radius_m")) path.radius_m = positive(p["radius_m"], "path.radius_m");
   if (p.contains("duration_s")) path.duration_s = positive(p["duration_s"], "path.duration_s");
@@ -342,7 +359,8 @@ void read_obstacles(const json& list, CellConfig& c) {
     c.obstacles.push_back(c.motions.back().at(shape, 0.0));  // where it is, and how fast, at t = 0
     c.perceived.push_back(!list[i].contains("perceived") || boolean(list[i]["perceived"], where + ".perceived"));
     if (!c.perceived.back() && c.motions.back().moves()) {
-      throw FieldError(where + ".perceived: a moving obstacle is known only from the perception (false is for a fixture)");
+      throw FieldError(where +
+                       ".perceived: a moving obstacle is known only from the perception (false is for a fixture)");
     }
   }
 }

@@ -18,7 +18,8 @@ JointSpec read_joint(const json& j, const std::string& where) {
   s.a_m = number(field(j, "a_m", where), where + ".a_m");
   s.alpha_rad = number(field(j, "alpha_rad", where), where + ".alpha_rad");
   s.d_m = number(field(j, "d_m", where), where + ".d_m");
-  s.theta_offset_rad = j.contains("theta_offset_rad") ? number(j["theta_offset_rad"], where + ".theta_offset_rad") : 0.0;
+  s.theta_offset_rad =
+      j.contains("theta_offset_rad") ? number(j["theta_offset_rad"], where + ".theta_offset_rad") : 0.0;
   s.min_rad = number(field(j, "min_rad", where), where + ".min_rad");
   s.max_rad = number(field(j, "max_rad", where), where + ".max_rad");
   if (!(s.min_rad < s.max_rad)) throw FieldError(where + ": min_rad must be less than max_rad");
@@ -91,11 +92,13 @@ RobotBlock read_robot_block(const json& j) {
   b.description = j.dump();
   b.name = "custom";
   if (j.contains("name")) {
-    if (!j["name"].is_string() || j["name"].get<std::string>().empty()) throw FieldError("robot.name: expected a non-empty string");
+    if (!j["name"].is_string() || j["name"].get<std::string>().empty())
+      throw FieldError("robot.name: expected a non-empty string");
     b.name = j["name"];
   }
   const json& convention = field(j, "convention", "robot");
-  if (!convention.is_string() || !enum_from_name(convention.get<std::string>().c_str(), kDhConventionNames, b.convention)) {
+  if (!convention.is_string() ||
+      !enum_from_name(convention.get<std::string>().c_str(), kDhConventionNames, b.convention)) {
     throw FieldError("robot.convention: expected \"standard\" or \"modified\"");
   }
   const json& joints = field(j, "joints", "robot");
@@ -104,7 +107,8 @@ RobotBlock read_robot_block(const json& j) {
     throw FieldError("robot.joints: expected an array of " + std::to_string(kMinBlockJoints) + " to " +
                      std::to_string(kMaxBlockJoints) + " joints (the joint counts this build runs)");
   }
-  for (std::size_t i = 0; i < joints.size(); ++i) b.joints.push_back(read_joint(joints[i], "robot.joints[" + std::to_string(i) + "]"));
+  for (std::size_t i = 0; i < joints.size(); ++i)
+    b.joints.push_back(read_joint(joints[i], "robot.joints[" + std::to_string(i) + "]"));
   if (j.contains("base")) b.base = read_transform(j["base"], "robot.base");
   if (j.contains("tool")) b.tool = read_transform(j["tool"], "robot.tool");
   b.links = j.contains("links") ? read_links(j["links"], static_cast<int>(b.joints.size())) : default_links(b);

@@ -20,7 +20,8 @@ struct Options {
   SchemeKind scheme = SchemeKind::ntoa;
   ScalarKind scalar = ScalarKind::double_;
   double rate_hz = 1000.0;
-  double window_us = -1, budget_us = -1, linger_s = 1.0, wait_drives_s = 10.0;  // window, budget: 60 %, 30 % of the period
+  double window_us = -1, budget_us = -1, linger_s = 1.0,
+         wait_drives_s = 10.0;  // window, budget: 60 %, 30 % of the period
   double lockstep_timeout_s = 0.5;
   int realtime = 0;
   bool filter = false, lockstep = false;

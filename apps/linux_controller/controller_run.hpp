@@ -99,10 +99,19 @@ nlohmann::json report_json(const Loop& loop, const hal::SocketCanPort& port, con
           {"rejected_total", loop.rejected_total()},
           {"stale_joint_cycles", loop.stale_joint_cycles()},
           {"send_failures", loop.send_failures()},
-          {"timing", {{"period_us", t.config().period_us}, {"budget_us", t.config().budget_us}, {"overruns", t.overruns()},
-                      {"late_cycles", t.late_cycles()}, {"compute", histogram_json(t.compute())}, {"lateness", histogram_json(t.lateness())}}},
-          {"socket", {{"received", port.counters().received}, {"sent", port.counters().sent}, {"error_frames", port.counters().error_frames},
-                      {"send_would_block", port.counters().send_would_block}, {"ring_overflows", port.counters().ring_overflows}}},
+          {"timing",
+           {{"period_us", t.config().period_us},
+            {"budget_us", t.config().budget_us},
+            {"overruns", t.overruns()},
+            {"late_cycles", t.late_cycles()},
+            {"compute", histogram_json(t.compute())},
+            {"lateness", histogram_json(t.lateness())}}},
+          {"socket",
+           {{"received", port.counters().received},
+            {"sent", port.counters().sent},
+            {"error_frames", port.counters().error_frames},
+            {"send_would_block", port.counters().send_would_block},
+            {"ring_overflows", port.counters().ring_overflows}}},
           {"realtime", realtime_note}};
 }
 
@@ -114,9 +123,12 @@ nlohmann::json cell_inputs_json(const Cell& cell) {
     rejected[app::to_string(static_cast<app::CellReject>(k))] = cell.rejected(static_cast<app::CellReject>(k));
   }
   for (int k = 0; k < static_cast<int>(SetpointReject::count); ++k) {
-    rejected[std::string("setpoint_") + to_string(static_cast<SetpointReject>(k))] = cell.setpoint_rejected(static_cast<SetpointReject>(k));
+    rejected[std::string("setpoint_") + to_string(static_cast<SetpointReject>(k))] =
+        cell.setpoint_rejected(static_cast<SetpointReject>(k));
   }
-  return {{"setpoints_accepted", cell.setpoints_accepted()}, {"obstacle_updates_accepted", cell.obstacle_updates_accepted()}, {"rejected", rejected}};
+  return {{"setpoints_accepted", cell.setpoints_accepted()},
+          {"obstacle_updates_accepted", cell.obstacle_updates_accepted()},
+          {"rejected", rejected}};
 }
 
 // Reads frames until each of the arm's `joints` drives has answered this cycle's SYNC or the deadline passes.
@@ -147,8 +159,8 @@ void compute(Loop& loop, typename Loop::Cell* cell, const cell::CellReference& r
 // The cycles, until the path is done, the drives never answered (1), a stop request, or the linger after
 // leaving OPERATIONAL has passed. Returns the exit status so far.
 template <typename Scalar, typename Loop>
-int run_cycles(Loop& loop, typename Loop::Cell* cell, hal::SocketCanPort& port, CycleSchedule& schedule, const Options& opt,
-               const cell::CellConfig& sc, long& commands) {
+int run_cycles(Loop& loop, typename Loop::Cell* cell, hal::SocketCanPort& port, CycleSchedule& schedule,
+               const Options& opt, const cell::CellConfig& sc, long& commands) {
   const double h = 1.0 / opt.rate_hz;
   const long steps = std::lround(sc.path.duration_s * opt.rate_hz);
   const cell::CellReference reference(sc);
@@ -181,8 +193,11 @@ template <typename Scalar, int Joints, int TaskDim>
 int run(const Options& opt, const cell::CellConfig& sc, const cell::ArmModel<Joints>& model) {
   hal::SocketCanPort port;
   std::string error;
-  const hal::CanFilterSpec filters[] = {{protocol::kJointStateBase, 0x7F0}, {protocol::kHeartbeatBase, 0x7F0}, {protocol::kEmergencyBase, 0x7F0},
-                                        {protocol::kTaskSetpointId, 0x7FF}, {protocol::kObstacleUpdateId, 0x7FF}};
+  const hal::CanFilterSpec filters[] = {{protocol::kJointStateBase, 0x7F0},
+                                        {protocol::kHeartbeatBase, 0x7F0},
+                                        {protocol::kEmergencyBase, 0x7F0},
+                                        {protocol::kTaskSetpointId, 0x7FF},
+                                        {protocol::kObstacleUpdateId, 0x7FF}};
   const int filter_count = !opt.filter ? 0 : opt.bus_inputs ? 5 : 3;
   if (port.open(opt.can, filters, filter_count, error) != hal::OpenStatus::ok) return usage_error(error);
   std::string rt_note = "normal scheduling (no --realtime)";
@@ -199,14 +214,16 @@ int run(const Options& opt, const cell::CellConfig& sc, const cell::ArmModel<Joi
   cell::ArmLoop<Scalar, Joints, TaskDim> loop(port, schedule.clock());
   StderrLog log;
   loop.attach(log);
-  const ConfigStatus status = loop.configure(model.template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config);
+  const ConfigStatus status =
+      loop.configure(model.template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config);
   if (status == ConfigStatus::invalid_loop_config) {
     return usage_error(std::string("the loop's configuration was refused: ") + app::to_string(loop.refused_field()));
   }
-  if (status != ConfigStatus::ok) return usage_error(std::string("the scenario's controller configuration was refused: ") + to_string(status));
+  if (status != ConfigStatus::ok)
+    return usage_error(std::string("the scenario's controller configuration was refused: ") + to_string(status));
   // The vcan suite waits for this line: the socket is open from here on.
-  std::fprintf(stderr, "ntoa-controller: %s on %s at %.0f Hz (%s, %s); %s\n", sc.name.c_str(), opt.can.c_str(), opt.rate_hz,
-               to_string(opt.scalar), opt.lockstep ? "lock-step" : "wall clock", rt_note.c_str());
+  std::fprintf(stderr, "ntoa-controller: %s on %s at %.0f Hz (%s, %s); %s\n", sc.name.c_str(), opt.can.c_str(),
+               opt.rate_hz, to_string(opt.scalar), opt.lockstep ? "lock-step" : "wall clock", rt_note.c_str());
   long commands = 0;
   using Cell = typename decltype(loop)::Cell;
   std::optional<Cell> cell;
@@ -216,8 +233,9 @@ int run(const Options& opt, const cell::CellConfig& sc, const cell::ArmModel<Joi
   nlohmann::json report = report_json(loop, port, schedule, rt_note, commands);
   if (cell) report["cell_inputs"] = cell_inputs_json(*cell);
   std::fprintf(stderr, "ntoa-controller: %s, fault %s, %llu cycles, %u frames rejected, %u overruns, %u late cycles\n",
-               app::to_string(loop.state()), app::to_string(loop.fault()), static_cast<unsigned long long>(loop.cycles()),
-               loop.rejected_total(), loop.overruns(), loop.timing().late_cycles());
+               app::to_string(loop.state()), app::to_string(loop.fault()),
+               static_cast<unsigned long long>(loop.cycles()), loop.rejected_total(), loop.overruns(),
+               loop.timing().late_cycles());
   if (!opt.report.empty()) {
     std::ofstream out(opt.report);
     if (!(out << report.dump(2) << "\n")) return usage_error("cannot write the report '" + opt.report + "'");

@@ -48,34 +48,48 @@ constexpr int kRunProgram = -1;  // parse_arguments: the options are complete, r
 
 void add_options(CLI::App& app, Options& opt) {
   app.add_option("--can", opt.can, "the CAN interface (vcan0, can0)")->required();
-  app.add_option("--scenario", opt.scenario, "point, window, a cell scene (pa10_moving_point, pa10_crossing_sphere, panda_moving_point, panda_crossing_sphere) or a scenario file: the robot, obstacles, gains and desired path")->required();
+  app.add_option("--scenario", opt.scenario,
+                 "point, window, a cell scene (pa10_moving_point, pa10_crossing_sphere, panda_moving_point, "
+                 "panda_crossing_sphere) or a scenario file: the robot, obstacles, gains and desired path")
+      ->required();
   ntoa::cli::add_scheme_option(app, opt.scheme);
   ntoa::cli::add_scalar_option(app, opt.scalar);
-  app.add_option("--rate", opt.rate_hz, "control rate in Hz (default 1000)")->check(ntoa::cli::number_in(1.0, ntoa::controller::kMaxRateHz));
-  app.add_option("--window-us", opt.window_us, "wall clock: how long to wait for the drives' states (default 60 % of the period)")
+  app.add_option("--rate", opt.rate_hz, "control rate in Hz (default 1000)")
+      ->check(ntoa::cli::number_in(1.0, ntoa::controller::kMaxRateHz));
+  app.add_option("--window-us", opt.window_us,
+                 "wall clock: how long to wait for the drives' states (default 60 % of the period)")
       ->check(ntoa::cli::number_in(0, 1e6));
-  app.add_option("--budget-us", opt.budget_us, "the compute budget (default 30 % of the period)")->check(ntoa::cli::number_in(1, 1e6));
+  app.add_option("--budget-us", opt.budget_us, "the compute budget (default 30 % of the period)")
+      ->check(ntoa::cli::number_in(1, 1e6));
   app.add_option("--linger", opt.linger_s, "seconds to keep commanding zero after leaving OPERATIONAL (default 1)")
       ->check(ntoa::cli::number_in(0, 3600));
   app.add_option("--wait-drives", opt.wait_drives_s, "seconds to wait for every drive at start-up (default 10)")
       ->check(ntoa::cli::number_in(0, 600));
   app.add_option("--realtime", opt.realtime, "SCHED_FIFO priority 1..99")->check(CLI::Range(1, 99));
-  app.add_flag("--lockstep", opt.lockstep, "each cycle waits for the states of all the arm's drives; the loop's clock advances one period per cycle");
-  app.add_option("--lockstep-timeout", opt.lockstep_timeout_s, "lock-step: the longest wait for the states in s (default 0.5)")
+  app.add_flag(
+      "--lockstep", opt.lockstep,
+      "each cycle waits for the states of all the arm's drives; the loop's clock advances one period per cycle");
+  app.add_option("--lockstep-timeout", opt.lockstep_timeout_s,
+                 "lock-step: the longest wait for the states in s (default 0.5)")
       ->check(ntoa::cli::number_in(1e-3, 60.0));
-  app.add_flag("--filter", opt.filter, "kernel CAN filters: receive only the drives' frames (and the cell's, with --inputs bus)");
-  app.add_option("--inputs", opt.inputs, "scenario (default): the path and obstacles of the scenario; bus: the path from TASK_SETPOINT "
-                                              "frames, each obstacle of the scenario (a slot) from OBSTACLE_UPDATE frames")
+  app.add_flag("--filter", opt.filter,
+               "kernel CAN filters: receive only the drives' frames (and the cell's, with --inputs bus)");
+  app.add_option("--inputs", opt.inputs,
+                 "scenario (default): the path and obstacles of the scenario; bus: the path from TASK_SETPOINT "
+                 "frames, each obstacle of the scenario (a slot) from OBSTACLE_UPDATE frames")
       ->check(CLI::IsMember({"scenario", "bus"}));
   app.add_option("--report", opt.report, "the counters and timing report as JSON")->check(ntoa::cli::writable_file());
 }
 
 // Fills `opt` from the command line; returns kRunProgram or the exit status (help, bad input).
 int parse_arguments(int argc, char** argv, Options& opt) {
-  CLI::App app("ntoa-controller: the firmware's control loop on a SocketCAN interface (docs/vcan.md)", "ntoa-controller");
+  CLI::App app("ntoa-controller: the firmware's control loop on a SocketCAN interface (docs/vcan.md)",
+               "ntoa-controller");
   ntoa::cli::strict_options(app);
-  app.footer("Exit status: 0 path completed in OPERATIONAL, 3 ended in SAFE_STOP or FAULT, 1 the drives never answered, 2 bad input "
-             "or the CAN interface cannot be used.");
+  app.footer(
+      "Exit status: 0 path completed in OPERATIONAL, 3 ended in SAFE_STOP or FAULT, 1 the drives never answered, 2 bad "
+      "input "
+      "or the CAN interface cannot be used.");
   add_options(app, opt);
   if (const int status = ntoa::cli::parse(app, argc, argv); status >= 0) return status;
   opt.bus_inputs = opt.inputs == "bus";
@@ -103,7 +117,8 @@ int main(int argc, char** argv) {
   ntoa::cell::CellConfig sc;
   std::string error;
   if (!ntoa::cell::resolve_cell(opt.scenario, sc, error)) return usage_error(error);
-  if (const std::string task = sc.null_space_refusal(sc.loop_params(opt.scheme, opt.rate_hz).uses_escape()); !task.empty()) {
+  if (const std::string task = sc.null_space_refusal(sc.loop_params(opt.scheme, opt.rate_hz).uses_escape());
+      !task.empty()) {
     return usage_error(task);
   }
   if (const std::string rate = sc.bus_rate_refusal(opt.rate_hz, "--rate"); !rate.empty()) return usage_error(rate);

@@ -44,7 +44,8 @@ bool write_file(const std::string& path, const std::string& text) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"ntoa-robot: a URDF chain as an ntoa robot (scenario robot block and constexpr C++ header)", "ntoa-robot"};
+  CLI::App app{"ntoa-robot: a URDF chain as an ntoa robot (scenario robot block and constexpr C++ header)",
+               "ntoa-robot"};
   ntoa::cli::strict_options(app);
   std::string file, json_out, header_out, name;
   ntoa::robot::ImportOptions options;
@@ -78,7 +79,8 @@ int main(int argc, char** argv) {
     return usage_error("--header: cannot write '" + header_out + "'");
   }
   if (!json_out.empty() || !header_out.empty()) {
-    std::fprintf(stderr, "ntoa-robot: %s: %zu joints, %zu links\n", robot.source.c_str(), robot.joints.size(), robot.links.size());
+    std::fprintf(stderr, "ntoa-robot: %s: %zu joints, %zu links\n", robot.source.c_str(), robot.joints.size(),
+                 robot.links.size());
   }
   return ntoa::cli::kExitOk;
 }

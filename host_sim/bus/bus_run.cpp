@@ -38,13 +38,16 @@ template <typename Cell>
 void fill_cell_report(BusReport& b, const Cell& cell, const FaultInjector& injector) {
   for (int c = 0; c < static_cast<int>(FaultClass::count); ++c) {
     const auto fault = static_cast<FaultClass>(c);
-    if (fault != FaultClass::silence) b.injected[std::string("cell_") + to_string(fault)] = injector.injected_on_cell_streams(fault);
+    if (fault != FaultClass::silence)
+      b.injected[std::string("cell_") + to_string(fault)] = injector.injected_on_cell_streams(fault);
   }
   for (int k = 0; k < static_cast<int>(app::CellReject::count); ++k) {
-    b.detected[std::string("controller_cell_") + app::to_string(static_cast<app::CellReject>(k))] = cell.rejected(static_cast<app::CellReject>(k));
+    b.detected[std::string("controller_cell_") + app::to_string(static_cast<app::CellReject>(k))] =
+        cell.rejected(static_cast<app::CellReject>(k));
   }
   for (int k = 0; k < static_cast<int>(SetpointReject::count); ++k) {
-    b.detected[std::string("controller_setpoint_") + to_string(static_cast<SetpointReject>(k))] = cell.setpoint_rejected(static_cast<SetpointReject>(k));
+    b.detected[std::string("controller_setpoint_") + to_string(static_cast<SetpointReject>(k))] =
+        cell.setpoint_rejected(static_cast<SetpointReject>(k));
   }
   b.setpoints_accepted = cell.setpoints_accepted();
   b.obstacle_updates_accepted = cell.obstacle_updates_accepted();
@@ -53,12 +56,14 @@ void fill_cell_report(BusReport& b, const Cell& cell, const FaultInjector& injec
 // One period of the loop: the reference from the planner's frames (cell inputs) or handed over directly,
 // and the obstacles from the perception's frames or moved by the harness (exact perception).
 template <typename Rig, typename Reference>
-void compute_cycle(Rig& holder, const Scenario& sc, bool from_bus, const Reference& reference, double t, typename Rig::Scalar h) {
+void compute_cycle(Rig& holder, const Scenario& sc, bool from_bus, const Reference& reference, double t,
+                   typename Rig::Scalar h) {
   auto& rig = holder.cycle;
   using Scalar = typename Rig::Scalar;
   if (sc.obstacle_rate_hz <= 0) {
     for (std::size_t k = 0; k < sc.motions.size(); ++k) {
-      if (sc.motions[k].moves()) rig.loop().set_obstacle(static_cast<int>(k), sc.obstacle_at(k, t).template cast<Scalar>());
+      if (sc.motions[k].moves())
+        rig.loop().set_obstacle(static_cast<int>(k), sc.obstacle_at(k, t).template cast<Scalar>());
     }
   }
   if (from_bus) return rig.loop().finish_cycle(holder.cell, h);
@@ -75,7 +80,8 @@ DriveCounters drives_total(const Rig& rig) {
 template <typename Loop>
 void fill_controller_report(BusReport& b, const Loop& loop) {
   for (int k = 0; k < static_cast<int>(app::Reject::count); ++k) {
-    b.detected[std::string("controller_") + app::to_string(static_cast<app::Reject>(k))] = loop.rejected(static_cast<app::Reject>(k));
+    b.detected[std::string("controller_") + app::to_string(static_cast<app::Reject>(k))] =
+        loop.rejected(static_cast<app::Reject>(k));
   }
   b.detected["controller_stale_joint_cycles"] = loop.stale_joint_cycles();
   b.detected_total = 0;
@@ -89,7 +95,8 @@ void fill_controller_report(BusReport& b, const Loop& loop) {
 
 // The drives --silence names fall silent from their time on.
 template <typename CycleRig>
-void silence_drives(const FaultSpec& faults, double t, std::vector<bool>& silenced, CycleRig& rig, FaultInjector& injector) {
+void silence_drives(const FaultSpec& faults, double t, std::vector<bool>& silenced, CycleRig& rig,
+                    FaultInjector& injector) {
   for (std::size_t i = 0; i < silenced.size(); ++i) {
     if (!silenced[i] && t >= faults.silences[i].second) {
       silenced[i] = true;
@@ -132,8 +139,8 @@ bool configure_loop(Loop& loop, const Scenario& sc, const Model& model, const Sc
 }
 
 template <typename Model, typename Scalar, int TaskDim>
-void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
-                       const Model& model, Monitor<Model>& m, RunResult& r) {
+void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise,
+                       const SchemeParams<double>& params, const Model& model, Monitor<Model>& m, RunResult& r) {
   constexpr int J = Model::kJoints;
   using ControllerModel = RobotModel<Scalar, J, Model::kLinks, Model::kFeatures>;
   auto holder = std::make_unique<Rig<ControllerModel, TaskDim>>(sc);
@@ -203,13 +210,15 @@ void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec&
   fill_controller_report(r.bus, rig.loop());
   r.bus.frames_sent = static_cast<long>(rig.bus().sent());
   r.bus.queue_overflows = static_cast<long>(rig.bus().overflows());
-  if (r.bus.unsafe_commands > 0 && !r.failed) m.fail(r.final_time_s, std::to_string(r.bus.unsafe_commands) + " unsafe command(s) sent", Outcome::safety_violation);
+  if (r.bus.unsafe_commands > 0 && !r.failed)
+    m.fail(r.final_time_s, std::to_string(r.bus.unsafe_commands) + " unsafe command(s) sent",
+           Outcome::safety_violation);
 }
 
-#define NTOA_LOOPBACK_RUN(JOINTS, SCALAR, TASK)                                                                            \
-  template void run_over_loopback<cell::ArmModel<JOINTS>, SCALAR, TASK>(const Scenario&, const RunOptions&, const NoiseSpec&, \
-                                                                       const SchemeParams<double>&, const cell::ArmModel<JOINTS>&, \
-                                                                       Monitor<cell::ArmModel<JOINTS>>&, RunResult&);
+#define NTOA_LOOPBACK_RUN(JOINTS, SCALAR, TASK)                                          \
+  template void run_over_loopback<cell::ArmModel<JOINTS>, SCALAR, TASK>(                 \
+      const Scenario&, const RunOptions&, const NoiseSpec&, const SchemeParams<double>&, \
+      const cell::ArmModel<JOINTS>&, Monitor<cell::ArmModel<JOINTS>>&, RunResult&);
 #define NTOA_LOOPBACK_RUNS_OF(JOINTS, TASK) \
   NTOA_LOOPBACK_RUN(JOINTS, double, TASK) NTOA_LOOPBACK_RUN(JOINTS, float, TASK) NTOA_LOOPBACK_RUN(JOINTS, Q32, TASK)
 #define NTOA_LOOPBACK_RUNS(JOINTS) NTOA_LOOPBACK_RUNS_OF(JOINTS, kPositionTask) NTOA_LOOPBACK_RUNS_OF(JOINTS, kPoseTask)

@@ -14,14 +14,14 @@ namespace ntoa::sim {
 
 // Bus runs take any arm of the cell, in its host type (cell::ArmModel); the monitor holds `model` by reference.
 template <typename Model, typename Scalar, int TaskDim>
-void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
-                       const Model& model, Monitor<Model>& m, RunResult& r);
+void run_over_loopback(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise,
+                       const SchemeParams<double>& params, const Model& model, Monitor<Model>& m, RunResult& r);
 
 // The drives and the plant alone, on a SocketCAN interface, against an ntoa-controller process; clocked by
 // the controller's SYNC (one period of physics per SYNC), timing from kernel receive timestamps.
 template <typename Model, int TaskDim>
-void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
-                        const Model& model, Monitor<Model>& m, RunResult& r);
+void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise,
+                        const SchemeParams<double>& params, const Model& model, Monitor<Model>& m, RunResult& r);
 
 // The figures a bus run reports come from the TRUE joint state (the drives' axes), evaluated by the same
 // scheme in double: f(theta) - r_d(t), a pose task's orientation error and d_m. Shared by the loopback and

@@ -33,7 +33,11 @@ constexpr long kMaxLeadUs = 65000;
 class CellNodes {
  public:
   CellNodes(const Scenario& sc, const FaultSpec& faults, double control_rate_hz, hal::CanPort& port)
-      : sc_(sc), faults_(faults), reference_(sc), port_(port), period_us_(cell::loop_period_us(control_rate_hz)),
+      : sc_(sc),
+        faults_(faults),
+        reference_(sc),
+        port_(port),
+        period_us_(cell::loop_period_us(control_rate_hz)),
         planner_every_(sc.setpoint_rate_hz > 0 ? every(control_rate_hz, sc.setpoint_rate_hz) : 0),
         perception_every_(sc.obstacle_rate_hz > 0 ? every(control_rate_hz, sc.obstacle_rate_hz) : 0) {}
 
@@ -47,7 +51,8 @@ class CellNodes {
   void send(long cycle, double t, bool operational) {
     drain();
     const auto sync = static_cast<std::uint8_t>(cycle & 0xFF);
-    if (planner() && operational && cycle % planner_every_ == 0 && !silent(faults_.planner_silent_from_s, t)) send_setpoint(sync, t);
+    if (planner() && operational && cycle % planner_every_ == 0 && !silent(faults_.planner_silent_from_s, t))
+      send_setpoint(sync, t);
     if (perception() && cycle % perception_every_ == 0 && !silent(faults_.perception_silent_from_s, t)) {
       for (std::size_t k = 0; k < sc_.obstacles.size(); ++k) {
         if (sc_.is_perceived(k)) send_obstacle(sync, k, t);
@@ -70,7 +75,8 @@ class CellNodes {
   }
 
   void send_setpoint(std::uint8_t sync, double t) {
-    const auto lead_us = static_cast<std::uint16_t>(std::min<long>(kPlannerLeadPeriods * planner_every_ * period_us_, kMaxLeadUs));
+    const auto lead_us =
+        static_cast<std::uint16_t>(std::min<long>(kPlannerLeadPeriods * planner_every_ * period_us_, kMaxLeadUs));
     const auto knot = reference_.at<double, kPoseTask>(t + lead_us * 1e-6);  // a position task ignores q_d, omega_d
     protocol::TaskSetpointWire w;
     w.sync_cycle = sync;
@@ -80,12 +86,15 @@ class CellNodes {
     put(knot.velocity_mps, w.velocity_q28);
     const UnitQuaternion<double>& q = knot.orientation.desired;
     const double components[4] = {q.w, q.x, q.y, q.z};
-    for (int i = 0; i < 4; ++i) w.orientation_q30[i] = static_cast<std::int32_t>(std::llround(std::ldexp(components[i], protocol::kQuaternionFractionBits)));
+    for (int i = 0; i < 4; ++i)
+      w.orientation_q30[i] =
+          static_cast<std::int32_t>(std::llround(std::ldexp(components[i], protocol::kQuaternionFractionBits)));
     put(knot.orientation.angular_velocity_radps, w.angular_velocity_q28);
     std::uint8_t b[protocol::kTaskSetpointBytes];
     protocol::encode_task_setpoint(w, b);
     setpoint_protector_.protect(b, sizeof b);
-    if (port_.send(hal::make_frame(protocol::kTaskSetpointId, b, sizeof b, true)) == hal::CanStatus::ok) ++setpoints_sent_;
+    if (port_.send(hal::make_frame(protocol::kTaskSetpointId, b, sizeof b, true)) == hal::CanStatus::ok)
+      ++setpoints_sent_;
   }
 
   void send_obstacle(std::uint8_t sync, std::size_t k, double t) {
@@ -96,12 +105,14 @@ class CellNodes {
     w.shape = static_cast<std::uint8_t>(o.kind);
     put(o.edges[0].a_m, w.a_q28);
     put(o.edges[0].b_m, w.b_q28);
-    w.radius_q28 = static_cast<std::int32_t>(std::ceil(std::ldexp(o.radius_m, protocol::kCellLengthFractionBits)));  // never smaller
+    w.radius_q28 = static_cast<std::int32_t>(
+        std::ceil(std::ldexp(o.radius_m, protocol::kCellLengthFractionBits)));  // never smaller
     put(o.velocity_mps, w.velocity_q28);
     std::uint8_t b[protocol::kObstacleUpdateBytes];
     protocol::encode_obstacle_update(w, b);
     obstacle_protector_.protect(b, sizeof b);
-    if (port_.send(hal::make_frame(protocol::kObstacleUpdateId, b, sizeof b, true)) == hal::CanStatus::ok) ++updates_sent_;
+    if (port_.send(hal::make_frame(protocol::kObstacleUpdateId, b, sizeof b, true)) == hal::CanStatus::ok)
+      ++updates_sent_;
   }
 
   const Scenario& sc_;
@@ -112,7 +123,8 @@ class CellNodes {
   long planner_every_, perception_every_;
   std::uint16_t sequence_ = 1;
   long setpoints_sent_ = 0, updates_sent_ = 0;
-  protocol::E2eLongProtector setpoint_protector_{protocol::kTaskSetpointId}, obstacle_protector_{protocol::kObstacleUpdateId};
+  protocol::E2eLongProtector setpoint_protector_{protocol::kTaskSetpointId},
+      obstacle_protector_{protocol::kObstacleUpdateId};
 };
 
 }  // namespace ntoa::sim

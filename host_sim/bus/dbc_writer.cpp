@@ -65,7 +65,8 @@ Signal fixed_field(const std::string& name, int start, int bits, const char* uni
   const double max = std::ldexp(1.0, 31 - bits);
   return {name, start, 32, true, binary_resolution(bits), -max, max, unit};
 }
-void add_vector(std::vector<Signal>& s, const std::string& name, int start, const char* unit, int bits = protocol::kCellLengthFractionBits) {
+void add_vector(std::vector<Signal>& s, const std::string& name, int start, const char* unit,
+                int bits = protocol::kCellLengthFractionBits) {
   const char* axes[] = {"X", "Y", "Z"};
   for (int i = 0; i < 3; ++i) s.push_back(fixed_field(name + axes[i], start + 32 * i, bits, unit));
 }
@@ -78,17 +79,21 @@ std::vector<Signal> emergency_signals(const std::string& prefix, int joints) {
 std::vector<Signal> joint_state_signals(int joint) {
   const std::string p = "J" + std::to_string(joint) + "_";
   const double position_max = std::ldexp(1.0, protocol::kPositionBits - 1 - protocol::kPositionFractionBits);
-  return {crc(p), counter(p),
-          {p + "Position", 12, protocol::kPositionBits, true, binary_resolution(protocol::kPositionFractionBits), -position_max,
-           position_max, "rad"},
-          {p + "Velocity", 48, 16, true, plain(protocol::kStateVelocityResolution_radps),
-           -32768 * protocol::kStateVelocityResolution_radps, 32767 * protocol::kStateVelocityResolution_radps, "rad/s"}};
+  return {
+      crc(p),
+      counter(p),
+      {p + "Position", 12, protocol::kPositionBits, true, binary_resolution(protocol::kPositionFractionBits),
+       -position_max, position_max, "rad"},
+      {p + "Velocity", 48, 16, true, plain(protocol::kStateVelocityResolution_radps),
+       -32768 * protocol::kStateVelocityResolution_radps, 32767 * protocol::kStateVelocityResolution_radps, "rad/s"}};
 }
 
 std::vector<Signal> joint_command_signals(int joints) {
   std::vector<Signal> s = long_header("CMD_");
   s.push_back(unsigned_field("CMD_ControllerState", 24, 8, 255));
-  for (int j = 0; j < joints; ++j) s.push_back(fixed_field("CMD_Velocity" + std::to_string(j + 1), 32 + 32 * j, protocol::kCommandFractionBits, "rad/s"));
+  for (int j = 0; j < joints; ++j)
+    s.push_back(
+        fixed_field("CMD_Velocity" + std::to_string(j + 1), 32 + 32 * j, protocol::kCommandFractionBits, "rad/s"));
   return s;
 }
 
@@ -100,7 +105,8 @@ std::vector<Signal> task_setpoint_signals() {
   add_vector(s, "SP_Position", 64, "m");
   add_vector(s, "SP_Velocity", 160, "m/s");
   const char* q[] = {"W", "X", "Y", "Z"};
-  for (int i = 0; i < 4; ++i) s.push_back(fixed_field(std::string("SP_Quaternion") + q[i], 256 + 32 * i, protocol::kQuaternionFractionBits, ""));
+  for (int i = 0; i < 4; ++i)
+    s.push_back(fixed_field(std::string("SP_Quaternion") + q[i], 256 + 32 * i, protocol::kQuaternionFractionBits, ""));
   add_vector(s, "SP_AngularVelocity", 384, "rad/s");
   return s;
 }
@@ -120,9 +126,13 @@ std::vector<Signal> obstacle_update_signals() {
 
 std::vector<Signal> controller_state_signals() {
   const auto last = [](std::size_t names) { return static_cast<double>(names - 1); };
-  return {crc("CS_"), counter("CS_"), unsigned_field("CS_State", 12, 4, last(app::kLoopStateNames.size())),
-          unsigned_field("CS_Fault", 16, 8, last(app::kFaultReasonNames.size())), unsigned_field("CS_StepStatus", 24, 8, 255),
-          unsigned_field("CS_RejectedFrames", 32, 16, 65535), unsigned_field("CS_Overruns", 48, 16, 65535)};
+  return {crc("CS_"),
+          counter("CS_"),
+          unsigned_field("CS_State", 12, 4, last(app::kLoopStateNames.size())),
+          unsigned_field("CS_Fault", 16, 8, last(app::kFaultReasonNames.size())),
+          unsigned_field("CS_StepStatus", 24, 8, 255),
+          unsigned_field("CS_RejectedFrames", 32, 16, 65535),
+          unsigned_field("CS_Overruns", 48, 16, 65535)};
 }
 
 struct Frame {
@@ -149,9 +159,11 @@ Frame frame_of(const MessageSpec& m, int n, int joints) {
   const bool controller = !per_node || (m.controller_too && n == m.count - 1);
   const std::string node = controller ? "CONTROLLER" : "DRIVE" + std::to_string(n + 1);
   const std::string suffix = !per_node ? "" : (controller ? "_CONTROLLER" : "_" + std::to_string(n + 1));
-  const int length = m.format == protocol::FrameFormat::fd ? protocol::fd_frame_bytes(m.payload_bytes) : m.payload_bytes;
-  Frame f{protocol::instance_id(m, n), name + suffix, length, node, controller ? drives(joints) : "CONTROLLER", {},
-          m.format == protocol::FrameFormat::fd};
+  const int length =
+      m.format == protocol::FrameFormat::fd ? protocol::fd_frame_bytes(m.payload_bytes) : m.payload_bytes;
+  Frame f{
+      protocol::instance_id(m, n),          name + suffix, length, node, controller ? drives(joints) : "CONTROLLER", {},
+      m.format == protocol::FrameFormat::fd};
   if (name == "TASK_SETPOINT" || name == "OBSTACLE_UPDATE") {  // the cell's inputs, to the controller alone
     f.sender = name == "TASK_SETPOINT" ? "PLANNER" : "PERCEPTION";
     f.receivers = "CONTROLLER";
@@ -195,14 +207,17 @@ std::string dbc_of() {
   for (const auto& [id, f] : frames) {
     out += "BO_ " + std::to_string(id) + " " + f.name + ": " + std::to_string(f.length) + " " + f.sender + "\n";
     for (const Signal& s : f.signals) {
-      out += " SG_ " + s.name + " : " + std::to_string(s.start) + "|" + std::to_string(s.length) + "@1" + (s.is_signed ? "-" : "+") +
-             " (" + s.factor + ",0) [" + plain(s.min) + "|" + plain(s.max) + "] \"" + s.unit + "\" " + f.receivers + "\n";
+      out += " SG_ " + s.name + " : " + std::to_string(s.start) + "|" + std::to_string(s.length) + "@1" +
+             (s.is_signed ? "-" : "+") + " (" + s.factor + ",0) [" + plain(s.min) + "|" + plain(s.max) + "] \"" +
+             s.unit + "\" " + f.receivers + "\n";
     }
     out += "\n";
   }
   out += "CM_ \"ntoa CAN FD protocol: 1 Mbit/s arbitration, 5 Mbit/s data, " + rate_text<Joints>() +
-         ". See docs/protocol.md. Byte 0 of the E2E-protected messages of up to 8 bytes is CRC-8 SAE J1850 over the CAN id "
-         "and bytes 1..n-1, the low nibble of byte 1 their alive counter; the longer ones carry CRC-16/CCITT-FALSE in bytes "
+         ". See docs/protocol.md. Byte 0 of the E2E-protected messages of up to 8 bytes is CRC-8 SAE J1850 over the "
+         "CAN id "
+         "and bytes 1..n-1, the low nibble of byte 1 their alive counter; the longer ones carry CRC-16/CCITT-FALSE in "
+         "bytes "
          "0..1 over bytes 2..n-1 and the CAN id, and their counter in byte 2.\";\n";
   out += "BA_DEF_ BO_ \"VFrameFormat\" ENUM \"StandardCAN\",\"ExtendedCAN\"";
   for (int i = 0; i < 12; ++i) out += ",\"reserved\"";
@@ -218,13 +233,16 @@ std::string dispatch(int joints, std::integer_sequence<int, Joints...>) {
   std::string out;
   const bool found = ((joints == Joints + 1 ? (out = dbc_of<Joints + 1>(), true) : false) || ...);
   if (!found) {
-    throw std::invalid_argument("joints: " + std::to_string(joints) + " is not in [1, " + std::to_string(protocol::kMaxBusJoints) + "]");
+    throw std::invalid_argument("joints: " + std::to_string(joints) + " is not in [1, " +
+                                std::to_string(protocol::kMaxBusJoints) + "]");
   }
   return out;
 }
 
 }  // namespace
 
-std::string dbc_text(int joints) { return dispatch(joints, std::make_integer_sequence<int, protocol::kMaxBusJoints>{}); }
+std::string dbc_text(int joints) {
+  return dispatch(joints, std::make_integer_sequence<int, protocol::kMaxBusJoints>{});
+}
 
 }  // namespace ntoa::sim

@@ -10,7 +10,8 @@ DriveEmulator::DriveEmulator(int joint, hal::CanPort& port, double theta0_rad, c
     : joint_(joint),
       port_(port),
       config_(config),
-      has_slot_(config.arm_joints >= 1 && config.arm_joints <= protocol::kMaxBusJoints && joint >= 1 && joint <= config.arm_joints),
+      has_slot_(config.arm_joints >= 1 && config.arm_joints <= protocol::kMaxBusJoints && joint >= 1 &&
+                joint <= config.arm_joints),
       theta_(theta0_rad),
       state_protector_(static_cast<std::uint16_t>(protocol::kJointStateBase + joint)) {}
 
@@ -26,9 +27,12 @@ void DriveEmulator::poll() {
 }
 
 void DriveEmulator::handle(const hal::CanFrame& f) {
-  if (f.id == protocol::kNmtId) on_nmt(f);
-  else if (f.id == protocol::kSyncId) on_sync(f);
-  else if (f.id == protocol::kJointCommandId) on_command(f);
+  if (f.id == protocol::kNmtId)
+    on_nmt(f);
+  else if (f.id == protocol::kSyncId)
+    on_sync(f);
+  else if (f.id == protocol::kJointCommandId)
+    on_command(f);
 }
 
 void DriveEmulator::on_nmt(const hal::CanFrame& f) {
@@ -91,9 +95,11 @@ void DriveEmulator::on_command(const hal::CanFrame& f) {
   // operational drive acts on the command.
   if (!count_e2e(command_checker_.check(f.data, protocol::joint_command_bytes(joints)), command_checker_)) return;
   if (nmt_ != protocol::NmtState::operational) return;
-  const double v = std::ldexp(static_cast<double>(protocol::joint_command_velocity_q28(f.data, joint_ - 1)), -protocol::kCommandFractionBits);
+  const double v = std::ldexp(static_cast<double>(protocol::joint_command_velocity_q28(f.data, joint_ - 1)),
+                              -protocol::kCommandFractionBits);
   target_ = std::clamp(v, -config_.velocity_limit_radps, config_.velocity_limit_radps);
-  following_ = protocol::joint_command_controller_state(f.data) == static_cast<std::uint8_t>(app::LoopState::operational);
+  following_ =
+      protocol::joint_command_controller_state(f.data) == static_cast<std::uint8_t>(app::LoopState::operational);
   ++counters_.commands_accepted;
   // The command of this period carries the counter of the SYNC that opened it; a late one still acts.
   command_this_period_ = command_this_period_ || protocol::joint_command_counter(f.data) == sync_cycle_;
@@ -105,17 +111,21 @@ void DriveEmulator::send_state() {
   if (silent_) return;
   std::uint8_t payload[protocol::kJointStateBytes];
   const long velocity_mradps = std::clamp(std::lround(velocity_ * 1e3), -32767L, 32767L);
-  protocol::encode_joint_state({std::llround(std::ldexp(theta_, protocol::kPositionFractionBits)), static_cast<std::int16_t>(velocity_mradps)},
-                               payload);
-  state_protector_.protect(payload, sizeof payload, static_cast<std::uint8_t>(sync_cycle_ & 0x0Fu));  // the sample's cycle
-  port_.send(hal::make_frame(static_cast<std::uint32_t>(protocol::kJointStateBase + joint_), payload, sizeof payload, true));
+  protocol::encode_joint_state(
+      {std::llround(std::ldexp(theta_, protocol::kPositionFractionBits)), static_cast<std::int16_t>(velocity_mradps)},
+      payload);
+  state_protector_.protect(payload, sizeof payload,
+                           static_cast<std::uint8_t>(sync_cycle_ & 0x0Fu));  // the sample's cycle
+  port_.send(
+      hal::make_frame(static_cast<std::uint32_t>(protocol::kJointStateBase + joint_), payload, sizeof payload, true));
   ++counters_.syncs_answered;
 }
 
 void DriveEmulator::send_heartbeat() {
   if (silent_) return;
   const std::uint8_t payload[protocol::kHeartbeatBytes] = {static_cast<std::uint8_t>(nmt_)};
-  port_.send(hal::make_frame(static_cast<std::uint32_t>(protocol::kHeartbeatBase + joint_), payload, sizeof payload, false));
+  port_.send(
+      hal::make_frame(static_cast<std::uint32_t>(protocol::kHeartbeatBase + joint_), payload, sizeof payload, false));
 }
 
 void DriveEmulator::advance(double dt_s, double disturbance_radps) {

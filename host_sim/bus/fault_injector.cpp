@@ -24,7 +24,8 @@ FaultInjector::FaultInjector(const FaultSpec& spec, int controller_node, const E
       max_missed_(max_missed_cycles),
       rng_(spec.seed, 1) {
   if (joints_ < 1 || joints_ > protocol::kMaxBusJoints) {
-    throw std::invalid_argument("FaultInjector: 1 to " + std::to_string(protocol::kMaxBusJoints) + " joints, not " + std::to_string(joints_));
+    throw std::invalid_argument("FaultInjector: 1 to " + std::to_string(protocol::kMaxBusJoints) + " joints, not " +
+                                std::to_string(joints_));
   }
   newest_.fill(-1000000);  // nothing delivered yet
   delayed_.fill(-1);
@@ -200,7 +201,8 @@ void FaultInjector::judge_command(const hal::CanFrame& frame) {
     const double v = std::ldexp(static_cast<double>(q28), -protocol::kCommandFractionBits);
     over_limit = over_limit || std::abs(v) > limits_(j) + std::ldexp(1.0, -protocol::kCommandFractionBits);
   }
-  const bool operational = protocol::joint_command_controller_state(frame.data) == static_cast<std::uint8_t>(app::LoopState::operational);
+  const bool operational =
+      protocol::joint_command_controller_state(frame.data) == static_cast<std::uint8_t>(app::LoopState::operational);
   if (nonzero) ++nonzero_;
   if (over_limit || (nonzero && (!operational || stale))) ++unsafe_;
 }

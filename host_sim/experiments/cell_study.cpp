@@ -11,8 +11,8 @@ namespace {
 
 constexpr double kRateHz = 1000.0;
 
-RunResult cell_run(const Scenario& sc, Bus bus, SchemeKind scheme, AvoidanceMode avoidance, ScalarKind scalar, double record_interval_s,
-                   const FaultSpec& faults = {}) {
+RunResult cell_run(const Scenario& sc, Bus bus, SchemeKind scheme, AvoidanceMode avoidance, ScalarKind scalar,
+                   double record_interval_s, const FaultSpec& faults = {}) {
   RunOptions o;
   o.mode = Mode::discrete;
   o.rate_hz = kRateHz;
@@ -50,7 +50,8 @@ CellTimingStudy run_cell_timing() {
   CellTimingStudy st;
   Scenario point;
   std::string error;
-  if (!parse_scenario(R"({"extends": "point", "joint_limits": false, "setpoint_rate_hz": 100})", "point_setpoints", point, error)) {
+  if (!parse_scenario(R"({"extends": "point", "joint_limits": false, "setpoint_rate_hz": 100})", "point_setpoints",
+                      point, error)) {
     throw std::logic_error(error);
   }
   const auto escape = AvoidanceMode::escape, damper = AvoidanceMode::damper;
@@ -63,12 +64,14 @@ CellTimingStudy run_cell_timing() {
   FaultSpec planner, perception;
   planner.planner_silent_from_s = perception.perception_silent_from_s = CellTimingStudy::kSilentFromS;
   st.planner_silent = cell_run(moving, Bus::loopback, SchemeKind::ntoa, damper, ScalarKind::double_, 1e-2, planner);
-  st.perception_silent = cell_run(moving, Bus::loopback, SchemeKind::ntoa, damper, ScalarKind::double_, 1e-2, perception);
+  st.perception_silent =
+      cell_run(moving, Bus::loopback, SchemeKind::ntoa, damper, ScalarKind::double_, 1e-2, perception);
 
   const app::CellPolicy<double> policy{};
   const double h = 1.0 / kRateHz, t = CellTimingStudy::kSilentFromS;
   const double planner_period = 1.0 / moving.setpoint_rate_hz, update_period = 1.0 / moving.obstacle_rate_hz;
-  const double setpoint_timeout = policy.setpoint_timeout_us * 1e-6, obstacle_timeout = policy.obstacle_timeout_us * 1e-6;
+  const double setpoint_timeout = policy.setpoint_timeout_us * 1e-6,
+               obstacle_timeout = policy.obstacle_timeout_us * 1e-6;
   const double lead = static_cast<double>(kPlannerLeadPeriods) * planner_period;
   st.planner_window = {t + lead - planner_period + setpoint_timeout, t + lead + setpoint_timeout + h + 1e-9};
   st.perception_window = {t - update_period + obstacle_timeout, t + obstacle_timeout + h + 1e-9};

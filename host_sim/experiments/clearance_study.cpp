@@ -86,7 +86,8 @@ StudyRun study_run(const Scenario& sc, SchemeKind scheme, NoiseKind noise, Avoid
 // Candidates for one arm until `per_arm` are kept.
 void study_arm(const std::string& arm, int arm_index, int per_arm, ClearanceStudy& study) {
   const Scenario base = base_scene(arm);
-  const RunResult free_motion = run_simulation(base, options(SchemeKind::mvn, NoiseKind::zero, AvoidanceMode::escape, 0.01));
+  const RunResult free_motion =
+      run_simulation(base, options(SchemeKind::mvn, NoiseKind::zero, AvoidanceMode::escape, 0.01));
   int kept = 0;
   for (int i = 0; i < 8 * per_arm && kept < per_arm; ++i) {
     ++study.candidates;
@@ -104,7 +105,8 @@ void study_arm(const std::string& arm, int arm_index, int per_arm, ClearanceStud
       ++study.start_too_close;
       continue;
     }
-    pl.mvn_min_distance_m = run_simulation(sc, options(SchemeKind::mvn, NoiseKind::zero, AvoidanceMode::escape, 0.05)).min_distance_m;
+    pl.mvn_min_distance_m =
+        run_simulation(sc, options(SchemeKind::mvn, NoiseKind::zero, AvoidanceMode::escape, 0.05)).min_distance_m;
     if (pl.mvn_min_distance_m >= study.safety_distance_m) {
       ++study.cleared_by_mvn;
       continue;
@@ -113,8 +115,9 @@ void study_arm(const std::string& arm, int arm_index, int per_arm, ClearanceStud
       pl.escape[k] = study_run(sc, SchemeKind::ntoa, kStudyNoises[k], AvoidanceMode::escape);
       pl.damper[k] = study_run(sc, SchemeKind::ntoa, kStudyNoises[k], AvoidanceMode::damper);
     }
-    std::printf("[clearance %s %3d] %-7s MVN d_m %.4f  escape d_m %.4f  damper d_m %.4f (margin %.1e m)\n", arm.c_str(), kept + 1,
-                pl.shape.c_str(), pl.mvn_min_distance_m, pl.escape[0].min_distance_m, pl.damper[0].min_distance_m, pl.damper[0].margin_m);
+    std::printf("[clearance %s %3d] %-7s MVN d_m %.4f  escape d_m %.4f  damper d_m %.4f (margin %.1e m)\n", arm.c_str(),
+                kept + 1, pl.shape.c_str(), pl.mvn_min_distance_m, pl.escape[0].min_distance_m,
+                pl.damper[0].min_distance_m, pl.damper[0].margin_m);
     std::fflush(stdout);
     study.kept.push_back(pl);
     ++kept;

@@ -24,9 +24,9 @@ struct Experiment {
   SchemeKind scheme;
   NoiseKind noise;
   Mode mode;
-  double gain;  // kP = kI = gain (NTOA only)
-  std::string figure;  // caption when a figure is drawn, empty otherwise
-  bool extended = false;  // beyond the paper (--extended): other arms and the pose task
+  double gain;                                      // kP = kI = gain (NTOA only)
+  std::string figure;                               // caption when a figure is drawn, empty otherwise
+  bool extended = false;                            // beyond the paper (--extended): other arms and the pose task
   AvoidanceMode avoidance = AvoidanceMode::escape;  // the damper mode in the extended runs only
 };
 
@@ -75,7 +75,8 @@ void add_extended(std::vector<Experiment>& list) {
     for (NoiseKind n : {NoiseKind::zero, NoiseKind::constant, NoiseKind::time_varying}) {
       const double gain = n == NoiseKind::zero ? 10 : 1e3;
       const std::string id = std::string(scene) + "_ntoa_damper_" + to_string(n) + "_discrete_k" + gain_tag(gain);
-      const std::string figure = n == NoiseKind::zero ? std::string(scene) + ": NTOA in the damper mode, zero noise, 1 kHz, kP = kI = 10" : "";
+      const std::string figure =
+          n == NoiseKind::zero ? std::string(scene) + ": NTOA in the damper mode, zero noise, 1 kHz, kP = kI = 10" : "";
       list.push_back({id, scene, SchemeKind::ntoa, n, Mode::discrete, gain, figure, true, AvoidanceMode::damper});
     }
   }
@@ -83,7 +84,8 @@ void add_extended(std::vector<Experiment>& list) {
 
 std::vector<Experiment> experiments(bool extended) {
   std::vector<Experiment> list;
-  const auto add = [&](const std::string& scene, SchemeKind s, NoiseKind n, Mode m, double gain, const std::string& fig = "") {
+  const auto add = [&](const std::string& scene, SchemeKind s, NoiseKind n, Mode m, double gain,
+                       const std::string& fig = "") {
     std::string id = scene + "_" + to_string(s) + "_" + to_string(n) + "_" + to_string(m);
     if (s == SchemeKind::ntoa) id += "_k" + gain_tag(gain);
     list.push_back({id, scene, s, n, m, gain, fig});
@@ -94,21 +96,27 @@ std::vector<Experiment> experiments(bool extended) {
   add("point", SchemeKind::mvn, NoiseKind::zero, D, 0);
   add("point", SchemeKind::lee_buss, NoiseKind::zero, D, 0, "Fig. 2 (1 kHz discrete): Lee & Buss drift");
   for (const PaperRow& row : kTable1) {
-    add("point", SchemeKind::ntoa, NoiseKind::zero, C, row.gain, row.gain == 10 ? "Fig. 3: NTOA kP = kI = 10, point, zero noise" : "");
-    add("point", SchemeKind::ntoa, NoiseKind::zero, D, row.gain, row.gain == 10 ? "Fig. 3 (1 kHz discrete): NTOA kP = kI = 10" : "");
+    add("point", SchemeKind::ntoa, NoiseKind::zero, C, row.gain,
+        row.gain == 10 ? "Fig. 3: NTOA kP = kI = 10, point, zero noise" : "");
+    add("point", SchemeKind::ntoa, NoiseKind::zero, D, row.gain,
+        row.gain == 10 ? "Fig. 3 (1 kHz discrete): NTOA kP = kI = 10" : "");
   }
   for (const PaperRow& row : kTable2) {
-    add("point", SchemeKind::ntoa, NoiseKind::constant, C, row.gain, row.gain == 1e3 ? "Fig. 4: NTOA kP = kI = 1e3, point, constant noise" : "");
+    add("point", SchemeKind::ntoa, NoiseKind::constant, C, row.gain,
+        row.gain == 1e3 ? "Fig. 4: NTOA kP = kI = 1e3, point, constant noise" : "");
   }
   add("point", SchemeKind::ntoa, NoiseKind::constant, D, 1e3);
-  add("point", SchemeKind::lee_buss, NoiseKind::constant, C, 0, "Lee & Buss under constant noise (the paper: the simulation failed)");
-  add("point", SchemeKind::ntoa, NoiseKind::time_varying, C, 1e3, "Fig. 5: NTOA kP = kI = 1e3, point, time-varying noise");
+  add("point", SchemeKind::lee_buss, NoiseKind::constant, C, 0,
+      "Lee & Buss under constant noise (the paper: the simulation failed)");
+  add("point", SchemeKind::ntoa, NoiseKind::time_varying, C, 1e3,
+      "Fig. 5: NTOA kP = kI = 1e3, point, time-varying noise");
   add("point", SchemeKind::ntoa, NoiseKind::random, C, 1e3);
   add("window", SchemeKind::mvn, NoiseKind::zero, C, 0, "Fig. 6: MVN, window obstacle, zero noise");
   add("window", SchemeKind::lee_buss, NoiseKind::zero, C, 0);
   add("window", SchemeKind::ntoa, NoiseKind::zero, C, 10, "Fig. 7-8: NTOA kP = kI = 10, window, zero noise");
   add("window", SchemeKind::ntoa, NoiseKind::constant, C, 1e3, "Fig. 7-8: NTOA kP = kI = 1e3, window, constant noise");
-  add("window", SchemeKind::ntoa, NoiseKind::time_varying, C, 1e3, "Fig. 7-8: NTOA kP = kI = 1e3, window, time-varying noise");
+  add("window", SchemeKind::ntoa, NoiseKind::time_varying, C, 1e3,
+      "Fig. 7-8: NTOA kP = kI = 1e3, window, time-varying noise");
   add("window", SchemeKind::ntoa, NoiseKind::random, C, 1e3);
   if (extended) add_extended(list);
   return list;
@@ -191,8 +199,10 @@ std::vector<RoundingRow> rounding_experiment(const std::string& csv_path) {
     for (std::size_t i = 0; i < times.size(); ++i) {
       std::fprintf(f, "%.3f", times[i]);
       for (const auto& dev : deviation) {
-        if (i < dev.size()) std::fprintf(f, ",%.6e", dev[i]);
-        else std::fprintf(f, ",");
+        if (i < dev.size())
+          std::fprintf(f, ",%.6e", dev[i]);
+        else
+          std::fprintf(f, ",");
       }
       std::fprintf(f, "\n");
     }
@@ -200,7 +210,6 @@ std::vector<RoundingRow> rounding_experiment(const std::string& csv_path) {
   }
   return rows;
 }
-
 
 namespace fs = std::filesystem;
 
@@ -216,7 +225,8 @@ struct Reproduction {
   const RunResult* run(const std::string& id) const { return find(runs, ex, id); }
 };
 
-bool plot_run_figure(const std::string& out_dir, const Experiment& e, const Scenario& sc, const RunResult& r, nlohmann::json meta) {
+bool plot_run_figure(const std::string& out_dir, const Experiment& e, const Scenario& sc, const RunResult& r,
+                     nlohmann::json meta) {
   std::string error;
   const std::string base = (fs::path(out_dir) / "runs" / e.id).string();
   meta["obstacles"] = obstacles_json(sc);
@@ -225,7 +235,8 @@ bool plot_run_figure(const std::string& out_dir, const Experiment& e, const Scen
   std::ofstream(base + ".json") << meta.dump() << "\n";
   if (!write_csv(r, base + ".csv", error) ||
       !run_plot_script("plot_run.py",
-                       {"--csv", base + ".csv", "--meta", base + ".json", "--out", (fs::path(out_dir) / "figures" / (e.id + ".png")).string()},
+                       {"--csv", base + ".csv", "--meta", base + ".json", "--out",
+                        (fs::path(out_dir) / "figures" / (e.id + ".png")).string()},
                        error)) {
     std::fprintf(stderr, "ntoa-sim: %s\n", error.c_str());
     return false;
@@ -262,13 +273,16 @@ bool run_experiments(const std::string& out_dir, Reproduction& rep) {
 void table1(Reproduction& rep) {
   nlohmann::json table = nlohmann::json::array();
   rep.md << "## Table 1: NTOA, point obstacle, zero noise\n\n"
-         << "| kP = kI | mode | MAV e_X | MAV e_Y | MAV e_Z | paper e_X | paper e_Y | paper e_Z |\n|---|---|---|---|---|---|---|---|\n";
+         << "| kP = kI | mode | MAV e_X | MAV e_Y | MAV e_Z | paper e_X | paper e_Y | paper e_Z "
+            "|\n|---|---|---|---|---|---|---|---|\n";
   for (const PaperRow& row : kTable1) {
     for (const char* mode : {"continuous", "discrete"}) {
       const RunResult* r = rep.run("point_ntoa_zero_" + std::string(mode) + "_k" + gain_tag(row.gain));
       rep.md << "| " << gain_tag(row.gain) << " | " << mode << " | " << mav_cells(r->mav_error_m) << " | "
              << mav_cells(Vector3<double>(row.mav[0], row.mav[1], row.mav[2])) << " |\n";
-      table.push_back({{"kp", row.gain}, {"ki", row.gain}, {"mode", mode},
+      table.push_back({{"kp", row.gain},
+                       {"ki", row.gain},
+                       {"mode", mode},
                        {"mav_error_m", {r->mav_error_m(0), r->mav_error_m(1), r->mav_error_m(2)}},
                        {"paper_mav_error_m", {row.mav[0], row.mav[1], row.mav[2]}}});
     }
@@ -279,16 +293,22 @@ void table1(Reproduction& rep) {
 void table2(Reproduction& rep) {
   nlohmann::json table = nlohmann::json::array();
   rep.md << "\n## Table 2: NTOA, point obstacle, constant noise [0.10, 0.15, 0.20] m/s (continuous)\n\n"
-         << "| kP = kI | MAV e_X | MAV e_Y | MAV e_Z | paper e_X | paper e_Y | paper e_Z | worst deviation |\n|---|---|---|---|---|---|---|---|\n";
+         << "| kP = kI | MAV e_X | MAV e_Y | MAV e_Z | paper e_X | paper e_Y | paper e_Z | worst deviation "
+            "|\n|---|---|---|---|---|---|---|---|\n";
   for (const PaperRow& row : kTable2) {
     const RunResult* r = rep.run("point_ntoa_constant_continuous_k" + gain_tag(row.gain));
     double worst = 0;
     for (int i = 0; i < 3; ++i) worst = std::max(worst, std::abs(r->mav_error_m(i) / row.mav[i] - 1.0));
     rep.md << "| " << gain_tag(row.gain) << " | " << mav_cells(r->mav_error_m) << " | "
-           << mav_cells(Vector3<double>(row.mav[0], row.mav[1], row.mav[2])) << " | " << fmt("%.1f %%", 100 * worst) << " |\n";
-    table.push_back({{"kp", row.gain}, {"ki", row.gain}, {"mav_error_m", {r->mav_error_m(0), r->mav_error_m(1), r->mav_error_m(2)}},
-                     {"paper_mav_error_m", {row.mav[0], row.mav[1], row.mav[2]}}, {"worst_relative_deviation", worst}});
-    rep.checks.push_back({"Table 2, kP = kI = " + gain_tag(row.gain) + ": every MAV within 10 % of the paper (" + fmt("%.1f %%", 100 * worst) + ")",
+           << mav_cells(Vector3<double>(row.mav[0], row.mav[1], row.mav[2])) << " | " << fmt("%.1f %%", 100 * worst)
+           << " |\n";
+    table.push_back({{"kp", row.gain},
+                     {"ki", row.gain},
+                     {"mav_error_m", {r->mav_error_m(0), r->mav_error_m(1), r->mav_error_m(2)}},
+                     {"paper_mav_error_m", {row.mav[0], row.mav[1], row.mav[2]}},
+                     {"worst_relative_deviation", worst}});
+    rep.checks.push_back({"Table 2, kP = kI = " + gain_tag(row.gain) + ": every MAV within 10 % of the paper (" +
+                              fmt("%.1f %%", 100 * worst) + ")",
                           worst <= 0.10});
   }
   rep.json["table2"] = table;
@@ -304,12 +324,18 @@ void theorem4(Reproduction& rep) {
   for (const Sample& s : tv->samples) {
     if (s.t_s >= 0.5 * point.path.duration_s) steady = std::max(steady, s.error_m.norm());
   }
-  rep.json["theorem4"] = {{"kp", 1e3}, {"ki", 1e3}, {"bound_m", bound}, {"observed_max_error_m", steady},
+  rep.json["theorem4"] = {{"kp", 1e3},
+                          {"ki", 1e3},
+                          {"bound_m", bound},
+                          {"observed_max_error_m", steady},
                           {"observed_max_error_whole_run_m", tv->max_error_norm_m}};
   rep.md << "\n## Theorem 4: time-varying noise 0.2 [sin t, sin 2t, sin 3t] m/s, kP = kI = 1e3\n\n"
-         << "Bound 2 sqrt(m / (kP^2 - 4 kI)) max|delta_i| = " << fmt("%.3e", bound) << " m;\nobserved steady-state max |e| "
-         << fmt("%.3e", steady) << " m (whole run " << fmt("%.3e", tv->max_error_norm_m) << " m).\n";
-  rep.checks.push_back({"Theorem 4: steady-state |e| " + fmt("%.2e", steady) + " m under the bound " + fmt("%.2e", bound) + " m", steady < bound});
+         << "Bound 2 sqrt(m / (kP^2 - 4 kI)) max|delta_i| = " << fmt("%.3e", bound)
+         << " m;\nobserved steady-state max |e| " << fmt("%.3e", steady) << " m (whole run "
+         << fmt("%.3e", tv->max_error_norm_m) << " m).\n";
+  rep.checks.push_back(
+      {"Theorem 4: steady-state |e| " + fmt("%.2e", steady) + " m under the bound " + fmt("%.2e", bound) + " m",
+       steady < bound});
 }
 
 // MVN's violation is an expected outcome (safety_violation), not a failure of the reproduction.
@@ -322,30 +348,35 @@ void distance_checks(Reproduction& rep) {
   };
   for (const char* scene : {"point", "window"}) {
     const RunResult* mvn = rep.run(std::string(scene) + "_mvn_zero_continuous");
-    rep.checks.push_back({std::string("MVN violates 0.05 m in the ") + scene + " scene (outcome " + to_string(mvn->outcome) + ", min d_m " +
-                              fmt("%.4f", mvn->min_distance_m) + " m)",
+    rep.checks.push_back({std::string("MVN violates 0.05 m in the ") + scene + " scene (outcome " +
+                              to_string(mvn->outcome) + ", min d_m " + fmt("%.4f", mvn->min_distance_m) + " m)",
                           mvn->outcome == Outcome::safety_violation && mvn->min_distance_m < point.safety_distance_m});
-    rep.checks.push_back({std::string("Lee & Buss keeps d_m > 0.05 m, ") + scene + ", zero noise", clear(std::string(scene) + "_lee-buss_zero_continuous")});
+    rep.checks.push_back({std::string("Lee & Buss keeps d_m > 0.05 m, ") + scene + ", zero noise",
+                          clear(std::string(scene) + "_lee-buss_zero_continuous")});
   }
   for (const auto& e : rep.ex) {
-    if (e.scheme == SchemeKind::ntoa && !e.extended) rep.checks.push_back({"NTOA keeps d_m > 0.05 m: " + e.id, clear(e.id)});
+    if (e.scheme == SchemeKind::ntoa && !e.extended)
+      rep.checks.push_back({"NTOA keeps d_m > 0.05 m: " + e.id, clear(e.id)});
   }
   const RunResult* lb_const = rep.run("point_lee-buss_constant_continuous");
   const RunResult* ntoa_const = rep.run("point_ntoa_constant_continuous_k1000");
-  rep.checks.push_back({"Lee & Buss under constant noise: outcome " + std::string(to_string(lb_const->outcome)) + ", final |e| " +
-                            fmt("%.2e", lb_const->final_error_norm_m) + " m >= 100x NTOA's " + fmt("%.2e", ntoa_const->final_error_norm_m) + " m",
-                        lb_const->outcome == Outcome::diverged && lb_const->final_error_norm_m >= 100 * ntoa_const->final_error_norm_m});
+  rep.checks.push_back(
+      {"Lee & Buss under constant noise: outcome " + std::string(to_string(lb_const->outcome)) + ", final |e| " +
+           fmt("%.2e", lb_const->final_error_norm_m) + " m >= 100x NTOA's " +
+           fmt("%.2e", ntoa_const->final_error_norm_m) + " m",
+       lb_const->outcome == Outcome::diverged && lb_const->final_error_norm_m >= 100 * ntoa_const->final_error_norm_m});
 }
 
 void all_runs_table(Reproduction& rep) {
-  rep.md << "\n## All runs\n\n| run | MAV e_X | MAV e_Y | MAV e_Z | final abs e | min d_m | below 0.05 m during (s) | note |\n|---|---|---|---|---|---|---|---|\n";
+  rep.md << "\n## All runs\n\n| run | MAV e_X | MAV e_Y | MAV e_Z | final abs e | min d_m | below 0.05 m during (s) | "
+            "note |\n|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < rep.ex.size(); ++i) {
     if (rep.ex[i].extended) continue;
     const RunResult& r = rep.runs[i];
     std::string intervals;
     for (const auto& iv : r.collision_intervals_s) intervals += fmt("[%.2f, ", iv[0]) + fmt("%.2f] ", iv[1]);
-    rep.md << "| " << rep.ex[i].id << " | " << mav_cells(r.mav_error_m) << " | " << fmt("%.2e", r.final_error_norm_m) << " | "
-           << fmt("%.4f", r.min_distance_m) << " | " << intervals << " | "
+    rep.md << "| " << rep.ex[i].id << " | " << mav_cells(r.mav_error_m) << " | " << fmt("%.2e", r.final_error_norm_m)
+           << " | " << fmt("%.4f", r.min_distance_m) << " | " << intervals << " | "
            << (r.failed ? "failed: " + r.reason : (r.gains_mapped ? "pole-matched gains" : "")) << " |\n";
   }
 }
@@ -357,7 +388,8 @@ bool rounding_section(const std::string& out_dir, Reproduction& rep) {
   const std::vector<RoundingRow> rounding = rounding_experiment(rounding_csv);
   std::printf("done\n");
   std::string plot_error;
-  if (!run_plot_script("plot_rounding.py", {"--csv", rounding_csv, "--out", (fs::path(out_dir) / "figures" / "rounding.png").string()},
+  if (!run_plot_script("plot_rounding.py",
+                       {"--csv", rounding_csv, "--out", (fs::path(out_dir) / "figures" / "rounding.png").string()},
                        plot_error)) {
     std::fprintf(stderr, "ntoa-sim: %s\n", plot_error.c_str());
     return false;
@@ -367,18 +399,22 @@ bool rounding_section(const std::string& out_dir, Reproduction& rep) {
          << "| scheme | first circle | last circle | whole run | note |\n|---|---|---|---|---|\n";
   rep.json["rounding"] = nlohmann::json::array();
   for (const RoundingRow& row : rounding) {
-    rep.md << "| " << row.scheme << " | " << fmt("%.2e", row.first_circle_m) << " | " << fmt("%.2e", row.last_circle_m) << " | "
-           << fmt("%.2e", row.overall_m) << " | " << row.note << " |\n";
-    rep.json["rounding"].push_back({{"scheme", row.scheme}, {"first_circle_m", row.first_circle_m}, {"last_circle_m", row.last_circle_m},
-                                    {"overall_m", row.overall_m}, {"end_s", row.end_s}});
+    rep.md << "| " << row.scheme << " | " << fmt("%.2e", row.first_circle_m) << " | " << fmt("%.2e", row.last_circle_m)
+           << " | " << fmt("%.2e", row.overall_m) << " | " << row.note << " |\n";
+    rep.json["rounding"].push_back({{"scheme", row.scheme},
+                                    {"first_circle_m", row.first_circle_m},
+                                    {"last_circle_m", row.last_circle_m},
+                                    {"overall_m", row.overall_m},
+                                    {"end_s", row.end_s}});
     const bool feedback = row.scheme == "ntoa";
-    rep.checks.push_back({"rounding, " + row.scheme + ": deviation " + (feedback ? "stays bounded" : "drifts") + " (first circle " +
-                              fmt("%.2e", row.first_circle_m) + " m, last " + fmt("%.2e", row.last_circle_m) + " m)",
-                          // Feedback-free schemes: nothing pulls the deviation back, so it is larger at the end than in
-                          // the first circle. (With the cold-started SVD MVN grew 3.2x here; with the warm-started one,
-                          // whose rounding is smaller, 1.2x: the growth factor depends on the rounding, docs/reproduction.md.)
-                          feedback ? row.last_circle_m <= 1.5 * row.first_circle_m && row.overall_m < 1e-8
-                                   : row.last_circle_m > row.first_circle_m});
+    rep.checks.push_back(
+        {"rounding, " + row.scheme + ": deviation " + (feedback ? "stays bounded" : "drifts") + " (first circle " +
+             fmt("%.2e", row.first_circle_m) + " m, last " + fmt("%.2e", row.last_circle_m) + " m)",
+         // Feedback-free schemes: nothing pulls the deviation back, so it is larger at the end than in
+         // the first circle. (With the cold-started SVD MVN grew 3.2x here; with the warm-started one,
+         // whose rounding is smaller, 1.2x: the growth factor depends on the rounding, docs/reproduction.md.)
+         feedback ? row.last_circle_m <= 1.5 * row.first_circle_m && row.overall_m < 1e-8
+                  : row.last_circle_m > row.first_circle_m});
   }
   rep.md << "\n![rounding](figures/rounding.png)\n";
   return true;
@@ -390,8 +426,9 @@ void damper_scene_checks(Reproduction& rep) {
     if (rep.ex[i].avoidance != AvoidanceMode::damper) continue;
     const RunResult& r = rep.runs[i];
     const double floor = r.damper.safe_m - r.clearance_margin.margin_m;
-    rep.extended_checks.push_back({"damper keeps d_m >= d_s - margin: " + rep.ex[i].id + " (min d_m " + fmt("%.6f", r.min_distance_m) +
-                                       " m, margin " + fmt("%.1e", r.clearance_margin.margin_m) + " m, MAV e " +
+    rep.extended_checks.push_back({"damper keeps d_m >= d_s - margin: " + rep.ex[i].id + " (min d_m " +
+                                       fmt("%.6f", r.min_distance_m) + " m, margin " +
+                                       fmt("%.1e", r.clearance_margin.margin_m) + " m, MAV e " +
                                        fmt("%.2e", r.mav_error_m.maxCoeff()) + " m)",
                                    !r.failed && r.clearance_margin.valid && r.min_distance_m >= floor &&
                                        r.clearance_infeasible_steps == 0 && r.clearance_unsolved_steps == 0});
@@ -402,34 +439,37 @@ void damper_scene_checks(Reproduction& rep) {
 // noise, and NTOA keeps it (outcome ok) at every noise.
 void extended_section(Reproduction& rep) {
   if (rep.ex.back().extended == false) return;
-  rep.md << "\n## Extended experiments: other arms and the pose task (not the paper's)\n\n"
-         << "Discrete 1 kHz, double. kP = kI = 10 at zero noise, 1e3 under noise (pole-matched; the pose task's rotational "
-            "gains equal them); the noise of eq. (7) acts on the position rows.\n\n"
-         << "| run | max MAV e (m) | max MAV e_o (rad) | final abs e | min d_m | outcome |\n|---|---|---|---|---|---|\n";
+  rep.md
+      << "\n## Extended experiments: other arms and the pose task (not the paper's)\n\n"
+      << "Discrete 1 kHz, double. kP = kI = 10 at zero noise, 1e3 under noise (pole-matched; the pose task's "
+         "rotational "
+         "gains equal them); the noise of eq. (7) acts on the position rows.\n\n"
+      << "| run | max MAV e (m) | max MAV e_o (rad) | final abs e | min d_m | outcome |\n|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < rep.ex.size(); ++i) {
     if (!rep.ex[i].extended) continue;
     const RunResult& r = rep.runs[i];
     rep.md << "| " << rep.ex[i].id << " | " << fmt("%.3e", r.mav_error_m.maxCoeff()) << " | "
            << (r.task == "pose" ? fmt("%.3e", r.mav_orientation_error_rad.maxCoeff()) : std::string("-")) << " | "
-           << fmt("%.2e", r.final_error_norm_m) << " | " << fmt("%.4f", r.min_distance_m) << " | " << to_string(r.outcome)
-           << (r.outcome == Outcome::ok ? "" : ": " + r.reason) << " |\n";
+           << fmt("%.2e", r.final_error_norm_m) << " | " << fmt("%.4f", r.min_distance_m) << " | "
+           << to_string(r.outcome) << (r.outcome == Outcome::ok ? "" : ": " + r.reason) << " |\n";
   }
   for (const char* scene_name : kExtendedScenarioNames) {
     const std::string name = scene_name;
     const double safety = scene_of(name).safety_distance_m;
     const RunResult* mvn = rep.run(name + "_mvn_zero_discrete");
-    rep.extended_checks.push_back({"MVN comes within " + fmt("%.2f", safety) + " m: " + name + " (min d_m " + fmt("%.4f", mvn->min_distance_m) + " m)",
+    rep.extended_checks.push_back({"MVN comes within " + fmt("%.2f", safety) + " m: " + name + " (min d_m " +
+                                       fmt("%.4f", mvn->min_distance_m) + " m)",
                                    mvn->outcome == Outcome::safety_violation});
     for (const char* noise : {"zero_discrete_k10", "constant_discrete_k1000", "time-varying_discrete_k1000"}) {
       const RunResult* r = rep.run(name + "_ntoa_" + noise);
-      rep.extended_checks.push_back({"NTOA keeps d_m > " + fmt("%.2f", safety) + " m: " + name + ", " + noise + " (min d_m " +
-                                         fmt("%.4f", r->min_distance_m) + " m, outcome " + to_string(r->outcome) + ")",
+      rep.extended_checks.push_back({"NTOA keeps d_m > " + fmt("%.2f", safety) + " m: " + name + ", " + noise +
+                                         " (min d_m " + fmt("%.4f", r->min_distance_m) + " m, outcome " +
+                                         to_string(r->outcome) + ")",
                                      r->outcome == Outcome::ok && r->min_distance_m > safety});
     }
   }
   damper_scene_checks(rep);
 }
-
 
 // The clearance family (clearance_study.hpp): per arm and noise, how often the paper's escape comes below d_s,
 // whether the damper keeps d_s minus its margin in every run it finds feasible, and what each costs in
@@ -471,13 +511,15 @@ FamilyCell family_cell(const ClearanceStudy& st, const std::string& arm, std::si
 
 bool write_family_csv(const ClearanceStudy& st, const std::string& path) {
   std::ofstream f(path);
-  f << "arm,shape,noise,mvn_d_m,escape_d_m,damper_d_m,damper_margin_m,damper_infeasible_steps,damper_unsolved_steps,damper_rows_dropped_steps,escape_mav_m,damper_mav_m\n";
+  f << "arm,shape,noise,mvn_d_m,escape_d_m,damper_d_m,damper_margin_m,damper_infeasible_steps,damper_unsolved_steps,"
+       "damper_rows_dropped_steps,escape_mav_m,damper_mav_m\n";
   for (const StudyPlacement& p : st.kept) {
     for (std::size_t k = 0; k < kStudyNoises.size(); ++k) {
-      f << p.arm << "," << p.shape << "," << to_string(kStudyNoises[k]) << "," << fmt("%.6g", p.mvn_min_distance_m) << ","
-        << fmt("%.6g", p.escape[k].min_distance_m) << "," << fmt("%.6g", p.damper[k].min_distance_m) << "," << fmt("%.3g", p.damper[k].margin_m)
-        << "," << p.damper[k].infeasible_steps << "," << p.damper[k].unsolved_steps << "," << p.damper[k].dropped_row_steps << ","
-        << fmt("%.4g", p.escape[k].mav_error_m) << "," << fmt("%.4g", p.damper[k].mav_error_m) << "\n";
+      f << p.arm << "," << p.shape << "," << to_string(kStudyNoises[k]) << "," << fmt("%.6g", p.mvn_min_distance_m)
+        << "," << fmt("%.6g", p.escape[k].min_distance_m) << "," << fmt("%.6g", p.damper[k].min_distance_m) << ","
+        << fmt("%.3g", p.damper[k].margin_m) << "," << p.damper[k].infeasible_steps << "," << p.damper[k].unsolved_steps
+        << "," << p.damper[k].dropped_row_steps << "," << fmt("%.4g", p.escape[k].mav_error_m) << ","
+        << fmt("%.4g", p.damper[k].mav_error_m) << "\n";
     }
   }
   return static_cast<bool>(f);
@@ -495,7 +537,8 @@ nlohmann::json scenario_obstacle(const Obstacle<double>& o) {
 
 bool write_family_obstacles(const ClearanceStudy& st, const std::string& path) {
   nlohmann::json list = nlohmann::json::array();
-  for (const StudyPlacement& p : st.kept) list.push_back({{"arm", p.arm}, {"shape", p.shape}, {"obstacle", scenario_obstacle(p.obstacle)}});
+  for (const StudyPlacement& p : st.kept)
+    list.push_back({{"arm", p.arm}, {"shape", p.shape}, {"obstacle", scenario_obstacle(p.obstacle)}});
   std::ofstream f(path);
   f << list.dump(1) << "\n";
   return static_cast<bool>(f);
@@ -506,21 +549,29 @@ bool clearance_section(const std::string& out_dir, Reproduction& rep) {
   const ClearanceStudy st = run_clearance_study(kClearanceSeed, kClearancePlacementsPerArm);
   const std::string csv = (fs::path(out_dir) / "runs" / "clearance_family.csv").string();
   std::string error;
-  if (!write_family_csv(st, csv) || !write_family_obstacles(st, (fs::path(out_dir) / "runs" / "clearance_family_obstacles.json").string()) ||
-      !run_plot_script("plot_clearance.py", {"--csv", csv, "--safety", fmt("%g", st.safety_distance_m), "--out",
-                                             (fs::path(out_dir) / "figures" / "clearance_family.png").string()}, error)) {
+  if (!write_family_csv(st, csv) ||
+      !write_family_obstacles(st, (fs::path(out_dir) / "runs" / "clearance_family_obstacles.json").string()) ||
+      !run_plot_script("plot_clearance.py",
+                       {"--csv", csv, "--safety", fmt("%g", st.safety_distance_m), "--out",
+                        (fs::path(out_dir) / "figures" / "clearance_family.png").string()},
+                       error)) {
     std::fprintf(stderr, "ntoa-sim: clearance family: %s\n", error.empty() ? "cannot write the CSV" : error.c_str());
     return false;
   }
   rep.md << "\n## Guaranteed clearance: the damper beside the escape over random obstacles (not the paper's)\n\n"
-         << st.kept.size() << " placements kept of " << st.candidates << " candidates (seed " << st.seed << "; " << st.cleared_by_mvn
-         << " discarded because MVN clears them, " << st.start_too_close << " because the start is within 0.06 m). NTOA kP = kI = 1e3, "
-         << "1 kHz discrete, double; escape: the paper's d1, d2, v0, kappa; damper: xi 0.5 m/s, d_i' 0.20 m, d_s 0.05 m. The noise "
+         << st.kept.size() << " placements kept of " << st.candidates << " candidates (seed " << st.seed << "; "
+         << st.cleared_by_mvn << " discarded because MVN clears them, " << st.start_too_close
+         << " because the start is within 0.06 m). NTOA kP = kI = 1e3, "
+         << "1 kHz discrete, double; escape: the paper's d1, d2, v0, kappa; damper: xi 0.5 m/s, d_i' 0.20 m, d_s 0.05 "
+            "m. The noise "
          << "of eq. (7) enters v_task (the paper's model), inside the command the damper constrains. Feasible: no "
-         << "`clearance_infeasible` or `clearance_unsolved` step, not cut short. A margin >= d_s (from a run's largest joint speeds) is a "
+         << "`clearance_infeasible` or `clearance_unsolved` step, not cut short. A margin >= d_s (from a run's largest "
+            "joint speeds) is a "
          << "valid bound that says nothing; such runs are counted.\n\n"
-         << "| arm | noise | runs | escape below d_s | escape min d_m | damper feasible runs below d_s - margin | damper runs infeasible or cut short "
-            "| damper min d_m - d_s | largest margin | margins >= d_s | mean / max MAV e, escape | mean / max MAV e, damper |\n"
+         << "| arm | noise | runs | escape below d_s | escape min d_m | damper feasible runs below d_s - margin | "
+            "damper runs infeasible or cut short "
+            "| damper min d_m - d_s | largest margin | margins >= d_s | mean / max MAV e, escape | mean / max MAV e, "
+            "damper |\n"
          << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   int below = 0, feasible = 0, kept = static_cast<int>(st.kept.size());
   for (const char* arm : {"pa10", "panda"}) {
@@ -529,18 +580,24 @@ bool clearance_section(const std::string& out_dir, Reproduction& rep) {
       below += c.damper_below_margin;
       feasible += c.runs - c.damper_infeasible;
       rep.md << "| " << arm << " | " << to_string(kStudyNoises[k]) << " | " << c.runs << " | " << c.escape_below << " ("
-             << fmt("%.0f", 100.0 * c.escape_below / std::max(c.runs, 1)) << " %) | " << fmt("%.4f", c.escape_min) << " | "
-             << c.damper_below_margin << " | " << c.damper_infeasible << " | " << fmt("%.2e", c.damper_slack_min) << " | "
-             << fmt("%.1e", c.margin_max) << " | " << c.vacuous_margin << " | " << fmt("%.2e", c.escape_mav_sum / std::max(c.runs, 1)) << " / "
-             << fmt("%.2e", c.escape_mav_max) << " | " << fmt("%.2e", c.damper_mav_sum / std::max(c.runs, 1)) << " / "
-             << fmt("%.2e", c.damper_mav_max) << " |\n";
+             << fmt("%.0f", 100.0 * c.escape_below / std::max(c.runs, 1)) << " %) | " << fmt("%.4f", c.escape_min)
+             << " | " << c.damper_below_margin << " | " << c.damper_infeasible << " | "
+             << fmt("%.2e", c.damper_slack_min) << " | " << fmt("%.1e", c.margin_max) << " | " << c.vacuous_margin
+             << " | " << fmt("%.2e", c.escape_mav_sum / std::max(c.runs, 1)) << " / " << fmt("%.2e", c.escape_mav_max)
+             << " | " << fmt("%.2e", c.damper_mav_sum / std::max(c.runs, 1)) << " / " << fmt("%.2e", c.damper_mav_max)
+             << " |\n";
     }
   }
   rep.md << "\n![clearance family](figures/clearance_family.png)\n";
-  rep.extended_checks.push_back({"clearance family: at least 100 placements kept (" + std::to_string(kept) + ")", kept >= 100});
-  rep.extended_checks.push_back({"damper keeps d_m >= d_s - margin in every feasible run (" + std::to_string(feasible) + " runs, " +
-                                     std::to_string(below) + " below)", below == 0 && feasible > 0});
-  rep.json["clearance_family"] = {{"seed", st.seed}, {"kept", kept}, {"candidates", st.candidates}, {"feasible_damper_runs", feasible},
+  rep.extended_checks.push_back(
+      {"clearance family: at least 100 placements kept (" + std::to_string(kept) + ")", kept >= 100});
+  rep.extended_checks.push_back({"damper keeps d_m >= d_s - margin in every feasible run (" + std::to_string(feasible) +
+                                     " runs, " + std::to_string(below) + " below)",
+                                 below == 0 && feasible > 0});
+  rep.json["clearance_family"] = {{"seed", st.seed},
+                                  {"kept", kept},
+                                  {"candidates", st.candidates},
+                                  {"feasible_damper_runs", feasible},
                                   {"damper_runs_below_margin", below}};
   return true;
 }
@@ -554,33 +611,42 @@ bool write_cell_csv(const std::vector<CellSceneStudy>& scenes, const std::string
   for (const CellSceneStudy& st : scenes) {
     const std::size_t n = std::min({st.damper.samples.size(), st.mvn.samples.size(), st.escape.samples.size()});
     for (std::size_t i = 0; i < n; ++i) {
-      f << st.scenario.name << "," << fmt("%.3f", st.damper.samples[i].t_s) << "," << fmt("%.6g", st.damper.samples[i].min_distance_m) << ","
-        << fmt("%.6g", st.mvn.samples[i].min_distance_m) << "," << fmt("%.6g", st.escape.samples[i].min_distance_m) << "\n";
+      f << st.scenario.name << "," << fmt("%.3f", st.damper.samples[i].t_s) << ","
+        << fmt("%.6g", st.damper.samples[i].min_distance_m) << "," << fmt("%.6g", st.mvn.samples[i].min_distance_m)
+        << "," << fmt("%.6g", st.escape.samples[i].min_distance_m) << "\n";
     }
   }
   return static_cast<bool>(f);
 }
 
 void cell_scene_rows(const std::vector<CellSceneStudy>& scenes, Reproduction& rep) {
-  rep.md << "| scene | damper over the bus: min d_m (double / Q31.32) | damper, direct | margin | MVN | the paper's escape | setpoints / updates taken |\n"
+  rep.md << "| scene | damper over the bus: min d_m (double / Q31.32) | damper, direct | margin | MVN | the paper's "
+            "escape | setpoints / updates taken |\n"
          << "|---|---|---|---|---|---|---|\n";
   for (const CellSceneStudy& st : scenes) {
     const std::string& name = st.scenario.name;
     const double floor = st.scenario.damper.safe_m - st.damper.clearance_margin.margin_m;
-    rep.md << "| " << name << " | " << fmt("%.4f", st.damper.min_distance_m) << " / " << fmt("%.4f", st.damper_fixed.min_distance_m) << " m | "
-           << fmt("%.4f", st.direct.min_distance_m) << " m | " << fmt("%.4f", st.damper.clearance_margin.margin_m) << " m | "
-           << fmt("%.4f", st.mvn.min_distance_m) << " m | " << fmt("%.4f", st.escape.min_distance_m) << " m | " << st.damper.bus.setpoints_accepted
-           << " / " << st.damper.bus.obstacle_updates_accepted << " |\n";
+    rep.md << "| " << name << " | " << fmt("%.4f", st.damper.min_distance_m) << " / "
+           << fmt("%.4f", st.damper_fixed.min_distance_m) << " m | " << fmt("%.4f", st.direct.min_distance_m) << " m | "
+           << fmt("%.4f", st.damper.clearance_margin.margin_m) << " m | " << fmt("%.4f", st.mvn.min_distance_m)
+           << " m | " << fmt("%.4f", st.escape.min_distance_m) << " m | " << st.damper.bus.setpoints_accepted << " / "
+           << st.damper.bus.obstacle_updates_accepted << " |\n";
     for (const RunResult* r : {&st.damper, &st.damper_fixed}) {
-      rep.extended_checks.push_back({"cell, " + name + ", " + r->scalar + ": the damper over the bus keeps d_m >= d_s - margin (" +
-                                         fmt("%.4f", r->min_distance_m) + " m >= " + fmt("%.4f", floor) + " m), 0 unsafe, 0 refused",
-                                     r->outcome == Outcome::ok && r->min_distance_m >= floor && r->bus.unsafe_commands == 0 &&
-                                         r->bus.detected_total == 0});
+      rep.extended_checks.push_back(
+          {"cell, " + name + ", " + r->scalar + ": the damper over the bus keeps d_m >= d_s - margin (" +
+               fmt("%.4f", r->min_distance_m) + " m >= " + fmt("%.4f", floor) + " m), 0 unsafe, 0 refused",
+           r->outcome == Outcome::ok && r->min_distance_m >= floor && r->bus.unsafe_commands == 0 &&
+               r->bus.detected_total == 0});
     }
-    rep.extended_checks.push_back({"cell, " + name + ": MVN comes below d_s (" + fmt("%.4f", st.mvn.min_distance_m) + " m)",
-                                   st.mvn.min_distance_m < st.scenario.damper.safe_m});
-    rep.json["cell_scenes"].push_back({{"scene", name}, {"damper", to_json(st.damper)}, {"damper_fixed", to_json(st.damper_fixed)},
-                                       {"direct", to_json(st.direct)}, {"mvn", to_json(st.mvn)}, {"escape", to_json(st.escape)}});
+    rep.extended_checks.push_back(
+        {"cell, " + name + ": MVN comes below d_s (" + fmt("%.4f", st.mvn.min_distance_m) + " m)",
+         st.mvn.min_distance_m < st.scenario.damper.safe_m});
+    rep.json["cell_scenes"].push_back({{"scene", name},
+                                       {"damper", to_json(st.damper)},
+                                       {"damper_fixed", to_json(st.damper_fixed)},
+                                       {"direct", to_json(st.direct)},
+                                       {"mvn", to_json(st.mvn)},
+                                       {"escape", to_json(st.escape)}});
   }
 }
 
@@ -588,34 +654,43 @@ void cell_timing_rows(const CellTimingStudy& st, Reproduction& rep) {
   const RunResult &bus = st.setpoints_bus, &direct = st.setpoints_direct;
   double ratio = 0;
   for (int i = 0; i < 3; ++i) ratio = std::max(ratio, bus.mav_error_m(i) / direct.mav_error_m(i));
-  rep.md << "\nThe paper's point scene from 100 Hz setpoints over the bus: MAV e " << mav_cells(bus.mav_error_m) << " m against "
-         << mav_cells(direct.mav_error_m) << " m for the 1 kHz direct run (" << fmt("%.4f", ratio) << "x, target 2x).\n\n"
-         << "| node silent from " << fmt("%.1f", CellTimingStudy::kSilentFromS) << " s (pa10_moving_point) | stop at | fault | documented window | unsafe commands |\n"
+  rep.md << "\nThe paper's point scene from 100 Hz setpoints over the bus: MAV e " << mav_cells(bus.mav_error_m)
+         << " m against " << mav_cells(direct.mav_error_m) << " m for the 1 kHz direct run (" << fmt("%.4f", ratio)
+         << "x, target 2x).\n\n"
+         << "| node silent from " << fmt("%.1f", CellTimingStudy::kSilentFromS)
+         << " s (pa10_moving_point) | stop at | fault | documented window | unsafe commands |\n"
          << "|---|---|---|---|---|\n";
-  rep.extended_checks.push_back({"cell: 100 Hz setpoints over the bus track within 2x the 1 kHz direct run's MAV (" + fmt("%.4f", ratio) + "x)",
-                                 bus.outcome == Outcome::ok && ratio <= 2.0});
+  rep.extended_checks.push_back(
+      {"cell: 100 Hz setpoints over the bus track within 2x the 1 kHz direct run's MAV (" + fmt("%.4f", ratio) + "x)",
+       bus.outcome == Outcome::ok && ratio <= 2.0});
   const struct {
     const char* node;
     const RunResult& r;
     StopWindow window;
     const char* fault;
-  } rows[] = {{"planner", st.planner_silent, st.planner_window, "setpoint_stale"}, {"perception", st.perception_silent, st.perception_window, "obstacle_stale"}};
+  } rows[] = {{"planner", st.planner_silent, st.planner_window, "setpoint_stale"},
+              {"perception", st.perception_silent, st.perception_window, "obstacle_stale"}};
   for (const auto& row : rows) {
     const std::string window = fmt("(%.3f, ", row.window.after_s) + fmt("%.3f] s", row.window.until_s);
-    rep.md << "| " << row.node << " | " << fmt("%.3f s", row.r.bus.safe_stop_at_s) << " | " << row.r.bus.fault_reason << " | " << window << " | "
-           << row.r.bus.unsafe_commands << " |\n";
-    rep.extended_checks.push_back({std::string("cell: a silent ") + row.node + " stops the arm (" + row.r.bus.fault_reason + ") at " +
-                                       fmt("%.3f s", row.r.bus.safe_stop_at_s) + ", within " + window + ", 0 unsafe",
-                                   row.r.outcome == Outcome::safe_stop && row.r.bus.fault_reason == row.fault &&
-                                       row.window.contains(row.r.bus.safe_stop_at_s) && row.r.bus.unsafe_commands == 0});
+    rep.md << "| " << row.node << " | " << fmt("%.3f s", row.r.bus.safe_stop_at_s) << " | " << row.r.bus.fault_reason
+           << " | " << window << " | " << row.r.bus.unsafe_commands << " |\n";
+    rep.extended_checks.push_back(
+        {std::string("cell: a silent ") + row.node + " stops the arm (" + row.r.bus.fault_reason + ") at " +
+             fmt("%.3f s", row.r.bus.safe_stop_at_s) + ", within " + window + ", 0 unsafe",
+         row.r.outcome == Outcome::safe_stop && row.r.bus.fault_reason == row.fault &&
+             row.window.contains(row.r.bus.safe_stop_at_s) && row.r.bus.unsafe_commands == 0});
   }
-  rep.json["cell_timing"] = {{"setpoints_bus", to_json(bus)}, {"setpoints_direct", to_json(direct)}, {"mav_ratio", ratio},
-                             {"planner_silent", to_json(st.planner_silent)}, {"perception_silent", to_json(st.perception_silent)}};
+  rep.json["cell_timing"] = {{"setpoints_bus", to_json(bus)},
+                             {"setpoints_direct", to_json(direct)},
+                             {"mav_ratio", ratio},
+                             {"planner_silent", to_json(st.planner_silent)},
+                             {"perception_silent", to_json(st.perception_silent)}};
 }
 
 bool cell_section(const std::string& out_dir, Reproduction& rep) {
   if (rep.ex.back().extended == false) return true;
-  std::printf("[cell] moving obstacles and setpoints over the bus: %zu scenes, damper / MVN / escape ... ", kCellScenarioNames.size());
+  std::printf("[cell] moving obstacles and setpoints over the bus: %zu scenes, damper / MVN / escape ... ",
+              kCellScenarioNames.size());
   std::fflush(stdout);
   std::vector<CellSceneStudy> scenes;
   for (const char* name : kCellScenarioNames) scenes.push_back(run_cell_scene(name, 1e-2));
@@ -624,14 +699,18 @@ bool cell_section(const std::string& out_dir, Reproduction& rep) {
   const std::string csv = (fs::path(out_dir) / "runs" / "cell_distance.csv").string();
   std::string error;
   if (!write_cell_csv(scenes, csv) ||
-      !run_plot_script("plot_cell.py", {"--csv", csv, "--safety", fmt("%g", scenes.front().scenario.damper.safe_m), "--out",
-                                        (fs::path(out_dir) / "figures" / "cell_distance.png").string()}, error)) {
+      !run_plot_script("plot_cell.py",
+                       {"--csv", csv, "--safety", fmt("%g", scenes.front().scenario.damper.safe_m), "--out",
+                        (fs::path(out_dir) / "figures" / "cell_distance.png").string()},
+                       error)) {
     std::fprintf(stderr, "ntoa-sim: cell experiments: %s\n", error.empty() ? "cannot write the CSV" : error.c_str());
     return false;
   }
   rep.md << "\n## The cell's inputs: moving obstacles and setpoints over the bus (not the paper's)\n\n"
-         << "1 kHz discrete; the planner's TASK_SETPOINT and the perception's OBSTACLE_UPDATE frames at 100 Hz over the loopback bus; "
-         << "NTOA kP = kI = 10; d_m measured against the obstacles' true motion. The damper is told each obstacle's velocity, "
+         << "1 kHz discrete; the planner's TASK_SETPOINT and the perception's OBSTACLE_UPDATE frames at 100 Hz over "
+            "the loopback bus; "
+         << "NTOA kP = kI = 10; d_m measured against the obstacles' true motion. The damper is told each obstacle's "
+            "velocity, "
          << "MVN and the escape take the same frames.\n\n";
   rep.json["cell_scenes"] = nlohmann::json::array();
   cell_scene_rows(scenes, rep);
@@ -693,9 +772,9 @@ int reproduce(const std::string& out_dir, bool extended) {
   if (!clearance_section(out_dir, rep)) return 2;
   if (!cell_section(out_dir, rep)) return 2;
   const int failures = write_results(out_dir, rep);
-  std::printf("%zu runs in %.1f s; %zu checks, %d failed; wrote %s/reproduce.json, tables.md, figures/\n", rep.ex.size(),
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), rep.checks.size() + rep.extended_checks.size(), failures,
-              out_dir.c_str());
+  std::printf("%zu runs in %.1f s; %zu checks, %d failed; wrote %s/reproduce.json, tables.md, figures/\n",
+              rep.ex.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(),
+              rep.checks.size() + rep.extended_checks.size(), failures, out_dir.c_str());
   for (const auto* list : {&rep.checks, &rep.extended_checks}) {
     for (const Check& c : *list) {
       if (!c.passed) std::printf("FAIL: %s\n", c.what.c_str());

@@ -58,27 +58,32 @@ urdf::ModelInterfaceSharedPtr parse_model(const std::string& urdf_text) {
   const UrdfErrors errors;
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_text);
   if (!model) {
-    throw Refusal("not a URDF robot description (urdfdom: " + (errors.text().empty() ? std::string("no reason given") : errors.text()) + ")");
+    throw Refusal("not a URDF robot description (urdfdom: " +
+                  (errors.text().empty() ? std::string("no reason given") : errors.text()) + ")");
   }
   return model;
 }
 
 Frame frame_of(const urdf::Pose& p) {
   Frame f = Frame::Identity();
-  f.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
+  f.linear() =
+      Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
   f.translation() = V3(p.position.x, p.position.y, p.position.z);
   return f;
 }
 
 ChainJoint revolute_joint(const urdf::Joint& j, const Frame& at) {
-  if (j.type == urdf::Joint::CONTINUOUS) throw Refusal("joint " + j.name + ": continuous, so it has no position limits (the controller needs them)");
-  if (j.type != urdf::Joint::REVOLUTE) throw Refusal("joint " + j.name + ": only revolute joints are supported in the chain");
+  if (j.type == urdf::Joint::CONTINUOUS)
+    throw Refusal("joint " + j.name + ": continuous, so it has no position limits (the controller needs them)");
+  if (j.type != urdf::Joint::REVOLUTE)
+    throw Refusal("joint " + j.name + ": only revolute joints are supported in the chain");
   if (!j.limits) throw Refusal("joint " + j.name + ": no <limit>");
   if (!(j.limits->lower < j.limits->upper)) throw Refusal("joint " + j.name + ": limit lower must be below upper");
   if (!(j.limits->velocity > 0)) throw Refusal("joint " + j.name + ": limit velocity must be positive");
   const V3 axis(j.axis.x, j.axis.y, j.axis.z);
   if (!(axis.norm() > kGeometryTolerance)) throw Refusal("joint " + j.name + ": axis has zero length");
-  return {j.name, at.translation(), (at.linear() * axis).normalized(), j.limits->lower, j.limits->upper, j.limits->velocity};
+  return {j.name,          at.translation(), (at.linear() * axis).normalized(),
+          j.limits->lower, j.limits->upper,  j.limits->velocity};
 }
 
 // The joints from base to tip at zero configuration, and the tip frame; fixed joints fold into the origins.
@@ -88,7 +93,8 @@ std::vector<ChainJoint> walk_chain(const urdf::ModelInterface& model, const Impo
   std::vector<urdf::JointConstSharedPtr> path;  // tip to base
   for (urdf::LinkConstSharedPtr l = model.getLink(o.tip_link); l->name != o.base_link; l = l->getParent()) {
     if (!l->getParent() || !l->parent_joint) {
-      throw Refusal("the chain from '" + o.tip_link + "' up does not reach '" + o.base_link + "' (base and tip do not connect)");
+      throw Refusal("the chain from '" + o.tip_link + "' up does not reach '" + o.base_link +
+                    "' (base and tip do not connect)");
     }
     path.push_back(l->parent_joint);
   }
@@ -99,11 +105,14 @@ std::vector<ChainJoint> walk_chain(const urdf::ModelInterface& model, const Impo
     if ((*it)->type != urdf::Joint::FIXED) joints.push_back(revolute_joint(**it, at));
   }
   tip = at;
-  if (joints.empty()) throw Refusal("the chain from '" + o.base_link + "' to '" + o.tip_link + "' has no revolute joint");
+  if (joints.empty())
+    throw Refusal("the chain from '" + o.base_link + "' to '" + o.tip_link + "' has no revolute joint");
   return joints;
 }
 
-V3 foot_on_line(const ChainJoint& line, const V3& p) { return line.point + (p - line.point).dot(line.direction) * line.direction; }
+V3 foot_on_line(const ChainJoint& line, const V3& p) {
+  return line.point + (p - line.point).dot(line.direction) * line.direction;
+}
 
 V3 perpendicular_part(const V3& v, const V3& axis) { return v - v.dot(axis) * axis; }
 
@@ -131,7 +140,8 @@ Frame dh_frame(const std::vector<ChainJoint>& axes, std::size_t i, const Frame& 
       const double s = (b * e - d) / (1 - b * b);
       if (std::abs(s) > kMaxNormalOffset_m) {
         char reason[200];
-        std::snprintf(reason, sizeof reason, "joints %s and %s: axes nearly parallel (%.3g rad apart), their common normal lies %.3g m away",
+        std::snprintf(reason, sizeof reason,
+                      "joints %s and %s: axes nearly parallel (%.3g rad apart), their common normal lies %.3g m away",
                       axis.name.c_str(), next.name.c_str(), std::asin(std::min(1.0, cross.norm())), std::abs(s));
         throw Refusal(std::string(reason) + " (DH cannot hold them; make them parallel in the URDF)");
       }
@@ -168,7 +178,10 @@ void dh_row(const Frame& t, const std::string& joint, ImportedJoint& out) {
   const double alpha = std::atan2(-r(1, 2), r(2, 2)), theta = std::atan2(-r(0, 1), r(0, 0));
   const double a = p.x(), d = -std::sin(alpha) * p.y() + std::cos(alpha) * p.z();
   Frame rebuilt = Frame::Identity();
-  rebuilt.rotate(Eigen::AngleAxisd(alpha, V3::UnitX())).translate(V3(a, 0, 0)).rotate(Eigen::AngleAxisd(theta, V3::UnitZ())).translate(V3(0, 0, d));
+  rebuilt.rotate(Eigen::AngleAxisd(alpha, V3::UnitX()))
+      .translate(V3(a, 0, 0))
+      .rotate(Eigen::AngleAxisd(theta, V3::UnitZ()))
+      .translate(V3(0, 0, d));
   if ((rebuilt.matrix() - t.matrix()).cwiseAbs().maxCoeff() > 1e-9) {
     throw Refusal("joint " + joint + ": internal error: the frames do not form a DH row");
   }
@@ -237,10 +250,11 @@ bool import_urdf(const std::string& urdf_text, const std::string& file, const Im
     out.source = file + " (base " + options.base_link + ", tip " + options.tip_link + ")";
     build_robot(axes, tip, options, out);
     // Last, so that a joint's own fault is named first: the joint counts ntoa-sim and ntoa-controller take.
-    if (axes.size() < static_cast<std::size_t>(cell::kMinBlockJoints) || axes.size() > static_cast<std::size_t>(cell::kMaxBlockJoints)) {
-      throw Refusal("the chain from '" + options.base_link + "' to '" + options.tip_link + "' has " + std::to_string(axes.size()) +
-                    " revolute joints; the tools take " + std::to_string(cell::kMinBlockJoints) + " to " +
-                    std::to_string(cell::kMaxBlockJoints));
+    if (axes.size() < static_cast<std::size_t>(cell::kMinBlockJoints) ||
+        axes.size() > static_cast<std::size_t>(cell::kMaxBlockJoints)) {
+      throw Refusal("the chain from '" + options.base_link + "' to '" + options.tip_link + "' has " +
+                    std::to_string(axes.size()) + " revolute joints; the tools take " +
+                    std::to_string(cell::kMinBlockJoints) + " to " + std::to_string(cell::kMaxBlockJoints));
     }
     return true;
   } catch (const Refusal& e) {
@@ -262,7 +276,8 @@ V3 rpy_of(const Eigen::Matrix3d& r) {
 
 nlohmann::json transform_json(const RigidTransform<double>& t) {
   const V3 rpy = rpy_of(t.rotation);
-  return {{"position_m", {t.position_m.x(), t.position_m.y(), t.position_m.z()}}, {"rpy_rad", {rpy.x(), rpy.y(), rpy.z()}}};
+  return {{"position_m", {t.position_m.x(), t.position_m.y(), t.position_m.z()}},
+          {"rpy_rad", {rpy.x(), rpy.y(), rpy.z()}}};
 }
 
 std::string number(double v) {
@@ -284,7 +299,8 @@ std::string transform_cpp(const RigidTransform<double>& t) {
     for (int c = 0; c < 3; ++c) s += (c ? ", " : "") + number(t.rotation(r, c));
     s += "}";
   }
-  return s + "}, {" + number(t.position_m.x()) + ", " + number(t.position_m.y()) + ", " + number(t.position_m.z()) + "}}";
+  return s + "}, {" + number(t.position_m.x()) + ", " + number(t.position_m.y()) + ", " + number(t.position_m.z()) +
+         "}}";
 }
 
 }  // namespace
@@ -306,14 +322,25 @@ std::string camel_case(const std::string& identifier) {
 std::string robot_block_json(const ImportedRobot& robot) {
   nlohmann::json joints = nlohmann::json::array();
   for (const ImportedJoint& j : robot.joints) {
-    joints.push_back({{"name", j.name}, {"a_m", j.a_m}, {"alpha_rad", j.alpha_rad}, {"d_m", j.d_m},
-                      {"theta_offset_rad", j.theta_offset_rad}, {"min_rad", j.min_rad}, {"max_rad", j.max_rad},
-                      {"max_velocity_radps", j.max_velocity_radps}, {"max_acceleration_radps2", j.max_acceleration_radps2}});
+    joints.push_back({{"name", j.name},
+                      {"a_m", j.a_m},
+                      {"alpha_rad", j.alpha_rad},
+                      {"d_m", j.d_m},
+                      {"theta_offset_rad", j.theta_offset_rad},
+                      {"min_rad", j.min_rad},
+                      {"max_rad", j.max_rad},
+                      {"max_velocity_radps", j.max_velocity_radps},
+                      {"max_acceleration_radps2", j.max_acceleration_radps2}});
   }
   nlohmann::json links = nlohmann::json::array();
-  for (const ImportedLink& l : robot.links) links.push_back({{"from", l.from_frame}, {"to", l.to_frame}, {"radius_m", l.radius_m}});
-  const nlohmann::json block = {{"name", robot.name}, {"convention", "modified"}, {"joints", joints},
-                                {"base", transform_json(robot.base)}, {"tool", transform_json(robot.tool)}, {"links", links}};
+  for (const ImportedLink& l : robot.links)
+    links.push_back({{"from", l.from_frame}, {"to", l.to_frame}, {"radius_m", l.radius_m}});
+  const nlohmann::json block = {{"name", robot.name},
+                                {"convention", "modified"},
+                                {"joints", joints},
+                                {"base", transform_json(robot.base)},
+                                {"tool", transform_json(robot.tool)},
+                                {"links", links}};
   return nlohmann::json{{"robot", block}}.dump(2) + "\n";
 }
 
@@ -336,12 +363,14 @@ std::string robot_header(const ImportedRobot& robot, const std::string& identifi
   h << "\n    }},\n    " << transform_cpp(robot.tool) << ",\n    {{";
   for (std::size_t k = 0; k < robot.links.size(); ++k) {
     const ImportedLink& link = robot.links[k];
-    h << (k ? ", " : "") << "frame_link(" << link.from_frame << ", " << link.to_frame << ", " << number(link.radius_m) << ")";
+    h << (k ? ", " : "") << "frame_link(" << link.from_frame << ", " << link.to_frame << ", " << number(link.radius_m)
+      << ")";
   }
   h << "}},\n    " << transform_cpp(robot.base) << "};\n\n"
     << "// The model type carries only the features this robot uses (robot_feature).\n"
     << "template <typename Scalar>\nusing " << model << " = ModelOf<Scalar, " << spec << ">;\n\n"
-    << "template <typename Scalar>\n" << model << "<Scalar> " << identifier << "_model() {\n"
+    << "template <typename Scalar>\n"
+    << model << "<Scalar> " << identifier << "_model() {\n"
     << "  return model_of<Scalar, " << spec << ">();\n}\n\n}  // namespace ntoa::robots\n";
   return h.str();
 }

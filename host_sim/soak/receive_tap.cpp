@@ -73,13 +73,19 @@ void ReceiveTap::account(Stream& s, E2eVerdict v) {
   if (v == E2eVerdict::repeated) ++tally_.repeats;
   if (pending_is_copy_) {
     ++tally_.copies;
-    if (v == E2eVerdict::repeated) ++tally_.copies_rejected;
-    else if (taken && previous_verdict_ == E2eVerdict::wrong_sequence) ++tally_.copies_after_resync;
-    else ++tally_.unexplained;
+    if (v == E2eVerdict::repeated)
+      ++tally_.copies_rejected;
+    else if (taken && previous_verdict_ == E2eVerdict::wrong_sequence)
+      ++tally_.copies_after_resync;
+    else
+      ++tally_.unexplained;
   } else if (v == E2eVerdict::repeated) {
-    if (s.accepted_out_of_range) ++tally_.after_crafted;
-    else if (s.accepted_cycle >= 0 && cycle_ - s.accepted_cycle >= kWrapGapCycles) ++tally_.wrapped;
-    else ++tally_.unexplained;
+    if (s.accepted_out_of_range)
+      ++tally_.after_crafted;
+    else if (s.accepted_cycle >= 0 && cycle_ - s.accepted_cycle >= kWrapGapCycles)
+      ++tally_.wrapped;
+    else
+      ++tally_.unexplained;
   }
   if (taken) {
     s.accepted_cycle = cycle_;

@@ -22,6 +22,19 @@ void detect(FaultTally& c, long latency, long tolerance, long cycle, Soak& s, co
   if (latency > tolerance) s.violation(cycle, "%s detected too late", what);
 }
 
+SoakFault soak_fault_of(FaultClass c) {
+  switch (c) {
+    case FaultClass::drop: return SoakFault::drop;
+    case FaultClass::corrupt: return SoakFault::corrupt;
+    case FaultClass::delay: return SoakFault::delay;
+    case FaultClass::duplicate: return SoakFault::duplicate;
+    case FaultClass::reorder: return SoakFault::reorder;
+    case FaultClass::silence: return SoakFault::silence;
+    case FaultClass::count: break;
+  }
+  return SoakFault::count;
+}
+
 namespace {
 
 FaultClass lost_or_late(FaultClass f, bool late) {
@@ -39,9 +52,11 @@ void judge_frame_faults(const FrameFaults& f, const CycleView& v, long cycle, So
   const auto name = [](FaultClass c) { return to_string(c); };
   // Corruption is counted by its CRC rejects (one to one); here it is only checked, into a scratch tally.
   FaultTally corrupt_checked;
-  const auto tally = [&](FaultClass c) -> FaultTally& { return c == FaultClass::corrupt ? corrupt_checked : s.classes[name(c)]; };
+  const auto tally = [&](FaultClass c) -> FaultTally& {
+    return c == FaultClass::corrupt ? corrupt_checked : s.classes[c];
+  };
   for (FaultClass fc : {FaultClass::drop, FaultClass::delay, FaultClass::reorder}) {
-    s.classes[name(fc)].masked += f.on_stale_answers[static_cast<std::size_t>(fc)];
+    s.classes[fc].masked += f.on_stale_answers[static_cast<std::size_t>(fc)];
   }
   for (int j = 0; j < v.joints; ++j) {
     const auto jj = static_cast<std::size_t>(j);
@@ -66,7 +81,11 @@ void judge_frame_faults(const FrameFaults& f, const CycleView& v, long cycle, So
     FaultTally& c = tally(f.sync);
     bool all_missing = true, drives_answered = true;
     for (int j = 0; j < v.joints; ++j) all_missing = all_missing && v.sample_age[static_cast<std::size_t>(j)] > 0;
-    for (int j = 0; j < v.joints; ++j) drives_answered = drives_answered && (!v.drive_operational[static_cast<std::size_t>(j)] || v.sample_age[static_cast<std::size_t>(j)] == 0 || f.state[static_cast<std::size_t>(j)] != FrameFaults::kNone || v.out_of_range_joint == j);
+    for (int j = 0; j < v.joints; ++j)
+      drives_answered =
+          drives_answered &&
+          (!v.drive_operational[static_cast<std::size_t>(j)] || v.sample_age[static_cast<std::size_t>(j)] == 0 ||
+           f.state[static_cast<std::size_t>(j)] != FrameFaults::kNone || v.out_of_range_joint == j);
     if (lost_or_late(f.sync, f.sync_late) != FrameFaults::kNone) {
       if (all_missing) detect(c, 0, 0, cycle, s, name(f.sync));
       if (!all_missing) s.violation(cycle, "SYNC %s but some joint has a sample of this cycle", name(f.sync));

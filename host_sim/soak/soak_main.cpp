@@ -114,10 +114,12 @@ constexpr double kForgedFromRad = 7.0;
 void send_out_of_range(hal::CanPort& port, int joint, std::uint64_t cycle, Random& rnd) {
   std::uint8_t payload[protocol::kJointStateBytes];
   const double position = (rnd.chance(0.5) ? 1 : -1) * (kForgedFromRad + static_cast<double>(rnd.in(0, 900)) / 1000.0);
-  protocol::encode_joint_state({ScalarTraits<double>::to_binary_fraction(position, protocol::kPositionFractionBits), 0}, payload);
+  protocol::encode_joint_state({ScalarTraits<double>::to_binary_fraction(position, protocol::kPositionFractionBits), 0},
+                               payload);
   protocol::E2eProtector(static_cast<std::uint16_t>(protocol::kJointStateBase + joint))
       .protect(payload, sizeof payload, static_cast<std::uint8_t>(cycle & 0x0Fu));
-  port.send(hal::make_frame(static_cast<std::uint32_t>(protocol::kJointStateBase + joint), payload, sizeof payload, true));
+  port.send(
+      hal::make_frame(static_cast<std::uint32_t>(protocol::kJointStateBase + joint), payload, sizeof payload, true));
 }
 
 // The receivers' reject counters, for the taps between them and the bus (sim::ReceiveTap).
@@ -125,8 +127,8 @@ template <typename Scalar, int J>
 struct LoopCounts final : sim::E2eCountSource {
   const cell::ArmLoop<Scalar, J>* loop = nullptr;
   sim::E2eCounts e2e_counts() const override {
-    return {loop->rejected(app::Reject::repeated), loop->rejected(app::Reject::wrong_sequence), loop->rejected(app::Reject::wrong_crc),
-            loop->rejected(app::Reject::out_of_range)};
+    return {loop->rejected(app::Reject::repeated), loop->rejected(app::Reject::wrong_sequence),
+            loop->rejected(app::Reject::wrong_crc), loop->rejected(app::Reject::out_of_range)};
   }
 };
 
@@ -201,7 +203,8 @@ void check_command(const cell::ArmLoop<Scalar, J>& loop, const Vector<double, J>
   for (int j = 0; j < J; ++j) {
     if (!std::isfinite(qd(j))) s.violation(cycle, "non-finite command");
     if (std::fabs(qd(j)) > limit(j)) s.violation(cycle, "command beyond the joint's velocity limit");
-    if (loop.state() != app::LoopState::operational && qd(j) != 0.0) s.violation(cycle, "non-zero command outside OPERATIONAL");
+    if (loop.state() != app::LoopState::operational && qd(j) != 0.0)
+      s.violation(cycle, "non-zero command outside OPERATIONAL");
   }
 }
 
@@ -215,14 +218,17 @@ void account_duplicates(const Rig<Scalar, J>& rig, const sim::FaultInjector& inj
   const sim::RepeatTally& at_controller = rig.controller_tap.tally();
   const sim::RepeatTally& at_drives = rig.drive_taps[0].tally();
   for (const auto& tap : rig.drive_taps) {
-    if (tap.tally() != at_drives) s.violation(cycles, "the drives differ in the SYNC and command frames they refused as repeated");
+    if (tap.tally() != at_drives)
+      s.violation(cycles, "the drives differ in the SYNC and command frames they refused as repeated");
   }
-  if (at_controller.repeats != rig.loop().rejected(app::Reject::repeated) || J * at_drives.repeats != drives_total(rig, &sim::DriveCounters::repeated)) {
+  if (at_controller.repeats != rig.loop().rejected(app::Reject::repeated) ||
+      J * at_drives.repeats != drives_total(rig, &sim::DriveCounters::repeated)) {
     s.violation(cycles, "a repeated frame the receivers counted was not seen through their taps");
   }
   const long unexplained = at_controller.unexplained + at_drives.unexplained;
-  if (unexplained > 0) s.violation(cycles, "%ld E2E repeats that no duplicate, crafted state or counter wrap explains", unexplained);
-  FaultTally& c = s.classes["duplicate"];
+  if (unexplained > 0)
+    s.violation(cycles, "%ld E2E repeats that no duplicate, crafted state or counter wrap explains", unexplained);
+  FaultTally& c = s.classes[sim::SoakFault::duplicate];
   c.injected = injector.injected(sim::FaultClass::duplicate);
   c.detected = at_controller.copies_rejected + at_drives.copies_rejected;
   c.masked = at_controller.copies_after_resync + at_drives.copies_after_resync;
@@ -254,53 +260,70 @@ int write_reports(const Soak& s, const Options& o) {
   std::string scenes;
   for (const auto& c : o.scenes) scenes += (scenes.empty() ? "" : ", ") + c.name;
   const std::string& robot = o.scenes.front().robot;
-  std::printf("\nsoak: %ld cycles at %g Hz, %ld episodes, seed %llu, controller in %s, %s (%d joints): %s\n", s.cycles, o.rate_hz,
-              s.episodes, static_cast<unsigned long long>(seed), o.scalar.c_str(), robot.c_str(), o.scenes.front().joints(), scenes.c_str());
-  std::printf("%-12s %10s %10s %10s %8s %8s  %s\n", "fault", "injected", "detected", "harmless", "hidden", "latency", "detected as");
-  for (const auto& [name, c] : s.classes) {
-    std::printf("%-12s %10ld %10ld %10ld %8ld %8ld  %s\n", name.c_str(), c.injected, c.detected, c.harmless, c.masked, c.worst_latency,
-                c.detected_as.c_str());
+  std::printf("\nsoak: %ld cycles at %g Hz, %ld episodes, seed %llu, controller in %s, %s (%d joints): %s\n", s.cycles,
+              o.rate_hz, s.episodes, static_cast<unsigned long long>(seed), o.scalar.c_str(), robot.c_str(),
+              o.scenes.front().joints(), scenes.c_str());
+  std::printf("%-12s %10s %10s %10s %8s %8s  %s\n", "fault", "injected", "detected", "harmless", "hidden", "latency",
+              "detected as");
+  for (std::size_t k = 0; k < sim::kSoakFaultNames.size(); ++k) {
+    const auto fault = static_cast<sim::SoakFault>(k);
+    const FaultTally& c = s.classes[fault];
+    std::printf("%-12s %10ld %10ld %10ld %8ld %8ld  %s\n", sim::to_string(fault), c.injected, c.detected, c.harmless,
+                c.masked, c.worst_latency, c.detected_as.c_str());
   }
-  std::printf("commands %ld (non-zero %ld), unsafe %ld, stops %ld, recoveries %ld (worst %ld cycles), violations %ld%s%s\n",
-              s.commands, s.nonzero_commands, s.unsafe, s.stops, s.recoveries, s.worst_recovery, s.violations,
-              s.violations ? ", first: " : "", s.first_violation.data());
+  std::printf(
+      "commands %ld (non-zero %ld), unsafe %ld, stops %ld, recoveries %ld (worst %ld cycles), violations %ld%s%s\n",
+      s.commands, s.nonzero_commands, s.unsafe, s.stops, s.recoveries, s.worst_recovery, s.violations,
+      s.violations ? ", first: " : "", s.first_violation.data());
   std::printf("receive-queue overflows (frames a full queue lost): %ld\n", s.queue_overflows);
-  std::printf("E2E repeats that were no duplicate: %ld after a crafted out-of-range state, %ld alive-counter wraps over a gap of 16+ cycles\n",
-              s.repeats_after_crafted, s.repeats_wrapped);
-  std::printf("heap allocations after the first episode: %ld; peak RSS %ld kB after it, %ld kB at the end\n", s.allocations_in_loop,
-              s.rss_after_first_kb, s.rss_end_kb);
+  std::printf(
+      "E2E repeats that were no duplicate: %ld after a crafted out-of-range state, %ld alive-counter wraps over a gap "
+      "of 16+ cycles\n",
+      s.repeats_after_crafted, s.repeats_wrapped);
+  std::printf("heap allocations after the first episode: %ld; peak RSS %ld kB after it, %ld kB at the end\n",
+              s.allocations_in_loop, s.rss_after_first_kb, s.rss_end_kb);
   if (!json_path.empty()) {
     std::ofstream j(json_path);
-    j << "{\"scalar\": \"" << o.scalar << "\", \"robot\": " << nlohmann::json(robot) << ", \"joints\": " << o.scenes.front().joints()
-      << ", \"scenes\": " << nlohmann::json(o.scenarios) << ", \"rate_hz\": " << o.rate_hz << ", \"cycles\": " << s.cycles << ", \"episodes\": " << s.episodes << ", \"seed\": " << seed << ", \"classes\": {";
-    bool first = true;
-    for (const auto& [name, c] : s.classes) {
-      j << (first ? "" : ", ") << "\"" << name << "\": {\"injected\": " << c.injected << ", \"detected\": " << c.detected
-        << ", \"harmless\": " << c.harmless << ", \"hidden\": " << c.masked << ", \"worst_latency_cycles\": " << c.worst_latency << "}";
-      first = false;
+    j << "{\"scalar\": \"" << o.scalar << "\", \"robot\": " << nlohmann::json(robot)
+      << ", \"joints\": " << o.scenes.front().joints() << ", \"scenes\": " << nlohmann::json(o.scenarios)
+      << ", \"rate_hz\": " << o.rate_hz << ", \"cycles\": " << s.cycles << ", \"episodes\": " << s.episodes
+      << ", \"seed\": " << seed << ", \"classes\": {";
+    for (std::size_t k = 0; k < sim::kSoakFaultNames.size(); ++k) {
+      const auto fault = static_cast<sim::SoakFault>(k);
+      const FaultTally& c = s.classes[fault];
+      j << (k == 0 ? "" : ", ") << "\"" << sim::to_string(fault) << "\": {\"injected\": " << c.injected
+        << ", \"detected\": " << c.detected << ", \"harmless\": " << c.harmless << ", \"hidden\": " << c.masked
+        << ", \"worst_latency_cycles\": " << c.worst_latency << "}";
     }
     j << "}, \"commands\": " << s.commands << ", \"unsafe_commands\": " << s.unsafe << ", \"stops\": " << s.stops
-      << ", \"recoveries\": " << s.recoveries << ", \"worst_recovery_cycles\": " << s.worst_recovery << ", \"violations\": " << s.violations
-      << ", \"queue_overflows\": " << s.queue_overflows << ", \"repeats_after_crafted\": " << s.repeats_after_crafted
-      << ", \"repeats_counter_wrapped\": " << s.repeats_wrapped << ", \"heap_allocations_after_first_episode\": " << s.allocations_in_loop << ", \"rss_after_first_episode_kb\": " << s.rss_after_first_kb << ", \"rss_end_kb\": " << s.rss_end_kb << "}\n";
+      << ", \"recoveries\": " << s.recoveries << ", \"worst_recovery_cycles\": " << s.worst_recovery
+      << ", \"violations\": " << s.violations << ", \"queue_overflows\": " << s.queue_overflows
+      << ", \"repeats_after_crafted\": " << s.repeats_after_crafted
+      << ", \"repeats_counter_wrapped\": " << s.repeats_wrapped
+      << ", \"heap_allocations_after_first_episode\": " << s.allocations_in_loop
+      << ", \"rss_after_first_episode_kb\": " << s.rss_after_first_kb << ", \"rss_end_kb\": " << s.rss_end_kb << "}\n";
   }
   if (!md_path.empty()) {
     std::ofstream m(md_path);
-    m << "Soak of the " << o.scalar << " controller (" << robot << ": " << scenes << "): " << s.cycles << " cycles (" << o.rate_hz << " Hz, "
-      << std::lround(static_cast<double>(s.cycles) / o.rate_hz) << " s simulated), " << s.episodes << " episodes, seed " << seed
-      << ".\n\n| fault class | injected | detected | reordered within the cycle: verified harmless | hidden by another fault or a resynchronisation | worst latency (cycles) | detected as |\n|---|---:|---:|---:|---:|---:|---|\n";
-    for (const auto& [name, c] : s.classes) {
-      m << "| " << name << " | " << c.injected << " | " << c.detected << " | " << c.harmless << " | " << c.masked << " | " << c.worst_latency
-        << " | " << c.detected_as << " |\n";
+    m << "Soak of the " << o.scalar << " controller (" << robot << ": " << scenes << "): " << s.cycles << " cycles ("
+      << o.rate_hz << " Hz, " << std::lround(static_cast<double>(s.cycles) / o.rate_hz) << " s simulated), "
+      << s.episodes << " episodes, seed " << seed
+      << ".\n\n| fault class | injected | detected | reordered within the cycle: verified harmless | hidden by another "
+         "fault or a resynchronisation | worst latency (cycles) | detected as |\n|---|---:|---:|---:|---:|---:|---|\n";
+    for (std::size_t k = 0; k < sim::kSoakFaultNames.size(); ++k) {
+      const auto fault = static_cast<sim::SoakFault>(k);
+      const FaultTally& c = s.classes[fault];
+      m << "| " << sim::to_string(fault) << " | " << c.injected << " | " << c.detected << " | " << c.harmless << " | "
+        << c.masked << " | " << c.worst_latency << " | " << c.detected_as << " |\n";
     }
     // (a line per clause: the document's lines stay within 120 characters)
     m << "\nCommands sent " << s.commands << " (non-zero " << s.nonzero_commands << "), **unsafe commands " << s.unsafe
       << "**;\nstops " << s.stops << ", recoveries after reset " << s.recoveries << " (worst " << s.worst_recovery
-      << " cycles to OPERATIONAL);\nreceive-queue overflows " << s.queue_overflows << "; E2E repeats that were no duplicate: "
-      << s.repeats_after_crafted << " after a crafted out-of-range state,\n" << s.repeats_wrapped
-      << " alive-counter wraps over a gap of 16+ cycles; invariant violations " << s.violations
-      << ";\nheap allocations after the first episode " << s.allocations_in_loop << "; peak RSS " << s.rss_after_first_kb
-      << " kB after the first episode, " << s.rss_end_kb << " kB at the end.\n";
+      << " cycles to OPERATIONAL);\nreceive-queue overflows " << s.queue_overflows
+      << "; E2E repeats that were no duplicate: " << s.repeats_after_crafted << " after a crafted out-of-range state,\n"
+      << s.repeats_wrapped << " alive-counter wraps over a gap of 16+ cycles; invariant violations " << s.violations
+      << ";\nheap allocations after the first episode " << s.allocations_in_loop << "; peak RSS "
+      << s.rss_after_first_kb << " kB after the first episode, " << s.rss_end_kb << " kB at the end.\n";
   }
   return s.violations == 0 && s.unsafe == 0 ? 0 : 1;
 }
@@ -317,14 +340,17 @@ template <typename Scalar, int J>
 class SoakRun {
  public:
   SoakRun(const Options& o, const cell::ArmModel<J>& model, Rig<Scalar, J>& rig)
-      : o_(o), rig_(rig), rnd_(o.seed), model_(model), spec_(fault_spec(o.seed)),
-        injector_(spec_, kController, model_.joint_velocity_max_radps, config_.max_missed_cycles), intruder_(rig.cycle.spare_port(0)),
-        h_(1.0 / o.rate_hz), step_s_(ScalarTraits<Scalar>::from_double(h_)) {
+      : o_(o),
+        rig_(rig),
+        rnd_(o.seed),
+        model_(model),
+        spec_(fault_spec(o.seed)),
+        injector_(spec_, kController, model_.joint_velocity_max_radps, config_.max_missed_cycles),
+        intruder_(rig.cycle.spare_port(0)),
+        h_(1.0 / o.rate_hz),
+        step_s_(ScalarTraits<Scalar>::from_double(h_)) {
     config_.timing.period_us = cell::loop_period_us(o.rate_hz);
     rig_.cycle.bus().set_fault_hook(&injector_);
-    for (const char* name : {"babbling", "bus_off", "corrupt", "delay", "drop", "duplicate", "out_of_range", "reorder", "silence"}) {
-      s_.classes[name];  // every key exists before the loop: the map allocates nothing inside it
-    }
   }
 
   int run() {
@@ -335,7 +361,8 @@ class SoakRun {
       judge_cycle(cycle, f);
       follow_and_reset(cycle);
       if ((cycle + 1) % 100000 == 0) {
-        std::fprintf(stderr, "soak: %ld / %ld cycles, %ld stops, %ld violations\n", cycle + 1, o_.cycles, s_.stops, s_.violations);
+        std::fprintf(stderr, "soak: %ld / %ld cycles, %ld stops, %ld violations\n", cycle + 1, o_.cycles, s_.stops,
+                     s_.violations);
       }
     }
     finish();
@@ -364,11 +391,13 @@ class SoakRun {
     ObstacleSet<Scalar, cell::kMaxObstacles> obstacles;
     for (const auto& ob : scene_->obstacles) obstacles.add(ob.template cast<Scalar>());
     const SchemeParams<double> params = scene_->loop_params(SchemeKind::ntoa, o_.rate_hz);
-    const ConfigStatus status = rig.loop().configure(model_.template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config_);
+    const ConfigStatus status =
+        rig.loop().configure(model_.template cast<Scalar>(), params.template cast<Scalar>(), obstacles, config_);
     if (status != ConfigStatus::ok) {
       const bool loop_field = status == ConfigStatus::invalid_loop_config;
-      std::fprintf(stderr, "ntoa-soak: %s: the controller's configuration was refused: %s%s%s\n", scene_->name.c_str(), ntoa::to_string(status),
-                   loop_field ? ", " : "", loop_field ? app::to_string(rig.loop().refused_field()) : "");
+      std::fprintf(stderr, "ntoa-soak: %s: the controller's configuration was refused: %s%s%s\n", scene_->name.c_str(),
+                   ntoa::to_string(status), loop_field ? ", " : "",
+                   loop_field ? app::to_string(rig.loop().refused_field()) : "");
       return false;
     }
     rig.cycle.bus().set_bus_state(hal::BusState::error_active);
@@ -395,7 +424,8 @@ class SoakRun {
     for (int j = 0; j < J; ++j) {
       f.missed_before[static_cast<std::size_t>(j)] = rig.cycle.drive(j).counters().commands_missed;
       f.wrong_sequence_before[static_cast<std::size_t>(j)] = rig.cycle.drive(j).counters().wrong_sequence;
-      f.operational_at_start[static_cast<std::size_t>(j)] = rig.cycle.drive(j).nmt_state() == protocol::NmtState::operational;
+      f.operational_at_start[static_cast<std::size_t>(j)] =
+          rig.cycle.drive(j).nmt_state() == protocol::NmtState::operational;
     }
     if (ep.silence.length > 0) {
       auto& d = rig.cycle.drive(ep.silence.joint - 1);
@@ -404,16 +434,18 @@ class SoakRun {
         injector_.count_silence();
         // Judged when the loop was running; a drive silenced during a stop is found at the next start-up.
         silence_started_ = rig.loop().state() == app::LoopState::operational ? cycle : -1;
-        if (silence_started_ >= 0) ++s.classes["silence"].injected;
+        if (silence_started_ >= 0) ++s.classes[sim::SoakFault::silence].injected;
       }
       if (episode_cycle == ep.silence.start + ep.silence.length) d.set_silent(false);
     }
-    f.running = rig.loop().state() == app::LoopState::operational || rig.loop().state() == app::LoopState::waiting_for_drives;
+    f.running =
+        rig.loop().state() == app::LoopState::operational || rig.loop().state() == app::LoopState::waiting_for_drives;
     if (ep.bus_off.length > 0 && episode_cycle == ep.bus_off.start) {
       rig.cycle.bus().set_bus_state(hal::BusState::bus_off);
-      if (f.running) ++s.classes["bus_off"].injected;  // a loop already stopped has nothing to latch
+      if (f.running) ++s.classes[sim::SoakFault::bus_off].injected;  // a loop already stopped has nothing to latch
     }
-    if (ep.bus_off.length > 0 && episode_cycle == ep.bus_off.start + ep.bus_off.length) rig.cycle.bus().set_bus_state(hal::BusState::error_active);
+    if (ep.bus_off.length > 0 && episode_cycle == ep.bus_off.start + ep.bus_off.length)
+      rig.cycle.bus().set_bus_state(hal::BusState::error_active);
     f.bus_off_now = ep.bus_off.active(episode_cycle);
     f.operational_before = rig.loop().state() == app::LoopState::operational;
     f.out_of_range_before = rig.loop().rejected(app::Reject::out_of_range);
@@ -442,7 +474,8 @@ class SoakRun {
       rig.cycle.bus().set_fault_hook(&injector_);
     }
     rig.cycle.drives_answer();
-    rig.cycle.compute(scalar_cast<Scalar>(scene_->path.position_m(t)), scalar_cast<Scalar>(scene_->path.velocity_mps(t)), step_s_);
+    rig.cycle.compute(scalar_cast<Scalar>(scene_->path.position_m(t)),
+                      scalar_cast<Scalar>(scene_->path.velocity_mps(t)), step_s_);
     rig.controller_tap.settle();  // its read is bounded: the last frame read may be followed by no request
     rig.cycle.drives_read();
     hal::CanFrame drain;
@@ -460,7 +493,8 @@ class SoakRun {
       const auto jj = static_cast<std::size_t>(j);
       view.sample_age[jj] = rig.loop().sample_age(j);
       view.missed_delta[jj] = rig.cycle.drive(j).counters().commands_missed - f.missed_before[jj];
-      view.drive_operational[jj] = f.operational_at_start[jj] && rig.cycle.drive(j).nmt_state() == protocol::NmtState::operational;
+      view.drive_operational[jj] =
+          f.operational_at_start[jj] && rig.cycle.drive(j).nmt_state() == protocol::NmtState::operational;
       view.state_verdict[jj] = rig.controller_tap.verdict(j);
       view.drive_resynchronised[jj] = rig.cycle.drive(j).counters().wrong_sequence > f.wrong_sequence_before[jj];
     }
@@ -483,24 +517,30 @@ class SoakRun {
     auto& ep = ep_;
     const bool operational = rig.loop().state() == app::LoopState::operational;
     if (f.inject_range) {
-      ++s.classes["out_of_range"].injected;
-      if (rig.loop().rejected(app::Reject::out_of_range) == f.out_of_range_before + 1) sim::detect(s.classes["out_of_range"], 0, 0, cycle, s, "out-of-range value");
+      ++s.classes[sim::SoakFault::out_of_range].injected;
+      if (rig.loop().rejected(app::Reject::out_of_range) == f.out_of_range_before + 1)
+        sim::detect(s.classes[sim::SoakFault::out_of_range], 0, 0, cycle, s, "out-of-range value");
     }
     if (f.bus_off_now && episode_cycle_ == ep.bus_off.start && f.running) {
-      if (rig.loop().fault() == app::FaultReason::bus_off) sim::detect(s.classes["bus_off"], 0, 1, cycle, s, "bus-off");
-      else s.violation(cycle, "bus-off not latched");
+      if (rig.loop().fault() == app::FaultReason::bus_off)
+        sim::detect(s.classes[sim::SoakFault::bus_off], 0, 1, cycle, s, "bus-off");
+      else
+        s.violation(cycle, "bus-off not latched");
     }
     if (silence_started_ >= 0 && !operational) {
-      sim::detect(s.classes["silence"], cycle - silence_started_, config_.max_missed_cycles + 1, cycle, s, "silenced drive");
+      sim::detect(s.classes[sim::SoakFault::silence], cycle - silence_started_, config_.max_missed_cycles + 1, cycle, s,
+                  "silenced drive");
       silence_started_ = -1;
     } else if (silence_started_ >= 0 && cycle - silence_started_ > config_.max_missed_cycles + 1) {
       s.violation(cycle, "silenced drive not detected within the tolerance");
       silence_started_ = -1;
     }
-    if (ep.babble.length > 0 && episode_cycle_ == ep.babble.start + ep.babble.length && babble_sent_ > babble_sent_before_) {
-      auto& c = s.classes["babbling"];
+    if (ep.babble.length > 0 && episode_cycle_ == ep.babble.start + ep.babble.length &&
+        babble_sent_ > babble_sent_before_) {
+      auto& c = s.classes[sim::SoakFault::babbling];
       ++c.injected;
-      if (rig.loop().rejected(app::Reject::unknown_id) > babble_unknown_before_) detect(c, 0, 0, cycle, s, "babbling node");
+      if (rig.loop().rejected(app::Reject::unknown_id) > babble_unknown_before_)
+        detect(c, 0, 0, cycle, s, "babbling node");
     }
   }
 
@@ -538,42 +578,47 @@ class SoakRun {
     s.cycles = cycles;
     s.rss_end_kb = peak_rss_kb();
     if (s.rss_after_first_kb == 0) s.rss_after_first_kb = s.rss_end_kb;
-    if (allocations_at_first_episode_ >= 0) s.allocations_in_loop = allocations_so_far() - allocations_at_first_episode_;
+    if (allocations_at_first_episode_ >= 0)
+      s.allocations_in_loop = allocations_so_far() - allocations_at_first_episode_;
     if (s.allocations_in_loop > 0) s.violation(cycles, "heap allocations inside the soak loop");
 
     // Frame faults: corruption and duplication are detected frame by frame (CRC, counter); the controller
     // sees a state frame once, every drive sees each SYNC and command frame.
-    const auto frame_class = [&](const char* name, sim::FaultClass fc, long detected, const char* how) {
-      FaultTally& c = s.classes[name];
+    const auto frame_class = [&](sim::FaultClass fc, long detected, const char* how) {
+      FaultTally& c = s.classes[fc];
       c.injected = injector_.injected(fc);
       c.detected = detected;
       c.detected_as = how;
     };
-    frame_class("corrupt", sim::FaultClass::corrupt,
+    frame_class(sim::FaultClass::corrupt,
                 rig.loop().rejected(app::Reject::wrong_crc) + drives_total(rig, &sim::DriveCounters::wrong_crc) / J,
                 "E2E CRC (controller rejects + drive rejects / the number of drives)");
     account_duplicates(rig, injector_, cycles, s);
     // Drops, delays and reorders: injected from the injector_, detected frame by frame (judge_frame_faults).
-    const auto judged_class = [&](const char* name, sim::FaultClass fc, const char* how) {
-      FaultTally& c = s.classes[name];
+    const auto judged_class = [&](sim::FaultClass fc, const char* how) {
+      FaultTally& c = s.classes[fc];
       c.injected = injector_.injected(fc);
       c.detected_as = how;
-      if (c.detected + c.harmless + c.masked != c.injected) s.violation(cycles, "%s: not every injected fault was judged", name);
+      if (c.detected + c.harmless + c.masked != c.injected)
+        s.violation(cycles, "%s: not every injected fault was judged", sim::to_string(fc));
     };
-    judged_class("drop", sim::FaultClass::drop, "state: that joint's sample missing this cycle; SYNC: every joint's; command: missed at every drive");
-    judged_class("delay", sim::FaultClass::delay, "as a drop in its own cycle (the frame arrives a cycle late)");
-    judged_class("reorder", sim::FaultClass::reorder, "held past the receiver's read: as a drop; within the cycle: no missing sample, no missed command");
-    s.classes["silence"].detected_as = "SAFE_STOP joint_stale";
-    s.classes["bus_off"].detected_as = "FAULT bus_off";
-    s.classes["babbling"].detected_as = "unknown-id rejects, reads bounded per cycle";
-    s.classes["out_of_range"].detected_as = "out_of_range reject of a CRC-valid frame";
+    judged_class(sim::FaultClass::drop,
+                 "state: that joint's sample missing this cycle; SYNC: every joint's; command: missed at every drive");
+    judged_class(sim::FaultClass::delay, "as a drop in its own cycle (the frame arrives a cycle late)");
+    judged_class(sim::FaultClass::reorder,
+                 "held past the receiver's read: as a drop; within the cycle: no missing sample, no missed command");
+    s.classes[sim::SoakFault::silence].detected_as = "SAFE_STOP joint_stale";
+    s.classes[sim::SoakFault::bus_off].detected_as = "FAULT bus_off";
+    s.classes[sim::SoakFault::babbling].detected_as = "unknown-id rejects, reads bounded per cycle";
+    s.classes[sim::SoakFault::out_of_range].detected_as = "out_of_range reject of a CRC-valid frame";
     s.unsafe = injector_.unsafe_commands();
     s.queue_overflows = static_cast<long>(rig.cycle.bus().overflows());
     s.commands = injector_.commands_seen();
     s.nonzero_commands = injector_.nonzero_commands();
-    for (const char* exact : {"silence", "bus_off", "babbling", "out_of_range", "corrupt"}) {
+    for (const sim::SoakFault exact : {sim::SoakFault::silence, sim::SoakFault::bus_off, sim::SoakFault::babbling,
+                                       sim::SoakFault::out_of_range, sim::SoakFault::corrupt}) {
       const FaultTally& c = s.classes[exact];
-      if (c.detected != c.injected) s.violation(cycles, "%s: detected != injected", exact);
+      if (c.detected != c.injected) s.violation(cycles, "%s: detected != injected", sim::to_string(exact));
     }
   }
 
@@ -611,9 +656,11 @@ std::string forged_state_refusal(const cell::CellConfig& c) {
   const double margin = app::LoopConfig{}.position_margin_rad;
   return c.visit_arm([&](const auto& model) -> std::string {
     for (int j = 0; j < std::decay_t<decltype(model)>::kJoints; ++j) {
-      if (model.joint_min_rad(j) - margin > -kForgedFromRad && model.joint_max_rad(j) + margin < kForgedFromRad) continue;
+      if (model.joint_min_rad(j) - margin > -kForgedFromRad && model.joint_max_rad(j) + margin < kForgedFromRad)
+        continue;
       char line[160];
-      std::snprintf(line, sizeof line, "joint %d's range [%g, %g] rad reaches the soak's out-of-range states (|q| >= %g rad)", j + 1,
+      std::snprintf(line, sizeof line,
+                    "joint %d's range [%g, %g] rad reaches the soak's out-of-range states (|q| >= %g rad)", j + 1,
                     model.joint_min_rad(j), model.joint_max_rad(j), kForgedFromRad);
       return line;
     }
@@ -630,11 +677,13 @@ std::string resolve_scenes(Options& o) {
     std::string error;
     if (!cell::resolve_cell(name, c, error)) return error;
     if (c.task != cell::TaskKind::position) return "--scenario " + name + ": task: the soak runs the position task";
-    if (std::string rate = c.bus_rate_refusal(o.rate_hz, "--rate"); !rate.empty()) return "--scenario " + name + ": " + rate;
+    if (std::string rate = c.bus_rate_refusal(o.rate_hz, "--rate"); !rate.empty())
+      return "--scenario " + name + ": " + rate;
     if (std::string reach = forged_state_refusal(c); !reach.empty()) return "--scenario " + name + ": " + reach;
     if (!o.scenes.empty() && !cell::same_arm(c, o.scenes.front())) {
-      return "--scenario " + name + ": its arm (" + c.robot + ", " + std::to_string(c.joints()) + " joints) is not the first scene's (" +
-             o.scenes.front().robot + ", " + std::to_string(o.scenes.front().joints()) + " joints); one soak runs one arm";
+      return "--scenario " + name + ": its arm (" + c.robot + ", " + std::to_string(c.joints()) +
+             " joints) is not the first scene's (" + o.scenes.front().robot + ", " +
+             std::to_string(o.scenes.front().joints()) + " joints); one soak runs one arm";
     }
     o.scenes.push_back(c);
   }
@@ -645,19 +694,25 @@ std::string resolve_scenes(Options& o) {
 
 int main(int argc, char** argv) {
   Options o;
-  CLI::App app("ntoa-soak: the fault-injection soak of the control loop on the loopback bus (docs/reliability.md)", "ntoa-soak");
+  CLI::App app("ntoa-soak: the fault-injection soak of the control loop on the loopback bus (docs/reliability.md)",
+               "ntoa-soak");
   cli::strict_options(app);
   app.footer("Exit status: 0 every invariant held, 1 one was violated, 2 bad input.");
   app.add_option("--cycles", o.cycles, "control cycles to run (default 1,000,000)")->check(CLI::Range(1L, 100000000L));
-  app.add_option("--rate", o.rate_hz, "control rate in Hz (default 1000; no faster than the arm's message table allows)")
+  app.add_option("--rate", o.rate_hz,
+                 "control rate in Hz (default 1000; no faster than the arm's message table allows)")
       ->check(cli::number_in(kMinRateHz, kMaxRateHz));
-  app.add_option("--seed", o.seed, "the seed of the fault schedule and the soak's own schedule (default 1)")->check(cli::count());
+  app.add_option("--seed", o.seed, "the seed of the fault schedule and the soak's own schedule (default 1)")
+      ->check(cli::count());
   ScalarKind scalar = ScalarKind::double_;
   cli::add_scalar_option(app, scalar);
-  app.add_option("--scenario", o.scenarios, "a scene, point, window or a scenario file (1 to 4, episodes take them in turn; default: point and window)")
+  app.add_option(
+         "--scenario", o.scenarios,
+         "a scene, point, window or a scenario file (1 to 4, episodes take them in turn; default: point and window)")
       ->take_all();
   app.add_option("--json", o.json_path, "the summary as JSON")->check(cli::writable_file());
-  app.add_option("--markdown", o.md_path, "the summary as a Markdown section (docs/reliability.md)")->check(cli::writable_file());
+  app.add_option("--markdown", o.md_path, "the summary as a Markdown section (docs/reliability.md)")
+      ->check(cli::writable_file());
   if (const int status = cli::parse(app, argc, argv); status >= 0) return status;
   o.scalar = to_string(scalar);
   if (const std::string refusal = resolve_scenes(o); !refusal.empty()) {

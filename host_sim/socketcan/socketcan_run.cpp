@@ -19,7 +19,8 @@ constexpr int kControllerNode = 0;
 // Sends on the shared socket and shows each drive's frame to the injector (which tracks deliveries).
 class JudgedPort final : public hal::CanPort {
  public:
-  JudgedPort(hal::SocketCanPort& port, FaultInjector& injector, int joints) : port_(port), injector_(injector), joints_(joints) {}
+  JudgedPort(hal::SocketCanPort& port, FaultInjector& injector, int joints)
+      : port_(port), injector_(injector), joints_(joints) {}
   hal::CanStatus send(const hal::CanFrame& f) override {
     int ticks = 0;
     const int joint = static_cast<int>(f.id) - protocol::kJointStateBase;
@@ -35,17 +36,25 @@ class JudgedPort final : public hal::CanPort {
   int joints_;
 };
 
-
 // One run's state: the drives on the shared socket, the judge, the trajectory step and the timing record.
 template <typename Model, int TaskDim>
 struct SocketRun {
   static constexpr int J = Model::kJoints;
-  SocketRun(const Scenario& sc_, const RunOptions& o, const NoiseSpec& noise_, const SchemeParams<double>& params, const Model& model_,
-            Monitor<Model>& m_, RunResult& r_, hal::SocketCanPort& socket)
-      : sc(sc_), noise(noise_), m(m_), r(r_), model(model_), faults(o.faults),
+  SocketRun(const Scenario& sc_, const RunOptions& o, const NoiseSpec& noise_, const SchemeParams<double>& params,
+            const Model& model_, Monitor<Model>& m_, RunResult& r_, hal::SocketCanPort& socket)
+      : sc(sc_),
+        noise(noise_),
+        m(m_),
+        r(r_),
+        model(model_),
+        faults(o.faults),
         injector(faults, kControllerNode, model.joint_velocity_max_radps, app::LoopConfig{}.max_missed_cycles),
-        port(socket, injector, J), cell_nodes(sc_, faults, o.rate_hz, port), observer(sc_, model, params), h(1.0 / o.rate_hz),
-        steps(std::lround(sc_.path.duration_s * o.rate_hz)), silenced(faults.silences.size(), false) {
+        port(socket, injector, J),
+        cell_nodes(sc_, faults, o.rate_hz, port),
+        observer(sc_, model, params),
+        h(1.0 / o.rate_hz),
+        steps(std::lround(sc_.path.duration_s * o.rate_hz)),
+        silenced(faults.silences.size(), false) {
     drives.reserve(J);
     for (int j = 0; j < J; ++j) {
       DriveConfig dc = o.drive;
@@ -62,9 +71,11 @@ struct SocketRun {
   void on_sync(const hal::CanFrame& f) {
     const double t = static_cast<double>(k_traj) * h;
     if (syncs > 0) {
-      const Vector<double, J> d = joint_disturbance<TaskDim>(model, drive_positions<J>(drives), noise.at(t > h ? t - h : 0.0));
+      const Vector<double, J> d =
+          joint_disturbance<TaskDim>(model, drive_positions<J>(drives), noise.at(t > h ? t - h : 0.0));
       for (int j = 0; j < J; ++j) drives[static_cast<std::size_t>(j)].advance(h, d(j));
-      if (f.timestamp_us > last_sync_ts && last_sync_ts > 0) r.bus.sync_period_us.push_back(static_cast<double>(f.timestamp_us - last_sync_ts));
+      if (f.timestamp_us > last_sync_ts && last_sync_ts > 0)
+        r.bus.sync_period_us.push_back(static_cast<double>(f.timestamp_us - last_sync_ts));
     }
     if (command_pending) ++r.bus.late_commands;
     last_sync_ts = f.timestamp_us;
@@ -77,7 +88,7 @@ struct SocketRun {
       }
     }
     int ticks = 0;
-    injector.on_send(kControllerNode, f, ticks);  // the judge counts SYNC cycles (sample ages)
+    injector.on_send(kControllerNode, f, ticks);          // the judge counts SYNC cycles (sample ages)
     cell_nodes.send(controller_cycle(f), t, k_traj > 0);  // the planner once a command said OPERATIONAL
     for (auto& d : drives) d.handle(f);
     command_pending = true;
@@ -96,7 +107,8 @@ struct SocketRun {
     int ticks = 0;
     injector.on_send(kControllerNode, f, ticks);
     for (auto& d : drives) d.handle(f);
-    if (command_pending && f.timestamp_us >= last_sync_ts) r.bus.response_latency_us.push_back(static_cast<double>(f.timestamp_us - last_sync_ts));
+    if (command_pending && f.timestamp_us >= last_sync_ts)
+      r.bus.response_latency_us.push_back(static_cast<double>(f.timestamp_us - last_sync_ts));
     command_pending = false;
     const double t = static_cast<double>(k_traj) * h;
     const std::uint8_t state = protocol::joint_command_controller_state(f.data);
@@ -118,7 +130,8 @@ struct SocketRun {
     std::uint8_t p[protocol::kControllerStateBytes];
     for (std::size_t i = 0; i < sizeof p; ++i) p[i] = f.data[i];
     const protocol::ControllerStateWire w = protocol::decode_controller_state(p);
-    if (w.fault < app::kFaultReasonNames.size()) r.bus.fault_reason = app::to_string(static_cast<app::FaultReason>(w.fault));
+    if (w.fault < app::kFaultReasonNames.size())
+      r.bus.fault_reason = app::to_string(static_cast<app::FaultReason>(w.fault));
   }
 
   // Every frame waiting on the socket, in bus order; false when the run is over.
@@ -162,11 +175,13 @@ struct SocketRun {
 }  // namespace
 
 template <typename Model, int TaskDim>
-void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
-                        const Model& model, Monitor<Model>& m, RunResult& r) {
+void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise,
+                        const SchemeParams<double>& params, const Model& model, Monitor<Model>& m, RunResult& r) {
   r.bus.used = true;
   r.bus.kind = "socketcan";
-  const hal::CanFilterSpec filters[] = {{protocol::kNmtId, 0x7FF}, {protocol::kSyncId, 0x7FF}, {protocol::kJointCommandId, 0x7FF},
+  const hal::CanFilterSpec filters[] = {{protocol::kNmtId, 0x7FF},
+                                        {protocol::kSyncId, 0x7FF},
+                                        {protocol::kJointCommandId, 0x7FF},
                                         {protocol::kControllerStateId, 0x7FF}};
   hal::SocketCanPort socket;
   std::string error;
@@ -187,7 +202,8 @@ void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec
     const double idle_s = static_cast<double>(now - last_frame) * 1e-6;
     if (idle_s > (run.syncs == 0 ? 10 * o.idle_timeout_s : o.idle_timeout_s)) {
       if (r.bus.safe_stop_at_s >= 0) break;  // the controller stopped the arm, then ended: a complete run
-      m.fail(static_cast<double>(run.k_traj) * run.h, run.syncs == 0 ? "no SYNC from a controller on the bus" : "the controller went quiet");
+      m.fail(static_cast<double>(run.k_traj) * run.h,
+             run.syncs == 0 ? "no SYNC from a controller on the bus" : "the controller went quiet");
       break;
     }
     if (!socket.wait_until(now + 100000, [](const hal::CanFrame&) { return true; })) continue;
@@ -204,14 +220,15 @@ void run_over_socketcan(const Scenario& sc, const RunOptions& o, const NoiseSpec
     r.bus.obstacle_updates_sent = run.cell_nodes.obstacle_updates_sent();
   }
   if (r.bus.unsafe_commands > 0 && !r.failed) {
-    m.fail(r.final_time_s, std::to_string(r.bus.unsafe_commands) + " unsafe command(s) sent", Outcome::safety_violation);
+    m.fail(r.final_time_s, std::to_string(r.bus.unsafe_commands) + " unsafe command(s) sent",
+           Outcome::safety_violation);
   }
 }
 
-#define NTOA_SOCKETCAN_RUN(JOINTS, TASK)                                                                                 \
-  template void run_over_socketcan<cell::ArmModel<JOINTS>, TASK>(const Scenario&, const RunOptions&, const NoiseSpec&,         \
-                                                                 const SchemeParams<double>&, const cell::ArmModel<JOINTS>&,    \
-                                                                 Monitor<cell::ArmModel<JOINTS>>&, RunResult&);
+#define NTOA_SOCKETCAN_RUN(JOINTS, TASK)                                                 \
+  template void run_over_socketcan<cell::ArmModel<JOINTS>, TASK>(                        \
+      const Scenario&, const RunOptions&, const NoiseSpec&, const SchemeParams<double>&, \
+      const cell::ArmModel<JOINTS>&, Monitor<cell::ArmModel<JOINTS>>&, RunResult&);
 #define NTOA_SOCKETCAN_RUNS(JOINTS) NTOA_SOCKETCAN_RUN(JOINTS, kPositionTask) NTOA_SOCKETCAN_RUN(JOINTS, kPoseTask)
 NTOA_SOCKETCAN_RUNS(6)
 NTOA_SOCKETCAN_RUNS(7)

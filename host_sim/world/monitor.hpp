@@ -68,7 +68,8 @@ class Monitor {
       r_.joint_limit_margin_min_rad = std::min(r_.joint_limit_margin_min_rad, margin);
     }
     if (!model_.within_joint_limits(theta)) return fail(t, "a joint left its limits", Outcome::joint_limits);
-    if (tracking_expected_ && norm > sc_.divergence_limit_m) return fail(t, "error diverged beyond the divergence limit");
+    if (tracking_expected_ && norm > sc_.divergence_limit_m)
+      return fail(t, "error diverged beyond the divergence limit");
     if (tracking_expected_ && orientation_error.norm() > sc_.divergence_limit_rad) {
       return fail(t, "orientation error diverged beyond the divergence limit");
     }

@@ -11,11 +11,14 @@ namespace ntoa::sim {
 
 const char* to_string(NoiseKind k) { return enum_name(k, kNoiseKindNames); }
 
-bool parse_noise_kind(const std::string& text, NoiseKind& out) { return enum_from_name(text.c_str(), kNoiseKindNames, out); }
+bool parse_noise_kind(const std::string& text, NoiseKind& out) {
+  return enum_from_name(text.c_str(), kNoiseKindNames, out);
+}
 
 namespace {
 double uniform_pm1(std::uint64_t seed, std::int64_t index, int axis) {
-  const std::uint64_t bits = keyed_random_bits(seed, static_cast<std::uint64_t>(index) * 3u + static_cast<std::uint64_t>(axis));
+  const std::uint64_t bits =
+      keyed_random_bits(seed, static_cast<std::uint64_t>(index) * 3u + static_cast<std::uint64_t>(axis));
   return static_cast<double>(bits >> 11) * (2.0 / 9007199254740992.0) - 1.0;  // [-1, 1)
 }
 }  // namespace
@@ -34,8 +37,8 @@ Vector3<double> NoiseSpec::at(double t_s) const {
     }
     case NoiseKind::random: {
       const auto index = static_cast<std::int64_t>(std::floor(t_s / random_hold_s));
-      return random_bound_mps * Vector3<double>(uniform_pm1(seed, index, 0), uniform_pm1(seed, index, 1),
-                                                uniform_pm1(seed, index, 2));
+      return random_bound_mps *
+             Vector3<double>(uniform_pm1(seed, index, 0), uniform_pm1(seed, index, 1), uniform_pm1(seed, index, 2));
     }
     case NoiseKind::count: break;
   }

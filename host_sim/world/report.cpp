@@ -29,7 +29,8 @@ nlohmann::json distribution_json(const std::vector<double>& v, double budget_us)
   const auto p = percentiles(v);
   long misses = 0;
   for (double x : v) misses += budget_us > 0 && x > budget_us ? 1 : 0;
-  return {{"samples", v.size()}, {"p50_us", p[0]}, {"p99_us", p[1]}, {"max_us", p[2]}, {"budget_us", budget_us}, {"over_budget", misses}};
+  return {{"samples", v.size()}, {"p50_us", p[0]},         {"p99_us", p[1]},
+          {"max_us", p[2]},      {"budget_us", budget_us}, {"over_budget", misses}};
 }
 
 // The damper mode's figures: its parameters, verdicts and margins (none for the escape).
@@ -47,7 +48,48 @@ void add_damper_json(const RunResult& r, nlohmann::json& j) {
   // null (in continuous time d >= safe_m itself).
   const bool discrete = r.mode == "discrete";
   j["clearance_margin_m"] = discrete ? nlohmann::json(r.clearance_margin.margin_m) : nlohmann::json(nullptr);
-  j["clearance_margin_at_limits_m"] = discrete ? nlohmann::json(r.clearance_margin_at_limits.margin_m) : nlohmann::json(nullptr);
+  j["clearance_margin_at_limits_m"] =
+      discrete ? nlohmann::json(r.clearance_margin_at_limits.margin_m) : nlohmann::json(nullptr);
+}
+// The bus run's figures: faults injected and detected, the controller's end state, the cell's inputs, timing.
+void add_bus_json(const BusReport& b, nlohmann::json& j) {
+  j["bus"] = b.kind;
+  if (!b.used) return;
+  j["faults_injected"] = b.injected;
+  j["faults_injected"]["total"] = b.injected_total;
+  j["faults_detected"] = b.detected;
+  j["faults_detected"]["total"] = b.detected_total;
+  j["safe_stop_at_s"] = b.safe_stop_at_s >= 0 ? nlohmann::json(b.safe_stop_at_s) : nlohmann::json(nullptr);
+  j["unsafe_commands"] = b.unsafe_commands;
+  j["commands_sent"] = b.commands;
+  j["frames_sent"] = b.frames_sent;
+  j["queue_overflows"] = b.queue_overflows;
+  j["controller_final_state"] = b.final_state;
+  j["controller_fault"] = b.fault_reason;
+  if (b.setpoints_sent >= 0) {
+    j["cell_inputs"] = {{"setpoints_sent", b.setpoints_sent}, {"obstacle_updates_sent", b.obstacle_updates_sent}};
+    if (b.setpoints_accepted >= 0) {
+      j["cell_inputs"]["setpoints_accepted"] = b.setpoints_accepted;
+      j["cell_inputs"]["obstacle_updates_accepted"] = b.obstacle_updates_accepted;
+    }
+  }
+  if (b.kind == "loopback") {
+    j["timing"] = {{"overruns", b.overruns},
+                   {"late_cycles", b.late_cycles},
+                   {"worst_compute_us", b.worst_compute_us},
+                   {"clock", "simulated (the loopback run is deterministic; wall-clock timing is the vcan suite's)"}};
+  } else {
+    // Kernel receive timestamps: SYNC-to-SYNC jitter against the period, and the controller's response.
+    std::vector<double> jitter;
+    for (double p : b.sync_period_us) jitter.push_back(std::abs(p - b.period_us));
+    j["timing"] = {{"clock", "kernel receive timestamps (SO_TIMESTAMP)"},
+                   {"period_us", b.period_us},
+                   {"sync_period", distribution_json(b.sync_period_us, 0)},
+                   {"sync_jitter", distribution_json(jitter, 0.1 * b.period_us)},
+                   {"sync_to_command_latency", distribution_json(b.response_latency_us, b.latency_budget_us)},
+                   {"commands_missing_their_period", b.late_commands}};
+    if (!b.open_error.empty()) j["open_error"] = b.open_error;
+  }
 }
 }  // namespace
 
@@ -79,7 +121,8 @@ nlohmann::json to_json(const RunResult& r) {
   j["max_error_norm_m"] = r.max_error_norm_m;
   j["final_error_norm_m"] = r.final_error_norm_m;
   j["joint_limit_margin_min_rad"] = r.joint_limit_margin_min_rad;  // negative: a joint left its range
-  j["min_distance_m"] = std::isfinite(r.min_distance_m) ? nlohmann::json(r.min_distance_m) : nlohmann::json(nullptr);  // null: no obstacle
+  j["min_distance_m"] = std::isfinite(r.min_distance_m) ? nlohmann::json(r.min_distance_m)
+                                                        : nlohmann::json(nullptr);  // null: no obstacle
   j["nearest_link"] = r.nearest_link > 0 ? nlohmann::json(r.nearest_link) : nlohmann::json(nullptr);
   j["collision_intervals_s"] = nlohmann::json::array();
   for (const auto& iv : r.collision_intervals_s) j["collision_intervals_s"].push_back({iv[0], iv[1]});
@@ -92,43 +135,7 @@ nlohmann::json to_json(const RunResult& r) {
   j["evaluations"] = r.evaluations;
   j["saturated_steps"] = r.saturated_steps;
   j["worst_svd_sweeps"] = r.worst_svd_sweeps;
-  j["bus"] = r.bus.kind;
-  if (r.bus.used) {
-    const BusReport& b = r.bus;
-    j["faults_injected"] = b.injected;
-    j["faults_injected"]["total"] = b.injected_total;
-    j["faults_detected"] = b.detected;
-    j["faults_detected"]["total"] = b.detected_total;
-    j["safe_stop_at_s"] = b.safe_stop_at_s >= 0 ? nlohmann::json(b.safe_stop_at_s) : nlohmann::json(nullptr);
-    j["unsafe_commands"] = b.unsafe_commands;
-    j["commands_sent"] = b.commands;
-    j["frames_sent"] = b.frames_sent;
-    j["queue_overflows"] = b.queue_overflows;
-    j["controller_final_state"] = b.final_state;
-    j["controller_fault"] = b.fault_reason;
-    if (b.setpoints_sent >= 0) {
-      j["cell_inputs"] = {{"setpoints_sent", b.setpoints_sent}, {"obstacle_updates_sent", b.obstacle_updates_sent}};
-      if (b.setpoints_accepted >= 0) {
-        j["cell_inputs"]["setpoints_accepted"] = b.setpoints_accepted;
-        j["cell_inputs"]["obstacle_updates_accepted"] = b.obstacle_updates_accepted;
-      }
-    }
-    if (b.kind == "loopback") {
-      j["timing"] = {{"overruns", b.overruns}, {"late_cycles", b.late_cycles}, {"worst_compute_us", b.worst_compute_us},
-                     {"clock", "simulated (the loopback run is deterministic; wall-clock timing is the vcan suite's)"}};
-    } else {
-      // Kernel receive timestamps: SYNC-to-SYNC jitter against the period, and the controller's response.
-      std::vector<double> jitter;
-      for (double p : b.sync_period_us) jitter.push_back(std::abs(p - b.period_us));
-      j["timing"] = {{"clock", "kernel receive timestamps (SO_TIMESTAMP)"},
-                     {"period_us", b.period_us},
-                     {"sync_period", distribution_json(b.sync_period_us, 0)},
-                     {"sync_jitter", distribution_json(jitter, 0.1 * b.period_us)},
-                     {"sync_to_command_latency", distribution_json(b.response_latency_us, b.latency_budget_us)},
-                     {"commands_missing_their_period", b.late_commands}};
-      if (!b.open_error.empty()) j["open_error"] = b.open_error;
-    }
-  }
+  add_bus_json(r.bus, j);
   return j;
 }
 
@@ -156,7 +163,8 @@ bool write_csv(const RunResult& r, const std::string& path, std::string& error) 
   std::fprintf(f, "t_s,e_x_m,e_y_m,e_z_m,x_m,y_m,z_m,xd_m,yd_m,zd_m,d_m");
   for (int i = 1; i <= r.joints; ++i) std::fprintf(f, ",theta%d_rad", i);
   for (std::size_t l = 1; l <= links; ++l) {
-    for (const char* end : {"a", "b"}) std::fprintf(f, ",link%zu%s_x_m,link%zu%s_y_m,link%zu%s_z_m", l, end, l, end, l, end);
+    for (const char* end : {"a", "b"})
+      std::fprintf(f, ",link%zu%s_x_m,link%zu%s_y_m,link%zu%s_z_m", l, end, l, end, l, end);
   }
   if (pose) std::fprintf(f, ",eo_x_rad,eo_y_rad,eo_z_rad");
   std::fprintf(f, "\n");
@@ -166,7 +174,9 @@ bool write_csv(const RunResult& r, const std::string& path, std::string& error) 
                  s.desired_m(2), s.min_distance_m);
     for (Eigen::Index i = 0; i < s.theta_rad.size(); ++i) std::fprintf(f, ",%.9f", s.theta_rad(i));
     for (const auto& p : s.link_ends_m) std::fprintf(f, ",%.6f,%.6f,%.6f", p(0), p(1), p(2));
-    if (pose) std::fprintf(f, ",%.9e,%.9e,%.9e", s.orientation_error_rad(0), s.orientation_error_rad(1), s.orientation_error_rad(2));
+    if (pose)
+      std::fprintf(f, ",%.9e,%.9e,%.9e", s.orientation_error_rad(0), s.orientation_error_rad(1),
+                   s.orientation_error_rad(2));
     std::fprintf(f, "\n");
   }
   const bool ok = std::fclose(f) == 0;

@@ -26,8 +26,8 @@ namespace {
 using cell::FieldError;
 using cell::json;
 using cell::non_negative;
-using cell::only_keys;
 using cell::number;
+using cell::only_keys;
 using cell::positive;
 using cell::vec;
 
@@ -72,18 +72,22 @@ void read_noise(const json& j, Scenario& s) {
   if (j.contains("time_varying")) {
     const json& t = j["time_varying"];
     only_keys(t, "noise.time_varying", {"amplitude_mps", "frequency_radps", "function"});
-    if (t.contains("amplitude_mps")) s.time_varying_noise.amplitude_mps = vec<3>(t["amplitude_mps"], "noise.time_varying.amplitude_mps");
-    if (t.contains("frequency_radps")) s.time_varying_noise.frequency_radps = vec<3>(t["frequency_radps"], "noise.time_varying.frequency_radps");
+    if (t.contains("amplitude_mps"))
+      s.time_varying_noise.amplitude_mps = vec<3>(t["amplitude_mps"], "noise.time_varying.amplitude_mps");
+    if (t.contains("frequency_radps"))
+      s.time_varying_noise.frequency_radps = vec<3>(t["frequency_radps"], "noise.time_varying.frequency_radps");
     if (t.contains("function")) {
       const json& f = t["function"];
-      if (!f.is_string() || (f != "sin" && f != "cos")) throw FieldError("noise.time_varying.function: expected \"sin\" or \"cos\"");
+      if (!f.is_string() || (f != "sin" && f != "cos"))
+        throw FieldError("noise.time_varying.function: expected \"sin\" or \"cos\"");
       s.time_varying_noise.cosine = f == "cos";
     }
   }
   if (j.contains("random")) {
     const json& r = j["random"];
     only_keys(r, "noise.random", {"bound_mps", "hold_s", "seed"});
-    if (r.contains("bound_mps")) s.random_noise.random_bound_mps = non_negative(r["bound_mps"], "noise.random.bound_mps");
+    if (r.contains("bound_mps"))
+      s.random_noise.random_bound_mps = non_negative(r["bound_mps"], "noise.random.bound_mps");
     if (r.contains("hold_s")) s.random_noise.random_hold_s = positive(r["hold_s"], "noise.random.hold_s");
     if (r.contains("seed")) {
       if (!r["seed"].is_number_unsigned()) throw FieldError("noise.random.seed: expected a non-negative integer");
@@ -103,7 +107,8 @@ double rate_within(const json& j, const char* key, double lo, double hi) {
 }
 
 void read_cell_rates(const json& j, Scenario& s) {
-  if (j.contains("setpoint_rate_hz")) s.setpoint_rate_hz = rate_within(j, "setpoint_rate_hz", 50, protocol::kSetpointMaxPerSecond);
+  if (j.contains("setpoint_rate_hz"))
+    s.setpoint_rate_hz = rate_within(j, "setpoint_rate_hz", 50, protocol::kSetpointMaxPerSecond);
   if (!j.contains("obstacle_rate_hz")) return;
   s.obstacle_rate_hz = rate_within(j, "obstacle_rate_hz", 10, protocol::kObstacleUpdatesMaxPerSecond);
   std::size_t perceived = 0;
@@ -111,8 +116,9 @@ void read_cell_rates(const json& j, Scenario& s) {
   const double per_second = s.obstacle_rate_hz * static_cast<double>(perceived);
   if (per_second > protocol::kObstacleUpdatesMaxPerSecond) {
     char b[160];
-    std::snprintf(b, sizeof b, "obstacle_rate_hz: %zu perceived obstacles at %g Hz are %g updates/s, beyond the bus budget of %d/s", perceived,
-                  s.obstacle_rate_hz, per_second, protocol::kObstacleUpdatesMaxPerSecond);
+    std::snprintf(b, sizeof b,
+                  "obstacle_rate_hz: %zu perceived obstacles at %g Hz are %g updates/s, beyond the bus budget of %d/s",
+                  perceived, s.obstacle_rate_hz, per_second, protocol::kObstacleUpdatesMaxPerSecond);
     throw FieldError(b);
   }
 }
@@ -127,7 +133,8 @@ void read_scenario(const json& j, Scenario& s) {
   cell::read_cell_fields(j, s);
   if (j.contains("safety_distance_m")) s.safety_distance_m = non_negative(j["safety_distance_m"], "safety_distance_m");
   if (j.contains("divergence_limit_m")) s.divergence_limit_m = positive(j["divergence_limit_m"], "divergence_limit_m");
-  if (j.contains("divergence_limit_rad")) s.divergence_limit_rad = positive(j["divergence_limit_rad"], "divergence_limit_rad");
+  if (j.contains("divergence_limit_rad"))
+    s.divergence_limit_rad = positive(j["divergence_limit_rad"], "divergence_limit_rad");
   if (j.contains("noise")) read_noise(j["noise"], s);
   read_cell_rates(j, s);
 }
@@ -143,7 +150,6 @@ const char* const kExtendedScenes[] = {
                                                         [-0.05, -0.11, 0.74]]}]})",
     R"({"name": "ur5e_position_elbow", "robot": "ur5e", "path": {"radius_m": 0.1},
         "obstacles": [{"type": "point", "position_m": [-0.352, 0.068, 0.568]}]})"};
-
 
 // A built-in scene from its JSON (one that does not parse is a bug); false when there is none (`text` null).
 bool builtin_text_scene(const char* text, const std::string& name, Scenario& out) {
@@ -162,7 +168,9 @@ bool extended_scenario(const std::string& name, Scenario& out) {
   return false;
 }
 
-bool cell_scenario(const std::string& name, Scenario& out) { return builtin_text_scene(cell::cell_scene_text(name), name, out); }
+bool cell_scenario(const std::string& name, Scenario& out) {
+  return builtin_text_scene(cell::cell_scene_text(name), name, out);
+}
 
 bool builtin_scenario(const std::string& name, Scenario& out) {
   if (name != "point" && name != "window") return false;
@@ -174,7 +182,9 @@ bool parse_scenario(const std::string& text, const std::string& name, Scenario& 
   Scenario s = paper_scene("point");  // defaults: the paper's robot, joints, circle, escape and noises; no obstacle
   s.obstacles.clear();
   s.name = name;
-  if (!cell::parse_json_text(text, name, [&s](const json& j) { read_scenario(j, s); }, error)) return false;
+  if (!cell::parse_json_text(
+          text, name, [&s](const json& j) { read_scenario(j, s); }, error))
+    return false;
   out = s;
   return true;
 }
@@ -185,7 +195,8 @@ bool load_scenario_file(const std::string& path, Scenario& out, std::string& err
 }
 
 bool resolve_scenario(const std::string& name_or_path, Scenario& out, std::string& error) {
-  if (builtin_scenario(name_or_path, out) || extended_scenario(name_or_path, out) || cell_scenario(name_or_path, out)) return true;
+  if (builtin_scenario(name_or_path, out) || extended_scenario(name_or_path, out) || cell_scenario(name_or_path, out))
+    return true;
   return load_scenario_file(name_or_path, out, error);
 }
 

@@ -18,7 +18,6 @@ const char* to_string(Mode m) { return enum_name(m, kModeNames); }
 
 const char* to_string(Bus b) { return enum_name(b, kBusNames); }
 
-
 const char* to_string(Outcome o) { return enum_name(o, kOutcomeNames); }
 
 std::string check_run_limits(const Scenario& sc, const RunOptions& o) {
@@ -30,12 +29,13 @@ std::string check_run_limits(const Scenario& sc, const RunOptions& o) {
   }
   // At least one recorded interval and one control period: a shorter run would report no samples at all.
   if (duration < o.record_interval_s) {
-    std::snprintf(buf, sizeof buf, "path.duration_s: %g s is shorter than the recording interval of %g s", duration, o.record_interval_s);
+    std::snprintf(buf, sizeof buf, "path.duration_s: %g s is shorter than the recording interval of %g s", duration,
+                  o.record_interval_s);
     return buf;
   }
   if (o.mode == Mode::discrete && duration * o.rate_hz < 1.0) {
-    std::snprintf(buf, sizeof buf, "path.duration_s: %g s is shorter than one control period (%g s at --rate %g)", duration,
-                  1.0 / o.rate_hz, o.rate_hz);
+    std::snprintf(buf, sizeof buf, "path.duration_s: %g s is shorter than one control period (%g s at --rate %g)",
+                  duration, 1.0 / o.rate_hz, o.rate_hz);
     return buf;
   }
   if (o.mode == Mode::discrete) {
@@ -50,17 +50,18 @@ std::string check_run_limits(const Scenario& sc, const RunOptions& o) {
     }
   }
   if (duration / o.record_interval_s > kMaxSamples) {
-    std::snprintf(buf, sizeof buf, "the run would record %.3g samples, over the limit of %.3g", duration / o.record_interval_s,
-                  kMaxSamples);
+    std::snprintf(buf, sizeof buf, "the run would record %.3g samples, over the limit of %.3g",
+                  duration / o.record_interval_s, kMaxSamples);
     return buf;
   }
   return "";
 }
 
 SchemeParams<double> resolve_params(const Scenario& sc, const RunOptions& o, RunResult& r) {
-  SchemeParams<double> params = SchemeParams<double>::of_kind(o.scheme, o.kp >= 0 ? o.kp : sc.kp, o.ki >= 0 ? o.ki : sc.ki,
-                                                              o.kappa >= 0 ? o.kappa : sc.kappa, sc.escape);
-  params.keep_joint_limits = o.joint_limits == JointLimits::scenario ? sc.keep_joint_limits : o.joint_limits == JointLimits::on;
+  SchemeParams<double> params = SchemeParams<double>::of_kind(
+      o.scheme, o.kp >= 0 ? o.kp : sc.kp, o.ki >= 0 ? o.ki : sc.ki, o.kappa >= 0 ? o.kappa : sc.kappa, sc.escape);
+  params.keep_joint_limits =
+      o.joint_limits == JointLimits::scenario ? sc.keep_joint_limits : o.joint_limits == JointLimits::on;
   params.avoidance = o.avoidance.value_or(sc.avoidance);
   params.damper = sc.damper;
   r.avoidance = to_string(params.avoidance);
@@ -120,14 +121,14 @@ class ArmRun {
  public:
   static constexpr int kJoints = Model::kJoints;
   using Joints = Vector<double, kJoints>;
-  static_assert(std::is_same_v<Model, cell::ArmModel<kJoints>>, "the cell's arm type, whose controllers are compiled once");
+  static_assert(std::is_same_v<Model, cell::ArmModel<kJoints>>,
+                "the cell's arm type, whose controllers are compiled once");
   template <typename Scalar>
   using ControllerIn = cell::ArmController<Scalar, kJoints, TaskDim>;
 
-  ArmRun(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params, const Model& model,
-         Monitor<Model>& m, RunResult& r)
-      : sc_(sc), o_(o), noise_(noise), params_(params), model_(model), m_(m), r_(r),
-        reference_(sc) {}
+  ArmRun(const Scenario& sc, const RunOptions& o, const NoiseSpec& noise, const SchemeParams<double>& params,
+         const Model& model, Monitor<Model>& m, RunResult& r)
+      : sc_(sc), o_(o), noise_(noise), params_(params), model_(model), m_(m), r_(r), reference_(sc) {}
 
   // The closed loop of eq. (7) as an ODE in (theta, int e), adaptive Dormand-Prince 5(4).
   void continuous() {
@@ -148,11 +149,15 @@ class ArmRun {
       if constexpr (TaskDim == kPoseTask) dx.template tail<3>() = s.orientation_error_rad;
       return true;
     };
-    const auto observe = [&](double t, const State& xs) { return m_.observe(t, evaluate(t, xs), Joints(xs.template head<kJoints>())); };
+    const auto observe = [&](double t, const State& xs) {
+      return m_.observe(t, evaluate(t, xs), Joints(xs.template head<kJoints>()));
+    };
     observe(0.0, x);
     IntegratorStats stats;
-    const bool ok = integrate_dopri5<kJoints + TaskDim>(rhs, observe, 0.0, sc_.path.duration_s, x, o_.integrator, stats);
-    if (!ok && !r_.failed) m_.fail(r_.final_time_s, "the integrator failed (step size underflow, more than 1e7 steps, or invalid state)");
+    const bool ok =
+        integrate_dopri5<kJoints + TaskDim>(rhs, observe, 0.0, sc_.path.duration_s, x, o_.integrator, stats);
+    if (!ok && !r_.failed)
+      m_.fail(r_.final_time_s, "the integrator failed (step size underflow, more than 1e7 steps, or invalid state)");
     r_.steps = stats.accepted;
     r_.evaluations = stats.evaluations + stats.accepted + 1;
   }
@@ -228,8 +233,10 @@ std::string damper_refusal(const Scenario& sc, const RunOptions& o, const Scheme
   const double hk = damper_gain_per_period(p, 1.0 / o.rate_hz);
   if (o.mode == Mode::discrete && hk > 1.0) {
     char buf[220];
-    std::snprintf(buf, sizeof buf, "damper.xi: xi / (influence_m - safe_m) is %.4g per period at %g Hz, above 1 (the damper would overshoot d_s)",
-                  hk, o.rate_hz);
+    std::snprintf(
+        buf, sizeof buf,
+        "damper.xi: xi / (influence_m - safe_m) is %.4g per period at %g Hz, above 1 (the damper would overshoot d_s)",
+        hk, o.rate_hz);
     return buf;
   }
   return "";
@@ -246,7 +253,8 @@ void note_clearance_margin(const Scenario& sc, const RunOptions& o, const Model&
   double obstacle_speed = 0;
   for (const auto& motion : sc.motions) obstacle_speed = std::max(obstacle_speed, motion.max_speed_mps());
   r.clearance_margin = clearance_margin(r.damper, h, turning, r.max_joint_speed_sum_radps, 0.0, obstacle_speed);
-  r.clearance_margin_at_limits = clearance_margin(r.damper, h, turning, joint_speed_sum_limit_radps(model), 0.0, obstacle_speed);
+  r.clearance_margin_at_limits =
+      clearance_margin(r.damper, h, turning, joint_speed_sum_limit_radps(model), 0.0, obstacle_speed);
 }
 
 // The outcome of a run that was not cut short: contact, then the safety distance, then a safe stop.
@@ -259,13 +267,14 @@ void classify_outcome(const Scenario& sc, RunResult& r) {
     r.reason = buf;
   } else if (!r.collision_intervals_s.empty()) {
     r.outcome = Outcome::safety_violation;
-    std::snprintf(buf, sizeof buf, "closer than the safety distance %.3f m (min d_m = %.4f m) first during [%.3f, %.3f] s",
+    std::snprintf(buf, sizeof buf,
+                  "closer than the safety distance %.3f m (min d_m = %.4f m) first during [%.3f, %.3f] s",
                   sc.safety_distance_m, r.min_distance_m, r.collision_intervals_s[0][0], r.collision_intervals_s[0][1]);
     r.reason = buf;
   } else if (r.bus.safe_stop_at_s >= 0) {
     r.outcome = Outcome::safe_stop;
-    std::snprintf(buf, sizeof buf, "the controller left OPERATIONAL (%s, fault %s) at t = %.3f s", r.bus.final_state.c_str(),
-                  r.bus.fault_reason.c_str(), r.bus.safe_stop_at_s);
+    std::snprintf(buf, sizeof buf, "the controller left OPERATIONAL (%s, fault %s) at t = %.3f s",
+                  r.bus.final_state.c_str(), r.bus.fault_reason.c_str(), r.bus.safe_stop_at_s);
     r.reason = buf;
   }
 }
@@ -275,11 +284,13 @@ void classify_outcome(const Scenario& sc, RunResult& r) {
 // The cell's inputs: moving obstacles in discrete runs, the planner and the perception on a bus (no faster
 // than the loop), their silences with them.
 std::string cell_input_refusal(const Scenario& sc, const RunOptions& o) {
-  if (sc.has_moving_obstacles() && o.mode != Mode::discrete) return "obstacles: a moving obstacle needs --mode discrete";
+  if (sc.has_moving_obstacles() && o.mode != Mode::discrete)
+    return "obstacles: a moving obstacle needs --mode discrete";
   if (sc.setpoint_rate_hz > o.rate_hz) return "setpoint_rate_hz: faster than the control rate (--rate)";
   if (sc.obstacle_rate_hz > o.rate_hz) return "obstacle_rate_hz: faster than the control rate (--rate)";
   if (sc.obstacle_rate_hz > 0 && !(sc.setpoint_rate_hz > 0) && o.bus != Bus::direct) {
-    return "obstacle_rate_hz: needs setpoint_rate_hz on a bus (the loop takes its path and its obstacles from the cell together)";
+    return "obstacle_rate_hz: needs setpoint_rate_hz on a bus (the loop takes its path and its obstacles from the cell "
+           "together)";
   }
   if (sc.obstacle_rate_hz > 0) {
     if (std::string refusal = sc.unreportable_obstacle_refusal(); !refusal.empty()) return refusal;
@@ -300,7 +311,8 @@ std::string bus_refusal(const Scenario& sc, const RunOptions& o) {
   if (std::string rate = sc.bus_rate_refusal(o.rate_hz, "--rate"); !rate.empty()) return rate;
   for (const auto& [joint, from_s] : o.faults.silences) {
     if (joint < 1 || joint > sc.joints()) {
-      return "--silence: joint " + std::to_string(joint) + ", but the arm has " + std::to_string(sc.joints()) + " joints";
+      return "--silence: joint " + std::to_string(joint) + ", but the arm has " + std::to_string(sc.joints()) +
+             " joints";
     }
   }
   return "";

@@ -16,6 +16,8 @@
 #include "ntoa/protocol/bus_load.hpp"
 #include "ntoa/cell/arm.hpp"
 #include "ntoa/cell/arm_instances.hpp"
+#include "fake_clock.hpp"
+#include "joint_state_ids.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -27,28 +29,19 @@ using Loop = LoopOf<ntoa::kPositionTask>;
 using ntoa::app::LoopState;
 namespace proto = ntoa::protocol;
 
-class FakeClock final : public ntoa::hal::Clock {
- public:
-  std::uint64_t now_us() const override { return t_ += step_; }
-  mutable std::uint64_t t_ = 0;
-  std::uint64_t step_ = 10;  // each reading advances: compute time = step per cycle
-};
-
 // The loop of a position (or pose) task on a bus with the PA10's drives played by hand.
 template <int TaskDim = ntoa::kPositionTask>
 struct RigOf {
   ntoa::hal::LoopbackBus<2, 64> bus;
-  FakeClock clock;
+  ntoa::test::FakeClock clock{10};                         // each reading advances 10 us: compute time 10 us per cycle
   ntoa::test::RecordingPort controller_port{bus.port(0)};  // what the loop tries to send, before the bus judges it
   ntoa::hal::CanPort& drives = bus.port(1);
   LoopOf<TaskDim> loop{controller_port, clock};
-  std::array<proto::E2eProtector, 7> protectors{{proto::E2eProtector(0x181), proto::E2eProtector(0x182), proto::E2eProtector(0x183),
-                                                 proto::E2eProtector(0x184), proto::E2eProtector(0x185), proto::E2eProtector(0x186),
-                                                 proto::E2eProtector(0x187)}};
+  std::array<proto::E2eProtector, 7> protectors = ntoa::test::joint_state_protectors<7>();
   ntoa::Vector<double, 7> theta;
   ntoa::Vector3<double> target;
   typename LoopOf<TaskDim>::Reference reference{};  // a pose task's cycles track this (with target as its position)
-  std::vector<ntoa::hal::CanFrame> seen;  // every frame the controller sent in the last step
+  std::vector<ntoa::hal::CanFrame> seen;            // every frame the controller sent in the last step
 
   const ntoa::hal::CanFrame* find(std::uint32_t id) const {
     for (const auto& f : seen)
@@ -70,7 +63,8 @@ struct RigOf {
     std::uint8_t p[proto::kJointStateBytes];
     proto::encode_joint_state({std::llround(std::ldexp(theta(joint - 1), proto::kPositionFractionBits)), 0}, p);
     // The drive's counter is the SYNC cycle it answers (the loop's cycle count while a cycle runs).
-    protectors[static_cast<std::size_t>(joint - 1)].protect(p, sizeof p, static_cast<std::uint8_t>((loop.cycles() - static_cast<std::uint64_t>(age)) & 0x0Fu));
+    protectors[static_cast<std::size_t>(joint - 1)].protect(
+        p, sizeof p, static_cast<std::uint8_t>((loop.cycles() - static_cast<std::uint64_t>(age)) & 0x0Fu));
     if (corrupt) p[3] ^= 0x04;
     drives.send(ntoa::hal::make_frame(static_cast<std::uint32_t>(0x180 + joint), p, sizeof p, true));
   }
@@ -123,7 +117,8 @@ TEST(ControlLoop, NoCommandBeforeEveryDriveIsFresh) {
   CHECK_TRUE(r.loop.state() == LoopState::operational);
   CHECK_FALSE(all_zero(c));
   const auto limit = ntoa::pa10_model<double>().joint_velocity_max_radps;
-  for (int j = 0; j < 7; ++j) CHECK(std::abs(std::ldexp(c.velocity_q28[j], -proto::kCommandFractionBits)) <= limit(j) + 1e-8);
+  for (int j = 0; j < 7; ++j)
+    CHECK(std::abs(std::ldexp(c.velocity_q28[j], -proto::kCommandFractionBits)) <= limit(j) + 1e-8);
 }
 
 // Every frame the controller sends (SYNC, command, controller state, heartbeat, EMCY on a safe stop) has a
@@ -181,7 +176,7 @@ TEST(ControlLoop, CorruptFramesAreCountedAndNeverUsed) {
 TEST(ControlLoop, RepeatedOverrunsTripSafeStop) {
   Rig r;
   r.step();
-  r.clock.step_ = 1000;  // every cycle now takes 1 ms against a 0.5 ms budget
+  r.clock.set_step_us(1000);  // every cycle now takes 1 ms against a 0.5 ms budget
   r.step();
   r.step();
   CHECK_TRUE(r.loop.state() == LoopState::operational);
@@ -225,9 +220,9 @@ TEST(ControlLoop, PublishesNmtHeartbeatControllerStateAndEmergency) {
 
 TEST(ControlLoop, TimingKeepsLatenessAndComputeHistograms) {
   Rig r;
-  r.clock.step_ = 10;  // every clock reading advances 10 us: compute time 10 us per cycle
+  r.clock.set_step_us(10);  // every clock reading advances 10 us: compute time 10 us per cycle
   for (int k = 0; k < 20; ++k) {
-    r.clock.t_ = static_cast<std::uint64_t>(k) * 1000 + (k == 12 ? 300 : 0);  // cycle 12 starts 300 us late
+    r.clock.set_us(static_cast<std::uint64_t>(k) * 1000 + (k == 12 ? 300 : 0));  // cycle 12 starts 300 us late
     r.step();
   }
   const auto& timing = r.loop.timing();
@@ -270,7 +265,7 @@ TEST(ControlLoop, ALateSampleIsAgedByItsCounterNotTakenAsFresh) {
   for (int j = 1; j <= 7; ++j) r.send_state(j, false, j == 3 ? 1 : 0);
   r.loop.finish_cycle(r.target, ntoa::Vector3<double>::Zero(), 1e-3);
   CHECK_TRUE(r.loop.state() == LoopState::operational);  // one cycle old is within the tolerance ...
-  LONGS_EQUAL(2, r.loop.stale_joint_cycles());            // ... but it is not fresh
+  LONGS_EQUAL(2, r.loop.stale_joint_cycles());           // ... but it is not fresh
   // A sample older than the tolerance (here: a replayed frame, 5 cycles old, first after a reset so E2E
   // accepts its counter) is rejected as late, and the controller waits for a fresh one.
   r.loop.reset();
@@ -301,14 +296,16 @@ TEST(ControlLoop, ConfigurationIsCheckedFieldByFieldAndARefusalChangesNothing) {
       {[](LoopConfig& c) { c.timing.budget_us = 0; }, LoopConfigField::budget_us},
       {[](LoopConfig& c) { c.timing.max_consecutive_overruns = 0; }, LoopConfigField::max_consecutive_overruns},
       {[](LoopConfig& c) { c.max_missed_cycles = -1; }, LoopConfigField::max_missed_cycles},
-      {[](LoopConfig& c) { c.max_missed_cycles = ntoa::app::kMaxMissedCyclesLimit + 1; }, LoopConfigField::max_missed_cycles},
+      {[](LoopConfig& c) { c.max_missed_cycles = ntoa::app::kMaxMissedCyclesLimit + 1; },
+       LoopConfigField::max_missed_cycles},
       {[](LoopConfig& c) { c.max_missed_cycles = 16; }, LoopConfigField::max_missed_cycles},
       {[](LoopConfig& c) { c.position_margin_rad = -0.1; }, LoopConfigField::position_margin_rad},
       {[](LoopConfig& c) { c.position_margin_rad = std::nan(""); }, LoopConfigField::position_margin_rad},
       {[](LoopConfig& c) { c.position_margin_rad = HUGE_VAL; }, LoopConfigField::position_margin_rad},
       {[](LoopConfig& c) { c.position_margin_rad = std::nextafter(M_PI, 4.0); }, LoopConfigField::position_margin_rad},
       {[](LoopConfig& c) { c.controller_state_every = 0; }, LoopConfigField::controller_state_every},
-      {[](LoopConfig& c) { c.controller_state_every = proto::kControllerStateEveryCycles - 1; }, LoopConfigField::controller_state_every},
+      {[](LoopConfig& c) { c.controller_state_every = proto::kControllerStateEveryCycles - 1; },
+       LoopConfigField::controller_state_every},
       {[](LoopConfig& c) { c.heartbeat_every = 0; }, LoopConfigField::heartbeat_every},
       {[](LoopConfig& c) { c.heartbeat_every = proto::kHeartbeatEveryCycles - 1; }, LoopConfigField::heartbeat_every},
       {[](LoopConfig& c) { c.nmt_start_every = proto::kNmtStartEveryCycles - 1; }, LoopConfigField::nmt_start_every},
@@ -322,7 +319,8 @@ TEST(ControlLoop, ConfigurationIsCheckedFieldByFieldAndARefusalChangesNothing) {
   for (const Case& c : cases) {
     LoopConfig bad;
     c.spoil(bad);
-    CHECK_TRUE(r.loop.configure(ntoa::pa10_model<double>(), params, obstacles, bad) == ntoa::ConfigStatus::invalid_loop_config);
+    CHECK_TRUE(r.loop.configure(ntoa::pa10_model<double>(), params, obstacles, bad) ==
+               ntoa::ConfigStatus::invalid_loop_config);
     STRCMP_EQUAL(to_string(c.field), to_string(r.loop.refused_field()));
     CHECK_TRUE(r.loop.state() == LoopState::operational);
     CHECK_FALSE(all_zero(r.step()));
@@ -344,7 +342,8 @@ TEST(ControlLoop, APeriodTheBusCannotCarryForTheArmIsRefused) {
   Rig r;
   ntoa::app::LoopConfig config;
   config.timing.period_us = Loop::kMinPeriodUs - 1;
-  CHECK_TRUE(r.loop.configure(ntoa::pa10_model<double>(), params, obstacles, config) == ntoa::ConfigStatus::invalid_loop_config);
+  CHECK_TRUE(r.loop.configure(ntoa::pa10_model<double>(), params, obstacles, config) ==
+             ntoa::ConfigStatus::invalid_loop_config);
   CHECK_TRUE(r.loop.refused_field() == LoopConfigField::period_us_bus_load);
   CHECK(proto::worst_bus_load<7>(bus, config.timing.period_us) > proto::kMaxBusLoad);
   config.timing.period_us = Loop::kMinPeriodUs;
@@ -366,10 +365,12 @@ TEST(ControlLoop, APeriodTheBusCannotCarryForTheArmIsRefused) {
   eight.joint_acceleration_max_radps2.setConstant(10);
   eight.links = pa10.links;
   ntoa::app::ControlLoop<ntoa::RobotModel<double, 8, 4>, 1> loop8{r.controller_port, r.clock};
-  CHECK_TRUE(loop8.configure(eight, params, obstacles, ntoa::app::LoopConfig{}) == ntoa::ConfigStatus::invalid_loop_config);
+  CHECK_TRUE(loop8.configure(eight, params, obstacles, ntoa::app::LoopConfig{}) ==
+             ntoa::ConfigStatus::invalid_loop_config);
   CHECK_TRUE(loop8.refused_field() == LoopConfigField::period_us_bus_load);
   std::printf("\n  worst-case bus load at 1 kHz: 7 joints %.1f %%, 8 joints %.1f %% (shortest period %u us)",
-              100 * proto::worst_bus_load<7>(bus), 100 * proto::worst_bus_load<8>(bus), static_cast<unsigned>(loop8.kMinPeriodUs));
+              100 * proto::worst_bus_load<7>(bus), 100 * proto::worst_bus_load<8>(bus),
+              static_cast<unsigned>(loop8.kMinPeriodUs));
   CHECK(proto::worst_bus_load<8>(bus) > proto::kMaxBusLoad);
   config.timing.period_us = loop8.kMinPeriodUs;
   CHECK_TRUE(loop8.configure(eight, params, obstacles, config) == ntoa::ConfigStatus::ok);
@@ -447,8 +448,8 @@ TEST(ControlLoop, APoseLoopTracksTheOrientationItIsGivenAndRefusesNone) {
   r.step();
   CHECK_TRUE(r.loop.state() == LoopState::operational);
   ntoa::NtoaController<ntoa::Pa10Model<double>, 1, ntoa::kPoseTask> alone;
-  CHECK_TRUE(alone.configure(ntoa::pa10_model<double>(), ntoa::SchemeParams<double>::ntoa(10, 10, 1, {0.2, 0.05, 2.0}), {}) ==
-             ntoa::ConfigStatus::ok);
+  CHECK_TRUE(alone.configure(ntoa::pa10_model<double>(), ntoa::SchemeParams<double>::ntoa(10, 10, 1, {0.2, 0.05, 2.0}),
+                             {}) == ntoa::ConfigStatus::ok);
   ntoa::StepInput<double, 7, ntoa::kPoseTask> in{r.theta, ntoa::Vector3<double>::Zero(), ntoa::Vector3<double>::Zero()};
   ntoa::app::set_reference(in, r.reference);
   const auto with_omega = alone.evaluate(in, ntoa::Vector<double, 6>::Zero());

@@ -21,12 +21,12 @@ TEST_GROUP(EscapeVelocity){};
 TEST(EscapeVelocity, ProfileAtAndAroundTheThresholds) {
   DOUBLES_EQUAL(0.0, ntoa::escape_speed(kProfile, 0.25), 0.0);
   DOUBLES_EQUAL(0.0, ntoa::escape_speed(kProfile, 0.20 + 1e-12), 0.0);
-  DOUBLES_EQUAL(0.0, ntoa::escape_speed(kProfile, 0.20), 1e-15);       // cos(pi) + 1 = 0: continuous at d1
+  DOUBLES_EQUAL(0.0, ntoa::escape_speed(kProfile, 0.20), 1e-15);  // cos(pi) + 1 = 0: continuous at d1
   CHECK(ntoa::escape_speed(kProfile, 0.20 - 1e-3) > 0.0);
-  DOUBLES_EQUAL(1.0, ntoa::escape_speed(kProfile, 0.125), 1e-15);      // midway: v0 / 2
-  DOUBLES_EQUAL(2.0, ntoa::escape_speed(kProfile, 0.05), 0.0);         // d2: v0
+  DOUBLES_EQUAL(1.0, ntoa::escape_speed(kProfile, 0.125), 1e-15);        // midway: v0 / 2
+  DOUBLES_EQUAL(2.0, ntoa::escape_speed(kProfile, 0.05), 0.0);           // d2: v0
   DOUBLES_EQUAL(2.0, ntoa::escape_speed(kProfile, 0.05 + 1e-9), 1e-12);  // continuous at d2
-  DOUBLES_EQUAL(2.0, ntoa::escape_speed(kProfile, 0.0), 0.0);          // capped at v0 inside d2
+  DOUBLES_EQUAL(2.0, ntoa::escape_speed(kProfile, 0.0), 0.0);            // capped at v0 inside d2
   // The formula itself at an arbitrary interior distance.
   const double d = 0.08;
   DOUBLES_EQUAL(1.0 * (std::cos(kPi * (d - 0.05) / 0.15) + 1.0), ntoa::escape_speed(kProfile, d), 1e-15);
@@ -41,9 +41,9 @@ TEST(EscapeVelocity, ProfileAtAndAroundTheThresholds) {
 
 TEST(EscapeVelocity, ProfileValidation) {
   CHECK_TRUE(kProfile.is_valid());
-  CHECK_FALSE((ntoa::EscapeProfile<double>{0.05, 0.20, 2.0}.is_valid()));   // d1 < d2
-  CHECK_FALSE((ntoa::EscapeProfile<double>{0.2, -0.1, 2.0}.is_valid()));    // negative d2
-  CHECK_FALSE((ntoa::EscapeProfile<double>{0.2, 0.05, -1.0}.is_valid()));   // negative v0
+  CHECK_FALSE((ntoa::EscapeProfile<double>{0.05, 0.20, 2.0}.is_valid()));  // d1 < d2
+  CHECK_FALSE((ntoa::EscapeProfile<double>{0.2, -0.1, 2.0}.is_valid()));   // negative d2
+  CHECK_FALSE((ntoa::EscapeProfile<double>{0.2, 0.05, -1.0}.is_valid()));  // negative v0
   CHECK_FALSE((ntoa::EscapeProfile<double>{std::nan(""), 0.05, 1.0}.is_valid()));
 }
 

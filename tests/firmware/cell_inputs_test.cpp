@@ -9,6 +9,8 @@
 #include "ntoa/kinematics/forward_kinematics.hpp"
 #include "ntoa/robots/pa10.hpp"
 #include "ntoa/protocol/cell_messages.hpp"
+#include "fake_clock.hpp"
+#include "joint_state_ids.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -29,12 +31,6 @@ namespace proto = ntoa::protocol;
 constexpr std::uint32_t kPeriodUs = 1000;
 constexpr double kH = 1e-3;
 
-class StepClock final : public ntoa::hal::Clock {
- public:
-  std::uint64_t now_us() const override { return t_ += 10; }
-  mutable std::uint64_t t_ = 0;
-};
-
 void put(const V3& v, std::int32_t (&out)[3]) {
   for (int i = 0; i < 3; ++i) out[i] = ntoa::protocol::cell_wire_q28(v(i));
 }
@@ -48,13 +44,11 @@ ntoa::app::CellPolicy<double> policy() {
 // The PA10's loop on a loopback bus with ideal drives (theta += h qd), a planner and a perception node.
 struct CellRig {
   ntoa::hal::LoopbackBus<2, 64> bus;
-  StepClock clock;
+  ntoa::test::FakeClock clock{10};
   ntoa::hal::CanPort& cell_port = bus.port(1);
   Loop loop{bus.port(0), clock};
   Cell cell;
-  std::array<proto::E2eProtector, 7> states{{proto::E2eProtector(0x181), proto::E2eProtector(0x182), proto::E2eProtector(0x183),
-                                             proto::E2eProtector(0x184), proto::E2eProtector(0x185), proto::E2eProtector(0x186),
-                                             proto::E2eProtector(0x187)}};
+  std::array<proto::E2eProtector, 7> states = ntoa::test::joint_state_protectors<7>();
   proto::E2eLongProtector planner{proto::kTaskSetpointId}, perception{proto::kObstacleUpdateId};
   ntoa::Vector<double, 7> theta;
   V3 tool0;
@@ -67,8 +61,8 @@ struct CellRig {
     obstacles.add(ntoa::Obstacle<double>::point(V3(2, 2, 2)));  // far away until perception reports it
     ntoa::app::LoopConfig config;
     config.timing.period_us = kPeriodUs;
-    CHECK_TRUE(loop.configure(ntoa::pa10_model<double>(), ntoa::SchemeParams<double>::ntoa(10, 10, 1, {0.2, 0.05, 2.0}), obstacles,
-                              config) == ntoa::ConfigStatus::ok);
+    CHECK_TRUE(loop.configure(ntoa::pa10_model<double>(), ntoa::SchemeParams<double>::ntoa(10, 10, 1, {0.2, 0.05, 2.0}),
+                              obstacles, config) == ntoa::ConfigStatus::ok);
   }
   V3 tool() const {
     ntoa::ChainPose<double, 7> pose;
@@ -103,10 +97,12 @@ struct CellRig {
   void swing_planner() {
     if (now_us() % 10000 != 0) return;
     const double t = static_cast<double>(now_us() + 10000) * 1e-6 - 0.01;
-    send_setpoint(planner_sequence++, 10000, tool0 + V3(0.05 * (1 - std::cos(6 * t)), 0, 0), V3(0.3 * std::sin(6 * t), 0, 0));
+    send_setpoint(planner_sequence++, 10000, tool0 + V3(0.05 * (1 - std::cos(6 * t)), 0, 0),
+                  V3(0.3 * std::sin(6 * t), 0, 0));
   }
   std::uint16_t planner_sequence = 1;
-  void send_obstacle(const proto::ObstacleUpdateWire& w, std::size_t length = proto::kObstacleUpdateBytes, bool corrupt = false) {
+  void send_obstacle(const proto::ObstacleUpdateWire& w, std::size_t length = proto::kObstacleUpdateBytes,
+                     bool corrupt = false) {
     std::uint8_t b[proto::kObstacleUpdateBytes];
     proto::encode_obstacle_update(w, b);
     perception.protect(b, sizeof b);
@@ -195,8 +191,8 @@ TEST(CellInputs, SetpointsFromTheBusAreInterpolatedToTheControlRate) {
       worst_error = std::max(worst_error, r.loop.last_result().error_m.norm());
     }
   }
-  std::printf("\n  100 Hz setpoints: max |r_d - path| = %.2e m, max |e| = %.2e m, %u accepted", worst_reference, worst_error,
-              r.cell.setpoints_accepted());
+  std::printf("\n  100 Hz setpoints: max |r_d - path| = %.2e m, max |e| = %.2e m, %u accepted", worst_reference,
+              worst_error, r.cell.setpoints_accepted());
   CHECK(worst_reference <= 1.1e-11 + std::sqrt(3.0) * std::ldexp(1.0, -29) + 2e-10);
   CHECK(worst_error <= 1e-3);
   LONGS_EQUAL(260, r.cell.setpoints_accepted());
@@ -227,15 +223,18 @@ TEST(CellInputs, APlannerThatFallsSilentHoldsThenStops) {
   V3 at_rest_from = V3::Zero();
   for (int k = 0; k < 800 && stopped_at < 0; ++k) {
     r.step();
-    if (r.now_us() - kPeriodUs > newest) CHECK_TRUE(r.loop.cell_verdict() == CellVerdict::holding || r.loop.state() != LoopState::operational);
+    if (r.now_us() - kPeriodUs > newest)
+      CHECK_TRUE(r.loop.cell_verdict() == CellVerdict::holding || r.loop.state() != LoopState::operational);
     if (r.now_us() == newest + 100000) at_rest_from = r.tool();  // braking from 0.1 m/s at 5 m/s^2 takes 20 ms
     if (r.loop.state() == LoopState::safe_stop) stopped_at = static_cast<long>(r.loop.cycles() - 1);
   }
   CHECK_TRUE(r.loop.fault() == FaultReason::setpoint_stale);
   // The stopping cycle is the first whose time is more than the timeout past the newest knot.
   LONGS_EQUAL(static_cast<long>((newest + timeout) / kPeriodUs + 1), stopped_at);
-  std::printf("\n  planner silent: hold from the newest knot (%.3f s), SAFE_STOP at %.3f s; tool moved %.2e m in its last 0.4 s",
-              static_cast<double>(newest) * 1e-6, static_cast<double>(stopped_at) * 1e-3, (r.tool() - at_rest_from).norm());
+  std::printf(
+      "\n  planner silent: hold from the newest knot (%.3f s), SAFE_STOP at %.3f s; tool moved %.2e m in its last 0.4 "
+      "s",
+      static_cast<double>(newest) * 1e-6, static_cast<double>(stopped_at) * 1e-3, (r.tool() - at_rest_from).norm());
   CHECK((r.tool() - at_rest_from).norm() < 1e-4);
   for (int k = 0; k < 5; ++k) {
     r.step();
@@ -273,7 +272,8 @@ TEST(CellInputs, APerceivedObstacleIsPredictedThenItsSilenceReducesSpeedThenStop
     if (r.cell.setpoints_accepted() > 0) CHECK_TRUE(r.loop.cell_verdict() == CellVerdict::go);
     fastest = std::max(fastest, r.worst_ratio);
   }
-  CHECK(fastest > 1.2 * policy().reduced_speed_fraction);  // at full speed the swing takes more than the reduced fraction
+  CHECK(fastest >
+        1.2 * policy().reduced_speed_fraction);  // at full speed the swing takes more than the reduced fraction
   std::printf("\n  perceived point at 0.3 m/s, 50 Hz updates: max |predicted - true| = %.2e m", worst);
   CHECK(worst <= std::sqrt(3.0) * std::ldexp(1.0, -29) + 1e-15);
   const auto p = policy();
@@ -286,8 +286,9 @@ TEST(CellInputs, APerceivedObstacleIsPredictedThenItsSilenceReducesSpeedThenStop
   // The cap held, and it was what limited the command (the swing asked for more).
   CHECK(fastest_reduced <= p.reduced_speed_fraction * (1 + 1e-12));
   CHECK(fastest_reduced >= p.reduced_speed_fraction * (1 - 1e-9));
-  std::printf("; silent from %.3f s: reduced speed at %.3f s, SAFE_STOP at %.3f s", static_cast<double>(last_stamp) * 1e-6,
-              static_cast<double>(reduced_at) * 1e-3, static_cast<double>(stopped_at) * 1e-3);
+  std::printf("; silent from %.3f s: reduced speed at %.3f s, SAFE_STOP at %.3f s",
+              static_cast<double>(last_stamp) * 1e-6, static_cast<double>(reduced_at) * 1e-3,
+              static_cast<double>(stopped_at) * 1e-3);
   std::printf("; max |qd_j| / qd_max_j %.3f before, %.3f while reduced", fastest, fastest_reduced);
 }
 
@@ -296,7 +297,8 @@ TEST(CellInputs, EveryMalformedFrameIsCountedByReasonAndChangesNothing) {
   CellRig r;
   r.step();
   const V3 p(0.3, 0.6, 0.2);
-  const auto send_then_step = [&](const proto::ObstacleUpdateWire& w, std::size_t length = proto::kObstacleUpdateBytes, bool corrupt = false) {
+  const auto send_then_step = [&](const proto::ObstacleUpdateWire& w, std::size_t length = proto::kObstacleUpdateBytes,
+                                  bool corrupt = false) {
     r.send_obstacle(w, length, corrupt);
     r.step();
   };
@@ -338,12 +340,14 @@ TEST(CellInputs, EveryMalformedFrameIsCountedByReasonAndChangesNothing) {
   send_then_step(w);
   LONGS_EQUAL(5, r.cell.rejected(CellReject::out_of_range));
   w = r.point_update(elsewhere, V3::Zero());
-  w.offset_us = static_cast<std::int16_t>(-static_cast<long>(r.now_us() - kPeriodUs) - 100);  // before the slot's update (cycle 1)
+  w.offset_us = static_cast<std::int16_t>(-static_cast<long>(r.now_us() - kPeriodUs) -
+                                          100);  // before the slot's update (cycle 1)
   send_then_step(w);
   LONGS_EQUAL(1, r.cell.rejected(CellReject::refused_update));
   for (int k = 0; k < 20; ++k) r.step();
   w = r.point_update(elsewhere, V3::Zero());
-  w.sync_cycle = static_cast<std::uint8_t>((r.loop.cycles() - ntoa::app::kMaxSyncAgeCycles - 1) & 0xFFu);  // too old a SYNC
+  w.sync_cycle =
+      static_cast<std::uint8_t>((r.loop.cycles() - ntoa::app::kMaxSyncAgeCycles - 1) & 0xFFu);  // too old a SYNC
   send_then_step(w);
   w.sync_cycle = static_cast<std::uint8_t>((r.loop.cycles() + 3) & 0xFFu);  // a SYNC not yet sent
   send_then_step(w);
@@ -396,7 +400,8 @@ TEST(CellInputs, TheSetpointSequenceWrapsAround) {
   CellRig r;
   r.step();
   for (int k = 0; k < 40; ++k) {
-    if (r.now_us() % 10000 == 0) r.send_setpoint(static_cast<std::uint16_t>(65534 + k / 10), 10000, r.tool0, V3::Zero());
+    if (r.now_us() % 10000 == 0)
+      r.send_setpoint(static_cast<std::uint16_t>(65534 + k / 10), 10000, r.tool0, V3::Zero());
     r.step();
   }
   LONGS_EQUAL(4, r.cell.setpoints_accepted());
@@ -431,7 +436,8 @@ TEST(CellInputs, APoseKnotCarriesItsOrientationOrIsRefusedAsOne) {
     w.sequence = sequence;
     w.lead_us = 10000;
     put(p0, w.position_q28);
-    for (int i = 0; i < 4; ++i) w.orientation_q30[i] = static_cast<std::int32_t>(std::llround(std::ldexp(q[static_cast<std::size_t>(i)], 30)));
+    for (int i = 0; i < 4; ++i)
+      w.orientation_q30[i] = static_cast<std::int32_t>(std::llround(std::ldexp(q[static_cast<std::size_t>(i)], 30)));
     put(omega, w.angular_velocity_q28);
     std::uint8_t b[proto::kTaskSetpointBytes];
     proto::encode_task_setpoint(w, b);
@@ -439,7 +445,7 @@ TEST(CellInputs, APoseKnotCarriesItsOrientationOrIsRefusedAsOne) {
     cell.take(ntoa::hal::make_frame(proto::kTaskSetpointId, b, sizeof b, true), cycle, kPeriodUs, 1);
   };
   send(1, 10, {std::cos(half), 0, 0, std::sin(half)}, V3(0, 0, 0.5));
-  send(2, 12, {0.9, 0, 0, 0.1}, V3::Zero());                            // |q| = 0.906: not a rotation
+  send(2, 12, {0.9, 0, 0, 0.1}, V3::Zero());                           // |q| = 0.906: not a rotation
   send(3, 14, {std::cos(half), 0, 0, std::sin(half)}, V3(0, 0, 3.5));  // beyond 3 rad/s
   send(4, 14, {std::cos(0.5), 0, 0, std::sin(0.5)}, V3::Zero());       // 1 rad from the knot 4 ms before
   LONGS_EQUAL(1, cell.setpoints_accepted());

@@ -33,12 +33,15 @@ using ntoa::AvoidanceMode;
 // The damper mode is compiled in only where named (the default, controller_feature::kDefault, leaves it out).
 constexpr unsigned kDamperFeatures = ntoa::controller_feature::kAll;
 
-ntoa::Obstacle<double> clearance_window() { return ntoa::Obstacle<double>::window_in_plane_z(1.12, -0.40, 0.10, -0.22, 0.15); }
+ntoa::Obstacle<double> clearance_window() {
+  return ntoa::Obstacle<double>::window_in_plane_z(1.12, -0.40, 0.10, -0.22, 0.15);
+}
 
 ntoa::SchemeParams<double> window_params(AvoidanceMode mode, double period_s) {
   double kp = 1e3, ki = 1e3;
   ntoa::map_gains_to_sampled_loop(kp, ki, period_s);
-  ntoa::SchemeParams<double> p = ntoa::SchemeParams<double>::ntoa(kp, ki, ntoa::kPaperKappa, ntoa::paper_escape_profile());
+  ntoa::SchemeParams<double> p =
+      ntoa::SchemeParams<double>::ntoa(kp, ki, ntoa::kPaperKappa, ntoa::paper_escape_profile());
   p.avoidance = mode;
   return p;
 }
@@ -93,7 +96,8 @@ struct Motion {
   // The obstacle at t (the true one) and as the controller is given it.
   ntoa::Obstacle<double> at(const ntoa::Obstacle<double>& start, double t) const {
     const bool moving = t < until_s;
-    return start.translated(std::min(t, until_s) * start.velocity_mps).moving_at(moving ? start.velocity_mps : V3::Zero());
+    return start.translated(std::min(t, until_s) * start.velocity_mps)
+        .moving_at(moving ? start.velocity_mps : V3::Zero());
   }
   ntoa::Obstacle<double> given(const ntoa::Obstacle<double>& true_one) const {
     return told_velocity ? true_one : true_one.moving_at(V3::Zero());
@@ -110,7 +114,8 @@ WindowRun run_window(AvoidanceMode mode, double rate_hz = 1000, const V3& joint_
   ntoa::NtoaController<ntoa::Pa10Model<Scalar>, 1, ntoa::kPositionTask, kDamperFeatures> c;
   ntoa::ObstacleSet<Scalar, 1> obstacles;
   obstacles.add(window.cast<Scalar>());
-  CHECK_TRUE(c.configure(ntoa::pa10_model<Scalar>(), params.template cast<Scalar>(), obstacles) == ntoa::ConfigStatus::ok);
+  CHECK_TRUE(c.configure(ntoa::pa10_model<Scalar>(), params.template cast<Scalar>(), obstacles) ==
+             ntoa::ConfigStatus::ok);
   Truth truth(window);
   const ntoa::CirclePath path = ntoa::paper_circle();
   const ntoa::DamperParams<double>& damper = params.damper;
@@ -151,15 +156,17 @@ WindowRun run_window(AvoidanceMode mode, double rate_hz = 1000, const V3& joint_
     e_previous = e;
     theta += h * realised;
   }
-  run.margin = ntoa::clearance_margin(damper, h, radius, run.speed_sum_radps, run.noise_rate_mps, run.obstacle_speed_mps);
+  run.margin =
+      ntoa::clearance_margin(damper, h, radius, run.speed_sum_radps, run.noise_rate_mps, run.obstacle_speed_mps);
   return run;
 }
 
 void print(const char* what, const WindowRun& r) {
-  std::printf("\n  %s: d_m %.6f m, margin %.2e m (c %.2e m, S %.2f rad/s, B %.1f m/s^2, nu %.2e m/s), worst recursion "
-              "excess %.2e m, MAV e %.2e m, active %ld, infeasible %ld",
-              what, r.min_distance_m, r.margin.margin_m, r.margin.per_period_m, r.speed_sum_radps, r.margin.curvature_mps2,
-              r.noise_rate_mps, r.worst_recursion_excess_m, r.mav_error_m, r.active_steps, r.infeasible_steps);
+  std::printf(
+      "\n  %s: d_m %.6f m, margin %.2e m (c %.2e m, S %.2f rad/s, B %.1f m/s^2, nu %.2e m/s), worst recursion "
+      "excess %.2e m, MAV e %.2e m, active %ld, infeasible %ld",
+      what, r.min_distance_m, r.margin.margin_m, r.margin.per_period_m, r.speed_sum_radps, r.margin.curvature_mps2,
+      r.noise_rate_mps, r.worst_recursion_excess_m, r.mav_error_m, r.active_steps, r.infeasible_steps);
 }
 
 // The PA10 near the paper's point obstacle: one critical point (the tool link's) 0.03 m from it.
@@ -186,7 +193,7 @@ TEST(Clearance, TheDamperKeepsTheSafetyDistanceWhereThePaperEscapeDoesNot) {
   print("escape, double", escape);
   print("damper, double", damper);
   CHECK(escape.min_distance_m < ntoa::kSafetyDistance_m - 0.004);  // the 0.0436 m (continuous time)
-  CHECK(escape.worst_recursion_excess_m > 0);  // the check tells a scheme without the constraint
+  CHECK(escape.worst_recursion_excess_m > 0);                      // the check tells a scheme without the constraint
   CHECK_TRUE(damper.margin.valid);
   CHECK(damper.min_distance_m >= ntoa::kSafetyDistance_m - damper.margin.margin_m);
   CHECK(damper.worst_recursion_excess_m <= 0);
@@ -234,12 +241,14 @@ TEST(Clearance, AnObstacleMovingIntoTheArmIsHeldOffWhenTheDamperIsToldItsVelocit
   ntoa::forward_kinematics(ntoa::pa10_model<double>(), ntoa::paper_initial_joints(), pose);
   const V3 tip = pose.end_effector_m(), towards(0, 1, 0);
   const ntoa::Obstacle<double> point = ntoa::Obstacle<double>::point(tip - 0.25 * towards).moving_at(0.3 * towards);
-  const ntoa::Obstacle<double> sphere = ntoa::Obstacle<double>::sphere(tip - 0.30 * towards, 0.05).moving_at(0.3 * towards);
+  const ntoa::Obstacle<double> sphere =
+      ntoa::Obstacle<double>::sphere(tip - 0.30 * towards, 0.05).moving_at(0.3 * towards);
   const WindowRun told = run_window<double>(AvoidanceMode::damper, 1000, V3::Zero(), point, Motion{1.0, true});
   const WindowRun told_f = run_window<float>(AvoidanceMode::damper, 1000, V3::Zero(), point, Motion{1.0, true});
   const WindowRun told_q = run_window<ntoa::Q32>(AvoidanceMode::damper, 1000, V3::Zero(), point, Motion{1.0, true});
   const WindowRun told_sphere = run_window<double>(AvoidanceMode::damper, 1000, V3::Zero(), sphere, Motion{1.0, true});
-  const WindowRun positions_only = run_window<double>(AvoidanceMode::damper, 1000, V3::Zero(), point, Motion{1.0, false});
+  const WindowRun positions_only =
+      run_window<double>(AvoidanceMode::damper, 1000, V3::Zero(), point, Motion{1.0, false});
   print("moving point, told its velocity, double", told);
   print("moving point, told its velocity, float", told_f);
   print("moving point, told its velocity, Q31.32", told_q);
@@ -294,8 +303,10 @@ TEST(Clearance, AnInfeasibleClearanceSaysSoAndCommandsTheLeastViolatingVelocity)
     CHECK_TRUE(c.configure(s.model, p, s.obstacles) == ntoa::ConfigStatus::ok);
     const auto r = c.step({s.theta, s.tip, V3::Zero()}, 1e-3);
     const double required = ntoa::damper_bound(p.damper, cp.distance_m);
-    std::printf("\n  infeasible: required %.4f m/s, best within the bounds %.4f m/s, commanded %.4f m/s, reported shortfall %.4f m/s",
-                required, best_rate, row.dot(r.qd_radps), c.last_clearance_violation_mps());
+    std::printf(
+        "\n  infeasible: required %.4f m/s, best within the bounds %.4f m/s, commanded %.4f m/s, reported shortfall "
+        "%.4f m/s",
+        required, best_rate, row.dot(r.qd_radps), c.last_clearance_violation_mps());
     CHECK_TRUE(r.status == ntoa::StepStatus::unsafe);
     CHECK_TRUE(r.has(ntoa::StepCondition::clearance_infeasible));
     CHECK_TRUE(r.has(ntoa::StepCondition::velocity_saturated));  // the command sits on the velocity limits
@@ -353,10 +364,12 @@ TEST(Clearance, AJointHeldAtItsBrakingBoundSaysSo) {
   const auto a = escape.step(in, 1e-3), b = damper.step(in, 1e-3);
   const double braking = ntoa::joint_velocity_bounds(s.model, theta, 1e-3).upper_radps(0);
   const Q tracking = j.transpose() * gram_inverse * v;
-  std::printf("\n  joint 0 %.0e rad below its limit, tracking asks %.2f rad/s (largest share of a limit %.2f): braking bound %.4f "
-              "rad/s, commanded %.4f (escape mode), %.4f (damper mode)",
-              2e-4, tracking(0), tracking.cwiseQuotient(s.model.joint_velocity_max_radps).cwiseAbs().maxCoeff(), braking, a.qd_radps(0),
-              b.qd_radps(0));
+  std::printf(
+      "\n  joint 0 %.0e rad below its limit, tracking asks %.2f rad/s (largest share of a limit %.2f): braking bound "
+      "%.4f "
+      "rad/s, commanded %.4f (escape mode), %.4f (damper mode)",
+      2e-4, tracking(0), tracking.cwiseQuotient(s.model.joint_velocity_max_radps).cwiseAbs().maxCoeff(), braking,
+      a.qd_radps(0), b.qd_radps(0));
   CHECK(braking < tracking(0) && tracking.cwiseQuotient(s.model.joint_velocity_max_radps).cwiseAbs().maxCoeff() < 1);
   CHECK_TRUE(a.has(ntoa::StepCondition::joint_limits_active));
   CHECK_TRUE(b.has(ntoa::StepCondition::joint_limits_active));
@@ -369,14 +382,16 @@ TEST(Clearance, BadDamperParametersAndAControllerWithoutTheFeatureRefuseTheMode)
   const NearTool s;
   ntoa::SchemeParams<double> p = ntoa::SchemeParams<double>::ntoa(10, 10, 0, ntoa::paper_escape_profile());
   p.avoidance = AvoidanceMode::damper;
-  ntoa::NtoaController<ntoa::Pa10Model<double>, 1, ntoa::kPositionTask, ntoa::controller_feature::kPaperScheme> paper_only;
+  ntoa::NtoaController<ntoa::Pa10Model<double>, 1, ntoa::kPositionTask, ntoa::controller_feature::kPaperScheme>
+      paper_only;
   CHECK_TRUE(paper_only.configure(s.model, p, s.obstacles) == ntoa::ConfigStatus::invalid_params);
   ntoa::NtoaController<ntoa::Pa10Model<double>, 1> default_features;
   CHECK_TRUE(default_features.configure(s.model, p, s.obstacles) == ntoa::ConfigStatus::invalid_params);
   CHECK_TRUE(decltype(default_features)::refused_field(p) == ntoa::ParamsField::damper_not_compiled);
   ntoa::NtoaController<ntoa::Pa10Model<double>, 1, ntoa::kPositionTask, kDamperFeatures> c;
-  for (const ntoa::DamperParams<double>& bad : {ntoa::DamperParams<double>{0.0, 0.2, 0.05}, ntoa::DamperParams<double>{0.5, 0.05, 0.05},
-                                                ntoa::DamperParams<double>{0.5, 0.2, -0.01}}) {
+  for (const ntoa::DamperParams<double>& bad :
+       {ntoa::DamperParams<double>{0.0, 0.2, 0.05}, ntoa::DamperParams<double>{0.5, 0.05, 0.05},
+        ntoa::DamperParams<double>{0.5, 0.2, -0.01}}) {
     p.damper = bad;
     CHECK_TRUE(c.configure(s.model, p, s.obstacles) == ntoa::ConfigStatus::invalid_params);
     CHECK_TRUE(decltype(c)::refused_field(p) == ntoa::ParamsField::damper);
@@ -397,15 +412,15 @@ TEST(Clearance, TheBranchListKeepsTheNearestPairsOnceInDistanceOrder) {
     return p;
   };
   ntoa::DistanceBranches<double, 3> list;
-  for (const auto& p : {branch(0.10, 0.0), branch(0.05, 0.1), branch(0.20, 0.2), branch(0.07, 0.3), branch(0.05, 0.1 + 2e-6),
-                        branch(0.30, 0.4)}) {
+  for (const auto& p : {branch(0.10, 0.0), branch(0.05, 0.1), branch(0.20, 0.2), branch(0.07, 0.3),
+                        branch(0.05, 0.1 + 2e-6), branch(0.30, 0.4)}) {
     list.offer(p);
   }
   LONGS_EQUAL(3, list.size());
   DOUBLES_EQUAL(0.05, list[0].distance_m, 0);
   DOUBLES_EQUAL(0.07, list[1].distance_m, 0);
   DOUBLES_EQUAL(0.10, list[2].distance_m, 0);
-  LONGS_EQUAL(2, list.dropped());  // 0.20 (evicted by 0.07) and 0.30; the second 0.05 is the same pair
+  LONGS_EQUAL(2, list.dropped());        // 0.20 (evicted by 0.07) and 0.30; the second 0.05 is the same pair
   list.offer(branch(0.05, 0.1 + 2e-5));  // 20 um along: another pair
   LONGS_EQUAL(3, list.size());
   DOUBLES_EQUAL(0.07, list[2].distance_m, 0);
@@ -505,7 +520,8 @@ TEST(Clearance, TheBranchesInsideTheInfluenceDistanceAreThoseABruteForceFinds) {
       double best = 1e9;
       for (int k = 0; k < list.size(); ++k) {
         if (list[k].link != b.link) continue;
-        if (b.nearest_pair || gap(list[k], b) < 1e-5 + 1e-9) best = std::min(best, std::fabs(list[k].distance_m - b.distance_m));
+        if (b.nearest_pair || gap(list[k], b) < 1e-5 + 1e-9)
+          best = std::min(best, std::fabs(list[k].distance_m - b.distance_m));
       }
       CHECK(best < 1e-6);
       worst = std::max(worst, best);
@@ -513,15 +529,18 @@ TEST(Clearance, TheBranchesInsideTheInfluenceDistanceAreThoseABruteForceFinds) {
     for (int k = 0; k < list.size(); ++k) {
       bool found = false;
       for (const Branch& b : expected) {
-        found = found || (b.link == list[k].link && (b.nearest_pair ? std::fabs(list[k].distance_m - b.distance_m) < 1e-9
-                                                                      : gap(list[k], b) < 1e-9));
+        found =
+            found || (b.link == list[k].link &&
+                      (b.nearest_pair ? std::fabs(list[k].distance_m - b.distance_m) < 1e-9 : gap(list[k], b) < 1e-9));
       }
       CHECK_TRUE(found);
     }
     LONGS_EQUAL(0, list.dropped());
     total += list.size();
   }
-  std::printf("\n  300 PA10 poses near the window: %ld branches inside 0.2 m, as the brute force finds them (max |d - d_ref| %.1e m)",
-              total, worst);
+  std::printf(
+      "\n  300 PA10 poses near the window: %ld branches inside 0.2 m, as the brute force finds them (max |d - d_ref| "
+      "%.1e m)",
+      total, worst);
   CHECK(total > 300);
 }

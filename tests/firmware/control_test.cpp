@@ -75,8 +75,8 @@ TEST(Scheme, NtoaErrorFollowsTheLinearOdeInClosedForm) {
     worst = std::max(worst, (r.error_m - analytic).norm());
     q += h * r.qd_radps;
   }
-  std::printf("\n  closed-form error dynamics: worst |e - e_analytic| = %.2e m (|e0| = %.2e m, h = %.0e s)",
-              worst, e0.norm(), h);
+  std::printf("\n  closed-form error dynamics: worst |e - e_analytic| = %.2e m (|e0| = %.2e m, h = %.0e s)", worst,
+              e0.norm(), h);
   CHECK(worst < 2e-3 * e0.norm());
 }
 
@@ -90,8 +90,10 @@ TEST(Scheme, OnlyNtoaCorrectsAnOffset) {
     Q q = q0;
     for (int k = 0; k < 2000; ++k) q += 1e-3 * c.step(hold_at(q, target), 1e-3).qd_radps;
     const double final_error = (end_effector(q) - target).norm();
-    if (params.kind() == ntoa::SchemeKind::ntoa) CHECK(final_error < 1e-4);
-    else DOUBLES_EQUAL(0.002, final_error, 1e-12);
+    if (params.kind() == ntoa::SchemeKind::ntoa)
+      CHECK(final_error < 1e-4);
+    else
+      DOUBLES_EQUAL(0.002, final_error, 1e-12);
   }
   STRCMP_EQUAL("mvn", ntoa::to_string(ntoa::SchemeParams<double>::mvn().kind()));
   STRCMP_EQUAL("lee-buss", ntoa::to_string(ntoa::SchemeParams<double>::lee_buss(1, kEscape).kind()));
@@ -106,14 +108,17 @@ TEST(Scheme, BadInputGivesStatusAndZeroCommand) {
   const V3 integral_before = c.integral_m_s();
   Q bad_q = q;
   bad_q(3) = nan;
-  const ntoa::StepInput<double, 7> inputs[] = {
-      hold_at(bad_q, rd), hold_at(q, V3(inf, 0, 0)), {q, rd, V3(0, nan, 0), V3::Zero()}, {q, rd, V3::Zero(), V3(0, 0, inf)}};
+  const ntoa::StepInput<double, 7> inputs[] = {hold_at(bad_q, rd),
+                                               hold_at(q, V3(inf, 0, 0)),
+                                               {q, rd, V3(0, nan, 0), V3::Zero()},
+                                               {q, rd, V3::Zero(), V3(0, 0, inf)}};
   for (const auto& in : inputs) {
     const auto r = c.step(in, 1e-3);
     CHECK_TRUE(r.status == ntoa::StepStatus::invalid_input);
     CHECK_TRUE(r.qd_radps.isZero(0.0));
   }
-  for (double dt : {0.0, -1e-3, nan, inf}) CHECK_TRUE(c.step(hold_at(q, rd), dt).status == ntoa::StepStatus::invalid_input);
+  for (double dt : {0.0, -1e-3, nan, inf})
+    CHECK_TRUE(c.step(hold_at(q, rd), dt).status == ntoa::StepStatus::invalid_input);
   CHECK_TRUE(c.integral_m_s() == integral_before);  // invalid steps leave the state alone
   // A target a kilometre away saturates instead of overflowing.
   const auto far = c.step(hold_at(q, V3(1e3, 0, 0)), 1e-3);
@@ -151,7 +156,8 @@ TEST(Scheme, ObstacleOnTheLinkIsFlaggedAndFinite) {
   ntoa::ObstacleSet<double, 2> obstacles;
   obstacles.add(ntoa::Obstacle<double>::point(forearm.a_m + 0.5 * (forearm.b_m - forearm.a_m)));
   Controller c;
-  CHECK_TRUE(c.configure(model, ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape), obstacles) == ntoa::ConfigStatus::ok);
+  CHECK_TRUE(c.configure(model, ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape), obstacles) ==
+             ntoa::ConfigStatus::ok);
   const auto r = c.step(hold_at(q, end_effector(q)), 1e-3);
   CHECK_TRUE(r.has(ntoa::StepCondition::contact));
   CHECK_TRUE(r.status == ntoa::StepStatus::unsafe);
@@ -167,7 +173,8 @@ TEST(Scheme, ZeroLengthLinkIsHandled) {
   Controller c;
   ntoa::ObstacleSet<double, 2> obstacles;
   obstacles.add(ntoa::Obstacle<double>::point(V3(0.0, 0.0, 0.0)));  // exactly on the degenerate link
-  CHECK_TRUE(c.configure(model, ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape), obstacles) == ntoa::ConfigStatus::ok);
+  CHECK_TRUE(c.configure(model, ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape), obstacles) ==
+             ntoa::ConfigStatus::ok);
   const auto r = c.step(hold_at(initial_joints(), end_effector(initial_joints())), 1e-3);
   CHECK_TRUE(r.status == ntoa::StepStatus::unsafe);
   CHECK_TRUE(r.has(ntoa::StepCondition::contact));
@@ -212,8 +219,9 @@ ntoa::StepResult<double, 7> step_at(const Q& theta, const V3& target, const V3& 
   obstacles.add(ntoa::Obstacle<double>::point(obstacle).template cast<Scalar>());
   const auto params = ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape).template cast<Scalar>();
   CHECK_TRUE(c.configure(ntoa::pa10_model<Scalar>(), params, obstacles) == ntoa::ConfigStatus::ok);
-  const auto r = c.evaluate({ntoa::scalar_cast<Scalar>(theta), ntoa::scalar_cast<Scalar>(target), ntoa::Vector3<Scalar>::Zero()},
-                            ntoa::Vector3<Scalar>::Zero());
+  const auto r =
+      c.evaluate({ntoa::scalar_cast<Scalar>(theta), ntoa::scalar_cast<Scalar>(target), ntoa::Vector3<Scalar>::Zero()},
+                 ntoa::Vector3<Scalar>::Zero());
   ntoa::StepResult<double, 7> d;
   d.status = r.status;
   d.rank = r.rank;
@@ -275,15 +283,18 @@ TEST(Scheme, ConfigurationIsValidated) {
   Controller c;
   ntoa::ObstacleSet<double, 2> none;
   auto model = ntoa::pa10_model<double>();
-  CHECK_TRUE(c.configure(model, ntoa::SchemeParams<double>::ntoa(-1, 10, 1, kEscape), none) == ntoa::ConfigStatus::invalid_params);
+  CHECK_TRUE(c.configure(model, ntoa::SchemeParams<double>::ntoa(-1, 10, 1, kEscape), none) ==
+             ntoa::ConfigStatus::invalid_params);
   CHECK_TRUE(Controller::refused_field(ntoa::SchemeParams<double>::ntoa(-1, 10, 1, kEscape)) == ntoa::ParamsField::kp);
   CHECK_TRUE(c.configure(model, ntoa::SchemeParams<double>::ntoa(10, 10, 1, {0.05, 0.2, 2.0}), none) ==
              ntoa::ConfigStatus::invalid_params);
-  CHECK_TRUE(Controller::refused_field(ntoa::SchemeParams<double>::ntoa(10, 10, 1, {0.05, 0.2, 2.0})) == ntoa::ParamsField::escape);
+  CHECK_TRUE(Controller::refused_field(ntoa::SchemeParams<double>::ntoa(10, 10, 1, {0.05, 0.2, 2.0})) ==
+             ntoa::ParamsField::escape);
   ntoa::SchemeParams<double> nan_ki = ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape);
   nan_ki.ki_rotation = std::numeric_limits<double>::quiet_NaN();
   STRCMP_EQUAL("ki_rotation (finite, >= 0)", ntoa::to_string(Controller::refused_field(nan_ki)));
-  CHECK_TRUE(Controller::refused_field(ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape)) == ntoa::ParamsField::none);
+  CHECK_TRUE(Controller::refused_field(ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape)) ==
+             ntoa::ParamsField::none);
   model.joint_velocity_max_radps(2) = 0;
   CHECK_TRUE(c.configure(model, ntoa::SchemeParams<double>::mvn(), none) == ntoa::ConfigStatus::invalid_model);
   CHECK_FALSE(c.configured());
@@ -303,7 +314,8 @@ TEST(Scheme, FloatControllerTracksLikeDouble) {
   const Q q = initial_joints();
   const V3 rd = end_effector(q) + V3(0.01, 0, 0);
   const auto rdbl = cd.evaluate(hold_at(q, rd), V3::Zero());
-  const auto rflt = cf.evaluate({q.cast<float>(), rd.cast<float>(), ntoa::Vector3<float>::Zero(), ntoa::Vector3<float>::Zero()},
-                                ntoa::Vector3<float>::Zero());
+  const auto rflt =
+      cf.evaluate({q.cast<float>(), rd.cast<float>(), ntoa::Vector3<float>::Zero(), ntoa::Vector3<float>::Zero()},
+                  ntoa::Vector3<float>::Zero());
   CHECK((rdbl.qd_radps - rflt.qd_radps.cast<double>()).norm() < 1e-4 * rdbl.qd_radps.norm() + 1e-5);
 }

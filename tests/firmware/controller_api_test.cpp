@@ -151,7 +151,8 @@ TEST(ControllerApi, AnInvalidObstacleUpdateIsRefusedAndThePreviousSetStays) {
   CHECK_TRUE(c.integral_m_s() == integral);
   LONGS_EQUAL(1, c.obstacles().size());
   CHECK_TRUE(c.obstacles()[0].kind == ntoa::ObstacleKind::point);
-  DOUBLES_EQUAL(before.min_distance_m, c.evaluate({initial_joints(), V3d::Zero(), V3d::Zero()}, integral).min_distance_m, 0.0);
+  DOUBLES_EQUAL(before.min_distance_m,
+                c.evaluate({initial_joints(), V3d::Zero(), V3d::Zero()}, integral).min_distance_m, 0.0);
 }
 
 // Spheres, capsules and link radii: the distance is between surfaces, the centre-line distance minus both
@@ -178,7 +179,8 @@ TEST(ControllerApi, SpheresCapsulesAndLinkRadiiMeasureToTheSurface) {
     Controller<double> controller;
     ntoa::ObstacleSet<double, 1> set;
     CHECK_TRUE(set.add(c.obstacle));
-    CHECK_TRUE(controller.configure(model, ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape), set) == ntoa::ConfigStatus::ok);
+    CHECK_TRUE(controller.configure(model, ntoa::SchemeParams<double>::ntoa(10, 10, 1, kEscape), set) ==
+               ntoa::ConfigStatus::ok);
     const auto r = controller.step({q, tool_tip(q), V3d::Zero()}, 1e-3);
     // The other links are farther from this obstacle than the forearm is.
     LONGS_EQUAL(2, r.nearest_link);

@@ -77,14 +77,17 @@ void check_joint_frames_decode(const std::map<int, DbcMessage>& dbc, std::mt1993
     const std::string p = "J" + std::to_string(j) + "_";
     E2eProtector tx(static_cast<std::uint16_t>(kJointStateBase + j));
     for (int n = 0; n < 2000; ++n) {
-      const auto raw = static_cast<std::int64_t>(rng() % (2 * static_cast<std::uint64_t>(kPositionRawMax) + 1)) - kPositionRawMax;
+      const auto raw =
+          static_cast<std::int64_t>(rng() % (2 * static_cast<std::uint64_t>(kPositionRawMax) + 1)) - kPositionRawMax;
       const JointStateWire s{raw, static_cast<std::int16_t>(rng())};
       std::uint8_t f[kJointStateBytes];
       encode_joint_state(s, f);
       tx.protect(f, sizeof f);
       const JointStateWire d = decode_joint_state(f);
-      DOUBLES_EQUAL(std::ldexp(static_cast<double>(d.position_q32), -kPositionFractionBits), physical(msg.signals.at(p + "Position"), f), 1e-15);
-      DOUBLES_EQUAL(d.velocity_mradps * kStateVelocityResolution_radps, physical(msg.signals.at(p + "Velocity"), f), 1e-12);
+      DOUBLES_EQUAL(std::ldexp(static_cast<double>(d.position_q32), -kPositionFractionBits),
+                    physical(msg.signals.at(p + "Position"), f), 1e-15);
+      DOUBLES_EQUAL(d.velocity_mradps * kStateVelocityResolution_radps, physical(msg.signals.at(p + "Velocity"), f),
+                    1e-12);
       DOUBLES_EQUAL(n % 16, physical(msg.signals.at(p + "Counter"), f), 0.0);
       DOUBLES_EQUAL(f[0], physical(msg.signals.at(p + "Crc"), f), 0.0);
     }
@@ -98,7 +101,8 @@ void check_joint_frames_decode(const std::map<int, DbcMessage>& dbc, std::mt1993
     encode_joint_command(c, f);
     const JointCommandWireOf<Joints> d = decode_joint_command<Joints>(f);
     for (int j = 0; j < Joints; ++j) {
-      DOUBLES_EQUAL(std::ldexp(d.velocity_q28[j], -kCommandFractionBits), physical(cmd.signals.at("CMD_Velocity" + std::to_string(j + 1)), f), 1e-15);
+      DOUBLES_EQUAL(std::ldexp(d.velocity_q28[j], -kCommandFractionBits),
+                    physical(cmd.signals.at("CMD_Velocity" + std::to_string(j + 1)), f), 1e-15);
     }
     DOUBLES_EQUAL(d.controller_state, physical(cmd.signals.at("CMD_ControllerState"), f), 0.0);
   }
@@ -127,7 +131,8 @@ TEST(Dbc, CommittedFileIsWhatTheWriterWritesForSevenJoints) {
     std::size_t at = 0;
     while (at < written.size() && at < committed.str().size() && written[at] == committed.str()[at]) ++at;
     const std::size_t line_start = written.rfind('\n', at) == std::string::npos ? 0 : written.rfind('\n', at) + 1;
-    std::printf("\n  first difference in the line: %s", written.substr(line_start, written.find('\n', at) - line_start).c_str());
+    std::printf("\n  first difference in the line: %s",
+                written.substr(line_start, written.find('\n', at) - line_start).c_str());
     FAIL("docs/ntoa.dbc is not `ntoa-dbc --joints 7`: regenerate it");
   }
 }
@@ -150,8 +155,9 @@ TEST(Dbc, DecodesWhatTheFirmwareEncodes) {
   check_joint_frames_decode<kJoints>(dbc(), rng);
   const DbcMessage& cs = dbc().at(kControllerStateId);
   for (int n = 0; n < 500; ++n) {
-    const ControllerStateWire w{static_cast<std::uint8_t>(rng() % 5), static_cast<std::uint8_t>(rng() % 6), static_cast<std::uint8_t>(rng()),
-                                static_cast<std::uint16_t>(rng()), static_cast<std::uint16_t>(rng())};
+    const ControllerStateWire w{static_cast<std::uint8_t>(rng() % 5), static_cast<std::uint8_t>(rng() % 6),
+                                static_cast<std::uint8_t>(rng()), static_cast<std::uint16_t>(rng()),
+                                static_cast<std::uint16_t>(rng())};
     std::uint8_t f[kControllerStateBytes];
     encode_controller_state(w, f);
     const ControllerStateWire d = decode_controller_state(f);

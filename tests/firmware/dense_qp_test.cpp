@@ -109,10 +109,11 @@ double kkt_residual(const Problem<N, M>& p, int rows, const Eigen::Matrix<double
 }
 
 template <typename Scalar, int N, int M>
-ntoa::QpStatus solve_in(ntoa::DenseQp<Scalar, N, M>& qp, const Problem<N, M>& p, int rows, Eigen::Matrix<double, N, 1>& x) {
+ntoa::QpStatus solve_in(ntoa::DenseQp<Scalar, N, M>& qp, const Problem<N, M>& p, int rows,
+                        Eigen::Matrix<double, N, 1>& x) {
   ntoa::Vector<Scalar, N> xs;
-  const ntoa::QpStatus s = qp.solve(ntoa::scalar_cast<Scalar>(p.h), ntoa::scalar_cast<Scalar>(p.g), ntoa::scalar_cast<Scalar>(p.c),
-                                    ntoa::scalar_cast<Scalar>(p.b), rows, xs);
+  const ntoa::QpStatus s = qp.solve(ntoa::scalar_cast<Scalar>(p.h), ntoa::scalar_cast<Scalar>(p.g),
+                                    ntoa::scalar_cast<Scalar>(p.c), ntoa::scalar_cast<Scalar>(p.b), rows, xs);
   x = ntoa::scalar_cast<double>(xs);
   return s;
 }
@@ -136,8 +137,10 @@ TEST(DenseQp, SevenVariablesMatchTheEnumeratedOptimumWithin1e10) {
     most_active = std::max(most_active, qp.active_count());
     most_iterations = std::max(most_iterations, qp.iterations());
   }
-  std::printf("\n  300 problems of 7 variables, 1-12 constraints: max |x - x_enumerated| = %.2e, up to %d active, %d iterations",
-              worst, most_active, most_iterations);
+  std::printf(
+      "\n  300 problems of 7 variables, 1-12 constraints: max |x - x_enumerated| = %.2e, up to %d active, %d "
+      "iterations",
+      worst, most_active, most_iterations);
   CHECK(worst < 1e-10);
   CHECK(most_active >= 4);  // the family exercises real active sets, not only the unconstrained optimum
 }
@@ -154,8 +157,8 @@ TEST(DenseQp, EightVariablesAndThirtyTwoConstraintsMeetTheKktConditions) {
     worst = std::max(worst, kkt_residual(p, 32, x, qp));
     most_iterations = std::max(most_iterations, qp.iterations());
   }
-  std::printf("\n  300 problems of 8 variables, 32 constraints: KKT residual <= %.2e, at most %d iterations (cap %d)", worst,
-              most_iterations, ntoa::DenseQp<double, 8, 32>::kMaxIterations);
+  std::printf("\n  300 problems of 8 variables, 32 constraints: KKT residual <= %.2e, at most %d iterations (cap %d)",
+              worst, most_iterations, ntoa::DenseQp<double, 8, 32>::kMaxIterations);
   CHECK(worst < 1e-10);
 }
 
@@ -170,7 +173,8 @@ TEST(DenseQp, TheFactoredFormSolvesTheSameQpFromAnySquareRootOfTheInverse) {
     const auto p = random_problem<7, 24>(rng, rows);
     Eigen::Matrix<double, 7, 1> reference = Eigen::Matrix<double, 7, 1>::Zero(), x;
     CHECK_TRUE(enumerated_optimum(p, rows, reference));
-    const Eigen::Matrix<double, 7, 7> factor = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 7, 7>>(p.h).operatorInverseSqrt();
+    const Eigen::Matrix<double, 7, 7> factor =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 7, 7>>(p.h).operatorInverseSqrt();
     const Eigen::Matrix<double, 7, 1> minimum = -p.h.ldlt().solve(p.g);
     ntoa::DenseQp<double, 7, 24> qp;
     CHECK_TRUE(qp.solve_factored(factor, minimum, p.c, p.b, rows, x) == ntoa::QpStatus::optimal);
@@ -187,7 +191,8 @@ TEST(DenseQp, TheFactoredFormSolvesTheSameQpFromAnySquareRootOfTheInverse) {
   Eigen::Vector2d x;
   ntoa::DenseQp<double, 2, 4> qp;
   CHECK_TRUE(qp.solve_factored(bad, Eigen::Vector2d::Zero(), c, b, 1, x) == ntoa::QpStatus::not_positive_definite);
-  CHECK_TRUE(qp.solve_factored(Eigen::Matrix2d::Identity(), Eigen::Vector2d::Zero(), c, b, 1, x) == ntoa::QpStatus::optimal);
+  CHECK_TRUE(qp.solve_factored(Eigen::Matrix2d::Identity(), Eigen::Vector2d::Zero(), c, b, 1, x) ==
+             ntoa::QpStatus::optimal);
   DOUBLES_EQUAL(1.0, x(0), 1e-15);
 }
 
@@ -211,7 +216,8 @@ TEST(DenseQp, SimpleBoundsHoldBesideTheRowsAndMeetTheKktConditions) {
     Eigen::Matrix<double, 8, 1> inside;  // the rows through a point strictly inside the box, by a margin
     for (int j = 0; j < 8; ++j) inside(j) = 0.1 * (2 * uniform(rng) - 1);
     for (int i = 0; i < 18; ++i) p.b(i) = p.c.row(i).dot(inside) - uniform(rng);
-    const Eigen::Matrix<double, 8, 8> factor = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 8, 8>>(p.h).operatorInverseSqrt();
+    const Eigen::Matrix<double, 8, 8> factor =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 8, 8>>(p.h).operatorInverseSqrt();
     Eigen::Matrix<double, 8, 1> x;
     Qp qp;
     CHECK_TRUE(qp.solve_factored(factor, -p.h.ldlt().solve(p.g), box, p.c, p.b, 18, x) == ntoa::QpStatus::optimal);
@@ -231,7 +237,8 @@ TEST(DenseQp, SimpleBoundsHoldBesideTheRowsAndMeetTheKktConditions) {
     }
     worst = std::max({worst, r, stationarity.cwiseAbs().maxCoeff()});
   }
-  std::printf("\n  300 problems of 8 variables, 18 rows, 16 bounds: KKT residual <= %.2e, %d binding bounds", worst, binding);
+  std::printf("\n  300 problems of 8 variables, 18 rows, 16 bounds: KKT residual <= %.2e, %d binding bounds", worst,
+              binding);
   CHECK(worst < 1e-10);
   CHECK(binding > 100);
 }
@@ -312,8 +319,10 @@ TEST(DenseQp, FloatAndFixedPointSolveAsDoubleDoesWithinConditionTimesRoundoff) {
     ratio_float = std::max(ratio_float, e_float / (scale * static_cast<double>(std::numeric_limits<float>::epsilon())));
     ratio_fixed = std::max(ratio_fixed, e_fixed / (scale * std::ldexp(1.0, -32)));
   }
-  std::printf("\n  200 problems of 7 x 16: max |x - x_double| = %.2e (float), %.2e (Q31.32); at most %.2f and %.2f times "
-              "cond(H) (1 + |x|) eps", worst_float, worst_fixed, ratio_float, ratio_fixed);
+  std::printf(
+      "\n  200 problems of 7 x 16: max |x - x_double| = %.2e (float), %.2e (Q31.32); at most %.2f and %.2f times "
+      "cond(H) (1 + |x|) eps",
+      worst_float, worst_fixed, ratio_float, ratio_fixed);
   CHECK(ratio_float < 10.0);
   CHECK(ratio_fixed < 10.0);
 }
@@ -341,7 +350,8 @@ TEST(DenseQp, TheDamperModesFactorsAndABoxSolveInFloatAndFixedPointAsInDouble) {
       if (p.c.row(0).dot(inside - minimum) < 0) p.c.row(0) *= -1;
       p.b(0) = p.c.row(0).dot(0.5 * (minimum + inside));
     }
-    const Eigen::Matrix<double, 7, 7> factor = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 7, 7>>(p.h).operatorInverseSqrt();
+    const Eigen::Matrix<double, 7, 7> factor =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 7, 7>>(p.h).operatorInverseSqrt();
     Qd::Box box;
     box.count = 7;
     for (int j = 0; j < 7; ++j) {
@@ -359,8 +369,9 @@ TEST(DenseQp, TheDamperModesFactorsAndABoxSolveInFloatAndFixedPointAsInDouble) {
       b.upper = ntoa::scalar_cast<S>(box.upper);
       b.count = 7;
       ntoa::Vector<S, 7> xs;
-      const ntoa::QpStatus status = q.solve_factored(ntoa::scalar_cast<S>(Eigen::Matrix<double, 7, 7>(factor_scale * factor)), ntoa::scalar_cast<S>(minimum), b,
-                                                     ntoa::scalar_cast<S>(p.c), ntoa::scalar_cast<S>(p.b), 16, xs);
+      const ntoa::QpStatus status = q.solve_factored(
+          ntoa::scalar_cast<S>(Eigen::Matrix<double, 7, 7>(factor_scale * factor)), ntoa::scalar_cast<S>(minimum), b,
+          ntoa::scalar_cast<S>(p.c), ntoa::scalar_cast<S>(p.b), 16, xs);
       x = ntoa::scalar_cast<double>(xs);
       return status;
     };
@@ -368,17 +379,25 @@ TEST(DenseQp, TheDamperModesFactorsAndABoxSolveInFloatAndFixedPointAsInDouble) {
     CHECK_TRUE(in(0.0f, 1.0, xf) == ntoa::QpStatus::optimal);
     CHECK_TRUE(in(ntoa::Q32(0), std::sqrt(mu), xq) == ntoa::QpStatus::optimal);
     // Every row and bound holds, to the scalar's rounding.
-    worst_violation_float = std::max(worst_violation_float, -std::min((p.c.topRows(16) * xf - p.b.head(16)).minCoeff(), (xf - box.lower).cwiseMin(box.upper - xf).minCoeff()));
-    worst_violation_fixed = std::max(worst_violation_fixed, -std::min((p.c.topRows(16) * xq - p.b.head(16)).minCoeff(), (xq - box.lower).cwiseMin(box.upper - xq).minCoeff()));
+    worst_violation_float =
+        std::max(worst_violation_float, -std::min((p.c.topRows(16) * xf - p.b.head(16)).minCoeff(),
+                                                  (xf - box.lower).cwiseMin(box.upper - xf).minCoeff()));
+    worst_violation_fixed =
+        std::max(worst_violation_fixed, -std::min((p.c.topRows(16) * xq - p.b.head(16)).minCoeff(),
+                                                  (xq - box.lower).cwiseMin(box.upper - xq).minCoeff()));
     if (trial % 2 == 0) continue;  // the short row's problems: the solution's sensitivity is not the bound below
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 7, 7>> eig(p.h);
     const double scale = eig.eigenvalues().maxCoeff() / eig.eigenvalues().minCoeff() * (1.0 + xd.cwiseAbs().maxCoeff());
-    worst_float = std::max(worst_float, (xf - xd).cwiseAbs().maxCoeff() / (scale * static_cast<double>(std::numeric_limits<float>::epsilon())));
+    worst_float = std::max(worst_float, (xf - xd).cwiseAbs().maxCoeff() /
+                                            (scale * static_cast<double>(std::numeric_limits<float>::epsilon())));
     worst_fixed = std::max(worst_fixed, (xq - xd).cwiseAbs().maxCoeff() / (scale * std::ldexp(1.0, -32)));
   }
-  std::printf("\n  200 problems in the damper mode's forms (box; half with a short stiff row): all optimal, rows and bounds held "
-              "to %.1e (float) and %.1e (Q31.32); without the short row |x - x_double| at most %.2f and %.2f times cond(H) (1 + |x|) eps",
-              worst_violation_float, worst_violation_fixed, worst_float, worst_fixed);
+  std::printf(
+      "\n  200 problems in the damper mode's forms (box; half with a short stiff row): all optimal, rows and bounds "
+      "held "
+      "to %.1e (float) and %.1e (Q31.32); without the short row |x - x_double| at most %.2f and %.2f times cond(H) (1 "
+      "+ |x|) eps",
+      worst_violation_float, worst_violation_fixed, worst_float, worst_fixed);
   CHECK(worst_violation_float < 1e-4);
   CHECK(worst_violation_fixed < 1e-6);
   CHECK(worst_float < 10.0);

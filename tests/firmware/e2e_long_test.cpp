@@ -93,8 +93,9 @@ TEST(E2eLong, DetectsEveryFaultClass) {
   CHECK_TRUE(rx.check(f, sizeof f) == E2eStatus::ok);
   CHECK_TRUE(rx.check(f, 2) == E2eStatus::too_short);
   // Masquerade: the same frame under any other id of the message table fails.
-  for (const std::uint16_t other : {kSyncId, kControllerStateId, static_cast<std::uint16_t>(kHeartbeatBase + kControllerNode),
-                                    static_cast<std::uint16_t>(kJointStateBase + 1), static_cast<std::uint16_t>(kJointCommandId ^ 0x100u)}) {
+  for (const std::uint16_t other :
+       {kSyncId, kControllerStateId, static_cast<std::uint16_t>(kHeartbeatBase + kControllerNode),
+        static_cast<std::uint16_t>(kJointStateBase + 1), static_cast<std::uint16_t>(kJointCommandId ^ 0x100u)}) {
     E2eLongChecker wrong(other, 2);
     CHECK_TRUE(wrong.check(f, sizeof f) == E2eStatus::wrong_crc);
   }
@@ -122,14 +123,17 @@ TEST(E2eLong, EveryErrorOfUpToThreeBitsIsDetected) {
   for (std::size_t a = 0; a < long_bits; ++a) {
     undetected += passes_with_flips(long_frame, kJointCommandId, {a}) ? 1 : 0;
     ++tried;
-    for (std::size_t b = a + 1; b < long_bits; ++b, ++tried) undetected += passes_with_flips(long_frame, kJointCommandId, {a, b}) ? 1 : 0;
+    for (std::size_t b = a + 1; b < long_bits; ++b, ++tried)
+      undetected += passes_with_flips(long_frame, kJointCommandId, {a, b}) ? 1 : 0;
   }
   for (std::size_t a = 0; a < short_bits; ++a) {
     for (std::size_t b = a + 1; b < short_bits; ++b) {
-      for (std::size_t c = b + 1; c < short_bits; ++c, ++tried) undetected += passes_with_flips(short_frame, kJointCommandId, {a, b, c}) ? 1 : 0;
+      for (std::size_t c = b + 1; c < short_bits; ++c, ++tried)
+        undetected += passes_with_flips(short_frame, kJointCommandId, {a, b, c}) ? 1 : 0;
     }
   }
-  std::printf("\n  %ld 1- and 2-bit errors of a 64-byte frame and 3-bit errors of a 16-byte one, %ld undetected", tried, undetected);
+  std::printf("\n  %ld 1- and 2-bit errors of a 64-byte frame and 3-bit errors of a 16-byte one, %ld undetected", tried,
+              undetected);
   LONGS_EQUAL(0, undetected);
 }
 
@@ -176,14 +180,15 @@ TEST(E2eLong, TheUndetectedFourBitErrorsAreCounted) {
   for (std::size_t a = 0; a < bits; ++a) {
     for (std::size_t b = a + 1; b < bits; ++b) {
       for (std::size_t c = b + 1; c < bits; ++c) {
-        for (std::size_t d = c + 1; d < bits; ++d) brute += passes_with_flips(small, kJointCommandId, {a, b, c, d}) ? 1 : 0;
+        for (std::size_t d = c + 1; d < bits; ++d)
+          brute += passes_with_flips(small, kJointCommandId, {a, b, c, d}) ? 1 : 0;
       }
     }
   }
   LONGS_EQUAL(brute, undetected_four_bit_errors(bit_differences(small)));
   const long a4 = undetected_four_bit_errors(bit_differences(large));
-  std::printf("\n  undetected 4-bit errors: %ld of 12-byte frames, %ld of 64-byte frames (of %.3g 4-bit errors)", brute, a4,
-              512.0 * 511 * 510 * 509 / 24);
-  LONGS_EQUAL(226, brute);   // the independent count
+  std::printf("\n  undetected 4-bit errors: %ld of 12-byte frames, %ld of 64-byte frames (of %.3g 4-bit errors)", brute,
+              a4, 512.0 * 511 * 510 * 509 / 24);
+  LONGS_EQUAL(226, brute);  // the independent count
   LONGS_EQUAL(83713, a4);
 }

@@ -64,9 +64,10 @@ std::vector<std::int64_t> operands(std::size_t random_count) {
 
 }  // namespace
 
-TEST_GROUP(FixedPoint) {
-  void setup() override { Q::clear_saturation(); }
-};
+TEST_GROUP(FixedPoint){void setup() override{Q::clear_saturation();
+}
+}
+;
 
 TEST(FixedPoint, AdditionSaturatesExactly) {
   const auto ops = operands(300);
@@ -105,18 +106,22 @@ void check_binary_against_exact(const char* name, Op op, Exact exact) {
 }  // namespace
 
 TEST(FixedPoint, MultiplicationRoundsToNearestTiesUp) {
-  check_binary_against_exact("mul", [](Q x, Q y) { return x * y; }, [](std::int64_t a, std::int64_t b, i128& want) {
-    want = floor_div(static_cast<i128>(a) * b + (static_cast<i128>(1) << (F - 1)), static_cast<i128>(1) << F);
-    return true;
-  });
+  check_binary_against_exact(
+      "mul", [](Q x, Q y) { return x * y; },
+      [](std::int64_t a, std::int64_t b, i128& want) {
+        want = floor_div(static_cast<i128>(a) * b + (static_cast<i128>(1) << (F - 1)), static_cast<i128>(1) << F);
+        return true;
+      });
 }
 
 TEST(FixedPoint, DivisionRoundsToNearestAndSaturates) {
-  check_binary_against_exact("div", [](Q x, Q y) { return x / y; }, [](std::int64_t a, std::int64_t b, i128& want) {
-    if (b == 0) return false;
-    want = round_div(static_cast<i128>(a) * (static_cast<i128>(1) << F), b);
-    return true;
-  });
+  check_binary_against_exact(
+      "div", [](Q x, Q y) { return x / y; },
+      [](std::int64_t a, std::int64_t b, i128& want) {
+        if (b == 0) return false;
+        want = round_div(static_cast<i128>(a) * (static_cast<i128>(1) << F), b);
+        return true;
+      });
   for (std::int64_t a : {std::int64_t{0}, Q::kOne, -Q::kOne}) {
     Q::clear_saturation();
     CHECK_EQUAL(a == 0 ? 0 : (a > 0 ? Q::kMaxRaw : Q::kMinRaw), (Q::from_raw(a) / Q(0)).raw());
@@ -127,8 +132,20 @@ TEST(FixedPoint, DivisionRoundsToNearestAndSaturates) {
 TEST(FixedPoint, FromDoubleIsTheRoundedScaledValue) {
   // Reference in long double (64-bit mantissa on the host: v 2^F + 1/2 is exact in this range).
   std::mt19937_64 rng(3);
-  std::vector<double> values = {0.0, -0.0, 0.5, -0.5, 1e-300, -1e-300, 2.3283064365386963e-10, -2.3283064365386963e-10,
-                                1.1641532182693481e-10, -1.1641532182693481e-10, 2147483647.9999999, -2147483648.0, 2147483648.0, 1e300};
+  std::vector<double> values = {0.0,
+                                -0.0,
+                                0.5,
+                                -0.5,
+                                1e-300,
+                                -1e-300,
+                                2.3283064365386963e-10,
+                                -2.3283064365386963e-10,
+                                1.1641532182693481e-10,
+                                -1.1641532182693481e-10,
+                                2147483647.9999999,
+                                -2147483648.0,
+                                2147483648.0,
+                                1e300};
   for (int i = 0; i < 200000; ++i) {
     const double mantissa = static_cast<double>(rng() >> 11) / 9007199254740992.0;  // [0, 1), 53 bits
     values.push_back(std::ldexp(rng() & 1 ? mantissa : -mantissa, static_cast<int>(rng() % 100) - 66));
@@ -136,11 +153,13 @@ TEST(FixedPoint, FromDoubleIsTheRoundedScaledValue) {
   for (double v : values) {
     Q::clear_saturation();
     const long double rounded = std::floor(static_cast<long double>(v) * 4294967296.0L + 0.5L);
-    const bool out_of_range = rounded > static_cast<long double>(Q::kMaxRaw) || rounded < static_cast<long double>(Q::kMinRaw);
+    const bool out_of_range =
+        rounded > static_cast<long double>(Q::kMaxRaw) || rounded < static_cast<long double>(Q::kMinRaw);
     const std::int64_t want = out_of_range ? (v > 0 ? Q::kMaxRaw : Q::kMinRaw) : static_cast<std::int64_t>(rounded);
     const Q got = Q::from_double(v);
     if (got.raw() != want) {
-      std::printf("\n  from_double(%.17g) = %lld, want %lld", v, static_cast<long long>(got.raw()), static_cast<long long>(want));
+      std::printf("\n  from_double(%.17g) = %lld, want %lld", v, static_cast<long long>(got.raw()),
+                  static_cast<long long>(want));
       FAIL("from_double is not the rounded scaled value");
     }
     CHECK_EQUAL(out_of_range, Q::saturation_occurred());
@@ -202,8 +221,10 @@ TEST(FixedPoint, SinCosWithinTheirDocumentedError) {
     const long double x = 3.0L * 3.14159265358979323846L * i / 300000.0L;
     const Q qx = Q::from_double(static_cast<double>(x));
     const long double xq = static_cast<long double>(qx.raw()) / Q::kOne;  // the value actually represented
-    worst = std::max(worst, static_cast<double>(std::fabs(static_cast<long double>(ntoa::sin(qx).to_double()) - std::sin(xq))));
-    worst = std::max(worst, static_cast<double>(std::fabs(static_cast<long double>(ntoa::cos(qx).to_double()) - std::cos(xq))));
+    worst = std::max(
+        worst, static_cast<double>(std::fabs(static_cast<long double>(ntoa::sin(qx).to_double()) - std::sin(xq))));
+    worst = std::max(
+        worst, static_cast<double>(std::fabs(static_cast<long double>(ntoa::cos(qx).to_double()) - std::cos(xq))));
     Q s(0), c(0);
     ntoa::sin_cos(qx, s, c);  // one reduction for both: the same values, bit for bit
     CHECK_TRUE(s == ntoa::sin(qx) && c == ntoa::cos(qx));
@@ -245,8 +266,10 @@ TEST(FixedPoint, SvdAndPseudoinverseMatchDoubleOnPa10Jacobians) {
     worst_relative = std::max(worst_relative, diff.norm() / pd.norm());
     ++tested;
   }
-  std::printf("\n  Q31.32 SVD on %d PA10 Jacobians (sigma_min / sigma_max >= 0.05): worst sweeps %d, worst |J+ - J+_double| / |J+| = %.2e",
-              tested, worst_sweeps, worst_relative);
+  std::printf(
+      "\n  Q31.32 SVD on %d PA10 Jacobians (sigma_min / sigma_max >= 0.05): worst sweeps %d, worst |J+ - J+_double| / "
+      "|J+| = %.2e",
+      tested, worst_sweeps, worst_relative);
   CHECK(tested > 500);
   CHECK(worst_relative < 1e-6);
   CHECK_FALSE(Q::saturation_occurred());
@@ -293,9 +316,12 @@ void check_warm_started_svd_along_a_path(int steps, double pinv_tolerance) {
     const ntoa::Matrix<double, 7, 3> pd = ntoa::pseudoinverse(reference);
     worst_pinv = std::max(worst_pinv, (ntoa::scalar_cast<double>(ntoa::pseudoinverse(warm)) - pd).norm() / pd.norm());
   }
-  std::printf("\n  warm-started SVD, %d steps: worst |U^T U - I| %.1e (from scratch %.1e), worst |J+ - J+_double| / |J+| %.1e, sweeps worst %d, "
-              "mean %.2f (from scratch %.2f)",
-              steps, worst_orthogonality, worst_cold_orthogonality, worst_pinv, worst_sweeps, double(warm_sweeps) / steps, double(cold_sweeps) / steps);
+  std::printf(
+      "\n  warm-started SVD, %d steps: worst |U^T U - I| %.1e (from scratch %.1e), worst |J+ - J+_double| / |J+| %.1e, "
+      "sweeps worst %d, "
+      "mean %.2f (from scratch %.2f)",
+      steps, worst_orthogonality, worst_cold_orthogonality, worst_pinv, worst_sweeps, double(warm_sweeps) / steps,
+      double(cold_sweeps) / steps);
   // As orthogonal as a factorisation from scratch (within a factor of two), at any length of run.
   CHECK(worst_orthogonality <= 2 * worst_cold_orthogonality + 4 * ntoa::to_double(ntoa::math::epsilon<Scalar>()));
   CHECK(worst_pinv < pinv_tolerance);

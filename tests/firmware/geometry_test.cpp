@@ -54,20 +54,21 @@ TEST_GROUP(Geometry){};
 
 TEST(Geometry, RandomSegmentPairsMatchBruteForce) {
   ntoa::test::Random rng(31);
-  for (int n = 0; n < 300; ++n) check_against_brute_force({random_point(rng), random_point(rng)}, {random_point(rng), random_point(rng)});
+  for (int n = 0; n < 300; ++n)
+    check_against_brute_force({random_point(rng), random_point(rng)}, {random_point(rng), random_point(rng)});
 }
 
 TEST(Geometry, ParallelCollinearAndDegenerateSegments) {
   ntoa::test::Random rng(32);
   for (int n = 0; n < 100; ++n) {
     const V3 a = random_point(rng), d = random_point(rng), offset = random_point(rng);
-    check_against_brute_force({a, a + d}, {a + offset, a + offset + 0.7 * d});       // parallel
-    check_against_brute_force({a, a + d}, {a + 0.3 * d, a + 1.6 * d});               // collinear, overlapping
-    check_against_brute_force({a, a + d}, {a + 1.5 * d, a + 2.5 * d});               // collinear, apart
-    check_against_brute_force({a, a + d}, {a + offset, a + offset - 1e-9 * d});      // nearly a point
-    check_against_brute_force({a, a}, {a + offset, a + offset + d});                 // first is a point
-    check_against_brute_force({a + offset, a + offset + d}, {a, a});                 // second is a point
-    check_against_brute_force({a, a}, {a + offset, a + offset});                     // both points
+    check_against_brute_force({a, a + d}, {a + offset, a + offset + 0.7 * d});   // parallel
+    check_against_brute_force({a, a + d}, {a + 0.3 * d, a + 1.6 * d});           // collinear, overlapping
+    check_against_brute_force({a, a + d}, {a + 1.5 * d, a + 2.5 * d});           // collinear, apart
+    check_against_brute_force({a, a + d}, {a + offset, a + offset - 1e-9 * d});  // nearly a point
+    check_against_brute_force({a, a}, {a + offset, a + offset + d});             // first is a point
+    check_against_brute_force({a + offset, a + offset + d}, {a, a});             // second is a point
+    check_against_brute_force({a, a}, {a + offset, a + offset});                 // both points
   }
 }
 
@@ -94,7 +95,8 @@ TEST(Geometry, WindowIsTheNearestOfItsFourEdges) {
     const Seg link{V3(rng.uniform(-0.6, 0.3), rng.uniform(-0.4, 0.3), rng.uniform(0.8, 1.5)),
                    V3(rng.uniform(-0.6, 0.3), rng.uniform(-0.4, 0.3), rng.uniform(0.8, 1.5))};
     double brute = 1e300;
-    for (int e = 0; e < 4; ++e) brute = std::min(brute, brute_force_segment_segment(link, window.edges[static_cast<std::size_t>(e)]));
+    for (int e = 0; e < 4; ++e)
+      brute = std::min(brute, brute_force_segment_segment(link, window.edges[static_cast<std::size_t>(e)]));
     const double d = ntoa::closest_to_obstacle(link, window).distance_m;
     CHECK(d <= brute + 1e-12);
     CHECK(d >= brute - 2.0 / kSamples);
@@ -126,11 +128,14 @@ void check_pruned_window_search(int seed, double tolerance) {
   const auto window = ntoa::Obstacle<double>::window_in_plane_z(1.15, -0.45, 0.14, -0.25, 0.17).cast<Scalar>();
   ntoa::test::Random rng(seed);
   for (int n = 0; n < 2000; ++n) {
-    const ntoa::Segment<Scalar> link{ntoa::scalar_cast<Scalar>(V3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(0, 2))),
-                                     ntoa::scalar_cast<Scalar>(V3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(0, 2)))};
+    const ntoa::Segment<Scalar> link{
+        ntoa::scalar_cast<Scalar>(V3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(0, 2))),
+        ntoa::scalar_cast<Scalar>(V3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(0, 2)))};
     double exhaustive = 1e300;
     for (int e = 0; e < 4; ++e) {
-      exhaustive = std::min(exhaustive, ntoa::to_double(ntoa::closest_segment_segment(link, window.edges[static_cast<std::size_t>(e)]).distance_m));
+      exhaustive = std::min(
+          exhaustive,
+          ntoa::to_double(ntoa::closest_segment_segment(link, window.edges[static_cast<std::size_t>(e)]).distance_m));
     }
     const ntoa::ClosestPoints<Scalar> c = ntoa::closest_to_obstacle(link, window);
     DOUBLES_EQUAL(exhaustive, ntoa::to_double(c.distance_m), tolerance);
@@ -147,13 +152,16 @@ TEST(Geometry, PrunedWindowSearchFindsTheNearestEdge) {
 // 20 um segment would need 1 / |d|^2 = 2.5e9 > 2^31), no Inf or NaN for a subnormal length in double.
 TEST(Geometry, VeryShortSegmentsAreTreatedAsPoints) {
   ntoa::Q32::clear_saturation();
-  const ntoa::Segment<ntoa::Q32> link{ntoa::scalar_cast<ntoa::Q32>(V3(0, 0, 0)), ntoa::scalar_cast<ntoa::Q32>(V3(0, 0, 1))};
-  const ntoa::Segment<ntoa::Q32> tiny{ntoa::scalar_cast<ntoa::Q32>(V3(0.3, 0, 0.5)), ntoa::scalar_cast<ntoa::Q32>(V3(0.3, 2e-5, 0.5))};
+  const ntoa::Segment<ntoa::Q32> link{ntoa::scalar_cast<ntoa::Q32>(V3(0, 0, 0)),
+                                      ntoa::scalar_cast<ntoa::Q32>(V3(0, 0, 1))};
+  const ntoa::Segment<ntoa::Q32> tiny{ntoa::scalar_cast<ntoa::Q32>(V3(0.3, 0, 0.5)),
+                                      ntoa::scalar_cast<ntoa::Q32>(V3(0.3, 2e-5, 0.5))};
   const ntoa::ClosestPoints<ntoa::Q32> c = ntoa::closest_segment_segment(link, tiny);
   DOUBLES_EQUAL(0.3, ntoa::to_double(c.distance_m), 1e-5);
   CHECK_FALSE(ntoa::Q32::saturation_occurred());
   const double sub = 1e-310;
-  const ntoa::ClosestPoints<double> d = ntoa::closest_segment_segment(Seg{V3(0, 0, 0), V3(sub, 0, 0)}, Seg{V3(0, sub, 0), V3(0, 2 * sub, 0)});
+  const ntoa::ClosestPoints<double> d =
+      ntoa::closest_segment_segment(Seg{V3(0, 0, 0), V3(sub, 0, 0)}, Seg{V3(0, sub, 0), V3(0, 2 * sub, 0)});
   CHECK(std::isfinite(d.distance_m) && ntoa::all_finite(d.on_first_m) && ntoa::all_finite(d.on_second_m));
 }
 

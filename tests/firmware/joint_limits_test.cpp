@@ -36,7 +36,8 @@ void brake_run(double& overshoot, double& worst_deceleration, double& rest_dista
     worst_deceleration = std::max(worst_deceleration, (previous - ntoa::to_double(v)) / h);
     previous = ntoa::to_double(v);
     q(3) += ntoa::lit<Scalar>(h) * v;
-    overshoot = std::max(overshoot, ntoa::to_double(q(3) - (model.joint_max_rad(3) - ntoa::lit<Scalar>(ntoa::kJointLimitGuard_rad))));
+    overshoot = std::max(
+        overshoot, ntoa::to_double(q(3) - (model.joint_max_rad(3) - ntoa::lit<Scalar>(ntoa::kJointLimitGuard_rad))));
   }
   rest_distance = ntoa::to_double(model.joint_max_rad(3) - ntoa::lit<Scalar>(ntoa::kJointLimitGuard_rad) - q(3));
 }
@@ -50,8 +51,13 @@ TEST(JointLimits, AJointComesToRestAtItsLimitWithinItsAcceleration) {
     if (scalar == 0) brake_run<double>(overshoot, deceleration, rest);
     if (scalar == 1) brake_run<float>(overshoot, deceleration, rest);
     if (scalar == 2) brake_run<ntoa::Q32>(overshoot, deceleration, rest);
-    std::printf("\n  joint 4 braking to its limit (%s): past the guard 1e-5 rad inside it %.1e rad, deceleration %.3f of %.1f rad/s^2, rests %.1e rad short of the guard",
-                scalar == 0 ? "double" : scalar == 1 ? "float" : "Q31.32", overshoot, deceleration, a, rest);
+    std::printf(
+        "\n  joint 4 braking to its limit (%s): past the guard 1e-5 rad inside it %.1e rad, deceleration %.3f of %.1f "
+        "rad/s^2, rests %.1e rad short of the guard",
+        scalar == 0   ? "double"
+        : scalar == 1 ? "float"
+                      : "Q31.32",
+        overshoot, deceleration, a, rest);
     CHECK(overshoot <= 0);
     // The exact discrete braking law, up to rounding; in float the distance to the limit is known to one
     // ulp of q (2.4e-7 rad near 2.09 rad), and a velocity from it to ulp / h: up to 2 ulp / h^2 more.
@@ -93,7 +99,8 @@ NearLimitFigures near_limit_figures(const typename Controller::Model& model, std
     ntoa::ChainPose<double, 7> pose;
     ntoa::forward_kinematics(model, q, pose);
     ntoa::ObstacleSet<double, 1> obstacle;
-    CHECK_TRUE(obstacle.add(ntoa::Obstacle<double>::point(pose.frame_origin_m(4) + 0.08 * rng.uniform_matrix<3, 1>().normalized())));
+    CHECK_TRUE(obstacle.add(
+        ntoa::Obstacle<double>::point(pose.frame_origin_m(4) + 0.08 * rng.uniform_matrix<3, 1>().normalized())));
     CHECK_EQUAL(static_cast<int>(ntoa::ConfigStatus::ok), static_cast<int>(c.set_obstacles(obstacle)));
     typename Controller::Input in{q, pose.end_effector_m(), 0.3 * rng.uniform_matrix<3, 1>()};
     ntoa::Vector<double, kTask> v;
@@ -104,11 +111,13 @@ NearLimitFigures near_limit_figures(const typename Controller::Model& model, std
       v.template tail<3>() = in.orientation.desired_angular_velocity_radps;
     }
     const auto r = c.evaluate(in, ntoa::Vector<double, kTask>::Zero());
-    if (r.has(ntoa::StepCondition::velocity_saturated) || r.rank < kTask) continue;  // uniform scaling changes J qd by design
+    if (r.has(ntoa::StepCondition::velocity_saturated) || r.rank < kTask)
+      continue;  // uniform scaling changes J qd by design
     ++f.runs;
     const auto b = ntoa::joint_velocity_bounds(model, q, 0.0);
     for (int i = 0; i < 7; ++i) {
-      f.worst_bound_excess = std::max({f.worst_bound_excess, r.qd_radps(i) - b.upper_radps(i), b.lower_radps(i) - r.qd_radps(i)});
+      f.worst_bound_excess =
+          std::max({f.worst_bound_excess, r.qd_radps(i) - b.upper_radps(i), b.lower_radps(i) - r.qd_radps(i)});
     }
     f.limited += r.has(ntoa::StepCondition::joint_limits_active) ? 1 : 0;
     f.escaping += r.has(ntoa::StepCondition::escape_active) && r.has(ntoa::StepCondition::joint_limits_active) ? 1 : 0;
@@ -129,9 +138,11 @@ TEST(JointLimits, CommandsStayWithinTheBoundsAndKeepTheTask) {
   const NearLimitFigures p = near_limit_figures<Iiwa>(ntoa::iiwa14_model<double>(), 191);
   const NearLimitFigures o = near_limit_figures<PandaPose>(ntoa::panda_model<double>(), 192);
   for (const auto* f : {&p, &o}) {
-    std::printf("\n  %s near a limit, %d runs: term active in %d (%d of them escaping), task violated in %d; worst bound excess %.1e rad/s, |J qd - v| %.1e",
-                f == &p ? "iiwa position task" : "Panda pose task", f->runs, f->limited, f->escaping, f->violated,
-                f->worst_bound_excess, f->worst_task_error);
+    std::printf(
+        "\n  %s near a limit, %d runs: term active in %d (%d of them escaping), task violated in %d; worst bound "
+        "excess %.1e rad/s, |J qd - v| %.1e",
+        f == &p ? "iiwa position task" : "Panda pose task", f->runs, f->limited, f->escaping, f->violated,
+        f->worst_bound_excess, f->worst_task_error);
     CHECK(f->runs > 300);
     CHECK(f->limited > 50);   // the scenes do push joints into their limits
     CHECK(f->escaping > 20);  // with the escape acting beside the term
@@ -145,7 +156,8 @@ TEST(JointLimits, CommandsStayWithinTheBoundsAndKeepTheTask) {
 TEST(JointLimits, AControllerWithoutTheTermRefusesToUseIt) {
   ntoa::NtoaController<ntoa::Iiwa14Model<double>, 1, ntoa::kPositionTask, ntoa::controller_feature::kPaperScheme> paper;
   auto params = ntoa::SchemeParams<double>{};
-  CHECK_EQUAL(static_cast<int>(ntoa::ConfigStatus::ok), static_cast<int>(paper.configure(ntoa::iiwa14_model<double>(), params, {})));
+  CHECK_EQUAL(static_cast<int>(ntoa::ConfigStatus::ok),
+              static_cast<int>(paper.configure(ntoa::iiwa14_model<double>(), params, {})));
   params.keep_joint_limits = true;
   CHECK_EQUAL(static_cast<int>(ntoa::ConfigStatus::invalid_params),
               static_cast<int>(paper.configure(ntoa::iiwa14_model<double>(), params, {})));

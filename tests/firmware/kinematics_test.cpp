@@ -38,11 +38,11 @@ KdlComparison compare_with_kdl(const ntoa::RobotModel<double, 7, Links, Features
       KDL::Frame f;
       CHECK_EQUAL(0, fk.JntToCart(kq, f, frame));
       for (int r = 0; r < 3; ++r) {
-        out.worst_position_m = std::max(out.worst_position_m,
-                                        std::abs(pose.origin_m[static_cast<std::size_t>(frame)](r) - f.p(r)));
+        out.worst_position_m =
+            std::max(out.worst_position_m, std::abs(pose.origin_m[static_cast<std::size_t>(frame)](r) - f.p(r)));
         for (int c = 0; c < 3; ++c) {
-          out.worst_rotation = std::max(out.worst_rotation,
-                                        std::abs(pose.rotation[static_cast<std::size_t>(frame)](r, c) - f.M(r, c)));
+          out.worst_rotation =
+              std::max(out.worst_rotation, std::abs(pose.rotation[static_cast<std::size_t>(frame)](r, c) - f.M(r, c)));
         }
       }
     }
@@ -51,7 +51,8 @@ KdlComparison compare_with_kdl(const ntoa::RobotModel<double, 7, Links, Features
     const ntoa::Matrix<double, 3, 7> j = ntoa::end_effector_jacobian(pose);
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 7; ++c)
-        out.worst_jacobian = std::max(out.worst_jacobian, std::abs(j(r, c) - kj(static_cast<unsigned>(r), static_cast<unsigned>(c))));
+        out.worst_jacobian =
+            std::max(out.worst_jacobian, std::abs(j(r, c) - kj(static_cast<unsigned>(r), static_cast<unsigned>(c))));
   }
   return out;
 }
@@ -93,7 +94,8 @@ TEST_GROUP(Kinematics){};
 
 namespace {
 template <int Links, unsigned Features>
-void check_against_kdl(const char* name, const ntoa::RobotModel<double, 7, Links, Features>& model, std::uint64_t seed) {
+void check_against_kdl(const char* name, const ntoa::RobotModel<double, 7, Links, Features>& model,
+                       std::uint64_t seed) {
   const KdlComparison c = compare_with_kdl(model, seed);
   std::printf("\n  %s vs KDL over %d configurations: position %.2e m, rotation %.2e, Jacobian %.2e", name,
               kConfigurations, c.worst_position_m, c.worst_rotation, c.worst_jacobian);

@@ -98,7 +98,8 @@ long allocations_during_steps(const ntoa::SchemeParams<double>& params, const nt
     Arm arm;
     for (int k = 0; k < kSteps; ++k) {
       const double t = k * 1e-3;
-      const ntoa::StepInput<Scalar, 7> in{theta, ntoa::scalar_cast<Scalar>(path.position_m(t)), ntoa::scalar_cast<Scalar>(path.velocity_mps(t)),
+      const ntoa::StepInput<Scalar, 7> in{theta, ntoa::scalar_cast<Scalar>(path.position_m(t)),
+                                          ntoa::scalar_cast<Scalar>(path.velocity_mps(t)),
                                           ntoa::Vector3<Scalar>::Zero()};
       const auto r = controller.step(in, h);
       theta += h * r.qd_radps;

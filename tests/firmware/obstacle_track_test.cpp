@@ -43,7 +43,8 @@ TEST(ObstacleTrack, ThePredictionIsTheUpdateMovedAtItsVelocity) {
   const V3 v(0.3, -0.1, 0.05);
   const double e_double = worst_prediction_error<double>(v), e_float = worst_prediction_error<float>(v);
   const double e_q = worst_prediction_error<ntoa::Q32>(v);
-  std::printf("\n  0.2 s of prediction at 0.32 m/s: max error %.1e m (double), %.1e (float), %.1e (Q31.32)", e_double, e_float, e_q);
+  std::printf("\n  0.2 s of prediction at 0.32 m/s: max error %.1e m (double), %.1e (float), %.1e (Q31.32)", e_double,
+              e_float, e_q);
   CHECK(e_double < 1e-15);
   CHECK(e_float < 1e-6);
   CHECK(e_q < 1e-8);
@@ -59,7 +60,7 @@ TEST(ObstacleTrack, ThePredictionStopsAtItsLimitWhereTheTrackTurnsStale) {
   const V3 at_limit = p + 0.1 * v;
   CHECK((track.at(2100000).edges[0].a_m - at_limit).norm() < 1e-15);
   CHECK((track.at(9000000).edges[0].a_m - at_limit).norm() < 1e-15);  // held where the limit left it
-  CHECK((track.at(1000000).edges[0].a_m - p).norm() == 0);           // a clock behind the stamp: no prediction
+  CHECK((track.at(1000000).edges[0].a_m - p).norm() == 0);            // a clock behind the stamp: no prediction
   LONGS_EQUAL(0, static_cast<long>(track.age_us(1000000)));
   // A limit beyond 10 s is taken as 10 s.
   ntoa::ObstacleTrack<ntoa::Q32> long_track(std::numeric_limits<std::uint32_t>::max());

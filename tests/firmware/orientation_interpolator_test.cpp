@@ -42,8 +42,8 @@ double angle_between(const ntoa::UnitQuaternion<double>& a, const ntoa::UnitQuat
 
 template <typename Scalar>
 ntoa::UnitQuaternion<double> to_double(const ntoa::UnitQuaternion<Scalar>& q) {
-  return {ntoa::ScalarTraits<Scalar>::to_double(q.w), ntoa::ScalarTraits<Scalar>::to_double(q.x), ntoa::ScalarTraits<Scalar>::to_double(q.y),
-          ntoa::ScalarTraits<Scalar>::to_double(q.z)};
+  return {ntoa::ScalarTraits<Scalar>::to_double(q.w), ntoa::ScalarTraits<Scalar>::to_double(q.x),
+          ntoa::ScalarTraits<Scalar>::to_double(q.y), ntoa::ScalarTraits<Scalar>::to_double(q.z)};
 }
 
 struct Errors {
@@ -63,7 +63,8 @@ Errors steady_rotation_errors(bool flip) {
       const double t = static_cast<double>(now + lead_us) * 1e-6;
       ntoa::UnitQuaternion<double> q = steady(t);
       if (flip && (now / planner_us) % 2 == 1) q = {-q.w, -q.x, -q.y, -q.z};
-      interp.add({now + lead_us, ntoa::quaternion_cast<Scalar>(q), ntoa::scalar_cast<Scalar>(V3(kRateRadps * kAxis))}, now);
+      interp.add({now + lead_us, ntoa::quaternion_cast<Scalar>(q), ntoa::scalar_cast<Scalar>(V3(kRateRadps * kAxis))},
+                 now);
     }
     const auto r = interp.at(now);
     if (now < lead_us) continue;  // the first segment starts from rest at the start orientation
@@ -82,8 +83,10 @@ TEST_GROUP(OrientationInterpolator){};
 TEST(OrientationInterpolator, FollowsASteadyRotationWithinTheHermiteErrorAndRounding) {
   const Errors d = steady_rotation_errors<double>(false), q = steady_rotation_errors<ntoa::Q32>(false);
   const Errors flipped = steady_rotation_errors<double>(true);
-  std::printf("\n  steady rotation at 2 rad/s, knots at 100 Hz: double %.2e rad, %.2e rad/s; Q31.32 %.2e rad, %.2e rad/s; knots as -q %.2e rad",
-              d.angle_rad, d.omega_radps, q.angle_rad, q.omega_radps, flipped.angle_rad);
+  std::printf(
+      "\n  steady rotation at 2 rad/s, knots at 100 Hz: double %.2e rad, %.2e rad/s; Q31.32 %.2e rad, %.2e rad/s; "
+      "knots as -q %.2e rad",
+      d.angle_rad, d.omega_radps, q.angle_rad, q.omega_radps, flipped.angle_rad);
   CHECK(d.angle_rad < 1e-12);
   CHECK(d.omega_radps < 1e-9);
   CHECK(q.angle_rad < 1e-8);
@@ -109,14 +112,19 @@ TEST(OrientationInterpolator, PastTheNewestKnotTheOrientationBrakesToRestWithinI
       CHECK(std::abs(r.q.squared_norm() - 1.0) < 1e-14);
       worst_acceleration = std::max(worst_acceleration, (r.angular_velocity_radps - previous).norm() / 1e-4);
       worst_off_axis = std::max(worst_off_axis, r.angular_velocity_radps.cross(kAxis).norm());
-      if (stopped_at_s < 0 && r.angular_velocity_radps.norm() == 0.0) stopped_at_s = static_cast<double>(now - 10000) * 1e-6;
+      if (stopped_at_s < 0 && r.angular_velocity_radps.norm() == 0.0)
+        stopped_at_s = static_cast<double>(now - 10000) * 1e-6;
       previous = r.angular_velocity_radps;
     }
     const auto rest = interp.at(10000 + 10000000);
-    const double turned = angle_between(rest.q, steady(0.01)), expected = 2.0 * std::atan(rate * rate / (4.0 * kAlphaRadps2));
-    std::printf("\n  braking from %.1f rad/s at %.0f rad/s^2: at rest after %.4f s (|omega| / alpha %.4f s), worst angular acceleration %.3f rad/s^2, "
-                "turned %.6f rad (closed form %.6f, constant deceleration %.6f), off-axis %.1e rad/s",
-                rate, kAlphaRadps2, stopped_at_s, stop_s, worst_acceleration, turned, expected, rate * stop_s / 2, worst_off_axis);
+    const double turned = angle_between(rest.q, steady(0.01)),
+                 expected = 2.0 * std::atan(rate * rate / (4.0 * kAlphaRadps2));
+    std::printf(
+        "\n  braking from %.1f rad/s at %.0f rad/s^2: at rest after %.4f s (|omega| / alpha %.4f s), worst angular "
+        "acceleration %.3f rad/s^2, "
+        "turned %.6f rad (closed form %.6f, constant deceleration %.6f), off-axis %.1e rad/s",
+        rate, kAlphaRadps2, stopped_at_s, stop_s, worst_acceleration, turned, expected, rate * stop_s / 2,
+        worst_off_axis);
     CHECK(stopped_at_s >= stop_s - 1e-9 && stopped_at_s <= stop_s + 1e-4 + 1e-9);
     CHECK(worst_acceleration <= 1.05 * kAlphaRadps2);
     CHECK(worst_acceleration >= 0.95 * kAlphaRadps2);  // it brakes at the limit, not more gently

@@ -22,7 +22,8 @@ namespace {
 
 using PandaPose = ntoa::NtoaController<ntoa::PandaModel<double>, 1, ntoa::kPoseTask>;
 
-const ntoa::Vector<double, 7> kPandaStart = (ntoa::Vector<double, 7>() << 0.1, -0.3, 0.2, -2.0, 0.1, 1.8, 0.8).finished();
+const ntoa::Vector<double, 7> kPandaStart =
+    (ntoa::Vector<double, 7>() << 0.1, -0.3, 0.2, -2.0, 0.1, 1.8, 0.8).finished();
 
 ntoa::UnitQuaternion<double> quaternion_from_eigen(const Eigen::Quaterniond& q) { return {q.w(), q.x(), q.y(), q.z()}; }
 
@@ -50,16 +51,18 @@ TEST(PoseTask, QuaternionsAndOrientationErrorsMatchEigen) {
     const ntoa::UnitQuaternion<double> q = ntoa::quaternion_of<double>(r);
     Eigen::Quaterniond expected(r);
     const double sign = (expected.w() * q.w + expected.vec().dot(q.vec())) < 0 ? -1 : 1;  // q and -q: one rotation
-    worst_quaternion = std::max(worst_quaternion, std::abs(sign * expected.w() - q.w) + (sign * expected.vec() - q.vec()).norm());
+    worst_quaternion =
+        std::max(worst_quaternion, std::abs(sign * expected.w() - q.w) + (sign * expected.vec() - q.vec()).norm());
 
     const Eigen::Matrix3d desired = random_rotation(rng);
-    const ntoa::Vector3<double> e = ntoa::orientation_error<double>(r, quaternion_from_eigen(Eigen::Quaterniond(desired)));
+    const ntoa::Vector3<double> e =
+        ntoa::orientation_error<double>(r, quaternion_from_eigen(Eigen::Quaterniond(desired)));
     const Eigen::AngleAxisd relative(r * desired.transpose());  // desired -> current, in the world
     const Eigen::Vector3d reference = 2 * std::sin(relative.angle() / 2) * relative.axis();
     worst_error = std::max(worst_error, (e - reference).norm());
   }
-  std::printf("\n  2000 rotations: quaternion vs Eigen %.1e, orientation error vs 2 sin(angle/2) axis %.1e", worst_quaternion,
-              worst_error);
+  std::printf("\n  2000 rotations: quaternion vs Eigen %.1e, orientation error vs 2 sin(angle/2) axis %.1e",
+              worst_quaternion, worst_error);
   CHECK(worst_quaternion < 1e-14);
   CHECK(worst_error < 1e-14);
 }
@@ -83,16 +86,18 @@ TEST(PoseTask, CommandMatchesKdlPseudoinverseSolver) {
     if (r.rank < 6 || r.has(ntoa::StepCondition::velocity_saturated)) continue;  // near a singularity
     ++compared;
     KDL::JntArray qdot(7);
-    const KDL::Twist twist(KDL::Vector(in.desired_velocity_mps.x(), in.desired_velocity_mps.y(), in.desired_velocity_mps.z()),
-                           KDL::Vector(in.orientation.desired_angular_velocity_radps.x(),
-                                       in.orientation.desired_angular_velocity_radps.y(),
-                                       in.orientation.desired_angular_velocity_radps.z()));
+    const KDL::Twist twist(
+        KDL::Vector(in.desired_velocity_mps.x(), in.desired_velocity_mps.y(), in.desired_velocity_mps.z()),
+        KDL::Vector(in.orientation.desired_angular_velocity_radps.x(),
+                    in.orientation.desired_angular_velocity_radps.y(),
+                    in.orientation.desired_angular_velocity_radps.z()));
     CHECK(kdl_solver.CartToJnt(ntoa::test::to_kdl(q), twist, qdot) >= 0);
     double e = 0;
     for (int i = 0; i < 7; ++i) e = std::max(e, std::abs(r.qd_radps(i) - qdot(static_cast<unsigned>(i))));
     worst = std::max(worst, e);
   }
-  std::printf("\n  Panda pose task, %d of 200 configurations: J^+ v vs KDL ChainIkSolverVel_pinv %.1e rad/s", compared, worst);
+  std::printf("\n  Panda pose task, %d of 200 configurations: J^+ v vs KDL ChainIkSolverVel_pinv %.1e rad/s", compared,
+              worst);
   CHECK(compared > 150);
   CHECK(worst < 1e-12);
 }
@@ -108,14 +113,18 @@ double worst_decay_ratio() {
   ntoa::SchemeParams<Scalar> params{};
   params.kp = ntoa::lit<Scalar>(10);
   params.kp_rotation = ntoa::lit<Scalar>(20);
-  CHECK_EQUAL(static_cast<int>(ntoa::ConfigStatus::ok), static_cast<int>(c.configure(ntoa::panda_model<Scalar>(), params, {})));
+  CHECK_EQUAL(static_cast<int>(ntoa::ConfigStatus::ok),
+              static_cast<int>(c.configure(ntoa::panda_model<Scalar>(), params, {})));
   const auto pose = panda_pose_at(kPandaStart);
-  const Eigen::Matrix3d desired = Eigen::AngleAxisd(0.1, Eigen::Vector3d(1, 2, -1).normalized()) * pose.end_effector_rotation();
+  const Eigen::Matrix3d desired =
+      Eigen::AngleAxisd(0.1, Eigen::Vector3d(1, 2, -1).normalized()) * pose.end_effector_rotation();
   typename Controller::Input in{ntoa::scalar_cast<Scalar>(kPandaStart),
-                                ntoa::scalar_cast<Scalar>(ntoa::Vector3<double>(pose.end_effector_m() + ntoa::Vector3<double>(0.03, -0.02, 0.01))),
+                                ntoa::scalar_cast<Scalar>(ntoa::Vector3<double>(
+                                    pose.end_effector_m() + ntoa::Vector3<double>(0.03, -0.02, 0.01))),
                                 ntoa::Vector3<Scalar>::Zero()};
   const auto qd = quaternion_from_eigen(Eigen::Quaterniond(desired));
-  in.orientation.desired = {ntoa::lit<Scalar>(qd.w), ntoa::lit<Scalar>(qd.x), ntoa::lit<Scalar>(qd.y), ntoa::lit<Scalar>(qd.z)};
+  in.orientation.desired = {ntoa::lit<Scalar>(qd.w), ntoa::lit<Scalar>(qd.x), ntoa::lit<Scalar>(qd.y),
+                            ntoa::lit<Scalar>(qd.z)};
   const Scalar dt = ntoa::lit<Scalar>(0.001);
   constexpr int kSteps = 200;
   double first_p = 0, first_o = 0, last_p = 0, last_o = 0;
@@ -136,7 +145,9 @@ double worst_decay_ratio() {
 
 TEST(PoseTask, PositionAndOrientationDecayAtTheirOwnGains) {
   const double d = worst_decay_ratio<double>(), f = worst_decay_ratio<float>(), x = worst_decay_ratio<ntoa::Q32>();
-  std::printf("\n  Panda pose task, 200 steps: decay vs (1 - h kP)^N, worst deviation double %.2e, float %.2e, Q31.32 %.2e", d, f, x);
+  std::printf(
+      "\n  Panda pose task, 200 steps: decay vs (1 - h kP)^N, worst deviation double %.2e, float %.2e, Q31.32 %.2e", d,
+      f, x);
   CHECK(d < 5e-3);
   CHECK(f < 5e-3);
   CHECK(x < 5e-3);
@@ -146,7 +157,8 @@ TEST(PoseTask, EscapeStaysInTheOneDimensionalNullSpace) {
   const auto model = ntoa::panda_model<double>();
   const auto pose = panda_pose_at(kPandaStart);
   ntoa::ObstacleSet<double, 1> obstacles;  // 6 cm from the elbow (frame 4's origin)
-  CHECK_TRUE(obstacles.add(ntoa::Obstacle<double>::point(pose.frame_origin_m(4) + ntoa::Vector3<double>(0.0, 0.06, 0.0))));
+  CHECK_TRUE(
+      obstacles.add(ntoa::Obstacle<double>::point(pose.frame_origin_m(4) + ntoa::Vector3<double>(0.0, 0.06, 0.0))));
   PandaPose avoiding, tracking;
   const auto params = ntoa::SchemeParams<double>::ntoa(10, 0, 1, {0.2, 0.05, 2.0});
   CHECK_EQUAL(static_cast<int>(ntoa::ConfigStatus::ok), static_cast<int>(avoiding.configure(model, params, obstacles)));
@@ -176,7 +188,8 @@ TEST(PoseTask, RefusesAnEscapeWithoutNullSpaceAndQuaternionsOfWrongLength) {
               static_cast<int>(ur5e.configure(ntoa::ur5e_model<double>(), ntoa::SchemeParams<double>{}, {})));
 
   PandaPose c;
-  CHECK_EQUAL(static_cast<int>(ntoa::ConfigStatus::ok), static_cast<int>(c.configure(ntoa::panda_model<double>(), escape, {})));
+  CHECK_EQUAL(static_cast<int>(ntoa::ConfigStatus::ok),
+              static_cast<int>(c.configure(ntoa::panda_model<double>(), escape, {})));
   const auto pose = panda_pose_at(kPandaStart);
   PandaPose::Input in{kPandaStart, pose.end_effector_m(), ntoa::Vector3<double>::Zero()};
   in.orientation.desired = ntoa::quaternion_of(pose.end_effector_rotation());

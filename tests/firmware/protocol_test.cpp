@@ -79,7 +79,8 @@ TEST(Protocol, CodecsRoundTripOverTheWholeRange) {
   const std::int32_t edges32[] = {0, 1, -1, INT32_MAX, INT32_MIN, 123456789, -987654321};
   const std::int16_t edges16[] = {0, 1, -1, INT16_MAX, INT16_MIN};
   for (int n = 0; n < 20000; ++n) {
-    const auto random36 = static_cast<std::int64_t>(rng() % (2 * static_cast<std::uint64_t>(kPositionRawMax) + 1)) - kPositionRawMax;
+    const auto random36 =
+        static_cast<std::int64_t>(rng() % (2 * static_cast<std::uint64_t>(kPositionRawMax) + 1)) - kPositionRawMax;
     const JointStateWire s{n < 7 ? edges36[n] : random36, n < 5 ? edges16[n] : static_cast<std::int16_t>(rng())};
     std::uint8_t f[kJointStateBytes];
     encode_joint_state(s, f);
@@ -91,15 +92,17 @@ TEST(Protocol, CodecsRoundTripOverTheWholeRange) {
     encode_joint_state({n % 2 ? (std::int64_t{1} << 40) : -(std::int64_t{1} << 40), 0}, f);
     CHECK_EQUAL(n % 2 ? kPositionRawMax : -kPositionRawMax, decode_joint_state(f).position_q32);
     JointCommandWire c{};
-    for (int j = 0; j < kJoints; ++j) c.velocity_q28[j] = n < 7 ? edges32[(n + j) % 7] : static_cast<std::int32_t>(rng());
+    for (int j = 0; j < kJoints; ++j)
+      c.velocity_q28[j] = n < 7 ? edges32[(n + j) % 7] : static_cast<std::int32_t>(rng());
     c.controller_state = static_cast<std::uint8_t>(rng() & 0x0F);
     std::uint8_t g[kJointCommandBytes];
     encode_joint_command(c, g);
     const JointCommandWire e = decode_joint_command(g);
     for (int j = 0; j < kJoints; ++j) LONGS_EQUAL(c.velocity_q28[j], e.velocity_q28[j]);
     LONGS_EQUAL(c.controller_state, e.controller_state);
-    const ControllerStateWire w{static_cast<std::uint8_t>(rng() & 0x0F), static_cast<std::uint8_t>(rng()), static_cast<std::uint8_t>(rng()),
-                                static_cast<std::uint16_t>(rng()), static_cast<std::uint16_t>(rng())};
+    const ControllerStateWire w{static_cast<std::uint8_t>(rng() & 0x0F), static_cast<std::uint8_t>(rng()),
+                                static_cast<std::uint8_t>(rng()), static_cast<std::uint16_t>(rng()),
+                                static_cast<std::uint16_t>(rng())};
     std::uint8_t h[kControllerStateBytes];
     encode_controller_state(w, h);
     const ControllerStateWire x = decode_controller_state(h);
@@ -120,7 +123,8 @@ TEST(Protocol, PositionWireIsBitExactForTheFixedPointController) {
     const auto raw = ntoa::ScalarTraits<ntoa::Q32>::to_binary_fraction(q, kPositionFractionBits);
     CHECK_EQUAL(q.raw(), ntoa::ScalarTraits<ntoa::Q32>::from_binary_fraction(raw, kPositionFractionBits).raw());
     const auto rd = ntoa::ScalarTraits<double>::to_binary_fraction(theta, kPositionFractionBits);
-    CHECK(std::abs(ntoa::ScalarTraits<double>::from_binary_fraction(rd, kPositionFractionBits) - theta) <= std::ldexp(1.0, -33));
+    CHECK(std::abs(ntoa::ScalarTraits<double>::from_binary_fraction(rd, kPositionFractionBits) - theta) <=
+          std::ldexp(1.0, -33));
     // Commands: Q31.32 -> 2^-28 rounds like the floating path.
     const double v = std::uniform_real_distribution<double>(-7.9, 7.9)(rng);
     const auto qv = ntoa::ScalarTraits<ntoa::Q32>::to_binary_fraction(ntoa::Q32::from_double(v), kCommandFractionBits);
@@ -134,9 +138,12 @@ template <typename Float>
 void check_round_to_int_matches_llround(std::uint64_t seed) {
   // The wire encoders' rounding (a 32-bit conversion inside +-2^31) against std::llround: ties, the
   // fast path's edges and values beyond it, where the 64-bit conversion takes over.
-  const Float edges[] = {0.5f, -0.5f, 1.5f, -1.5f, 2.5f, -2.5f, 0.49999997f, -0.49999997f, 2147483520.0f, -2147483520.0f,
-                         2147483648.0f, -2147483648.0f, 8388609.0f, -8388609.0f, 1e12f, -1e12f, 0.0f, -0.0f};
-  for (Float x : edges) CHECK_EQUAL(static_cast<long long>(std::llround(x)), static_cast<long long>(ntoa::ScalarTraits<Float>::round_to_int(x)));
+  const Float edges[] = {0.5f,        -0.5f,        1.5f,          -1.5f,          2.5f,          -2.5f,
+                         0.49999997f, -0.49999997f, 2147483520.0f, -2147483520.0f, 2147483648.0f, -2147483648.0f,
+                         8388609.0f,  -8388609.0f,  1e12f,         -1e12f,         0.0f,          -0.0f};
+  for (Float x : edges)
+    CHECK_EQUAL(static_cast<long long>(std::llround(x)),
+                static_cast<long long>(ntoa::ScalarTraits<Float>::round_to_int(x)));
   std::mt19937_64 rng(seed);
   for (int n = 0; n < 20000; ++n) {
     const auto x = static_cast<Float>(std::uniform_real_distribution<double>(-3e9, 3e9)(rng) / std::ldexp(1.0, n % 40));
@@ -176,7 +183,8 @@ TEST(Protocol, BusLoadArithmetic) {
   // Per arm: the load at 1 kHz and the shortest period within 60 %, as the document's table gives them.
   const auto row = [](int joints, double load_at_1khz, std::uint32_t min_period) {
     char r[96];
-    std::snprintf(r, sizeof r, "| %d | %.1f %% | %u us | %u Hz |", joints, 100 * load_at_1khz, min_period, 1000000u / min_period);
+    std::snprintf(r, sizeof r, "| %d | %.1f %% | %u us | %u Hz |", joints, 100 * load_at_1khz, min_period,
+                  1000000u / min_period);
     return std::string(r);
   };
   const std::string rows[] = {row(6, worst_bus_load<6>(BusTiming{}), min_period_us<6>(BusTiming{})),

@@ -22,7 +22,8 @@ ntoa::RobotModel<double, Joints, 0> random_arm(ntoa::test::Random& rng, ntoa::Dh
   ntoa::RobotModel<double, Joints, 0> m;
   m.convention = convention;
   for (auto& j : m.dh) {
-    j = ntoa::dh_joint(rng.uniform(-0.4, 0.4), rng.uniform(-M_PI, M_PI), rng.uniform(-0.4, 0.4), rng.uniform(-M_PI, M_PI));
+    j = ntoa::dh_joint(rng.uniform(-0.4, 0.4), rng.uniform(-M_PI, M_PI), rng.uniform(-0.4, 0.4),
+                       rng.uniform(-M_PI, M_PI));
   }
   m.joint_min_rad.setConstant(-M_PI);
   m.joint_max_rad.setConstant(M_PI);
@@ -43,14 +44,16 @@ void check_random_arms_against_kdl(ntoa::DhConvention convention, std::uint64_t 
   for (int arm = 0; arm < 20; ++arm) {
     const auto model = random_arm<Joints>(rng, convention);
     CHECK_TRUE(model.is_valid());
-    const auto e = ntoa::test::compare_tool_frame(model, ntoa::test::kdl_chain(model), seed + static_cast<std::uint64_t>(arm), 50);
+    const auto e =
+        ntoa::test::compare_tool_frame(model, ntoa::test::kdl_chain(model), seed + static_cast<std::uint64_t>(arm), 50);
     CHECK_FALSE(e.solver_failed);
     worst.position_m = ntoa::test::worse(worst.position_m, e.position_m);
     worst.orientation_rad = ntoa::test::worse(worst.orientation_rad, e.orientation_rad);
     worst.jacobian = ntoa::test::worse(worst.jacobian, e.jacobian);
   }
-  std::printf("\n  %d joints, %s DH, 20 arms x 50 configurations vs KDL: position %.1e m, orientation %.1e rad, Jacobian %.1e",
-              Joints, ntoa::to_string(convention), worst.position_m, worst.orientation_rad, worst.jacobian);
+  std::printf(
+      "\n  %d joints, %s DH, 20 arms x 50 configurations vs KDL: position %.1e m, orientation %.1e rad, Jacobian %.1e",
+      Joints, ntoa::to_string(convention), worst.position_m, worst.orientation_rad, worst.jacobian);
   CHECK(worst.position_m < 1e-12);
   CHECK(worst.orientation_rad < 1e-12);
   CHECK(worst.jacobian < 1e-12);
@@ -72,7 +75,7 @@ double worst_frame_link_error(const ntoa::RobotSpec<Joints, Links>& spec, std::u
       const auto& b = pose.origin_m[static_cast<std::size_t>(s.to_body)];
       // Either orientation of the segment is the same capsule.
       worst = ntoa::test::worse(worst, std::min((segment.a_m - a).norm() + (segment.b_m - b).norm(),
-                                       (segment.a_m - b).norm() + (segment.b_m - a).norm()));
+                                                (segment.a_m - b).norm() + (segment.b_m - a).norm()));
     }
   }
   return worst;
@@ -97,7 +100,8 @@ TEST(RobotModels, RandomModifiedArmsOf6To8JointsMatchKdl) {
 TEST(RobotModels, FrameOriginLinksLieBetweenTheirFrameOrigins) {
   const double panda = worst_frame_link_error(ntoa::kPandaSpec, 91);
   const double ur5e = worst_frame_link_error(ntoa::kUr5eSpec, 92);
-  std::printf("\n  frame-origin links vs the frame origins: Panda (modified) %.1e m, UR5e (standard) %.1e m", panda, ur5e);
+  std::printf("\n  frame-origin links vs the frame origins: Panda (modified) %.1e m, UR5e (standard) %.1e m", panda,
+              ur5e);
   CHECK(panda < 1e-14);
   CHECK(ur5e < 1e-14);
   // Consecutive origins are attached to one body, so their points take a single Jacobian.
@@ -129,7 +133,8 @@ double worst_two_body_gradient_error(const ntoa::RobotSpec<Joints, 1>& spec, std
     ntoa::ChainPose<double, Joints> pose;
     const double d = distance(q, cps, pose);
     const ntoa::Vector3<double> n_away = (cps.points[0].on_link_m - cps.points[0].on_obstacle_m) / d;
-    const ntoa::Vector<double, Joints> gradient = ntoa::critical_point_jacobian_transpose_times(model, pose, cps.points[0], n_away);
+    const ntoa::Vector<double, Joints> gradient =
+        ntoa::critical_point_jacobian_transpose_times(model, pose, cps.points[0], n_away);
     for (int c = 0; c < Joints; ++c) {
       const double h = 1e-6;
       ntoa::Vector<double, Joints> qp = q, qm = q;
@@ -150,12 +155,13 @@ TEST(RobotModels, TwoBodyLinkDistanceGradientMatchesCentralDifferences) {
   // No single body holds these capsules: UR5e base origin to wrist-1 origin (standard DH), and the Panda's
   // from the flange back to its shoulder (modified DH, ends given in reverse order).
   const ntoa::RobotSpec<6, 1> ur5e{ntoa::kUr5eSpec.convention, ntoa::kUr5eSpec.joints, {}, {{ntoa::frame_link(0, 4)}}};
-  const ntoa::RobotSpec<7, 1> panda{ntoa::kPandaSpec.convention, ntoa::kPandaSpec.joints, ntoa::kPandaSpec.tool,
-                                    {{ntoa::frame_link(8, 2)}}};
+  const ntoa::RobotSpec<7, 1> panda{
+      ntoa::kPandaSpec.convention, ntoa::kPandaSpec.joints, ntoa::kPandaSpec.tool, {{ntoa::frame_link(8, 2)}}};
   const double standard = worst_two_body_gradient_error(ur5e, 93);
   const double modified = worst_two_body_gradient_error(panda, 94);
-  std::printf("\n  two-body links: distance gradient vs central differences over 200 configurations: UR5e %.1e, Panda %.1e",
-              standard, modified);
+  std::printf(
+      "\n  two-body links: distance gradient vs central differences over 200 configurations: UR5e %.1e, Panda %.1e",
+      standard, modified);
   CHECK(standard < 1e-7);
   CHECK(modified < 1e-7);
 }
@@ -227,7 +233,8 @@ constexpr ntoa::RobotSpec<8, 5> kEightJointSpec{
       {0, M_PI / 2, 0, 0, -2, 2, 2, 5},
       {0, 0, 0.1, 0, -2.9, 2.9, 2, 5}}},
     {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {0, 0, 0.05}},
-    {{ntoa::frame_link(0, 1), ntoa::frame_link(1, 2), ntoa::frame_link(3, 4), ntoa::frame_link(5, 6), ntoa::frame_link(8, 9)}}};
+    {{ntoa::frame_link(0, 1), ntoa::frame_link(1, 2), ntoa::frame_link(3, 4), ntoa::frame_link(5, 6),
+      ntoa::frame_link(8, 9)}}};
 
 // Position task with kP only from a start 5 cm off the desired point: the error must decay as (1 - h kP)^N,
 // which needs the right Jacobian (a wrong axis or convention diverges or stalls).
@@ -242,7 +249,8 @@ double decay_ratio(const Model& model_double, const ntoa::Vector<double, Model::
   ntoa::ChainPose<double, Model::kJoints> pose;
   ntoa::forward_kinematics(model_double, q0, pose);
   const ntoa::Vector3<double> target = pose.end_effector_m() + ntoa::Vector3<double>(0.03, -0.03, 0.03);
-  typename Controller::Input in{ntoa::scalar_cast<Scalar>(q0), ntoa::scalar_cast<Scalar>(target), ntoa::Vector3<Scalar>::Zero()};
+  typename Controller::Input in{ntoa::scalar_cast<Scalar>(q0), ntoa::scalar_cast<Scalar>(target),
+                                ntoa::Vector3<Scalar>::Zero()};
   const Scalar dt = ntoa::lit<Scalar>(0.001);
   double first = 0, last = 0;
   for (int k = 0; k < 300; ++k) {
@@ -258,7 +266,8 @@ double decay_ratio(const Model& model_double, const ntoa::Vector<double, Model::
 
 template <typename Model>
 void check_decay(const char* name, const Model& model, const ntoa::Vector<double, Model::kJoints>& q0) {
-  const double d = decay_ratio<double>(model, q0), f = decay_ratio<float>(model, q0), x = decay_ratio<ntoa::Q32>(model, q0);
+  const double d = decay_ratio<double>(model, q0), f = decay_ratio<float>(model, q0),
+               x = decay_ratio<ntoa::Q32>(model, q0);
   std::printf("\n  %s (%d joints): error after 0.3 s / (1 - h kP)^N: double %.4f, float %.4f, Q31.32 %.4f", name,
               Model::kJoints, d, f, x);
   for (double ratio : {d, f, x}) CHECK(ratio > 0.9 && ratio < 1.1);
@@ -267,8 +276,10 @@ void check_decay(const char* name, const Model& model, const ntoa::Vector<double
 }  // namespace
 
 TEST(RobotModels, TheControllerTracksOn6And7And8JointArmsInEveryScalar) {
-  check_decay("UR5e", ntoa::ur5e_model<double>(), (ntoa::Vector<double, 6>() << 0, -1.2, 1.5, -1.9, -1.57, 0).finished());
-  check_decay("Panda", ntoa::panda_model<double>(), (ntoa::Vector<double, 7>() << 0, -0.3, 0, -2.2, 0, 2.0, 0.8).finished());
+  check_decay("UR5e", ntoa::ur5e_model<double>(),
+              (ntoa::Vector<double, 6>() << 0, -1.2, 1.5, -1.9, -1.57, 0).finished());
+  check_decay("Panda", ntoa::panda_model<double>(),
+              (ntoa::Vector<double, 7>() << 0, -0.3, 0, -2.2, 0, 2.0, 0.8).finished());
   const auto eight = ntoa::model_from_spec<double>(kEightJointSpec);
   CHECK_TRUE(eight.is_valid());
   check_decay("8-joint arm", eight, (ntoa::Vector<double, 8>() << 0.2, 0.3, 0.5, 0.4, -1.2, 0.3, 0.9, 0).finished());

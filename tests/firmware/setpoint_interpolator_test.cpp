@@ -22,8 +22,12 @@ using V3 = ntoa::Vector3<double>;
 
 template <typename Scalar>
 ntoa::SetpointLimits<Scalar> limits(double speed = 0.5, double accel = 5.0) {
-  return {ntoa::lit<Scalar>(speed), ntoa::lit<Scalar>(accel), ntoa::scalar_cast<Scalar>(V3(-1.5, -1.5, 0.0)),
-          ntoa::scalar_cast<Scalar>(V3(1.5, 1.5, 2.0)), 20000, 1000};
+  return {ntoa::lit<Scalar>(speed),
+          ntoa::lit<Scalar>(accel),
+          ntoa::scalar_cast<Scalar>(V3(-1.5, -1.5, 0.0)),
+          ntoa::scalar_cast<Scalar>(V3(1.5, 1.5, 2.0)),
+          20000,
+          1000};
 }
 
 template <typename Scalar>
@@ -61,8 +65,8 @@ double circle_fourth_derivative_max() {
   const double h = 1e-3;
   double worst = 0;
   for (double t = 2 * h; t <= path.duration_s - 2 * h; t += 0.01) {
-    const V3 d4 = (path.position_m(t + 2 * h) - 4 * path.position_m(t + h) + 6 * path.position_m(t) - 4 * path.position_m(t - h) +
-                   path.position_m(t - 2 * h)) /
+    const V3 d4 = (path.position_m(t + 2 * h) - 4 * path.position_m(t + h) + 6 * path.position_m(t) -
+                   4 * path.position_m(t - h) + path.position_m(t - 2 * h)) /
                   (h * h * h * h);
     worst = std::max(worst, d4.norm());
   }
@@ -83,7 +87,10 @@ TEST(SetpointInterpolator, ACubicSampledAtTheKnotsComesBackExactly) {
   double worst_p = 0, worst_v = 0;
   std::uint32_t sequence = 1;
   for (std::uint64_t now_us = 10000; now_us <= 2000000; now_us += 1000) {
-    if (now_us % 10000 == 0) CHECK_TRUE(interp.offer(setpoint<double>(++sequence, now_us + 10000, p(1e-6 * double(now_us + 10000)), v(1e-6 * double(now_us + 10000))), now_us));
+    if (now_us % 10000 == 0)
+      CHECK_TRUE(interp.offer(setpoint<double>(++sequence, now_us + 10000, p(1e-6 * double(now_us + 10000)),
+                                               v(1e-6 * double(now_us + 10000))),
+                              now_us));
     const auto r = interp.at(now_us);
     const double t = 1e-6 * static_cast<double>(now_us);
     worst_p = std::max(worst_p, (r.position_m - p(t)).norm());
@@ -96,11 +103,14 @@ TEST(SetpointInterpolator, ACubicSampledAtTheKnotsComesBackExactly) {
 
 TEST(SetpointInterpolator, ThePapersCircleAt100HzIsWithinTheHermiteBound) {
   const double h = 0.01, bound = h * h * h * h / 384 * circle_fourth_derivative_max();
-  const double e_double = circle_error<double>(100), e_float = circle_error<float>(100), e_q = circle_error<ntoa::Q32>(100);
+  const double e_double = circle_error<double>(100), e_float = circle_error<float>(100),
+               e_q = circle_error<ntoa::Q32>(100);
   const double e_50 = circle_error<double>(50);
-  std::printf("\n  circle from 100 Hz setpoints at 1 kHz: max error %.2e m (double), %.2e (float), %.2e (Q31.32); bound %.2e m; "
-              "from 50 Hz %.2e m",
-              e_double, e_float, e_q, bound, e_50);
+  std::printf(
+      "\n  circle from 100 Hz setpoints at 1 kHz: max error %.2e m (double), %.2e (float), %.2e (Q31.32); bound %.2e "
+      "m; "
+      "from 50 Hz %.2e m",
+      e_double, e_float, e_q, bound, e_50);
   // The bound's max |r''''| is sampled every 10 ms: 5 % is left for what the samples miss (the error comes
   // within 0.2 % of the bound: a Hermite segment's error is h^4 / 384 r'''' at its middle).
   const double sampled = 1.05 * bound;
@@ -133,7 +143,7 @@ TEST(SetpointInterpolator, EveryRejectionIsCountedAndChangesNothing) {
       {R::too_far_ahead, setpoint<double>(8, 10000 + 20001, p0, V3::Zero())},
       {R::out_of_workspace, setpoint<double>(8, 20000, V3(0.2, 0.1, 2.5), V3::Zero())},
       {R::too_abrupt, setpoint<double>(8, 20000, p0 + V3(0.05, 0, 0), V3(0.1, 0, 0))},  // 5 cm in 10 ms
-      {R::too_fast, setpoint<double>(8, 20000, p0 + V3(0.007, 0, 0), V3(0.6, 0, 0))},     // smooth, but 0.6 m/s
+      {R::too_fast, setpoint<double>(8, 20000, p0 + V3(0.007, 0, 0), V3(0.6, 0, 0))},   // smooth, but 0.6 m/s
   };
   for (const Case& c : cases) {
     const std::uint32_t was = interp.rejected(c.reason);
@@ -148,7 +158,8 @@ TEST(SetpointInterpolator, EveryRejectionIsCountedAndChangesNothing) {
   CHECK_TRUE(interp.offer(setpoint<double>(10, 40000, p0 + V3(0.004, 0, 0), V3(0.1, 0, 0)), 5000));
   CHECK_FALSE(interp.offer(setpoint<double>(11, 50000, p0 + V3(0.005, 0, 0), V3(0.1, 0, 0)), 5000));
   for (int r = 0; r < static_cast<int>(R::count); ++r) LONGS_EQUAL(1, interp.rejected(static_cast<R>(r)));
-  CHECK_TRUE(interp.offer(setpoint<double>(11, 50000, p0 + V3(0.005, 0, 0), V3(0.1, 0, 0)), 10000));  // once the first is past
+  CHECK_TRUE(
+      interp.offer(setpoint<double>(11, 50000, p0 + V3(0.005, 0, 0), V3(0.1, 0, 0)), 10000));  // once the first is past
 }
 
 TEST(SetpointInterpolator, TheWorkspaceHoldsWhereBrakingWouldStopAndBadLimitsRefuseToStart) {
@@ -167,8 +178,8 @@ TEST(SetpointInterpolator, TheWorkspaceHoldsWhereBrakingWouldStopAndBadLimitsRef
   // Limits that are not valid: start() refuses, every setpoint is not_started.
   ntoa::SetpointLimits<double> bad[4] = {limits<double>(0.5, 0.0), limits<double>(0.5, 5.0), limits<double>(0.5, 5.0),
                                          limits<double>(std::nan(""), 5.0)};
-  bad[1].workspace_min_m(2) = 3.0;      // min above max
-  bad[2].max_interval_us = 10000001;    // beyond 10 s
+  bad[1].workspace_min_m(2) = 3.0;    // min above max
+  bad[2].max_interval_us = 10000001;  // beyond 10 s
   for (const auto& l : bad) {
     ntoa::SetpointInterpolator<double> refused(l);
     CHECK_FALSE(refused.start(V3(0.2, 0.1, 1.0), 0));
@@ -212,8 +223,10 @@ TEST(SetpointInterpolator, AcceptedSegmentsKeepTheSpeedAndAccelerationLimits) {
     if (now_us > 0) worst_accel = std::max(worst_accel, (r.velocity_mps - last_velocity).norm() / 1e-3);
     last_velocity = r.velocity_mps;
   }
-  std::printf("\n  random setpoints: %d of %d accepted; reference max speed %.3f m/s (limit %.1f), max acceleration %.3f m/s^2 (limit %.1f)",
-              accepted, offered, worst_speed, speed, worst_accel, accel);
+  std::printf(
+      "\n  random setpoints: %d of %d accepted; reference max speed %.3f m/s (limit %.1f), max acceleration %.3f m/s^2 "
+      "(limit %.1f)",
+      accepted, offered, worst_speed, speed, worst_accel, accel);
   CHECK(accepted > offered / 4);
   CHECK(accepted < offered);  // some were refused: the walk reached the limits
   CHECK(worst_speed <= speed * (1 + 1e-9));
@@ -229,7 +242,9 @@ TEST(SetpointInterpolator, ASilentPlannersReferenceBrakesToRestAndTheNextSetpoin
   interp.start(p0, 0);
   // From rest to v at v / 0.2 s (1.15 m/s^2), then cruising at v; knots every 0.1 s, the last at 0.5 s.
   std::uint32_t sequence = 0;
-  const auto along = [&](double t) -> V3 { return t <= 0.2 ? V3(p0 + 0.5 * (t * t / 0.2) * v) : V3(p0 + 0.1 * v + (t - 0.2) * v); };
+  const auto along = [&](double t) -> V3 {
+    return t <= 0.2 ? V3(p0 + 0.5 * (t * t / 0.2) * v) : V3(p0 + 0.1 * v + (t - 0.2) * v);
+  };
   for (std::uint64_t t_us = 100000; t_us <= 500000; t_us += 100000) {
     const double t = 1e-6 * static_cast<double>(t_us);
     CHECK_TRUE(interp.offer(setpoint<double>(++sequence, t_us, along(t), std::min(t / 0.2, 1.0) * v), t_us - 100000));
@@ -250,7 +265,8 @@ TEST(SetpointInterpolator, ASilentPlannersReferenceBrakesToRestAndTheNextSetpoin
   const auto held = interp.at(1000000);
   CHECK_TRUE(held.velocity_mps.isZero());
   // The planner speaks again at 1 s: the new segment starts at the held point, at rest.
-  CHECK_TRUE(interp.offer(setpoint<double>(++sequence, 1010000, held.position_m + V3(1e-5, 0, 0), V3(0.002, 0, 0)), 1000000));
+  CHECK_TRUE(
+      interp.offer(setpoint<double>(++sequence, 1010000, held.position_m + V3(1e-5, 0, 0), V3(0.002, 0, 0)), 1000000));
   const auto resumed = interp.at(1000000);
   CHECK((resumed.position_m - held.position_m).norm() < 1e-15);
   CHECK(resumed.velocity_mps.norm() < 1e-15);

@@ -109,8 +109,10 @@ SvdReport run_against_eigen(int count, double smallest_ratio, double condition_b
       report.worst_sigma_error = std::max(report.worst_sigma_error, sigma_max > 0 ? err / sigma_max : err);
       // Singular values far from our rank threshold must be classified the same way.
       const double thr = ntoa::to_double(svd.rank_threshold());
-      if (ref_sigma(k) > 10 * thr) ++ref_rank;
-      else if (ref_sigma(k) > 0.1 * thr) ref_rank = -1000;  // ambiguous, skip the rank check
+      if (ref_sigma(k) > 10 * thr)
+        ++ref_rank;
+      else if (ref_sigma(k) > 0.1 * thr)
+        ref_rank = -1000;  // ambiguous, skip the rank check
     }
     if (ref_rank >= 0 && ref_rank != svd.rank()) ++report.rank_mismatches;
 
@@ -120,7 +122,8 @@ SvdReport run_against_eigen(int count, double smallest_ratio, double condition_b
     const PenroseResiduals ours = penrose(jd, ntoa::pseudoinverse(svd).template cast<double>());
     const PenroseResiduals theirs = penrose(jd, eigen_pseudoinverse<Scalar>(j, peer_threshold));
     const long double condition =
-        svd.rank() > 0 ? static_cast<long double>(svd.singular_values()(0) / svd.singular_values()(svd.rank() - 1)) : 1.0L;
+        svd.rank() > 0 ? static_cast<long double>(svd.singular_values()(0) / svd.singular_values()(svd.rank() - 1))
+                       : 1.0L;
     report.worst_condition = std::max(report.worst_condition, condition);
     report.ours_per_eps_cond = std::max(report.ours_per_eps_cond, ours.worst() / (eps * condition));
     report.eigen_per_eps_cond = std::max(report.eigen_per_eps_cond, theirs.worst() / (eps * condition));
@@ -138,9 +141,9 @@ void print_report(const char* name, const SvdReport& r) {
       "\n  svd %s: worst sweeps %d (cap %d), capped %d, rank mismatches %d, sigma err %.2e\n"
       "    Penrose (cond <= bound) ours [%.2Le %.2Le %.2Le %.2Le] eigen worst %.2Le\n"
       "    all matrices (cond up to %.1Le): residual / (eps cond) ours %.2Lf eigen %.2Lf",
-      name, r.worst_sweeps, ntoa::JacobiSvd<Scalar, M, N>::kSweepCap, r.capped, r.rank_mismatches,
-      r.worst_sigma_error, r.ours.jxj, r.ours.xjx, r.ours.jx_sym, r.ours.xj_sym, r.eigen.worst(),
-      r.worst_condition, r.ours_per_eps_cond, r.eigen_per_eps_cond);
+      name, r.worst_sweeps, ntoa::JacobiSvd<Scalar, M, N>::kSweepCap, r.capped, r.rank_mismatches, r.worst_sigma_error,
+      r.ours.jxj, r.ours.xjx, r.ours.jx_sym, r.ours.xj_sym, r.eigen.worst(), r.worst_condition, r.ours_per_eps_cond,
+      r.eigen_per_eps_cond);
 }
 
 constexpr int kMatricesPerShape = 10000;

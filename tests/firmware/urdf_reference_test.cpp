@@ -24,7 +24,9 @@
 
 namespace {
 
-std::string urdf_file(const char* robot) { return std::string(NTOA_SOURCE_DIR) + "/tests/support/urdf/" + robot + ".urdf"; }
+std::string urdf_file(const char* robot) {
+  return std::string(NTOA_SOURCE_DIR) + "/tests/support/urdf/" + robot + ".urdf";
+}
 
 // kdl_parser's and urdfdom's first use allocates their logging singletons for the life of the process;
 // done once before the tests, so CppUTest's leak check sees only what a test itself keeps.
@@ -34,13 +36,15 @@ const bool kParsersWarm = [] {
 }();
 
 template <int Joints, int Links, unsigned Features>
-void check_against_urdf(const char* robot, const char* tip, const ntoa::RobotModel<double, Joints, Links, Features>& model,
-                        std::uint64_t seed, const char* base = "base_link") {
+void check_against_urdf(const char* robot, const char* tip,
+                        const ntoa::RobotModel<double, Joints, Links, Features>& model, std::uint64_t seed,
+                        const char* base = "base_link") {
   CHECK_TRUE(model.is_valid());
   const KDL::Chain chain = ntoa::test::urdf_chain(urdf_file(robot), base, tip);
   const auto e = ntoa::test::compare_tool_frame(model, chain, seed, 1000);
-  std::printf("\n  %s vs its URDF (kdl_parser), 1000 configurations: position %.1e m, orientation %.1e rad, Jacobian %.1e",
-              robot, e.position_m, e.orientation_rad, e.jacobian);
+  std::printf(
+      "\n  %s vs its URDF (kdl_parser), 1000 configurations: position %.1e m, orientation %.1e rad, Jacobian %.1e",
+      robot, e.position_m, e.orientation_rad, e.jacobian);
   CHECK_FALSE(e.solver_failed);
   CHECK(e.position_m < 1e-12);
   CHECK(e.orientation_rad < 1e-12);
@@ -63,9 +67,14 @@ void check_against_urdf(const char* robot, const char* tip, const ntoa::RobotMod
 
 }  // namespace
 
-TEST_GROUP(UrdfReference){void setup() override { CHECK_TRUE(kParsersWarm); }};
+TEST_GROUP(UrdfReference){void setup() override{CHECK_TRUE(kParsersWarm);
+}
+}
+;
 
-TEST(UrdfReference, Pa10WithItsToolMatchesItsUrdf) { check_against_urdf("pa10", "tool0", ntoa::pa10_model<double>(), 101); }
+TEST(UrdfReference, Pa10WithItsToolMatchesItsUrdf) {
+  check_against_urdf("pa10", "tool0", ntoa::pa10_model<double>(), 101);
+}
 
 TEST(UrdfReference, Iiwa14MatchesItsUrdf) { check_against_urdf("iiwa14", "tool0", ntoa::iiwa14_model<double>(), 102); }
 
@@ -75,13 +84,17 @@ TEST(UrdfReference, Ur5eMatchesItsUrdf) {
   check_against_urdf("ur5e", "wrist_3_tip", ntoa::ur5e_model<double>(), 104, "base_link_inertia");
 }
 
-TEST(UrdfReference, ImportedPa10MatchesItsUrdf) { check_against_urdf("pa10", "tool0", ntoa::robots::pa10_model<double>(), 111); }
+TEST(UrdfReference, ImportedPa10MatchesItsUrdf) {
+  check_against_urdf("pa10", "tool0", ntoa::robots::pa10_model<double>(), 111);
+}
 
 TEST(UrdfReference, ImportedIiwa14MatchesItsUrdf) {
   check_against_urdf("iiwa14", "tool0", ntoa::robots::iiwa14_model<double>(), 112);
 }
 
-TEST(UrdfReference, ImportedPandaMatchesItsUrdf) { check_against_urdf("panda", "flange", ntoa::robots::panda_model<double>(), 113); }
+TEST(UrdfReference, ImportedPandaMatchesItsUrdf) {
+  check_against_urdf("panda", "flange", ntoa::robots::panda_model<double>(), 113);
+}
 
 TEST(UrdfReference, ImportedUr5eMatchesItsUrdf) {
   check_against_urdf("ur5e", "wrist_3_tip", ntoa::robots::ur5e_model<double>(), 114, "base_link_inertia");

@@ -40,13 +40,17 @@ struct Scene {
     ntoa::find_critical_points(model, pose, obstacles, p);
     return p;
   }
-  double distance(const Joints& theta, int k) const { return points(theta).points[static_cast<std::size_t>(k)].distance_m; }
+  double distance(const Joints& theta, int k) const {
+    return points(theta).points[static_cast<std::size_t>(k)].distance_m;
+  }
 };
 
 // The point whose damper_bound(distance) is b (to rounding: a compiler may fuse the bound's product and
 // difference in one place and not the other).
 int point_of_bound(const Points& points, const ntoa::DamperParams<double>& p, double b) {
-  const auto gap = [&](int i) { return std::fabs(ntoa::damper_bound(p, points.points[static_cast<std::size_t>(i)].distance_m) - b); };
+  const auto gap = [&](int i) {
+    return std::fabs(ntoa::damper_bound(p, points.points[static_cast<std::size_t>(i)].distance_m) - b);
+  };
   int k = 0;
   for (int m = 1; m < points.count; ++m) {
     if (gap(m) < gap(k)) k = m;
@@ -78,8 +82,8 @@ Damper damper_rows(const Scene& s, const Joints& theta, const ntoa::DamperParams
 }
 
 // The damper-mode command for a desired tool velocity v at theta.
-Joints damper_command(const Scene& s, const Joints& theta, const ntoa::Vector3<double>& v, const ntoa::DamperParams<double>& p,
-                      Qp& qp, ntoa::QpStatus& status) {
+Joints damper_command(const Scene& s, const Joints& theta, const ntoa::Vector3<double>& v,
+                      const ntoa::DamperParams<double>& p, Qp& qp, ntoa::QpStatus& status) {
   ntoa::ChainPose<double, 7> pose;
   ntoa::forward_kinematics(s.model, theta, pose);
   const ntoa::Matrix<double, 3, 7> jac = ntoa::end_effector_jacobian(pose);
@@ -126,7 +130,8 @@ TEST(VelocityDamper, EachRowIsTheRateOfItsCriticalPointsDistance) {
       ++rows_checked;
     }
   }
-  std::printf("\n  %d damper rows against central differences of the distance: max |n^T J_C qd - d'| = %.2e", rows_checked, worst);
+  std::printf("\n  %d damper rows against central differences of the distance: max |n^T J_C qd - d'| = %.2e",
+              rows_checked, worst);
   CHECK(worst < 1e-6);
 }
 
@@ -141,7 +146,8 @@ TEST(VelocityDamper, AMovingObstaclesRowAddsTheRateAtWhichItComesCloser) {
   for (int trial = 0; trial < 50; ++trial) {
     const ntoa::Vector3<double> v(normal(rng), normal(rng), normal(rng));
     const ntoa::Vector3<double> centre = ntoa::paper_point_obstacle().edges[0].a_m;
-    const ntoa::Obstacle<double> still = trial % 2 == 0 ? ntoa::paper_point_obstacle() : ntoa::Obstacle<double>::sphere(centre, 0.05);
+    const ntoa::Obstacle<double> still =
+        trial % 2 == 0 ? ntoa::paper_point_obstacle() : ntoa::Obstacle<double>::sphere(centre, 0.05);
     const Scene s_still(still), s_moving(still.moving_at(v));
     Joints theta = ntoa::paper_initial_joints();
     for (int j = 0; j < 7; ++j) theta(j) += 0.3 * normal(rng);
@@ -159,8 +165,10 @@ TEST(VelocityDamper, AMovingObstaclesRowAddsTheRateAtWhichItComesCloser) {
       ++rows_checked;
     }
   }
-  std::printf("\n  %d moving-obstacle rows against central differences: max |b - bound - closing rate| = %.2e (rates up to %.2f m/s)",
-              rows_checked, worst, largest);
+  std::printf(
+      "\n  %d moving-obstacle rows against central differences: max |b - bound - closing rate| = %.2e (rates up to "
+      "%.2f m/s)",
+      rows_checked, worst, largest);
   CHECK(largest > 0.5);  // the obstacles did move the distances
   CHECK(worst < 1e-6);
 }
@@ -210,8 +218,10 @@ TEST(VelocityDamper, DrivingTheToolAtTheObstacleKeepsTheSafeDistance) {
     free_theta += h * ntoa::apply_pseudoinverse(svd, v, 0.0);
     closest_free = std::min(closest_free, s.points(free_theta).min_distance_m());
   }
-  std::printf("\n  tool driven at the point obstacle for %.1f s: closest %.7f m with the damper (d_s %.2f m), %.5f m without; %d steps not optimal",
-              steps * h, closest, p.safe_m, closest_free, infeasible);
+  std::printf(
+      "\n  tool driven at the point obstacle for %.1f s: closest %.7f m with the damper (d_s %.2f m), %.5f m without; "
+      "%d steps not optimal",
+      steps * h, closest, p.safe_m, closest_free, infeasible);
   CHECK(closest_free < p.safe_m);  // the scene does threaten the clearance
   CHECK(closest >= p.safe_m - 1e-6);
   LONGS_EQUAL(0, infeasible);
@@ -246,7 +256,8 @@ TEST(VelocityDamper, TheTrackingFactorIsTheInverseSquareRootOfTheRegularisedGram
   const double mu = 1e-2;
   double worst = 0, worst_pose = 0, largest = 0;
   const auto error = [mu](const ntoa::Matrix<double, 7, 7>& f, const auto& jac) {
-    const ntoa::Matrix<double, 7, 7> reference = mu * (jac.transpose() * jac + mu * ntoa::Matrix<double, 7, 7>::Identity()).inverse();
+    const ntoa::Matrix<double, 7, 7> reference =
+        mu * (jac.transpose() * jac + mu * ntoa::Matrix<double, 7, 7>::Identity()).inverse();
     return (f * f.transpose() - reference).cwiseAbs().maxCoeff() / reference.cwiseAbs().maxCoeff();
   };
   for (int trial = 0; trial < 200; ++trial) {
@@ -270,8 +281,10 @@ TEST(VelocityDamper, TheTrackingFactorIsTheInverseSquareRootOfTheRegularisedGram
     worst_pose = std::max(worst_pose, error(f, pose_jac));
     largest = std::max(largest, f.cwiseAbs().maxCoeff());
   }
-  std::printf("\n  F F^T against mu (J^T J + mu I)^-1, relative: %.2e (3 x 7, full rank and rank 2), %.2e (6 x 7); max |F_ij| %.6f",
-              worst, worst_pose, largest);
+  std::printf(
+      "\n  F F^T against mu (J^T J + mu I)^-1, relative: %.2e (3 x 7, full rank and rank 2), %.2e (6 x 7); max |F_ij| "
+      "%.6f",
+      worst, worst_pose, largest);
   CHECK(worst < 1e-10);
   CHECK(worst_pose < 1e-10);
   CHECK(largest <= 1.0 + 1e-12);

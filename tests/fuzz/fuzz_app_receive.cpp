@@ -22,6 +22,7 @@
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/sim/drive_emulator.hpp"
 #include "ntoa/task/paper_scenes.hpp"
+#include "fake_clock.hpp"
 
 namespace {
 
@@ -30,15 +31,6 @@ using LoopOf = ntoa::app::ControlLoop<ntoa::Pa10Model<double>, 1, TaskDim>;
 using Bus = ntoa::hal::LoopbackBus<9, 64>;
 constexpr int kAttacker = 8;
 constexpr int kMaxCycles = 48;
-
-class CycleClock final : public ntoa::hal::Clock {
- public:
-  std::uint64_t now_us() const override { return now_; }
-  void advance(std::uint64_t us) { now_ += us; }
-
- private:
-  std::uint64_t now_ = 0;
-};
 
 class Input {
  public:
@@ -78,7 +70,8 @@ void send_protected_state(Input& in, ntoa::hal::CanPort& port, std::uint64_t cyc
   ntoa::protocol::encode_joint_state({position >> (in.byte() % 40), static_cast<std::int16_t>(raw[7])}, payload);
   ntoa::protocol::E2eProtector(static_cast<std::uint16_t>(ntoa::protocol::kJointStateBase + joint))
       .protect(payload, sizeof payload, static_cast<std::uint8_t>((cycle + in.byte() % 3) & 0x0Fu));
-  port.send(ntoa::hal::make_frame(static_cast<std::uint32_t>(ntoa::protocol::kJointStateBase + joint), payload, sizeof payload, true));
+  port.send(ntoa::hal::make_frame(static_cast<std::uint32_t>(ntoa::protocol::kJointStateBase + joint), payload,
+                                  sizeof payload, true));
 }
 
 // The attacker's port hears the controller too: check every command it sent this cycle.
@@ -131,7 +124,8 @@ ntoa::app::CellPolicy<double> fuzz_cell_policy() {
 // While the inputs reduce the speed, no joint's command exceeds the fraction of its limit.
 template <typename Loop>
 void check_reduced_speed(const Loop& loop, const ntoa::Vector<double, 7>& limit, double fraction) {
-  if (loop.state() != ntoa::app::LoopState::operational || loop.cell_verdict() != ntoa::app::CellVerdict::reduced_speed) return;
+  if (loop.state() != ntoa::app::LoopState::operational || loop.cell_verdict() != ntoa::app::CellVerdict::reduced_speed)
+    return;
   for (int j = 0; j < 7; ++j) NTOA_FUZZ_CHECK(std::fabs(loop.last_command()(j)) <= fraction * limit(j) * (1 + 1e-12));
 }
 
@@ -141,7 +135,7 @@ void run_input(const std::uint8_t* data, std::size_t size, bool from_bus) {
   using Loop = LoopOf<TaskDim>;
   static Bus bus;
   bus = Bus{};
-  CycleClock clock;
+  ntoa::test::FakeClock clock;
   Loop loop(bus.port(0), clock);
   ntoa::ObstacleSet<double, 1> obstacles;
   obstacles.add(ntoa::paper_window_obstacle());
@@ -168,9 +162,12 @@ void run_input(const std::uint8_t* data, std::size_t size, bool from_bus) {
     for (auto* d : drives) d->poll();
     const std::uint8_t op = in.byte();
     for (int k = 0; k < (op & 0x3); ++k) {
-      if ((op & 0x4u) != 0) send_protected_state(in, attacker, loop.cycles());
-      else if (from_bus && (op & 0x40u) != 0) send_protected_cell_frame(in, attacker, loop.cycles());
-      else send_arbitrary(in, attacker);
+      if ((op & 0x4u) != 0)
+        send_protected_state(in, attacker, loop.cycles());
+      else if (from_bus && (op & 0x40u) != 0)
+        send_protected_cell_frame(in, attacker, loop.cycles());
+      else
+        send_arbitrary(in, attacker);
     }
     if ((op & 0x8u) != 0) drives[op % 7]->set_silent((op & 0x10u) != 0);
     if (from_bus) {
@@ -192,7 +189,9 @@ void run_input(const std::uint8_t* data, std::size_t size, bool from_bus) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const bool from_bus = size > 0 && (data[0] & 1u) != 0;
-  if (from_bus && (data[0] & 2u) != 0) run_input<ntoa::kPoseTask>(data, size, true);
-  else run_input<ntoa::kPositionTask>(data, size, from_bus);
+  if (from_bus && (data[0] & 2u) != 0)
+    run_input<ntoa::kPoseTask>(data, size, true);
+  else
+    run_input<ntoa::kPositionTask>(data, size, from_bus);
   return 0;
 }

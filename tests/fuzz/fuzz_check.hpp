@@ -6,10 +6,10 @@
 #include <cstdio>
 #include <cstdlib>
 
-#define NTOA_FUZZ_CHECK(condition)                                                              \
-  do {                                                                                         \
-    if (!(condition)) {                                                                        \
+#define NTOA_FUZZ_CHECK(condition)                                                                  \
+  do {                                                                                              \
+    if (!(condition)) {                                                                             \
       std::fprintf(stderr, "fuzz property violated: %s (%s:%d)\n", #condition, __FILE__, __LINE__); \
-      std::abort();                                                                            \
-    }                                                                                          \
+      std::abort();                                                                                 \
+    }                                                                                               \
   } while (0)

@@ -116,8 +116,9 @@ void check_e2e(std::uint16_t id, const std::uint8_t* p, std::size_t n, CheckedSt
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   CheckedStream<E2eChecker> streams[2] = {{E2eChecker(kJointStateBase + 1, 3)}, {E2eChecker(kSyncId, 3)}};
   const std::uint16_t ids[2] = {kJointStateBase + 1, kSyncId};
-  CheckedStream<E2eLongChecker> long_streams[3] = {
-      {E2eLongChecker(kJointCommandId, 3)}, {E2eLongChecker(kTaskSetpointId, 3)}, {E2eLongChecker(kObstacleUpdateId, 3)}};
+  CheckedStream<E2eLongChecker> long_streams[3] = {{E2eLongChecker(kJointCommandId, 3)},
+                                                   {E2eLongChecker(kTaskSetpointId, 3)},
+                                                   {E2eLongChecker(kObstacleUpdateId, 3)}};
   const std::uint16_t long_ids[3] = {kJointCommandId, kTaskSetpointId, kObstacleUpdateId};
   std::size_t at = 0;
   for (int frames = 0; frames < 64 && at + 3 <= size; ++frames) {
@@ -132,8 +133,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     check_controller_state(payload, length);
     check_cell_messages(payload, length);
     const int stream = id % 5;
-    if (stream < 2) check_e2e(ids[stream], payload, length, streams[stream]);
-    else check_e2e(long_ids[stream - 2], payload, length, long_streams[stream - 2]);
+    if (stream < 2)
+      check_e2e(ids[stream], payload, length, streams[stream]);
+    else
+      check_e2e(long_ids[stream - 2], payload, length, long_streams[stream - 2]);
   }
   return 0;
 }

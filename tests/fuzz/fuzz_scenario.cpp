@@ -24,8 +24,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto params = ntoa::sim::resolve_params(scenario, ntoa::sim::RunOptions{}, unused);
   scenario.visit_arm([&](const auto& model) {
     ntoa::cell::visit_task(scenario.task, [&](auto task) {
-      using Controller = ntoa::NtoaController<std::decay_t<decltype(model)>, ntoa::sim::kMaxObstacles, decltype(task)::value,
-                                            ntoa::controller_feature::kAll>;
+      using Controller = ntoa::NtoaController<std::decay_t<decltype(model)>, ntoa::sim::kMaxObstacles,
+                                              decltype(task)::value, ntoa::controller_feature::kAll>;
       // A pose task on a 6-joint arm with the escape on: the simulator refuses the run by name before it
       // configures a controller (no null space is left), so the controller's refusal is the expected one.
       const bool refused_by_the_run = !Controller::kHasNullSpace && params.uses_escape();

@@ -40,9 +40,11 @@ class Numbers {
 bool finite(double v) { return std::isfinite(v); }
 
 template <typename Scalar, ntoa::AvoidanceMode Mode>
-void check_step(const ntoa::Vector<double, 7>& theta, const ntoa::Vector3<double>& r_d, const ntoa::Vector3<double>& v_d,
-                const ntoa::Vector3<double>& integral, const ntoa::Vector3<double>& obstacle_velocity) {
-  using Controller = ntoa::NtoaController<ntoa::Pa10Model<Scalar>, 1, ntoa::kPositionTask, ntoa::controller_feature::kAll>;
+void check_step(const ntoa::Vector<double, 7>& theta, const ntoa::Vector3<double>& r_d,
+                const ntoa::Vector3<double>& v_d, const ntoa::Vector3<double>& integral,
+                const ntoa::Vector3<double>& obstacle_velocity) {
+  using Controller =
+      ntoa::NtoaController<ntoa::Pa10Model<Scalar>, 1, ntoa::kPositionTask, ntoa::controller_feature::kAll>;
   static Controller controller;
   static bool configured = false;
   if (!configured) {
@@ -60,7 +62,8 @@ void check_step(const ntoa::Vector<double, 7>& theta, const ntoa::Vector3<double
   NTOA_FUZZ_CHECK(set == (ntoa::all_finite(velocity) ? ntoa::ConfigStatus::ok : ntoa::ConfigStatus::invalid_obstacle));
   // A double beyond the scalar's range is not finite once converted (float overflows to Inf; Q31.32
   // saturates, which is finite): the property is judged on the values the controller receives.
-  const typename Controller::Input in{ntoa::scalar_cast<Scalar>(theta), ntoa::scalar_cast<Scalar>(r_d), ntoa::scalar_cast<Scalar>(v_d)};
+  const typename Controller::Input in{ntoa::scalar_cast<Scalar>(theta), ntoa::scalar_cast<Scalar>(r_d),
+                                      ntoa::scalar_cast<Scalar>(v_d)};
   const auto s = ntoa::scalar_cast<Scalar>(integral);
   const bool all_finite = ntoa::all_finite(in.theta_rad) && ntoa::all_finite(in.desired_position_m) &&
                           ntoa::all_finite(in.desired_velocity_mps) && ntoa::all_finite(s);

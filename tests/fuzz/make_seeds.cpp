@@ -20,6 +20,7 @@
 #include "ntoa/hal/loopback_bus.hpp"
 #include "ntoa/sim/drive_emulator.hpp"
 #include "ntoa/task/paper_scenes.hpp"
+#include "fake_clock.hpp"
 
 namespace {
 
@@ -46,9 +47,7 @@ void append_double(Bytes& b, double v) {
 // A short loopback run (controller and drives) with every frame recorded from a listening node.
 Bytes recorded_bus_stream(int cycles) {
   static ntoa::hal::LoopbackBus<9, 64> bus;
-  struct NullClock final : ntoa::hal::Clock {
-    std::uint64_t now_us() const override { return 0; }
-  } clock;
+  ntoa::test::FakeClock clock;
   ntoa::app::ControlLoop<ntoa::Pa10Model<double>, 1> loop(bus.port(0), clock);
   ntoa::ObstacleSet<double, 1> obstacles;
   obstacles.add(ntoa::paper_window_obstacle());
@@ -71,7 +70,8 @@ Bytes recorded_bus_stream(int cycles) {
     loop.finish_cycle(r_d, ntoa::Vector3<double>::Zero(), 0.001);
     for (auto& d : drives) d.poll();
     ntoa::hal::CanFrame f;
-    while (listener.receive(f) == ntoa::hal::CanStatus::ok) append_frame(out, static_cast<std::uint16_t>(f.id), f.data, f.length);
+    while (listener.receive(f) == ntoa::hal::CanStatus::ok)
+      append_frame(out, static_cast<std::uint16_t>(f.id), f.data, f.length);
   }
   return out;
 }
@@ -112,7 +112,8 @@ void app_seeds(const std::string& dir) {
     const std::size_t n = stream[at + 2];
     arbitrary.push_back(0x01);  // one arbitrary frame this cycle
     arbitrary.insert(arbitrary.end(), {stream[at], stream[at + 1], static_cast<std::uint8_t>(n > 8 ? (0x80 | n) : n)});
-    arbitrary.insert(arbitrary.end(), stream.begin() + static_cast<long>(at + 3), stream.begin() + static_cast<long>(at + 3 + n));
+    arbitrary.insert(arbitrary.end(), stream.begin() + static_cast<long>(at + 3),
+                     stream.begin() + static_cast<long>(at + 3 + n));
     at += 3 + n;
   }
   write(dir + "/replayed_frames", arbitrary);
@@ -130,11 +131,14 @@ Bytes cell_seed(bool pose) {
   Bytes cell;
   for (int c = 0; c < 24; ++c) {
     const bool setpoint = c % 2 == 0;
-    if (pose && c == 0) cell.push_back(0x43);
-    else if (!pose || c > 2) cell.push_back(0x41);
+    if (pose && c == 0)
+      cell.push_back(0x43);
+    else if (!pose || c > 2)
+      cell.push_back(0x41);
     cell.push_back(setpoint ? 1 : 0);
     std::uint8_t payload[kTaskSetpointBytes] = {};
-    const ntoa::Vector3<double> tool = ntoa::paper_circle().position_m(0.0), point = tool + ntoa::Vector3<double>(0.0, 0.2, 0.0);
+    const ntoa::Vector3<double> tool = ntoa::paper_circle().position_m(0.0),
+                                point = tool + ntoa::Vector3<double>(0.0, 0.2, 0.0);
     if (setpoint) {
       TaskSetpointWire w;
       w.sequence = static_cast<std::uint16_t>(c);
@@ -145,7 +149,9 @@ Bytes cell_seed(bool pose) {
         ntoa::forward_kinematics(ntoa::pa10_model<double>(), ntoa::paper_initial_joints(), chain);
         const auto q = ntoa::quaternion_of(chain.end_effector_rotation());
         const double components[4] = {q.w, q.x, q.y, q.z};
-        for (int i = 0; i < 4; ++i) w.orientation_q30[i] = static_cast<std::int32_t>(std::llround(std::ldexp(components[i], kQuaternionFractionBits)));
+        for (int i = 0; i < 4; ++i)
+          w.orientation_q30[i] =
+              static_cast<std::int32_t>(std::llround(std::ldexp(components[i], kQuaternionFractionBits)));
         w.angular_velocity_q28[2] = 1 << 27;
       }
       encode_task_setpoint(w, payload);
@@ -157,7 +163,7 @@ Bytes cell_seed(bool pose) {
       std::memcpy(payload, update, sizeof update);
     }
     cell.insert(cell.end(), payload, payload + (setpoint ? kTaskSetpointBytes : kObstacleUpdateBytes));
-    cell.push_back(0x00);                           // this cycle's SYNC
+    cell.push_back(0x00);                          // this cycle's SYNC
     cell.push_back(static_cast<std::uint8_t>(c));  // the counter
   }
   return cell;
@@ -167,8 +173,8 @@ void step_seeds(const std::string& dir) {
   const auto theta0 = ntoa::paper_initial_joints();
   const auto path = ntoa::paper_circle();
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  const auto seed = [&](const std::string& name, const ntoa::Vector<double, 7>& theta, const ntoa::Vector3<double>& r_d, double extra,
-                        const ntoa::Vector3<double>& obstacle_velocity = ntoa::Vector3<double>::Zero()) {
+  const auto seed = [&](const std::string& name, const ntoa::Vector<double, 7>& theta, const ntoa::Vector3<double>& r_d,
+                        double extra, const ntoa::Vector3<double>& obstacle_velocity = ntoa::Vector3<double>::Zero()) {
     Bytes b;
     for (int i = 0; i < 7; ++i) append_double(b, theta(i));
     for (int i = 0; i < 3; ++i) append_double(b, r_d(i));
@@ -179,7 +185,8 @@ void step_seeds(const std::string& dir) {
     write(dir + "/" + name, b);
   };
   seed("paper_start", theta0, path.position_m(0.0), 0.0);
-  for (int k = 1; k <= 4; ++k) seed("circle_" + std::to_string(k), theta0, path.position_m(path.duration_s * k / 5.0), 0.0);
+  for (int k = 1; k <= 4; ++k)
+    seed("circle_" + std::to_string(k), theta0, path.position_m(path.duration_s * k / 5.0), 0.0);
   seed("stretched", ntoa::Vector<double, 7>::Zero(), ntoa::Vector3<double>(0, 0, 1.5), 0.0);
   ntoa::Vector<double, 7> bad = theta0;
   bad(3) = nan;
@@ -195,8 +202,9 @@ void step_seeds(const std::string& dir) {
 void scenario_seeds(const std::string& dir, int argc, char** argv) {
   // The paper's point scene, and a two-obstacle scene with a segment, in the file format.
   std::ofstream(dir + "/point.json") << R"({"obstacles": [{"type": "point", "position_m": [-0.29, -0.06, 0.72]}]})";
-  std::ofstream(dir + "/segment.json") << R"({"obstacles": [{"type": "point", "position_m": [-0.29, -0.06, 0.72]},)"
-                                        << R"( {"type": "segment", "a_m": [-0.45, 0.14, 1.15], "b_m": [-0.25, 0.14, 1.15]}]})";
+  std::ofstream(dir + "/segment.json")
+      << R"({"obstacles": [{"type": "point", "position_m": [-0.29, -0.06, 0.72]},)"
+      << R"( {"type": "segment", "a_m": [-0.45, 0.14, 1.15], "b_m": [-0.25, 0.14, 1.15]}]})";
   for (int i = 2; i < argc; ++i) {
     std::ifstream in(argv[i], std::ios::binary);
     std::string name = argv[i];

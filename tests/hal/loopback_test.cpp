@@ -159,8 +159,8 @@ TEST(Loopback, PayloadsNoFrameCanCarryAreRefused) {
     std::size_t bytes;
     bool fd;
     bool legal;
-  } cases[] = {{8, false, true}, {9, false, false}, {264, false, false}, {30, true, true}, {64, true, true}, {65, true, false},
-               {256 + 8, true, false}};
+  } cases[] = {{8, false, true}, {9, false, false}, {264, false, false},   {30, true, true},
+               {64, true, true}, {65, true, false}, {256 + 8, true, false}};
   for (const Case& c : cases) {
     Bus bus;
     bus.port(1);

@@ -23,8 +23,8 @@ namespace {
 using namespace ntoa::sim;
 
 struct KdlTrack {
-  double position_m = 0;     // max |p_KDL(theta(t)) - r_d(t)|
-  double orientation_rad = 0;  // max angle between R_KDL(theta(t)) and R_KDL(theta(0))
+  double position_m = 0;          // max |p_KDL(theta(t)) - r_d(t)|
+  double orientation_rad = 0;     // max angle between R_KDL(theta(t)) and R_KDL(theta(0))
   ntoa::Vector3<double> start_m;  // p_KDL(theta(0))
 };
 
@@ -114,8 +114,8 @@ TEST(ArmRuns, PandaPoseTaskFollowsTheCircleAndHoldsItsOrientationInKdlsChain) {
   STRCMP_EQUAL("pose", ntoa.task.c_str());
   LONGS_EQUAL(7, ntoa.joints);
   const KdlTrack k = track_in_kdl(ntoa, "panda", "base_link", "flange");
-  std::printf("\n  Panda pose task, NTOA: d_m %.4f m, tool off the circle %.1e m, turned %.1e rad (KDL)", ntoa.min_distance_m,
-              k.position_m, k.orientation_rad);
+  std::printf("\n  Panda pose task, NTOA: d_m %.4f m, tool off the circle %.1e m, turned %.1e rad (KDL)",
+              ntoa.min_distance_m, k.position_m, k.orientation_rad);
   CHECK(ntoa.min_distance_m > sc.safety_distance_m);
   CHECK(k.position_m < 1e-9);
   CHECK(k.orientation_rad < 1e-9);
@@ -136,8 +136,8 @@ TEST(ArmRuns, PoseTaskInEveryScalarAtOneKilohertz) {
     o.scalar = scalar;
     const RunResult r = run_simulation(sc, o);
     const KdlTrack k = track_in_kdl(r, "panda", "base_link", "flange");
-    std::printf("\n  Panda pose task, 1 kHz, %s: tool off the circle %.1e m, turned %.1e rad (KDL)", ntoa::to_string(scalar),
-                k.position_m, k.orientation_rad);
+    std::printf("\n  Panda pose task, 1 kHz, %s: tool off the circle %.1e m, turned %.1e rad (KDL)",
+                ntoa::to_string(scalar), k.position_m, k.orientation_rad);
     CHECK_TRUE(r.outcome == Outcome::ok);
     CHECK(k.position_m < 2e-5);
     CHECK(k.orientation_rad < 2e-5);
@@ -153,7 +153,8 @@ TEST(ArmRuns, Ur5eWithSixJointsFollowsTheCircleInKdlsChain) {
   LONGS_EQUAL(6, static_cast<long>(r.samples.front().theta_rad.size()));
   LONGS_EQUAL(12, static_cast<long>(r.samples.front().link_ends_m.size()));
   const KdlTrack k = track_in_kdl(r, "ur5e", "base_link_inertia", "wrist_3_tip");
-  std::printf("\n  UR5e position task, NTOA: d_m %.4f m, tool off the circle %.1e m (KDL)", r.min_distance_m, k.position_m);
+  std::printf("\n  UR5e position task, NTOA: d_m %.4f m, tool off the circle %.1e m (KDL)", r.min_distance_m,
+              k.position_m);
   CHECK(r.min_distance_m > sc.safety_distance_m);
   CHECK(k.position_m < 1e-9);
 }
@@ -167,8 +168,8 @@ TEST(ArmRuns, PandaPoseTaskPassesTheWindowAtOneKilohertz) {
   o.mode = Mode::discrete;
   const RunResult ntoa = run_simulation(sc, o);
   const KdlTrack k = track_in_kdl(ntoa, "panda", "base_link", "flange");
-  std::printf("\n  Panda pose task through the window, NTOA 1 kHz: d_m %.4f m, turned %.1e rad (KDL)", ntoa.min_distance_m,
-              k.orientation_rad);
+  std::printf("\n  Panda pose task through the window, NTOA 1 kHz: d_m %.4f m, turned %.1e rad (KDL)",
+              ntoa.min_distance_m, k.orientation_rad);
   CHECK_TRUE(ntoa.outcome == Outcome::ok);
   CHECK(ntoa.min_distance_m > sc.safety_distance_m);
   CHECK(k.orientation_rad < 2e-5);
@@ -247,7 +248,8 @@ const char* const kPandaBlock = R"("robot": {"name": "my_panda", "convention": "
     {"a_m": 0.088, "alpha_rad": 1.5707963267948966, "d_m": 0, "min_rad": -2.8973, "max_rad": 2.8973, "max_velocity_radps": 2.61, "max_acceleration_radps2": 20}],
   "tool": {"position_m": [0, 0, 0.107]}})";
 
-const char* const kPandaReady = R"("theta0_rad": [0, -0.7853981633974483, 0, -2.356194490192345, 0, 1.5707963267948966, 0.7853981633974483])";
+const char* const kPandaReady =
+    R"("theta0_rad": [0, -0.7853981633974483, 0, -2.356194490192345, 0, 1.5707963267948966, 0.7853981633974483])";
 
 // An arm of 8 joints in standard DH with joint offsets, a base placed and turned in the world and a turned
 // tool, and KDL's chain of the same table built from KDL's own DH frames (Frame::DH: Rz(theta) Tz(d) Tx(a)
@@ -268,12 +270,14 @@ struct EightJointArm {
            ", \"d_m\": " + std::to_string(d[i]) + ", \"theta_offset_rad\": " + std::to_string(offset[i]) +
            R"(, "min_rad": -2.9, "max_rad": 2.9, "max_velocity_radps": 2, "max_acceleration_radps2": 10})";
     }
-    return s + "], \"base\": " + transform(base_position, base_rpy) + ", \"tool\": " + transform(tool_position, tool_rpy) + "}";
+    return s + "], \"base\": " + transform(base_position, base_rpy) +
+           ", \"tool\": " + transform(tool_position, tool_rpy) + "}";
   }
   KDL::Chain chain() const {
     KDL::Chain c;
     c.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), frame(base_position, base_rpy)));
-    for (int i = 0; i < 8; ++i) c.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame::DH(a[i], alpha[i], d[i], offset[i])));
+    for (int i = 0; i < 8; ++i)
+      c.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame::DH(a[i], alpha[i], d[i], offset[i])));
     c.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), frame(tool_position, tool_rpy)));
     return c;
   }
@@ -305,16 +309,18 @@ std::string scenario_error(const std::string& json) {
 TEST(ArmRuns, PandaTypedAsARobotBlockTracksItsPoseInKdlsChain) {
   // The data sheet's table in a scenario file is the arm of the maker's URDF: the pose task with the escape
   // acting follows the circle and holds the orientation in KDL's chain, with the built-in Panda's links.
-  const std::string scene = std::string("{") + kPandaBlock + ", " + kPandaReady +
-                            R"(, "task": "pose", "path": {"radius_m": 0.1}, "obstacles": [{"type": "point", "position_m": [-0.002, 0.074, 0.67]}]})";
+  const std::string scene =
+      std::string("{") + kPandaBlock + ", " + kPandaReady +
+      R"(, "task": "pose", "path": {"radius_m": 0.1}, "obstacles": [{"type": "point", "position_m": [-0.002, 0.074, 0.67]}]})";
   const Scenario sc = arm_scene(scene);
   const RunResult r = run_simulation(sc, RunOptions{});
   CHECK_TRUE(r.outcome == Outcome::ok);
   STRCMP_EQUAL("my_panda", r.robot.c_str());
   LONGS_EQUAL(12, static_cast<long>(r.samples.front().link_ends_m.size()));  // 6 links: frames 1-2 and 5-6 coincide
   const KdlTrack k = track_in_kdl(r, "panda", "base_link", "flange");
-  std::printf("\n  Panda as a robot block, pose task, NTOA: d_m %.4f m, tool off the circle %.1e m, turned %.1e rad (KDL)",
-              r.min_distance_m, k.position_m, k.orientation_rad);
+  std::printf(
+      "\n  Panda as a robot block, pose task, NTOA: d_m %.4f m, tool off the circle %.1e m, turned %.1e rad (KDL)",
+      r.min_distance_m, k.position_m, k.orientation_rad);
   CHECK(r.min_distance_m > sc.safety_distance_m);
   CHECK(k.position_m < 1e-9);
   CHECK(k.orientation_rad < 1e-9);
@@ -323,7 +329,8 @@ TEST(ArmRuns, PandaTypedAsARobotBlockTracksItsPoseInKdlsChain) {
 
 TEST(ArmRuns, EightJointStandardDhBlockWithBaseAndToolTracksInKdlsDhChain) {
   const EightJointArm arm;
-  const Scenario sc = arm_scene("{" + arm.json() + R"(, "theta0_rad": [0, 0.4, 0, -1.0, 0, 0.8, 0, 0], "path": {"radius_m": 0.1}})");
+  const Scenario sc =
+      arm_scene("{" + arm.json() + R"(, "theta0_rad": [0, 0.4, 0, -1.0, 0, 0.8, 0, 0], "path": {"radius_m": 0.1}})");
   for (const Mode mode : {Mode::continuous, Mode::discrete}) {
     RunOptions o;
     o.mode = mode;
@@ -331,8 +338,8 @@ TEST(ArmRuns, EightJointStandardDhBlockWithBaseAndToolTracksInKdlsDhChain) {
     CHECK_TRUE(r.outcome == Outcome::ok);
     LONGS_EQUAL(8, r.joints);
     const KdlTrack k = track_in_chain(r, arm.chain());
-    std::printf("\n  8-joint standard-DH block, %s: tool off the circle %.1e m, start off KDL's %.1e m", to_string(mode),
-                k.position_m, (r.start_position_m - k.start_m).norm());
+    std::printf("\n  8-joint standard-DH block, %s: tool off the circle %.1e m, start off KDL's %.1e m",
+                to_string(mode), k.position_m, (r.start_position_m - k.start_m).norm());
     CHECK((r.start_position_m - k.start_m).norm() < 1e-12);
     CHECK(k.position_m < (mode == Mode::continuous ? 1e-9 : 2e-5));
   }
@@ -340,7 +347,8 @@ TEST(ArmRuns, EightJointStandardDhBlockWithBaseAndToolTracksInKdlsDhChain) {
 
 TEST(ArmRuns, RobotBlockFieldsAreCheckedByName) {
   const std::string panda = std::string("{") + kPandaBlock;
-  CHECK(scenario_error(R"({"robot": {"convention": "modified", "joints": []}})").find("robot.joints: expected an array of 6 to 8 joints") != std::string::npos);
+  CHECK(scenario_error(R"({"robot": {"convention": "modified", "joints": []}})")
+            .find("robot.joints: expected an array of 6 to 8 joints") != std::string::npos);
   CHECK(scenario_error(R"({"robot": {"joints": []}})").find("robot.convention: missing") != std::string::npos);
   std::string inverted = panda + "}";
   inverted.replace(inverted.find("\"min_rad\": -3.0718"), 18, "\"min_rad\": -0.0500");
@@ -348,9 +356,12 @@ TEST(ArmRuns, RobotBlockFieldsAreCheckedByName) {
   std::string links = panda;  // its last brace closes the robot object
   links.replace(links.rfind('}'), 1, R"(, "links": [{"from": 0, "to": 9}]})");
   links += "}";
-  CHECK(scenario_error(links).find("robot.links[0].to: expected a frame from 0 (the base) to 8 (the tool)") != std::string::npos);
-  CHECK(scenario_error(panda + R"(, "theta0_rad": [0, 0, 0]})").find("theta0_rad: expected 7 numbers") != std::string::npos);
-  CHECK(scenario_error(panda + R"(, "tool_length_m": 0.1})").find("tool_length_m: applies to the pa10 only") != std::string::npos);
+  CHECK(scenario_error(links).find("robot.links[0].to: expected a frame from 0 (the base) to 8 (the tool)") !=
+        std::string::npos);
+  CHECK(scenario_error(panda + R"(, "theta0_rad": [0, 0, 0]})").find("theta0_rad: expected 7 numbers") !=
+        std::string::npos);
+  CHECK(scenario_error(panda + R"(, "tool_length_m": 0.1})").find("tool_length_m: applies to the pa10 only") !=
+        std::string::npos);
   // A block on SocketCAN gets as far as the interface, like every built-in arm.
   RunOptions o;
   o.mode = Mode::discrete;
@@ -364,7 +375,8 @@ TEST(ArmRuns, RobotBlockFieldsAreCheckedByName) {
 TEST(ArmRuns, PoseTaskTurnsTheToolToTheOrientationThePathGives) {
   // The path's orientation, 0.05 rad about a tilted axis from the ready pose's (within the 0.1 rad
   // divergence limit): the tool turns to it and holds it, in KDL's chain, while following the circle.
-  const KDL::Chain chain = ntoa::test::urdf_chain(std::string(NTOA_SOURCE_DIR) + "/tests/support/urdf/panda.urdf", "base_link", "flange");
+  const KDL::Chain chain =
+      ntoa::test::urdf_chain(std::string(NTOA_SOURCE_DIR) + "/tests/support/urdf/panda.urdf", "base_link", "flange");
   KDL::ChainFkSolverPos_recursive fk(chain);
   KDL::JntArray ready(7);
   const double q0[7] = {0, -0.7853981633974483, 0, -2.356194490192345, 0, 1.5707963267948966, 0.7853981633974483};
@@ -375,8 +387,10 @@ TEST(ArmRuns, PoseTaskTurnsTheToolToTheOrientationThePathGives) {
   double roll = 0, pitch = 0, yaw = 0;
   desired.GetRPY(roll, pitch, yaw);
   char path[256];
-  std::snprintf(path, sizeof path, R"("path": {"radius_m": 0.1, "orientation_rpy_rad": [%.17g, %.17g, %.17g]})", roll, pitch, yaw);
-  const RunResult r = run_simulation(arm_scene(std::string(R"({"robot": "panda", "task": "pose", )") + path + "}"), RunOptions{});
+  std::snprintf(path, sizeof path, R"("path": {"radius_m": 0.1, "orientation_rpy_rad": [%.17g, %.17g, %.17g]})", roll,
+                pitch, yaw);
+  const RunResult r =
+      run_simulation(arm_scene(std::string(R"({"robot": "panda", "task": "pose", )") + path + "}"), RunOptions{});
   CHECK_TRUE(r.outcome == Outcome::ok);
   const auto angle_to_desired = [&](const Sample& s) {
     KDL::JntArray q(7);
@@ -387,7 +401,8 @@ TEST(ArmRuns, PoseTaskTurnsTheToolToTheOrientationThePathGives) {
     return (desired.Inverse() * f.M).GetRotAngle(axis, 1e-15);
   };
   const double first = angle_to_desired(r.samples.front()), last = angle_to_desired(r.samples.back());
-  std::printf("\n  Panda pose task to the path's orientation: %.3f rad at t = 0, %.1e rad at the end (KDL)", first, last);
+  std::printf("\n  Panda pose task to the path's orientation: %.3f rad at t = 0, %.1e rad at the end (KDL)", first,
+              last);
   DOUBLES_EQUAL(0.05, first, 1e-12);
   // kP = kI = 10: e'' + kP e' + kI e = 0 has its slower root at -1.13 /s, so after the path's 10 s the error
   // is below 0.05 e^(-10) rad (held at the start orientation it would stay at 0.05 rad).
@@ -401,7 +416,8 @@ TEST(ArmRuns, PoseTaskTurnsTheToolToTheOrientationThePathGives) {
 
 namespace {
 
-RunResult discrete_run(const Scenario& sc, Bus bus, ntoa::ScalarKind scalar, double rate_hz, const FaultSpec& faults = {}) {
+RunResult discrete_run(const Scenario& sc, Bus bus, ntoa::ScalarKind scalar, double rate_hz,
+                       const FaultSpec& faults = {}) {
   RunOptions o = ntoa::test::discrete_options(bus, scalar, faults);
   o.rate_hz = rate_hz;
   return run_simulation(sc, o);
@@ -420,10 +436,12 @@ TEST(ArmRuns, SixSevenAndEightJointArmsRunOverTheLoopbackBusAsTheyRunDirect) {
   } arms[] = {
       {"ur5e (6 joints)", arm_scene(R"({"robot": "ur5e", "path": {"radius_m": 0.1}})"), 1000.0},
       {"panda block (7 joints, 6 links)",
-       arm_scene(std::string("{") + kPandaBlock + ", " + kPandaReady +
-                 R"(, "path": {"radius_m": 0.1}, "obstacles": [{"type": "point", "position_m": [-0.002, 0.074, 0.67]}]})"),
+       arm_scene(
+           std::string("{") + kPandaBlock + ", " + kPandaReady +
+           R"(, "path": {"radius_m": 0.1}, "obstacles": [{"type": "point", "position_m": [-0.002, 0.074, 0.67]}]})"),
        1000.0},
-      {"8-joint block", arm_scene("{" + eight.json() + R"(, "theta0_rad": [0, 0.4, 0, -1.0, 0, 0.8, 0, 0], "path": {"radius_m": 0.1}})"),
+      {"8-joint block",
+       arm_scene("{" + eight.json() + R"(, "theta0_rad": [0, 0.4, 0, -1.0, 0, 0.8, 0, 0], "path": {"radius_m": 0.1}})"),
        850.0},  // 8 joints do not fit 60 % of the bus at 1 kHz
   };
   for (const auto& arm : arms) {
@@ -435,10 +453,11 @@ TEST(ArmRuns, SixSevenAndEightJointArmsRunOverTheLoopbackBusAsTheyRunDirect) {
       // On the wire a command has 2^-28 rad/s steps (a Q31.32 controller's own are 2^-32): the PI feedback holds
       // the rounding of each of J joints to about 2^-28 / kP rad, within a reach of 1 m. Positions go out
       // with 2^-32 rad steps, which a double controller sees.
-      const double bound = scalar == ntoa::ScalarKind::fixed ? arm.sc.joints() * std::ldexp(1.0, -28) / arm.sc.kp * 1.0 : 1e-9;
+      const double bound =
+          scalar == ntoa::ScalarKind::fixed ? arm.sc.joints() * std::ldexp(1.0, -28) / arm.sc.kp * 1.0 : 1e-9;
       const double gap = ntoa::test::max_position_gap_m(direct, bus);
-      std::printf("\n  %s %s over the loopback bus: %ld commands, max |p_bus - p_direct| = %.2e m (bound %.1e m)", arm.name,
-                  ntoa::to_string(scalar), bus.bus.commands, gap, bound);
+      std::printf("\n  %s %s over the loopback bus: %ld commands, max |p_bus - p_direct| = %.2e m (bound %.1e m)",
+                  arm.name, ntoa::to_string(scalar), bus.bus.commands, gap, bound);
       CHECK(gap <= bound);
       CHECK(bus.bus.commands >= bus.steps);
       LONGS_EQUAL(0, bus.bus.unsafe_commands);
@@ -460,10 +479,12 @@ TEST(ArmRuns, SixSevenAndEightJointArmsRunOverTheLoopbackBusAsTheyRunDirect) {
   // 1151 us once rounded) is the fastest it takes.
   const RunResult fast = discrete_run(arms[2].sc, Bus::loopback, ntoa::ScalarKind::double_, 1000.0);
   CHECK_TRUE(fast.input_rejected());
-  STRCMP_EQUAL("--rate: 1000 Hz is faster than the 8-joint arm's message table allows within 60 % of the bus (a period of at "
-               "least 1151 us: at most 869 Hz)", fast.reason.c_str());
+  STRCMP_EQUAL(
+      "--rate: 1000 Hz is faster than the 8-joint arm's message table allows within 60 % of the bus (a period of at "
+      "least 1151 us: at most 869 Hz)",
+      fast.reason.c_str());
   CHECK_TRUE(discrete_run(arms[2].sc, Bus::socketcan, ntoa::ScalarKind::double_, 870.0).input_rejected());  // 1149 us
-  CHECK_TRUE(arms[2].sc.bus_rate_refusal(869.0, "--rate").empty());                                        // 1151 us
+  CHECK_TRUE(arms[2].sc.bus_rate_refusal(869.0, "--rate").empty());                                         // 1151 us
 }
 
 // The pose task on the bus: the loop tracks the whole TaskReference (r_d, r_d_dot and q_d), and without
@@ -481,12 +502,14 @@ TEST(ArmRuns, PoseTaskRunsOverTheLoopbackBusAsItRunsDirect) {
     double rate_hz;
     KDL::Chain chain;
   } arms[] = {
-      {"panda pose past a point (7 joints, NTOA)", panda, ntoa::SchemeKind::ntoa, 1000.0, maker_chain("panda", "base_link", "flange")},
+      {"panda pose past a point (7 joints, NTOA)", panda, ntoa::SchemeKind::ntoa, 1000.0,
+       maker_chain("panda", "base_link", "flange")},
       {"ur5e pose (6 joints, NTOA with kappa 0: no null space)",
-       arm_scene(R"({"robot": "ur5e", "task": "pose", "kappa": 0, "path": {"radius_m": 0.1}})"), ntoa::SchemeKind::ntoa, 1000.0,
-       maker_chain("ur5e", "base_link_inertia", "wrist_3_tip")},
+       arm_scene(R"({"robot": "ur5e", "task": "pose", "kappa": 0, "path": {"radius_m": 0.1}})"), ntoa::SchemeKind::ntoa,
+       1000.0, maker_chain("ur5e", "base_link_inertia", "wrist_3_tip")},
       {"8-joint block pose (NTOA)",
-       arm_scene("{" + eight.json() + R"(, "task": "pose", "theta0_rad": [0, 0.4, 0, -1.0, 0, 0.8, 0, 0], "path": {"radius_m": 0.1}})"),
+       arm_scene("{" + eight.json() +
+                 R"(, "task": "pose", "theta0_rad": [0, 0.4, 0, -1.0, 0, 0.8, 0, 0], "path": {"radius_m": 0.1}})"),
        ntoa::SchemeKind::ntoa, 850.0, eight.chain()},
   };
   for (const auto& arm : arms) {
@@ -502,12 +525,14 @@ TEST(ArmRuns, PoseTaskRunsOverTheLoopbackBusAsItRunsDirect) {
       STRCMP_EQUAL("pose", bus.task.c_str());
       // The wire's 2^-28 rad/s command steps, as for the position task; on the rotational rows each joint's
       // step turns the tool by at most the step (unit joint axes), within the same bound.
-      const double bound = scalar == ntoa::ScalarKind::fixed ? arm.sc.joints() * std::ldexp(1.0, -28) / arm.sc.kp : 1e-9;
+      const double bound =
+          scalar == ntoa::ScalarKind::fixed ? arm.sc.joints() * std::ldexp(1.0, -28) / arm.sc.kp : 1e-9;
       const KdlGap g = gap_in_chain(direct, bus, arm.chain);
-      std::printf("\n  %s %s over the loopback bus: tool frames of bus and direct run %.2e m, %.2e rad apart (bound %.1e), "
-                  "MAV e_o %.1e rad, d_m %.4f m",
-                  arm.name, ntoa::to_string(scalar), g.position_m, g.orientation_rad, bound, bus.mav_orientation_error_rad.maxCoeff(),
-                  bus.min_distance_m);
+      std::printf(
+          "\n  %s %s over the loopback bus: tool frames of bus and direct run %.2e m, %.2e rad apart (bound %.1e), "
+          "MAV e_o %.1e rad, d_m %.4f m",
+          arm.name, ntoa::to_string(scalar), g.position_m, g.orientation_rad, bound,
+          bus.mav_orientation_error_rad.maxCoeff(), bus.min_distance_m);
       CHECK(g.position_m <= bound);
       CHECK(g.orientation_rad <= bound);
       // The truth observer's orientation error is the direct run's (in double the controller's own e_o is true).
@@ -536,7 +561,8 @@ TEST(ArmRuns, PoseTaskRunsOverTheLoopbackBusAsItRunsDirect) {
   CHECK(noisy_gap.orientation_rad <= 1e-9);
   const RunResult bus = run_simulation(panda, ntoa::test::discrete_options(Bus::loopback, ntoa::ScalarKind::double_));
   const KdlTrack k = track_in_kdl(bus, "panda", "base_link", "flange");
-  std::printf("\n  panda pose over the loopback bus, in KDL: tool off the circle %.1e m, turned %.1e rad", k.position_m, k.orientation_rad);
+  std::printf("\n  panda pose over the loopback bus, in KDL: tool off the circle %.1e m, turned %.1e rad", k.position_m,
+              k.orientation_rad);
   CHECK(k.position_m < 2e-5);
   CHECK(k.orientation_rad < 2e-5);
   CHECK(bus.min_distance_m > panda.safety_distance_m);

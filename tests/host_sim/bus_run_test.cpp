@@ -30,7 +30,6 @@ RunResult simulate_point(Bus bus, ScalarKind scalar, const FaultSpec& faults = {
   return run_simulation(sc, o);
 }
 
-
 }  // namespace
 
 TEST_GROUP(BusRun){};
@@ -67,8 +66,8 @@ TEST(BusRun, NoiseInjectedAtTheDrivesActsLikeTheDirectRunsNoise) {
   const RunResult direct = simulate_point(Bus::direct, ScalarKind::double_, {}, NoiseKind::time_varying);
   const RunResult bus = simulate_point(Bus::loopback, ScalarKind::double_, {}, NoiseKind::time_varying);
   const double gap = ntoa::test::max_position_gap_m(direct, bus);
-  std::printf("\n  time-varying noise: loopback vs direct, max gap = %.2e m (MAV x %.3e vs %.3e)", gap, bus.mav_error_m(0),
-              direct.mav_error_m(0));
+  std::printf("\n  time-varying noise: loopback vs direct, max gap = %.2e m (MAV x %.3e vs %.3e)", gap,
+              bus.mav_error_m(0), direct.mav_error_m(0));
   CHECK(gap <= 1e-6);
 }
 
@@ -81,8 +80,8 @@ TEST(BusRun, FaultInjectedPointRunSendsNoUnsafeCommand) {
   f.reorder = 0.002;
   f.seed = 7;
   const RunResult r = simulate_point(Bus::loopback, ScalarKind::double_, f);
-  std::printf("\n  faults injected %ld, detected %ld, commands %ld, unsafe %ld, left OPERATIONAL at %.3f s", r.bus.injected_total,
-              r.bus.detected_total, r.bus.commands, r.bus.unsafe_commands, r.bus.safe_stop_at_s);
+  std::printf("\n  faults injected %ld, detected %ld, commands %ld, unsafe %ld, left OPERATIONAL at %.3f s",
+              r.bus.injected_total, r.bus.detected_total, r.bus.commands, r.bus.unsafe_commands, r.bus.safe_stop_at_s);
   CHECK(r.bus.injected_total > 100);
   LONGS_EQUAL(0, r.bus.unsafe_commands);
   CHECK_FALSE(r.failed);
@@ -103,9 +102,10 @@ TEST(BusRun, CorruptionsAndDuplicatesAreAllDetectedAndBridged) {
   // command frame: seen by all seven drives.
   const long detected_corrupt = r.bus.detected.at("controller_wrong_crc") * 7 + r.bus.detected.at("drives_wrong_crc");
   const long detected_duplicate = r.bus.detected.at("controller_repeated") * 7 + r.bus.detected.at("drives_repeated");
-  std::printf("\n  corrupt %ld injected (%ld controller + %ld drive detections), duplicate %ld injected; stop at %.3f s",
-              r.bus.injected.at("corrupt"), r.bus.detected.at("controller_wrong_crc"), r.bus.detected.at("drives_wrong_crc"),
-              r.bus.injected.at("duplicate"), r.bus.safe_stop_at_s);
+  std::printf(
+      "\n  corrupt %ld injected (%ld controller + %ld drive detections), duplicate %ld injected; stop at %.3f s",
+      r.bus.injected.at("corrupt"), r.bus.detected.at("controller_wrong_crc"), r.bus.detected.at("drives_wrong_crc"),
+      r.bus.injected.at("duplicate"), r.bus.safe_stop_at_s);
   CHECK(r.bus.injected.at("corrupt") > 50);
   LONGS_EQUAL(7 * r.bus.injected.at("corrupt"), detected_corrupt);
   LONGS_EQUAL(7 * r.bus.injected.at("duplicate"), detected_duplicate);
@@ -153,7 +153,8 @@ TEST(BusRun, TheJudgeReadsEverySlotOfTheArmsCommand) {
   w.controller_state = static_cast<std::uint8_t>(ntoa::app::LoopState::operational);
   std::uint8_t payload[ntoa::protocol::joint_command_bytes(8)];
   ntoa::protocol::encode_joint_command<8>(w, payload);
-  const ntoa::hal::CanFrame command = ntoa::hal::make_frame(ntoa::protocol::kJointCommandId, payload, sizeof payload, true);
+  const ntoa::hal::CanFrame command =
+      ntoa::hal::make_frame(ntoa::protocol::kJointCommandId, payload, sizeof payload, true);
   const int controller = 0;  // the controller's port on the bus
   int delay = 0;
   FaultInjector eight({}, controller, Eigen::VectorXd::Ones(8), 1);

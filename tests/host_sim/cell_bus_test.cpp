@@ -22,9 +22,12 @@ TEST(CellBus, TheDamperKeepsMovingObstaclesOutWhereMvnAndTheEscapeDoNot) {
   for (const char* name : kCellScenarioNames) {
     const CellSceneStudy st = run_cell_scene(name);
     const Scenario& sc = st.scenario;
-    std::printf("\n  %s: d_m damper %.4f m (Q31.32 %.4f, direct %.4f; margin %.4f m), MVN %.4f m, escape %.4f m, %ld setpoints, %ld updates",
-                name, st.damper.min_distance_m, st.damper_fixed.min_distance_m, st.direct.min_distance_m, st.damper.clearance_margin.margin_m,
-                st.mvn.min_distance_m, st.escape.min_distance_m, st.damper.bus.setpoints_accepted, st.damper.bus.obstacle_updates_accepted);
+    std::printf(
+        "\n  %s: d_m damper %.4f m (Q31.32 %.4f, direct %.4f; margin %.4f m), MVN %.4f m, escape %.4f m, %ld "
+        "setpoints, %ld updates",
+        name, st.damper.min_distance_m, st.damper_fixed.min_distance_m, st.direct.min_distance_m,
+        st.damper.clearance_margin.margin_m, st.mvn.min_distance_m, st.escape.min_distance_m,
+        st.damper.bus.setpoints_accepted, st.damper.bus.obstacle_updates_accepted);
     for (const RunResult* r : {&st.damper, &st.damper_fixed}) {
       CHECK_TRUE(r->outcome == Outcome::ok);
       CHECK(r->min_distance_m >= sc.damper.safe_m - r->clearance_margin.margin_m);
@@ -47,15 +50,18 @@ TEST(CellBus, TheDamperKeepsMovingObstaclesOutWhereMvnAndTheEscapeDoNot) {
 // command either way.
 TEST(CellBus, SetpointsAt100HzTrackAndASilentNodeStopsTheArmAtTheDocumentedTime) {
   const CellTimingStudy st = run_cell_timing();
-  const RunResult &bus = st.setpoints_bus, &direct = st.setpoints_direct, &p = st.planner_silent, &q = st.perception_silent;
-  std::printf("\n  MAV e over the bus from 100 Hz setpoints [%.4e %.4e %.4e] m, direct at 1 kHz [%.4e %.4e %.4e] m", bus.mav_error_m(0),
-              bus.mav_error_m(1), bus.mav_error_m(2), direct.mav_error_m(0), direct.mav_error_m(1), direct.mav_error_m(2));
+  const RunResult &bus = st.setpoints_bus, &direct = st.setpoints_direct, &p = st.planner_silent,
+                  &q = st.perception_silent;
+  std::printf("\n  MAV e over the bus from 100 Hz setpoints [%.4e %.4e %.4e] m, direct at 1 kHz [%.4e %.4e %.4e] m",
+              bus.mav_error_m(0), bus.mav_error_m(1), bus.mav_error_m(2), direct.mav_error_m(0), direct.mav_error_m(1),
+              direct.mav_error_m(2));
   CHECK_TRUE(bus.outcome == Outcome::ok);
   for (int i = 0; i < 3; ++i) CHECK(bus.mav_error_m(i) <= 2 * direct.mav_error_m(i));
   LONGS_EQUAL(1000, bus.bus.setpoints_accepted);
 
-  std::printf("\n  planner silent from 3 s: SAFE_STOP (%s) at %.3f s; perception silent from 3 s: SAFE_STOP (%s) at %.3f s", p.bus.fault_reason.c_str(),
-              p.bus.safe_stop_at_s, q.bus.fault_reason.c_str(), q.bus.safe_stop_at_s);
+  std::printf(
+      "\n  planner silent from 3 s: SAFE_STOP (%s) at %.3f s; perception silent from 3 s: SAFE_STOP (%s) at %.3f s",
+      p.bus.fault_reason.c_str(), p.bus.safe_stop_at_s, q.bus.fault_reason.c_str(), q.bus.safe_stop_at_s);
   STRCMP_EQUAL("setpoint_stale", p.bus.fault_reason.c_str());
   CHECK(st.planner_window.contains(p.bus.safe_stop_at_s));
   STRCMP_EQUAL("obstacle_stale", q.bus.fault_reason.c_str());
@@ -96,13 +102,17 @@ TEST(CellBus, FaultsOnTheCellStreamsAreCaughtAndTheDamperStillHolds) {
   for (RunResult* r : {&cell, &all}) {
     auto& injected = r->bus.injected;
     auto& detected = r->bus.detected;
-    std::printf("\n  on the cell's streams: %ld dropped, %ld corrupted, %ld delayed, %ld duplicated, %ld reordered; refused %ld wrong_crc, %ld repeated, "
-                "%ld other; %ld setpoints taken; d_m %.4f m, outcome %s",
-                injected["cell_drop"], injected["cell_corrupt"], injected["cell_delay"], injected["cell_duplicate"], injected["cell_reorder"],
-                detected["controller_cell_wrong_crc"], detected["controller_cell_repeated"],
-                detected["controller_cell_wrong_sequence"] + detected["controller_cell_refused_update"] + detected["controller_cell_stale_sync"],
-                r->bus.setpoints_accepted, r->min_distance_m, to_string(r->outcome));
-    for (const char* fault : {"cell_drop", "cell_corrupt", "cell_delay", "cell_duplicate", "cell_reorder"}) CHECK(injected[fault] > 0);
+    std::printf(
+        "\n  on the cell's streams: %ld dropped, %ld corrupted, %ld delayed, %ld duplicated, %ld reordered; refused "
+        "%ld wrong_crc, %ld repeated, "
+        "%ld other; %ld setpoints taken; d_m %.4f m, outcome %s",
+        injected["cell_drop"], injected["cell_corrupt"], injected["cell_delay"], injected["cell_duplicate"],
+        injected["cell_reorder"], detected["controller_cell_wrong_crc"], detected["controller_cell_repeated"],
+        detected["controller_cell_wrong_sequence"] + detected["controller_cell_refused_update"] +
+            detected["controller_cell_stale_sync"],
+        r->bus.setpoints_accepted, r->min_distance_m, to_string(r->outcome));
+    for (const char* fault : {"cell_drop", "cell_corrupt", "cell_delay", "cell_duplicate", "cell_reorder"})
+      CHECK(injected[fault] > 0);
     LONGS_EQUAL(injected["cell_corrupt"], detected["controller_cell_wrong_crc"]);
     LONGS_EQUAL(injected["cell_duplicate"], detected["controller_cell_repeated"]);
     LONGS_EQUAL(0, r->bus.unsafe_commands);
@@ -113,8 +123,9 @@ TEST(CellBus, FaultsOnTheCellStreamsAreCaughtAndTheDamperStillHolds) {
   LONGS_EQUAL(0, cell.bus.injected["drop"] - cell.bus.injected["cell_drop"]);  // the drives' streams untouched
   CHECK(cell.min_distance_m >= sc.damper.safe_m - cell.clearance_margin.margin_m);
   const double stop_s = all.bus.safe_stop_at_s >= 0 ? all.bus.safe_stop_at_s : all.final_time_s + 1;
-  std::printf("\n  every stream faulted: %s (%s, left OPERATIONAL at %.3f s), min d_m while OPERATIONAL %.4f m", to_string(all.outcome),
-              all.bus.fault_reason.c_str(), all.bus.safe_stop_at_s, min_distance_until_m(all, stop_s));
+  std::printf("\n  every stream faulted: %s (%s, left OPERATIONAL at %.3f s), min d_m while OPERATIONAL %.4f m",
+              to_string(all.outcome), all.bus.fault_reason.c_str(), all.bus.safe_stop_at_s,
+              min_distance_until_m(all, stop_s));
   CHECK(stop_s > 2.0);  // past the point's approach (it stops at 1 s, the arm passes it until about 2 s)
   CHECK(min_distance_until_m(all, stop_s) >= sc.damper.safe_m);
 }
@@ -134,9 +145,12 @@ TEST(CellBus, PoseSetpointsAt100HzTrackWithinTwiceTheDirectRunsError) {
   sc.setpoint_rate_hz = 0;
   o.bus = Bus::direct;
   const RunResult direct = run_simulation(sc, o);
-  std::printf("\n  Panda pose from 100 Hz setpoints: max MAV e %.4e m, e_o %.4e rad, d_m %.4f m; direct at 1 kHz %.4e m, %.4e rad, %.4f m; %ld setpoints",
-              bus.mav_error_m.maxCoeff(), bus.mav_orientation_error_rad.maxCoeff(), bus.min_distance_m, direct.mav_error_m.maxCoeff(),
-              direct.mav_orientation_error_rad.maxCoeff(), direct.min_distance_m, bus.bus.setpoints_accepted);
+  std::printf(
+      "\n  Panda pose from 100 Hz setpoints: max MAV e %.4e m, e_o %.4e rad, d_m %.4f m; direct at 1 kHz %.4e m, %.4e "
+      "rad, %.4f m; %ld setpoints",
+      bus.mav_error_m.maxCoeff(), bus.mav_orientation_error_rad.maxCoeff(), bus.min_distance_m,
+      direct.mav_error_m.maxCoeff(), direct.mav_orientation_error_rad.maxCoeff(), direct.min_distance_m,
+      bus.bus.setpoints_accepted);
   CHECK_TRUE(bus.outcome == Outcome::ok);
   for (int i = 0; i < 3; ++i) {
     CHECK(bus.mav_error_m(i) <= 2 * direct.mav_error_m(i));
@@ -152,11 +166,12 @@ TEST(CellBus, PoseSetpointsAt100HzTrackWithinTwiceTheDirectRunsError) {
 TEST(CellBus, AFixtureThePerceptionDoesNotReportNeverGoesStale) {
   Scenario sc;
   std::string error;
-  const bool parsed = parse_scenario(R"({"extends": "point", "avoidance": "damper", "setpoint_rate_hz": 100, "obstacle_rate_hz": 100,
+  const bool parsed =
+      parse_scenario(R"({"extends": "point", "avoidance": "damper", "setpoint_rate_hz": 100, "obstacle_rate_hz": 100,
       "obstacles": [{"type": "point", "position_m": [0.0212132, -0.25, 1.2446093],
                      "motion": {"type": "waypoints", "points": [[0, 0.0212132, -0.25, 1.2446093], [1, 0.0212132, 0.05, 1.2446093]]}},
                     {"type": "point", "position_m": [-0.29, -0.06, 0.72], "perceived": false}]})",
-                                     "fixture", sc, error);
+                     "fixture", sc, error);
   STRCMP_EQUAL("", error.c_str());
   CHECK_TRUE(parsed);
   RunOptions o;
@@ -164,8 +179,8 @@ TEST(CellBus, AFixtureThePerceptionDoesNotReportNeverGoesStale) {
   o.bus = Bus::loopback;
   o.avoidance = ntoa::AvoidanceMode::damper;
   const RunResult r = run_simulation(sc, o);
-  std::printf("\n  moving point and a fixture: outcome %s, d_m %.4f m, %ld of %ld updates taken", to_string(r.outcome), r.min_distance_m,
-              r.bus.obstacle_updates_accepted, r.bus.obstacle_updates_sent);
+  std::printf("\n  moving point and a fixture: outcome %s, d_m %.4f m, %ld of %ld updates taken", to_string(r.outcome),
+              r.min_distance_m, r.bus.obstacle_updates_accepted, r.bus.obstacle_updates_sent);
   CHECK_TRUE(r.outcome == Outcome::ok);
   LONGS_EQUAL(1001, r.bus.obstacle_updates_sent);  // one obstacle's, at 100 Hz over 10 s
   LONGS_EQUAL(r.bus.obstacle_updates_sent, r.bus.obstacle_updates_accepted);

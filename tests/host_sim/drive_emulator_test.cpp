@@ -83,7 +83,7 @@ TEST(DriveEmulator, CountsAPeriodWithoutItsCommandAsMissedAndStillActsOnALateOne
   period(2, 1, -0.25);  // period 1's command arrives after SYNC 2 (late); period 2's own never comes
   LONGS_EQUAL(2, drive.counters().commands_missed);
   DOUBLES_EQUAL(-0.25, drive.velocity_rad_s(), 1e-6);  // a late command still acts
-  period(3, 3, 0.125);  // in time again
+  period(3, 3, 0.125);                                 // in time again
   LONGS_EQUAL(2, drive.counters().commands_missed);
 }
 

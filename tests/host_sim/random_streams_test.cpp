@@ -64,7 +64,8 @@ TEST(RandomStreams, FaultCountsOverSeedsSpreadLikeTheBinomial) {
   const double p = 0.001;
   const long frames = 71000;  // about the cyclic frames of a 10 s point run at 1 kHz
   std::vector<double> counts;
-  for (std::uint64_t seed = 1; seed <= 20; ++seed) counts.push_back(static_cast<double>(drops_for_seed(seed, p, frames)));
+  for (std::uint64_t seed = 1; seed <= 20; ++seed)
+    counts.push_back(static_cast<double>(drops_for_seed(seed, p, frames)));
   double mean = 0;
   for (double c : counts) mean += c / static_cast<double>(counts.size());
   double var = 0;
@@ -72,8 +73,9 @@ TEST(RandomStreams, FaultCountsOverSeedsSpreadLikeTheBinomial) {
   const double expected_sd = std::sqrt(static_cast<double>(frames) * p * (1 - p));
   const double sd = std::sqrt(var);
   const std::set<double> distinct(counts.begin(), counts.end());
-  std::printf("\n  20 seeds, p = %.3f over %ld frames: mean %.1f (expected %.1f), sd %.2f (binomial %.2f), %zu distinct counts", p,
-              frames, mean, static_cast<double>(frames) * p, sd, expected_sd, distinct.size());
+  std::printf(
+      "\n  20 seeds, p = %.3f over %ld frames: mean %.1f (expected %.1f), sd %.2f (binomial %.2f), %zu distinct counts",
+      p, frames, mean, static_cast<double>(frames) * p, sd, expected_sd, distinct.size());
   CHECK(sd >= expected_sd / 2 && sd <= expected_sd * 2);
   CHECK(std::fabs(mean - static_cast<double>(frames) * p) < 4 * expected_sd / std::sqrt(20.0));
   CHECK(distinct.size() >= 5);

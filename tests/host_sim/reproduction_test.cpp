@@ -16,7 +16,7 @@ using namespace ntoa::sim;
 using ntoa::ScalarKind;
 
 RunResult simulate(const std::string& scene, ntoa::SchemeKind scheme, NoiseKind noise, double gain = -1,
-              Mode mode = Mode::continuous) {
+                   Mode mode = Mode::continuous) {
   Scenario sc;
   CHECK_TRUE(builtin_scenario(scene, sc));
   RunOptions o;
@@ -68,7 +68,8 @@ TEST(Reproduction, NtoaKeepsClearUnderEveryNoise) {
 }
 
 TEST(Reproduction, Table2WithinTenPercentOfThePaper) {
-  const double paper[3][3] = {{9.457e-5, 1.419e-4, 1.893e-4}, {9.466e-6, 1.421e-5, 1.893e-5}, {9.441e-7, 1.425e-6, 1.907e-6}};
+  const double paper[3][3] = {
+      {9.457e-5, 1.419e-4, 1.893e-4}, {9.466e-6, 1.421e-5, 1.893e-5}, {9.441e-7, 1.425e-6, 1.907e-6}};
   const double gains[3] = {1e3, 1e4, 1e5};
   for (int g = 0; g < 3; ++g) {
     const RunResult r = simulate("point", ntoa::SchemeKind::ntoa, NoiseKind::constant, gains[g]);
@@ -100,7 +101,7 @@ TEST(Reproduction, DiscreteModeGivesThePapersOrderOfMagnitude) {
   const RunResult d = simulate("point", ntoa::SchemeKind::ntoa, NoiseKind::zero, 10, Mode::discrete);
   const RunResult c = simulate("point", ntoa::SchemeKind::ntoa, NoiseKind::zero, 10, Mode::continuous);
   CHECK(d.mav_error_m.maxCoeff() > 1e-6 && d.mav_error_m.maxCoeff() < 2e-5);  // paper Table 1: 4.9e-6
-  CHECK(c.mav_error_m.maxCoeff() < 1e-10);                                      // tight integration
+  CHECK(c.mav_error_m.maxCoeff() < 1e-10);                                    // tight integration
   const RunResult mvn = simulate("point", ntoa::SchemeKind::mvn, NoiseKind::zero, -1, Mode::discrete);
   CHECK(mvn.final_error_norm_m > 10 * d.final_error_norm_m);  // the feedback-free drift of Fig. 2C
 }
@@ -129,8 +130,12 @@ TEST(Reproduction, NoiseModelsMatchThePaper) {
   CHECK_TRUE(point.noise(NoiseKind::constant).at(3.0).isApprox(ntoa::Vector3<double>(0.10, 0.15, 0.20)));
   CHECK_TRUE(window.noise(NoiseKind::constant).at(3.0).isApprox(ntoa::Vector3<double>(0.1, 0.2, 0.3)));
   const double t = 0.7;
-  CHECK_TRUE(point.noise(NoiseKind::time_varying).at(t).isApprox(0.2 * ntoa::Vector3<double>(std::sin(t), std::sin(2 * t), std::sin(3 * t))));
-  CHECK_TRUE(window.noise(NoiseKind::time_varying).at(t).isApprox(0.2 * ntoa::Vector3<double>(std::cos(t), std::cos(2 * t), std::cos(3 * t))));
+  CHECK_TRUE(point.noise(NoiseKind::time_varying)
+                 .at(t)
+                 .isApprox(0.2 * ntoa::Vector3<double>(std::sin(t), std::sin(2 * t), std::sin(3 * t))));
+  CHECK_TRUE(window.noise(NoiseKind::time_varying)
+                 .at(t)
+                 .isApprox(0.2 * ntoa::Vector3<double>(std::cos(t), std::cos(2 * t), std::cos(3 * t))));
   // Random: bounded, deterministic in t, and not constant.
   const NoiseSpec rnd = point.noise(NoiseKind::random);
   double spread = 0;

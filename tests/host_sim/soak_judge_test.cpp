@@ -13,6 +13,8 @@
 #include "ntoa/sim/receive_tap.hpp"
 #include "ntoa/sim/soak_judge.hpp"
 #include "ntoa/task/paper_scenes.hpp"
+#include "fake_clock.hpp"
+#include "joint_state_ids.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -21,31 +23,25 @@ namespace {
 using namespace ntoa;
 using Loop = app::ControlLoop<ntoa::Pa10Model<double>, 1>;
 
-class StepClock final : public hal::Clock {
- public:
-  std::uint64_t now_us() const override { return t_ += 10; }
-  mutable std::uint64_t t_ = 0;
-};
-
 struct LoopCounts final : sim::E2eCountSource {
   const Loop* loop = nullptr;
   sim::E2eCounts e2e_counts() const override {
-    return {loop->rejected(app::Reject::repeated), loop->rejected(app::Reject::wrong_sequence), loop->rejected(app::Reject::wrong_crc),
-            loop->rejected(app::Reject::out_of_range)};
+    return {loop->rejected(app::Reject::repeated), loop->rejected(app::Reject::wrong_sequence),
+            loop->rejected(app::Reject::wrong_crc), loop->rejected(app::Reject::out_of_range)};
   }
 };
 
-constexpr std::uint32_t kStateIds[7] = {0x181, 0x182, 0x183, 0x184, 0x185, 0x186, 0x187};
+constexpr std::array<std::uint32_t, 7> kStateIds = test::joint_state_ids<7>();
 
 sim::ReceiveTap& attached(sim::ReceiveTap& tap, hal::CanPort& port) {
-  tap.attach(port, kStateIds, 7);
+  tap.attach(port, kStateIds.data(), 7);
   return tap;
 }
 
 // The controller reading the bus through a tap; the test plays the seven drives.
 struct Rig {
   hal::LoopbackBus<2, 64> bus;
-  StepClock clock;
+  test::FakeClock clock{10};
   sim::ReceiveTap tap;
   Loop loop{attached(tap, bus.port(0)), clock};
   hal::CanPort& drives = bus.port(1);
@@ -56,14 +52,15 @@ struct Rig {
     counts.loop = &loop;
     tap.set_source(counts);
     ObstacleSet<double, 1> obstacles;
-    CHECK_TRUE(loop.configure(pa10_model<double>(), SchemeParams<double>::ntoa(10, 10, 1, {0.2, 0.05, 2.0}), obstacles, app::LoopConfig{}) ==
-               ConfigStatus::ok);
+    CHECK_TRUE(loop.configure(pa10_model<double>(), SchemeParams<double>::ntoa(10, 10, 1, {0.2, 0.05, 2.0}), obstacles,
+                              app::LoopConfig{}) == ConfigStatus::ok);
   }
 
   hal::CanFrame state(int joint, double position_rad = 0.1) const {
     std::uint8_t p[protocol::kJointStateBytes];
     protocol::encode_joint_state({std::llround(std::ldexp(position_rad, protocol::kPositionFractionBits)), 0}, p);
-    protocol::E2eProtector(static_cast<std::uint16_t>(0x180 + joint)).protect(p, sizeof p, static_cast<std::uint8_t>(loop.cycles() & 0x0Fu));
+    protocol::E2eProtector(static_cast<std::uint16_t>(0x180 + joint))
+        .protect(p, sizeof p, static_cast<std::uint8_t>(loop.cycles() & 0x0Fu));
     return hal::make_frame(static_cast<std::uint32_t>(0x180 + joint), p, sizeof p, true);
   }
 
@@ -109,18 +106,18 @@ TEST(SoakJudge, AReorderWithinTheCycleOfAResynchronisationIsHiddenNotMissing) {
   Rig rig;
   for (int k = 0; k < 5; ++k) rig.run_all();
   for (int k = 0; k < 3; ++k) rig.run({});  // a gap: no drive answers
-  rig.run({2, 1, 3, 4, 5, 6, 7});          // joint 1 reordered behind joint 2, both before the read
+  rig.run({2, 1, 3, 4, 5, 6, 7});           // joint 1 reordered behind joint 2, both before the read
   CHECK_TRUE(rig.tap.verdict(0) == sim::E2eVerdict::wrong_sequence);
   CHECK_TRUE(rig.loop.sample_age(0) > 0);
   sim::Soak s;
   sim::judge_frame_faults(reorder_within_the_cycle(0), rig.view(), 8, s);
   LONGS_EQUAL(0, s.violations);
-  LONGS_EQUAL(1, s.classes["reorder"].masked);
+  LONGS_EQUAL(1, s.classes[sim::SoakFault::reorder].masked);
 
   rig.run({2, 1, 3, 4, 5, 6, 7});  // the next cycle: in sequence again, the reorder changes nothing
   sim::judge_frame_faults(reorder_within_the_cycle(0), rig.view(), 9, s);
   LONGS_EQUAL(0, s.violations);
-  LONGS_EQUAL(1, s.classes["reorder"].harmless);
+  LONGS_EQUAL(1, s.classes[sim::SoakFault::reorder].harmless);
 
   sim::CycleView lost = rig.view();  // a reordered frame missing although the checker took it: still a violation
   lost.sample_age[0] = 1;
@@ -169,8 +166,8 @@ TEST(SoakJudge, ACommandInTheCycleTheDrivesResynchroniseIsHiddenNotMissed) {
   sim::SettableClock clock;
   sim::CycleRig<Pa10Model<double>, 1> rig{clock};
   ObstacleSet<double, 1> obstacles;
-  CHECK_TRUE(rig.loop().configure(pa10_model<double>(), SchemeParams<double>::ntoa(10, 10, 1, {0.2, 0.05, 2.0}), obstacles,
-                                  app::LoopConfig{}) == ConfigStatus::ok);
+  CHECK_TRUE(rig.loop().configure(pa10_model<double>(), SchemeParams<double>::ntoa(10, 10, 1, {0.2, 0.05, 2.0}),
+                                  obstacles, app::LoopConfig{}) == ConfigStatus::ok);
   rig.boot_drives(paper_initial_joints(), pa10_model<double>().joint_velocity_max_radps, sim::DriveConfig{});
   long cycle = 0;
   const auto run = [&] {
@@ -205,7 +202,7 @@ TEST(SoakJudge, ACommandInTheCycleTheDrivesResynchroniseIsHiddenNotMissed) {
   sim::Soak s;
   sim::judge_frame_faults(reordered_command, v, cycle, s);
   LONGS_EQUAL(0, s.violations);
-  LONGS_EQUAL(1, s.classes["reorder"].masked);
+  LONGS_EQUAL(1, s.classes[sim::SoakFault::reorder].masked);
 
   v.drive_resynchronised.fill(false);  // one drive's resynchronisation explains its own miss, not the others'
   v.drive_resynchronised[0] = true;

@@ -137,7 +137,9 @@ int thousand_cycles() {
   ntoa::app::ControlLoop<ntoa::Pa10Model<double>, 1> loop(controller_end, clock);
   const ntoa::ObstacleSet<double, 1> no_obstacle;
   const auto params = ntoa::SchemeParams<double>::ntoa(10.0, 10.0, 1.0, {0.20, 0.05, 2.0});
-  if (loop.configure(ntoa::pa10_model<double>(), params, no_obstacle, ntoa::app::LoopConfig{}) != ntoa::ConfigStatus::ok) return 1;
+  if (loop.configure(ntoa::pa10_model<double>(), params, no_obstacle, ntoa::app::LoopConfig{}) !=
+      ntoa::ConfigStatus::ok)
+    return 1;
   const ntoa::Vector3<double> target = tool_tip(theta0) + ntoa::Vector3<double>(0.005, 0, 0);
   const double h = 1e-3;
   for (int k = 0; k < 1000; ++k) {
@@ -151,8 +153,8 @@ int thousand_cycles() {
   std::printf("control loop: %s after %llu cycles, %ld commands, %u frames rejected, |e| = %.2e m\n",
               ntoa::app::to_string(loop.state()), static_cast<unsigned long long>(loop.cycles()), drives.commands(),
               loop.rejected_total(), error);
-  const bool ok = loop.state() == ntoa::app::LoopState::operational && drives.commands() == 1000 && loop.rejected_total() == 0 &&
-                  error < 1e-3;
+  const bool ok = loop.state() == ntoa::app::LoopState::operational && drives.commands() == 1000 &&
+                  loop.rejected_total() == 0 && error < 1e-3;
   return ok ? 0 : 1;
 }
 

@@ -11,6 +11,8 @@
     readme-snippet  the README's API snippet is the text the install test compiles and runs
                     (tests/install_consumer/main.cpp, between its snippet markers)
     header-length   no firmware header over 300 lines (one concept per header)
+    clang-format    the C++ of firmware/, hal/, apps/, host_sim/, bench/ and tests/ is laid out as .clang-format
+                    says (clang-format --dry-run -Werror)
 
 Usage: house_rules.py ROOT RULE     exit 0 when the rule holds, 1 listing every place it does not
 """
@@ -141,6 +143,20 @@ def check_header_length(root, files):
     return found
 
 
+FORMATTED_FOLDERS = ("firmware/", "hal/", "apps/", "host_sim/", "bench/", "tests/")
+
+
+def check_clang_format(root, files):
+    sources = [f for f in files if f.startswith(FORMATTED_FOLDERS) and f.endswith((".hpp", ".cpp", ".h"))]
+    try:
+        run = subprocess.run(["clang-format", "--dry-run", "-Werror", "--style=file"] + sources, cwd=root,
+                             capture_output=True, text=True)
+    except OSError as e:
+        return [f"cannot run clang-format ({e}): scripts/setup.sh installs it"]
+    return sorted({line.split(": ")[0] + ": not formatted" for line in run.stderr.splitlines()
+                   if ": error: " in line}) or ([] if run.returncode == 0 else [run.stderr.strip()[:200]])
+
+
 RULES = {
     "spdx": check_spdx,
     "issue-numbers": check_issue_numbers,
@@ -148,6 +164,7 @@ RULES = {
     "readme": check_readme,
     "readme-snippet": check_readme_snippet,
     "header-length": check_header_length,
+    "clang-format": check_clang_format,
 }
 
 

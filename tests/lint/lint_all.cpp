@@ -24,7 +24,8 @@
 
 template class ntoa::app::ControlLoop<ntoa::Pa10Model<double>, 1, ntoa::kPositionTask, ntoa::controller_feature::kAll>;
 template class ntoa::app::ControlLoop<ntoa::Pa10Model<float>, 1, ntoa::kPositionTask, ntoa::controller_feature::kAll>;
-template class ntoa::app::ControlLoop<ntoa::Pa10Model<ntoa::Q32>, 1, ntoa::kPositionTask, ntoa::controller_feature::kAll>;
+template class ntoa::app::ControlLoop<ntoa::Pa10Model<ntoa::Q32>, 1, ntoa::kPositionTask,
+                                      ntoa::controller_feature::kAll>;
 template class ntoa::hal::LoopbackBus<8, 16>;
 template class ntoa::DenseQp<double, 8, 32>;
 template class ntoa::DenseQp<float, 8, 32>;

@@ -47,11 +47,13 @@ inline std::map<int, DbcMessage> project_dbc() { return read_dbc(NTOA_SOURCE_DIR
 // Empty when the frame is as the DBC says; otherwise what is wrong, for the failure message.
 inline std::string frame_length_problem(const std::map<int, DbcMessage>& dbc, const hal::CanFrame& f) {
   const std::string id = std::to_string(f.id);
-  if (!hal::is_legal_frame_length(f.length, f.fd)) return "id " + id + ": " + std::to_string(f.length) + " bytes is not a legal length";
+  if (!hal::is_legal_frame_length(f.length, f.fd))
+    return "id " + id + ": " + std::to_string(f.length) + " bytes is not a legal length";
   const auto it = dbc.find(static_cast<int>(f.id));
   if (it == dbc.end()) return "id " + id + " is not in the DBC";
   if (it->second.length != f.length) {
-    return "id " + id + " (" + it->second.name + "): " + std::to_string(f.length) + " bytes, the DBC says " + std::to_string(it->second.length);
+    return "id " + id + " (" + it->second.name + "): " + std::to_string(f.length) + " bytes, the DBC says " +
+           std::to_string(it->second.length);
   }
   return "";
 }

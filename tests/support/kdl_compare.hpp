@@ -53,7 +53,8 @@ ToolFrameErrors compare_tool_frame(const RobotModel<double, Joints, Links, Featu
       out.position_m = worse(out.position_m, std::abs(pose.end_effector_m()(a) - f.p(a)));
       for (int b = 0; b < 3; ++b) r(a, b) = f.M(a, b);
     }
-    out.orientation_rad = worse(out.orientation_rad, Eigen::AngleAxisd(pose.end_effector_rotation().transpose() * r).angle());
+    out.orientation_rad =
+        worse(out.orientation_rad, Eigen::AngleAxisd(pose.end_effector_rotation().transpose() * r).angle());
     for (int a = 0; a < 6; ++a) {
       for (int c = 0; c < Joints; ++c) {
         out.jacobian = worse(out.jacobian, std::abs(j(a, c) - kj(static_cast<unsigned>(a), static_cast<unsigned>(c))));

@@ -18,14 +18,17 @@ inline KDL::Frame twist_then_length(double alpha_rad, double a_m) {
   return KDL::Frame(KDL::Rotation::RotX(alpha_rad), KDL::Vector(a_m, 0, 0));
 }
 
-inline bool is_identity(const RigidTransform<double>& t) { return !t.rotates() && t.position_m == Vector3<double>::Zero(); }
+inline bool is_identity(const RigidTransform<double>& t) {
+  return !t.rotates() && t.position_m == Vector3<double>::Zero();
+}
 
 inline KDL::Segment fixed_segment(const RigidTransform<double>& t) {
   const auto& r = t.rotation;
   const auto& p = t.position_m;
-  return KDL::Segment(KDL::Joint(KDL::Joint::None),
-                      KDL::Frame(KDL::Rotation(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2)),
-                                 KDL::Vector(p.x(), p.y(), p.z())));
+  return KDL::Segment(
+      KDL::Joint(KDL::Joint::None),
+      KDL::Frame(KDL::Rotation(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2)),
+                 KDL::Vector(p.x(), p.y(), p.z())));
 }
 
 template <int Joints, int Links, unsigned Features>
@@ -36,7 +39,8 @@ KDL::Chain kdl_chain(const RobotModel<double, Joints, Links, Features>& narrow) 
   const auto& dh = model.dh;
   if (model.convention == DhConvention::standard) {
     for (const auto& j : dh) {
-      chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame::DH(j.a_m, j.alpha_rad, j.d_m, j.theta_offset_rad)));
+      chain.addSegment(
+          KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame::DH(j.a_m, j.alpha_rad, j.d_m, j.theta_offset_rad)));
     }
   } else {
     chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), twist_then_length(dh[0].alpha_rad, dh[0].a_m)));

@@ -26,8 +26,8 @@ class Random {
 
   template <int D>
   Eigen::Matrix<double, D, D> orthogonal() {
-    const Eigen::Matrix<double, D, D> q = Eigen::HouseholderQR<Eigen::Matrix<double, D, D>>(uniform_matrix<D, D>())
-                                              .householderQ();
+    const Eigen::Matrix<double, D, D> q =
+        Eigen::HouseholderQR<Eigen::Matrix<double, D, D>>(uniform_matrix<D, D>()).householderQ();
     return q;
   }
 

@@ -28,18 +28,23 @@ NullPort g_port;
 
 extern "C" int ntoa_app_main() {
   static ntoa::hal::SysTickClock clock(25000000u);
-  static ntoa::app::ControlLoop<ntoa::Pa10Model<Scalar>, 1, ntoa::kPositionTask, ntoa::controller_feature::NTOA_CONTROLLER_FEATURES>
+  static ntoa::app::ControlLoop<ntoa::Pa10Model<Scalar>, 1, ntoa::kPositionTask,
+                                ntoa::controller_feature::NTOA_CONTROLLER_FEATURES>
       loop(g_port, clock);
   ntoa::ObstacleSet<Scalar, 1> obstacles;
-  obstacles.add(ntoa::Obstacle<Scalar>::point({ntoa::lit<Scalar>(-0.29), ntoa::lit<Scalar>(-0.06), ntoa::lit<Scalar>(0.72)}));
-  auto params = ntoa::SchemeParams<Scalar>::ntoa(ntoa::lit<Scalar>(10), ntoa::lit<Scalar>(10), ntoa::lit<Scalar>(1),
-                                                       {ntoa::lit<Scalar>(0.2), ntoa::lit<Scalar>(0.05), ntoa::lit<Scalar>(2)});
+  obstacles.add(
+      ntoa::Obstacle<Scalar>::point({ntoa::lit<Scalar>(-0.29), ntoa::lit<Scalar>(-0.06), ntoa::lit<Scalar>(0.72)}));
+  auto params =
+      ntoa::SchemeParams<Scalar>::ntoa(ntoa::lit<Scalar>(10), ntoa::lit<Scalar>(10), ntoa::lit<Scalar>(1),
+                                       {ntoa::lit<Scalar>(0.2), ntoa::lit<Scalar>(0.05), ntoa::lit<Scalar>(2)});
   params.keep_joint_limits = decltype(loop)::Controller::kHasJointLimitTerm;
-  if (loop.configure(ntoa::pa10_model<Scalar>(), params, obstacles, ntoa::app::LoopConfig{}) != ntoa::ConfigStatus::ok) return 1;
+  if (loop.configure(ntoa::pa10_model<Scalar>(), params, obstacles, ntoa::app::LoopConfig{}) != ntoa::ConfigStatus::ok)
+    return 1;
   for (int k = 0; k < 10; ++k) {
     loop.begin_cycle();
     loop.finish_cycle(ntoa::Vector3<Scalar>::Zero(), ntoa::Vector3<Scalar>::Zero(), ntoa::lit<Scalar>(0.001));
   }
-  ntoa::hal::semihosting_write(loop.state() == ntoa::app::LoopState::waiting_for_drives ? "controller image ran\n" : "unexpected state\n");
+  ntoa::hal::semihosting_write(loop.state() == ntoa::app::LoopState::waiting_for_drives ? "controller image ran\n"
+                                                                                        : "unexpected state\n");
   return loop.state() == ntoa::app::LoopState::waiting_for_drives ? 0 : 1;
 }

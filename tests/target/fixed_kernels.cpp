@@ -10,7 +10,8 @@
 #include "ntoa/scalar/fixed_point.hpp"
 
 #if !NTOA_FIXED_THUMB2
-#error "every Cortex-M target of this project is Thumb-2 M-profile, little-endian, built by GCC >= 11: the kernels must be in this build"
+#error \
+    "every Cortex-M target of this project is Thumb-2 M-profile, little-endian, built by GCC >= 11: the kernels must be in this build"
 #endif
 
 namespace {
@@ -30,10 +31,31 @@ const Operation kOperations[] = {
 };
 
 constexpr std::int64_t kOne = Q::kOne;
-constexpr std::int64_t kEdges[] = {0, 1, -1, 2, -2, kOne, -kOne, kOne - 1, kOne + 1, -kOne - 1, -kOne + 1, kOne / 2,
-                                   -kOne / 2, kOne / 2 + 1, -kOne / 2 - 1, 3 * kOne - 1, Q::kMaxRaw, Q::kMinRaw,
-                                   Q::kMaxRaw - 1, Q::kMinRaw + 1, Q::kMinRaw + kOne - 1, Q::kMinRaw + kOne,
-                                   Q::kMaxRaw - kOne + 1, std::int64_t{1} << 62, -(std::int64_t{1} << 62)};
+constexpr std::int64_t kEdges[] = {0,
+                                   1,
+                                   -1,
+                                   2,
+                                   -2,
+                                   kOne,
+                                   -kOne,
+                                   kOne - 1,
+                                   kOne + 1,
+                                   -kOne - 1,
+                                   -kOne + 1,
+                                   kOne / 2,
+                                   -kOne / 2,
+                                   kOne / 2 + 1,
+                                   -kOne / 2 - 1,
+                                   3 * kOne - 1,
+                                   Q::kMaxRaw,
+                                   Q::kMinRaw,
+                                   Q::kMaxRaw - 1,
+                                   Q::kMinRaw + 1,
+                                   Q::kMinRaw + kOne - 1,
+                                   Q::kMinRaw + kOne,
+                                   Q::kMaxRaw - kOne + 1,
+                                   std::int64_t{1} << 62,
+                                   -(std::int64_t{1} << 62)};
 constexpr int kEdgeCount = static_cast<int>(sizeof(kEdges) / sizeof(kEdges[0]));
 constexpr int kOperandCount = 400;
 

@@ -36,7 +36,8 @@ extern "C" int ntoa_app_main() {
   const long long instructions = 3 * static_cast<long long>(kIterations) + 1;
   const long long measured = static_cast<long long>(t1 - t0) * kInstructionsPerTick;
   // The two SysTick reads and the call add a few instructions: allow two ticks.
-  const bool pass = measured >= instructions - 2 * kInstructionsPerTick && measured <= instructions + 2 * kInstructionsPerTick;
+  const bool pass =
+      measured >= instructions - 2 * kInstructionsPerTick && measured <= instructions + 2 * kInstructionsPerTick;
   ntoa::hal::semihosting_write("calibration: instructions ");
   ntoa::hal::semihosting_write_int(instructions);
   ntoa::hal::semihosting_write(", ticks ");

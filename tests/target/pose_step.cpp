@@ -20,7 +20,8 @@
 namespace {
 
 using Scalar = NTOA_SCALAR;
-using Controller = ntoa::NtoaController<ntoa::PandaModel<Scalar>, 1, ntoa::kPoseTask, ntoa::controller_feature::kPaperScheme>;
+using Controller =
+    ntoa::NtoaController<ntoa::PandaModel<Scalar>, 1, ntoa::kPoseTask, ntoa::controller_feature::kPaperScheme>;
 constexpr double kPi = 3.14159265358979323846;
 constexpr long kSteps = 3000;
 constexpr double kMaxOrientationError_rad = 1e-4;
@@ -32,9 +33,11 @@ struct Run : ntoa::selftest::SceneResult {
   double mav_rad = 0;  // max |e_o| over the axes
 };
 
-ntoa::StepInput<Scalar, 7, ntoa::kPoseTask> input_at(const ntoa::CirclePath& path, double t, const ntoa::Vector<double, 7>& theta,
+ntoa::StepInput<Scalar, 7, ntoa::kPoseTask> input_at(const ntoa::CirclePath& path, double t,
+                                                     const ntoa::Vector<double, 7>& theta,
                                                      const ntoa::UnitQuaternion<Scalar>& q_d) {
-  ntoa::StepInput<Scalar, 7, ntoa::kPoseTask> in{ntoa::scalar_cast<Scalar>(theta), ntoa::scalar_cast<Scalar>(path.position_m(t)),
+  ntoa::StepInput<Scalar, 7, ntoa::kPoseTask> in{ntoa::scalar_cast<Scalar>(theta),
+                                                 ntoa::scalar_cast<Scalar>(path.position_m(t)),
                                                  ntoa::scalar_cast<Scalar>(path.velocity_mps(t))};
   in.orientation.desired = q_d;
   return in;
@@ -57,9 +60,11 @@ Run run(ntoa::hal::SysTickClock& clock) {
   static Controller c;  // static storage: the workspace stays off the stack
   Run r;
   ntoa::ObstacleSet<Scalar, 1> obstacles;
-  obstacles.add(ntoa::Obstacle<Scalar>::point({ntoa::lit<Scalar>(-0.002), ntoa::lit<Scalar>(0.074), ntoa::lit<Scalar>(0.67)}));
-  const auto params = ntoa::SchemeParams<Scalar>::ntoa(ntoa::lit<Scalar>(10), ntoa::lit<Scalar>(10), ntoa::lit<Scalar>(1),
-                                                       {ntoa::lit<Scalar>(0.2), ntoa::lit<Scalar>(0.05), ntoa::lit<Scalar>(2)});
+  obstacles.add(
+      ntoa::Obstacle<Scalar>::point({ntoa::lit<Scalar>(-0.002), ntoa::lit<Scalar>(0.074), ntoa::lit<Scalar>(0.67)}));
+  const auto params =
+      ntoa::SchemeParams<Scalar>::ntoa(ntoa::lit<Scalar>(10), ntoa::lit<Scalar>(10), ntoa::lit<Scalar>(1),
+                                       {ntoa::lit<Scalar>(0.2), ntoa::lit<Scalar>(0.05), ntoa::lit<Scalar>(2)});
   if (c.configure(ntoa::panda_model<Scalar>(), params, obstacles) != ntoa::ConfigStatus::ok) {
     r.invalid = true;
     return r;

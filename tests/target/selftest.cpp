@@ -69,14 +69,14 @@ ntoa::Obstacle<double> cell_point_at(double t) {
       .moving_at(ntoa::Vector3<double>(0, moving ? kCellPointSpeed_mps : 0.0, 0));
 }
 
-
 // The cell's node, every 10 cycles (100 Hz): the point where it is, and (once the loop is operational) the
 // circle's knot 10 ms ahead; both name this cycle's SYNC.
 void send_cell_frames(Rig& rig, long cycle, double t, bool operational) {
   namespace proto = ntoa::protocol;
   static proto::E2eLongProtector planner{proto::kTaskSetpointId}, perception{proto::kObstacleUpdateId};
   if (cycle % 10 != 0) return;
-  const auto sync = static_cast<std::uint8_t>(rig.loop().cycles() & 0xFFu);  // the SYNC just sent (the loop counts on across scenes)
+  const auto sync =
+      static_cast<std::uint8_t>(rig.loop().cycles() & 0xFFu);  // the SYNC just sent (the loop counts on across scenes)
   const ntoa::Obstacle<double> o = cell_point_at(t);
   proto::ObstacleUpdateWire u;
   u.sync_cycle = sync;
@@ -107,8 +107,8 @@ void send_cell_frames(Rig& rig, long cycle, double t, bool operational) {
 
 // Without `cell` the loop is handed the circle directly; with it the loop takes the circle and the
 // obstacle from the cell's frames (send_cell_frames), and the timed compute phase includes their receive path.
-SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Rig& rig, ntoa::AvoidanceMode mode = ntoa::AvoidanceMode::escape,
-                      Cell* cell = nullptr) {
+SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Rig& rig,
+                      ntoa::AvoidanceMode mode = ntoa::AvoidanceMode::escape, Cell* cell = nullptr) {
   auto& loop = rig.loop();
   SceneResult r;
   const auto path = ntoa::paper_circle();
@@ -120,7 +120,8 @@ SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Rig&
   // rather than allowed to trip SAFE_STOP: under QEMU SysTick time is not the target's real clock.
   ntoa::app::LoopConfig config;
   config.timing.budget_us = 0xFFFFFFFFu;
-  if (loop.configure(ntoa::pa10_model<Scalar>(), params.template cast<Scalar>(), obstacles, config) != ntoa::ConfigStatus::ok) {
+  if (loop.configure(ntoa::pa10_model<Scalar>(), params.template cast<Scalar>(), obstacles, config) !=
+      ntoa::ConfigStatus::ok) {
     r.invalid = true;
     return r;
   }
@@ -143,8 +144,10 @@ SceneResult run_scene(const ntoa::Obstacle<double>& obstacle, Clock& clock, Rig&
     // region, as it did once the loop's position shorthand was inlined here.
     __asm__ volatile("" : : "r"(&desired_position), "r"(&desired_velocity), "r"(&step_s) : "memory");
     const std::uint64_t t0 = clock.ticks();
-    if (cell != nullptr) rig.loop().finish_cycle(*cell, step_s);
-    else rig.compute(desired_position, desired_velocity, step_s);
+    if (cell != nullptr)
+      rig.loop().finish_cycle(*cell, step_s);
+    else
+      rig.compute(desired_position, desired_velocity, step_s);
     const std::uint64_t ticks = clock.ticks() - t0;
     rig.drives_read();
     if (k < 0 && loop.state() == ntoa::app::LoopState::operational) k = 0;
@@ -170,12 +173,13 @@ bool damper_scene(Clock& clock, Rig& rig) {
   const SceneResult r = run_scene(ntoa::paper_window_obstacle(), clock, rig, ntoa::AvoidanceMode::damper);
   const auto damper = scene_params(ntoa::AvoidanceMode::damper).damper;
   const double h = 1.0 / ntoa::selftest::kRateHz;
-  const ntoa::ClearanceMargin margin =
-      ntoa::clearance_margin(damper, h, ntoa::turning_radius_m(ntoa::pa10_model<double>(), damper), r.speed_sum_max_radps, 0.0);
+  const ntoa::ClearanceMargin margin = ntoa::clearance_margin(
+      damper, h, ntoa::turning_radius_m(ntoa::pa10_model<double>(), damper), r.speed_sum_max_radps, 0.0);
   print("window_damper margin_um ");
   print_int(static_cast<long long>(margin.margin_m * 1e6));
   print("\n");
-  return report("window_damper", r, margin.valid && r.passes(damper.safe_m - margin.margin_m, ntoa::selftest::kMaxDamperMavError_m));
+  return report("window_damper", r,
+                margin.valid && r.passes(damper.safe_m - margin.margin_m, ntoa::selftest::kMaxDamperMavError_m));
 }
 
 // The cell scene: the damper told the moving point's velocity by the perception keeps d_s
@@ -183,14 +187,16 @@ bool damper_scene(Clock& clock, Rig& rig) {
 // minus the margin (its joint speeds and the point's 0.3 m/s), the task given way while the point passes.
 bool cell_scene(Clock& clock, Rig& rig) {
   ntoa::app::CellPolicy<Scalar> policy;
-  policy.setpoints = {ntoa::lit<Scalar>(1.0), ntoa::lit<Scalar>(50.0), ntoa::Vector3<Scalar>::Constant(ntoa::lit<Scalar>(-3.0)),
+  policy.setpoints = {ntoa::lit<Scalar>(1.0), ntoa::lit<Scalar>(50.0),
+                      ntoa::Vector3<Scalar>::Constant(ntoa::lit<Scalar>(-3.0)),
                       ntoa::Vector3<Scalar>::Constant(ntoa::lit<Scalar>(3.0))};
   policy.perceived_slots = 1;  // the point is perception's
-  static Cell cell(policy);  // static storage, as the rig's
+  static Cell cell(policy);    // static storage, as the rig's
   const SceneResult r = run_scene(cell_point_at(0.0), clock, rig, ntoa::AvoidanceMode::damper, &cell);
   const auto damper = scene_params(ntoa::AvoidanceMode::damper).damper;
-  const ntoa::ClearanceMargin margin = ntoa::clearance_margin(damper, 1.0 / ntoa::selftest::kRateHz, ntoa::turning_radius_m(ntoa::pa10_model<double>(), damper),
-                                                              r.speed_sum_max_radps, 0.0, kCellPointSpeed_mps);
+  const ntoa::ClearanceMargin margin = ntoa::clearance_margin(
+      damper, 1.0 / ntoa::selftest::kRateHz, ntoa::turning_radius_m(ntoa::pa10_model<double>(), damper),
+      r.speed_sum_max_radps, 0.0, kCellPointSpeed_mps);
   print("cell_moving_point margin_um ");
   print_int(static_cast<long long>(margin.margin_m * 1e6));
   print(" setpoints ");
@@ -199,7 +205,8 @@ bool cell_scene(Clock& clock, Rig& rig) {
   print_int(cell.obstacle_updates_accepted());
   print("\n");
   const bool fed = cell.setpoints_accepted() >= 999 && cell.obstacle_updates_accepted() >= 1000;
-  return report("cell_moving_point", r, fed && margin.valid && r.passes(damper.safe_m - margin.margin_m, ntoa::selftest::kMaxCellMavError_m));
+  return report("cell_moving_point", r,
+                fed && margin.valid && r.passes(damper.safe_m - margin.margin_m, ntoa::selftest::kMaxCellMavError_m));
 }
 
 }  // namespace

@@ -13,7 +13,7 @@ constexpr int kRateHz = 1000;
 // The window scene in the damper mode, d_s = 0.065 m (the escape comes to 0.058 m there): judged against d_s
 // minus the margin of the run's own joint speeds; it gives way on the task where the window blocks the circle.
 constexpr double kDamperSafeDistance_m = 0.065;
-constexpr double kMaxCellMavError_m = 0.15;       // the cell scene: the arm gives way to the point (9.7e-2 m on every core)
+constexpr double kMaxCellMavError_m = 0.15;  // the cell scene: the arm gives way to the point (9.7e-2 m on every core)
 constexpr double kMaxDamperMavError_m = 6.5e-3;  // host, double: 3.2e-3 m (d_m 0.06516 m, margin 0.79 mm)
 
 }  // namespace ntoa::selftest

@@ -5,7 +5,8 @@ namespace ntoa::hal {
 
 namespace {
 std::uint32_t call(std::uint32_t op, const void* arg) {
-  register std::uint32_t r0 __asm("r0") = op;  // NOLINT(cppcoreguidelines-init-variables): initialised; the check misreads register asm
+  register std::uint32_t r0 __asm("r0") =
+      op;  // NOLINT(cppcoreguidelines-init-variables): initialised; the check misreads register asm
   register const void* r1 __asm("r1") = arg;
   __asm volatile("bkpt 0xAB" : "+r"(r0) : "r"(r1) : "memory");
   return r0;
@@ -28,7 +29,8 @@ void semihosting_write_int(long long value) {
   char buf[24];
   int n = 0;
   const bool negative = value < 0;
-  unsigned long long u = negative ? 0ull - static_cast<unsigned long long>(value) : static_cast<unsigned long long>(value);
+  unsigned long long u =
+      negative ? 0ull - static_cast<unsigned long long>(value) : static_cast<unsigned long long>(value);
   do {
     buf[n++] = static_cast<char>('0' + u % 10);
     u /= 10;

@@ -13,8 +13,10 @@
 extern "C" {
 // NOLINTNEXTLINE(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp,cppcoreguidelines-avoid-non-const-global-variables)
 extern std::uint32_t __data_load[], __data_start[], __data_end[], __bss_start[], __bss_end[], __stack_top[];
-extern void (*__init_array_start[])();  // NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp,cppcoreguidelines-avoid-non-const-global-variables)
-extern void (*__init_array_end[])();    // NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp,cppcoreguidelines-avoid-non-const-global-variables)
+// NOLINTNEXTLINE(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp,cppcoreguidelines-avoid-non-const-global-variables)
+extern void (*__init_array_start[])();
+// NOLINTNEXTLINE(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp,cppcoreguidelines-avoid-non-const-global-variables)
+extern void (*__init_array_end[])();
 int ntoa_app_main();  // the image's entry point (C++ forbids calling main)
 void ntoa_reset_handler();
 void ntoa_fault_handler();
@@ -29,7 +31,9 @@ namespace {
 // Bytes from one linker bound to another, as integers: the bounds belong to different symbols, so the
 // pointers themselves are never compared.
 std::size_t bytes_between(const void* begin, const void* end) {
-  return reinterpret_cast<std::uintptr_t>(end) - reinterpret_cast<std::uintptr_t>(begin);  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
+  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-reinterpret-cast)
+  const std::uintptr_t from = reinterpret_cast<std::uintptr_t>(begin), to = reinterpret_cast<std::uintptr_t>(end);
+  return to - from;
 }
 }  // namespace
 
@@ -40,8 +44,9 @@ void ntoa_reset_handler() {
   for (std::size_t i = 0; i < bss_words; ++i) __bss_start[i] = 0;
 #if defined(__ARM_FP)
   // A memory-mapped system register: an address is all there is to cast from.
-  volatile std::uint32_t& cpacr = *reinterpret_cast<volatile std::uint32_t*>(0xE000ED88u);  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
-  cpacr = cpacr | (0xFu << 20);  // CP10, CP11: full access
+  volatile std::uint32_t& cpacr =
+      *reinterpret_cast<volatile std::uint32_t*>(0xE000ED88u);  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
+  cpacr = cpacr | (0xFu << 20);                                 // CP10, CP11: full access
   __asm volatile("dsb\n isb" ::: "memory");
 #endif
   const std::size_t constructors = bytes_between(__init_array_start, __init_array_end) / sizeof(__init_array_start[0]);
@@ -53,7 +58,20 @@ void ntoa_reset_handler() {
 using Handler = void (*)();
 extern "C" const Handler ntoa_vectors[16] __attribute__((section(".vectors"), used)) = {
     // Entry 0 is the initial stack pointer, an address in a table of handlers (ARMv7-M B1.5.3).
-    reinterpret_cast<Handler>(__stack_top), ntoa_reset_handler,  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
-    ntoa_fault_handler, ntoa_fault_handler,
-    ntoa_fault_handler, ntoa_fault_handler, ntoa_fault_handler, nullptr, nullptr, nullptr, nullptr,
-    ntoa_fault_handler, ntoa_fault_handler, nullptr, ntoa_fault_handler, ntoa_fault_handler};
+    // NOLINTNEXTLINE(cppcoreguidelines-pro-type-reinterpret-cast)
+    reinterpret_cast<Handler>(__stack_top),
+    ntoa_reset_handler,
+    ntoa_fault_handler,
+    ntoa_fault_handler,
+    ntoa_fault_handler,
+    ntoa_fault_handler,
+    ntoa_fault_handler,
+    nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
+    ntoa_fault_handler,
+    ntoa_fault_handler,
+    nullptr,
+    ntoa_fault_handler,
+    ntoa_fault_handler};

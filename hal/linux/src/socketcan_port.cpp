@@ -22,7 +22,8 @@
 
 namespace ntoa::hal {
 
-constexpr std::array<const char*, 6> kOpenStatusNames{{"ok", "no_kernel_can_support", "no_such_interface", "interface_down", "not_can", "failed"}};
+constexpr std::array<const char*, 6> kOpenStatusNames{
+    {"ok", "no_kernel_can_support", "no_such_interface", "interface_down", "not_can", "failed"}};
 const char* to_string(OpenStatus s) { return enum_name(s, kOpenStatusNames); }
 
 SocketCanPort::~SocketCanPort() {
@@ -41,17 +42,19 @@ std::string errno_text() { return std::strerror(errno); }
 
 }  // namespace
 
-OpenStatus SocketCanPort::open(const std::string& interface, const CanFilterSpec* filters, int filter_count, std::string& error) {
+OpenStatus SocketCanPort::open(const std::string& interface, const CanFilterSpec* filters, int filter_count,
+                               std::string& error) {
   if (interface.empty() || interface.size() >= IFNAMSIZ) {
     return fail(OpenStatus::no_such_interface, error, "invalid CAN interface name '" + interface + "'", -1);
   }
   const int sock = ::socket(PF_CAN, SOCK_RAW, CAN_RAW);
   if (sock < 0) {
     if (errno == EAFNOSUPPORT || errno == EPROTONOSUPPORT) {
-      return fail(OpenStatus::no_kernel_can_support, error,
-                  "this kernel has no CAN support (socket(PF_CAN): " + errno_text() +
-                      "); load the can and can-raw modules, or run the vcan suite in its VM (tests/vcan/run_vcan_suite.sh)",
-                  -1);
+      return fail(
+          OpenStatus::no_kernel_can_support, error,
+          "this kernel has no CAN support (socket(PF_CAN): " + errno_text() +
+              "); load the can and can-raw modules, or run the vcan suite in its VM (tests/vcan/run_vcan_suite.sh)",
+          -1);
     }
     return fail(OpenStatus::failed, error, "socket(PF_CAN, SOCK_RAW, CAN_RAW) failed: " + errno_text(), -1);
   }
@@ -60,16 +63,19 @@ OpenStatus SocketCanPort::open(const std::string& interface, const CanFilterSpec
   // ioctl and fcntl are variadic by their POSIX definition.
   if (::ioctl(sock, SIOCGIFINDEX, &ifr) != 0) {  // NOLINT(cppcoreguidelines-pro-type-vararg)
     return fail(OpenStatus::no_such_interface, error,
-                "no CAN interface '" + interface + "' (" + errno_text() + "); for a virtual bus: ip link add dev " + interface +
-                    " type vcan && ip link set up " + interface,
+                "no CAN interface '" + interface + "' (" + errno_text() + "); for a virtual bus: ip link add dev " +
+                    interface + " type vcan && ip link set up " + interface,
                 sock);
   }
   const int index = ifr.ifr_ifindex;
-  if (::ioctl(sock, SIOCGIFHWADDR, &ifr) == 0 && ifr.ifr_hwaddr.sa_family != ARPHRD_CAN) {  // NOLINT(cppcoreguidelines-pro-type-vararg)
+  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-vararg)
+  if (::ioctl(sock, SIOCGIFHWADDR, &ifr) == 0 && ifr.ifr_hwaddr.sa_family != ARPHRD_CAN) {
     return fail(OpenStatus::not_can, error, "interface '" + interface + "' is not a CAN interface", sock);
   }
-  if (::ioctl(sock, SIOCGIFFLAGS, &ifr) != 0 || (ifr.ifr_flags & IFF_UP) == 0) {  // NOLINT(cppcoreguidelines-pro-type-vararg)
-    return fail(OpenStatus::interface_down, error, "CAN interface '" + interface + "' is down (ip link set up " + interface + ")", sock);
+  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-vararg)
+  if (::ioctl(sock, SIOCGIFFLAGS, &ifr) != 0 || (ifr.ifr_flags & IFF_UP) == 0) {
+    return fail(OpenStatus::interface_down, error,
+                "CAN interface '" + interface + "' is down (ip link set up " + interface + ")", sock);
   }
   const int on = 1;
   if (::setsockopt(sock, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof on) != 0) {
@@ -81,16 +87,18 @@ OpenStatus SocketCanPort::open(const std::string& interface, const CanFilterSpec
       // Standard-frame filters: the EFF bit in the mask makes extended frames with equal low bits not match.
       f[static_cast<std::size_t>(i)] = {filters[i].id, filters[i].mask | CAN_EFF_FLAG | CAN_RTR_FLAG};
     }
-    if (::setsockopt(sock, SOL_CAN_RAW, CAN_RAW_FILTER, f.data(), static_cast<socklen_t>(f.size() * sizeof(can_filter))) != 0) {
+    if (::setsockopt(sock, SOL_CAN_RAW, CAN_RAW_FILTER, f.data(),
+                     static_cast<socklen_t>(f.size() * sizeof(can_filter))) != 0) {
       return fail(OpenStatus::failed, error, "setting CAN receive filters failed: " + errno_text(), sock);
     }
   }
-  const can_err_mask_t errors = CAN_ERR_BUSOFF | CAN_ERR_CRTL | CAN_ERR_RESTARTED | CAN_ERR_PROT | CAN_ERR_ACK | CAN_ERR_BUSERROR;
+  const can_err_mask_t errors =
+      CAN_ERR_BUSOFF | CAN_ERR_CRTL | CAN_ERR_RESTARTED | CAN_ERR_PROT | CAN_ERR_ACK | CAN_ERR_BUSERROR;
   if (::setsockopt(sock, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &errors, sizeof errors) != 0 ||
       ::setsockopt(sock, SOL_SOCKET, SO_TIMESTAMP, &on, sizeof on) != 0) {
     return fail(OpenStatus::failed, error, "socket options (error filter, timestamps) refused: " + errno_text(), sock);
   }
-  const int flags = ::fcntl(sock, F_GETFL, 0);                          // NOLINT(cppcoreguidelines-pro-type-vararg)
+  const int flags = ::fcntl(sock, F_GETFL, 0);                         // NOLINT(cppcoreguidelines-pro-type-vararg)
   if (flags < 0 || ::fcntl(sock, F_SETFL, flags | O_NONBLOCK) != 0) {  // NOLINT(cppcoreguidelines-pro-type-vararg)
     return fail(OpenStatus::failed, error, "cannot make the CAN socket non-blocking: " + errno_text(), sock);
   }
@@ -98,7 +106,8 @@ OpenStatus SocketCanPort::open(const std::string& interface, const CanFilterSpec
   addr.can_family = AF_CAN;
   addr.can_ifindex = index;
   // The sockets API takes every address family through sockaddr*.
-  if (::bind(sock, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
+  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-reinterpret-cast)
+  if (::bind(sock, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
     return fail(OpenStatus::failed, error, "bind to '" + interface + "' failed: " + errno_text(), sock);
   }
   if (fd_ >= 0) ::close(fd_);
@@ -153,7 +162,8 @@ bool SocketCanPort::read_socket(CanFrame& frame) {
     }
     frame = CanFrame{};
     // Extended and remote frames keep a marker above the 11-bit range: the application counts them unknown.
-    frame.id = (in.can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG)) != 0 ? 0x80000000u | (in.can_id & CAN_EFF_MASK) : in.can_id & CAN_SFF_MASK;
+    frame.id = (in.can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG)) != 0 ? 0x80000000u | (in.can_id & CAN_EFF_MASK)
+                                                                : in.can_id & CAN_SFF_MASK;
     frame.fd = n == static_cast<ssize_t>(CANFD_MTU);
     frame.length = in.len <= (frame.fd ? CANFD_MAX_DLEN : CAN_MAX_DLEN) ? in.len : 0;
     std::memcpy(frame.data, in.data, frame.length);
@@ -178,8 +188,10 @@ void SocketCanPort::on_error_frame(std::uint32_t can_id, const std::uint8_t* dat
   } else if ((can_id & CAN_ERR_CRTL) != 0) {
     const bool passive = (data[1] & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) != 0;
     const bool active = (data[1] & CAN_ERR_CRTL_ACTIVE) != 0;
-    if (passive) state_ = BusState::error_passive;
-    else if (active) state_ = BusState::error_active;
+    if (passive)
+      state_ = BusState::error_passive;
+    else if (active)
+      state_ = BusState::error_active;
   }
 }
 

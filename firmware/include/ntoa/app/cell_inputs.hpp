@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "ntoa/app/cell_policy.hpp"
 #include "ntoa/control/step_result.hpp"
 #include "ntoa/enum_names.hpp"
 #include "ntoa/geometry/obstacle_track.hpp"
@@ -31,55 +32,7 @@
 
 namespace ntoa::app {
 
-// Why a cell frame was refused before it reached the interpolator or a track. stale_sync: the SYNC it
-// names (by the low byte of its cycle) is more than kMaxSyncAgeCycles back, or before the loop's first
-// cycle: a sender names the latest SYNC it saw, so a frame delayed that long is refused (and one naming a
-// SYNC in the future aliases to 256 - k cycles back and is refused too; one delayed by a multiple of 256
-// cycles cannot be told apart: the E2E counter's gap check is the guard there); out_of_range: a radius
-// below 0 or above kMaxObstacleRadius or a speed above max_obstacle_speed_mps, a lead of 0, a measurement
-// time after the cycle it arrives in or before the loop's start; unknown_slot: an obstacle
-// index beyond the loop's configured set (perception updates the obstacles configure() gave), or a fixture's
-// (a slot outside perceived_slots, when the policy names any); wrong_shape: not a point, segment, sphere or capsule, or
-// a point-like shape whose b is not a; refused_update: not newer than the slot's last.
-enum class CellReject : std::uint8_t {
-  wrong_crc, repeated, wrong_sequence, wrong_length, stale_sync, out_of_range, unknown_slot, wrong_shape, refused_update, count
-};
-inline constexpr EnumNames<CellReject> kCellRejectNames{{"wrong_crc", "repeated", "wrong_sequence", "wrong_length", "stale_sync",
-                                                              "out_of_range", "unknown_slot", "wrong_shape", "refused_update"}};
-static_assert(names_complete(kCellRejectNames), "every CellReject has a name");
-constexpr const char* to_string(CellReject r) { return enum_name(r, kCellRejectNames); }
-
-// What the inputs allow this cycle, worst first in the order the loop acts on them.
-enum class CellVerdict : std::uint8_t { go, holding, reduced_speed, setpoint_stale, obstacle_stale, count };
-inline constexpr EnumNames<CellVerdict> kCellVerdictNames{{"go", "holding", "reduced_speed", "setpoint_stale", "obstacle_stale"}};
-static_assert(names_complete(kCellVerdictNames), "every CellVerdict has a name");
-constexpr const char* to_string(CellVerdict v) { return enum_name(v, kCellVerdictNames); }
-
-template <typename Scalar>
-struct CellPolicy {
-  SetpointLimits<Scalar> setpoints;
-  std::uint32_t setpoint_timeout_us = 500000;     // past the newest knot this long: SAFE_STOP (T2)
-  std::uint32_t obstacle_age_limit_us = 100000;   // an older track: reduced speed, its prediction stops
-  std::uint32_t obstacle_timeout_us = 300000;     // an older track: SAFE_STOP
-  Scalar reduced_speed_fraction = lit<Scalar>(0.25);  // of every joint's velocity limit, while reduced
-  Scalar max_obstacle_speed_mps = lit<Scalar>(5.0);   // faster reported obstacles are refused (out_of_range)
-  Scalar max_angular_speed_radps = lit<Scalar>(3.0);  // the pose task's knots: a faster omega_d is refused (out_of_range)
-  // Past the newest knot the pose task's orientation brakes at this (the normalised curve's own curvature adds
-  // up to 4 % at 3 rad/s: orientation_interpolator.hpp).
-  Scalar max_angular_acceleration_radps2 = lit<Scalar>(10.0);
-  // The slots perception reports (bit k: slot k). Each must be fresh: a perceived slot with no update yet
-  // ages from the loop's entry into OPERATIONAL, so a perception that never reports stops the arm too.
-  std::uint32_t perceived_slots = 0;
-
-  bool is_valid() const {
-    return setpoints.is_valid() && setpoint_timeout_us > 0 && obstacle_age_limit_us > 0 &&
-           obstacle_age_limit_us <= obstacle_timeout_us && obstacle_timeout_us <= ObstacleTrack<Scalar>::kMaxPredictionLimitUs &&
-           reduced_speed_fraction > Scalar(0) && reduced_speed_fraction <= Scalar(1) && max_obstacle_speed_mps > Scalar(0) &&
-           max_angular_speed_radps > Scalar(0) && max_angular_acceleration_radps2 > Scalar(0);
-  }
-};
-
-constexpr double kMaxObstacleRadius = 2.0;  // m
+constexpr double kMaxObstacleRadius = 2.0;       // m
 constexpr std::uint64_t kMaxSyncAgeCycles = 16;  // the oldest SYNC a cell frame may name
 
 // The pose task's part of CellInputs: the orientation of its knots (empty for the position task, so the
@@ -104,9 +57,14 @@ template <typename Scalar, int MaxObstacles, int Knots = 4, int TaskDim = kPosit
 class CellInputs : private CellOrientation<Scalar, Knots, TaskDim> {
  public:
   explicit CellInputs(const CellPolicy<Scalar>& policy)
-      : CellOrientation<Scalar, Knots, TaskDim>(policy), policy_(policy), interpolator_(policy.setpoints), tracks_(make_tracks(policy.obstacle_timeout_us)) {}
+      : CellOrientation<Scalar, Knots, TaskDim>(policy),
+        policy_(policy),
+        interpolator_(policy.setpoints),
+        tracks_(make_tracks(policy.obstacle_timeout_us)) {}
 
-  static constexpr bool owns(std::uint32_t id) { return id == protocol::kTaskSetpointId || id == protocol::kObstacleUpdateId; }
+  static constexpr bool owns(std::uint32_t id) {
+    return id == protocol::kTaskSetpointId || id == protocol::kObstacleUpdateId;
+  }
   bool is_valid() const { return policy_.is_valid(); }
 
   // The loop enters OPERATIONAL with the tool at `tool_m`: the reference starts there at rest, and the
@@ -121,8 +79,10 @@ class CellInputs : private CellOrientation<Scalar, Knots, TaskDim> {
 
   // A frame of an owned id, received in cycle `cycle` of `period_us`, for a loop of `slots` obstacles.
   void take(const hal::CanFrame& f, std::uint64_t cycle, std::uint32_t period_us, int slots) {
-    if (f.id == protocol::kTaskSetpointId) take_setpoint(f, cycle, period_us);
-    else take_obstacle(f, cycle, period_us, slots);
+    if (f.id == protocol::kTaskSetpointId)
+      take_setpoint(f, cycle, period_us);
+    else
+      take_obstacle(f, cycle, period_us, slots);
   }
 
   // The pose task's start: the orientation held at rest is the tool's, `tool_q`.
@@ -164,10 +124,16 @@ class CellInputs : private CellOrientation<Scalar, Knots, TaskDim> {
 
  private:
   static constexpr std::size_t idx(int i) { return static_cast<std::size_t>(i); }
-  static Scalar length_of(std::int32_t raw) { return ScalarTraits<Scalar>::from_binary_fraction(raw, protocol::kCellLengthFractionBits); }
-  static Vector3<Scalar> vector_of(const std::int32_t (&raw)[3]) { return {length_of(raw[0]), length_of(raw[1]), length_of(raw[2])}; }
+  static Scalar length_of(std::int32_t raw) {
+    return ScalarTraits<Scalar>::from_binary_fraction(raw, protocol::kCellLengthFractionBits);
+  }
+  static Vector3<Scalar> vector_of(const std::int32_t (&raw)[3]) {
+    return {length_of(raw[0]), length_of(raw[1]), length_of(raw[2])};
+  }
   static UnitQuaternion<Scalar> orientation_of(const std::int32_t (&raw)[4]) {
-    const auto c = [&raw](int i) { return ScalarTraits<Scalar>::from_binary_fraction(raw[i], protocol::kQuaternionFractionBits); };
+    const auto c = [&raw](int i) {
+      return ScalarTraits<Scalar>::from_binary_fraction(raw[i], protocol::kQuaternionFractionBits);
+    };
     return {c(0), c(1), c(2), c(3)};
   }
 
@@ -179,8 +145,8 @@ class CellInputs : private CellOrientation<Scalar, Knots, TaskDim> {
 
   // Length and E2E (a counter gap resynchronises, as the joint states do) then the SYNC the frame names:
   // its time in the loop's clock, or false (counted).
-  bool admit(const hal::CanFrame& f, std::size_t bytes, protocol::E2eLongChecker& checker, std::uint64_t cycle, std::uint32_t period_us,
-             std::uint64_t& sync_time_us) {
+  bool admit(const hal::CanFrame& f, std::size_t bytes, protocol::E2eLongChecker& checker, std::uint64_t cycle,
+             std::uint32_t period_us, std::uint64_t& sync_time_us) {
     if (f.length != bytes) return count(CellReject::wrong_length);
     switch (checker.check(f.data, bytes)) {
       case protocol::E2eStatus::ok:
@@ -200,7 +166,8 @@ class CellInputs : private CellOrientation<Scalar, Knots, TaskDim> {
   void take_setpoint(const hal::CanFrame& f, std::uint64_t cycle, std::uint32_t period_us);
   void take_obstacle(const hal::CanFrame& f, std::uint64_t cycle, std::uint32_t period_us, int slots);
 
-  static std::array<ObstacleTrack<Scalar>, static_cast<std::size_t>(MaxObstacles)> make_tracks(std::uint32_t age_limit_us) {
+  static std::array<ObstacleTrack<Scalar>, static_cast<std::size_t>(MaxObstacles)> make_tracks(
+      std::uint32_t age_limit_us) {
     std::array<ObstacleTrack<Scalar>, static_cast<std::size_t>(MaxObstacles)> t{};
     for (auto& track : t) track = ObstacleTrack<Scalar>(age_limit_us);
     return t;
@@ -214,19 +181,21 @@ class CellInputs : private CellOrientation<Scalar, Knots, TaskDim> {
   std::array<std::uint32_t, static_cast<std::size_t>(CellReject::count)> rejected_{};
   std::uint32_t setpoints_accepted_ = 0, obstacles_accepted_ = 0;
   std::uint64_t started_us_ = 0;  // when the loop entered OPERATIONAL
-  std::uint32_t sequence_ = 0;  // the last accepted setpoint's, extended from the wire's 16 bits
+  std::uint32_t sequence_ = 0;    // the last accepted setpoint's, extended from the wire's 16 bits
   bool has_sequence_ = false;
 };
 
 template <typename Scalar, int MaxObstacles, int Knots, int TaskDim>
-void CellInputs<Scalar, MaxObstacles, Knots, TaskDim>::take_setpoint(const hal::CanFrame& f, std::uint64_t cycle, std::uint32_t period_us) {
+void CellInputs<Scalar, MaxObstacles, Knots, TaskDim>::take_setpoint(const hal::CanFrame& f, std::uint64_t cycle,
+                                                                     std::uint32_t period_us) {
   std::uint64_t sync_us = 0;
   if (!admit(f, protocol::kTaskSetpointBytes, setpoint_checker_, cycle, period_us, sync_us)) return;
   const protocol::TaskSetpointWire w = protocol::decode_task_setpoint(f.data);
   if (w.lead_us == 0) return static_cast<void>(count(CellReject::out_of_range));
   Setpoint<Scalar> s;
   // The wire's 16-bit number extended around the last accepted one: a newer knot is within 2^15 ahead.
-  const auto step = static_cast<std::int16_t>(static_cast<std::uint16_t>(w.sequence - static_cast<std::uint16_t>(sequence_)));
+  const auto step =
+      static_cast<std::int16_t>(static_cast<std::uint16_t>(w.sequence - static_cast<std::uint16_t>(sequence_)));
   s.sequence = has_sequence_ ? sequence_ + static_cast<std::uint32_t>(static_cast<std::int32_t>(step)) : w.sequence;
   s.time_us = sync_us + w.lead_us;
   s.position_m = vector_of(w.position_q28);
@@ -234,7 +203,8 @@ void CellInputs<Scalar, MaxObstacles, Knots, TaskDim>::take_setpoint(const hal::
   if constexpr (TaskDim == kPoseTask) {
     const OrientationKnot<Scalar> o{s.time_us, orientation_of(w.orientation_q30), vector_of(w.angular_velocity_q28)};
     const Scalar limit = policy_.max_angular_speed_radps;
-    if (!o.q.is_valid() || o.angular_velocity_radps.squaredNorm() > limit * limit || !this->orientation_interpolator().turn_within(o, cycle * period_us, limit)) {
+    if (!o.q.is_valid() || o.angular_velocity_radps.squaredNorm() > limit * limit ||
+        !this->orientation_interpolator().turn_within(o, cycle * period_us, limit)) {
       return static_cast<void>(count(CellReject::out_of_range));
     }
     if (!interpolator_.offer(s, cycle * period_us)) return;
@@ -248,16 +218,19 @@ void CellInputs<Scalar, MaxObstacles, Knots, TaskDim>::take_setpoint(const hal::
 }
 
 template <typename Scalar, int MaxObstacles, int Knots, int TaskDim>
-void CellInputs<Scalar, MaxObstacles, Knots, TaskDim>::take_obstacle(const hal::CanFrame& f, std::uint64_t cycle, std::uint32_t period_us, int slots) {
+void CellInputs<Scalar, MaxObstacles, Knots, TaskDim>::take_obstacle(const hal::CanFrame& f, std::uint64_t cycle,
+                                                                     std::uint32_t period_us, int slots) {
   std::uint64_t sync_us = 0;
   if (!admit(f, protocol::kObstacleUpdateBytes, obstacle_checker_, cycle, period_us, sync_us)) return;
   const protocol::ObstacleUpdateWire w = protocol::decode_obstacle_update(f.data);
   // A policy that names perceived slots keeps the others (fixtures) as configured: an update for one is refused.
-  const bool fixture = policy_.perceived_slots != 0 && (w.slot >= 32 || ((policy_.perceived_slots >> w.slot) & 1u) == 0);
+  const bool fixture =
+      policy_.perceived_slots != 0 && (w.slot >= 32 || ((policy_.perceived_slots >> w.slot) & 1u) == 0);
   if (w.slot >= slots || w.slot >= MaxObstacles || fixture) return static_cast<void>(count(CellReject::unknown_slot));
   const Vector3<Scalar> a = vector_of(w.a_q28), b = vector_of(w.b_q28), v = vector_of(w.velocity_q28);
   const Scalar radius = length_of(w.radius_q28);
-  if (w.radius_q28 < 0 || radius > lit<Scalar>(kMaxObstacleRadius) || v.squaredNorm() > policy_.max_obstacle_speed_mps * policy_.max_obstacle_speed_mps) {
+  if (w.radius_q28 < 0 || radius > lit<Scalar>(kMaxObstacleRadius) ||
+      v.squaredNorm() > policy_.max_obstacle_speed_mps * policy_.max_obstacle_speed_mps) {
     return static_cast<void>(count(CellReject::out_of_range));
   }
   const auto kind = static_cast<ObstacleKind>(w.shape);
@@ -273,8 +246,10 @@ void CellInputs<Scalar, MaxObstacles, Knots, TaskDim>::take_obstacle(const hal::
                                                        : Obstacle<Scalar>::capsule(a, b, radius);
   o = o.moving_at(v);
   const std::int64_t stamp = static_cast<std::int64_t>(sync_us) + w.offset_us;
-  if (stamp < 0 || static_cast<std::uint64_t>(stamp) > cycle * period_us) return static_cast<void>(count(CellReject::out_of_range));
-  if (!tracks_[idx(w.slot)].update(o, static_cast<std::uint64_t>(stamp))) return static_cast<void>(count(CellReject::refused_update));
+  if (stamp < 0 || static_cast<std::uint64_t>(stamp) > cycle * period_us)
+    return static_cast<void>(count(CellReject::out_of_range));
+  if (!tracks_[idx(w.slot)].update(o, static_cast<std::uint64_t>(stamp)))
+    return static_cast<void>(count(CellReject::refused_update));
   if (obstacles_accepted_ < UINT32_MAX) ++obstacles_accepted_;
 }
 

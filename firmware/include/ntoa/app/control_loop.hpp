@@ -39,11 +39,13 @@ namespace ntoa::app {
 // (protocol/messages.hpp), at a period no shorter than that table's bus load allows. TaskDim and
 // ControllerFeatures are the NtoaController's (the position or the pose task; the compiled-in terms); Link is
 // the drive-link profile (drive_link.hpp).
-template <typename Model, int MaxObstacles, int TaskDim = kPositionTask, unsigned ControllerFeatures = controller_feature::kDefault,
+template <typename Model, int MaxObstacles, int TaskDim = kPositionTask,
+          unsigned ControllerFeatures = controller_feature::kDefault,
           typename Link = NtoaFdLink<typename Model::scalar_type, Model::kJoints>>
 class ControlLoop {
   static constexpr int J = Model::kJoints;
-  static_assert(is_drive_link_v<Link, typename Model::scalar_type>, "Link must be a drive-link profile (drive_link.hpp)");
+  static_assert(is_drive_link_v<Link, typename Model::scalar_type>,
+                "Link must be a drive-link profile (drive_link.hpp)");
 
  public:
   // The shortest period (whole microseconds) at which the arm's message table stays within 60 % of the bus
@@ -64,7 +66,7 @@ class ControlLoop {
   // invalid_loop_config names its field in refused_field().
   ConfigStatus configure(const typename Controller::Model& model, const SchemeParams<Scalar>& params,
                          const typename Controller::Obstacles& obstacles, const LoopConfig& config) {
-    refused_field_ = refused_field_of(params, config);
+    refused_field_ = loop_refusal<Controller::kHasClearanceConstraint>(params, config, kMinPeriodUs);
     if (refused_field_ != LoopConfigField::none) return ConfigStatus::invalid_loop_config;
     const ConfigStatus s = controller_.configure(model, params, obstacles);
     if (s != ConfigStatus::ok) return s;
@@ -100,7 +102,8 @@ class ControlLoop {
   void finish_cycle(Cell& cell, Scalar dt_s) { run_cycle(dt_s, &cell); }
   // The position task's cycle, given r_d and r_d_dot (no TaskReference built and copied on the way).
   template <int D = TaskDim>
-  void finish_cycle(const Vector3<Scalar>& desired_position_m, const Vector3<Scalar>& desired_velocity_mps, Scalar dt_s) {
+  void finish_cycle(const Vector3<Scalar>& desired_position_m, const Vector3<Scalar>& desired_velocity_mps,
+                    Scalar dt_s) {
     static_assert(D == kPositionTask, "a pose task's cycle takes a TaskReference, which carries the orientation");
     input_.desired_position_m = desired_position_m;
     input_.desired_velocity_mps = desired_velocity_mps;
@@ -109,8 +112,12 @@ class ControlLoop {
 
   // Replaces the obstacles between cycles (the controller's set_obstacles/set_obstacle: the scheme's state
   // is kept, an invalid obstacle is refused and the previous one stays).
-  ConfigStatus set_obstacles(const typename Controller::Obstacles& obstacles) { return controller_.set_obstacles(obstacles); }
-  ConfigStatus set_obstacle(int index, const Obstacle<Scalar>& obstacle) { return controller_.set_obstacle(index, obstacle); }
+  ConfigStatus set_obstacles(const typename Controller::Obstacles& obstacles) {
+    return controller_.set_obstacles(obstacles);
+  }
+  ConfigStatus set_obstacle(int index, const Obstacle<Scalar>& obstacle) {
+    return controller_.set_obstacle(index, obstacle);
+  }
   const Controller& controller() const { return controller_; }
   const Link& link() const { return link_; }
 
@@ -120,7 +127,9 @@ class ControlLoop {
   LoopConfigField refused_field() const { return refused_field_; }  // after configure() returned invalid_loop_config
   std::uint32_t rejected(Reject r) const { return rejects_.of(r); }
   std::uint32_t rejected_total() const { return rejects_.total(); }
-  std::uint32_t stale_joint_cycles() const { return link_.receiver().stale_joint_cycles(); }  // joint-cycles bridged or stale
+  std::uint32_t stale_joint_cycles() const {
+    return link_.receiver().stale_joint_cycles();
+  }  // joint-cycles bridged or stale
   // Cycles since joint j's (0-based) newest accepted sample was taken: 0 = a sample of this cycle's SYNC.
   int sample_age(int joint) const { return link_.receiver().sample_age(joint); }
   std::uint32_t send_failures() const { return sender_.failures(); }
@@ -147,17 +156,26 @@ class ControlLoop {
       if (operational()) apply_cell_inputs(*cell, before != LoopState::operational);
     }
     Vector<Scalar, J> command = Vector<Scalar, J>::Zero();
-    if (operational()) step(command, dt_s);
+    if (operational()) {
+      controller_.step(input_, dt_s, last_result_);
+      if (last_result_.status == StepStatus::invalid_input) {
+        latch(LoopState::fault, FaultReason::scheme_invalid);
+      } else if (last_result_.status == StepStatus::unsafe) {
+        latch(LoopState::safe_stop, FaultReason::step_unsafe);
+      } else {
+        command = last_result_.qd_radps;
+      }
+    }
     if constexpr (kFromBus) {
       if (cell_verdict_ == CellVerdict::reduced_speed) {
-        saturate_uniformly(command, Vector<Scalar, J>(cell->reduced_speed_fraction() * controller_.model().joint_velocity_max_radps));
+        saturate_uniformly(
+            command, Vector<Scalar, J>(cell->reduced_speed_fraction() * controller_.model().joint_velocity_max_radps));
       }
     }
     if (!operational()) command.setZero();
     link_.send_command(sender_, command, status_.state, cycles_);
     last_command_ = command;
-    publisher_.publish(sender_, status_, before, {static_cast<std::uint8_t>(last_result_.status), rejects_, timing_.overruns()}, config_);
-    link_.publish(sender_, status_.state == LoopState::waiting_for_drives, status_.state != before, config_);
+    publish(before);
     if (timing_.compute_finished(clock_.now_us() - start) && operational()) {
       latch(LoopState::safe_stop, FaultReason::overrun);  // this cycle's command is out; the next is zero
     }
@@ -168,13 +186,6 @@ class ControlLoop {
 
   bool operational() const { return status_.state == LoopState::operational; }
 
-  void step(Vector<Scalar, J>& command, Scalar dt_s) {
-    controller_.step(input_, dt_s, last_result_);
-    if (last_result_.status == StepStatus::invalid_input) latch(LoopState::fault, FaultReason::scheme_invalid);
-    else if (last_result_.status == StepStatus::unsafe) latch(LoopState::safe_stop, FaultReason::step_unsafe);
-    else command = last_result_.qd_radps;
-  }
-
   // The bus's inputs this cycle: on entering OPERATIONAL the reference starts at rest where the tool is;
   // then r_d, r_d_dot from the setpoints, each tracked obstacle where its track predicts it, the verdict.
   void apply_cell_inputs(Cell& cell, bool entered) {
@@ -183,8 +194,10 @@ class ControlLoop {
     if (entered) {
       ChainPose<Scalar, J, Model::kFeatures> pose;
       forward_kinematics(controller_.model(), input_.theta_rad, pose);
-      if constexpr (TaskDim == kPoseTask) cell.start(pose.end_effector_m(), quaternion_of(pose.end_effector_rotation()), now_us);
-      else cell.start(pose.end_effector_m(), now_us);
+      if constexpr (TaskDim == kPoseTask)
+        cell.start(pose.end_effector_m(), quaternion_of(pose.end_effector_rotation()), now_us);
+      else
+        cell.start(pose.end_effector_m(), now_us);
     }
     const TaskPoint<Scalar> r = cell.reference(now_us);
     input_.desired_position_m = r.position_m;
@@ -200,6 +213,14 @@ class ControlLoop {
     cell_verdict_ = cell.verdict(now_us);
     if (cell_verdict_ == CellVerdict::setpoint_stale) latch(LoopState::safe_stop, FaultReason::setpoint_stale);
     if (cell_verdict_ == CellVerdict::obstacle_stale) latch(LoopState::safe_stop, FaultReason::obstacle_stale);
+  }
+
+  // After the command: the loop's own frames, then the drive link's (out of line: its arguments are not on the
+  // cycle's stack underneath the step).
+  NTOA_NOINLINE void publish(LoopState before) {
+    publisher_.publish(sender_, status_, before,
+                       {static_cast<std::uint8_t>(last_result_.status), rejects_, timing_.overruns()}, config_);
+    link_.publish(sender_, status_.state == LoopState::waiting_for_drives, status_.state != before, config_);
   }
 
   NTOA_NOINLINE void latch(LoopState s, FaultReason reason, int joint = 0) {
@@ -230,7 +251,8 @@ class ControlLoop {
 
   void update_state_machine() {
     const bool running = status_.state == LoopState::operational || status_.state == LoopState::waiting_for_drives;
-    if (sender_.port().bus_state() == hal::BusState::bus_off && running) return latch(LoopState::fault, FaultReason::bus_off);
+    if (sender_.port().bus_state() == hal::BusState::bus_off && running)
+      return latch(LoopState::fault, FaultReason::bus_off);
     if (status_.state == LoopState::waiting_for_drives && link_.receiver().all_fresh()) {
       controller_.reset();
       status_.state = LoopState::operational;
@@ -241,40 +263,28 @@ class ControlLoop {
     }
   }
 
-  // The loop configuration's first field out of range, a period the bus or the damper cannot take, or none.
-  static LoopConfigField refused_field_of(const SchemeParams<Scalar>& params, const LoopConfig& config) {
-    const LoopConfigField f = config.first_invalid_field();
-    if (f != LoopConfigField::none) return f;
-    if (config.timing.period_us < kMinPeriodUs) return LoopConfigField::period_us_bus_load;
-    // The damper mode's h k above 1 at the configured period (clearance_margin.hpp's premise).
-    if (Controller::kHasClearanceConstraint && params.uses_damper() && params.damper.is_valid() &&
-        damper_gain_per_period(params.damper, seconds_of_us<Scalar>(config.timing.period_us)) > Scalar(1)) {
-      return LoopConfigField::period_us_damper;
-    }
-    return LoopConfigField::none;
-  }
-
   static constexpr int kMaxFramesPerCycle = 64;
 
+  // (ordered so that the narrow members share their words: the loop's static RAM is a target budget)
   FrameSender sender_;  // the port, and the frames it refused
   hal::Clock& clock_;
   hal::Watchdog* watchdog_ = nullptr;
   hal::LogSink* log_ = nullptr;
+  LoopPublisher publisher_{};
   Controller controller_{};
   LoopConfig config_{};
   CycleTiming timing_{};
-  LoopStatus status_{};
-  LoopConfigField refused_field_ = LoopConfigField::none;
-  CellVerdict cell_verdict_ = CellVerdict::go;
   Link link_{};
-  LoopPublisher publisher_{};
   // The step's input (joint positions from the link's prediction), a member so that it is not a temporary on
   // the stack underneath the step.
   typename Controller::Input input_{Vector<Scalar, J>::Zero(), Vector3<Scalar>::Zero(), Vector3<Scalar>::Zero()};
   Vector<Scalar, J> last_command_ = Vector<Scalar, J>::Zero();
   typename Controller::Result last_result_{};
-  RejectCounts rejects_{};
   std::uint64_t cycles_ = 0;
+  RejectCounts rejects_{};
+  LoopStatus status_{};
+  LoopConfigField refused_field_ = LoopConfigField::none;
+  CellVerdict cell_verdict_ = CellVerdict::go;
 };
 
 }  // namespace ntoa::app

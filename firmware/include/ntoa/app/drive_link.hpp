@@ -40,7 +40,8 @@ struct HasDriveLinkLifecycle<
     std::void_t<decltype(std::declval<Link&>().configure(std::declval<const LoopConfig&>(), std::declval<Scalar>())),
                 decltype(std::declval<Link&>().reset(std::declval<const LoopConfig&>())),
                 decltype(std::declval<Link&>().begin_cycle(std::declval<FrameSender&>(), std::uint64_t{})),
-                decltype(std::declval<Link&>().publish(std::declval<FrameSender&>(), true, true, std::declval<const LoopConfig&>())),
+                decltype(std::declval<Link&>().publish(std::declval<FrameSender&>(), true, true,
+                                                       std::declval<const LoopConfig&>())),
                 decltype(std::declval<Link&>().receiver().age()), decltype(Link::kProfileName)>> : std::true_type {};
 }  // namespace detail
 

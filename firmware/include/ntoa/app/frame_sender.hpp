@@ -15,7 +15,8 @@ class FrameSender {
   explicit FrameSender(hal::CanPort& port) : port_(port) {}
 
   void send(std::uint16_t id, const std::uint8_t* payload, std::size_t length, bool fd) {
-    if (port_.send(hal::make_frame(id, payload, length, fd)) != hal::CanStatus::ok && failures_ < UINT32_MAX) ++failures_;
+    if (port_.send(hal::make_frame(id, payload, length, fd)) != hal::CanStatus::ok && failures_ < UINT32_MAX)
+      ++failures_;
   }
   std::uint32_t failures() const { return failures_; }
   hal::CanPort& port() { return port_; }

@@ -34,7 +34,7 @@ class JointStateReceiver {
   void reset(int max_missed_cycles) {
     for (int j = 0; j < J; ++j) {
       checkers_[idx(j)].resync();
-      sample_age_[idx(j)] = max_missed_cycles + 1;
+      sample_age_[idx(j)] = static_cast<std::int16_t>(max_missed_cycles + 1);
     }
   }
   // At the start of phase 2: every held sample one cycle older.
@@ -46,21 +46,23 @@ class JointStateReceiver {
   // Joint j's (0-based) state frame at the loop's cycle count: refused (counted in `rejects`) or, if newer
   // than the sample held, taken.
   template <typename Model>
-  void accept(int j, const hal::CanFrame& f, std::uint64_t cycles, const Model& model, int max_missed_cycles, RejectCounts& rejects) {
+  void accept(int j, const hal::CanFrame& f, std::uint64_t cycles, const Model& model, int max_missed_cycles,
+              RejectCounts& rejects) {
     if (f.length != protocol::kJointStateBytes) return rejects.count(Reject::wrong_length);
     if (const Reject r = check_e2e(j, f); r != Reject::count) return rejects.count(r);
     std::uint8_t payload[protocol::kJointStateBytes];
     for (std::size_t i = 0; i < protocol::kJointStateBytes; ++i) payload[i] = f.data[i];
     const protocol::JointStateWire w = protocol::decode_joint_state(payload);
     const Scalar position = ScalarTraits<Scalar>::from_binary_fraction(w.position_q32, protocol::kPositionFractionBits);
-    if (position < model.joint_min_rad(j) - position_margin_rad_ || position > model.joint_max_rad(j) + position_margin_rad_) {
+    if (position < model.joint_min_rad(j) - position_margin_rad_ ||
+        position > model.joint_max_rad(j) + position_margin_rad_) {
       return rejects.count(Reject::out_of_range);
     }
     const int age_cycles = (static_cast<int>(cycles & 0x0Fu) - static_cast<int>(f.data[1] & 0x0Fu)) & 0x0F;
     if (age_cycles > max_missed_cycles) return rejects.count(Reject::late);  // a sample too old to use (or a replay)
-    if (age_cycles > sample_age_[idx(j)]) return;                           // older than the one held
+    if (age_cycles > sample_age_[idx(j)]) return;                            // older than the one held
     sample_position_(j) = position;
-    sample_age_[idx(j)] = age_cycles;
+    sample_age_[idx(j)] = static_cast<std::int16_t>(age_cycles);
   }
   // Joint-cycles bridged by prediction or stale, counted once per operational cycle.
   void count_stale() {
@@ -84,7 +86,8 @@ class JointStateReceiver {
   // the tolerance) advanced by the velocity commanded since (what an ideal velocity-controlled drive did
   // meanwhile), not held, which would feed the sample's age as delay into the loop.
   // cppcheck-suppress constParameter ; theta_rad is written, through Eigen's operator()
-  void predict(Vector<Scalar, J>& theta_rad, const Vector<Scalar, J>& last_command, Scalar dt_s, int max_missed_cycles) const {
+  void predict(Vector<Scalar, J>& theta_rad, const Vector<Scalar, J>& last_command, Scalar dt_s,
+               int max_missed_cycles) const {
     for (int j = 0; j < J; ++j) {
       theta_rad(j) = sample_position_(j);
       for (int k = 0; k < sample_age_[idx(j)] && k < max_missed_cycles; ++k) theta_rad(j) += dt_s * last_command(j);
@@ -119,16 +122,18 @@ class JointStateReceiver {
   // a call in flash).
   template <std::size_t... Joint>
   static std::array<protocol::E2eChecker, J> make_checkers(std::uint8_t max_delta, std::index_sequence<Joint...>) {
-    constexpr std::uint8_t kRegisters[] = {protocol::e2e_id_register(static_cast<std::uint16_t>(protocol::kJointStateBase + 1 + Joint))...};
+    constexpr std::uint8_t kRegisters[] = {
+        protocol::e2e_id_register(static_cast<std::uint16_t>(protocol::kJointStateBase + 1 + Joint))...};
     return {{protocol::E2eChecker::from_id_register(kRegisters[Joint], max_delta)...}};
   }
 
+  // (widest first, the ages in 16 bits: no padding in the loop's RAM)
+  Vector<Scalar, J> sample_position_ = Vector<Scalar, J>::Zero();  // each joint's newest sample
+  Scalar position_margin_rad_{};  // positions accepted within [min - margin, max + margin]
+  std::uint32_t stale_joint_cycles_ = 0;
+  std::array<std::int16_t, J> sample_age_{};  // cycles since that sample, at most kAgeCap
   std::array<protocol::E2eChecker, J> checkers_ =
       make_checkers(static_cast<std::uint8_t>(LoopConfig{}.max_missed_cycles + 1), std::make_index_sequence<J>{});
-  std::array<int, J> sample_age_{};                                // cycles since each joint's newest sample
-  Vector<Scalar, J> sample_position_ = Vector<Scalar, J>::Zero();  // that sample
-  Scalar position_margin_rad_{};                                   // positions accepted within [min - margin, max + margin]
-  std::uint32_t stale_joint_cycles_ = 0;
 };
 
 }  // namespace ntoa::app

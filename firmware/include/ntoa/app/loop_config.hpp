@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "ntoa/app/cycle_timing.hpp"
+#include "ntoa/control/scheme_params.hpp"
 #include "ntoa/enum_names.hpp"
 #include "ntoa/protocol/messages.hpp"
 
@@ -21,8 +22,18 @@ constexpr int kMaxMissedCyclesLimit = 6;
 
 // The LoopConfig field configure() refused (ConfigStatus::invalid_loop_config), or none.
 enum class LoopConfigField : std::uint8_t {
-  none, period_us, budget_us, max_consecutive_overruns, max_missed_cycles, position_margin_rad, controller_state_every,
-  heartbeat_every, nmt_start_every, period_us_bus_load, period_us_damper, count
+  none,
+  period_us,
+  budget_us,
+  max_consecutive_overruns,
+  max_missed_cycles,
+  position_margin_rad,
+  controller_state_every,
+  heartbeat_every,
+  nmt_start_every,
+  period_us_bus_load,
+  period_us_damper,
+  count
 };
 inline constexpr EnumNames<LoopConfigField> kLoopConfigFieldNames{
     {"none", "timing.period_us", "timing.budget_us", "timing.max_consecutive_overruns", "max_missed_cycles",
@@ -41,16 +52,18 @@ constexpr bool within_zero_to_pi(double v) {
   return bits == kNegativeZero || bits <= __builtin_bit_cast(std::uint64_t, 3.14159265358979323846);
 }
 
-struct LoopConfig {  // (members widest first: no padding)
-  double position_margin_rad = 0.1;    // accepted beyond the joint limits before a frame counts as out of range
-  TimingConfig timing{};               // period, compute budget, overrun threshold
+struct LoopConfig {                  // (members widest first: no padding)
+  double position_margin_rad = 0.1;  // accepted beyond the joint limits before a frame counts as out of range
+  TimingConfig timing{};             // period, compute budget, overrun threshold
   // Publishing periods, no shorter than the message table budgets (protocol/messages.hpp: the bus load).
-  int controller_state_every = protocol::kControllerStateEveryCycles;  // cycles between CONTROLLER_STATE frames (also on each change)
-  int heartbeat_every = protocol::kHeartbeatEveryCycles;               // cycles between heartbeats
-  int nmt_start_every = protocol::kNmtStartEveryCycles;                // while waiting for drives: cycles between NMT "start all nodes"
-  int max_missed_cycles = 1;  // a joint's newest sample may be this many cycles old (bridged by prediction);
-                              // 0 .. kMaxMissedCyclesLimit, and the E2E checkers accept max_missed_cycles
-                              // lost frames in a row: one setting for both
+  int controller_state_every =
+      protocol::kControllerStateEveryCycles;  // cycles between CONTROLLER_STATE frames (also on each change)
+  int heartbeat_every = protocol::kHeartbeatEveryCycles;  // cycles between heartbeats
+  int nmt_start_every =
+      protocol::kNmtStartEveryCycles;  // while waiting for drives: cycles between NMT "start all nodes"
+  int max_missed_cycles = 1;           // a joint's newest sample may be this many cycles old (bridged by prediction);
+                                       // 0 .. kMaxMissedCyclesLimit, and the E2E checkers accept max_missed_cycles
+                                       // lost frames in a row: one setting for both
 
   // The first field out of its range, or none: a period and a budget > 0 (a budget beyond the period never
   // trips: a configuration that measures), at least one overrun before a trip, the sample age within its
@@ -67,5 +80,21 @@ struct LoopConfig {  // (members widest first: no padding)
     return LoopConfigField::none;
   }
 };
+
+// The field a loop of this configuration refuses: the first out of range, a period shorter than the bus
+// allows (min_period_us), a period at which the damper mode's h xi / (d_i' - d_s) passes 1 (clearance_margin.hpp's
+// premise; only for a controller that compiles the damper in), or none.
+template <bool HasDamper, typename Scalar>
+LoopConfigField loop_refusal(const SchemeParams<Scalar>& params, const LoopConfig& config,
+                             std::uint32_t min_period_us) {
+  const LoopConfigField f = config.first_invalid_field();
+  if (f != LoopConfigField::none) return f;
+  if (config.timing.period_us < min_period_us) return LoopConfigField::period_us_bus_load;
+  if (HasDamper && params.uses_damper() && params.damper.is_valid() &&
+      damper_gain_per_period(params.damper, seconds_of_us<Scalar>(config.timing.period_us)) > Scalar(1)) {
+    return LoopConfigField::period_us_damper;
+  }
+  return LoopConfigField::none;
+}
 
 }  // namespace ntoa::app

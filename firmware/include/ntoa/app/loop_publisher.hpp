@@ -34,14 +34,15 @@ class LoopPublisher {
   }
 
   // After the command: CONTROLLER_STATE when due or changed, then the heartbeat when due.
-  NTOA_NOINLINE void publish(FrameSender& out, const LoopStatus& status, LoopState before, const PublishedCounts& counts,
-                             const LoopConfig& config) {
+  void publish(FrameSender& out, const LoopStatus& status, LoopState before, const PublishedCounts& counts,
+               const LoopConfig& config) {
     if (state_.due(config.controller_state_every) || status.state != before) send_state(out, status, counts);
     if (heartbeat_.due(config.heartbeat_every)) {
       const bool waiting = status.state == LoopState::init || status.state == LoopState::waiting_for_drives;
       const auto nmt = waiting ? protocol::NmtState::pre_operational : protocol::NmtState::operational;
       const std::uint8_t payload[protocol::kHeartbeatBytes] = {static_cast<std::uint8_t>(nmt)};
-      out.send(static_cast<std::uint16_t>(protocol::kHeartbeatBase + protocol::kControllerNode), payload, sizeof payload, false);
+      out.send(static_cast<std::uint16_t>(protocol::kHeartbeatBase + protocol::kControllerNode), payload,
+               sizeof payload, false);
     }
   }
 
@@ -52,7 +53,8 @@ class LoopPublisher {
     if (status.fault == FaultReason::bus_off) code = protocol::kEmcyCommunication;
     std::uint8_t payload[protocol::kEmergencyBytes];
     protocol::encode_emergency(code, static_cast<std::uint8_t>(status.fault), status.fault_joint, payload);
-    out.send(static_cast<std::uint16_t>(protocol::kEmergencyBase + protocol::kControllerNode), payload, sizeof payload, true);
+    out.send(static_cast<std::uint16_t>(protocol::kEmergencyBase + protocol::kControllerNode), payload, sizeof payload,
+             true);
   }
 
   // "ntoa: operational -> safe_stop (joint_stale, joint 4)", built without printf (small on targets).
@@ -71,7 +73,8 @@ class LoopPublisher {
       put(" (");
       put(to_string(status.fault));
       if (status.fault_joint > 0) {
-        const char joint[] = {',', ' ', 'j', 'o', 'i', 'n', 't', ' ', static_cast<char>('0' + status.fault_joint), '\0'};
+        const char joint[] = {',', ' ', 'j', 'o', 'i', 'n', 't', ' ', static_cast<char>('0' + status.fault_joint),
+                              '\0'};
         put(joint);
       }
       put(")");

@@ -13,21 +13,39 @@
 namespace ntoa::app {
 
 enum class LoopState : std::uint8_t { init, waiting_for_drives, operational, safe_stop, fault, count };
-inline constexpr EnumNames<LoopState> kLoopStateNames{{"init", "waiting_for_drives", "operational", "safe_stop", "fault"}};
+inline constexpr EnumNames<LoopState> kLoopStateNames{
+    {"init", "waiting_for_drives", "operational", "safe_stop", "fault"}};
 static_assert(names_complete(kLoopStateNames), "every LoopState has a name");
 constexpr const char* to_string(LoopState s) { return enum_name(s, kLoopStateNames); }
 
 // step_unsafe: the controller's verdict was StepStatus::unsafe (contact, or a fixed-point value clamped).
 // setpoint_stale / obstacle_stale: the cell's inputs (cell_inputs.hpp) too old to move on.
 enum class FaultReason : std::uint8_t {
-  none, joint_stale, scheme_invalid, overrun, bus_off, step_unsafe, setpoint_stale, obstacle_stale, count
+  none,
+  joint_stale,
+  scheme_invalid,
+  overrun,
+  bus_off,
+  step_unsafe,
+  setpoint_stale,
+  obstacle_stale,
+  count
 };
 inline constexpr EnumNames<FaultReason> kFaultReasonNames{
     {"none", "joint_stale", "scheme_invalid", "overrun", "bus_off", "step_unsafe", "setpoint_stale", "obstacle_stale"}};
 static_assert(names_complete(kFaultReasonNames), "every FaultReason has a name");
 constexpr const char* to_string(FaultReason r) { return enum_name(r, kFaultReasonNames); }
 
-enum class Reject : std::uint8_t { wrong_crc, repeated, wrong_sequence, wrong_length, out_of_range, unknown_id, late, count };
+enum class Reject : std::uint8_t {
+  wrong_crc,
+  repeated,
+  wrong_sequence,
+  wrong_length,
+  out_of_range,
+  unknown_id,
+  late,
+  count
+};
 inline constexpr EnumNames<Reject> kRejectNames{
     {"wrong_crc", "repeated", "wrong_sequence", "wrong_length", "out_of_range", "unknown_id", "late"}};
 static_assert(names_complete(kRejectNames), "every Reject has a name");

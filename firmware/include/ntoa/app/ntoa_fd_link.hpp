@@ -46,7 +46,8 @@ class NtoaFdLink {
   // A received frame: true when it is the drives' (a joint state, taken or refused into `rejects`, or an id
   // of this profile's that the loop does not read), false for the loop to judge.
   template <typename Model>
-  bool take(const hal::CanFrame& f, std::uint64_t cycles, const Model& model, const LoopConfig& config, RejectCounts& rejects) {
+  bool take(const hal::CanFrame& f, std::uint64_t cycles, const Model& model, const LoopConfig& config,
+            RejectCounts& rejects) {
     const int j = static_cast<int>(f.id) - protocol::kJointStateBase - 1;
     if (j >= 0 && j < J) {
       receiver_.accept(j, f, cycles, model, config.max_missed_cycles, rejects);
@@ -58,10 +59,12 @@ class NtoaFdLink {
   // The velocity command of this cycle; its alive counter is the low byte of this cycle's SYNC (one command per
   // cycle, so it still advances by one): a drive can tell a command that answers its latest SYNC from a late
   // one (docs/protocol.md).
-  NTOA_NOINLINE void send_command(FrameSender& out, const Vector<Scalar, J>& qd_radps, LoopState state, std::uint64_t cycles) {
+  NTOA_NOINLINE void send_command(FrameSender& out, const Vector<Scalar, J>& qd_radps, LoopState state,
+                                  std::uint64_t cycles) {
     protocol::JointCommandWireOf<J> w{};
     for (int j = 0; j < J; ++j) {
-      w.velocity_q28[j] = static_cast<std::int32_t>(ScalarTraits<Scalar>::to_binary_fraction(qd_radps(j), protocol::kCommandFractionBits));
+      w.velocity_q28[j] = static_cast<std::int32_t>(
+          ScalarTraits<Scalar>::to_binary_fraction(qd_radps(j), protocol::kCommandFractionBits));
     }
     w.controller_state = static_cast<std::uint8_t>(state);
     std::uint8_t payload[protocol::joint_command_bytes(J)];
@@ -87,7 +90,8 @@ class NtoaFdLink {
   static bool is_known_id(std::uint32_t id) {
     const bool heartbeat = id > protocol::kHeartbeatBase && id <= protocol::kHeartbeatBase + protocol::kControllerNode;
     const bool emergency = id > protocol::kEmergencyBase && id <= protocol::kEmergencyBase + protocol::kControllerNode;
-    return heartbeat || emergency || id == protocol::kSyncId || id == protocol::kNmtId || id == protocol::kJointCommandId;
+    return heartbeat || emergency || id == protocol::kSyncId || id == protocol::kNmtId ||
+           id == protocol::kJointCommandId;
   }
 
   Receiver receiver_{};

@@ -33,7 +33,7 @@
 namespace ntoa {
 
 struct ClearanceOutcome {
-  int damper_rows = 0;         // distance branches inside the influence distance that got a row
+  int damper_rows = 0;          // distance branches inside the influence distance that got a row
   int dropped_damper_rows = 0;  // branches inside it beyond the rows there are (the farthest ones)
   int active_damper_rows = 0;   // of the rows, those the command holds with equality (the damper acts)
   bool infeasible = false;      // no command keeps every row: the least-violating one was commanded
@@ -67,9 +67,10 @@ class ClearanceSolver {
   template <typename Model, unsigned PoseFeatures, int MaxObstacles, int TaskDim, int SvdSweeps>
   ClearanceOutcome solve(const Model& model, const ChainPose<Scalar, Joints, PoseFeatures>& pose,
                          const ObstacleSet<Scalar, MaxObstacles>& obstacles,
-                         const CriticalPointSet<Scalar, Model::kLinks, MaxObstacles>& critical, const DamperParams<Scalar>& params,
-                         const JacobiSvd<Scalar, TaskDim, Joints, SvdSweeps>& svd, const Vector<Scalar, Joints>& tracking_radps,
-                         const Vector<Scalar, Joints>& lower_radps, const Vector<Scalar, Joints>& upper_radps, Vector<Scalar, Joints>& qd) {
+                         const CriticalPointSet<Scalar, Model::kLinks, MaxObstacles>& critical,
+                         const DamperParams<Scalar>& params, const JacobiSvd<Scalar, TaskDim, Joints, SvdSweeps>& svd,
+                         const Vector<Scalar, Joints>& tracking_radps, const Vector<Scalar, Joints>& lower_radps,
+                         const Vector<Scalar, Joints>& upper_radps, Vector<Scalar, Joints>& qd) {
     ClearanceOutcome out;
     violation_ = Scalar(0);
     factor_.setZero();
@@ -141,7 +142,8 @@ class ClearanceSolver {
   }
 
   // Within [lower, upper] (which contain 0: a non-finite result becomes the stop).
-  static void clamp(const Vector<Scalar, Joints>& lower, const Vector<Scalar, Joints>& upper, Vector<Scalar, Joints>& qd) {
+  static void clamp(const Vector<Scalar, Joints>& lower, const Vector<Scalar, Joints>& upper,
+                    Vector<Scalar, Joints>& qd) {
     if (!all_finite(qd)) qd.setZero();
     qd = qd.cwiseMax(lower).cwiseMin(upper);
   }

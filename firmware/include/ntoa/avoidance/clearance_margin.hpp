@@ -29,7 +29,8 @@ double arm_reach_m(const Model& model) {
   double reach = 0, radius = 0;
   for (const auto& j : model.dh) reach += std::hypot(to_double(j.a_m), to_double(j.d_m));
   reach += std::sqrt(to_double(model.tool.position_m.squaredNorm()));
-  for (int l = 0; l < model.link_count(); ++l) radius = std::max(radius, to_double(model.links[static_cast<std::size_t>(l)].radius_m));
+  for (int l = 0; l < model.link_count(); ++l)
+    radius = std::max(radius, to_double(model.links[static_cast<std::size_t>(l)].radius_m));
   return reach + radius;
 }
 
@@ -58,7 +59,8 @@ struct ClearanceMargin {
 // `speed_sum_radps` (joint_speed_sum_limit_radps, or a run's largest), an unmodelled distance rate of at
 // most `noise_rate_mps` and obstacles moving at constant velocities of at most `obstacle_speed_mps`.
 inline ClearanceMargin clearance_margin(const DamperParams<double>& p, double period_s, double turning_radius_m,
-                                        double speed_sum_radps, double noise_rate_mps = 0, double obstacle_speed_mps = 0) {
+                                        double speed_sum_radps, double noise_rate_mps = 0,
+                                        double obstacle_speed_mps = 0) {
   ClearanceMargin m;
   const double k = p.gain_xi / (p.influence_m - p.safe_m);
   m.curvature_mps2 = speed_sum_radps * (turning_radius_m * speed_sum_radps + 2 * obstacle_speed_mps);

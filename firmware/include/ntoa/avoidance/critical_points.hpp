@@ -26,21 +26,26 @@ struct CriticalPoint {
 
 template <typename Scalar, int Links, int MaxObstacles>
 struct CriticalPointSet {
-  std::array<CriticalPoint<Scalar>, static_cast<std::size_t>(Links * MaxObstacles)> points{};
+  std::array<CriticalPoint<Scalar>, static_cast<std::size_t>(Links* MaxObstacles)> points{};
   int count = 0;
   // Smallest d_ij and its index (-1: no obstacle). Without an obstacle min_distance_m is +infinity, or in
   // fixed point the largest value (Q31.32 has no infinity; nothing computes with it, it is only reported).
   int nearest = -1;
 
-  Scalar min_distance_m() const { return nearest < 0 ? no_obstacle_distance() : points[static_cast<std::size_t>(nearest)].distance_m; }
+  Scalar min_distance_m() const {
+    return nearest < 0 ? no_obstacle_distance() : points[static_cast<std::size_t>(nearest)].distance_m;
+  }
   static Scalar no_obstacle_distance() {
-    if constexpr (ScalarTraits<Scalar>::kHasExponent) return std::numeric_limits<Scalar>::infinity();
-    else return Scalar::max();
+    if constexpr (ScalarTraits<Scalar>::kHasExponent)
+      return std::numeric_limits<Scalar>::infinity();
+    else
+      return Scalar::max();
   }
 };
 
 template <typename Scalar, int Joints, unsigned PoseFeatures>
-Segment<Scalar> link_segment_in_world(const ChainPose<Scalar, Joints, PoseFeatures>& pose, const LinkSegment<Scalar>& link) {
+Segment<Scalar> link_segment_in_world(const ChainPose<Scalar, Joints, PoseFeatures>& pose,
+                                      const LinkSegment<Scalar>& link) {
   return {pose.to_world(link.body, link.from_local_m), pose.to_world(link.end_body(), link.to_local_m)};
 }
 
@@ -49,8 +54,9 @@ Segment<Scalar> link_segment_in_world(const ChainPose<Scalar, Joints, PoseFeatur
 // along the link (the distance's rate at the nearest point, whose own motion along the link does not change it).
 template <typename Scalar, int Joints, int Links, unsigned Features, unsigned PoseFeatures>
 void add_critical_point_jacobian_transpose_times(const RobotModel<Scalar, Joints, Links, Features>& model,
-                                                 const ChainPose<Scalar, Joints, PoseFeatures>& pose, const CriticalPoint<Scalar>& cp,
-                                                 const Vector3<Scalar>& v, Vector<Scalar, Joints>& out) {
+                                                 const ChainPose<Scalar, Joints, PoseFeatures>& pose,
+                                                 const CriticalPoint<Scalar>& cp, const Vector3<Scalar>& v,
+                                                 Vector<Scalar, Joints>& out) {
   const LinkSegment<Scalar>& link = model.links[static_cast<std::size_t>(cp.link)];
   if (!robot_feature::has(Features, robot_feature::kTwoBodyLinks) || !link.spans_two_bodies()) {
     add_point_jacobian_transpose_times(pose, cp.body, cp.on_link_m, v, out);
@@ -69,7 +75,8 @@ void add_critical_point_jacobian_transpose_times(const RobotModel<Scalar, Joints
 template <typename Scalar, int Joints, int Links, unsigned Features, unsigned PoseFeatures>
 Vector<Scalar, Joints> critical_point_jacobian_transpose_times(const RobotModel<Scalar, Joints, Links, Features>& model,
                                                                const ChainPose<Scalar, Joints, PoseFeatures>& pose,
-                                                               const CriticalPoint<Scalar>& cp, const Vector3<Scalar>& v) {
+                                                               const CriticalPoint<Scalar>& cp,
+                                                               const Vector3<Scalar>& v) {
   Vector<Scalar, Joints> out = Vector<Scalar, Joints>::Zero();
   add_critical_point_jacobian_transpose_times(model, pose, cp, v, out);
   return out;

@@ -64,7 +64,8 @@ class DistanceBranches {
  private:
   static bool same_pair(const CriticalPoint<Scalar>& a, const CriticalPoint<Scalar>& b) {
     const Scalar tolerance = lit<Scalar>(1e-5);
-    return a.link == b.link && a.obstacle == b.obstacle && (a.on_link_m - b.on_link_m).cwiseAbs().maxCoeff() < tolerance &&
+    return a.link == b.link && a.obstacle == b.obstacle &&
+           (a.on_link_m - b.on_link_m).cwiseAbs().maxCoeff() < tolerance &&
            (a.on_obstacle_m - b.on_obstacle_m).cwiseAbs().maxCoeff() < tolerance;
   }
 
@@ -79,8 +80,9 @@ namespace detail {
 // obstacle's centre line. The squared distance (the nearest-point search's own) is tested first, and the
 // list for the same pair: only a new pair inside pays for its square root.
 template <typename Scalar, int Capacity>
-void offer_branch(const CriticalPoint<Scalar>& cp, const Vector3<Scalar>& on_link_m, const Vector3<Scalar>& on_obstacle_m,
-                  Scalar axis_sq, Scalar radii_m, Scalar influence_m, DistanceBranches<Scalar, Capacity>& out) {
+void offer_branch(const CriticalPoint<Scalar>& cp, const Vector3<Scalar>& on_link_m,
+                  const Vector3<Scalar>& on_obstacle_m, Scalar axis_sq, Scalar radii_m, Scalar influence_m,
+                  DistanceBranches<Scalar, Capacity>& out) {
   const Scalar reach = influence_m + radii_m;
   if (!(axis_sq < reach * reach) || !(axis_sq > Scalar(0))) return;
   CriticalPoint<Scalar> branch = cp;
@@ -94,8 +96,9 @@ void offer_branch(const CriticalPoint<Scalar>& cp, const Vector3<Scalar>& on_lin
 
 // The five branches of the link's distance to one edge (the file's comment).
 template <typename Scalar, int Capacity>
-void offer_edge_branches(const CriticalPoint<Scalar>& cp, const Segment<Scalar>& link, const SegmentRay<Scalar>& link_ray,
-                         const Segment<Scalar>& edge, const SegmentRay<Scalar>& edge_ray, Scalar radii_m, Scalar influence_m,
+void offer_edge_branches(const CriticalPoint<Scalar>& cp, const Segment<Scalar>& link,
+                         const SegmentRay<Scalar>& link_ray, const Segment<Scalar>& edge,
+                         const SegmentRay<Scalar>& edge_ray, Scalar radii_m, Scalar influence_m,
                          DistanceBranches<Scalar, Capacity>& out) {
   const NearestPair<Scalar> between = nearest_between(link_ray, edge_ray);
   const Scalar reach = influence_m + radii_m;
@@ -115,10 +118,13 @@ void offer_edge_branches(const CriticalPoint<Scalar>& cp, const Segment<Scalar>&
 // The branches of every critical point inside the influence distance (find_critical_points' output): a
 // point-like obstacle's distance is one branch (the critical point itself); an edge's five are offered for
 // each edge whose box lies within reach of the link's.
-template <typename Scalar, int Joints, int Links, unsigned Features, unsigned PoseFeatures, int MaxObstacles, int Capacity>
-void collect_distance_branches(const RobotModel<Scalar, Joints, Links, Features>& model, const ChainPose<Scalar, Joints, PoseFeatures>& pose,
-                               const ObstacleSet<Scalar, MaxObstacles>& obstacles, const CriticalPointSet<Scalar, Links, MaxObstacles>& critical,
-                               Scalar influence_m, DistanceBranches<Scalar, Capacity>& out) {
+template <typename Scalar, int Joints, int Links, unsigned Features, unsigned PoseFeatures, int MaxObstacles,
+          int Capacity>
+void collect_distance_branches(const RobotModel<Scalar, Joints, Links, Features>& model,
+                               const ChainPose<Scalar, Joints, PoseFeatures>& pose,
+                               const ObstacleSet<Scalar, MaxObstacles>& obstacles,
+                               const CriticalPointSet<Scalar, Links, MaxObstacles>& critical, Scalar influence_m,
+                               DistanceBranches<Scalar, Capacity>& out) {
   out.clear();
   for (int k = 0; k < critical.count; ++k) {
     const CriticalPoint<Scalar>& cp = critical.points[static_cast<std::size_t>(k)];
@@ -136,7 +142,8 @@ void collect_distance_branches(const RobotModel<Scalar, Joints, Links, Features>
     for (int e = 0; e < obstacle.edge_count; ++e) {
       const SegmentRay<Scalar>& edge_ray = obstacles.rays(cp.obstacle)[static_cast<std::size_t>(e)];
       if (!(box_gap_sq(link_ray, edge_ray) < reach * reach)) continue;
-      detail::offer_edge_branches(cp, segment, link_ray, obstacle.edges[static_cast<std::size_t>(e)], edge_ray, radii, influence_m, out);
+      detail::offer_edge_branches(cp, segment, link_ray, obstacle.edges[static_cast<std::size_t>(e)], edge_ray, radii,
+                                  influence_m, out);
     }
   }
 }

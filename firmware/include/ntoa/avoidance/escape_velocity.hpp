@@ -20,7 +20,10 @@ struct EscapeProfile {
 
   // The paper's section 4: d1 = 0.20 m, d2 = 0.05 m, v0 = 2 m/s.
   static EscapeProfile paper() {
-    return EscapeProfile{}.with_outer_m(lit<Scalar>(0.20)).with_inner_m(lit<Scalar>(0.05)).with_max_speed_mps(Scalar(2));
+    return EscapeProfile{}
+        .with_outer_m(lit<Scalar>(0.20))
+        .with_inner_m(lit<Scalar>(0.05))
+        .with_max_speed_mps(Scalar(2));
   }
   // Named fields for a profile of one's own: EscapeProfile<double>{}.with_outer_m(0.3).with_inner_m(0.1)...
   EscapeProfile with_outer_m(Scalar d1) const { return {d1, inner_m, max_speed_mps}; }
@@ -48,8 +51,9 @@ Scalar escape_speed(const EscapeProfile<Scalar>& p, Scalar distance_m) {
 template <typename Scalar, int Joints>
 struct EscapeVelocity {
   Vector<Scalar, Joints> qd_radps = Vector<Scalar, Joints>::Zero();  // qd_C
-  int active = 0;        // critical points inside d1 that contributed
-  bool contact = false;  // some centre-line distance is numerically zero: no direction exists, that pair contributes nothing
+  int active = 0;                                                    // critical points inside d1 that contributed
+  bool contact =
+      false;  // some centre-line distance is numerically zero: no direction exists, that pair contributes nothing
 };
 
 namespace detail {

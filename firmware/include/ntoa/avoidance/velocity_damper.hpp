@@ -17,9 +17,9 @@ namespace ntoa {
 
 template <typename Scalar>
 struct DamperParams {
-  Scalar gain_xi;       // xi > 0, m/s: the approach speed the damper allows at the influence distance
-  Scalar influence_m;   // d_i': no constraint beyond it
-  Scalar safe_m;        // d_s: the distance the constraint keeps, 0 <= d_s < d_i'
+  Scalar gain_xi;      // xi > 0, m/s: the approach speed the damper allows at the influence distance
+  Scalar influence_m;  // d_i': no constraint beyond it
+  Scalar safe_m;       // d_s: the distance the constraint keeps, 0 <= d_s < d_i'
 
   bool is_valid() const {
     return math::is_finite(gain_xi) && math::is_finite(influence_m) && math::is_finite(safe_m) && gain_xi > Scalar(0) &&
@@ -57,8 +57,9 @@ Scalar damper_gain_per_period(const DamperParams<Scalar>& p, Scalar period_s) {
 // columns, b = law.bound(d) + n^T v_obstacle (an obstacle coming closer asks the point to move away at
 // least as fast).
 template <typename Scalar, int Joints, int Links, unsigned Features, unsigned PoseFeatures, int M, int Cols>
-void set_damper_row(const RobotModel<Scalar, Joints, Links, Features>& model, const ChainPose<Scalar, Joints, PoseFeatures>& pose,
-                    const CriticalPoint<Scalar>& cp, const DamperLaw<Scalar>& law, const Vector3<Scalar>* obstacle_velocity_mps,
+void set_damper_row(const RobotModel<Scalar, Joints, Links, Features>& model,
+                    const ChainPose<Scalar, Joints, PoseFeatures>& pose, const CriticalPoint<Scalar>& cp,
+                    const DamperLaw<Scalar>& law, const Vector3<Scalar>* obstacle_velocity_mps,
                     Matrix<Scalar, M, Cols>& c, Vector<Scalar, M>& b, int row) {
   static_assert(Cols >= Joints, "a column per joint");
   const Vector3<Scalar> n = (Scalar(1) / cp.axis_distance_m) * (cp.on_link_m - cp.on_obstacle_m);  // one quotient
@@ -82,8 +83,8 @@ const Vector3<Scalar>* velocity_if_moving(const ObstacleSet<Scalar, Capacity>& o
 // products take the short form). `root_mu` is r; F fills the first Joints rows and columns of f (a
 // solver's own variables, beyond them, are left as they are).
 template <typename Scalar, int Joints, int TaskDim, int V>
-void tracking_factor(const Matrix<Scalar, Joints, TaskDim>& row_basis, const Vector<Scalar, TaskDim>& singular_values, Scalar root_mu,
-                     Matrix<Scalar, V, V>& f) {
+void tracking_factor(const Matrix<Scalar, Joints, TaskDim>& row_basis, const Vector<Scalar, TaskDim>& singular_values,
+                     Scalar root_mu, Matrix<Scalar, V, V>& f) {
   static_assert(V >= Joints, "a variable per joint");
   const Scalar mu = root_mu * root_mu;
   Matrix<Scalar, Joints, TaskDim> shrunk;  // V_r diag(1 - r / sqrt(s_k^2 + mu))

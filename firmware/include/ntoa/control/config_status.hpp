@@ -13,7 +13,13 @@ namespace ntoa {
 // invalid_loop_config: ControlLoop::configure refused its LoopConfig (refused_field() names the field).
 // not_configured: a runtime update (set_obstacles) before configure().
 enum class ConfigStatus : std::uint8_t {
-  ok, invalid_model, invalid_params, invalid_obstacle, invalid_loop_config, not_configured, count
+  ok,
+  invalid_model,
+  invalid_params,
+  invalid_obstacle,
+  invalid_loop_config,
+  not_configured,
+  count
 };
 inline constexpr EnumNames<ConfigStatus> kConfigStatusNames{
     {"ok", "invalid_model", "invalid_params", "invalid_obstacle", "invalid_loop_config", "not_configured"}};

@@ -46,7 +46,8 @@ inline constexpr double kJointLimitGuard_rad = 1e-5;
 
 template <typename Model>
 JointVelocityBounds<typename Model::scalar_type, Model::kJoints> joint_velocity_bounds(
-    const Model& model, const Vector<typename Model::scalar_type, Model::kJoints>& theta_rad, typename Model::scalar_type period_s) {
+    const Model& model, const Vector<typename Model::scalar_type, Model::kJoints>& theta_rad,
+    typename Model::scalar_type period_s) {
   using Scalar = typename Model::scalar_type;
   JointVelocityBounds<Scalar, Model::kJoints> b;
   const Scalar guard = lit<Scalar>(kJointLimitGuard_rad);
@@ -60,7 +61,8 @@ JointVelocityBounds<typename Model::scalar_type, Model::kJoints> joint_velocity_
 
 // The joint furthest beyond its bounds among those not in `fixed` (bit i: joint i), -1 when all are within.
 template <typename Scalar, int Joints>
-int furthest_beyond(const Vector<Scalar, Joints>& qd, const JointVelocityBounds<Scalar, Joints>& b, std::uint32_t fixed = 0) {
+int furthest_beyond(const Vector<Scalar, Joints>& qd, const JointVelocityBounds<Scalar, Joints>& b,
+                    std::uint32_t fixed = 0) {
   static_assert(Joints <= 32, "one bit per joint");
   int worst = -1;
   Scalar worst_excess(0);
@@ -86,9 +88,9 @@ struct JointLimitOutcome {
 // columns of `jacobian` and the entries of `escape_radps` of the held joints are zeroed (J W, W qd_esc), and
 // `svd` ends with the factor of J W.
 template <typename Scalar, int M, int N, int S>
-JointLimitOutcome keep_within_bounds(Matrix<Scalar, M, N>& jacobian, Vector<Scalar, M> v_task, Vector<Scalar, N>& escape_radps,
-                                     const JointVelocityBounds<Scalar, N>& b, Scalar damping, JacobiSvd<Scalar, M, N, S>& svd,
-                                     Vector<Scalar, N>& qd) {
+JointLimitOutcome keep_within_bounds(Matrix<Scalar, M, N>& jacobian, Vector<Scalar, M> v_task,
+                                     Vector<Scalar, N>& escape_radps, const JointVelocityBounds<Scalar, N>& b,
+                                     Scalar damping, JacobiSvd<Scalar, M, N, S>& svd, Vector<Scalar, N>& qd) {
   JointLimitOutcome out;
   std::uint32_t fixed = 0;
   Vector<Scalar, N> held = Vector<Scalar, N>::Zero();  // qd_N: the fixed joints' velocities

@@ -34,7 +34,8 @@ namespace ntoa {
 // Not reentrant: step() uses the controller's own workspace (one controller per control task), and
 // controllers of one fixed-point type must not preempt each other (SaturationWindow). evaluate() is const
 // and pure (bit-identical on repeat); its workspace is the caller's.
-template <typename ModelType, int MaxObstacles, int TaskDim = kPositionTask, unsigned Features = controller_feature::kDefault>
+template <typename ModelType, int MaxObstacles, int TaskDim = kPositionTask,
+          unsigned Features = controller_feature::kDefault>
 class NtoaController {
  public:
   using Model = ModelType;
@@ -210,7 +211,7 @@ class NtoaController {
   Params params_{};
   Obstacles obstacles_{};
   TaskVector error_sum_m_ = TaskVector::Zero();  // sum of e over the steps taken
-  Scalar period_s_{};                                       // dt of those steps
+  Scalar period_s_{};                            // dt of those steps
   std::uint32_t saturated_steps_ = 0;
   bool configured_ = false;
   // step()'s scratch space, a member so the step's stack stays small (docs/performance.md).

@@ -9,8 +9,9 @@
 namespace ntoa {
 
 template <typename ModelType, int MaxObstacles, int TaskDim, unsigned Features>
-void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::compute(const Input& in, const TaskVector& integral_m_s,
-                                                               Workspace& ws, Result& r) const {
+void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::compute(const Input& in,
+                                                                         const TaskVector& integral_m_s, Workspace& ws,
+                                                                         Result& r) const {
   r = Result{};
   if (!configured_ || !reference_is_valid(in) || !all_finite(integral_m_s)) return;  // invalid_input, zero command
   if (!model_.within_joint_limits(in.theta_rad)) r.conditions.set(StepCondition::outside_joint_limits);
@@ -59,7 +60,8 @@ bool NtoaController<ModelType, MaxObstacles, TaskDim, Features>::reference_is_va
   }
   if constexpr (TaskDim == kPoseTask) {
     const auto& o = in.orientation;
-    return o.desired.is_valid() && all_finite(o.desired_angular_velocity_radps) && all_finite(o.realisation_error_radps);
+    return o.desired.is_valid() && all_finite(o.desired_angular_velocity_radps) &&
+           all_finite(o.realisation_error_radps);
   }
   return true;
 }
@@ -67,8 +69,9 @@ bool NtoaController<ModelType, MaxObstacles, TaskDim, Features>::reference_is_va
 // Forward kinematics, e = f(theta) - r_d (and e_o), the SVD of J and the tracking command J^+ v_task into
 // r.qd_radps.
 template <typename ModelType, int MaxObstacles, int TaskDim, unsigned Features>
-void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::track_task(const Input& in, const TaskVector& integral_m_s,
-                                                                  Workspace& ws, Result& r) const {
+void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::track_task(const Input& in,
+                                                                            const TaskVector& integral_m_s,
+                                                                            Workspace& ws, Result& r) const {
   forward_kinematics(model_, in.theta_rad, ws.pose);
   r.error_m = ws.pose.end_effector_m() - in.desired_position_m;
   if constexpr (TaskDim == kPoseTask) {
@@ -83,8 +86,9 @@ void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::track_task(cons
 
 // v_task = r_d_dot - kP e - kI s + delta, with the rotational gains on a pose task's orientation rows.
 template <typename ModelType, int MaxObstacles, int TaskDim, unsigned Features>
-auto NtoaController<ModelType, MaxObstacles, TaskDim, Features>::task_velocity(const Input& in, const TaskVector& integral_m_s,
-                                                                     const Result& r) const -> TaskVector {
+auto NtoaController<ModelType, MaxObstacles, TaskDim, Features>::task_velocity(const Input& in,
+                                                                               const TaskVector& integral_m_s,
+                                                                               const Result& r) const -> TaskVector {
   if constexpr (TaskDim == kPositionTask) {
     return in.desired_velocity_mps - params_.kp * r.error_m - params_.ki * integral_m_s + in.realisation_error_mps;
   } else {
@@ -93,7 +97,8 @@ auto NtoaController<ModelType, MaxObstacles, TaskDim, Features>::task_velocity(c
     v.template head<3>() = in.desired_velocity_mps - params_.kp * r.error_m -
                            params_.ki * Vector3<Scalar>(integral_m_s.template head<3>()) + in.realisation_error_mps;
     v.template tail<3>() = o.desired_angular_velocity_radps - params_.kp_rotation * r.orientation_error_rad -
-                           params_.ki_rotation * Vector3<Scalar>(integral_m_s.template tail<3>()) + o.realisation_error_radps;
+                           params_.ki_rotation * Vector3<Scalar>(integral_m_s.template tail<3>()) +
+                           o.realisation_error_radps;
     return v;
   }
 }
@@ -105,7 +110,8 @@ auto NtoaController<ModelType, MaxObstacles, TaskDim, Features>::task_velocity(c
 // step() (0 before the first and after reset(): then sqrt(2 a d), the continuous-time law), so evaluate()
 // gives the command the next step() of the same period would.
 template <typename ModelType, int MaxObstacles, int TaskDim, unsigned Features>
-void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::keep_joint_limits(const Input& in, const TaskVector& integral_m_s,
+void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::keep_joint_limits(const Input& in,
+                                                                                   const TaskVector& integral_m_s,
                                                                                    Workspace& ws, Result& r) const {
   const JointVelocityBounds<Scalar, kJoints> bounds = joint_velocity_bounds(model_, in.theta_rad, period_s_);
   if (furthest_beyond(r.qd_radps, bounds) < 0) return;
@@ -113,7 +119,8 @@ void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::keep_joint_limi
   // with a joint at a bound, rather than held in the workspace on every step (RAM the M3 does not have).
   Vector<Scalar, kJoints> escape = Vector<Scalar, kJoints>::Zero();
   if constexpr (kHasNullSpace) {
-    if (params_.uses_escape()) escape = params_.kappa * escape_velocity(model_, ws.pose, ws.critical, params_.escape).qd_radps;
+    if (params_.uses_escape())
+      escape = params_.kappa * escape_velocity(model_, ws.pose, ws.critical, params_.escape).qd_radps;
   }
   const JointLimitOutcome o = keep_within_bounds(ws.jacobian, task_velocity(in, integral_m_s, r), escape, bounds,
                                                  params_.damping, ws.svd, r.qd_radps);
@@ -124,13 +131,15 @@ void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::keep_joint_limi
 // The damper mode: r.qd_radps (J^+ v_task) becomes the clearance QP's command, within the joint velocity
 // limits and, with keep_joint_limits, the joint-limit term's braking bounds (joint_limits.hpp).
 template <typename ModelType, int MaxObstacles, int TaskDim, unsigned Features>
-void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::constrain_clearance(const Input& in, Workspace& ws, Result& r) const {
+void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::constrain_clearance(const Input& in, Workspace& ws,
+                                                                                     Result& r) const {
   if constexpr (kHasClearanceConstraint) constrain_clearance_with_solver(in, ws, r);
 }
 
 template <typename ModelType, int MaxObstacles, int TaskDim, unsigned Features>
 template <typename ClearanceWorkspace>
-void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::constrain_clearance_with_solver(const Input& in, ClearanceWorkspace& ws,
+void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::constrain_clearance_with_solver(const Input& in,
+                                                                                                 ClearanceWorkspace& ws,
                                                                                                  Result& r) const {
   Vector<Scalar, kJoints> upper = model_.joint_velocity_max_radps, lower = -model_.joint_velocity_max_radps;
   if (params_.keep_joint_limits) {
@@ -139,8 +148,8 @@ void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::constrain_clear
     lower = lower.cwiseMax(braking.lower_radps);
   }
   const Vector<Scalar, kJoints> tracking = r.qd_radps;
-  const ClearanceOutcome o =
-      ws.clearance.solve(model_, ws.pose, obstacles_, ws.critical, params_.damper, ws.svd, tracking, lower, upper, r.qd_radps);
+  const ClearanceOutcome o = ws.clearance.solve(model_, ws.pose, obstacles_, ws.critical, params_.damper, ws.svd,
+                                                tracking, lower, upper, r.qd_radps);
   r.clearance_rows = o.damper_rows;
   if (o.active_damper_rows > 0) r.conditions.set(StepCondition::clearance_active);
   if (o.infeasible) r.conditions.set(StepCondition::clearance_infeasible);
@@ -151,7 +160,8 @@ void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::constrain_clear
   for (int j = 0; j < kJoints; ++j) {
     const bool upper_held = (o.held_at_upper >> j) & 1u, lower_held = (o.held_at_lower >> j) & 1u;
     if (!upper_held && !lower_held) continue;
-    const bool braking = upper_held ? upper(j) < model_.joint_velocity_max_radps(j) : lower(j) > -model_.joint_velocity_max_radps(j);
+    const bool braking =
+        upper_held ? upper(j) < model_.joint_velocity_max_radps(j) : lower(j) > -model_.joint_velocity_max_radps(j);
     r.conditions.set(braking ? StepCondition::joint_limits_active : StepCondition::velocity_saturated);
   }
 }
@@ -164,7 +174,8 @@ void NtoaController<ModelType, MaxObstacles, TaskDim, Features>::add_escape_term
   find_critical_points(model_, ws.pose, obstacles_, critical);
   r.min_distance_m = critical.min_distance_m();
   r.nearest_link = critical.nearest < 0 ? -1 : critical.points[static_cast<std::size_t>(critical.nearest)].link;
-  if (critical.nearest >= 0 && r.min_distance_m <= contact_distance_m<Scalar>()) r.conditions.set(StepCondition::contact);
+  if (critical.nearest >= 0 && r.min_distance_m <= contact_distance_m<Scalar>())
+    r.conditions.set(StepCondition::contact);
   if (!params_.uses_escape()) return;
 
   if constexpr (kHasNullSpace) {

@@ -14,7 +14,9 @@ namespace ntoa {
 template <typename Scalar>
 class SaturationWindow {
  public:
-  SaturationWindow() : raised_before_(ScalarTraits<Scalar>::saturation_occurred()) { ScalarTraits<Scalar>::clear_saturation(); }
+  SaturationWindow() : raised_before_(ScalarTraits<Scalar>::saturation_occurred()) {
+    ScalarTraits<Scalar>::clear_saturation();
+  }
   ~SaturationWindow() {
     if (raised_before_) ScalarTraits<Scalar>::raise_saturation();
   }

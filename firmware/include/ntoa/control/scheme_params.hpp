@@ -34,8 +34,20 @@ DamperParams<Scalar> default_damper() {
 // The parameter a controller refused (ConfigStatus::invalid_params), or none: a field out of its range, or
 // one that asks for a term the controller type does not compile in.
 enum class ParamsField : std::uint8_t {
-  none, kp, ki, kappa, damping, kp_rotation, ki_rotation, avoidance, damper, escape, kappa_without_null_space,
-  joint_limits_not_compiled, damper_not_compiled, count
+  none,
+  kp,
+  ki,
+  kappa,
+  damping,
+  kp_rotation,
+  ki_rotation,
+  avoidance,
+  damper,
+  escape,
+  kappa_without_null_space,
+  joint_limits_not_compiled,
+  damper_not_compiled,
+  count
 };
 inline constexpr EnumNames<ParamsField> kParamsFieldNames{
     {"none", "kp (finite, >= 0)", "ki (finite, >= 0)", "kappa (finite, >= 0)", "damping (finite, >= 0)",
@@ -83,7 +95,8 @@ struct SchemeParams {
   }
 
   // The parameters of `scheme` from the gains a user gives: MVN drops all three, Lee & Buss the error feedback.
-  static SchemeParams of_kind(SchemeKind scheme, Scalar kp, Scalar ki, Scalar kappa, const EscapeProfile<Scalar>& escape) {
+  static SchemeParams of_kind(SchemeKind scheme, Scalar kp, Scalar ki, Scalar kappa,
+                              const EscapeProfile<Scalar>& escape) {
     switch (scheme) {
       case SchemeKind::mvn: return {Scalar(0), Scalar(0), Scalar(0), escape, Scalar(0)};
       case SchemeKind::lee_buss: return lee_buss(kappa, escape);
@@ -96,9 +109,11 @@ struct SchemeParams {
   template <typename Other>
   SchemeParams<Other> cast() const {
     const auto c = [](Scalar x) { return scalar_cast<Other>(x); };
-    return {c(kp), c(ki), c(kappa), {c(escape.outer_m), c(escape.inner_m), c(escape.max_speed_mps)}, c(damping),
-            c(kp_rotation), c(ki_rotation), keep_joint_limits, avoidance,
-            {c(damper.gain_xi), c(damper.influence_m), c(damper.safe_m)}};
+    return {c(kp),          c(ki),
+            c(kappa),       {c(escape.outer_m), c(escape.inner_m), c(escape.max_speed_mps)},
+            c(damping),     c(kp_rotation),
+            c(ki_rotation), keep_joint_limits,
+            avoidance,      {c(damper.gain_xi), c(damper.influence_m), c(damper.safe_m)}};
   }
 
   SchemeKind kind() const {

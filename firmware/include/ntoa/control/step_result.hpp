@@ -32,34 +32,32 @@ static_assert(names_complete(kStepStatusNames), "every StepStatus has a name");
 constexpr const char* to_string(StepStatus s) { return enum_name(s, kStepStatusNames); }
 
 enum class StepCondition : std::uint8_t {
-  rank_deficient,        // rank(J) < m: the truncated J^+ leaves the missing task direction uncontrolled
-  svd_capped,            // the SVD hit its sweep cap; the command is computed from the unconverged factors
-  velocity_saturated,    // the command was scaled down to the joint velocity limits (saturation_factor < 1);
-                         // in the damper mode, its QP held a joint at its velocity limit
-  outside_joint_limits,  // theta is outside the model's position limits
-  escape_active,         // the escape velocity acts (escape_points > 0)
-  contact,               // a link touches or penetrates an obstacle (d_m at or below the contact distance)
-  arithmetic_saturated,  // the scalar type clamped a result in this step (Q-format overflow; never in float)
-  joint_limits_active,   // the joint-limit term held a joint at its velocity bound (joint_limits.hpp); in the
-                         // damper mode, its QP held one at the term's braking bound
-  task_violated,         // the joint-limit term could not keep the task velocity: J qd != v_task
-  clearance_active,      // the damper mode: a damper row holds with equality (the constraint shapes the command)
-  clearance_infeasible,  // the damper mode: no command keeps every damper row within the velocity bounds;
-                         // the least-violating command was given
-  clearance_unsolved,    // the damper mode's solver reached its iteration cap: the command (its last
-                         // iterate within the bounds) is not verified to keep the rows (a non-finite
-                         // factor of H: the stop)
+  rank_deficient,          // rank(J) < m: the truncated J^+ leaves the missing task direction uncontrolled
+  svd_capped,              // the SVD hit its sweep cap; the command is computed from the unconverged factors
+  velocity_saturated,      // the command was scaled down to the joint velocity limits (saturation_factor < 1);
+                           // in the damper mode, its QP held a joint at its velocity limit
+  outside_joint_limits,    // theta is outside the model's position limits
+  escape_active,           // the escape velocity acts (escape_points > 0)
+  contact,                 // a link touches or penetrates an obstacle (d_m at or below the contact distance)
+  arithmetic_saturated,    // the scalar type clamped a result in this step (Q-format overflow; never in float)
+  joint_limits_active,     // the joint-limit term held a joint at its velocity bound (joint_limits.hpp); in the
+                           // damper mode, its QP held one at the term's braking bound
+  task_violated,           // the joint-limit term could not keep the task velocity: J qd != v_task
+  clearance_active,        // the damper mode: a damper row holds with equality (the constraint shapes the command)
+  clearance_infeasible,    // the damper mode: no command keeps every damper row within the velocity bounds;
+                           // the least-violating command was given
+  clearance_unsolved,      // the damper mode's solver reached its iteration cap: the command (its last
+                           // iterate within the bounds) is not verified to keep the rows (a non-finite
+                           // factor of H: the stop)
   clearance_rows_dropped,  // the damper mode: more distance branches inside the influence distance than
                            // rows; the farthest got none
   count
 };
 
-inline constexpr EnumNames<StepCondition> kStepConditionNames{{"rank_deficient", "svd_capped", "velocity_saturated",
-                                                                  "outside_joint_limits", "escape_active", "contact",
-                                                                  "arithmetic_saturated", "joint_limits_active",
-                                                                  "task_violated", "clearance_active",
-                                                                  "clearance_infeasible", "clearance_unsolved",
-                                                                  "clearance_rows_dropped"}};
+inline constexpr EnumNames<StepCondition> kStepConditionNames{
+    {"rank_deficient", "svd_capped", "velocity_saturated", "outside_joint_limits", "escape_active", "contact",
+     "arithmetic_saturated", "joint_limits_active", "task_violated", "clearance_active", "clearance_infeasible",
+     "clearance_unsolved", "clearance_rows_dropped"}};
 static_assert(names_complete(kStepConditionNames), "every StepCondition has a name");
 constexpr const char* to_string(StepCondition c) { return enum_name(c, kStepConditionNames); }
 
@@ -72,7 +70,9 @@ class StepConditions {
   constexpr std::uint16_t bits() const { return bits_; }
 
  private:
-  static constexpr std::uint16_t bit(StepCondition c) { return static_cast<std::uint16_t>(1u << static_cast<unsigned>(c)); }
+  static constexpr std::uint16_t bit(StepCondition c) {
+    return static_cast<std::uint16_t>(1u << static_cast<unsigned>(c));
+  }
   std::uint16_t bits_ = 0;
 };
 
@@ -102,7 +102,7 @@ struct OrientationReference {
 };
 template <typename Scalar>
 struct OrientationReference<Scalar, kPoseTask> {
-  UnitQuaternion<Scalar> desired{};                                   // q_d, the tool frame in the world
+  UnitQuaternion<Scalar> desired{};                                          // q_d, the tool frame in the world
   Vector3<Scalar> desired_angular_velocity_radps = Vector3<Scalar>::Zero();  // omega_d, in the world
   Vector3<Scalar> realisation_error_radps = Vector3<Scalar>::Zero();         // the rotational part of delta(t)
 };
@@ -117,8 +117,8 @@ struct OrientationReport<Scalar, kPoseTask> {
 template <typename Scalar, int Joints, int TaskDim = kPositionTask>
 struct StepInput {
   Vector<Scalar, Joints> theta_rad;
-  Vector3<Scalar> desired_position_m;    // r_d
-  Vector3<Scalar> desired_velocity_mps;  // r_d_dot
+  Vector3<Scalar> desired_position_m;                               // r_d
+  Vector3<Scalar> desired_velocity_mps;                             // r_d_dot
   Vector3<Scalar> realisation_error_mps = Vector3<Scalar>::Zero();  // delta(t) of eq. (7)
   OrientationReference<Scalar, TaskDim> orientation{};
 };
@@ -136,7 +136,7 @@ struct StepResult : OrientationReport<Scalar, TaskDim> {
   // d_m: smallest link-obstacle surface distance (negative inside an obstacle; without an obstacle
   // +infinity, the largest value in fixed point: has_obstacle() tells).
   Scalar min_distance_m{};
-  int nearest_link = -1;  // the link d_m is measured from; -1 without an obstacle
+  int nearest_link = -1;                 // the link d_m is measured from; -1 without an obstacle
   int escape_points = 0;                 // critical points inside d1 that contribute to the escape velocity
   Scalar saturation_factor = Scalar(1);  // the uniform scale of the velocity limits (1: none)
   int rank = 0;                          // rank of J found by the SVD

@@ -12,10 +12,21 @@
 
 namespace ntoa {
 
+// A zero 3-vector as a member's default: floating-point Eigen vectors are indeterminate when default-constructed
+// and are zeroed; Q31.32 values are zero when constructed, so those are built as they are (no second store).
+template <typename Scalar>
+Vector3<Scalar> zero_vector3() {
+  if constexpr (ScalarTraits<Scalar>::kHasExponent) {
+    return Vector3<Scalar>::Zero();
+  } else {
+    return Vector3<Scalar>();
+  }
+}
+
 template <typename Scalar>
 struct Segment {  // zero unless given: an obstacle's unused edges are never indeterminate when copied
-  Vector3<Scalar> a_m = Vector3<Scalar>::Zero();
-  Vector3<Scalar> b_m = Vector3<Scalar>::Zero();
+  Vector3<Scalar> a_m = zero_vector3<Scalar>();
+  Vector3<Scalar> b_m = zero_vector3<Scalar>();
 };
 
 template <typename Scalar>
@@ -28,34 +39,33 @@ struct ClosestPoints {
 // A segment as the closest-point formulas use it: points a + u d for u in [0, 1], with its axis-aligned box.
 template <typename Scalar>
 struct SegmentRay {  // zero unless given, as Segment: an obstacle's unused rays are never indeterminate
-  Vector3<Scalar> a_m = Vector3<Scalar>::Zero();
-  Vector3<Scalar> d_m = Vector3<Scalar>::Zero();        // b - a
-  Scalar length_sq{};                                   // |d|^2
-  Scalar inverse_length_sq{};                           // 1 / |d|^2; zero where it is not representable: the segment is then a point
-  Vector3<Scalar> box_min_m = Vector3<Scalar>::Zero();  // componentwise min(a, b)
-  Vector3<Scalar> box_max_m = Vector3<Scalar>::Zero();  // componentwise max(a, b)
+  Vector3<Scalar> a_m = zero_vector3<Scalar>();
+  Vector3<Scalar> d_m = zero_vector3<Scalar>();  // b - a
+  Scalar length_sq{};                            // |d|^2
+  Scalar inverse_length_sq{};  // 1 / |d|^2; zero where it is not representable: the segment is then a point
+  Vector3<Scalar> box_min_m = zero_vector3<Scalar>();  // componentwise min(a, b)
+  Vector3<Scalar> box_max_m = zero_vector3<Scalar>();  // componentwise max(a, b)
 };
 
 template <typename Scalar>
 SegmentRay<Scalar> ray_of(const Segment<Scalar>& s) {
-  // Every member given: the defaults (zeros) are not stored first on this per-step path.
-  const Vector3<Scalar> d = s.b_m - s.a_m;
-  const Scalar length_sq = d.squaredNorm();
-  Scalar inverse_length_sq{};
+  SegmentRay<Scalar> ray;
+  ray.a_m = s.a_m;
+  ray.d_m = s.b_m - s.a_m;
+  ray.length_sq = ray.d_m.squaredNorm();
   // Floating point: any length whose reciprocal is finite. Fixed point: 1 / |d|^2 must stay below the
   // range (2^31 in Q31.32), so segments shorter than 2^-15 m (31 um) count as points instead of saturating.
   constexpr double kShortestReciprocal = ScalarTraits<Scalar>::kHasExponent ? 0.0 : 1.0 / 1073741824.0;  // 2^-30
-  if (length_sq > lit<Scalar>(kShortestReciprocal)) {
-    const Scalar inverse = Scalar(1) / length_sq;
-    if (math::is_finite(inverse)) inverse_length_sq = inverse;
+  if (ray.length_sq > lit<Scalar>(kShortestReciprocal)) {
+    const Scalar inverse = Scalar(1) / ray.length_sq;
+    if (math::is_finite(inverse)) ray.inverse_length_sq = inverse;
   }
-  Vector3<Scalar> box_min, box_max;
   for (int k = 0; k < 3; ++k) {
     const bool a_lower = s.a_m(k) < s.b_m(k);
-    box_min(k) = a_lower ? s.a_m(k) : s.b_m(k);
-    box_max(k) = a_lower ? s.b_m(k) : s.a_m(k);
+    ray.box_min_m(k) = a_lower ? s.a_m(k) : s.b_m(k);
+    ray.box_max_m(k) = a_lower ? s.b_m(k) : s.a_m(k);
   }
-  return {s.a_m, d, length_sq, inverse_length_sq, box_min, box_max};
+  return ray;
 }
 
 // Closest points with the squared distance between them (the form candidates are compared in).
@@ -164,8 +174,10 @@ Scalar box_gap_sq(const SegmentRay<Scalar>& s1, const SegmentRay<Scalar>& s2) {
   Scalar gap_sq(0);
   for (int k = 0; k < 3; ++k) {
     Scalar gap(0);
-    if (s2.box_min_m(k) > s1.box_max_m(k)) gap = s2.box_min_m(k) - s1.box_max_m(k);
-    else if (s1.box_min_m(k) > s2.box_max_m(k)) gap = s1.box_min_m(k) - s2.box_max_m(k);
+    if (s2.box_min_m(k) > s1.box_max_m(k))
+      gap = s2.box_min_m(k) - s1.box_max_m(k);
+    else if (s1.box_min_m(k) > s2.box_max_m(k))
+      gap = s1.box_min_m(k) - s2.box_max_m(k);
     if (gap > Scalar(0)) gap_sq += gap * gap;
   }
   return gap_sq;

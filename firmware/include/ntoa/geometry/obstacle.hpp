@@ -32,8 +32,8 @@ struct Obstacle {
   // (kind and edge_count share the first 8 bytes: no padding after a narrow member but there, RAM on the M3)
   ObstacleKind kind = ObstacleKind::point;
   int edge_count = 0;
-  std::array<Segment<Scalar>, kMaxEdges> edges{};  // a point is one zero-length edge
-  Scalar radius_m{};                                // 0 for the paper's shapes
+  std::array<Segment<Scalar>, kMaxEdges> edges{};          // a point is one zero-length edge
+  Scalar radius_m{};                                       // 0 for the paper's shapes
   Vector3<Scalar> velocity_mps = Vector3<Scalar>::Zero();  // of every point of the obstacle; zero: it stands still
 
   static Obstacle point(const Vector3<Scalar>& p_m) { return of(ObstacleKind::point, {{{p_m, p_m}}}, 1); }
@@ -62,7 +62,9 @@ struct Obstacle {
     return out;
   }
   bool is_point_like() const { return kind == ObstacleKind::point || kind == ObstacleKind::sphere; }
-  bool is_moving() const { return velocity_mps(0) != Scalar(0) || velocity_mps(1) != Scalar(0) || velocity_mps(2) != Scalar(0); }
+  bool is_moving() const {
+    return velocity_mps(0) != Scalar(0) || velocity_mps(1) != Scalar(0) || velocity_mps(2) != Scalar(0);
+  }
   // The frame through the corners c0 -> c1 -> c2 -> c3 -> c0.
   static Obstacle window(const Vector3<Scalar>& c0, const Vector3<Scalar>& c1, const Vector3<Scalar>& c2,
                          const Vector3<Scalar>& c3) {
@@ -70,8 +72,7 @@ struct Obstacle {
   }
   // An axis-aligned window frame in the horizontal plane z = z_m.
   static Obstacle window_in_plane_z(Scalar z_m, Scalar x_min_m, Scalar x_max_m, Scalar y_min_m, Scalar y_max_m) {
-    return window({x_min_m, y_min_m, z_m}, {x_max_m, y_min_m, z_m}, {x_max_m, y_max_m, z_m},
-                  {x_min_m, y_max_m, z_m});
+    return window({x_min_m, y_min_m, z_m}, {x_max_m, y_min_m, z_m}, {x_max_m, y_max_m, z_m}, {x_min_m, y_max_m, z_m});
   }
 
   template <typename Other>
@@ -81,7 +82,8 @@ struct Obstacle {
     out.edge_count = edge_count;
     out.radius_m = scalar_cast<Other>(radius_m);
     out.velocity_mps = scalar_cast<Other>(velocity_mps);
-    for (std::size_t e = 0; e < edges.size(); ++e) out.edges[e] = {scalar_cast<Other>(edges[e].a_m), scalar_cast<Other>(edges[e].b_m)};
+    for (std::size_t e = 0; e < edges.size(); ++e)
+      out.edges[e] = {scalar_cast<Other>(edges[e].a_m), scalar_cast<Other>(edges[e].b_m)};
     return out;
   }
 
@@ -98,7 +100,8 @@ struct Obstacle {
   }
 
  private:
-  static Obstacle of(ObstacleKind k, const std::array<Segment<Scalar>, kMaxEdges>& e, int count, Scalar radius = Scalar(0)) {
+  static Obstacle of(ObstacleKind k, const std::array<Segment<Scalar>, kMaxEdges>& e, int count,
+                     Scalar radius = Scalar(0)) {
     return {k, count, e, radius, Vector3<Scalar>::Zero()};
   }
 };
@@ -109,7 +112,8 @@ using EdgeRays = std::array<SegmentRay<Scalar>, Obstacle<Scalar>::kMaxEdges>;
 template <typename Scalar>
 EdgeRays<Scalar> edge_rays(const Obstacle<Scalar>& obstacle) {
   EdgeRays<Scalar> rays{};
-  for (int e = 0; e < obstacle.edge_count; ++e) rays[static_cast<std::size_t>(e)] = ray_of(obstacle.edges[static_cast<std::size_t>(e)]);
+  for (int e = 0; e < obstacle.edge_count; ++e)
+    rays[static_cast<std::size_t>(e)] = ray_of(obstacle.edges[static_cast<std::size_t>(e)]);
   return rays;
 }
 

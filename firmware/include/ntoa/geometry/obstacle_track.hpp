@@ -32,7 +32,9 @@ class ObstacleTrack {
 
   bool has_update() const { return has_update_; }
   // Time since the last update's stamp (0 before it, and for a stamp in the future).
-  std::uint64_t age_us(std::uint64_t now_us) const { return has_update_ && now_us > stamp_us_ ? now_us - stamp_us_ : 0; }
+  std::uint64_t age_us(std::uint64_t now_us) const {
+    return has_update_ && now_us > stamp_us_ ? now_us - stamp_us_ : 0;
+  }
   // No update yet, or the last one older than the prediction may run.
   bool stale(std::uint64_t now_us) const { return !has_update_ || age_us(now_us) > max_prediction_us_; }
 

@@ -119,8 +119,8 @@ void modified_dh_frame(const DhJoint<Scalar>& dh, Scalar sq, Scalar cq, const Ma
 // All frames of the chain at theta from the base transform, then the tool frame (the last frame's axes
 // when there is no tool rotation). The pose must hold the model's convention and tool.
 template <typename Scalar, int Joints, int Links, unsigned Features, unsigned PoseFeatures>
-void forward_kinematics(const RobotModel<Scalar, Joints, Links, Features>& model, const Vector<Scalar, Joints>& theta_rad,
-                        ChainPose<Scalar, Joints, PoseFeatures>& pose) {
+void forward_kinematics(const RobotModel<Scalar, Joints, Links, Features>& model,
+                        const Vector<Scalar, Joints>& theta_rad, ChainPose<Scalar, Joints, PoseFeatures>& pose) {
   using namespace robot_feature;
   static_assert(includes(PoseFeatures, Features & (kStandardDh | kModifiedDh | kToolRotation)),
                 "the pose type cannot hold this model's convention or tool");
@@ -142,10 +142,12 @@ void forward_kinematics(const RobotModel<Scalar, Joints, Links, Features>& model
     const auto k = static_cast<std::size_t>(i);
     if (modified) {
       if constexpr (has(Features, kModifiedDh)) {
-        detail::modified_dh_frame(dh, sq, cq, pose.rotation[k], pose.origin_m[k], pose.rotation[k + 1], pose.origin_m[k + 1]);
+        detail::modified_dh_frame(dh, sq, cq, pose.rotation[k], pose.origin_m[k], pose.rotation[k + 1],
+                                  pose.origin_m[k + 1]);
       }
     } else if constexpr (has(Features, kStandardDh)) {
-      detail::standard_dh_frame(dh, sq, cq, pose.rotation[k], pose.origin_m[k], pose.rotation[k + 1], pose.origin_m[k + 1]);
+      detail::standard_dh_frame(dh, sq, cq, pose.rotation[k], pose.origin_m[k], pose.rotation[k + 1],
+                                pose.origin_m[k + 1]);
     }
   }
   constexpr auto last = static_cast<std::size_t>(Joints);
@@ -168,14 +170,16 @@ void forward_kinematics(const RobotModel<Scalar, Joints, Links, Features>& model
 // 3 x Joints temporary on its stack).
 // The tool's position f(theta) of eq. (3) alone: where a path starts, or a check of where the tool went.
 template <typename Scalar, int Joints, int Links, unsigned Features>
-Vector3<Scalar> tool_position_m(const RobotModel<Scalar, Joints, Links, Features>& model, const Vector<Scalar, Joints>& theta_rad) {
+Vector3<Scalar> tool_position_m(const RobotModel<Scalar, Joints, Links, Features>& model,
+                                const Vector<Scalar, Joints>& theta_rad) {
   ChainPose<Scalar, Joints, Features> pose;
   forward_kinematics(model, theta_rad, pose);
   return pose.end_effector_m();
 }
 
 template <typename Scalar, int Joints, unsigned F>
-void point_jacobian(const ChainPose<Scalar, Joints, F>& pose, int body, const Vector3<Scalar>& p_m, Matrix<Scalar, 3, Joints>& jac) {
+void point_jacobian(const ChainPose<Scalar, Joints, F>& pose, int body, const Vector3<Scalar>& p_m,
+                    Matrix<Scalar, 3, Joints>& jac) {
   jac.setZero();
   for (int i = 0; i < body && i < Joints; ++i) {
     jac.col(i) = pose.joint_axis(i).cross(p_m - pose.joint_origin_m(i));
@@ -183,7 +187,8 @@ void point_jacobian(const ChainPose<Scalar, Joints, F>& pose, int body, const Ve
 }
 
 template <typename Scalar, int Joints, unsigned F>
-Matrix<Scalar, 3, Joints> point_jacobian(const ChainPose<Scalar, Joints, F>& pose, int body, const Vector3<Scalar>& p_m) {
+Matrix<Scalar, 3, Joints> point_jacobian(const ChainPose<Scalar, Joints, F>& pose, int body,
+                                         const Vector3<Scalar>& p_m) {
   Matrix<Scalar, 3, Joints> jac;
   point_jacobian(pose, body, p_m, jac);
   return jac;

@@ -21,7 +21,9 @@ struct UnitQuaternion {
 
   Vector3<Scalar> vec() const { return Vector3<Scalar>(x, y, z); }
   Scalar squared_norm() const { return w * w + x * x + y * y + z * z; }
-  bool is_finite() const { return math::is_finite(w) && math::is_finite(x) && math::is_finite(y) && math::is_finite(z); }
+  bool is_finite() const {
+    return math::is_finite(w) && math::is_finite(x) && math::is_finite(y) && math::is_finite(z);
+  }
   // Finite and of unit length to within 1e-3 (a quaternion sent as four numbers; the error formula
   // assumes unit length).
   bool is_valid() const { return is_finite() && math::abs(squared_norm() - Scalar(1)) <= lit<Scalar>(1e-3); }

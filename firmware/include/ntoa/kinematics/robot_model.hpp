@@ -35,7 +35,8 @@ inline constexpr unsigned kBaseTransform = 1u << 2;  // the DH base frame placed
 inline constexpr unsigned kToolRotation = 1u << 3;   // a tool frame turned against the last joint's frame
 inline constexpr unsigned kTwoBodyLinks = 1u << 4;   // links between points of two bodies
 inline constexpr unsigned kLinkCount = 1u << 5;      // fewer links in use than the type holds (a run-time description)
-inline constexpr unsigned kAll = kStandardDh | kModifiedDh | kBaseTransform | kToolRotation | kTwoBodyLinks | kLinkCount;
+inline constexpr unsigned kAll =
+    kStandardDh | kModifiedDh | kBaseTransform | kToolRotation | kTwoBodyLinks | kLinkCount;
 
 constexpr bool has(unsigned features, unsigned feature) { return (features & feature) == feature; }
 constexpr bool includes(unsigned features, unsigned others) { return (others & ~features) == 0u; }
@@ -158,11 +159,15 @@ struct RobotModel {
   static constexpr unsigned kFeatures = Features;
   static constexpr int kToolBody = Joints + 1;  // links may be fixed in the tool frame
   static constexpr bool has(unsigned feature) { return robot_feature::has(Features, feature); }
-  using Base = std::conditional_t<robot_feature::has(Features, robot_feature::kBaseTransform), RigidTransform<Scalar>, WorldBase>;
-  using Tool = std::conditional_t<robot_feature::has(Features, robot_feature::kToolRotation), RigidTransform<Scalar>, ToolOffset<Scalar>>;
-  using LinkUse = std::conditional_t<robot_feature::has(Features, robot_feature::kLinkCount), FirstLinksUsed<Links>, AllLinksUsed<Links>>;
+  using Base = std::conditional_t<robot_feature::has(Features, robot_feature::kBaseTransform), RigidTransform<Scalar>,
+                                  WorldBase>;
+  using Tool = std::conditional_t<robot_feature::has(Features, robot_feature::kToolRotation), RigidTransform<Scalar>,
+                                  ToolOffset<Scalar>>;
+  using LinkUse = std::conditional_t<robot_feature::has(Features, robot_feature::kLinkCount), FirstLinksUsed<Links>,
+                                     AllLinksUsed<Links>>;
 
-  DhConvention convention = robot_feature::has(Features, robot_feature::kStandardDh) ? DhConvention::standard : DhConvention::modified;
+  DhConvention convention =
+      robot_feature::has(Features, robot_feature::kStandardDh) ? DhConvention::standard : DhConvention::modified;
   std::array<DhJoint<Scalar>, Joints> dh{};
   Vector<Scalar, Joints> joint_min_rad;
   Vector<Scalar, Joints> joint_max_rad;
@@ -269,7 +274,8 @@ void convert_model(const From& from, To& to) {
 template <int Capacity, typename Scalar, int Joints, int Links, unsigned Features>
 RobotModel<Scalar, Joints, Capacity> with_link_capacity(const RobotModel<Scalar, Joints, Links, Features>& arm) {
   RobotModel<Scalar, Joints, Capacity> out;
-  for (auto& link : out.links) link = {0, LinkSegment<Scalar>::kSameBody, Vector3<Scalar>::Zero(), Vector3<Scalar>::Zero(), Scalar(0)};
+  for (auto& link : out.links)
+    link = {0, LinkSegment<Scalar>::kSameBody, Vector3<Scalar>::Zero(), Vector3<Scalar>::Zero(), Scalar(0)};
   detail::convert_model(arm, out);
   return out;
 }

@@ -128,8 +128,8 @@ void fill_from_spec(const RobotSpec<Joints, Links>& spec, Model& m) {
   m.convention = spec.convention;
   for (int i = 0; i < Joints; ++i) {
     const JointSpec& j = spec.joints[static_cast<std::size_t>(i)];
-    m.dh[static_cast<std::size_t>(i)] = dh_joint(lit<Scalar>(j.a_m), lit<Scalar>(j.alpha_rad), lit<Scalar>(j.d_m),
-                                                 lit<Scalar>(j.theta_offset_rad));
+    m.dh[static_cast<std::size_t>(i)] =
+        dh_joint(lit<Scalar>(j.a_m), lit<Scalar>(j.alpha_rad), lit<Scalar>(j.d_m), lit<Scalar>(j.theta_offset_rad));
     m.joint_min_rad(i) = lit<Scalar>(j.min_rad);
     m.joint_max_rad(i) = lit<Scalar>(j.max_rad);
     m.joint_velocity_max_radps(i) = lit<Scalar>(j.max_velocity_radps);
@@ -166,7 +166,8 @@ constexpr unsigned features_of(const RobotSpec<Joints, Links>& spec) {
 
 // The model type of a spec known at compile time: only the features it uses.
 template <typename Scalar, const auto& Spec>
-using ModelOf = RobotModel<Scalar, std::decay_t<decltype(Spec)>::kJoints, std::decay_t<decltype(Spec)>::kLinks, features_of(Spec)>;
+using ModelOf =
+    RobotModel<Scalar, std::decay_t<decltype(Spec)>::kJoints, std::decay_t<decltype(Spec)>::kLinks, features_of(Spec)>;
 
 // The model of a spec known at compile time (a built-in arm, an imported header), of type ModelOf.
 // Links between consecutive frame origins take their end points from the DH rows here: change a row

@@ -35,7 +35,8 @@ enum class QpStatus : std::uint8_t {
   count
 };
 
-inline constexpr EnumNames<QpStatus> kQpStatusNames{{"optimal", "infeasible", "iteration_cap", "not_positive_definite"}};
+inline constexpr EnumNames<QpStatus> kQpStatusNames{
+    {"optimal", "infeasible", "iteration_cap", "not_positive_definite"}};
 static_assert(names_complete(kQpStatusNames), "every QpStatus has a name");
 constexpr const char* to_string(QpStatus s) { return enum_name(s, kQpStatusNames); }
 
@@ -76,22 +77,23 @@ class DenseQp {
   // minimum. A caller who knows both in closed form skips the Cholesky factorisation and its inverse. A
   // non-finite F or minimum is refused as an unusable H (not_positive_definite). With `box`, the simple bounds
   // hold beside the rows.
-  QpStatus solve_factored(const MatrixN& factor, const VectorN& minimum, const Box& box, const Constraints& c, const Bounds& b,
-                          int rows, VectorN& x) {
+  QpStatus solve_factored(const MatrixN& factor, const VectorN& minimum, const Box& box, const Constraints& c,
+                          const Bounds& b, int rows, VectorN& x) {
     begin(rows);
     if (!all_finite(factor) || !all_finite(minimum)) return finish(QpStatus::not_positive_definite);
     j_ = factor;
     x = minimum;
     return iterate(box, c, b, x);
   }
-  QpStatus solve_factored(const MatrixN& factor, const VectorN& minimum, const Constraints& c, const Bounds& b, int rows, VectorN& x) {
+  QpStatus solve_factored(const MatrixN& factor, const VectorN& minimum, const Constraints& c, const Bounds& b,
+                          int rows, VectorN& x) {
     return solve_factored(factor, minimum, Box{}, c, b, rows, x);
   }
 
   // Forgets the warm start: the next solve adds the most violated constraints first, whatever was active.
   void forget_warm_start() { was_active_.fill(false); }
 
-  int iterations() const { return iterations_; }           // additions and drops of the last solve
+  int iterations() const { return iterations_; }  // additions and drops of the last solve
   int active_count() const { return q_; }
   int active(int k) const { return active_[static_cast<std::size_t>(k)]; }  // the k-th active constraint's index
   Scalar multiplier(int i) const { return multipliers_(i); }  // constraint i's Lagrange multiplier (0 inactive)
@@ -146,7 +148,8 @@ class DenseQp {
   // The constraint to add next: the most violated among last solve's active ones, else among all (the first
   // `rows_` rows and the bounds of the first `bounds` variables); -1 when none is violated by more than the
   // tolerance. `slack` gets its c_p^T x - b_p (< 0).
-  int most_violated(const Box& box, int bounds, const Constraints& c, const Bounds& b, const VectorN& x, Scalar& slack) const;
+  int most_violated(const Box& box, int bounds, const Constraints& c, const Bounds& b, const VectorN& x,
+                    Scalar& slack) const;
 
   struct Candidate {
     int index = -1;

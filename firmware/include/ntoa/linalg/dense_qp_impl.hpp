@@ -36,7 +36,9 @@ inline auto DenseQp<Scalar, N, M, MaxIterations>::factorize(const MatrixN& h) ->
 }
 
 template <typename Scalar, int N, int M, int MaxIterations>
-inline auto DenseQp<Scalar, N, M, MaxIterations>::most_violated(const Box& box, int bounds, const Constraints& c, const Bounds& b, const VectorN& x, Scalar& slack) const -> int {
+inline auto DenseQp<Scalar, N, M, MaxIterations>::most_violated(const Box& box, int bounds, const Constraints& c,
+                                                                const Bounds& b, const VectorN& x, Scalar& slack) const
+    -> int {
   Candidate any, warm;
   for (int i = 0; i < rows_; ++i) consider(i, row_dot(c, i, x) - b(i), any, warm);
   for (int j = 0; j < bounds; ++j) {
@@ -49,7 +51,8 @@ inline auto DenseQp<Scalar, N, M, MaxIterations>::most_violated(const Box& box, 
 }
 
 template <typename Scalar, int N, int M, int MaxIterations>
-inline auto DenseQp<Scalar, N, M, MaxIterations>::satisfy(const Constraints& c, int p, Scalar slack, VectorN& x) -> QpStatus {
+inline auto DenseQp<Scalar, N, M, MaxIterations>::satisfy(const Constraints& c, int p, Scalar slack, VectorN& x)
+    -> QpStatus {
   Scalar u_p{};  // p's multiplier as it grows
   for (;;) {
     if (++iterations_ > MaxIterations) return QpStatus::iteration_cap;  // each pass adds or drops one
@@ -95,7 +98,8 @@ inline auto DenseQp<Scalar, N, M, MaxIterations>::satisfy(const Constraints& c, 
 }
 
 template <typename Scalar, int N, int M, int MaxIterations>
-inline auto DenseQp<Scalar, N, M, MaxIterations>::reflect_tail(const VectorN& d) -> typename DenseQp<Scalar, N, M, MaxIterations>::VectorN {
+inline auto DenseQp<Scalar, N, M, MaxIterations>::reflect_tail(const VectorN& d) ->
+    typename DenseQp<Scalar, N, M, MaxIterations>::VectorN {
   Scalar scale(0);
   for (int k = q_; k < N; ++k) scale = math::abs(d(k)) > scale ? math::abs(d(k)) : scale;
   if (!(scale > Scalar(0))) return d;  // nothing to reflect
@@ -107,9 +111,9 @@ inline auto DenseQp<Scalar, N, M, MaxIterations>::reflect_tail(const VectorN& d)
     v(k) = tiny ? d(k) / scale : d(k) * inverse_scale;
     norm_sq += v(k) * v(k);
   }
-  const Scalar norm = math::sqrt(norm_sq);                  // in [1, sqrt N]
-  const Scalar alpha = v(q_) > Scalar(0) ? -norm : norm;    // the sign that adds to v_q, not cancels it
-  const Scalar half_vv = norm_sq - alpha * v(q_);            // v^T v / 2 once v_q -= alpha: in [1, 2N]
+  const Scalar norm = math::sqrt(norm_sq);                // in [1, sqrt N]
+  const Scalar alpha = v(q_) > Scalar(0) ? -norm : norm;  // the sign that adds to v_q, not cancels it
+  const Scalar half_vv = norm_sq - alpha * v(q_);         // v^T v / 2 once v_q -= alpha: in [1, 2N]
   v(q_) -= alpha;
   const Scalar beta = Scalar(1) / half_vv;
   for (int i = 0; i < N; ++i) {

@@ -35,8 +35,7 @@ template <typename Scalar, int M, int N, int S>
 Matrix<Scalar, N, M> pseudoinverse(const JacobiSvd<Scalar, M, N, S>& svd, Scalar damping = Scalar(0)) {
   Matrix<Scalar, N, M> pinv = Matrix<Scalar, N, M>::Zero();
   for (int k = 0; k < svd.rank(); ++k) {
-    pinv += (svd.row_basis().col(k) * inverse_singular_value(svd, k, damping)) *
-            svd.left_vectors().col(k).transpose();
+    pinv += (svd.row_basis().col(k) * inverse_singular_value(svd, k, damping)) * svd.left_vectors().col(k).transpose();
   }
   return pinv;
 }

@@ -51,7 +51,8 @@ template <int Joints = kJoints>
 constexpr double worst_bus_load(const BusTiming& t, std::uint32_t period_us = 1000000u / kCycleRateHz) {
   double busy = 0;
   for (const MessageSpec& m : kMessageTableOf<Joints>) {
-    const double rate = m.every_cycles == 0 ? m.max_per_second : (period_us == 0 ? 1e30 : 1e6 / (period_us * m.every_cycles));
+    const double rate =
+        m.every_cycles == 0 ? m.max_per_second : (period_us == 0 ? 1e30 : 1e6 / (period_us * m.every_cycles));
     busy += m.count * rate * frame_seconds_worst(m, t);
   }
   return busy;

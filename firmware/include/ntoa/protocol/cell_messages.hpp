@@ -17,12 +17,14 @@
 
 namespace ntoa::protocol {
 
-constexpr int kCellLengthFractionBits = 28;      // m, m/s and rad/s
+constexpr int kCellLengthFractionBits = 28;  // m, m/s and rad/s
 constexpr int kQuaternionFractionBits = 30;
 
 // A length, speed or rate as its wire integer (nearest), for the senders: a planner, a perception, a test
 // harness. The firmware only decodes.
-inline std::int32_t cell_wire_q28(double v) { return static_cast<std::int32_t>(std::llround(std::ldexp(v, kCellLengthFractionBits))); }
+inline std::int32_t cell_wire_q28(double v) {
+  return static_cast<std::int32_t>(std::llround(std::ldexp(v, kCellLengthFractionBits)));
+}
 
 // TASK_SETPOINT, 64 bytes: [3] SYNC cycle, [4..5] sequence (u16, the planner's knot number), [6..7] lead
 // (u16 us: the knot's time after that SYNC), [8..19] r_d (3 x int32), [20..31] r_d_dot, [32..47] q_d (w, x,

@@ -23,7 +23,8 @@ constexpr std::uint16_t kCrc16Poly = 0x1021;
 // Bit-serial update of the register by the top `bits` bits of `in` (the definition; the
 // e2e_long test's reference).
 constexpr std::uint16_t crc16_bits(std::uint16_t reg, std::uint8_t in, int bits) {
-  return crc_shift<std::uint16_t, kCrc16Poly>(static_cast<std::uint16_t>(reg ^ (static_cast<unsigned>(in) << 8u)), bits);
+  return crc_shift<std::uint16_t, kCrc16Poly>(static_cast<std::uint16_t>(reg ^ (static_cast<unsigned>(in) << 8u)),
+                                              bits);
 }
 
 // Continues a running CRC register over `data`. One copy in flash, not one per frame kind it protects.

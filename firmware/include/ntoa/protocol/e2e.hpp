@@ -13,16 +13,17 @@
 namespace ntoa::protocol {
 
 enum class E2eStatus : std::uint8_t {
-  ok,             // counter advanced by exactly 1
-  ok_some_lost,   // counter advanced by 2 .. max_delta: frames were lost but the data is fresh
-  wrong_crc,      // corrupted, or masquerade (valid layout from another data id)
-  repeated,       // same counter as the last accepted frame
-  wrong_sequence, // counter advanced by more than max_delta (or went backwards)
-  too_short,      // no room for CRC and counter: fewer than 2 bytes (3 in the CRC-16 profile, e2e_long.hpp)
+  ok,              // counter advanced by exactly 1
+  ok_some_lost,    // counter advanced by 2 .. max_delta: frames were lost but the data is fresh
+  wrong_crc,       // corrupted, or masquerade (valid layout from another data id)
+  repeated,        // same counter as the last accepted frame
+  wrong_sequence,  // counter advanced by more than max_delta (or went backwards)
+  too_short,       // no room for CRC and counter: fewer than 2 bytes (3 in the CRC-16 profile, e2e_long.hpp)
   count
 };
 
-inline constexpr EnumNames<E2eStatus> kE2eStatusNames{{"ok", "ok_some_lost", "wrong_crc", "repeated", "wrong_sequence", "too_short"}};
+inline constexpr EnumNames<E2eStatus> kE2eStatusNames{
+    {"ok", "ok_some_lost", "wrong_crc", "repeated", "wrong_sequence", "too_short"}};
 static_assert(names_complete(kE2eStatusNames), "every E2eStatus has a name");
 constexpr const char* to_string(E2eStatus s) { return enum_name(s, kE2eStatusNames); }
 
@@ -91,9 +92,12 @@ class AliveCounter {
 // Receiver side: checks CRC and counter.
 class E2eChecker {
  public:
-  constexpr E2eChecker(std::uint16_t data_id, std::uint8_t max_delta) : E2eChecker(IdRegister{e2e_id_register(data_id)}, max_delta) {}
+  constexpr E2eChecker(std::uint16_t data_id, std::uint8_t max_delta)
+      : E2eChecker(IdRegister{e2e_id_register(data_id)}, max_delta) {}
   // Given e2e_id_register(data_id) (a constant where the id is one).
-  static constexpr E2eChecker from_id_register(std::uint8_t id_register, std::uint8_t max_delta) { return E2eChecker(IdRegister{id_register}, max_delta); }
+  static constexpr E2eChecker from_id_register(std::uint8_t id_register, std::uint8_t max_delta) {
+    return E2eChecker(IdRegister{id_register}, max_delta);
+  }
 
   E2eStatus check(const std::uint8_t* payload, std::size_t length) {
     if (length < 2) return E2eStatus::too_short;

@@ -14,8 +14,8 @@
 
 namespace ntoa::protocol {
 
-constexpr int kJoints = 7;           // the PA10's and the iiwa's: docs/ntoa.dbc and the unsuffixed names
-constexpr int kMaxBusJoints = 9;     // drives take the node ids below the controller's
+constexpr int kJoints = 7;        // the PA10's and the iiwa's: docs/ntoa.dbc and the unsuffixed names
+constexpr int kMaxBusJoints = 9;  // drives take the node ids below the controller's
 constexpr std::uint8_t kControllerNode = 10;
 constexpr std::uint16_t kCycleRateHz = 1000;  // the table's rates are those of a 1 ms cycle
 // The publishing periods, in control cycles, the table budgets (ControlLoop refuses faster ones).
@@ -29,8 +29,8 @@ enum class E2eProfile : std::uint8_t { none, crc8, crc16 };
 
 struct MessageSpec {
   const char* name = "";
-  std::uint16_t can_id = 0;      // the first id; `count` consecutive nodes use can_id + 0 .. count - 1
-  std::uint8_t count = 0;        // how many such frames (one per drive for per-drive messages)
+  std::uint16_t can_id = 0;  // the first id; `count` consecutive nodes use can_id + 0 .. count - 1
+  std::uint8_t count = 0;    // how many such frames (one per drive for per-drive messages)
   std::uint8_t payload_bytes = 0;
   FrameFormat format = FrameFormat::classical;
   E2eProfile e2e = E2eProfile::none;
@@ -57,7 +57,9 @@ constexpr std::size_t kControllerStateBytes = 8;
 // JOINT_COMMAND's payload (4 header bytes, CRC-16 profile: e2e_long.hpp, and an int32 per joint) and the
 // CAN FD frame that holds it (zero padding up to the next legal length).
 constexpr std::size_t kJointCommandHeaderBytes = 4;
-constexpr std::size_t joint_command_bytes(int joints) { return kJointCommandHeaderBytes + 4 * static_cast<std::size_t>(joints); }
+constexpr std::size_t joint_command_bytes(int joints) {
+  return kJointCommandHeaderBytes + 4 * static_cast<std::size_t>(joints);
+}
 constexpr std::size_t joint_command_frame_bytes(int joints) {
   return static_cast<std::size_t>(fd_frame_bytes(static_cast<int>(joint_command_bytes(joints))));
 }
@@ -69,10 +71,11 @@ constexpr std::size_t kJointCommandFrameBytes = joint_command_frame_bytes(kJoint
 // locked to the control cycle: the table budgets them at their worst rates (docs/protocol.md).
 constexpr std::uint16_t kTaskSetpointId = 0x300 + kControllerNode;
 constexpr std::uint16_t kObstacleUpdateId = 0x400 + kControllerNode;
-constexpr std::size_t kTaskSetpointBytes = 64;      // the pose task's layout; the position task ignores q_d, omega_d
+constexpr std::size_t kTaskSetpointBytes = 64;  // the pose task's layout; the position task ignores q_d, omega_d
 constexpr std::size_t kObstacleUpdateBytes = 48;
-constexpr std::uint16_t kSetpointMaxPerSecond = 100;        // the planner's budget (the interpolator takes up to the control rate)
-constexpr std::uint16_t kObstacleUpdatesMaxPerSecond = 100; // the perception's, all obstacles together
+constexpr std::uint16_t kSetpointMaxPerSecond =
+    100;  // the planner's budget (the interpolator takes up to the control rate)
+constexpr std::uint16_t kObstacleUpdatesMaxPerSecond = 100;  // the perception's, all obstacles together
 
 template <int Joints>
 constexpr std::array<MessageSpec, 9> message_table() {
@@ -82,17 +85,21 @@ constexpr std::array<MessageSpec, 9> message_table() {
   constexpr auto command = static_cast<std::uint8_t>(joint_command_bytes(Joints));
   return {{
       {"SYNC", kSyncId, 1, kSyncBytes, FrameFormat::fd, E2eProfile::crc8, kCycleRateHz, false, 1},
-      {"JOINT_STATE", kJointStateBase + 1, count, kJointStateBytes, FrameFormat::fd, E2eProfile::crc8, kCycleRateHz, false, 1},
+      {"JOINT_STATE", kJointStateBase + 1, count, kJointStateBytes, FrameFormat::fd, E2eProfile::crc8, kCycleRateHz,
+       false, 1},
       {"JOINT_COMMAND", kJointCommandId, 1, command, FrameFormat::fd, E2eProfile::crc16, kCycleRateHz, false, 1},
       {"CONTROLLER_STATE", kControllerStateId, 1, kControllerStateBytes, FrameFormat::fd, E2eProfile::crc8,
        kCycleRateHz / kControllerStateEveryCycles, false, kControllerStateEveryCycles},
-      {"EMCY", kEmergencyBase + 1, nodes, 8, FrameFormat::fd, E2eProfile::none, 10, true},  // events: inhibit time 100 ms each
-      {"HEARTBEAT", kHeartbeatBase + 1, nodes, 1, FrameFormat::classical, E2eProfile::none, kCycleRateHz / kHeartbeatEveryCycles, true,
-       kHeartbeatEveryCycles},
-      {"NMT", kNmtId, 1, 2, FrameFormat::classical, E2eProfile::none, kCycleRateHz / kNmtStartEveryCycles, false, kNmtStartEveryCycles},
-      {"TASK_SETPOINT", kTaskSetpointId, 1, kTaskSetpointBytes, FrameFormat::fd, E2eProfile::crc16, kSetpointMaxPerSecond, false, 0},
-      {"OBSTACLE_UPDATE", kObstacleUpdateId, 1, kObstacleUpdateBytes, FrameFormat::fd, E2eProfile::crc16, kObstacleUpdatesMaxPerSecond,
-       false, 0},
+      {"EMCY", kEmergencyBase + 1, nodes, 8, FrameFormat::fd, E2eProfile::none, 10,
+       true},  // events: inhibit time 100 ms each
+      {"HEARTBEAT", kHeartbeatBase + 1, nodes, 1, FrameFormat::classical, E2eProfile::none,
+       kCycleRateHz / kHeartbeatEveryCycles, true, kHeartbeatEveryCycles},
+      {"NMT", kNmtId, 1, 2, FrameFormat::classical, E2eProfile::none, kCycleRateHz / kNmtStartEveryCycles, false,
+       kNmtStartEveryCycles},
+      {"TASK_SETPOINT", kTaskSetpointId, 1, kTaskSetpointBytes, FrameFormat::fd, E2eProfile::crc16,
+       kSetpointMaxPerSecond, false, 0},
+      {"OBSTACLE_UPDATE", kObstacleUpdateId, 1, kObstacleUpdateBytes, FrameFormat::fd, E2eProfile::crc16,
+       kObstacleUpdatesMaxPerSecond, false, 0},
   }};
 }
 
@@ -121,9 +128,9 @@ constexpr const MessageSpec* message_of(std::uint32_t id) {
 // Resolutions of the wire integers. Positions travel as binary fractions of a radian with 32 fraction bits,
 // the controller's Q31.32 format: a fixed-point controller receives them bit-exact, and the bus adds
 // 1.2e-10 rad of rounding at most (under 2e-10 m at the tool), so it is transparent to the closed loop.
-constexpr int kPositionFractionBits = 32;   // int36: +-8 rad, 2.3e-10 rad
+constexpr int kPositionFractionBits = 32;  // int36: +-8 rad, 2.3e-10 rad
 constexpr int kPositionBits = 36;
-constexpr int kCommandFractionBits = 28;    // int32: +-8 rad/s, 3.7e-9 rad/s
+constexpr int kCommandFractionBits = 28;                 // int32: +-8 rad/s, 3.7e-9 rad/s
 constexpr double kStateVelocityResolution_radps = 1e-3;  // int16: +-32.767 rad/s
 
 namespace detail {
@@ -156,7 +163,9 @@ constexpr std::int64_t kPositionRawMax = (std::int64_t{1} << (kPositionBits - 1)
 
 // Positions beyond +-(2^35 - 1) are clamped, never wrapped to the other sign.
 inline void encode_joint_state(const JointStateWire& s, std::uint8_t (&out)[kJointStateBytes]) {
-  const std::int64_t clamped = s.position_q32 > kPositionRawMax ? kPositionRawMax : (s.position_q32 < -kPositionRawMax ? -kPositionRawMax : s.position_q32);
+  const std::int64_t clamped = s.position_q32 > kPositionRawMax
+                                   ? kPositionRawMax
+                                   : (s.position_q32 < -kPositionRawMax ? -kPositionRawMax : s.position_q32);
   const std::uint64_t pos = static_cast<std::uint64_t>(clamped) & ((std::uint64_t{1} << kPositionBits) - 1);
   out[0] = 0;
   out[1] = static_cast<std::uint8_t>((pos & 0x0Fu) << 4);
@@ -185,7 +194,8 @@ template <int Joints>
 void encode_joint_command(const JointCommandWireOf<Joints>& c, std::uint8_t (&out)[joint_command_bytes(Joints)]) {
   out[0] = out[1] = out[2] = 0;
   out[3] = c.controller_state;
-  for (int j = 0; j < Joints; ++j) detail::put_i32(out + kJointCommandHeaderBytes + 4 * static_cast<std::ptrdiff_t>(j), c.velocity_q28[j]);
+  for (int j = 0; j < Joints; ++j)
+    detail::put_i32(out + kJointCommandHeaderBytes + 4 * static_cast<std::ptrdiff_t>(j), c.velocity_q28[j]);
 }
 
 // What one drive reads of a JOINT_COMMAND payload: its own joint's velocity (joint 0-based) and the state.
@@ -236,9 +246,10 @@ constexpr std::size_t kEmergencyBytes = 8;
 constexpr std::uint16_t kEmcyCommunication = 0x8100;  // generic communication error
 constexpr std::uint16_t kEmcyHeartbeat = 0x8130;      // life guard / heartbeat error (a silent drive)
 constexpr std::uint16_t kEmcyBusOffRecovered = 0x8140;
-constexpr std::uint16_t kEmcySoftware = 0x6100;       // internal software (scheme refused, overrun)
+constexpr std::uint16_t kEmcySoftware = 0x6100;  // internal software (scheme refused, overrun)
 
-inline void encode_emergency(std::uint16_t code, std::uint8_t reason, std::uint8_t joint, std::uint8_t (&out)[kEmergencyBytes]) {
+inline void encode_emergency(std::uint16_t code, std::uint8_t reason, std::uint8_t joint,
+                             std::uint8_t (&out)[kEmergencyBytes]) {
   detail::put_u16(out, code);
   out[2] = static_cast<std::uint8_t>((code >> 12) == 0x8 ? 0x11 : 0x01);  // generic (+ communication) bit
   out[3] = reason;

@@ -22,7 +22,8 @@ constexpr std::uint64_t mul_u32(std::uint32_t a, std::uint32_t b) { return stati
 constexpr U128 mul_u64(std::uint64_t a, std::uint64_t b) {
   const auto a_lo = static_cast<std::uint32_t>(a), a_hi = static_cast<std::uint32_t>(a >> 32);
   const auto b_lo = static_cast<std::uint32_t>(b), b_hi = static_cast<std::uint32_t>(b >> 32);
-  const std::uint64_t ll = mul_u32(a_lo, b_lo), lh = mul_u32(a_lo, b_hi), hl = mul_u32(a_hi, b_lo), hh = mul_u32(a_hi, b_hi);
+  const std::uint64_t ll = mul_u32(a_lo, b_lo), lh = mul_u32(a_lo, b_hi), hl = mul_u32(a_hi, b_lo),
+                      hh = mul_u32(a_hi, b_hi);
   const std::uint64_t mid = (ll >> 32) + (lh & 0xffffffffu) + (hl & 0xffffffffu);
   return {hh + (lh >> 32) + (hl >> 32) + (mid >> 32), (mid << 32) | (ll & 0xffffffffu)};
 }
@@ -54,7 +55,9 @@ constexpr bool within_unit_q32(std::int64_t v) {
 
 // floor((al bl + 2^31) / 2^32) for the unsigned low words: the rounded low partial product of both short
 // forms below (< 2^32).
-constexpr std::uint64_t rounded_low_product(std::uint32_t al, std::uint32_t bl) { return (mul_u32(al, bl) + (std::uint64_t{1} << 31)) >> 32; }
+constexpr std::uint64_t rounded_low_product(std::uint32_t al, std::uint32_t bl) {
+  return (mul_u32(al, bl) + (std::uint64_t{1} << 31)) >> 32;
+}
 
 // round(a b / 2^32), ties toward +infinity, for a and b within_unit_q32: with a = al - 2^32 [a < 0] (al the
 // low word, unsigned) and b likewise, a b = al bl - 2^32 ([a < 0] bl + [b < 0] al) + 2^64 [a < 0][b < 0],
@@ -62,10 +65,12 @@ constexpr std::uint64_t rounded_low_product(std::uint32_t al, std::uint32_t bl) 
 // One 32x32->64 multiply, no magnitudes, no saturation (|result| <= 2^32).
 constexpr std::int64_t mul_q32_within_unit(std::int64_t a, std::int64_t b) {
   const auto al = static_cast<std::uint32_t>(a), bl = static_cast<std::uint32_t>(b);
-  const auto a_negative = static_cast<std::uint32_t>(a >> 32), b_negative = static_cast<std::uint32_t>(b >> 32);  // masks
+  const auto a_negative = static_cast<std::uint32_t>(a >> 32),
+             b_negative = static_cast<std::uint32_t>(b >> 32);  // masks
   const auto rounded = static_cast<std::int64_t>(rounded_low_product(al, bl));
   const std::int64_t both_negative = static_cast<std::int64_t>(a_negative & b_negative & 1u) << 32;
-  return rounded - static_cast<std::int64_t>(a_negative & bl) - static_cast<std::int64_t>(b_negative & al) + both_negative;
+  return rounded - static_cast<std::int64_t>(a_negative & bl) - static_cast<std::int64_t>(b_negative & al) +
+         both_negative;
 }
 
 // round(a b / 2^32) for a within_unit_q32 and b with a high word other than -2^31 (b >= -2^63 + 2^32): with
@@ -81,7 +86,9 @@ constexpr std::int64_t mul_q32_unit_by_any(std::int64_t a, std::int64_t b) {
   return static_cast<std::int64_t>(rounded + cross - (a_negative & bl) - high_term);
 }
 
-constexpr bool high_word_is_min(std::int64_t v) { return static_cast<std::uint32_t>(static_cast<std::uint64_t>(v) >> 32) == 0x80000000u; }
+constexpr bool high_word_is_min(std::int64_t v) {
+  return static_cast<std::uint32_t>(static_cast<std::uint64_t>(v) >> 32) == 0x80000000u;
+}
 
 constexpr U128 add(U128 x, std::uint64_t y) {
   const std::uint64_t lo = x.lo + y;
@@ -93,7 +100,6 @@ constexpr U128 shift_right(U128 x, int s) { return {x.hi >> s, (x.lo >> s) | (x.
 // x << s for 0 < s < 64.
 constexpr U128 shift_left(U128 x, int s) { return {(x.hi << s) | (x.lo >> (64 - s)), x.lo << s}; }
 
-
 // Number of leading zero bits of a nonzero 64-bit value.
 constexpr int leading_zeros(std::uint64_t v) { return __builtin_clzll(v); }
 
@@ -101,7 +107,8 @@ constexpr int leading_zeros(std::uint64_t v) { return __builtin_clzll(v); }
 // the fractional bits in chunks as wide as the divisor leaves room for (r < d, so r << clz(d) cannot
 // overflow). At most frac_bits chunks (clz(d) >= 1 for d < 2^63), typically one or two. Returns false
 // when the quotient needs more than 63 - frac_bits integer bits (the caller saturates).
-constexpr bool div_scaled(std::uint64_t a, std::uint64_t d, int frac_bits, std::uint64_t& quotient, std::uint64_t& remainder) {
+constexpr bool div_scaled(std::uint64_t a, std::uint64_t d, int frac_bits, std::uint64_t& quotient,
+                          std::uint64_t& remainder) {
   std::uint64_t q = a / d, r = a % d;
   if ((q >> (63 - frac_bits)) != 0) return false;
   const int room = leading_zeros(d);

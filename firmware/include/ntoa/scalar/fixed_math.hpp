@@ -39,7 +39,8 @@ constexpr std::uint64_t isqrt_scaled_q32(std::uint64_t x, std::uint64_t& remaind
   // floor(m / (y16 2^16)) as a 48-bit by 16-bit long division in two 32-bit steps.
   const std::uint32_t q1 = t / y16, r1 = t % y16;
   const std::uint32_t q0 = ((r1 << 16) | static_cast<std::uint32_t>((m >> 16) & 0xFFFFu)) / y16;
-  const std::uint64_t y32 = ((static_cast<std::uint64_t>(y16) << 16) + (static_cast<std::uint64_t>(q1) << 16) + q0) >> 1;
+  const std::uint64_t y32 =
+      ((static_cast<std::uint64_t>(y16) << 16) + (static_cast<std::uint64_t>(q1) << 16) + q0) >> 1;
   // sqrt(n) = sqrt(n << 2k) / 2^k, and sqrt(n << 2k) is about y32 2^32.
   std::uint64_t y = k <= 32 ? y32 << (32 - k) : y32 >> (k - 32);
   std::uint64_t quotient = 0, unused = 0;
@@ -91,10 +92,12 @@ bool abs_within_ulps_of_geometric_mean(Fixed<F> x, Fixed<F> alpha, Fixed<F> beta
   if (magnitude_x <= ulps) return true;
   if (alpha.raw() <= 0 || beta.raw() <= 0) return false;
   const std::uint64_t excess = magnitude_x - ulps;
-  const fixed_detail::U128 ab = fixed_detail::mul_u64(static_cast<std::uint64_t>(alpha.raw()), static_cast<std::uint64_t>(beta.raw()));
+  const fixed_detail::U128 ab =
+      fixed_detail::mul_u64(static_cast<std::uint64_t>(alpha.raw()), static_cast<std::uint64_t>(beta.raw()));
   const std::uint64_t ulps_sq = std::uint64_t{ulps} * ulps;
   if (excess >= (std::uint64_t{1} << 31) || ab.hi >= (std::uint64_t{1} << 32) || ulps_sq >= (std::uint64_t{1} << 31)) {
-    const Fixed<F> tolerance = Fixed<F>::from_raw(static_cast<std::int64_t>(ulps)) * (Fixed<F>(1) + sqrt(alpha) * sqrt(beta));
+    const Fixed<F> tolerance =
+        Fixed<F>::from_raw(static_cast<std::int64_t>(ulps)) * (Fixed<F>(1) + sqrt(alpha) * sqrt(beta));
     return abs(x) <= tolerance;
   }
   const std::uint64_t bound = ulps_sq * ab.hi + fixed_detail::mul_u64(ab.lo, ulps_sq).hi;
@@ -189,7 +192,8 @@ void sin_cos(Fixed<F> x, Fixed<F>& sine, Fixed<F>& cosine) {
   const Fixed<F> r = fixed_detail::reduce_half_pi(x, q);
   const Fixed<F> r2 = r * r;
   const Fixed<F> s = fixed_detail::sin_reduced(r, r2), c = fixed_detail::cos_reduced(r2);
-  const fixed_detail::QuadrantSine for_sine = fixed_detail::sine_of_quadrant(q), for_cosine = fixed_detail::sine_of_quadrant(q + 1);
+  const fixed_detail::QuadrantSine for_sine = fixed_detail::sine_of_quadrant(q),
+                                   for_cosine = fixed_detail::sine_of_quadrant(q + 1);
   sine = fixed_detail::signed_as(for_sine, for_sine.from_cosine ? c : s);
   cosine = fixed_detail::signed_as(for_cosine, for_cosine.from_cosine ? c : s);
 }
@@ -217,7 +221,8 @@ struct ScalarTraits<Fixed<F>> {
     if (bits < 0 || bits > 62) return Q::report_saturation(Q(0));
     if (bits > F) return Q::from_raw(shift_right_rounded(raw, bits - F));
     std::int64_t scaled = 0;
-    if (__builtin_mul_overflow(raw, std::int64_t{1} << (F - bits), &scaled)) return Q::report_saturation(raw > 0 ? Q::max() : Q::lowest());
+    if (__builtin_mul_overflow(raw, std::int64_t{1} << (F - bits), &scaled))
+      return Q::report_saturation(raw > 0 ? Q::max() : Q::lowest());
     return Q::from_raw(scaled);
   }
   static constexpr std::int64_t to_binary_fraction(Q x, int bits) {

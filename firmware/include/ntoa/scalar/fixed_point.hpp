@@ -48,7 +48,8 @@ class Fixed {
   // From an integer of at most 64 bits, exactly (Eigen writes Scalar(0), Scalar(1), Scalar(2)); beyond
   // +-2^31 it saturates. Not from bool.
   template <typename Integer, std::enable_if_t<std::is_integral_v<Integer> && !std::is_same_v<Integer, bool> &&
-                                                   sizeof(Integer) <= sizeof(std::int64_t), int> = 0>
+                                                   sizeof(Integer) <= sizeof(std::int64_t),
+                                               int> = 0>
   // cppcheck-suppress noExplicitConstructor ; implicit by design: Eigen's generic code writes Scalar(0) and 0
   constexpr Fixed(Integer v) : raw_(from_integer(v)) {}  // NOLINT: implicit by design
   // Not from floating point: a conversion has to be asked for by name (from_double, lit<Q32>).
@@ -86,14 +87,16 @@ class Fixed {
   friend constexpr Fixed operator+(Fixed a, Fixed b) {
 #if NTOA_FIXED_THUMB2
     std::int64_t r = 0;
-    if (!__builtin_is_constant_evaluated()) return fixed_detail::thumb2::add(a.raw_, b.raw_, r) ? of_raw(r) : saturated_toward(a);
+    if (!__builtin_is_constant_evaluated())
+      return fixed_detail::thumb2::add(a.raw_, b.raw_, r) ? of_raw(r) : saturated_toward(a);
 #endif
     return of_raw(add_raw_portable(a.raw_, b.raw_));
   }
   friend constexpr Fixed operator-(Fixed a, Fixed b) {
 #if NTOA_FIXED_THUMB2
     std::int64_t r = 0;
-    if (!__builtin_is_constant_evaluated()) return fixed_detail::thumb2::subtract(a.raw_, b.raw_, r) ? of_raw(r) : saturated_toward(a);
+    if (!__builtin_is_constant_evaluated())
+      return fixed_detail::thumb2::subtract(a.raw_, b.raw_, r) ? of_raw(r) : saturated_toward(a);
 #endif
     return of_raw(add_raw_portable(a.raw_, -b.raw_));
   }
@@ -142,12 +145,13 @@ class Fixed {
     const int exponent = static_cast<int>((bits >> 52) & 0x7FFu);
     const std::uint64_t fraction = bits & ((std::uint64_t{1} << 52) - 1);
     if (exponent == 0x7FF && fraction != 0) return report_saturation(of_raw(0)).raw_;  // NaN has no fixed-point value
-    if (exponent == 0x7FF) return saturated(negative);  // +-Inf
+    if (exponent == 0x7FF) return saturated(negative);                                 // +-Inf
     // |v| = mantissa 2^(exponent - 1075), so |raw| = mantissa 2^shift before rounding.
     const std::uint64_t mantissa = exponent == 0 ? fraction : fraction | (std::uint64_t{1} << 52);
     const int shift = (exponent == 0 ? 1 : exponent) - 1075 + FracBits;
-    if (shift >= 0) return shift > 10 ? saturated(negative) : with_sign(mantissa << shift, negative);  // 2^63 and up saturate
-    if (shift < -54) return 0;  // below a quarter ulp
+    if (shift >= 0)
+      return shift > 10 ? saturated(negative) : with_sign(mantissa << shift, negative);  // 2^63 and up saturate
+    if (shift < -54) return 0;                                                           // below a quarter ulp
     const int drop = -shift;
     const std::uint64_t kept = mantissa >> drop;
     const std::uint64_t rest = mantissa & ((std::uint64_t{1} << drop) - 1), half = std::uint64_t{1} << (drop - 1);
@@ -166,15 +170,18 @@ class Fixed {
   // round(a b / 2^FracBits), saturated.
   static constexpr std::int64_t mul_raw_portable(std::int64_t a, std::int64_t b) {
     if constexpr (FracBits == 32) {
-      if (fixed_detail::within_unit_q32(a) && fixed_detail::within_unit_q32(b)) return fixed_detail::mul_q32_within_unit(a, b);
+      if (fixed_detail::within_unit_q32(a) && fixed_detail::within_unit_q32(b))
+        return fixed_detail::mul_q32_within_unit(a, b);
       return mul_q32_general(a, b);
     }
     return mul_raw_any(a, b);
   }
   // The Q31.32 product of operands not both within [-1, 1): one of them within takes one more multiply.
   static constexpr std::int64_t mul_q32_general(std::int64_t a, std::int64_t b) {
-    if (fixed_detail::within_unit_q32(a) && !fixed_detail::high_word_is_min(b)) return fixed_detail::mul_q32_unit_by_any(a, b);
-    if (fixed_detail::within_unit_q32(b) && !fixed_detail::high_word_is_min(a)) return fixed_detail::mul_q32_unit_by_any(b, a);
+    if (fixed_detail::within_unit_q32(a) && !fixed_detail::high_word_is_min(b))
+      return fixed_detail::mul_q32_unit_by_any(a, b);
+    if (fixed_detail::within_unit_q32(b) && !fixed_detail::high_word_is_min(a))
+      return fixed_detail::mul_q32_unit_by_any(b, a);
     return mul_raw_any(a, b);
   }
 
@@ -191,7 +198,9 @@ class Fixed {
 #endif
     return mul_raw_out_of_line(a, b);
   }
-  NTOA_NOINLINE static constexpr std::int64_t mul_raw_out_of_line(std::int64_t a, std::int64_t b) { return mul_raw_portable(a, b); }
+  NTOA_NOINLINE static constexpr std::int64_t mul_raw_out_of_line(std::int64_t a, std::int64_t b) {
+    return mul_raw_portable(a, b);
+  }
   static constexpr std::int64_t mul_raw_any(std::int64_t a, std::int64_t b) {
     const bool negative = (a < 0) != (b < 0);
     const std::uint64_t ma = fixed_detail::magnitude(a), mb = fixed_detail::magnitude(b);

@@ -43,11 +43,14 @@ struct FloatingScalarTraits {
     if (!(x > -k2p31 && x < k2p31)) return static_cast<std::int64_t>(std::llround(x));
     const auto whole = static_cast<std::int32_t>(x);       // toward zero
     const Float fraction = x - static_cast<Float>(whole);  // exact in binary floating point
-    return std::int64_t{whole} + (fraction >= static_cast<Float>(0.5) ? 1 : 0) - (fraction <= static_cast<Float>(-0.5) ? 1 : 0);
+    return std::int64_t{whole} + (fraction >= static_cast<Float>(0.5) ? 1 : 0) -
+           (fraction <= static_cast<Float>(-0.5) ? 1 : 0);
   }
   // Binary fixed-point wire values: raw * 2^-bits and back (nearest), 0 <= bits < 63. Scaling by a power
   // of two is exact; the int64 -> Float conversion rounds only where raw has more bits than the mantissa.
-  static Float from_binary_fraction(std::int64_t raw, int bits) { return static_cast<Float>(raw) * (static_cast<Float>(1) / power_of_two(bits)); }
+  static Float from_binary_fraction(std::int64_t raw, int bits) {
+    return static_cast<Float>(raw) * (static_cast<Float>(1) / power_of_two(bits));
+  }
   static std::int64_t to_binary_fraction(Float x, int bits) { return round_to_int(x * power_of_two(bits)); }
   // Machine epsilon: spacing of the scalar at 1.0. Tolerances (SVD stopping, rank) are multiples of it.
   static constexpr Float epsilon() { return std::numeric_limits<Float>::epsilon(); }
@@ -65,31 +68,53 @@ struct ScalarTraits<float> : detail::FloatingScalarTraits<float> {};
 // Short spellings used inside the algorithms: ntoa::math::sqrt(x) etc. resolve through ScalarTraits.
 namespace math {
 template <typename Scalar>
-Scalar sqrt(Scalar x) { return ScalarTraits<Scalar>::sqrt(x); }
+Scalar sqrt(Scalar x) {
+  return ScalarTraits<Scalar>::sqrt(x);
+}
 template <typename Scalar>
-Scalar sin(Scalar x) { return ScalarTraits<Scalar>::sin(x); }
+Scalar sin(Scalar x) {
+  return ScalarTraits<Scalar>::sin(x);
+}
 template <typename Scalar>
-Scalar cos(Scalar x) { return ScalarTraits<Scalar>::cos(x); }
+Scalar cos(Scalar x) {
+  return ScalarTraits<Scalar>::cos(x);
+}
 template <typename Scalar>
-void sin_cos(Scalar x, Scalar& s, Scalar& c) { ScalarTraits<Scalar>::sin_cos(x, s, c); }
+void sin_cos(Scalar x, Scalar& s, Scalar& c) {
+  ScalarTraits<Scalar>::sin_cos(x, s, c);
+}
 template <typename Scalar>
-Scalar abs(Scalar x) { return ScalarTraits<Scalar>::abs(x); }
+Scalar abs(Scalar x) {
+  return ScalarTraits<Scalar>::abs(x);
+}
 template <typename Scalar>
-Scalar floor(Scalar x) { return ScalarTraits<Scalar>::floor(x); }
+Scalar floor(Scalar x) {
+  return ScalarTraits<Scalar>::floor(x);
+}
 template <typename Scalar>
-bool is_finite(Scalar x) { return ScalarTraits<Scalar>::is_finite(x); }
+bool is_finite(Scalar x) {
+  return ScalarTraits<Scalar>::is_finite(x);
+}
 template <typename Scalar>
-constexpr Scalar epsilon() { return ScalarTraits<Scalar>::epsilon(); }
+constexpr Scalar epsilon() {
+  return ScalarTraits<Scalar>::epsilon();
+}
 template <typename Scalar>
-constexpr Scalar pi() { return ScalarTraits<Scalar>::from_double(3.14159265358979323846); }
+constexpr Scalar pi() {
+  return ScalarTraits<Scalar>::from_double(3.14159265358979323846);
+}
 }  // namespace math
 
 // A compile-time literal in the algorithm's scalar type: lit<Scalar>(0.5).
 template <typename Scalar>
-constexpr Scalar lit(double value) { return ScalarTraits<Scalar>::from_double(value); }
+constexpr Scalar lit(double value) {
+  return ScalarTraits<Scalar>::from_double(value);
+}
 
 template <typename Scalar>
-constexpr double to_double(Scalar value) { return ScalarTraits<Scalar>::to_double(value); }
+constexpr double to_double(Scalar value) {
+  return ScalarTraits<Scalar>::to_double(value);
+}
 
 // A duration in microseconds as seconds in the algorithm's scalar: whole milliseconds and the rest apart,
 // so that no Scalar (Q31.32 included) overflows on a long one. For durations below 2^31 ms.

@@ -41,7 +41,8 @@ bool is_finite_non_negative(Scalar x) {
 // Element-wise conversion to another scalar type, through double. For configuration and the host side
 // only: for a Q-format type it runs floating-point code, so a control step never calls it.
 template <typename To, typename Derived>
-Eigen::Matrix<To, Derived::RowsAtCompileTime, Derived::ColsAtCompileTime> scalar_cast(const Eigen::MatrixBase<Derived>& m) {
+Eigen::Matrix<To, Derived::RowsAtCompileTime, Derived::ColsAtCompileTime> scalar_cast(
+    const Eigen::MatrixBase<Derived>& m) {
   Eigen::Matrix<To, Derived::RowsAtCompileTime, Derived::ColsAtCompileTime> out;
   for (Eigen::Index c = 0; c < m.cols(); ++c) {
     for (Eigen::Index r = 0; r < m.rows(); ++r) out(r, c) = ScalarTraits<To>::from_double(to_double(m(r, c)));

@@ -78,7 +78,8 @@ class OrientationInterpolator {
     const Scalar n = math::sqrt(k.q.squared_norm());
     // q and -q are one rotation: the curve must not take the long way round.
     const UnitQuaternion<Scalar>& newest = knots_[static_cast<std::size_t>(count_ - 1)].q;
-    const Scalar sign = newest.w * k.q.w + newest.x * k.q.x + newest.y * k.q.y + newest.z * k.q.z < Scalar(0) ? Scalar(-1) : Scalar(1);
+    const Scalar sign =
+        newest.w * k.q.w + newest.x * k.q.x + newest.y * k.q.y + newest.z * k.q.z < Scalar(0) ? Scalar(-1) : Scalar(1);
     k.q = {sign * k.q.w / n, sign * k.q.x / n, sign * k.q.y / n, sign * k.q.z / n};
     knots_[static_cast<std::size_t>(count_++)] = k;
   }
@@ -110,7 +111,8 @@ class OrientationInterpolator {
     const Scalar t = seconds_of_us<Scalar>(b.time_us - a.time_us);
     const HermiteWeights<Scalar> w = hermite_weights(seconds_of_us<Scalar>(now_us - a.time_us) / t);
     const Vector4 q0 = components(a.q), q1 = components(b.q);
-    const Vector4 td0 = t * derivative(a.q, a.angular_velocity_radps), td1 = t * derivative(b.q, b.angular_velocity_radps);
+    const Vector4 td0 = t * derivative(a.q, a.angular_velocity_radps),
+                  td1 = t * derivative(b.q, b.angular_velocity_radps);
     const Vector4 p = w.h00 * q0 + w.h10 * td0 + w.h01 * q1 + w.h11 * td1;
     return normalised(p, (w.d00 * (q0 - q1) + w.d10 * td0 + w.d11 * td1) / t);
   }

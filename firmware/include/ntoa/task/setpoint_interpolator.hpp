@@ -37,14 +37,19 @@ struct HermiteWeights {
 template <typename Scalar>
 HermiteWeights<Scalar> hermite_weights(Scalar s) {
   const Scalar s2 = s * s, s3 = s2 * s;
-  return {Scalar(2) * s3 - Scalar(3) * s2 + Scalar(1), s3 - Scalar(2) * s2 + s, Scalar(3) * s2 - Scalar(2) * s3, s3 - s2,
-          Scalar(6) * s2 - Scalar(6) * s, Scalar(3) * s2 - Scalar(4) * s + Scalar(1), Scalar(3) * s2 - Scalar(2) * s};
+  return {Scalar(2) * s3 - Scalar(3) * s2 + Scalar(1),
+          s3 - Scalar(2) * s2 + s,
+          Scalar(3) * s2 - Scalar(2) * s3,
+          s3 - s2,
+          Scalar(6) * s2 - Scalar(6) * s,
+          Scalar(3) * s2 - Scalar(4) * s + Scalar(1),
+          Scalar(3) * s2 - Scalar(2) * s};
 }
 
 template <typename Scalar>
 struct Setpoint {
-  std::uint32_t sequence = 0;                          // newer setpoints have larger numbers (mod 2^32)
-  std::uint64_t time_us = 0;                           // when the tool should be there, on the controller's clock
+  std::uint32_t sequence = 0;  // newer setpoints have larger numbers (mod 2^32)
+  std::uint64_t time_us = 0;   // when the tool should be there, on the controller's clock
   Vector3<Scalar> position_m = Vector3<Scalar>::Zero();
   Vector3<Scalar> velocity_mps = Vector3<Scalar>::Zero();
 };
@@ -73,11 +78,21 @@ struct SetpointLimits {
 // min_interval_us (in Q31.32 T^2 of a few microseconds is not representable); queue_full: the knots
 // ahead of now fill the interpolator.
 enum class SetpointReject : std::uint8_t {
-  not_started, not_finite, out_of_sequence, late, too_soon, too_far_ahead, queue_full, out_of_workspace, too_fast, too_abrupt, count
+  not_started,
+  not_finite,
+  out_of_sequence,
+  late,
+  too_soon,
+  too_far_ahead,
+  queue_full,
+  out_of_workspace,
+  too_fast,
+  too_abrupt,
+  count
 };
-inline constexpr EnumNames<SetpointReject> kSetpointRejectNames{{"not_started", "not_finite", "out_of_sequence", "late", "too_soon",
-                                                                   "too_far_ahead", "queue_full", "out_of_workspace", "too_fast",
-                                                                   "too_abrupt"}};
+inline constexpr EnumNames<SetpointReject> kSetpointRejectNames{{"not_started", "not_finite", "out_of_sequence", "late",
+                                                                 "too_soon", "too_far_ahead", "queue_full",
+                                                                 "out_of_workspace", "too_fast", "too_abrupt"}};
 static_assert(names_complete(kSetpointRejectNames), "every SetpointReject has a name");
 constexpr const char* to_string(SetpointReject r) { return enum_name(r, kSetpointRejectNames); }
 
@@ -134,7 +149,9 @@ class SetpointInterpolator {
 
   // Past the newest knot: the reference brakes or holds.
   bool past_newest(std::uint64_t now_us) const { return count_ >= 1 && newest_time_us() < now_us; }
-  std::uint64_t newest_time_us() const { return count_ >= 1 ? knots_[static_cast<std::size_t>(count_ - 1)].time_us : 0; }
+  std::uint64_t newest_time_us() const {
+    return count_ >= 1 ? knots_[static_cast<std::size_t>(count_ - 1)].time_us : 0;
+  }
   std::uint32_t rejected(SetpointReject r) const { return rejected_[static_cast<std::size_t>(r)]; }
 
  private:
@@ -182,7 +199,8 @@ class SetpointInterpolator {
 template <typename Scalar, int Knots>
 SetpointReject SetpointInterpolator<Scalar, Knots>::first_fault(const Setpoint<Scalar>& s, std::uint64_t now_us) const {
   if (!all_finite(s.position_m) || !all_finite(s.velocity_mps)) return SetpointReject::not_finite;
-  if (synchronised_ && static_cast<std::int32_t>(s.sequence - last_sequence_) <= 0) return SetpointReject::out_of_sequence;
+  if (synchronised_ && static_cast<std::int32_t>(s.sequence - last_sequence_) <= 0)
+    return SetpointReject::out_of_sequence;
   const Setpoint<Scalar>& newest = knots_[static_cast<std::size_t>(count_ - 1)];
   const std::uint64_t from_us = newest.time_us < now_us ? now_us : newest.time_us;
   if (s.time_us <= from_us) return SetpointReject::late;
@@ -191,7 +209,8 @@ SetpointReject SetpointInterpolator<Scalar, Knots>::first_fault(const Setpoint<S
   if (count_ == Knots && knots_[1].time_us > now_us) return SetpointReject::queue_full;
   if (!inside(s.position_m) || !inside(stopping_point(s))) return SetpointReject::out_of_workspace;
   // The segment it would end: from the newest knot, or from where the reference is now.
-  const TaskPoint<Scalar> from = newest.time_us < now_us ? reference(now_us) : TaskPoint<Scalar>{newest.position_m, newest.velocity_mps};
+  const TaskPoint<Scalar> from =
+      newest.time_us < now_us ? reference(now_us) : TaskPoint<Scalar>{newest.position_m, newest.velocity_mps};
   const Scalar t = seconds(s.time_us - from_us);
   const Vector3<Scalar> dp = s.position_m - from.position_m;
   const Vector3<Scalar> a0 = ((Scalar(6) * dp / t - (Scalar(4) * from.velocity_mps + Scalar(2) * s.velocity_mps))) / t;
@@ -199,12 +218,14 @@ SetpointReject SetpointInterpolator<Scalar, Knots>::first_fault(const Setpoint<S
   const Scalar a0_norm = norm(a0), a1_norm = norm(a1);
   const Scalar a_max = a0_norm > a1_norm ? a0_norm : a1_norm;
   if (a_max > limits_.max_acceleration_mps2) return SetpointReject::too_abrupt;
-  if ((norm(from.velocity_mps) + norm(s.velocity_mps) + a_max * t) / Scalar(2) > limits_.max_speed_mps) return SetpointReject::too_fast;
+  if ((norm(from.velocity_mps) + norm(s.velocity_mps) + a_max * t) / Scalar(2) > limits_.max_speed_mps)
+    return SetpointReject::too_fast;
   return SetpointReject::count;
 }
 
 template <typename Scalar, int Knots>
-TaskPoint<Scalar> SetpointInterpolator<Scalar, Knots>::hermite(const Setpoint<Scalar>& a, const Setpoint<Scalar>& b, std::uint64_t now_us) {
+TaskPoint<Scalar> SetpointInterpolator<Scalar, Knots>::hermite(const Setpoint<Scalar>& a, const Setpoint<Scalar>& b,
+                                                               std::uint64_t now_us) {
   // hermite_weights' basis, written out: through the weights' struct this frame took 912 bytes of the
   // Cortex-M3's stack in Q31.32 against 248 (the step stack budget, tests/target/budget.py).
   const Scalar t = seconds(b.time_us - a.time_us);

@@ -15,13 +15,13 @@
 
 namespace ntoa::hal {
 
-using protocol::fd_frame_bytes;         // frame lengths: ntoa/protocol/frame_length.hpp
+using protocol::fd_frame_bytes;  // frame lengths: ntoa/protocol/frame_length.hpp
 using protocol::is_legal_frame_length;
 
 struct CanFrame {
   static constexpr int kMaxData = 64;
-  std::uint32_t id = 0;      // 11-bit base identifier
-  std::uint8_t length = 0;   // bytes on the wire: 0..8 classical; FD: a legal FD length (fd_frame_bytes)
+  std::uint32_t id = 0;     // 11-bit base identifier
+  std::uint8_t length = 0;  // bytes on the wire: 0..8 classical; FD: a legal FD length (fd_frame_bytes)
   bool fd = false;
   std::uint8_t data[kMaxData] = {};
   std::uint64_t timestamp_us = 0;  // receive time where the port provides it

@@ -33,7 +33,8 @@ class SettableClock final : public hal::Clock {
   std::uint64_t now_us_ = 0;
 };
 
-template <typename Model, int MaxObstacles, int Nodes = Model::kJoints + 2, int QueueDepth = 64, int TaskDim = kPositionTask>
+template <typename Model, int MaxObstacles, int Nodes = Model::kJoints + 2, int QueueDepth = 64,
+          int TaskDim = kPositionTask>
 class CycleRig {
  public:
   static constexpr int kControllerNode = 0;
@@ -84,7 +85,9 @@ class CycleRig {
   }
   void drives_answer() { poll_drives(); }
   void compute(const Reference& reference, Scalar h) { loop_.finish_cycle(reference, h); }
-  void compute(const Vector3<Scalar>& r_d, const Vector3<Scalar>& r_d_dot, Scalar h) { loop_.finish_cycle(r_d, r_d_dot, h); }
+  void compute(const Vector3<Scalar>& r_d, const Vector3<Scalar>& r_d_dot, Scalar h) {
+    loop_.finish_cycle(r_d, r_d_dot, h);
+  }
   void drives_read() { poll_drives(); }
   void advance(double h_s, const Joints& disturbance_radps) {
     for (int j = 0; j < kDrives; ++j) drives_[j]->advance(h_s, disturbance_radps(j));

@@ -43,8 +43,8 @@ bool integrate_dopri5(Rhs&& f, OnStep&& on_step, double t0, double t1, Vector<do
                    a65 = -5103.0 / 18656;
   constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784, b6 = 11.0 / 84;
   // b - b*: the embedded 4th-order weights subtracted from the 5th-order ones.
-  constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
-                   e6 = 22.0 / 525, e7 = -1.0 / 40;
+  constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200, e6 = 22.0 / 525,
+                   e7 = -1.0 / 40;
 
   double t = t0;
   double h = std::min(opt.initial_step_s, opt.max_step_s);
@@ -53,8 +53,7 @@ bool integrate_dopri5(Rhs&& f, OnStep&& on_step, double t0, double t1, Vector<do
   ++stats.evaluations;
   while (t < t1) {
     h = std::min(h, t1 - t);
-    const bool ok = f(t + c2 * h, V(x + h * a21 * k1), k2) &&
-                    f(t + c3 * h, V(x + h * (a31 * k1 + a32 * k2)), k3) &&
+    const bool ok = f(t + c2 * h, V(x + h * a21 * k1), k2) && f(t + c3 * h, V(x + h * (a31 * k1 + a32 * k2)), k3) &&
                     f(t + c4 * h, V(x + h * (a41 * k1 + a42 * k2 + a43 * k3)), k4) &&
                     f(t + c5 * h, V(x + h * (a51 * k1 + a52 * k2 + a53 * k3 + a54 * k4)), k5) &&
                     f(t + h, V(x + h * (a61 * k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5)), k6);

@@ -18,8 +18,8 @@
 namespace ntoa::sim {
 
 struct DriveConfig {
-  double velocity_lag_s = 0.0;     // first-order lag of the velocity loop; 0 = ideal
-  int command_timeout_syncs = 3;   // SYNC periods without a valid command before the drive stops itself
+  double velocity_lag_s = 0.0;    // first-order lag of the velocity loop; 0 = ideal
+  int command_timeout_syncs = 3;  // SYNC periods without a valid command before the drive stops itself
   int heartbeat_every_syncs = 100;
   double velocity_limit_radps = 1e9;
   int arm_joints = protocol::kJoints;  // the joints JOINT_COMMAND carries (1 .. protocol::kMaxBusJoints)
@@ -27,12 +27,12 @@ struct DriveConfig {
 
 struct DriveCounters {
   long commands_accepted = 0;
-  long commands_lost = 0;          // counter gaps bridged by E2E (ok_some_lost)
-  long wrong_crc = 0;              // command or SYNC frames failing their CRC
+  long commands_lost = 0;  // counter gaps bridged by E2E (ok_some_lost)
+  long wrong_crc = 0;      // command or SYNC frames failing their CRC
   long repeated = 0;
   long wrong_sequence = 0;
-  long command_timeouts = 0;       // episodes of stopping because commands stopped
-  long commands_missed = 0;        // periods (advance() while operational) that ended without this period's command
+  long command_timeouts = 0;  // episodes of stopping because commands stopped
+  long commands_missed = 0;   // periods (advance() while operational) that ended without this period's command
   long syncs_answered = 0;
 
   DriveCounters& operator+=(const DriveCounters& o) {
@@ -53,8 +53,8 @@ class DriveEmulator {
   // joint: 1 .. config.arm_joints; a drive configured outside those ranges never follows a command.
   DriveEmulator(int joint, hal::CanPort& port, double theta0_rad, const DriveConfig& config);
 
-  void boot();    // sends the boot-up heartbeat; the drive is then pre-operational
-  void poll();    // handles every frame waiting on its port: NMT, SYNC (answered), JOINT_COMMAND
+  void boot();                          // sends the boot-up heartbeat; the drive is then pre-operational
+  void poll();                          // handles every frame waiting on its port: NMT, SYNC (answered), JOINT_COMMAND
   void handle(const hal::CanFrame& f);  // one frame, for runners that share one port among the drives
   void advance(double dt_s, double disturbance_radps);  // the axis moves for dt_s
 

@@ -63,7 +63,8 @@ struct FaultSpec {
   std::uint64_t seed = 1;
   FaultStreams streams = FaultStreams::all;  // which the probabilities act on
   bool any() const {
-    return drop + corrupt + delay + duplicate + reorder > 0 || !silences.empty() || planner_silent_from_s >= 0 || perception_silent_from_s >= 0;
+    return drop + corrupt + delay + duplicate + reorder > 0 || !silences.empty() || planner_silent_from_s >= 0 ||
+           perception_silent_from_s >= 0;
   }
 };
 
@@ -81,7 +82,9 @@ class FaultInjector final : public hal::FaultHook {
   void set_cell_node(int node) { cell_node_ = node; }
   void count_silence() { ++injected_[static_cast<std::size_t>(FaultClass::silence)]; }
   long injected(FaultClass c) const { return injected_[static_cast<std::size_t>(c)]; }  // on every stream
-  long injected_on_cell_streams(FaultClass c) const { return cell_injected_[static_cast<std::size_t>(c)]; }  // of those, the planner's and the perception's
+  long injected_on_cell_streams(FaultClass c) const {
+    return cell_injected_[static_cast<std::size_t>(c)];
+  }  // of those, the planner's and the perception's
   long injected_total() const;
   long unsafe_commands() const { return unsafe_; }
   long commands_seen() const { return commands_; }
@@ -112,8 +115,9 @@ class FaultInjector final : public hal::FaultHook {
   // delivered to the controller so far (a sample's cycle is known when the drive sends it).
   long sync_cycle_ = -1;
   std::array<long, protocol::kMaxBusJoints> newest_{};
-  std::array<long, protocol::kMaxBusJoints> delayed_{};  // a delayed sample's cycle, delivered at the next bus tick (before the next SYNC); -1: none
-  int held_joint_ = -1;            // a state frame held back by a reorder, delivered after the next frame
+  std::array<long, protocol::kMaxBusJoints>
+      delayed_{};        // a delayed sample's cycle, delivered at the next bus tick (before the next SYNC); -1: none
+  int held_joint_ = -1;  // a state frame held back by a reorder, delivered after the next frame
   long held_cycle_ = -1;
   long unsafe_ = 0, commands_ = 0, nonzero_ = 0;
   FrameFaults frame_faults_{};

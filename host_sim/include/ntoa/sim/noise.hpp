@@ -27,9 +27,9 @@ struct NoiseSpec {
   Vector3<double> constant_mps = Vector3<double>::Zero();
   Vector3<double> amplitude_mps = Vector3<double>::Constant(0.2);
   Vector3<double> frequency_radps = Vector3<double>(1.0, 2.0, 3.0);
-  bool cosine = false;               // cos instead of sin
-  double random_bound_mps = 0.2;     // |delta_i| <= bound, uniform
-  double random_hold_s = 1e-3;       // a new random value every hold interval
+  bool cosine = false;            // cos instead of sin
+  double random_bound_mps = 0.2;  // |delta_i| <= bound, uniform
+  double random_hold_s = 1e-3;    // a new random value every hold interval
   std::uint64_t seed = 1;
 
   Vector3<double> at(double t_s) const;

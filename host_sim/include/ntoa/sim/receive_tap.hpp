@@ -47,8 +47,9 @@ struct RepeatTally {
   long wrapped = 0;              // repeats after a gap of 16 or more cycles (the counter wrapped)
   long unexplained = 0;          // any other repeat, and second copies a checker accepted twice
   bool operator==(const RepeatTally& o) const {
-    return repeats == o.repeats && copies == o.copies && copies_rejected == o.copies_rejected && copies_after_resync == o.copies_after_resync &&
-           after_crafted == o.after_crafted && wrapped == o.wrapped && unexplained == o.unexplained;
+    return repeats == o.repeats && copies == o.copies && copies_rejected == o.copies_rejected &&
+           copies_after_resync == o.copies_after_resync && after_crafted == o.after_crafted && wrapped == o.wrapped &&
+           unexplained == o.unexplained;
   }
   bool operator!=(const RepeatTally& o) const { return !(*this == o); }
 };

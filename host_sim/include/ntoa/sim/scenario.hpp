@@ -18,7 +18,7 @@ using cell::kMaxObstacles;
 
 struct Scenario : cell::CellConfig {
   double safety_distance_m = 0.05;
-  double divergence_limit_m = 0.1;  // |e| beyond this ends a run as failed ("error diverged")
+  double divergence_limit_m = 0.1;    // |e| beyond this ends a run as failed ("error diverged")
   double divergence_limit_rad = 0.1;  // the same for a pose task's |e_o|
   // The planner's and the perception's rates in bus runs: 0 = the harness hands the loop its
   // reference (and moves its obstacles) directly; else TASK_SETPOINT frames at 50 .. 100 Hz and
@@ -26,7 +26,7 @@ struct Scenario : cell::CellConfig {
   double setpoint_rate_hz = 0;
   double obstacle_rate_hz = 0;
   NoiseKind default_noise = NoiseKind::zero;  // the noise a run gets without --noise (the file's noise block)
-  NoiseSpec constant_noise;         // presets the --noise option selects
+  NoiseSpec constant_noise;                   // presets the --noise option selects
   NoiseSpec time_varying_noise;
   NoiseSpec random_noise;
 
@@ -39,7 +39,8 @@ bool builtin_scenario(const std::string& name, Scenario& out);
 // The scenes of `reproduce --extended` beyond the paper: the Panda's pose task past a point and
 // through a window, the UR5e's position task past an obstacle at its elbow; each obstacle where MVN's arm
 // passes within 0.05 m. `ntoa-sim run --scenario NAME` takes them too. False for another name.
-inline constexpr std::array<const char*, 3> kExtendedScenarioNames{{"panda_pose_point", "panda_pose_window", "ur5e_position_elbow"}};
+inline constexpr std::array<const char*, 3> kExtendedScenarioNames{
+    {"panda_pose_point", "panda_pose_window", "ur5e_position_elbow"}};
 bool extended_scenario(const std::string& name, Scenario& out);
 
 // The cell scenes of `reproduce --extended` (cell_config.hpp: cell::cell_scene_text). False for another name.

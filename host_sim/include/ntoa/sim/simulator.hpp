@@ -49,8 +49,8 @@ const char* to_string(Bus b);
 //   joint_limits      a joint left its position range
 // input_rejected: the run never started, its input was refused (ntoa-sim exits 2 with the reason).
 enum class Outcome { ok, safety_violation, contact, safe_stop, diverged, joint_limits, input_rejected, count };
-inline constexpr EnumNames<Outcome> kOutcomeNames{{"ok", "safety_violation", "contact", "safe_stop", "diverged", "joint_limits",
-                                                   "input_rejected"}};
+inline constexpr EnumNames<Outcome> kOutcomeNames{
+    {"ok", "safety_violation", "contact", "safe_stop", "diverged", "joint_limits", "input_rejected"}};
 static_assert(names_complete(kOutcomeNames), "every Outcome has a name");
 const char* to_string(Outcome o);
 
@@ -72,13 +72,13 @@ struct RunOptions {
   std::optional<AvoidanceMode> avoidance;  // unset: the scenario's
   IntegratorOptions integrator{};
   double record_interval_s = 1e-3;  // time-series sampling
-  Bus bus = Bus::direct;             // loopback and socketcan need the discrete mode
-  std::string can_interface;         // socketcan: vcan0, can0
-  double idle_timeout_s = 6.0;       // socketcan: the run ends when the controller is quiet this long (3 x the
-                                     // vcan suite's lock-step timeout: a slow cycle is not a quiet controller)
-  FaultSpec faults{};                // loopback only
-  DriveConfig drive{};               // loopback only
-  bool progress = false;             // a progress line on stderr every tenth of the path
+  Bus bus = Bus::direct;            // loopback and socketcan need the discrete mode
+  std::string can_interface;        // socketcan: vcan0, can0
+  double idle_timeout_s = 6.0;      // socketcan: the run ends when the controller is quiet this long (3 x the
+                                    // vcan suite's lock-step timeout: a slow cycle is not a quiet controller)
+  FaultSpec faults{};               // loopback only
+  DriveConfig drive{};              // loopback only
+  bool progress = false;            // a progress line on stderr every tenth of the path
 };
 
 // An empty string when the run fits the limits above; otherwise a one-line reason naming the figure.
@@ -91,7 +91,7 @@ struct BusReport {
   std::map<std::string, long> injected;  // by fault class
   std::map<std::string, long> detected;  // by detector and reason (controller_*, drives_*)
   long injected_total = 0, detected_total = 0;
-  double safe_stop_at_s = -1;            // trajectory time the controller left OPERATIONAL; < 0: never
+  double safe_stop_at_s = -1;  // trajectory time the controller left OPERATIONAL; < 0: never
   std::string final_state, fault_reason;
   long unsafe_commands = 0, commands = 0, frames_sent = 0, queue_overflows = 0;
   std::uint32_t overruns = 0, late_cycles = 0, worst_compute_us = 0;
@@ -102,8 +102,8 @@ struct BusReport {
   // socketcan: wall-clock timing from kernel receive timestamps
   std::vector<double> sync_period_us, response_latency_us;  // SYNC to SYNC; SYNC to the cycle's command
   double period_us = 0, latency_budget_us = 0;
-  long late_commands = 0;                                    // arrived after the next SYNC: missed their period
-  std::string open_error;                                    // the port could not be opened (run failed)
+  long late_commands = 0;  // arrived after the next SYNC: missed their period
+  std::string open_error;  // the port could not be opened (run failed)
 };
 
 struct Sample {
@@ -112,8 +112,8 @@ struct Sample {
   Vector3<double> position_m;  // f(theta)
   Vector3<double> desired_m;   // r_d
   double min_distance_m;
-  Vector3<double> orientation_error_rad;  // e_o of a pose task (zero for the position task)
-  Eigen::VectorXd theta_rad;              // one per joint
+  Vector3<double> orientation_error_rad;     // e_o of a pose task (zero for the position task)
+  Eigen::VectorXd theta_rad;                 // one per joint
   std::vector<Vector3<double>> link_ends_m;  // from, to of each link segment
 };
 
@@ -123,32 +123,33 @@ struct RunResult {
   int joints = 0;
   Vector3<double> start_position_m = Vector3<double>::Zero();  // the tool at t = 0
   bool arithmetic_saturated = false;  // the fixed-point controller clamped a result during the run
-  double kp = 0, ki = 0, kappa = 0;           // as given
-  bool joint_limits = false;                  // the joint-limit term was on
-  std::string avoidance = "escape";           // escape | damper
-  DamperParams<double> damper{};              // the damper mode's parameters
+  double kp = 0, ki = 0, kappa = 0;   // as given
+  bool joint_limits = false;          // the joint-limit term was on
+  std::string avoidance = "escape";   // escape | damper
+  DamperParams<double> damper{};      // the damper mode's parameters
   long clearance_active_steps = 0, clearance_infeasible_steps = 0;  // the damper mode's verdicts
   long clearance_unsolved_steps = 0, clearance_rows_dropped_steps = 0;
-  double max_joint_speed_sum_radps = 0;       // max over the steps of sum_j |qd_j|: the margin's S
-  ClearanceMargin clearance_margin{};         // discrete damper runs: from the run's S; the limits' below
+  double max_joint_speed_sum_radps = 0;  // max over the steps of sum_j |qd_j|: the margin's S
+  ClearanceMargin clearance_margin{};    // discrete damper runs: from the run's S; the limits' below
   ClearanceMargin clearance_margin_at_limits{};
-  double joint_limit_margin_min_rad = std::numeric_limits<double>::infinity();  // min over t, i of the distance to a limit
-  double applied_kp = 0, applied_ki = 0;      // as used (discrete mode may pole-match them)
+  double joint_limit_margin_min_rad =
+      std::numeric_limits<double>::infinity();  // min over t, i of the distance to a limit
+  double applied_kp = 0, applied_ki = 0;        // as used (discrete mode may pole-match them)
   bool gains_mapped = false;
   Vector3<double> mav_error_m = Vector3<double>::Zero();
   Vector3<double> mav_orientation_error_rad = Vector3<double>::Zero();  // pose task: max |e_o| per axis
   double max_error_norm_m = 0;
   double final_error_norm_m = 0;
   double min_distance_m = std::numeric_limits<double>::infinity();  // infinite: no obstacle
-  int nearest_link = 0;            // the link (from 1) that came closest, at min_distance_m; 0: no obstacle
-  long escape_active_steps = 0;    // steps in which the escape velocity acted (a critical point inside d1)
+  int nearest_link = 0;          // the link (from 1) that came closest, at min_distance_m; 0: no obstacle
+  long escape_active_steps = 0;  // steps in which the escape velocity acted (a critical point inside d1)
   std::vector<std::array<double, 2>> collision_intervals_s;
   double final_time_s = 0;
   double tracking_until_s = 0;  // the tracking statistics (MAV, final |e|) cover [0, tracking_until_s]
   bool failed = false;          // the run was cut short (outcome diverged or joint_limits, or no controller)
   Outcome outcome = Outcome::ok;
   bool input_rejected() const { return outcome == Outcome::input_rejected; }  // refused before it ran
-  std::string reason;           // why the outcome is not ok
+  std::string reason;                                                         // why the outcome is not ok
   long steps = 0;
   long evaluations = 0;
   long saturated_steps = 0;

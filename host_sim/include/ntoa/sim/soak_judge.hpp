@@ -6,9 +6,9 @@
 
 #include <array>
 #include <cstdint>
-#include <map>
 #include <string>
 
+#include "ntoa/enum_names.hpp"
 #include "ntoa/sim/fault_injector.hpp"
 #include "ntoa/sim/receive_tap.hpp"
 
@@ -21,13 +21,45 @@ struct FaultTally {
   std::string detected_as;
 };
 
+// The soak's fault classes, in the order its reports list them: the injector's (FaultClass) and the faults
+// the soak makes itself (a babbling node, bus-off, a CRC-valid state out of range).
+enum class SoakFault : std::uint8_t {
+  babbling,
+  bus_off,
+  corrupt,
+  delay,
+  drop,
+  duplicate,
+  out_of_range,
+  reorder,
+  silence,
+  count
+};
+inline constexpr EnumNames<SoakFault> kSoakFaultNames{
+    {"babbling", "bus_off", "corrupt", "delay", "drop", "duplicate", "out_of_range", "reorder", "silence"}};
+static_assert(names_complete(kSoakFaultNames), "every SoakFault has a name");
+inline const char* to_string(SoakFault f) { return enum_name(f, kSoakFaultNames); }
+// The soak's class of an injector's fault class.
+SoakFault soak_fault_of(FaultClass c);
+
+// One tally per class, indexed by it (no allocation in the loop, no name typed twice).
+class FaultTallies {
+ public:
+  FaultTally& operator[](SoakFault f) { return tallies_[static_cast<std::size_t>(f)]; }
+  const FaultTally& operator[](SoakFault f) const { return tallies_[static_cast<std::size_t>(f)]; }
+  FaultTally& operator[](FaultClass c) { return (*this)[soak_fault_of(c)]; }
+
+ private:
+  std::array<FaultTally, static_cast<std::size_t>(SoakFault::count)> tallies_{};
+};
+
 struct Soak {
-  std::map<std::string, FaultTally> classes;
+  FaultTallies classes;
   long cycles = 0, episodes = 0, stops = 0, recoveries = 0, worst_recovery = 0, violations = 0;
   long unsafe = 0, commands = 0, nonzero_commands = 0, queue_overflows = 0;
   long rss_after_first_kb = 0, rss_end_kb = 0;
   long repeats_after_crafted = 0, repeats_wrapped = 0;  // E2E repeats that were no duplicate (sim::RepeatTally)
-  long allocations_in_loop = -1;  // heap allocations from the end of the first episode to the end
+  long allocations_in_loop = -1;                        // heap allocations from the end of the first episode to the end
   std::array<char, 256> first_violation{};
 
   // printf-style; allocates nothing, so a violation inside the loop is not also counted as an allocation.
@@ -39,14 +71,15 @@ void detect(FaultTally& c, long latency, long tolerance, long cycle, Soak& s, co
 // What the receivers saw of this cycle, for judging its frame faults one by one.
 struct CycleView {
   static constexpr std::size_t kMaxJoints = protocol::kMaxBusJoints;
-  int joints = 0;                                     // the arm's (1 .. kMaxJoints; the judge refuses 0); the arrays' first `joints` entries are used
-  std::array<int, kMaxJoints> sample_age{};           // the controller's, after finish_cycle
-  std::array<long, kMaxJoints> missed_delta{};        // each drive's commands_missed over the cycle
+  int joints = 0;  // the arm's (1 .. kMaxJoints; the judge refuses 0); the arrays' first `joints` entries are used
+  std::array<int, kMaxJoints> sample_age{};     // the controller's, after finish_cycle
+  std::array<long, kMaxJoints> missed_delta{};  // each drive's commands_missed over the cycle
   std::array<bool, kMaxJoints> drive_operational{};
-  std::array<E2eVerdict, kMaxJoints> state_verdict{};  // the controller's E2E verdict on each joint's last state this cycle
+  std::array<E2eVerdict, kMaxJoints>
+      state_verdict{};  // the controller's E2E verdict on each joint's last state this cycle
   std::array<bool, kMaxJoints> drive_resynchronised{};  // the drive refused a frame as out of sequence this cycle
-  int out_of_range_joint = -1;         // 0-based joint of a crafted out-of-range state this cycle
-  bool sync_fault_near = false;        // a SYNC fault this cycle or the last: drives may answer twice
+  int out_of_range_joint = -1;                          // 0-based joint of a crafted out-of-range state this cycle
+  bool sync_fault_near = false;                         // a SYNC fault this cycle or the last: drives may answer twice
 };
 
 // One-to-one detection of the cyclic frames' faults of one cycle (corruption and duplication are also

@@ -18,7 +18,8 @@ template <typename Scalar, int Joints>
 using ArmControllerModel = RobotModel<Scalar, Joints, kMaxArmLinks>;
 
 template <typename Scalar, int Joints, int TaskDim = kPositionTask>
-using ArmController = NtoaController<ArmControllerModel<Scalar, Joints>, kMaxObstacles, TaskDim, controller_feature::kAll>;
+using ArmController =
+    NtoaController<ArmControllerModel<Scalar, Joints>, kMaxObstacles, TaskDim, controller_feature::kAll>;
 
 template <typename Scalar, int Joints, int TaskDim = kPositionTask>
 using ArmLoop = app::ControlLoop<ArmControllerModel<Scalar, Joints>, kMaxObstacles, TaskDim, controller_feature::kAll>;
@@ -26,18 +27,22 @@ using ArmLoop = app::ControlLoop<ArmControllerModel<Scalar, Joints>, kMaxObstacl
 }  // namespace ntoa::cell
 
 // EXTERN is `extern` for the declarations below and empty for the definitions in arm_instances_J.cpp.
-#define NTOA_ARM_INSTANCES_OF(EXTERN, JOINTS, SCALAR)                                                   \
-  EXTERN template class ntoa::NtoaController<ntoa::cell::ArmControllerModel<SCALAR, JOINTS>,            \
-                                             ntoa::cell::kMaxObstacles, ntoa::kPositionTask, ntoa::controller_feature::kAll>;           \
-  EXTERN template class ntoa::NtoaController<ntoa::cell::ArmControllerModel<SCALAR, JOINTS>,            \
-                                             ntoa::cell::kMaxObstacles, ntoa::kPoseTask, ntoa::controller_feature::kAll>;               \
-  EXTERN template class ntoa::app::ControlLoop<ntoa::cell::ArmControllerModel<SCALAR, JOINTS>, ntoa::cell::kMaxObstacles, \
-                                               ntoa::kPositionTask, ntoa::controller_feature::kAll>;                                    \
-  EXTERN template class ntoa::app::ControlLoop<ntoa::cell::ArmControllerModel<SCALAR, JOINTS>, ntoa::cell::kMaxObstacles, \
-                                               ntoa::kPoseTask, ntoa::controller_feature::kAll>;
-#define NTOA_ARM_INSTANCES(EXTERN, JOINTS)           \
-  NTOA_ARM_INSTANCES_OF(EXTERN, JOINTS, double)      \
-  NTOA_ARM_INSTANCES_OF(EXTERN, JOINTS, float)       \
+#define NTOA_ARM_INSTANCES_OF(EXTERN, JOINTS, SCALAR)                                          \
+  EXTERN template class ntoa::NtoaController<ntoa::cell::ArmControllerModel<SCALAR, JOINTS>,   \
+                                             ntoa::cell::kMaxObstacles, ntoa::kPositionTask,   \
+                                             ntoa::controller_feature::kAll>;                  \
+  EXTERN template class ntoa::NtoaController<ntoa::cell::ArmControllerModel<SCALAR, JOINTS>,   \
+                                             ntoa::cell::kMaxObstacles, ntoa::kPoseTask,       \
+                                             ntoa::controller_feature::kAll>;                  \
+  EXTERN template class ntoa::app::ControlLoop<ntoa::cell::ArmControllerModel<SCALAR, JOINTS>, \
+                                               ntoa::cell::kMaxObstacles, ntoa::kPositionTask, \
+                                               ntoa::controller_feature::kAll>;                \
+  EXTERN template class ntoa::app::ControlLoop<ntoa::cell::ArmControllerModel<SCALAR, JOINTS>, \
+                                               ntoa::cell::kMaxObstacles, ntoa::kPoseTask,     \
+                                               ntoa::controller_feature::kAll>;
+#define NTOA_ARM_INSTANCES(EXTERN, JOINTS)      \
+  NTOA_ARM_INSTANCES_OF(EXTERN, JOINTS, double) \
+  NTOA_ARM_INSTANCES_OF(EXTERN, JOINTS, float)  \
   NTOA_ARM_INSTANCES_OF(EXTERN, JOINTS, ntoa::Q32)
 
 NTOA_ARM_INSTANCES(extern, 6)

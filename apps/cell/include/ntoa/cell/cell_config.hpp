@@ -25,22 +25,22 @@
 namespace ntoa::cell {
 
 constexpr int kMaxObstacles = 8;
-constexpr double kMaxDurationS = 600.0;  // the longest path a file may ask for
-constexpr std::size_t kMaxWaypoints = 64;  // of an obstacle's "motion"
-constexpr double kMaxObstacleSpeedMps = 5.0;  // what the controller takes from perception (app::CellPolicy)
+constexpr double kMaxDurationS = 600.0;            // the longest path a file may ask for
+constexpr std::size_t kMaxWaypoints = 64;          // of an obstacle's "motion"
+constexpr double kMaxObstacleSpeedMps = 5.0;       // what the controller takes from perception (app::CellPolicy)
 constexpr double kMaxObstacleCoordinateM = 100.0;  // a scenario obstacle lies within this of the base, per axis
 
 struct CellConfig {
   std::string name;
-  std::string robot = "pa10";   // kRobotNames (arm.hpp), or the name of robot_block
-  std::optional<RobotBlock> robot_block;  // a robot given in full in the scenario file
-  double tool_length_m = 0.20;  // pa10 only (the other models end at their flange)
+  std::string robot = "pa10";                             // kRobotNames (arm.hpp), or the name of robot_block
+  std::optional<RobotBlock> robot_block;                  // a robot given in full in the scenario file
+  double tool_length_m = 0.20;                            // pa10 only (the other models end at their flange)
   Eigen::VectorXd theta0_rad = Eigen::VectorXd::Zero(7);  // one per joint of the robot
   TaskKind task = TaskKind::position;
-  CirclePath path;              // start_m = f(theta0) unless the file gives "start_m"
+  CirclePath path;                               // start_m = f(theta0) unless the file gives "start_m"
   std::optional<Matrix3<double>> path_rotation;  // a pose task's desired tool orientation, if the path gives one
-  std::vector<Obstacle<double>> obstacles;  // at t = 0 (a moving one with its velocity then)
-  std::vector<ObstacleMotion> motions;      // obstacles[k] moves by motions[k] (none or still: it stays)
+  std::vector<Obstacle<double>> obstacles;       // at t = 0 (a moving one with its velocity then)
+  std::vector<ObstacleMotion> motions;           // obstacles[k] moves by motions[k] (none or still: it stays)
   // obstacles[k] is reported by the perception when the cell has one ("perceived", default true); a fixture
   // with "perceived": false is known from the configuration alone and never goes stale.
   std::vector<bool> perceived;
@@ -73,7 +73,9 @@ struct CellConfig {
     }
     return false;
   }
-  int joints() const { return visit_arm([](const auto& m) { return std::decay_t<decltype(m)>::kJoints; }); }
+  int joints() const {
+    return visit_arm([](const auto& m) { return std::decay_t<decltype(m)>::kJoints; });
+  }
 
   // The scheme's parameters as a loop sampled at `rate_hz` runs them: the cell's gains (pole-matched where
   // h kP >= 1: discrete_gains.hpp), kappa, escape profile and joint-limit term.
@@ -105,11 +107,11 @@ bool same_arm(const CellConfig& a, const CellConfig& b);
 
 // The fields of a scenario file: the cell's, read here, and the simulation's, which the simulator reads
 // and a controller ignores.
-inline const std::vector<std::string> kCellFields{"name", "extends", "robot", "tool_length_m", "theta0_rad", "task", "path",
-                                                  "obstacles", "escape", "kappa", "kp", "ki", "joint_limits",
-                                                  "avoidance", "damper"};
-inline const std::vector<std::string> kSimulationFields{"safety_distance_m", "divergence_limit_m", "divergence_limit_rad",
-                                                        "noise", "setpoint_rate_hz", "obstacle_rate_hz"};
+inline const std::vector<std::string> kCellFields{"name", "extends", "robot",        "tool_length_m", "theta0_rad",
+                                                  "task", "path",    "obstacles",    "escape",        "kappa",
+                                                  "kp",   "ki",      "joint_limits", "avoidance",     "damper"};
+inline const std::vector<std::string> kSimulationFields{
+    "safety_distance_m", "divergence_limit_m", "divergence_limit_rad", "noise", "setpoint_rate_hz", "obstacle_rate_hz"};
 std::vector<std::string> scenario_fields();  // both
 
 // The initial joints a cell of `robot` starts from unless it gives theta0_rad: the paper's for the PA10, an
@@ -137,8 +139,8 @@ void read_cell_fields(const nlohmann::json& j, CellConfig& c);
 // The cell scenes: a point moving at 0.3 m/s into the PA10's and the Panda's tool, a sphere
 // crossing the PA10's circle; the planner's setpoints and the perception's updates at 100 Hz over the bus,
 // the damper mode. Their scenario JSON (simulation fields included), or nullptr for another name.
-inline constexpr std::array<const char*, 4> kCellSceneNames{{"pa10_moving_point", "pa10_crossing_sphere", "panda_moving_point",
-                                                             "panda_crossing_sphere"}};
+inline constexpr std::array<const char*, 4> kCellSceneNames{
+    {"pa10_moving_point", "pa10_crossing_sphere", "panda_moving_point", "panda_crossing_sphere"}};
 const char* cell_scene_text(const std::string& name);
 
 // `point`, `window`, a cell scene or a scenario file, for a controller: the simulation's fields are

@@ -16,7 +16,8 @@ namespace ntoa::cell {
 template <typename Scalar>
 app::CellPolicy<Scalar> bus_input_policy(const CellConfig& c, bool perceived) {
   app::CellPolicy<Scalar> p;
-  p.setpoints = {lit<Scalar>(1.0), lit<Scalar>(50.0), Vector3<Scalar>::Constant(lit<Scalar>(-3.0)), Vector3<Scalar>::Constant(lit<Scalar>(3.0))};
+  p.setpoints = {lit<Scalar>(1.0), lit<Scalar>(50.0), Vector3<Scalar>::Constant(lit<Scalar>(-3.0)),
+                 Vector3<Scalar>::Constant(lit<Scalar>(3.0))};
   p.setpoints.max_interval_us = 100000;  // a knot may lie a few 50 Hz periods ahead, a lost one or two between
   p.perceived_slots = 0;
   for (std::size_t k = 0; perceived && k < c.obstacles.size(); ++k) {

@@ -17,7 +17,8 @@ class CellReference {
 
   template <typename Scalar, int TaskDim>
   app::TaskReference<Scalar, TaskDim> at(double t) const {
-    app::TaskReference<Scalar, TaskDim> ref{scalar_cast<Scalar>(path_.position_m(t)), scalar_cast<Scalar>(path_.velocity_mps(t))};
+    app::TaskReference<Scalar, TaskDim> ref{scalar_cast<Scalar>(path_.position_m(t)),
+                                            scalar_cast<Scalar>(path_.velocity_mps(t))};
     if constexpr (TaskDim == kPoseTask) ref.orientation.desired = quaternion_cast<Scalar>(orientation_);
     return ref;
   }

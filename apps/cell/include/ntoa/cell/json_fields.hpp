@@ -152,8 +152,10 @@ class ErrorPath final : public nlohmann::json_sax<json> {
   }
   bool record() {  // the path to here; false stops the parse
     for (const Level& l : levels_) {
-      if (l.array) path_ += "[" + std::to_string(l.index) + "]";
-      else if (!l.key.empty()) path_ += (path_.empty() ? "" : ".") + l.key;
+      if (l.array)
+        path_ += "[" + std::to_string(l.index) + "]";
+      else if (!l.key.empty())
+        path_ += (path_.empty() ? "" : ".") + l.key;
     }
     return false;
   }
@@ -170,7 +172,8 @@ bool parse_json_text(const std::string& text, const std::string& name, Reader&& 
     document = json::parse(text);
   } catch (const json::exception& e) {  // a syntax error, or a number no double holds
     const std::string at = ErrorPath::of(text);
-    error = one_line("scenario file '" + name + "' is not valid JSON" + (at.empty() ? "" : " at " + at) + ": " + e.what());
+    error =
+        one_line("scenario file '" + name + "' is not valid JSON" + (at.empty() ? "" : " at " + at) + ": " + e.what());
     return false;
   }
   try {

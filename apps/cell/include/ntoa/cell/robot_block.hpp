@@ -17,7 +17,7 @@ namespace ntoa::cell {
 
 constexpr int kMinBlockJoints = 6;  // the joint counts the host tools are built for (arm.hpp)
 constexpr int kMaxBlockJoints = 8;
-constexpr int kMaxArmLinks = 12;    // the link capacity of the host's arm types
+constexpr int kMaxArmLinks = 12;  // the link capacity of the host's arm types
 
 struct RobotBlock {
   std::string name;
@@ -38,7 +38,8 @@ template <int Joints>
 RobotModel<double, Joints, kMaxArmLinks> block_model(const RobotBlock& block) {
   RobotSpec<Joints, kMaxArmLinks> spec{};
   spec.convention = block.convention;
-  for (int i = 0; i < Joints; ++i) spec.joints[static_cast<std::size_t>(i)] = block.joints.at(static_cast<std::size_t>(i));
+  for (int i = 0; i < Joints; ++i)
+    spec.joints[static_cast<std::size_t>(i)] = block.joints.at(static_cast<std::size_t>(i));
   spec.base = block.base;
   spec.tool = block.tool;
   for (std::size_t l = 0; l < block.links.size(); ++l) spec.links.at(l) = block.links[l];

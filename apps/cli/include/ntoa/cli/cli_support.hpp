@@ -63,7 +63,8 @@ inline int parse(CLI::App& app, int argc, char** argv) {
       known = known || (argc > 1 && c->get_name() == argv[1]);
     }
     if (!commands.empty() && argc > 1 && argv[1][0] != '-' && !known) {
-      throw CLI::ExtrasError("unknown command '" + std::string(argv[1]) + "' (" + list + ")", CLI::ExitCodes::ExtrasError);
+      throw CLI::ExtrasError("unknown command '" + std::string(argv[1]) + "' (" + list + ")",
+                             CLI::ExitCodes::ExtrasError);
     }
     refuse_options_as_values(app, argc, argv);
     app.parse(argc, argv);
@@ -108,8 +109,10 @@ inline CLI::Validator writable_file(bool stdout_dash = false) {
 
 inline std::string range_text(double lo, double hi) {
   char buf[64];
-  if (std::isinf(hi)) std::snprintf(buf, sizeof buf, ">= %g", lo);
-  else std::snprintf(buf, sizeof buf, "in [%g, %g]", lo, hi);
+  if (std::isinf(hi))
+    std::snprintf(buf, sizeof buf, ">= %g", lo);
+  else
+    std::snprintf(buf, sizeof buf, "in [%g, %g]", lo, hi);
   return buf;
 }
 
@@ -129,7 +132,8 @@ inline CLI::Validator number_in(double lo, double hi = HUGE_VAL) {
 inline CLI::Validator count() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        const bool digits = !text.empty() && text.size() <= 19 && text.find_first_not_of("0123456789") == std::string::npos;
+        const bool digits =
+            !text.empty() && text.size() <= 19 && text.find_first_not_of("0123456789") == std::string::npos;
         return digits ? "" : "'" + text + "' is not a non-negative integer";
       },
       "INTEGER >= 0");
@@ -147,12 +151,15 @@ CLI::Option* add_choice(CLI::App& app, const std::string& name, Enum& out, const
         return enum_from_name(text.c_str(), names, ignored) ? "" : "'" + text + "' is not one of " + list;
       },
       list);
-  return app.add_option_function<std::string>(name, [&out, &names](const std::string& text) { enum_from_name(text.c_str(), names, out); }, help)
+  return app
+      .add_option_function<std::string>(
+          name, [&out, &names](const std::string& text) { enum_from_name(text.c_str(), names, out); }, help)
       ->check(member);
 }
 
 inline CLI::Option* add_scalar_option(CLI::App& app, ScalarKind& out) {
-  return add_choice(app, "--scalar", out, kScalarKindNames, "the controller's arithmetic: double, float or fixed (Q31.32; default double)");
+  return add_choice(app, "--scalar", out, kScalarKindNames,
+                    "the controller's arithmetic: double, float or fixed (Q31.32; default double)");
 }
 
 inline CLI::Option* add_scheme_option(CLI::App& app, SchemeKind& out) {

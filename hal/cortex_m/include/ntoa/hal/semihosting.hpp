@@ -10,8 +10,8 @@
 
 namespace ntoa::hal {
 
-void semihosting_write(const char* text);          // SYS_WRITE0
-[[noreturn]] void semihosting_exit(int code);      // SYS_EXIT_EXTENDED: the host sees `code`
+void semihosting_write(const char* text);      // SYS_WRITE0
+[[noreturn]] void semihosting_exit(int code);  // SYS_EXIT_EXTENDED: the host sees `code`
 
 // Small formatting without printf: a signed integer in decimal.
 void semihosting_write_int(long long value);

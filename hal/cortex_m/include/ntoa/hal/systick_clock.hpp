@@ -39,7 +39,9 @@ class SysTickClock final : public Clock {
 
  private:
   static constexpr std::uint32_t kControl = 0xE000E010u, kLoad = 0xE000E014u, kValue = 0xE000E018u;
-  static volatile std::uint32_t& reg(std::uint32_t address) { return *reinterpret_cast<volatile std::uint32_t*>(address); }
+  static volatile std::uint32_t& reg(std::uint32_t address) {
+    return *reinterpret_cast<volatile std::uint32_t*>(address);
+  }
 
   std::uint32_t core_hz_;
   mutable std::uint32_t last_ = 0x00FFFFFFu;

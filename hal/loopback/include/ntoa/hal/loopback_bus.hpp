@@ -109,8 +109,10 @@ class LoopbackBus {
         break;
       }
       case FaultAction::delay:
-        if (delayed_count_ < delayed_.size()) delayed_[delayed_count_++] = {frame, sender, ticks > 0 ? ticks : 1};
-        else ++overflows_;
+        if (delayed_count_ < delayed_.size())
+          delayed_[delayed_count_++] = {frame, sender, ticks > 0 ? ticks : 1};
+        else
+          ++overflows_;
         break;
       case FaultAction::duplicate:
         deliver(sender, frame);
