@@ -239,7 +239,7 @@ void print_summary(std::FILE* out, const sim::RunResult& r, const sim::Scenario&
     const bool damper = r.avoidance == "damper";
     std::fprintf(out, "  avoidance %s: %s in %ld of %ld steps\n", r.avoidance.c_str(),
                  damper ? "damper rows active" : "escape acted",
-                 damper ? r.clearance_active_steps : r.escape_active_steps, r.steps);
+                 damper ? r.clearance_active_steps : r.escape_active_steps, r.observations);
   }
   if (r.task == "pose") {
     const Vector3<double>& eo = r.mav_orientation_error_rad;

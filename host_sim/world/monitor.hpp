@@ -45,6 +45,7 @@ class Monitor {
     }
     report_progress(t);
     r_.final_time_s = t;
+    ++r_.observations;
     r_.saturated_steps += s.has(StepCondition::velocity_saturated) ? 1 : 0;
     r_.clearance_active_steps += s.has(StepCondition::clearance_active) ? 1 : 0;
     r_.clearance_infeasible_steps += s.has(StepCondition::clearance_infeasible) ? 1 : 0;

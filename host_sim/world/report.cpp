@@ -133,6 +133,7 @@ nlohmann::json to_json(const RunResult& r) {
   if (r.outcome != Outcome::ok) j["reason"] = r.reason;
   j["steps"] = r.steps;
   j["evaluations"] = r.evaluations;
+  j["observations"] = r.observations;
   j["saturated_steps"] = r.saturated_steps;
   j["worst_svd_sweeps"] = r.worst_svd_sweeps;
   add_bus_json(r.bus, j);

@@ -246,10 +246,12 @@ out=$(run_sim run --scenario "$dir/constant_noise.json" --noise zero 2>&1)
 grep -q "noise=zero" <<<"$out" && pass "--noise overrides the noise block" || fail "--noise override: $out"
 out=$(run_sim run --scenario point --avoidance damper --mode discrete 2>&1)
 grep -q "point ntoa avoidance=damper noise=zero" <<<"$out" && pass "the summary names the avoidance mode" || fail "avoidance in the summary: $out"
-grep -q "avoidance damper: damper rows active in [1-9][0-9]* of 10001 steps" <<<"$out" && pass "the summary says how often the damper acted" ||
+grep -q "avoidance damper: damper rows active in [1-9][0-9]* of 10001 steps" <<<"$out" &&
+  ! grep -q "avoidance escape" <<<"$out" && pass "the summary says how often the damper acted" ||
   fail "damper activity in the summary: $out"
 out=$(run_sim run --scenario point 2>&1)
 grep -q "min d_m = 0.07[0-9]* m at link [1-9]" <<<"$out" && grep -q "avoidance escape: escape acted in [1-9][0-9]* of" <<<"$out" &&
+  awk '/escape acted in/ { found = 1; if ($6 > $8) bad = 1 } END { exit !found || bad }' <<<"$out" &&
   pass "the summary names the nearest link and how often the escape acted" || fail "nearest link, escape activity: $out"
 out=$(run_sim run --scenario "$dir/iiwa_alone.json" 2>&1); rc=$?
 [ "$rc" -eq 0 ] && pass "{\"robot\": \"iiwa14\"} alone runs from the iiwa's own initial joints" || fail "iiwa alone: rc=$rc $out"

@@ -152,6 +152,7 @@ struct RunResult {
   std::string reason;                                                         // why the outcome is not ok
   long steps = 0;
   long evaluations = 0;
+  long observations = 0;  // instants the run was judged at: what saturated_steps and *_active_steps count among
   long saturated_steps = 0;
   int worst_svd_sweeps = 0;
   std::vector<Sample> samples;
