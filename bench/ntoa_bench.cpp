@@ -17,6 +17,7 @@
 #include "ntoa/ntoa.hpp"
 #include "ntoa/sim/simulator.hpp"
 #include "ntoa/task/paper_scenes.hpp"
+#include "clearance_window.hpp"
 
 namespace {
 
@@ -171,9 +172,7 @@ void step_window(benchmark::State& state) {
 }
 // The damper's window (z = 1.12 m), which the circle passes within the damper's influence distance: the
 // escape and the damper mode side by side (4 window edges x 4 links).
-ntoa::Obstacle<double> clearance_window() {
-  return ntoa::Obstacle<double>::window_in_plane_z(1.12, -0.40, 0.10, -0.22, 0.15);
-}
+using ntoa::test::clearance_window;
 template <typename Scalar>
 void step_clearance_window_escape(benchmark::State& state) {
   step_ntoa<Scalar>(state, clearance_window());

@@ -12,6 +12,7 @@ add_executable(ntoa-tests
   firmware/dense_qp_test.cpp
   firmware/velocity_damper_test.cpp
   firmware/clearance_test.cpp
+  firmware/distance_branches_test.cpp
   firmware/kinematics_test.cpp
   firmware/robot_models_test.cpp
   firmware/pose_task_test.cpp
