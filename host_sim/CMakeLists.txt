@@ -13,7 +13,9 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_library(ntoa_sim STATIC world/noise.cpp world/scenario.cpp world/simulator.cpp world/report.cpp
             bus/drive_emulator.cpp bus/fault_injector.cpp bus/bus_run.cpp bus/dbc_writer.cpp socketcan/socketcan_run.cpp
-            experiments/reproduce.cpp experiments/clearance_study.cpp experiments/cell_study.cpp soak/receive_tap.cpp soak/soak_judge.cpp)
+            experiments/reproduce.cpp experiments/paper_experiments.cpp experiments/paper_sections.cpp
+            experiments/extended_section.cpp experiments/clearance_section.cpp experiments/cell_section.cpp
+            experiments/clearance_study.cpp experiments/cell_study.cpp soak/receive_tap.cpp soak/soak_judge.cpp)
 add_library(ntoa::sim ALIAS ntoa_sim)
 target_include_directories(ntoa_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ntoa_sim PUBLIC ntoa::firmware ntoa::cell ntoa::hal_loopback ntoa::hal_linux nlohmann_json::nlohmann_json PRIVATE ntoa_warnings)
@@ -37,8 +39,10 @@ target_link_libraries(ntoa-dbc PRIVATE ntoa::sim ntoa::cli ntoa_warnings)
 
 # The fault-injection soak (docs/reliability.md): a million cycles on the loopback bus, every invariant
 # checked each cycle, faults injected and detected per class.
-add_executable(ntoa-soak soak/soak_main.cpp soak/allocation_counter.cpp)
+add_executable(ntoa-soak soak/soak_main.cpp soak/soak_options.cpp soak/soak_faults.cpp soak/soak_report.cpp
+               soak/allocation_counter.cpp)
 target_link_libraries(ntoa-soak PRIVATE ntoa::sim ntoa::cli ntoa_warnings)
+target_include_directories(ntoa-soak PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # soak/*.hpp
 
 # The URDF importer: a URDF chain as a scenario robot block and a constexpr C++ header.
 if(NTOA_URDF)
