@@ -38,6 +38,7 @@ add_executable(ntoa-tests
   host_sim/drive_emulator_test.cpp
   host_sim/random_streams_test.cpp
   host_sim/soak_judge_test.cpp
+  host_sim/refusal_test.cpp
   firmware/enum_names_test.cpp)
 target_link_libraries(ntoa-tests PRIVATE ntoa::firmware ntoa::hal_loopback ntoa::sim ntoa_test_support PkgConfig::CPPUTEST ntoa_warnings)
 

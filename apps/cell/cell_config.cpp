@@ -25,39 +25,38 @@ SchemeParams<double> CellConfig::loop_params(SchemeKind scheme, double rate_hz) 
   return params;
 }
 
-std::string CellConfig::unreportable_obstacle_refusal() const {
+MaybeRefusal CellConfig::unreportable_obstacle_refusal() const {
   for (std::size_t k = 0; k < obstacles.size(); ++k) {
     if (is_perceived(k) && obstacles[k].kind == ObstacleKind::window) {
-      return "obstacles[" + std::to_string(k) +
-             "]: a window cannot be reported over the bus (point, segment, sphere, capsule); "
-             "\"perceived\": false makes it a fixture";
+      return Refusal{"obstacles[" + std::to_string(k) + "]",
+                     "a window cannot be reported over the bus (point, segment, sphere, capsule); "
+                     "\"perceived\": false makes it a fixture"};
     }
   }
-  return "";
+  return std::nullopt;
 }
 
-std::string CellConfig::bus_rate_refusal(double rate_hz, const std::string& option) const {
+MaybeRefusal CellConfig::bus_rate_refusal(double rate_hz, const std::string& option) const {
   const std::uint32_t min_us = visit_arm([](const auto& m) {
     constexpr std::uint32_t kMinUs = protocol::min_period_us<std::decay_t<decltype(m)>::kJoints>(protocol::BusTiming{});
     return kMinUs;
   });
-  if (loop_period_us(rate_hz) >= min_us) return "";
+  if (loop_period_us(rate_hz) >= min_us) return std::nullopt;
   std::ostringstream out;
-  out << option << ": " << rate_hz << " Hz is faster than the " << joints()
-      << "-joint arm's message table allows within 60 % of the bus "
+  out << rate_hz << " Hz is faster than the " << joints() << "-joint arm's message table allows within 60 % of the bus "
       << "(a period of at least " << min_us << " us: at most " << static_cast<long>(1e6 / (min_us - 0.5)) << " Hz)";
-  return out.str();
+  return Refusal{option, out.str()};
 }
 
-std::string CellConfig::null_space_refusal(bool uses_escape) const {
-  if (!uses_escape || joints() > task_dimension(task)) return "";
-  return "task: a pose task on the " + robot + " (" + std::to_string(joints()) +
-         " joints) leaves no null space for the escape; use kappa 0 (the scenario's \"kappa\", or ntoa-sim's --kappa) "
-         "or the scheme mvn, or the position task";
+MaybeRefusal CellConfig::null_space_refusal(bool uses_escape) const {
+  if (!uses_escape || joints() > task_dimension(task)) return std::nullopt;
+  return Refusal{"task", "a pose task on the " + robot + " (" + std::to_string(joints()) +
+                             " joints) leaves no null space for the escape; use kappa 0 (the scenario's \"kappa\", or "
+                             "ntoa-sim's --kappa) or the scheme mvn, or the position task"};
 }
 
-std::string CellConfig::clearance_refusal() const {
-  if (obstacles.empty()) return "";
+MaybeRefusal CellConfig::clearance_refusal() const {
+  if (obstacles.empty()) return std::nullopt;
   struct Nearest {
     double distance_m;
     int link, obstacle;
@@ -77,16 +76,14 @@ std::string CellConfig::clearance_refusal() const {
   char buf[240];
   // In every mode: an arm that starts inside an obstacle has collided before the run begins.
   if (n.link >= 0 && n.distance_m <= 0) {
-    std::snprintf(buf, sizeof buf, "obstacles[%d]: link %d starts inside it (d = %.6g m at theta0_rad)", n.obstacle,
-                  n.link + 1, n.distance_m);
-    return buf;
+    std::snprintf(buf, sizeof buf, "link %d starts inside it (d = %.6g m at theta0_rad)", n.link + 1, n.distance_m);
+    return Refusal{"obstacles[" + std::to_string(n.obstacle) + "]", buf};
   }
-  if (avoidance != AvoidanceMode::damper || n.distance_m >= damper.safe_m) return "";
+  if (avoidance != AvoidanceMode::damper || n.distance_m >= damper.safe_m) return std::nullopt;
   std::snprintf(buf, sizeof buf,
-                "damper.safe_m: the start configuration is %.6g m closer than the safe distance %.6g m (d = %.6g m at "
-                "theta0_rad)",
+                "the start configuration is %.6g m closer than the safe distance %.6g m (d = %.6g m at theta0_rad)",
                 damper.safe_m - n.distance_m, damper.safe_m, n.distance_m);
-  return buf;
+  return Refusal{"damper.safe_m", buf};
 }
 
 bool same_arm(const CellConfig& a, const CellConfig& b) {
@@ -306,18 +303,17 @@ void read_robot(const json& j, CellConfig& c) {
     c.tool_length_m = non_negative(j["tool_length_m"], "tool_length_m");
   }
   if (j.contains("theta0_rad")) c.theta0_rad = joint_vector(j["theta0_rad"], c.joints(), "theta0_rad");
-  const std::string outside = c.visit_arm([&](const auto& model) -> std::string {
+  const MaybeRefusal outside = c.visit_arm([&](const auto& model) -> MaybeRefusal {
     for (int i = 0; i < std::decay_t<decltype(model)>::kJoints; ++i) {
       const double q = c.theta0_rad(i), lo = model.joint_min_rad(i), hi = model.joint_max_rad(i);
       if (q >= lo && q <= hi) continue;
       char buf[160];
-      std::snprintf(buf, sizeof buf, "theta0_rad[%d]: %.6g rad is outside joint %d's limits [%.6g, %.6g] rad", i, q,
-                    i + 1, lo, hi);
-      return buf;
+      std::snprintf(buf, sizeof buf, "%.6g rad is outside joint %d's limits [%.6g, %.6g] rad", q, i + 1, lo, hi);
+      return Refusal{"theta0_rad[" + std::to_string(i) + "]", buf};
     }
-    return "";
+    return std::nullopt;
   });
-  if (!outside.empty()) throw FieldError(outside);
+  if (outside) throw FieldError(outside->message());
   start_path_at_initial_tip(c);
 }
 
@@ -440,7 +436,7 @@ void read_cell_fields(const json& j, CellConfig& c) {
   if (j.contains("ki")) c.ki = non_negative(j["ki"], "ki");
   read_avoidance(j, c);
   check_workspace(c);
-  if (const std::string refusal = c.clearance_refusal(); !refusal.empty()) throw FieldError(refusal);
+  if (const MaybeRefusal refusal = c.clearance_refusal()) throw FieldError(refusal->message());
 }
 
 namespace {

@@ -39,6 +39,7 @@ int usage_error(const std::string& message) {
 
 namespace {
 
+using ntoa::cell::MaybeRefusal;
 using ntoa::controller::Options;
 using ntoa::controller::usage_error;
 
@@ -101,11 +102,12 @@ int parse_arguments(int argc, char** argv, Options& opt) {
   return kRunProgram;
 }
 
-// --inputs bus takes the obstacles a frame can describe: "" or a refusal.
-std::string bus_inputs_refusal(const Options& opt, const ntoa::cell::CellConfig& sc) {
-  if (!opt.bus_inputs) return "";
-  const std::string refusal = sc.unreportable_obstacle_refusal();
-  return refusal.empty() ? "" : "--inputs bus: " + refusal;
+// --inputs bus takes the obstacles a frame can describe: nullopt, or the obstacle's refusal found in
+// "--inputs bus".
+MaybeRefusal bus_inputs_refusal(const Options& opt, const ntoa::cell::CellConfig& sc) {
+  if (!opt.bus_inputs) return std::nullopt;
+  if (const MaybeRefusal refusal = sc.unreportable_obstacle_refusal()) return refusal->within("--inputs bus");
+  return std::nullopt;
 }
 
 }  // namespace
@@ -117,12 +119,10 @@ int main(int argc, char** argv) {
   ntoa::cell::CellConfig sc;
   std::string error;
   if (!ntoa::cell::resolve_cell(opt.scenario, sc, error)) return usage_error(error);
-  if (const std::string task = sc.null_space_refusal(sc.loop_params(opt.scheme, opt.rate_hz).uses_escape());
-      !task.empty()) {
-    return usage_error(task);
-  }
-  if (const std::string rate = sc.bus_rate_refusal(opt.rate_hz, "--rate"); !rate.empty()) return usage_error(rate);
-  if (const std::string inputs = bus_inputs_refusal(opt, sc); !inputs.empty()) return usage_error(inputs);
+  if (const MaybeRefusal task = sc.null_space_refusal(sc.loop_params(opt.scheme, opt.rate_hz).uses_escape()))
+    return usage_error(task->message());
+  if (const MaybeRefusal rate = sc.bus_rate_refusal(opt.rate_hz, "--rate")) return usage_error(rate->message());
+  if (const MaybeRefusal inputs = bus_inputs_refusal(opt, sc)) return usage_error(inputs->message());
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   return sc.visit_arm([&](const auto& model) { return ntoa::controller::run_arm(opt, sc, model); });

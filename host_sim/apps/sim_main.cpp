@@ -20,6 +20,8 @@
 namespace {
 
 using namespace ntoa;
+using cell::MaybeRefusal;
+using cell::Refusal;
 using sim::Mode;
 
 struct RunCli {
@@ -140,51 +142,64 @@ bool parse_silences(const std::string& text, sim::FaultSpec& faults) {
 }
 
 // A gain the chosen scheme does not read (MVN reads none, Lee & Buss kappa alone; the damper mode no kappa):
-// refused, not dropped. Empty when every gain given is used.
-std::string ignored_gain(const RunCli& c) {
+// refused, not dropped. nullopt when every gain given is used.
+MaybeRefusal ignored_gain(const RunCli& c) {
   const bool mvn = c.o.scheme == SchemeKind::mvn, lee_buss = c.o.scheme == SchemeKind::lee_buss;
   for (const char* option : {"--kp", "--ki"}) {
     if (c.given(option) && (mvn || lee_buss)) {
-      return std::string(option) + ": --scheme " + to_string(c.o.scheme) +
-             " has no error feedback (only --scheme ntoa reads it)";
+      return Refusal{option, std::string("--scheme ") + to_string(c.o.scheme) +
+                                 " has no error feedback (only --scheme ntoa reads it)"};
     }
   }
-  if (c.given("--kappa") && mvn) return "--kappa: --scheme mvn has no escape term (lee-buss and ntoa read it)";
+  if (c.given("--kappa") && mvn)
+    return Refusal{"--kappa", "--scheme mvn has no escape term (lee-buss and ntoa read it)"};
   if (c.given("--kappa") && c.given("--avoidance") && c.avoidance == AvoidanceMode::damper) {
-    return "--kappa: --avoidance damper replaces the escape term that kappa scales";
+    return Refusal{"--kappa", "--avoidance damper replaces the escape term that kappa scales"};
   }
-  return "";
+  return std::nullopt;
 }
 
-// The combinations the options alone cannot check; an empty string when the run may start.
-std::string check_combinations(RunCli& c) {
+// The options a bus goes with: --can with socketcan (either way round), --realtime with socketcan, the fault
+// options with loopback; the refusal names the option the line asks for.
+MaybeRefusal bus_combination(const RunCli& c) {
+  const bool loopback = c.bus == sim::Bus::loopback, socketcan = c.bus == sim::Bus::socketcan;
+  if (socketcan != c.given("--can")) {
+    return socketcan ? Refusal::in_words("--can", "--bus socketcan needs --can IF (vcan0, can0)")
+                     : Refusal::in_words("--bus", "--can needs --bus socketcan");
+  }
+  if (c.given("--realtime") && !socketcan) return Refusal::in_words("--bus", "--realtime needs --bus socketcan");
+  for (const char* option :
+       {"--drop", "--corrupt", "--delay", "--duplicate", "--reorder", "--fault-seed", "--fault-streams"}) {
+    if (c.given(option) && !loopback) return Refusal::in_words("--bus", std::string(option) + " needs --bus loopback");
+  }
+  return std::nullopt;
+}
+
+// The combinations the options alone cannot check; nullopt when the run may start.
+MaybeRefusal check_combinations(RunCli& c) {
   const bool loopback = c.bus == sim::Bus::loopback, socketcan = c.bus == sim::Bus::socketcan;
   if ((loopback || socketcan) && !c.given("--mode")) c.o.mode = Mode::discrete;  // a bus carries the discrete loop
   if ((loopback || socketcan) && c.o.mode != Mode::discrete)
-    return "--bus " + std::string(sim::to_string(c.bus)) + " needs --mode discrete";
-  if (socketcan != c.given("--can"))
-    return socketcan ? "--bus socketcan needs --can IF (vcan0, can0)" : "--can needs --bus socketcan";
-  if (c.given("--realtime") && !socketcan) return "--realtime needs --bus socketcan";
-  for (const char* option :
-       {"--drop", "--corrupt", "--delay", "--duplicate", "--reorder", "--fault-seed", "--fault-streams"}) {
-    if (c.given(option) && !loopback) return std::string(option) + " needs --bus loopback";
-  }
+    return Refusal::in_words("--mode", "--bus " + std::string(sim::to_string(c.bus)) + " needs --mode discrete");
+  if (MaybeRefusal bus = bus_combination(c)) return bus;
   const auto& f = c.o.faults;
   if (f.drop + f.corrupt + f.delay + f.duplicate + f.reorder > 1)
-    return "the fault probabilities add up to more than 1";
+    return Refusal::in_words("--drop ... --reorder", "the fault probabilities add up to more than 1");
   for (const char* option : {"--silence", "--lag"}) {
-    if (c.given(option) && !loopback && !socketcan) return std::string(option) + " needs --bus loopback or socketcan";
+    if (c.given(option) && !loopback && !socketcan)
+      return Refusal::in_words("--bus", std::string(option) + " needs --bus loopback or socketcan");
   }
   if (c.given("--silence") && !parse_silences(c.silence, c.o.faults)) {
-    return "--silence: expects JOINT@T, planner@T or perception@T with JOINT 1.." +
-           std::to_string(protocol::kMaxBusJoints) + " (and at most the arm's joints) and T >= 0 s, got '" + c.silence +
-           "'";
+    return Refusal{"--silence", "expects JOINT@T, planner@T or perception@T with JOINT 1.." +
+                                    std::to_string(protocol::kMaxBusJoints) +
+                                    " (and at most the arm's joints) and T >= 0 s, got '" + c.silence + "'"};
   }
-  if (const std::string ignored = ignored_gain(c); !ignored.empty()) return ignored;
+  if (MaybeRefusal ignored = ignored_gain(c)) return ignored;
   if (c.o.mode != Mode::discrete && c.o.scalar != ScalarKind::double_)
-    return "--scalar float|fixed needs --mode discrete";
-  if (c.o.mode == Mode::continuous && c.given("--rate")) return "--rate applies to --mode discrete only";
-  return "";
+    return Refusal::in_words("--mode", "--scalar float|fixed needs --mode discrete");
+  if (c.o.mode == Mode::continuous && c.given("--rate"))
+    return Refusal::in_words("--mode", "--rate applies to --mode discrete only");
+  return std::nullopt;
 }
 
 void apply_options(RunCli& c, sim::Scenario& scenario) {
@@ -291,9 +306,9 @@ int run_command(RunCli& c) {
   sim::Scenario scenario;
   std::string error;
   if (!sim::resolve_scenario(c.scenario, scenario, error)) return cli::usage_error("ntoa-sim", error);
-  if (const std::string problem = check_combinations(c); !problem.empty()) return cli::usage_error("ntoa-sim", problem);
-  if (const std::string limit = sim::check_run_limits(scenario, c.o); !limit.empty())
-    return cli::usage_error("ntoa-sim", limit);
+  if (const MaybeRefusal problem = check_combinations(c)) return cli::usage_error("ntoa-sim", problem->message());
+  if (const MaybeRefusal limit = sim::check_run_limits(scenario, c.o))
+    return cli::usage_error("ntoa-sim", limit->message());
   const sim::NoiseKind noise = c.given("--noise") ? c.noise : scenario.default_noise;
   if (c.given("--seed") && noise != sim::NoiseKind::random) {
     return cli::usage_error(

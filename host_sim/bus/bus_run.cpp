@@ -132,9 +132,10 @@ bool configure_loop(Loop& loop, const Scenario& sc, const Model& model, const Sc
   for (const auto& ob : sc.obstacles) obstacles.add(ob.template cast<Scalar>());
   const auto scalar_params = params.template cast<Scalar>();
   const ConfigStatus cs = loop.configure(model.template cast<Scalar>(), scalar_params, obstacles, config);
-  if (cs == ConfigStatus::ok) return true;
-  m.fail(0.0, config_refusal<typename Loop::Controller>(cs, scalar_params, app::to_string(loop.refused_field())),
-         Outcome::input_rejected);
+  const cell::MaybeRefusal refusal =
+      config_refusal<typename Loop::Controller>(cs, scalar_params, app::to_string(loop.refused_field()));
+  if (!refusal) return true;
+  m.fail(0.0, refusal->message(), Outcome::input_rejected);
   return false;
 }
 

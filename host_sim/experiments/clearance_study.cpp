@@ -101,7 +101,7 @@ void study_arm(const std::string& arm, int arm_index, int per_arm, ClearanceStud
     start.avoidance = AvoidanceMode::damper;
     start.damper.safe_m = kStartClearance_m;
     start.damper.influence_m = 2 * kStartClearance_m;
-    if (!start.clearance_refusal().empty()) {
+    if (start.clearance_refusal()) {
       ++study.start_too_close;
       continue;
     }

@@ -22,9 +22,6 @@
 // The soak's parts: its options and scenes (soak_options.hpp), the faults it makes itself (soak_faults.hpp),
 // the rig of loop, drives and taps (soak_rig.hpp), the run (soak_run.hpp) and its checks (soak_checks.hpp),
 // the reports (soak_report.hpp).
-#include <cstdio>
-#include <string>
-
 #include "ntoa/cli/cli_support.hpp"
 #include "soak/soak_options.hpp"
 #include "soak/soak_run.hpp"
@@ -33,10 +30,8 @@ int main(int argc, char** argv) {
   using namespace ntoa;
   soak::Options o;
   if (const int status = soak::parse_options(argc, argv, o); status != soak::kRunSoak) return status;
-  if (const std::string refusal = soak::resolve_scenes(o); !refusal.empty()) {
-    std::fprintf(stderr, "ntoa-soak: %s\n", refusal.c_str());
-    return cli::kExitUsage;
-  }
+  if (const cell::MaybeRefusal refusal = soak::resolve_scenes(o))
+    return cli::usage_error("ntoa-soak", refusal->message());
   return o.scenes.front().visit_arm([&](const auto& model) {
     switch (o.scalar_kind) {
       case ScalarKind::double_: return soak::run_soak<double>(o, model);

@@ -37,10 +37,11 @@ int parse_options(int argc, char** argv, Options& o) {
 
 namespace {
 
-// "" unless a joint's range, widened by the loop's position margin, reaches the crafted out-of-range states.
-std::string forged_state_refusal(const cell::CellConfig& c) {
+// nullopt unless a joint's range, widened by the loop's position margin, reaches the crafted out-of-range
+// states; only a robot block's can, so the refusal names its joint ("robot.joints[j]").
+cell::MaybeRefusal forged_state_refusal(const cell::CellConfig& c) {
   const double margin = app::LoopConfig{}.position_margin_rad;
-  return c.visit_arm([&](const auto& model) -> std::string {
+  return c.visit_arm([&](const auto& model) -> cell::MaybeRefusal {
     for (int j = 0; j < std::decay_t<decltype(model)>::kJoints; ++j) {
       if (model.joint_min_rad(j) - margin > -kForgedFromRad && model.joint_max_rad(j) + margin < kForgedFromRad)
         continue;
@@ -48,32 +49,36 @@ std::string forged_state_refusal(const cell::CellConfig& c) {
       std::snprintf(line, sizeof line,
                     "joint %d's range [%g, %g] rad reaches the soak's out-of-range states (|q| >= %g rad)", j + 1,
                     model.joint_min_rad(j), model.joint_max_rad(j), kForgedFromRad);
-      return line;
+      return cell::Refusal::in_words("robot.joints[" + std::to_string(j) + "]", line);
     }
-    return "";
+    return std::nullopt;
   });
 }
 
 }  // namespace
 
-std::string resolve_scenes(Options& o) {
-  if (o.scenarios.size() > kMaxScenes) return "--scenario: at most " + std::to_string(kMaxScenes) + " scenes";
+cell::MaybeRefusal resolve_scenes(Options& o) {
+  using cell::Refusal;
+  if (o.scenarios.size() > kMaxScenes)
+    return Refusal{"--scenario", "at most " + std::to_string(kMaxScenes) + " scenes"};
   for (const std::string& name : o.scenarios) {
     cell::CellConfig c;
     std::string error;
-    if (!cell::resolve_cell(name, c, error)) return error;
-    if (c.task != cell::TaskKind::position) return "--scenario " + name + ": task: the soak runs the position task";
-    if (std::string rate = c.bus_rate_refusal(o.rate_hz, "--rate"); !rate.empty())
-      return "--scenario " + name + ": " + rate;
-    if (std::string reach = forged_state_refusal(c); !reach.empty()) return "--scenario " + name + ": " + reach;
+    if (!cell::resolve_cell(name, c, error)) return Refusal::in_words("--scenario", error);
+    const std::string scene = "--scenario " + name;
+    if (c.task != cell::TaskKind::position) return Refusal{"task", "the soak runs the position task"}.within(scene);
+    if (cell::MaybeRefusal rate = c.bus_rate_refusal(o.rate_hz, "--rate")) return rate->within(scene);
+    if (cell::MaybeRefusal reach = forged_state_refusal(c)) return reach->within(scene);
     if (!o.scenes.empty() && !cell::same_arm(c, o.scenes.front())) {
-      return "--scenario " + name + ": its arm (" + c.robot + ", " + std::to_string(c.joints()) +
-             " joints) is not the first scene's (" + o.scenes.front().robot + ", " +
-             std::to_string(o.scenes.front().joints()) + " joints); one soak runs one arm";
+      return Refusal::in_words("--scenario", "its arm (" + c.robot + ", " + std::to_string(c.joints()) +
+                                                 " joints) is not the first scene's (" + o.scenes.front().robot + ", " +
+                                                 std::to_string(o.scenes.front().joints()) +
+                                                 " joints); one soak runs one arm")
+          .within(scene);
     }
     o.scenes.push_back(c);
   }
-  return "";
+  return std::nullopt;
 }
 
 }  // namespace ntoa::soak

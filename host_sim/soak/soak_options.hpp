@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ntoa/cell/cell_config.hpp"
+#include "ntoa/cell/refusal.hpp"
 #include "ntoa/scalar/scalar_kind.hpp"
 
 namespace ntoa::soak {
@@ -36,7 +37,7 @@ constexpr int kRunSoak = -1;  // parse_options: the options are complete, run
 int parse_options(int argc, char** argv, Options& o);
 
 // The soak's scenes: each a cell (point, window or a scenario file) of the first one's arm, with the
-// position task. Returns "" or a one-line refusal naming the option.
-std::string resolve_scenes(Options& o);
+// position task. Returns nullopt or the refusal, found in "--scenario NAME" where it is the scene's.
+cell::MaybeRefusal resolve_scenes(Options& o);
 
 }  // namespace ntoa::soak

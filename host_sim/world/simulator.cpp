@@ -20,41 +20,42 @@ const char* to_string(Bus b) { return enum_name(b, kBusNames); }
 
 const char* to_string(Outcome o) { return enum_name(o, kOutcomeNames); }
 
-std::string check_run_limits(const Scenario& sc, const RunOptions& o) {
+cell::MaybeRefusal check_run_limits(const Scenario& sc, const RunOptions& o) {
   char buf[200];
   const double duration = sc.path.duration_s;
   if (duration > kMaxDurationS) {
-    std::snprintf(buf, sizeof buf, "path.duration_s: %g s exceeds the limit of %g s", duration, kMaxDurationS);
-    return buf;
+    std::snprintf(buf, sizeof buf, "%g s exceeds the limit of %g s", duration, kMaxDurationS);
+    return cell::Refusal{"path.duration_s", buf};
   }
   // At least one recorded interval and one control period: a shorter run would report no samples at all.
   if (duration < o.record_interval_s) {
-    std::snprintf(buf, sizeof buf, "path.duration_s: %g s is shorter than the recording interval of %g s", duration,
+    std::snprintf(buf, sizeof buf, "%g s is shorter than the recording interval of %g s", duration,
                   o.record_interval_s);
-    return buf;
+    return cell::Refusal{"path.duration_s", buf};
   }
   if (o.mode == Mode::discrete && duration * o.rate_hz < 1.0) {
-    std::snprintf(buf, sizeof buf, "path.duration_s: %g s is shorter than one control period (%g s at --rate %g)",
-                  duration, 1.0 / o.rate_hz, o.rate_hz);
-    return buf;
+    std::snprintf(buf, sizeof buf, "%g s is shorter than one control period (%g s at --rate %g)", duration,
+                  1.0 / o.rate_hz, o.rate_hz);
+    return cell::Refusal{"path.duration_s", buf};
   }
   if (o.mode == Mode::discrete) {
     if (o.rate_hz < 1.0 || o.rate_hz > kMaxRateHz) {
-      std::snprintf(buf, sizeof buf, "--rate: %g Hz is outside [1, %g] Hz", o.rate_hz, kMaxRateHz);
-      return buf;
+      std::snprintf(buf, sizeof buf, "%g Hz is outside [1, %g] Hz", o.rate_hz, kMaxRateHz);
+      return cell::Refusal{"--rate", buf};
     }
     if (duration * o.rate_hz > kMaxSteps) {
-      std::snprintf(buf, sizeof buf, "--rate: %g s at %g Hz is %.3g steps, over the limit of %.3g", duration, o.rate_hz,
+      std::snprintf(buf, sizeof buf, "%g s at %g Hz is %.3g steps, over the limit of %.3g", duration, o.rate_hz,
                     duration * o.rate_hz, kMaxSteps);
-      return buf;
+      return cell::Refusal{"--rate", buf};
     }
   }
+  // The recording interval is no option of ntoa-sim's: the path's duration is what a user shortens.
   if (duration / o.record_interval_s > kMaxSamples) {
     std::snprintf(buf, sizeof buf, "the run would record %.3g samples, over the limit of %.3g",
                   duration / o.record_interval_s, kMaxSamples);
-    return buf;
+    return cell::Refusal::in_words("path.duration_s", buf);
   }
-  return "";
+  return std::nullopt;
 }
 
 SchemeParams<double> resolve_params(const Scenario& sc, const RunOptions& o, RunResult& r) {
@@ -109,10 +110,10 @@ StepInput<Scalar, Joints, TaskDim> cast_input(const StepInput<double, Joints, Ta
 }
 
 // A run refused before it started: its input, not the scheme, was at fault.
-void refuse(RunResult& r, const std::string& why) {
+void refuse(RunResult& r, const cell::Refusal& why) {
   r.failed = true;
   r.outcome = Outcome::input_rejected;
-  r.reason = why;
+  r.reason = why.message();
 }
 
 // The direct runs of one arm (model type Model, in double) and one task dimension.
@@ -196,7 +197,7 @@ class ArmRun {
     for (const auto& ob : sc_.obstacles) obstacles.add(ob.template cast<Scalar>());
     const auto params = params_.template cast<Scalar>();
     const ConfigStatus cs = c.configure(model_.template cast<Scalar>(), params, obstacles);
-    if (cs != ConfigStatus::ok) return reject(config_refusal<Controller>(cs, params));
+    if (const cell::MaybeRefusal refusal = config_refusal<Controller>(cs, params)) return reject(*refusal);
     return true;
   }
   // A moving obstacle where it is at t, with its velocity then (a perception that is exact and instant).
@@ -207,7 +208,7 @@ class ArmRun {
       if (sc_.motions[k].moves()) c.set_obstacle(static_cast<int>(k), sc_.obstacle_at(k, t).template cast<Scalar>());
     }
   }
-  bool reject(const std::string& why) {
+  bool reject(const cell::Refusal& why) {
     refuse(r_, why);
     return false;
   }
@@ -224,22 +225,21 @@ class ArmRun {
 
 // The damper mode's premises: a start that keeps d_s, and in discrete time h xi / (d_i' - d_s) <= 1 (the
 // margin's recursion; clearance_margin.hpp).
-std::string damper_refusal(const Scenario& sc, const RunOptions& o, const SchemeParams<double>& params) {
-  if (!params.uses_damper()) return "";
+cell::MaybeRefusal damper_refusal(const Scenario& sc, const RunOptions& o, const SchemeParams<double>& params) {
+  if (!params.uses_damper()) return std::nullopt;
   cell::CellConfig cell = sc;
   cell.avoidance = params.avoidance;
-  if (std::string start = cell.clearance_refusal(); !start.empty()) return start;
+  if (cell::MaybeRefusal start = cell.clearance_refusal()) return start;
   const DamperParams<double>& p = params.damper;
   const double hk = damper_gain_per_period(p, 1.0 / o.rate_hz);
   if (o.mode == Mode::discrete && hk > 1.0) {
     char buf[220];
-    std::snprintf(
-        buf, sizeof buf,
-        "damper.xi: xi / (influence_m - safe_m) is %.4g per period at %g Hz, above 1 (the damper would overshoot d_s)",
-        hk, o.rate_hz);
-    return buf;
+    std::snprintf(buf, sizeof buf,
+                  "xi / (influence_m - safe_m) is %.4g per period at %g Hz, above 1 (the damper would overshoot d_s)",
+                  hk, o.rate_hz);
+    return cell::Refusal{"damper.xi", buf};
   }
-  return "";
+  return std::nullopt;
 }
 
 // The damper mode's margin (clearance_margin.hpp) of a discrete run: from the run's largest joint speed
@@ -279,43 +279,46 @@ void classify_outcome(const Scenario& sc, RunResult& r) {
   }
 }
 
-// A bus run's refusal ("" when the cell can go on the bus): the discrete mode, a rate the arm's message table
-// fits and a silenced joint of the arm.
 // The cell's inputs: moving obstacles in discrete runs, the planner and the perception on a bus (no faster
-// than the loop), their silences with them.
-std::string cell_input_refusal(const Scenario& sc, const RunOptions& o) {
+// than the loop), their silences with them. nullopt when the run may take them.
+cell::MaybeRefusal cell_input_refusal(const Scenario& sc, const RunOptions& o) {
+  using cell::Refusal;
   if (sc.has_moving_obstacles() && o.mode != Mode::discrete)
-    return "obstacles: a moving obstacle needs --mode discrete";
-  if (sc.setpoint_rate_hz > o.rate_hz) return "setpoint_rate_hz: faster than the control rate (--rate)";
-  if (sc.obstacle_rate_hz > o.rate_hz) return "obstacle_rate_hz: faster than the control rate (--rate)";
+    return Refusal{"obstacles", "a moving obstacle needs --mode discrete"};
+  if (sc.setpoint_rate_hz > o.rate_hz) return Refusal{"setpoint_rate_hz", "faster than the control rate (--rate)"};
+  if (sc.obstacle_rate_hz > o.rate_hz) return Refusal{"obstacle_rate_hz", "faster than the control rate (--rate)"};
   if (sc.obstacle_rate_hz > 0 && !(sc.setpoint_rate_hz > 0) && o.bus != Bus::direct) {
-    return "obstacle_rate_hz: needs setpoint_rate_hz on a bus (the loop takes its path and its obstacles from the cell "
-           "together)";
+    return Refusal{
+        "obstacle_rate_hz",
+        "needs setpoint_rate_hz on a bus (the loop takes its path and its obstacles from the cell together)"};
   }
   if (sc.obstacle_rate_hz > 0) {
-    if (std::string refusal = sc.unreportable_obstacle_refusal(); !refusal.empty()) return refusal;
+    if (cell::MaybeRefusal refusal = sc.unreportable_obstacle_refusal()) return refusal;
   }
   if (o.faults.planner_silent_from_s >= 0 && !(sc.setpoint_rate_hz > 0 && o.bus != Bus::direct)) {
-    return "--silence planner@T: needs the scenario's setpoint_rate_hz and a --bus";
+    return Refusal::in_words("--silence", "--silence planner@T: needs the scenario's setpoint_rate_hz and a --bus");
   }
   if (o.faults.perception_silent_from_s >= 0 && !(sc.obstacle_rate_hz > 0 && o.bus != Bus::direct)) {
-    return "--silence perception@T: needs the scenario's obstacle_rate_hz and a --bus";
+    return Refusal::in_words("--silence", "--silence perception@T: needs the scenario's obstacle_rate_hz and a --bus");
   }
-  return "";
+  return std::nullopt;
 }
 
-std::string bus_refusal(const Scenario& sc, const RunOptions& o) {
-  if (std::string cell = cell_input_refusal(sc, o); !cell.empty()) return cell;
-  if (o.bus == Bus::direct) return "";
-  if (o.mode != Mode::discrete) return "a bus runs the discrete firmware loop; use --mode discrete";
-  if (std::string rate = sc.bus_rate_refusal(o.rate_hz, "--rate"); !rate.empty()) return rate;
+// A bus run's refusal (nullopt when the cell can go on the bus): the cell's inputs, the discrete mode, a rate
+// the arm's message table fits and a silenced joint of the arm.
+cell::MaybeRefusal bus_refusal(const Scenario& sc, const RunOptions& o) {
+  if (cell::MaybeRefusal inputs = cell_input_refusal(sc, o)) return inputs;
+  if (o.bus == Bus::direct) return std::nullopt;
+  if (o.mode != Mode::discrete)
+    return cell::Refusal::in_words("--mode", "a bus runs the discrete firmware loop; use --mode discrete");
+  if (cell::MaybeRefusal rate = sc.bus_rate_refusal(o.rate_hz, "--rate")) return rate;
   for (const auto& [joint, from_s] : o.faults.silences) {
     if (joint < 1 || joint > sc.joints()) {
-      return "--silence: joint " + std::to_string(joint) + ", but the arm has " + std::to_string(sc.joints()) +
-             " joints";
+      return cell::Refusal{"--silence", "joint " + std::to_string(joint) + ", but the arm has " +
+                                            std::to_string(sc.joints()) + " joints"};
     }
   }
-  return "";
+  return std::nullopt;
 }
 
 template <typename Model>
@@ -379,21 +382,22 @@ RunResult run_simulation(const Scenario& sc, const RunOptions& o) {
   r.task = cell::to_string(sc.task);
   r.joints = sc.joints();
   r.start_position_m = cell::initial_tool_position_m(sc);
-  std::string refusal = bus_refusal(sc, o);
+  cell::MaybeRefusal refusal = bus_refusal(sc, o);
   if (o.mode == Mode::continuous && o.scalar != ScalarKind::double_) {
-    refusal = "the continuous mode runs in double only; use the discrete mode for float or fixed";
+    refusal = cell::Refusal::in_words(
+        "--mode", "the continuous mode runs in double only; use the discrete mode for float or fixed");
   }
-  if (!refusal.empty()) {
-    refuse(r, refusal);
+  if (refusal) {
+    refuse(r, *refusal);
     return r;
   }
   const SchemeParams<double> params = resolve_params(sc, o, r);
-  if (const std::string task = sc.null_space_refusal(params.uses_escape()); !task.empty()) {
-    refuse(r, task);
+  if (const cell::MaybeRefusal task = sc.null_space_refusal(params.uses_escape())) {
+    refuse(r, *task);
     return r;
   }
-  if (const std::string clearance = damper_refusal(sc, o, params); !clearance.empty()) {
-    refuse(r, clearance);
+  if (const cell::MaybeRefusal clearance = damper_refusal(sc, o, params)) {
+    refuse(r, *clearance);
     return r;
   }
   const NoiseSpec noise = sc.noise(noise_kind);

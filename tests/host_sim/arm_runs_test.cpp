@@ -253,7 +253,7 @@ TEST(ArmRuns, SixSevenAndEightJointArmsRunOverTheLoopbackBusAsTheyRunDirect) {
       "least 1151 us: at most 869 Hz)",
       fast.reason.c_str());
   CHECK_TRUE(discrete_run(arms[2].sc, Bus::socketcan, ntoa::ScalarKind::double_, 870.0).input_rejected());  // 1149 us
-  CHECK_TRUE(arms[2].sc.bus_rate_refusal(869.0, "--rate").empty());                                         // 1151 us
+  CHECK_FALSE(arms[2].sc.bus_rate_refusal(869.0, "--rate").has_value());                                    // 1151 us
 }
 
 // The pose task on the bus: the loop tracks the whole TaskReference (r_d, r_d_dot and q_d), and without

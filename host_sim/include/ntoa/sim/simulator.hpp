@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "ntoa/avoidance/clearance_margin.hpp"
+#include "ntoa/cell/refusal.hpp"
 #include "ntoa/enum_names.hpp"
 #include "ntoa/sim/dormand_prince.hpp"
 #include "ntoa/sim/drive_emulator.hpp"
@@ -81,8 +82,8 @@ struct RunOptions {
   bool progress = false;            // a progress line on stderr every tenth of the path
 };
 
-// An empty string when the run fits the limits above; otherwise a one-line reason naming the figure.
-std::string check_run_limits(const Scenario& scenario, const RunOptions& options);
+// nullopt when the run fits the limits above; otherwise a refusal of the figure (path.duration_s, --rate).
+cell::MaybeRefusal check_run_limits(const Scenario& scenario, const RunOptions& options);
 
 // What the bus run adds to the figures of merit.
 struct BusReport {

@@ -17,6 +17,7 @@
 
 #include "ntoa/cell/arm.hpp"
 #include "ntoa/cell/obstacle_motion.hpp"
+#include "ntoa/cell/refusal.hpp"
 #include "ntoa/control/scheme_params.hpp"
 #include "ntoa/geometry/obstacle.hpp"
 #include "ntoa/kinematics/robot_model.hpp"
@@ -82,21 +83,21 @@ struct CellConfig {
   SchemeParams<double> loop_params(SchemeKind scheme, double rate_hz) const;
 
   // A bus run at `rate_hz` needs a period (whole microseconds, as the loop is configured) no shorter than the
-  // arm's message table allows within 60 % of the bus (protocol::min_period_us): "" when it fits, else a
-  // one-line refusal naming `option` and the fastest whole rate whose rounded period fits.
-  std::string bus_rate_refusal(double rate_hz, const std::string& option) const;
-  // "" when every perceived obstacle is a shape an OBSTACLE_UPDATE can describe, else a one-line refusal
-  // naming the first that is not (a window: only a fixture may be one).
-  std::string unreportable_obstacle_refusal() const;
+  // arm's message table allows within 60 % of the bus (protocol::min_period_us): nullopt when it fits, else a
+  // refusal of `option` naming the fastest whole rate whose rounded period fits.
+  MaybeRefusal bus_rate_refusal(double rate_hz, const std::string& option) const;
+  // nullopt when every perceived obstacle is a shape an OBSTACLE_UPDATE can describe, else a refusal of the
+  // first that is not ("obstacles[k]": a window; only a fixture may be one).
+  MaybeRefusal unreportable_obstacle_refusal() const;
 
-  // The escape acts in the null space the task leaves: "" when there is one (or the escape is off), else a
-  // one-line refusal naming `task` (a pose task on a 6-joint arm).
-  std::string null_space_refusal(bool uses_escape) const;
+  // The escape acts in the null space the task leaves: nullopt when there is one (or the escape is off), else
+  // a refusal of `task` (a pose task on a 6-joint arm).
+  MaybeRefusal null_space_refusal(bool uses_escape) const;
 
-  // "" when the start may run, else a one-line refusal: in every mode a link that starts inside an obstacle
-  // (naming the obstacle and the link); in the damper mode, which keeps d >= d_s from a start with d >= d_s,
-  // a start closer than the safe distance (naming damper.safe_m and by how much).
-  std::string clearance_refusal() const;
+  // nullopt when the start may run, else a refusal: in every mode of a link that starts inside an obstacle
+  // (of "obstacles[k]", naming the link); in the damper mode, which keeps d >= d_s from a start with
+  // d >= d_s, of a start closer than the safe distance (of damper.safe_m, by how much).
+  MaybeRefusal clearance_refusal() const;
 };
 
 // The loop period (whole microseconds) of a control rate, as every bus run and ntoa-controller configure it.
