@@ -30,8 +30,15 @@ add_executable(ntoa-tests
   firmware/dbc_test.cpp
   hal/loopback_test.cpp
   hal/systick_clock_test.cpp
-  firmware/app_test.cpp
-  firmware/cell_inputs_test.cpp
+  firmware/pa10_loops.cpp
+  firmware/loop_drive_samples_test.cpp
+  firmware/loop_publishing_test.cpp
+  firmware/loop_timing_test.cpp
+  firmware/loop_configuration_test.cpp
+  firmware/loop_controller_step_test.cpp
+  firmware/cell_setpoints_test.cpp
+  firmware/cell_obstacles_test.cpp
+  firmware/cell_input_checks_test.cpp
   host_sim/reproduction_test.cpp
   host_sim/bus_run_test.cpp
   host_sim/cell_bus_test.cpp

@@ -244,7 +244,7 @@ TEST(ArmRuns, SixSevenAndEightJointArmsRunOverTheLoopbackBusAsTheyRunDirect) {
     LONGS_EQUAL(0, stopped.bus.unsafe_commands);
   }
   // At 1 kHz the 8-joint arm's table needs 69 % of the bus: the run is refused naming --rate (the loop
-  // itself would refuse the period naming timing.period_us: unit.ControlLoop), and 869 Hz (a period of
+  // itself would refuse the period naming timing.period_us: unit.LoopConfiguration), and 869 Hz (a period of
   // 1151 us once rounded) is the fastest it takes.
   const RunResult fast = discrete_run(arms[2].sc, Bus::loopback, ntoa::ScalarKind::double_, 1000.0);
   CHECK_TRUE(fast.input_rejected());
