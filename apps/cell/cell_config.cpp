@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+// cell_config.cpp - the cell read from a scenario file's cell fields (each error names its field) or built in (the
+// paper's point and window, the cell scenes), its gains for the sampled loop, and its refusals (cell_config.hpp).
 #include "ntoa/cell/cell_config.hpp"
 
 #include <cstdio>

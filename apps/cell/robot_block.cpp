@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+// robot_block.cpp - a scenario file's "robot" block read field by field (robot_block.hpp): the joints, the base and
+// tool transforms and the links (without any: the segments between frame origins that differ).
 #include "ntoa/cell/robot_block.hpp"
 
 #include <cmath>

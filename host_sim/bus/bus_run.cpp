@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+// bus_run.cpp - the discrete run over the loopback bus (bus_run.hpp): the arm's drives, the cell's nodes and the
+// firmware's ControlLoop behind the fault injector, judged at the drives' true joints, for 6 to 8 joints.
 #include "bus/bus_run.hpp"
 
 #include <memory>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+// dbc_writer.cpp - the DBC text of a J-joint arm's message table (dbc_writer.hpp): each frame's id, length, sender,
+// receivers and signals (start bit, length, sign, resolution, range), the E2E headers, the CAN FD frame formats.
 #include "ntoa/sim/dbc_writer.hpp"
 
 #include <cmath>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+// drive_emulator.cpp - one simulated joint drive (drive_emulator.hpp): its NMT states, a JOINT_STATE answer to each
+// valid SYNC, E2E-checked velocity commands clamped to the limit and timed out, and the joint's integration.
 #include "ntoa/sim/drive_emulator.hpp"
 
 #include <algorithm>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+// fault_injector.cpp - the loopback bus's fault hook (fault_injector.hpp): the seeded fault drawn for each cyclic
+// and cell frame, the record of each joint's lost or late samples, and the judge of every command sent.
 #include "ntoa/sim/fault_injector.hpp"
 
 #include <cmath>

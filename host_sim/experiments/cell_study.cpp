@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+// cell_study.cpp - the cell experiments' runs (cell_study.hpp): each cell scene in the damper mode over the bus
+// and direct, by MVN and with the escape; tracking from 100 Hz setpoints; a planner and a perception falling silent.
 #include "ntoa/sim/cell_study.hpp"
 
 #include <stdexcept>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+// clearance_study.cpp - the clearance family's runs (clearance_study.hpp): seeded obstacles near a link of the
+// arm's MVN motion, and each placement MVN does not clear run by NTOA with the escape and with the damper.
 #include "experiments/clearance_study.hpp"
 
 #include <cmath>

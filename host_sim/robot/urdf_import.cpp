@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+// urdf_import.cpp - a URDF chain as a modified (Craig) DH robot (urdf_import.hpp): the joint axes walked from base
+// to tip, the DH frames on their common normals, the rows read back from them, the rest as base and tool.
 #include "robot/urdf_import.hpp"
 
 #include <cctype>

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
+// allocation_counter.cpp - the global operator new, replaced by one that counts every allocation of the process.
 #include "allocation_counter.hpp"
 
 #include <cstdlib>

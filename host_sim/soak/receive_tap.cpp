@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+// receive_tap.cpp - the soak's tap in front of a receiver (receive_tap.hpp): each cyclic frame's E2E verdict read
+// from the receiver's reject counters, and each "repeated" reject put down to a copy, a crafted frame or a wrap.
 #include "ntoa/sim/receive_tap.hpp"
 
 #include <algorithm>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+// soak_judge.cpp - the soak's violations and detection latencies, and the judgement of one cycle's faults on its
+// SYNC, joint states and command: each detected, harmless or masked, or else a violation (soak_judge.hpp).
 #include "ntoa/sim/soak_judge.hpp"
 
 #include <cstdarg>

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+// noise.cpp - the realisation noise delta(t) of eq. (7) as a function of t (noise.hpp): zero, constant,
+// sinusoidal, and seeded bounded random noise held piecewise constant; its largest component.
 #include "ntoa/sim/noise.hpp"
 
 #include <algorithm>

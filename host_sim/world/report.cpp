@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+// report.cpp - what a run leaves behind (report.hpp): the JSON summary with the damper's and the bus's figures,
+// the CSV time series, and figures drawn by the matplotlib scripts beside the executable, run as a child process.
 #include "ntoa/sim/report.hpp"
 
 #include <algorithm>

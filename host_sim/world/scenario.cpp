@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+// scenario.cpp - the scenes a run is given (scenario.hpp): the paper's point and window with the noises of
+// sec. 4.1 and 4.2, the extended and cell scenes, and a JSON file's cell, noise and rate fields read by name.
 #include "ntoa/sim/scenario.hpp"
 
 #include <cstdio>

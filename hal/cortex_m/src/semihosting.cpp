@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+// semihosting.cpp - the ARM semihosting calls (BKPT 0xAB: SYS_WRITE0, SYS_EXIT_EXTENDED with
+// ADP_Stopped_ApplicationExit) and a decimal writer that needs no printf (semihosting.hpp).
 #include "ntoa/hal/semihosting.hpp"
 
 namespace ntoa::hal {

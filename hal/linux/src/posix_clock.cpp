@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+// posix_clock.cpp - CLOCK_MONOTONIC in microseconds, absolute-time sleeps (clock_nanosleep, TIMER_ABSTIME) and the
+// request for SCHED_FIFO and locked memory, saying what was refused (posix_clock.hpp).
 #include "ntoa/hal/posix_clock.hpp"
 
 #include <sched.h>

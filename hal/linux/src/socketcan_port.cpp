@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+// socketcan_port.cpp - the CanPort on a raw CAN FD socket (socketcan_port.hpp): opening and filtering it, sends,
+// receives with kernel timestamps, error frames mapped to the bus state, and the receive ring.
 #include "ntoa/hal/socketcan_port.hpp"
 
 #include <fcntl.h>
