@@ -19,6 +19,12 @@ option(NTOA_URDF "The URDF reference tests (Debian's kdl_parser and urdfdom)" ON
 # own sanitizer (unit.FixedPointUbsan), and the install test, are neither built nor run there.
 option(NTOA_SANITIZED "The whole build runs under AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
+# Clang's AddressSanitizer replaces operator new, and so would CppUTest's leak detector: under the sanitizers
+# LeakSanitizer finds the leaks (ASAN_OPTIONS detect_leaks=1) and CppUTest's detector is off.
+if(NTOA_SANITIZED)
+  add_compile_definitions(CPPUTEST_MEM_LEAK_DETECTION_DISABLED)
+endif()
+
 option(NTOA_WARNINGS_AS_ERRORS "Treat warnings in the project's own code as errors" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -7,7 +7,7 @@
 #
 # Suites (each a clean build of one CMake preset and its CTest run):
 #   host        unit, simulator, reproduction, soak, lint, install and vcan (in a VM where the kernel has no CAN)
-#   sanitize    the host suite under AddressSanitizer + UndefinedBehaviorSanitizer (no recovery) at -O1, without
+#   sanitize    the host suite under AddressSanitizer + UndefinedBehaviorSanitizer (no recovery), clang -O1, without
 #               the programs that replace the allocator or bring their own sanitizer, and without sim.Reproduce
 #               (unit.Reproduction runs the same simulations there: 15 s against 44 s on the host); sanitize and
 #               aarch64 soak 200,000 cycles (NTOA_SOAK_CYCLES), not 1,000,000

@@ -126,7 +126,7 @@ TEST(Geometry, BoxGapIsALowerBoundOfTheSquaredDistance) {
 template <typename Scalar>
 void check_pruned_window_search(int seed, double tolerance) {
   const auto window = ntoa::Obstacle<double>::window_in_plane_z(1.15, -0.45, 0.14, -0.25, 0.17).cast<Scalar>();
-  ntoa::test::Random rng(seed);
+  ntoa::test::Random rng(static_cast<std::uint64_t>(seed));
   for (int n = 0; n < 2000; ++n) {
     const ntoa::Segment<Scalar> link{
         ntoa::scalar_cast<Scalar>(V3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(0, 2))),

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "kdl_peer.hpp"
 #include "ntoa/control/ntoa_controller.hpp"
@@ -198,6 +199,6 @@ TEST(PoseTask, RefusesAnEscapeWithoutNullSpaceAndQuaternionsOfWrongLength) {
   q = {1.01 * q.w, 1.01 * q.x, 1.01 * q.y, 1.01 * q.z};  // |q|^2 = 1.0201: not a rotation
   CHECK_TRUE(c.evaluate(in, PandaPose::TaskVector::Zero()).status == ntoa::StepStatus::invalid_input);
   in.orientation.desired = ntoa::quaternion_of(pose.end_effector_rotation());
-  in.orientation.desired_angular_velocity_radps.y() = NAN;
+  in.orientation.desired_angular_velocity_radps.y() = std::numeric_limits<double>::quiet_NaN();
   CHECK_TRUE(c.evaluate(in, PandaPose::TaskVector::Zero()).status == ntoa::StepStatus::invalid_input);
 }

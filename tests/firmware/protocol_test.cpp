@@ -138,12 +138,15 @@ template <typename Float>
 void check_round_to_int_matches_llround(std::uint64_t seed) {
   // The wire encoders' rounding (a 32-bit conversion inside +-2^31) against std::llround: ties, the
   // fast path's edges and values beyond it, where the 64-bit conversion takes over.
-  const Float edges[] = {0.5f,        -0.5f,        1.5f,          -1.5f,          2.5f,          -2.5f,
+  // Every edge is a float, so each is exact in both types.
+  const float edges[] = {0.5f,        -0.5f,        1.5f,          -1.5f,          2.5f,          -2.5f,
                          0.49999997f, -0.49999997f, 2147483520.0f, -2147483520.0f, 2147483648.0f, -2147483648.0f,
                          8388609.0f,  -8388609.0f,  1e12f,         -1e12f,         0.0f,          -0.0f};
-  for (Float x : edges)
+  for (float edge : edges) {
+    const auto x = static_cast<Float>(edge);
     CHECK_EQUAL(static_cast<long long>(std::llround(x)),
                 static_cast<long long>(ntoa::ScalarTraits<Float>::round_to_int(x)));
+  }
   std::mt19937_64 rng(seed);
   for (int n = 0; n < 20000; ++n) {
     const auto x = static_cast<Float>(std::uniform_real_distribution<double>(-3e9, 3e9)(rng) / std::ldexp(1.0, n % 40));

@@ -86,7 +86,7 @@ struct SvdReport {
 // Runs `count` matrices of every family through JacobiSvd<Scalar, M, N> and Eigen (double reference).
 template <typename Scalar, int M, int N>
 SvdReport run_against_eigen(int count, double smallest_ratio, double condition_bound, std::uint64_t seed) {
-  const long double eps = std::numeric_limits<Scalar>::epsilon();
+  const auto eps = static_cast<long double>(std::numeric_limits<Scalar>::epsilon());
   ntoa::test::Random rng(seed);
   SvdReport report;
   ntoa::JacobiSvd<Scalar, M, N> svd;
@@ -127,7 +127,7 @@ SvdReport run_against_eigen(int count, double smallest_ratio, double condition_b
     report.worst_condition = std::max(report.worst_condition, condition);
     report.ours_per_eps_cond = std::max(report.ours_per_eps_cond, ours.worst() / (eps * condition));
     report.eigen_per_eps_cond = std::max(report.eigen_per_eps_cond, theirs.worst() / (eps * condition));
-    if (condition <= condition_bound) {
+    if (condition <= static_cast<long double>(condition_bound)) {
       report.ours.keep_worst(ours);
       report.eigen.keep_worst(theirs);
     }
