@@ -11,14 +11,21 @@
 # included by room ("world/monitor.hpp").
 find_package(nlohmann_json 3 REQUIRED)
 
-add_library(ntoa_sim STATIC world/noise.cpp world/scenario.cpp world/simulator.cpp world/report.cpp
-            bus/drive_emulator.cpp bus/fault_injector.cpp bus/bus_run.cpp bus/dbc_writer.cpp socketcan/socketcan_run.cpp
+# ntoa_scenario: a scenario, its noise and its run's options resolved, and the drive emulator; what the fuzz
+# targets need, without the runs (so the fuzz build compiles neither the runs nor the cell's arm instances).
+add_library(ntoa_scenario STATIC world/noise.cpp world/scenario.cpp world/run_options.cpp bus/drive_emulator.cpp)
+target_include_directories(ntoa_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ntoa_scenario PUBLIC ntoa::firmware ntoa::cell ntoa::hal_loopback nlohmann_json::nlohmann_json
+                      PRIVATE ntoa_warnings)
+
+add_library(ntoa_sim STATIC world/simulator.cpp world/report.cpp
+            bus/fault_injector.cpp bus/bus_run.cpp bus/dbc_writer.cpp socketcan/socketcan_run.cpp
             experiments/reproduce.cpp experiments/paper_experiments.cpp experiments/paper_sections.cpp
             experiments/extended_section.cpp experiments/clearance_section.cpp experiments/cell_section.cpp
             experiments/clearance_study.cpp experiments/cell_study.cpp soak/receive_tap.cpp soak/soak_judge.cpp)
 add_library(ntoa::sim ALIAS ntoa_sim)
 target_include_directories(ntoa_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ntoa_sim PUBLIC ntoa::firmware ntoa::cell ntoa::hal_loopback ntoa::hal_linux nlohmann_json::nlohmann_json PRIVATE ntoa_warnings)
+target_link_libraries(ntoa_sim PUBLIC ntoa_scenario ntoa::cell_arms ntoa::hal_linux PRIVATE ntoa_warnings)
 
 add_executable(ntoa-sim apps/sim_main.cpp)
 target_link_libraries(ntoa-sim PRIVATE ntoa::sim ntoa::cli ntoa_warnings)

@@ -7,12 +7,12 @@ set(NTOA_FUZZ_RUNS 200000 CACHE STRING "executions per fuzz target in the test s
 # tests/support's header-only fakes (fake_clock.hpp); the fuzz preset does not build the rest of tests/support.
 set(_support ${PROJECT_SOURCE_DIR}/tests/support)
 add_executable(ntoa-fuzz-seeds make_seeds.cpp)
-target_link_libraries(ntoa-fuzz-seeds PRIVATE ntoa::sim ntoa_warnings)
+target_link_libraries(ntoa-fuzz-seeds PRIVATE ntoa_scenario ntoa_warnings)
 target_include_directories(ntoa-fuzz-seeds PRIVATE ${_support})
 
 foreach(target frames app_receive step scenario)
   add_executable(ntoa-fuzz-${target} fuzz_${target}.cpp)
-  target_link_libraries(ntoa-fuzz-${target} PRIVATE ntoa::sim ntoa_warnings)
+  target_link_libraries(ntoa-fuzz-${target} PRIVATE ntoa_scenario ntoa_warnings)
   target_include_directories(ntoa-fuzz-${target} PRIVATE ${_support})
   target_link_options(ntoa-fuzz-${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
