@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// simulator.cpp - a run of the firmware controller against the cell's arm (simulator.hpp): its limits and refusals,
+// simulator.cpp - a run of the firmware controller against the cell's arm (simulator.hpp): its refusals,
 // the direct runs (eq. (7) as an ODE, Dormand-Prince 5(4), or discrete at the control rate) and the bus runs.
 #include "ntoa/sim/simulator.hpp"
 
