@@ -99,6 +99,30 @@ foreach(source IN LISTS NTOA_TEST_SOURCES)
   endforeach()
 endforeach()
 
+# The test files that instantiate the same firmware types compile as one unit per group (tests/unity_groups.cmake;
+# measured: six controller test files took 30 s as one unit against 52 s apart). The SVD and QP families, the robot
+# models and the PA10 loops' explicit instantiations stay apart: they share little, and they are the longest files.
+include(unity_groups.cmake)
+ntoa_unity_group(ntoa-tests controller firmware/velocity_damper_test.cpp firmware/pose_task_test.cpp
+                 firmware/joint_limits_test.cpp firmware/avoidance_test.cpp firmware/control_test.cpp
+                 firmware/controller_api_test.cpp)
+ntoa_unity_group(ntoa-tests geometry firmware/clearance_test.cpp firmware/distance_branches_test.cpp
+                 firmware/geometry_test.cpp firmware/kinematics_test.cpp)
+ntoa_unity_group(ntoa-tests protocol firmware/fixed_point_test.cpp firmware/protocol_test.cpp firmware/e2e_long_test.cpp
+                 firmware/setpoint_interpolator_test.cpp firmware/orientation_interpolator_test.cpp
+                 firmware/obstacle_track_test.cpp firmware/dbc_test.cpp hal/loopback_test.cpp hal/systick_clock_test.cpp
+                 firmware/enum_names_test.cpp)
+ntoa_unity_group(ntoa-tests loop firmware/loop_drive_samples_test.cpp firmware/loop_publishing_test.cpp
+                 firmware/loop_timing_test.cpp firmware/loop_configuration_test.cpp firmware/loop_controller_step_test.cpp
+                 firmware/cell_setpoints_test.cpp firmware/cell_obstacles_test.cpp firmware/cell_input_checks_test.cpp)
+ntoa_unity_group(ntoa-tests sim host_sim/reproduction_test.cpp host_sim/bus_run_test.cpp host_sim/cell_bus_test.cpp
+                 host_sim/drive_emulator_test.cpp host_sim/random_streams_test.cpp host_sim/soak_judge_test.cpp
+                 host_sim/refusal_test.cpp)
+if(NTOA_URDF)
+  ntoa_unity_group(ntoa-tests urdf firmware/urdf_reference_test.cpp host_sim/arm_runs_test.cpp
+                   host_sim/robot_block_runs_test.cpp)
+endif()
+
 if(NOT NTOA_SANITIZED)
   # Allocation-free control step (its own program: it replaces the global allocation functions).
   add_executable(ntoa-no-alloc-test firmware/no_alloc_test.cpp)
