@@ -1,16 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-# aarch64 Linux controllers with Debian's g++-aarch64-linux-gnu; the test suite runs under qemu-aarch64
-# (user mode) through CMAKE_CROSSCOMPILING_EMULATOR. Target libraries (CppUTest, KDL) come from Debian's
-# arm64 packages (multiarch; scripts/setup.sh --aarch64 installs them).
-set(CMAKE_SYSTEM_NAME Linux)
-set(CMAKE_SYSTEM_PROCESSOR aarch64)
+# aarch64 Linux controllers with Debian's g++-aarch64-linux-gnu (the target: aarch64-linux-target.cmake).
+include(${CMAKE_CURRENT_LIST_DIR}/aarch64-linux-target.cmake)
 set(CMAKE_C_COMPILER aarch64-linux-gnu-gcc)
 set(CMAKE_CXX_COMPILER aarch64-linux-gnu-g++)
-set(CMAKE_LIBRARY_ARCHITECTURE aarch64-linux-gnu)
-set(CMAKE_CROSSCOMPILING_EMULATOR qemu-aarch64;-L;/usr/aarch64-linux-gnu)
-set(CMAKE_FIND_ROOT_PATH /usr/aarch64-linux-gnu)
-set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
-set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY BOTH)
-set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE BOTH)
-set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
-set(ENV{PKG_CONFIG_LIBDIR} /usr/lib/aarch64-linux-gnu/pkgconfig:/usr/share/pkgconfig)
