@@ -101,14 +101,15 @@ endforeach()
 
 # The test files that instantiate the same firmware types compile as one unit per group (tests/unity_groups.cmake;
 # measured: six controller test files took 30 s as one unit against 52 s apart). The SVD and QP families, the robot
-# models and the PA10 loops' explicit instantiations stay apart: they share little, and they are the longest files.
+# models and the PA10 loops' explicit instantiations stay apart: they share little, and they are the longest files;
+# so does fixed_point_test.cpp, which ntoa-fixed-ubsan-tests compiles too (a grouped file is a header to every target).
 include(unity_groups.cmake)
 ntoa_unity_group(ntoa-tests controller firmware/velocity_damper_test.cpp firmware/pose_task_test.cpp
                  firmware/joint_limits_test.cpp firmware/avoidance_test.cpp firmware/control_test.cpp
                  firmware/controller_api_test.cpp)
 ntoa_unity_group(ntoa-tests geometry firmware/clearance_test.cpp firmware/distance_branches_test.cpp
                  firmware/geometry_test.cpp firmware/kinematics_test.cpp)
-ntoa_unity_group(ntoa-tests protocol firmware/fixed_point_test.cpp firmware/protocol_test.cpp firmware/e2e_long_test.cpp
+ntoa_unity_group(ntoa-tests protocol firmware/protocol_test.cpp firmware/e2e_long_test.cpp
                  firmware/setpoint_interpolator_test.cpp firmware/orientation_interpolator_test.cpp
                  firmware/obstacle_track_test.cpp firmware/dbc_test.cpp hal/loopback_test.cpp hal/systick_clock_test.cpp
                  firmware/enum_names_test.cpp)
