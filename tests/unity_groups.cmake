@@ -3,8 +3,8 @@
 # template they share is instantiated and optimised once per group instead of once per file. The generated unit
 # includes every header the group's files include first, then each file inside an anonymous namespace within one of
 # its own: the files' helpers (the same names in several files) stay apart, and a file keeps its own __FILE__.
-# CppUTest's harness comes first with its `new` macro undefined, since headers of the group follow it (a leak is
-# still found by CppUTest's operator new; its report names no file and line).
+# CppUTest's harness comes first with its `new` macro undefined, since headers of the group follow it; the macro is
+# back before the files (MemoryLeakDetectorNewMacros.h), so CppUTest finds a test's leaks as in a file of its own.
 # The files stay in the target's sources as headers only (the TEST_GROUP scan and IDEs still see them).
 
 # ntoa_unity_group(TARGET GROUP FILE...): FILE relative to the current source directory.
@@ -37,6 +37,7 @@ function(ntoa_unity_group target group)
   file(CONFIGURE OUTPUT ${unit} CONTENT "// Generated (tests/unity_groups.cmake): the ${group} group of ${target}.
 #include <CppUTest/TestHarness.h>
 #undef new
-${hoisted}${bodies}" @ONLY)
+${hoisted}#include <CppUTest/MemoryLeakDetectorNewMacros.h>
+${bodies}" @ONLY)
   target_sources(${target} PRIVATE ${unit})
 endfunction()
