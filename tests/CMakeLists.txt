@@ -100,7 +100,7 @@ foreach(source IN LISTS NTOA_TEST_SOURCES)
 endforeach()
 
 # The test files that instantiate the same firmware types compile as one unit per group (tests/unity_groups.cmake;
-# measured: six controller test files took 30 s as one unit against 52 s apart). The SVD and QP families, the robot
+# the compile times: CHANGELOG.md, "Test command time"). The SVD and QP families, the robot
 # models and the PA10 loops' explicit instantiations stay apart: they share little, and they are the longest files;
 # so does fixed_point_test.cpp, which ntoa-fixed-ubsan-tests compiles too (a grouped file is a header to every target).
 include(unity_groups.cmake)

@@ -31,8 +31,10 @@ cell::MaybeRefusal config_refusal(ConfigStatus cs, const typename Controller::Pa
     text += std::string(" (") + name + ")";
     field = first_word(name);
   }
-  if (cs == ConfigStatus::invalid_loop_config) field = loop_field != nullptr ? first_word(loop_field) : "LoopConfig";
-  if (cs == ConfigStatus::invalid_loop_config && loop_field != nullptr) text += std::string(" (") + loop_field + ")";
+  if (cs == ConfigStatus::invalid_loop_config) {
+    field = loop_field != nullptr ? first_word(loop_field) : "LoopConfig";
+    if (loop_field != nullptr) text += std::string(" (") + loop_field + ")";
+  }
   return cell::Refusal::in_words(field, text);
 }
 
